@@ -1,0 +1,46 @@
+# make        set up (a local .venv unless a virtual environment is active),
+#             verify every identity and regenerate generated/
+# make test   the whole test suite
+# make check  fail if generated/ is stale (quick: run it before every commit)
+# make bench  speed, instruction counts and operation counts of the generated C
+SHELL := /bin/bash
+export PYTHONHASHSEED := 0
+
+ifdef VIRTUAL_ENV
+PY := python
+ENV_DIR := $(VIRTUAL_ENV)
+else
+PY := .venv/bin/python
+ENV_DIR := .venv
+endif
+INSTALLED := $(ENV_DIR)/.rbm-installed
+SOURCES := $(shell find derive templates -name '*.py' -o -name '*.j2') pyproject.toml
+GENERATED := generated/c/rbm_so3.h generated/c/rbm_so3.c generated/casadi/rbm_casadi.py
+
+.PHONY: all generate test check bench clean
+all: generate
+
+$(INSTALLED): pyproject.toml
+	@if [ -z "$$VIRTUAL_ENV" ] && [ ! -x .venv/bin/python ]; then \
+	    echo "creating .venv"; python3 -m venv .venv; fi
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	@touch $@
+
+generate: $(INSTALLED) $(GENERATED)
+
+$(GENERATED) &: $(SOURCES) | $(INSTALLED)
+	$(PY) -m derive
+	@touch $(GENERATED)
+
+test: $(INSTALLED)
+	$(PY) -m pytest
+
+check: $(INSTALLED)
+	$(PY) -m derive --check
+
+bench: $(INSTALLED)
+	$(PY) bench/run.py
+
+clean:
+	rm -rf build .pytest_cache

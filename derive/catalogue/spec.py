@@ -1,0 +1,130 @@
+"""What an emitted function is: a name, typed inputs and outputs, and the math
+that computes its outputs from its inputs.  Declared once, in the catalogue
+module of its mathematical object; validated hard, with messages that say how
+to fix the declaration.
+"""
+from __future__ import annotations
+
+import inspect
+import keyword
+import re
+from dataclasses import dataclass
+from typing import Callable
+
+import sympy as sp
+
+from ..geometry.piecewise import Block, leaf
+from ..geometry.series import Precision
+
+
+class CatalogueError(ValueError):
+    pass
+
+
+@dataclass(frozen=True)
+class Arg:
+    """A parameter: `rows`×`cols` reals, row-major.  `passing` says how C sees it:
+    'array' (double w[3]), 'pointer' (double *angle), 'return' (the return value)."""
+    name: str
+    rows: int
+    cols: int = 1
+    passing: str = "array"
+    ctype: str = "real"          # 'real' (double/float) or 'int' (a status code)
+
+    @property
+    def size(self) -> int:
+        return self.rows * self.cols
+
+    def symbols(self) -> sp.Matrix:
+        """The input as a matrix of real symbols named name_0 … name_{size-1}."""
+        names = [f"{self.name}_{i}" for i in range(self.size)]
+        return sp.Matrix(self.rows, self.cols, sp.symbols(names, real=True))
+
+
+def vector(name: str, n: int) -> Arg:
+    return Arg(name, n, 1)
+
+
+def matrix(name: str, n: int) -> Arg:
+    return Arg(name, n, n)
+
+
+def scalar(name: str, passing: str = "array") -> Arg:
+    return Arg(name, 1, 1, passing)
+
+
+@dataclass(frozen=True)
+class Function:
+    """One emitted function.  `math(*inputs[, precision])` returns a sympy Matrix,
+    a tuple of expressions or a Block whose results list the outputs' entries
+    in order."""
+    name: str
+    module: str
+    math: Callable
+    inputs: tuple[Arg, ...]
+    outputs: tuple[Arg, ...]
+    note: str = ""               # shown after the docstring: domain, conventions
+
+    @property
+    def doc(self) -> str:
+        return inspect.getdoc(self.math) or ""
+
+    @property
+    def summary(self) -> str:
+        return self.doc.splitlines()[0] if self.doc else self.name
+
+    @property
+    def returns(self) -> Arg | None:
+        ret = [a for a in self.outputs if a.passing == "return"]
+        return ret[0] if ret else None
+
+    def block(self, precision: Precision) -> Block:
+        """The math at `precision`, as a Block over the input symbols."""
+        args = [a.symbols() for a in self.inputs]
+        if "precision" in inspect.signature(self.math).parameters:
+            out = self.math(*args, precision=precision)
+        else:
+            out = self.math(*args)
+        if isinstance(out, sp.MatrixBase):
+            out = leaf(tuple(out[i, j] for i in range(out.rows) for j in range(out.cols)))
+        elif not isinstance(out, Block):
+            out = leaf(tuple(out))
+        _validate(self, out)
+        return out
+
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _validate(f: Function, block: Block) -> None:
+    where = f"catalogue function {f.name!r} ({f.module})"
+    names = [a.name for a in f.inputs + f.outputs]
+    for n in [f.name] + names:
+        if not _IDENT.match(n) or keyword.iskeyword(n):
+            raise CatalogueError(f"{where}: {n!r} is not a valid C and Python identifier")
+    if len(set(names)) != len(names):
+        raise CatalogueError(f"{where}: parameter names {names} repeat; give each its own")
+    if sum(1 for a in f.outputs if a.passing == "return") > 1:
+        raise CatalogueError(f"{where}: at most one output can be the return value")
+    inputs = set().union(*(a.symbols().free_symbols for a in f.inputs))
+    size = sum(a.size for a in f.outputs)
+    for labels, lets, result in block.leaves():
+        branch = " / ".join(labels) or "result"
+        if len(result) != size:
+            raise CatalogueError(f"{where}, branch {branch!r}: {len(result)} values for "
+                                 f"outputs of total size {size}; check the outputs' shapes")
+        known = set(inputs)
+        for let in lets:
+            _check_free(let.value, known, where, branch, f"let {let.symbol}")
+            if let.symbol in inputs or str(let.symbol) in names:
+                raise CatalogueError(f"{where}: let {let.symbol} shadows a parameter; rename it")
+            known.add(let.symbol)
+        for i, r in enumerate(result):
+            _check_free(r, known, where, branch, f"output entry {i}")
+
+
+def _check_free(expr, known, where, branch, what):
+    unknown = sorted(map(str, expr.free_symbols - known))
+    if unknown:
+        raise CatalogueError(f"{where}, branch {branch!r}, {what}: symbols {unknown} are "
+                             f"neither inputs nor earlier lets; add them as inputs or Lets")

@@ -1,0 +1,102 @@
+"""The C99 emitter: one header and one source per module, from the catalogue
+and templates/c_header.h.j2, templates/c_source.c.j2."""
+from __future__ import annotations
+
+import sympy as sp
+
+from ..catalogue.spec import Arg, Function
+from ..geometry.series import PRECISIONS, Precision
+from .lower import Lowered, lower
+from .printers import CPrinter
+from .view import FunctionView, Variant, doc_lines, ops_lines
+
+INDENT = "    "
+
+
+def signature(f: Function, prefix: str, p: Precision) -> str:
+    t = p.ctype
+    params = []
+    for a in f.inputs:
+        params.append(f"{t} {a.name}" if a.passing == "value" else f"const {t} {a.name}[{a.size}]")
+    for a in f.outputs:
+        if a.passing == "array":
+            params.append(f"{t} {a.name}[{a.size}]")
+        elif a.passing == "pointer":
+            params.append(f"{t} *{a.name}")
+    ret = f.returns
+    rtype = "void" if ret is None else ("int" if ret.ctype == "int" else t)
+    return f"{rtype} {prefix}{f.name}{p.suffix}({', '.join(params)})"
+
+
+def _targets(f: Function) -> list[str]:
+    """Where each output entry goes: R[0] …, *angle, or the return value."""
+    out = []
+    for a in f.outputs:
+        if a.passing == "array":
+            out += [f"{a.name}[{i}]" for i in range(a.size)]
+        elif a.passing == "pointer":
+            out.append(f"*{a.name}")
+        else:
+            out.append("return")
+    return out
+
+
+def _used(lowered: Lowered) -> set:
+    """Symbols read anywhere in `lowered`."""
+    syms = set()
+    for a in lowered.assigns:
+        syms |= a.expr.free_symbols
+    for e in lowered.outputs or ():
+        syms |= e.free_symbols
+    for cond, body, _ in lowered.branches or ():
+        syms |= cond.free_symbols | _used(body)
+    return syms
+
+
+def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) -> list[str]:
+    ind = INDENT * depth
+    lines = []
+    for i, a in enumerate(lowered.assigns):
+        rest = Lowered(lowered.assigns[i + 1:], lowered.outputs, lowered.branches)
+        if a.name in _used(rest):                      # drop what no one reads
+            lines.append(f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};")
+    if lowered.outputs is not None:
+        ret = None
+        for target, e in zip(targets, lowered.outputs):
+            if target == "return":
+                ret = printer.doprint(e)
+            else:
+                lines.append(f"{ind}{target} = {printer.doprint(e)};")
+        if ret is not None:
+            lines.append(f"{ind}return {ret};")
+        return lines
+    last = len(lowered.branches) - 1
+    for i, (cond, body, label) in enumerate(lowered.branches):
+        head = "if" if i == 0 else "} else if"
+        lines.append(f"{ind}}} else {{" if i == last else f"{ind}{head} ({printer.doprint(cond)}) {{")
+        lines.append(f"{ind}{INDENT}/* {label} */")
+        lines += _body(body, targets, printer, ctype, depth + 1)
+    lines.append(f"{ind}}}")
+    return lines
+
+
+def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
+    used = _used(lowered)
+    lines = []
+    for a in f.inputs:
+        for i, s in enumerate(a.symbols()):
+            if s in used:
+                src = a.name if a.passing == "value" else f"{a.name}[{i}]"
+                lines.append(f"{INDENT}const {ctype} {s} = {src};")
+    return lines
+
+
+def variant(f: Function, prefix: str, p: Precision) -> Variant:
+    lowered = lower(f.block(p))
+    body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1)
+    return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
+                   ops_lines(lowered), tuple(body))
+
+
+def view(f: Function, prefix: str) -> FunctionView:
+    return FunctionView(f.name, doc_lines(f), tuple(variant(f, prefix, p) for p in PRECISIONS))

@@ -1,0 +1,53 @@
+"""The CasADi emitter: generated/casadi/rbm_casadi.py, one casadi.Function per
+catalogue function, from the same lowered expressions as the C code (in
+double, with every branch guarded; see geometry/piecewise.py)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..catalogue.spec import Function
+from ..geometry.series import DOUBLE
+from .lower import Lowered, lower
+from .printers import CasadiPrinter
+from .view import doc_lines, ops_lines
+
+INDENT = "    "
+
+
+@dataclass(frozen=True)
+class CasadiView:
+    name: str                    # so3_exp
+    function: str                # rbm_so3_exp
+    doc: tuple[str, ...]
+    inputs: tuple[tuple[str, int, int], ...]
+    outputs: tuple[tuple[str, int, int], ...]
+    body: tuple[str, ...]
+
+
+def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
+    lines = [f"{a.name} = {printer.doprint(a.expr)}" for a in lowered.assigns]
+    if lowered.outputs is not None:
+        values = ", ".join(printer.doprint(e) for e in lowered.outputs)
+        return lines + [f"{result} = [{values}]"]
+    cases = []
+    for cond, body, label in lowered.branches:
+        counter[0] += 1
+        name = f"r{counter[0]}"
+        lines += [f"# {label}"] + _body(body, printer, name, counter)
+        cases.append((printer.doprint(cond), name))
+    *taken, (_, otherwise) = cases
+    pairs = ", ".join(f"({c}, {n})" for c, n in taken)
+    return lines + [f"{result} = _select([{pairs}], {otherwise})"]
+
+
+def view(f: Function, prefix: str) -> CasadiView:
+    lowered = lower(f.block(DOUBLE), guarded=True)
+    body = []
+    for a in f.inputs:
+        body += [f"{s} = {a.name}[{i // a.cols}, {i % a.cols}]"
+                 for i, s in enumerate(a.symbols())]
+    body += _body(lowered, CasadiPrinter(), "out", [0])
+    doc = doc_lines(f) + ("",) + ops_lines(lower(f.block(DOUBLE)))
+    return CasadiView(f.name, prefix + f.name, doc,
+                      tuple((a.name, a.rows, a.cols) for a in f.inputs),
+                      tuple((a.name, a.rows, a.cols) for a in f.outputs), tuple(body))

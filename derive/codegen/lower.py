@@ -1,0 +1,145 @@
+"""Lowering: a Block becomes straight-line assignments, found by common-
+subexpression elimination, inside a tree of branches.  Shared by the C and
+the CasADi emitters, which only print what this produces.
+
+- A block with branches first computes its lets, in order (they feed the
+  conditions and the branches), then branches.
+- A block with a result computes its lets in order, as written (aliases
+  are substituted), then runs CSE over all its output entries at once.
+- `guarded=True` (for CasADi, which evaluates every branch) keeps each let
+  that has a `safe` value as an assignment `IfElse(taken, value, safe)`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import count
+
+import sympy as sp
+from sympy.core.relational import Relational
+
+from ..geometry.piecewise import Block
+
+
+class IfElse(sp.Function):
+    """if_else(condition, then, otherwise): printed by the CasADi emitter only."""
+    is_real = True
+
+
+@dataclass(frozen=True)
+class Assign:
+    name: sp.Symbol
+    expr: sp.Expr
+
+
+@dataclass(frozen=True)
+class Lowered:
+    assigns: tuple[Assign, ...]
+    outputs: tuple[sp.Expr, ...] | None = None
+    branches: tuple[tuple[sp.Basic, "Lowered", str], ...] | None = None
+
+    def paths(self, labels=(), ops=0):
+        """(labels, operation count) for every way through, prelude included."""
+        ops += sum(count_ops(a.expr) for a in self.assigns)
+        if self.outputs is not None:
+            yield labels, ops + sum(count_ops(e) for e in self.outputs)
+            return
+        for cond, body, label in self.branches:
+            yield from body.paths(labels + (label,), ops + count_ops(cond))
+
+
+def lower(block: Block, guarded: bool = False) -> Lowered:
+    return _lower(block, guarded, sp.true, count())
+
+
+def _cse(exprs, counter):
+    """CSE of `exprs`; then every power of a compound base gets its base named,
+    so that the printed x*x never evaluates a sum or a call twice."""
+    names = (sp.Symbol(f"t{next(counter)}", real=True) for _ in iter(int, 1))
+    replacements, reduced = sp.cse(list(exprs), symbols=names, order="canonical")
+    assigns = []
+
+    def name_bases(e):
+        def is_compound_power(z):
+            return z.is_Pow and z.exp.is_Integer and not z.base.is_Atom
+        for z in sorted(e.atoms(sp.Pow), key=sp.count_ops):
+            if is_compound_power(z) and z in e.atoms(sp.Pow):
+                base = name_bases(z.base)
+                t = next(names)
+                assigns.append(Assign(t, base))
+                e = e.xreplace({z: t ** z.exp})
+        return e
+
+    for s, e in replacements:
+        e = name_bases(e)
+        assigns.append(Assign(s, e))
+    return assigns, [name_bases(e) for e in reduced]
+
+
+def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
+    subs = {}
+    kept = []
+    for let in block.lets:
+        value = let.value.xreplace(subs)
+        if guarded and let.safe is not None:
+            kept.append(Assign(let.symbol, IfElse(taken, value, let.safe)))
+        elif value.is_Symbol:                  # an alias: substitute it
+            subs[let.symbol] = value
+        else:
+            kept.append(Assign(let.symbol, value))
+    if block.result is not None:
+        assigns, outputs = _cse([r.xreplace(subs) for r in block.result], counter)
+        return Lowered(tuple(kept + assigns), outputs=tuple(outputs))
+    # Materialise the lets, in order, before the branches (a let may read an
+    # earlier one, so each gets its own CSE).
+    assigns = []
+    for a in kept:
+        temps, (value,) = _cse([a.expr], counter)
+        assigns += temps + [Assign(a.name, value)]
+    branches, not_before = [], sp.true
+    for b in block.branches:
+        here = sp.And(taken, not_before, b.condition)
+        branches.append((b.condition, _lower(b.body, guarded, here, counter), b.label))
+        not_before = sp.And(not_before, sp.Not(b.condition))
+    return Lowered(tuple(assigns), branches=tuple(branches))
+
+
+def count_ops(e) -> int:
+    """Floating-point operations as the C code performs them: + − × ÷, sqrt and
+    each libm call count 1; x**n is n−1 multiplications; constants are free;
+    a negation inside a sum is a subtraction."""
+    if e.is_Atom or isinstance(e, (sp.Symbol,)):
+        return 0
+    if isinstance(e, sp.Add):
+        return len(e.args) - 1 + sum(_count_term(a) for a in e.args)
+    return _count_term(e)
+
+
+def _count_term(e) -> int:
+    if e.is_Atom:
+        return 0
+    if isinstance(e, sp.Mul):
+        coeff, rest = e.as_coeff_Mul()
+        factors = sp.Mul.make_args(rest)
+        nums = [f for f in factors if not (f.is_Pow and f.exp.is_negative)]
+        dens = [1 / f for f in factors if f.is_Pow and f.exp.is_negative]
+        ops = max(len(nums) - 1, 0) + (1 if dens else 0) + max(len(dens) - 1, 0)
+        ops += 1 if coeff not in (1, -1) else 0
+        return ops + sum(count_ops(f) for f in nums + dens)
+    if isinstance(e, sp.Pow):
+        b, n = e.args
+        if n == sp.Rational(1, 2):
+            return 1 + count_ops(b)
+        if n == -sp.Rational(1, 2):
+            return 2 + count_ops(b)
+        if n.is_Integer and n > 0:
+            return int(n) - 1 + count_ops(b)
+        if n.is_Integer and n < 0:
+            return int(-n) + count_ops(b)
+        raise ValueError(f"cannot count the power {e}")
+    if isinstance(e, Relational):                  # one comparison
+        return 1 + sum(count_ops(a) for a in e.args)
+    if isinstance(e, (sp.And, sp.Or)):
+        return len(e.args) - 1 + sum(count_ops(a) for a in e.args)
+    if isinstance(e, sp.Function):
+        return 1 + sum(count_ops(a) for a in e.args)
+    return sum(count_ops(a) for a in e.args)

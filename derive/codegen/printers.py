@@ -1,0 +1,97 @@
+"""Expression printers: SymPy's C99 printer and a CasADi (Python) printer,
+each with the few overrides this project needs."""
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+from sympy.codegen.ast import float32, real
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.str import StrPrinter
+
+from ..geometry.series import Precision
+
+
+def float_literal(value: sp.Rational, precision: Precision) -> str:
+    """The shortest decimal that rounds to the nearest double (or float: F suffix)."""
+    if precision.bits == 53:
+        return repr(float(value))
+    import mpmath
+    with mpmath.workprec(24):                # correctly rounded to float, not via double
+        x = np.float32(float(mpmath.mpf(value.p) / value.q))
+    return str(x) + "F"
+
+
+class CPrinter(C99CodePrinter):
+    """C99 in double or float; never calls pow, never promotes float to double."""
+
+    def __init__(self, precision: Precision):
+        settings = {"type_aliases": {real: float32}} if precision.bits == 24 else {}
+        super().__init__(settings)
+        self.precision = precision
+
+    def _print_Rational(self, e):            # one correctly rounded literal, no division
+        return float_literal(e, self.precision)
+
+    def _print_Integer(self, e):             # 2.0F, not 2: the type is explicit
+        return float_literal(e, self.precision)
+
+    def _print_Pow(self, e):                 # x*x instead of pow(x, 2)
+        b, n = e.args
+        base = self.parenthesize(b, sp.printing.precedence.PRECEDENCE["Mul"] + 1)
+        one = float_literal(sp.Integer(1), self.precision)
+        if n == sp.Rational(1, 2):
+            return f"{self._print_Function_name('sqrt')}({self._print(b)})"
+        if n == -sp.Rational(1, 2):
+            return f"{one}/{self._print_Function_name('sqrt')}({self._print(b)})"
+        if n.is_Integer and n > 0:
+            return "*".join([base] * int(n))
+        if n == -1:
+            return f"{one}/{base}"
+        if n.is_Integer and n < 0:
+            return f"{one}/({'*'.join([base] * int(-n))})"
+        raise ValueError(f"no C form for the power {e}")
+
+    def _print_Function_name(self, name: str) -> str:
+        return name + ("f" if self.precision.bits == 24 else "")
+
+
+class CasadiPrinter(StrPrinter):
+    """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
+
+    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan2": "ca.atan2",
+                  "sqrt": "ca.sqrt", "IfElse": "ca.if_else"}
+
+    def _print_Rational(self, e):
+        return repr(float(e))
+
+    _print_Integer = _print_Rational
+
+    def _print_Function(self, e):
+        name = self._functions.get(type(e).__name__)
+        if name is None:
+            raise ValueError(f"no CasADi form for {type(e).__name__}")
+        return f"{name}({', '.join(self._print(a) for a in e.args)})"
+
+    def _print_Pow(self, e):
+        b, n = e.args
+        if n == sp.Rational(1, 2):
+            return f"ca.sqrt({self._print(b)})"
+        if n == -sp.Rational(1, 2):
+            return f"(1.0/ca.sqrt({self._print(b)}))"
+        return super()._print_Pow(e)
+
+    def _print_And(self, e):
+        args = [self._print(a) for a in e.args]
+        out = args[0]
+        for a in args[1:]:
+            out = f"ca.logic_and({out}, {a})"
+        return out
+
+    def _print_Not(self, e):
+        return f"ca.logic_not({self._print(e.args[0])})"
+
+    def _print_BooleanTrue(self, e):
+        return "1"
+
+    def _print_Relational(self, e):
+        return f"({self._print(e.lhs)} {e.rel_op} {self._print(e.rhs)})"

@@ -1,0 +1,54 @@
+"""Plain data the templates see: per function, its names, signature pieces,
+documentation lines and body lines.  Templates only loop and interpolate."""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass
+
+from ..catalogue.spec import Arg, Function
+from ..geometry.series import Precision
+from .lower import Lowered
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One C function: `rbm_so3_exp` (double) or `rbm_so3_exp_f` (float)."""
+    name: str
+    ctype: str
+    signature: str
+    ops: tuple[str, ...]          # "38 ops: Rodrigues' formula"
+    body: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class FunctionView:
+    name: str
+    doc: tuple[str, ...]          # docstring, note and the shapes, as comment lines
+    variants: tuple[Variant, ...]
+
+
+def doc_lines(f: Function) -> tuple[str, ...]:
+    """The docstring, the note and the parameter shapes, one list of lines."""
+    lines = f.doc.splitlines()
+    if f.note:
+        lines += [""] + textwrap.wrap(f.note, 76)
+    lines += [""] + [f"{a.name}: {shape(a)}" for a in f.inputs + f.outputs]
+    return tuple(lines)
+
+
+def shape(a: Arg) -> str:
+    role = {"return": "returned", "pointer": "written through the pointer"}.get(a.passing, "")
+    if a.rows == 1 and a.cols == 1:
+        kind = "scalar"
+    elif a.cols == 1:
+        kind = f"{a.rows}-vector"
+    else:
+        kind = f"{a.rows}x{a.cols} matrix, row-major {a.name}[{a.cols}*i + j]"
+    return ", ".join(x for x in (kind, role) if x)
+
+
+def ops_lines(lowered: Lowered) -> tuple[str, ...]:
+    paths = list(lowered.paths())
+    if len(paths) == 1:
+        return (f"{paths[0][1]} operations after CSE",)
+    return tuple(f"{ops} operations after CSE: {' / '.join(labels)}" for labels, ops in paths)

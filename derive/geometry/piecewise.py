@@ -1,0 +1,98 @@
+"""Branched definitions: a formula that is one closed form on one part of its
+domain and a Taylor series (or another closed form) on another.
+
+A `Block` is a list of named intermediate values (`Let`) followed either by
+the result (a tuple of expressions, one per output scalar) or by a choice
+between `Branch`es, each with its own `Block`.  The first branch whose
+condition holds is taken; the last branch's condition is `true`.
+
+The emitters turn a block into `if`/`else` in C and into `casadi.if_else` in
+CasADi.  CasADi evaluates every branch, so a `Let` may name a `safe` value: a
+point inside its branch's domain that replaces the let wherever the branch is
+not taken, so that no branch produces NaN or Inf, in value or derivative,
+where it is not used ("safe where").
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Iterator
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class Let:
+    """`symbol = value`; `safe` is used by CasADi where the block is not taken."""
+    symbol: sp.Symbol
+    value: sp.Expr
+    safe: sp.Expr | None = None
+
+
+@dataclass(frozen=True)
+class Branch:
+    """Take `body` when `condition` holds (and no earlier branch was taken)."""
+    condition: sp.Basic
+    body: "Block"
+    label: str
+
+
+@dataclass(frozen=True)
+class Block:
+    lets: tuple[Let, ...] = ()
+    result: tuple[sp.Expr, ...] | None = None
+    branches: tuple[Branch, ...] | None = None
+
+    def __post_init__(self):
+        if (self.result is None) == (self.branches is None):
+            raise ValueError("a Block has either a result or branches")
+        if self.branches is not None and self.branches[-1].condition is not sp.true:
+            raise ValueError("the last branch of a Block must have condition true")
+
+    def map(self, f: Callable[[tuple], "tuple | Block"]) -> "Block":
+        """The same branches, with each result r replaced by f(r) (a result or a block)."""
+        if self.result is not None:
+            new = f(self.result)
+            if isinstance(new, Block):
+                return Block(self.lets + new.lets, new.result, new.branches)
+            return Block(self.lets, tuple(new))
+        return Block(self.lets, branches=tuple(
+            Branch(b.condition, b.body.map(f), b.label) for b in self.branches))
+
+    def after(self, lets) -> "Block":
+        """This block preceded by `lets` (e.g. the definition of its inputs)."""
+        return Block(tuple(lets) + self.lets, self.result, self.branches)
+
+    def leaves(self, path=()) -> Iterator[tuple[tuple[str, ...], tuple[Let, ...], tuple]]:
+        """(labels, lets in scope, result) for every way through the block."""
+        if self.result is not None:
+            yield path, self.lets, self.result
+            return
+        for b in self.branches:
+            for labels, lets, result in b.body.leaves(path + (b.label,)):
+                yield labels, self.lets + lets, result
+
+    def evaluate(self, env: dict, n: int = 50) -> tuple:
+        """The result at the point `env` (symbol -> number), to n digits."""
+        env = dict(env)
+        for let in self.lets:
+            env[let.symbol] = sp.N(let.value.xreplace(env), n)
+        if self.result is not None:
+            return tuple(sp.N(r.xreplace(env), n) for r in self.result)
+        for b in self.branches:
+            if b.condition is sp.true or bool(b.condition.xreplace(env)):
+                return b.body.evaluate(env, n)
+        raise AssertionError("unreachable: the last branch is always taken")
+
+
+def leaf(result, lets=()) -> Block:
+    return Block(tuple(lets), tuple(result))
+
+
+def select(*branches: tuple[sp.Basic, Block, str], lets=()) -> Block:
+    """A block that chooses between (condition, block, label) triples."""
+    return Block(tuple(lets), branches=tuple(Branch(c, b, l) for c, b, l in branches))
+
+
+def flat(m: sp.Matrix) -> tuple:
+    """Row-major entries of a matrix, the storage order of the C interface."""
+    return tuple(m[i, j] for i in range(m.rows) for j in range(m.cols))

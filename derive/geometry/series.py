@@ -1,0 +1,119 @@
+"""Taylor branches for closed forms that are 0/0 at the origin.
+
+sin θ/θ, (1 − cos θ)/θ², θ/sin θ … are even, analytic functions f(y) of a
+small quantity y (θ, or sin θ) whose closed form cannot be evaluated at y = 0.
+Near 0 they are replaced by their Taylor polynomial in x = y², derived here by
+SymPy, on |y| < y*.  Nothing is typed in: the coefficients come from
+`sympy.series`, the switch point y* and the number of terms from the rules
+below, for the unit roundoff u of each precision.
+
+Switch point.  With N terms the remainder is dominated by the first omitted
+term c_N y^(2N) (the terms shrink at least by a factor y² ≤ 1/2 after it, so
+the remainder is at most twice that term).  CasADi differentiates the branch
+twice, so we ask that the remainder and its first two derivatives in y stay
+below u:  2 |c_N| (2N)!/(2N−j)! y^(2N−j) ≤ u for j = 0, 1, 2.  y* is the
+smallest of these roots over all functions of the branch, rounded down to
+two significant digits.
+
+Number of terms.  Above y* the closed form is used; its rounding error in a
+second derivative grows like u/y³ as y → 0 (the derivatives of sin y / y are
+differences of terms of size 1/y³).  N is the smallest count whose switch
+point keeps that error below √u:  u / y*³ ≤ √u.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+MAX_TERMS = 10
+
+
+@dataclass(frozen=True)
+class Precision:
+    """A C floating-point type: name, C type, and bits of significand."""
+    name: str
+    ctype: str
+    bits: int
+    suffix: str          # appended to C function names: rbm_so3_exp_f
+
+    @property
+    def unit_roundoff(self) -> sp.Rational:
+        return sp.Rational(1, 2 ** self.bits)
+
+
+DOUBLE = Precision("double", "double", 53, "")
+FLOAT = Precision("float", "float", 24, "_f")
+PRECISIONS = (DOUBLE, FLOAT)
+
+
+@dataclass(frozen=True)
+class SmallSeries:
+    """Even functions f_i(y) ≈ Σ_{k<N} c_ik x^k, x = y², on |y| < y_switch."""
+    closed: tuple[sp.Expr, ...]
+    y: sp.Symbol
+    coefficients: tuple[tuple[sp.Rational, ...], ...]
+    y_switch: sp.Rational
+
+    @property
+    def terms(self) -> int:
+        return len(self.coefficients[0])
+
+    @property
+    def x_switch(self) -> sp.Rational:
+        return self.y_switch ** 2
+
+    def label(self, x_name: str) -> str:
+        """Branch label for the C comment: the condition and the term count."""
+        return f"{x_name} < {float(self.x_switch):.6g}: Taylor series, {self.terms} terms"
+
+    def polynomial(self, i: int, x: sp.Expr) -> sp.Expr:
+        """Horner form of the i-th truncated series, in x = y²."""
+        p = sp.Integer(0)
+        for c in reversed(self.coefficients[i]):
+            p = c + x * p if p != 0 else c
+        return p
+
+
+@lru_cache(maxsize=None)
+def _even_coefficients(f: sp.Expr, y: sp.Symbol, count: int) -> tuple[sp.Rational, ...]:
+    """c_0 … c_{count-1} with f(y) = Σ c_k y^(2k); the odd terms must vanish."""
+    s = sp.series(f, y, 0, 2 * count).removeO()
+    poly = sp.Poly(s, y)
+    for (power,), coeff in poly.terms():
+        if power % 2:
+            raise ValueError(f"{f} is not even in {y}: term {coeff}*{y}**{power}")
+    return tuple(sp.Rational(poly.coeff_monomial(y ** (2 * k))) for k in range(count))
+
+
+def _round_down(value: sp.Expr, digits: int = 2) -> sp.Rational:
+    v = sp.N(value, 30)
+    e = int(sp.floor(sp.log(v, 10))) - digits + 1
+    return sp.Rational(int(sp.floor(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
+
+
+def _switch_point(cN: sp.Rational, N: int, u: sp.Rational) -> sp.Expr:
+    """Smallest y with 2|c_N| (2N)!/(2N−j)! y^(2N−j) = u, j = 0, 1, 2."""
+    roots = [(u / (2 * abs(cN) * sp.ff(2 * N, j))) ** sp.Rational(1, 2 * N - j)
+             for j in range(3)]
+    return min(roots, key=lambda r: sp.N(r, 30))
+
+
+def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision) -> SmallSeries:
+    """The Taylor branch for the closed forms `closed` (even in y), per the rules above."""
+    u = precision.unit_roundoff
+    all_coeffs = [_even_coefficients(f, y, MAX_TERMS + 1) for f in closed]
+    for N in range(2, MAX_TERMS + 1):   # N = 1 leaves a constant second derivative
+        if any(c[N] == 0 for c in all_coeffs):
+            continue
+        y_star = min((_switch_point(c[N], N, u) for c in all_coeffs),
+                     key=lambda r: sp.N(r, 30))
+        if sp.N(u / y_star ** 3, 30) <= sp.N(sp.sqrt(u), 30):
+            y_switch = _round_down(y_star)
+            for c in all_coeffs:   # the geometric tail the remainder bound assumes
+                if c[N + 1] and abs(c[N + 1] / c[N]) * y_switch ** 2 > sp.Rational(1, 2):
+                    raise ValueError(f"series of {closed} shrinks too slowly at y = {y_switch}")
+            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in all_coeffs), y_switch)
+    raise ValueError(f"no Taylor branch of at most {MAX_TERMS} terms for {closed} "
+                     f"in {precision.name}")

@@ -1,0 +1,165 @@
+"""SO(3): rotation matrices, their Lie algebra and the maps between them.
+
+Conventions (shared/conventions.md): active rotations X = R x; vectors are
+3×1 matrices; results are row-major tuples, the storage order of the C ABI.
+References: 000 = 000_1a595a0a984e1869.txt, 001 = 001_691713b1cb1197fb.txt.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+
+from .piecewise import Block, Let, flat, leaf, select
+from .series import Precision, small_series
+
+theta = sp.Symbol("theta", positive=True)     # rotation angle
+y = sp.Symbol("y", positive=True)             # small quantity of a Taylor branch
+I3 = sp.eye(3)
+
+
+def hat(w) -> sp.Matrix:
+    """[ω]×, the skew matrix with [ω]× u = ω × u (000 eq. 4)."""
+    return sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+
+def vee(W) -> sp.Matrix:
+    """The vector of a skew matrix, inverse of hat: (W21, W02, W10)."""
+    return sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])
+
+
+@lru_cache(maxsize=None)
+def rodrigues_coefficients() -> tuple[sp.Expr, sp.Expr]:
+    """a(θ), b(θ) with exp([ω]×) = I + a [ω]× + b [ω]×², θ = |ω| (000 §1.2).
+
+    Cayley–Hamilton gives W³ = −θ² W for W = [ω]×, so in Σ Wⁱ/i! the odd
+    powers W^(2k+1) = (−θ²)^k W and the even W^(2k+2) = (−θ²)^k W² collect into
+    a = Σ (−θ²)^k/(2k+1)! and b = Σ (−θ²)^k/(2k+2)!, summed here by SymPy.
+    """
+    k = sp.Symbol("k", integer=True, nonnegative=True)
+    a = sp.summation((-theta**2)**k / sp.factorial(2*k + 1), (k, 0, sp.oo))
+    b = sp.summation((-theta**2)**k / sp.factorial(2*k + 2), (k, 0, sp.oo))
+    return sp.simplify(a), sp.simplify(b)
+
+
+def rodrigues(w, a, b, theta2) -> tuple:
+    """I + a W + b W² = (1 − b θ²) I + b ω ωᵀ + a W, as W² = ω ωᵀ − θ² I."""
+    w = sp.Matrix(w)
+    return flat((1 - b * theta2) * I3 + b * (w * w.T) + a * hat(w))
+
+
+def exp_series(precision: Precision):
+    """The Taylor branch of a(θ), b(θ) for `precision` (series.py)."""
+    a, b = rodrigues_coefficients()
+    return small_series((a.subs(theta, y), b.subs(theta, y)), y, precision)
+
+
+def exp(w, precision: Precision) -> Block:
+    """R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
+
+    The closed branch writes a = sin θ/θ and b = (1 − cos θ)/θ² with half
+    angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2): no
+    cancellation for small θ.  Below the switch, their Taylor series in θ².
+    """
+    x, xp, h, q = sp.symbols("theta2 theta2_pos half_theta q", real=True)
+    series = exp_series(precision)
+    closed = leaf(rodrigues(w, q * sp.cos(h), q**2 / 2, x),
+                  lets=[Let(xp, x, safe=sp.Integer(1)), Let(h, sp.sqrt(xp) / 2),
+                        Let(q, sp.sin(h) / h)])
+    taylor = leaf(rodrigues(w, series.polynomial(0, x), series.polynomial(1, x), x))
+    return select(
+        (x < series.x_switch, taylor, series.label("theta^2")),
+        (sp.true, closed, "Rodrigues' formula"),
+        lets=[Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0])])
+
+
+def log_series(precision: Precision):
+    """Taylor branch of θ/sin θ = asin(s)/s as a series in s² = sin²θ."""
+    return small_series((sp.asin(y) / y,), y, precision)
+
+
+def log(R: sp.Matrix, precision: Precision) -> Block:
+    """ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
+
+    With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
+    - θ ≤ π/2 (cos θ ≥ 0): ω = θ/sin θ · v, θ = atan2(|v|, cos θ); for small
+      |v| the Taylor series of asin(s)/s in s² = |v|².
+    - θ > π/2: the axis from the symmetric part, (R + Rᵀ)/2 = cos θ I +
+      (1 − cos θ) n nᵀ.  Row k of (R + Rᵀ)/2 − cos θ I is √m_k · n (up to sign)
+      with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
+      so m_k ≥ (1 − cos θ)²/3.  The signed angle atan2(v·n, cos θ) fixes the
+      sign of ω = θ n, smoothly, also at θ = π (ω or −ω, both valid).
+    """
+    c, x, xp = sp.symbols("cos_theta s2 s2_pos", real=True)
+    v = sp.Matrix(sp.symbols("v0:3", real=True))
+    series = log_series(precision)
+
+    def near_pi(k):
+        m = sp.Symbol("m", real=True)
+        row = sp.Matrix([R[k, j] + R[j, k] - (2 * c if j == k else 0) for j in range(3)])
+        n = row / sp.sqrt(m)                  # row = 2 √m_k n, 4 m_k = m
+        return leaf(flat(sp.atan2((v.T * n)[0], c) * n),
+                    lets=[Let(m, 4 * (1 - c) * (R[k, k] - c), safe=sp.Integer(1))])
+
+    largest_diagonal = select(
+        (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), near_pi(0), "R00 largest"),
+        (R[1, 1] >= R[2, 2], near_pi(1), "R11 largest"),
+        (sp.true, near_pi(2), "R22 largest"))
+    s = sp.sqrt(xp)
+    regular = leaf(flat(sp.atan2(s, c) / s * v), lets=[Let(xp, x, safe=sp.Integer(1))])
+    taylor = leaf(flat(series.polynomial(0, x) * v))
+    return select(
+        (c < 0, largest_diagonal, "cos theta < 0: axis from the symmetric part"),
+        (x < series.x_switch, taylor, series.label("sin^2 theta")),
+        (sp.true, regular, "atan2(sin theta, cos theta) / sin theta"),
+        lets=[Let(c, half(R.trace() - 1))]
+        + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
+        + [Let(x, (v.T * v)[0])])
+
+
+def half(e) -> sp.Expr:
+    """e/2, kept as one product (SymPy would distribute it over a sum)."""
+    return sp.Mul(sp.Rational(1, 2), e, evaluate=False)
+
+
+def compose(A, B) -> sp.Matrix:
+    """A B: first B, then A (001 eq. 1.19)."""
+    return A * B
+
+
+def inverse(R) -> sp.Matrix:
+    """R⁻¹ = Rᵀ (001 eq. 1.20)."""
+    return R.T
+
+
+def act(R, p) -> sp.Matrix:
+    """R p, the rotated point (001 eq. 1.5)."""
+    return R * p
+
+
+def plus(R, w, precision: Precision) -> Block:
+    """R ⊕ ω = R exp(ω) (000 §5)."""
+    return exp(w, precision).map(lambda E: flat(R * sp.Matrix(3, 3, E)))
+
+
+def minus(R2, R1, precision: Precision) -> Block:
+    """R2 ⊖ R1 = log(R1ᵀ R2) (000 §5)."""
+    M = sp.Matrix(3, 3, sp.symbols("M0:9", real=True))
+    return log(M, precision).after(
+        Let(M[i], e) for i, e in enumerate(flat(R1.T * R2)))
+
+
+def dist(R1, R2, precision: Precision) -> Block:
+    """d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
+
+    At R1 = R2 the norm is not differentiable; the branch returns 0 there, so
+    that automatic differentiation gives 0 (a subgradient), not NaN.
+    """
+    d2, d2p = sp.symbols("d2 d2_pos", real=True)
+
+    def norm(w):
+        return select(
+            (d2 <= 0, leaf((sp.Integer(0),)), "R1 = R2"),
+            (sp.true, leaf((sp.sqrt(d2p),), lets=[Let(d2p, d2, safe=sp.Integer(1))]), "norm"),
+            lets=[Let(d2, sum(e**2 for e in w))])
+    return minus(R2, R1, precision).map(norm)

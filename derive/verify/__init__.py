@@ -1,0 +1,6 @@
+class VerificationError(Exception):
+    pass
+
+
+def run_all(log=print):
+    pass
