@@ -9,11 +9,13 @@ stale; it writes nothing.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import difflib
 import os
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import jinja2
@@ -104,15 +106,8 @@ def main(argv=None) -> int:
     ap.add_argument("--skip-verify", action="store_true", help="emit without verifying")
     args = ap.parse_args(argv)
     start = time.perf_counter()
-    quiet = (lambda *a, **k: None) if args.check else print
-    if not (args.check or args.skip_verify):
-        try:
-            run_all(log=print)
-        except VerificationError as e:
-            print(f"\nverification failed, generated/ left untouched:\n{e}", file=sys.stderr)
-            return 1
-    files = render(args.prefix, log=quiet)
     if args.check:
+        files = render(args.prefix, log=lambda *a: None)
         diff = stale(files, args.out)
         if diff:
             sys.stdout.write(diff)
@@ -120,6 +115,18 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0
+    # Verify (in a second process, on the second core) while rendering.
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+        verified = None if args.skip_verify else pool.submit(run_all)
+        lines = []
+        files = render(args.prefix, log=lines.append)
+        try:
+            if verified is not None:
+                verified.result()
+        except VerificationError as e:
+            print(f"\nverification failed; {args.out} left untouched.\n{e}", file=sys.stderr)
+            return 1
+    print("\n".join(lines))
     changed = write(files, args.out)
     print(f"{len(changed)} of {len(files)} files changed in {args.out} "
           f"({time.perf_counter() - start:.1f} s)")

@@ -1,6 +1,127 @@
+"""Named identities, each with the equation it comes from, checked before
+anything is emitted.  `make` runs them all; the first failure stops it with
+the identity's name and the file and line that define it.
+
+Two ways to check:
+- `exact`: the expressions are identically zero.  Angles are written as 2h;
+  sin and cos of multiples of h become rational functions of z = e^{ih};
+  the result must cancel to 0.  Unit vectors use the rational parametrisation
+  of the sphere, so sqrt(ωᵀω) = θ exactly.
+- `numeric` (the declared fallback where atan2 or branches defeat the exact
+  check): exact rational inputs, evaluated to 50 digits, within `tol`.
+"""
+from __future__ import annotations
+
+import inspect
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import sympy as sp
+
+h = sp.Symbol("h", positive=True)          # half angle of the exact checks
+_z = sp.Symbol("z")
+
+
 class VerificationError(Exception):
     pass
 
 
-def run_all(log=print):
-    pass
+@dataclass(frozen=True)
+class Identity:
+    name: str
+    equation: str        # the claim, in words and symbols
+    source: str          # where it comes from in the seeds
+    method: str          # 'exact' or 'numeric'
+    residual: Callable   # exact: () -> exprs that must vanish; numeric: () -> max |error|
+    tol: float = 1e-40
+    where: str = field(default="", compare=False)
+
+    def check(self) -> None:
+        if self.method == "exact":
+            bad = [e for e in _flatten(self.residual()) if not is_zero(e)]
+            if bad:
+                raise VerificationError(self._fail(f"residual does not vanish: {bad[0]}"))
+        else:
+            err = self.residual()
+            if not err <= self.tol:
+                raise VerificationError(self._fail(f"error {sp.N(err, 3)} > tolerance {self.tol}"))
+
+    def _fail(self, why: str) -> str:
+        return (f"identity {self.name!r} failed ({self.where}):\n  {self.equation}  "
+                f"[{self.source}, {self.method}]\n  {why}")
+
+
+def identity(name, equation, source, method, residual, tol=1e-40) -> Identity:
+    """An Identity that remembers the file and line declaring it."""
+    caller = inspect.stack()[1]
+    where = f"{caller.filename.split('/derive/', 1)[-1]}:{caller.lineno}"
+    return Identity(name, equation, source, method, residual, tol, f"derive/{where}")
+
+
+def _flatten(x):
+    if isinstance(x, sp.MatrixBase):
+        return list(x)
+    if isinstance(x, (list, tuple)):
+        return [e for item in x for e in _flatten(item)]
+    return [sp.sympify(x)]
+
+
+def is_zero(e) -> bool:
+    """e ≡ 0, with trigonometric functions of multiples of h as functions of e^{ih}."""
+    e = sp.sympify(e)
+    if e == 0:
+        return True
+
+    def zk(arg):                              # e^{i·arg} as a power of z = e^{ih}
+        k = sp.cancel(arg / h)
+        if not k.is_Integer:
+            raise VerificationError(f"exact check: {arg} is not a multiple of h")
+        return _z ** k
+    e = e.replace(sp.sin, lambda a: (zk(a) - 1 / zk(a)) / (2 * sp.I))
+    e = e.replace(sp.cos, lambda a: (zk(a) + 1 / zk(a)) / 2)
+    return sp.cancel(sp.together(sp.expand(e))) == 0
+
+
+def unit_vector(p, q) -> sp.Matrix:
+    """A rational point of the unit sphere (inverse stereographic projection)."""
+    d = 1 + p**2 + q**2
+    return sp.Matrix([1 - p**2 - q**2, 2 * p, 2 * q]) / d
+
+
+def resolve(block, subs: dict, pick: Callable[[str], bool] = lambda label: True):
+    """The result of `block` at `subs`, through the first branch whose label
+    `pick` accepts; lets that become rational functions are cancelled, so
+    that sqrt(θ²) simplifies to θ."""
+    env = dict(subs)
+    while True:
+        for let in block.lets:
+            value = let.value.xreplace(env)
+            if not value.atoms(sp.Function):
+                value = sp.factor(sp.cancel(value))
+            env[let.symbol] = value
+        if block.result is not None:
+            return sp.Matrix([r.xreplace(env) for r in block.result])
+        block = next(b.body for b in block.branches if pick(b.label))
+
+
+def max_error(pairs) -> sp.Float:
+    """max |a − b| over pairs of equal-length sequences."""
+    return max(abs(sp.N(a - b, 50)) for x, y in pairs for a, b in zip(x, y))
+
+
+def identities():
+    from . import so3
+    return list(so3.IDENTITIES)
+
+
+def run_all(log=print) -> None:
+    """Check every identity; raise VerificationError at the first failure."""
+    start = time.perf_counter()
+    found = identities()
+    for ident in found:
+        t = time.perf_counter()
+        ident.check()
+        log(f"  verify {ident.name:<28} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
+            f"  [{ident.source}]")
+    log(f"  {len(found)} identities verified ({time.perf_counter() - start:.1f} s)")

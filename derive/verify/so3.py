@@ -1,0 +1,120 @@
+"""Identities of SO(3) (000 §1, 001 §1.3), checked on the expressions that are
+emitted: the branches of derive/geometry/so3.py."""
+from __future__ import annotations
+
+import random
+
+import sympy as sp
+
+from ..geometry import so3
+from ..geometry.series import PRECISIONS
+from . import h, identity, is_zero, max_error, resolve, unit_vector
+
+p, q, t = sp.symbols("p q t", real=True)
+n = unit_vector(p, q)                         # rotation axis
+u = sp.Matrix(sp.symbols("u0:3", real=True))  # any vector
+W_SYM = sp.Matrix(sp.symbols("w0:3", real=True))
+R_SYM = sp.Matrix(3, 3, sp.symbols("R0:9", real=True))
+
+
+def exp_closed(axis=n, angle=2 * h, precision=PRECISIONS[0]) -> sp.Matrix:
+    """The emitted closed-form branch of exp at ω = angle · axis, as a 3×3 matrix."""
+    R = resolve(so3.exp(W_SYM, precision), dict(zip(W_SYM, angle * axis)),
+                pick=lambda label: not label.startswith("theta^2 <"))
+    return sp.Matrix(3, 3, list(R))
+
+
+def _partial_sum_residual(order=7):
+    """Σ_{i≤order} (t[n]×)ⁱ/i! minus the series of the closed form in t."""
+    axis = sp.Matrix([2, 1, 2]) / 3
+    W = so3.hat(axis * t)
+    partial = sp.zeros(3, 3)
+    power = sp.eye(3)
+    for i in range(order + 1):
+        partial += power / sp.factorial(i)
+        power = power * W
+    closed = resolve(so3.exp(W_SYM, PRECISIONS[0]), dict(zip(W_SYM, t * axis)),
+                     pick=lambda label: not label.startswith("theta^2 <"))
+    return [sp.series(c - s, t, 0, order + 1).removeO() for c, s in zip(closed, partial)]
+
+
+def _series_residuals():
+    out = []
+    for precision in PRECISIONS:
+        for series in (so3.exp_series(precision), so3.log_series(precision)):
+            for i, f in enumerate(series.closed):
+                poly = series.polynomial(i, series.y**2)
+                out.append(sp.series(f - poly, series.y, 0, 2 * series.terms).removeO())
+    return out
+
+
+def _points(rng, precision):
+    """Rotation vectors that reach every branch of log: generic, small, and
+    near π with each diagonal entry the largest."""
+    def vec(scale):
+        v = sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)])
+        return v * scale
+    pts = [vec(1) for _ in range(3)] + [vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**5))]
+    for k in range(3):
+        axis = sp.Matrix([sp.Rational(1, 10)] * 3)
+        axis[k] = 1
+        pts.append(axis / sp.sqrt((axis.T * axis)[0]) * (sp.pi - sp.Rational(1, 100)))
+    return pts
+
+
+def _log_exp_error():
+    rng = random.Random(1)
+    pairs = []
+    for precision in PRECISIONS:
+        for w in _points(rng, precision):
+            R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
+            pairs.append((so3.log(R_SYM, precision).evaluate(dict(zip(R_SYM, R))), list(w)))
+    return max_error(pairs)
+
+
+def _minus_plus_error():
+    rng = random.Random(2)
+    pairs = []
+    R1 = sp.Matrix(3, 3, sp.symbols("A0:9", real=True))
+    for precision in PRECISIONS:
+        for w, d in zip(_points(rng, precision), _points(rng, precision)):
+            R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
+            env = dict(zip(R_SYM, R)) | dict(zip(W_SYM, d / 2))
+            Rn = so3.plus(R_SYM, W_SYM, precision).evaluate(env)
+            back = so3.minus(R_SYM, R1, precision).evaluate(dict(zip(R_SYM, Rn)) | dict(zip(R1, R)))
+            dist = so3.dist(R1, R_SYM, precision).evaluate(dict(zip(R_SYM, Rn)) | dict(zip(R1, R)))
+            pairs += [(back, list(d / 2)), (dist, [sp.sqrt((d.T * d)[0]) / 2])]
+    return max_error(pairs)
+
+
+R = exp_closed()
+# The products of two rotations are slow to cancel with a symbolic axis; those
+# identities use the axis at two rational points of the sphere instead (a
+# nonzero rational function rarely vanishes at random rational points).
+R_AT = [exp_closed(unit_vector(sp.Rational(3, 7), sp.Rational(-2, 5))),
+        exp_closed(unit_vector(sp.Rational(-5, 11), sp.Rational(1, 3)))]
+IDENTITIES = (
+    identity("hat_is_cross_product", "[ω]× u = ω × u", "000 eq. 4", "exact",
+             lambda: so3.hat(W_SYM) * u - W_SYM.cross(u)),
+    identity("vee_inverts_hat", "vee([ω]×) = ω", "000 §1.3", "exact",
+             lambda: so3.vee(so3.hat(W_SYM)) - W_SYM),
+    identity("cayley_hamilton", "[ω]×³ = −θ² [ω]×, θ² = ωᵀω", "000 §1.2", "exact",
+             lambda: so3.hat(W_SYM)**3 + (W_SYM.T * W_SYM)[0] * so3.hat(W_SYM)),
+    identity("exp_is_the_series", "Σ tⁱ[n]×ⁱ/i! = exp(t[n]×) to order t⁷", "000 §1.2", "exact",
+             _partial_sum_residual),
+    identity("exp_orthogonal", "exp(ω) exp(ω)ᵀ = I", "000 eq. 1", "exact",
+             lambda: [Ri * Ri.T - sp.eye(3) for Ri in R_AT]),
+    identity("exp_det_one", "det exp(ω) = 1", "000 eq. 1", "exact", lambda: R.det() - 1),
+    identity("exp_solves_ode", "d/dt exp(t[ω]×) = [ω]× exp(t[ω]×)", "000 §1.2", "exact",
+             lambda: sp.diff(R, h) - 2 * so3.hat(n) * R),
+    identity("hat_equivariance", "[Rᵀω]× = Rᵀ [ω]× R, R = exp(θ n)", "000 §3", "exact",
+             lambda: [so3.hat(Ri.T * u) - Ri.T * so3.hat(u) * Ri for Ri in R_AT]),
+    identity("inverse_is_inverse", "R inverse(R) = I", "001 eq. 1.20", "exact",
+             lambda: [so3.compose(Ri, so3.inverse(Ri)) - sp.eye(3) for Ri in R_AT]),
+    identity("series_match_closed_forms", "each Taylor branch = its closed form to its order",
+             "series.py", "exact", _series_residuals),
+    identity("log_inverts_exp", "log(exp ω) = ω, |ω| < π, every branch", "000 §1.3",
+             "numeric", _log_exp_error, tol=1e-25),
+    identity("minus_inverts_plus", "(R ⊕ ω) ⊖ R = ω and d(R, R ⊕ ω) = |ω|", "000 §4-5",
+             "numeric", _minus_plus_error, tol=1e-25),
+)
