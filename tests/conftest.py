@@ -1,0 +1,20 @@
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import harness  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def clib(tmp_path_factory):
+    """The generated C, compiled with the strict flags and loaded."""
+    return harness.load(harness.build_library(tmp_path_factory.mktemp("c")))
+
+
+def pytest_terminal_summary(terminalreporter):
+    if harness.WORST:
+        terminalreporter.section("accuracy per band")
+        for line in harness.report():
+            terminalreporter.write_line(line)

@@ -1,0 +1,119 @@
+"""Test helpers: build and load the generated C, sample inputs per band, and
+keep the worst error per band for the end-of-run report.
+
+Bands (the same for every function whose inputs are rotations or rotation
+vectors): 'random' (uniform axis, angle uniform in [0, π)), 'small' (angle
+log-uniform in [1e-12, 1e-1]), 'near_pi' (π − δ, δ log-uniform in [1e-12,
+1e-2]), 'zero' (exactly 0) and 'pi' (exactly π: the axis times the double
+nearest π).
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))            # the catalogue: names and signatures only
+from derive.catalogue import functions  # noqa: E402
+
+import oracle  # noqa: E402
+
+GENERATED_C = ROOT / "generated" / "c"
+CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+          "-Wdouble-promotion", "-ffp-contract=off"]
+BANDS = ("random", "small", "near_pi", "zero", "pi")
+BOUND = {"double": 1e-14, "float": 2e-6}
+DTYPE = {"double": np.float64, "float": np.float32}
+WORST = defaultdict(float)               # (function, precision, band) -> worst error
+
+
+def build_library(out_dir: Path) -> Path:
+    """Compile generated/c/*.c into a shared library with the strict flags."""
+    lib = out_dir / "librbm.so"
+    sources = sorted(str(p) for p in GENERATED_C.glob("*.c"))
+    subprocess.run(["gcc", *CFLAGS, "-fPIC", "-shared", "-o", str(lib), *sources, "-lm"],
+                   check=True, capture_output=True, text=True)
+    return lib
+
+
+class CFunction:
+    """A generated C function, called with numpy arrays, returning numpy arrays."""
+
+    def __init__(self, lib, spec, precision: str):
+        self.spec = spec
+        self.dtype = DTYPE[precision]
+        suffix = "" if precision == "double" else "_f"
+        self.fn = getattr(lib, f"rbm_{spec.name}{suffix}")
+        scalar = ctypes.c_double if precision == "double" else ctypes.c_float
+        ptr = ctypes.POINTER(scalar)
+        args = [scalar if a.passing == "value" else ptr for a in spec.inputs]
+        args += [ptr for a in spec.outputs if a.passing != "return"]
+        self.fn.argtypes = args
+        ret = spec.returns
+        self.fn.restype = None if ret is None else (ctypes.c_int if ret.ctype == "int" else scalar)
+        self.ptr = ptr
+
+    def __call__(self, *inputs):
+        ins = [np.ascontiguousarray(x, dtype=self.dtype).ravel() for x in inputs]
+        outs = [np.zeros(a.size, dtype=self.dtype) for a in self.spec.outputs
+                if a.passing != "return"]
+        args = [x.ctypes.data_as(self.ptr) for x in ins + outs]
+        r = self.fn(*args)
+        results = outs if self.spec.returns is None else outs + [np.array([r], self.dtype)]
+        return results[0] if len(results) == 1 else results
+
+
+def load(lib_path: Path):
+    lib = ctypes.CDLL(str(lib_path))
+    return {(f.name, p): CFunction(lib, f, p) for f in functions() for p in ("double", "float")}
+
+
+# ------------------------------------------------------------------ sampling
+def _unit(rng):
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def angle(rng, band: str) -> float:
+    if band == "random":
+        return rng.uniform(0, math.pi)
+    if band == "small":
+        return 10 ** rng.uniform(-12, -1)
+    if band == "near_pi":
+        return math.pi - 10 ** rng.uniform(-12, -2)
+    return {"zero": 0.0, "pi": math.pi}[band]
+
+
+def rotation_vector(rng, band: str) -> np.ndarray:
+    """A rotation vector of the band, in double."""
+    return angle(rng, band) * _unit(rng)
+
+
+def rotation(w, dtype) -> np.ndarray:
+    """exp(w) from the oracle, rounded to dtype: the matrix a C function receives."""
+    return np.array([float(x) for x in oracle.so3_exp(oracle.to_mp(w))], dtype=dtype)
+
+
+def record(name: str, precision: str, band: str, err: float) -> None:
+    key = (name, precision, band)
+    WORST[key] = max(WORST[key], err)
+
+
+def report() -> list[str]:
+    lines = ["worst absolute error per entry, against the mpmath oracle",
+             f"{'function':<14} {'prec':<7}" + "".join(f"{b:>11}" for b in BANDS)]
+    names = sorted({k[0] for k in WORST}, key=lambda n: [f.name for f in functions()].index(n)
+                   if n in [f.name for f in functions()] else 99)
+    for n in names:
+        for p in ("double", "float"):
+            cells = [WORST.get((n, p, b)) for b in BANDS]
+            if any(c is not None for c in cells):
+                lines.append(f"{n:<14} {p:<7}" + "".join(
+                    f"{c:>11.2e}" if c is not None else f"{'-':>11}" for c in cells))
+    return lines
