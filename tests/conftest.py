@@ -14,7 +14,7 @@ def clib(tmp_path_factory):
 
 
 def pytest_terminal_summary(terminalreporter):
-    if harness.WORST:
+    if harness.WORST or harness.DERIVATIVES:
         terminalreporter.section("accuracy per band")
         for line in harness.report():
             terminalreporter.write_line(line)

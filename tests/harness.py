@@ -31,6 +31,7 @@ BANDS = ("random", "small", "near_pi", "zero", "pi")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
 WORST = defaultdict(float)               # (function, precision, band) -> worst error
+DERIVATIVES = {}                         # (what, theta) -> (value, Jacobian, Hessian) errors
 
 
 def build_library(out_dir: Path) -> Path:
@@ -111,9 +112,14 @@ def report() -> list[str]:
     names = sorted({k[0] for k in WORST}, key=lambda n: [f.name for f in functions()].index(n)
                    if n in [f.name for f in functions()] else 99)
     for n in names:
-        for p in ("double", "float"):
+        for p in ("double", "float", "casadi"):
             cells = [WORST.get((n, p, b)) for b in BANDS]
             if any(c is not None for c in cells):
                 lines.append(f"{n:<14} {p:<7}" + "".join(
                     f"{c:>11.2e}" if c is not None else f"{'-':>11}" for c in cells))
+    if DERIVATIVES:
+        lines += ["", "CasADi derivatives against 60-digit central differences (max abs error)",
+                  f"{'what':<24} {'theta':>22} {'value':>10} {'Jacobian':>10} {'Hessian':>10}"]
+        for (what, theta), errs in sorted(DERIVATIVES.items()):
+            lines.append(f"{what:<24} {theta:>22.17g}" + "".join(f"{e:>11.2e}" for e in errs))
     return lines

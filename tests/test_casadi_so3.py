@@ -1,0 +1,138 @@
+"""The generated CasADi functions: values on the same inputs as the C tests,
+first and second derivatives against the oracle's (central differences at
+60 digits) where the textbook formulas fail — θ = 0, tiny θ, near π — and
+use with SX, MX and Opti."""
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import oracle
+import rbm_casadi
+from cases import CASES, error, samples
+from harness import BANDS, BOUND, DERIVATIVES, functions, record
+
+SPECS = {f.name: f for f in functions()}
+# 0, tiny, around the Taylor switch points (θ ≈ 8.4e-3 for double), regular, near π.
+ANGLES = [0.0, 1e-8, 1e-6, 1e-4, 8.3e-3, 8.6e-3, 1e-2, 1.0, math.pi - 1e-4, math.pi - 1e-6]
+AXIS = np.array([2.0, -3.0, 6.0]) / 7.0
+DERIVATIVE_TOL = 1e-8
+
+
+def dm(spec_args, values):
+    return [ca.DM(np.reshape(np.asarray(v, float), (a.rows, a.cols))) for a, v in zip(spec_args, values)]
+
+
+def flat(m):
+    return np.array(ca.DM(m)).ravel()
+
+
+def test_every_function_is_exported_with_c_names():
+    for name, spec in SPECS.items():
+        f = getattr(rbm_casadi, name)
+        assert f.name() == f"rbm_{name}"
+        assert f.name_in() == [a.name for a in spec.inputs]
+        assert f.name_out() == [a.name for a in spec.outputs]
+        for i, a in enumerate(spec.inputs):
+            assert f.size_in(i) == (a.rows, a.cols)
+
+
+@pytest.mark.parametrize("band", BANDS)
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_values_against_oracle(name, band):
+    f, spec = getattr(rbm_casadi, name), SPECS[name]
+    worst = 0.0
+    for inputs in samples(name, band, "double"):
+        out = f(*dm(spec.inputs, inputs))
+        got = np.concatenate([flat(o) for o in (out if isinstance(out, tuple) else (out,))])
+        worst = max(worst, error(name, "double", inputs, got))
+    record(name, "casadi", band, worst)
+    assert worst <= BOUND["double"]
+
+
+def _derivatives(expr_of, n):
+    """Value, Jacobian and Hessians of expr_of(x) (a column) w.r.t. x ∈ R^n, as a Function."""
+    x = ca.SX.sym("x", n)
+    y = ca.vec(expr_of(x).T)                 # row-major entries
+    hess = [ca.hessian(y[k], x)[0] for k in range(y.shape[0])]
+    return ca.Function("d", [x], [y, ca.jacobian(y, x)] + hess)
+
+
+def _compare(what, theta, fun, oracle_f, x0, tol):
+    out = fun(ca.DM(x0))
+    value, jac, hess = flat(out[0]), np.array(out[1]), [np.array(h) for h in out[2:]]
+    for a in [value, jac] + hess:
+        assert np.all(np.isfinite(a)), "NaN or Inf in a derivative"
+    x_mp = oracle.to_mp(x0)
+    want_v = [float(v) for v in oracle.to_mp(oracle_f(x_mp))]
+    want_j = np.array([[float(v) for v in row] for row in oracle.jacobian(oracle_f, x_mp)])
+    want_h = [np.array([[float(v) for v in row] for row in H])
+              for H in oracle.hessian(oracle_f, x_mp)]
+    errs = (np.max(np.abs(value - want_v)), np.max(np.abs(jac - want_j)),
+            max(np.max(np.abs(h - w)) for h, w in zip(hess, want_h)))
+    DERIVATIVES[(what, theta)] = errs
+    assert max(errs) <= tol, f"value / Jacobian / Hessian errors {errs}"
+
+
+@pytest.mark.parametrize("theta", ANGLES)
+def test_exp_derivatives(theta):
+    fun = _derivatives(lambda w: rbm_casadi.so3_exp(w), 3)
+    _compare("so3_exp", theta, fun, oracle.so3_exp, theta * AXIS, DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("theta", ANGLES)
+def test_log_derivatives_on_the_group(theta):
+    """u ↦ log(R0 exp(u)) at u = 0: evaluates exp at exactly zero; R0 exact in
+    the oracle, rounded to double in CasADi."""
+    R0_mp = oracle.so3_exp(oracle.to_mp(theta * AXIS))
+    R0 = ca.DM(np.reshape([float(v) for v in R0_mp], (3, 3)))
+    fun = _derivatives(lambda u: rbm_casadi.so3_log(R0 @ rbm_casadi.so3_exp(u)), 3)
+    _compare("log(R0 exp(u))", theta, fun, lambda u: oracle.so3_log(oracle.so3_plus(R0_mp, u)), np.zeros(3),
+             DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("theta", ANGLES)
+def test_minus_plus_derivatives(theta):
+    """u ↦ (R0 ⊕ u) ⊖ R0 through the generated plus and minus."""
+    R0_mp = oracle.so3_exp(oracle.to_mp(theta * AXIS))
+    R0 = ca.DM(np.reshape([float(v) for v in R0_mp], (3, 3)))
+    fun = _derivatives(lambda u: rbm_casadi.so3_minus(rbm_casadi.so3_plus(R0, u), R0), 3)
+    _compare("(R0 + u) - R0", theta, fun, lambda u: oracle.so3_minus(oracle.so3_plus(R0_mp, u), R0_mp),
+             np.full(3, 0.0), DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_derivatives_finite_everywhere(name):
+    """Jacobian and Hessian of every output entry, NaN nowhere, in every band."""
+    f, spec = getattr(rbm_casadi, name), SPECS[name]
+    xs = [ca.SX.sym(a.name, a.rows, a.cols) for a in spec.inputs]
+    out = f(*xs)
+    y = ca.vertcat(*[ca.vec(o) for o in (out if isinstance(out, tuple) else (out,))])
+    x = ca.vertcat(*[ca.vec(v) for v in xs])
+    d = ca.Function("d", xs, [ca.jacobian(y, x), ca.hessian(ca.sum1(y), x)[0]])
+    for band in BANDS:
+        for inputs in samples(name, band, "double"):
+            for m in d(*dm(spec.inputs, inputs)):
+                assert np.all(np.isfinite(np.array(m))), (band, inputs)
+
+
+def test_works_with_mx_and_dm():
+    w = ca.MX.sym("w", 3)
+    R = rbm_casadi.so3_exp(w)
+    back = ca.Function("f", [w], [rbm_casadi.so3_log(R)])
+    w0 = np.array([0.3, -0.2, 0.1])
+    assert np.allclose(flat(back(w0)), w0, atol=1e-15)
+    J = ca.Function("J", [w], [ca.jacobian(rbm_casadi.so3_log(R), w)])(np.zeros(3))
+    assert np.allclose(np.array(J), np.eye(3), atol=1e-15)
+
+
+def test_opti_finds_a_rotation():
+    """Fit w so that exp(w) matches a target rotation, with IPOPT, starting at 0."""
+    target = rbm_casadi.so3_exp(ca.DM([0.4, -1.1, 2.0]))
+    opti = ca.Opti()
+    w = opti.variable(3)
+    opti.minimize(ca.sumsqr(rbm_casadi.so3_minus(rbm_casadi.so3_exp(w), target)))
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})
+    sol = opti.solve()
+    assert np.allclose(sol.value(w), [0.4, -1.1, 2.0], atol=1e-7)

@@ -1,0 +1,90 @@
+"""The generator itself: generated/ is fresh and reproducible, a failing
+identity or a bad declaration stops it with a clear message and writes
+nothing, and the C prints exactly the expressions it was derived from."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from cases import CASES, samples
+from harness import ROOT, functions
+
+sys.path.insert(0, str(ROOT))
+from derive import build, verify  # noqa: E402
+from derive.catalogue.spec import CatalogueError, Function, matrix, vector  # noqa: E402
+from derive.geometry.series import DOUBLE  # noqa: E402
+
+
+def run_derive(*args, seed="0"):
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    return subprocess.run([sys.executable, "-m", "derive", *args], cwd=ROOT, env=env,
+                          capture_output=True, text=True)
+
+
+def test_generated_is_fresh():
+    """`generated/` is what the catalogue gives now (run `make` if this fails)."""
+    r = run_derive("--check", seed="random")
+    assert r.returncode == 0, f"generated/ is stale; run make.\n{r.stdout[-4000:]}{r.stderr}"
+
+
+def test_regeneration_is_byte_identical(tmp_path):
+    """Two runs with different hash seeds write the same bytes."""
+    for i, seed in enumerate(("1", "12345")):
+        r = run_derive("--skip-verify", "--out", str(tmp_path / str(i)), seed=seed)
+        assert r.returncode == 0, r.stderr
+    a = {p.relative_to(tmp_path / "0"): p.read_bytes() for p in (tmp_path / "0").rglob("*.*")}
+    b = {p.relative_to(tmp_path / "1"): p.read_bytes() for p in (tmp_path / "1").rglob("*.*")}
+    assert a.keys() == b.keys() and a == b
+
+
+def test_failing_identity_stops_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "generated"
+    (out / "c").mkdir(parents=True)
+    sentinel = out / "c" / "rbm_so3.c"
+    sentinel.write_text("old\n")
+    broken = verify.identity("deliberately_broken", "x = 0", "test", "exact",
+                             lambda: sp.Symbol("x"))
+    monkeypatch.setattr(verify, "identities", lambda: [broken])
+    assert build.main(["--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "deliberately_broken" in err and "tests/test_generator.py" in err
+    assert sentinel.read_text() == "old\n"
+    assert sorted(p.name for p in out.rglob("*")) == ["c", "rbm_so3.c"]
+
+
+def test_bad_declaration_is_explained():
+    x = sp.Symbol("stray", real=True)
+    f = Function("bad", "so3", lambda w: sp.Matrix([w[0] * x, 0, 0]),
+                 (vector("w", 3),), (vector("v", 3),))
+    with pytest.raises(CatalogueError, match="stray.*neither inputs nor earlier lets"):
+        f.block(DOUBLE)
+    g = Function("bad", "so3", lambda w: w, (vector("w", 3),), (matrix("R", 3),))
+    with pytest.raises(CatalogueError, match="3 values for outputs of total size 9"):
+        g.block(DOUBLE)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_c_prints_its_expressions(clib, name):
+    """The double C equals its own SymPy block evaluated at 30 digits (printing
+    fidelity: a printer bug shows here even where the math is right)."""
+    spec = next(f for f in functions() if f.name == name)
+    block = spec.block(DOUBLE)
+    symbols = [s for a in spec.inputs for s in a.symbols()]
+    for band in ("random", "small", "near_pi"):
+        for inputs in list(samples(name, band, "double"))[:5]:
+            values = np.concatenate([np.ravel(x) for x in inputs])
+            env = {s: sp.Float(float(v), 30) for s, v in zip(symbols, values)}
+            want = np.array([float(v) for v in block.evaluate(env, 30)])
+            got = clib[(name, "double")](*inputs)
+            got = np.concatenate([np.ravel(g) for g in (got if isinstance(got, list) else [got])])
+            assert np.allclose(got, want, rtol=0, atol=1e-14), (band, got, want)
+
+
+@pytest.mark.parametrize("ident", verify.identities(), ids=lambda i: i.name)
+def test_identity_holds(ident):
+    """Every identity that `make` checks, also in the test suite."""
+    ident.check()
