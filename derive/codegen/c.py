@@ -6,7 +6,7 @@ import sympy as sp
 
 from ..catalogue.spec import Arg, Function
 from ..geometry.series import PRECISIONS, Precision
-from .lower import Lowered, lower
+from .lower import Lowered, Select, lower
 from .printers import CPrinter
 from .view import FunctionView, Variant, doc_lines, ops_lines
 
@@ -41,24 +41,15 @@ def _targets(f: Function) -> list[str]:
     return out
 
 
-def _used(lowered: Lowered) -> set:
-    """Symbols read anywhere in `lowered`."""
-    syms = set()
-    for a in lowered.assigns:
-        syms |= a.expr.free_symbols
-    for e in lowered.outputs or ():
-        syms |= e.free_symbols
-    for cond, body, _ in lowered.branches or ():
-        syms |= cond.free_symbols | _used(body)
-    return syms
-
-
 def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) -> list[str]:
     ind = INDENT * depth
     lines = []
     for i, a in enumerate(lowered.assigns):
         rest = Lowered(lowered.assigns[i + 1:], lowered.outputs, lowered.branches)
-        if a.name in _used(rest):                      # drop what no one reads
+        if isinstance(a, Select):                     # values chosen by branch
+            lines.append(f"{ind}{ctype} {', '.join(map(str, a.targets))};")
+            lines += _body(a.body, [str(t) for t in a.targets], printer, ctype, depth)
+        elif a.name in rest.free_symbols():           # drop what no one reads
             lines.append(f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};")
     if lowered.outputs is not None:
         ret = None
@@ -81,7 +72,7 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) 
 
 
 def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
-    used = _used(lowered)
+    used = lowered.free_symbols()
     lines = []
     for a in f.inputs:
         for i, s in enumerate(a.symbols()):

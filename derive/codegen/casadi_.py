@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from ..catalogue.spec import Function
 from ..geometry.series import DOUBLE
-from .lower import Lowered, lower
+from .lower import Lowered, Select, lower
 from .printers import CasadiPrinter
 from .view import doc_lines, ops_lines
 
@@ -25,7 +25,15 @@ class CasadiView:
 
 
 def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
-    lines = [f"{a.name} = {printer.doprint(a.expr)}" for a in lowered.assigns]
+    lines = []
+    for a in lowered.assigns:
+        if isinstance(a, Select):
+            counter[0] += 1
+            name = f"c{counter[0]}"
+            lines += _body(a.body, printer, name, counter)
+            lines.append(f"{', '.join(map(str, a.targets))}, = {name}")
+        else:
+            lines.append(f"{a.name} = {printer.doprint(a.expr)}")
     if lowered.outputs is not None:
         values = ", ".join(printer.doprint(e) for e in lowered.outputs)
         return lines + [f"{result} = [{values}]"]

@@ -6,6 +6,8 @@ the CasADi emitters, which only print what this produces.
   conditions and the branches), then branches.
 - A block with a result computes its lets in order, as written (aliases
   are substituted), then runs CSE over all its output entries at once.
+- A Choose becomes a Select: its branches assign the chosen symbols, and
+  what follows reads them.
 - `guarded=True` (for CasADi, which evaluates every branch) keeps each let
   that has a `safe` value as an assignment `IfElse(taken, value, safe)`.
 """
@@ -17,7 +19,7 @@ from itertools import count
 import sympy as sp
 from sympy.core.relational import Relational
 
-from ..geometry.piecewise import Block
+from ..geometry.piecewise import Block, Choose, Let
 
 
 class IfElse(sp.Function):
@@ -32,19 +34,43 @@ class Assign:
 
 
 @dataclass(frozen=True)
+class Select:
+    """`targets` = the outputs of the branched `body` (from a Choose)."""
+    targets: tuple[sp.Symbol, ...]
+    body: "Lowered"
+
+
+@dataclass(frozen=True)
 class Lowered:
-    assigns: tuple[Assign, ...]
+    assigns: tuple[Assign | Select, ...]
     outputs: tuple[sp.Expr, ...] | None = None
     branches: tuple[tuple[sp.Basic, "Lowered", str], ...] | None = None
 
     def paths(self, labels=(), ops=0):
         """(labels, operation count) for every way through, prelude included."""
-        ops += sum(count_ops(a.expr) for a in self.assigns)
+        for i, a in enumerate(self.assigns):
+            if isinstance(a, Select):
+                rest = Lowered(self.assigns[i + 1:], self.outputs, self.branches)
+                for sub_labels, sub_ops in a.body.paths(labels, ops):
+                    yield from rest.paths(sub_labels, sub_ops)
+                return
+            ops += count_ops(a.expr)
         if self.outputs is not None:
             yield labels, ops + sum(count_ops(e) for e in self.outputs)
             return
         for cond, body, label in self.branches:
             yield from body.paths(labels + (label,), ops + count_ops(cond))
+
+    def free_symbols(self) -> set:
+        """Symbols read anywhere in this tree."""
+        syms = set()
+        for a in self.assigns:
+            syms |= a.body.free_symbols() if isinstance(a, Select) else a.expr.free_symbols
+        for e in self.outputs or ():
+            syms |= e.free_symbols
+        for cond, body, _ in self.branches or ():
+            syms |= cond.free_symbols | body.free_symbols()
+        return syms
 
 
 def lower(block: Block, guarded: bool = False) -> Lowered:
@@ -56,6 +82,11 @@ def _cse(exprs, counter):
     so that the printed x*x never evaluates a sum or a call twice."""
     names = (sp.Symbol(f"t{next(counter)}", real=True) for _ in iter(int, 1))
     replacements, reduced = sp.cse(list(exprs), symbols=names, order="canonical")
+    while True:     # SymPy's cse can leave a repeated product once it took another one
+        more, again = sp.cse(reduced, symbols=names, order="canonical")
+        if not more:
+            break
+        replacements, reduced = replacements + more, again
     assigns = []
 
     def name_bases(e):
@@ -79,9 +110,13 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
     subs = {}
     kept = []
     for let in block.lets:
+        if isinstance(let, Choose):
+            body = _lower(_subs_block(let.block, subs), guarded, taken, counter)
+            kept.append(Select(let.symbols, body))
+            continue
         value = let.value.xreplace(subs)
         if guarded and let.safe is not None:
-            kept.append(Assign(let.symbol, IfElse(taken, value, let.safe)))
+            kept.append(Assign(let.symbol, _guard(taken, value, let.safe)))
         elif value.is_Symbol:                  # an alias: substitute it
             subs[let.symbol] = value
         else:
@@ -93,14 +128,34 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
     # earlier one, so each gets its own CSE).
     assigns = []
     for a in kept:
+        if isinstance(a, Select):
+            assigns.append(a)
+            continue
         temps, (value,) = _cse([a.expr], counter)
         assigns += temps + [Assign(a.name, value)]
     branches, not_before = [], sp.true
     for b in block.branches:
         here = sp.And(taken, not_before, b.condition)
-        branches.append((b.condition, _lower(b.body, guarded, here, counter), b.label))
+        branches.append((b.condition, _lower(_subs_block(b.body, subs), guarded, here, counter),
+                         b.label))
         not_before = sp.And(not_before, sp.Not(b.condition))
     return Lowered(tuple(assigns), branches=tuple(branches))
+
+
+def _guard(taken, value, safe):
+    """`value` where the block is taken, else a finite stand-in: max(v, k) when
+    taking the block implies v ≥ k (one operation), else if_else(taken, v, safe)."""
+    conjuncts = taken.args if isinstance(taken, sp.And) else (taken,)
+    if any(isinstance(c, sp.GreaterThan) and (c.lhs, c.rhs) == (value, safe) for c in conjuncts):
+        return sp.Max(value, safe)
+    return IfElse(taken, value, safe)
+
+
+def _subs_block(block: Block, subs: dict) -> Block:
+    """`block` with the aliases `subs` of the enclosing block substituted."""
+    if not subs:
+        return block
+    return block.after(Let(s, v) for s, v in subs.items())
 
 
 def count_ops(e) -> int:

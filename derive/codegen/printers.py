@@ -59,7 +59,7 @@ class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
 
     _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan2": "ca.atan2",
-                  "sqrt": "ca.sqrt", "IfElse": "ca.if_else"}
+                  "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 
     def _print_Rational(self, e):
         return repr(float(e))
@@ -71,6 +71,9 @@ class CasadiPrinter(StrPrinter):
         if name is None:
             raise ValueError(f"no CasADi form for {type(e).__name__}")
         return f"{name}({', '.join(self._print(a) for a in e.args)})"
+
+    def _print_Max(self, e):
+        return f"ca.fmax({', '.join(self._print(a) for a in e.args)})"
 
     def _print_Pow(self, e):
         b, n = e.args

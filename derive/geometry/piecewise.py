@@ -1,21 +1,27 @@
 """Branched definitions: a formula that is one closed form on one part of its
 domain and a Taylor series (or another closed form) on another.
 
-A `Block` is a list of named intermediate values (`Let`) followed either by
-the result (a tuple of expressions, one per output scalar) or by a choice
+A `Block` is a list of named intermediate values followed either by the
+result (a tuple of expressions, one per output scalar) or by a choice
 between `Branch`es, each with its own `Block`.  The first branch whose
 condition holds is taken; the last branch's condition is `true`.
 
-The emitters turn a block into `if`/`else` in C and into `casadi.if_else` in
-CasADi.  CasADi evaluates every branch, so a `Let` may name a `safe` value: a
-point inside its branch's domain that replaces the let wherever the branch is
-not taken, so that no branch produces NaN or Inf, in value or derivative,
-where it is not used ("safe where").
+An intermediate value is a `Let` (one expression) or a `Choose`: several
+values computed by a branched block, e.g. the coefficients a, b of
+Rodrigues' formula, from a Taylor series or from the closed form; the
+formula that uses them is then written (and emitted) once.
+
+The emitters turn branches into `if`/`else` in C and into `casadi.if_else`
+in CasADi.  CasADi evaluates every branch, so a `Let` may name a `safe`
+value: a point inside its branch's domain that replaces the let wherever the
+branch is not taken, so that no branch produces NaN or Inf, in value or in
+derivative, where it is not used ("safe where").
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Callable, Iterator
+from dataclasses import dataclass
+from itertools import product
+from typing import Callable, Iterator, Union
 
 import sympy as sp
 
@@ -29,6 +35,16 @@ class Let:
 
 
 @dataclass(frozen=True)
+class Choose:
+    """`symbols = block`: values from a branched block, for a shared formula."""
+    symbols: tuple[sp.Symbol, ...]
+    block: "Block"
+
+
+Binding = Union[Let, Choose]
+
+
+@dataclass(frozen=True)
 class Branch:
     """Take `body` when `condition` holds (and no earlier branch was taken)."""
     condition: sp.Basic
@@ -38,7 +54,7 @@ class Branch:
 
 @dataclass(frozen=True)
 class Block:
-    lets: tuple[Let, ...] = ()
+    lets: tuple[Binding, ...] = ()
     result: tuple[sp.Expr, ...] | None = None
     branches: tuple[Branch, ...] | None = None
 
@@ -63,25 +79,43 @@ class Block:
         return Block(tuple(lets) + self.lets, self.result, self.branches)
 
     def leaves(self, path=()) -> Iterator[tuple[tuple[str, ...], tuple[Let, ...], tuple]]:
-        """(labels, lets in scope, result) for every way through the block."""
-        if self.result is not None:
-            yield path, self.lets, self.result
-            return
-        for b in self.branches:
-            for labels, lets, result in b.body.leaves(path + (b.label,)):
-                yield labels, self.lets + lets, result
+        """(labels, plain lets in scope, result) for every way through the block;
+        a Choose contributes the lets and values of the branch taken."""
+        for labels, lets in _through(self.lets, path):
+            if self.result is not None:
+                yield labels, lets, self.result
+                continue
+            for b in self.branches:
+                for sub_labels, sub_lets, result in b.body.leaves(labels + (b.label,)):
+                    yield sub_labels, lets + sub_lets, result
 
     def evaluate(self, env: dict, n: int = 50) -> tuple:
         """The result at the point `env` (symbol -> number), to n digits."""
         env = dict(env)
         for let in self.lets:
-            env[let.symbol] = sp.N(let.value.xreplace(env), n)
+            if isinstance(let, Choose):
+                env.update(zip(let.symbols, let.block.evaluate(env, n)))
+            else:
+                env[let.symbol] = sp.N(let.value.xreplace(env), n)
         if self.result is not None:
             return tuple(sp.N(r.xreplace(env), n) for r in self.result)
         for b in self.branches:
             if b.condition is sp.true or bool(b.condition.xreplace(env)):
                 return b.body.evaluate(env, n)
         raise AssertionError("unreachable: the last branch is always taken")
+
+
+def _through(lets, path):
+    """(labels, plain lets) for every combination of branches of the Chooses."""
+    options = []
+    for let in lets:
+        if isinstance(let, Choose):
+            options.append([(labels, sub + tuple(Let(s, v) for s, v in zip(let.symbols, result)))
+                            for labels, sub, result in let.block.leaves()])
+        else:
+            options.append([((), (let,))])
+    for combo in product(*options):
+        yield path + sum((c[0] for c in combo), ()), sum((c[1] for c in combo), ())
 
 
 def leaf(result, lets=()) -> Block:

@@ -10,7 +10,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .piecewise import Block, Let, flat, leaf, select
+from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision, small_series
 
 theta = sp.Symbol("theta", positive=True)     # rotation angle
@@ -42,10 +42,17 @@ def rodrigues_coefficients() -> tuple[sp.Expr, sp.Expr]:
     return sp.simplify(a), sp.simplify(b)
 
 
-def rodrigues(w, a, b, theta2) -> tuple:
-    """I + a W + b W² = (1 − b θ²) I + b ω ωᵀ + a W, as W² = ω ωᵀ − θ² I."""
+def rodrigues(w, a, b, theta2) -> Block:
+    """I + a W + b W² = (1 − b θ²) I + b ω ωᵀ + a W, as W² = ω ωᵀ − θ² I.
+
+    b ω ωᵀ is formed as (b ω_i) ω_j on and above the diagonal and mirrored:
+    6 products instead of 9.
+    """
     w = sp.Matrix(w)
-    return flat((1 - b * theta2) * I3 + b * (w * w.T) + a * hat(w))
+    bw = sp.symbols("bw0:3", real=True)
+    S = sp.Matrix(3, 3, lambda i, j: bw[min(i, j)] * w[max(i, j)])
+    return leaf(flat((1 - b * theta2) * I3 + S + a * hat(w)),
+                lets=[Let(bw[i], b * w[i]) for i in range(3)])
 
 
 def exp_series(precision: Precision):
@@ -57,20 +64,21 @@ def exp_series(precision: Precision):
 def exp(w, precision: Precision) -> Block:
     """R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
 
-    The closed branch writes a = sin θ/θ and b = (1 − cos θ)/θ² with half
-    angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2): no
-    cancellation for small θ.  Below the switch, their Taylor series in θ².
+    R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
+    with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
+    no cancellation for small θ.  Below the switch, their Taylor series in θ².
     """
-    x, xp, h, q = sp.symbols("theta2 theta2_pos half_theta q", real=True)
+    x, xp, h, q, a, b = sp.symbols("theta2 theta2_pos half_theta q a b", real=True)
     series = exp_series(precision)
-    closed = leaf(rodrigues(w, q * sp.cos(h), q**2 / 2, x),
-                  lets=[Let(xp, x, safe=sp.Integer(1)), Let(h, sp.sqrt(xp) / 2),
-                        Let(q, sp.sin(h) / h)])
-    taylor = leaf(rodrigues(w, series.polynomial(0, x), series.polynomial(1, x), x))
-    return select(
-        (x < series.x_switch, taylor, series.label("theta^2")),
-        (sp.true, closed, "Rodrigues' formula"),
-        lets=[Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0])])
+    coefficients = select(
+        (x < series.x_switch,
+         leaf((series.polynomial(0, x), series.polynomial(1, x))), series.label("theta^2")),
+        (sp.true,
+         leaf((q * sp.cos(h), q**2 / 2), lets=[Let(xp, x, safe=series.x_switch),
+                                                Let(h, sp.sqrt(xp) / 2), Let(q, sp.sin(h) / h)]),
+         "Rodrigues' formula"))
+    return rodrigues(w, a, b, x).after(
+        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((a, b), coefficients)])
 
 
 def log_series(precision: Precision):
@@ -82,39 +90,45 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
     """ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
 
     With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
-    - θ ≤ π/2 (cos θ ≥ 0): ω = θ/sin θ · v, θ = atan2(|v|, cos θ); for small
-      |v| the Taylor series of asin(s)/s in s² = |v|².
-    - θ > π/2: the axis from the symmetric part, (R + Rᵀ)/2 = cos θ I +
-      (1 − cos θ) n nᵀ.  Row k of (R + Rᵀ)/2 − cos θ I is √m_k · n (up to sign)
+    ω = f u, where by branch:
+    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
+      small |v| the Taylor series of asin(s)/s in s² = |v|².
+    - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
+      (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
       with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  The signed angle atan2(v·n, cos θ) fixes the
-      sign of ω = θ n, smoothly, also at θ = π (ω or −ω, both valid).
+      so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
+      the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     """
-    c, x, xp = sp.symbols("cos_theta s2 s2_pos", real=True)
+    c, x, xp, f, g, m, rk = sp.symbols("cos_theta s2 s2_pos f g m r_k", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
+    u = sp.Matrix(sp.symbols("u0:3", real=True))
+    r = sp.Matrix(sp.symbols("r0:3", real=True))
     series = log_series(precision)
 
-    def near_pi(k):
-        m = sp.Symbol("m", real=True)
-        row = sp.Matrix([R[k, j] + R[j, k] - (2 * c if j == k else 0) for j in range(3)])
-        n = row / sp.sqrt(m)                  # row = 2 √m_k n, 4 m_k = m
-        return leaf(flat(sp.atan2((v.T * n)[0], c) * n),
-                    lets=[Let(m, 4 * (1 - c) * (R[k, k] - c), safe=sp.Integer(1))])
+    def row(k):       # row k of R + Rᵀ − 2 cos θ I, and its diagonal entry
+        entries = [R[k, j] + R[j, k] - (2 * c if j == k else 0) for j in range(3)]
+        return leaf(entries + [entries[k]])
 
-    largest_diagonal = select(
-        (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), near_pi(0), "R00 largest"),
-        (R[1, 1] >= R[2, 2], near_pi(1), "R11 largest"),
-        (sp.true, near_pi(2), "R22 largest"))
+    rows = select(
+        (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), row(0), "R00 largest"),
+        (R[1, 1] >= R[2, 2], row(1), "R11 largest"),
+        (sp.true, row(2), "R22 largest"))
+    n = r / sp.sqrt(m)                        # r = 2 √m_k n, 4 m_k = 2 (1 − cos θ) r_k = m
+    near_pi = leaf((sp.atan2((v.T * n)[0], c),) + flat(n),
+                   lets=[Choose(tuple(r) + (rk,), rows),
+                         Let(m, 2 * (1 - c) * rk, safe=sp.Integer(1))])
     s = sp.sqrt(xp)
-    regular = leaf(flat(sp.atan2(s, c) / s * v), lets=[Let(xp, x, safe=sp.Integer(1))])
-    taylor = leaf(flat(series.polynomial(0, x) * v))
-    return select(
-        (c < 0, largest_diagonal, "cos theta < 0: axis from the symmetric part"),
-        (x < series.x_switch, taylor, series.label("sin^2 theta")),
-        (sp.true, regular, "atan2(sin theta, cos theta) / sin theta"),
-        lets=[Let(c, half(R.trace() - 1))]
-        + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
-        + [Let(x, (v.T * v)[0])])
+    theta_over_sin = select(
+        (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
+        (sp.true, leaf((sp.atan2(s, c) / s,), lets=[Let(xp, x, safe=series.x_switch)]),
+         "atan2(sin theta, cos theta) / sin theta"))
+    factor_and_direction = select(
+        (c < 0, near_pi, "cos theta < 0: axis from the symmetric part"),
+        (sp.true, leaf((g,) + flat(v), lets=[Choose((g,), theta_over_sin)]),
+         "cos theta >= 0: u = v"))
+    return leaf(flat(f * u), lets=[Let(c, half(R.trace() - 1))]
+                + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
+                + [Let(x, (v.T * v)[0]), Choose((f,) + tuple(u), factor_and_direction)])
 
 
 def half(e) -> sp.Expr:

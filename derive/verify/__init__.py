@@ -19,6 +19,8 @@ from typing import Callable
 
 import sympy as sp
 
+from ..geometry.piecewise import Choose
+
 h = sp.Symbol("h", positive=True)          # half angle of the exact checks
 _z = sp.Symbol("z")
 
@@ -94,15 +96,17 @@ def resolve(block, subs: dict, pick: Callable[[str], bool] = lambda label: True)
     `pick` accepts; lets that become rational functions are cancelled, so
     that sqrt(θ²) simplifies to θ."""
     env = dict(subs)
-    while True:
-        for let in block.lets:
-            value = let.value.xreplace(env)
-            if not value.atoms(sp.Function):
-                value = sp.factor(sp.cancel(value))
-            env[let.symbol] = value
-        if block.result is not None:
-            return sp.Matrix([r.xreplace(env) for r in block.result])
-        block = next(b.body for b in block.branches if pick(b.label))
+    for let in block.lets:
+        if isinstance(let, Choose):
+            env.update(zip(let.symbols, resolve(let.block, env, pick)))
+            continue
+        value = let.value.xreplace(env)
+        if not value.atoms(sp.Function):
+            value = sp.factor(sp.cancel(value))
+        env[let.symbol] = value
+    if block.result is not None:
+        return sp.Matrix([r.xreplace(env) for r in block.result])
+    return resolve(next(b.body for b in block.branches if pick(b.label)), env, pick)
 
 
 def max_error(pairs) -> sp.Float:
@@ -121,7 +125,12 @@ def run_all(log=print) -> None:
     found = identities()
     for ident in found:
         t = time.perf_counter()
-        ident.check()
+        try:
+            ident.check()
+        except VerificationError:
+            raise
+        except Exception as e:                # a crash is a failure that names the identity
+            raise VerificationError(ident._fail(f"the check raised {type(e).__name__}: {e}")) from e
         log(f"  verify {ident.name:<28} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
             f"  [{ident.source}]")
     log(f"  {len(found)} identities verified ({time.perf_counter() - start:.1f} s)")

@@ -71,50 +71,37 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double w_1 = w[1];
     const double w_2 = w[2];
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    double a, b;
     if (theta2 < 7.056e-05) {
         /* theta^2 < 7.056e-05: Taylor series, 4 terms */
-        const double t0 = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
-        const double t1 = -t0*theta2 + 1.0;
-        const double t2 = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
-        const double t3 = t2*w_2;
-        const double t4 = t0*w_0;
-        const double t5 = t4*w_1;
-        const double t6 = t2*w_1;
-        const double t7 = t4*w_2;
-        const double t8 = t2*w_0;
-        R[0] = t0*w_0*w_0 + t1;
-        R[1] = -t3 + t5;
-        R[2] = t6 + t7;
-        R[3] = t3 + t5;
-        R[4] = t0*w_1*w_1 + t1;
-        R[5] = t0*w_1*w_2 - t8;
-        R[6] = -t6 + t7;
-        R[7] = t0*w_1*w_2 + t8;
-        R[8] = t0*w_2*w_2 + t1;
+        a = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
+        b = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
     } else {
         /* Rodrigues' formula */
         const double half_theta = (0.5)*sqrt(theta2);
         const double q = sin(half_theta)/half_theta;
-        const double t9 = (0.5)*q*q;
-        const double t10 = -t9*theta2 + 1.0;
-        const double t11 = q*cos(half_theta);
-        const double t12 = t11*w_2;
-        const double t13 = t9*w_0;
-        const double t14 = t13*w_1;
-        const double t15 = t11*w_1;
-        const double t16 = t13*w_2;
-        const double t17 = t11*w_0;
-        const double t18 = t9*w_1*w_2;
-        R[0] = t10 + t9*w_0*w_0;
-        R[1] = -t12 + t14;
-        R[2] = t15 + t16;
-        R[3] = t12 + t14;
-        R[4] = t10 + t9*w_1*w_1;
-        R[5] = -t17 + t18;
-        R[6] = -t15 + t16;
-        R[7] = t17 + t18;
-        R[8] = t10 + t9*w_2*w_2;
+        a = q*cos(half_theta);
+        b = (0.5)*q*q;
     }
+    const double bw0 = b*w_0;
+    const double bw1 = b*w_1;
+    const double bw2 = b*w_2;
+    const double t0 = -b*theta2 + 1.0;
+    const double t1 = a*w_2;
+    const double t2 = a*w_1;
+    const double t3 = a*w_0;
+    const double t4 = bw0*w_1;
+    const double t5 = bw0*w_2;
+    const double t6 = bw1*w_2;
+    R[0] = bw0*w_0 + t0;
+    R[1] = -t1 + t4;
+    R[2] = t2 + t5;
+    R[3] = t1 + t4;
+    R[4] = bw1*w_1 + t0;
+    R[5] = -t3 + t6;
+    R[6] = -t2 + t5;
+    R[7] = t3 + t6;
+    R[8] = bw2*w_2 + t0;
 }
 
 /* rbm_so3_exp_f: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major. */
@@ -124,50 +111,37 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float w_1 = w[1];
     const float w_2 = w[2];
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    float a, b;
     if (theta2 < 0.0576F) {
         /* theta^2 < 0.0576: Taylor series, 4 terms */
-        const float t0 = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
-        const float t1 = -t0*theta2 + 1.0F;
-        const float t2 = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
-        const float t3 = t2*w_2;
-        const float t4 = t0*w_0;
-        const float t5 = t4*w_1;
-        const float t6 = t2*w_1;
-        const float t7 = t4*w_2;
-        const float t8 = t2*w_0;
-        R[0] = t0*w_0*w_0 + t1;
-        R[1] = -t3 + t5;
-        R[2] = t6 + t7;
-        R[3] = t3 + t5;
-        R[4] = t0*w_1*w_1 + t1;
-        R[5] = t0*w_1*w_2 - t8;
-        R[6] = -t6 + t7;
-        R[7] = t0*w_1*w_2 + t8;
-        R[8] = t0*w_2*w_2 + t1;
+        a = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
+        b = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
     } else {
         /* Rodrigues' formula */
         const float half_theta = (0.5F)*sqrtf(theta2);
         const float q = sinf(half_theta)/half_theta;
-        const float t9 = (0.5F)*q*q;
-        const float t10 = -t9*theta2 + 1.0F;
-        const float t11 = q*cosf(half_theta);
-        const float t12 = t11*w_2;
-        const float t13 = t9*w_0;
-        const float t14 = t13*w_1;
-        const float t15 = t11*w_1;
-        const float t16 = t13*w_2;
-        const float t17 = t11*w_0;
-        const float t18 = t9*w_1*w_2;
-        R[0] = t10 + t9*w_0*w_0;
-        R[1] = -t12 + t14;
-        R[2] = t15 + t16;
-        R[3] = t12 + t14;
-        R[4] = t10 + t9*w_1*w_1;
-        R[5] = -t17 + t18;
-        R[6] = -t15 + t16;
-        R[7] = t17 + t18;
-        R[8] = t10 + t9*w_2*w_2;
+        a = q*cosf(half_theta);
+        b = (0.5F)*q*q;
     }
+    const float bw0 = b*w_0;
+    const float bw1 = b*w_1;
+    const float bw2 = b*w_2;
+    const float t0 = -b*theta2 + 1.0F;
+    const float t1 = a*w_2;
+    const float t2 = a*w_1;
+    const float t3 = a*w_0;
+    const float t4 = bw0*w_1;
+    const float t5 = bw0*w_2;
+    const float t6 = bw1*w_2;
+    R[0] = bw0*w_0 + t0;
+    R[1] = -t1 + t4;
+    R[2] = t2 + t5;
+    R[3] = t1 + t4;
+    R[4] = bw1*w_1 + t0;
+    R[5] = -t3 + t6;
+    R[6] = -t2 + t5;
+    R[7] = t3 + t6;
+    R[8] = bw2*w_2 + t0;
 }
 
 /* rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3). */
@@ -187,56 +161,60 @@ void rbm_so3_log(const double R[9], double w[3])
     const double v1 = (0.5)*(R_2 - R_6);
     const double v2 = (0.5)*(-R_1 + R_3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
+    double f, u0, u1, u2;
     if (cos_theta < 0.0) {
         /* cos theta < 0: axis from the symmetric part */
+        double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(R_0 - cos_theta);
-            const double t0 = 1.0/sqrt(m);
-            const double t1 = t0*(R_1 + R_3);
-            const double t2 = t0*(R_2 + R_6);
-            const double t3 = t0*(2.0*R_0 - 2.0*cos_theta);
-            const double t4 = atan2(t1*v1 + t2*v2 + t3*v0, cos_theta);
-            w[0] = t3*t4;
-            w[1] = t1*t4;
-            w[2] = t2*t4;
+            const double t0 = 2.0*R_0 - 2.0*cos_theta;
+            r0 = t0;
+            r1 = R_1 + R_3;
+            r2 = R_2 + R_6;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(R_4 - cos_theta);
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = t5*(R_1 + R_3);
-            const double t7 = t5*(R_5 + R_7);
-            const double t8 = t5*(2.0*R_4 - 2.0*cos_theta);
-            const double t9 = atan2(t6*v0 + t7*v2 + t8*v1, cos_theta);
-            w[0] = t6*t9;
-            w[1] = t8*t9;
-            w[2] = t7*t9;
+            const double t1 = 2.0*R_4 - 2.0*cos_theta;
+            r0 = R_1 + R_3;
+            r1 = t1;
+            r2 = R_5 + R_7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(R_8 - cos_theta);
-            const double t10 = 1.0/sqrt(m);
-            const double t11 = t10*(R_2 + R_6);
-            const double t12 = t10*(R_5 + R_7);
-            const double t13 = t10*(2.0*R_8 - 2.0*cos_theta);
-            const double t14 = atan2(t11*v0 + t12*v1 + t13*v2, cos_theta);
-            w[0] = t11*t14;
-            w[1] = t12*t14;
-            w[2] = t13*t14;
+            const double t2 = 2.0*R_8 - 2.0*cos_theta;
+            r0 = R_2 + R_6;
+            r1 = R_5 + R_7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 7.225e-05) {
-        /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-        const double t15 = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        w[0] = t15*v0;
-        w[1] = t15*v1;
-        w[2] = t15*v2;
+        const double m = r_k*(2.0 - 2.0*cos_theta);
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const double t16 = sqrt(s2);
-        const double t17 = atan2(t16, cos_theta)/t16;
-        w[0] = t17*v0;
-        w[1] = t17*v1;
-        w[2] = t17*v2;
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 7.225e-05) {
+            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
+        } else {
+            /* atan2(sin theta, cos theta) / sin theta */
+            const double t7 = sqrt(s2);
+            g = atan2(t7, cos_theta)/t7;
+        }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     }
+    w[0] = f*u0;
+    w[1] = f*u1;
+    w[2] = f*u2;
 }
 
 /* rbm_so3_log_f: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3). */
@@ -256,56 +234,60 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float v1 = (0.5F)*(R_2 - R_6);
     const float v2 = (0.5F)*(-R_1 + R_3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
+    float f, u0, u1, u2;
     if (cos_theta < 0.0F) {
         /* cos theta < 0: axis from the symmetric part */
+        float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(R_0 - cos_theta);
-            const float t0 = 1.0F/sqrtf(m);
-            const float t1 = t0*(R_1 + R_3);
-            const float t2 = t0*(R_2 + R_6);
-            const float t3 = t0*(2.0F*R_0 - 2.0F*cos_theta);
-            const float t4 = atan2f(t1*v1 + t2*v2 + t3*v0, cos_theta);
-            w[0] = t3*t4;
-            w[1] = t1*t4;
-            w[2] = t2*t4;
+            const float t0 = 2.0F*R_0 - 2.0F*cos_theta;
+            r0 = t0;
+            r1 = R_1 + R_3;
+            r2 = R_2 + R_6;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(R_4 - cos_theta);
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = t5*(R_1 + R_3);
-            const float t7 = t5*(R_5 + R_7);
-            const float t8 = t5*(2.0F*R_4 - 2.0F*cos_theta);
-            const float t9 = atan2f(t6*v0 + t7*v2 + t8*v1, cos_theta);
-            w[0] = t6*t9;
-            w[1] = t8*t9;
-            w[2] = t7*t9;
+            const float t1 = 2.0F*R_4 - 2.0F*cos_theta;
+            r0 = R_1 + R_3;
+            r1 = t1;
+            r2 = R_5 + R_7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(R_8 - cos_theta);
-            const float t10 = 1.0F/sqrtf(m);
-            const float t11 = t10*(R_2 + R_6);
-            const float t12 = t10*(R_5 + R_7);
-            const float t13 = t10*(2.0F*R_8 - 2.0F*cos_theta);
-            const float t14 = atan2f(t11*v0 + t12*v1 + t13*v2, cos_theta);
-            w[0] = t11*t14;
-            w[1] = t12*t14;
-            w[2] = t13*t14;
+            const float t2 = 2.0F*R_8 - 2.0F*cos_theta;
+            r0 = R_2 + R_6;
+            r1 = R_5 + R_7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 0.01F) {
-        /* sin^2 theta < 0.01: Taylor series, 5 terms */
-        const float t15 = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        w[0] = t15*v0;
-        w[1] = t15*v1;
-        w[2] = t15*v2;
+        const float m = r_k*(2.0F - 2.0F*cos_theta);
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const float t16 = sqrtf(s2);
-        const float t17 = atan2f(t16, cos_theta)/t16;
-        w[0] = t17*v0;
-        w[1] = t17*v1;
-        w[2] = t17*v2;
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.01F) {
+            /* sin^2 theta < 0.01: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
+        } else {
+            /* atan2(sin theta, cos theta) / sin theta */
+            const float t7 = sqrtf(s2);
+            g = atan2f(t7, cos_theta)/t7;
+        }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     }
+    w[0] = f*u0;
+    w[1] = f*u1;
+    w[2] = f*u2;
 }
 
 /* rbm_so3_compose: A B: first B, then A (001 eq. 1.19). */
@@ -474,68 +456,43 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double w_1 = w[1];
     const double w_2 = w[2];
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    double a, b;
     if (theta2 < 7.056e-05) {
         /* theta^2 < 7.056e-05: Taylor series, 4 terms */
-        const double t0 = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
-        const double t1 = t0*w_2;
-        const double t2 = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
-        const double t3 = t2*w_0;
-        const double t4 = t3*w_1;
-        const double t5 = t1 + t4;
-        const double t6 = t0*w_1;
-        const double t7 = t3*w_2;
-        const double t8 = -t6 + t7;
-        const double t9 = -t2*theta2 + 1.0;
-        const double t10 = t2*w_0*w_0 + t9;
-        const double t11 = t0*w_0;
-        const double t12 = t11 + t2*w_1*w_2;
-        const double t13 = -t1 + t4;
-        const double t14 = t2*w_1*w_1 + t9;
-        const double t15 = t6 + t7;
-        const double t16 = -t11 + t2*w_1*w_2;
-        const double t17 = t2*w_2*w_2 + t9;
-        Rn[0] = R_0*t10 + R_1*t5 + R_2*t8;
-        Rn[1] = R_0*t13 + R_1*t14 + R_2*t12;
-        Rn[2] = R_0*t15 + R_1*t16 + R_2*t17;
-        Rn[3] = R_3*t10 + R_4*t5 + R_5*t8;
-        Rn[4] = R_3*t13 + R_4*t14 + R_5*t12;
-        Rn[5] = R_3*t15 + R_4*t16 + R_5*t17;
-        Rn[6] = R_6*t10 + R_7*t5 + R_8*t8;
-        Rn[7] = R_6*t13 + R_7*t14 + R_8*t12;
-        Rn[8] = R_6*t15 + R_7*t16 + R_8*t17;
+        a = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
+        b = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
     } else {
         /* Rodrigues' formula */
         const double half_theta = (0.5)*sqrt(theta2);
         const double q = sin(half_theta)/half_theta;
-        const double t18 = q*cos(half_theta);
-        const double t19 = t18*w_2;
-        const double t20 = (0.5)*q*q;
-        const double t21 = t20*w_0;
-        const double t22 = t21*w_1;
-        const double t23 = t19 + t22;
-        const double t24 = t18*w_1;
-        const double t25 = t21*w_2;
-        const double t26 = -t24 + t25;
-        const double t27 = -t20*theta2 + 1.0;
-        const double t28 = t20*w_0*w_0 + t27;
-        const double t29 = t18*w_0;
-        const double t30 = t20*w_1*w_2;
-        const double t31 = t29 + t30;
-        const double t32 = -t19 + t22;
-        const double t33 = t20*w_1*w_1 + t27;
-        const double t34 = t24 + t25;
-        const double t35 = -t29 + t30;
-        const double t36 = t20*w_2*w_2 + t27;
-        Rn[0] = R_0*t28 + R_1*t23 + R_2*t26;
-        Rn[1] = R_0*t32 + R_1*t33 + R_2*t31;
-        Rn[2] = R_0*t34 + R_1*t35 + R_2*t36;
-        Rn[3] = R_3*t28 + R_4*t23 + R_5*t26;
-        Rn[4] = R_3*t32 + R_4*t33 + R_5*t31;
-        Rn[5] = R_3*t34 + R_4*t35 + R_5*t36;
-        Rn[6] = R_6*t28 + R_7*t23 + R_8*t26;
-        Rn[7] = R_6*t32 + R_7*t33 + R_8*t31;
-        Rn[8] = R_6*t34 + R_7*t35 + R_8*t36;
+        a = q*cos(half_theta);
+        b = (0.5)*q*q;
     }
+    const double bw0 = b*w_0;
+    const double bw1 = b*w_1;
+    const double bw2 = b*w_2;
+    const double t0 = a*w_2;
+    const double t1 = bw0*w_1 + t0;
+    const double t2 = a*w_1;
+    const double t3 = bw0*w_2 - t2;
+    const double t4 = -b*theta2 + 1.0;
+    const double t5 = bw0*w_0 + t4;
+    const double t6 = a*w_0;
+    const double t7 = bw1*w_2 + t6;
+    const double t8 = bw0*w_1 - t0;
+    const double t9 = bw1*w_1 + t4;
+    const double t10 = bw0*w_2 + t2;
+    const double t11 = bw1*w_2 - t6;
+    const double t12 = bw2*w_2 + t4;
+    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
+    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
+    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
+    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
+    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
+    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
+    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
+    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
+    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
 }
 
 /* rbm_so3_plus_f: R ⊕ ω = R exp(ω) (000 §5). */
@@ -554,68 +511,43 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float w_1 = w[1];
     const float w_2 = w[2];
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    float a, b;
     if (theta2 < 0.0576F) {
         /* theta^2 < 0.0576: Taylor series, 4 terms */
-        const float t0 = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
-        const float t1 = t0*w_2;
-        const float t2 = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
-        const float t3 = t2*w_0;
-        const float t4 = t3*w_1;
-        const float t5 = t1 + t4;
-        const float t6 = t0*w_1;
-        const float t7 = t3*w_2;
-        const float t8 = -t6 + t7;
-        const float t9 = -t2*theta2 + 1.0F;
-        const float t10 = t2*w_0*w_0 + t9;
-        const float t11 = t0*w_0;
-        const float t12 = t11 + t2*w_1*w_2;
-        const float t13 = -t1 + t4;
-        const float t14 = t2*w_1*w_1 + t9;
-        const float t15 = t6 + t7;
-        const float t16 = -t11 + t2*w_1*w_2;
-        const float t17 = t2*w_2*w_2 + t9;
-        Rn[0] = R_0*t10 + R_1*t5 + R_2*t8;
-        Rn[1] = R_0*t13 + R_1*t14 + R_2*t12;
-        Rn[2] = R_0*t15 + R_1*t16 + R_2*t17;
-        Rn[3] = R_3*t10 + R_4*t5 + R_5*t8;
-        Rn[4] = R_3*t13 + R_4*t14 + R_5*t12;
-        Rn[5] = R_3*t15 + R_4*t16 + R_5*t17;
-        Rn[6] = R_6*t10 + R_7*t5 + R_8*t8;
-        Rn[7] = R_6*t13 + R_7*t14 + R_8*t12;
-        Rn[8] = R_6*t15 + R_7*t16 + R_8*t17;
+        a = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
+        b = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
     } else {
         /* Rodrigues' formula */
         const float half_theta = (0.5F)*sqrtf(theta2);
         const float q = sinf(half_theta)/half_theta;
-        const float t18 = q*cosf(half_theta);
-        const float t19 = t18*w_2;
-        const float t20 = (0.5F)*q*q;
-        const float t21 = t20*w_0;
-        const float t22 = t21*w_1;
-        const float t23 = t19 + t22;
-        const float t24 = t18*w_1;
-        const float t25 = t21*w_2;
-        const float t26 = -t24 + t25;
-        const float t27 = -t20*theta2 + 1.0F;
-        const float t28 = t20*w_0*w_0 + t27;
-        const float t29 = t18*w_0;
-        const float t30 = t20*w_1*w_2;
-        const float t31 = t29 + t30;
-        const float t32 = -t19 + t22;
-        const float t33 = t20*w_1*w_1 + t27;
-        const float t34 = t24 + t25;
-        const float t35 = -t29 + t30;
-        const float t36 = t20*w_2*w_2 + t27;
-        Rn[0] = R_0*t28 + R_1*t23 + R_2*t26;
-        Rn[1] = R_0*t32 + R_1*t33 + R_2*t31;
-        Rn[2] = R_0*t34 + R_1*t35 + R_2*t36;
-        Rn[3] = R_3*t28 + R_4*t23 + R_5*t26;
-        Rn[4] = R_3*t32 + R_4*t33 + R_5*t31;
-        Rn[5] = R_3*t34 + R_4*t35 + R_5*t36;
-        Rn[6] = R_6*t28 + R_7*t23 + R_8*t26;
-        Rn[7] = R_6*t32 + R_7*t33 + R_8*t31;
-        Rn[8] = R_6*t34 + R_7*t35 + R_8*t36;
+        a = q*cosf(half_theta);
+        b = (0.5F)*q*q;
     }
+    const float bw0 = b*w_0;
+    const float bw1 = b*w_1;
+    const float bw2 = b*w_2;
+    const float t0 = a*w_2;
+    const float t1 = bw0*w_1 + t0;
+    const float t2 = a*w_1;
+    const float t3 = bw0*w_2 - t2;
+    const float t4 = -b*theta2 + 1.0F;
+    const float t5 = bw0*w_0 + t4;
+    const float t6 = a*w_0;
+    const float t7 = bw1*w_2 + t6;
+    const float t8 = bw0*w_1 - t0;
+    const float t9 = bw1*w_1 + t4;
+    const float t10 = bw0*w_2 + t2;
+    const float t11 = bw1*w_2 - t6;
+    const float t12 = bw2*w_2 + t4;
+    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
+    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
+    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
+    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
+    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
+    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
+    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
+    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
+    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
 }
 
 /* rbm_so3_minus: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5). */
@@ -653,56 +585,60 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double v1 = (0.5)*(M2 - M6);
     const double v2 = (0.5)*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
+    double f, u0, u1, u2;
     if (cos_theta < 0.0) {
         /* cos theta < 0: axis from the symmetric part */
+        double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M0 - cos_theta);
-            const double t0 = 1.0/sqrt(m);
-            const double t1 = t0*(M1 + M3);
-            const double t2 = t0*(M2 + M6);
-            const double t3 = t0*(2.0*M0 - 2.0*cos_theta);
-            const double t4 = atan2(t1*v1 + t2*v2 + t3*v0, cos_theta);
-            w[0] = t3*t4;
-            w[1] = t1*t4;
-            w[2] = t2*t4;
+            const double t0 = 2.0*M0 - 2.0*cos_theta;
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M4 - cos_theta);
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = t5*(M1 + M3);
-            const double t7 = t5*(M5 + M7);
-            const double t8 = t5*(2.0*M4 - 2.0*cos_theta);
-            const double t9 = atan2(t6*v0 + t7*v2 + t8*v1, cos_theta);
-            w[0] = t6*t9;
-            w[1] = t8*t9;
-            w[2] = t7*t9;
+            const double t1 = 2.0*M4 - 2.0*cos_theta;
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M8 - cos_theta);
-            const double t10 = 1.0/sqrt(m);
-            const double t11 = t10*(M2 + M6);
-            const double t12 = t10*(M5 + M7);
-            const double t13 = t10*(2.0*M8 - 2.0*cos_theta);
-            const double t14 = atan2(t11*v0 + t12*v1 + t13*v2, cos_theta);
-            w[0] = t11*t14;
-            w[1] = t12*t14;
-            w[2] = t13*t14;
+            const double t2 = 2.0*M8 - 2.0*cos_theta;
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 7.225e-05) {
-        /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-        const double t15 = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        w[0] = t15*v0;
-        w[1] = t15*v1;
-        w[2] = t15*v2;
+        const double m = r_k*(2.0 - 2.0*cos_theta);
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const double t16 = sqrt(s2);
-        const double t17 = atan2(t16, cos_theta)/t16;
-        w[0] = t17*v0;
-        w[1] = t17*v1;
-        w[2] = t17*v2;
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 7.225e-05) {
+            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
+        } else {
+            /* atan2(sin theta, cos theta) / sin theta */
+            const double t7 = sqrt(s2);
+            g = atan2(t7, cos_theta)/t7;
+        }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     }
+    w[0] = f*u0;
+    w[1] = f*u1;
+    w[2] = f*u2;
 }
 
 /* rbm_so3_minus_f: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5). */
@@ -740,56 +676,60 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float v1 = (0.5F)*(M2 - M6);
     const float v2 = (0.5F)*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
+    float f, u0, u1, u2;
     if (cos_theta < 0.0F) {
         /* cos theta < 0: axis from the symmetric part */
+        float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M0 - cos_theta);
-            const float t0 = 1.0F/sqrtf(m);
-            const float t1 = t0*(M1 + M3);
-            const float t2 = t0*(M2 + M6);
-            const float t3 = t0*(2.0F*M0 - 2.0F*cos_theta);
-            const float t4 = atan2f(t1*v1 + t2*v2 + t3*v0, cos_theta);
-            w[0] = t3*t4;
-            w[1] = t1*t4;
-            w[2] = t2*t4;
+            const float t0 = 2.0F*M0 - 2.0F*cos_theta;
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M4 - cos_theta);
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = t5*(M1 + M3);
-            const float t7 = t5*(M5 + M7);
-            const float t8 = t5*(2.0F*M4 - 2.0F*cos_theta);
-            const float t9 = atan2f(t6*v0 + t7*v2 + t8*v1, cos_theta);
-            w[0] = t6*t9;
-            w[1] = t8*t9;
-            w[2] = t7*t9;
+            const float t1 = 2.0F*M4 - 2.0F*cos_theta;
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M8 - cos_theta);
-            const float t10 = 1.0F/sqrtf(m);
-            const float t11 = t10*(M2 + M6);
-            const float t12 = t10*(M5 + M7);
-            const float t13 = t10*(2.0F*M8 - 2.0F*cos_theta);
-            const float t14 = atan2f(t11*v0 + t12*v1 + t13*v2, cos_theta);
-            w[0] = t11*t14;
-            w[1] = t12*t14;
-            w[2] = t13*t14;
+            const float t2 = 2.0F*M8 - 2.0F*cos_theta;
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 0.01F) {
-        /* sin^2 theta < 0.01: Taylor series, 5 terms */
-        const float t15 = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        w[0] = t15*v0;
-        w[1] = t15*v1;
-        w[2] = t15*v2;
+        const float m = r_k*(2.0F - 2.0F*cos_theta);
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const float t16 = sqrtf(s2);
-        const float t17 = atan2f(t16, cos_theta)/t16;
-        w[0] = t17*v0;
-        w[1] = t17*v1;
-        w[2] = t17*v2;
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.01F) {
+            /* sin^2 theta < 0.01: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
+        } else {
+            /* atan2(sin theta, cos theta) / sin theta */
+            const float t7 = sqrtf(s2);
+            g = atan2f(t7, cos_theta)/t7;
+        }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     }
+    w[0] = f*u0;
+    w[1] = f*u1;
+    w[2] = f*u2;
 }
 
 /* rbm_so3_dist: d(R1, R2) = |log(R1ᵀ R2)| (000 §4). */
@@ -827,84 +767,65 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double v1 = (0.5)*(M2 - M6);
     const double v2 = (0.5)*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
+    double f, u0, u1, u2;
     if (cos_theta < 0.0) {
         /* cos theta < 0: axis from the symmetric part */
+        double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M0 - cos_theta);
-            const double t0 = M1 + M3;
-            const double t1 = 1.0/sqrt(m);
-            const double t2 = M2 + M6;
-            const double t3 = 2.0*M0 - 2.0*cos_theta;
-            const double t5 = atan2(t0*t1*v1 + t1*t2*v2 + t1*t3*v0, cos_theta);
-            const double t4 = t5*t5/m;
-            const double d2 = t0*t0*t4 + t2*t2*t4 + t3*t3*t4;
-            if (d2 <= 0.0) {
-                /* R1 = R2 */
-                return 0.0;
-            } else {
-                /* norm */
-                return sqrt(d2);
-            }
+            const double t0 = 2.0*M0 - 2.0*cos_theta;
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M4 - cos_theta);
-            const double t6 = M1 + M3;
-            const double t7 = 1.0/sqrt(m);
-            const double t8 = M5 + M7;
-            const double t9 = 2.0*M4 - 2.0*cos_theta;
-            const double t11 = atan2(t6*t7*v0 + t7*t8*v2 + t7*t9*v1, cos_theta);
-            const double t10 = t11*t11/m;
-            const double d2 = t10*t6*t6 + t10*t8*t8 + t10*t9*t9;
-            if (d2 <= 0.0) {
-                /* R1 = R2 */
-                return 0.0;
-            } else {
-                /* norm */
-                return sqrt(d2);
-            }
+            const double t1 = 2.0*M4 - 2.0*cos_theta;
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double m = (4.0 - 4.0*cos_theta)*(M8 - cos_theta);
-            const double t12 = M2 + M6;
-            const double t13 = 1.0/sqrt(m);
-            const double t14 = M5 + M7;
-            const double t15 = 2.0*M8 - 2.0*cos_theta;
-            const double t17 = atan2(t12*t13*v0 + t13*t14*v1 + t13*t15*v2, cos_theta);
-            const double t16 = t17*t17/m;
-            const double d2 = t12*t12*t16 + t14*t14*t16 + t15*t15*t16;
-            if (d2 <= 0.0) {
-                /* R1 = R2 */
-                return 0.0;
-            } else {
-                /* norm */
-                return sqrt(d2);
-            }
+            const double t2 = 2.0*M8 - 2.0*cos_theta;
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 7.225e-05) {
-        /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-        const double t19 = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        const double t18 = t19*t19;
-        const double d2 = t18*v0*v0 + t18*v1*v1 + t18*v2*v2;
-        if (d2 <= 0.0) {
-            /* R1 = R2 */
-            return 0.0;
-        } else {
-            /* norm */
-            return sqrt(d2);
-        }
+        const double m = r_k*(2.0 - 2.0*cos_theta);
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const double t21 = atan2(sqrt(s2), cos_theta);
-        const double t20 = t21*t21/s2;
-        const double d2 = t20*v0*v0 + t20*v1*v1 + t20*v2*v2;
-        if (d2 <= 0.0) {
-            /* R1 = R2 */
-            return 0.0;
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 7.225e-05) {
+            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
         } else {
-            /* norm */
-            return sqrt(d2);
+            /* atan2(sin theta, cos theta) / sin theta */
+            const double t7 = sqrt(s2);
+            g = atan2(t7, cos_theta)/t7;
         }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    }
+    const double t8 = f*f;
+    const double d2 = t8*u0*u0 + t8*u1*u1 + t8*u2*u2;
+    if (d2 <= 0.0) {
+        /* R1 = R2 */
+        return 0.0;
+    } else {
+        /* norm */
+        return sqrt(d2);
     }
 }
 
@@ -943,83 +864,64 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float v1 = (0.5F)*(M2 - M6);
     const float v2 = (0.5F)*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
+    float f, u0, u1, u2;
     if (cos_theta < 0.0F) {
         /* cos theta < 0: axis from the symmetric part */
+        float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M0 - cos_theta);
-            const float t0 = M1 + M3;
-            const float t1 = 1.0F/sqrtf(m);
-            const float t2 = M2 + M6;
-            const float t3 = 2.0F*M0 - 2.0F*cos_theta;
-            const float t5 = atan2f(t0*t1*v1 + t1*t2*v2 + t1*t3*v0, cos_theta);
-            const float t4 = t5*t5/m;
-            const float d2 = t0*t0*t4 + t2*t2*t4 + t3*t3*t4;
-            if (d2 <= 0.0F) {
-                /* R1 = R2 */
-                return 0.0F;
-            } else {
-                /* norm */
-                return sqrtf(d2);
-            }
+            const float t0 = 2.0F*M0 - 2.0F*cos_theta;
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M4 - cos_theta);
-            const float t6 = M1 + M3;
-            const float t7 = 1.0F/sqrtf(m);
-            const float t8 = M5 + M7;
-            const float t9 = 2.0F*M4 - 2.0F*cos_theta;
-            const float t11 = atan2f(t6*t7*v0 + t7*t8*v2 + t7*t9*v1, cos_theta);
-            const float t10 = t11*t11/m;
-            const float d2 = t10*t6*t6 + t10*t8*t8 + t10*t9*t9;
-            if (d2 <= 0.0F) {
-                /* R1 = R2 */
-                return 0.0F;
-            } else {
-                /* norm */
-                return sqrtf(d2);
-            }
+            const float t1 = 2.0F*M4 - 2.0F*cos_theta;
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float m = (4.0F - 4.0F*cos_theta)*(M8 - cos_theta);
-            const float t12 = M2 + M6;
-            const float t13 = 1.0F/sqrtf(m);
-            const float t14 = M5 + M7;
-            const float t15 = 2.0F*M8 - 2.0F*cos_theta;
-            const float t17 = atan2f(t12*t13*v0 + t13*t14*v1 + t13*t15*v2, cos_theta);
-            const float t16 = t17*t17/m;
-            const float d2 = t12*t12*t16 + t14*t14*t16 + t15*t15*t16;
-            if (d2 <= 0.0F) {
-                /* R1 = R2 */
-                return 0.0F;
-            } else {
-                /* norm */
-                return sqrtf(d2);
-            }
+            const float t2 = 2.0F*M8 - 2.0F*cos_theta;
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
         }
-    } else if (s2 < 0.01F) {
-        /* sin^2 theta < 0.01: Taylor series, 5 terms */
-        const float t19 = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        const float t18 = t19*t19;
-        const float d2 = t18*v0*v0 + t18*v1*v1 + t18*v2*v2;
-        if (d2 <= 0.0F) {
-            /* R1 = R2 */
-            return 0.0F;
-        } else {
-            /* norm */
-            return sqrtf(d2);
-        }
+        const float m = r_k*(2.0F - 2.0F*cos_theta);
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     } else {
-        /* atan2(sin theta, cos theta) / sin theta */
-        const float t21 = atan2f(sqrtf(s2), cos_theta);
-        const float t20 = t21*t21/s2;
-        const float d2 = t20*v0*v0 + t20*v1*v1 + t20*v2*v2;
-        if (d2 <= 0.0F) {
-            /* R1 = R2 */
-            return 0.0F;
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.01F) {
+            /* sin^2 theta < 0.01: Taylor series, 5 terms */
+            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
         } else {
-            /* norm */
-            return sqrtf(d2);
+            /* atan2(sin theta, cos theta) / sin theta */
+            const float t7 = sqrtf(s2);
+            g = atan2f(t7, cos_theta)/t7;
         }
+        f = g;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    }
+    const float t8 = f*f;
+    const float d2 = t8*u0*u0 + t8*u1*u1 + t8*u2*u2;
+    if (d2 <= 0.0F) {
+        /* R1 = R2 */
+        return 0.0F;
+    } else {
+        /* norm */
+        return sqrtf(d2);
     }
 }

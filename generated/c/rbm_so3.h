@@ -47,20 +47,20 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
 
 /* rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
  *
- * The closed branch writes a = sin θ/θ and b = (1 − cos θ)/θ² with half
- * angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2): no
- * cancellation for small θ.  Below the switch, their Taylor series in θ².
+ * R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
+ * with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
+ * no cancellation for small θ.  Below the switch, their Taylor series in θ².
  *
  * w: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
  *
  * rbm_so3_exp (double):
- *   45 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
- *   38 operations after CSE: Rodrigues' formula
+ *   41 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
+ *   36 operations after CSE: Rodrigues' formula
  *
  * rbm_so3_exp_f (float):
- *   45 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
- *   38 operations after CSE: Rodrigues' formula
+ *   41 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
+ *   36 operations after CSE: Rodrigues' formula
  */
 void rbm_so3_exp(const double w[3], double R[9]);
 void rbm_so3_exp_f(const float w[3], float R[9]);
@@ -68,13 +68,14 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
 /* rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
  *
  * With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
- * - θ ≤ π/2 (cos θ ≥ 0): ω = θ/sin θ · v, θ = atan2(|v|, cos θ); for small
- *   |v| the Taylor series of asin(s)/s in s² = |v|².
- * - θ > π/2: the axis from the symmetric part, (R + Rᵀ)/2 = cos θ I +
- *   (1 − cos θ) n nᵀ.  Row k of (R + Rᵀ)/2 − cos θ I is √m_k · n (up to sign)
+ * ω = f u, where by branch:
+ * - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
+ *   small |v| the Taylor series of asin(s)/s in s² = |v|².
+ * - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
+ *   (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
  *   with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
- *   so m_k ≥ (1 − cos θ)²/3.  The signed angle atan2(v·n, cos θ) fixes the
- *   sign of ω = θ n, smoothly, also at θ = π (ω or −ω, both valid).
+ *   so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
+ *   the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
  *
  * |w| <= pi; at theta = pi exactly, w or -w.
  *
@@ -82,18 +83,18 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * w: 3-vector
  *
  * rbm_so3_log (double):
- *   42 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   40 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   27 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   21 operations after CSE: atan2(sin theta, cos theta) / sin theta
+ *   41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+ *   21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
  *
  * rbm_so3_log_f (float):
- *   42 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   40 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   27 operations after CSE: sin^2 theta < 0.01: Taylor series, 5 terms
- *   21 operations after CSE: atan2(sin theta, cos theta) / sin theta
+ *   41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
+ *   21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
  */
 void rbm_so3_log(const double R[9], double w[3]);
 void rbm_so3_log_f(const float R[9], float w[3]);
@@ -149,12 +150,12 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * Rn: 3x3 matrix, row-major Rn[3*i + j]
  *
  * rbm_so3_plus (double):
- *   90 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
- *   83 operations after CSE: Rodrigues' formula
+ *   89 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
+ *   84 operations after CSE: Rodrigues' formula
  *
  * rbm_so3_plus_f (float):
- *   90 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
- *   83 operations after CSE: Rodrigues' formula
+ *   89 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
+ *   84 operations after CSE: Rodrigues' formula
  */
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
@@ -168,18 +169,18 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * w: 3-vector
  *
  * rbm_so3_minus (double):
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   72 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   66 operations after CSE: atan2(sin theta, cos theta) / sin theta
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+ *   66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
  *
  * rbm_so3_minus_f (float):
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   72 operations after CSE: sin^2 theta < 0.01: Taylor series, 5 terms
- *   66 operations after CSE: atan2(sin theta, cos theta) / sin theta
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
+ *   66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
  */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
@@ -194,28 +195,28 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * d: scalar, returned
  *
  * rbm_so3_dist (double):
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
- *   79 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
- *   79 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
- *   73 operations after CSE: atan2(sin theta, cos theta) / sin theta / R1 = R2
- *   73 operations after CSE: atan2(sin theta, cos theta) / sin theta / norm
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
+ *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
+ *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
  *
  * rbm_so3_dist_f (float):
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
- *   79 operations after CSE: sin^2 theta < 0.01: Taylor series, 5 terms / R1 = R2
- *   79 operations after CSE: sin^2 theta < 0.01: Taylor series, 5 terms / norm
- *   73 operations after CSE: atan2(sin theta, cos theta) / sin theta / R1 = R2
- *   73 operations after CSE: atan2(sin theta, cos theta) / sin theta / norm
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / R1 = R2
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / norm
+ *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
+ *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
  */
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);

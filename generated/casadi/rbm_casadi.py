@@ -24,8 +24,8 @@ def _select(cases, otherwise):
 
 
 def _matrix(values, rows, cols):
-    """A rows x cols matrix from its row-major entries."""
-    return ca.reshape(ca.vertcat(*values), cols, rows).T
+    """A rows x cols matrix from its row-major entries, common subexpressions merged."""
+    return ca.cse(ca.reshape(ca.vertcat(*values), cols, rows).T)
 
 
 def _so3_hat():
@@ -81,15 +81,15 @@ so3_vee = _so3_vee()
 def _so3_exp():
     """rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
 
-    The closed branch writes a = sin θ/θ and b = (1 − cos θ)/θ² with half
-    angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2): no
-    cancellation for small θ.  Below the switch, their Taylor series in θ².
+    R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
+    with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
+    no cancellation for small θ.  Below the switch, their Taylor series in θ².
 
     w: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    45 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
-    38 operations after CSE: Rodrigues' formula
+    41 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
+    36 operations after CSE: Rodrigues' formula
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -97,32 +97,25 @@ def _so3_exp():
     w_2 = w[2, 0]
     theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
     # theta^2 < 7.056e-05: Taylor series, 4 terms
-    t0 = theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5
-    t1 = -t0*theta2 + 1.0
-    t2 = theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0
-    t3 = t2*w_2
-    t4 = t0*w_0
-    t5 = t4*w_1
-    t6 = t2*w_1
-    t7 = t4*w_2
-    t8 = t2*w_0
-    r1 = [t0*w_0**2.0 + t1, -t3 + t5, t6 + t7, t3 + t5, t0*w_1**2.0 + t1, t0*w_1*w_2 - t8, -t6 + t7, t0*w_1*w_2 + t8, t0*w_2**2.0 + t1]
+    r2 = [theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0, theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5]
     # Rodrigues' formula
-    theta2_pos = ca.if_else((theta2 >= 7.056e-05), theta2, 1.0)
+    theta2_pos = ca.fmax(7.056e-05, theta2)
     half_theta = ca.sqrt(theta2_pos)/2.0
     q = ca.sin(half_theta)/half_theta
-    t9 = q**2.0/2.0
-    t10 = -t9*theta2 + 1.0
-    t11 = q*ca.cos(half_theta)
-    t12 = t11*w_2
-    t13 = t9*w_0
-    t14 = t13*w_1
-    t15 = t11*w_1
-    t16 = t13*w_2
-    t17 = t11*w_0
-    t18 = t9*w_1*w_2
-    r2 = [t10 + t9*w_0**2.0, -t12 + t14, t15 + t16, t12 + t14, t10 + t9*w_1**2.0, -t17 + t18, -t15 + t16, t17 + t18, t10 + t9*w_2**2.0]
-    out = _select([((theta2 < 7.056e-05), r1)], r2)
+    r3 = [q*ca.cos(half_theta), q**2.0/2.0]
+    c1 = _select([((theta2 < 7.056e-05), r2)], r3)
+    a, b, = c1
+    bw0 = b*w_0
+    bw1 = b*w_1
+    bw2 = b*w_2
+    t0 = -b*theta2 + 1.0
+    t1 = a*w_2
+    t2 = a*w_1
+    t3 = a*w_0
+    t4 = bw0*w_1
+    t5 = bw0*w_2
+    t6 = bw1*w_2
+    out = [bw0*w_0 + t0, -t1 + t4, t2 + t5, t1 + t4, bw1*w_1 + t0, -t3 + t6, -t2 + t5, t3 + t6, bw2*w_2 + t0]
     R = _matrix(out[0:9], 3, 3)
     return ca.Function("rbm_so3_exp", [w], [R],
                        ["w"], ["R"])
@@ -135,24 +128,25 @@ def _so3_log():
     """rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
 
     With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
-    - θ ≤ π/2 (cos θ ≥ 0): ω = θ/sin θ · v, θ = atan2(|v|, cos θ); for small
-      |v| the Taylor series of asin(s)/s in s² = |v|².
-    - θ > π/2: the axis from the symmetric part, (R + Rᵀ)/2 = cos θ I +
-      (1 − cos θ) n nᵀ.  Row k of (R + Rᵀ)/2 − cos θ I is √m_k · n (up to sign)
+    ω = f u, where by branch:
+    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
+      small |v| the Taylor series of asin(s)/s in s² = |v|².
+    - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
+      (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
       with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  The signed angle atan2(v·n, cos θ) fixes the
-      sign of ω = θ n, smoothly, also at θ = π (ω or −ω, both valid).
+      so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
+      the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
 
     |w| <= pi; at theta = pi exactly, w or -w.
 
     R: 3x3 matrix, row-major R[3*i + j]
     w: 3-vector
 
-    42 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    40 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    39 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
-    27 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    21 operations after CSE: atan2(sin theta, cos theta) / sin theta
+    41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -171,39 +165,35 @@ def _so3_log():
     s2 = v0**2.0 + v1**2.0 + v2**2.0
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), (cos_theta < 0.0)), (4.0 - 4.0*cos_theta)*(R_0 - cos_theta), 1.0)
-    t0 = (1.0/ca.sqrt(m))
-    t1 = t0*(R_1 + R_3)
-    t2 = t0*(R_2 + R_6)
-    t3 = t0*(2.0*R_0 - 2.0*cos_theta)
-    t4 = ca.atan2(t1*v1 + t2*v2 + t3*v0, cos_theta)
-    r2 = [t3*t4, t1*t4, t2*t4]
+    t0 = 2.0*R_0 - 2.0*cos_theta
+    r4 = [t0, R_1 + R_3, R_2 + R_6, t0]
     # R11 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((R_4 >= R_8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), (4.0 - 4.0*cos_theta)*(R_4 - cos_theta), 1.0)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = t5*(R_1 + R_3)
-    t7 = t5*(R_5 + R_7)
-    t8 = t5*(2.0*R_4 - 2.0*cos_theta)
-    t9 = ca.atan2(t6*v0 + t7*v2 + t8*v1, cos_theta)
-    r3 = [t6*t9, t8*t9, t7*t9]
+    t1 = 2.0*R_4 - 2.0*cos_theta
+    r5 = [R_1 + R_3, t1, R_5 + R_7, t1]
     # R22 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((R_4 < R_8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), (4.0 - 4.0*cos_theta)*(R_8 - cos_theta), 1.0)
-    t10 = (1.0/ca.sqrt(m))
-    t11 = t10*(R_2 + R_6)
-    t12 = t10*(R_5 + R_7)
-    t13 = t10*(2.0*R_8 - 2.0*cos_theta)
-    t14 = ca.atan2(t11*v0 + t12*v1 + t13*v2, cos_theta)
-    r4 = [t11*t14, t12*t14, t13*t14]
-    r1 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), r2), ((R_4 >= R_8), r3)], r4)
+    t2 = 2.0*R_8 - 2.0*cos_theta
+    r6 = [R_2 + R_6, R_5 + R_7, t2, t2]
+    c3 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), r4), ((R_4 >= R_8), r5)], r6)
+    r0, r1, r2, r_k, = c3
+    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
+    t3 = (1.0/ca.sqrt(m))
+    t4 = r0*t3
+    t5 = r1*t3
+    t6 = r2*t3
+    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    t15 = s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0
-    r5 = [t15*v0, t15*v1, t15*v2]
+    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
     # atan2(sin theta, cos theta) / sin theta
-    s2_pos = ca.if_else(ca.logic_and((cos_theta >= 0.0), (s2 >= 7.225e-05)), s2, 1.0)
-    t16 = ca.sqrt(s2_pos)
-    t17 = ca.atan2(t16, cos_theta)/t16
-    r6 = [t17*v0, t17*v1, t17*v2]
-    out = _select([((cos_theta < 0.0), r1), ((s2 < 7.225e-05), r5)], r6)
+    s2_pos = ca.fmax(7.225e-05, s2)
+    t7 = ca.sqrt(s2_pos)
+    r10 = [ca.atan2(t7, cos_theta)/t7]
+    c8 = _select([((s2 < 7.225e-05), r9)], r10)
+    g, = c8
+    r7 = [g, v0, v1, v2]
+    c1 = _select([((cos_theta < 0.0), r2)], r7)
+    f, u0, u1, u2, = c1
+    out = [f*u0, f*u1, f*u2]
     w = _matrix(out[0:3], 3, 1)
     return ca.Function("rbm_so3_log", [R], [w],
                        ["R"], ["w"])
@@ -316,8 +306,8 @@ def _so3_plus():
     w: 3-vector
     Rn: 3x3 matrix, row-major Rn[3*i + j]
 
-    90 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
-    83 operations after CSE: Rodrigues' formula
+    89 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
+    84 operations after CSE: Rodrigues' formula
     """
     R = ca.SX.sym("R", 3, 3)
     w = ca.SX.sym("w", 3, 1)
@@ -335,50 +325,31 @@ def _so3_plus():
     w_2 = w[2, 0]
     theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
     # theta^2 < 7.056e-05: Taylor series, 4 terms
-    t0 = theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0
-    t1 = t0*w_2
-    t2 = theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5
-    t3 = t2*w_0
-    t4 = t3*w_1
-    t5 = t1 + t4
-    t6 = t0*w_1
-    t7 = t3*w_2
-    t8 = -t6 + t7
-    t9 = -t2*theta2 + 1.0
-    t10 = t2*w_0**2.0 + t9
-    t11 = t0*w_0
-    t12 = t11 + t2*w_1*w_2
-    t13 = -t1 + t4
-    t14 = t2*w_1**2.0 + t9
-    t15 = t6 + t7
-    t16 = -t11 + t2*w_1*w_2
-    t17 = t2*w_2**2.0 + t9
-    r1 = [R_0*t10 + R_1*t5 + R_2*t8, R_0*t13 + R_1*t14 + R_2*t12, R_0*t15 + R_1*t16 + R_2*t17, R_3*t10 + R_4*t5 + R_5*t8, R_3*t13 + R_4*t14 + R_5*t12, R_3*t15 + R_4*t16 + R_5*t17, R_6*t10 + R_7*t5 + R_8*t8, R_6*t13 + R_7*t14 + R_8*t12, R_6*t15 + R_7*t16 + R_8*t17]
+    r2 = [theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0, theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5]
     # Rodrigues' formula
-    theta2_pos = ca.if_else((theta2 >= 7.056e-05), theta2, 1.0)
+    theta2_pos = ca.fmax(7.056e-05, theta2)
     half_theta = ca.sqrt(theta2_pos)/2.0
     q = ca.sin(half_theta)/half_theta
-    t18 = q*ca.cos(half_theta)
-    t19 = t18*w_2
-    t20 = q**2.0/2.0
-    t21 = t20*w_0
-    t22 = t21*w_1
-    t23 = t19 + t22
-    t24 = t18*w_1
-    t25 = t21*w_2
-    t26 = -t24 + t25
-    t27 = -t20*theta2 + 1.0
-    t28 = t20*w_0**2.0 + t27
-    t29 = t18*w_0
-    t30 = t20*w_1*w_2
-    t31 = t29 + t30
-    t32 = -t19 + t22
-    t33 = t20*w_1**2.0 + t27
-    t34 = t24 + t25
-    t35 = -t29 + t30
-    t36 = t20*w_2**2.0 + t27
-    r2 = [R_0*t28 + R_1*t23 + R_2*t26, R_0*t32 + R_1*t33 + R_2*t31, R_0*t34 + R_1*t35 + R_2*t36, R_3*t28 + R_4*t23 + R_5*t26, R_3*t32 + R_4*t33 + R_5*t31, R_3*t34 + R_4*t35 + R_5*t36, R_6*t28 + R_7*t23 + R_8*t26, R_6*t32 + R_7*t33 + R_8*t31, R_6*t34 + R_7*t35 + R_8*t36]
-    out = _select([((theta2 < 7.056e-05), r1)], r2)
+    r3 = [q*ca.cos(half_theta), q**2.0/2.0]
+    c1 = _select([((theta2 < 7.056e-05), r2)], r3)
+    a, b, = c1
+    bw0 = b*w_0
+    bw1 = b*w_1
+    bw2 = b*w_2
+    t0 = a*w_2
+    t1 = bw0*w_1 + t0
+    t2 = a*w_1
+    t3 = bw0*w_2 - t2
+    t4 = -b*theta2 + 1.0
+    t5 = bw0*w_0 + t4
+    t6 = a*w_0
+    t7 = bw1*w_2 + t6
+    t8 = bw0*w_1 - t0
+    t9 = bw1*w_1 + t4
+    t10 = bw0*w_2 + t2
+    t11 = bw1*w_2 - t6
+    t12 = bw2*w_2 + t4
+    out = [R_0*t5 + R_1*t1 + R_2*t3, R_0*t8 + R_1*t9 + R_2*t7, R_0*t10 + R_1*t11 + R_2*t12, R_3*t5 + R_4*t1 + R_5*t3, R_3*t8 + R_4*t9 + R_5*t7, R_3*t10 + R_4*t11 + R_5*t12, R_6*t5 + R_7*t1 + R_8*t3, R_6*t8 + R_7*t9 + R_8*t7, R_6*t10 + R_7*t11 + R_8*t12]
     Rn = _matrix(out[0:9], 3, 3)
     return ca.Function("rbm_so3_plus", [R, w], [Rn],
                        ["R", "w"], ["Rn"])
@@ -396,11 +367,11 @@ def _so3_minus():
     R1: 3x3 matrix, row-major R1[3*i + j]
     w: 3-vector
 
-    87 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    85 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
-    72 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    66 operations after CSE: atan2(sin theta, cos theta) / sin theta
+    86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -438,39 +409,35 @@ def _so3_minus():
     s2 = v0**2.0 + v1**2.0 + v2**2.0
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M0 >= M4), (M0 >= M8)), (cos_theta < 0.0)), (4.0 - 4.0*cos_theta)*(M0 - cos_theta), 1.0)
-    t0 = (1.0/ca.sqrt(m))
-    t1 = t0*(M1 + M3)
-    t2 = t0*(M2 + M6)
-    t3 = t0*(2.0*M0 - 2.0*cos_theta)
-    t4 = ca.atan2(t1*v1 + t2*v2 + t3*v0, cos_theta)
-    r2 = [t3*t4, t1*t4, t2*t4]
+    t0 = 2.0*M0 - 2.0*cos_theta
+    r4 = [t0, M1 + M3, M2 + M6, t0]
     # R11 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M4 >= M8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), (4.0 - 4.0*cos_theta)*(M4 - cos_theta), 1.0)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = t5*(M1 + M3)
-    t7 = t5*(M5 + M7)
-    t8 = t5*(2.0*M4 - 2.0*cos_theta)
-    t9 = ca.atan2(t6*v0 + t7*v2 + t8*v1, cos_theta)
-    r3 = [t6*t9, t8*t9, t7*t9]
+    t1 = 2.0*M4 - 2.0*cos_theta
+    r5 = [M1 + M3, t1, M5 + M7, t1]
     # R22 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M4 < M8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), (4.0 - 4.0*cos_theta)*(M8 - cos_theta), 1.0)
-    t10 = (1.0/ca.sqrt(m))
-    t11 = t10*(M2 + M6)
-    t12 = t10*(M5 + M7)
-    t13 = t10*(2.0*M8 - 2.0*cos_theta)
-    t14 = ca.atan2(t11*v0 + t12*v1 + t13*v2, cos_theta)
-    r4 = [t11*t14, t12*t14, t13*t14]
-    r1 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r2), ((M4 >= M8), r3)], r4)
+    t2 = 2.0*M8 - 2.0*cos_theta
+    r6 = [M2 + M6, M5 + M7, t2, t2]
+    c3 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r4), ((M4 >= M8), r5)], r6)
+    r0, r1, r2, r_k, = c3
+    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
+    t3 = (1.0/ca.sqrt(m))
+    t4 = r0*t3
+    t5 = r1*t3
+    t6 = r2*t3
+    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    t15 = s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0
-    r5 = [t15*v0, t15*v1, t15*v2]
+    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
     # atan2(sin theta, cos theta) / sin theta
-    s2_pos = ca.if_else(ca.logic_and((cos_theta >= 0.0), (s2 >= 7.225e-05)), s2, 1.0)
-    t16 = ca.sqrt(s2_pos)
-    t17 = ca.atan2(t16, cos_theta)/t16
-    r6 = [t17*v0, t17*v1, t17*v2]
-    out = _select([((cos_theta < 0.0), r1), ((s2 < 7.225e-05), r5)], r6)
+    s2_pos = ca.fmax(7.225e-05, s2)
+    t7 = ca.sqrt(s2_pos)
+    r10 = [ca.atan2(t7, cos_theta)/t7]
+    c8 = _select([((s2 < 7.225e-05), r9)], r10)
+    g, = c8
+    r7 = [g, v0, v1, v2]
+    c1 = _select([((cos_theta < 0.0), r2)], r7)
+    f, u0, u1, u2, = c1
+    out = [f*u0, f*u1, f*u2]
     w = _matrix(out[0:3], 3, 1)
     return ca.Function("rbm_so3_minus", [R2, R1], [w],
                        ["R2", "R1"], ["w"])
@@ -489,16 +456,16 @@ def _so3_dist():
     R2: 3x3 matrix, row-major R2[3*i + j]
     d: scalar, returned
 
-    95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
-    95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
-    93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
-    92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
-    79 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
-    79 operations after CSE: sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
-    73 operations after CSE: atan2(sin theta, cos theta) / sin theta / R1 = R2
-    73 operations after CSE: atan2(sin theta, cos theta) / sin theta / norm
+    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+    91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+    90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
+    79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
+    73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
+    73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -536,73 +503,42 @@ def _so3_dist():
     s2 = v0**2.0 + v1**2.0 + v2**2.0
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M0 >= M4), (M0 >= M8)), (cos_theta < 0.0)), (4.0 - 4.0*cos_theta)*(M0 - cos_theta), 1.0)
-    t0 = M1 + M3
-    t1 = (1.0/ca.sqrt(m))
-    t2 = M2 + M6
-    t3 = 2.0*M0 - 2.0*cos_theta
-    t5 = ca.atan2(t0*t1*v1 + t1*t2*v2 + t1*t3*v0, cos_theta)
-    t4 = t5**2.0/m
-    d2 = t0**2.0*t4 + t2**2.0*t4 + t3**2.0*t4
-    # R1 = R2
-    r3 = [0.0]
-    # norm
-    d2_pos = ca.if_else(ca.logic_and(ca.logic_and(ca.logic_and((M0 >= M4), (M0 >= M8)), (d2 > 0.0)), (cos_theta < 0.0)), d2, 1.0)
-    r4 = [ca.sqrt(d2_pos)]
-    r2 = _select([((d2 <= 0.0), r3)], r4)
+    t0 = 2.0*M0 - 2.0*cos_theta
+    r4 = [t0, M1 + M3, M2 + M6, t0]
     # R11 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M4 >= M8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), (4.0 - 4.0*cos_theta)*(M4 - cos_theta), 1.0)
-    t6 = M1 + M3
-    t7 = (1.0/ca.sqrt(m))
-    t8 = M5 + M7
-    t9 = 2.0*M4 - 2.0*cos_theta
-    t11 = ca.atan2(t6*t7*v0 + t7*t8*v2 + t7*t9*v1, cos_theta)
-    t10 = t11**2.0/m
-    d2 = t10*t6**2.0 + t10*t8**2.0 + t10*t9**2.0
-    # R1 = R2
-    r6 = [0.0]
-    # norm
-    d2_pos = ca.if_else(ca.logic_and(ca.logic_and(ca.logic_and((M4 >= M8), (d2 > 0.0)), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), d2, 1.0)
-    r7 = [ca.sqrt(d2_pos)]
-    r5 = _select([((d2 <= 0.0), r6)], r7)
+    t1 = 2.0*M4 - 2.0*cos_theta
+    r5 = [M1 + M3, t1, M5 + M7, t1]
     # R22 largest
-    m = ca.if_else(ca.logic_and(ca.logic_and((M4 < M8), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), (4.0 - 4.0*cos_theta)*(M8 - cos_theta), 1.0)
-    t12 = M2 + M6
-    t13 = (1.0/ca.sqrt(m))
-    t14 = M5 + M7
-    t15 = 2.0*M8 - 2.0*cos_theta
-    t17 = ca.atan2(t12*t13*v0 + t13*t14*v1 + t13*t15*v2, cos_theta)
-    t16 = t17**2.0/m
-    d2 = t12**2.0*t16 + t14**2.0*t16 + t15**2.0*t16
-    # R1 = R2
-    r9 = [0.0]
-    # norm
-    d2_pos = ca.if_else(ca.logic_and(ca.logic_and(ca.logic_and((d2 > 0.0), (M4 < M8)), (cos_theta < 0.0)), ca.logic_not(ca.logic_and((M0 >= M4), (M0 >= M8)))), d2, 1.0)
-    r10 = [ca.sqrt(d2_pos)]
-    r8 = _select([((d2 <= 0.0), r9)], r10)
-    r1 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r2), ((M4 >= M8), r5)], r8)
+    t2 = 2.0*M8 - 2.0*cos_theta
+    r6 = [M2 + M6, M5 + M7, t2, t2]
+    c3 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r4), ((M4 >= M8), r5)], r6)
+    r0, r1, r2, r_k, = c3
+    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
+    t3 = (1.0/ca.sqrt(m))
+    t4 = r0*t3
+    t5 = r1*t3
+    t6 = r2*t3
+    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    t19 = s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0
-    t18 = t19**2.0
-    d2 = t18*v0**2.0 + t18*v1**2.0 + t18*v2**2.0
-    # R1 = R2
-    r12 = [0.0]
-    # norm
-    d2_pos = ca.if_else(ca.logic_and(ca.logic_and((cos_theta >= 0.0), (d2 > 0.0)), (s2 < 7.225e-05)), d2, 1.0)
-    r13 = [ca.sqrt(d2_pos)]
-    r11 = _select([((d2 <= 0.0), r12)], r13)
+    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
     # atan2(sin theta, cos theta) / sin theta
-    s2_pos = ca.if_else(ca.logic_and((cos_theta >= 0.0), (s2 >= 7.225e-05)), s2, 1.0)
-    t21 = ca.atan2(ca.sqrt(s2_pos), cos_theta)
-    t20 = t21**2.0/s2_pos
-    d2 = t20*v0**2.0 + t20*v1**2.0 + t20*v2**2.0
+    s2_pos = ca.fmax(7.225e-05, s2)
+    t7 = ca.sqrt(s2_pos)
+    r10 = [ca.atan2(t7, cos_theta)/t7]
+    c8 = _select([((s2 < 7.225e-05), r9)], r10)
+    g, = c8
+    r7 = [g, v0, v1, v2]
+    c1 = _select([((cos_theta < 0.0), r2)], r7)
+    f, u0, u1, u2, = c1
+    t8 = f**2.0
+    d2 = t8*u0**2.0 + t8*u1**2.0 + t8*u2**2.0
     # R1 = R2
-    r15 = [0.0]
+    r11 = [0.0]
     # norm
-    d2_pos = ca.if_else(ca.logic_and(ca.logic_and((cos_theta >= 0.0), (s2 >= 7.225e-05)), (d2 > 0.0)), d2, 1.0)
-    r16 = [ca.sqrt(d2_pos)]
-    r14 = _select([((d2 <= 0.0), r15)], r16)
-    out = _select([((cos_theta < 0.0), r1), ((s2 < 7.225e-05), r11)], r14)
+    d2_pos = ca.if_else((d2 > 0.0), d2, 1.0)
+    r12 = [ca.sqrt(d2_pos)]
+    out = _select([((d2 <= 0.0), r11)], r12)
     d = _matrix(out[0:1], 1, 1)
     return ca.Function("rbm_so3_dist", [R1, R2], [d],
                        ["R1", "R2"], ["d"])
