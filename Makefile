@@ -14,7 +14,7 @@ PY := .venv/bin/python
 ENV_DIR := .venv
 endif
 INSTALLED := $(ENV_DIR)/.rbm-installed
-SOURCES := $(shell find derive templates -name '*.py' -o -name '*.j2') pyproject.toml
+SOURCES := $(shell find derive -name '*.py') templates/c_header.h.j2 templates/c_source.c.j2 templates/casadi.py.j2 pyproject.toml
 GENERATED := generated/c/rbm_so3.h generated/c/rbm_so3.c generated/casadi/rbm_casadi.py
 
 .PHONY: all generate test check bench clean

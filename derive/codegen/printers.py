@@ -51,6 +51,12 @@ class CPrinter(C99CodePrinter):
             return f"{one}/({'*'.join([base] * int(-n))})"
         raise ValueError(f"no C form for the power {e}")
 
+    def _print_Pi(self, e):                  # M_PI is POSIX, not C99
+        return float_literal(sp.Rational(sp.N(sp.pi, 40)), self.precision)
+
+    def _print_copysign(self, e):
+        return f"{self._print_Function_name('copysign')}({', '.join(self._print(a) for a in e.args)})"
+
     def _print_Function_name(self, name: str) -> str:
         return name + ("f" if self.precision.bits == 24 else "")
 
@@ -58,13 +64,17 @@ class CPrinter(C99CodePrinter):
 class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
 
-    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan2": "ca.atan2",
+    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan2": "ca.atan2", "atan": "ca.atan",
+                  "copysign": "ca.copysign",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 
     def _print_Rational(self, e):
         return repr(float(e))
 
     _print_Integer = _print_Rational
+
+    def _print_Pi(self, e):
+        return "ca.pi"
 
     def _print_Function(self, e):
         name = self._functions.get(type(e).__name__)

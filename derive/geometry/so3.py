@@ -10,6 +10,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .functions import copysign
 from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision, small_series
 
@@ -91,13 +92,15 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
 
     With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
     ω = f u, where by branch:
-    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
-      small |v| the Taylor series of asin(s)/s in s² = |v|².
+    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, with the half-angle
+      tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
+      denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
     - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
       (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
       with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
-      the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+      so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
+      f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
+      fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     """
     c, x, xp, f, g, m, rk = sp.symbols("cos_theta s2 s2_pos f g m r_k", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
@@ -114,14 +117,15 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
         (R[1, 1] >= R[2, 2], row(1), "R11 largest"),
         (sp.true, row(2), "R22 largest"))
     n = r / sp.sqrt(m)                        # r = 2 √m_k n, 4 m_k = 2 (1 − cos θ) r_k = m
-    near_pi = leaf((sp.atan2((v.T * n)[0], c),) + flat(n),
+    sin_signed = (v.T * n)[0]
+    near_pi = leaf((copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / (1 - c)),) + flat(n),
                    lets=[Choose(tuple(r) + (rk,), rows),
                          Let(m, 2 * (1 - c) * rk, safe=sp.Integer(1))])
     s = sp.sqrt(xp)
     theta_over_sin = select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
-        (sp.true, leaf((sp.atan2(s, c) / s,), lets=[Let(xp, x, safe=series.x_switch)]),
-         "atan2(sin theta, cos theta) / sin theta"))
+        (sp.true, leaf((2 * sp.atan(s / (1 + c)) / s,), lets=[Let(xp, x, safe=series.x_switch)]),
+         "2 atan(sin theta / (1 + cos theta)) / sin theta"))
     factor_and_direction = select(
         (c < 0, near_pi, "cos theta < 0: axis from the symmetric part"),
         (sp.true, leaf((g,) + flat(v), lets=[Choose((g,), theta_over_sin)]),

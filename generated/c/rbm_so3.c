@@ -192,7 +192,9 @@ void rbm_so3_log(const double R[9], double w[3])
         const double t4 = r0*t3;
         const double t5 = r1*t3;
         const double t6 = r2*t3;
-        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        const double t8 = 1.0 - cos_theta;
+        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -203,9 +205,10 @@ void rbm_so3_log(const double R[9], double w[3])
             /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const double t7 = sqrt(s2);
-            g = atan2(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t9 = sqrt(s2);
+            const double t10 = cos_theta + 1.0;
+            g = 2.0*atan(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
@@ -265,7 +268,9 @@ void rbm_so3_log_f(const float R[9], float w[3])
         const float t4 = r0*t3;
         const float t5 = r1*t3;
         const float t6 = r2*t3;
-        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        const float t8 = 1.0F - cos_theta;
+        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -276,9 +281,10 @@ void rbm_so3_log_f(const float R[9], float w[3])
             /* sin^2 theta < 0.01: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const float t7 = sqrtf(s2);
-            g = atan2f(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t9 = sqrtf(s2);
+            const float t10 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
@@ -616,7 +622,9 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         const double t4 = r0*t3;
         const double t5 = r1*t3;
         const double t6 = r2*t3;
-        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        const double t8 = 1.0 - cos_theta;
+        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -627,9 +635,10 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const double t7 = sqrt(s2);
-            g = atan2(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t9 = sqrt(s2);
+            const double t10 = cos_theta + 1.0;
+            g = 2.0*atan(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
@@ -707,7 +716,9 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         const float t4 = r0*t3;
         const float t5 = r1*t3;
         const float t6 = r2*t3;
-        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        const float t8 = 1.0F - cos_theta;
+        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -718,9 +729,10 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             /* sin^2 theta < 0.01: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const float t7 = sqrtf(s2);
-            g = atan2f(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t9 = sqrtf(s2);
+            const float t10 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
@@ -798,7 +810,9 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         const double t4 = r0*t3;
         const double t5 = r1*t3;
         const double t6 = r2*t3;
-        f = atan2(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        const double t8 = 1.0 - cos_theta;
+        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -809,17 +823,18 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const double t7 = sqrt(s2);
-            g = atan2(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t9 = sqrt(s2);
+            const double t10 = cos_theta + 1.0;
+            g = 2.0*atan(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
         u1 = v1;
         u2 = v2;
     }
-    const double t8 = f*f;
-    const double d2 = t8*u0*u0 + t8*u1*u1 + t8*u2*u2;
+    const double t11 = f*f;
+    const double d2 = t11*u0*u0 + t11*u1*u1 + t11*u2*u2;
     if (d2 <= 0.0) {
         /* R1 = R2 */
         return 0.0;
@@ -895,7 +910,9 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         const float t4 = r0*t3;
         const float t5 = r1*t3;
         const float t6 = r2*t3;
-        f = atan2f(t4*v0 + t5*v1 + t6*v2, cos_theta);
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        const float t8 = 1.0F - cos_theta;
+        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
         u0 = t4;
         u1 = t5;
         u2 = t6;
@@ -906,17 +923,18 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             /* sin^2 theta < 0.01: Taylor series, 5 terms */
             g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
         } else {
-            /* atan2(sin theta, cos theta) / sin theta */
-            const float t7 = sqrtf(s2);
-            g = atan2f(t7, cos_theta)/t7;
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t9 = sqrtf(s2);
+            const float t10 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t9/t10)/t9;
         }
         f = g;
         u0 = v0;
         u1 = v1;
         u2 = v2;
     }
-    const float t8 = f*f;
-    const float d2 = t8*u0*u0 + t8*u1*u1 + t8*u2*u2;
+    const float t11 = f*f;
+    const float d2 = t11*u0*u0 + t11*u1*u1 + t11*u2*u2;
     if (d2 <= 0.0F) {
         /* R1 = R2 */
         return 0.0F;

@@ -69,13 +69,15 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *
  * With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
  * ω = f u, where by branch:
- * - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
- *   small |v| the Taylor series of asin(s)/s in s² = |v|².
+ * - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, with the half-angle
+ *   tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
+ *   denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
  * - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
  *   (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
  *   with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
- *   so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
- *   the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+ *   so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
+ *   f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
+ *   fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
  *
  * |w| <= pi; at theta = pi exactly, w or -w.
  *
@@ -83,18 +85,18 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * w: 3-vector
  *
  * rbm_so3_log (double):
- *   41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+ *   24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
  *
  * rbm_so3_log_f (float):
- *   41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
- *   21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+ *   24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
  */
 void rbm_so3_log(const double R[9], double w[3]);
 void rbm_so3_log_f(const float R[9], float w[3]);
@@ -169,18 +171,18 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * w: 3-vector
  *
  * rbm_so3_minus (double):
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+ *   69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
  *
  * rbm_so3_minus_f (float):
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
- *   66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+ *   69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
  */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
@@ -195,28 +197,28 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * d: scalar, returned
  *
  * rbm_so3_dist (double):
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
- *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
- *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
+ *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+ *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
  *
  * rbm_so3_dist_f (float):
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / R1 = R2
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / norm
- *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
- *   73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
+ *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+ *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
  */
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);

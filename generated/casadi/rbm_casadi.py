@@ -129,24 +129,26 @@ def _so3_log():
 
     With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
     ω = f u, where by branch:
-    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, θ = atan2(|v|, cos θ); for
-      small |v| the Taylor series of asin(s)/s in s² = |v|².
+    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, with the half-angle
+      tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
+      denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
     - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
       (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
       with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  f = atan2(v·n, cos θ), the signed angle, fixes
-      the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+      so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
+      f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
+      fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
 
     |w| <= pi; at theta = pi exactly, w or -w.
 
     R: 3x3 matrix, row-major R[3*i + j]
     w: 3-vector
 
-    41 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    39 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    38 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    21 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+    24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -180,14 +182,17 @@ def _so3_log():
     t4 = r0*t3
     t5 = r1*t3
     t6 = r2*t3
-    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    t7 = t4*v0 + t5*v1 + t6*v2
+    t8 = 1.0 - cos_theta
+    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
-    # atan2(sin theta, cos theta) / sin theta
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t7 = ca.sqrt(s2_pos)
-    r10 = [ca.atan2(t7, cos_theta)/t7]
+    t9 = ca.sqrt(s2_pos)
+    t10 = cos_theta + 1.0
+    r10 = [2.0*ca.atan(t9/t10)/t9]
     c8 = _select([((s2 < 7.225e-05), r9)], r10)
     g, = c8
     r7 = [g, v0, v1, v2]
@@ -367,11 +372,11 @@ def _so3_minus():
     R1: 3x3 matrix, row-major R1[3*i + j]
     w: 3-vector
 
-    86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    83 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    66 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta
+    69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -424,14 +429,17 @@ def _so3_minus():
     t4 = r0*t3
     t5 = r1*t3
     t6 = r2*t3
-    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    t7 = t4*v0 + t5*v1 + t6*v2
+    t8 = 1.0 - cos_theta
+    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
-    # atan2(sin theta, cos theta) / sin theta
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t7 = ca.sqrt(s2_pos)
-    r10 = [ca.atan2(t7, cos_theta)/t7]
+    t9 = ca.sqrt(s2_pos)
+    t10 = cos_theta + 1.0
+    r10 = [2.0*ca.atan(t9/t10)/t9]
     c8 = _select([((s2 < 7.225e-05), r9)], r10)
     g, = c8
     r7 = [g, v0, v1, v2]
@@ -456,16 +464,16 @@ def _so3_dist():
     R2: 3x3 matrix, row-major R2[3*i + j]
     d: scalar, returned
 
-    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
-    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
-    91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
-    90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
     79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
-    73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / R1 = R2
-    73 operations after CSE: cos theta >= 0: u = v / atan2(sin theta, cos theta) / sin theta / norm
+    76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+    76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -518,21 +526,24 @@ def _so3_dist():
     t4 = r0*t3
     t5 = r1*t3
     t6 = r2*t3
-    r2 = [ca.atan2(t4*v0 + t5*v1 + t6*v2, cos_theta), t4, t5, t6]
+    t7 = t4*v0 + t5*v1 + t6*v2
+    t8 = 1.0 - cos_theta
+    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
-    # atan2(sin theta, cos theta) / sin theta
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t7 = ca.sqrt(s2_pos)
-    r10 = [ca.atan2(t7, cos_theta)/t7]
+    t9 = ca.sqrt(s2_pos)
+    t10 = cos_theta + 1.0
+    r10 = [2.0*ca.atan(t9/t10)/t9]
     c8 = _select([((s2 < 7.225e-05), r9)], r10)
     g, = c8
     r7 = [g, v0, v1, v2]
     c1 = _select([((cos_theta < 0.0), r2)], r7)
     f, u0, u1, u2, = c1
-    t8 = f**2.0
-    d2 = t8*u0**2.0 + t8*u1**2.0 + t8*u2**2.0
+    t11 = f**2.0
+    d2 = t11*u0**2.0 + t11*u1**2.0 + t11*u2**2.0
     # R1 = R2
     r11 = [0.0]
     # norm

@@ -1,0 +1,143 @@
+"""make bench: for every generated C function (double and float) the median
+ns per call over 15 runs, the instructions per call counted by callgrind
+(loop and call overhead included, about 13), and the operation count after
+CSE; Eigen side by side where it has the function; then the time `python -m
+derive` takes from clean (verification included) and the time of a no-op
+`make`.  Inputs: 64 fixed samples per band, from tests/cases.py."""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import jinja2
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+from cases import samples  # noqa: E402
+from derive.catalogue import functions  # noqa: E402
+from derive.codegen.c import signature  # noqa: E402
+from derive.codegen.lower import lower  # noqa: E402
+from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
+
+K = 64
+CFLAGS = ["-O2", "-march=x86-64-v2", "-ffp-contract=off"]
+PEERS = {"so3_exp": "eigen", "so3_log": "eigen", "so3_compose": "eigen"}
+BANDS = {"so3_exp": ("random", "small", "near_pi"), "so3_log": ("random", "small", "near_pi")}
+EIGEN = Path("/usr/include/eigen3")
+
+
+def literal(x, precision):
+    return repr(float(x)) if precision is DOUBLE else f"{np.float32(x)!s}F"
+
+
+def case(spec, precision, band, impl="rbm"):
+    suffix = precision.suffix if impl == "rbm" else ""
+    fname = f"{impl}_{spec.name}{suffix}"
+    cid = f"{fname}_{band}"
+    data = list(samples(spec.name, band, precision.name))
+    data = (data * (K // len(data) + 1))[:K]
+    inputs = [(a.name, precision.ctype, a.size,
+               [[literal(v, precision) for v in np.ravel(d[i])] for d in data])
+              for i, a in enumerate(spec.inputs)]
+    outputs = [(a.name, precision.ctype, a.size) for a in spec.outputs if a.passing != "return"]
+    args = ", ".join([f"{cid}_{a.name}[k]" for a in spec.inputs] + [o[0] for o in outputs])
+    if spec.returns is not None:
+        call, sink = f"const {precision.ctype} ret = {fname}({args})", "ret"
+    else:
+        call, sink = f"{fname}({args})", f"{outputs[0][0]}[0]"
+    return dict(id=cid, impl=impl, name=spec.name, precision=precision.name, band=band,
+                inputs=inputs, outputs=outputs, call=call, sink=sink)
+
+
+def build(cases, work: Path, with_eigen: bool) -> Path:
+    specs = {f.name: f for f in functions()}
+    peers = sorted({signature(specs[c["name"]], c["impl"] + "_", DOUBLE)
+                    for c in cases if c["impl"] != "rbm"})
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(ROOT / "templates"),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    headers = sorted(p.name for p in (ROOT / "generated" / "c").glob("*.h"))
+    (work / "bench.c").write_text(env.get_template("bench.c.j2").render(
+        headers=headers, peer_prototypes=peers, cases=cases, k=K, reps=15, calls=200000))
+    objs = []
+    for src in sorted((ROOT / "generated" / "c").glob("*.c")) + [work / "bench.c"]:
+        obj = work / (src.stem + ".o")
+        subprocess.run(["gcc", "-std=c99", *CFLAGS, "-I", str(ROOT / "generated" / "c"),
+                        "-c", str(src), "-o", str(obj)], check=True)
+        objs.append(str(obj))
+    if with_eigen:
+        subprocess.run(["g++", "-std=c++17", *CFLAGS, "-DNDEBUG", "-I", str(EIGEN), "-c",
+                        str(ROOT / "bench" / "peers.cpp"), "-o", str(work / "peers.o")], check=True)
+        objs.append(str(work / "peers.o"))
+    exe = work / "bench"
+    subprocess.run(["g++" if with_eigen else "gcc", *objs, "-lm", "-o", str(exe)], check=True)
+    return exe
+
+
+def instructions(exe: Path, work: Path, calls=2000) -> dict[str, float]:
+    if not shutil.which("valgrind"):
+        return {}
+    out = work / "callgrind.out"
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
+                    str(exe), "count", str(calls)], check=True, capture_output=True)
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)],
+                          check=True, capture_output=True, text=True).stdout
+    counts = {}
+    for line in text.splitlines():
+        m = re.match(r"^\s*([\d,]+)\s.*\brun_(\w+)\b", line)
+        if m:
+            counts[m.group(2)] = int(m.group(1).replace(",", "")) / calls
+    return counts
+
+
+def regeneration_seconds() -> tuple[float, float]:
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "derive", "--out", tmp], cwd=ROOT, check=True,
+                       capture_output=True, env=dict(os.environ, PYTHONHASHSEED="0"))
+        clean = time.perf_counter() - t
+    t = time.perf_counter()
+    subprocess.run(["make", "-s", "generate"], cwd=ROOT, check=True, capture_output=True)
+    return clean, time.perf_counter() - t
+
+
+def main():
+    with_eigen = (EIGEN / "Eigen" / "Geometry").exists() and shutil.which("g++") is not None
+    cases = []
+    for spec in functions():
+        for band in BANDS.get(spec.name, ("random",)):
+            for precision in (DOUBLE, FLOAT):
+                cases.append(case(spec, precision, band))
+            if with_eigen and spec.name in PEERS:
+                cases.append(case(spec, DOUBLE, band, PEERS[spec.name]))
+    ops = {(f.name, p.name): [n for _, n in lower(f.block(p)).paths()]
+           for f in functions() for p in (DOUBLE, FLOAT)}
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        exe = build(cases, work, with_eigen)
+        ns = dict(line.split() for line in subprocess.run(
+            [str(exe)], check=True, capture_output=True, text=True).stdout.splitlines())
+        ir = instructions(exe, work)
+    print(f"{'function':<22} {'band':<8} {'impl':<6} {'ns/call':>8} {'instr/call':>11} {'ops':>12}")
+    for c in cases:
+        impl = c["impl"] if c["impl"] != "rbm" else ("rbm" if c["precision"] == "double" else "rbm_f")
+        o = ops.get((c["name"], c["precision"])) if c["impl"] == "rbm" else None
+        ops_text = "" if o is None else (str(o[0]) if len(o) == 1 else f"{o[-1]} ({min(o)}-{max(o)})")
+        i = ir.get(c["id"])
+        print(f"{c['name']:<22} {c['band']:<8} {impl:<6} {float(ns[c['id']]):>8.2f} "
+              f"{(f'{i:.0f}' if i is not None else '-'):>11} {ops_text:>12}")
+    if not with_eigen:
+        print("(Eigen not found at /usr/include/eigen3: apt-get install libeigen3-dev for the peer rows)")
+    print("ops: the main (last) branch, and the range over all branches")
+    clean, noop = regeneration_seconds()
+    print(f"\npython -m derive from clean (verify + emit): {clean:.1f} s;  no-op make: {noop:.2f} s")
+
+
+if __name__ == "__main__":
+    main()

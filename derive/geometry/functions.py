@@ -1,0 +1,18 @@
+"""Functions SymPy lacks that the emitted code uses."""
+import sympy as sp
+
+
+class copysign(sp.Function):
+    """|x| with the sign of y (C99 copysign, casadi.copysign); +0 counts as positive."""
+    nargs = 2
+    is_real = True
+
+    @classmethod
+    def eval(cls, x, y):
+        if x.is_number and y.is_number and y.is_comparable:
+            return sp.Abs(x) if y >= 0 else -sp.Abs(x)
+        return None
+
+    def fdiff(self, argindex=1):     # d/dx = sign(x)·sign(y) (x ≠ 0); d/dy = 0 (y ≠ 0)
+        x, y = self.args
+        return copysign(1, y) * sp.sign(x) if argindex == 1 else sp.Integer(0)
