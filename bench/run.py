@@ -124,17 +124,18 @@ def main():
         ns = dict(line.split() for line in subprocess.run(
             [str(exe)], check=True, capture_output=True, text=True).stdout.splitlines())
         ir = instructions(exe, work)
-    print(f"{'function':<22} {'band':<8} {'impl':<6} {'ns/call':>8} {'instr/call':>11} {'ops':>12}")
+    print(f"{'function':<14} {'band':<8} {'impl':<6} {'ns/call':>8} {'instr/call':>11}  ops")
     for c in cases:
         impl = c["impl"] if c["impl"] != "rbm" else ("rbm" if c["precision"] == "double" else "rbm_f")
         o = ops.get((c["name"], c["precision"])) if c["impl"] == "rbm" else None
-        ops_text = "" if o is None else (str(o[0]) if len(o) == 1 else f"{o[-1]} ({min(o)}-{max(o)})")
+        ops_text = "" if o is None else "/".join(map(str, o))
         i = ir.get(c["id"])
-        print(f"{c['name']:<22} {c['band']:<8} {impl:<6} {float(ns[c['id']]):>8.2f} "
-              f"{(f'{i:.0f}' if i is not None else '-'):>11} {ops_text:>12}")
+        print(f"{c['name']:<14} {c['band']:<8} {impl:<6} {float(ns[c['id']]):>8.2f} "
+              f"{(f'{i:.0f}' if i is not None else '-'):>11}  {ops_text}")
     if not with_eigen:
         print("(Eigen not found at /usr/include/eigen3: apt-get install libeigen3-dev for the peer rows)")
-    print("ops: the main (last) branch, and the range over all branches")
+    print("ops: operations after CSE along each branch, in the order of the C code "
+          "(see the header comments)")
     clean, noop = regeneration_seconds()
     print(f"\npython -m derive from clean (verify + emit): {clean:.1f} s;  no-op make: {noop:.2f} s")
 

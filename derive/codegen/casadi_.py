@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..catalogue.spec import Function
-from ..geometry.series import DOUBLE
+from ..geometry.series import CASADI
 from .lower import Lowered, Select, lower
 from .printers import CasadiPrinter
 from .view import doc_lines, ops_lines
@@ -49,13 +49,13 @@ def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
 
 
 def view(f: Function, prefix: str) -> CasadiView:
-    lowered = lower(f.block(DOUBLE), guarded=True)
+    lowered = lower(f.block(CASADI), guarded=True)
     body = []
     for a in f.inputs:
         body += [f"{s} = {a.name}[{i // a.cols}, {i % a.cols}]"
                  for i, s in enumerate(a.symbols())]
     body += _body(lowered, CasadiPrinter(), "out", [0])
-    doc = doc_lines(f) + ("",) + ops_lines(lower(f.block(DOUBLE)))
+    doc = doc_lines(f) + ("",) + ops_lines(lower(f.block(CASADI)))
     return CasadiView(f.name, prefix + f.name, doc,
                       tuple((a.name, a.rows, a.cols) for a in f.inputs),
                       tuple((a.name, a.rows, a.cols) for a in f.outputs), tuple(body))

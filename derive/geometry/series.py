@@ -19,6 +19,10 @@ Number of terms.  Above y* the closed form is used; its rounding error in a
 second derivative grows like u/y³ as y → 0 (the derivatives of sin y / y are
 differences of terms of size 1/y³).  N is the smallest count whose switch
 point keeps that error below √u:  u / y*³ ≤ √u.
+
+A polynomial can also replace the closed form on a whole domain |y| ≤ Y
+(`domain_series`), where it is cheaper than the libm calls: then N is the
+smallest count that meets the same remainder bound at y = Y.
 """
 from __future__ import annotations
 
@@ -27,25 +31,31 @@ from functools import lru_cache
 
 import sympy as sp
 
-MAX_TERMS = 10
+MAX_TERMS = 16
 
 
 @dataclass(frozen=True)
 class Precision:
-    """A C floating-point type: name, C type, and bits of significand."""
+    """A target of the emitted code: its floating-point type (bits of
+    significand) and what it finds cheap.  In C a libm sin or cos costs as
+    much as some 40 multiply-adds, so the C targets replace them by
+    polynomials where they can; in a CasADi graph each is one node."""
     name: str
     ctype: str
     bits: int
-    suffix: str          # appended to C function names: rbm_so3_exp_f
+    suffix: str                  # appended to C function names: rbm_so3_exp_f
+    polynomial_trig: bool        # prefer polynomials to sin/cos over a whole domain
 
     @property
     def unit_roundoff(self) -> sp.Rational:
         return sp.Rational(1, 2 ** self.bits)
 
 
-DOUBLE = Precision("double", "double", 53, "")
-FLOAT = Precision("float", "float", 24, "_f")
-PRECISIONS = (DOUBLE, FLOAT)
+DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True)
+FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True)
+CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False)
+PRECISIONS = (DOUBLE, FLOAT)             # the C variants
+TARGETS = PRECISIONS + (CASADI,)
 
 
 @dataclass(frozen=True)
@@ -91,6 +101,34 @@ def _round_down(value: sp.Expr, digits: int = 2) -> sp.Rational:
     v = sp.N(value, 30)
     e = int(sp.floor(sp.log(v, 10))) - digits + 1
     return sp.Rational(int(sp.floor(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
+
+
+def _remainder_ok(c, N: int, y: sp.Expr, u: sp.Rational) -> bool:
+    """2 |c_N| (2N)!/(2N−j)! y^(2N−j) ≤ u for j = 0, 1, 2, and the tail geometric."""
+    if c[N] == 0:
+        return False
+    bound = max(2 * abs(c[N]) * sp.ff(2 * N, j) * y ** (2 * N - j) for j in range(3))
+    tail = abs(c[N + 1] / c[N]) * y ** 2 if c[N + 1] else 0
+    return bool(bound <= u) and bool(tail <= sp.Rational(1, 2))
+
+
+def domain_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, y_max: sp.Rational,
+                  precision: Precision) -> SmallSeries:
+    """Taylor polynomials that meet the remainder bound on all of |y| ≤ y_max."""
+    u = precision.unit_roundoff
+    all_coeffs = [_even_coefficients(f, y, MAX_TERMS + 1) for f in closed]
+    for N in range(2, MAX_TERMS):
+        if all(_remainder_ok(c, N, y_max, u) for c in all_coeffs):
+            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in all_coeffs), y_max)
+    raise ValueError(f"no Taylor polynomial of at most {MAX_TERMS} terms for {closed} "
+                     f"on |{y}| <= {y_max} in {precision.name}")
+
+
+def round_up(value: sp.Expr, digits: int = 2) -> sp.Rational:
+    """The smallest decimal of `digits` significant digits that is ≥ value."""
+    v = sp.N(value, 30)
+    e = int(sp.floor(sp.log(v, 10))) - digits + 1
+    return sp.Rational(int(sp.ceiling(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
 
 
 def _switch_point(cN: sp.Rational, N: int, u: sp.Rational) -> sp.Expr:

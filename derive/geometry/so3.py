@@ -12,7 +12,7 @@ import sympy as sp
 
 from .functions import copysign
 from .piecewise import Block, Choose, Let, flat, leaf, select
-from .series import Precision, small_series
+from .series import Precision, domain_series, round_up, small_series
 
 theta = sp.Symbol("theta", positive=True)     # rotation angle
 y = sp.Symbol("y", positive=True)             # small quantity of a Taylor branch
@@ -57,29 +57,38 @@ def rodrigues(w, a, b, theta2) -> Block:
 
 
 def exp_series(precision: Precision):
-    """The Taylor branch of a(θ), b(θ) for `precision` (series.py)."""
-    a, b = rodrigues_coefficients()
-    return small_series((a.subs(theta, y), b.subs(theta, y)), y, precision)
+    """q(h) = sin h / h and cos h as polynomials in h² (series.py): in C on
+    all of |h| ≤ π/2 (rounded up), i.e. |θ| ≤ π, the range of log, without
+    libm calls; in CasADi, where sin is one node, only near 0."""
+    closed = (sp.sin(y) / y, sp.cos(y))
+    if precision.polynomial_trig:
+        return domain_series(closed, y, round_up(sp.pi / 2), precision)
+    return small_series(closed, y, precision)
 
 
 def exp(w, precision: Precision) -> Block:
     """R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
 
     R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
-    with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
-    no cancellation for small θ.  Below the switch, their Taylor series in θ².
+    with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
+    which has no cancellation for small θ.  Where exp_series says (in C: for
+    |θ| ≤ π and slightly more), q and cos h are Taylor polynomials in h²,
+    accurate to the last bit and smooth at θ = 0; beyond, sin and cos.
     """
-    x, xp, h, q, a, b = sp.symbols("theta2 theta2_pos half_theta q a b", real=True)
+    x, xp, h, q, ch, a, b = sp.symbols("theta2 theta2_pos half_theta q cos_half a b",
+                                       real=True)
     series = exp_series(precision)
-    coefficients = select(
-        (x < series.x_switch,
-         leaf((series.polynomial(0, x), series.polynomial(1, x))), series.label("theta^2")),
-        (sp.true,
-         leaf((q * sp.cos(h), q**2 / 2), lets=[Let(xp, x, safe=series.x_switch),
-                                                Let(h, sp.sqrt(xp) / 2), Let(q, sp.sin(h) / h)]),
-         "Rodrigues' formula"))
+    x_max = 4 * series.x_switch                       # θ² = 4 h²
+    half_angle = select(
+        (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
+         f"theta < {float(2 * series.y_switch):.6g}: Taylor polynomials in theta^2, "
+         f"{series.terms} terms"),
+        (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
+                       lets=[Let(xp, x, safe=x_max), Let(h, sp.sqrt(xp) / 2)]),
+         "sin and cos of theta/2"))
     return rodrigues(w, a, b, x).after(
-        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((a, b), coefficients)])
+        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((q, ch), half_angle),
+         Let(a, q * ch), Let(b, q**2 / 2)])
 
 
 def log_series(precision: Precision):

@@ -7,7 +7,7 @@ import random
 import sympy as sp
 
 from ..geometry import so3
-from ..geometry.series import PRECISIONS
+from ..geometry.series import PRECISIONS, TARGETS
 from . import h, identity, is_zero, max_error, resolve, unit_vector
 
 p, q, t = sp.symbols("p q t", real=True)
@@ -17,10 +17,15 @@ W_SYM = sp.Matrix(sp.symbols("w0:3", real=True))
 R_SYM = sp.Matrix(3, 3, sp.symbols("R0:9", real=True))
 
 
+def closed_form(label: str) -> bool:
+    """Pick the closed-form branches, not the Taylor ones."""
+    return "Taylor" not in label
+
+
 def exp_closed(axis=n, angle=2 * h, precision=PRECISIONS[0]) -> sp.Matrix:
     """The emitted closed-form branch of exp at ω = angle · axis, as a 3×3 matrix."""
     R = resolve(so3.exp(W_SYM, precision), dict(zip(W_SYM, angle * axis)),
-                pick=lambda label: not label.startswith("theta^2 <"))
+                pick=closed_form)
     return sp.Matrix(3, 3, list(R))
 
 
@@ -34,13 +39,13 @@ def _partial_sum_residual(order=7):
         partial += power / sp.factorial(i)
         power = power * W
     closed = resolve(so3.exp(W_SYM, PRECISIONS[0]), dict(zip(W_SYM, t * axis)),
-                     pick=lambda label: not label.startswith("theta^2 <"))
+                     pick=closed_form)
     return [sp.series(c - s, t, 0, order + 1).removeO() for c, s in zip(closed, partial)]
 
 
 def _series_residuals():
     out = []
-    for precision in PRECISIONS:
+    for precision in TARGETS:
         for series in (so3.exp_series(precision), so3.log_series(precision)):
             for i, f in enumerate(series.closed):
                 poly = series.polynomial(i, series.y**2)
@@ -62,21 +67,28 @@ def _points(rng, precision):
     return pts
 
 
+# The numeric identities evaluate the emitted branches, Taylor polynomials
+# included, exactly (50 digits): their error is the truncation of those
+# polynomials, so it is measured in units of roundoff u of each precision.
+
 def _log_exp_error():
     rng = random.Random(1)
-    pairs = []
-    for precision in PRECISIONS:
+    worst = 0
+    for precision in TARGETS:
+        pairs = []
         for w in _points(rng, precision):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             pairs.append((so3.log(R_SYM, precision).evaluate(dict(zip(R_SYM, R))), list(w)))
-    return max_error(pairs)
+        worst = max(worst, max_error(pairs) / precision.unit_roundoff)
+    return worst
 
 
 def _minus_plus_error():
     rng = random.Random(2)
-    pairs = []
+    worst = 0
     R1 = sp.Matrix(3, 3, sp.symbols("A0:9", real=True))
-    for precision in PRECISIONS:
+    for precision in TARGETS:
+        pairs = []
         for w, d in zip(_points(rng, precision), _points(rng, precision)):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             env = dict(zip(R_SYM, R)) | dict(zip(W_SYM, d / 2))
@@ -84,7 +96,21 @@ def _minus_plus_error():
             back = so3.minus(R_SYM, R1, precision).evaluate(dict(zip(R_SYM, Rn)) | dict(zip(R1, R)))
             dist = so3.dist(R1, R_SYM, precision).evaluate(dict(zip(R_SYM, Rn)) | dict(zip(R1, R)))
             pairs += [(back, list(d / 2)), (dist, [sp.sqrt((d.T * d)[0]) / 2])]
-    return max_error(pairs)
+        worst = max(worst, max_error(pairs) / precision.unit_roundoff)
+    return worst
+
+
+def _exp_series_error():
+    """max |polynomial − closed form| over the polynomials' domain, in units of u."""
+    worst = 0
+    for precision in TARGETS:
+        series = so3.exp_series(precision)
+        for k in range(1, 65):
+            y = series.y_switch * sp.Rational(k, 64)
+            for i, f in enumerate(series.closed):
+                err = abs(sp.N(series.polynomial(i, y**2) - f.subs(series.y, y), 50))
+                worst = max(worst, err / precision.unit_roundoff)
+    return worst
 
 
 R = exp_closed()
@@ -113,8 +139,10 @@ IDENTITIES = (
              lambda: [so3.compose(Ri, so3.inverse(Ri)) - sp.eye(3) for Ri in R_AT]),
     identity("series_match_closed_forms", "each Taylor branch = its closed form to its order",
              "series.py", "exact", _series_residuals),
-    identity("log_inverts_exp", "log(exp ω) = ω, |ω| < π, every branch", "000 §1.3",
-             "numeric", _log_exp_error, tol=1e-25),
-    identity("minus_inverts_plus", "(R ⊕ ω) ⊖ R = ω and d(R, R ⊕ ω) = |ω|", "000 §4-5",
-             "numeric", _minus_plus_error, tol=1e-25),
+    identity("exp_polynomials_on_domain", "|Taylor − closed form| ≤ u on the domain of each polynomial",
+             "series.py", "numeric", _exp_series_error, tol=1),
+    identity("log_inverts_exp", "log(exp ω) = ω within 4u, |ω| < π, every branch", "000 §1.3",
+             "numeric", _log_exp_error, tol=4),
+    identity("minus_inverts_plus", "(R ⊕ ω) ⊖ R = ω, d(R, R ⊕ ω) = |ω|, within 4u",
+             "000 §4-5", "numeric", _minus_plus_error, tol=4),
 )

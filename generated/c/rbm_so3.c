@@ -71,37 +71,39 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double w_1 = w[1];
     const double w_2 = w[2];
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
-    double a, b;
-    if (theta2 < 7.056e-05) {
-        /* theta^2 < 7.056e-05: Taylor series, 4 terms */
-        a = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
-        b = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 12 terms */
+        const double t0 = (0.25)*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20 - 9.67042542657671e-24*theta2) - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19 - 2.2241978481126435e-22*theta2) - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
-        /* Rodrigues' formula */
+        /* sin and cos of theta/2 */
         const double half_theta = (0.5)*sqrt(theta2);
-        const double q = sin(half_theta)/half_theta;
-        a = q*cos(half_theta);
-        b = (0.5)*q*q;
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
     }
+    const double a = cos_half*q;
+    const double b = (0.5)*q*q;
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
-    const double t0 = -b*theta2 + 1.0;
-    const double t1 = a*w_2;
-    const double t2 = a*w_1;
-    const double t3 = a*w_0;
-    const double t4 = bw0*w_1;
-    const double t5 = bw0*w_2;
-    const double t6 = bw1*w_2;
-    R[0] = bw0*w_0 + t0;
-    R[1] = -t1 + t4;
-    R[2] = t2 + t5;
-    R[3] = t1 + t4;
-    R[4] = bw1*w_1 + t0;
-    R[5] = -t3 + t6;
-    R[6] = -t2 + t5;
-    R[7] = t3 + t6;
-    R[8] = bw2*w_2 + t0;
+    const double t1 = -b*theta2 + 1.0;
+    const double t2 = a*w_2;
+    const double t3 = a*w_1;
+    const double t4 = a*w_0;
+    const double t5 = bw0*w_1;
+    const double t6 = bw0*w_2;
+    const double t7 = bw1*w_2;
+    R[0] = bw0*w_0 + t1;
+    R[1] = -t2 + t5;
+    R[2] = t3 + t6;
+    R[3] = t2 + t5;
+    R[4] = bw1*w_1 + t1;
+    R[5] = -t4 + t7;
+    R[6] = -t3 + t6;
+    R[7] = t4 + t7;
+    R[8] = bw2*w_2 + t1;
 }
 
 /* rbm_so3_exp_f: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major. */
@@ -111,37 +113,39 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float w_1 = w[1];
     const float w_2 = w[2];
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
-    float a, b;
-    if (theta2 < 0.0576F) {
-        /* theta^2 < 0.0576: Taylor series, 4 terms */
-        a = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
-        b = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        const float t0 = (0.25F)*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F - 1.9117909e-13F*theta2) - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(2.0876756e-09F - 2.8676863e-12F*theta2) - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
-        /* Rodrigues' formula */
+        /* sin and cos of theta/2 */
         const float half_theta = (0.5F)*sqrtf(theta2);
-        const float q = sinf(half_theta)/half_theta;
-        a = q*cosf(half_theta);
-        b = (0.5F)*q*q;
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
     }
+    const float a = cos_half*q;
+    const float b = (0.5F)*q*q;
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
-    const float t0 = -b*theta2 + 1.0F;
-    const float t1 = a*w_2;
-    const float t2 = a*w_1;
-    const float t3 = a*w_0;
-    const float t4 = bw0*w_1;
-    const float t5 = bw0*w_2;
-    const float t6 = bw1*w_2;
-    R[0] = bw0*w_0 + t0;
-    R[1] = -t1 + t4;
-    R[2] = t2 + t5;
-    R[3] = t1 + t4;
-    R[4] = bw1*w_1 + t0;
-    R[5] = -t3 + t6;
-    R[6] = -t2 + t5;
-    R[7] = t3 + t6;
-    R[8] = bw2*w_2 + t0;
+    const float t1 = -b*theta2 + 1.0F;
+    const float t2 = a*w_2;
+    const float t3 = a*w_1;
+    const float t4 = a*w_0;
+    const float t5 = bw0*w_1;
+    const float t6 = bw0*w_2;
+    const float t7 = bw1*w_2;
+    R[0] = bw0*w_0 + t1;
+    R[1] = -t2 + t5;
+    R[2] = t3 + t6;
+    R[3] = t2 + t5;
+    R[4] = bw1*w_1 + t1;
+    R[5] = -t4 + t7;
+    R[6] = -t3 + t6;
+    R[7] = t4 + t7;
+    R[8] = bw2*w_2 + t1;
 }
 
 /* rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3). */
@@ -462,43 +466,45 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double w_1 = w[1];
     const double w_2 = w[2];
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
-    double a, b;
-    if (theta2 < 7.056e-05) {
-        /* theta^2 < 7.056e-05: Taylor series, 4 terms */
-        a = theta2*(theta2*(0.008333333333333333 - 0.0001984126984126984*theta2) - 0.16666666666666666) + 1.0;
-        b = theta2*(theta2*(0.001388888888888889 - 2.48015873015873e-05*theta2) - 0.041666666666666664) + 0.5;
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 12 terms */
+        const double t0 = (0.25)*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20 - 9.67042542657671e-24*theta2) - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19 - 2.2241978481126435e-22*theta2) - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
-        /* Rodrigues' formula */
+        /* sin and cos of theta/2 */
         const double half_theta = (0.5)*sqrt(theta2);
-        const double q = sin(half_theta)/half_theta;
-        a = q*cos(half_theta);
-        b = (0.5)*q*q;
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
     }
+    const double a = cos_half*q;
+    const double b = (0.5)*q*q;
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
-    const double t0 = a*w_2;
-    const double t1 = bw0*w_1 + t0;
-    const double t2 = a*w_1;
-    const double t3 = bw0*w_2 - t2;
-    const double t4 = -b*theta2 + 1.0;
-    const double t5 = bw0*w_0 + t4;
-    const double t6 = a*w_0;
-    const double t7 = bw1*w_2 + t6;
-    const double t8 = bw0*w_1 - t0;
-    const double t9 = bw1*w_1 + t4;
-    const double t10 = bw0*w_2 + t2;
-    const double t11 = bw1*w_2 - t6;
-    const double t12 = bw2*w_2 + t4;
-    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
-    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
-    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
-    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
-    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
-    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
-    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
-    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
-    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
+    const double t1 = a*w_2;
+    const double t2 = bw0*w_1 + t1;
+    const double t3 = a*w_1;
+    const double t4 = bw0*w_2 - t3;
+    const double t5 = -b*theta2 + 1.0;
+    const double t6 = bw0*w_0 + t5;
+    const double t7 = a*w_0;
+    const double t8 = bw1*w_2 + t7;
+    const double t9 = bw0*w_1 - t1;
+    const double t10 = bw1*w_1 + t5;
+    const double t11 = bw0*w_2 + t3;
+    const double t12 = bw1*w_2 - t7;
+    const double t13 = bw2*w_2 + t5;
+    Rn[0] = R_0*t6 + R_1*t2 + R_2*t4;
+    Rn[1] = R_0*t9 + R_1*t10 + R_2*t8;
+    Rn[2] = R_0*t11 + R_1*t12 + R_2*t13;
+    Rn[3] = R_3*t6 + R_4*t2 + R_5*t4;
+    Rn[4] = R_3*t9 + R_4*t10 + R_5*t8;
+    Rn[5] = R_3*t11 + R_4*t12 + R_5*t13;
+    Rn[6] = R_6*t6 + R_7*t2 + R_8*t4;
+    Rn[7] = R_6*t9 + R_7*t10 + R_8*t8;
+    Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
 
 /* rbm_so3_plus_f: R ⊕ ω = R exp(ω) (000 §5). */
@@ -517,43 +523,45 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float w_1 = w[1];
     const float w_2 = w[2];
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
-    float a, b;
-    if (theta2 < 0.0576F) {
-        /* theta^2 < 0.0576: Taylor series, 4 terms */
-        a = theta2*(theta2*(0.008333334F - 0.0001984127F*theta2) - 0.16666667F) + 1.0F;
-        b = theta2*(theta2*(0.0013888889F - 2.4801588e-05F*theta2) - 0.041666668F) + 0.5F;
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        const float t0 = (0.25F)*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F - 1.9117909e-13F*theta2) - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(2.0876756e-09F - 2.8676863e-12F*theta2) - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
-        /* Rodrigues' formula */
+        /* sin and cos of theta/2 */
         const float half_theta = (0.5F)*sqrtf(theta2);
-        const float q = sinf(half_theta)/half_theta;
-        a = q*cosf(half_theta);
-        b = (0.5F)*q*q;
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
     }
+    const float a = cos_half*q;
+    const float b = (0.5F)*q*q;
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
-    const float t0 = a*w_2;
-    const float t1 = bw0*w_1 + t0;
-    const float t2 = a*w_1;
-    const float t3 = bw0*w_2 - t2;
-    const float t4 = -b*theta2 + 1.0F;
-    const float t5 = bw0*w_0 + t4;
-    const float t6 = a*w_0;
-    const float t7 = bw1*w_2 + t6;
-    const float t8 = bw0*w_1 - t0;
-    const float t9 = bw1*w_1 + t4;
-    const float t10 = bw0*w_2 + t2;
-    const float t11 = bw1*w_2 - t6;
-    const float t12 = bw2*w_2 + t4;
-    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
-    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
-    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
-    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
-    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
-    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
-    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
-    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
-    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
+    const float t1 = a*w_2;
+    const float t2 = bw0*w_1 + t1;
+    const float t3 = a*w_1;
+    const float t4 = bw0*w_2 - t3;
+    const float t5 = -b*theta2 + 1.0F;
+    const float t6 = bw0*w_0 + t5;
+    const float t7 = a*w_0;
+    const float t8 = bw1*w_2 + t7;
+    const float t9 = bw0*w_1 - t1;
+    const float t10 = bw1*w_1 + t5;
+    const float t11 = bw0*w_2 + t3;
+    const float t12 = bw1*w_2 - t7;
+    const float t13 = bw2*w_2 + t5;
+    Rn[0] = R_0*t6 + R_1*t2 + R_2*t4;
+    Rn[1] = R_0*t9 + R_1*t10 + R_2*t8;
+    Rn[2] = R_0*t11 + R_1*t12 + R_2*t13;
+    Rn[3] = R_3*t6 + R_4*t2 + R_5*t4;
+    Rn[4] = R_3*t9 + R_4*t10 + R_5*t8;
+    Rn[5] = R_3*t11 + R_4*t12 + R_5*t13;
+    Rn[6] = R_6*t6 + R_7*t2 + R_8*t4;
+    Rn[7] = R_6*t9 + R_7*t10 + R_8*t8;
+    Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
 
 /* rbm_so3_minus: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5). */

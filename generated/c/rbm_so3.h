@@ -48,19 +48,21 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
 /* rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
  *
  * R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
- * with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
- * no cancellation for small θ.  Below the switch, their Taylor series in θ².
+ * with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
+ * which has no cancellation for small θ.  Where exp_series says (in C: for
+ * |θ| ≤ π and slightly more), q and cos h are Taylor polynomials in h²,
+ * accurate to the last bit and smooth at θ = 0; beyond, sin and cos.
  *
  * w: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
  *
  * rbm_so3_exp (double):
- *   41 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
- *   36 operations after CSE: Rodrigues' formula
+ *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 12 terms
+ *   36 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   41 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
- *   36 operations after CSE: Rodrigues' formula
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   36 operations after CSE: sin and cos of theta/2
  */
 void rbm_so3_exp(const double w[3], double R[9]);
 void rbm_so3_exp_f(const float w[3], float R[9]);
@@ -152,12 +154,12 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * Rn: 3x3 matrix, row-major Rn[3*i + j]
  *
  * rbm_so3_plus (double):
- *   89 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
- *   84 operations after CSE: Rodrigues' formula
+ *   125 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 12 terms
+ *   84 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   89 operations after CSE: theta^2 < 0.0576: Taylor series, 4 terms
- *   84 operations after CSE: Rodrigues' formula
+ *   109 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   84 operations after CSE: sin and cos of theta/2
  */
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);

@@ -82,40 +82,44 @@ def _so3_exp():
     """rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
 
     R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
-    with half angles, a = q cos(θ/2) and b = q²/2 where q = sin(θ/2)/(θ/2):
-    no cancellation for small θ.  Below the switch, their Taylor series in θ².
+    with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
+    which has no cancellation for small θ.  Where exp_series says (in C: for
+    |θ| ≤ π and slightly more), q and cos h are Taylor polynomials in h²,
+    accurate to the last bit and smooth at θ = 0; beyond, sin and cos.
 
     w: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    41 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
-    36 operations after CSE: Rodrigues' formula
+    45 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    36 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
-    # theta^2 < 7.056e-05: Taylor series, 4 terms
-    r2 = [theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0, theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5]
-    # Rodrigues' formula
-    theta2_pos = ca.fmax(7.056e-05, theta2)
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = theta2/4.0
+    r2 = [t0*(t0*(0.008333333333333333 - theta2/20160.0) - 0.16666666666666666) + 1.0, t0*(t0*(0.041666666666666664 - theta2/2880.0) - 0.5) + 1.0]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(0.00013456, theta2)
     half_theta = ca.sqrt(theta2_pos)/2.0
-    q = ca.sin(half_theta)/half_theta
-    r3 = [q*ca.cos(half_theta), q**2.0/2.0]
-    c1 = _select([((theta2 < 7.056e-05), r2)], r3)
-    a, b, = c1
+    r3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    c1 = _select([((theta2 < 0.00013456), r2)], r3)
+    q, cos_half, = c1
+    a = cos_half*q
+    b = q**2.0/2.0
     bw0 = b*w_0
     bw1 = b*w_1
     bw2 = b*w_2
-    t0 = -b*theta2 + 1.0
-    t1 = a*w_2
-    t2 = a*w_1
-    t3 = a*w_0
-    t4 = bw0*w_1
-    t5 = bw0*w_2
-    t6 = bw1*w_2
-    out = [bw0*w_0 + t0, -t1 + t4, t2 + t5, t1 + t4, bw1*w_1 + t0, -t3 + t6, -t2 + t5, t3 + t6, bw2*w_2 + t0]
+    t1 = -b*theta2 + 1.0
+    t2 = a*w_2
+    t3 = a*w_1
+    t4 = a*w_0
+    t5 = bw0*w_1
+    t6 = bw0*w_2
+    t7 = bw1*w_2
+    out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
     R = _matrix(out[0:9], 3, 3)
     return ca.Function("rbm_so3_exp", [w], [R],
                        ["w"], ["R"])
@@ -311,8 +315,8 @@ def _so3_plus():
     w: 3-vector
     Rn: 3x3 matrix, row-major Rn[3*i + j]
 
-    89 operations after CSE: theta^2 < 7.056e-05: Taylor series, 4 terms
-    84 operations after CSE: Rodrigues' formula
+    93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    84 operations after CSE: sin and cos of theta/2
     """
     R = ca.SX.sym("R", 3, 3)
     w = ca.SX.sym("w", 3, 1)
@@ -329,32 +333,34 @@ def _so3_plus():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
-    # theta^2 < 7.056e-05: Taylor series, 4 terms
-    r2 = [theta2*(theta2*(0.008333333333333333 - theta2/5040.0) - 0.16666666666666666) + 1.0, theta2*(theta2*(0.001388888888888889 - theta2/40320.0) - 0.041666666666666664) + 0.5]
-    # Rodrigues' formula
-    theta2_pos = ca.fmax(7.056e-05, theta2)
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = theta2/4.0
+    r2 = [t0*(t0*(0.008333333333333333 - theta2/20160.0) - 0.16666666666666666) + 1.0, t0*(t0*(0.041666666666666664 - theta2/2880.0) - 0.5) + 1.0]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(0.00013456, theta2)
     half_theta = ca.sqrt(theta2_pos)/2.0
-    q = ca.sin(half_theta)/half_theta
-    r3 = [q*ca.cos(half_theta), q**2.0/2.0]
-    c1 = _select([((theta2 < 7.056e-05), r2)], r3)
-    a, b, = c1
+    r3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    c1 = _select([((theta2 < 0.00013456), r2)], r3)
+    q, cos_half, = c1
+    a = cos_half*q
+    b = q**2.0/2.0
     bw0 = b*w_0
     bw1 = b*w_1
     bw2 = b*w_2
-    t0 = a*w_2
-    t1 = bw0*w_1 + t0
-    t2 = a*w_1
-    t3 = bw0*w_2 - t2
-    t4 = -b*theta2 + 1.0
-    t5 = bw0*w_0 + t4
-    t6 = a*w_0
-    t7 = bw1*w_2 + t6
-    t8 = bw0*w_1 - t0
-    t9 = bw1*w_1 + t4
-    t10 = bw0*w_2 + t2
-    t11 = bw1*w_2 - t6
-    t12 = bw2*w_2 + t4
-    out = [R_0*t5 + R_1*t1 + R_2*t3, R_0*t8 + R_1*t9 + R_2*t7, R_0*t10 + R_1*t11 + R_2*t12, R_3*t5 + R_4*t1 + R_5*t3, R_3*t8 + R_4*t9 + R_5*t7, R_3*t10 + R_4*t11 + R_5*t12, R_6*t5 + R_7*t1 + R_8*t3, R_6*t8 + R_7*t9 + R_8*t7, R_6*t10 + R_7*t11 + R_8*t12]
+    t1 = a*w_2
+    t2 = bw0*w_1 + t1
+    t3 = a*w_1
+    t4 = bw0*w_2 - t3
+    t5 = -b*theta2 + 1.0
+    t6 = bw0*w_0 + t5
+    t7 = a*w_0
+    t8 = bw1*w_2 + t7
+    t9 = bw0*w_1 - t1
+    t10 = bw1*w_1 + t5
+    t11 = bw0*w_2 + t3
+    t12 = bw1*w_2 - t7
+    t13 = bw2*w_2 + t5
+    out = [R_0*t6 + R_1*t2 + R_2*t4, R_0*t9 + R_1*t10 + R_2*t8, R_0*t11 + R_1*t12 + R_2*t13, R_3*t6 + R_4*t2 + R_5*t4, R_3*t9 + R_4*t10 + R_5*t8, R_3*t11 + R_4*t12 + R_5*t13, R_6*t6 + R_7*t2 + R_8*t4, R_6*t9 + R_7*t10 + R_8*t8, R_6*t11 + R_7*t12 + R_8*t13]
     Rn = _matrix(out[0:9], 3, 3)
     return ca.Function("rbm_so3_plus", [R, w], [Rn],
                        ["R", "w"], ["Rn"])
