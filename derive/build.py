@@ -33,6 +33,7 @@ CONVENTIONS = (
     "(R[3*i + j] = R_ij); inputs are const and come first, outputs last, and",
     "outputs may alias inputs. Each function has a double version and a float",
     "version (suffix _f) that computes in float throughout. Only <math.h>.",
+    "Non-finite inputs give non-finite outputs, never a crash or a hang.",
 )
 
 
@@ -115,17 +116,19 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0
-    # Verify (in a second process, on the second core) while rendering.
-    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
-        verified = None if args.skip_verify else pool.submit(run_all)
+    # Verify in two more processes while this one renders.
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        jobs = [] if args.skip_verify else [
+            pool.submit(run_all, None, part, 2) for part in range(2)]
         lines = []
         files = render(args.prefix, log=lines.append)
         try:
-            if verified is not None:
-                verified.result()
+            checked = [line for job in jobs for line in job.result()]
         except VerificationError as e:
             print(f"\nverification failed; {args.out} left untouched.\n{e}", file=sys.stderr)
             return 1
+    if jobs:
+        print("\n".join(checked) + f"\n  {len(checked)} identities verified")
     print("\n".join(lines))
     changed = write(files, args.out)
     print(f"{len(changed)} of {len(files)} files changed in {args.out} "

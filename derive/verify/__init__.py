@@ -119,18 +119,25 @@ def identities():
     return list(so3.IDENTITIES)
 
 
-def run_all(log=print) -> None:
-    """Check every identity; raise VerificationError at the first failure."""
-    start = time.perf_counter()
-    found = identities()
-    for ident in found:
-        t = time.perf_counter()
-        try:
-            ident.check()
-        except VerificationError:
-            raise
-        except Exception as e:                # a crash is a failure that names the identity
-            raise VerificationError(ident._fail(f"the check raised {type(e).__name__}: {e}")) from e
-        log(f"  verify {ident.name:<28} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
+def check(ident: Identity) -> str:
+    """Check one identity; its progress line, or VerificationError."""
+    t = time.perf_counter()
+    try:
+        ident.check()
+    except VerificationError:
+        raise
+    except Exception as e:                    # a crash is a failure that names the identity
+        raise VerificationError(ident._fail(f"the check raised {type(e).__name__}: {e}")) from e
+    return (f"  verify {ident.name:<28} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
             f"  [{ident.source}]")
-    log(f"  {len(found)} identities verified ({time.perf_counter() - start:.1f} s)")
+
+
+def run_all(log=print, part: int = 0, parts: int = 1) -> list[str]:
+    """Check every identity (or every `parts`-th from `part`, to share the
+    work between processes); raise VerificationError at the first failure."""
+    lines = []
+    for ident in identities()[part::parts]:
+        lines.append(check(ident))
+        if log:
+            log(lines[-1])
+    return lines

@@ -7,6 +7,7 @@
  * (R[3*i + j] = R_ij); inputs are const and come first, outputs last, and
  * outputs may alias inputs. Each function has a double version and a float
  * version (suffix _f) that computes in float throughout. Only <math.h>.
+ * Non-finite inputs give non-finite outputs, never a crash or a hang.
  */
 #ifndef RBM_SO3_H
 #define RBM_SO3_H
@@ -49,9 +50,10 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *
  * R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
  * with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
- * which has no cancellation for small θ.  Where exp_series says (in C: for
- * |θ| ≤ π and slightly more), q and cos h are Taylor polynomials in h²,
- * accurate to the last bit and smooth at θ = 0; beyond, sin and cos.
+ * which has no cancellation for small θ.  In C, for |θ| < 3.2 (all of the
+ * range of log), q and cos h are Taylor polynomials in h², accurate to the
+ * last bit, smooth at θ = 0 and cheaper than sin and cos; beyond, sin and
+ * cos.  In CasADi, where sin is one node, the polynomials serve near 0 only.
  *
  * w: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
