@@ -26,7 +26,7 @@ import oracle  # noqa: E402
 
 GENERATED_C = ROOT / "generated" / "c"
 CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-          "-Wdouble-promotion", "-ffp-contract=off"]
+          "-Wdouble-promotion", "-Wconversion", "-Wshadow", "-ffp-contract=off"]
 BANDS = ("random", "small", "near_pi", "zero", "pi")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
