@@ -15,7 +15,8 @@ ENV_DIR := .venv
 endif
 INSTALLED := $(ENV_DIR)/.rbm-installed
 SOURCES := $(shell find derive -name '*.py') templates/c_header.h.j2 templates/c_source.c.j2 templates/casadi.py.j2 pyproject.toml
-GENERATED := generated/c/rbm_so3.h generated/c/rbm_so3.c generated/casadi/rbm_casadi.py
+# A stamp: generated/ is up to date with SOURCES.
+GENERATED := $(ENV_DIR)/.rbm-generated
 
 .PHONY: all generate test check bench clean
 all: generate
@@ -29,9 +30,9 @@ $(INSTALLED): pyproject.toml
 
 generate: $(INSTALLED) $(GENERATED)
 
-$(GENERATED) &: $(SOURCES) | $(INSTALLED)
+$(GENERATED): $(SOURCES) $(INSTALLED)
 	$(PY) -m derive
-	@touch $(GENERATED)
+	@touch $@
 
 test: $(INSTALLED)
 	$(PY) -m pytest

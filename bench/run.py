@@ -15,8 +15,11 @@ import tempfile
 import time
 from pathlib import Path
 
+import platform
+
 import jinja2
 import numpy as np
+import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
@@ -24,17 +27,15 @@ from cases import samples  # noqa: E402
 from derive.catalogue import functions  # noqa: E402
 from derive.codegen.c import signature  # noqa: E402
 from derive.codegen.lower import lower  # noqa: E402
+from derive.codegen.printers import float_literal  # noqa: E402
 from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 
 K = 64
-CFLAGS = ["-O2", "-march=x86-64-v2", "-ffp-contract=off"]
+CFLAGS = ["-O2", "-ffp-contract=off"] + (["-march=x86-64-v2"] if platform.machine() == "x86_64"
+                                         else [])
 PEERS = {"so3_exp": "eigen", "so3_log": "eigen", "so3_compose": "eigen"}
 BANDS = {"so3_exp": ("random", "small", "near_pi"), "so3_log": ("random", "small", "near_pi")}
 EIGEN = Path("/usr/include/eigen3")
-
-
-def literal(x, precision):
-    return repr(float(x)) if precision is DOUBLE else f"{np.float32(x)!s}F"
 
 
 def case(spec, precision, band, impl="rbm"):
@@ -44,7 +45,8 @@ def case(spec, precision, band, impl="rbm"):
     data = list(samples(spec.name, band, precision.name))
     data = (data * (K // len(data) + 1))[:K]
     inputs = [(a.name, precision.ctype, a.size,
-               [[literal(v, precision) for v in np.ravel(d[i])] for d in data])
+               [[float_literal(sp.Rational(float(v)), precision) for v in np.ravel(d[i])]
+                for d in data])
               for i, a in enumerate(spec.inputs)]
     outputs = [(a.name, precision.ctype, a.size) for a in spec.outputs if a.passing != "return"]
     args = ", ".join([f"{cid}_{a.name}[k]" for a in spec.inputs] + [o[0] for o in outputs])
@@ -96,15 +98,16 @@ def instructions(exe: Path, work: Path, calls=2000) -> dict[str, float]:
     return counts
 
 
-def regeneration_seconds() -> tuple[float, float]:
+def regeneration_seconds() -> tuple[float, float | None]:
+    """`python -m derive` into a new folder; `make -q generate` (None if stale)."""
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
         subprocess.run([sys.executable, "-m", "derive", "--out", tmp], cwd=ROOT, check=True,
                        capture_output=True, env=dict(os.environ, PYTHONHASHSEED="0"))
         clean = time.perf_counter() - t
     t = time.perf_counter()
-    subprocess.run(["make", "-s", "generate"], cwd=ROOT, check=True, capture_output=True)
-    return clean, time.perf_counter() - t
+    fresh = subprocess.run(["make", "-q", "generate"], cwd=ROOT, capture_output=True).returncode
+    return clean, (time.perf_counter() - t) if fresh == 0 else None
 
 
 def main():
@@ -137,7 +140,8 @@ def main():
     print("ops: operations after CSE along each branch, in the order of the C code "
           "(see the header comments)")
     clean, noop = regeneration_seconds()
-    print(f"\npython -m derive from clean (verify + emit): {clean:.1f} s;  no-op make: {noop:.2f} s")
+    noop_text = f"{noop:.2f} s" if noop is not None else "not measured (generated/ is stale)"
+    print(f"\npython -m derive from clean (verify + emit): {clean:.1f} s;  no-op make: {noop_text}")
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ import numpy as np
 import oracle
 from harness import BANDS, DTYPE, rotation, rotation_vector
 
-COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8}
+COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8, "large": 20}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 
 
@@ -52,6 +52,6 @@ def error(name, precision, inputs, got):
     err = float(max(abs(g - w) for g, w in zip(got, want)))
     if name in TANGENT_VALUED:
         theta = float(oracle.mp.sqrt(sum(w * w for w in want)))
-        if math.pi - theta < 8 * EPS[precision]:          # θ at π, to the input's rounding
+        if math.pi - theta < 2 * EPS[precision]:          # θ at π, to the input's rounding
             err = min(err, float(max(abs(g + w) for g, w in zip(got, want))))
     return err

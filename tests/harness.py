@@ -4,8 +4,8 @@ keep the worst error per band for the end-of-run report.
 Bands (the same for every function whose inputs are rotations or rotation
 vectors): 'random' (uniform axis, angle uniform in [0, π)), 'small' (angle
 log-uniform in [1e-12, 1e-1]), 'near_pi' (π − δ, δ log-uniform in [1e-12,
-1e-2]), 'zero' (exactly 0) and 'pi' (exactly π: the axis times the double
-nearest π).
+1e-2]), 'zero' (exactly 0), 'pi' (exactly π: the axis times the double
+nearest π) and 'large' (angle uniform in [π, 20], beyond the range of log).
 """
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ import oracle  # noqa: E402
 GENERATED_C = ROOT / "generated" / "c"
 CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
           "-Wdouble-promotion", "-Wconversion", "-Wshadow", "-ffp-contract=off"]
-BANDS = ("random", "small", "near_pi", "zero", "pi")
+BANDS = ("random", "small", "near_pi", "zero", "pi", "large")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
 WORST = defaultdict(float)               # (function, precision, band) -> worst error
@@ -88,6 +88,8 @@ def angle(rng, band: str) -> float:
         return 10 ** rng.uniform(-12, -1)
     if band == "near_pi":
         return math.pi - 10 ** rng.uniform(-12, -2)
+    if band == "large":
+        return rng.uniform(math.pi, 20.0)
     return {"zero": 0.0, "pi": math.pi}[band]
 
 

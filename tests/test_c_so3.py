@@ -15,8 +15,7 @@ import pytest
 import harness
 import oracle
 from cases import CASES, EPS, error, samples
-from harness import BANDS, BOUND, DTYPE, record, rotation, rotation_vector
-
+from harness import BANDS, BOUND, record
 
 def test_every_function_has_a_case():
     assert sorted(CASES) == sorted(f.name for f in harness.functions())
@@ -53,22 +52,59 @@ def test_log_norm_at_most_pi(clib, precision):
             assert float(np.linalg.norm(log(R).astype(float))) <= math.pi + 4 * EPS[precision]
 
 
+def _sample(name, precision):
+    return next(samples(name, "random", precision))
+
+
+def _call_into(f, inputs, out_arg, buffer):
+    """Call f with output `out_arg` written into `buffer` (other outputs fresh)."""
+    ptrs = [x.ctypes.data_as(f.ptr) for x in inputs]
+    outs = [a for a in f.spec.outputs if a.passing != "return"]
+    extra = [buffer if a is out_arg else np.zeros(a.size, f.dtype) for a in outs]
+    f.fn(*ptrs, *[e.ctypes.data_as(f.ptr) for e in extra])
+    return extra
+
+
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_outputs_may_alias_inputs(clib, precision):
-    """rbm_so3_compose(A, B, A) and friends: the result as if not aliased."""
-    import ctypes
-    rng = np.random.default_rng(5)
-    t = DTYPE[precision]
-    A = rotation(rotation_vector(rng, "random"), t)
-    B = rotation(rotation_vector(rng, "random"), t)
-    f = clib[("so3_compose", precision)]
-    expected = f(A, B)
-    buf = A.copy()
-    f.fn(buf.ctypes.data_as(f.ptr), B.ctypes.data_as(f.ptr), buf.ctypes.data_as(f.ptr))
-    assert np.array_equal(buf, expected)
-    R = rotation(rotation_vector(rng, "near_pi"), t)
-    log = clib[("so3_log", precision)]
-    expected = log(R)
-    buf = R.copy()
-    log.fn(buf.ctypes.data_as(log.ptr), buf.ctypes.data_as(log.ptr))
-    assert np.array_equal(buf[:3], expected)
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_outputs_may_alias_inputs(clib, name, precision):
+    """Every output written over every input at least as large, e.g.
+    rbm_so3_compose(A, B, A): the result is as if not aliased."""
+    f = clib[(name, precision)]
+    inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in _sample(name, precision)]
+    expected = f(*inputs)
+    expected = expected if isinstance(expected, list) else [expected]
+    for k, out_arg in enumerate(a for a in f.spec.outputs if a.passing == "array"):
+        for i, a in enumerate(f.spec.inputs):
+            if a.passing != "array" or a.size < out_arg.size:
+                continue
+            aliased = [x.copy() for x in inputs]
+            _call_into(f, aliased, out_arg, aliased[i])
+            assert np.array_equal(aliased[i][:out_arg.size], expected[k]), (out_arg.name, a.name)
+
+
+# Input entries a function does not read (documented in its header comment).
+UNREAD = {"so3_vee": {0: {0, 1, 4, 5, 6, 8}}}
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_input_gives_non_finite_output(clib, name, precision, bad):
+    """Any entry NaN or ±Inf: some output is not finite, and nothing crashes."""
+    f = clib[(name, precision)]
+    inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in _sample(name, precision)]
+    for i, x in enumerate(inputs):
+        for j in range(x.size):
+            if j in UNREAD.get(name, {}).get(i, ()):
+                continue
+            spoilt = [y.copy() for y in inputs]
+            spoilt[i][j] = bad
+            out = f(*spoilt)
+            out = np.concatenate([np.ravel(o) for o in (out if isinstance(out, list) else [out])])
+            assert not np.all(np.isfinite(out)), (i, j, out)
+
+
+def test_vee_reads_only_three_entries(clib):
+    W = np.arange(1.0, 10.0)                  # not skew
+    assert list(clib[("so3_vee", "double")](W)) == [W[7], W[2], W[3]]

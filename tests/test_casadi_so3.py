@@ -14,10 +14,14 @@ from cases import CASES, error, samples
 from harness import BANDS, BOUND, DERIVATIVES, functions, record
 
 SPECS = {f.name: f for f in functions()}
-# 0, tiny, around the Taylor switch points (θ ≈ 8.4e-3 for double), regular, near π.
-ANGLES = [0.0, 1e-8, 1e-6, 1e-4, 8.3e-3, 8.6e-3, 1e-2, 1.0, math.pi - 1e-4, math.pi - 1e-6]
-AXIS = np.array([2.0, -3.0, 6.0]) / 7.0
-DERIVATIVE_TOL = 1e-8
+# 0, tiny, around the Taylor switch points (θ ≈ 8.5e-3 for log, 1.16e-2 for
+# exp), regular, near π; near π each axis makes another diagonal entry the largest.
+ANGLES = [0.0, 1e-8, 1e-6, 1e-4, 8.4e-3, 8.6e-3, 1.15e-2, 1.17e-2, 1.0]
+NEAR_PI = [math.pi - 1e-4, math.pi - 1e-6]
+AXES = [np.array([6.0, -3.0, 2.0]) / 7.0, np.array([2.0, 6.0, -3.0]) / 7.0,
+        np.array([2.0, -3.0, 6.0]) / 7.0]
+POINTS = [(t, AXES[2]) for t in ANGLES] + [(t, a) for t in NEAR_PI for a in AXES]
+DERIVATIVE_TOL = 1e-10
 
 
 def dm(spec_args, values):
@@ -71,31 +75,32 @@ def _compare(what, theta, fun, oracle_f, x0, tol):
               for H in oracle.hessian(oracle_f, x_mp)]
     errs = (np.max(np.abs(value - want_v)), np.max(np.abs(jac - want_j)),
             max(np.max(np.abs(h - w)) for h, w in zip(hess, want_h)))
-    DERIVATIVES[(what, theta)] = errs
+    before = DERIVATIVES.get((what, theta), (0.0, 0.0, 0.0))
+    DERIVATIVES[(what, theta)] = tuple(max(a, b) for a, b in zip(before, errs))
     assert max(errs) <= tol, f"value / Jacobian / Hessian errors {errs}"
 
 
-@pytest.mark.parametrize("theta", ANGLES)
-def test_exp_derivatives(theta):
+@pytest.mark.parametrize("theta, axis", POINTS)
+def test_exp_derivatives(theta, axis):
     fun = _derivatives(lambda w: rbm_casadi.so3_exp(w), 3)
-    _compare("so3_exp", theta, fun, oracle.so3_exp, theta * AXIS, DERIVATIVE_TOL)
+    _compare("so3_exp", theta, fun, oracle.so3_exp, theta * axis, DERIVATIVE_TOL)
 
 
-@pytest.mark.parametrize("theta", ANGLES)
-def test_log_derivatives_on_the_group(theta):
+@pytest.mark.parametrize("theta, axis", POINTS)
+def test_log_derivatives_on_the_group(theta, axis):
     """u ↦ log(R0 exp(u)) at u = 0: evaluates exp at exactly zero; R0 exact in
     the oracle, rounded to double in CasADi."""
-    R0_mp = oracle.so3_exp(oracle.to_mp(theta * AXIS))
+    R0_mp = oracle.so3_exp(oracle.to_mp(theta * axis))
     R0 = ca.DM(np.reshape([float(v) for v in R0_mp], (3, 3)))
     fun = _derivatives(lambda u: rbm_casadi.so3_log(R0 @ rbm_casadi.so3_exp(u)), 3)
     _compare("log(R0 exp(u))", theta, fun, lambda u: oracle.so3_log(oracle.so3_plus(R0_mp, u)), np.zeros(3),
              DERIVATIVE_TOL)
 
 
-@pytest.mark.parametrize("theta", ANGLES)
-def test_minus_plus_derivatives(theta):
+@pytest.mark.parametrize("theta, axis", POINTS)
+def test_minus_plus_derivatives(theta, axis):
     """u ↦ (R0 ⊕ u) ⊖ R0 through the generated plus and minus."""
-    R0_mp = oracle.so3_exp(oracle.to_mp(theta * AXIS))
+    R0_mp = oracle.so3_exp(oracle.to_mp(theta * axis))
     R0 = ca.DM(np.reshape([float(v) for v in R0_mp], (3, 3)))
     fun = _derivatives(lambda u: rbm_casadi.so3_minus(rbm_casadi.so3_plus(R0, u), R0), 3)
     _compare("(R0 + u) - R0", theta, fun, lambda u: oracle.so3_minus(oracle.so3_plus(R0_mp, u), R0_mp),

@@ -4,7 +4,6 @@ nothing, and the C prints exactly the expressions it was derived from."""
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +15,7 @@ from harness import ROOT, functions
 sys.path.insert(0, str(ROOT))
 from derive import build, verify  # noqa: E402
 from derive.catalogue.spec import CatalogueError, Function, matrix, vector  # noqa: E402
-from derive.geometry.series import DOUBLE  # noqa: E402
+from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 
 
 def run_derive(*args, seed="0"):
@@ -67,21 +66,29 @@ def test_bad_declaration_is_explained():
         g.block(DOUBLE)
 
 
+# Rounding of some 40 operations in the precision of the C code, and the bands:
+# in float, near π the sign of log is decided by rounding (see test_c_so3.py).
+FIDELITY = {"double": (DOUBLE, 4e-15, ("random", "small", "near_pi", "large")),
+            "float": (FLOAT, 4e-6, ("random", "small", "large"))}
+
+
+@pytest.mark.parametrize("precision", sorted(FIDELITY))
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_c_prints_its_expressions(clib, name):
-    """The double C equals its own SymPy block evaluated at 30 digits (printing
+def test_c_prints_its_expressions(clib, name, precision):
+    """The C equals its own SymPy block evaluated at 30 digits (printing
     fidelity: a printer bug shows here even where the math is right)."""
+    target, tol, bands = FIDELITY[precision]
     spec = next(f for f in functions() if f.name == name)
-    block = spec.block(DOUBLE)
+    block = spec.block(target)
     symbols = [s for a in spec.inputs for s in a.symbols()]
-    for band in ("random", "small", "near_pi"):
-        for inputs in list(samples(name, band, "double"))[:5]:
+    for band in bands:
+        for inputs in list(samples(name, band, precision))[:5]:
             values = np.concatenate([np.ravel(x) for x in inputs])
             env = {s: sp.Float(float(v), 30) for s, v in zip(symbols, values)}
             want = np.array([float(v) for v in block.evaluate(env, 30)])
-            got = clib[(name, "double")](*inputs)
+            got = clib[(name, precision)](*inputs)
             got = np.concatenate([np.ravel(g) for g in (got if isinstance(got, list) else [got])])
-            assert np.allclose(got, want, rtol=0, atol=1e-14), (band, got, want)
+            assert np.allclose(got.astype(float), want, rtol=0, atol=tol), (band, got, want)
 
 
 @pytest.mark.parametrize("ident", verify.identities(), ids=lambda i: i.name)

@@ -1,8 +1,9 @@
 """The SO(3) functions emitted to generated/c/rbm_so3.[ch] and rbm_casadi."""
 from ..geometry import so3
-from .spec import Function, matrix, scalar, vector
+from .spec import Function, matrix, returned, vector
 
 MODULE = "so3"
+TITLE = "SO(3): rotation matrices, exp, log and the group operations"
 FUNCTIONS = (
     Function("so3_hat", MODULE, so3.hat, (vector("w", 3),), (matrix("W", 3),)),
     Function("so3_vee", MODULE, so3.vee, (matrix("W", 3),), (vector("w", 3),),
@@ -19,5 +20,5 @@ FUNCTIONS = (
     Function("so3_minus", MODULE, so3.minus, (matrix("R2", 3), matrix("R1", 3)),
              (vector("w", 3),), note="log(R1^T R2), |w| <= pi."),
     Function("so3_dist", MODULE, so3.dist, (matrix("R1", 3), matrix("R2", 3)),
-             (scalar("d", passing="return"),)),
+             (returned("d"),)),
 )

@@ -24,7 +24,9 @@ class CatalogueError(ValueError):
 @dataclass(frozen=True)
 class Arg:
     """A parameter: `rows`×`cols` reals, row-major.  `passing` says how C sees it:
-    'array' (double w[3]), 'pointer' (double *angle), 'return' (the return value)."""
+    an input is an 'array' (const double w[3]) or a 'value' (double angle); an
+    output is an 'array' (double R[9]), a 'pointer' (double *angle) or the
+    'return' value.  `ctype` 'int' marks a returned status code."""
     name: str
     rows: int
     cols: int = 1
@@ -49,8 +51,14 @@ def matrix(name: str, n: int) -> Arg:
     return Arg(name, n, n)
 
 
-def scalar(name: str, passing: str = "array") -> Arg:
-    return Arg(name, 1, 1, passing)
+def scalar(name: str) -> Arg:
+    """A scalar input, passed by value."""
+    return Arg(name, 1, 1, "value")
+
+
+def returned(name: str, ctype: str = "real") -> Arg:
+    """A scalar output that is the C return value."""
+    return Arg(name, 1, 1, "return", ctype)
 
 
 @dataclass(frozen=True)
@@ -94,6 +102,8 @@ class Function:
 
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_RESERVED = re.compile(r"^(t\d+|_.*|ca)$")    # CSE temporaries, emitter names, the casadi module
+_PASSING = {"input": ("array", "value"), "output": ("array", "pointer", "return")}
 
 
 def _validate(f: Function, block: Block) -> None:
@@ -106,6 +116,12 @@ def _validate(f: Function, block: Block) -> None:
         raise CatalogueError(f"{where}: parameter names {names} repeat; give each its own")
     if sum(1 for a in f.outputs if a.passing == "return") > 1:
         raise CatalogueError(f"{where}: at most one output can be the return value")
+    for role, args in (("input", f.inputs), ("output", f.outputs)):
+        for a in args:
+            if a.passing not in _PASSING[role] or (a.passing != "array" and a.size != 1):
+                raise CatalogueError(f"{where}: {role} {a.name!r} cannot be passed as "
+                                     f"{a.passing!r}; use one of {_PASSING[role]} (scalars only "
+                                     f"for all but 'array')")
     inputs = set().union(*(a.symbols().free_symbols for a in f.inputs))
     size = sum(a.size for a in f.outputs)
     for labels, lets, result in block.leaves():
@@ -118,6 +134,10 @@ def _validate(f: Function, block: Block) -> None:
             _check_free(let.value, known, where, branch, f"let {let.symbol}")
             if let.symbol in inputs or str(let.symbol) in names:
                 raise CatalogueError(f"{where}: let {let.symbol} shadows a parameter; rename it")
+            name = str(let.symbol)
+            if not _IDENT.match(name) or keyword.iskeyword(name) or _RESERVED.match(name):
+                raise CatalogueError(f"{where}: let name {name!r} is not an identifier or is "
+                                     f"reserved (t<digits>, a leading _, ca); rename it")
             known.add(let.symbol)
         for i, r in enumerate(result):
             _check_free(r, known, where, branch, f"output entry {i}")

@@ -2,9 +2,7 @@
 and templates/c_header.h.j2, templates/c_source.c.j2."""
 from __future__ import annotations
 
-import sympy as sp
-
-from ..catalogue.spec import Arg, Function
+from ..catalogue.spec import Function
 from ..geometry.series import PRECISIONS, Precision
 from .lower import Lowered, Select, lower
 from .printers import CPrinter

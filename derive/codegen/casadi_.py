@@ -29,7 +29,7 @@ def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
     for a in lowered.assigns:
         if isinstance(a, Select):
             counter[0] += 1
-            name = f"c{counter[0]}"
+            name = f"_chosen{counter[0]}"
             lines += _body(a.body, printer, name, counter)
             lines.append(f"{', '.join(map(str, a.targets))}, = {name}")
         else:
@@ -40,7 +40,7 @@ def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
     cases = []
     for cond, body, label in lowered.branches:
         counter[0] += 1
-        name = f"r{counter[0]}"
+        name = f"_branch{counter[0]}"
         lines += [f"# {label}"] + _body(body, printer, name, counter)
         cases.append((printer.doprint(cond), name))
     *taken, (_, otherwise) = cases
@@ -54,8 +54,8 @@ def view(f: Function, prefix: str) -> CasadiView:
     for a in f.inputs:
         body += [f"{s} = {a.name}[{i // a.cols}, {i % a.cols}]"
                  for i, s in enumerate(a.symbols())]
-    body += _body(lowered, CasadiPrinter(), "out", [0])
-    doc = doc_lines(f) + ("",) + ops_lines(lower(f.block(CASADI)))
+    body += _body(lowered, CasadiPrinter(), "_out", [0])
+    doc = doc_lines(f) + ("",) + ops_lines(lowered)
     return CasadiView(f.name, prefix + f.name, doc,
                       tuple((a.name, a.rows, a.cols) for a in f.inputs),
                       tuple((a.name, a.rows, a.cols) for a in f.outputs), tuple(body))

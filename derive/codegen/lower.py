@@ -58,8 +58,9 @@ class Lowered:
         if self.outputs is not None:
             yield labels, ops + sum(count_ops(e) for e in self.outputs)
             return
-        for cond, body, label in self.branches:
-            yield from body.paths(labels + (label,), ops + count_ops(cond))
+        for cond, body, label in self.branches:       # a branch also pays for the
+            ops += count_ops(cond)                      # conditions that failed before it
+            yield from body.paths(labels + (label,), ops)
 
     def free_symbols(self) -> set:
         """Symbols read anywhere in this tree."""
@@ -80,7 +81,10 @@ def lower(block: Block, guarded: bool = False) -> Lowered:
 def _cse(exprs, counter):
     """CSE of `exprs`; then every power of a compound base gets its base named,
     so that the printed x*x never evaluates a sum or a call twice."""
-    names = (sp.Symbol(f"t{next(counter)}", real=True) for _ in iter(int, 1))
+    def temporaries():          # t0, t1, … unique within a function
+        while True:
+            yield sp.Symbol(f"t{next(counter)}", real=True)
+    names = temporaries()
     replacements, reduced = sp.cse(list(exprs), symbols=names, order="canonical")
     while True:     # SymPy's cse can leave a repeated product once it took another one
         more, again = sp.cse(reduced, symbols=names, order="canonical")
@@ -92,7 +96,7 @@ def _cse(exprs, counter):
     def name_bases(e):
         def is_compound_power(z):
             return z.is_Pow and z.exp.is_Integer and not z.base.is_Atom
-        for z in sorted(e.atoms(sp.Pow), key=sp.count_ops):
+        for z in sorted(e.atoms(sp.Pow), key=lambda z: (sp.count_ops(z), sp.default_sort_key(z))):
             if is_compound_power(z) and z in e.atoms(sp.Pow):
                 base = name_bases(z.base)
                 t = next(names)

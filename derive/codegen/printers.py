@@ -15,10 +15,9 @@ def float_literal(value: sp.Rational, precision: Precision) -> str:
     """The shortest decimal that rounds to the nearest double (or float: F suffix)."""
     if precision.bits == 53:
         return repr(float(value))
-    import mpmath
-    with mpmath.workprec(24):                # correctly rounded to float, not via double
-        x = np.float32(float(mpmath.mpf(value.p) / value.q))
-    return str(x) + "F"
+    from mpmath.libmp import from_rational, to_float
+    x = np.float32(to_float(from_rational(int(value.p), int(value.q), 24, "n")))
+    return str(x) + "F"                      # correctly rounded to float, not via double
 
 
 class CPrinter(C99CodePrinter):
@@ -54,6 +53,10 @@ class CPrinter(C99CodePrinter):
     def _print_Pi(self, e):                  # M_PI is POSIX, not C99
         return float_literal(sp.Rational(sp.N(sp.pi, 40)), self.precision)
 
+    def _print_zero_if_finite(self, e):      # x - x: 0, or NaN for Inf and NaN
+        x = self._print(e.args[0])
+        return f"({x} - {x})"
+
     def _print_copysign(self, e):
         return f"{self._print_Function_name('copysign')}({', '.join(self._print(a) for a in e.args)})"
 
@@ -68,13 +71,21 @@ class CasadiPrinter(StrPrinter):
                   "copysign": "ca.copysign",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 
-    def _print_Rational(self, e):
+    def doprint(self, expr):                 # rationals as one literal: 0.5*x, not x/2
+        rationals = {r: sp.Float(r, 20) for r in expr.atoms(sp.Rational) if not r.is_Integer}
+        return super().doprint(expr.xreplace(rationals))
+
+    def _print_Float(self, e):
         return repr(float(e))
 
-    _print_Integer = _print_Rational
+    def _print_Integer(self, e):
+        return str(int(e))
 
     def _print_Pi(self, e):
         return "ca.pi"
+
+    def _print_zero_if_finite(self, e):      # CasADi graphs do not check their inputs
+        return "0.0"
 
     def _print_Function(self, e):
         name = self._functions.get(type(e).__name__)

@@ -6,7 +6,6 @@ import textwrap
 from dataclasses import dataclass
 
 from ..catalogue.spec import Arg, Function
-from ..geometry.series import Precision
 from .lower import Lowered
 
 
@@ -16,7 +15,7 @@ class Variant:
     name: str
     ctype: str
     signature: str
-    ops: tuple[str, ...]          # "38 ops: Rodrigues' formula"
+    ops: tuple[str, ...]          # "36 operations after CSE: <branch labels>"
     body: tuple[str, ...]
 
 

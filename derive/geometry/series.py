@@ -5,15 +5,18 @@ small quantity y (θ, or sin θ) whose closed form cannot be evaluated at y = 0.
 Near 0 they are replaced by their Taylor polynomial in x = y², derived here by
 SymPy, on |y| < y*.  Nothing is typed in: the coefficients come from
 `sympy.series`, the switch point y* and the number of terms from the rules
-below, for the unit roundoff u of each precision.
+below, for the unit roundoff u of each target.
 
-Switch point.  With N terms the remainder is dominated by the first omitted
-term c_N y^(2N) (the terms shrink at least by a factor y² ≤ 1/2 after it, so
-the remainder is at most twice that term).  CasADi differentiates the branch
-twice, so we ask that the remainder and its first two derivatives in y stay
-below u:  2 |c_N| (2N)!/(2N−j)! y^(2N−j) ≤ u for j = 0, 1, 2.  y* is the
-smallest of these roots over all functions of the branch, rounded down to
-two significant digits.
+Remainder.  With N terms the remainder is Σ_{k≥N} c_k y^(2k).  If every ratio
+|c_{k+1}/c_k| y² (k ≥ N, checked over the next terms; they are monotone for
+these series) is at most 1/2, the remainder is at most twice its first term.
+A target that is differentiated (CasADi, twice) also needs the derivatives of
+the remainder small, so we ask
+    2 |c_N| (2N)!/(2N−j)! y^(2N−j) ≤ u   for j = 0 … d,
+d = 2 for CasADi and 0 for C.
+
+Switch point.  y* is the smallest root of these bounds over all functions of
+the branch, rounded down to two significant digits.
 
 Number of terms.  Above y* the closed form is used; its rounding error in a
 second derivative grows like u/y³ as y → 0 (the derivatives of sin y / y are
@@ -22,7 +25,7 @@ point keeps that error below √u:  u / y*³ ≤ √u.
 
 A polynomial can also replace the closed form on a whole domain |y| ≤ Y
 (`domain_series`), where it is cheaper than the libm calls: then N is the
-smallest count that meets the same remainder bound at y = Y.
+smallest count that meets the remainder bound at y = Y.
 """
 from __future__ import annotations
 
@@ -32,6 +35,7 @@ from functools import lru_cache
 import sympy as sp
 
 MAX_TERMS = 16
+TAIL_TERMS = 4           # ratios checked beyond the last kept term
 
 
 @dataclass(frozen=True)
@@ -45,15 +49,16 @@ class Precision:
     bits: int
     suffix: str                  # appended to C function names: rbm_so3_exp_f
     polynomial_trig: bool        # prefer polynomials to sin/cos over a whole domain
+    derivatives: int             # how many times the code is differentiated
 
     @property
     def unit_roundoff(self) -> sp.Rational:
         return sp.Rational(1, 2 ** self.bits)
 
 
-DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True)
-FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True)
-CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False)
+DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True, derivatives=0)
+FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True, derivatives=0)
+CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False, derivatives=2)
 PRECISIONS = (DOUBLE, FLOAT)             # the C variants
 TARGETS = PRECISIONS + (CASADI,)
 
@@ -103,23 +108,31 @@ def _round_down(value: sp.Expr, digits: int = 2) -> sp.Rational:
     return sp.Rational(int(sp.floor(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
 
 
-def _remainder_ok(c, N: int, y: sp.Expr, u: sp.Rational) -> bool:
-    """2 |c_N| (2N)!/(2N−j)! y^(2N−j) ≤ u for j = 0, 1, 2, and the tail geometric."""
-    if c[N] == 0:
-        return False
-    bound = max(2 * abs(c[N]) * sp.ff(2 * N, j) * y ** (2 * N - j) for j in range(3))
-    tail = abs(c[N + 1] / c[N]) * y ** 2 if c[N + 1] else 0
-    return bool(bound <= u) and bool(tail <= sp.Rational(1, 2))
+def _coefficients(closed, y):
+    return [_even_coefficients(f, y, MAX_TERMS + TAIL_TERMS + 1) for f in closed]
+
+
+def _bound(c, N: int, y, j: int):
+    """2 |c_N| (2N)!/(2N−j)! y^(2N−j): the j-th derivative of twice the first omitted term."""
+    return 2 * abs(c[N]) * sp.ff(2 * N, j) * y ** (2 * N - j)
+
+
+def _tail_ok(c, N: int, y) -> bool:
+    """|c_{k+1}/c_k| y² ≤ 1/2 beyond the last kept term."""
+    return all(abs(c[k + 1] / c[k]) * y**2 <= sp.Rational(1, 2)
+               for k in range(N, N + TAIL_TERMS) if c[k] != 0 and c[k + 1] != 0)
 
 
 def domain_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, y_max: sp.Rational,
                   precision: Precision) -> SmallSeries:
     """Taylor polynomials that meet the remainder bound on all of |y| ≤ y_max."""
     u = precision.unit_roundoff
-    all_coeffs = [_even_coefficients(f, y, MAX_TERMS + 1) for f in closed]
-    for N in range(2, MAX_TERMS):
-        if all(_remainder_ok(c, N, y_max, u) for c in all_coeffs):
-            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in all_coeffs), y_max)
+    coeffs = _coefficients(closed, y)
+    for N in range(2, MAX_TERMS + 1):
+        if all(c[N] != 0 and _tail_ok(c, N, y_max) and
+               all(_bound(c, N, y_max, j) <= u for j in range(precision.derivatives + 1))
+               for c in coeffs):
+            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in coeffs), y_max)
     raise ValueError(f"no Taylor polynomial of at most {MAX_TERMS} terms for {closed} "
                      f"on |{y}| <= {y_max} in {precision.name}")
 
@@ -131,27 +144,26 @@ def round_up(value: sp.Expr, digits: int = 2) -> sp.Rational:
     return sp.Rational(int(sp.ceiling(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
 
 
-def _switch_point(cN: sp.Rational, N: int, u: sp.Rational) -> sp.Expr:
-    """Smallest y with 2|c_N| (2N)!/(2N−j)! y^(2N−j) = u, j = 0, 1, 2."""
+def _switch_point(cN: sp.Rational, N: int, u: sp.Rational, derivatives: int) -> sp.Expr:
+    """Smallest y with 2|c_N| (2N)!/(2N−j)! y^(2N−j) = u, j = 0 … derivatives."""
     roots = [(u / (2 * abs(cN) * sp.ff(2 * N, j))) ** sp.Rational(1, 2 * N - j)
-             for j in range(3)]
+             for j in range(derivatives + 1)]
     return min(roots, key=lambda r: sp.N(r, 30))
 
 
 def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision) -> SmallSeries:
     """The Taylor branch for the closed forms `closed` (even in y), per the rules above."""
     u = precision.unit_roundoff
-    all_coeffs = [_even_coefficients(f, y, MAX_TERMS + 1) for f in closed]
+    coeffs = _coefficients(closed, y)
     for N in range(2, MAX_TERMS + 1):   # N = 1 leaves a constant second derivative
-        if any(c[N] == 0 for c in all_coeffs):
+        if any(c[N] == 0 for c in coeffs):
             continue
-        y_star = min((_switch_point(c[N], N, u) for c in all_coeffs),
+        y_star = min((_switch_point(c[N], N, u, precision.derivatives) for c in coeffs),
                      key=lambda r: sp.N(r, 30))
         if sp.N(u / y_star ** 3, 30) <= sp.N(sp.sqrt(u), 30):
             y_switch = _round_down(y_star)
-            for c in all_coeffs:   # the geometric tail the remainder bound assumes
-                if c[N + 1] and abs(c[N + 1] / c[N]) * y_switch ** 2 > sp.Rational(1, 2):
-                    raise ValueError(f"series of {closed} shrinks too slowly at y = {y_switch}")
-            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in all_coeffs), y_switch)
+            if not all(_tail_ok(c, N, y_switch) for c in coeffs):
+                raise ValueError(f"series of {closed} shrinks too slowly at y = {y_switch}")
+            return SmallSeries(tuple(closed), y, tuple(c[:N] for c in coeffs), y_switch)
     raise ValueError(f"no Taylor branch of at most {MAX_TERMS} terms for {closed} "
                      f"in {precision.name}")

@@ -10,7 +10,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .functions import copysign
+from .functions import copysign, zero_if_finite
 from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision, domain_series, round_up, small_series
 
@@ -112,7 +112,8 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     """
-    c, x, xp, f, g, m, rk = sp.symbols("cos_theta s2 s2_pos f g m r_k", real=True)
+    c, x, xp, f, g, m, rk, omc = sp.symbols("cos_theta s2 s2_pos f g m r_k one_minus_cos",
+                                            real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
     r = sp.Matrix(sp.symbols("r0:3", real=True))
@@ -128,18 +129,21 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
         (sp.true, row(2), "R22 largest"))
     n = r / sp.sqrt(m)                        # r = 2 √m_k n, 4 m_k = 2 (1 − cos θ) r_k = m
     sin_signed = (v.T * n)[0]
-    near_pi = leaf((copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / (1 - c)),) + flat(n),
-                   lets=[Choose(tuple(r) + (rk,), rows),
-                         Let(m, 2 * (1 - c) * rk, safe=sp.Integer(1))])
+    angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
+    near_pi = leaf((angle + zero_if_finite(sin_signed),) + flat(n),
+                   lets=[Choose(tuple(r) + (rk,), rows), Let(omc, 1 - c, safe=sp.Integer(2)),
+                         Let(m, 2 * omc * rk, safe=sp.Integer(1))])
     s = sp.sqrt(xp)
     theta_over_sin = select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
         (sp.true, leaf((2 * sp.atan(s / (1 + c)) / s,), lets=[Let(xp, x, safe=series.x_switch)]),
          "2 atan(sin theta / (1 + cos theta)) / sin theta"))
+    # cos θ ≥ 0 comes first, so that a NaN trace falls to the branch that
+    # propagates it; zero_if_finite passes on what atan would saturate.
     factor_and_direction = select(
-        (c < 0, near_pi, "cos theta < 0: axis from the symmetric part"),
-        (sp.true, leaf((g,) + flat(v), lets=[Choose((g,), theta_over_sin)]),
-         "cos theta >= 0: u = v"))
+        (c >= 0, leaf((g + zero_if_finite(c),) + flat(v), lets=[Choose((g,), theta_over_sin)]),
+         "cos theta >= 0: u = v"),
+        (sp.true, near_pi, "cos theta < 0: axis from the symmetric part"))
     return leaf(flat(f * u), lets=[Let(c, half(R.trace() - 1))]
                 + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
                 + [Let(x, (v.T * v)[0]), Choose((f,) + tuple(u), factor_and_direction)])

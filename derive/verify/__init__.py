@@ -15,12 +15,14 @@ from __future__ import annotations
 import inspect
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Callable
 
 import sympy as sp
 
 from ..geometry.piecewise import Choose
 
+_ROOT = Path(__file__).resolve().parents[2]
 h = sp.Symbol("h", positive=True)          # half angle of the exact checks
 _z = sp.Symbol("z")
 
@@ -57,8 +59,10 @@ class Identity:
 def identity(name, equation, source, method, residual, tol=1e-40) -> Identity:
     """An Identity that remembers the file and line declaring it."""
     caller = inspect.stack()[1]
-    where = f"{caller.filename.split('/derive/', 1)[-1]}:{caller.lineno}"
-    return Identity(name, equation, source, method, residual, tol, f"derive/{where}")
+    path = Path(caller.filename).resolve()
+    if path.is_relative_to(_ROOT):
+        path = path.relative_to(_ROOT)
+    return Identity(name, equation, source, method, residual, tol, f"{path}:{caller.lineno}")
 
 
 def _flatten(x):

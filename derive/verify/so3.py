@@ -8,7 +8,7 @@ import sympy as sp
 
 from ..geometry import so3
 from ..geometry.series import PRECISIONS, TARGETS
-from . import h, identity, is_zero, max_error, resolve, unit_vector
+from . import h, identity, max_error, resolve, unit_vector
 
 p, q, t = sp.symbols("p q t", real=True)
 n = unit_vector(p, q)                         # rotation axis
@@ -43,17 +43,29 @@ def _partial_sum_residual(order=7):
     return [sp.series(c - s, t, 0, order + 1).removeO() for c, s in zip(closed, partial)]
 
 
-def _series_residuals():
-    out = []
+def _all_series():
     for precision in TARGETS:
-        for series in (so3.exp_series(precision), so3.log_series(precision)):
-            for i, f in enumerate(series.closed):
-                poly = series.polynomial(i, series.y**2)
-                out.append(sp.series(f - poly, series.y, 0, 2 * series.terms).removeO())
-    return out
+        yield precision, so3.exp_series(precision)
+        yield precision, so3.log_series(precision)
 
 
-def _points(rng, precision):
+def _series_order_residuals():
+    """lim (f − polynomial)/y^(2N−1) at 0, by SymPy's limit (not its series)."""
+    return [sp.limit((f - series.polynomial(i, series.y**2)) / series.y**(2 * series.terms - 1),
+                     series.y, 0)
+            for _, series in _all_series() for i, f in enumerate(series.closed)]
+
+
+def _summed_series_residual():
+    """The emitted closed branch minus I + a W + b W², a and b the summed series."""
+    a, b = so3.rodrigues_coefficients()
+    w = 2 * h * n
+    summed = resolve(so3.rodrigues(w, a.subs(so3.theta, 2 * h), b.subs(so3.theta, 2 * h),
+                                   4 * h**2), {})
+    return sp.Matrix(3, 3, list(summed)) - R
+
+
+def _points(rng):
     """Rotation vectors that reach every branch of log: generic, small, and
     near π with each diagonal entry the largest."""
     def vec(scale):
@@ -76,7 +88,7 @@ def _log_exp_error():
     worst = 0
     for precision in TARGETS:
         pairs = []
-        for w in _points(rng, precision):
+        for w in _points(rng):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             pairs.append((so3.log(R_SYM, precision).evaluate(dict(zip(R_SYM, R))), list(w)))
         worst = max(worst, max_error(pairs) / precision.unit_roundoff)
@@ -89,7 +101,7 @@ def _minus_plus_error():
     R1 = sp.Matrix(3, 3, sp.symbols("A0:9", real=True))
     for precision in TARGETS:
         pairs = []
-        for w, d in zip(_points(rng, precision), _points(rng, precision)):
+        for w, d in zip(_points(rng), _points(rng)):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             env = dict(zip(R_SYM, R)) | dict(zip(W_SYM, d / 2))
             Rn = so3.plus(R_SYM, W_SYM, precision).evaluate(env)
@@ -100,13 +112,12 @@ def _minus_plus_error():
     return worst
 
 
-def _exp_series_error():
-    """max |polynomial − closed form| over the polynomials' domain, in units of u."""
+def _series_error():
+    """max |polynomial − closed form| on [0, y_switch], in units of u."""
     worst = 0
-    for precision in TARGETS:
-        series = so3.exp_series(precision)
-        for k in range(1, 65):
-            y = series.y_switch * sp.Rational(k, 64)
+    for precision, series in _all_series():
+        for k in range(1, 33):
+            y = series.y_switch * sp.Rational(k, 32)
             for i, f in enumerate(series.closed):
                 err = abs(sp.N(series.polynomial(i, y**2) - f.subs(series.y, y), 50))
                 worst = max(worst, err / precision.unit_roundoff)
@@ -137,10 +148,12 @@ IDENTITIES = (
              lambda: [so3.hat(Ri.T * u) - Ri.T * so3.hat(u) * Ri for Ri in R_AT]),
     identity("inverse_is_inverse", "R inverse(R) = I", "001 eq. 1.20", "exact",
              lambda: [so3.compose(Ri, so3.inverse(Ri)) - sp.eye(3) for Ri in R_AT]),
-    identity("series_match_closed_forms", "each Taylor branch = its closed form to its order",
-             "series.py", "exact", _series_residuals),
-    identity("exp_polynomials_on_domain", "|Taylor − closed form| ≤ u on the domain of each polynomial",
-             "series.py", "numeric", _exp_series_error, tol=1),
+    identity("exp_is_the_summed_series", "exp(ω) = I + aW + bW², a, b = Σ (−θ²)^k/(2k+1)!, …",
+             "000 §1.2", "exact", _summed_series_residual),
+    identity("series_order", "closed form − Taylor polynomial = O(y^(2N))", "series.py",
+             "exact", _series_order_residuals),
+    identity("series_within_u", "|Taylor − closed form| ≤ u up to the switch point",
+             "series.py", "numeric", _series_error, tol=1),
     identity("log_inverts_exp", "log(exp ω) = ω within 4u, |ω| < π, every branch", "000 §1.3",
              "numeric", _log_exp_error, tol=4),
     identity("minus_inverts_plus", "(R ⊕ ω) ⊖ R = ω, d(R, R ⊕ ω) = |ω|, within 4u",

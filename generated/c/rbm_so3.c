@@ -73,10 +73,10 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 12 terms */
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
         const double t0 = (0.25)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20 - 9.67042542657671e-24*theta2) - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19 - 2.2241978481126435e-22*theta2) - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((4.893235265847816e-21)*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((1.0275794058280412e-19)*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = (0.5)*sqrt(theta2);
@@ -115,10 +115,10 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         const float t0 = (0.25F)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F - 1.9117909e-13F*theta2) - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(2.0876756e-09F - 2.8676863e-12F*theta2) - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(t0*((4.014761e-11F)*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*((5.219189e-10F)*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = (0.5F)*sqrtf(theta2);
@@ -166,58 +166,58 @@ void rbm_so3_log(const double R[9], double w[3])
     const double v2 = (0.5)*(-R_1 + R_3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
-    if (cos_theta < 0.0) {
+    if (cos_theta >= 0.0) {
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 1.024e-05) {
+            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t0 = sqrt(s2);
+            const double t1 = cos_theta + 1.0;
+            g = 2.0*atan(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t0 = 2.0*R_0 - 2.0*cos_theta;
-            r0 = t0;
+            const double t2 = 2.0*R_0 - 2.0*cos_theta;
+            r0 = t2;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t0;
+            r_k = t2;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t1 = 2.0*R_4 - 2.0*cos_theta;
+            const double t3 = 2.0*R_4 - 2.0*cos_theta;
             r0 = R_1 + R_3;
-            r1 = t1;
+            r1 = t3;
             r2 = R_5 + R_7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const double t2 = 2.0*R_8 - 2.0*cos_theta;
+            const double t4 = 2.0*R_8 - 2.0*cos_theta;
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const double m = r_k*(2.0 - 2.0*cos_theta);
-        const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        const double t8 = 1.0 - cos_theta;
-        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        double g;
-        if (s2 < 7.225e-05) {
-            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t9 = sqrt(s2);
-            const double t10 = cos_theta + 1.0;
-            g = 2.0*atan(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const double one_minus_cos = 1.0 - cos_theta;
+        const double m = 2.0*one_minus_cos*r_k;
+        const double t5 = 1.0/sqrt(m);
+        const double t6 = r0*t5;
+        const double t7 = r1*t5;
+        const double t8 = r2*t5;
+        const double t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -242,58 +242,58 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float v2 = (0.5F)*(-R_1 + R_3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
-    if (cos_theta < 0.0F) {
+    if (cos_theta >= 0.0F) {
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.008649F) {
+            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t0 = sqrtf(s2);
+            const float t1 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t0 = 2.0F*R_0 - 2.0F*cos_theta;
-            r0 = t0;
+            const float t2 = 2.0F*R_0 - 2.0F*cos_theta;
+            r0 = t2;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t0;
+            r_k = t2;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t1 = 2.0F*R_4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*R_4 - 2.0F*cos_theta;
             r0 = R_1 + R_3;
-            r1 = t1;
+            r1 = t3;
             r2 = R_5 + R_7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const float t2 = 2.0F*R_8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*R_8 - 2.0F*cos_theta;
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const float m = r_k*(2.0F - 2.0F*cos_theta);
-        const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        const float t8 = 1.0F - cos_theta;
-        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        float g;
-        if (s2 < 0.01F) {
-            /* sin^2 theta < 0.01: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t9 = sqrtf(s2);
-            const float t10 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const float one_minus_cos = 1.0F - cos_theta;
+        const float m = 2.0F*one_minus_cos*r_k;
+        const float t5 = 1.0F/sqrtf(m);
+        const float t6 = r0*t5;
+        const float t7 = r1*t5;
+        const float t8 = r2*t5;
+        const float t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -468,10 +468,10 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 12 terms */
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
         const double t0 = (0.25)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20 - 9.67042542657671e-24*theta2) - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19 - 2.2241978481126435e-22*theta2) - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((4.893235265847816e-21)*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((1.0275794058280412e-19)*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = (0.5)*sqrt(theta2);
@@ -525,10 +525,10 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         const float t0 = (0.25F)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F - 1.9117909e-13F*theta2) - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(2.0876756e-09F - 2.8676863e-12F*theta2) - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(t0*((4.014761e-11F)*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*((5.219189e-10F)*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = (0.5F)*sqrtf(theta2);
@@ -600,58 +600,58 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double v2 = (0.5)*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
-    if (cos_theta < 0.0) {
+    if (cos_theta >= 0.0) {
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 1.024e-05) {
+            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t0 = sqrt(s2);
+            const double t1 = cos_theta + 1.0;
+            g = 2.0*atan(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t0 = 2.0*M0 - 2.0*cos_theta;
-            r0 = t0;
+            const double t2 = 2.0*M0 - 2.0*cos_theta;
+            r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t0;
+            r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t1 = 2.0*M4 - 2.0*cos_theta;
+            const double t3 = 2.0*M4 - 2.0*cos_theta;
             r0 = M1 + M3;
-            r1 = t1;
+            r1 = t3;
             r2 = M5 + M7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const double t2 = 2.0*M8 - 2.0*cos_theta;
+            const double t4 = 2.0*M8 - 2.0*cos_theta;
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const double m = r_k*(2.0 - 2.0*cos_theta);
-        const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        const double t8 = 1.0 - cos_theta;
-        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        double g;
-        if (s2 < 7.225e-05) {
-            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t9 = sqrt(s2);
-            const double t10 = cos_theta + 1.0;
-            g = 2.0*atan(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const double one_minus_cos = 1.0 - cos_theta;
+        const double m = 2.0*one_minus_cos*r_k;
+        const double t5 = 1.0/sqrt(m);
+        const double t6 = r0*t5;
+        const double t7 = r1*t5;
+        const double t8 = r2*t5;
+        const double t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -694,58 +694,58 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float v2 = (0.5F)*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
-    if (cos_theta < 0.0F) {
+    if (cos_theta >= 0.0F) {
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.008649F) {
+            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t0 = sqrtf(s2);
+            const float t1 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t0 = 2.0F*M0 - 2.0F*cos_theta;
-            r0 = t0;
+            const float t2 = 2.0F*M0 - 2.0F*cos_theta;
+            r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t0;
+            r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t1 = 2.0F*M4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*M4 - 2.0F*cos_theta;
             r0 = M1 + M3;
-            r1 = t1;
+            r1 = t3;
             r2 = M5 + M7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const float t2 = 2.0F*M8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*M8 - 2.0F*cos_theta;
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const float m = r_k*(2.0F - 2.0F*cos_theta);
-        const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        const float t8 = 1.0F - cos_theta;
-        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        float g;
-        if (s2 < 0.01F) {
-            /* sin^2 theta < 0.01: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t9 = sqrtf(s2);
-            const float t10 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const float one_minus_cos = 1.0F - cos_theta;
+        const float m = 2.0F*one_minus_cos*r_k;
+        const float t5 = 1.0F/sqrtf(m);
+        const float t6 = r0*t5;
+        const float t7 = r1*t5;
+        const float t8 = r2*t5;
+        const float t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -788,61 +788,61 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double v2 = (0.5)*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
-    if (cos_theta < 0.0) {
+    if (cos_theta >= 0.0) {
+        /* cos theta >= 0: u = v */
+        double g;
+        if (s2 < 1.024e-05) {
+            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const double t0 = sqrt(s2);
+            const double t1 = cos_theta + 1.0;
+            g = 2.0*atan(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t0 = 2.0*M0 - 2.0*cos_theta;
-            r0 = t0;
+            const double t2 = 2.0*M0 - 2.0*cos_theta;
+            r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t0;
+            r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t1 = 2.0*M4 - 2.0*cos_theta;
+            const double t3 = 2.0*M4 - 2.0*cos_theta;
             r0 = M1 + M3;
-            r1 = t1;
+            r1 = t3;
             r2 = M5 + M7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const double t2 = 2.0*M8 - 2.0*cos_theta;
+            const double t4 = 2.0*M8 - 2.0*cos_theta;
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const double m = r_k*(2.0 - 2.0*cos_theta);
-        const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        const double t8 = 1.0 - cos_theta;
-        f = -2.0*atan(t7/t8) + copysign(3.141592653589793, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        double g;
-        if (s2 < 7.225e-05) {
-            /* sin^2 theta < 7.225e-05: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944444444444)*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t9 = sqrt(s2);
-            const double t10 = cos_theta + 1.0;
-            g = 2.0*atan(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const double one_minus_cos = 1.0 - cos_theta;
+        const double m = 2.0*one_minus_cos*r_k;
+        const double t5 = 1.0/sqrt(m);
+        const double t6 = r0*t5;
+        const double t7 = r1*t5;
+        const double t8 = r2*t5;
+        const double t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
-    const double t11 = f*f;
-    const double d2 = t11*u0*u0 + t11*u1*u1 + t11*u2*u2;
+    const double t10 = f*f;
+    const double d2 = t10*u0*u0 + t10*u1*u1 + t10*u2*u2;
     if (d2 <= 0.0) {
         /* R1 = R2 */
         return 0.0;
@@ -888,61 +888,61 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float v2 = (0.5F)*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
-    if (cos_theta < 0.0F) {
+    if (cos_theta >= 0.0F) {
+        /* cos theta >= 0: u = v */
+        float g;
+        if (s2 < 0.008649F) {
+            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+        } else {
+            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+            const float t0 = sqrtf(s2);
+            const float t1 = cos_theta + 1.0F;
+            g = 2.0F*atanf(t0/t1)/t0;
+        }
+        f = g + (cos_theta - cos_theta);
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
         /* cos theta < 0: axis from the symmetric part */
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t0 = 2.0F*M0 - 2.0F*cos_theta;
-            r0 = t0;
+            const float t2 = 2.0F*M0 - 2.0F*cos_theta;
+            r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t0;
+            r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t1 = 2.0F*M4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*M4 - 2.0F*cos_theta;
             r0 = M1 + M3;
-            r1 = t1;
+            r1 = t3;
             r2 = M5 + M7;
-            r_k = t1;
+            r_k = t3;
         } else {
             /* R22 largest */
-            const float t2 = 2.0F*M8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*M8 - 2.0F*cos_theta;
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t2;
-            r_k = t2;
+            r2 = t4;
+            r_k = t4;
         }
-        const float m = r_k*(2.0F - 2.0F*cos_theta);
-        const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        const float t8 = 1.0F - cos_theta;
-        f = -2.0F*atanf(t7/t8) + copysignf(3.1415927F, t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
-    } else {
-        /* cos theta >= 0: u = v */
-        float g;
-        if (s2 < 0.01F) {
-            /* sin^2 theta < 0.01: Taylor series, 5 terms */
-            g = s2*(s2*(s2*((0.030381944F)*s2 + 0.04464286F) + 0.075F) + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t9 = sqrtf(s2);
-            const float t10 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t9/t10)/t9;
-        }
-        f = g;
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
+        const float one_minus_cos = 1.0F - cos_theta;
+        const float m = 2.0F*one_minus_cos*r_k;
+        const float t5 = 1.0F/sqrtf(m);
+        const float t6 = r0*t5;
+        const float t7 = r1*t5;
+        const float t8 = r2*t5;
+        const float t9 = t6*v0 + t7*v1 + t8*v2;
+        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
+        u0 = t6;
+        u1 = t7;
+        u2 = t8;
     }
-    const float t11 = f*f;
-    const float d2 = t11*u0*u0 + t11*u1*u1 + t11*u2*u2;
+    const float t10 = f*f;
+    const float d2 = t10*u0*u0 + t10*u1*u1 + t10*u2*u2;
     if (d2 <= 0.0F) {
         /* R1 = R2 */
         return 0.0F;

@@ -59,12 +59,12 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * R: 3x3 matrix, row-major R[3*i + j]
  *
  * rbm_so3_exp (double):
- *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 12 terms
- *   36 operations after CSE: sin and cos of theta/2
+ *   73 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   37 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   36 operations after CSE: sin and cos of theta/2
+ *   57 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   37 operations after CSE: sin and cos of theta/2
  */
 void rbm_so3_exp(const double w[3], double R[9]);
 void rbm_so3_exp_f(const float w[3], float R[9]);
@@ -89,18 +89,18 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * w: 3-vector
  *
  * rbm_so3_log (double):
- *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
+ *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
- *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
- *   24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
+ *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 void rbm_so3_log(const double R[9], double w[3]);
 void rbm_so3_log_f(const float R[9], float w[3]);
@@ -156,12 +156,12 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * Rn: 3x3 matrix, row-major Rn[3*i + j]
  *
  * rbm_so3_plus (double):
- *   125 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 12 terms
- *   84 operations after CSE: sin and cos of theta/2
+ *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   85 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   109 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   84 operations after CSE: sin and cos of theta/2
+ *   105 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   85 operations after CSE: sin and cos of theta/2
  */
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
@@ -175,18 +175,18 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * w: 3-vector
  *
  * rbm_so3_minus (double):
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
- *   69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
+ *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
- *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms
- *   69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
+ *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
@@ -201,28 +201,28 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * d: scalar, returned
  *
  * rbm_so3_dist (double):
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
- *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
- *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+ *   78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / R1 = R2
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / norm
+ *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+ *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  *
  * rbm_so3_dist_f (float):
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / R1 = R2
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.01: Taylor series, 5 terms / norm
- *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
- *   76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+ *   78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / R1 = R2
+ *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / norm
+ *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+ *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  */
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);

@@ -40,8 +40,8 @@ def _so3_hat():
     w_0 = w[0, 0]
     w_1 = w[1, 0]
     w_2 = w[2, 0]
-    out = [0.0, -w_2, w_1, w_2, 0.0, -w_0, -w_1, w_0, 0.0]
-    W = _matrix(out[0:9], 3, 3)
+    _out = [0, -w_2, w_1, w_2, 0, -w_0, -w_1, w_0, 0]
+    W = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_hat", [w], [W],
                        ["w"], ["W"])
 
@@ -69,8 +69,8 @@ def _so3_vee():
     W_6 = W[2, 0]
     W_7 = W[2, 1]
     W_8 = W[2, 2]
-    out = [W_7, W_2, W_3]
-    w = _matrix(out[0:3], 3, 1)
+    _out = [W_7, W_2, W_3]
+    w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_so3_vee", [W], [w],
                        ["W"], ["w"])
 
@@ -92,36 +92,36 @@ def _so3_exp():
     R: 3x3 matrix, row-major R[3*i + j]
 
     45 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    36 operations after CSE: sin and cos of theta/2
+    37 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
     w_1 = w[1, 0]
     w_2 = w[2, 0]
-    theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
+    theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    t0 = theta2/4.0
-    r2 = [t0*(t0*(0.008333333333333333 - theta2/20160.0) - 0.16666666666666666) + 1.0, t0*(t0*(0.041666666666666664 - theta2/2880.0) - 0.5) + 1.0]
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(0.00013456, theta2)
-    half_theta = ca.sqrt(theta2_pos)/2.0
-    r3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
-    c1 = _select([((theta2 < 0.00013456), r2)], r3)
-    q, cos_half, = c1
+    half_theta = 0.5*theta2_pos**0.5
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
     a = cos_half*q
-    b = q**2.0/2.0
+    b = 0.5*q**2
     bw0 = b*w_0
     bw1 = b*w_1
     bw2 = b*w_2
-    t1 = -b*theta2 + 1.0
+    t1 = -b*theta2 + 1
     t2 = a*w_2
     t3 = a*w_1
     t4 = a*w_0
     t5 = bw0*w_1
     t6 = bw0*w_2
     t7 = bw1*w_2
-    out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
-    R = _matrix(out[0:9], 3, 3)
+    _out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
+    R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_exp", [w], [R],
                        ["w"], ["R"])
 
@@ -149,11 +149,11 @@ def _so3_log():
     R: 3x3 matrix, row-major R[3*i + j]
     w: 3-vector
 
-    46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    44 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    43 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
-    27 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    24 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    30 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    51 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    52 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    52 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -165,46 +165,46 @@ def _so3_log():
     R_6 = R[2, 0]
     R_7 = R[2, 1]
     R_8 = R[2, 2]
-    cos_theta = (R_0 + R_4 + R_8 - 1.0)/2.0
-    v0 = (-R_5 + R_7)/2.0
-    v1 = (R_2 - R_6)/2.0
-    v2 = (-R_1 + R_3)/2.0
-    s2 = v0**2.0 + v1**2.0 + v2**2.0
-    # cos theta < 0: axis from the symmetric part
-    # R00 largest
-    t0 = 2.0*R_0 - 2.0*cos_theta
-    r4 = [t0, R_1 + R_3, R_2 + R_6, t0]
-    # R11 largest
-    t1 = 2.0*R_4 - 2.0*cos_theta
-    r5 = [R_1 + R_3, t1, R_5 + R_7, t1]
-    # R22 largest
-    t2 = 2.0*R_8 - 2.0*cos_theta
-    r6 = [R_2 + R_6, R_5 + R_7, t2, t2]
-    c3 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), r4), ((R_4 >= R_8), r5)], r6)
-    r0, r1, r2, r_k, = c3
-    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
-    t3 = (1.0/ca.sqrt(m))
-    t4 = r0*t3
-    t5 = r1*t3
-    t6 = r2*t3
-    t7 = t4*v0 + t5*v1 + t6*v2
-    t8 = 1.0 - cos_theta
-    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
+    cos_theta = 0.5*R_0 + 0.5*R_4 + 0.5*R_8 - 0.5
+    v0 = -0.5*R_5 + 0.5*R_7
+    v1 = 0.5*R_2 - 0.5*R_6
+    v2 = -0.5*R_1 + 0.5*R_3
+    s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
+    _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t9 = ca.sqrt(s2_pos)
-    t10 = cos_theta + 1.0
-    r10 = [2.0*ca.atan(t9/t10)/t9]
-    c8 = _select([((s2 < 7.225e-05), r9)], r10)
-    g, = c8
-    r7 = [g, v0, v1, v2]
-    c1 = _select([((cos_theta < 0.0), r2)], r7)
-    f, u0, u1, u2, = c1
-    out = [f*u0, f*u1, f*u2]
-    w = _matrix(out[0:3], 3, 1)
+    t0 = s2_pos**0.5
+    t1 = cos_theta + 1
+    _branch5 = [2*ca.atan(t0/t1)/t0]
+    _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
+    g, = _chosen3
+    _branch2 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    # R00 largest
+    t2 = 2*R_0 - 2*cos_theta
+    _branch8 = [t2, R_1 + R_3, R_2 + R_6, t2]
+    # R11 largest
+    t3 = 2*R_4 - 2*cos_theta
+    _branch9 = [R_1 + R_3, t3, R_5 + R_7, t3]
+    # R22 largest
+    t4 = 2*R_8 - 2*cos_theta
+    _branch10 = [R_2 + R_6, R_5 + R_7, t4, t4]
+    _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
+    r0, r1, r2, r_k, = _chosen7
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = m**(-0.5)
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
+    f, u0, u1, u2, = _chosen1
+    _out = [f*u0, f*u1, f*u2]
+    w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_so3_log", [R], [w],
                        ["R"], ["w"])
 
@@ -241,8 +241,8 @@ def _so3_compose():
     B_6 = B[2, 0]
     B_7 = B[2, 1]
     B_8 = B[2, 2]
-    out = [A_0*B_0 + A_1*B_3 + A_2*B_6, A_0*B_1 + A_1*B_4 + A_2*B_7, A_0*B_2 + A_1*B_5 + A_2*B_8, A_3*B_0 + A_4*B_3 + A_5*B_6, A_3*B_1 + A_4*B_4 + A_5*B_7, A_3*B_2 + A_4*B_5 + A_5*B_8, A_6*B_0 + A_7*B_3 + A_8*B_6, A_6*B_1 + A_7*B_4 + A_8*B_7, A_6*B_2 + A_7*B_5 + A_8*B_8]
-    C = _matrix(out[0:9], 3, 3)
+    _out = [A_0*B_0 + A_1*B_3 + A_2*B_6, A_0*B_1 + A_1*B_4 + A_2*B_7, A_0*B_2 + A_1*B_5 + A_2*B_8, A_3*B_0 + A_4*B_3 + A_5*B_6, A_3*B_1 + A_4*B_4 + A_5*B_7, A_3*B_2 + A_4*B_5 + A_5*B_8, A_6*B_0 + A_7*B_3 + A_8*B_6, A_6*B_1 + A_7*B_4 + A_8*B_7, A_6*B_2 + A_7*B_5 + A_8*B_8]
+    C = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_compose", [A, B], [C],
                        ["A", "B"], ["C"])
 
@@ -268,8 +268,8 @@ def _so3_inverse():
     R_6 = R[2, 0]
     R_7 = R[2, 1]
     R_8 = R[2, 2]
-    out = [R_0, R_3, R_6, R_1, R_4, R_7, R_2, R_5, R_8]
-    Ri = _matrix(out[0:9], 3, 3)
+    _out = [R_0, R_3, R_6, R_1, R_4, R_7, R_2, R_5, R_8]
+    Ri = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_inverse", [R], [Ri],
                        ["R"], ["Ri"])
 
@@ -300,8 +300,8 @@ def _so3_act():
     p_0 = p[0, 0]
     p_1 = p[1, 0]
     p_2 = p[2, 0]
-    out = [R_0*p_0 + R_1*p_1 + R_2*p_2, R_3*p_0 + R_4*p_1 + R_5*p_2, R_6*p_0 + R_7*p_1 + R_8*p_2]
-    q = _matrix(out[0:3], 3, 1)
+    _out = [R_0*p_0 + R_1*p_1 + R_2*p_2, R_3*p_0 + R_4*p_1 + R_5*p_2, R_6*p_0 + R_7*p_1 + R_8*p_2]
+    q = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_so3_act", [R, p], [q],
                        ["R", "p"], ["q"])
 
@@ -317,7 +317,7 @@ def _so3_plus():
     Rn: 3x3 matrix, row-major Rn[3*i + j]
 
     93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    84 operations after CSE: sin and cos of theta/2
+    85 operations after CSE: sin and cos of theta/2
     """
     R = ca.SX.sym("R", 3, 3)
     w = ca.SX.sym("w", 3, 1)
@@ -333,18 +333,18 @@ def _so3_plus():
     w_0 = w[0, 0]
     w_1 = w[1, 0]
     w_2 = w[2, 0]
-    theta2 = w_0**2.0 + w_1**2.0 + w_2**2.0
+    theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    t0 = theta2/4.0
-    r2 = [t0*(t0*(0.008333333333333333 - theta2/20160.0) - 0.16666666666666666) + 1.0, t0*(t0*(0.041666666666666664 - theta2/2880.0) - 0.5) + 1.0]
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(0.00013456, theta2)
-    half_theta = ca.sqrt(theta2_pos)/2.0
-    r3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
-    c1 = _select([((theta2 < 0.00013456), r2)], r3)
-    q, cos_half, = c1
+    half_theta = 0.5*theta2_pos**0.5
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
     a = cos_half*q
-    b = q**2.0/2.0
+    b = 0.5*q**2
     bw0 = b*w_0
     bw1 = b*w_1
     bw2 = b*w_2
@@ -352,7 +352,7 @@ def _so3_plus():
     t2 = bw0*w_1 + t1
     t3 = a*w_1
     t4 = bw0*w_2 - t3
-    t5 = -b*theta2 + 1.0
+    t5 = -b*theta2 + 1
     t6 = bw0*w_0 + t5
     t7 = a*w_0
     t8 = bw1*w_2 + t7
@@ -361,8 +361,8 @@ def _so3_plus():
     t11 = bw0*w_2 + t3
     t12 = bw1*w_2 - t7
     t13 = bw2*w_2 + t5
-    out = [R_0*t6 + R_1*t2 + R_2*t4, R_0*t9 + R_1*t10 + R_2*t8, R_0*t11 + R_1*t12 + R_2*t13, R_3*t6 + R_4*t2 + R_5*t4, R_3*t9 + R_4*t10 + R_5*t8, R_3*t11 + R_4*t12 + R_5*t13, R_6*t6 + R_7*t2 + R_8*t4, R_6*t9 + R_7*t10 + R_8*t8, R_6*t11 + R_7*t12 + R_8*t13]
-    Rn = _matrix(out[0:9], 3, 3)
+    _out = [R_0*t6 + R_1*t2 + R_2*t4, R_0*t9 + R_1*t10 + R_2*t8, R_0*t11 + R_1*t12 + R_2*t13, R_3*t6 + R_4*t2 + R_5*t4, R_3*t9 + R_4*t10 + R_5*t8, R_3*t11 + R_4*t12 + R_5*t13, R_6*t6 + R_7*t2 + R_8*t4, R_6*t9 + R_7*t10 + R_8*t8, R_6*t11 + R_7*t12 + R_8*t13]
+    Rn = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_plus", [R, w], [Rn],
                        ["R", "w"], ["Rn"])
 
@@ -379,11 +379,11 @@ def _so3_minus():
     R1: 3x3 matrix, row-major R1[3*i + j]
     w: 3-vector
 
-    91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    88 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
-    72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    69 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    75 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    96 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    97 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    97 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -414,46 +414,46 @@ def _so3_minus():
     M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
     M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
     M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
-    cos_theta = (M0 + M4 + M8 - 1.0)/2.0
-    v0 = (-M5 + M7)/2.0
-    v1 = (M2 - M6)/2.0
-    v2 = (-M1 + M3)/2.0
-    s2 = v0**2.0 + v1**2.0 + v2**2.0
-    # cos theta < 0: axis from the symmetric part
-    # R00 largest
-    t0 = 2.0*M0 - 2.0*cos_theta
-    r4 = [t0, M1 + M3, M2 + M6, t0]
-    # R11 largest
-    t1 = 2.0*M4 - 2.0*cos_theta
-    r5 = [M1 + M3, t1, M5 + M7, t1]
-    # R22 largest
-    t2 = 2.0*M8 - 2.0*cos_theta
-    r6 = [M2 + M6, M5 + M7, t2, t2]
-    c3 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r4), ((M4 >= M8), r5)], r6)
-    r0, r1, r2, r_k, = c3
-    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
-    t3 = (1.0/ca.sqrt(m))
-    t4 = r0*t3
-    t5 = r1*t3
-    t6 = r2*t3
-    t7 = t4*v0 + t5*v1 + t6*v2
-    t8 = 1.0 - cos_theta
-    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
+    cos_theta = 0.5*M0 + 0.5*M4 + 0.5*M8 - 0.5
+    v0 = -0.5*M5 + 0.5*M7
+    v1 = 0.5*M2 - 0.5*M6
+    v2 = -0.5*M1 + 0.5*M3
+    s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
+    _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t9 = ca.sqrt(s2_pos)
-    t10 = cos_theta + 1.0
-    r10 = [2.0*ca.atan(t9/t10)/t9]
-    c8 = _select([((s2 < 7.225e-05), r9)], r10)
-    g, = c8
-    r7 = [g, v0, v1, v2]
-    c1 = _select([((cos_theta < 0.0), r2)], r7)
-    f, u0, u1, u2, = c1
-    out = [f*u0, f*u1, f*u2]
-    w = _matrix(out[0:3], 3, 1)
+    t0 = s2_pos**0.5
+    t1 = cos_theta + 1
+    _branch5 = [2*ca.atan(t0/t1)/t0]
+    _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
+    g, = _chosen3
+    _branch2 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    # R00 largest
+    t2 = 2*M0 - 2*cos_theta
+    _branch8 = [t2, M1 + M3, M2 + M6, t2]
+    # R11 largest
+    t3 = 2*M4 - 2*cos_theta
+    _branch9 = [M1 + M3, t3, M5 + M7, t3]
+    # R22 largest
+    t4 = 2*M8 - 2*cos_theta
+    _branch10 = [M2 + M6, M5 + M7, t4, t4]
+    _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
+    r0, r1, r2, r_k, = _chosen7
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = m**(-0.5)
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
+    f, u0, u1, u2, = _chosen1
+    _out = [f*u0, f*u1, f*u2]
+    w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_so3_minus", [R2, R1], [w],
                        ["R2", "R1"], ["w"])
 
@@ -471,16 +471,16 @@ def _so3_dist():
     R2: 3x3 matrix, row-major R2[3*i + j]
     d: scalar, returned
 
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
-    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
-    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
-    79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
-    79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
-    76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
-    76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+    82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
+    85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
+    80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+    83 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+    106 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    104 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+    107 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    104 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+    107 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -511,53 +511,53 @@ def _so3_dist():
     M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
     M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
     M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
-    cos_theta = (M0 + M4 + M8 - 1.0)/2.0
-    v0 = (-M5 + M7)/2.0
-    v1 = (M2 - M6)/2.0
-    v2 = (-M1 + M3)/2.0
-    s2 = v0**2.0 + v1**2.0 + v2**2.0
-    # cos theta < 0: axis from the symmetric part
-    # R00 largest
-    t0 = 2.0*M0 - 2.0*cos_theta
-    r4 = [t0, M1 + M3, M2 + M6, t0]
-    # R11 largest
-    t1 = 2.0*M4 - 2.0*cos_theta
-    r5 = [M1 + M3, t1, M5 + M7, t1]
-    # R22 largest
-    t2 = 2.0*M8 - 2.0*cos_theta
-    r6 = [M2 + M6, M5 + M7, t2, t2]
-    c3 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), r4), ((M4 >= M8), r5)], r6)
-    r0, r1, r2, r_k, = c3
-    m = ca.if_else((cos_theta < 0.0), r_k*(2.0 - 2.0*cos_theta), 1.0)
-    t3 = (1.0/ca.sqrt(m))
-    t4 = r0*t3
-    t5 = r1*t3
-    t6 = r2*t3
-    t7 = t4*v0 + t5*v1 + t6*v2
-    t8 = 1.0 - cos_theta
-    r2 = [-2.0*ca.atan(t7/t8) + ca.copysign(ca.pi, t7), t4, t5, t6]
+    cos_theta = 0.5*M0 + 0.5*M4 + 0.5*M8 - 0.5
+    v0 = -0.5*M5 + 0.5*M7
+    v1 = 0.5*M2 - 0.5*M6
+    v2 = -0.5*M1 + 0.5*M3
+    s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    r9 = [s2*(s2*(s2*(35.0*s2/1152.0 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1.0]
+    _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(7.225e-05, s2)
-    t9 = ca.sqrt(s2_pos)
-    t10 = cos_theta + 1.0
-    r10 = [2.0*ca.atan(t9/t10)/t9]
-    c8 = _select([((s2 < 7.225e-05), r9)], r10)
-    g, = c8
-    r7 = [g, v0, v1, v2]
-    c1 = _select([((cos_theta < 0.0), r2)], r7)
-    f, u0, u1, u2, = c1
-    t11 = f**2.0
-    d2 = t11*u0**2.0 + t11*u1**2.0 + t11*u2**2.0
+    t0 = s2_pos**0.5
+    t1 = cos_theta + 1
+    _branch5 = [2*ca.atan(t0/t1)/t0]
+    _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
+    g, = _chosen3
+    _branch2 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    # R00 largest
+    t2 = 2*M0 - 2*cos_theta
+    _branch8 = [t2, M1 + M3, M2 + M6, t2]
+    # R11 largest
+    t3 = 2*M4 - 2*cos_theta
+    _branch9 = [M1 + M3, t3, M5 + M7, t3]
+    # R22 largest
+    t4 = 2*M8 - 2*cos_theta
+    _branch10 = [M2 + M6, M5 + M7, t4, t4]
+    _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
+    r0, r1, r2, r_k, = _chosen7
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = m**(-0.5)
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
+    f, u0, u1, u2, = _chosen1
+    t10 = f**2
+    d2 = t10*u0**2 + t10*u1**2 + t10*u2**2
     # R1 = R2
-    r11 = [0.0]
+    _branch11 = [0]
     # norm
-    d2_pos = ca.if_else((d2 > 0.0), d2, 1.0)
-    r12 = [ca.sqrt(d2_pos)]
-    out = _select([((d2 <= 0.0), r11)], r12)
-    d = _matrix(out[0:1], 1, 1)
+    d2_pos = ca.if_else((d2 > 0), d2, 1)
+    _branch12 = [d2_pos**0.5]
+    _out = _select([((d2 <= 0), _branch11)], _branch12)
+    d = _matrix(_out[0:1], 1, 1)
     return ca.Function("rbm_so3_dist", [R1, R2], [d],
                        ["R1", "R2"], ["d"])
 
