@@ -120,7 +120,7 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
     series = log_series(precision)
 
     def row(k):       # row k of R + Rᵀ − 2 cos θ I, and its diagonal entry
-        entries = [R[k, j] + R[j, k] - (2 * c if j == k else 0) for j in range(3)]
+        entries = [R[j, k] + R[k, j] if j != k else twice(R[k, k] - c) for j in range(3)]
         return leaf(entries + [entries[k]])
 
     rows = select(
@@ -152,6 +152,11 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
 def half(e) -> sp.Expr:
     """e/2, kept as one product (SymPy would distribute it over a sum)."""
     return sp.Mul(sp.Rational(1, 2), e, evaluate=False)
+
+
+def twice(e) -> sp.Expr:
+    """2e, kept as one product."""
+    return sp.Mul(2, e, evaluate=False)
 
 
 def compose(A, B) -> sp.Matrix:

@@ -187,21 +187,21 @@ void rbm_so3_log(const double R[9], double w[3])
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t2 = 2.0*R_0 - 2.0*cos_theta;
+            const double t2 = 2.0*(R_0 - cos_theta);
             r0 = t2;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
             r_k = t2;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t3 = 2.0*R_4 - 2.0*cos_theta;
+            const double t3 = 2.0*(R_4 - cos_theta);
             r0 = R_1 + R_3;
             r1 = t3;
             r2 = R_5 + R_7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*R_8 - 2.0*cos_theta;
+            const double t4 = 2.0*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
             r2 = t4;
@@ -263,21 +263,21 @@ void rbm_so3_log_f(const float R[9], float w[3])
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t2 = 2.0F*R_0 - 2.0F*cos_theta;
+            const float t2 = 2.0F*(R_0 - cos_theta);
             r0 = t2;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
             r_k = t2;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t3 = 2.0F*R_4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*(R_4 - cos_theta);
             r0 = R_1 + R_3;
             r1 = t3;
             r2 = R_5 + R_7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*R_8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
             r2 = t4;
@@ -621,21 +621,21 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*M0 - 2.0*cos_theta;
+            const double t2 = 2.0*(M0 - cos_theta);
             r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
             r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*M4 - 2.0*cos_theta;
+            const double t3 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
             r1 = t3;
             r2 = M5 + M7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*M8 - 2.0*cos_theta;
+            const double t4 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
             r2 = t4;
@@ -715,21 +715,21 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*M0 - 2.0F*cos_theta;
+            const float t2 = 2.0F*(M0 - cos_theta);
             r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
             r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*M4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
             r1 = t3;
             r2 = M5 + M7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*M8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
             r2 = t4;
@@ -809,21 +809,21 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*M0 - 2.0*cos_theta;
+            const double t2 = 2.0*(M0 - cos_theta);
             r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
             r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*M4 - 2.0*cos_theta;
+            const double t3 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
             r1 = t3;
             r2 = M5 + M7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*M8 - 2.0*cos_theta;
+            const double t4 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
             r2 = t4;
@@ -909,21 +909,21 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*M0 - 2.0F*cos_theta;
+            const float t2 = 2.0F*(M0 - cos_theta);
             r0 = t2;
             r1 = M1 + M3;
             r2 = M2 + M6;
             r_k = t2;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*M4 - 2.0F*cos_theta;
+            const float t3 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
             r1 = t3;
             r2 = M5 + M7;
             r_k = t3;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*M8 - 2.0F*cos_theta;
+            const float t4 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
             r2 = t4;

@@ -91,16 +91,16 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * rbm_so3_log (double):
  *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
  *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
  *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
  *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   48 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 void rbm_so3_log(const double R[9], double w[3]);
 void rbm_so3_log_f(const float R[9], float w[3]);
@@ -177,16 +177,16 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * rbm_so3_minus (double):
  *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
  *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
  *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
  *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
@@ -205,24 +205,24 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / norm
  *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
  *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  *
  * rbm_so3_dist_f (float):
  *   78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / R1 = R2
  *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / norm
  *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
  *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
  */
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);

@@ -151,9 +151,9 @@ def _so3_log():
 
     30 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    51 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    52 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    52 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    50 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    51 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    51 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -183,13 +183,13 @@ def _so3_log():
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    t2 = 2*R_0 - 2*cos_theta
+    t2 = 2*(R_0 - cos_theta)
     _branch8 = [t2, R_1 + R_3, R_2 + R_6, t2]
     # R11 largest
-    t3 = 2*R_4 - 2*cos_theta
+    t3 = 2*(R_4 - cos_theta)
     _branch9 = [R_1 + R_3, t3, R_5 + R_7, t3]
     # R22 largest
-    t4 = 2*R_8 - 2*cos_theta
+    t4 = 2*(R_8 - cos_theta)
     _branch10 = [R_2 + R_6, R_5 + R_7, t4, t4]
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
@@ -381,9 +381,9 @@ def _so3_minus():
 
     75 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    96 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    97 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    97 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    96 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -432,13 +432,13 @@ def _so3_minus():
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    t2 = 2*M0 - 2*cos_theta
+    t2 = 2*(M0 - cos_theta)
     _branch8 = [t2, M1 + M3, M2 + M6, t2]
     # R11 largest
-    t3 = 2*M4 - 2*cos_theta
+    t3 = 2*(M4 - cos_theta)
     _branch9 = [M1 + M3, t3, M5 + M7, t3]
     # R22 largest
-    t4 = 2*M8 - 2*cos_theta
+    t4 = 2*(M8 - cos_theta)
     _branch10 = [M2 + M6, M5 + M7, t4, t4]
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
@@ -475,12 +475,12 @@ def _so3_dist():
     85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
     80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
     83 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
-    103 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
-    106 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    104 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
-    107 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    104 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
-    107 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+    105 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+    106 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+    106 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -529,13 +529,13 @@ def _so3_dist():
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
     # R00 largest
-    t2 = 2*M0 - 2*cos_theta
+    t2 = 2*(M0 - cos_theta)
     _branch8 = [t2, M1 + M3, M2 + M6, t2]
     # R11 largest
-    t3 = 2*M4 - 2*cos_theta
+    t3 = 2*(M4 - cos_theta)
     _branch9 = [M1 + M3, t3, M5 + M7, t3]
     # R22 largest
-    t4 = 2*M8 - 2*cos_theta
+    t4 = 2*(M8 - cos_theta)
     _branch10 = [M2 + M6, M5 + M7, t4, t4]
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
