@@ -7,6 +7,8 @@ it in MODULES below; `make` then emits its C and CasADi code.
 from . import so3
 from .spec import Arg, CatalogueError, Function
 
+__all__ = ["Arg", "CatalogueError", "Function", "MODULES", "functions"]
+
 MODULES = {m.MODULE: m for m in (so3,)}
 
 

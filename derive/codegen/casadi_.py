@@ -51,9 +51,10 @@ def _body(lowered: Lowered, printer, result: str, counter: list) -> list[str]:
 def view(f: Function, prefix: str) -> CasadiView:
     lowered = lower(f.block(CASADI), guarded=True)
     body = []
+    used = lowered.free_symbols()
     for a in f.inputs:
         body += [f"{s} = {a.name}[{i // a.cols}, {i % a.cols}]"
-                 for i, s in enumerate(a.symbols())]
+                 for i, s in enumerate(a.symbols()) if s in used]
     body += _body(lowered, CasadiPrinter(), "_out", [0])
     doc = doc_lines(f) + ("",) + ops_lines(lowered)
     return CasadiView(f.name, prefix + f.name, doc,

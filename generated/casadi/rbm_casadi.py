@@ -60,15 +60,9 @@ def _so3_vee():
     0 operations after CSE
     """
     W = ca.SX.sym("W", 3, 3)
-    W_0 = W[0, 0]
-    W_1 = W[0, 1]
     W_2 = W[0, 2]
     W_3 = W[1, 0]
-    W_4 = W[1, 1]
-    W_5 = W[1, 2]
-    W_6 = W[2, 0]
     W_7 = W[2, 1]
-    W_8 = W[2, 2]
     _out = [W_7, W_2, W_3]
     w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_so3_vee", [W], [w],
