@@ -98,6 +98,53 @@ def instructions(exe: Path, work: Path, calls=2000) -> dict[str, float]:
     return counts
 
 
+def textbook_casadi():
+    """exp and log as textbooks write them, in CasADi: the baseline for graph size
+    and for derivatives at θ = 0."""
+    import casadi as ca
+    w = ca.SX.sym("w", 3)
+    W = ca.skew(w)
+    t = ca.norm_2(w)
+    exp = ca.if_else(t < 1e-8, ca.SX.eye(3) + W,
+                     ca.SX.eye(3) + ca.sin(t) / t * W + (1 - ca.cos(t)) / t**2 * (W @ W))
+    R = ca.SX.sym("R", 3, 3)
+    c = (ca.trace(R) - 1) / 2
+    th = ca.acos(ca.fmin(ca.fmax(c, -1), 1))
+    v = ca.vertcat(R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1])
+    log = ca.if_else(th < 1e-8, v / 2, th / (2 * ca.sin(th)) * v)
+    return {"so3_exp": ca.Function("exp", [w], [exp]), "so3_log": ca.Function("log", [R], [log])}
+
+
+def casadi_rows():
+    """SX size, and the worst Hessian error of exp(u) and of log(exp(u)) (every
+    output entry) at u = θ n against the oracle, θ = 0 and 1e-6, for the
+    textbook formulas and for rbm_casadi."""
+    import casadi as ca
+    import oracle
+    import rbm_casadi
+    axis = np.array([2.0, -3.0, 6.0]) / 7.0
+    reference = {"so3_exp": oracle.so3_exp,
+                 "so3_log": lambda x: oracle.so3_log(oracle.so3_exp(x))}
+    rows = []
+    for impl, fns in (("textbook", textbook_casadi()),
+                      ("rbm", {n: getattr(rbm_casadi, n) for n in ("so3_exp", "so3_log")})):
+        u = ca.SX.sym("u", 3)
+        probes = {"so3_exp": ca.vec(fns["so3_exp"](u).T),
+                  "so3_log": fns["so3_log"](fns["so3_exp"](u))}
+        for name in ("so3_exp", "so3_log"):
+            y = probes[name]
+            hess = ca.Function("h", [u], [ca.hessian(y[k], u)[0] for k in range(y.shape[0])])
+            errors = []
+            for theta in (0.0, 1e-6):
+                x = theta * axis
+                got = [np.array(h) for h in hess(x)]
+                want = oracle.hessian(reference[name], oracle.to_mp(x))
+                errors.append(max(float(np.max(np.abs(g - np.array(w, dtype=float))))
+                                  for g, w in zip(got, want)))
+            rows.append((name, impl, fns[name].n_instructions(), errors))
+    return rows
+
+
 def regeneration_seconds() -> tuple[float, float | None]:
     """`python -m derive` into a new folder; `make -q generate` (None if stale)."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -139,6 +186,10 @@ def main():
         print("(Eigen not found at /usr/include/eigen3: apt-get install libeigen3-dev for the peer rows)")
     print("ops: operations after CSE along each branch, in the order of the C code "
           "(see the header comments)")
+    print(f"\n{'CasADi':<14} {'impl':<9} {'SX nodes':>9} {'Hessian error, theta = 0':>25} {'1e-6':>9}"
+          "  (log: of log(exp(u)); the textbook log has no near-pi branch)")
+    for name, impl, nodes, errors in casadi_rows():
+        print(f"{name:<14} {impl:<9} {nodes:>9} {errors[0]:>25.2e} {errors[1]:>9.2e}")
     clean, noop = regeneration_seconds()
     noop_text = f"{noop:.2f} s" if noop is not None else "not measured (generated/ is stale)"
     print(f"\npython -m derive from clean (verify + emit): {clean:.1f} s;  no-op make: {noop_text}")

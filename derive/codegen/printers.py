@@ -31,6 +31,11 @@ class CPrinter(C99CodePrinter):
     def _print_Rational(self, e):            # one correctly rounded literal, no division
         return float_literal(e, self.precision)
 
+    def parenthesize(self, item, level, strict=False):   # a literal needs no parentheses
+        if isinstance(item, sp.Rational) and item >= 0:
+            return self._print(item)
+        return super().parenthesize(item, level, strict)
+
     def _print_Integer(self, e):             # 2.0F, not 2: the type is explicit
         return float_literal(e, self.precision)
 

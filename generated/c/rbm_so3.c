@@ -74,17 +74,17 @@ void rbm_so3_exp(const double w[3], double R[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t0 = (0.25)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((4.893235265847816e-21)*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((1.0275794058280412e-19)*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
-        const double half_theta = (0.5)*sqrt(theta2);
+        const double half_theta = 0.5*sqrt(theta2);
         q = sin(half_theta)/half_theta;
         cos_half = cos(half_theta);
     }
     const double a = cos_half*q;
-    const double b = (0.5)*q*q;
+    const double b = 0.5*q*q;
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
@@ -116,17 +116,17 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t0 = (0.25F)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*((4.014761e-11F)*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*((5.219189e-10F)*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
-        const float half_theta = (0.5F)*sqrtf(theta2);
+        const float half_theta = 0.5F*sqrtf(theta2);
         q = sinf(half_theta)/half_theta;
         cos_half = cosf(half_theta);
     }
     const float a = cos_half*q;
-    const float b = (0.5F)*q*q;
+    const float b = 0.5F*q*q;
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
@@ -160,10 +160,10 @@ void rbm_so3_log(const double R[9], double w[3])
     const double R_6 = R[6];
     const double R_7 = R[7];
     const double R_8 = R[8];
-    const double cos_theta = (0.5)*(R_0 + R_4 + R_8 - 1.0);
-    const double v0 = (0.5)*(-R_5 + R_7);
-    const double v1 = (0.5)*(R_2 - R_6);
-    const double v2 = (0.5)*(-R_1 + R_3);
+    const double cos_theta = 0.5*(R_0 + R_4 + R_8 - 1.0);
+    const double v0 = 0.5*(-R_5 + R_7);
+    const double v1 = 0.5*(R_2 - R_6);
+    const double v2 = 0.5*(-R_1 + R_3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -171,7 +171,7 @@ void rbm_so3_log(const double R[9], double w[3])
         double g;
         if (s2 < 1.024e-05) {
             /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const double t0 = sqrt(s2);
@@ -236,10 +236,10 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float R_6 = R[6];
     const float R_7 = R[7];
     const float R_8 = R[8];
-    const float cos_theta = (0.5F)*(R_0 + R_4 + R_8 - 1.0F);
-    const float v0 = (0.5F)*(-R_5 + R_7);
-    const float v1 = (0.5F)*(R_2 - R_6);
-    const float v2 = (0.5F)*(-R_1 + R_3);
+    const float cos_theta = 0.5F*(R_0 + R_4 + R_8 - 1.0F);
+    const float v0 = 0.5F*(-R_5 + R_7);
+    const float v1 = 0.5F*(R_2 - R_6);
+    const float v2 = 0.5F*(-R_1 + R_3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -247,7 +247,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
         float g;
         if (s2 < 0.008649F) {
             /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const float t0 = sqrtf(s2);
@@ -469,17 +469,17 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t0 = (0.25)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((4.893235265847816e-21)*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*((1.0275794058280412e-19)*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
-        const double half_theta = (0.5)*sqrt(theta2);
+        const double half_theta = 0.5*sqrt(theta2);
         q = sin(half_theta)/half_theta;
         cos_half = cos(half_theta);
     }
     const double a = cos_half*q;
-    const double b = (0.5)*q*q;
+    const double b = 0.5*q*q;
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
@@ -526,17 +526,17 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t0 = (0.25F)*theta2;
-        q = t0*(t0*(t0*(t0*(t0*((4.014761e-11F)*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*((5.219189e-10F)*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
-        const float half_theta = (0.5F)*sqrtf(theta2);
+        const float half_theta = 0.5F*sqrtf(theta2);
         q = sinf(half_theta)/half_theta;
         cos_half = cosf(half_theta);
     }
     const float a = cos_half*q;
-    const float b = (0.5F)*q*q;
+    const float b = 0.5F*q*q;
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
@@ -594,10 +594,10 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
-    const double cos_theta = (0.5)*(M0 + M4 + M8 - 1.0);
-    const double v0 = (0.5)*(-M5 + M7);
-    const double v1 = (0.5)*(M2 - M6);
-    const double v2 = (0.5)*(-M1 + M3);
+    const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+    const double v0 = 0.5*(-M5 + M7);
+    const double v1 = 0.5*(M2 - M6);
+    const double v2 = 0.5*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -605,7 +605,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         double g;
         if (s2 < 1.024e-05) {
             /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const double t0 = sqrt(s2);
@@ -688,10 +688,10 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
-    const float cos_theta = (0.5F)*(M0 + M4 + M8 - 1.0F);
-    const float v0 = (0.5F)*(-M5 + M7);
-    const float v1 = (0.5F)*(M2 - M6);
-    const float v2 = (0.5F)*(-M1 + M3);
+    const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+    const float v0 = 0.5F*(-M5 + M7);
+    const float v1 = 0.5F*(M2 - M6);
+    const float v2 = 0.5F*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -699,7 +699,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         float g;
         if (s2 < 0.008649F) {
             /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const float t0 = sqrtf(s2);
@@ -782,10 +782,10 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
-    const double cos_theta = (0.5)*(M0 + M4 + M8 - 1.0);
-    const double v0 = (0.5)*(-M5 + M7);
-    const double v1 = (0.5)*(M2 - M6);
-    const double v2 = (0.5)*(-M1 + M3);
+    const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+    const double v0 = 0.5*(-M5 + M7);
+    const double v1 = 0.5*(M2 - M6);
+    const double v2 = 0.5*(-M1 + M3);
     const double s2 = v0*v0 + v1*v1 + v2*v2;
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -793,7 +793,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         double g;
         if (s2 < 1.024e-05) {
             /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*((0.075)*s2 + 0.16666666666666666) + 1.0;
+            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const double t0 = sqrt(s2);
@@ -882,10 +882,10 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
-    const float cos_theta = (0.5F)*(M0 + M4 + M8 - 1.0F);
-    const float v0 = (0.5F)*(-M5 + M7);
-    const float v1 = (0.5F)*(M2 - M6);
-    const float v2 = (0.5F)*(-M1 + M3);
+    const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+    const float v0 = 0.5F*(-M5 + M7);
+    const float v1 = 0.5F*(M2 - M6);
+    const float v2 = 0.5F*(-M1 + M3);
     const float s2 = v0*v0 + v1*v1 + v2*v2;
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -893,7 +893,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         float g;
         if (s2 < 0.008649F) {
             /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*((0.075F)*s2 + 0.16666667F) + 1.0F;
+            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
         } else {
             /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
             const float t0 = sqrtf(s2);
