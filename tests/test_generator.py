@@ -95,3 +95,10 @@ def test_c_prints_its_expressions(clib, name, precision):
 def test_identity_holds(ident):
     """Every identity that `make` checks, also in the test suite."""
     ident.check()
+
+
+def test_generated_c_is_ascii():
+    """Some embedded compilers reject multibyte characters, even in comments."""
+    for path in sorted((ROOT / "generated" / "c").glob("*.[ch]")):
+        text = path.read_bytes()
+        assert all(b < 128 for b in text), f"{path.name} has non-ASCII bytes"

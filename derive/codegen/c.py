@@ -6,7 +6,7 @@ from ..catalogue.spec import Function
 from ..geometry.series import PRECISIONS, Precision
 from .lower import Lowered, Select, lower
 from .printers import CPrinter
-from .view import FunctionView, Variant, doc_lines, ops_lines
+from .view import FunctionView, Variant, ascii_lines, doc_lines, ops_lines
 
 INDENT = "    "
 
@@ -88,4 +88,5 @@ def variant(f: Function, prefix: str, p: Precision) -> Variant:
 
 
 def view(f: Function, prefix: str) -> FunctionView:
-    return FunctionView(f.name, doc_lines(f), tuple(variant(f, prefix, p) for p in PRECISIONS))
+    return FunctionView(f.name, ascii_lines(doc_lines(f)),
+                        tuple(variant(f, prefix, p) for p in PRECISIONS))

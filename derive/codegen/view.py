@@ -26,6 +26,29 @@ class FunctionView:
     variants: tuple[Variant, ...]
 
 
+# Comments in the generated C are ASCII: some embedded compilers reject
+# multibyte characters.  Docstrings keep their mathematics; these are its
+# spellings in ASCII.
+ASCII = {"θ": "theta", "ω": "w", "π": "pi", "§": "sec. ", "×": "x", "ᵀ": "^T", "−": "-",
+         "²": "^2", "³": "^3", "ⁱ": "^i", "⁻¹": "^-1", "≤": "<=", "≥": ">=", "⊕": "(+)",
+         "⊖": "(-)", "·": ".", "√": "sqrt ", "±": "+/-", "…": "...", "Σ": "sum ",
+         "≈": "~", "∈": "in", "→": "->"}
+
+
+def ascii_lines(lines) -> tuple[str, ...]:
+    """`lines` spelled in ASCII (table ASCII); an unknown character is an error."""
+    out = []
+    for line in lines:
+        for k in sorted(ASCII, key=len, reverse=True):
+            line = line.replace(k, ASCII[k])
+        bad = sorted({c for c in line if ord(c) > 127})
+        if bad:
+            raise ValueError(f"no ASCII spelling for {bad} in {line!r}: add it to "
+                             f"derive/codegen/view.py ASCII")
+        out.append(line)
+    return tuple(out)
+
+
 def doc_lines(f: Function) -> tuple[str, ...]:
     """The docstring, the note and the parameter shapes, one list of lines."""
     lines = f.doc.splitlines()

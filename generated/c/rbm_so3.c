@@ -8,7 +8,7 @@
 
 #include "rbm_so3.h"
 
-/* rbm_so3_hat: [ω]×, the skew matrix with [ω]× u = ω × u (000 eq. 4). */
+/* rbm_so3_hat: [w]x, the skew matrix with [w]x u = w x u (000 eq. 4). */
 void rbm_so3_hat(const double w[3], double W[9])
 {
     const double w_0 = w[0];
@@ -25,7 +25,7 @@ void rbm_so3_hat(const double w[3], double W[9])
     W[8] = 0.0;
 }
 
-/* rbm_so3_hat_f: [ω]×, the skew matrix with [ω]× u = ω × u (000 eq. 4). */
+/* rbm_so3_hat_f: [w]x, the skew matrix with [w]x u = w x u (000 eq. 4). */
 void rbm_so3_hat_f(const float w[3], float W[9])
 {
     const float w_0 = w[0];
@@ -64,7 +64,7 @@ void rbm_so3_vee_f(const float W[9], float w[3])
     w[2] = W_3;
 }
 
-/* rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major. */
+/* rbm_so3_exp: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major. */
 void rbm_so3_exp(const double w[3], double R[9])
 {
     const double w_0 = w[0];
@@ -106,7 +106,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     R[8] = bw2*w_2 + t1;
 }
 
-/* rbm_so3_exp_f: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major. */
+/* rbm_so3_exp_f: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major. */
 void rbm_so3_exp_f(const float w[3], float R[9])
 {
     const float w_0 = w[0];
@@ -148,7 +148,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     R[8] = bw2*w_2 + t1;
 }
 
-/* rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3). */
+/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
 void rbm_so3_log(const double R[9], double w[3])
 {
     const double R_0 = R[0];
@@ -224,7 +224,7 @@ void rbm_so3_log(const double R[9], double w[3])
     w[2] = f*u2;
 }
 
-/* rbm_so3_log_f: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3). */
+/* rbm_so3_log_f: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
 void rbm_so3_log_f(const float R[9], float w[3])
 {
     const float R_0 = R[0];
@@ -364,7 +364,7 @@ void rbm_so3_compose_f(const float A[9], const float B[9], float C[9])
     C[8] = A_6*B_2 + A_7*B_5 + A_8*B_8;
 }
 
-/* rbm_so3_inverse: R⁻¹ = Rᵀ (001 eq. 1.20). */
+/* rbm_so3_inverse: R^-1 = R^T (001 eq. 1.20). */
 void rbm_so3_inverse(const double R[9], double Ri[9])
 {
     const double R_0 = R[0];
@@ -387,7 +387,7 @@ void rbm_so3_inverse(const double R[9], double Ri[9])
     Ri[8] = R_8;
 }
 
-/* rbm_so3_inverse_f: R⁻¹ = Rᵀ (001 eq. 1.20). */
+/* rbm_so3_inverse_f: R^-1 = R^T (001 eq. 1.20). */
 void rbm_so3_inverse_f(const float R[9], float Ri[9])
 {
     const float R_0 = R[0];
@@ -450,7 +450,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3])
     q[2] = R_6*p_0 + R_7*p_1 + R_8*p_2;
 }
 
-/* rbm_so3_plus: R ⊕ ω = R exp(ω) (000 §5). */
+/* rbm_so3_plus: R (+) w = R exp(w) (000 sec. 5). */
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
 {
     const double R_0 = R[0];
@@ -507,7 +507,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
 
-/* rbm_so3_plus_f: R ⊕ ω = R exp(ω) (000 §5). */
+/* rbm_so3_plus_f: R (+) w = R exp(w) (000 sec. 5). */
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
 {
     const float R_0 = R[0];
@@ -564,7 +564,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
 
-/* rbm_so3_minus: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5). */
+/* rbm_so3_minus: R2 (-) R1 = log(R1^T R2) (000 sec. 5). */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
 {
     const double R2_0 = R2[0];
@@ -658,7 +658,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     w[2] = f*u2;
 }
 
-/* rbm_so3_minus_f: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5). */
+/* rbm_so3_minus_f: R2 (-) R1 = log(R1^T R2) (000 sec. 5). */
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
 {
     const float R2_0 = R2[0];
@@ -752,7 +752,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     w[2] = f*u2;
 }
 
-/* rbm_so3_dist: d(R1, R2) = |log(R1ᵀ R2)| (000 §4). */
+/* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4). */
 double rbm_so3_dist(const double R1[9], const double R2[9])
 {
     const double R1_0 = R1[0];
@@ -852,7 +852,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     }
 }
 
-/* rbm_so3_dist_f: d(R1, R2) = |log(R1ᵀ R2)| (000 §4). */
+/* rbm_so3_dist_f: d(R1, R2) = |log(R1^T R2)| (000 sec. 4). */
 float rbm_so3_dist_f(const float R1[9], const float R2[9])
 {
     const float R1_0 = R1[0];

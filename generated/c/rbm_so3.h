@@ -16,7 +16,7 @@
 extern "C" {
 #endif
 
-/* rbm_so3_hat: [ω]×, the skew matrix with [ω]× u = ω × u (000 eq. 4).
+/* rbm_so3_hat: [w]x, the skew matrix with [w]x u = w x u (000 eq. 4).
  *
  * w: 3-vector
  * W: 3x3 matrix, row-major W[3*i + j]
@@ -46,13 +46,13 @@ void rbm_so3_hat_f(const float w[3], float W[9]);
 void rbm_so3_vee(const double W[9], double w[3]);
 void rbm_so3_vee_f(const float W[9], float w[3]);
 
-/* rbm_so3_exp: R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
+/* rbm_so3_exp: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major.
  *
- * R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
- * with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
- * which has no cancellation for small θ.  In C, for |θ| < 3.2 (all of the
- * range of log), q and cos h are Taylor polynomials in h², accurate to the
- * last bit, smooth at θ = 0 and cheaper than sin and cos; beyond, sin and
+ * R = I + a [w]x + b [w]x^2 with a = sin theta/theta and b = (1 - cos theta)/theta^2, written
+ * with the half angle h = theta/2: a = q cos h and b = q^2/2 with q = sin h / h,
+ * which has no cancellation for small theta.  In C, for |theta| < 3.2 (all of the
+ * range of log), q and cos h are Taylor polynomials in h^2, accurate to the
+ * last bit, smooth at theta = 0 and cheaper than sin and cos; beyond, sin and
  * cos.  In CasADi, where sin is one node, the polynomials serve near 0 only.
  *
  * w: 3-vector
@@ -69,19 +69,19 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
 void rbm_so3_exp(const double w[3], double R[9]);
 void rbm_so3_exp_f(const float w[3], float R[9]);
 
-/* rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
+/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3).
  *
- * With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
- * ω = f u, where by branch:
- * - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, with the half-angle
- *   tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
- *   denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
- * - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
- *   (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
- *   with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
- *   so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
- *   f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
- *   fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+ * With R = exp(theta n): cos theta = (tr R - 1)/2, and v = vee(R - R^T)/2 = sin theta n.
+ * w = f u, where by branch:
+ * - theta <= pi/2 (cos theta >= 0): u = v and f = theta/sin theta, with the half-angle
+ *   tangent theta = 2 atan(sin theta/(1 + cos theta)), sin theta = |v| (one atan, and a
+ *   denominator >= 1); for small |v| the Taylor series of asin(s)/s in s^2.
+ * - theta > pi/2: u = n from the symmetric part, (R + R^T)/2 = cos theta I +
+ *   (1 - cos theta) n n^T.  Row k of R + R^T - 2 cos theta I is 2 sqrt m_k n (up to sign)
+ *   with m_k = (1 - cos theta)(R_kk - cos theta); k is the largest diagonal entry,
+ *   so m_k >= (1 - cos theta)^2/3.  f is the signed angle of sin = v.n, cos theta:
+ *   f = +/-pi - 2 atan(v.n/(1 - cos theta)) (as tan(theta/2) = (1 - cos theta)/sin theta), which
+ *   fixes the sign of w smoothly, also at theta = pi (w or -w, both valid).
  *
  * |w| <= pi; at theta = pi exactly, w or -w.
  *
@@ -120,7 +120,7 @@ void rbm_so3_log_f(const float R[9], float w[3]);
 void rbm_so3_compose(const double A[9], const double B[9], double C[9]);
 void rbm_so3_compose_f(const float A[9], const float B[9], float C[9]);
 
-/* rbm_so3_inverse: R⁻¹ = Rᵀ (001 eq. 1.20).
+/* rbm_so3_inverse: R^-1 = R^T (001 eq. 1.20).
  *
  * R: 3x3 matrix, row-major R[3*i + j]
  * Ri: 3x3 matrix, row-major Ri[3*i + j]
@@ -149,7 +149,7 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
 void rbm_so3_act(const double R[9], const double p[3], double q[3]);
 void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
 
-/* rbm_so3_plus: R ⊕ ω = R exp(ω) (000 §5).
+/* rbm_so3_plus: R (+) w = R exp(w) (000 sec. 5).
  *
  * R: 3x3 matrix, row-major R[3*i + j]
  * w: 3-vector
@@ -166,7 +166,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
 
-/* rbm_so3_minus: R2 ⊖ R1 = log(R1ᵀ R2) (000 §5).
+/* rbm_so3_minus: R2 (-) R1 = log(R1^T R2) (000 sec. 5).
  *
  * log(R1^T R2), |w| <= pi.
  *
@@ -191,7 +191,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 
-/* rbm_so3_dist: d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
+/* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4).
  *
  * At R1 = R2 the norm is not differentiable; the branch returns 0 there, so
  * that automatic differentiation gives 0 (a subgradient), not NaN.
