@@ -21,6 +21,7 @@ from pathlib import Path
 import jinja2
 
 from . import catalogue
+from .catalogue import CatalogueError
 from .codegen import c, casadi_
 from .verify import VerificationError, run_all
 
@@ -135,11 +136,14 @@ def main(argv=None) -> int:
         jobs = [] if args.skip_verify else [
             pool.submit(run_all, None, part, 2) for part in range(2)]
         lines = []
-        files = render(args.prefix, log=lines.append)
         try:
+            files = render(args.prefix, log=lines.append)
             checked = [line for job in jobs for line in job.result()]
-        except VerificationError as e:
-            print(f"\nverification failed; {args.out} left untouched.\n{e}", file=sys.stderr)
+        except (VerificationError, CatalogueError) as e:
+            kind = "verification" if isinstance(e, VerificationError) else "the catalogue"
+            print(f"\n{kind} failed; {args.out} left untouched.\n{e}", file=sys.stderr)
+            for job in jobs:
+                job.cancel()
             return 1
     if jobs:
         print("\n".join(checked) + f"\n  {len(checked)} identities verified")

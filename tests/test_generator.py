@@ -55,6 +55,18 @@ def test_failing_identity_stops_and_writes_nothing(tmp_path, monkeypatch, capsys
     assert sorted(p.name for p in out.rglob("*")) == ["c", "rbm_so3.c"]
 
 
+def test_bad_declaration_stops_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    import types
+    from derive import catalogue
+    bad = Function("so3_bad", "so3", lambda w: sp.Matrix([w[0] * sp.Symbol("stray"), 0, 0]),
+                   (vector("w", 3),), (vector("v", 3),))
+    module = types.SimpleNamespace(MODULE="so3", TITLE="t", FUNCTIONS=(bad,))
+    monkeypatch.setattr(catalogue, "MODULES", {"so3": module})
+    assert build.main(["--out", str(tmp_path), "--skip-verify"]) == 1
+    assert "stray" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_bad_declaration_is_explained():
     x = sp.Symbol("stray", real=True)
     f = Function("bad", "so3", lambda w: sp.Matrix([w[0] * x, 0, 0]),
