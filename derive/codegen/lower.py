@@ -9,7 +9,8 @@ the CasADi emitters, which only print what this produces.
 - A Choose becomes a Select: its branches assign the chosen symbols, and
   what follows reads them.
 - `guarded=True` (for CasADi, which evaluates every branch) keeps each let
-  that has a `safe` value as an assignment `IfElse(taken, value, safe)`.
+  that has a `safe` value as an assignment `IfElse(taken, value, safe)`
+  (or max(value, safe) where taking the block implies value ≥ safe).
 """
 from __future__ import annotations
 
@@ -163,10 +164,10 @@ def _subs_block(block: Block, subs: dict) -> Block:
 
 
 def count_ops(e) -> int:
-    """Floating-point operations as the C code performs them: + − × ÷, sqrt and
-    each libm call count 1; x**n is n−1 multiplications; constants are free;
-    a negation inside a sum is a subtraction."""
-    if e.is_Atom or isinstance(e, (sp.Symbol,)):
+    """Floating-point operations as the C code performs them: + − × ÷, sqrt,
+    comparisons and each libm call count 1; x**n is n−1 multiplications;
+    constants and sign flips are free (a negation in a sum is a subtraction)."""
+    if e.is_Atom:
         return 0
     if isinstance(e, sp.Add):
         return len(e.args) - 1 + sum(_count_term(a) for a in e.args)

@@ -51,9 +51,10 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * R = I + a [w]x + b [w]x^2 with a = sin theta/theta and b = (1 - cos theta)/theta^2, written
  * with the half angle h = theta/2: a = q cos h and b = q^2/2 with q = sin h / h,
  * which has no cancellation for small theta.  In C, for |theta| < 3.2 (all of the
- * range of log), q and cos h are Taylor polynomials in h^2, accurate to the
- * last bit, smooth at theta = 0 and cheaper than sin and cos; beyond, sin and
- * cos.  In CasADi, where sin is one node, the polynomials serve near 0 only.
+ * range of log), q and cos h are Taylor polynomials in h^2 whose truncation
+ * is below the unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
+ * beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
+ * serve near 0 only.
  *
  * w: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]

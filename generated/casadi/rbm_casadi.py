@@ -78,9 +78,10 @@ def _so3_exp():
     R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
     with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
     which has no cancellation for small θ.  In C, for |θ| < 3.2 (all of the
-    range of log), q and cos h are Taylor polynomials in h², accurate to the
-    last bit, smooth at θ = 0 and cheaper than sin and cos; beyond, sin and
-    cos.  In CasADi, where sin is one node, the polynomials serve near 0 only.
+    range of log), q and cos h are Taylor polynomials in h² whose truncation
+    is below the unit roundoff: smooth at θ = 0 and cheaper than sin and cos;
+    beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
+    serve near 0 only.
 
     w: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
