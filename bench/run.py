@@ -3,7 +3,8 @@ ns per call over 15 runs, the instructions per call counted by callgrind
 (loop and call overhead included, about 13), and the operation count after
 CSE; Eigen side by side where it has the function; then the time `python -m
 derive` takes from clean (verification included) and the time of a no-op
-`make`.  Inputs: 64 fixed samples per band, from tests/cases.py."""
+`make`.  Inputs: the fixed samples of tests/cases.py (40 per band), cycled
+through 64 slots."""
 from __future__ import annotations
 
 import os

@@ -7,7 +7,7 @@ import numpy as np
 import oracle
 from harness import BANDS, DTYPE, rotation, rotation_vector
 
-COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8, "large": 20}
+COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8, "large": 100}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 
 

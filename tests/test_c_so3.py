@@ -52,8 +52,10 @@ def test_log_norm_at_most_pi(clib, precision):
             assert float(np.linalg.norm(log(R).astype(float))) <= math.pi + 4 * EPS[precision]
 
 
-def _sample(name, precision):
-    return next(samples(name, "random", precision))
+def _some_samples(name, precision):
+    """A few samples of each band, so that every branch is reached."""
+    for band in BANDS:
+        yield from list(samples(name, band, precision))[:3]
 
 
 def _call_into(f, inputs, out_arg, buffer):
@@ -71,16 +73,18 @@ def test_outputs_may_alias_inputs(clib, name, precision):
     """Every output written over every input at least as large, e.g.
     rbm_so3_compose(A, B, A): the result is as if not aliased."""
     f = clib[(name, precision)]
-    inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in _sample(name, precision)]
-    expected = f(*inputs)
-    expected = expected if isinstance(expected, list) else [expected]
-    for k, out_arg in enumerate(a for a in f.spec.outputs if a.passing == "array"):
-        for i, a in enumerate(f.spec.inputs):
-            if a.passing != "array" or a.size < out_arg.size:
-                continue
-            aliased = [x.copy() for x in inputs]
-            _call_into(f, aliased, out_arg, aliased[i])
-            assert np.array_equal(aliased[i][:out_arg.size], expected[k]), (out_arg.name, a.name)
+    for sample in _some_samples(name, precision):
+        inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in sample]
+        expected = f(*inputs)
+        expected = expected if isinstance(expected, list) else [expected]
+        for k, out_arg in enumerate(a for a in f.spec.outputs if a.passing == "array"):
+            for i, a in enumerate(f.spec.inputs):
+                if a.passing != "array" or a.size < out_arg.size:
+                    continue
+                aliased = [x.copy() for x in inputs]
+                _call_into(f, aliased, out_arg, aliased[i])
+                assert np.array_equal(aliased[i][:out_arg.size], expected[k]), (out_arg.name,
+                                                                               a.name)
 
 
 # Input entries a function does not read (documented in its header comment).
@@ -93,16 +97,18 @@ UNREAD = {"so3_vee": {0: {0, 1, 4, 5, 6, 8}}}
 def test_non_finite_input_gives_non_finite_output(clib, name, precision, bad):
     """Any entry NaN or ±Inf: some output is not finite, and nothing crashes."""
     f = clib[(name, precision)]
-    inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in _sample(name, precision)]
-    for i, x in enumerate(inputs):
-        for j in range(x.size):
-            if j in UNREAD.get(name, {}).get(i, ()):
-                continue
-            spoilt = [y.copy() for y in inputs]
-            spoilt[i][j] = bad
-            out = f(*spoilt)
-            out = np.concatenate([np.ravel(o) for o in (out if isinstance(out, list) else [out])])
-            assert not np.all(np.isfinite(out)), (i, j, out)
+    for sample in _some_samples(name, precision):
+        inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in sample]
+        for i, x in enumerate(inputs):
+            for j in range(x.size):
+                if j in UNREAD.get(name, {}).get(i, ()):
+                    continue
+                spoilt = [y.copy() for y in inputs]
+                spoilt[i][j] = bad
+                out = f(*spoilt)
+                out = np.concatenate([np.ravel(o) for o in (out if isinstance(out, list)
+                                                            else [out])])
+                assert not np.all(np.isfinite(out)), (i, j, out)
 
 
 def test_vee_reads_only_three_entries(clib):

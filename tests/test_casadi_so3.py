@@ -3,6 +3,7 @@ first and second derivatives against the oracle's (central differences at
 60 digits) where the textbook formulas fail — θ = 0, tiny θ, near π — and
 use with SX, MX and Opti."""
 import math
+import sys
 
 import casadi as ca
 import numpy as np
@@ -11,7 +12,7 @@ import pytest
 import oracle
 import rbm_casadi
 from cases import CASES, error, samples
-from harness import BANDS, BOUND, DERIVATIVES, functions, record
+from harness import BANDS, BOUND, DERIVATIVES, ROOT, functions, record
 
 SPECS = {f.name: f for f in functions()}
 # 0, tiny, around the Taylor switch points (θ ≈ 8.5e-3 for log, 1.16e-2 for
@@ -84,6 +85,20 @@ def _compare(what, theta, fun, oracle_f, x0, tol):
 def test_exp_derivatives(theta, axis):
     fun = _derivatives(lambda w: rbm_casadi.so3_exp(w), 3)
     _compare("so3_exp", theta, fun, oracle.so3_exp, theta * axis, DERIVATIVE_TOL)
+
+
+def test_exp_derivatives_exactly_at_the_switch():
+    """θ² equal to the switch value: a guard that ties (max(x, x*) at x = x*)
+    would halve a derivative there."""
+    sys.path.insert(0, str(ROOT))
+    from derive.geometry.so3 import exp_series
+    from derive.geometry.series import CASADI
+    x_switch = float(4 * exp_series(CASADI).x_switch)
+    w0 = math.sqrt(x_switch)
+    candidates = [w0, math.nextafter(w0, 0), math.nextafter(w0, 1)]
+    w0 = next(c for c in candidates if c * c == x_switch)
+    fun = _derivatives(lambda w: rbm_casadi.so3_exp(w), 3)
+    _compare("so3_exp", w0, fun, oracle.so3_exp, np.array([w0, 0.0, 0.0]), DERIVATIVE_TOL)
 
 
 @pytest.mark.parametrize("theta, axis", POINTS)

@@ -81,7 +81,7 @@ def test_bad_declaration_is_explained():
 # Rounding of some 40 operations in the precision of the C code, and the bands:
 # in float, near π the sign of log is decided by rounding (see test_c_so3.py).
 FIDELITY = {"double": (DOUBLE, 4e-15, ("random", "small", "near_pi", "large")),
-            "float": (FLOAT, 4e-6, ("random", "small", "large"))}
+            "float": (FLOAT, 1e-6, ("random", "small", "large"))}
 
 
 @pytest.mark.parametrize("precision", sorted(FIDELITY))

@@ -10,7 +10,7 @@ the CasADi emitters, which only print what this produces.
   what follows reads them.
 - `guarded=True` (for CasADi, which evaluates every branch) keeps each let
   that has a `safe` value as an assignment `IfElse(taken, value, safe)`
-  (or max(value, safe) where taking the block implies value ≥ safe).
+  (or max(value, k/2) where taking the block implies value ≥ k > 0).
 """
 from __future__ import annotations
 
@@ -148,11 +148,14 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
 
 
 def _guard(taken, value, safe):
-    """`value` where the block is taken, else a finite stand-in: max(v, k) when
-    taking the block implies v ≥ k (one operation), else if_else(taken, v, safe)."""
+    """`value` where the block is taken, else a finite stand-in: max(v, k/2) when
+    taking the block implies v ≥ k > 0 (one operation, and never a tie, where
+    max would share its derivative between both arguments), else
+    if_else(taken, v, safe)."""
     conjuncts = taken.args if isinstance(taken, sp.And) else (taken,)
-    if any(isinstance(c, sp.GreaterThan) and (c.lhs, c.rhs) == (value, safe) for c in conjuncts):
-        return sp.Max(value, safe)
+    for c in conjuncts:
+        if isinstance(c, sp.GreaterThan) and c.lhs == value and c.rhs.is_positive:
+            return sp.Max(value, c.rhs / 2)
     return IfElse(taken, value, safe)
 
 

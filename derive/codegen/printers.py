@@ -72,7 +72,7 @@ class CPrinter(C99CodePrinter):
 class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
 
-    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan2": "ca.atan2", "atan": "ca.atan",
+    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan": "ca.atan",
                   "copysign": "ca.copysign",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 

@@ -13,10 +13,6 @@ class copysign(sp.Function):
             return sp.Abs(x) if y >= 0 else -sp.Abs(x)
         return None
 
-    def fdiff(self, argindex=1):     # d/dx = sign(x)·sign(y) (x ≠ 0); d/dy = 0 (y ≠ 0)
-        x, y = self.args
-        return copysign(1, y) * sp.sign(x) if argindex == 1 else sp.Integer(0)
-
 
 class zero_if_finite(sp.Function):
     """0 for finite x, NaN for ±Inf or NaN: added to a result that would
@@ -29,6 +25,3 @@ class zero_if_finite(sp.Function):
         if x.is_number and x.is_finite:
             return sp.Integer(0)
         return None
-
-    def fdiff(self, argindex=1):
-        return sp.Integer(0)

@@ -21,7 +21,9 @@ the branch, rounded down to two significant digits.
 Number of terms.  Above y* the closed form is used; its rounding error in a
 second derivative grows like u/y³ as y → 0 (the derivatives of sin y / y are
 differences of terms of size 1/y³).  N is the smallest count whose switch
-point keeps that error below √u:  u / y*³ ≤ √u.
+point keeps that error below √u:  u / y*³ ≤ √u.  (Only a differentiated
+target needs this; in C, where the closed forms are accurate in value for
+every y > 0, it merely keeps the branch short and rarely taken.)
 
 A polynomial can also replace the closed form on a whole domain |y| ≤ Y
 (`domain_series`), where it is cheaper than the libm calls: then N is the
@@ -102,10 +104,12 @@ def _even_coefficients(f: sp.Expr, y: sp.Symbol, count: int) -> tuple[sp.Rationa
     return tuple(sp.Rational(poly.coeff_monomial(y ** (2 * k))) for k in range(count))
 
 
-def _round_down(value: sp.Expr, digits: int = 2) -> sp.Rational:
+def round_to_digits(value: sp.Expr, up: bool, digits: int = 2) -> sp.Rational:
+    """The nearest decimal of `digits` significant digits above (or below) value."""
     v = sp.N(value, 30)
     e = int(sp.floor(sp.log(v, 10))) - digits + 1
-    return sp.Rational(int(sp.floor(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
+    step = sp.ceiling if up else sp.floor
+    return sp.Rational(int(step(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
 
 
 def _coefficients(closed, y):
@@ -137,13 +141,6 @@ def domain_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, y_max: sp.Rational,
                      f"on |{y}| <= {y_max} in {precision.name}")
 
 
-def round_up(value: sp.Expr, digits: int = 2) -> sp.Rational:
-    """The smallest decimal of `digits` significant digits that is ≥ value."""
-    v = sp.N(value, 30)
-    e = int(sp.floor(sp.log(v, 10))) - digits + 1
-    return sp.Rational(int(sp.ceiling(v / sp.Float(10, 30) ** e)), 1) * sp.Rational(10) ** e
-
-
 def _switch_point(cN: sp.Rational, N: int, u: sp.Rational, derivatives: int) -> sp.Expr:
     """Smallest y with 2|c_N| (2N)!/(2N−j)! y^(2N−j) = u, j = 0 … derivatives."""
     roots = [(u / (2 * abs(cN) * sp.ff(2 * N, j))) ** sp.Rational(1, 2 * N - j)
@@ -161,7 +158,7 @@ def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision
         y_star = min((_switch_point(c[N], N, u, precision.derivatives) for c in coeffs),
                      key=lambda r: sp.N(r, 30))
         if sp.N(u / y_star ** 3, 30) <= sp.N(sp.sqrt(u), 30):
-            y_switch = _round_down(y_star)
+            y_switch = round_to_digits(y_star, up=False)
             if not all(_tail_ok(c, N, y_switch) for c in coeffs):
                 raise ValueError(f"series of {closed} shrinks too slowly at y = {y_switch}")
             return SmallSeries(tuple(closed), y, tuple(c[:N] for c in coeffs), y_switch)

@@ -12,7 +12,7 @@ import sympy as sp
 
 from .functions import copysign, zero_if_finite
 from .piecewise import Block, Choose, Let, flat, leaf, select
-from .series import Precision, domain_series, round_up, small_series
+from .series import Precision, domain_series, round_to_digits, small_series
 
 theta = sp.Symbol("theta", positive=True)     # rotation angle
 y = sp.Symbol("y", positive=True)             # small quantity of a Taylor branch
@@ -62,7 +62,7 @@ def exp_series(precision: Precision):
     libm calls; in CasADi, where sin is one node, only near 0."""
     closed = (sp.sin(y) / y, sp.cos(y))
     if precision.polynomial_trig:
-        return domain_series(closed, y, round_up(sp.pi / 2), precision)
+        return domain_series(closed, y, round_to_digits(sp.pi / 2, up=True), precision)
     return small_series(closed, y, precision)
 
 
@@ -113,8 +113,8 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     """
-    c, x, xp, f, g, m, rk, omc = sp.symbols("cos_theta s2 s2_pos f g m r_k one_minus_cos",
-                                            real=True)
+    c, cp, x, xp, f, g, m, rk, omc = sp.symbols(
+        "cos_theta cos_theta_pos s2 s2_pos f g m r_k one_minus_cos", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
     r = sp.Matrix(sp.symbols("r0:3", real=True))
@@ -137,7 +137,8 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
     s = sp.sqrt(xp)
     theta_over_sin = select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
-        (sp.true, leaf((2 * sp.atan(s / (1 + c)) / s,), lets=[Let(xp, x, safe=series.x_switch)]),
+        (sp.true, leaf((2 * sp.atan(s / (1 + cp)) / s,),
+                       lets=[Let(xp, x, safe=series.x_switch), Let(cp, c, safe=sp.Integer(1))]),
          "2 atan(sin theta / (1 + cos theta)) / sin theta"))
     # cos θ ≥ 0 comes first, so that a NaN trace falls to the branch that
     # propagates it; zero_if_finite passes on what atan would saturate.
@@ -190,12 +191,15 @@ def minus(R2, R1, precision: Precision) -> Block:
 def dist(R1, R2, precision: Precision) -> Block:
     """d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
 
-    At R1 = R2 the norm is not differentiable; the branch returns 0 there, so
-    that automatic differentiation gives 0 (a subgradient), not NaN.
+    At R1 = R2 the norm is not differentiable; where the code is
+    differentiated (CasADi) a branch returns 0 there, so that automatic
+    differentiation gives 0 (a subgradient), not NaN.
     """
     d2, d2p = sp.symbols("d2 d2_pos", real=True)
 
     def norm(w):
+        if not precision.derivatives:
+            return leaf((sp.sqrt(d2),), lets=[Let(d2, sum(e**2 for e in w))])
         return select(
             (d2 <= 0, leaf((sp.Integer(0),)), "R1 = R2"),
             (sp.true, leaf((sp.sqrt(d2p),), lets=[Let(d2p, d2, safe=sp.Integer(1))]), "norm"),

@@ -7,7 +7,7 @@ Two ways to check:
   sin and cos of multiples of h become rational functions of z = e^{ih};
   the result must cancel to 0.  Unit vectors use the rational parametrisation
   of the sphere, so sqrt(ωᵀω) = θ exactly.
-- `numeric` (the declared fallback where atan2 or branches defeat the exact
+- `numeric` (the declared fallback where atan or branches defeat the exact
   check): exact rational inputs, evaluated to 50 digits, within `tol`.
 """
 from __future__ import annotations

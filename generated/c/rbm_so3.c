@@ -841,15 +841,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         u1 = t7;
         u2 = t8;
     }
-    const double t10 = f*f;
-    const double d2 = t10*u0*u0 + t10*u1*u1 + t10*u2*u2;
-    if (d2 <= 0.0) {
-        /* R1 = R2 */
-        return 0.0;
-    } else {
-        /* norm */
-        return sqrt(d2);
-    }
+    const double d2 = f*f*u0*u0 + f*f*u1*u1 + f*f*u2*u2;
+    return sqrt(d2);
 }
 
 /* rbm_so3_dist_f: d(R1, R2) = |log(R1^T R2)| (000 sec. 4). */
@@ -941,13 +934,6 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         u1 = t7;
         u2 = t8;
     }
-    const float t10 = f*f;
-    const float d2 = t10*u0*u0 + t10*u1*u1 + t10*u2*u2;
-    if (d2 <= 0.0F) {
-        /* R1 = R2 */
-        return 0.0F;
-    } else {
-        /* norm */
-        return sqrtf(d2);
-    }
+    const float d2 = f*f*u0*u0 + f*f*u1*u1 + f*f*u2*u2;
+    return sqrtf(d2);
 }

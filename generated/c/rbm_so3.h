@@ -194,36 +194,27 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 
 /* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4).
  *
- * At R1 = R2 the norm is not differentiable; the branch returns 0 there, so
- * that automatic differentiation gives 0 (a subgradient), not NaN.
+ * At R1 = R2 the norm is not differentiable; where the code is
+ * differentiated (CasADi) a branch returns 0 there, so that automatic
+ * differentiation gives 0 (a subgradient), not NaN.
  *
  * R1: 3x3 matrix, row-major R1[3*i + j]
  * R2: 3x3 matrix, row-major R2[3*i + j]
  * d: scalar, returned
  *
  * rbm_so3_dist (double):
- *   78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / R1 = R2
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / norm
- *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
- *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
+ *   82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
- *   78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / R1 = R2
- *   79 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / norm
- *   80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
- *   81 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+ *   80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
+ *   82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+ *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);

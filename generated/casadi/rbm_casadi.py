@@ -98,7 +98,7 @@ def _so3_exp():
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
-    theta2_pos = ca.fmax(0.00013456, theta2)
+    theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*theta2_pos**0.5
     _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
@@ -145,7 +145,7 @@ def _so3_log():
     w: 3-vector
 
     30 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    32 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
     50 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
     51 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
     51 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
@@ -169,9 +169,10 @@ def _so3_log():
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
-    s2_pos = ca.fmax(7.225e-05, s2)
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
     t0 = s2_pos**0.5
-    t1 = cos_theta + 1
+    t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
     g, = _chosen3
@@ -333,7 +334,7 @@ def _so3_plus():
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
-    theta2_pos = ca.fmax(0.00013456, theta2)
+    theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*theta2_pos**0.5
     _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
@@ -375,7 +376,7 @@ def _so3_minus():
     w: 3-vector
 
     75 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
-    73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
+    77 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
     95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
     96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
     96 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
@@ -418,9 +419,10 @@ def _so3_minus():
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
-    s2_pos = ca.fmax(7.225e-05, s2)
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
     t0 = s2_pos**0.5
-    t1 = cos_theta + 1
+    t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
     g, = _chosen3
@@ -459,8 +461,9 @@ so3_minus = _so3_minus()
 def _so3_dist():
     """rbm_so3_dist: d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
 
-    At R1 = R2 the norm is not differentiable; the branch returns 0 there, so
-    that automatic differentiation gives 0 (a subgradient), not NaN.
+    At R1 = R2 the norm is not differentiable; where the code is
+    differentiated (CasADi) a branch returns 0 there, so that automatic
+    differentiation gives 0 (a subgradient), not NaN.
 
     R1: 3x3 matrix, row-major R1[3*i + j]
     R2: 3x3 matrix, row-major R2[3*i + j]
@@ -468,8 +471,8 @@ def _so3_dist():
 
     82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
     85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
-    80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
-    83 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+    84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+    87 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
     102 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
     105 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
     103 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
@@ -515,9 +518,10 @@ def _so3_dist():
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
-    s2_pos = ca.fmax(7.225e-05, s2)
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
     t0 = s2_pos**0.5
-    t1 = cos_theta + 1
+    t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
     g, = _chosen3
