@@ -36,6 +36,10 @@ CASES = {
     "so3_dist": (lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist),
 }
 TANGENT_VALUED = {"so3_log", "so3_minus"}       # results defined up to ±ω at θ = π
+# Inputs that are rotations: derivatives are compared along the group,
+# R exp(u) at u = 0, since off SO(3) the formulas need not agree.
+ROTATION_INPUTS = {"so3_log": {0}, "so3_compose": {0, 1}, "so3_inverse": {0}, "so3_act": {0},
+                   "so3_plus": {0}, "so3_minus": {0, 1}, "so3_dist": {0, 1}}
 
 
 def samples(name, band, precision):

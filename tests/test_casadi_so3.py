@@ -11,7 +11,7 @@ import pytest
 
 import oracle
 import rbm_casadi
-from cases import CASES, error, samples
+from cases import CASES, ROTATION_INPUTS, error, samples
 from harness import BANDS, BOUND, DERIVATIVES, ROOT, functions, record
 
 SPECS = {f.name: f for f in functions()}
@@ -120,6 +120,47 @@ def test_minus_plus_derivatives(theta, axis):
     fun = _derivatives(lambda u: rbm_casadi.so3_minus(rbm_casadi.so3_plus(R0, u), R0), 3)
     _compare("(R0 + u) - R0", theta, fun, lambda u: oracle.so3_minus(oracle.so3_plus(R0_mp, u), R0_mp),
              np.full(3, 0.0), DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("band", ["random", "small", "near_pi", "large"])
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_jacobians_on_the_band_inputs(name, band):
+    """The Jacobian of every function at the inputs of the C tests, against
+    central differences of the oracle; rotations are perturbed on the group."""
+    f, spec = getattr(rbm_casadi, name), SPECS[name]
+    rotations = ROTATION_INPUTS.get(name, set())
+    for inputs in list(samples(name, band, "double"))[:2]:
+        sizes = [3 if i in rotations else a.size for i, a in enumerate(spec.inputs)]
+        x = ca.SX.sym("x", sum(sizes))
+        parts = ca.vertsplit(x, list(np.cumsum([0] + sizes)))
+        args = []
+        for i, (a, value, part) in enumerate(zip(spec.inputs, inputs, parts)):
+            base = ca.DM(np.reshape(value, (a.rows, a.cols)))
+            args.append(base @ rbm_casadi.so3_exp(part) if i in rotations
+                        else base + ca.reshape(part, a.cols, a.rows).T)
+        out = f(*args)
+        y = ca.vertcat(*[ca.vec(o.T) for o in (out if isinstance(out, tuple) else (out,))])
+        got = np.array(ca.Function("J", [x], [ca.jacobian(y, x)])(np.zeros(x.shape[0])))
+
+        def reference(z):
+            pieces, k = [], 0
+            for i, (a, value) in enumerate(zip(spec.inputs, inputs)):
+                n = sizes[i]
+                dz = z[k:k + n]
+                k += n
+                v = oracle.to_mp(value)
+                pieces.append(oracle.so3_plus(v, dz) if i in rotations
+                              else [p + q for p, q in zip(v, dz)])
+            r = CASES[name][1](*pieces)
+            return r if isinstance(r, list) else [r]
+
+        want = np.array([[float(v) for v in row] for row in
+                         oracle.jacobian(reference, [0.0] * x.shape[0])])
+        tol = 1e-12 * max(1.0, np.max(np.abs(want)))
+        if name == "so3_dist":      # d dist = ω/|ω|·dω: the rounding of the inputs (off
+            # SO(3) by ~1e-16, which the oracle projects away) turns ω/|ω| by 1e-16/|ω|
+            tol += 4e-16 / float(CASES[name][1](*[oracle.to_mp(v) for v in inputs]))
+        assert np.max(np.abs(got - want)) <= tol, band
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
