@@ -114,3 +114,18 @@ def test_generated_c_is_ascii():
     for path in sorted((ROOT / "generated" / "c").glob("*.[ch]")):
         text = path.read_bytes()
         assert all(b < 128 for b in text), f"{path.name} has non-ASCII bytes"
+
+
+def test_prefix_can_be_changed(tmp_path):
+    """`python -m derive --prefix abc_`: every name carries the new prefix."""
+    r = run_derive("--skip-verify", "--prefix", "abc_", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    source = tmp_path / "c" / "abc_so3.c"
+    subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-c",
+                    str(source), "-o", str(tmp_path / "abc.o")], check=True)
+    symbols = subprocess.run(["nm", str(tmp_path / "abc.o")], capture_output=True,
+                             text=True, check=True).stdout
+    defined = [line.split()[-1] for line in symbols.splitlines() if " T " in line]
+    assert defined and all(name.startswith("abc_") for name in defined)
+    for path in tmp_path.rglob("abc_*"):
+        assert "rbm" not in path.read_text(), path
