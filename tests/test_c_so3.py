@@ -8,6 +8,8 @@ its angle may lie on either side of π), ω and −ω also both pass, and the
 round trip exp(log R) = R is checked instead.
 """
 import math
+import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -114,3 +116,33 @@ def test_non_finite_input_gives_non_finite_output(clib, name, precision, bad):
 def test_vee_reads_only_three_entries(clib):
     W = np.arange(1.0, 10.0)                  # not skew
     assert list(clib[("so3_vee", "double")](W)) == [W[7], W[2], W[3]]
+
+
+DOUBLE_INSTRUCTIONS = {"addsd", "subsd", "mulsd", "divsd", "sqrtsd", "cvtss2sd", "cvtsd2ss",
+                       "comisd", "ucomisd", "maxsd", "minsd", "movsd", "andpd", "xorpd",
+                       "orpd", "movapd", "unpcklpd"}
+
+
+def test_float_variants_never_touch_double(tmp_path):
+    """In the x86-64 object, the _f functions use no double instruction and
+    call only float libm functions (sinf, not sin)."""
+    obj = tmp_path / "so3.o"
+    subprocess.run(["gcc", *harness.CFLAGS, "-c", str(harness.GENERATED_C / "rbm_so3.c"),
+                    "-o", str(obj)], check=True)
+    listing = subprocess.run(["objdump", "-dr", "--no-show-raw-insn", str(obj)],
+                             capture_output=True, text=True, check=True).stdout
+    function, bad = None, []
+    for line in listing.splitlines():
+        header = re.match(r"^[0-9a-f]+ <(\w+)>:$", line)
+        if header:
+            function = header.group(1)
+            continue
+        if not (function or "").endswith("_f"):
+            continue
+        call = re.search(r"R_X86_64_PLT32\s+(\w+)", line)
+        if call and not call.group(1).endswith("f"):
+            bad.append((function, call.group(1)))
+        fields = line.split()
+        if len(fields) >= 2 and fields[1] in DOUBLE_INSTRUCTIONS:
+            bad.append((function, fields[1]))
+    assert function is not None and not bad, bad
