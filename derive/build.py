@@ -9,8 +9,8 @@ stale; it writes nothing.
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import difflib
+import multiprocessing
 import os
 import sys
 import tempfile

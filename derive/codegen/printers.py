@@ -6,6 +6,7 @@ import numpy as np
 import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
+from sympy.printing.precedence import precedence
 from sympy.printing.str import StrPrinter
 
 from ..geometry.series import Precision
@@ -76,12 +77,14 @@ class CasadiPrinter(StrPrinter):
                   "copysign": "ca.copysign",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 
-    def doprint(self, expr):                 # rationals as one literal: 0.5*x, not x/2
-        rationals = {r: sp.Float(r, 20) for r in expr.atoms(sp.Rational) if not r.is_Integer}
-        return super().doprint(expr.xreplace(rationals))
-
-    def _print_Float(self, e):
+    def _print_Rational(self, e):
         return repr(float(e))
+
+    def _print_Mul(self, e):                 # a rational factor as one literal: 0.5*x, not x/2
+        c, rest = e.as_coeff_Mul()
+        if c.is_Rational and not c.is_Integer:
+            return f"{self._print(c)}*{self.parenthesize(rest, precedence(e))}"
+        return super()._print_Mul(e)
 
     def _print_Integer(self, e):
         return str(int(e))

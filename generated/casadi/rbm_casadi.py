@@ -99,7 +99,7 @@ def _so3_exp():
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
-    half_theta = 0.5*theta2_pos**0.5
+    half_theta = 0.5*ca.sqrt(theta2_pos)
     _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
     q, cos_half, = _chosen1
@@ -160,18 +160,18 @@ def _so3_log():
     R_6 = R[2, 0]
     R_7 = R[2, 1]
     R_8 = R[2, 2]
-    cos_theta = 0.5*R_0 + 0.5*R_4 + 0.5*R_8 - 0.5
-    v0 = -0.5*R_5 + 0.5*R_7
-    v1 = 0.5*R_2 - 0.5*R_6
-    v2 = -0.5*R_1 + 0.5*R_3
+    cos_theta = 0.5*(R_0 + R_4 + R_8 - 1)
+    v0 = 0.5*(-R_5 + R_7)
+    v1 = 0.5*(R_2 - R_6)
+    v2 = 0.5*(-R_1 + R_3)
     s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(3.6125e-05, s2)
-    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
-    t0 = s2_pos**0.5
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
     t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
@@ -191,7 +191,7 @@ def _so3_log():
     r0, r1, r2, r_k, = _chosen7
     one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = m**(-0.5)
+    t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
     t7 = r1*t5
     t8 = r2*t5
@@ -335,7 +335,7 @@ def _so3_plus():
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
-    half_theta = 0.5*theta2_pos**0.5
+    half_theta = 0.5*ca.sqrt(theta2_pos)
     _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
     q, cos_half, = _chosen1
@@ -410,18 +410,18 @@ def _so3_minus():
     M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
     M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
     M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
-    cos_theta = 0.5*M0 + 0.5*M4 + 0.5*M8 - 0.5
-    v0 = -0.5*M5 + 0.5*M7
-    v1 = 0.5*M2 - 0.5*M6
-    v2 = -0.5*M1 + 0.5*M3
+    cos_theta = 0.5*(M0 + M4 + M8 - 1)
+    v0 = 0.5*(-M5 + M7)
+    v1 = 0.5*(M2 - M6)
+    v2 = 0.5*(-M1 + M3)
     s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(3.6125e-05, s2)
-    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
-    t0 = s2_pos**0.5
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
     t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
@@ -441,7 +441,7 @@ def _so3_minus():
     r0, r1, r2, r_k, = _chosen7
     one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = m**(-0.5)
+    t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
     t7 = r1*t5
     t8 = r2*t5
@@ -509,18 +509,18 @@ def _so3_dist():
     M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
     M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
     M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
-    cos_theta = 0.5*M0 + 0.5*M4 + 0.5*M8 - 0.5
-    v0 = -0.5*M5 + 0.5*M7
-    v1 = 0.5*M2 - 0.5*M6
-    v2 = -0.5*M1 + 0.5*M3
+    cos_theta = 0.5*(M0 + M4 + M8 - 1)
+    v0 = 0.5*(-M5 + M7)
+    v1 = 0.5*(M2 - M6)
+    v2 = 0.5*(-M1 + M3)
     s2 = v0**2 + v1**2 + v2**2
     # cos theta >= 0: u = v
     # sin^2 theta < 7.225e-05: Taylor series, 5 terms
     _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
     # 2 atan(sin theta / (1 + cos theta)) / sin theta
     s2_pos = ca.fmax(3.6125e-05, s2)
-    cos_theta_pos = ca.if_else(ca.logic_and((s2 >= 7.225e-05), (cos_theta >= 0)), cos_theta, 1)
-    t0 = s2_pos**0.5
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
     t1 = cos_theta_pos + 1
     _branch5 = [2*ca.atan(t0/t1)/t0]
     _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
@@ -540,7 +540,7 @@ def _so3_dist():
     r0, r1, r2, r_k, = _chosen7
     one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = m**(-0.5)
+    t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
     t7 = r1*t5
     t8 = r2*t5
@@ -554,7 +554,7 @@ def _so3_dist():
     _branch11 = [0]
     # norm
     d2_pos = ca.if_else((d2 > 0), d2, 1)
-    _branch12 = [d2_pos**0.5]
+    _branch12 = [ca.sqrt(d2_pos)]
     _out = _select([((d2 <= 0), _branch11)], _branch12)
     d = _matrix(_out[0:1], 1, 1)
     return ca.Function("rbm_so3_dist", [R1, R2], [d],
