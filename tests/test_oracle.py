@@ -41,11 +41,6 @@ def E(k):
     return [mpf(int(i == k)) for i in range(3)]
 
 
-def mat3(A, s=1):
-    """list-of-lists 3x3 from a flat 9, times s."""
-    return [[s * A[3 * i + j] for j in range(3)] for i in range(3)]
-
-
 # ------------------------------------------------------------------ basics
 def test_precision_default_and_context():
     assert mp.dps >= O.DPS == 50

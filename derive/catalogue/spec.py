@@ -78,10 +78,6 @@ class Function:
         return inspect.getdoc(self.math) or ""
 
     @property
-    def summary(self) -> str:
-        return self.doc.splitlines()[0] if self.doc else self.name
-
-    @property
     def returns(self) -> Arg | None:
         ret = [a for a in self.outputs if a.passing == "return"]
         return ret[0] if ret else None
