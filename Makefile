@@ -3,6 +3,8 @@
 # make test   the whole test suite
 # make check  fail if generated/ is stale (quick: run it before every commit)
 # make bench  speed, instruction counts and operation counts of the generated C
+# make size   code size and stack per function on Cortex-M4F and Cortex-M0
+# make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
 SHELL := /bin/bash
 export PYTHONHASHSEED := 0
 
@@ -14,11 +16,11 @@ PY := .venv/bin/python
 ENV_DIR := .venv
 endif
 INSTALLED := $(ENV_DIR)/.rbm-installed
-SOURCES := $(shell find derive -name '*.py') templates/c_header.h.j2 templates/c_source.c.j2 templates/casadi.py.j2 pyproject.toml
+SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyproject.toml README.md
 # A stamp: generated/ is up to date with SOURCES.
 GENERATED := $(ENV_DIR)/.rbm-generated
 
-.PHONY: all generate test check bench clean
+.PHONY: all generate test check bench size fuzz clean
 all: generate
 
 $(INSTALLED): pyproject.toml
@@ -42,6 +44,12 @@ check: $(INSTALLED)
 
 bench: $(INSTALLED)
 	$(PY) bench/run.py
+
+size: $(INSTALLED)
+	$(PY) tests/firmware.py size
+
+fuzz: $(INSTALLED)
+	RBM_FUZZ_SECONDS=$${RBM_FUZZ_SECONDS:-600} $(PY) -m pytest tests/test_fuzz.py -k 'test_fuzz['
 
 clean:
 	rm -rf build .pytest_cache

@@ -18,3 +18,7 @@ def pytest_terminal_summary(terminalreporter):
         terminalreporter.section("accuracy per band")
         for line in harness.report():
             terminalreporter.write_line(line)
+    for section, lines in sorted(harness.SUMMARY.items()):
+        terminalreporter.section(section)
+        for line in lines:
+            terminalreporter.write_line(line)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import subprocess
 import sys
 from collections import defaultdict
@@ -25,21 +26,29 @@ from derive.catalogue import functions  # noqa: E402
 import oracle  # noqa: E402
 
 GENERATED_C = ROOT / "generated" / "c"
-CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-          "-Wdouble-promotion", "-Wconversion", "-Wshadow", "-ffp-contract=off"]
+CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wdouble-promotion",
+          "-Wconversion", "-Wshadow", "-Wcast-qual", "-Wstrict-prototypes", "-ffp-contract=off"]
 BANDS = ("random", "small", "near_pi", "zero", "pi", "large")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
 WORST = defaultdict(float)               # (function, precision, band) -> worst error
 DERIVATIVES = {}                         # (what, theta) -> (value, Jacobian, Hessian) errors
+SUMMARY = defaultdict(list)              # section -> lines for the end-of-run report
+
+
+# RBM_SANITIZE=1 (set by tests/test_sanitizers.py): the library is built with
+# AddressSanitizer and UndefinedBehaviorSanitizer, any report fatal.
+SANITIZE = ["-fsanitize=address,undefined,float-divide-by-zero", "-fno-sanitize-recover=all",
+            "-fno-omit-frame-pointer"]
 
 
 def build_library(out_dir: Path) -> Path:
     """Compile generated/c/*.c into a shared library with the strict flags."""
     lib = out_dir / "librbm.so"
     sources = sorted(str(p) for p in GENERATED_C.glob("*.c"))
-    subprocess.run(["gcc", *CFLAGS, "-fPIC", "-shared", "-o", str(lib), *sources, "-lm"],
-                   check=True, capture_output=True, text=True)
+    extra = SANITIZE if os.environ.get("RBM_SANITIZE") == "1" else []
+    subprocess.run(["gcc", *CFLAGS, *extra, "-fPIC", "-shared", "-o", str(lib), *sources,
+                    "-lm"], check=True, capture_output=True, text=True)
     return lib
 
 

@@ -59,7 +59,7 @@ def test_bad_declaration_stops_and_writes_nothing(tmp_path, monkeypatch, capsys)
     import types
     from derive import catalogue
     bad = Function("so3_bad", "so3", lambda w: sp.Matrix([w[0] * sp.Symbol("stray"), 0, 0]),
-                   (vector("w", 3),), (vector("v", 3),))
+                   (vector("w", 3),), (vector("v", 3),), bad_input="any")
     module = types.SimpleNamespace(MODULE="so3", TITLE="t", FUNCTIONS=(bad,))
     monkeypatch.setattr(catalogue, "MODULES", {"so3": module})
     assert build.main(["--out", str(tmp_path), "--skip-verify"]) == 1
@@ -70,12 +70,16 @@ def test_bad_declaration_stops_and_writes_nothing(tmp_path, monkeypatch, capsys)
 def test_bad_declaration_is_explained():
     x = sp.Symbol("stray", real=True)
     f = Function("bad", "so3", lambda w: sp.Matrix([w[0] * x, 0, 0]),
-                 (vector("w", 3),), (vector("v", 3),))
+                 (vector("w", 3),), (vector("v", 3),), bad_input="any")
     with pytest.raises(CatalogueError, match="stray.*neither inputs nor earlier lets"):
         f.block(DOUBLE)
-    g = Function("bad", "so3", lambda w: w, (vector("w", 3),), (matrix("R", 3),))
+    g = Function("bad", "so3", lambda w: w, (vector("w", 3),), (matrix("R", 3),),
+                 bad_input="any")
     with pytest.raises(CatalogueError, match="3 values for outputs of total size 9"):
         g.block(DOUBLE)
+    h = Function("bad", "so3", lambda w: w, (vector("w", 3),), (vector("v", 3),))
+    with pytest.raises(CatalogueError, match="say what bad input gives"):
+        h.block(DOUBLE)
 
 
 # Rounding of some 40 operations in the precision of the C code, and the bands:

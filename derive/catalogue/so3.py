@@ -1,24 +1,44 @@
-"""The SO(3) functions emitted to generated/c/rbm_so3.[ch] and rbm_casadi."""
+"""The SO(3) functions emitted to generated/c/rbm_so3.[ch] and rbm_casadi.
+
+Each declaration says what bad input gives (`bad_input`) and how fast the
+intermediates grow with the inputs (`degree`: 2 where entries are squared or
+multiplied together); the header's contract is generated from both."""
 from ..geometry import so3
 from .spec import Function, matrix, returned, vector
 
 MODULE = "so3"
 TITLE = "SO(3): rotation matrices, exp, log and the group operations"
+OFF_SO3 = ("a matrix slightly off SO(3) (rounding) gives the log of a nearby rotation, "
+           "with an error of the order of its distance from SO(3); any other matrix gives "
+           "a finite result of no meaning. No division by zero can occur.")
 FUNCTIONS = (
-    Function("so3_hat", MODULE, so3.hat, (vector("w", 3),), (matrix("W", 3),)),
+    Function("so3_hat", MODULE, so3.hat, (vector("w", 3),), (matrix("W", 3),),
+             bad_input="Any vector is valid."),
     Function("so3_vee", MODULE, so3.vee, (matrix("W", 3),), (vector("w", 3),),
-             note="Reads W21, W02, W10 only; W need not be skew."),
-    Function("so3_exp", MODULE, so3.exp, (vector("w", 3),), (matrix("R", 3),)),
-    Function("so3_log", MODULE, so3.log, (matrix("R", 3),), (vector("w", 3),),
-             note="|w| <= pi; at theta = pi exactly, w or -w."),
+             bad_input="W need not be skew."),
+    Function("so3_exp", MODULE, so3.exp, (vector("w", 3),), (matrix("R", 3),), degree=2,
+             bad_input="Any vector is valid. The error grows like |w| times the unit "
+                       "roundoff: about 1e-14 at |w| = 100 (double), 2e-6 at 25 (float)."),
+    Function("so3_log", MODULE, so3.log, (matrix("R", 3),), (vector("w", 3),), degree=2,
+             note="|w| <= pi; at theta = pi exactly, w or -w.",
+             bad_input="R need not be orthogonal: log reads the trace and the antisymmetric "
+                       "and symmetric parts of R; " + OFF_SO3),
     Function("so3_compose", MODULE, so3.compose, (matrix("A", 3), matrix("B", 3)),
-             (matrix("C", 3),)),
-    Function("so3_inverse", MODULE, so3.inverse, (matrix("R", 3),), (matrix("Ri", 3),)),
-    Function("so3_act", MODULE, so3.act, (matrix("R", 3), vector("p", 3)), (vector("q", 3),)),
+             (matrix("C", 3),), degree=2,
+             bad_input="A and B need not be rotations: C = A B, the plain product."),
+    Function("so3_inverse", MODULE, so3.inverse, (matrix("R", 3),), (matrix("Ri", 3),),
+             bad_input="R need not be orthogonal: Ri = R^T, the transpose (the inverse "
+                       "only for a rotation)."),
+    Function("so3_act", MODULE, so3.act, (matrix("R", 3), vector("p", 3)), (vector("q", 3),),
+             degree=2, bad_input="R need not be orthogonal: q = R p, the plain product."),
     Function("so3_plus", MODULE, so3.plus, (matrix("R", 3), vector("w", 3)),
-             (matrix("Rn", 3),)),
+             (matrix("Rn", 3),), degree=2,
+             bad_input="R need not be orthogonal: Rn = R exp(w), the plain product."),
     Function("so3_minus", MODULE, so3.minus, (matrix("R2", 3), matrix("R1", 3)),
-             (vector("w", 3),), note="log(R1^T R2), |w| <= pi."),
+             (vector("w", 3),), note="log(R1^T R2), |w| <= pi.", degree=4,
+             bad_input="R1 and R2 need not be orthogonal: for M = R1^T R2, " + OFF_SO3),
     Function("so3_dist", MODULE, so3.dist, (matrix("R1", 3), matrix("R2", 3)),
-             (returned("d"),)),
+             (returned("d"),), degree=4,
+             bad_input="As so3_minus. d underflows to 0 when the angle is below about "
+                       "1e-162 (double) or 1e-22 (float)."),
 )

@@ -6,6 +6,7 @@ to fix the declaration.
 from __future__ import annotations
 
 import inspect
+import math
 import keyword
 import re
 from dataclasses import dataclass
@@ -72,6 +73,9 @@ class Function:
     inputs: tuple[Arg, ...]
     outputs: tuple[Arg, ...]
     note: str = ""               # shown after the docstring: domain, conventions
+    bad_input: str = ""          # what inputs outside the domain give (required)
+    degree: int = 1              # outputs stay finite while entries are below
+                                 # HUGE ** (1 / degree) (see finite_bound)
 
     @property
     def doc(self) -> str:
@@ -81,6 +85,23 @@ class Function:
     def returns(self) -> Arg | None:
         ret = [a for a in self.outputs if a.passing == "return"]
         return ret[0] if ret else None
+
+    def reads(self, precision: Precision) -> tuple[tuple[bool, ...], ...]:
+        """Per input, per entry: does the math read it?"""
+        used = set()
+        for _, lets, result in self.block(precision).leaves():
+            for e in [let.value for let in lets] + list(result):
+                used |= e.free_symbols
+        return tuple(tuple(s in used for s in a.symbols()) for a in self.inputs)
+
+    def finite_bound(self, precision: Precision) -> float:
+        """Every output is finite when every input entry is finite and at most
+        this in magnitude: (largest finite / 1e4) ** (1 / degree), rounded
+        down to a power of ten (any finite input when degree is 1).  The
+        fuzz tests check it."""
+        if self.degree == 1:
+            return math.inf
+        return 10.0 ** math.floor((math.log10(precision.largest) - 4) / self.degree)
 
     def block(self, precision: Precision) -> Block:
         """The math at `precision`, as a Block over the input symbols."""
@@ -110,6 +131,12 @@ def _validate(f: Function, block: Block) -> None:
             raise CatalogueError(f"{where}: {n!r} is not a valid C and Python identifier")
     if len(set(names)) != len(names):
         raise CatalogueError(f"{where}: parameter names {names} repeat; give each its own")
+    if not f.bad_input:
+        raise CatalogueError(f"{where}: say what bad input gives (bad_input=...): inputs "
+                             f"off the domain, such as a matrix that is not orthogonal")
+    if not (isinstance(f.degree, int) and f.degree >= 1):
+        raise CatalogueError(f"{where}: degree must be an integer >= 1 (the growth of the "
+                             f"largest intermediate, e.g. 2 for squares of the inputs)")
     if sum(1 for a in f.outputs if a.passing == "return") > 1:
         raise CatalogueError(f"{where}: at most one output can be the return value")
     for role, args in (("input", f.inputs), ("output", f.outputs)):

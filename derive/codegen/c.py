@@ -88,5 +88,5 @@ def variant(f: Function, prefix: str, p: Precision) -> Variant:
 
 
 def view(f: Function, prefix: str) -> FunctionView:
-    return FunctionView(f.name, ascii_lines(doc_lines(f)),
+    return FunctionView(f.name, ascii_lines(doc_lines(f, bad_input=True)),
                         tuple(variant(f, prefix, p) for p in PRECISIONS))

@@ -2,10 +2,12 @@
 documentation lines and body lines.  Templates only loop and interpolate."""
 from __future__ import annotations
 
+import math
 import textwrap
 from dataclasses import dataclass
 
 from ..catalogue.spec import Arg, Function
+from ..geometry.series import PRECISIONS
 from .lower import Lowered
 
 
@@ -49,13 +51,39 @@ def ascii_lines(lines) -> tuple[str, ...]:
     return tuple(out)
 
 
-def doc_lines(f: Function) -> tuple[str, ...]:
-    """The docstring, the note and the parameter shapes, one list of lines."""
+def doc_lines(f: Function, bad_input: bool = False) -> tuple[str, ...]:
+    """The docstring, the note, the parameter shapes and (for C) the
+    bad-input contract, one list of lines."""
     lines = f.doc.splitlines()
     if f.note:
         lines += [""] + textwrap.wrap(f.note, 76)
     lines += [""] + [f"{a.name}: {shape(a)}" for a in f.inputs + f.outputs]
+    if bad_input:
+        lines += [""] + textwrap.wrap("Bad input: " + " ".join(contract(f)), 76)
     return tuple(lines)
+
+
+def _power(x: float) -> str:
+    return f"1e{round(math.log10(x))}"
+
+
+def contract(f: Function) -> tuple[str, ...]:
+    """What the function gives for bad input, sentence by sentence: the
+    catalogue's words, the range of finite results (Function.finite_bound),
+    non-finite and tiny entries.  The fuzz tests check each claim."""
+    double, single = (f.finite_bound(p) for p in PRECISIONS)
+    if math.isinf(double):
+        finite = "Any finite input gives finite outputs."
+    else:
+        finite = (f"Finite entries up to {_power(double)} in magnitude (float: "
+                  f"{_power(single)}) give finite outputs; beyond, squares may overflow "
+                  f"to Inf or NaN.")
+    unread = [f"{a.name}[{i}]" for a, read in zip(f.inputs, f.reads(PRECISIONS[0]))
+              for i, r in enumerate(read) if not r]
+    non_finite = "A NaN or +/-Inf in any entry it reads gives a non-finite output"
+    non_finite += f" ({', '.join(unread)} are not read)." if unread else "."
+    return (f.bad_input, finite, non_finite,
+            "Zero and subnormal entries are ordinary input.")
 
 
 def shape(a: Arg) -> str:

@@ -52,15 +52,20 @@ class Precision:
     suffix: str                  # appended to C function names: rbm_so3_exp_f
     polynomial_trig: bool        # prefer polynomials to sin/cos over a whole domain
     derivatives: int             # how many times the code is differentiated
+    largest: float               # the largest finite value (DBL_MAX, FLT_MAX)
 
     @property
     def unit_roundoff(self) -> sp.Rational:
         return sp.Rational(1, 2 ** self.bits)
 
 
-DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True, derivatives=0)
-FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True, derivatives=0)
-CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False, derivatives=2)
+DBL_MAX, FLT_MAX = 1.7976931348623157e308, 3.4028234663852886e38
+DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True, derivatives=0,
+                   largest=DBL_MAX)
+FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True, derivatives=0,
+                  largest=FLT_MAX)
+CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False, derivatives=2,
+                   largest=DBL_MAX)
 PRECISIONS = (DOUBLE, FLOAT)             # the C variants
 TARGETS = PRECISIONS + (CASADI,)
 

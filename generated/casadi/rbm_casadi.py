@@ -52,8 +52,6 @@ so3_hat = _so3_hat()
 def _so3_vee():
     """rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10).
 
-    Reads W21, W02, W10 only; W need not be skew.
-
     W: 3x3 matrix, row-major W[3*i + j]
     w: 3-vector
 

@@ -1,0 +1,191 @@
+"""Toolchains for the firmware tests: strict host builds (gcc, clang, C++17),
+Cortex-M4F and Cortex-M0 cross-builds, QEMU runs, and what an object
+imports, how large each function is and how much stack it uses.
+
+    python tests/firmware.py size     code size and stack per function (make size)
+
+Recipes: ../shared/firmware.md of the project notes; the startup code and the
+linker script are those of the example firmware, examples/firmware/.
+"""
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED_C = ROOT / "generated" / "c"
+EXAMPLE = ROOT / "examples" / "firmware"
+
+WARNINGS = ["-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion", "-Wdouble-promotion",
+            "-Wshadow", "-Wcast-qual", "-Wstrict-prototypes"]
+STRICT = ["-std=c99", *WARNINGS, "-ffp-contract=off"]
+CXX_WARNINGS = ["-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion",
+                "-Wdouble-promotion", "-Wshadow", "-Wcast-qual"]
+
+
+@dataclass(frozen=True)
+class Target:
+    """A Cortex-M core: compiler flags and the QEMU machine that runs it."""
+    name: str
+    flags: tuple[str, ...]
+    qemu: tuple[str, ...]
+
+
+M4F = Target("cortex-m4f", ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+                            "-mfpu=fpv4-sp-d16"), ("-M", "mps2-an386", "-cpu", "cortex-m4"))
+M0 = Target("cortex-m0", ("-mcpu=cortex-m0", "-mthumb", "-mfloat-abi=soft"),
+            ("-M", "lm3s6965evb", "-cpu", "cortex-m0"))
+TARGETS = (M4F, M0)
+CROSS = ["-Os", "-ffp-contract=off", "-ffunction-sections", "-fdata-sections"]
+
+ARM_GCC = "arm-none-eabi-gcc"
+QEMU = "qemu-system-arm"
+INSTALL = ("run `apt-get install --no-install-recommends gcc-arm-none-eabi "
+           "libnewlib-arm-none-eabi qemu-system-arm clang-14 libclang-rt-14-dev` "
+           "(.ci/run does)")
+
+
+def clang() -> str | None:
+    for name in ("clang-14", "clang"):
+        if shutil.which(name):
+            return name
+    return None
+
+
+def missing(*tools: str) -> str | None:
+    """Why a test cannot run here (None if every tool is present)."""
+    absent = [t for t in tools if shutil.which(t) is None]
+    return f"{', '.join(absent)} not installed: {INSTALL}" if absent else None
+
+
+def run(cmd, timeout=120, **kw) -> subprocess.CompletedProcess:
+    """Run `cmd`; fail with its output if it fails."""
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True,
+                       timeout=timeout, **kw)
+    if r.returncode != 0:
+        raise AssertionError(f"{' '.join(map(str, cmd))}\nexit {r.returncode}\n"
+                             f"{r.stdout[-3000:]}{r.stderr[-3000:]}")
+    return r
+
+
+def sources() -> list[Path]:
+    return sorted(GENERATED_C.glob("*.c"))
+
+
+def cross_object(target: Target, source: Path, out: Path, extra=()) -> Path:
+    """`source` compiled for `target` with the strict flags, -Os and
+    -fstack-usage (the .su file lands beside the object)."""
+    run([ARM_GCC, *target.flags, *STRICT, *CROSS, "-fstack-usage", *extra,
+         "-c", source, "-o", out])
+    return out
+
+
+def elf(target: Target, programs, out: Path, extra=()) -> Path:
+    """A semihosting test program for `target`: the example's startup code and
+    linker script, `programs` (C sources) and the generated C."""
+    run([ARM_GCC, *target.flags, *STRICT, *CROSS, *extra, f"-I{GENERATED_C}",
+         "--specs=rdimon.specs", "-T", EXAMPLE / "link.ld", "-Wl,--gc-sections",
+         EXAMPLE / "startup.c", *programs, *sources(), "-lm", "-o", out])
+    return out
+
+
+def qemu(target: Target, program: Path, timeout=120) -> str:
+    """Run `program` under QEMU with semihosting; its stdout (exit code 0 required)."""
+    cmd = [QEMU, *target.qemu, "-nographic", "-monitor", "none", "-serial", "none",
+           "-semihosting-config", "enable=on,target=native", "-kernel", program]
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True,
+                       timeout=timeout, stdin=subprocess.DEVNULL)
+    if r.returncode != 0:
+        raise AssertionError(f"{program.name} on {target.name}: exit {r.returncode}\n"
+                             f"{r.stdout[-2000:]}{r.stderr[-2000:]}")
+    return r.stdout
+
+
+def imports(obj: Path) -> dict[str, set[str]]:
+    """function -> the symbols its code refers to (from -ffunction-sections
+    relocations: .rel.text.<function>), defined or not."""
+    listing = run(["arm-none-eabi-readelf", "-rW", obj]).stdout
+    found: dict[str, set[str]] = {}
+    function = None
+    for line in listing.splitlines():
+        head = re.match(r"^Relocation section '\.rel\.text\.(\w+)'", line)
+        if head:
+            function = head.group(1)
+            found.setdefault(function, set())
+        elif line.startswith("Relocation section"):
+            function = None
+        elif function and "R_ARM_" in line and len(line.split()) >= 5:
+            found[function].add(line.split()[4])
+    return found
+
+
+def undefined(obj: Path) -> set[str]:
+    """`arm-none-eabi-nm -u`: the symbols the object imports."""
+    return {line.split()[-1] for line in run(["arm-none-eabi-nm", "-u", obj]).stdout.splitlines()
+            if line.strip()}
+
+
+def sizes(obj: Path) -> dict[str, int]:
+    """function -> bytes of code (its .text.<function> section, literals included)."""
+    out = {}
+    for line in run(["arm-none-eabi-size", "-A", obj]).stdout.splitlines():
+        m = re.match(r"^\.text\.(\w+)\s+(\d+)", line)
+        if m:
+            out[m.group(1)] = int(m.group(2))
+    return out
+
+
+def stack(obj: Path) -> dict[str, int]:
+    """function -> bytes of stack (-fstack-usage; 'static' frames only)."""
+    out = {}
+    for line in obj.with_suffix(".su").read_text().splitlines():
+        where, used, kind = line.split("\t")
+        if kind != "static":
+            raise AssertionError(f"{where}: stack use is {kind}, not static")
+        out[where.split(":")[-1]] = int(used)
+    return out
+
+
+def size_report(work: Path) -> list[str]:
+    """The code size (bytes, -Os) and stack per function on each target."""
+    rows: dict[str, list] = {}
+    totals = []
+    for target in TARGETS:
+        total = 0
+        for src in sources():
+            obj = cross_object(target, src, work / f"{src.stem}-{target.name}.o")
+            code, frames = sizes(obj), stack(obj)
+            total += int(run(["arm-none-eabi-size", obj]).stdout.splitlines()[1].split()[0])
+            for name in code:
+                rows.setdefault(name, []).extend([code[name], frames.get(name, 0)])
+        totals.append(total)
+    heads = "".join(f"{t.name + ' code':>17}{'stack':>7}" for t in TARGETS)
+    lines = ["arm-none-eabi-gcc -Os -ffp-contract=off: bytes of code and of stack per function",
+             f"{'function':<22}{heads}"]
+    for name, cells in rows.items():
+        lines.append(f"{name:<22}" + "".join(f"{c:>17}{s:>7}" for c, s in
+                                             zip(cells[::2], cells[1::2])))
+    lines.append(f"{'total .text':<22}" + "".join(f"{t:>17}{'':>7}" for t in totals))
+    return lines
+
+
+def main(argv) -> int:
+    if argv[1:] != ["size"]:
+        print(__doc__)
+        return 2
+    reason = missing(ARM_GCC)
+    if reason:
+        print(reason, file=sys.stderr)
+        return 1
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        print("\n".join(size_report(Path(tmp))))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,130 @@
+"""C test programs rendered from the catalogue, so that a function added to it
+is run on the host and under QEMU, and fuzzed, with nothing written for it:
+
+- templates/vectors.c.j2: every function, double and float, on the fixed
+  inputs of tests/cases.py; prints the bits of every output entry;
+- templates/fuzz.c.j2: a libFuzzer target per module that checks the
+  bad-input contract of the header (Function.finite_bound, Function.reads).
+"""
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+
+import jinja2
+import numpy as np
+
+from harness import BANDS, ROOT, functions
+from cases import samples
+
+from derive import catalogue  # noqa: E402  (harness puts the checkout on sys.path)
+from derive.geometry.series import PRECISIONS  # noqa: E402
+
+PER_BAND = 3                                  # vectors per band and function
+
+
+def _env() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(ROOT / "templates"),
+                              undefined=jinja2.StrictUndefined, trim_blocks=True,
+                              lstrip_blocks=True, keep_trailing_newline=True)
+
+
+@dataclass
+class Param:
+    name: str
+    size: int
+    rows: list | None = None          # vectors: C literals, one list per sample
+    read: list | None = None          # fuzz: 1 where the function reads the entry
+
+
+def literal(x: float, ctype: str) -> str:
+    """x exactly, as a C hexadecimal literal (or the expression for ±Inf, NaN)."""
+    if not np.isfinite(x):
+        return {True: "(1.0/0.0)", False: "(-1.0/0.0)"}[x > 0] if not np.isnan(x) else "(0.0/0.0)"
+    return float(x).hex() + ("f" if ctype == "float" else "")
+
+
+def call(f, prefix: str, precision, source: str = "{}") -> str:
+    """The C call: rbm_so3_exp(w, R), or d[0] = rbm_so3_dist(R1, R2); input
+    `x` is read from source.format(x)."""
+    args = [source.format(a.name) + ("[0]" if a.passing == "value" else "") for a in f.inputs]
+    args += [a.name for a in f.outputs if a.passing != "return"]
+    c = f"{prefix}{f.name}{precision.suffix}({', '.join(args)})"
+    ret = f.returns
+    return f"{ret.name}[0] = {c}" if ret is not None else c
+
+
+def inputs_of(name: str, precision: str) -> list[list[np.ndarray]]:
+    """The fixed vectors: the first PER_BAND samples of each band."""
+    return [s for band in BANDS for s in list(samples(name, band, precision))[:PER_BAND]]
+
+
+def vectors_source(prefix: str = "rbm_") -> str:
+    variants = []
+    for f in functions():
+        for p in PRECISIONS:
+            data = inputs_of(f.name, p.name)
+            ins = [Param(a.name, a.size, rows=[[literal(v, p.ctype) for v in np.ravel(d[i])]
+                                               for d in data])
+                   for i, a in enumerate(f.inputs)]
+            variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
+                                 ctype=p.ctype, count=len(data), inputs=ins,
+                                 outputs=[Param(a.name, a.size) for a in f.outputs],
+                                 call=call(f, prefix, p, f.name + p.suffix + "_{}[i]")))
+    headers = [f"{prefix}{m}.h" for m in catalogue.MODULES]
+    return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants)
+
+
+def parse_vectors(stdout: str) -> dict[tuple[str, int], list[int]]:
+    """(C function, sample) -> the output bits."""
+    out = {}
+    for line in stdout.splitlines():
+        name, i, *words = line.split()
+        out[(name, int(i))] = [int(w, 16) for w in words]
+    return out
+
+
+def from_bits(bits: int, ctype: str) -> float:
+    if ctype == "double":
+        return struct.unpack("<d", struct.pack("<Q", bits))[0]
+    return struct.unpack("<f", struct.pack("<I", bits))[0]
+
+
+def fuzz_source(module: str, prefix: str = "rbm_", claims=None) -> str:
+    """The fuzz target of `module`; `claims` (function name -> bound) replaces
+    the catalogue's bound of finite results (to test the target itself)."""
+    variants = []
+    for f in catalogue.MODULES[module].FUNCTIONS:
+        for p in PRECISIONS:
+            bound = (claims or {}).get(f.name, f.finite_bound(p))
+            text = "any magnitude" if np.isinf(bound) else f"1e{round(np.log10(bound))}"
+            c_bound = ("HUGE_VAL" if p.ctype == "double" else "HUGE_VALF") if np.isinf(bound) \
+                else text + ("f" if p.ctype == "float" else "")
+            ins = [Param(a.name, a.size, read=[int(r) for r in read])
+                   for a, read in zip(f.inputs, f.reads(p))]
+            variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
+                                 ctype=p.ctype, inputs=ins, bound=c_bound, bound_text=text,
+                                 outputs=[Param(a.name, a.size) for a in f.outputs],
+                                 call=call(f, prefix, p)))
+    return _env().get_template("fuzz.c.j2").render(header=f"{prefix}{module}.h",
+                                                   variants=variants)
+
+
+def seed_corpus(module: str, folder: Path) -> int:
+    """Every vector of the module as a fuzz input (raw bits), to start from."""
+    folder.mkdir(parents=True, exist_ok=True)
+    count = 0
+    index = 0
+    for f in catalogue.MODULES[module].FUNCTIONS:
+        for p in PRECISIONS:
+            fmt = "<d" if p.ctype == "double" else "<f"
+            for sample in inputs_of(f.name, p.name):
+                data = bytes([index])
+                for x in np.concatenate([np.ravel(v) for v in sample]):
+                    raw = struct.pack(fmt, float(x))
+                    data += b"\x00" + raw[::-1]          # kind 0: bits, most significant first
+                (folder / f"{f.name}{p.suffix}-{count}").write_bytes(data)
+                count += 1
+            index += 1
+    return count

@@ -1,0 +1,74 @@
+"""libFuzzer on each module (tests/programs.py, templates/fuzz.c.j2): no
+crash, no hang, no AddressSanitizer or UndefinedBehaviorSanitizer report
+(float division by zero included), and the bad-input contract of the header.
+
+`make test` fuzzes for RBM_FUZZ_SECONDS in all (default 60, shared by the
+modules); `make fuzz` for 10 minutes.  The executions per second and in
+total are in the end-of-run report.
+"""
+import os
+import re
+import subprocess
+
+import pytest
+
+import firmware
+import harness
+import programs
+from derive import catalogue
+
+SECONDS = float(os.environ.get("RBM_FUZZ_SECONDS", "60"))
+FLAGS = ["-std=c99", "-g", "-O1", "-Wall", "-Wextra", "-Werror",
+         "-fsanitize=fuzzer,address,undefined,float-divide-by-zero",
+         "-fno-sanitize-recover=all"]
+
+
+def _build(work, module, source):
+    clang = firmware.clang()
+    if clang is None:
+        pytest.skip(f"clang not installed: {firmware.INSTALL}")
+    path = work / f"fuzz_{module}.c"
+    path.write_text(source)
+    target = work / f"fuzz_{module}"
+    try:
+        firmware.run([clang, *FLAGS, f"-I{firmware.GENERATED_C}", path, *firmware.sources(),
+                      "-lm", "-o", target])
+    except AssertionError as e:
+        if "libclang_rt.fuzzer" in str(e):
+            pytest.skip(f"libFuzzer runtime missing: {firmware.INSTALL}")
+        raise
+    return target
+
+
+def _fuzz(target, corpus, seconds):
+    run = subprocess.run([str(target), f"-max_total_time={max(1, int(seconds))}", "-timeout=10",
+                          "-rss_limit_mb=2048", "-print_final_stats=1",
+                          f"-artifact_prefix={target.parent}/", str(corpus)],
+                         capture_output=True, text=True, timeout=seconds + 120)
+    return run.returncode, run.stderr
+
+
+@pytest.mark.parametrize("module", sorted(catalogue.MODULES))
+def test_fuzz(tmp_path, module):
+    target = _build(tmp_path, module, programs.fuzz_source(module))
+    corpus = tmp_path / "corpus"
+    seeds = programs.seed_corpus(module, corpus)
+    rc, log = _fuzz(target, corpus, SECONDS / len(catalogue.MODULES))
+    assert rc == 0, log[-4000:]
+    stats = dict(re.findall(r"stat::(\w+):\s+(\d+)", log))
+    seconds = re.search(r"Done \d+ runs in (\d+) second", log)
+    harness.SUMMARY["fuzzing"].append(
+        f"{module}: {int(stats['number_of_executed_units']):,} executions in "
+        f"{seconds.group(1) if seconds else '?'} s, {int(stats['average_exec_per_sec']):,}/s, "
+        f"{seeds} seeds, {stats['new_units_added']} new inputs kept, "
+        f"peak RSS {stats['peak_rss_mb']} MB: no finding")
+
+
+def test_fuzzer_finds_a_false_claim(tmp_path):
+    """The target itself: claim that exp is finite for any finite input (it
+    overflows beyond 1e152) and the fuzzer must report it."""
+    target = _build(tmp_path, "so3", programs.fuzz_source("so3", claims={"so3_exp": float("inf")}))
+    corpus = tmp_path / "corpus"
+    programs.seed_corpus("so3", corpus)
+    rc, log = _fuzz(target, corpus, 30)
+    assert rc != 0 and "rbm_so3_exp" in log and "gave a non-finite output" in log, log[-3000:]

@@ -1,0 +1,86 @@
+"""The generated test program (tests/programs.py: every function, double and
+float, on the first vectors of each band) on the host, on an emulated
+Cortex-M4F (hard float) and on an emulated Cortex-M0 (soft float), both
+built with arm-none-eabi-gcc -Os -ffp-contract=off and run under QEMU with
+semihosting.
+
+Budget: each output entry within ULP_BUDGET units in the last place of
+max(|a|, |b|, 1) of the host's (the embedded newlib's sin, cos and atan may
+differ from glibc's by an ulp, and a cancellation can turn that into many
+ulps of a small entry, but not into more than a few of 1); and every entry
+within the bound of the oracle tests (1e-14 double, 2e-6 float).
+"""
+import numpy as np
+import pytest
+
+import firmware
+import harness
+import programs
+from cases import error
+from harness import BOUND
+
+ULP_BUDGET = 4
+PLATFORMS = ("host",) + tuple(t.name for t in firmware.TARGETS)
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory):
+    """platform -> (C function, sample) -> output bits (None where it cannot run)."""
+    work = tmp_path_factory.mktemp("vectors")
+    source = work / "vectors.c"
+    source.write_text(programs.vectors_source())
+    host = work / "vectors"
+    firmware.run(["gcc", *firmware.STRICT, "-O2", f"-I{firmware.GENERATED_C}", source,
+                  *firmware.sources(), "-lm", "-o", host])
+    found = {"host": programs.parse_vectors(firmware.run([host]).stdout)}
+    for target in firmware.TARGETS:
+        if firmware.missing(firmware.ARM_GCC, firmware.QEMU):
+            found[target.name] = None
+            continue
+        elf = firmware.elf(target, [source], work / f"vectors-{target.name}.elf")
+        found[target.name] = programs.parse_vectors(firmware.qemu(target, elf))
+    return found
+
+
+def _get(outputs, platform):
+    if outputs[platform] is None:
+        pytest.skip(firmware.missing(firmware.ARM_GCC, firmware.QEMU))
+    return outputs[platform]
+
+
+def _variants():
+    for f in harness.functions():
+        for precision, suffix, ctype in (("double", "", "double"), ("float", "_f", "float")):
+            yield f, precision, "rbm_" + f.name + suffix, ctype
+
+
+@pytest.mark.parametrize("platform", PLATFORMS[1:])
+def test_same_results_as_the_host(outputs, platform):
+    got, host = _get(outputs, platform), outputs["host"]
+    assert got.keys() == host.keys()
+    identical, worst, total = 0, {}, 0
+    for f, precision, name, ctype in _variants():
+        i = 0
+        while (name, i) in host:
+            for a, b in zip(host[(name, i)], got[(name, i)]):
+                x, y = programs.from_bits(a, ctype), programs.from_bits(b, ctype)
+                unit = np.spacing(np.array(max(abs(x), abs(y), 1.0), dtype=ctype))
+                ulps = 0.0 if a == b else abs(x - y) / float(unit)
+                identical += a == b
+                total += 1
+                worst[precision] = max(worst.get(precision, 0.0), ulps)
+                assert ulps <= ULP_BUDGET, (name, i, x, y, ulps)
+            i += 1
+    harness.SUMMARY["QEMU against the host"].append(
+        f"{platform}: {identical} of {total} output entries bit-identical; worst "
+        + ", ".join(f"{p} {u:.2g} ulp" for p, u in sorted(worst.items())))
+
+
+@pytest.mark.parametrize("platform", PLATFORMS[1:])
+def test_against_oracle(outputs, platform):
+    got = _get(outputs, platform)
+    for f, precision, name, ctype in _variants():
+        for i, inputs in enumerate(programs.inputs_of(f.name, precision)):
+            values = [programs.from_bits(b, ctype) for b in got[(name, i)]]
+            err = error(f.name, precision, inputs, np.array(values))
+            assert err <= BOUND[precision], (name, i, err)

@@ -1,0 +1,43 @@
+"""The numeric suite (test_c_so3.py: every function, band by band, against
+the oracle; aliasing; NaN and infinity in every entry) once more, against a
+build with -fsanitize=address,undefined,float-divide-by-zero
+-fno-sanitize-recover=all, in a fresh Python with the sanitizer runtimes
+preloaded.  Any report aborts that run, and fails this test."""
+import os
+import subprocess
+import sys
+
+from harness import ROOT
+
+
+def _runtime(name):
+    path = subprocess.run(["gcc", f"-print-file-name={name}"], capture_output=True,
+                          text=True, check=True).stdout.strip()
+    assert os.path.isabs(path), f"gcc has no {name}: install libasan/libubsan (gcc)"
+    return path
+
+
+def _sanitized(*args):
+    env = dict(os.environ, RBM_SANITIZE="1",
+               LD_PRELOAD=f"{_runtime('libasan.so')}:{_runtime('libubsan.so')}",
+               ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",
+               UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    return subprocess.run([sys.executable, *args], cwd=ROOT / "tests", env=env,
+                          capture_output=True, text=True, timeout=900)
+
+
+def test_sanitizers_are_live(tmp_path):
+    """A read past the end of an input (exp of a 2-vector) is reported."""
+    r = _sanitized("-c", f"""
+import numpy as np, harness, pathlib
+f = harness.load(harness.build_library(pathlib.Path({str(tmp_path)!r})))[("so3_exp", "double")]
+f(np.zeros(2))""")
+    assert r.returncode != 0 and "heap-buffer-overflow" in r.stderr, r.stderr[-2000:]
+
+
+def test_numeric_suite_under_sanitizers():
+    r = _sanitized("-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
+                   str(ROOT / "tests" / "test_c_so3.py"))
+    report = r.stdout[-3000:] + r.stderr[-3000:]
+    assert r.returncode == 0, report
+    assert "runtime error" not in report and "AddressSanitizer" not in report, report
