@@ -129,6 +129,17 @@ def undefined(obj: Path) -> set[str]:
             if line.strip()}
 
 
+def float_only(obj: Path, out: Path) -> Path:
+    """`obj` without its double functions (the sections of functions not
+    ending in _f, and the symbols only they needed)."""
+    listing = run(["arm-none-eabi-readelf", "-SW", obj]).stdout
+    double = sorted(set(re.findall(r"(\.(?:rel\.)?text\.\w+)", listing)))
+    double = [name for name in double if not name.endswith("_f")]
+    run(["arm-none-eabi-objcopy", *[a for name in double for a in ("-R", name)],
+         "--strip-unneeded", obj, out])
+    return out
+
+
 def sizes(obj: Path) -> dict[str, int]:
     """function -> bytes of code (its .text.<function> section, literals included)."""
     out = {}

@@ -99,15 +99,18 @@ def test_m4f_float_functions_import_only_float_functions(cross_objects):
     assert not bad, bad
 
 
-def test_m4f_object_imports_against_allowlist(cross_objects):
+def test_m4f_object_imports_against_allowlist(cross_objects, tmp_path):
     """`arm-none-eabi-nm -u` of each M4F object: libm names and libgcc's soft
-    double only, and no float <-> double conversion anywhere."""
-    for (target, _), obj in cross_objects.items():
+    double only, no float <-> double conversion; and of the same object with
+    only its float functions: float libm names only."""
+    for (target, stem), obj in cross_objects.items():
         if target == M4F.name:
             imported = firmware.undefined(obj)
             assert imported <= FLOAT_LIBM | DOUBLE_LIBM | SOFT_DOUBLE, \
                 imported - FLOAT_LIBM - DOUBLE_LIBM - SOFT_DOUBLE
             assert not imported & {"__aeabi_f2d", "__aeabi_d2f"}
+            single = firmware.float_only(obj, tmp_path / f"{stem}-float.o")
+            assert firmware.undefined(single) <= FLOAT_LIBM, firmware.undefined(single)
 
 
 def test_cmake_static_library(tmp_path):
@@ -154,3 +157,4 @@ def test_import_check_sees_a_hidden_double(tmp_path):
                       "float bad_f(float x) { return (float)sin(x); }\n")
     obj = firmware.cross_object(M4F, source, tmp_path / "bad.o")
     assert {"sin", "__aeabi_f2d"} <= firmware.imports(obj)["bad_f"]
+    assert {"sin", "__aeabi_f2d"} <= firmware.undefined(firmware.float_only(obj, tmp_path / "f.o"))
