@@ -184,6 +184,7 @@ def main(argv=None) -> int:
         tmp.write_text(new_readme)
         os.replace(tmp, README)
         changed.append("../README.md")
-    print(f"{len(changed)} of {len(files)} files changed in {args.out} "
+    total = len(files) + (new_readme is not None)
+    print(f"{len(changed)} of {total} files changed in {args.out} "
           f"({time.perf_counter() - start:.1f} s)")
     return 0

@@ -39,9 +39,7 @@ class Param:
 
 
 def literal(x: float, ctype: str) -> str:
-    """x exactly, as a C hexadecimal literal (or the expression for ±Inf, NaN)."""
-    if not np.isfinite(x):
-        return {True: "(1.0/0.0)", False: "(-1.0/0.0)"}[x > 0] if not np.isnan(x) else "(0.0/0.0)"
+    """x (finite) exactly, as a C hexadecimal literal."""
     return float(x).hex() + ("f" if ctype == "float" else "")
 
 
