@@ -33,7 +33,8 @@ CONVENTIONS = (
     "(R[3*i + j] = R_ij); inputs are const and come first, outputs last, and",
     "outputs may alias inputs. Each function has a double version and a float",
     "version (suffix _f) that computes in float throughout. Only <math.h>.",
-    "Non-finite inputs give non-finite outputs, never a crash or a hang.",
+    "A NaN or infinity in an entry a function reads makes at least one output",
+    "non-finite; no input makes it crash, trap or hang.",
 )
 
 

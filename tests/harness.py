@@ -132,5 +132,5 @@ def report() -> list[str]:
         lines += ["", "CasADi derivatives against 60-digit central differences (max abs error)",
                   f"{'what':<24} {'theta':>22} {'value':>10} {'Jacobian':>10} {'Hessian':>10}"]
         for (what, theta), errs in sorted(DERIVATIVES.items()):
-            lines.append(f"{what:<24} {theta:>22.17g}" + "".join(f"{e:>11.2e}" for e in errs))
+            lines.append(f"{what:<24} {theta:>22.12g}" + "".join(f"{e:>11.2e}" for e in errs))
     return lines

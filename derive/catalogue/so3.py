@@ -8,9 +8,9 @@ from .spec import Function, matrix, returned, vector
 
 MODULE = "so3"
 TITLE = "SO(3): rotation matrices, exp, log and the group operations"
-OFF_SO3 = ("a matrix slightly off SO(3) (rounding) gives the log of a nearby rotation, "
-           "with an error of the order of its distance from SO(3); any other matrix gives "
-           "a finite result of no meaning. No division by zero can occur.")
+OFF_SO3 = ("is slightly off SO(3) (rounding), the result is the log of a nearby rotation, "
+           "with an error of the order of that distance; any other matrix gives a finite "
+           "result of no meaning. No division by zero can occur.")
 FUNCTIONS = (
     Function("so3_hat", MODULE, so3.hat, (vector("w", 3),), (matrix("W", 3),),
              bad_input="Any vector is valid."),
@@ -22,7 +22,7 @@ FUNCTIONS = (
     Function("so3_log", MODULE, so3.log, (matrix("R", 3),), (vector("w", 3),), degree=2,
              note="|w| <= pi; at theta = pi exactly, w or -w.",
              bad_input="R need not be orthogonal: log reads the trace and the antisymmetric "
-                       "and symmetric parts of R; " + OFF_SO3),
+                       "and symmetric parts of R; if R " + OFF_SO3),
     Function("so3_compose", MODULE, so3.compose, (matrix("A", 3), matrix("B", 3)),
              (matrix("C", 3),), degree=2,
              bad_input="A and B need not be rotations: C = A B, the plain product."),
@@ -36,7 +36,7 @@ FUNCTIONS = (
              bad_input="R need not be orthogonal: Rn = R exp(w), the plain product."),
     Function("so3_minus", MODULE, so3.minus, (matrix("R2", 3), matrix("R1", 3)),
              (vector("w", 3),), note="log(R1^T R2), |w| <= pi.", degree=4,
-             bad_input="R1 and R2 need not be orthogonal: for M = R1^T R2, " + OFF_SO3),
+             bad_input="R1 and R2 need not be orthogonal: if M = R1^T R2 " + OFF_SO3),
     Function("so3_dist", MODULE, so3.dist, (matrix("R1", 3), matrix("R2", 3)),
              (returned("d"),), degree=4,
              bad_input="As so3_minus. d underflows to 0 when the angle is below about "

@@ -80,7 +80,7 @@ def contract(f: Function) -> tuple[str, ...]:
                   f"to Inf or NaN.")
     unread = [f"{a.name}[{i}]" for a, read in zip(f.inputs, f.reads(PRECISIONS[0]))
               for i, r in enumerate(read) if not r]
-    non_finite = "A NaN or +/-Inf in any entry it reads gives a non-finite output"
+    non_finite = "A NaN or +/-Inf in any entry it reads makes at least one output non-finite"
     non_finite += f" ({', '.join(unread)} are not read)." if unread else "."
     return (f.bad_input, finite, non_finite,
             "Zero and subnormal entries are ordinary input.")

@@ -7,7 +7,8 @@
  * (R[3*i + j] = R_ij); inputs are const and come first, outputs last, and
  * outputs may alias inputs. Each function has a double version and a float
  * version (suffix _f) that computes in float throughout. Only <math.h>.
- * Non-finite inputs give non-finite outputs, never a crash or a hang.
+ * A NaN or infinity in an entry a function reads makes at least one output
+ * non-finite; no input makes it crash, trap or hang.
  */
 #ifndef RBM_SO3_H
 #define RBM_SO3_H
@@ -22,8 +23,8 @@ extern "C" {
  * W: 3x3 matrix, row-major W[3*i + j]
  *
  * Bad input: Any vector is valid. Any finite input gives finite outputs. A NaN
- * or +/-Inf in any entry it reads gives a non-finite output. Zero and
- * subnormal entries are ordinary input.
+ * or +/-Inf in any entry it reads makes at least one output non-finite. Zero
+ * and subnormal entries are ordinary input.
  *
  * rbm_so3_hat (double):
  *   0 operations after CSE
@@ -40,9 +41,9 @@ void rbm_so3_hat_f(const float w[3], float W[9]);
  * w: 3-vector
  *
  * Bad input: W need not be skew. Any finite input gives finite outputs. A NaN
- * or +/-Inf in any entry it reads gives a non-finite output (W[0], W[1], W[4],
- * W[5], W[6], W[8] are not read). Zero and subnormal entries are ordinary
- * input.
+ * or +/-Inf in any entry it reads makes at least one output non-finite (W[0],
+ * W[1], W[4], W[5], W[6], W[8] are not read). Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_so3_vee (double):
  *   0 operations after CSE
@@ -70,7 +71,8 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * roundoff: about 1e-14 at |w| = 100 (double), 2e-6 at 25 (float). Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
  * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
- * gives a non-finite output. Zero and subnormal entries are ordinary input.
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_so3_exp (double):
  *   73 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
@@ -103,13 +105,13 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * w: 3-vector
  *
  * Bad input: R need not be orthogonal: log reads the trace and the
- * antisymmetric and symmetric parts of R; a matrix slightly off SO(3)
- * (rounding) gives the log of a nearby rotation, with an error of the order of
- * its distance from SO(3); any other matrix gives a finite result of no
+ * antisymmetric and symmetric parts of R; if R is slightly off SO(3)
+ * (rounding), the result is the log of a nearby rotation, with an error of the
+ * order of that distance; any other matrix gives a finite result of no
  * meaning. No division by zero can occur. Finite entries up to 1e152 in
  * magnitude (float: 1e17) give finite outputs; beyond, squares may overflow to
- * Inf or NaN. A NaN or +/-Inf in any entry it reads gives a non-finite output.
- * Zero and subnormal entries are ordinary input.
+ * Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_log (double):
  *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
@@ -137,7 +139,8 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  * Bad input: A and B need not be rotations: C = A B, the plain product. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
  * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
- * gives a non-finite output. Zero and subnormal entries are ordinary input.
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
@@ -155,8 +158,8 @@ void rbm_so3_compose_f(const float A[9], const float B[9], float C[9]);
  *
  * Bad input: R need not be orthogonal: Ri = R^T, the transpose (the inverse
  * only for a rotation). Any finite input gives finite outputs. A NaN or +/-Inf
- * in any entry it reads gives a non-finite output. Zero and subnormal entries
- * are ordinary input.
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
  *
  * rbm_so3_inverse (double):
  *   0 operations after CSE
@@ -176,7 +179,8 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  * Bad input: R need not be orthogonal: q = R p, the plain product. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
  * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
- * gives a non-finite output. Zero and subnormal entries are ordinary input.
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
@@ -196,8 +200,8 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * Bad input: R need not be orthogonal: Rn = R exp(w), the plain product.
  * Finite entries up to 1e152 in magnitude (float: 1e17) give finite outputs;
  * beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
- * reads gives a non-finite output. Zero and subnormal entries are ordinary
- * input.
+ * reads makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_so3_plus (double):
  *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
@@ -218,13 +222,13 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * R1: 3x3 matrix, row-major R1[3*i + j]
  * w: 3-vector
  *
- * Bad input: R1 and R2 need not be orthogonal: for M = R1^T R2, a matrix
- * slightly off SO(3) (rounding) gives the log of a nearby rotation, with an
- * error of the order of its distance from SO(3); any other matrix gives a
- * finite result of no meaning. No division by zero can occur. Finite entries
- * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, squares
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads gives a
- * non-finite output. Zero and subnormal entries are ordinary input.
+ * Bad input: R1 and R2 need not be orthogonal: if M = R1^T R2 is slightly off
+ * SO(3) (rounding), the result is the log of a nearby rotation, with an error
+ * of the order of that distance; any other matrix gives a finite result of no
+ * meaning. No division by zero can occur. Finite entries up to 1e76 in
+ * magnitude (float: 1e8) give finite outputs; beyond, squares may overflow to
+ * Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_minus (double):
  *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
@@ -256,8 +260,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * Bad input: As so3_minus. d underflows to 0 when the angle is below about
  * 1e-162 (double) or 1e-22 (float). Finite entries up to 1e76 in magnitude
  * (float: 1e8) give finite outputs; beyond, squares may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads gives a non-finite output. Zero
- * and subnormal entries are ordinary input.
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_dist (double):
  *   80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
