@@ -146,3 +146,20 @@ def test_float_variants_never_touch_double(tmp_path):
         if len(fields) >= 2 and fields[1] in DOUBLE_INSTRUCTIONS:
             bad.append((function, fields[1]))
     assert function is not None and not bad, bad
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("band", ["random", "small", "near_pi", "pi"])
+def test_log_of_a_matrix_off_so3(clib, band, precision):
+    """The header's contract: a matrix at distance ε from SO(3) gives the log
+    of a nearby rotation, within a few ε: exp(log(R + εE)) is within 4 ε of
+    R (E with entries in [-1, 1]; the round trip, as near π either of ±ω
+    is right; measured: at most 2 ε)."""
+    log = clib[("so3_log", precision)]
+    rng = np.random.default_rng(7)
+    for eps in ([1e-9, 1e-6, 1e-3] if precision == "double" else [1e-5, 1e-3]):
+        for (R,) in samples("so3_log", band, precision):
+            off = (R.astype(float) + eps * rng.uniform(-1, 1, size=9)).astype(R.dtype)
+            back = oracle.so3_exp(oracle.to_mp(log(off)))
+            err = float(max(abs(a - b) for a, b in zip(back, oracle.to_mp(R))))
+            assert err <= 4 * eps + 2 * BOUND[precision], (eps, err)

@@ -57,10 +57,12 @@ def test_fuzz(tmp_path, module):
     assert rc == 0, log[-4000:]
     stats = dict(re.findall(r"stat::(\w+):\s+(\d+)", log))
     seconds = re.search(r"Done \d+ runs in (\d+) second", log)
+    edges = re.findall(r"cov: (\d+)", log)
     harness.SUMMARY["fuzzing"].append(
         f"{module}: {int(stats['number_of_executed_units']):,} executions in "
         f"{seconds.group(1) if seconds else '?'} s, {int(stats['average_exec_per_sec']):,}/s, "
         f"{seeds} seeds, {stats['new_units_added']} new inputs kept, "
+        f"{edges[-1] if edges else '?'} edges covered, "
         f"peak RSS {stats['peak_rss_mb']} MB: no finding")
 
 

@@ -8,9 +8,9 @@ from .spec import Function, matrix, returned, vector
 
 MODULE = "so3"
 TITLE = "SO(3): rotation matrices, exp, log and the group operations"
-OFF_SO3 = ("is slightly off SO(3) (rounding), the result is the log of a nearby rotation, "
-           "with an error of the order of that distance; any other matrix gives a finite "
-           "result of no meaning. No division by zero can occur.")
+OFF_SO3 = ("is within e of a rotation Q (each entry; rounding, drift), exp of the result is "
+           "within about 2 e of Q; any other matrix gives a finite result of no meaning. "
+           "No division by zero can occur.")
 FUNCTIONS = (
     Function("so3_hat", MODULE, so3.hat, (vector("w", 3),), (matrix("W", 3),),
              bad_input="Any vector is valid."),

@@ -105,13 +105,13 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * w: 3-vector
  *
  * Bad input: R need not be orthogonal: log reads the trace and the
- * antisymmetric and symmetric parts of R; if R is slightly off SO(3)
- * (rounding), the result is the log of a nearby rotation, with an error of the
- * order of that distance; any other matrix gives a finite result of no
- * meaning. No division by zero can occur. Finite entries up to 1e152 in
- * magnitude (float: 1e17) give finite outputs; beyond, squares may overflow to
- * Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one output
- * non-finite. Zero and subnormal entries are ordinary input.
+ * antisymmetric and symmetric parts of R; if R is within e of a rotation Q
+ * (each entry; rounding, drift), exp of the result is within about 2 e of Q;
+ * any other matrix gives a finite result of no meaning. No division by zero
+ * can occur. Finite entries up to 1e152 in magnitude (float: 1e17) give finite
+ * outputs; beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
  *
  * rbm_so3_log (double):
  *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
@@ -222,13 +222,13 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * R1: 3x3 matrix, row-major R1[3*i + j]
  * w: 3-vector
  *
- * Bad input: R1 and R2 need not be orthogonal: if M = R1^T R2 is slightly off
- * SO(3) (rounding), the result is the log of a nearby rotation, with an error
- * of the order of that distance; any other matrix gives a finite result of no
- * meaning. No division by zero can occur. Finite entries up to 1e76 in
- * magnitude (float: 1e8) give finite outputs; beyond, squares may overflow to
- * Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one output
- * non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: R1 and R2 need not be orthogonal: if M = R1^T R2 is within e of a
+ * rotation Q (each entry; rounding, drift), exp of the result is within about
+ * 2 e of Q; any other matrix gives a finite result of no meaning. No division
+ * by zero can occur. Finite entries up to 1e76 in magnitude (float: 1e8) give
+ * finite outputs; beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
  *
  * rbm_so3_minus (double):
  *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
