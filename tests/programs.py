@@ -34,8 +34,14 @@ def _env() -> jinja2.Environment:
 class Param:
     name: str
     size: int
+    ctype: str = ""                   # double, float, or int (a returned status)
     rows: list | None = None          # vectors: C literals, one list per sample
     read: list | None = None          # fuzz: 1 where the function reads the entry
+
+
+def outputs(f, precision) -> list[Param]:
+    return [Param(a.name, a.size, "int" if a.ctype == "int" else precision.ctype)
+            for a in f.outputs]
 
 
 def literal(x: float, ctype: str) -> str:
@@ -68,10 +74,12 @@ def vectors_source(prefix: str = "rbm_") -> str:
                    for i, a in enumerate(f.inputs)]
             variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
                                  ctype=p.ctype, count=len(data), inputs=ins,
-                                 outputs=[Param(a.name, a.size) for a in f.outputs],
+                                 outputs=outputs(f, p),
                                  call=call(f, prefix, p, f.name + p.suffix + "_{}[i]")))
     headers = [f"{prefix}{m}.h" for m in catalogue.MODULES]
-    return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants)
+    statuses = any(o.ctype == "int" for v in variants for o in v["outputs"])
+    return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants,
+                                                      statuses=statuses)
 
 
 def parse_vectors(stdout: str) -> dict[tuple[str, int], list[int]]:
@@ -86,7 +94,14 @@ def parse_vectors(stdout: str) -> dict[tuple[str, int], list[int]]:
 def from_bits(bits: int, ctype: str) -> float:
     if ctype == "double":
         return struct.unpack("<d", struct.pack("<Q", bits))[0]
+    if ctype == "int":
+        return float(struct.unpack("<i", struct.pack("<I", bits))[0])
     return struct.unpack("<f", struct.pack("<I", bits))[0]
+
+
+def entry_types(f, precision) -> list[str]:
+    """The C type of each printed output entry, in order."""
+    return [o.ctype for o in outputs(f, precision) for _ in range(o.size)]
 
 
 def fuzz_source(module: str, prefix: str = "rbm_", claims=None) -> str:
@@ -103,8 +118,9 @@ def fuzz_source(module: str, prefix: str = "rbm_", claims=None) -> str:
                    for a, read in zip(f.inputs, f.reads(p))]
             variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
                                  ctype=p.ctype, inputs=ins, bound=c_bound, bound_text=text,
-                                 outputs=[Param(a.name, a.size) for a in f.outputs],
-                                 call=call(f, prefix, p)))
+                                 outputs=outputs(f, p), call=call(f, prefix, p),
+                                 status=f.returns.name if f.codes else None,
+                                 codes=[0] + [code for code, _ in f.codes]))
     return _env().get_template("fuzz.c.j2").render(header=f"{prefix}{module}.h",
                                                    variants=variants)
 

@@ -23,7 +23,7 @@ FLAGS = ["-std=c99", "-g", "-O1", "-Wall", "-Wextra", "-Werror",
          "-fno-sanitize-recover=all"]
 
 
-def _build(work, module, source):
+def _build(work, module, source, include=firmware.GENERATED_C, sources=None):
     clang = firmware.clang()
     if clang is None:
         pytest.skip(f"clang not installed: {firmware.INSTALL}")
@@ -31,7 +31,7 @@ def _build(work, module, source):
     path.write_text(source)
     target = work / f"fuzz_{module}"
     try:
-        firmware.run([clang, *FLAGS, f"-I{firmware.GENERATED_C}", path, *firmware.sources(),
+        firmware.run([clang, *FLAGS, f"-I{include}", path, *(sources or firmware.sources()),
                       "-lm", "-o", target])
     except AssertionError as e:
         if "libclang_rt.fuzzer" in str(e):
@@ -74,3 +74,29 @@ def test_fuzzer_finds_a_false_claim(tmp_path):
     programs.seed_corpus("so3", corpus)
     rc, log = _fuzz(target, corpus, 30)
     assert rc != 0 and "rbm_so3_exp" in log and "gave a non-finite output" in log, log[-3000:]
+
+
+def test_target_checks_status_codes(tmp_path, monkeypatch):
+    """For a function that returns a status (none does in SO(3) yet): a code
+    the catalogue does not list is reported.  The C is a stub that returns
+    2 when v[0] > 1; the catalogue lists only 1."""
+    import types
+    import sympy as sp
+    from derive.catalogue.spec import Function, returned, vector
+    from derive.codegen.c import signature
+    from derive.geometry.series import PRECISIONS
+    f = Function("demo_unit", "demo", lambda v: (v[0], v[1], v[2], sp.Integer(0)),
+                 (vector("v", 3),), (vector("u", 3), returned("status", "int")),
+                 bad_input="any", codes=((1, "v is zero"),))
+    monkeypatch.setattr(catalogue, "MODULES", {"demo": types.SimpleNamespace(FUNCTIONS=(f,))})
+    (tmp_path / "rbm_demo.h").write_text("".join(signature(f, "rbm_", p) + ";\n"
+                                                 for p in PRECISIONS))
+    stub = tmp_path / "demo.c"
+    stub.write_text('#include "rbm_demo.h"\n' + "".join(
+        signature(f, "rbm_", p) + " { int k; for (k = 0; k < 3; ++k) u[k] = v[k];"
+        " return v[0] > 1 ? 2 : 0; }\n" for p in PRECISIONS))
+    target = _build(tmp_path, "demo", programs.fuzz_source("demo"), tmp_path, [stub])
+    corpus = tmp_path / "corpus"
+    corpus.mkdir()
+    rc, log = _fuzz(target, corpus, 30)
+    assert rc != 0 and "returned 2, not a documented status" in log, log[-3000:]

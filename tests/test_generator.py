@@ -14,7 +14,8 @@ from harness import ROOT, functions
 
 sys.path.insert(0, str(ROOT))
 from derive import build, verify  # noqa: E402
-from derive.catalogue.spec import CatalogueError, Function, matrix, vector  # noqa: E402
+from derive.catalogue.spec import (CatalogueError, Function, matrix, returned,  # noqa: E402
+                                   vector)
 from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 
 
@@ -80,6 +81,10 @@ def test_bad_declaration_is_explained():
     h = Function("bad", "so3", lambda w: w, (vector("w", 3),), (vector("v", 3),))
     with pytest.raises(CatalogueError, match="say what bad input gives"):
         h.block(DOUBLE)
+    k = Function("bad", "so3", lambda w: (w[0], 0), (vector("w", 3),),
+                 (vector("v", 1), returned("status", "int")), bad_input="any")
+    with pytest.raises(CatalogueError, match="lists its non-zero codes"):
+        k.block(DOUBLE)
 
 
 # Rounding of some 40 operations in the precision of the C code, and the bands:

@@ -18,6 +18,7 @@ import harness
 import programs
 from cases import error
 from harness import BOUND
+from derive.geometry.series import PRECISIONS
 
 ULP_BUDGET = 4
 PLATFORMS = ("host",) + tuple(t.name for t in firmware.TARGETS)
@@ -50,8 +51,8 @@ def _get(outputs, platform):
 
 def _variants():
     for f in harness.functions():
-        for precision, suffix, ctype in (("double", "", "double"), ("float", "_f", "float")):
-            yield f, precision, "rbm_" + f.name + suffix, ctype
+        for p in PRECISIONS:
+            yield f, p.name, "rbm_" + f.name + p.suffix, programs.entry_types(f, p)
 
 
 @pytest.mark.parametrize("platform", PLATFORMS[1:])
@@ -59,13 +60,14 @@ def test_same_results_as_the_host(outputs, platform):
     got, host = _get(outputs, platform), outputs["host"]
     assert got.keys() == host.keys()
     identical, worst, total = 0, {}, 0
-    for f, precision, name, ctype in _variants():
+    for f, precision, name, ctypes in _variants():
         i = 0
         while (name, i) in host:
-            for a, b in zip(host[(name, i)], got[(name, i)]):
+            for a, b, ctype in zip(host[(name, i)], got[(name, i)], ctypes):
                 x, y = programs.from_bits(a, ctype), programs.from_bits(b, ctype)
-                unit = np.spacing(np.array(max(abs(x), abs(y), 1.0), dtype=ctype))
-                ulps = 0.0 if a == b else abs(x - y) / float(unit)
+                unit = 1.0 if ctype == "int" else float(
+                    np.spacing(np.array(max(abs(x), abs(y), 1.0), dtype=ctype)))
+                ulps = 0.0 if a == b else abs(x - y) / unit
                 identical += a == b
                 total += 1
                 worst[precision] = max(worst.get(precision, 0.0), ulps)
@@ -79,8 +81,8 @@ def test_same_results_as_the_host(outputs, platform):
 @pytest.mark.parametrize("platform", PLATFORMS[1:])
 def test_against_oracle(outputs, platform):
     got = _get(outputs, platform)
-    for f, precision, name, ctype in _variants():
+    for f, precision, name, ctypes in _variants():
         for i, inputs in enumerate(programs.inputs_of(f.name, precision)):
-            values = [programs.from_bits(b, ctype) for b in got[(name, i)]]
+            values = [programs.from_bits(b, c) for b, c in zip(got[(name, i)], ctypes)]
             err = error(f.name, precision, inputs, np.array(values))
             assert err <= BOUND[precision], (name, i, err)

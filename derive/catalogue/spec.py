@@ -76,6 +76,8 @@ class Function:
     bad_input: str = ""          # what inputs outside the domain give (required)
     degree: int = 1              # outputs stay finite while entries are below
                                  # HUGE ** (1 / degree) (see finite_bound)
+    codes: tuple[tuple[int, str], ...] = ()   # a returned status: (code, when), 0 not
+                                              # listed: e.g. ((1, "the axis is zero"),)
 
     @property
     def doc(self) -> str:
@@ -137,6 +139,10 @@ def _validate(f: Function, block: Block) -> None:
     if not (isinstance(f.degree, int) and f.degree >= 1):
         raise CatalogueError(f"{where}: degree must be an integer >= 1 (the growth of the "
                              f"largest intermediate, e.g. 2 for squares of the inputs)")
+    status = f.returns is not None and f.returns.ctype == "int"
+    if status != bool(f.codes) or any(code == 0 for code, _ in f.codes):
+        raise CatalogueError(f"{where}: a function returns an int status exactly when it "
+                             f"lists its non-zero codes: codes=((1, 'when ...'), ...)")
     if sum(1 for a in f.outputs if a.passing == "return") > 1:
         raise CatalogueError(f"{where}: at most one output can be the return value")
     for role, args in (("input", f.inputs), ("output", f.outputs)):

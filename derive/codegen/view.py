@@ -82,8 +82,13 @@ def contract(f: Function) -> tuple[str, ...]:
               for i, r in enumerate(read) if not r]
     non_finite = "A NaN or +/-Inf in any entry it reads makes at least one output non-finite"
     non_finite += f" ({', '.join(unread)} are not read)." if unread else "."
+    status = ()
+    if f.codes:
+        status = ("Returns 0 for a regular result, " + ", ".join(
+            f"{code} when {when}" for code, when in f.codes) + "; the outputs are finite "
+                  "either way for finite input within the bound.",)
     return (f.bad_input, finite, non_finite,
-            "Zero and subnormal entries are ordinary input.")
+            "Zero and subnormal entries are ordinary input.") + status
 
 
 def shape(a: Arg) -> str:
