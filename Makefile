@@ -49,7 +49,7 @@ size: $(INSTALLED)
 	$(PY) tests/firmware.py size
 
 fuzz: $(INSTALLED)
-	RBM_FUZZ_SECONDS=$${RBM_FUZZ_SECONDS:-600} $(PY) -m pytest tests/test_fuzz.py -k 'not false_claim'
+	RBM_FUZZ_SECONDS=$${RBM_FUZZ_SECONDS:-600} $(PY) -m pytest tests/test_fuzz.py::test_fuzz
 
 clean:
 	rm -rf build .pytest_cache

@@ -53,6 +53,7 @@ def error(name, precision, inputs, got):
     """max |C − oracle| per entry, allowing −ω where the input is ambiguous."""
     want = oracle.to_mp(CASES[name][1](*[oracle.to_mp(x) for x in inputs]))
     got = oracle.to_mp(got)
+    assert len(got) == len(want), (name, len(got), len(want))
     err = float(max(abs(g - w) for g, w in zip(got, want)))
     if name in TANGENT_VALUED:
         theta = float(oracle.mp.sqrt(sum(w * w for w in want)))

@@ -9,6 +9,7 @@ linker script are those of the example firmware, examples/firmware/.
 """
 from __future__ import annotations
 
+import os
 import re
 import shutil
 import subprocess
@@ -54,6 +55,24 @@ def clang() -> str | None:
         if shutil.which(name):
             return name
     return None
+
+
+def unavailable(reason: str):
+    """Skip a test whose toolchain is missing, with the reason; in CI
+    (RBM_REQUIRE_TOOLCHAINS=1, set by .ci/run) fail instead."""
+    import pytest
+    if os.environ.get("RBM_REQUIRE_TOOLCHAINS") == "1":
+        pytest.fail(f"RBM_REQUIRE_TOOLCHAINS=1: {reason}")
+    pytest.skip(reason)
+
+
+def fuzzer_missing(cc: str) -> str | None:
+    """Why clang `cc` cannot link a libFuzzer target (None if it can)."""
+    name = "libclang_rt.fuzzer-x86_64.a"
+    path = subprocess.run([cc, f"-print-file-name={name}"], capture_output=True,
+                          text=True).stdout.strip()
+    return None if Path(path).is_absolute() and Path(path).exists() else \
+        f"{cc} has no libFuzzer runtime ({name}): {INSTALL}"
 
 
 def missing(*tools: str) -> str | None:
@@ -161,26 +180,43 @@ def stack(obj: Path) -> dict[str, int]:
     return out
 
 
-def size_report(work: Path) -> list[str]:
-    """The code size (bytes, -Os) and stack per function on each target."""
+def measured_stack(target: Target, work: Path) -> dict[str, int]:
+    """function -> the most stack a call used under QEMU, libm included (the
+    test vectors of tests/programs.py, with the stack painted)."""
+    import programs
+    source = work / "vectors.c"
+    source.write_text(programs.vectors_source())
+    return programs.parse_stack(qemu(target, elf(target, [source],
+                                                 work / f"vectors-{target.name}.elf")))
+
+
+def size_report(work: Path, measure: bool) -> list[str]:
+    """Per function and target: bytes of code (-Os), of its own stack frame
+    (-fstack-usage) and, if `measure`, of stack used under QEMU."""
     rows: dict[str, list] = {}
-    totals = []
+    totals, libm = [], []
     for target in TARGETS:
         total = 0
+        used = measured_stack(target, work) if measure else {}
         for src in sources():
             obj = cross_object(target, src, work / f"{src.stem}-{target.name}.o")
             code, frames = sizes(obj), stack(obj)
             total += int(run(["arm-none-eabi-size", obj]).stdout.splitlines()[1].split()[0])
             for name in code:
-                rows.setdefault(name, []).extend([code[name], frames.get(name, 0)])
+                rows.setdefault(name, []).append((code[name], frames.get(name, 0),
+                                                  used.get(name, "-")))
         totals.append(total)
-    heads = "".join(f"{t.name + ' code':>17}{'stack':>7}" for t in TARGETS)
-    lines = ["arm-none-eabi-gcc -Os -ffp-contract=off: bytes of code and of stack per function",
+        libm.append(", ".join(f"{k} {v}" for k, v in used.items() if not k.startswith("rbm")))
+    heads = "".join(f"{t.name + ' code':>17}{'frame':>7}{'used':>6}" for t in TARGETS)
+    lines = ["arm-none-eabi-gcc -Os -ffp-contract=off, bytes per function: code, own stack",
+             "frame (-fstack-usage), stack used on the test vectors under QEMU (libm included)",
              f"{'function':<22}{heads}"]
     for name, cells in rows.items():
-        lines.append(f"{name:<22}" + "".join(f"{c:>17}{s:>7}" for c, s in
-                                             zip(cells[::2], cells[1::2])))
-    lines.append(f"{'total .text':<22}" + "".join(f"{t:>17}{'':>7}" for t in totals))
+        lines.append(f"{name:<22}" + "".join(f"{c:>17}{f:>7}{u:>6}" for c, f, u in cells))
+    lines.append(f"{'total .text':<22}" + "".join(f"{t:>17}{'':>13}" for t in totals))
+    if measure:
+        lines += [f"libm on its slowest path (huge argument), stack on {t.name}: {m}"
+                  for t, m in zip(TARGETS, libm)]
     return lines
 
 
@@ -192,9 +228,13 @@ def main(argv) -> int:
     if reason:
         print(reason, file=sys.stderr)
         return 1
+    measure = missing(QEMU) is None
+    if not measure:
+        print(f"(no stack measurement: {missing(QEMU)})")
     import tempfile
+    sys.path.insert(0, str(ROOT / "tests"))
     with tempfile.TemporaryDirectory() as tmp:
-        print("\n".join(size_report(Path(tmp))))
+        print("\n".join(size_report(Path(tmp), measure)))
     return 0
 
 

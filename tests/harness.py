@@ -71,7 +71,8 @@ class CFunction:
 
     def __call__(self, *inputs):
         ins = [np.ascontiguousarray(x, dtype=self.dtype).ravel() for x in inputs]
-        outs = [np.zeros(a.size, dtype=self.dtype) for a in self.spec.outputs
+        # NaN-filled, so that an entry the function forgets to write shows.
+        outs = [np.full(a.size, np.nan, dtype=self.dtype) for a in self.spec.outputs
                 if a.passing != "return"]
         args = [x.ctypes.data_as(self.ptr) for x in ins + outs]
         r = self.fn(*args)

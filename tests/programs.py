@@ -79,16 +79,26 @@ def vectors_source(prefix: str = "rbm_") -> str:
     headers = [f"{prefix}{m}.h" for m in catalogue.MODULES]
     statuses = any(o.ctype == "int" for v in variants for o in v["outputs"])
     return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants,
-                                                      statuses=statuses)
+                                                      statuses=statuses, libm=LIBM)
+
+
+LIBM = ("sinf", "cosf", "atanf", "sqrtf", "sin", "cos", "atan", "sqrt")   # for scale
 
 
 def parse_vectors(stdout: str) -> dict[tuple[str, int], list[int]]:
     """(C function, sample) -> the output bits."""
     out = {}
     for line in stdout.splitlines():
-        name, i, *words = line.split()
-        out[(name, int(i))] = [int(w, 16) for w in words]
+        if not line.startswith("#"):
+            name, i, *words = line.split()
+            out[(name, int(i))] = [int(w, 16) for w in words]
     return out
+
+
+def parse_stack(stdout: str) -> dict[str, int]:
+    """function -> the most bytes of stack a call used (Arm only)."""
+    return {line.split()[1]: int(line.split()[2]) for line in stdout.splitlines()
+            if line.startswith("#stack ")}
 
 
 def from_bits(bits: int, ctype: str) -> float:
@@ -104,9 +114,10 @@ def entry_types(f, precision) -> list[str]:
     return [o.ctype for o in outputs(f, precision) for _ in range(o.size)]
 
 
-def fuzz_source(module: str, prefix: str = "rbm_", claims=None) -> str:
-    """The fuzz target of `module`; `claims` (function name -> bound) replaces
-    the catalogue's bound of finite results (to test the target itself)."""
+def fuzz_source(module: str, prefix: str = "rbm_", claims=None, read_all=()) -> str:
+    """The fuzz target of `module`.  To test the target itself, false claims:
+    `claims` (function name -> bound) replaces the bound of finite results,
+    and the functions in `read_all` are taken to read every entry."""
     variants = []
     for f in catalogue.MODULES[module].FUNCTIONS:
         for p in PRECISIONS:
@@ -114,7 +125,7 @@ def fuzz_source(module: str, prefix: str = "rbm_", claims=None) -> str:
             text = "any magnitude" if np.isinf(bound) else f"1e{round(np.log10(bound))}"
             c_bound = ("HUGE_VAL" if p.ctype == "double" else "HUGE_VALF") if np.isinf(bound) \
                 else text + ("f" if p.ctype == "float" else "")
-            ins = [Param(a.name, a.size, read=[int(r) for r in read])
+            ins = [Param(a.name, a.size, read=[int(r or f.name in read_all) for r in read])
                    for a, read in zip(f.inputs, f.reads(p))]
             variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
                                  ctype=p.ctype, inputs=ins, bound=c_bound, bound_text=text,

@@ -3,6 +3,7 @@ with strict warnings, its headers as C++17, arm-none-eabi-gcc for Cortex-M4F
 and Cortex-M0; the float functions import only float functions; and the
 two ways of embedding it (CMake add_subdirectory, the example firmware)
 build and run."""
+import re
 import shutil
 
 import pytest
@@ -23,22 +24,29 @@ SOFT_DOUBLE = {"__aeabi_dadd", "__aeabi_dsub", "__aeabi_drsub", "__aeabi_dmul", 
 def _cross():
     reason = firmware.missing(ARM_GCC)
     if reason:
-        pytest.skip(reason)
+        firmware.unavailable(reason)
 
 
 @pytest.mark.parametrize("compiler", ["gcc", "clang"])
 def test_strict_c99(tmp_path, compiler):
     cc = "gcc" if compiler == "gcc" else firmware.clang()
     if cc is None:
-        pytest.skip(f"clang not installed: {firmware.INSTALL}")
+        firmware.unavailable(f"clang not installed: {firmware.INSTALL}")
     for source in firmware.sources():
         firmware.run([cc, *firmware.STRICT, "-O2", "-c", source, "-o", tmp_path / "x.o"])
 
 
+def _includes(path):
+    return [line.strip() for line in path.read_text().splitlines()
+            if re.match(r"\s*#\s*include", line)]
+
+
 def test_sources_include_only_math_h():
+    """Each source includes <math.h> and its own header; a header includes nothing."""
     for source in firmware.sources():
-        includes = [line for line in source.read_text().splitlines() if line.startswith("#include")]
-        assert includes == ["#include <math.h>", f'#include "{source.stem}.h"'], includes
+        assert _includes(source) == ["#include <math.h>", f'#include "{source.stem}.h"']
+    headers = sorted(GENERATED_C.glob("*.h"))
+    assert headers and all(_includes(h) == [] for h in headers)
 
 
 @pytest.mark.parametrize("compiler", ["g++", "clang++"])
@@ -48,7 +56,7 @@ def test_headers_compile_as_cpp17_and_link(tmp_path, compiler):
     cxx = compiler if compiler == "g++" else ("clang++-14" if shutil.which("clang++-14")
                                                else shutil.which("clang++"))
     if cxx is None or shutil.which(cxx) is None:
-        pytest.skip(f"{compiler} not installed: {firmware.INSTALL}")
+        firmware.unavailable(f"{compiler} not installed: {firmware.INSTALL}")
     headers = sorted(GENERATED_C.glob("*.h"))
     main = tmp_path / "main.cpp"
     main.write_text("".join(f'#include "{h.name}"\n' for h in headers) + (
@@ -99,6 +107,23 @@ def test_m4f_float_functions_import_only_float_functions(cross_objects):
     assert not bad, bad
 
 
+def test_m0_float_functions_import_only_float_functions(cross_objects):
+    """On the M0 (no FPU) float arithmetic is libgcc's __aeabi_f*: still no
+    double operation, conversion or double libm function."""
+    bad = {}
+    for (target, _), obj in cross_objects.items():
+        if target != M0.name:
+            continue
+        for function, symbols in firmware.imports(obj).items():
+            if function.endswith("_f"):
+                extra = {s for s in symbols if s not in FLOAT_LIBM and not s.startswith(".")
+                         and not (s.startswith("__aeabi_f") and s != "__aeabi_f2d")
+                         and s not in ("__aeabi_i2f", "__aeabi_ui2f")}
+                if extra:
+                    bad[function] = sorted(extra)
+    assert not bad, bad
+
+
 def test_m4f_object_imports_against_allowlist(cross_objects, tmp_path):
     """`arm-none-eabi-nm -u` of each M4F object: libm names and libgcc's soft
     double only, no float <-> double conversion; and of the same object with
@@ -117,7 +142,7 @@ def test_cmake_static_library(tmp_path):
     """generated/c/CMakeLists.txt builds the static library on the host, and
     a project that does add_subdirectory() links against it."""
     if shutil.which("cmake") is None:
-        pytest.skip("cmake not installed")
+        firmware.unavailable("cmake not installed")
     app = tmp_path / "app"
     app.mkdir()
     (app / "CMakeLists.txt").write_text(
@@ -139,7 +164,7 @@ def test_example_firmware_builds_and_runs(tmp_path, target):
     """examples/firmware with its CMake toolchain file, run under QEMU."""
     reason = firmware.missing(ARM_GCC, QEMU, "cmake")
     if reason:
-        pytest.skip(reason)
+        firmware.unavailable(reason)
     build = tmp_path / "build"
     firmware.run(["cmake", "-S", firmware.EXAMPLE, "-B", build,
                   f"-DCMAKE_TOOLCHAIN_FILE={firmware.EXAMPLE / 'arm-none-eabi.cmake'}",

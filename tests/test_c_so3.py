@@ -18,6 +18,7 @@ import harness
 import oracle
 from cases import CASES, EPS, error, samples
 from harness import BANDS, BOUND, record
+from derive.geometry.series import DOUBLE, FLOAT
 
 def test_every_function_has_a_case():
     assert sorted(CASES) == sorted(f.name for f in harness.functions())
@@ -64,7 +65,7 @@ def _call_into(f, inputs, out_arg, buffer):
     """Call f with output `out_arg` written into `buffer` (other outputs fresh)."""
     ptrs = [x.ctypes.data_as(f.ptr) for x in inputs]
     outs = [a for a in f.spec.outputs if a.passing != "return"]
-    extra = [buffer if a is out_arg else np.zeros(a.size, f.dtype) for a in outs]
+    extra = [buffer if a is out_arg else np.full(a.size, np.nan, f.dtype) for a in outs]
     f.fn(*ptrs, *[e.ctypes.data_as(f.ptr) for e in extra])
     return extra
 
@@ -89,28 +90,36 @@ def test_outputs_may_alias_inputs(clib, name, precision):
                                                                                a.name)
 
 
-# Input entries a function does not read (documented in its header comment).
-UNREAD = {"so3_vee": {0: {0, 1, 4, 5, 6, 8}}}
+def _flat(out):
+    """All outputs of a call as one array."""
+    return np.concatenate([np.ravel(o) for o in (out if isinstance(out, list) else [out])])
+
+
+def _reads(name, precision):
+    """Per input, per entry: read by the function (the header's contract)."""
+    spec = next(f for f in harness.functions() if f.name == name)
+    return spec.reads(DOUBLE if precision == "double" else FLOAT)
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", sorted(CASES))
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_non_finite_input_gives_non_finite_output(clib, name, precision, bad):
-    """Any entry NaN or ±Inf: some output is not finite, and nothing crashes."""
+    """Any entry it reads NaN or ±Inf: some output is not finite, and
+    nothing crashes; an entry it does not read changes nothing."""
     f = clib[(name, precision)]
+    reads = _reads(name, precision)
     for sample in _some_samples(name, precision):
         inputs = [np.ascontiguousarray(x, f.dtype).ravel() for x in sample]
         for i, x in enumerate(inputs):
             for j in range(x.size):
-                if j in UNREAD.get(name, {}).get(i, ()):
-                    continue
                 spoilt = [y.copy() for y in inputs]
                 spoilt[i][j] = bad
-                out = f(*spoilt)
-                out = np.concatenate([np.ravel(o) for o in (out if isinstance(out, list)
-                                                            else [out])])
-                assert not np.all(np.isfinite(out)), (i, j, out)
+                out = _flat(f(*spoilt))
+                if reads[i][j]:
+                    assert not np.all(np.isfinite(out)), (i, j, out)
+                else:
+                    assert np.array_equal(out, _flat(f(*inputs))), (i, j, "unread entry")
 
 
 def test_vee_reads_only_three_entries(clib):

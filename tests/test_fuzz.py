@@ -25,18 +25,15 @@ FLAGS = ["-std=c99", "-g", "-O1", "-Wall", "-Wextra", "-Werror",
 
 def _build(work, module, source, include=firmware.GENERATED_C, sources=None):
     clang = firmware.clang()
-    if clang is None:
-        pytest.skip(f"clang not installed: {firmware.INSTALL}")
+    reason = f"clang not installed: {firmware.INSTALL}" if clang is None else \
+        firmware.fuzzer_missing(clang)
+    if reason:
+        firmware.unavailable(reason)
     path = work / f"fuzz_{module}.c"
     path.write_text(source)
     target = work / f"fuzz_{module}"
-    try:
-        firmware.run([clang, *FLAGS, f"-I{include}", path, *(sources or firmware.sources()),
-                      "-lm", "-o", target])
-    except AssertionError as e:
-        if "libclang_rt.fuzzer" in str(e):
-            pytest.skip(f"libFuzzer runtime missing: {firmware.INSTALL}")
-        raise
+    firmware.run([clang, *FLAGS, f"-I{include}", path, *(sources or firmware.sources()),
+                  "-lm", "-o", target])
     return target
 
 
@@ -66,14 +63,22 @@ def test_fuzz(tmp_path, module):
         f"peak RSS {stats['peak_rss_mb']} MB: no finding")
 
 
-def test_fuzzer_finds_a_false_claim(tmp_path):
-    """The target itself: claim that exp is finite for any finite input (it
-    overflows beyond 1e152) and the fuzzer must report it."""
-    target = _build(tmp_path, "so3", programs.fuzz_source("so3", claims={"so3_exp": float("inf")}))
+@pytest.mark.parametrize("claim", ["finite", "non-finite"])
+def test_fuzzer_finds_a_false_claim(tmp_path, claim):
+    """The target itself, given a false contract, must report it: that exp
+    is finite for any finite input (it overflows beyond 1e152), or that vee
+    reads all of W (a NaN in W[0] leaves its outputs finite)."""
+    if claim == "finite":
+        source = programs.fuzz_source("so3", claims={"so3_exp": float("inf")})
+        report = "rbm_so3_exp: finite input within any magnitude gave a non-finite output"
+    else:
+        source = programs.fuzz_source("so3", read_all={"so3_vee"})
+        report = "rbm_so3_vee: a NaN or infinite input gave finite outputs"
+    target = _build(tmp_path, "so3", source)
     corpus = tmp_path / "corpus"
     programs.seed_corpus("so3", corpus)
     rc, log = _fuzz(target, corpus, 30)
-    assert rc != 0 and "rbm_so3_exp" in log and "gave a non-finite output" in log, log[-3000:]
+    assert rc != 0 and report in log, log[-3000:]
 
 
 def test_target_checks_status_codes(tmp_path, monkeypatch):

@@ -138,3 +138,13 @@ def test_prefix_can_be_changed(tmp_path):
     assert defined and all(name.startswith("abc_") for name in defined)
     for path in tmp_path.rglob("abc_*"):
         assert "rbm" not in path.read_text(), path
+
+
+def test_reads_includes_branch_conditions():
+    """An input used only to choose a branch is read (the header's list of
+    entries not read, and the fuzz target, depend on it)."""
+    from derive.geometry.piecewise import leaf, select
+    f = Function("demo", "so3", lambda x: select((x[1] > 0, leaf((x[0],)), "x1 > 0"),
+                                                 (sp.true, leaf((-x[0],)), "else")),
+                 (vector("x", 3),), (vector("y", 1),), bad_input="any")
+    assert f.reads(DOUBLE) == ((True, True, False),)

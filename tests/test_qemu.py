@@ -39,13 +39,30 @@ def outputs(tmp_path_factory):
             found[target.name] = None
             continue
         elf = firmware.elf(target, [source], work / f"vectors-{target.name}.elf")
-        found[target.name] = programs.parse_vectors(firmware.qemu(target, elf))
+        stdout = firmware.qemu(target, elf)
+        found[target.name] = programs.parse_vectors(stdout)
+        STACK[target.name] = programs.parse_stack(stdout)
     return found
+
+
+STACK = {}                               # target -> function -> bytes used under QEMU
+
+
+@pytest.mark.parametrize("platform", PLATFORMS[1:])
+def test_stack_is_measured(outputs, platform):
+    """The painted stack shows every function (and libm) on the target."""
+    _get(outputs, platform)
+    used = STACK[platform]
+    assert {n for _, _, n, _ in _variants()} <= used.keys() and used["rbm_so3_exp"] > 0
+    worst = max((n for n in used if n.startswith("rbm_")), key=used.get)
+    harness.SUMMARY["stack used under QEMU (bytes, libm included)"].append(
+        f"{platform}: worst {worst} {used[worst]}; exp {used['rbm_so3_exp']}, exp_f "
+        f"{used['rbm_so3_exp_f']}; sinf on a huge argument {used['sinf']}")
 
 
 def _get(outputs, platform):
     if outputs[platform] is None:
-        pytest.skip(firmware.missing(firmware.ARM_GCC, firmware.QEMU))
+        firmware.unavailable(firmware.missing(firmware.ARM_GCC, firmware.QEMU))
     return outputs[platform]
 
 
@@ -63,7 +80,9 @@ def test_same_results_as_the_host(outputs, platform):
     for f, precision, name, ctypes in _variants():
         i = 0
         while (name, i) in host:
+            assert len(host[(name, i)]) == len(got[(name, i)]) == len(ctypes), (name, i)
             for a, b, ctype in zip(host[(name, i)], got[(name, i)], ctypes):
+                assert ctype != "int" or a == b, (name, i, "status differs")
                 x, y = programs.from_bits(a, ctype), programs.from_bits(b, ctype)
                 unit = 1.0 if ctype == "int" else float(
                     np.spacing(np.array(max(abs(x), abs(y), 1.0), dtype=ctype)))
@@ -83,6 +102,7 @@ def test_against_oracle(outputs, platform):
     got = _get(outputs, platform)
     for f, precision, name, ctypes in _variants():
         for i, inputs in enumerate(programs.inputs_of(f.name, precision)):
+            assert len(got[(name, i)]) == len(ctypes), (name, i)
             values = [programs.from_bits(b, c) for b, c in zip(got[(name, i)], ctypes)]
             err = error(f.name, precision, inputs, np.array(values))
             assert err <= BOUND[precision], (name, i, err)

@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 
+import harness
 from harness import ROOT
 
 
@@ -35,9 +36,28 @@ f(np.zeros(2))""")
     assert r.returncode != 0 and "heap-buffer-overflow" in r.stderr, r.stderr[-2000:]
 
 
+def test_undefined_behaviour_is_reported(tmp_path):
+    """UndefinedBehaviorSanitizer too: a float division by zero in a copy of
+    the generated C stops the run."""
+    source = (ROOT / "generated" / "c" / "rbm_so3.c").read_text()
+    broken = source.replace("W[0] = 0.0;", "W[0] = w_0 / (w_0 - w_0);", 1)
+    assert broken != source
+    (tmp_path / "rbm_so3.c").write_text(broken)
+    lib = tmp_path / "libbroken.so"
+    subprocess.run(["gcc", *harness.CFLAGS, *harness.SANITIZE, f"-I{harness.GENERATED_C}",
+                    "-fPIC", "-shared", "-o", str(lib), str(tmp_path / "rbm_so3.c"), "-lm"],
+                   check=True, capture_output=True, text=True)
+    r = _sanitized("-c", f"""
+import ctypes, numpy as np, harness
+f = harness.CFunction(ctypes.CDLL({str(lib)!r}), harness.functions()[0], "double")
+f(np.ones(3))""")
+    assert r.returncode != 0 and "division by zero" in r.stderr, r.stderr[-2000:]
+
+
 def test_numeric_suite_under_sanitizers():
-    r = _sanitized("-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
-                   str(ROOT / "tests" / "test_c_so3.py"))
+    """Every test_c_*.py (the numeric suites of the modules)."""
+    suites = sorted(str(p) for p in (ROOT / "tests").glob("test_c_*.py"))
+    r = _sanitized("-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *suites)
     report = r.stdout[-3000:] + r.stderr[-3000:]
     assert r.returncode == 0, report
     assert "runtime error" not in report and "AddressSanitizer" not in report, report

@@ -89,11 +89,9 @@ class Function:
         return ret[0] if ret else None
 
     def reads(self, precision: Precision) -> tuple[tuple[bool, ...], ...]:
-        """Per input, per entry: does the math read it?"""
-        used = set()
-        for _, lets, result in self.block(precision).leaves():
-            for e in [let.value for let in lets] + list(result):
-                used |= e.free_symbols
+        """Per input, per entry: does the math read it (in a value or a
+        branch condition)?"""
+        used = self.block(precision).free_symbols()
         return tuple(tuple(s in used for s in a.symbols()) for a in self.inputs)
 
     def finite_bound(self, precision: Precision) -> float:

@@ -35,7 +35,7 @@ def _targets(f: Function) -> list[str]:
         elif a.passing == "pointer":
             out.append(f"*{a.name}")
         else:
-            out.append("return")
+            out.append("return status" if a.ctype == "int" else "return")
     return out
 
 
@@ -54,6 +54,8 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) 
         for target, e in zip(targets, lowered.outputs):
             if target == "return":
                 ret = printer.doprint(e)
+            elif target == "return status":          # an int: 0, 1, ...
+                ret = str(int(e)) if e.is_Integer else f"(int)({printer.doprint(e)})"
             else:
                 lines.append(f"{ind}{target} = {printer.doprint(e)};")
         if ret is not None:

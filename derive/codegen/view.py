@@ -70,18 +70,21 @@ def _power(x: float) -> str:
 def contract(f: Function) -> tuple[str, ...]:
     """What the function gives for bad input, sentence by sentence: the
     catalogue's words, the range of finite results (Function.finite_bound),
-    non-finite and tiny entries.  The fuzz tests check each claim."""
+    non-finite and tiny entries, the status codes.  The fuzz target checks
+    the finite and non-finite claims and the codes; tests/test_c_*.py the
+    entries not read."""
     double, single = (f.finite_bound(p) for p in PRECISIONS)
     if math.isinf(double):
         finite = "Any finite input gives finite outputs."
     else:
         finite = (f"Finite entries up to {_power(double)} in magnitude (float: "
-                  f"{_power(single)}) give finite outputs; beyond, squares may overflow "
+                  f"{_power(single)}) give finite outputs; beyond, products may overflow "
                   f"to Inf or NaN.")
     unread = [f"{a.name}[{i}]" for a, read in zip(f.inputs, f.reads(PRECISIONS[0]))
               for i, r in enumerate(read) if not r]
     non_finite = "A NaN or +/-Inf in any entry it reads makes at least one output non-finite"
-    non_finite += f" ({', '.join(unread)} are not read)." if unread else "."
+    verb = "is" if len(unread) == 1 else "are"
+    non_finite += f" ({', '.join(unread)} {verb} not read)." if unread else "."
     status = ()
     if f.codes:
         status = ("Returns 0 for a regular result, " + ", ".join(

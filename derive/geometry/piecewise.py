@@ -78,6 +78,19 @@ class Block:
         """This block preceded by `lets` (e.g. the definition of its inputs)."""
         return Block(tuple(lets) + self.lets, self.result, self.branches)
 
+    def free_symbols(self) -> set:
+        """Every symbol the block refers to: in lets, results and branch
+        conditions, on every path (its inputs and its own lets)."""
+        found = set()
+        for let in self.lets:
+            found |= let.block.free_symbols() if isinstance(let, Choose) else \
+                let.value.free_symbols
+        for r in self.result or ():
+            found |= sp.sympify(r).free_symbols
+        for b in self.branches or ():
+            found |= sp.sympify(b.condition).free_symbols | b.body.free_symbols()
+        return found
+
     def leaves(self, path=()) -> Iterator[tuple[tuple[str, ...], tuple[Let, ...], tuple]]:
         """(labels, plain lets in scope, result) for every way through the block;
         a Choose contributes the lets and values of the branch taken."""

@@ -70,7 +70,7 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * Bad input: Any vector is valid. The error grows like |w| times the unit
  * roundoff: about 1e-14 at |w| = 100 (double), 2e-6 at 25 (float). Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
- * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
  * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input.
  *
@@ -109,7 +109,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * (each entry; rounding, drift), exp of the result is within about 2 e of Q;
  * any other matrix gives a finite result of no meaning. No division by zero
  * can occur. Finite entries up to 1e152 in magnitude (float: 1e17) give finite
- * outputs; beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite. Zero and subnormal
  * entries are ordinary input.
  *
@@ -138,7 +138,7 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * Bad input: A and B need not be rotations: C = A B, the plain product. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
- * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
  * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input.
  *
@@ -178,7 +178,7 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * Bad input: R need not be orthogonal: q = R p, the plain product. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
- * squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
  * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input.
  *
@@ -199,7 +199,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *
  * Bad input: R need not be orthogonal: Rn = R exp(w), the plain product.
  * Finite entries up to 1e152 in magnitude (float: 1e17) give finite outputs;
- * beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
+ * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
  * reads makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input.
  *
@@ -226,7 +226,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * rotation Q (each entry; rounding, drift), exp of the result is within about
  * 2 e of Q; any other matrix gives a finite result of no meaning. No division
  * by zero can occur. Finite entries up to 1e76 in magnitude (float: 1e8) give
- * finite outputs; beyond, squares may overflow to Inf or NaN. A NaN or +/-Inf
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
  * in any entry it reads makes at least one output non-finite. Zero and
  * subnormal entries are ordinary input.
  *
@@ -259,7 +259,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *
  * Bad input: As so3_minus. d underflows to 0 when the angle is below about
  * 1e-162 (double) or 1e-22 (float). Finite entries up to 1e76 in magnitude
- * (float: 1e8) give finite outputs; beyond, squares may overflow to Inf or
+ * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input.
  *
