@@ -183,3 +183,15 @@ def test_import_check_sees_a_hidden_double(tmp_path):
     obj = firmware.cross_object(M4F, source, tmp_path / "bad.o")
     assert {"sin", "__aeabi_f2d"} <= firmware.imports(obj)["bad_f"]
     assert {"sin", "__aeabi_f2d"} <= firmware.undefined(firmware.float_only(obj, tmp_path / "f.o"))
+
+
+@pytest.mark.parametrize("target", [t.name for t in TARGETS])
+def test_example_firmware_from_the_two_files(tmp_path, target):
+    """The route without CMake: the example's sources and the generated C on
+    one arm-none-eabi-gcc command line (examples/firmware/README.md)."""
+    reason = firmware.missing(ARM_GCC, QEMU)
+    if reason:
+        firmware.unavailable(reason)
+    core = next(t for t in TARGETS if t.name == target)
+    elf = firmware.elf(core, [firmware.EXAMPLE / "main.c"], tmp_path / "attitude.elf")
+    assert "PASS" in firmware.qemu(core, elf)

@@ -70,15 +70,15 @@ def test_fuzzer_finds_a_false_claim(tmp_path, claim):
     reads all of W (a NaN in W[0] leaves its outputs finite)."""
     if claim == "finite":
         source = programs.fuzz_source("so3", claims={"so3_exp": float("inf")})
-        report = "rbm_so3_exp: finite input within any magnitude gave a non-finite output"
+        report = r"rbm_so3_exp(_f)?: finite input within any magnitude gave a non-finite output"
     else:
         source = programs.fuzz_source("so3", read_all={"so3_vee"})
-        report = "rbm_so3_vee: a NaN or infinite input gave finite outputs"
+        report = r"rbm_so3_vee(_f)?: a NaN or infinite input gave finite outputs"
     target = _build(tmp_path, "so3", source)
     corpus = tmp_path / "corpus"
     programs.seed_corpus("so3", corpus)
     rc, log = _fuzz(target, corpus, 30)
-    assert rc != 0 and report in log, log[-3000:]
+    assert rc != 0 and re.search(report, log), log[-3000:]
 
 
 def test_target_checks_status_codes(tmp_path, monkeypatch):

@@ -75,7 +75,8 @@ class Function:
     note: str = ""               # shown after the docstring: domain, conventions
     bad_input: str = ""          # what inputs outside the domain give (required)
     degree: int = 1              # outputs stay finite while entries are below
-                                 # HUGE ** (1 / degree) (see finite_bound)
+                                 # HUGE ** (1 / degree) (see finite_bound); 1 only
+                                 # where entries are just moved or negated
     codes: tuple[tuple[int, str], ...] = ()   # a returned status: (code, when), 0 not
                                               # listed: e.g. ((1, "the axis is zero"),)
 
