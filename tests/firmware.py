@@ -24,8 +24,7 @@ EXAMPLE = ROOT / "examples" / "firmware"
 WARNINGS = ["-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion", "-Wdouble-promotion",
             "-Wshadow", "-Wcast-qual", "-Wstrict-prototypes"]
 STRICT = ["-std=c99", *WARNINGS, "-ffp-contract=off"]
-CXX_WARNINGS = ["-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion",
-                "-Wdouble-promotion", "-Wshadow", "-Wcast-qual"]
+CXX_WARNINGS = [w for w in WARNINGS if w != "-Wstrict-prototypes"]    # C only
 
 
 @dataclass(frozen=True)
@@ -95,18 +94,17 @@ def sources() -> list[Path]:
     return sorted(GENERATED_C.glob("*.c"))
 
 
-def cross_object(target: Target, source: Path, out: Path, extra=()) -> Path:
+def cross_object(target: Target, source: Path, out: Path) -> Path:
     """`source` compiled for `target` with the strict flags, -Os and
     -fstack-usage (the .su file lands beside the object)."""
-    run([ARM_GCC, *target.flags, *STRICT, *CROSS, "-fstack-usage", *extra,
-         "-c", source, "-o", out])
+    run([ARM_GCC, *target.flags, *STRICT, *CROSS, "-fstack-usage", "-c", source, "-o", out])
     return out
 
 
-def elf(target: Target, programs, out: Path, extra=()) -> Path:
+def elf(target: Target, programs, out: Path) -> Path:
     """A semihosting test program for `target`: the example's startup code and
     linker script, `programs` (C sources) and the generated C."""
-    run([ARM_GCC, *target.flags, *STRICT, *CROSS, *extra, f"-I{GENERATED_C}",
+    run([ARM_GCC, *target.flags, *STRICT, *CROSS, f"-I{GENERATED_C}",
          "--specs=rdimon.specs", "-T", EXAMPLE / "link.ld", "-Wl,--gc-sections",
          EXAMPLE / "startup.c", *programs, *sources(), "-lm", "-o", out])
     return out
@@ -114,14 +112,9 @@ def elf(target: Target, programs, out: Path, extra=()) -> Path:
 
 def qemu(target: Target, program: Path, timeout=120) -> str:
     """Run `program` under QEMU with semihosting; its stdout (exit code 0 required)."""
-    cmd = [QEMU, *target.qemu, "-nographic", "-monitor", "none", "-serial", "none",
-           "-semihosting-config", "enable=on,target=native", "-kernel", program]
-    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True,
-                       timeout=timeout, stdin=subprocess.DEVNULL)
-    if r.returncode != 0:
-        raise AssertionError(f"{program.name} on {target.name}: exit {r.returncode}\n"
-                             f"{r.stdout[-2000:]}{r.stderr[-2000:]}")
-    return r.stdout
+    return run([QEMU, *target.qemu, "-nographic", "-monitor", "none", "-serial", "none",
+                "-semihosting-config", "enable=on,target=native", "-kernel", program],
+               timeout=timeout, stdin=subprocess.DEVNULL).stdout
 
 
 def imports(obj: Path) -> dict[str, set[str]]:
@@ -180,28 +173,33 @@ def stack(obj: Path) -> dict[str, int]:
     return out
 
 
-def measured_stack(target: Target, work: Path) -> dict[str, int]:
-    """function -> the most stack a call used under QEMU, libm included (the
-    test vectors of tests/programs.py, with the stack painted)."""
+def run_vectors(target: Target | None, work: Path) -> str:
+    """The output of the test vectors program (tests/programs.py) on
+    `target` under QEMU, or on the host (None)."""
     import programs
     source = work / "vectors.c"
-    source.write_text(programs.vectors_source())
-    return programs.parse_stack(qemu(target, elf(target, [source],
-                                                 work / f"vectors-{target.name}.elf")))
+    if not source.exists():
+        source.write_text(programs.vectors_source())
+    if target is None:
+        host = work / "vectors"
+        run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", source, *sources(), "-lm", "-o", host])
+        return run([host]).stdout
+    return qemu(target, elf(target, [source], work / f"vectors-{target.name}.elf"))
 
 
 def size_report(work: Path, measure: bool) -> list[str]:
     """Per function and target: bytes of code (-Os), of its own stack frame
     (-fstack-usage) and, if `measure`, of stack used under QEMU."""
+    import programs
     rows: dict[str, list] = {}
     totals, libm = [], []
     for target in TARGETS:
         total = 0
-        used = measured_stack(target, work) if measure else {}
+        used = programs.parse_stack(run_vectors(target, work)) if measure else {}
         for src in sources():
             obj = cross_object(target, src, work / f"{src.stem}-{target.name}.o")
             code, frames = sizes(obj), stack(obj)
-            total += int(run(["arm-none-eabi-size", obj]).stdout.splitlines()[1].split()[0])
+            total += sum(code.values())
             for name in code:
                 rows.setdefault(name, []).append((code[name], frames.get(name, 0),
                                                   used.get(name, "-")))

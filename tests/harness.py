@@ -24,10 +24,10 @@ sys.path.insert(0, str(ROOT))            # the catalogue: names and signatures o
 from derive.catalogue import functions  # noqa: E402
 
 import oracle  # noqa: E402
+from firmware import STRICT  # noqa: E402
 
 GENERATED_C = ROOT / "generated" / "c"
-CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wdouble-promotion",
-          "-Wconversion", "-Wshadow", "-Wcast-qual", "-Wstrict-prototypes", "-ffp-contract=off"]
+CFLAGS = [*STRICT, "-O2"]               # firmware.STRICT: the warnings the README promises
 BANDS = ("random", "small", "near_pi", "zero", "pi", "large")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}

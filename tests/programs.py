@@ -19,6 +19,7 @@ from harness import BANDS, ROOT, functions
 from cases import samples
 
 from derive import catalogue  # noqa: E402  (harness puts the checkout on sys.path)
+from derive.codegen.view import power_of_ten  # noqa: E402
 from derive.geometry.series import PRECISIONS  # noqa: E402
 
 PER_BAND = 3                                  # vectors per band and function
@@ -122,7 +123,7 @@ def fuzz_source(module: str, prefix: str = "rbm_", claims=None, read_all=()) -> 
     for f in catalogue.MODULES[module].FUNCTIONS:
         for p in PRECISIONS:
             bound = (claims or {}).get(f.name, f.finite_bound(p))
-            text = "any magnitude" if np.isinf(bound) else f"1e{round(np.log10(bound))}"
+            text = "any magnitude" if np.isinf(bound) else power_of_ten(bound)
             c_bound = ("HUGE_VAL" if p.ctype == "double" else "HUGE_VALF") if np.isinf(bound) \
                 else text + ("f" if p.ctype == "float" else "")
             ins = [Param(a.name, a.size, read=[int(r or f.name in read_all) for r in read])

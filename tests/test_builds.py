@@ -14,11 +14,18 @@ from firmware import ARM_GCC, GENERATED_C, M0, M4F, QEMU, TARGETS
 FLOAT_LIBM = {"sinf", "cosf", "tanf", "atanf", "atan2f", "asinf", "acosf", "sqrtf", "hypotf",
               "copysignf", "fabsf", "fmaxf", "fminf", "floorf", "sincosf"}
 DOUBLE_LIBM = {name[:-1] for name in FLOAT_LIBM}
-# libgcc's soft double arithmetic, which the M4F (single-precision FPU) calls
-# for double; never a conversion between float and double.
-SOFT_DOUBLE = {"__aeabi_dadd", "__aeabi_dsub", "__aeabi_drsub", "__aeabi_dmul", "__aeabi_ddiv",
-               "__aeabi_dcmpeq", "__aeabi_dcmplt", "__aeabi_dcmple", "__aeabi_dcmpge",
-               "__aeabi_dcmpgt", "__aeabi_dcmpun", "__aeabi_i2d", "__aeabi_d2iz"}
+
+
+def soft(kind: str) -> set[str]:
+    """libgcc's software arithmetic for kind 'd' (double) or 'f' (float)."""
+    ops = ("add", "sub", "rsub", "mul", "div", "cmpeq", "cmplt", "cmple", "cmpge", "cmpgt", "cmpun")
+    return {f"__aeabi_{kind}{op}" for op in ops} | {f"__aeabi_i2{kind}", f"__aeabi_{kind}2iz"}
+
+
+# What each function may call, per core: never a conversion between float and
+# double.  The M4F's FPU is single precision, so double is soft there too.
+ALLOWED = {M4F.name: (FLOAT_LIBM, DOUBLE_LIBM | soft("d")),
+           M0.name: (FLOAT_LIBM | soft("f"), DOUBLE_LIBM | soft("d"))}
 
 
 def _cross():
@@ -89,38 +96,23 @@ def test_cross_builds_with_static_stack(cross_objects, target):
             assert sizes and sizes.keys() == frames.keys()
 
 
-def test_m4f_float_functions_import_only_float_functions(cross_objects):
-    """On the M4F every double operation is a libgcc call (__aeabi_d*) and
+@pytest.mark.parametrize("target", [t.name for t in TARGETS])
+def test_float_functions_import_only_float_functions(cross_objects, target):
+    """Every double operation on these cores is a libgcc call (__aeabi_d*) and
     every double libm function keeps its name, so the relocations of each
-    _f function show any double that -Wdouble-promotion misses (sin(x)
-    with a float x)."""
+    _f function show any double that -Wdouble-promotion misses (sin(x) with
+    a float x); on the M0 float arithmetic is libgcc's __aeabi_f* too."""
+    single, double = ALLOWED[target]
     bad = {}
-    for (target, _), obj in cross_objects.items():
-        if target != M4F.name:
+    for (name, _), obj in cross_objects.items():
+        if name != target:
             continue
         for function, symbols in firmware.imports(obj).items():
-            allowed = FLOAT_LIBM if function.endswith("_f") else DOUBLE_LIBM | SOFT_DOUBLE
+            allowed = single if function.endswith("_f") else double
             extra = {s for s in symbols if s not in allowed and not s.startswith("rbm_")
                      and not s.startswith(".")}
             if extra:
                 bad[function] = sorted(extra)
-    assert not bad, bad
-
-
-def test_m0_float_functions_import_only_float_functions(cross_objects):
-    """On the M0 (no FPU) float arithmetic is libgcc's __aeabi_f*: still no
-    double operation, conversion or double libm function."""
-    bad = {}
-    for (target, _), obj in cross_objects.items():
-        if target != M0.name:
-            continue
-        for function, symbols in firmware.imports(obj).items():
-            if function.endswith("_f"):
-                extra = {s for s in symbols if s not in FLOAT_LIBM and not s.startswith(".")
-                         and not (s.startswith("__aeabi_f") and s != "__aeabi_f2d")
-                         and s not in ("__aeabi_i2f", "__aeabi_ui2f")}
-                if extra:
-                    bad[function] = sorted(extra)
     assert not bad, bad
 
 
@@ -131,8 +123,8 @@ def test_m4f_object_imports_against_allowlist(cross_objects, tmp_path):
     for (target, stem), obj in cross_objects.items():
         if target == M4F.name:
             imported = firmware.undefined(obj)
-            assert imported <= FLOAT_LIBM | DOUBLE_LIBM | SOFT_DOUBLE, \
-                imported - FLOAT_LIBM - DOUBLE_LIBM - SOFT_DOUBLE
+            assert imported <= FLOAT_LIBM | DOUBLE_LIBM | soft("d"), \
+                imported - FLOAT_LIBM - DOUBLE_LIBM - soft("d")
             assert not imported & {"__aeabi_f2d", "__aeabi_d2f"}
             single = firmware.float_only(obj, tmp_path / f"{stem}-float.o")
             assert firmware.undefined(single) <= FLOAT_LIBM, firmware.undefined(single)

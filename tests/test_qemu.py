@@ -25,34 +25,27 @@ PLATFORMS = ("host",) + tuple(t.name for t in firmware.TARGETS)
 
 
 @pytest.fixture(scope="module")
-def outputs(tmp_path_factory):
-    """platform -> (C function, sample) -> output bits (None where it cannot run)."""
+def runs(tmp_path_factory):
+    """platform -> stdout of the vectors program (None where it cannot run)."""
     work = tmp_path_factory.mktemp("vectors")
-    source = work / "vectors.c"
-    source.write_text(programs.vectors_source())
-    host = work / "vectors"
-    firmware.run(["gcc", *firmware.STRICT, "-O2", f"-I{firmware.GENERATED_C}", source,
-                  *firmware.sources(), "-lm", "-o", host])
-    found = {"host": programs.parse_vectors(firmware.run([host]).stdout)}
+    found = {"host": firmware.run_vectors(None, work)}
     for target in firmware.TARGETS:
-        if firmware.missing(firmware.ARM_GCC, firmware.QEMU):
-            found[target.name] = None
-            continue
-        elf = firmware.elf(target, [source], work / f"vectors-{target.name}.elf")
-        stdout = firmware.qemu(target, elf)
-        found[target.name] = programs.parse_vectors(stdout)
-        STACK[target.name] = programs.parse_stack(stdout)
+        absent = firmware.missing(firmware.ARM_GCC, firmware.QEMU)
+        found[target.name] = None if absent else firmware.run_vectors(target, work)
     return found
 
 
-STACK = {}                               # target -> function -> bytes used under QEMU
+@pytest.fixture(scope="module")
+def outputs(runs):
+    """platform -> (C function, sample) -> output bits (None where it cannot run)."""
+    return {k: None if v is None else programs.parse_vectors(v) for k, v in runs.items()}
 
 
 @pytest.mark.parametrize("platform", PLATFORMS[1:])
-def test_stack_is_measured(outputs, platform):
+def test_stack_is_measured(outputs, runs, platform):
     """The painted stack shows every function (and libm) on the target."""
     _get(outputs, platform)
-    used = STACK[platform]
+    used = programs.parse_stack(runs[platform])
     assert {n for _, _, n, _ in _variants()} <= used.keys() and used["rbm_so3_exp"] > 0
     worst = max((n for n in used if n.startswith("rbm_")), key=used.get)
     harness.SUMMARY["stack used under QEMU (bytes, libm included)"].append(

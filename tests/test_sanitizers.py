@@ -49,7 +49,8 @@ def test_undefined_behaviour_is_reported(tmp_path):
                    check=True, capture_output=True, text=True)
     r = _sanitized("-c", f"""
 import ctypes, numpy as np, harness
-f = harness.CFunction(ctypes.CDLL({str(lib)!r}), harness.functions()[0], "double")
+hat = next(f for f in harness.functions() if f.name == "so3_hat")
+f = harness.CFunction(ctypes.CDLL({str(lib)!r}), hat, "double")
 f(np.ones(3))""")
     assert r.returncode != 0 and "division by zero" in r.stderr, r.stderr[-2000:]
 

@@ -63,7 +63,8 @@ def doc_lines(f: Function, bad_input: bool = False) -> tuple[str, ...]:
     return tuple(lines)
 
 
-def _power(x: float) -> str:
+def power_of_ten(x: float) -> str:
+    """1e152 for 10.0**152."""
     return f"1e{round(math.log10(x))}"
 
 
@@ -77,8 +78,8 @@ def contract(f: Function) -> tuple[str, ...]:
     if math.isinf(double):
         finite = "Any finite input gives finite outputs."
     else:
-        finite = (f"Finite entries up to {_power(double)} in magnitude (float: "
-                  f"{_power(single)}) give finite outputs; beyond, products may overflow "
+        finite = (f"Finite entries up to {power_of_ten(double)} in magnitude (float: "
+                  f"{power_of_ten(single)}) give finite outputs; beyond, products may overflow "
                   f"to Inf or NaN.")
     unread = [f"{a.name}[{i}]" for a, read in zip(f.inputs, f.reads(PRECISIONS[0]))
               for i, r in enumerate(read) if not r]
