@@ -74,7 +74,8 @@ class CFunction:
         # NaN-filled, so that an entry the function forgets to write shows.
         outs = [np.full(a.size, np.nan, dtype=self.dtype) for a in self.spec.outputs
                 if a.passing != "return"]
-        args = [x.ctypes.data_as(self.ptr) for x in ins + outs]
+        args = [x[0] if a.passing == "value" else x.ctypes.data_as(self.ptr)
+                for a, x in zip(self.spec.inputs, ins)] + [x.ctypes.data_as(self.ptr) for x in outs]
         r = self.fn(*args)
         results = outs if self.spec.returns is None else outs + [np.array([r], self.dtype)]
         return results[0] if len(results) == 1 else results

@@ -256,3 +256,317 @@ def test_log_jacobian_wrt_matrix_entries_at_identity():
         assert max_abs_diff(flat(mp.matrix(J) * mp.matrix(so3_hat(E(k)))), E(k)) < mpf("1e-35")
     S = [1, 2, 3, 2, 5, 6, 3, 6, 9]
     assert max_abs_diff(flat(mp.matrix(J) * mp.matrix(S)), [0, 0, 0]) < mpf("1e-35")
+
+
+# ================================================= rotation parametrisations
+from oracle import (EULER_SEQUENCES, axis_angle_to_rot, cayley_to_rot, quat_act,  # noqa: E402
+                    quat_conj, quat_exp, quat_log, quat_mul, quat_normalize, quat_slerp,
+                    quat_to_rot, rot_to_axis_angle, rot_to_cayley, rot_to_quat)
+
+ELEM = {"x": 0, "y": 1, "z": 2}
+
+
+def rnd_quat(rng, scale=1):
+    return [mpf(scale) * mpf(rng.gauss(0, 1)) for _ in range(4)]
+
+
+def qdiff_pm(p, q):
+    """Distance between p and the nearer of +-q."""
+    return min(max_abs_diff(p, q), max_abs_diff(p, [-x for x in q]))
+
+
+# ------------------------------------------------------------------- Cayley
+def eq_1_51(b):
+    b1, b2, b3 = to_mp(b)
+    d = 1 + b1 * b1 + b2 * b2 + b3 * b3
+    R = [1 + b1 * b1 - b2 * b2 - b3 * b3, 2 * (b1 * b2 - b3), 2 * (b1 * b3 + b2),
+         2 * (b1 * b2 + b3), 1 - b1 * b1 + b2 * b2 - b3 * b3, 2 * (b2 * b3 - b1),
+         2 * (b1 * b3 - b2), 2 * (b2 * b3 + b1), 1 - b1 * b1 - b2 * b2 + b3 * b3]
+    return [x / d for x in R]
+
+
+@pytest.mark.parametrize("size", ["1e-30", "1e-8", "0.4", "1.0", "7.5", "1e8"])
+def test_cayley_vs_eq_1_51_and_exp(size):
+    b = rnd_w(random.Random("c" + size), mpf(size))
+    R = cayley_to_rot(b)
+    assert max_abs_diff(R, eq_1_51(b)) < TIGHT
+    nb = norm(b)
+    assert max_abs_diff(R, so3_exp([2 * mp.atan(nb) * x / nb for x in b])) < TIGHT
+    # rot_to_cayley inverts it (relative error ~ eps |b|^2 near phi = pi)
+    assert max_abs_diff(rot_to_cayley(R), b) < TIGHT * max(1, nb) ** 2
+    # eq. 1.14: B = (R - I)(R + I)^-1
+    Bm = (M(R) - mp.eye(3)) * mp.inverse(M(R) + mp.eye(3))
+    assert max_abs_diff(so3_vee(flat(Bm)), b) < TIGHT * max(1, nb) ** 2
+
+
+def test_cayley_special_points():
+    assert cayley_to_rot([0, 0, 0]) == I9
+    assert rot_to_cayley(I9) == [0, 0, 0]
+    # quarter turn about z: b = tan(pi/4) e_z = e_z
+    assert max_abs_diff(cayley_to_rot([0, 0, 1]), [0, -1, 0, 1, 0, 0, 0, 0, 1]) < TIGHT
+    assert max_abs_diff(rot_to_cayley([0, -1, 0, 1, 0, 0, 0, 0, 1]), [0, 0, 1]) < TIGHT
+    for Rpi in ([1, 0, 0, 0, -1, 0, 0, 0, -1], [0, 1, 0, 1, 0, 0, 0, 0, -1]):
+        with pytest.raises(ValueError):
+            rot_to_cayley(Rpi)
+    # double-rounded input: b of the projection
+    b = [mpf("0.3"), mpf("-0.2"), mpf("0.9")]
+    Rd = to_mp(to_float(cayley_to_rot(b)))
+    assert max_abs_diff(cayley_to_rot(rot_to_cayley(Rd)), so3_project(Rd)) < TIGHT
+    assert max_abs_diff(rot_to_cayley(Rd), b) < 1e-15
+
+
+# --------------------------------------------------------------- quaternions
+@pytest.mark.parametrize("angle", ["0", "1e-30", "1e-9", "0.7", "2.2", "3.1",
+                                   mp.pi - mpf("1e-12")])
+def test_quat_exp_log_and_rot(angle):
+    w = rnd_w(random.Random("q" + str(angle)), mpf(angle))
+    q = quat_exp(w)
+    assert abs(norm(q) - 1) < TIGHT and q[0] >= 0
+    assert max_abs_diff(quat_to_rot(q), so3_exp(w)) < TIGHT
+    assert max_abs_diff(quat_log(q), w) < TIGHT
+    assert max_abs_diff(quat_log([-x for x in q]), w) < TIGHT           # q ~ -q
+    assert max_abs_diff(quat_log([mpf("3.5") * x for x in q]), w) < TIGHT  # any scale
+    # rot_to_quat inverts quat_to_rot (w >= 0 here, so no sign ambiguity)
+    assert max_abs_diff(rot_to_quat(so3_exp(w)), q) < TIGHT
+
+
+def test_quat_exp_log_tiny_and_exact():
+    assert quat_exp([0, 0, 0]) == [1, 0, 0, 0]
+    assert quat_log([1, 0, 0, 0]) == [0, 0, 0]
+    assert quat_log([-2.5, 0, 0, 0]) == [0, 0, 0]
+    # tiny vector part, non-unit q: t/|u| -> 2/|w|
+    v = quat_log([-2, 1e-30, 0, -3e-30])
+    assert max_abs_diff(v, [mpf(-1e-30), 0, mpf(3e-30)]) < mpf("1e-75")
+    w = [mpf("1e-40"), mpf("2e-40"), mpf("-1e-40")]
+    assert max_abs_diff(quat_exp(w), [1 - norm(w) ** 2 / 8] + [x / 2 for x in w]) < mpf("1e-90")
+    # w = 0: t = pi, v = pi u/|u|
+    assert max_abs_diff(quat_log([0, 0, 3, -4]), [0, 3 * mp.pi / 5, -4 * mp.pi / 5]) < TIGHT
+    with pytest.raises(ValueError):
+        quat_log([0, 0, 0, 0])
+
+
+def test_quat_to_rot_any_scale_and_errors():
+    rng = random.Random(21)
+    q = rnd_quat(rng)
+    R = quat_to_rot(q)
+    assert max_abs_diff(flat(M(R) * M(R).T), I9) < TIGHT and abs(mp.det(M(R)) - 1) < TIGHT
+    for k in (mpf(-1), mpf("1e-20"), mpf("3e15")):
+        assert max_abs_diff(quat_to_rot([k * x for x in q]), R) < TIGHT
+    # (cos(phi/2), sin(phi/2) s) rotates by phi about s (eq. 1.52-1.53)
+    s, phi = rnd_axis(rng), mpf("1.3")
+    qa = [mp.cos(phi / 2)] + [mp.sin(phi / 2) * x for x in s]
+    assert max_abs_diff(quat_to_rot(qa), flat(mp.expm(M(so3_hat([phi * x for x in s]))))) < TIGHT
+    for f in (quat_to_rot, quat_normalize):
+        with pytest.raises(ValueError):
+            f([0, 0, 0, 0])
+    qn = quat_normalize(q)
+    assert abs(norm(qn) - 1) < TIGHT and max_abs_diff([x * norm(q) for x in qn], q) < TIGHT
+
+
+def test_rot_to_quat_roundtrip_and_pi():
+    rng = random.Random(22)
+    for _ in range(4):
+        q = rnd_quat(rng, "0.3")
+        qr = rot_to_quat(quat_to_rot(q))
+        assert qr[0] >= 0 and abs(norm(qr) - 1) < TIGHT
+        assert qdiff_pm(qr, [x / norm(q) for x in q]) < TIGHT
+    # near pi: w tiny, still accurate
+    w = rnd_w(rng, mp.pi - mpf("1e-20"))
+    assert max_abs_diff(rot_to_quat(so3_exp(w)), quat_exp(w)) < TIGHT
+    # exactly pi: w = 0 exactly, largest-magnitude component positive
+    assert max_abs_diff(rot_to_quat([1, 0, 0, 0, -1, 0, 0, 0, -1]), [0, 1, 0, 0]) < TIGHT
+    u = [mpf(-1), mpf(2), mpf(-3)]
+    n2 = sum(x * x for x in u)
+    R = [2 * u[i] * u[j] / n2 - int(i == j) for i in range(3) for j in range(3)]
+    q = rot_to_quat(R)
+    assert q[0] == 0 and max_abs_diff(q, [0] + [-x / mp.sqrt(n2) for x in u]) < TIGHT
+    # double-rounded input: quaternion of the projection
+    Rd = to_mp(to_float(so3_exp(rnd_w(rng, "2.0"))))
+    assert max_abs_diff(quat_to_rot(rot_to_quat(Rd)), so3_project(Rd)) < TIGHT
+
+
+def test_quat_mul_conj_act():
+    rng = random.Random(23)
+    p, q, r = rnd_quat(rng), rnd_quat(rng), rnd_quat(rng)
+    assert max_abs_diff(quat_mul(quat_mul(p, q), r), quat_mul(p, quat_mul(q, r))) < TIGHT
+    assert max_abs_diff(quat_to_rot(quat_mul(p, q)), so3_compose(quat_to_rot(p), quat_to_rot(q))) < TIGHT
+    assert quat_mul([1, 0, 0, 0], q) == q and quat_mul(q, [1, 0, 0, 0]) == q
+    # i j = k, j i = -k, i i = -1 (Hamilton)
+    assert quat_mul([0, 1, 0, 0], [0, 0, 1, 0]) == [0, 0, 0, 1]
+    assert quat_mul([0, 0, 1, 0], [0, 1, 0, 0]) == [0, 0, 0, -1]
+    assert quat_mul([0, 1, 0, 0], [0, 1, 0, 0]) == [-1, 0, 0, 0]
+    assert quat_conj(q) == [q[0], -q[1], -q[2], -q[3]]
+    assert max_abs_diff(quat_mul(q, quat_conj(q)), [norm(q) ** 2, 0, 0, 0]) < TIGHT
+    v = [mpf(1), mpf("-2.5"), mpf("0.25")]
+    sandwich = quat_mul(quat_mul(q, [0] + v), quat_conj(q))
+    n2 = norm(q) ** 2
+    assert abs(sandwich[0]) < TIGHT
+    assert max_abs_diff(quat_act(q, v), [x / n2 for x in sandwich[1:]]) < TIGHT
+    assert max_abs_diff(quat_act(q, v), so3_act(quat_to_rot(q), v)) < TIGHT
+
+
+def angle_between(p, q):
+    """Rotation angle between the unit quaternions p, q (in [0, pi])."""
+    return norm(quat_log(quat_mul(quat_conj(p), q)))
+
+
+def ang4(a, b):
+    """Angle between unit 4-vectors a and b (in [0, pi])."""
+    return 2 * mp.atan2(norm([x - y for x, y in zip(a, b)]), norm([x + y for x, y in zip(a, b)]))
+
+
+def test_quat_slerp():
+    rng = random.Random(24)
+    p, q = rnd_quat(rng, 2), rnd_quat(rng, "0.5")
+    if sum(a * b for a, b in zip(p, q)) > 0:
+        q = [-x for x in q]                              # force the shortest-path flip
+    P, Q = quat_normalize(p), quat_normalize(q)
+    assert max_abs_diff(quat_slerp(p, q, 0), p) < TIGHT
+    assert max_abs_diff(quat_slerp(p, q, 1), [-norm(p) * x for x in Q]) < TIGHT
+    O = angle_between(P, Q)                               # rotation angle from P to Q
+    assert O <= mp.pi
+    for s in ["0.25", "0.5", "0.9", "-0.3", "1.7"]:
+        s = mpf(s)
+        r = quat_slerp(p, q, s)
+        assert abs(norm(r) - norm(p)) < TIGHT
+        rn = quat_normalize(r)
+        # constant angular speed on the unit sphere S^3 (from P and from -Q)
+        assert abs(ang4(P, rn) - abs(s) * O / 2) < TIGHT
+        assert abs(ang4([-x for x in Q], rn) - abs(1 - s) * O / 2) < TIGHT
+        if 0 <= s <= 1:                                   # and as rotations
+            assert abs(angle_between(P, rn) - s * O) < TIGHT
+            assert abs(angle_between(Q, rn) - (1 - s) * O) < TIGHT
+        # = R(p) exp(s log(R(p)^T R(q)))
+        want = so3_plus(quat_to_rot(p), [s * x for x in so3_minus(quat_to_rot(q), quat_to_rot(p))])
+        assert max_abs_diff(quat_to_rot(r), want) < TIGHT
+    # p = q and tiny angles: exact limit (1 - s) p + s q
+    assert max_abs_diff(quat_slerp(p, [3 * x for x in p], "0.3"), p) < TIGHT
+    q2 = quat_mul(P, quat_exp([mpf("1e-30"), 0, 0]))
+    r = quat_slerp(P, q2, "0.5")
+    assert max_abs_diff(r, quat_mul(P, quat_exp([mpf("5e-31"), 0, 0]))) < TIGHT
+
+
+# ---------------------------------------------------------------- axis-angle
+def test_axis_angle():
+    rng = random.Random(25)
+    for angle in ["1e-20", "0.8", "2.9", mp.pi - mpf("1e-12")]:
+        s, t = rnd_axis(rng), mpf(angle)
+        R = axis_angle_to_rot([mpf("2.5") * x for x in s], t)      # non-unit axis
+        assert max_abs_diff(R, so3_exp([t * x for x in s])) < TIGHT
+        aa = rot_to_axis_angle(R)
+        assert len(aa) == 4 and abs(norm(aa[:3]) - 1) < TIGHT
+        assert max_abs_diff(aa, s + [t]) < TIGHT * (1 if t > mpf("1e-10") else mpf("1e25"))
+    # negative angle: same rotation as (-axis, |angle|)
+    R = axis_angle_to_rot([0, 0, 2], -1)
+    assert max_abs_diff(rot_to_axis_angle(R), [0, 0, -1, 1]) < TIGHT
+    assert rot_to_axis_angle(I9) == [1, 0, 0, 0]
+    aa = rot_to_axis_angle([-1, 0, 0, 0, 1, 0, 0, 0, -1])                # pi about y
+    assert max_abs_diff(aa, [0, 1, 0, mp.pi]) < TIGHT
+    u = [mpf(2), mpf(-1), mpf(-3)]
+    n2 = sum(x * x for x in u)
+    aa = rot_to_axis_angle([2 * u[i] * u[j] / n2 - int(i == j) for i in range(3) for j in range(3)])
+    assert max_abs_diff(aa, [-x / mp.sqrt(n2) for x in u] + [mp.pi]) < TIGHT
+    with pytest.raises(ValueError):
+        axis_angle_to_rot([0, 0, 0], 1)
+
+
+# -------------------------------------------------------------- Euler angles
+def proper(seq):
+    return seq[0] == seq[2]
+
+
+def rnd_euler(rng, seq):
+    a1 = rng.uniform(0.05, 3.09) if proper(seq) else rng.uniform(-1.52, 1.52)
+    return [mpf(rng.uniform(-3.1, 3.1)), mpf(a1), mpf(rng.uniform(-3.1, 3.1))]
+
+
+def test_euler_sequences_exist():
+    assert len(EULER_SEQUENCES) == 12 and len(set(EULER_SEQUENCES)) == 12
+    for seq in EULER_SEQUENCES:
+        for name in ("euler_%s_to_rot", "euler_%s_to_quat", "rot_to_euler_%s"):
+            assert callable(getattr(O, name % seq)) and getattr(O, name % seq).__name__ == name % seq
+
+
+@pytest.mark.parametrize("seq", EULER_SEQUENCES)
+def test_euler_roundtrip_and_quat(seq):
+    to_rot, to_quat = getattr(O, "euler_%s_to_rot" % seq), getattr(O, "euler_%s_to_quat" % seq)
+    from_rot = getattr(O, "rot_to_euler_%s" % seq)
+    rng = random.Random(seq)
+    for a in [rnd_euler(rng, seq), rnd_euler(rng, seq)]:
+        R = to_rot(a)
+        # product of exponentials about the coordinate axes, in order (intrinsic)
+        want = mp.eye(3)
+        for ch, t in zip(seq, a):
+            want = want * mp.expm(M(so3_hat([t * x for x in E(ELEM[ch])])))
+        assert max_abs_diff(R, flat(want)) < TIGHT
+        q = to_quat(a)
+        assert abs(norm(q) - 1) < TIGHT
+        assert max_abs_diff(quat_to_rot(q), R) < TIGHT
+        assert max_abs_diff(from_rot(R), a) < TIGHT
+    # the edges of the ranges: a0 = pi stays pi; a1 at its bound minus a little
+    lo, hi = (mpf("1e-8"), mp.pi - mpf("1e-8")) if proper(seq) else \
+        (-mp.pi / 2 + mpf("1e-8"), mp.pi / 2 - mpf("1e-8"))
+    for a in ([mp.pi - mpf("1e-45"), lo, mpf("0.4")], [mpf("-0.7"), hi, -mp.pi + mpf("1e-45")]):
+        assert max_abs_diff(from_rot(to_rot(a)), a) < mpf("1e-35")
+    # a rotation by pi about the first axis: a0 = +pi (not -pi), a1 = a2 = 0 ...
+    n = ELEM[seq[0]]
+    Rx = [(1 if r == c == n else -1 if r == c else 0) for r in range(3) for c in range(3)]
+    assert from_rot(Rx) == [+mp.pi, 0, 0]         # (for proper sequences: gimbal lock)
+    # double-rounded input: angles of the projection
+    a = rnd_euler(rng, seq)
+    Rd = to_mp(to_float(to_rot(a)))
+    ad = from_rot(Rd)
+    assert max_abs_diff(to_rot(ad), so3_project(Rd)) < TIGHT and max_abs_diff(ad, a) < 1e-14
+
+
+@pytest.mark.parametrize("seq", EULER_SEQUENCES)
+def test_euler_gimbal_lock(seq):
+    to_rot, from_rot = getattr(O, "euler_%s_to_rot" % seq), getattr(O, "rot_to_euler_%s" % seq)
+    locks = [mpf(0), +mp.pi] if proper(seq) else [mp.pi / 2, -mp.pi / 2]
+    for a1 in locks:
+        a = [mpf("0.4"), a1, mpf("-1.1")]
+        R = to_rot(a)
+        ar = from_rot(R)
+        assert ar[2] == 0 and abs(ar[1] - a1) < TIGHT
+        assert -mp.pi < ar[0] <= mp.pi
+        assert max_abs_diff(to_rot(ar), R) < TIGHT
+    # an exactly representable locked matrix (entries 0, +-1): no projection error
+    for a1 in locks:
+        R = [int(round(x)) for x in to_float(to_rot([mp.pi / 2, a1, 0]))]
+        ar = from_rot(R)
+        assert ar[2] == 0 and max_abs_diff(to_rot(ar), R) < TIGHT
+    # close to (not at) the lock: exact angles, sensitivity ~ eps / |cos a1| (|sin a1|)
+    for a1 in locks:
+        a = [mpf("0.4"), a1 + (mpf("1e-20") if a1 <= 0 else -mpf("1e-20")), mpf("-1.1")]
+        assert max_abs_diff(from_rot(to_rot(a)), a) < mpf("1e-28")
+    # a double-rounded locked matrix is not locked (|cos a1| ~ 1e-17 >> gimbal_tol):
+    # its angles reconstruct the projection
+    Rd = to_mp(to_float(to_rot([mpf("0.4"), locks[0], mpf("-1.1")])))
+    assert max_abs_diff(to_rot(from_rot(Rd)), so3_project(Rd)) < TIGHT
+
+
+def test_euler_gimbal_lock_values():
+    # X(a) Y(pi/2) Z(c) = X(a + c) Y(pi/2);  Z(a) Z(c) = Z(a + c);  Z(a) Y(pi) Z(c) = Z(a - c) Y(pi)
+    a, c = mpf("0.4"), mpf("-1.1")
+    assert max_abs_diff(O.rot_to_euler_xyz(O.euler_xyz_to_rot([a, mp.pi / 2, c])),
+                        [a + c, mp.pi / 2, 0]) < TIGHT
+    assert max_abs_diff(O.rot_to_euler_zyz(O.euler_zyz_to_rot([a, 0, c])), [a + c, 0, 0]) < TIGHT
+    assert max_abs_diff(O.rot_to_euler_zyz(O.euler_zyz_to_rot([a, mp.pi, c])),
+                        [a - c, mp.pi, 0]) < TIGHT
+    assert O.gimbal_tol() < mpf("1e-40")
+
+
+def test_euler_against_scipy():
+    Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
+    rng = random.Random(26)
+    for seq in EULER_SEQUENCES:
+        for _ in range(3):
+            a = [rng.uniform(-3, 3), rng.uniform(0.1, 3.0), rng.uniform(-3, 3)]
+            R = Rotation.from_euler(seq.upper(), a).as_matrix().ravel().tolist()
+            assert max_abs_diff(getattr(O, "euler_%s_to_rot" % seq)(a), R) < 1e-14
+            # and the angles scipy extracts agree (away from gimbal lock)
+            ar = getattr(O, "rot_to_euler_%s" % seq)(R)
+            assert max_abs_diff(Rotation.from_euler(seq.upper(), to_float(ar)).as_matrix().ravel(),
+                                R) < 1e-14
+            a_sp = Rotation.from_matrix([R[0:3], R[3:6], R[6:9]]).as_euler(seq.upper())
+            assert max_abs_diff(ar, a_sp.tolist()) < 1e-12

@@ -106,7 +106,7 @@ class Function:
 
     def block(self, precision: Precision) -> Block:
         """The math at `precision`, as a Block over the input symbols."""
-        args = [a.symbols() for a in self.inputs]
+        args = [a.symbols()[0] if a.passing == "value" else a.symbols() for a in self.inputs]
         if "precision" in inspect.signature(self.math).parameters:
             out = self.math(*args, precision=precision)
         else:

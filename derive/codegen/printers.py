@@ -26,7 +26,7 @@ class CPrinter(C99CodePrinter):
 
     def __init__(self, precision: Precision):
         settings = {"type_aliases": {real: float32}} if precision.bits == 24 else {}
-        super().__init__(settings)
+        super().__init__({**settings, "math_macros": {}})   # M_PI, M_PI_2 are POSIX, not C99
         self.precision = precision
 
     def _print_Rational(self, e):            # one correctly rounded literal, no division
@@ -48,8 +48,8 @@ class CPrinter(C99CodePrinter):
             return f"{self._print_Function_name('sqrt')}({self._print(b)})"
         if n == -sp.Rational(1, 2):
             return f"{one}/{self._print_Function_name('sqrt')}({self._print(b)})"
-        if n.is_Integer and n > 0:
-            return "*".join([base] * int(n))
+        if n.is_Integer and n > 0:               # parenthesised: it may be a divisor
+            return "(" + "*".join([base] * int(n)) + ")" if n > 1 else base
         if n == -1:
             return f"{one}/{base}"
         if n.is_Integer and n < 0:
@@ -60,7 +60,7 @@ class CPrinter(C99CodePrinter):
         return float_literal(sp.Rational(sp.N(sp.pi, 40)), self.precision)
 
     def _print_zero_if_finite(self, e):      # x - x: 0, or NaN for Inf and NaN
-        x = self._print(e.args[0])
+        x = self.parenthesize(e.args[0], precedence(sp.Add(1, 2, evaluate=False)) + 1)
         return f"({x} - {x})"
 
     def _print_copysign(self, e):
@@ -73,7 +73,7 @@ class CPrinter(C99CodePrinter):
 class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
 
-    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan": "ca.atan",
+    _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan": "ca.atan", "atan2": "ca.atan2",
                   "copysign": "ca.copysign",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 

@@ -70,7 +70,7 @@ class Block:
             new = f(self.result)
             if isinstance(new, Block):
                 return Block(self.lets + new.lets, new.result, new.branches)
-            return Block(self.lets, tuple(new))
+            return leaf(new, self.lets)
         return Block(self.lets, branches=tuple(
             Branch(b.condition, b.body.map(f), b.label) for b in self.branches))
 
@@ -132,7 +132,7 @@ def _through(lets, path):
 
 
 def leaf(result, lets=()) -> Block:
-    return Block(tuple(lets), tuple(result))
+    return Block(tuple(lets), tuple(sp.sympify(r) for r in result))
 
 
 def select(*branches: tuple[sp.Basic, Block, str], lets=()) -> Block:

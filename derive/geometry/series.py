@@ -53,6 +53,13 @@ class Precision:
     polynomial_trig: bool        # prefer polynomials to sin/cos over a whole domain
     derivatives: int             # how many times the code is differentiated
     largest: float               # the largest finite value (DBL_MAX, FLT_MAX)
+    min_exponent: int            # the smallest normal value is 2**min_exponent
+
+    @property
+    def tiny(self) -> sp.Rational:
+        """The smallest normal value (DBL_MIN, FLT_MIN): a squared norm below
+        it has lost its digits to underflow, and 1/tiny is finite."""
+        return sp.Rational(1, 2 ** -self.min_exponent)
 
     @property
     def unit_roundoff(self) -> sp.Rational:
@@ -61,11 +68,11 @@ class Precision:
 
 DBL_MAX, FLT_MAX = 1.7976931348623157e308, 3.4028234663852886e38
 DOUBLE = Precision("double", "double", 53, "", polynomial_trig=True, derivatives=0,
-                   largest=DBL_MAX)
+                   largest=DBL_MAX, min_exponent=-1022)
 FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True, derivatives=0,
-                  largest=FLT_MAX)
+                  largest=FLT_MAX, min_exponent=-126)
 CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False, derivatives=2,
-                   largest=DBL_MAX)
+                   largest=DBL_MAX, min_exponent=-1022)
 PRECISIONS = (DOUBLE, FLOAT)             # the C variants
 TARGETS = PRECISIONS + (CASADI,)
 

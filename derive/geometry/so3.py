@@ -66,6 +66,27 @@ def exp_series(precision: Precision):
     return small_series(closed, y, precision)
 
 
+def half_angle(x, precision: Precision) -> Block:
+    """(sin h / h, cos h) for h = θ/2, from x = θ² (the coefficients of exp
+    and of the quaternion of a rotation vector).
+
+    In C, for θ < 3.2 (all of the range of log) Taylor polynomials in h²
+    whose truncation is below the unit roundoff: smooth at θ = 0 and cheaper
+    than sin and cos; beyond, sin and cos.  In CasADi, where sin is one node,
+    the polynomials serve near 0 only.
+    """
+    xp, h = sp.symbols("theta2_pos half_theta", real=True)
+    series = exp_series(precision)
+    x_max = 4 * series.x_switch                       # θ² = 4 h²
+    return select(
+        (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
+         f"theta < {float(2 * series.y_switch):.6g}: Taylor polynomials in theta^2, "
+         f"{series.terms} terms"),
+        (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
+                       lets=[Let(xp, x, safe=x_max), Let(h, sp.sqrt(xp) / 2)]),
+         "sin and cos of theta/2"))
+
+
 def exp(w, precision: Precision) -> Block:
     """R = exp([ω]×), Rodrigues' formula (000 §1.2), row-major.
 
@@ -77,19 +98,9 @@ def exp(w, precision: Precision) -> Block:
     beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
     serve near 0 only.
     """
-    x, xp, h, q, ch, a, b = sp.symbols("theta2 theta2_pos half_theta q cos_half a b",
-                                       real=True)
-    series = exp_series(precision)
-    x_max = 4 * series.x_switch                       # θ² = 4 h²
-    half_angle = select(
-        (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
-         f"theta < {float(2 * series.y_switch):.6g}: Taylor polynomials in theta^2, "
-         f"{series.terms} terms"),
-        (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
-                       lets=[Let(xp, x, safe=x_max), Let(h, sp.sqrt(xp) / 2)]),
-         "sin and cos of theta/2"))
+    x, q, ch, a, b = sp.symbols("theta2 q cos_half a b", real=True)
     return rodrigues(w, a, b, x).after(
-        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((q, ch), half_angle),
+        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((q, ch), half_angle(x, precision)),
          Let(a, q * ch), Let(b, q**2 / 2)])
 
 
@@ -107,33 +118,22 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
       tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
       denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
     - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
-      (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
-      with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
+      (1 − cos θ) n nᵀ: row k of R + Rᵀ − 2 cos θ I, k the largest diagonal
+      entry, normalised (symmetric_axis).  f is the signed angle of sin = v·n, cos θ:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     """
-    c, cp, x, xp, f, g, m, rk, omc = sp.symbols(
-        "cos_theta cos_theta_pos s2 s2_pos f g m r_k one_minus_cos", real=True)
+    c, cp, x, xp, f, g, omc = sp.symbols("cos_theta cos_theta_pos s2 s2_pos f g one_minus_cos",
+                                         real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
-    r = sp.Matrix(sp.symbols("r0:3", real=True))
     series = log_series(precision)
 
-    def row(k):       # row k of R + Rᵀ − 2 cos θ I, and its diagonal entry
-        entries = [R[j, k] + R[k, j] if j != k else twice(R[k, k] - c) for j in range(3)]
-        return leaf(entries + [entries[k]])
-
-    rows = select(
-        (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), row(0), "R00 largest"),
-        (R[1, 1] >= R[2, 2], row(1), "R11 largest"),
-        (sp.true, row(2), "R22 largest"))
-    n = r / sp.sqrt(m)                        # r = 2 √m_k n, 4 m_k = 2 (1 − cos θ) r_k = m
+    n_lets, n = symmetric_axis(R, c, omc)
     sin_signed = (v.T * n)[0]
     angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
     near_pi = leaf((angle + zero_if_finite(sin_signed),) + flat(n),
-                   lets=[Choose(tuple(r) + (rk,), rows), Let(omc, 1 - c, safe=sp.Integer(2)),
-                         Let(m, 2 * omc * rk, safe=sp.Integer(1))])
+                   lets=[Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets)
     s = sp.sqrt(xp)
     theta_over_sin = select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
@@ -149,6 +149,31 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
     return leaf(flat(f * u), lets=[Let(c, half(R.trace() - 1))]
                 + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
                 + [Let(x, (v.T * v)[0]), Choose((f,) + tuple(u), factor_and_direction)])
+
+
+def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
+    """(lets, n): the unit axis n, up to sign, of a rotation R by θ > π/2 from
+    its symmetric part (R + Rᵀ)/2 = cos θ I + (1 − cos θ) n nᵀ (000 §1.3),
+    given c = cos θ and omc = 1 − cos θ.
+
+    Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign) with m_k = (1 − cos θ)
+    (R_kk − cos θ); k is the largest diagonal entry, so m_k ≥ (1 − cos θ)²/3,
+    and for any matrix with cos θ < 0, R_kk − cos θ > 1/2.
+    """
+    r = sp.Matrix(sp.symbols("r0:3", real=True))
+    rk, m = sp.symbols("r_k m", real=True)
+
+    def row(k):       # row k of R + Rᵀ − 2 cos θ I, and its diagonal entry
+        entries = [R[j, k] + R[k, j] if j != k else twice(R[k, k] - c) for j in range(3)]
+        return leaf(entries + [entries[k]])
+
+    rows = select(
+        (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), row(0), "R00 largest"),
+        (R[1, 1] >= R[2, 2], row(1), "R11 largest"),
+        (sp.true, row(2), "R22 largest"))
+    # r = 2 √m_k n, and 4 m_k = 2 (1 − cos θ) r_k = m
+    return [Choose(tuple(r) + (rk,), rows), Let(m, 2 * omc * rk, safe=sp.Integer(1))], \
+        r / sp.sqrt(m)
 
 
 def half(e) -> sp.Expr:

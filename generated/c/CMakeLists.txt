@@ -12,6 +12,10 @@ cmake_minimum_required(VERSION 3.13)
 project(rbm LANGUAGES C)
 
 add_library(rbm STATIC
+  rbm_axis_angle.c
+  rbm_cayley.c
+  rbm_euler.c
+  rbm_quat.c
   rbm_so3.c
 )
 target_include_directories(rbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

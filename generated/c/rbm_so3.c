@@ -70,7 +70,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double w_0 = w[0];
     const double w_1 = w[1];
     const double w_2 = w[2];
-    const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
@@ -84,7 +84,7 @@ void rbm_so3_exp(const double w[3], double R[9])
         cos_half = cos(half_theta);
     }
     const double a = cos_half*q;
-    const double b = 0.5*q*q;
+    const double b = 0.5*(q*q);
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
@@ -112,7 +112,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float w_0 = w[0];
     const float w_1 = w[1];
     const float w_2 = w[2];
-    const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
@@ -126,7 +126,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
         cos_half = cosf(half_theta);
     }
     const float a = cos_half*q;
-    const float b = 0.5F*q*q;
+    const float b = 0.5F*(q*q);
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
@@ -164,7 +164,7 @@ void rbm_so3_log(const double R[9], double w[3])
     const double v0 = 0.5*(-R_5 + R_7);
     const double v1 = 0.5*(R_2 - R_6);
     const double v2 = 0.5*(-R_1 + R_3);
-    const double s2 = v0*v0 + v1*v1 + v2*v2;
+    const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
@@ -184,6 +184,7 @@ void rbm_so3_log(const double R[9], double w[3])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
@@ -207,7 +208,6 @@ void rbm_so3_log(const double R[9], double w[3])
             r2 = t4;
             r_k = t4;
         }
-        const double one_minus_cos = 1.0 - cos_theta;
         const double m = 2.0*one_minus_cos*r_k;
         const double t5 = 1.0/sqrt(m);
         const double t6 = r0*t5;
@@ -240,7 +240,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float v0 = 0.5F*(-R_5 + R_7);
     const float v1 = 0.5F*(R_2 - R_6);
     const float v2 = 0.5F*(-R_1 + R_3);
-    const float s2 = v0*v0 + v1*v1 + v2*v2;
+    const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
@@ -260,6 +260,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
@@ -283,7 +284,6 @@ void rbm_so3_log_f(const float R[9], float w[3])
             r2 = t4;
             r_k = t4;
         }
-        const float one_minus_cos = 1.0F - cos_theta;
         const float m = 2.0F*one_minus_cos*r_k;
         const float t5 = 1.0F/sqrtf(m);
         const float t6 = r0*t5;
@@ -465,7 +465,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double w_0 = w[0];
     const double w_1 = w[1];
     const double w_2 = w[2];
-    const double theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
@@ -479,7 +479,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
         cos_half = cos(half_theta);
     }
     const double a = cos_half*q;
-    const double b = 0.5*q*q;
+    const double b = 0.5*(q*q);
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
@@ -522,7 +522,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float w_0 = w[0];
     const float w_1 = w[1];
     const float w_2 = w[2];
-    const float theta2 = w_0*w_0 + w_1*w_1 + w_2*w_2;
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
@@ -536,7 +536,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
         cos_half = cosf(half_theta);
     }
     const float a = cos_half*q;
-    const float b = 0.5F*q*q;
+    const float b = 0.5F*(q*q);
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
@@ -598,7 +598,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double v0 = 0.5*(-M5 + M7);
     const double v1 = 0.5*(M2 - M6);
     const double v2 = 0.5*(-M1 + M3);
-    const double s2 = v0*v0 + v1*v1 + v2*v2;
+    const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
@@ -618,6 +618,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
@@ -641,7 +642,6 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             r2 = t4;
             r_k = t4;
         }
-        const double one_minus_cos = 1.0 - cos_theta;
         const double m = 2.0*one_minus_cos*r_k;
         const double t5 = 1.0/sqrt(m);
         const double t6 = r0*t5;
@@ -692,7 +692,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float v0 = 0.5F*(-M5 + M7);
     const float v1 = 0.5F*(M2 - M6);
     const float v2 = 0.5F*(-M1 + M3);
-    const float s2 = v0*v0 + v1*v1 + v2*v2;
+    const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
@@ -712,6 +712,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
@@ -735,7 +736,6 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             r2 = t4;
             r_k = t4;
         }
-        const float one_minus_cos = 1.0F - cos_theta;
         const float m = 2.0F*one_minus_cos*r_k;
         const float t5 = 1.0F/sqrtf(m);
         const float t6 = r0*t5;
@@ -786,7 +786,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double v0 = 0.5*(-M5 + M7);
     const double v1 = 0.5*(M2 - M6);
     const double v2 = 0.5*(-M1 + M3);
-    const double s2 = v0*v0 + v1*v1 + v2*v2;
+    const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
@@ -806,6 +806,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
@@ -829,7 +830,6 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             r2 = t4;
             r_k = t4;
         }
-        const double one_minus_cos = 1.0 - cos_theta;
         const double m = 2.0*one_minus_cos*r_k;
         const double t5 = 1.0/sqrt(m);
         const double t6 = r0*t5;
@@ -841,7 +841,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         u1 = t7;
         u2 = t8;
     }
-    const double d2 = f*f*u0*u0 + f*f*u1*u1 + f*f*u2*u2;
+    const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
 }
 
@@ -879,7 +879,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float v0 = 0.5F*(-M5 + M7);
     const float v1 = 0.5F*(M2 - M6);
     const float v2 = 0.5F*(-M1 + M3);
-    const float s2 = v0*v0 + v1*v1 + v2*v2;
+    const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
@@ -899,6 +899,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         u2 = v2;
     } else {
         /* cos theta < 0: axis from the symmetric part */
+        const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
@@ -922,7 +923,6 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             r2 = t4;
             r_k = t4;
         }
-        const float one_minus_cos = 1.0F - cos_theta;
         const float m = 2.0F*one_minus_cos*r_k;
         const float t5 = 1.0F/sqrtf(m);
         const float t6 = r0*t5;
@@ -934,6 +934,6 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         u1 = t7;
         u2 = t8;
     }
-    const float d2 = f*f*u0*u0 + f*f*u1*u1 + f*f*u2*u2;
+    const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
 }

@@ -93,9 +93,8 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   tangent theta = 2 atan(sin theta/(1 + cos theta)), sin theta = |v| (one atan, and a
  *   denominator >= 1); for small |v| the Taylor series of asin(s)/s in s^2.
  * - theta > pi/2: u = n from the symmetric part, (R + R^T)/2 = cos theta I +
- *   (1 - cos theta) n n^T.  Row k of R + R^T - 2 cos theta I is 2 sqrt m_k n (up to sign)
- *   with m_k = (1 - cos theta)(R_kk - cos theta); k is the largest diagonal entry,
- *   so m_k >= (1 - cos theta)^2/3.  f is the signed angle of sin = v.n, cos theta:
+ *   (1 - cos theta) n n^T: row k of R + R^T - 2 cos theta I, k the largest diagonal
+ *   entry, normalised (symmetric_axis).  f is the signed angle of sin = v.n, cos theta:
  *   f = +/-pi - 2 atan(v.n/(1 - cos theta)) (as tan(theta/2) = (1 - cos theta)/sin theta), which
  *   fixes the sign of w smoothly, also at theta = pi (w or -w, both valid).
  *

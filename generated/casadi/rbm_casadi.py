@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz"]
 
 
 def _select(cases, otherwise):
@@ -131,9 +131,8 @@ def _so3_log():
       tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
       denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
     - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
-      (1 − cos θ) n nᵀ.  Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign)
-      with m_k = (1 − cos θ)(R_kk − cos θ); k is the largest diagonal entry,
-      so m_k ≥ (1 − cos θ)²/3.  f is the signed angle of sin = v·n, cos θ:
+      (1 − cos θ) n nᵀ: row k of R + Rᵀ − 2 cos θ I, k the largest diagonal
+      entry, normalised (symmetric_axis).  f is the signed angle of sin = v·n, cos θ:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
 
@@ -176,6 +175,7 @@ def _so3_log():
     g, = _chosen3
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     # R00 largest
     t2 = 2*(R_0 - cos_theta)
     _branch8 = [t2, R_1 + R_3, R_2 + R_6, t2]
@@ -187,7 +187,6 @@ def _so3_log():
     _branch10 = [R_2 + R_6, R_5 + R_7, t4, t4]
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
-    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
     t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
@@ -426,6 +425,7 @@ def _so3_minus():
     g, = _chosen3
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     # R00 largest
     t2 = 2*(M0 - cos_theta)
     _branch8 = [t2, M1 + M3, M2 + M6, t2]
@@ -437,7 +437,6 @@ def _so3_minus():
     _branch10 = [M2 + M6, M5 + M7, t4, t4]
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
-    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
     t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
@@ -525,6 +524,7 @@ def _so3_dist():
     g, = _chosen3
     _branch2 = [g + 0.0, v0, v1, v2]
     # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     # R00 largest
     t2 = 2*(M0 - cos_theta)
     _branch8 = [t2, M1 + M3, M2 + M6, t2]
@@ -536,7 +536,6 @@ def _so3_dist():
     _branch10 = [M2 + M6, M5 + M7, t4, t4]
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
-    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
     t5 = (1.0/ca.sqrt(m))
     t6 = r0*t5
@@ -560,3 +559,2156 @@ def _so3_dist():
 
 
 so3_dist = _so3_dist()
+
+
+def _quat_to_rot():
+    """rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q ≠ 0 (001 eq. 1.53).
+
+    With u = (x, y, z) and s = 2/|q|²: R = I + s (w [u]× + [u]×²), Rodrigues'
+    form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53 divided by
+    |q|² (verified).  No square root; one division.  A q with |q|² below the
+    smallest normal number is taken as zero and gives R = I.
+
+    Any q != 0; R(q) = R(-q) = R(q/|q|).
+
+    q: 4-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    8 operations after CSE: q = 0: R = I
+    34 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    uu = q_1**2 + q_2**2 + q_3**2
+    n2 = q_0**2 + uu
+    # q = 0: R = I
+    _branch1 = [1, 0, 0, 0, 1, 0, 0, 0, 1]
+    # R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    s = 2/n2_pos
+    bw0 = q_1*s
+    bw1 = q_2*s
+    bw2 = q_3*s
+    t0 = -s*uu + 1
+    t1 = bw0*q_2
+    t2 = q_0*s
+    t3 = q_3*t2
+    t4 = bw0*q_3
+    t5 = q_2*t2
+    t6 = bw1*q_3
+    t7 = q_1*t2
+    _branch2 = [bw0*q_1 + t0, t1 - t3, t4 + t5, t1 + t3, bw1*q_2 + t0, t6 - t7, t4 - t5, t6 + t7, bw2*q_3 + t0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_quat_to_rot", [q], [R],
+                       ["q"], ["R"])
+
+
+quat_to_rot = _quat_to_rot()
+
+
+def _rot_to_quat():
+    """rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, with w ≥ 0 (Shepperd).
+
+    products() gives 4 q_i q_j as linear forms in R.  The branch k is the
+    largest of 4w², 4x², 4y², 4z² (they sum to 4, so it is at least 1): 4w²
+    is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
+    (4q_0² − 4q_j² = 2(tr R − R_jj), 4q_i² − 4q_j² = 2(R_ii − R_jj), verified).
+    Then t = 4 q_k², q_k = t s and q_j = 4 q_k q_j · s with s = 1/(2√t),
+    its sign that of 4 q_k w, so that w ≥ 0.  In C, s reads max(t, 1), which
+    changes nothing for a rotation (t ≥ 1 up to rounding) and keeps every
+    output finite for any finite matrix.
+
+    Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    q: 4-vector
+
+    18 operations after CSE: w^2 largest
+    25 operations after CSE: x^2 largest
+    26 operations after CSE: y^2 largest
+    26 operations after CSE: z^2 largest
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    trace = R_0 + R_4 + R_8
+    # w^2 largest
+    t = trace + 1
+    s = 0.5*(1.0/ca.sqrt(t))
+    _branch1 = [s*t, s*(-R_5 + R_7), s*(R_2 - R_6), s*(-R_1 + R_3)]
+    # x^2 largest
+    t = R_0 - R_4 - R_8 + 1
+    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_5 + R_7)
+    _branch2 = [s*(-R_5 + R_7), s*t, s*(R_1 + R_3), s*(R_2 + R_6)]
+    # y^2 largest
+    t = -R_0 + R_4 - R_8 + 1
+    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), R_2 - R_6)
+    _branch3 = [s*(R_2 - R_6), s*(R_1 + R_3), s*t, s*(R_5 + R_7)]
+    # z^2 largest
+    t = -R_0 - R_4 + R_8 + 1
+    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_1 + R_3)
+    _branch4 = [s*(-R_1 + R_3), s*(R_2 + R_6), s*(R_5 + R_7), s*t]
+    _out = _select([(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), _branch1), (ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch2), ((R_4 >= R_8), _branch3)], _branch4)
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_rot_to_quat", [R], [q],
+                       ["R"], ["q"])
+
+
+rot_to_quat = _rot_to_quat()
+
+
+def _quat_mul():
+    """rbm_quat_mul: 
+    p: 4-vector
+    q: 4-vector
+    pq: 4-vector
+
+    28 operations after CSE
+    """
+    p = ca.SX.sym("p", 4, 1)
+    q = ca.SX.sym("q", 4, 1)
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    p_3 = p[3, 0]
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    _out = [p_0*q_0 - p_1*q_1 - p_2*q_2 - p_3*q_3, p_0*q_1 + p_1*q_0 + p_2*q_3 - p_3*q_2, p_0*q_2 - p_1*q_3 + p_2*q_0 + p_3*q_1, p_0*q_3 + p_1*q_2 - p_2*q_1 + p_3*q_0]
+    pq = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_quat_mul", [p, q], [pq],
+                       ["p", "q"], ["pq"])
+
+
+quat_mul = _quat_mul()
+
+
+def _quat_conj():
+    """rbm_quat_conj: q* = (w, −x, −y, −z), the inverse of a unit quaternion.
+
+    q: 4-vector
+    qc: 4-vector
+
+    0 operations after CSE
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    _out = [q_0, -q_1, -q_2, -q_3]
+    qc = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_quat_conj", [q], [qc],
+                       ["q"], ["qc"])
+
+
+quat_conj = _quat_conj()
+
+
+def _quat_act():
+    """rbm_quat_act: R(q) p, the vector p rotated by any q ≠ 0 (q = 0 gives p).
+
+    q: 4-vector
+    p: 3-vector
+    v: 3-vector
+
+    8 operations after CSE: q = 0: R = I
+    49 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    """
+    q = ca.SX.sym("q", 4, 1)
+    p = ca.SX.sym("p", 3, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    uu = q_1**2 + q_2**2 + q_3**2
+    n2 = q_0**2 + uu
+    # q = 0: R = I
+    _branch1 = [p_0, p_1, p_2]
+    # R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    s = 2/n2_pos
+    bw0 = q_1*s
+    bw1 = q_2*s
+    bw2 = q_3*s
+    t0 = bw0*q_3
+    t1 = q_0*s
+    t2 = q_2*t1
+    t3 = -s*uu + 1
+    t4 = bw0*q_2
+    t5 = q_3*t1
+    t6 = bw1*q_3
+    t7 = q_1*t1
+    _branch2 = [p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2), p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7), p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3)]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    v = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_quat_act", [q, p], [v],
+                       ["q", "p"], ["v"])
+
+
+quat_act = _quat_act()
+
+
+def _quat_normalize():
+    """rbm_quat_normalize: q/|q| and status 0; a q with |q|² below the smallest normal number is
+    taken as zero: (1, 0, 0, 0) and status 1.
+
+    q: 4-vector
+    qn: 4-vector
+    status: scalar, returned
+
+    8 operations after CSE: q = 0: the identity, status 1
+    14 operations after CSE: q/|q|
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    n2 = q_0**2 + q_1**2 + q_2**2 + q_3**2
+    # q = 0: the identity, status 1
+    _branch1 = [1, 0, 0, 0, 1]
+    # q/|q|
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    t0 = (1.0/ca.sqrt(n2_pos))
+    _branch2 = [q_0*t0, q_1*t0, q_2*t0, q_3*t0, 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    qn = _matrix(_out[0:4], 4, 1)
+    status = _matrix(_out[4:5], 1, 1)
+    return ca.Function("rbm_quat_normalize", [q], [qn, status],
+                       ["q"], ["qn", "status"])
+
+
+quat_normalize = _quat_normalize()
+
+
+def _quat_exp():
+    """rbm_quat_exp: The unit quaternion of the rotation vector ω: (cos θ/2, sin(θ/2)/θ ω),
+    θ = |ω|, so that R(exp ω) = so3_exp(ω) (001 eq. 1.52 with φ = θ).
+
+    sin(θ/2)/θ = q/2 with q = sin h / h, h = θ/2: the coefficients of
+    so3.exp (so3.half_angle), polynomials in θ² in C up to θ = 3.2.
+
+    The rotation-vector map: R(quat_exp(w)) = so3_exp(w).
+
+    w: 3-vector
+    q: 4-vector
+
+    23 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    15 operations after CSE: sin and cos of theta/2
+    """
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    sinc_half, cos_half, = _chosen1
+    t1 = 0.5*sinc_half
+    _out = [cos_half, t1*w_0, t1*w_1, t1*w_2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_quat_exp", [w], [q],
+                       ["w"], ["q"])
+
+
+quat_exp = _quat_exp()
+
+
+def _quat_log():
+    """rbm_quat_log: ω = log(q), the rotation vector of R(q) with |ω| ≤ π, for any q ≠ 0:
+    the inverse of exp (the rotation-vector convention, not the log of the
+    pure quaternion).
+
+    With u = (x, y, z), r = |u|: θ/2 = atan2(r, |w|), and ω = sign(w) θ u/r,
+    by branch:
+    - w² ≥ r² (θ ≤ π/2): ω = (2/w) g u with g = atan(y)/y, y² = r²/w² ≤ 1,
+      and its Taylor series in y² near 0 (no sign, no division by r);
+    - w² < r²: ω = (±π − 2 atan(w/r)) u / r, the sign that of w, as
+      atan2(r, |w|) = π/2 − atan(|w|/r); at w = ±0 it gives ±π u/r, both right.
+    A q with |q|² below the smallest normal number is taken as zero: ω = 0.
+
+    The rotation vector of R(q): so3_log(quat_to_rot(q)), |w| <= pi; at w = 0 (a
+    rotation by pi), pi u/|u| with the sign of w (+0 or -0).
+
+    q: 4-vector
+    w: 3-vector
+
+    8 operations after CSE: q = 0: w = 0
+    33 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms
+    28 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
+    24 operations after CSE: w^2 < |u|^2: theta > pi/2
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    uu = q_1**2 + q_2**2 + q_3**2
+    w2 = q_0**2
+    n2 = uu + w2
+    # q = 0: w = 0
+    _branch1 = [0, 0, 0]
+    # w^2 >= |u|^2: theta <= pi/2
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), q_0, 1)
+    y2 = uu/w_pos**2
+    # y^2 < 5.041e-05: Taylor series, 5 terms
+    _branch4 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    # atan(y)/y
+    y2_pos = ca.fmax(2.5205e-05, y2)
+    t0 = ca.sqrt(y2_pos)
+    _branch5 = [ca.atan(t0)/t0]
+    _chosen3 = _select([((y2 < 5.041e-05), _branch4)], _branch5)
+    g, = _chosen3
+    t1 = 0.0
+    t2 = 2*g/w_pos
+    _branch2 = [q_1*t2 + t1, q_2*t2 + t1, q_3*t2 + t1]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    t3 = (1.0/ca.sqrt(r2_pos))
+    t4 = t3*(-2*ca.atan(q_0*t3) + ca.copysign(ca.pi, q_0))
+    _branch6 = [q_1*t4, q_2*t4, q_3*t4]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1), ((w2 >= uu), _branch2)], _branch6)
+    w = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_quat_log", [q], [w],
+                       ["q"], ["w"])
+
+
+quat_log = _quat_log()
+
+
+def _quat_slerp():
+    """rbm_quat_slerp: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p
+    (s = 0) to q or −q (s = 1), whichever is nearer: the shortest path, as
+    log takes the rotation vector of least norm.  Where p and q are nearly
+    equal, log and exp take their Taylor branches: no division by sin of
+    the small angle.  For non-unit p and q the result has the norm of p.
+
+    s = 0 gives p, s = 1 gives q or -q (the nearer); any real s extrapolates.
+
+    p: 4-vector
+    q: 4-vector
+    s: scalar
+    r: 4-vector
+
+    92 operations after CSE: q = 0: w = 0 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    84 operations after CSE: q = 0: w = 0 / sin and cos of theta/2
+    117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    109 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / sin and cos of theta/2
+    112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
+    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    100 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
+    """
+    p = ca.SX.sym("p", 4, 1)
+    q = ca.SX.sym("q", 4, 1)
+    s = ca.SX.sym("s", 1, 1)
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    p_3 = p[3, 0]
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    s_0 = s[0, 0]
+    d0 = p_0*q_0 + p_1*q_1 + p_2*q_2 + p_3*q_3
+    d1 = p_0*q_1 - p_1*q_0 - p_2*q_3 + p_3*q_2
+    d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1
+    d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0
+    uu = d1**2 + d2**2 + d3**2
+    w2 = d0**2
+    n2 = uu + w2
+    # q = 0: w = 0
+    _branch2 = [0, 0, 0]
+    # w^2 >= |u|^2: theta <= pi/2
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), d0, 1)
+    y2 = uu/w_pos**2
+    # y^2 < 5.041e-05: Taylor series, 5 terms
+    _branch5 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    # atan(y)/y
+    y2_pos = ca.fmax(2.5205e-05, y2)
+    t0 = ca.sqrt(y2_pos)
+    _branch6 = [ca.atan(t0)/t0]
+    _chosen4 = _select([((y2 < 5.041e-05), _branch5)], _branch6)
+    g, = _chosen4
+    t1 = 0.0
+    t2 = 2*g/w_pos
+    _branch3 = [d1*t2 + t1, d2*t2 + t1, d3*t2 + t1]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    t3 = (1.0/ca.sqrt(r2_pos))
+    t4 = t3*(-2*ca.atan(d0*t3) + ca.copysign(ca.pi, d0))
+    _branch7 = [d1*t4, d2*t4, d3*t4]
+    _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2), ((w2 >= uu), _branch3)], _branch7)
+    om0, om1, om2, = _chosen1
+    sw0 = om0*s_0
+    sw1 = om1*s_0
+    sw2 = om2*s_0
+    theta2 = sw0**2 + sw1**2 + sw2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t5 = 0.25*theta2
+    _branch9 = [t5*(t5*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t5*(t5*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch10 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen8 = _select([((theta2 < 0.00013456), _branch9)], _branch10)
+    sinc_half, cos_half, = _chosen8
+    t6 = 0.5*sinc_half
+    t7 = sw0*t6
+    t8 = p_2*t6
+    t9 = p_3*t6
+    t10 = p_0*t6
+    t11 = p_1*t6
+    _out = [cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9, cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8, cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11, cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10]
+    r = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_quat_slerp", [p, q, s], [r],
+                       ["p", "q", "s"], ["r"])
+
+
+quat_slerp = _quat_slerp()
+
+
+def _cayley_to_rot():
+    """rbm_cayley_to_rot: R = (I − B)⁻¹(I + B) = I + k (B + B²), k = 2/(1 + b·b) (001 eq. 1.16, 1.51).
+
+    Rodrigues' form (so3.rodrigues) with a = b = k, the α = β of
+    coefficients() (an identity checks the emitted matrix against cayley(b)
+    and eq. 1.51): one division, and 1 + b·b ≥ 1.
+
+    b: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    31 operations after CSE
+    """
+    b = ca.SX.sym("b", 3, 1)
+    b_0 = b[0, 0]
+    b_1 = b[1, 0]
+    b_2 = b[2, 0]
+    bb = b_0**2 + b_1**2 + b_2**2
+    k = 2/(bb + 1)
+    bw0 = b_0*k
+    bw1 = b_1*k
+    bw2 = b_2*k
+    t0 = -bb*k + 1
+    t1 = b_1*bw0
+    t2 = b_2*k
+    t3 = b_1*k
+    t4 = b_0*k
+    t5 = b_2*bw0
+    t6 = b_2*bw1
+    _out = [b_0*bw0 + t0, t1 - t2, t3 + t5, t1 + t2, b_1*bw1 + t0, -t4 + t6, -t3 + t5, t4 + t6, b_2*bw2 + t0]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_cayley_to_rot", [b], [R],
+                       ["b"], ["R"])
+
+
+cayley_to_rot = _cayley_to_rot()
+
+
+def _rot_to_cayley():
+    """rbm_rot_to_cayley: b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14): b = vee(R − Rᵀ)/(1 + tr R),
+    as vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified).
+
+    Status 1 where R + I is singular, to working precision: 1 + cos φ ≤ u,
+    the unit roundoff, i.e. φ within about 1.5e-8 of π in double (3.5e-4 in
+    float); there the rounding of R alone leaves |b| uncertain by its whole
+    size.  Then b is the unit axis s (b itself is infinite along s), from
+    the symmetric part of R as in so3_log, its sign that of vee(R − Rᵀ)·s.
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    b: 3-vector
+    status: scalar, returned
+
+    17 operations after CSE: 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
+    44 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R00 largest
+    45 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R11 largest
+    45 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R22 largest
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    one_plus_trace = R_0 + R_4 + R_8 + 1
+    # 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
+    one_plus_trace_pos = ca.if_else((one_plus_trace > 2.220446049250313e-16), one_plus_trace, 1)
+    t0 = 0.0
+    t1 = 1/one_plus_trace_pos
+    _branch1 = [t0 + t1*(-R_5 + R_7), t0 + t1*(R_2 - R_6), t0 + t1*(-R_1 + R_3), 0]
+    # 1 + cos phi <= u: the unit axis, status 1
+    cos_theta = 0.5*one_plus_trace - 1
+    one_minus_cos = ca.if_else((one_plus_trace <= 2.220446049250313e-16), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(R_0 - cos_theta)
+    _branch4 = [t2, R_1 + R_3, R_2 + R_6, t2]
+    # R11 largest
+    t3 = 2*(R_4 - cos_theta)
+    _branch5 = [R_1 + R_3, t3, R_5 + R_7, t3]
+    # R22 largest
+    t4 = 2*(R_8 - cos_theta)
+    _branch6 = [R_2 + R_6, R_5 + R_7, t4, t4]
+    _chosen3 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch4), ((R_4 >= R_8), _branch5)], _branch6)
+    r0, r1, r2, r_k, = _chosen3
+    m = ca.if_else((one_plus_trace <= 2.220446049250313e-16), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*(-R_5 + R_7)/ca.sqrt(m) + r1*(R_2 - R_6)/ca.sqrt(m) + r2*(-R_1 + R_3)/ca.sqrt(m)
+    t5 = 0.0
+    t6 = ca.copysign(1, sin_signed)/ca.sqrt(m)
+    _branch2 = [r0*t6 + t5, r1*t6 + t5, r2*t6 + t5, 1]
+    _out = _select([((one_plus_trace > 2.220446049250313e-16), _branch1)], _branch2)
+    b = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_cayley", [R], [b, status],
+                       ["R"], ["b", "status"])
+
+
+rot_to_cayley = _rot_to_cayley()
+
+
+def _axis_angle_to_rot():
+    """rbm_axis_angle_to_rot: R = exp(angle · axis/|axis|), the rotation by `angle` about `axis`,
+    which need not be unit (so3_exp of the rotation vector).
+
+    Status 1 for a zero axis (|axis|² below the smallest normal number):
+    R = I.
+
+    axis: 3-vector
+    angle: scalar
+    R: 3x3 matrix, row-major R[3*i + j]
+    status: scalar, returned
+
+    6 operations after CSE: zero axis: R = I, status 1
+    56 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+    """
+    axis = ca.SX.sym("axis", 3, 1)
+    angle = ca.SX.sym("angle", 1, 1)
+    axis_0 = axis[0, 0]
+    axis_1 = axis[1, 0]
+    axis_2 = axis[2, 0]
+    angle_0 = angle[0, 0]
+    n2 = axis_0**2 + axis_1**2 + axis_2**2
+    # zero axis: R = I, status 1
+    _branch1 = [1, 0, 0, 0, 1, 0, 0, 0, 1, 1]
+    # exp(angle axis/|axis|)
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    k = angle_0/ca.sqrt(n2_pos)
+    w0 = axis_0*k
+    w1 = axis_1*k
+    w2 = axis_2*k
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch4 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch5 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen3 = _select([((theta2 < 0.00013456), _branch4)], _branch5)
+    q, cos_half, = _chosen3
+    a = cos_half*q
+    b = 0.5*q**2
+    bw0 = b*w0
+    bw1 = b*w1
+    bw2 = b*w2
+    t1 = -b*theta2 + 1
+    t2 = a*w2
+    t3 = a*w1
+    t4 = a*w0
+    t5 = bw0*w1
+    t6 = bw0*w2
+    t7 = bw1*w2
+    _branch2 = [bw0*w0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w2 + t1, 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    R = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_axis_angle_to_rot", [axis, angle], [R, status],
+                       ["axis", "angle"], ["R", "status"])
+
+
+axis_angle_to_rot = _axis_angle_to_rot()
+
+
+def _rot_to_axis_angle():
+    """rbm_rot_to_axis_angle: The unit axis and the angle in [0, π] of a rotation: ω = log(R) (so3_log),
+    angle = |ω|, axis = ω/|ω|.  At the identity (|ω|² below the smallest
+    normal number) the axis is (1, 0, 0) and the angle 0; at π, either of
+    ±axis.
+
+    Unit axis, angle in [0, pi]; the identity gives axis (1, 0, 0), angle 0.
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    axis: 3-vector
+    angle: scalar, written through the pointer
+
+    37 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / identity: axis (1, 0, 0), angle 0
+    42 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / axis w/|w|, angle |w|
+    39 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
+    44 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
+    57 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+    62 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+    58 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+    63 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+    58 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+    63 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    cos_theta = 0.5*(R_0 + R_4 + R_8 - 1)
+    v0 = 0.5*(-R_5 + R_7)
+    v1 = 0.5*(R_2 - R_6)
+    v2 = 0.5*(-R_1 + R_3)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch5 = [2*ca.atan(t0/t1)/t0]
+    _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
+    g, = _chosen3
+    _branch2 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(R_0 - cos_theta)
+    _branch8 = [t2, R_1 + R_3, R_2 + R_6, t2]
+    # R11 largest
+    t3 = 2*(R_4 - cos_theta)
+    _branch9 = [R_1 + R_3, t3, R_5 + R_7, t3]
+    # R22 largest
+    t4 = 2*(R_8 - cos_theta)
+    _branch10 = [R_2 + R_6, R_5 + R_7, t4, t4]
+    _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
+    r0, r1, r2, r_k, = _chosen7
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
+    f, u0, u1, u2, = _chosen1
+    t10 = f**2
+    d2 = t10*u0**2 + t10*u1**2 + t10*u2**2
+    # identity: axis (1, 0, 0), angle 0
+    _branch11 = [1, 0, 0, 0]
+    # axis w/|w|, angle |w|
+    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    t11 = ca.sqrt(d2_pos)
+    t12 = f/t11
+    _branch12 = [t12*u0, t12*u1, t12*u2, t11]
+    _out = _select([((d2 < 2.2250738585072014e-308), _branch11)], _branch12)
+    axis = _matrix(_out[0:3], 3, 1)
+    angle = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_axis_angle", [R], [axis, angle],
+                       ["R"], ["axis", "angle"])
+
+
+rot_to_axis_angle = _rot_to_axis_angle()
+
+
+def _euler_xyz_to_rot():
+    """rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*s2
+    t1 = c2*s0
+    t2 = c0*c2
+    t3 = s0*s2
+    _out = [c1*c2, -c1*s2, s1, s1*t1 + t0, -s1*t3 + t2, -c1*s0, -s1*t2 + t3, s1*t0 + t1, c0*c1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xyz_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_xyz_to_rot = _euler_xyz_to_rot()
+
+
+def _euler_xyz_to_quat():
+    """rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c1*c2
+    t1 = s1*s2
+    t2 = c2*s1
+    t3 = c1*s2
+    _out = [c0*t0 - s0*t1, c0*t1 + s0*t0, c0*t2 - s0*t3, c0*t3 + s0*t2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_xyz_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_xyz_to_quat = _euler_xyz_to_quat()
+
+
+def _rot_to_euler_xyz():
+    """rbm_rot_to_euler_xyz: The angles (a0, a1, a2) with R = X(a0) Y(a1) Z(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    S = -R_5
+    F2 = R_8**2 + S**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_7, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_4, 1)
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, R_2) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_8, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 + R_6*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
+    t0 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_2, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_xyz", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_xyz = _rot_to_euler_xyz()
+
+
+def _euler_xzy_to_rot():
+    """rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = s0*s2
+    t1 = c0*c2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*c2, -s1, c1*s2, s1*t1 + t0, c0*c1, s1*t2 - t3, s1*t3 - t2, c1*s0, s1*t0 + t1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xzy_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_xzy_to_rot = _euler_xzy_to_rot()
+
+
+def _euler_xzy_to_quat():
+    """rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    29 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = s1*s2
+    t1 = c1*s2
+    t2 = c2*s1
+    _out = [c0*c1*c2 + s0*t0, -c0*t0 + c1*c2*s0, c0*t1 - s0*t2, c0*t2 + s0*t1]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_xzy_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_xzy_to_quat = _euler_xzy_to_quat()
+
+
+def _rot_to_euler_xzy():
+    """rbm_rot_to_euler_xzy: The angles (a0, a1, a2) with R = X(a0) Z(a1) Y(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_1 = R[0, 1]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    F2 = R_4**2 + R_7**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_5, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_8, 1)
+    t0 = -R_1
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, t0) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_4, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 + R_3*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
+    t1 = -R_1
+    t2 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_xzy", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_xzy = _rot_to_euler_xzy()
+
+
+def _euler_yxz_to_rot():
+    """rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [s1*t1 + t0, s1*t3 - t2, c1*s0, c1*s2, c1*c2, -s1, s1*t2 - t3, s1*t0 + t1, c0*c1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yxz_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_yxz_to_rot = _euler_yxz_to_rot()
+
+
+def _euler_yxz_to_quat():
+    """rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*t0 + s1*t1, c1*t1 + s1*t0, c1*t3 - s1*t2, c1*t2 - s1*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_yxz_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_yxz_to_quat = _euler_yxz_to_quat()
+
+
+def _rot_to_euler_yxz():
+    """rbm_rot_to_euler_yxz: The angles (a0, a1, a2) with R = Y(a0) X(a1) Z(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    F2 = R_2**2 + R_8**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_6, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_0, 1)
+    t0 = -R_5
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, t0) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_8, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 + R_7*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
+    t1 = -R_5
+    t2 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_yxz", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_yxz = _rot_to_euler_yxz()
+
+
+def _euler_yzx_to_rot():
+    """rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = c2*s0
+    t2 = c0*s2
+    t3 = s0*s2
+    _out = [c0*c1, -s1*t0 + t3, s1*t2 + t1, s1, c1*c2, -c1*s2, -c1*s0, s1*t1 + t2, -s1*t3 + t0]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yzx_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_yzx_to_rot = _euler_yzx_to_rot()
+
+
+def _euler_yzx_to_quat():
+    """rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c1
+    t1 = s0*s1
+    t2 = c0*s1
+    t3 = c1*s0
+    _out = [c2*t0 - s2*t1, c2*t1 + s2*t0, c2*t3 + s2*t2, c2*t2 - s2*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_yzx_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_yzx_to_quat = _euler_yzx_to_quat()
+
+
+def _rot_to_euler_yzx():
+    """rbm_rot_to_euler_yzx: The angles (a0, a1, a2) with R = Y(a0) Z(a1) X(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    S = -R_6
+    F2 = R_0**2 + S**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_2, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_8, 1)
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, R_3) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_0, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 + R_1*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
+    t0 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_3, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_yzx", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_yzx = _rot_to_euler_yzx()
+
+
+def _euler_zxy_to_rot():
+    """rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = c0*s2
+    t2 = c2*s0
+    t3 = s0*s2
+    _out = [-s1*t3 + t0, -c1*s0, s1*t2 + t1, s1*t1 + t2, c0*c1, -s1*t0 + t3, -c1*s2, s1, c1*c2]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zxy_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_zxy_to_rot = _euler_zxy_to_rot()
+
+
+def _euler_zxy_to_quat():
+    """rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*t0 - s1*t1, -c1*t1 + s1*t0, c1*t2 + s1*t3, c1*t3 + s1*t2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_zxy_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_zxy_to_quat = _euler_zxy_to_quat()
+
+
+def _rot_to_euler_zxy():
+    """rbm_rot_to_euler_zxy: The angles (a0, a1, a2) with R = Z(a0) X(a1) Y(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_7 = R[2, 1]
+    S = -R_1
+    F2 = R_4**2 + S**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_3, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_0, 1)
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, R_7) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_4, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 + R_5*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
+    t0 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_7, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_zxy", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_zxy = _rot_to_euler_zxy()
+
+
+def _euler_zyx_to_rot():
+    """rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*s2
+    t1 = s0*s2
+    t2 = c0*c2
+    t3 = c2*s0
+    _out = [c0*c1, s1*t0 - t3, s1*t2 + t1, c1*s0, s1*t1 + t2, s1*t3 - t0, -s1, c1*s2, c1*c2]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zyx_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_zyx_to_rot = _euler_zyx_to_rot()
+
+
+def _euler_zyx_to_quat():
+    """rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c1
+    t1 = s0*s1
+    t2 = c0*s1
+    t3 = c1*s0
+    _out = [c2*t0 + s2*t1, -c2*t1 + s2*t0, c2*t2 + s2*t3, c2*t3 - s2*t2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_zyx_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_zyx_to_quat = _euler_zyx_to_quat()
+
+
+def _rot_to_euler_zyx():
+    """rbm_rot_to_euler_zyx: The angles (a0, a1, a2) with R = Z(a0) Y(a1) X(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    25 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    F2 = R_0**2 + R_3**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_1, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_4, 1)
+    t0 = -R_6
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, ca.copysign(0.5*ca.pi, t0) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_0, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 + R_2*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
+    t1 = -R_6
+    t2 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_zyx", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_zyx = _rot_to_euler_zyx()
+
+
+def _euler_xyx_to_rot():
+    """rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1, s1*s2, c2*s1, s0*s1, -c1*t1 + t0, -c1*t3 - t2, -c0*s1, c1*t2 + t3, c1*t0 - t1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xyx_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_xyx_to_rot = _euler_xyx_to_rot()
+
+
+def _euler_xyx_to_quat():
+    """rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    29 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c1
+    t1 = c1*s0
+    t2 = s1*s2
+    _out = [c2*t0 - s2*t1, c2*t1 + s2*t0, c0*c2*s1 + s0*t2, -c0*t2 + c2*s0*s1]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_xyx_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_xyx_to_quat = _euler_xyx_to_quat()
+
+
+def _rot_to_euler_xyx():
+    """rbm_rot_to_euler_xyx: The angles (a0, a1, a2) with R = X(a0) Y(a1) X(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    C = -R_6
+    F2 = C**2 + R_3**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_7, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_4, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_0) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 - R_8*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_xyx", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_xyx = _rot_to_euler_xyx()
+
+
+def _euler_xzx_to_rot():
+    """rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = s0*s2
+    t1 = c0*c2
+    t2 = c2*s0
+    t3 = c0*s2
+    _out = [c1, -c2*s1, s1*s2, c0*s1, c1*t1 - t0, -c1*t3 - t2, s0*s1, c1*t2 + t3, -c1*t0 + t1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xzx_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_xzx_to_rot = _euler_xzx_to_rot()
+
+
+def _euler_xzx_to_quat():
+    """rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c1
+    t1 = c1*s0
+    t2 = c0*s1
+    t3 = s0*s1
+    _out = [c2*t0 - s2*t1, c2*t1 + s2*t0, -c2*t3 + s2*t2, c2*t2 + s2*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_xzx_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_xzx_to_quat = _euler_xzx_to_quat()
+
+
+def _rot_to_euler_xzx():
+    """rbm_rot_to_euler_xzx: The angles (a0, a1, a2) with R = X(a0) Z(a1) X(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    F2 = R_3**2 + R_6**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_5, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_8, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_0) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_6, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 - R_4*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_xzx", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_xzx = _rot_to_euler_xzx()
+
+
+def _euler_yxy_to_rot():
+    """rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [-c1*t1 + t0, s0*s1, c1*t3 + t2, s1*s2, c1, -c2*s1, -c1*t2 - t3, c0*s1, c1*t0 - t1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yxy_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_yxy_to_rot = _euler_yxy_to_rot()
+
+
+def _euler_yxy_to_quat():
+    """rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*t0 - c1*t1, s1*t0 + s1*t1, c1*t2 + c1*t3, s1*t2 - s1*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_yxy_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_yxy_to_quat = _euler_yxy_to_quat()
+
+
+def _rot_to_euler_yxy():
+    """rbm_rot_to_euler_yxy: The angles (a0, a1, a2) with R = Y(a0) X(a1) Y(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_4 = R[1, 1]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    F2 = R_1**2 + R_7**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_6, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_0, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_4) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_1, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 - R_8*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_yxy", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_yxy = _rot_to_euler_yxy()
+
+
+def _euler_yzy_to_rot():
+    """rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = s0*s2
+    t1 = c0*c2
+    t2 = c2*s0
+    t3 = c0*s2
+    _out = [c1*t1 - t0, -c0*s1, c1*t3 + t2, c2*s1, c1, s1*s2, -c1*t2 - t3, s0*s1, -c1*t0 + t1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yzy_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_yzy_to_rot = _euler_yzy_to_rot()
+
+
+def _euler_yzy_to_quat():
+    """rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    29 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c1
+    t1 = c1*s0
+    t2 = s1*s2
+    _out = [c2*t0 - s2*t1, -c0*t2 + c2*s0*s1, c2*t1 + s2*t0, c0*c2*s1 + s0*t2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_yzy_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_yzy_to_quat = _euler_yzy_to_quat()
+
+
+def _rot_to_euler_yzy():
+    """rbm_rot_to_euler_yzy: The angles (a0, a1, a2) with R = Y(a0) Z(a1) Y(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_4 = R[1, 1]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    C = -R_1
+    F2 = C**2 + R_7**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_2, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_8, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_4) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 - R_0*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_yzy", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_yzy = _rot_to_euler_yzy()
+
+
+def _euler_zxz_to_rot():
+    """rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [-c1*t1 + t0, -c1*t3 - t2, s0*s1, c1*t2 + t3, c1*t0 - t1, -c0*s1, s1*s2, c2*s1, c1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zxz_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_zxz_to_rot = _euler_zxz_to_rot()
+
+
+def _euler_zxz_to_quat():
+    """rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*t0 - c1*t1, s1*t0 + s1*t1, -s1*t2 + s1*t3, c1*t2 + c1*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_zxz_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_zxz_to_quat = _euler_zxz_to_quat()
+
+
+def _rot_to_euler_zxz():
+    """rbm_rot_to_euler_zxz: The angles (a0, a1, a2) with R = Z(a0) X(a1) Z(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_8 = R[2, 2]
+    C = -R_5
+    F2 = C**2 + R_2**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_3, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_0, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_8) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 - R_4*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_zxz", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_zxz = _rot_to_euler_zxz()
+
+
+def _euler_zyz_to_rot():
+    """rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50).
+
+    a: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    22 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(a_0)
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s0 = ca.sin(a_0)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    t0 = s0*s2
+    t1 = c0*c2
+    t2 = c2*s0
+    t3 = c0*s2
+    _out = [c1*t1 - t0, -c1*t3 - t2, c0*s1, c1*t2 + t3, -c1*t0 + t1, s0*s1, -c2*s1, s1*s2, c1]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zyz_to_rot", [a], [R],
+                       ["a"], ["R"])
+
+
+euler_zyz_to_rot = _euler_zyz_to_rot()
+
+
+def _euler_zyz_to_quat():
+    """rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative).
+
+    a: 3-vector
+    q: 4-vector
+
+    28 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_0 = a[0, 0]
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c0 = ca.cos(0.5*a_0)
+    c1 = ca.cos(0.5*a_1)
+    c2 = ca.cos(0.5*a_2)
+    s0 = ca.sin(0.5*a_0)
+    s1 = ca.sin(0.5*a_1)
+    s2 = ca.sin(0.5*a_2)
+    t0 = c0*c2
+    t1 = s0*s2
+    t2 = c0*s2
+    t3 = c2*s0
+    _out = [c1*t0 - c1*t1, s1*t2 - s1*t3, s1*t0 + s1*t1, c1*t2 + c1*t3]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_euler_zyz_to_quat", [a], [q],
+                       ["a"], ["q"])
+
+
+euler_zyz_to_quat = _euler_zyz_to_quat()
+
+
+def _rot_to_euler_zyz():
+    """rbm_rot_to_euler_zyz: The angles (a0, a1, a2) with R = Z(a0) Y(a1) Z(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+
+    a0, a2 in (-pi, pi], a1 in [0, pi].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    a: 3-vector
+    status: scalar, returned
+
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    30 operations after CSE: a0 from column k, a2 completing it
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_8 = R[2, 2]
+    F2 = R_2**2 + R_5**2
+    # gimbal lock: a2 = 0, status 1
+    S_lock = ca.if_else((F2 <= 1.232595164407831e-32), -R_1, 0)
+    C_lock = ca.if_else((F2 <= 1.232595164407831e-32), R_4, 1)
+    t0 = 0.5*ca.pi
+    _branch1 = [ca.atan2(S_lock, C_lock) + 0.0, t0 - ca.copysign(t0, R_8) + 0.0, 0.0, 1]
+    # a0 from column k, a2 completing it
+    S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_5, 0)
+    C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 1)
+    F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
+    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 - R_0*S_pos, 0)
+    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
+    t1 = ca.sqrt(F2_pos)
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
+    a = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_rot_to_euler_zyz", [R], [a, status],
+                       ["R"], ["a", "status"])
+
+
+rot_to_euler_zyz = _rot_to_euler_zyz()

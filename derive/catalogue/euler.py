@@ -1,0 +1,47 @@
+"""The Euler-angle functions of the 12 sequences, emitted to
+generated/c/rbm_euler.[ch]: euler_SEQ_to_rot, euler_SEQ_to_quat, rot_to_euler_SEQ."""
+import inspect
+
+from ..geometry import euler
+from .spec import Function, matrix, returned, vector
+
+MODULE = "euler"
+TITLE = "Euler angles, the 12 intrinsic sequences: to and from rotation matrices"
+
+
+def _for(sequence: str, math):
+    """math(sequence, ...) as a function of the remaining arguments, its
+    docstring naming the sequence's axes."""
+    E = "E_i(a0) E_j(a1) E_k(a2)"
+    names = " ".join(f"{c.upper()}(a{n})" for n, c in enumerate(sequence))
+    qs = " ".join(f"q_{c}(a{n})" for n, c in enumerate(sequence))
+
+    def f(*args, **kwargs):
+        return math(sequence, *args, **kwargs)
+    f.__doc__ = inspect.getdoc(math).replace(E, names).replace("q_i(a0) q_j(a1) q_k(a2)", qs)
+    params = list(inspect.signature(math).parameters.values())[1:]
+    f.__signature__ = inspect.Signature(params)
+    return f
+
+
+def _functions(seq: str):
+    proper = seq[0] == seq[2]
+    middle = "[0, pi]" if proper else "[-pi/2, pi/2]"
+    lock = "sin a1" if proper else "cos a1"
+    return (
+        Function(f"euler_{seq}_to_rot", MODULE, _for(seq, euler.to_rot), (vector("a", 3),),
+                 (matrix("R", 3),), bad_input="Any angles are valid."),
+        Function(f"euler_{seq}_to_quat", MODULE, _for(seq, euler.to_quat), (vector("a", 3),),
+                 (vector("q", 4),), bad_input="Any angles are valid."),
+        Function(f"rot_to_euler_{seq}", MODULE, _for(seq, euler.from_rot), (matrix("R", 3),),
+                 (vector("a", 3), returned("status", "int")), degree=2,
+                 note=f"a0, a2 in (-pi, pi], a1 in {middle}.",
+                 codes=((1, f"gimbal lock, |{lock}| <= u (the unit roundoff): a2 = 0 and a0 "
+                            f"carries the rotation about the locked axes"),),
+                 bad_input="R need not be orthogonal: the angles are atan2 of pairs of "
+                           "entries; any matrix gives finite angles, of no meaning if it is "
+                           "far from SO(3)."),
+    )
+
+
+FUNCTIONS = tuple(f for seq in euler.SEQUENCES for f in _functions(seq))

@@ -1,0 +1,74 @@
+"""The Rodrigues (Cayley) vector b = tan(φ/2) s of a rotation by φ about the
+unit axis s: Cayley's formula R = (I − B)⁻¹(I + B) and its inverse
+B = (R − I)(R + I)⁻¹, B = [b]× (001 eq. 1.14–1.16, 1.51).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+
+from . import so3
+from .functions import copysign, zero_if_finite
+from .piecewise import Block, Let, leaf, select
+from .series import Precision
+
+I3 = sp.eye(3)
+B_SYM = sp.Matrix(sp.symbols("b0:3", real=True))
+
+
+def cayley(b) -> sp.Matrix:
+    """(I − B)⁻¹(I + B), B = [b]×, by SymPy's matrix algebra (001 eq. 1.16)."""
+    B = so3.hat(b)
+    return ((I3 - B).inv() * (I3 + B)).applyfunc(sp.factor)
+
+
+@lru_cache(maxsize=None)
+def coefficients() -> tuple[sp.Expr, sp.Expr]:
+    """α, β with (I − B)⁻¹(I + B) = I + α B + β B², read off the antisymmetric
+    and the symmetric part of cayley(b) (both are 2/(1 + b·b); an identity
+    checks the whole matrix)."""
+    M = cayley(B_SYM)
+    b0, b1, b2 = B_SYM
+    alpha = sp.factor(((M - M.T) / 2)[1, 0] / b2)
+    beta = sp.factor(((M + M.T) / 2)[0, 1] / (b0 * b1))
+    return alpha, beta
+
+
+def to_rot(b) -> Block:
+    """R = (I − B)⁻¹(I + B) = I + k (B + B²), k = 2/(1 + b·b) (001 eq. 1.16, 1.51).
+
+    Rodrigues' form (so3.rodrigues) with a = b = k, the α = β of
+    coefficients() (an identity checks the emitted matrix against cayley(b)
+    and eq. 1.51): one division, and 1 + b·b ≥ 1.
+    """
+    bb, k = sp.symbols("bb k", real=True)
+    alpha, _ = coefficients()
+    return so3.rodrigues(b, k, k, bb).after(
+        [Let(bb, (sp.Matrix(b).T * sp.Matrix(b))[0]),
+         Let(k, alpha.subs(B_SYM[0]**2, bb - B_SYM[1]**2 - B_SYM[2]**2))])
+
+
+def from_rot(R, precision: Precision) -> Block:
+    """b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14): b = vee(R − Rᵀ)/(1 + tr R),
+    as vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified).
+
+    Status 1 where R + I is singular, to working precision: 1 + cos φ ≤ u,
+    the unit roundoff, i.e. φ within about 1.5e-8 of π in double (3.5e-4 in
+    float); there the rounding of R alone leaves |b| uncertain by its whole
+    size.  Then b is the unit axis s (b itself is infinite along s), from
+    the symmetric part of R as in so3_log, its sign that of vee(R − Rᵀ)·s.
+    """
+    c1, c1p, c, omc, sv = sp.symbols("one_plus_trace one_plus_trace_pos cos_theta "
+                                     "one_minus_cos sin_signed", real=True)
+    v2 = so3.vee(R - R.T)
+    n_lets, n = so3.symmetric_axis(R, c, omc)
+    regular = leaf(tuple(e / c1p + zero_if_finite(c1) for e in v2) + (0,),
+                   lets=[Let(c1p, c1, safe=sp.Integer(1))])
+    axis = leaf(tuple(copysign(1, sv) * e + zero_if_finite(sv) for e in n) + (1,),
+                lets=[Let(c, so3.half(c1) - 1), Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
+                + [Let(sv, (v2.T * n)[0])])
+    return select(
+        (c1 > 2 * precision.unit_roundoff, regular, "1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)"),
+        (sp.true, axis, "1 + cos phi <= u: the unit axis, status 1"),
+        lets=[Let(c1, 1 + R.trace())])

@@ -1,0 +1,181 @@
+"""Euler angles: the 12 intrinsic sequences, to and from rotation matrices and
+quaternions (001 §1.6.1, eq. 1.49–1.50).
+
+euler_xyz is R = X(a0) Y(a1) Z(a2): the first rotation about x, the second
+about the rotated y, the third about the twice-rotated z (conventions.md).
+Tait–Bryan sequences use three different axes, proper Euler sequences repeat
+the first.  The extraction is derived per sequence from the symbolic product
+(`extraction`), not typed in.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from . import quat, so3
+from .functions import copysign, zero_if_finite
+from .piecewise import Block, Let, flat, leaf, select
+from .series import Precision
+
+SEQUENCES = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz")
+AXIS = {"x": 0, "y": 1, "z": 2}
+E = sp.eye(3)
+
+
+def rotation(axis: int, c, s) -> sp.Matrix:
+    """The rotation by t about coordinate axis `axis` with cos t = c, sin t = s:
+    X(t), Y(t), Z(t) of eq. 1.49, exp(t [e]×) = I + s [e]× + (1 − c) [e]×²
+    (verified)."""
+    W = so3.hat(E[:, axis])
+    return sp.expand(E + s * W + (1 - c) * W * W)
+
+
+def elementary(axis: int, t) -> sp.Matrix:
+    return rotation(axis, sp.cos(t), sp.sin(t))
+
+
+def axes(seq: str) -> tuple[int, int, int]:
+    return tuple(AXIS[c] for c in seq)
+
+
+def product(seq: str, a) -> sp.Matrix:
+    """E_i(a0) E_j(a1) E_k(a2) (eq. 1.50 for xyz)."""
+    i, j, k = axes(seq)
+    return elementary(i, a[0]) * elementary(j, a[1]) * elementary(k, a[2])
+
+
+def _cos_sin(angles):
+    """Symbols c_n, s_n and the lets c_n = cos(angle n), s_n = sin(angle n)."""
+    cs, sn = sp.symbols("c0:3", real=True), sp.symbols("s0:3", real=True)
+    return cs, sn, ([Let(cs[n], sp.cos(t)) for n, t in enumerate(angles)]
+                    + [Let(sn[n], sp.sin(t)) for n, t in enumerate(angles)])
+
+
+def to_rot(seq: str, a) -> Block:
+    """R = E_i(a0) E_j(a1) E_k(a2), the product of the elementary rotations of
+    eq. 1.49 in the order of the sequence (eq. 1.50)."""
+    cs, sn, lets = _cos_sin(a)
+    M = [rotation(ax, cs[n], sn[n]) for n, ax in enumerate(axes(seq))]
+    return leaf(flat(sp.expand(M[0] * M[1] * M[2])), lets=lets)
+
+
+def to_quat(seq: str, a) -> Block:
+    """q = q_i(a0) q_j(a1) q_k(a2), the Hamilton product of the elementary
+    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
+    (verified); the sign of q is the product's (w may be negative)."""
+    cs, sn, lets = _cos_sin([t / 2 for t in a])
+    q = [sp.Matrix([cs[n], *(sn[n] * E[:, ax])]) for n, ax in enumerate(axes(seq))]
+    return leaf(tuple(sp.expand(quat.mul(quat.mul(q[0], q[1]), q[2]))), lets=lets)
+
+
+@dataclass(frozen=True)
+class Pair:
+    """(sine, cosine) of an angle, up to a common factor ≥ 0: each a signed
+    entry, (sign, row, column), of a matrix."""
+    sine: tuple[int, int, int]
+    cosine: tuple[int, int, int]
+
+    def of(self, M):
+        return tuple(sign * M[r, c] for sign, r, c in (self.sine, self.cosine))
+
+
+@dataclass(frozen=True)
+class Extraction:
+    """Where the angles of a sequence sit in R = E_i(a0) E_j(a1) E_k(a2)."""
+    proper: bool                 # i = k: a1 ∈ [0, π]; else a1 ∈ [−π/2, π/2]
+    middle: tuple[int, int, int]  # sign, row, column of sin a1 (Tait–Bryan) or cos a1
+    first: Pair                  # (sin a0, cos a0) · F, F = cos a1 or sin a1 ≥ 0
+    third: Pair                  # (sin a2, cos a2) in row j of E_i(a0)ᵀ R
+    locked: Pair                 # (sin a0, cos a0) in column j of R when a2 = 0
+
+
+def _find(M, targets, where):
+    """The signed position of each target expression among the entries `where`."""
+    found = []
+    for t in targets:
+        hits = [(s, r, c) for r, c in where for s in (1, -1)
+                if sp.expand(M[r, c] - s * t) == 0]
+        if not hits:
+            raise ValueError(f"{t} is not an entry of {M}")
+        found.append(hits[0])
+    return found
+
+
+@lru_cache(maxsize=None)
+def extraction(seq: str) -> Extraction:
+    """Read the positions of the angles off the symbolic product.
+
+    - the middle angle: the entry of R that depends on a1 alone, sin a1
+      (Tait–Bryan) or cos a1 (proper), at (r, c);
+    - a0: the other entries of column c are F (sin a0, cos a0) up to sign,
+      F = cos a1 or sin a1 (R e_k = E_i(a0) E_j(a1) e_k);
+    - a2: row j of E_i(a0)ᵀ R = E_j(a1) E_k(a2) is row j of E_k(a2), as
+      e_jᵀ E_j(a1) = e_jᵀ; it holds (sin a2, cos a2);
+    - at gimbal lock, with a2 = 0, column j of R is E_i(a0) e_j.
+    """
+    a = sp.symbols("alpha beta gamma", real=True)
+    i, j, k = axes(seq)
+    proper = i == k
+    M = sp.expand(product(seq, a))
+    F = sp.sin(a[1]) if proper else sp.cos(a[1])
+    cells = [(r, c) for r in range(3) for c in range(3)]
+    middle, = _find(M, [sp.cos(a[1]) if proper else sp.sin(a[1])],
+                    [rc for rc in cells if M[rc].free_symbols == {a[1]}])
+    _, r0, c0 = middle
+    first = _find(M, [F * sp.sin(a[0]), F * sp.cos(a[0])], [(r, c0) for r in range(3) if r != r0])
+    Ek = elementary(k, a[2])
+    third = _find(Ek, [sp.sin(a[2]), sp.cos(a[2])], [(j, c) for c in range(3)])
+    Ei = elementary(i, a[0])
+    locked = _find(Ei, [sp.sin(a[0]), sp.cos(a[0])], [(r, j) for r in range(3)])
+    return Extraction(proper, middle, Pair(*first), Pair(*third), Pair(*locked))
+
+
+def angle(sine, cosine) -> sp.Expr:
+    """atan2(sine, cosine), and NaN where either is ±Inf (atan2 would give a
+    finite angle)."""
+    return sp.atan2(sine, cosine) + zero_if_finite(sine + cosine)
+
+
+def from_rot(seq: str, R, precision: Precision) -> Block:
+    """The angles (a0, a1, a2) with R = E_i(a0) E_j(a1) E_k(a2), a0, a2 in
+    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
+    gimbal lock.
+
+    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
+    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
+    angle that completes a0, so that the angles rebuild R to rounding even
+    where a0 and a2 alone are ill-conditioned, near gimbal lock.
+
+    Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
+    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    0, π (proper), status 1.
+    """
+    x = extraction(seq)
+    i, j, _ = axes(seq)
+    S, C, Sg, Cg, F2, F2p, Ss, Cs, Sl, Cl = sp.symbols(
+        "S C S_pos C_pos F2 F2_pos S2 C2 S_lock C_lock", real=True)
+    sm, rm, cm = x.middle
+    mid = sm * R[rm, cm]
+    # E_i(a0)ᵀ R, its row j times F: column j of E_i is linear in (cos a0, sin a0)
+    N = rotation(i, C, S).T * R
+    third = x.third.of(N)
+    lets_regular = [Let(Sg, S, safe=sp.Integer(0)), Let(Cg, C, safe=sp.Integer(1)),
+                    Let(F2p, F2, safe=sp.Integer(1)),
+                    Let(Ss, third[0].xreplace({S: Sg, C: Cg}), safe=sp.Integer(0)),
+                    Let(Cs, third[1].xreplace({S: Sg, C: Cg}), safe=sp.Integer(1))]
+    F = sp.sqrt(F2p)
+    a1 = angle(F, mid) if x.proper else angle(mid, F)
+    regular = leaf((sp.atan2(Sg, Cg), a1, angle(Ss, Cs), 0), lets=lets_regular)
+    lock_a1 = (sp.pi / 2 - copysign(sp.pi / 2, mid) if x.proper else copysign(sp.pi / 2, mid))
+    locked = leaf((angle(Sl, Cl), lock_a1 + zero_if_finite(mid + F2),
+                   zero_if_finite(third[0] + third[1]), 1),
+                  lets=[Let(Sl, x.locked.of(R)[0], safe=sp.Integer(0)),
+                        Let(Cl, x.locked.of(R)[1], safe=sp.Integer(1))])
+    return select(
+        (F2 <= precision.unit_roundoff**2, locked, "gimbal lock: a2 = 0, status 1"),
+        (sp.true, regular, "a0 from column k, a2 completing it"),
+        lets=[Let(S, x.first.of(R)[0]), Let(C, x.first.of(R)[1]), Let(F2, S**2 + C**2)])
