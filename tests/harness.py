@@ -29,6 +29,8 @@ from firmware import STRICT  # noqa: E402
 GENERATED_C = ROOT / "generated" / "c"
 CFLAGS = [*STRICT, "-O2"]               # firmware.STRICT: the warnings the README promises
 BANDS = ("random", "small", "near_pi", "zero", "pi", "large")
+# and the bands of some functions (tests/cases.py); 'all': a check over every band
+ALL_BANDS = BANDS + ("non_unit", "gimbal", "lock", "all")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
 WORST = defaultdict(float)               # (function, precision, band) -> worst error
@@ -120,15 +122,17 @@ def record(name: str, precision: str, band: str, err: float) -> None:
 
 
 def report() -> list[str]:
-    lines = ["worst absolute error per entry, against the mpmath oracle",
-             f"{'function':<14} {'prec':<7}" + "".join(f"{b:>11}" for b in BANDS)]
-    names = sorted({k[0] for k in WORST}, key=lambda n: [f.name for f in functions()].index(n)
-                   if n in [f.name for f in functions()] else 99)
+    bands = [b for b in ALL_BANDS if any(k[2] == b for k in WORST)]
+    lines = ["worst error per entry, against the mpmath oracle (tests/cases.py: the "
+             "measure of each function)",
+             f"{'function':<26} {'prec':<7}" + "".join(f"{b:>11}" for b in bands)]
+    order = [f.name for f in functions()]
+    names = sorted({k[0] for k in WORST}, key=lambda n: (order.index(n.split()[0]), n))
     for n in names:
         for p in ("double", "float", "casadi"):
-            cells = [WORST.get((n, p, b)) for b in BANDS]
+            cells = [WORST.get((n, p, b)) for b in bands]
             if any(c is not None for c in cells):
-                lines.append(f"{n:<14} {p:<7}" + "".join(
+                lines.append(f"{n:<26} {p:<7}" + "".join(
                     f"{c:>11.2e}" if c is not None else f"{'-':>11}" for c in cells))
     if DERIVATIVES:
         lines += ["", "CasADi derivatives against 60-digit central differences (max abs error)",

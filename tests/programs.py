@@ -15,8 +15,8 @@ from pathlib import Path
 import jinja2
 import numpy as np
 
-from harness import BANDS, ROOT, functions
-from cases import samples
+from harness import ROOT, functions
+from cases import CASES, samples
 
 from derive import catalogue  # noqa: E402  (harness puts the checkout on sys.path)
 from derive.codegen.view import power_of_ten  # noqa: E402
@@ -62,7 +62,7 @@ def call(f, prefix: str, precision, source: str = "{}") -> str:
 
 def inputs_of(name: str, precision: str) -> list[list[np.ndarray]]:
     """The fixed vectors: the first PER_BAND samples of each band."""
-    return [s for band in BANDS for s in list(samples(name, band, precision))[:PER_BAND]]
+    return [s for band in CASES[name].bands for s in list(samples(name, band, precision))[:PER_BAND]]
 
 
 def vectors_source(prefix: str = "rbm_") -> str:

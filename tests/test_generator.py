@@ -88,7 +88,7 @@ def test_bad_declaration_is_explained():
 
 
 # Rounding of some 40 operations in the precision of the C code, and the bands:
-# in float, near π the sign of log is decided by rounding (see test_c_so3.py).
+# in float, near π the sign of log is decided by rounding (see test_c_values.py).
 FIDELITY = {"double": (DOUBLE, 4e-15, ("random", "small", "near_pi", "large")),
             "float": (FLOAT, 1e-6, ("random", "small", "large"))}
 
@@ -102,7 +102,7 @@ def test_c_prints_its_expressions(clib, name, precision):
     spec = next(f for f in functions() if f.name == name)
     block = spec.block(target)
     symbols = [s for a in spec.inputs for s in a.symbols()]
-    for band in bands:
+    for band in (b for b in bands if b in CASES[name].bands):
         for inputs in list(samples(name, band, precision))[:5]:
             values = np.concatenate([np.ravel(x) for x in inputs])
             env = {s: sp.Float(float(v), 30) for s, v in zip(symbols, values)}

@@ -1,4 +1,4 @@
-"""The numeric suite (test_c_so3.py: every function, band by band, against
+"""The numeric suite (test_c_values.py: every function, band by band, against
 the oracle; aliasing; NaN and infinity in every entry) once more, against a
 build with -fsanitize=address,undefined,float-divide-by-zero
 -fno-sanitize-recover=all, in a fresh Python with the sanitizer runtimes

@@ -9,8 +9,8 @@ FUNCTIONS = (
              degree=2, bad_input="Any vector is valid."),
     Function("rot_to_cayley", MODULE, cayley.from_rot, (matrix("R", 3),),
              (vector("b", 3), returned("status", "int")), degree=2,
-             codes=((1, "1 + cos phi <= u (a rotation by pi to working precision): b is the "
-                        "unit axis"),),
+             codes=((1, "|b| would exceed 1/u, u the unit roundoff (a rotation by pi to "
+                        "working precision): b is the unit axis"),),
              bad_input="R need not be orthogonal: b is formed from the trace and the "
                        "antisymmetric part of R (and at status 1 from its symmetric part); "
                        "any matrix gives a finite result."),

@@ -74,7 +74,7 @@ class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
 
     _functions = {"sin": "ca.sin", "cos": "ca.cos", "atan": "ca.atan", "atan2": "ca.atan2",
-                  "copysign": "ca.copysign",
+                  "copysign": "ca.copysign", "Abs": "ca.fabs",
                   "sqrt": "ca.sqrt", "IfElse": "ca.if_else", "Max": "ca.fmax"}
 
     def _print_Rational(self, e):

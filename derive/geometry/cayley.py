@@ -50,25 +50,36 @@ def to_rot(b) -> Block:
 
 
 def from_rot(R, precision: Precision) -> Block:
-    """b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14): b = vee(R − Rᵀ)/(1 + tr R),
-    as vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified).
+    """b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14), b = tan(φ/2) s, by branch:
 
-    Status 1 where R + I is singular, to working precision: 1 + cos φ ≤ u,
-    the unit roundoff, i.e. φ within about 1.5e-8 of π in double (3.5e-4 in
-    float); there the rounding of R alone leaves |b| uncertain by its whole
-    size.  Then b is the unit axis s (b itself is infinite along s), from
-    the symmetric part of R as in so3_log, its sign that of vee(R − Rᵀ)·s.
+    - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
+      2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
+    - φ > π/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+      and tan(φ/2) = (1 − cos φ)/sin φ with 2 sin φ = vee(R − Rᵀ)·s (signed):
+      b = 2 (1 − cos φ) s / (vee(R − Rᵀ)·s).  Near π the axis keeps its
+      accuracy and |b| = tan(φ/2) its relative accuracy u/(π − φ), which is
+      all that the rounding of R leaves of it.
+
+    Status 1 where |b| would exceed 1/u (u the unit roundoff), φ within about
+    2u of π (R + I singular to working precision): then b is the unit axis s
+    (b itself is infinite along s), its sign that of vee(R − Rᵀ)·s.
     """
-    c1, c1p, c, omc, sv = sp.symbols("one_plus_trace one_plus_trace_pos cos_theta "
-                                     "one_minus_cos sin_signed", real=True)
+    c1, c1p, c, omc, sv, svp = sp.symbols("one_plus_trace one_plus_trace_pos cos_theta "
+                                          "one_minus_cos twice_sin twice_sin_pos", real=True)
     v2 = so3.vee(R - R.T)
     n_lets, n = so3.symmetric_axis(R, c, omc)
     regular = leaf(tuple(e / c1p + zero_if_finite(c1) for e in v2) + (0,),
                    lets=[Let(c1p, c1, safe=sp.Integer(1))])
-    axis = leaf(tuple(copysign(1, sv) * e + zero_if_finite(sv) for e in n) + (1,),
-                lets=[Let(c, so3.half(c1) - 1), Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
-                + [Let(sv, (v2.T * n)[0])])
+    tangent = leaf(tuple(2 * omc / svp * e + zero_if_finite(sv) for e in n) + (0,),
+                   lets=[Let(svp, sv, safe=sp.Integer(1))])
+    axis = leaf(tuple(copysign(1, sv) * e + zero_if_finite(sv) for e in n) + (1,))
+    beyond = select(
+        (sp.Abs(sv) > 2 * precision.unit_roundoff * omc, tangent,
+         "b = 2 (1 - cos phi) s / (vee(R - R^T) . s)"),
+        (sp.true, axis, "|b| >= 1/u: the unit axis, status 1"),
+        lets=[Let(c, so3.half(c1) - 1), Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
+        + [Let(sv, (v2.T * n)[0])])
     return select(
-        (c1 > 2 * precision.unit_roundoff, regular, "1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)"),
-        (sp.true, axis, "1 + cos phi <= u: the unit axis, status 1"),
+        (c1 >= 1, regular, "phi <= pi/2: b = vee(R - R^T)/(1 + tr R)"),
+        (sp.true, beyond, "phi > pi/2: the axis from the symmetric part"),
         lets=[Let(c1, 1 + R.trace())])

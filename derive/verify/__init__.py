@@ -113,14 +113,45 @@ def resolve(block, subs: dict, pick: Callable[[str], bool] = lambda label: True)
     return resolve(next(b.body for b in block.branches if pick(b.label)), env, pick)
 
 
+def taken(block, env: dict, n: int = 50) -> tuple[tuple, tuple[str, ...]]:
+    """Block.evaluate(env, n), and the labels of the branches it took (those
+    of its Chooses included), to show that a numeric check reaches every
+    branch."""
+    env, labels = dict(env), ()
+    for let in block.lets:
+        if isinstance(let, Choose):
+            values, sub = taken(let.block, env, n)
+            env.update(zip(let.symbols, values))
+            labels += sub
+        else:
+            env[let.symbol] = sp.N(let.value.xreplace(env), n)
+    if block.result is not None:
+        return tuple(sp.N(r.xreplace(env), n) for r in block.result), labels
+    for b in block.branches:
+        if b.condition is sp.true or bool(b.condition.xreplace(env)):
+            values, sub = taken(b.body, env, n)
+            return values, labels + (b.label,) + sub
+    raise AssertionError("unreachable: the last branch is always taken")
+
+
+def branch_labels(block) -> set[str]:
+    """The labels of every branch of `block`, Chooses included."""
+    return {label for labels, _, _ in block.leaves() for label in labels}
+
+
+def unreached(block, reached) -> set[str]:
+    """The labels of `block` not among `reached` (an iterable of label tuples)."""
+    return branch_labels(block) - {label for labels in reached for label in labels}
+
+
 def max_error(pairs) -> sp.Float:
     """max |a − b| over pairs of equal-length sequences."""
     return max(abs(sp.N(a - b, 50)) for x, y in pairs for a, b in zip(x, y))
 
 
 def identities():
-    from . import so3
-    return list(so3.IDENTITIES)
+    from . import axis_angle, cayley, euler, quat, so3
+    return [i for m in (so3, quat, cayley, axis_angle, euler) for i in m.IDENTITIES]
 
 
 def check(ident: Identity) -> str:

@@ -66,7 +66,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     R[8] = b_2*bw2 + t0;
 }
 
-/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14): b = vee(R - R^T)/(1 + tr R), */
+/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch: */
 int rbm_rot_to_cayley(const double R[9], double b[3])
 {
     const double R_0 = R[0];
@@ -79,8 +79,8 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
     const double R_7 = R[7];
     const double R_8 = R[8];
     const double one_plus_trace = R_0 + R_4 + R_8 + 1.0;
-    if (one_plus_trace > 2.220446049250313e-16) {
-        /* 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R) */
+    if (one_plus_trace >= 1.0) {
+        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
         const double t0 = (one_plus_trace - one_plus_trace);
         const double t1 = 1.0/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -88,7 +88,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* 1 + cos phi <= u: the unit axis, status 1 */
+        /* phi > pi/2: the axis from the symmetric part */
         const double cos_theta = 0.5*one_plus_trace - 1.0;
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
@@ -115,17 +115,29 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
             r_k = t4;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*(-R_5 + R_7)/sqrt(m) + r1*(R_2 - R_6)/sqrt(m) + r2*(-R_1 + R_3)/sqrt(m);
-        const double t5 = (sin_signed - sin_signed);
-        const double t6 = copysign(1.0, sin_signed)/sqrt(m);
-        b[0] = r0*t6 + t5;
-        b[1] = r1*t6 + t5;
-        b[2] = r2*t6 + t5;
-        return 1;
+        const double t5 = 1.0/sqrt(m);
+        const double twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        if (fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos) {
+            /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
+            const double t6 = (twice_sin - twice_sin);
+            const double t7 = 2.0*one_minus_cos/(sqrt(m)*twice_sin);
+            b[0] = r0*t7 + t6;
+            b[1] = r1*t7 + t6;
+            b[2] = r2*t7 + t6;
+            return 0;
+        } else {
+            /* |b| >= 1/u: the unit axis, status 1 */
+            const double t8 = (twice_sin - twice_sin);
+            const double t9 = copysign(1.0, twice_sin)/sqrt(m);
+            b[0] = r0*t9 + t8;
+            b[1] = r1*t9 + t8;
+            b[2] = r2*t9 + t8;
+            return 1;
+        }
     }
 }
 
-/* rbm_rot_to_cayley_f: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14): b = vee(R - R^T)/(1 + tr R), */
+/* rbm_rot_to_cayley_f: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch: */
 int rbm_rot_to_cayley_f(const float R[9], float b[3])
 {
     const float R_0 = R[0];
@@ -138,8 +150,8 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
     const float R_7 = R[7];
     const float R_8 = R[8];
     const float one_plus_trace = R_0 + R_4 + R_8 + 1.0F;
-    if (one_plus_trace > 1.1920929e-07F) {
-        /* 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R) */
+    if (one_plus_trace >= 1.0F) {
+        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
         const float t0 = (one_plus_trace - one_plus_trace);
         const float t1 = 1.0F/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -147,7 +159,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* 1 + cos phi <= u: the unit axis, status 1 */
+        /* phi > pi/2: the axis from the symmetric part */
         const float cos_theta = 0.5F*one_plus_trace - 1.0F;
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
@@ -174,12 +186,24 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
             r_k = t4;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*(-R_5 + R_7)/sqrtf(m) + r1*(R_2 - R_6)/sqrtf(m) + r2*(-R_1 + R_3)/sqrtf(m);
-        const float t5 = (sin_signed - sin_signed);
-        const float t6 = copysignf(1.0F, sin_signed)/sqrtf(m);
-        b[0] = r0*t6 + t5;
-        b[1] = r1*t6 + t5;
-        b[2] = r2*t6 + t5;
-        return 1;
+        const float t5 = 1.0F/sqrtf(m);
+        const float twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        if (fabsf(twice_sin) > 1.1920929e-07F*one_minus_cos) {
+            /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
+            const float t6 = (twice_sin - twice_sin);
+            const float t7 = 2.0F*one_minus_cos/(sqrtf(m)*twice_sin);
+            b[0] = r0*t7 + t6;
+            b[1] = r1*t7 + t6;
+            b[2] = r2*t7 + t6;
+            return 0;
+        } else {
+            /* |b| >= 1/u: the unit axis, status 1 */
+            const float t8 = (twice_sin - twice_sin);
+            const float t9 = copysignf(1.0F, twice_sin)/sqrtf(m);
+            b[0] = r0*t9 + t8;
+            b[1] = r1*t9 + t8;
+            b[2] = r2*t9 + t8;
+            return 1;
+        }
     }
 }

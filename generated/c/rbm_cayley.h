@@ -40,14 +40,19 @@ extern "C" {
 void rbm_cayley_to_rot(const double b[3], double R[9]);
 void rbm_cayley_to_rot_f(const float b[3], float R[9]);
 
-/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14): b = vee(R - R^T)/(1 + tr R),
- * as vee(R - R^T) = 2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified).
+/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch:
  *
- * Status 1 where R + I is singular, to working precision: 1 + cos phi <= u,
- * the unit roundoff, i.e. phi within about 1.5e-8 of pi in double (3.5e-4 in
- * float); there the rounding of R alone leaves |b| uncertain by its whole
- * size.  Then b is the unit axis s (b itself is infinite along s), from
- * the symmetric part of R as in so3_log, its sign that of vee(R - R^T).s.
+ * - phi <= pi/2 (1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as vee(R - R^T) =
+ *   2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);
+ * - phi > pi/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+ *   and tan(phi/2) = (1 - cos phi)/sin phi with 2 sin phi = vee(R - R^T).s (signed):
+ *   b = 2 (1 - cos phi) s / (vee(R - R^T).s).  Near pi the axis keeps its
+ *   accuracy and |b| = tan(phi/2) its relative accuracy u/(pi - phi), which is
+ *   all that the rounding of R leaves of it.
+ *
+ * Status 1 where |b| would exceed 1/u (u the unit roundoff), phi within about
+ * 2u of pi (R + I singular to working precision): then b is the unit axis s
+ * (b itself is infinite along s), its sign that of vee(R - R^T).s.
  *
  * R: 3x3 matrix, row-major R[3*i + j]
  * b: 3-vector
@@ -59,21 +64,27 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when 1 + cos phi <= u (a rotation by pi to working
- * precision): b is the unit axis; the outputs are finite either way for finite
- * input within the bound.
+ * regular result, 1 when |b| would exceed 1/u, u the unit roundoff (a rotation
+ * by pi to working precision): b is the unit axis; the outputs are finite
+ * either way for finite input within the bound.
  *
  * rbm_rot_to_cayley (double):
- *   15 operations after CSE: 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
- *   40 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R00 largest
- *   41 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R11 largest
- *   41 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R22 largest
+ *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  *
  * rbm_rot_to_cayley_f (float):
- *   15 operations after CSE: 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
- *   40 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R00 largest
- *   41 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R11 largest
- *   41 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R22 largest
+ *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  */
 int rbm_rot_to_cayley(const double R[9], double b[3]);
 int rbm_rot_to_cayley_f(const float R[9], float b[3]);

@@ -1029,23 +1029,31 @@ cayley_to_rot = _cayley_to_rot()
 
 
 def _rot_to_cayley():
-    """rbm_rot_to_cayley: b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14): b = vee(R − Rᵀ)/(1 + tr R),
-    as vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified).
+    """rbm_rot_to_cayley: b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14), b = tan(φ/2) s, by branch:
 
-    Status 1 where R + I is singular, to working precision: 1 + cos φ ≤ u,
-    the unit roundoff, i.e. φ within about 1.5e-8 of π in double (3.5e-4 in
-    float); there the rounding of R alone leaves |b| uncertain by its whole
-    size.  Then b is the unit axis s (b itself is infinite along s), from
-    the symmetric part of R as in so3_log, its sign that of vee(R − Rᵀ)·s.
+    - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
+      2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
+    - φ > π/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+      and tan(φ/2) = (1 − cos φ)/sin φ with 2 sin φ = vee(R − Rᵀ)·s (signed):
+      b = 2 (1 − cos φ) s / (vee(R − Rᵀ)·s).  Near π the axis keeps its
+      accuracy and |b| = tan(φ/2) its relative accuracy u/(π − φ), which is
+      all that the rounding of R leaves of it.
+
+    Status 1 where |b| would exceed 1/u (u the unit roundoff), φ within about
+    2u of π (R + I singular to working precision): then b is the unit axis s
+    (b itself is infinite along s), its sign that of vee(R − Rᵀ)·s.
 
     R: 3x3 matrix, row-major R[3*i + j]
     b: 3-vector
     status: scalar, returned
 
-    17 operations after CSE: 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
-    44 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R00 largest
-    45 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R11 largest
-    45 operations after CSE: 1 + cos phi <= u: the unit axis, status 1 / R22 largest
+    15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
+    53 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    46 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+    54 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    47 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+    54 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    47 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1058,14 +1066,14 @@ def _rot_to_cayley():
     R_7 = R[2, 1]
     R_8 = R[2, 2]
     one_plus_trace = R_0 + R_4 + R_8 + 1
-    # 1 + cos phi > u: b = vee(R - R^T)/(1 + tr R)
-    one_plus_trace_pos = ca.if_else((one_plus_trace > 2.220446049250313e-16), one_plus_trace, 1)
+    # phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
+    one_plus_trace_pos = ca.fmax(0.5, one_plus_trace)
     t0 = 0.0
     t1 = 1/one_plus_trace_pos
     _branch1 = [t0 + t1*(-R_5 + R_7), t0 + t1*(R_2 - R_6), t0 + t1*(-R_1 + R_3), 0]
-    # 1 + cos phi <= u: the unit axis, status 1
+    # phi > pi/2: the axis from the symmetric part
     cos_theta = 0.5*one_plus_trace - 1
-    one_minus_cos = ca.if_else((one_plus_trace <= 2.220446049250313e-16), 1 - cos_theta, 2)
+    one_minus_cos = ca.if_else((one_plus_trace < 1), 1 - cos_theta, 2)
     # R00 largest
     t2 = 2*(R_0 - cos_theta)
     _branch4 = [t2, R_1 + R_3, R_2 + R_6, t2]
@@ -1077,12 +1085,20 @@ def _rot_to_cayley():
     _branch6 = [R_2 + R_6, R_5 + R_7, t4, t4]
     _chosen3 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch4), ((R_4 >= R_8), _branch5)], _branch6)
     r0, r1, r2, r_k, = _chosen3
-    m = ca.if_else((one_plus_trace <= 2.220446049250313e-16), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*(-R_5 + R_7)/ca.sqrt(m) + r1*(R_2 - R_6)/ca.sqrt(m) + r2*(-R_1 + R_3)/ca.sqrt(m)
-    t5 = 0.0
-    t6 = ca.copysign(1, sin_signed)/ca.sqrt(m)
-    _branch2 = [r0*t6 + t5, r1*t6 + t5, r2*t6 + t5, 1]
-    _out = _select([((one_plus_trace > 2.220446049250313e-16), _branch1)], _branch2)
+    m = ca.if_else((one_plus_trace < 1), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3)
+    # b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    twice_sin_pos = ca.if_else(ca.logic_and((one_plus_trace < 1), (ca.fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos)), twice_sin, 1)
+    t6 = 0.0
+    t7 = 2*one_minus_cos/(ca.sqrt(m)*twice_sin_pos)
+    _branch7 = [r0*t7 + t6, r1*t7 + t6, r2*t7 + t6, 0]
+    # |b| >= 1/u: the unit axis, status 1
+    t8 = 0.0
+    t9 = ca.copysign(1, twice_sin)/ca.sqrt(m)
+    _branch8 = [r0*t9 + t8, r1*t9 + t8, r2*t9 + t8, 1]
+    _branch2 = _select([((ca.fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos), _branch7)], _branch8)
+    _out = _select([((one_plus_trace >= 1), _branch1)], _branch2)
     b = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
     return ca.Function("rbm_rot_to_cayley", [R], [b, status],

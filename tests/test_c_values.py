@@ -1,11 +1,14 @@
-"""The generated C (double and float) against the mpmath oracle, band by band.
+"""The generated C (double and float) against the mpmath oracle, band by band,
+for every function of the catalogue (tests/cases.py).
 
 The oracle evaluates the exact inputs the C function receives (the doubles or
 floats after rounding).  Where the answer is not unique — log of a rotation
 by π: ω and −ω — either passes.  Where rounding makes the input itself
 ambiguous (the rounded matrix is within a few ulps of a rotation by π, so
 its angle may lie on either side of π), ω and −ω also both pass, and the
-round trip exp(log R) = R is checked instead.
+round trip exp(log R) = R is checked instead.  Where the problem is
+ill-conditioned (Euler angles next to gimbal lock, the Cayley vector next
+to π), the result is also checked by the rotation it rebuilds.
 """
 import math
 import re
@@ -16,17 +19,19 @@ import pytest
 
 import harness
 import oracle
-from cases import CASES, EPS, error, samples
-from harness import BANDS, BOUND, record
+from cases import CASES, EPS, error, floats, samples
+from harness import BOUND, record
 from derive.geometry.series import DOUBLE, FLOAT
+
+BANDED = [(name, band) for name in sorted(CASES) for band in CASES[name].bands]
+
 
 def test_every_function_has_a_case():
     assert sorted(CASES) == sorted(f.name for f in harness.functions())
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-@pytest.mark.parametrize("band", BANDS)
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name, band", BANDED)
 def test_against_oracle(clib, name, band, precision):
     f = clib[(name, precision)]
     worst = 0.0
@@ -50,20 +55,21 @@ def test_log_round_trip_near_pi(clib, band, precision):
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_log_norm_at_most_pi(clib, precision):
     log = clib[("so3_log", precision)]
-    for band in BANDS:
+    for band in CASES["so3_log"].bands:
         for (R,) in samples("so3_log", band, precision):
             assert float(np.linalg.norm(log(R).astype(float))) <= math.pi + 4 * EPS[precision]
 
 
 def _some_samples(name, precision):
     """A few samples of each band, so that every branch is reached."""
-    for band in BANDS:
+    for band in CASES[name].bands:
         yield from list(samples(name, band, precision))[:3]
 
 
 def _call_into(f, inputs, out_arg, buffer):
     """Call f with output `out_arg` written into `buffer` (other outputs fresh)."""
-    ptrs = [x.ctypes.data_as(f.ptr) for x in inputs]
+    ptrs = [x[0] if a.passing == "value" else x.ctypes.data_as(f.ptr)
+            for a, x in zip(f.spec.inputs, inputs)]
     outs = [a for a in f.spec.outputs if a.passing != "return"]
     extra = [buffer if a is out_arg else np.full(a.size, np.nan, f.dtype) for a in outs]
     f.fn(*ptrs, *[e.ctypes.data_as(f.ptr) for e in extra])
@@ -172,3 +178,72 @@ def test_log_of_a_matrix_off_so3(clib, band, precision):
             back = oracle.so3_exp(oracle.to_mp(log(off)))
             err = float(max(abs(a - b) for a, b in zip(back, oracle.to_mp(R))))
             assert err <= 4 * eps + 2 * BOUND[precision], (eps, err)
+
+
+EULER = sorted(n for n in CASES if n.startswith("rot_to_euler_"))
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("name", EULER)
+def test_euler_angles_rebuild_the_rotation(clib, name, precision):
+    """In every band, gimbal lock included, the angles give back R to
+    rounding: a2 completes a0 even where each alone is ill-conditioned."""
+    seq = name[len("rot_to_euler_"):]
+    f = clib[(name, precision)]
+    worst = 0.0
+    for band in CASES[name].bands:
+        for (R,) in samples(name, band, precision):
+            a, status = f(R)
+            back = getattr(oracle, f"euler_{seq}_to_rot")(oracle.to_mp(a))
+            worst = max(worst, float(max(abs(x - y) for x, y in zip(back, oracle.to_mp(R)))))
+    record(name + " rebuilt", precision, "all", worst)
+    assert worst <= 2 * BOUND[precision], worst
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_cayley_vector_rebuilds_the_rotation(clib, precision):
+    """Up to π (status 0), cayley_to_rot of the result gives back R; at π
+    (status 1) the unit axis does, as a rotation by π."""
+    f = clib[("rot_to_cayley", precision)]
+    for band in CASES["rot_to_cayley"].bands:
+        for (R,) in samples("rot_to_cayley", band, precision):
+            b, status = f(R)
+            if status[0] == 0:
+                back = oracle.cayley_to_rot(oracle.to_mp(b))
+            else:
+                back = oracle.axis_angle_to_rot(oracle.to_mp(b), oracle.mp.pi)
+            err = float(max(abs(x - y) for x, y in zip(back, oracle.to_mp(R))))
+            assert err <= 4 * BOUND[precision], (band, err, status)
+
+
+def _degenerate():
+    """Inputs with no regular result and what the header documents for them."""
+    I = [1.0, 0, 0, 0, 1, 0, 0, 0, 1]
+    p = [0.25, -0.5, 2.0]
+    half_turn = [float(x) for x in oracle.so3_exp([0.0, 0.0, math.pi])]
+    cases = [("quat_to_rot", ([0.0] * 4,), I), ("quat_to_rot", ([1e-160, 0, 0, 0],), I),
+             ("quat_act", ([0.0] * 4, p), p), ("quat_log", ([0.0] * 4,), [0, 0, 0]),
+             ("quat_normalize", ([0.0] * 4,), [1, 0, 0, 0, 1]),
+             ("quat_slerp", ([0.5, 0.5, -0.5, 0.5], [0.0] * 4, [0.3]), [0.5, 0.5, -0.5, 0.5]),
+             ("axis_angle_to_rot", ([0.0] * 3, [1.2]), I + [1]),
+             ("rot_to_axis_angle", (I,), [1, 0, 0, 0]),
+             ("rot_to_cayley", (half_turn,), [0, 0, 1, 1])]
+    for seq in oracle.EULER_SEQUENCES:
+        proper = seq[0] == seq[2]
+        a = [0.7, 0.0 if proper else math.pi / 2, 0.0]
+        R = floats(getattr(oracle, f"euler_{seq}_to_rot")(a))
+        cases.append((f"rot_to_euler_{seq}", (R,), a + [1]))
+    return cases
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("name, inputs, want", _degenerate(),
+                         ids=[f"{c[0]}-{i}" for i, c in enumerate(_degenerate())])
+def test_documented_results_of_degenerate_input(clib, name, inputs, want, precision):
+    """A zero quaternion or axis, the identity for the axis-angle, a rotation
+    by π for the Cayley vector, gimbal lock: the documented result and status."""
+    f = clib[(name, precision)]
+    got = f(*[np.asarray(x, dtype=f.dtype) for x in inputs])
+    got = _flat(got).astype(float)
+    tol = 8 * EPS[precision]
+    assert np.allclose(got, want, rtol=0, atol=tol), (got, want)

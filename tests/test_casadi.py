@@ -11,8 +11,8 @@ import pytest
 
 import oracle
 import rbm_casadi
-from cases import CASES, ROTATION_INPUTS, error, samples
-from harness import BANDS, BOUND, DERIVATIVES, ROOT, functions, record
+from cases import CASES, error, samples
+from harness import BOUND, DERIVATIVES, ROOT, functions, record
 
 SPECS = {f.name: f for f in functions()}
 # 0, tiny, around the Taylor switch points (θ ≈ 8.5e-3 for log, 1.16e-2 for
@@ -43,8 +43,7 @@ def test_every_function_is_exported_with_c_names():
             assert f.size_in(i) == (a.rows, a.cols)
 
 
-@pytest.mark.parametrize("band", BANDS)
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name, band", [(n, b) for n in sorted(CASES) for b in CASES[n].bands])
 def test_values_against_oracle(name, band):
     f, spec = getattr(rbm_casadi, name), SPECS[name]
     worst = 0.0
@@ -122,13 +121,20 @@ def test_minus_plus_derivatives(theta, axis):
              np.full(3, 0.0), DERIVATIVE_TOL)
 
 
-@pytest.mark.parametrize("band", ["random", "small", "near_pi", "large"])
-@pytest.mark.parametrize("name", sorted(CASES))
+# Bands where each function is smooth at its samples; near π the Cayley
+# vector may take its status branch, and next to gimbal lock the rounding of
+# R off SO(3) (1e-16) times the second derivative (1/cos² a1) exceeds 1e-12.
+SMOOTH = ("random", "small", "near_pi", "large", "non_unit")
+NOT_SMOOTH = {"rot_to_cayley": ("near_pi",)}
+
+
+@pytest.mark.parametrize("name, band", [(n, b) for n in sorted(CASES) for b in CASES[n].bands
+                                        if b in SMOOTH and b not in NOT_SMOOTH.get(n, ())])
 def test_jacobians_on_the_band_inputs(name, band):
     """The Jacobian of every function at the inputs of the C tests, against
     central differences of the oracle; rotations are perturbed on the group."""
     f, spec = getattr(rbm_casadi, name), SPECS[name]
-    rotations = ROTATION_INPUTS.get(name, set())
+    rotations = CASES[name].rotations
     for inputs in list(samples(name, band, "double"))[:2]:
         sizes = [3 if i in rotations else a.size for i, a in enumerate(spec.inputs)]
         x = ca.SX.sym("x", sum(sizes))
@@ -151,7 +157,7 @@ def test_jacobians_on_the_band_inputs(name, band):
                 v = oracle.to_mp(value)
                 pieces.append(oracle.so3_plus(v, dz) if i in rotations
                               else [p + q for p, q in zip(v, dz)])
-            r = CASES[name][1](*pieces)
+            r = CASES[name].reference(*pieces)
             return r if isinstance(r, list) else [r]
 
         want = np.array([[float(v) for v in row] for row in
@@ -159,7 +165,7 @@ def test_jacobians_on_the_band_inputs(name, band):
         tol = 1e-12 * max(1.0, np.max(np.abs(want)))
         if name == "so3_dist":      # d dist = ω/|ω|·dω: the rounding of the inputs (off
             # SO(3) by ~1e-16, which the oracle projects away) turns ω/|ω| by 1e-16/|ω|
-            tol += 4e-16 / float(CASES[name][1](*[oracle.to_mp(v) for v in inputs]))
+            tol += 4e-16 / float(CASES[name].reference(*[oracle.to_mp(v) for v in inputs]))
         assert np.max(np.abs(got - want)) <= tol, band
 
 
@@ -172,7 +178,7 @@ def test_derivatives_finite_everywhere(name):
     y = ca.vertcat(*[ca.vec(o) for o in (out if isinstance(out, tuple) else (out,))])
     x = ca.vertcat(*[ca.vec(v) for v in xs])
     d = ca.Function("d", xs, [ca.jacobian(y, x), ca.hessian(ca.sum1(y), x)[0]])
-    for band in BANDS:
+    for band in CASES[name].bands:
         for inputs in samples(name, band, "double"):
             for m in d(*dm(spec.inputs, inputs)):
                 assert np.all(np.isfinite(np.array(m))), (band, inputs)
