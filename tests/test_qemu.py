@@ -77,8 +77,8 @@ def test_same_results_as_the_host(outputs, platform):
             for a, b, ctype in zip(host[(name, i)], got[(name, i)], ctypes):
                 assert ctype != "int" or a == b, (name, i, "status differs")
                 x, y = programs.from_bits(a, ctype), programs.from_bits(b, ctype)
-                unit = 1.0 if ctype == "int" else float(
-                    np.spacing(np.array(max(abs(x), abs(y), 1.0), dtype=ctype)))
+                unit = 1.0 if ctype == "int" else float(np.spacing(np.array(
+                    max(abs(x), abs(y), 1.0), dtype=harness.DTYPE[ctype])))
                 ulps = 0.0 if a == b else abs(x - y) / unit
                 identical += a == b
                 total += 1

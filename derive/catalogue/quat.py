@@ -37,7 +37,7 @@ FUNCTIONS = (
                   "at w = 0 (a rotation by pi), pi u/|u| with the sign of w (+0 or -0).",
              bad_input=f"Any q is valid: the log of q/|q|; a {ZERO}: w = 0."),
     Function("quat_slerp", MODULE, quat.slerp, (vector("p", 4), vector("q", 4), scalar("s")),
-             (vector("r", 4),), degree=2,
+             (vector("r", 4),), degree=4,
              note="s = 0 gives p, s = 1 gives q or -q (the nearer); any real s extrapolates.",
              bad_input="p and q need not be unit: the path is that of q/|q| from p/|p|, the "
                        "result has the norm of p; a zero p*q gives r = p."),

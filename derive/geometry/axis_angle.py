@@ -5,6 +5,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import so3
+from .functions import zero_if_finite
 from .piecewise import Block, Let, flat, leaf, select
 from .series import Precision
 
@@ -22,7 +23,8 @@ def to_rot(axis, angle, precision: Precision) -> Block:
         [Let(n2p, n2, safe=sp.Integer(1)), Let(k, angle / sp.sqrt(n2p))]
         + [Let(w[i], k * axis[i]) for i in range(3)]).map(lambda R: tuple(R) + (0,))
     return select(
-        (n2 < precision.tiny, leaf(flat(sp.eye(3)) + (1,)), "zero axis: R = I, status 1"),
+        (n2 < precision.tiny, leaf(tuple(e + zero_if_finite(angle) for e in flat(sp.eye(3)))
+                                   + (1,)), "zero axis: R = I, status 1"),
         (sp.true, rotation, "exp(angle axis/|axis|)"),
         lets=[Let(n2, (sp.Matrix(axis).T * sp.Matrix(axis))[0])])
 

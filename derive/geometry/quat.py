@@ -177,10 +177,13 @@ def log(q, precision: Precision) -> Block:
     r = sp.sqrt(rp)
     large = leaf(tuple((copysign(sp.pi, w) - 2 * sp.atan(w / r)) / r * e for e in u),
                  lets=[Let(rp, uu, safe=sp.Integer(1))])
+    # A NaN |q|² takes the first branch, which passes it on: the others divide
+    # by w² or |u|², either of which may then be 0.
     return select(
-        (n2 < precision.tiny, leaf((0, 0, 0)), "q = 0: w = 0"),
-        (w2 >= uu, small, "w^2 >= |u|^2: theta <= pi/2"),
-        (sp.true, large, "w^2 < |u|^2: theta > pi/2"),
+        (sp.Not(n2 >= precision.tiny, evaluate=False),
+         leaf((zero_if_finite(n2),) * 3), "q = 0 or NaN: w = 0 (or NaN)"),
+        (w2 < uu, large, "w^2 < |u|^2: theta > pi/2"),
+        (sp.true, small, "w^2 >= |u|^2: theta <= pi/2"),
         lets=[Let(uu, (u.T * u)[0]), Let(w2, w**2), Let(n2, w2 + uu)])
 
 

@@ -163,7 +163,7 @@ def check(ident: Identity) -> str:
         raise
     except Exception as e:                    # a crash is a failure that names the identity
         raise VerificationError(ident._fail(f"the check raised {type(e).__name__}: {e}")) from e
-    return (f"  verify {ident.name:<28} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
+    return (f"  verify {ident.name:<31} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
             f"  [{ident.source}]")
 
 

@@ -14,7 +14,7 @@ from . import h, identity, max_error, resolve, taken, unit_vector, unreached
 from .quat import eq_1_53
 from .so3 import R_SYM, exp_closed
 
-B = cayley.B_SYM                                   # b = (b1, b2, b3) of eq. 1.15
+B = cayley.B_SYM                  # b = (b1, b2, b3) of eq. 1.15, named b0, b1, b2 here
 I3 = sp.eye(3)
 AXES_AT = [unit_vector(sp.Rational(3, 7), sp.Rational(-2, 5)),
            unit_vector(sp.Rational(-5, 11), sp.Rational(1, 3))]
@@ -36,7 +36,15 @@ def finite(e):
 
 
 def regular(label: str) -> bool:
-    return "status 1" not in label
+    """Pick the branch for φ ≤ π/2, b = vee(R − Rᵀ)/(1 + tr R)."""
+    return label.startswith("phi <= pi/2")
+
+
+def tangent(k: int):
+    """Pick the branch for φ > π/2, b = 2 (1 − cos φ) s/(vee(R − Rᵀ)·s), with
+    the axis s from row k of the symmetric part."""
+    return lambda label: (not regular(label) and "status 1" not in label
+                          and (not label.endswith("largest") or label == f"R{k}{k} largest"))
 
 
 def to_rot(b) -> sp.Matrix:
@@ -44,10 +52,11 @@ def to_rot(b) -> sp.Matrix:
     return sp.Matrix(3, 3, list(resolve(cayley.to_rot(B), dict(zip(B, b)))))
 
 
-def from_rot(R) -> sp.Matrix:
-    """The emitted regular branch of rot_to_cayley at R: (b, status)."""
+def from_rot(R, pick=regular) -> sp.Matrix:
+    """A branch of the emitted rot_to_cayley at R (the regular one unless
+    `pick` says otherwise): (b, status)."""
     return finite(resolve(cayley.from_rot(R_SYM, PRECISIONS[0]), dict(zip(R_SYM, R)),
-                          pick=regular))
+                          pick=pick))
 
 
 def _eq_1_51_residual():
@@ -62,7 +71,7 @@ def _eq_1_51_residual():
 
 def _skew_fixed_axis_residual():
     """R = exp(2h n) at rational axes: [B] = (R − I)(R + I)⁻¹ (eq. 1.14, with the
-    adjugate: R + I is invertible, det = 8 cos² h) is skew (eq. 1.15), its vee
+    adjugate; det(R + I) = 8 cos² h ≠ 0 for φ < π) is skew (eq. 1.15), its vee
     is the emitted b, R b = b (eq. 1.17 ⇔ 1.10), |b|² = tan² h."""
     out = []
     for n in AXES_AT:
@@ -77,30 +86,35 @@ def _skew_fixed_axis_residual():
 
 def _tan_half_residual():
     """With R = exp(φ n), φ = 2h: vee(R − Rᵀ) = 2 sin φ n and 1 + tr R =
-    2 (1 + cos φ) for the symbolic axis n, and the emitted b = tan(φ/2) n at
-    rational axes (1.4 s to cancel with the symbolic one)."""
+    2 (1 + cos φ) for the symbolic axis n; at rational axes (1.4 s to cancel
+    with the symbolic one), both emitted formulas give b = tan(φ/2) n, the
+    regular one and, for each row k of the symmetric part that gives the
+    axis, 2 (1 − cos φ) s/(vee(R − Rᵀ)·s) (as identities in h: valid wherever
+    their denominators are not zero)."""
     from .so3 import R as Rs, n
     out = [so3.vee(Rs - Rs.T) - 2 * sp.sin(2 * h) * n, 1 + Rs.trace() - 2 * (1 + sp.cos(2 * h))]
     for axis in AXES_AT:
-        b = from_rot(exp_closed(axis))
-        out += [b[:3, 0] - sp.sin(h) / sp.cos(h) * axis, b[3]]
+        R = exp_closed(axis)
+        for pick in (regular, tangent(0), tangent(1), tangent(2)):
+            b = from_rot(R, pick)
+            out += [b[:3, 0] - sp.sin(h) / sp.cos(h) * axis, b[3]]
     return out
 
 
 def _round_trip_error():
-    """cayley_to_rot(rot_to_cayley(R)) = R, status 0, for R = R(q) (eq. 1.53,
-    exact), φ < π, down to 1 + cos φ just above 2u; where 1 + cos φ ≤ 2u
-    (w² ≤ u|q|²) status 1 and b = s, the unit axis (either sign at φ = π)."""
+    """For R = R(q) (eq. 1.53, exact), q = (w, v): rot_to_cayley(R) = v/w (eq.
+    1.52: c = cos(φ/2) b), status 0, and cayley_to_rot of it is R, up to
+    |b| < 1/u (u the unit roundoff); beyond, |w| ≤ u |v|, status 1 and b the
+    unit axis v/|v| (either sign at w = 0).  Near π about axes with each
+    component the largest, for each row of the symmetric part."""
     rng = random.Random(5)
     qs = [sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(4)])
           for _ in range(4)]
-    # near π, about axes with each component the largest (each branch of
-    # symmetric_axis)
     axes = [unit_vector(sp.Rational(1, 10), sp.Rational(-1, 10)),
             unit_vector(1, sp.Rational(1, 5)), unit_vector(sp.Rational(-1, 5), 1)]
     for s in axes:
-        for w in (sp.Rational(1, 10), sp.Rational(1, 1000), sp.Rational(1, 10**5),
-                  sp.Rational(1, 10**9), 0):
+        for w in (sp.Rational(1, 2), sp.Rational(1, 1000), sp.Rational(1, 10**9),
+                  sp.Rational(-1, 10**18), 0):
             qs.append(sp.Matrix([w, *s]))
     worst = 0
     for precision in TARGETS:
@@ -110,13 +124,15 @@ def _round_trip_error():
             R = eq_1_53(q)
             got, labels = taken(block, dict(zip(R_SYM, R)))
             reached.append(labels)
-            if 2 * q[0]**2 > u * (q.T * q)[0]:
+            w, v = q[0], q[1:, 0]
+            if abs(w) > u * sp.sqrt((v.T * v)[0]):
                 back = cayley.to_rot(B).evaluate(dict(zip(B, got[:3])))
-                pairs += [(back, list(R)), (got[3:], [0])]
+                pairs += [(back, list(R)), (got, list(v / w) + [0])]
             else:
-                s = q[1:, 0]
-                axis = s if q[0] > 0 else min(s, -s, key=lambda v: max_error([(got[:3], v)]))
-                pairs += [(got, list(axis) + [1])]
+                s = v / sp.sqrt((v.T * v)[0]) * (-1 if w < 0 else 1)
+                if w == 0:
+                    s = min(s, -s, key=lambda a: max_error([(got[:3], a)]))
+                pairs += [(got, list(s) + [1])]
         if unreached(block, reached):
             raise AssertionError(f"branches not reached: {unreached(block, reached)}")
         worst = max(worst, max_error(pairs) / u)
@@ -133,11 +149,13 @@ IDENTITIES = (
     identity("cayley_b_is_skew_and_fixed_axis", "[B] = (R − I)(R + I)⁻¹ = [b]×, R b = b, "
              "|b| = tan φ/2", "001 eq. 1.14-1.17", "exact", _skew_fixed_axis_residual),
     identity("rot_to_cayley_is_tan_half_axis", "vee(R − Rᵀ) = 2 sin φ s, 1 + tr R = "
-             "2 (1 + cos φ), b = tan(φ/2) s", "001 §1.3.2", "exact", _tan_half_residual),
+             "2 (1 + cos φ), b = tan(φ/2) s, both branches", "001 §1.3.2", "exact",
+             _tan_half_residual),
     identity("cayley_round_trip_exact", "rot_to_cayley(cayley_to_rot(b)) = b, status 0",
              "001 eq. 1.14, 1.16", "exact",
              lambda: from_rot(to_rot(B)) - sp.Matrix([*B, 0])),
-    identity("cayley_round_trips", "cayley_to_rot(rot_to_cayley(R)) = R, φ < π; status 1 "
-             "and b = s near π; every branch, within u", "001 eq. 1.14, 1.16", "numeric",
+    identity("cayley_round_trips", "rot_to_cayley(R(q)) = vec(q)/w, cayley_to_rot of it "
+             "is R(q); status 1 and b = s where |b| ≥ 1/u; every branch, within u",
+             "001 eq. 1.14, 1.16, 1.52", "numeric",
              _round_trip_error, tol=1),
 )

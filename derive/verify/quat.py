@@ -91,10 +91,11 @@ def _products_residual():
 
 
 def _branch_conditions_residual():
-    """(4 c0² − 4 c_j²)/|q|² = 2 (tr R − R_jj), (4 c_i² − 4 c_j²)/|q|² = 2 (R_ii − R_jj)
-    at R = R(q); and each relation `a ≥ b` of the emitted condition of branch k
-    (k = 0 … 2, w x y) is a − b = 2 (c_k² − c_j²)/|q|², one for each j > k (the
-    earlier branches not taken give c_k² > c_j² for j < k)."""
+    """(4 c0² − 4 c_j²)/|q|² = 2 (tr R − R_jj) and (4 c_i² − 4 c_j²)/|q|² =
+    2 (R_ii − R_jj) at R = R(q); and each relation `a ≥ b` of the emitted
+    condition of branch k (k = 0 … 2: w, x, y) is a − b = 2 (c_k² − c_j²)/|q|²,
+    one for each j > k (the earlier branches, not taken, give c_k² > c_j² for
+    j < k): the branch taken is that of the largest |c_k|."""
     R = rot(C)
     out = []
     for j in range(3):
@@ -102,8 +103,7 @@ def _branch_conditions_residual():
         for i in range(3):
             out.append((4 * C[i + 1]**2 - 4 * C[j + 1]**2) / n2(C) - 2 * (R[i, i] - R[j, j]))
     block = quat.from_rot(R_SYM, PRECISIONS[0])
-    trace = next(let for let in block.lets if let.symbol.name == "trace")
-    env = {trace.symbol: trace.value} | dict(zip(R_SYM, R))
+    env = {let.symbol: let.value for let in block.lets} | dict(zip(R_SYM, R))   # the trace
     for kk, branch in enumerate(block.branches[:3]):
         cond = branch.condition
         relations = list(cond.args) if isinstance(cond, sp.And) else [cond]
@@ -179,7 +179,7 @@ def _log_exp_error():
                 got, labels = taken(block, dict(zip(Q_IN, [scale * e for e in q])))
                 reached.append(labels)
                 pairs.append((got, list(w)))
-        missing = unreached(block, reached) - {"q = 0: w = 0"}
+        missing = {label for label in unreached(block, reached) if nonzero(label)}
         if missing:
             raise AssertionError(f"branches not reached: {missing}")
         worst = max(worst, max_error(pairs) / precision.unit_roundoff)

@@ -18,15 +18,17 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
     const double n2 = (axis_0*axis_0) + (axis_1*axis_1) + (axis_2*axis_2);
     if (n2 < 2.2250738585072014e-308) {
         /* zero axis: R = I, status 1 */
-        R[0] = 1.0;
-        R[1] = 0.0;
-        R[2] = 0.0;
-        R[3] = 0.0;
-        R[4] = 1.0;
-        R[5] = 0.0;
-        R[6] = 0.0;
-        R[7] = 0.0;
-        R[8] = 1.0;
+        const double t0 = (angle_0 - angle_0);
+        const double t1 = t0 + 1.0;
+        R[0] = t1;
+        R[1] = t0;
+        R[2] = t0;
+        R[3] = t0;
+        R[4] = t1;
+        R[5] = t0;
+        R[6] = t0;
+        R[7] = t0;
+        R[8] = t1;
         return 1;
     } else {
         /* exp(angle axis/|axis|) */
@@ -38,9 +40,9 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         double q, cos_half;
         if (theta2 < 10.24) {
             /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-            const double t0 = 0.25*theta2;
-            q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-            cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            const double t2 = 0.25*theta2;
+            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of theta/2 */
             const double half_theta = 0.5*sqrt(theta2);
@@ -52,22 +54,22 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double bw0 = b*w0;
         const double bw1 = b*w1;
         const double bw2 = b*w2;
-        const double t1 = -b*theta2 + 1.0;
-        const double t2 = a*w2;
-        const double t3 = a*w1;
-        const double t4 = a*w0;
-        const double t5 = bw0*w1;
-        const double t6 = bw0*w2;
-        const double t7 = bw1*w2;
-        R[0] = bw0*w0 + t1;
-        R[1] = -t2 + t5;
-        R[2] = t3 + t6;
-        R[3] = t2 + t5;
-        R[4] = bw1*w1 + t1;
-        R[5] = -t4 + t7;
-        R[6] = -t3 + t6;
-        R[7] = t4 + t7;
-        R[8] = bw2*w2 + t1;
+        const double t3 = -b*theta2 + 1.0;
+        const double t4 = a*w2;
+        const double t5 = a*w1;
+        const double t6 = a*w0;
+        const double t7 = bw0*w1;
+        const double t8 = bw0*w2;
+        const double t9 = bw1*w2;
+        R[0] = bw0*w0 + t3;
+        R[1] = -t4 + t7;
+        R[2] = t5 + t8;
+        R[3] = t4 + t7;
+        R[4] = bw1*w1 + t3;
+        R[5] = -t6 + t9;
+        R[6] = -t5 + t8;
+        R[7] = t6 + t9;
+        R[8] = bw2*w2 + t3;
         return 0;
     }
 }
@@ -82,15 +84,17 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
     const float n2 = (axis_0*axis_0) + (axis_1*axis_1) + (axis_2*axis_2);
     if (n2 < 1.1754944e-38F) {
         /* zero axis: R = I, status 1 */
-        R[0] = 1.0F;
-        R[1] = 0.0F;
-        R[2] = 0.0F;
-        R[3] = 0.0F;
-        R[4] = 1.0F;
-        R[5] = 0.0F;
-        R[6] = 0.0F;
-        R[7] = 0.0F;
-        R[8] = 1.0F;
+        const float t0 = (angle_0 - angle_0);
+        const float t1 = t0 + 1.0F;
+        R[0] = t1;
+        R[1] = t0;
+        R[2] = t0;
+        R[3] = t0;
+        R[4] = t1;
+        R[5] = t0;
+        R[6] = t0;
+        R[7] = t0;
+        R[8] = t1;
         return 1;
     } else {
         /* exp(angle axis/|axis|) */
@@ -102,9 +106,9 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         float q, cos_half;
         if (theta2 < 10.24F) {
             /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-            const float t0 = 0.25F*theta2;
-            q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-            cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            const float t2 = 0.25F*theta2;
+            q = t2*(t2*(t2*(t2*(t2*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+            cos_half = t2*(t2*(t2*(t2*(t2*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of theta/2 */
             const float half_theta = 0.5F*sqrtf(theta2);
@@ -116,22 +120,22 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float bw0 = b*w0;
         const float bw1 = b*w1;
         const float bw2 = b*w2;
-        const float t1 = -b*theta2 + 1.0F;
-        const float t2 = a*w2;
-        const float t3 = a*w1;
-        const float t4 = a*w0;
-        const float t5 = bw0*w1;
-        const float t6 = bw0*w2;
-        const float t7 = bw1*w2;
-        R[0] = bw0*w0 + t1;
-        R[1] = -t2 + t5;
-        R[2] = t3 + t6;
-        R[3] = t2 + t5;
-        R[4] = bw1*w1 + t1;
-        R[5] = -t4 + t7;
-        R[6] = -t3 + t6;
-        R[7] = t4 + t7;
-        R[8] = bw2*w2 + t1;
+        const float t3 = -b*theta2 + 1.0F;
+        const float t4 = a*w2;
+        const float t5 = a*w1;
+        const float t6 = a*w0;
+        const float t7 = bw0*w1;
+        const float t8 = bw0*w2;
+        const float t9 = bw1*w2;
+        R[0] = bw0*w0 + t3;
+        R[1] = -t4 + t7;
+        R[2] = t5 + t8;
+        R[3] = t4 + t7;
+        R[4] = bw1*w1 + t3;
+        R[5] = -t6 + t9;
+        R[6] = -t5 + t8;
+        R[7] = t6 + t9;
+        R[8] = bw2*w2 + t3;
         return 0;
     }
 }

@@ -38,12 +38,12 @@ extern "C" {
  * input within the bound.
  *
  * rbm_axis_angle_to_rot (double):
- *   6 operations after CSE: zero axis: R = I, status 1
+ *   8 operations after CSE: zero axis: R = I, status 1
  *   84 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
- *   6 operations after CSE: zero axis: R = I, status 1
+ *   8 operations after CSE: zero axis: R = I, status 1
  *   68 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */

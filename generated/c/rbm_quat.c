@@ -452,12 +452,20 @@ void rbm_quat_log(const double q[4], double w[3])
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const double w2 = (q_0*q_0);
     const double n2 = uu + w2;
-    if (n2 < 2.2250738585072014e-308) {
-        /* q = 0: w = 0 */
-        w[0] = 0.0;
-        w[1] = 0.0;
-        w[2] = 0.0;
-    } else if (w2 >= uu) {
+    if (!(n2 >= 2.2250738585072014e-308)) {
+        /* q = 0 or NaN: w = 0 (or NaN) */
+        const double t0 = (n2 - n2);
+        w[0] = t0;
+        w[1] = t0;
+        w[2] = t0;
+    } else if (w2 < uu) {
+        /* w^2 < |u|^2: theta > pi/2 */
+        const double t1 = 1.0/sqrt(uu);
+        const double t2 = t1*(-2.0*atan(q_0*t1) + copysign(3.141592653589793, q_0));
+        w[0] = q_1*t2;
+        w[1] = q_2*t2;
+        w[2] = q_3*t2;
+    } else {
         /* w^2 >= |u|^2: theta <= pi/2 */
         const double y2 = uu/(q_0*q_0);
         double g;
@@ -466,21 +474,14 @@ void rbm_quat_log(const double q[4], double w[3])
             g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
         } else {
             /* atan(y)/y */
-            const double t0 = sqrt(y2);
-            g = atan(t0)/t0;
+            const double t3 = sqrt(y2);
+            g = atan(t3)/t3;
         }
-        const double t1 = (q_0 - q_0);
-        const double t2 = 2.0*g/q_0;
-        w[0] = q_1*t2 + t1;
-        w[1] = q_2*t2 + t1;
-        w[2] = q_3*t2 + t1;
-    } else {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const double t3 = 1.0/sqrt(uu);
-        const double t4 = t3*(-2.0*atan(q_0*t3) + copysign(3.141592653589793, q_0));
-        w[0] = q_1*t4;
-        w[1] = q_2*t4;
-        w[2] = q_3*t4;
+        const double t4 = (q_0 - q_0);
+        const double t5 = 2.0*g/q_0;
+        w[0] = q_1*t5 + t4;
+        w[1] = q_2*t5 + t4;
+        w[2] = q_3*t5 + t4;
     }
 }
 
@@ -494,12 +495,20 @@ void rbm_quat_log_f(const float q[4], float w[3])
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const float w2 = (q_0*q_0);
     const float n2 = uu + w2;
-    if (n2 < 1.1754944e-38F) {
-        /* q = 0: w = 0 */
-        w[0] = 0.0F;
-        w[1] = 0.0F;
-        w[2] = 0.0F;
-    } else if (w2 >= uu) {
+    if (!(n2 >= 1.1754944e-38F)) {
+        /* q = 0 or NaN: w = 0 (or NaN) */
+        const float t0 = (n2 - n2);
+        w[0] = t0;
+        w[1] = t0;
+        w[2] = t0;
+    } else if (w2 < uu) {
+        /* w^2 < |u|^2: theta > pi/2 */
+        const float t1 = 1.0F/sqrtf(uu);
+        const float t2 = t1*(-2.0F*atanf(q_0*t1) + copysignf(3.1415927F, q_0));
+        w[0] = q_1*t2;
+        w[1] = q_2*t2;
+        w[2] = q_3*t2;
+    } else {
         /* w^2 >= |u|^2: theta <= pi/2 */
         const float y2 = uu/(q_0*q_0);
         float g;
@@ -508,21 +517,14 @@ void rbm_quat_log_f(const float q[4], float w[3])
             g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
         } else {
             /* atan(y)/y */
-            const float t0 = sqrtf(y2);
-            g = atanf(t0)/t0;
+            const float t3 = sqrtf(y2);
+            g = atanf(t3)/t3;
         }
-        const float t1 = (q_0 - q_0);
-        const float t2 = 2.0F*g/q_0;
-        w[0] = q_1*t2 + t1;
-        w[1] = q_2*t2 + t1;
-        w[2] = q_3*t2 + t1;
-    } else {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const float t3 = 1.0F/sqrtf(uu);
-        const float t4 = t3*(-2.0F*atanf(q_0*t3) + copysignf(3.1415927F, q_0));
-        w[0] = q_1*t4;
-        w[1] = q_2*t4;
-        w[2] = q_3*t4;
+        const float t4 = (q_0 - q_0);
+        const float t5 = 2.0F*g/q_0;
+        w[0] = q_1*t5 + t4;
+        w[1] = q_2*t5 + t4;
+        w[2] = q_3*t5 + t4;
     }
 }
 
@@ -546,12 +548,20 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double uu = (d1*d1) + (d2*d2) + (d3*d3);
     const double w2 = (d0*d0);
     const double n2 = uu + w2;
-    if (n2 < 2.2250738585072014e-308) {
-        /* q = 0: w = 0 */
-        om0 = 0.0;
-        om1 = 0.0;
-        om2 = 0.0;
-    } else if (w2 >= uu) {
+    if (!(n2 >= 2.2250738585072014e-308)) {
+        /* q = 0 or NaN: w = 0 (or NaN) */
+        const double t0 = (n2 - n2);
+        om0 = t0;
+        om1 = t0;
+        om2 = t0;
+    } else if (w2 < uu) {
+        /* w^2 < |u|^2: theta > pi/2 */
+        const double t1 = 1.0/sqrt(uu);
+        const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
+        om0 = d1*t2;
+        om1 = d2*t2;
+        om2 = d3*t2;
+    } else {
         /* w^2 >= |u|^2: theta <= pi/2 */
         const double y2 = uu/(d0*d0);
         double g;
@@ -560,21 +570,14 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
             g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
         } else {
             /* atan(y)/y */
-            const double t0 = sqrt(y2);
-            g = atan(t0)/t0;
+            const double t3 = sqrt(y2);
+            g = atan(t3)/t3;
         }
-        const double t1 = (d0 - d0);
-        const double t2 = 2.0*g/d0;
-        om0 = d1*t2 + t1;
-        om1 = d2*t2 + t1;
-        om2 = d3*t2 + t1;
-    } else {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const double t3 = 1.0/sqrt(uu);
-        const double t4 = t3*(-2.0*atan(d0*t3) + copysign(3.141592653589793, d0));
-        om0 = d1*t4;
-        om1 = d2*t4;
-        om2 = d3*t4;
+        const double t4 = (d0 - d0);
+        const double t5 = 2.0*g/d0;
+        om0 = d1*t5 + t4;
+        om1 = d2*t5 + t4;
+        om2 = d3*t5 + t4;
     }
     const double sw0 = om0*s_0;
     const double sw1 = om1*s_0;
@@ -583,25 +586,25 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t5 = 0.25*theta2;
-        sinc_half = t5*(t5*(t5*(t5*(t5*(t5*(t5*(t5*(t5*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t5*(t5*(t5*(t5*(t5*(t5*(t5*(t5*(t5*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t6 = 0.25*theta2;
+        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
         sinc_half = sin(half_theta)/half_theta;
         cos_half = cos(half_theta);
     }
-    const double t6 = 0.5*sinc_half;
-    const double t7 = sw0*t6;
-    const double t8 = p_2*t6;
-    const double t9 = p_3*t6;
-    const double t10 = p_0*t6;
-    const double t11 = p_1*t6;
-    r[0] = cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9;
-    r[1] = cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8;
-    r[2] = cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11;
-    r[3] = cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10;
+    const double t7 = 0.5*sinc_half;
+    const double t8 = sw0*t7;
+    const double t9 = p_2*t7;
+    const double t10 = p_3*t7;
+    const double t11 = p_0*t7;
+    const double t12 = p_1*t7;
+    r[0] = cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10;
+    r[1] = cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9;
+    r[2] = cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12;
+    r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
 }
 
 /* rbm_quat_slerp_f: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p */
@@ -624,12 +627,20 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float uu = (d1*d1) + (d2*d2) + (d3*d3);
     const float w2 = (d0*d0);
     const float n2 = uu + w2;
-    if (n2 < 1.1754944e-38F) {
-        /* q = 0: w = 0 */
-        om0 = 0.0F;
-        om1 = 0.0F;
-        om2 = 0.0F;
-    } else if (w2 >= uu) {
+    if (!(n2 >= 1.1754944e-38F)) {
+        /* q = 0 or NaN: w = 0 (or NaN) */
+        const float t0 = (n2 - n2);
+        om0 = t0;
+        om1 = t0;
+        om2 = t0;
+    } else if (w2 < uu) {
+        /* w^2 < |u|^2: theta > pi/2 */
+        const float t1 = 1.0F/sqrtf(uu);
+        const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
+        om0 = d1*t2;
+        om1 = d2*t2;
+        om2 = d3*t2;
+    } else {
         /* w^2 >= |u|^2: theta <= pi/2 */
         const float y2 = uu/(d0*d0);
         float g;
@@ -638,21 +649,14 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
             g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
         } else {
             /* atan(y)/y */
-            const float t0 = sqrtf(y2);
-            g = atanf(t0)/t0;
+            const float t3 = sqrtf(y2);
+            g = atanf(t3)/t3;
         }
-        const float t1 = (d0 - d0);
-        const float t2 = 2.0F*g/d0;
-        om0 = d1*t2 + t1;
-        om1 = d2*t2 + t1;
-        om2 = d3*t2 + t1;
-    } else {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const float t3 = 1.0F/sqrtf(uu);
-        const float t4 = t3*(-2.0F*atanf(d0*t3) + copysignf(3.1415927F, d0));
-        om0 = d1*t4;
-        om1 = d2*t4;
-        om2 = d3*t4;
+        const float t4 = (d0 - d0);
+        const float t5 = 2.0F*g/d0;
+        om0 = d1*t5 + t4;
+        om1 = d2*t5 + t4;
+        om2 = d3*t5 + t4;
     }
     const float sw0 = om0*s_0;
     const float sw1 = om1*s_0;
@@ -661,23 +665,23 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t5 = 0.25F*theta2;
-        sinc_half = t5*(t5*(t5*(t5*(t5*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t5*(t5*(t5*(t5*(t5*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t6 = 0.25F*theta2;
+        sinc_half = t6*(t6*(t6*(t6*(t6*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t6*(t6*(t6*(t6*(t6*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
         sinc_half = sinf(half_theta)/half_theta;
         cos_half = cosf(half_theta);
     }
-    const float t6 = 0.5F*sinc_half;
-    const float t7 = sw0*t6;
-    const float t8 = p_2*t6;
-    const float t9 = p_3*t6;
-    const float t10 = p_0*t6;
-    const float t11 = p_1*t6;
-    r[0] = cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9;
-    r[1] = cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8;
-    r[2] = cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11;
-    r[3] = cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10;
+    const float t7 = 0.5F*sinc_half;
+    const float t8 = sw0*t7;
+    const float t9 = p_2*t7;
+    const float t10 = p_3*t7;
+    const float t11 = p_0*t7;
+    const float t12 = p_1*t7;
+    r[0] = cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10;
+    r[1] = cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9;
+    r[2] = cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12;
+    r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
 }

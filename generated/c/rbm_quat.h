@@ -229,16 +229,16 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  * subnormal entries are ordinary input.
  *
  * rbm_quat_log (double):
- *   8 operations after CSE: q = 0: w = 0
+ *   9 operations after CSE: q = 0 or NaN: w = 0 (or NaN)
+ *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *
  * rbm_quat_log_f (float):
- *   8 operations after CSE: q = 0: w = 0
+ *   9 operations after CSE: q = 0 or NaN: w = 0 (or NaN)
+ *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  */
 void rbm_quat_log(const double q[4], double w[3]);
 void rbm_quat_log_f(const float q[4], float w[3]);
@@ -258,29 +258,29 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  *
  * Bad input: p and q need not be unit: the path is that of q/|q| from p/|p|,
  * the result has the norm of p; a zero p*q gives r = p. Finite entries up to
- * 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products may
+ * 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products may
  * overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   120 operations after CSE: q = 0: w = 0 / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   84 operations after CSE: q = 0: w = 0 / sin and cos of theta/2
+ *   121 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
+ *   132 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
  *   137 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
  *   136 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 11 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
- *   132 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   104 operations after CSE: q = 0: w = 0 / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   84 operations after CSE: q = 0: w = 0 / sin and cos of theta/2
+ *   105 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
+ *   116 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
  *   121 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
  *   120 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
- *   116 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
  */
 void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4]);
 void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);

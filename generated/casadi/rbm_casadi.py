@@ -855,10 +855,10 @@ def _quat_log():
     q: 4-vector
     w: 3-vector
 
-    8 operations after CSE: q = 0: w = 0
+    9 operations after CSE: q = 0 or NaN: w = 0 (or NaN)
+    24 operations after CSE: w^2 < |u|^2: theta > pi/2
     33 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms
     28 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
-    24 operations after CSE: w^2 < |u|^2: theta > pi/2
     """
     q = ca.SX.sym("q", 4, 1)
     q_0 = q[0, 0]
@@ -868,28 +868,29 @@ def _quat_log():
     uu = q_1**2 + q_2**2 + q_3**2
     w2 = q_0**2
     n2 = uu + w2
-    # q = 0: w = 0
-    _branch1 = [0, 0, 0]
+    # q = 0 or NaN: w = 0 (or NaN)
+    t0 = 0.0
+    _branch1 = [t0, t0, t0]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    t1 = (1.0/ca.sqrt(r2_pos))
+    t2 = t1*(-2*ca.atan(q_0*t1) + ca.copysign(ca.pi, q_0))
+    _branch2 = [q_1*t2, q_2*t2, q_3*t2]
     # w^2 >= |u|^2: theta <= pi/2
     w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), q_0, 1)
     y2 = uu/w_pos**2
     # y^2 < 5.041e-05: Taylor series, 5 terms
-    _branch4 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    _branch5 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
     # atan(y)/y
     y2_pos = ca.fmax(2.5205e-05, y2)
-    t0 = ca.sqrt(y2_pos)
-    _branch5 = [ca.atan(t0)/t0]
-    _chosen3 = _select([((y2 < 5.041e-05), _branch4)], _branch5)
-    g, = _chosen3
-    t1 = 0.0
-    t2 = 2*g/w_pos
-    _branch2 = [q_1*t2 + t1, q_2*t2 + t1, q_3*t2 + t1]
-    # w^2 < |u|^2: theta > pi/2
-    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
-    t3 = (1.0/ca.sqrt(r2_pos))
-    t4 = t3*(-2*ca.atan(q_0*t3) + ca.copysign(ca.pi, q_0))
-    _branch6 = [q_1*t4, q_2*t4, q_3*t4]
-    _out = _select([((n2 < 2.2250738585072014e-308), _branch1), ((w2 >= uu), _branch2)], _branch6)
+    t3 = ca.sqrt(y2_pos)
+    _branch6 = [ca.atan(t3)/t3]
+    _chosen4 = _select([((y2 < 5.041e-05), _branch5)], _branch6)
+    g, = _chosen4
+    t4 = 0.0
+    t5 = 2*g/w_pos
+    _branch3 = [q_1*t5 + t4, q_2*t5 + t4, q_3*t5 + t4]
+    _out = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch1), ((w2 < uu), _branch2)], _branch3)
     w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_quat_log", [q], [w],
                        ["q"], ["w"])
@@ -912,14 +913,14 @@ def _quat_slerp():
     s: scalar
     r: 4-vector
 
-    92 operations after CSE: q = 0: w = 0 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    84 operations after CSE: q = 0: w = 0 / sin and cos of theta/2
+    93 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
+    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    100 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
     117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
     109 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / sin and cos of theta/2
     112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
     104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
-    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    100 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
     """
     p = ca.SX.sym("p", 4, 1)
     q = ca.SX.sym("q", 4, 1)
@@ -940,49 +941,50 @@ def _quat_slerp():
     uu = d1**2 + d2**2 + d3**2
     w2 = d0**2
     n2 = uu + w2
-    # q = 0: w = 0
-    _branch2 = [0, 0, 0]
+    # q = 0 or NaN: w = 0 (or NaN)
+    t0 = 0.0
+    _branch2 = [t0, t0, t0]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    t1 = (1.0/ca.sqrt(r2_pos))
+    t2 = t1*(-2*ca.atan(d0*t1) + ca.copysign(ca.pi, d0))
+    _branch3 = [d1*t2, d2*t2, d3*t2]
     # w^2 >= |u|^2: theta <= pi/2
     w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), d0, 1)
     y2 = uu/w_pos**2
     # y^2 < 5.041e-05: Taylor series, 5 terms
-    _branch5 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    _branch6 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
     # atan(y)/y
     y2_pos = ca.fmax(2.5205e-05, y2)
-    t0 = ca.sqrt(y2_pos)
-    _branch6 = [ca.atan(t0)/t0]
-    _chosen4 = _select([((y2 < 5.041e-05), _branch5)], _branch6)
-    g, = _chosen4
-    t1 = 0.0
-    t2 = 2*g/w_pos
-    _branch3 = [d1*t2 + t1, d2*t2 + t1, d3*t2 + t1]
-    # w^2 < |u|^2: theta > pi/2
-    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
-    t3 = (1.0/ca.sqrt(r2_pos))
-    t4 = t3*(-2*ca.atan(d0*t3) + ca.copysign(ca.pi, d0))
-    _branch7 = [d1*t4, d2*t4, d3*t4]
-    _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2), ((w2 >= uu), _branch3)], _branch7)
+    t3 = ca.sqrt(y2_pos)
+    _branch7 = [ca.atan(t3)/t3]
+    _chosen5 = _select([((y2 < 5.041e-05), _branch6)], _branch7)
+    g, = _chosen5
+    t4 = 0.0
+    t5 = 2*g/w_pos
+    _branch4 = [d1*t5 + t4, d2*t5 + t4, d3*t5 + t4]
+    _chosen1 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch2), ((w2 < uu), _branch3)], _branch4)
     om0, om1, om2, = _chosen1
     sw0 = om0*s_0
     sw1 = om1*s_0
     sw2 = om2*s_0
     theta2 = sw0**2 + sw1**2 + sw2**2
     # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    t5 = 0.25*theta2
-    _branch9 = [t5*(t5*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t5*(t5*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t6 = 0.25*theta2
+    _branch9 = [t6*(t6*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t6*(t6*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
     _branch10 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen8 = _select([((theta2 < 0.00013456), _branch9)], _branch10)
     sinc_half, cos_half, = _chosen8
-    t6 = 0.5*sinc_half
-    t7 = sw0*t6
-    t8 = p_2*t6
-    t9 = p_3*t6
-    t10 = p_0*t6
-    t11 = p_1*t6
-    _out = [cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9, cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8, cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11, cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10]
+    t7 = 0.5*sinc_half
+    t8 = sw0*t7
+    t9 = p_2*t7
+    t10 = p_3*t7
+    t11 = p_0*t7
+    t12 = p_1*t7
+    _out = [cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10, cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9, cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12, cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11]
     r = _matrix(_out[0:4], 4, 1)
     return ca.Function("rbm_quat_slerp", [p, q, s], [r],
                        ["p", "q", "s"], ["r"])
@@ -1120,7 +1122,7 @@ def _axis_angle_to_rot():
     R: 3x3 matrix, row-major R[3*i + j]
     status: scalar, returned
 
-    6 operations after CSE: zero axis: R = I, status 1
+    8 operations after CSE: zero axis: R = I, status 1
     56 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
     48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
     """
@@ -1132,7 +1134,9 @@ def _axis_angle_to_rot():
     angle_0 = angle[0, 0]
     n2 = axis_0**2 + axis_1**2 + axis_2**2
     # zero axis: R = I, status 1
-    _branch1 = [1, 0, 0, 0, 1, 0, 0, 0, 1, 1]
+    t0 = 0.0
+    t1 = t0 + 1
+    _branch1 = [t1, t0, t0, t0, t1, t0, t0, t0, t1, 1]
     # exp(angle axis/|axis|)
     n2_pos = ca.fmax(1.1125369292536007e-308, n2)
     k = angle_0/ca.sqrt(n2_pos)
@@ -1141,8 +1145,8 @@ def _axis_angle_to_rot():
     w2 = axis_2*k
     theta2 = w0**2 + w1**2 + w2**2
     # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch4 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t2 = 0.25*theta2
+    _branch4 = [t2*(t2*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t2*(t2*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -1154,14 +1158,14 @@ def _axis_angle_to_rot():
     bw0 = b*w0
     bw1 = b*w1
     bw2 = b*w2
-    t1 = -b*theta2 + 1
-    t2 = a*w2
-    t3 = a*w1
-    t4 = a*w0
-    t5 = bw0*w1
-    t6 = bw0*w2
-    t7 = bw1*w2
-    _branch2 = [bw0*w0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w2 + t1, 0]
+    t3 = -b*theta2 + 1
+    t4 = a*w2
+    t5 = a*w1
+    t6 = a*w0
+    t7 = bw0*w1
+    t8 = bw0*w2
+    t9 = bw1*w2
+    _branch2 = [bw0*w0 + t3, -t4 + t7, t5 + t8, t4 + t7, bw1*w1 + t3, -t6 + t9, -t5 + t8, t6 + t9, bw2*w2 + t3, 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
     R = _matrix(_out[0:9], 3, 3)
     status = _matrix(_out[9:10], 1, 1)
