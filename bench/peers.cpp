@@ -28,3 +28,52 @@ extern "C" void eigen_so3_compose(const double A[9], const double B[9], double C
     Eigen::Map<RowMat3> out(C);
     out = Eigen::Map<const RowMat3>(A) * Eigen::Map<const RowMat3>(B);
 }
+
+// Eigen's quaternions are (x, y, z, w) in memory; ours (w, x, y, z).
+static Eigen::Quaterniond quat(const double q[4])
+{
+    return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+static void store(const Eigen::Quaterniond &q, double out[4])
+{
+    out[0] = q.w();
+    out[1] = q.x();
+    out[2] = q.y();
+    out[3] = q.z();
+}
+
+// Eigen requires a unit q; the generated function accepts any q != 0.
+extern "C" void eigen_quat_to_rot(const double q[4], double R[9])
+{
+    Eigen::Map<RowMat3> out(R);
+    out = quat(q).toRotationMatrix();
+}
+
+// With w >= 0, as the interface promises.
+extern "C" void eigen_rot_to_quat(const double R[9], double q[4])
+{
+    Eigen::Quaterniond e{RowMat3(Eigen::Map<const RowMat3>(R))};
+    if (e.w() < 0.0)
+        e.coeffs() = -e.coeffs();
+    store(e, q);
+}
+
+extern "C" void eigen_quat_mul(const double p[4], const double q[4], double pq[4])
+{
+    store(quat(p) * quat(q), pq);
+}
+
+extern "C" void eigen_quat_slerp(const double p[4], const double q[4], double s, double r[4])
+{
+    store(quat(p).slerp(s, quat(q)), r);
+}
+
+// R = Z(a0) Y(a1) X(a2), as AngleAxis products.
+extern "C" void eigen_euler_zyx_to_rot(const double a[3], double R[9])
+{
+    Eigen::Map<RowMat3> out(R);
+    out = (Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitZ())
+           * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY())
+           * Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitX())).toRotationMatrix();
+}

@@ -34,8 +34,10 @@ from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 K = 64
 CFLAGS = ["-O2", "-ffp-contract=off"] + (["-march=x86-64-v2"] if platform.machine() == "x86_64"
                                          else [])
-PEERS = {"so3_exp": "eigen", "so3_log": "eigen", "so3_compose": "eigen"}
-BANDS = {"so3_exp": ("random", "small", "near_pi"), "so3_log": ("random", "small", "near_pi")}
+PEERS = {name: "eigen" for name in ("so3_exp", "so3_log", "so3_compose", "quat_to_rot",
+                                    "rot_to_quat", "quat_mul", "quat_slerp", "euler_zyx_to_rot")}
+BANDS = {"so3_exp": ("random", "small", "near_pi"), "so3_log": ("random", "small", "near_pi"),
+         "rot_to_quat": ("random", "near_pi")}
 EIGEN = Path("/usr/include/eigen3")
 
 
@@ -50,7 +52,8 @@ def case(spec, precision, band, impl="rbm"):
                 for d in data])
               for i, a in enumerate(spec.inputs)]
     outputs = [(a.name, precision.ctype, a.size) for a in spec.outputs if a.passing != "return"]
-    args = ", ".join([f"{cid}_{a.name}[k]" for a in spec.inputs] + [o[0] for o in outputs])
+    args = ", ".join([f"{cid}_{a.name}[k]" + ("[0]" if a.passing == "value" else "")
+                      for a in spec.inputs] + [o[0] for o in outputs])
     if spec.returns is not None:
         call, sink = f"const {precision.ctype} ret = {fname}({args})", "ret"
     else:

@@ -6,10 +6,12 @@ MODULE = "quat"
 TITLE = "Euler parameters (quaternions q = (w, x, y, z)): products, rotations, exp, log, slerp"
 ZERO = ("q with |q|^2 below the smallest normal number (|q| < 1.5e-154 in double, 1.1e-19 "
         "in float) is taken as zero")
+TINY = ("q = 0 gives R = I; a q with |q| < 1.5e-154 (float: 1.1e-19), whose |q|^2 is below "
+        "the smallest normal number, a finite matrix of no meaning")
 FUNCTIONS = (
     Function("quat_to_rot", MODULE, quat.to_rot, (vector("q", 4),), (matrix("R", 3),),
              degree=2, note="Any q != 0; R(q) = R(-q) = R(q/|q|).",
-             bad_input=f"Any q is valid: R(q) = R(q/|q|); a {ZERO}: R = I."),
+             bad_input=f"Any q is valid: R(q) = R(q/|q|); {TINY}."),
     Function("rot_to_quat", MODULE, quat.from_rot, (matrix("R", 3),), (vector("q", 4),),
              degree=2, note="Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).",
              bad_input="R need not be orthogonal: q is formed from the trace, the diagonal and "
@@ -23,7 +25,8 @@ FUNCTIONS = (
              bad_input="Any q is valid."),
     Function("quat_act", MODULE, quat.act, (vector("q", 4), vector("p", 3)),
              (vector("v", 3),), degree=2,
-             bad_input=f"Any q is valid: v = R(q/|q|) p; a {ZERO}: v = p."),
+             bad_input=f"Any q is valid: v = R(q/|q|) p; as quat_to_rot, q = 0 gives v = p "
+                       f"and a tinier q a finite vector of no meaning."),
     Function("quat_normalize", MODULE, quat.normalize, (vector("q", 4),),
              (vector("qn", 4), returned("status", "int")), degree=2,
              codes=((1, f"q is zero ({ZERO}): qn = (1, 0, 0, 0)"),),

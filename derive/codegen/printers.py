@@ -63,6 +63,10 @@ class CPrinter(C99CodePrinter):
         x = self.parenthesize(e.args[0], precedence(sp.Add(1, 2, evaluate=False)) + 1)
         return f"({x} - {x})"
 
+    def _print_Max(self, e):                 # (a > b ? a : b): one maxsd; fmax is a call
+        a, b = (self.parenthesize(x, precedence(e) + 1) for x in e.args)
+        return f"({a} > {b} ? {a} : {b})"
+
     def _print_copysign(self, e):
         return f"{self._print_Function_name('copysign')}({', '.join(self._print(a) for a in e.args)})"
 

@@ -47,18 +47,14 @@ def to_rot(q, precision: Precision) -> Block:
     """R(q), the rotation matrix of any quaternion q ≠ 0 (001 eq. 1.53).
 
     With u = (x, y, z) and s = 2/|q|²: R = I + s (w [u]× + [u]×²), Rodrigues'
-    form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53 divided by
-    |q|² (verified).  No square root; one division.  A q with |q|² below the
-    smallest normal number is taken as zero and gives R = I.
+    form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53, whose matrix
+    is divided by |q|² (verified).  No square root, one division, no branch:
+    s reads max(|q|², smallest normal number), so that q = 0 gives R = I.
     """
-    uu, n2, n2p, s = sp.symbols("uu n2 n2_pos s", real=True)
+    uu, n2, s = sp.symbols("uu n2 s", real=True)
     u = vector_part(q)
-    rotation = so3.rodrigues(u, s * q[0], s, uu).after(
-        [Let(n2p, n2, safe=sp.Integer(1)), Let(s, 2 / n2p)])
-    return select(
-        (n2 < precision.tiny, leaf(flat(I3)), "q = 0: R = I"),
-        (sp.true, rotation, "R = I + s (w [u]x + [u]x^2), s = 2/|q|^2"),
-        lets=[Let(uu, (u.T * u)[0]), Let(n2, q[0]**2 + uu)])
+    return so3.rodrigues(u, s * q[0], s, uu).after(
+        [Let(uu, (u.T * u)[0]), Let(n2, q[0]**2 + uu), Let(s, 2 / sp.Max(n2, precision.tiny))])
 
 
 @lru_cache(maxsize=None)

@@ -39,10 +39,15 @@ def nonzero(label: str) -> bool:
     return not label.startswith("q = 0")
 
 
+def normal(e):
+    """e with max(|q|², smallest normal) read as |q|²: q of normal size."""
+    return sp.sympify(e).replace(sp.Max, lambda *args: next(a for a in args if not a.is_number))
+
+
 def rot(q, precision=PRECISIONS[0]) -> sp.Matrix:
-    """The emitted branch of quat_to_rot for q ≠ 0, at q, as a 3×3 matrix."""
-    return sp.Matrix(3, 3, list(resolve(quat.to_rot(Q_IN, precision), dict(zip(Q_IN, q)),
-                                        pick=nonzero)))
+    """The emitted quat_to_rot for q ≠ 0 of normal size, at q, as a 3×3 matrix."""
+    return sp.Matrix(3, 3, [normal(e) for e in resolve(quat.to_rot(Q_IN, precision),
+                                                       dict(zip(Q_IN, q)), pick=nonzero)])
 
 
 def exp_closed_quat(axis, angle=2 * h) -> sp.Matrix:
@@ -247,8 +252,8 @@ IDENTITIES = (
              lambda: sp.expand(quat.mul(quat.mul(P, C), Q_IN) - quat.mul(P, quat.mul(C, Q_IN)))),
     identity("quat_act_is_the_sandwich", "act(q, x) = R(q) x = vec(q (0, x) q*)/|q|²",
              "001 §1.6.1", "exact",
-             lambda: resolve(quat.act(Q_IN, X, PRECISIONS[0]), dict(zip(Q_IN, C)), pick=nonzero)
-             - quat.sandwich(C, X)),
+             lambda: resolve(quat.act(Q_IN, X, PRECISIONS[0]), dict(zip(Q_IN, C)),
+                             pick=nonzero).applyfunc(normal) - quat.sandwich(C, X)),
     identity("euler_parameters_eq_1_52", "exp(φ s) = (cos φ/2, cos φ/2 b), b = tan φ/2 s",
              "001 eq. 1.52", "exact", _euler_parameters_residual),
     identity("quat_exp_agrees_with_so3_exp", "R(quat_exp(ω)) = so3_exp(ω), rational axes",

@@ -17,41 +17,27 @@ void rbm_quat_to_rot(const double q[4], double R[9])
     const double q_3 = q[3];
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const double n2 = (q_0*q_0) + uu;
-    if (n2 < 2.2250738585072014e-308) {
-        /* q = 0: R = I */
-        R[0] = 1.0;
-        R[1] = 0.0;
-        R[2] = 0.0;
-        R[3] = 0.0;
-        R[4] = 1.0;
-        R[5] = 0.0;
-        R[6] = 0.0;
-        R[7] = 0.0;
-        R[8] = 1.0;
-    } else {
-        /* R = I + s (w [u]x + [u]x^2), s = 2/|q|^2 */
-        const double s = 2.0/n2;
-        const double bw0 = q_1*s;
-        const double bw1 = q_2*s;
-        const double bw2 = q_3*s;
-        const double t0 = -s*uu + 1.0;
-        const double t1 = bw0*q_2;
-        const double t2 = q_0*s;
-        const double t3 = q_3*t2;
-        const double t4 = bw0*q_3;
-        const double t5 = q_2*t2;
-        const double t6 = bw1*q_3;
-        const double t7 = q_1*t2;
-        R[0] = bw0*q_1 + t0;
-        R[1] = t1 - t3;
-        R[2] = t4 + t5;
-        R[3] = t1 + t3;
-        R[4] = bw1*q_2 + t0;
-        R[5] = t6 - t7;
-        R[6] = t4 - t5;
-        R[7] = t6 + t7;
-        R[8] = bw2*q_3 + t0;
-    }
+    const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+    const double bw0 = q_1*s;
+    const double bw1 = q_2*s;
+    const double bw2 = q_3*s;
+    const double t0 = -s*uu + 1.0;
+    const double t1 = bw0*q_2;
+    const double t2 = q_0*s;
+    const double t3 = q_3*t2;
+    const double t4 = bw0*q_3;
+    const double t5 = q_2*t2;
+    const double t6 = bw1*q_3;
+    const double t7 = q_1*t2;
+    R[0] = bw0*q_1 + t0;
+    R[1] = t1 - t3;
+    R[2] = t4 + t5;
+    R[3] = t1 + t3;
+    R[4] = bw1*q_2 + t0;
+    R[5] = t6 - t7;
+    R[6] = t4 - t5;
+    R[7] = t6 + t7;
+    R[8] = bw2*q_3 + t0;
 }
 
 /* rbm_quat_to_rot_f: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53). */
@@ -63,41 +49,27 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     const float q_3 = q[3];
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const float n2 = (q_0*q_0) + uu;
-    if (n2 < 1.1754944e-38F) {
-        /* q = 0: R = I */
-        R[0] = 1.0F;
-        R[1] = 0.0F;
-        R[2] = 0.0F;
-        R[3] = 0.0F;
-        R[4] = 1.0F;
-        R[5] = 0.0F;
-        R[6] = 0.0F;
-        R[7] = 0.0F;
-        R[8] = 1.0F;
-    } else {
-        /* R = I + s (w [u]x + [u]x^2), s = 2/|q|^2 */
-        const float s = 2.0F/n2;
-        const float bw0 = q_1*s;
-        const float bw1 = q_2*s;
-        const float bw2 = q_3*s;
-        const float t0 = -s*uu + 1.0F;
-        const float t1 = bw0*q_2;
-        const float t2 = q_0*s;
-        const float t3 = q_3*t2;
-        const float t4 = bw0*q_3;
-        const float t5 = q_2*t2;
-        const float t6 = bw1*q_3;
-        const float t7 = q_1*t2;
-        R[0] = bw0*q_1 + t0;
-        R[1] = t1 - t3;
-        R[2] = t4 + t5;
-        R[3] = t1 + t3;
-        R[4] = bw1*q_2 + t0;
-        R[5] = t6 - t7;
-        R[6] = t4 - t5;
-        R[7] = t6 + t7;
-        R[8] = bw2*q_3 + t0;
-    }
+    const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+    const float bw0 = q_1*s;
+    const float bw1 = q_2*s;
+    const float bw2 = q_3*s;
+    const float t0 = -s*uu + 1.0F;
+    const float t1 = bw0*q_2;
+    const float t2 = q_0*s;
+    const float t3 = q_3*t2;
+    const float t4 = bw0*q_3;
+    const float t5 = q_2*t2;
+    const float t6 = bw1*q_3;
+    const float t7 = q_1*t2;
+    R[0] = bw0*q_1 + t0;
+    R[1] = t1 - t3;
+    R[2] = t4 + t5;
+    R[3] = t1 + t3;
+    R[4] = bw1*q_2 + t0;
+    R[5] = t6 - t7;
+    R[6] = t4 - t5;
+    R[7] = t6 + t7;
+    R[8] = bw2*q_3 + t0;
 }
 
 /* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, with w >= 0 (Shepperd). */
@@ -116,7 +88,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
         /* w^2 largest */
         const double t = trace + 1.0;
-        const double t_clamped = fmax(1.0, t);
+        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = 0.5/sqrt(t_clamped);
         q[0] = s*t;
         q[1] = s*(-R_5 + R_7);
@@ -125,7 +97,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const double t = R_0 - R_4 - R_8 + 1.0;
-        const double t_clamped = fmax(1.0, t);
+        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = copysign(0.5/sqrt(t_clamped), -R_5 + R_7);
         q[0] = s*(-R_5 + R_7);
         q[1] = s*t;
@@ -134,7 +106,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const double t = -R_0 + R_4 - R_8 + 1.0;
-        const double t_clamped = fmax(1.0, t);
+        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = copysign(0.5/sqrt(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
@@ -143,7 +115,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else {
         /* z^2 largest */
         const double t = -R_0 - R_4 + R_8 + 1.0;
-        const double t_clamped = fmax(1.0, t);
+        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = copysign(0.5/sqrt(t_clamped), -R_1 + R_3);
         q[0] = s*(-R_1 + R_3);
         q[1] = s*(R_2 + R_6);
@@ -168,7 +140,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
         /* w^2 largest */
         const float t = trace + 1.0F;
-        const float t_clamped = fmaxf(1.0F, t);
+        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = 0.5F/sqrtf(t_clamped);
         q[0] = s*t;
         q[1] = s*(-R_5 + R_7);
@@ -177,7 +149,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const float t = R_0 - R_4 - R_8 + 1.0F;
-        const float t_clamped = fmaxf(1.0F, t);
+        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = copysignf(0.5F/sqrtf(t_clamped), -R_5 + R_7);
         q[0] = s*(-R_5 + R_7);
         q[1] = s*t;
@@ -186,7 +158,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const float t = -R_0 + R_4 - R_8 + 1.0F;
-        const float t_clamped = fmaxf(1.0F, t);
+        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = copysignf(0.5F/sqrtf(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
@@ -195,7 +167,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else {
         /* z^2 largest */
         const float t = -R_0 - R_4 + R_8 + 1.0F;
-        const float t_clamped = fmaxf(1.0F, t);
+        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = copysignf(0.5F/sqrtf(t_clamped), -R_1 + R_3);
         q[0] = s*(-R_1 + R_3);
         q[1] = s*(R_2 + R_6);
@@ -276,29 +248,21 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     const double p_2 = p[2];
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const double n2 = (q_0*q_0) + uu;
-    if (n2 < 2.2250738585072014e-308) {
-        /* q = 0: R = I */
-        v[0] = p_0;
-        v[1] = p_1;
-        v[2] = p_2;
-    } else {
-        /* R = I + s (w [u]x + [u]x^2), s = 2/|q|^2 */
-        const double s = 2.0/n2;
-        const double bw0 = q_1*s;
-        const double bw1 = q_2*s;
-        const double bw2 = q_3*s;
-        const double t0 = bw0*q_3;
-        const double t1 = q_0*s;
-        const double t2 = q_2*t1;
-        const double t3 = -s*uu + 1.0;
-        const double t4 = bw0*q_2;
-        const double t5 = q_3*t1;
-        const double t6 = bw1*q_3;
-        const double t7 = q_1*t1;
-        v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
-        v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
-        v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
-    }
+    const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+    const double bw0 = q_1*s;
+    const double bw1 = q_2*s;
+    const double bw2 = q_3*s;
+    const double t0 = bw0*q_3;
+    const double t1 = q_0*s;
+    const double t2 = q_2*t1;
+    const double t3 = -s*uu + 1.0;
+    const double t4 = bw0*q_2;
+    const double t5 = q_3*t1;
+    const double t6 = bw1*q_3;
+    const double t7 = q_1*t1;
+    v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
+    v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
+    v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
 
 /* rbm_quat_act_f: R(q) p, the vector p rotated by any q != 0 (q = 0 gives p). */
@@ -313,29 +277,21 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     const float p_2 = p[2];
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const float n2 = (q_0*q_0) + uu;
-    if (n2 < 1.1754944e-38F) {
-        /* q = 0: R = I */
-        v[0] = p_0;
-        v[1] = p_1;
-        v[2] = p_2;
-    } else {
-        /* R = I + s (w [u]x + [u]x^2), s = 2/|q|^2 */
-        const float s = 2.0F/n2;
-        const float bw0 = q_1*s;
-        const float bw1 = q_2*s;
-        const float bw2 = q_3*s;
-        const float t0 = bw0*q_3;
-        const float t1 = q_0*s;
-        const float t2 = q_2*t1;
-        const float t3 = -s*uu + 1.0F;
-        const float t4 = bw0*q_2;
-        const float t5 = q_3*t1;
-        const float t6 = bw1*q_3;
-        const float t7 = q_1*t1;
-        v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
-        v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
-        v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
-    }
+    const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+    const float bw0 = q_1*s;
+    const float bw1 = q_2*s;
+    const float bw2 = q_3*s;
+    const float t0 = bw0*q_3;
+    const float t1 = q_0*s;
+    const float t2 = q_2*t1;
+    const float t3 = -s*uu + 1.0F;
+    const float t4 = bw0*q_2;
+    const float t5 = q_3*t1;
+    const float t6 = bw1*q_3;
+    const float t7 = q_1*t1;
+    v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
+    v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
+    v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
 
 /* rbm_quat_normalize: q/|q| and status 0; a q with |q|^2 below the smallest normal number is */

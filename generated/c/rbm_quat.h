@@ -20,29 +20,27 @@ extern "C" {
 /* rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53).
  *
  * With u = (x, y, z) and s = 2/|q|^2: R = I + s (w [u]x + [u]x^2), Rodrigues'
- * form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53 divided by
- * |q|^2 (verified).  No square root; one division.  A q with |q|^2 below the
- * smallest normal number is taken as zero and gives R = I.
+ * form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53, whose matrix
+ * is divided by |q|^2 (verified).  No square root, one division, no branch:
+ * s reads max(|q|^2, smallest normal number), so that q = 0 gives R = I.
  *
  * Any q != 0; R(q) = R(-q) = R(q/|q|).
  *
  * q: 4-vector
  * R: 3x3 matrix, row-major R[3*i + j]
  *
- * Bad input: Any q is valid: R(q) = R(q/|q|); a q with |q|^2 below the
- * smallest normal number (|q| < 1.5e-154 in double, 1.1e-19 in float) is taken
- * as zero: R = I. Finite entries up to 1e152 in magnitude (float: 1e17) give
- * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
- * in any entry it reads makes at least one output non-finite. Zero and
- * subnormal entries are ordinary input.
+ * Bad input: Any q is valid: R(q) = R(q/|q|); q = 0 gives R = I; a q with |q|
+ * < 1.5e-154 (float: 1.1e-19), whose |q|^2 is below the smallest normal
+ * number, a finite matrix of no meaning. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_to_rot (double):
- *   8 operations after CSE: q = 0: R = I
- *   34 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+ *   33 operations after CSE
  *
  * rbm_quat_to_rot_f (float):
- *   8 operations after CSE: q = 0: R = I
- *   34 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+ *   33 operations after CSE
  */
 void rbm_quat_to_rot(const double q[4], double R[9]);
 void rbm_quat_to_rot_f(const float q[4], float R[9]);
@@ -131,20 +129,17 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  * p: 3-vector
  * v: 3-vector
  *
- * Bad input: Any q is valid: v = R(q/|q|) p; a q with |q|^2 below the smallest
- * normal number (|q| < 1.5e-154 in double, 1.1e-19 in float) is taken as zero:
- * v = p. Finite entries up to 1e152 in magnitude (float: 1e17) give finite
- * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
- * entry it reads makes at least one output non-finite. Zero and subnormal
- * entries are ordinary input.
+ * Bad input: Any q is valid: v = R(q/|q|) p; as quat_to_rot, q = 0 gives v = p
+ * and a tinier q a finite vector of no meaning. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_act (double):
- *   8 operations after CSE: q = 0: R = I
- *   49 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+ *   48 operations after CSE
  *
  * rbm_quat_act_f (float):
- *   8 operations after CSE: q = 0: R = I
- *   49 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+ *   48 operations after CSE
  */
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
 void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);

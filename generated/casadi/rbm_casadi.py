@@ -565,17 +565,16 @@ def _quat_to_rot():
     """rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q ≠ 0 (001 eq. 1.53).
 
     With u = (x, y, z) and s = 2/|q|²: R = I + s (w [u]× + [u]×²), Rodrigues'
-    form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53 divided by
-    |q|² (verified).  No square root; one division.  A q with |q|² below the
-    smallest normal number is taken as zero and gives R = I.
+    form with a = s w, b = s (so3.rodrigues), equal to eq. 1.53, whose matrix
+    is divided by |q|² (verified).  No square root, one division, no branch:
+    s reads max(|q|², smallest normal number), so that q = 0 gives R = I.
 
     Any q != 0; R(q) = R(-q) = R(q/|q|).
 
     q: 4-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    8 operations after CSE: q = 0: R = I
-    34 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    33 operations after CSE
     """
     q = ca.SX.sym("q", 4, 1)
     q_0 = q[0, 0]
@@ -584,11 +583,7 @@ def _quat_to_rot():
     q_3 = q[3, 0]
     uu = q_1**2 + q_2**2 + q_3**2
     n2 = q_0**2 + uu
-    # q = 0: R = I
-    _branch1 = [1, 0, 0, 0, 1, 0, 0, 0, 1]
-    # R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
-    s = 2/n2_pos
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
     bw0 = q_1*s
     bw1 = q_2*s
     bw2 = q_3*s
@@ -600,8 +595,7 @@ def _quat_to_rot():
     t5 = q_2*t2
     t6 = bw1*q_3
     t7 = q_1*t2
-    _branch2 = [bw0*q_1 + t0, t1 - t3, t4 + t5, t1 + t3, bw1*q_2 + t0, t6 - t7, t4 - t5, t6 + t7, bw2*q_3 + t0]
-    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    _out = [bw0*q_1 + t0, t1 - t3, t4 + t5, t1 + t3, bw1*q_2 + t0, t6 - t7, t4 - t5, t6 + t7, bw2*q_3 + t0]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_quat_to_rot", [q], [R],
                        ["q"], ["R"])
@@ -724,8 +718,7 @@ def _quat_act():
     p: 3-vector
     v: 3-vector
 
-    8 operations after CSE: q = 0: R = I
-    49 operations after CSE: R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
+    48 operations after CSE
     """
     q = ca.SX.sym("q", 4, 1)
     p = ca.SX.sym("p", 3, 1)
@@ -738,11 +731,7 @@ def _quat_act():
     p_2 = p[2, 0]
     uu = q_1**2 + q_2**2 + q_3**2
     n2 = q_0**2 + uu
-    # q = 0: R = I
-    _branch1 = [p_0, p_1, p_2]
-    # R = I + s (w [u]x + [u]x^2), s = 2/|q|^2
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
-    s = 2/n2_pos
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
     bw0 = q_1*s
     bw1 = q_2*s
     bw2 = q_3*s
@@ -754,8 +743,7 @@ def _quat_act():
     t5 = q_3*t1
     t6 = bw1*q_3
     t7 = q_1*t1
-    _branch2 = [p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2), p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7), p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3)]
-    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    _out = [p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2), p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7), p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3)]
     v = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_quat_act", [q, p], [v],
                        ["q", "p"], ["v"])
