@@ -53,6 +53,10 @@ class Case:
     # outputs that scale with the inputs (|q| up to 1e3): the error relative to
     # max(1, largest entry of the reference)
     relative: bool = False
+    # bands where the outputs are ill-conditioned in the inputs: tests that
+    # compare two evaluations of the same formula (printing fidelity,
+    # derivatives) leave them out
+    ill_conditioned: tuple = ()
 
 
 # ------------------------------------------------------------------ sampling
@@ -215,7 +219,8 @@ def _euler_cases():
         cases[f"rot_to_euler_{seq}"] = Case(
             _rot_to_euler_inputs(seq),
             _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS,
-            rotations=frozenset({0}), error=euler_error(seq))
+            rotations=frozenset({0}), error=euler_error(seq),
+            ill_conditioned=("gimbal", "lock"))
     return cases
 
 
@@ -275,7 +280,7 @@ CASES = {
     "cayley_to_rot": Case(_cayley_vector, oracle.cayley_to_rot,
                           ("random", "small", "near_pi", "zero")),
     "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley), rotations=frozenset({0}),
-                          error=cayley_error),
+                          error=cayley_error, ill_conditioned=("near_pi", "pi")),
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0]))),
     "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle, rotations=frozenset({0}),

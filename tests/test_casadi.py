@@ -121,15 +121,15 @@ def test_minus_plus_derivatives(theta, axis):
              np.full(3, 0.0), DERIVATIVE_TOL)
 
 
-# Bands where each function is smooth at its samples; near π the Cayley
-# vector may take its status branch, and next to gimbal lock the rounding of
-# R off SO(3) (1e-16) times the second derivative (1/cos² a1) exceeds 1e-12.
+# Bands where each function is smooth at its samples, less its ill-conditioned
+# ones: near π the Cayley vector may take its status branch, and next to
+# gimbal lock the rounding of R off SO(3) (1e-16) times the second derivative
+# (1/cos² a1) exceeds 1e-12.
 SMOOTH = ("random", "small", "near_pi", "large", "non_unit")
-NOT_SMOOTH = {"rot_to_cayley": ("near_pi",)}
 
 
 @pytest.mark.parametrize("name, band", [(n, b) for n in sorted(CASES) for b in CASES[n].bands
-                                        if b in SMOOTH and b not in NOT_SMOOTH.get(n, ())])
+                                        if b in SMOOTH and b not in CASES[n].ill_conditioned])
 def test_jacobians_on_the_band_inputs(name, band):
     """The Jacobian of every function at the inputs of the C tests, against
     central differences of the oracle; rotations are perturbed on the group."""
@@ -203,3 +203,42 @@ def test_opti_finds_a_rotation():
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})
     sol = opti.solve()
     assert np.allclose(sol.value(w), [0.4, -1.1, 2.0], atol=1e-7)
+
+
+def _on_the_group(name, R0_mp):
+    """u ↦ NAME(R0 exp(u)) at u = 0, R0 exact in the oracle, rounded in CasADi."""
+    R0 = ca.DM(np.reshape([float(v) for v in R0_mp], (3, 3)))
+    fun = _derivatives(lambda u: getattr(rbm_casadi, name)(R0 @ rbm_casadi.so3_exp(u)), 3)
+    reference = CASES[name].reference
+    return fun, lambda u: reference(oracle.so3_plus(R0_mp, u))
+
+
+# Rotations on the switch between two branches of rot_to_quat: two of w², x²,
+# y², z² equal and largest (the comparisons tr R = R_jj and R_ii = R_jj).
+SWITCHES = {"w = x": [1.0, 1.0, 0.3, -0.2], "x = y": [0.2, 1.0, -1.0, 0.4],
+            "y = z": [-0.3, 0.1, 1.0, 1.0], "w = z": [1.0, 0.25, -0.5, -1.0]}
+
+
+@pytest.mark.parametrize("where", sorted(SWITCHES))
+def test_rot_to_quat_derivatives_at_the_branch_switches(where):
+    q = oracle.quat_normalize(SWITCHES[where])
+    fun, reference = _on_the_group("rot_to_quat", oracle.quat_to_rot(q))
+    _compare(f"rot_to_quat, {where}", 0.0, fun, reference, np.zeros(3), DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("q", [[1.0, 0, 0, 0], [-2.5, 0, 0, 0], [1.0, 1e-9, -2e-9, 1e-9]])
+def test_quat_log_derivatives_at_the_identity(q):
+    """In q ∈ R⁴, at the identity (either sign, any norm), and next to it."""
+    fun = _derivatives(lambda x: rbm_casadi.quat_log(x), 4)
+    _compare(f"quat_log at {q[0]:+g}", float(np.linalg.norm(q[1:])), fun, oracle.quat_log,
+             np.array(q), DERIVATIVE_TOL)
+
+
+@pytest.mark.parametrize("s", [0.0, 0.3, 1.0])
+def test_quat_slerp_derivatives_at_equal_endpoints(s):
+    """In (p, q) ∈ R⁸ at p = q: the Taylor branches of log and exp, no 0/0."""
+    p = np.array([float(v) for v in oracle.quat_exp([0.4, -0.3, 0.8])])
+    fun = _derivatives(lambda x: rbm_casadi.quat_slerp(x[:4], x[4:], s), 8)
+    _compare(f"quat_slerp, p = q, s = {s}", 0.0, fun,
+             lambda x: oracle.quat_slerp(x[:4], x[4:], s), np.concatenate([p, p]),
+             DERIVATIVE_TOL)

@@ -102,14 +102,17 @@ def test_c_prints_its_expressions(clib, name, precision):
     spec = next(f for f in functions() if f.name == name)
     block = spec.block(target)
     symbols = [s for a in spec.inputs for s in a.symbols()]
-    for band in (b for b in bands if b in CASES[name].bands):
+    case = CASES[name]
+    for band in (b for b in bands if b in case.bands and b not in case.ill_conditioned):
         for inputs in list(samples(name, band, precision))[:5]:
             values = np.concatenate([np.ravel(x) for x in inputs])
             env = {s: sp.Float(float(v), 30) for s, v in zip(symbols, values)}
             want = np.array([float(v) for v in block.evaluate(env, 30)])
             got = clib[(name, precision)](*inputs)
             got = np.concatenate([np.ravel(g) for g in (got if isinstance(got, list) else [got])])
-            assert np.allclose(got.astype(float), want, rtol=0, atol=tol), (band, got, want)
+            scale = max(1.0, float(np.max(np.abs(want))))   # quaternions of norm up to 1e3
+            assert np.allclose(got.astype(float), want, rtol=0, atol=tol * scale), (band, got,
+                                                                                   want)
 
 
 @pytest.mark.parametrize("ident", verify.identities(), ids=lambda i: i.name)

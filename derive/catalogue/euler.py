@@ -21,13 +21,13 @@ def _for(sequence: str, math):
     f.__doc__ = inspect.getdoc(math).replace(E, names).replace("q_i(a0) q_j(a1) q_k(a2)", qs)
     params = list(inspect.signature(math).parameters.values())[1:]
     f.__signature__ = inspect.Signature(params)
+    f.__wrapped__ = math                  # the math common to every sequence
     return f
 
 
 def _functions(seq: str):
     proper = seq[0] == seq[2]
     middle = "[0, pi]" if proper else "[-pi/2, pi/2]"
-    lock = "sin a1" if proper else "cos a1"
     return (
         Function(f"euler_{seq}_to_rot", MODULE, _for(seq, euler.to_rot), (vector("a", 3),),
                  (matrix("R", 3),), bad_input="Any angles are valid."),
@@ -36,8 +36,9 @@ def _functions(seq: str):
         Function(f"rot_to_euler_{seq}", MODULE, _for(seq, euler.from_rot), (matrix("R", 3),),
                  (vector("a", 3), returned("status", "int")), degree=2,
                  note=f"a0, a2 in (-pi, pi], a1 in {middle}.",
-                 codes=((1, f"gimbal lock, |{lock}| <= u (the unit roundoff): a2 = 0 and a0 "
-                            f"carries the rotation about the locked axes"),),
+                 codes=((1, "gimbal lock, |cos a1| (|sin a1| where the first axis is "
+                            "repeated) at most u, the unit roundoff: a2 = 0 and a0 carries "
+                            "the rotation about the locked axes"),),
                  bad_input="R need not be orthogonal: the angles are atan2 of pairs of "
                            "entries; any matrix gives finite angles, of no meaning if it is "
                            "far from SO(3)."),

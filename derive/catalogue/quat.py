@@ -18,7 +18,7 @@ FUNCTIONS = (
                        "the sums and differences of opposite entries; if R is within e of a "
                        "rotation Q, q is within about e of the quaternion of Q (and not "
                        "normalised); any other matrix gives a finite result of no meaning."),
-    Function("quat_mul", MODULE, lambda p, q: quat.mul(p, q), (vector("p", 4), vector("q", 4)),
+    Function("quat_mul", MODULE, quat.mul, (vector("p", 4), vector("q", 4)),
              (vector("pq", 4),), degree=2,
              bad_input="p and q need not be unit: the plain Hamilton product."),
     Function("quat_conj", MODULE, quat.conj, (vector("q", 4),), (vector("qc", 4),),
@@ -29,8 +29,9 @@ FUNCTIONS = (
                        f"and a tinier q a finite vector of no meaning."),
     Function("quat_normalize", MODULE, quat.normalize, (vector("q", 4),),
              (vector("qn", 4), returned("status", "int")), degree=2,
-             codes=((1, f"q is zero ({ZERO}): qn = (1, 0, 0, 0)"),),
-             bad_input="Any q is valid."),
+             codes=((1, "q is zero (|q|^2 below the smallest normal number): "
+                        "qn = (1, 0, 0, 0)"),),
+             bad_input=f"Any q is valid; a {ZERO}."),
     Function("quat_exp", MODULE, quat.exp, (vector("w", 3),), (vector("q", 4),), degree=2,
              note="The rotation-vector map: R(quat_exp(w)) = so3_exp(w).",
              bad_input="Any vector is valid. The error grows like |w| times the unit "

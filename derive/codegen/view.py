@@ -2,7 +2,9 @@
 documentation lines and body lines.  Templates only loop and interpolate."""
 from __future__ import annotations
 
+import inspect
 import math
+import re
 import textwrap
 from dataclasses import dataclass
 
@@ -112,3 +114,37 @@ def ops_lines(lowered: Lowered) -> tuple[str, ...]:
     if len(paths) == 1:
         return (f"{paths[0][1]} operations after CSE",)
     return tuple(f"{ops} operations after CSE: {' / '.join(labels)}" for labels, ops in paths)
+
+
+REFERENCE = re.compile(r"\s*\((00[01] [^()]*)\)")
+SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
+
+
+def function_table(functions, prefix: str = "rbm_") -> list[str]:
+    """The README's table of every function: name, what it computes, the
+    equation it comes from, its status codes.  Functions that differ only by
+    their Euler sequence share a row (euler_SEQ_to_rot), with the docstring of
+    their common math."""
+    rows, seen = [], {}
+    for f in functions:
+        key = SEQUENCE.sub("SEQ", f.name)
+        if key in seen:
+            seen[key] += 1
+            continue
+        seen[key] = 1
+        math_ = getattr(f.math, "__wrapped__", f.math) if key != f.name else f.math
+        doc = inspect.getdoc(math_) or ""
+        first = doc.splitlines()[0] if doc else ""
+        ref = REFERENCE.search(doc)
+        what = REFERENCE.sub("", first).rstrip(".")
+        codes = "; ".join(f"{code}: {when}" for code, when in f.codes) or "-"
+        rows.append([f"`{prefix}{key}`", what, ref.group(1) if ref else "-", codes])
+    lines = ["| function | computes | equation | status codes |", "| --- | --- | --- | --- |"]
+    lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in rows]
+    families = [k for k, n in seen.items() if n > 1]
+    if families:
+        lines += ["", "SEQ is any of the 12 sequences xyz xzy yxz yzx zxy zyx xyx xzx yxy yzy "
+                      "zxz zyz, and E_i, E_j, E_k are the rotations about its axes: "
+                      + ", ".join(f"`{prefix}{k}`" for k in families) + " are "
+                      f"{sum(seen[k] for k in families)} functions."]
+    return lines

@@ -11,8 +11,9 @@ from .series import Precision
 
 
 def to_rot(axis, angle, precision: Precision) -> Block:
-    """R = exp(angle · axis/|axis|), the rotation by `angle` about `axis`,
-    which need not be unit (so3_exp of the rotation vector).
+    """R = exp(angle · axis/|axis|), the rotation about any axis ≠ 0 (000 §1.2).
+
+    so3_exp of the rotation vector; the axis need not be unit.
 
     Status 1 for a zero axis (|axis|² below the smallest normal number):
     R = I.
@@ -30,8 +31,9 @@ def to_rot(axis, angle, precision: Precision) -> Block:
 
 
 def from_rot(R, precision: Precision) -> Block:
-    """The unit axis and the angle in [0, π] of a rotation: ω = log(R) (so3_log),
-    angle = |ω|, axis = ω/|ω|.  At the identity (|ω|² below the smallest
+    """The unit axis and the angle in [0, π] of a rotation matrix (000 §1.3).
+
+    ω = log(R) (so3_log), angle = |ω|, axis = ω/|ω|.  At the identity (|ω|² below the smallest
     normal number) the axis is (1, 0, 0) and the angle 0; at π, either of
     ±axis."""
     d2, d2p = sp.symbols("d2 d2_pos", real=True)

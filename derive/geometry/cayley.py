@@ -36,7 +36,9 @@ def coefficients() -> tuple[sp.Expr, sp.Expr]:
 
 
 def to_rot(b) -> Block:
-    """R = (I − B)⁻¹(I + B) = I + k (B + B²), k = 2/(1 + b·b) (001 eq. 1.16, 1.51).
+    """R = (I − B)⁻¹(I + B), Cayley's formula (001 eq. 1.16, 1.51).
+
+    R = I + k (B + B²), k = 2/(1 + b·b).
 
     Rodrigues' form (so3.rodrigues) with a = b = k, the α = β of
     coefficients() (an identity checks the emitted matrix against cayley(b)
@@ -50,7 +52,9 @@ def to_rot(b) -> Block:
 
 
 def from_rot(R, precision: Precision) -> Block:
-    """b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14), b = tan(φ/2) s, by branch:
+    """b = tan(φ/2) s with [b]× = (R − I)(R + I)⁻¹, the Cayley vector (001 eq. 1.14).
+
+    By branch:
 
     - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
       2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);

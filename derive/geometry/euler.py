@@ -54,17 +54,20 @@ def _cos_sin(angles):
 
 
 def to_rot(seq: str, a) -> Block:
-    """R = E_i(a0) E_j(a1) E_k(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50)."""
+    """R = E_i(a0) E_j(a1) E_k(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence."""
     cs, sn, lets = _cos_sin(a)
     M = [rotation(ax, cs[n], sn[n]) for n, ax in enumerate(axes(seq))]
     return leaf(flat(sp.expand(M[0] * M[1] * M[2])), lets=lets)
 
 
 def to_quat(seq: str, a) -> Block:
-    """q = q_i(a0) q_j(a1) q_k(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative)."""
+    """q = q_i(a0) q_j(a1) q_k(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative)."""
     cs, sn, lets = _cos_sin([t / 2 for t in a])
     q = [sp.Matrix([cs[n], *(sn[n] * E[:, ax])]) for n, ax in enumerate(axes(seq))]
     return leaf(tuple(sp.expand(quat.mul(quat.mul(q[0], q[1]), q[2]))), lets=lets)
@@ -139,9 +142,9 @@ def angle(sine, cosine) -> sp.Expr:
 
 
 def from_rot(seq: str, R, precision: Precision) -> Block:
-    """The angles (a0, a1, a2) with R = E_i(a0) E_j(a1) E_k(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """The angles of R = E_i(a0) E_j(a1) E_k(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);

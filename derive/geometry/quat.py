@@ -25,7 +25,8 @@ def vector_part(q) -> sp.Matrix:
 
 
 def mul(p, q) -> sp.Matrix:
-    """pq, the Hamilton product (i² = j² = k² = ijk = −1):
+    """pq, the Hamilton product (i² = j² = k² = ijk = −1).
+
     (p0 q0 − p·q, p0 q + q0 p + p × q) for p = (p0, p), q = (q0, q)."""
     pv, qv = vector_part(p), vector_part(q)
     return sp.Matrix([p[0] * q[0] - pv.dot(qv)] + list(p[0] * qv + q[0] * pv + pv.cross(qv)))
@@ -83,8 +84,9 @@ def products() -> tuple[tuple[tuple[sp.Expr, ...], ...], sp.Matrix]:
 
 
 def from_rot(R, precision: Precision) -> Block:
-    """q(R), the unit quaternion of a rotation matrix, with w ≥ 0 (Shepperd).
+    """q(R), the unit quaternion of a rotation matrix, w ≥ 0 (001 eq. 1.52–1.53).
 
+    Shepperd's method, derived:
     products() gives 4 q_i q_j as linear forms in R.  The branch k is the
     largest of 4w², 4x², 4y², 4z² (they sum to 4, so it is at least 1): 4w²
     is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
@@ -118,8 +120,10 @@ def from_rot(R, precision: Precision) -> Block:
 
 
 def normalize(q, precision: Precision) -> Block:
-    """q/|q| and status 0; a q with |q|² below the smallest normal number is
-    taken as zero: (1, 0, 0, 0) and status 1."""
+    """q/|q|, the unit quaternion of the same rotation.
+
+    A q with |q|² below the smallest normal number is taken as zero:
+    (1, 0, 0, 0) and status 1."""
     n2, n2p = sp.symbols("n2 n2_pos", real=True)
     return select(
         (n2 < precision.tiny, leaf((1, 0, 0, 0, 1)), "q = 0: the identity, status 1"),
@@ -129,8 +133,9 @@ def normalize(q, precision: Precision) -> Block:
 
 
 def exp(w, precision: Precision) -> Block:
-    """The unit quaternion of the rotation vector ω: (cos θ/2, sin(θ/2)/θ ω),
-    θ = |ω|, so that R(exp ω) = so3_exp(ω) (001 eq. 1.52 with φ = θ).
+    """The unit quaternion of the rotation vector ω (001 eq. 1.52).
+
+    (cos θ/2, sin(θ/2)/θ ω), θ = |ω|, so that R(exp ω) = so3_exp(ω).
 
     sin(θ/2)/θ = q/2 with q = sin h / h, h = θ/2: the coefficients of
     so3.exp (so3.half_angle), polynomials in θ² in C up to θ = 3.2.
@@ -147,8 +152,9 @@ def log_series(precision: Precision):
 
 
 def log(q, precision: Precision) -> Block:
-    """ω = log(q), the rotation vector of R(q) with |ω| ≤ π, for any q ≠ 0:
-    the inverse of exp (the rotation-vector convention, not the log of the
+    """ω = log(q), the rotation vector of R(q), |ω| ≤ π, any q ≠ 0 (000 §1.3).
+
+    The inverse of exp (the rotation-vector convention, not the log of the
     pure quaternion).
 
     With u = (x, y, z), r = |u|: θ/2 = atan2(r, |w|), and ω = sign(w) θ u/r,
@@ -184,14 +190,17 @@ def log(q, precision: Precision) -> Block:
 
 
 def act(q, p, precision: Precision) -> Block:
-    """R(q) p, the vector p rotated by any q ≠ 0 (q = 0 gives p)."""
+    """R(q) p, the vector p rotated by any q ≠ 0 (001 eq. 1.53).
+
+    q = 0 gives p."""
     return to_rot(q, precision).map(lambda R: flat(sp.Matrix(3, 3, R) * sp.Matrix(p)))
 
 
 def slerp(p, q, s, precision: Precision) -> Block:
-    """p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p
-    (s = 0) to q or −q (s = 1), whichever is nearer: the shortest path, as
-    log takes the rotation vector of least norm.  Where p and q are nearly
+    """Spherical linear interpolation p (p* q)^s, on the shortest path.
+
+    p exp(s log(p* q)), from p (s = 0) to q or −q (s = 1), whichever is
+    nearer: log takes the rotation vector of least norm.  Where p and q are nearly
     equal, log and exp take their Taylor branches: no division by sin of
     the small angle.  For non-unit p and q the result has the norm of p.
     """

@@ -25,7 +25,7 @@ def hat(w) -> sp.Matrix:
 
 
 def vee(W) -> sp.Matrix:
-    """The vector of a skew matrix, inverse of hat: (W21, W02, W10)."""
+    """The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 §1.3)."""
     return sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])
 
 

@@ -8,7 +8,7 @@
 
 #include "rbm_axis_angle.h"
 
-/* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation by `angle` about `axis`, */
+/* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2). */
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
 {
     const double axis_0 = axis[0];
@@ -74,7 +74,7 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
     }
 }
 
-/* rbm_axis_angle_to_rot_f: R = exp(angle . axis/|axis|), the rotation by `angle` about `axis`, */
+/* rbm_axis_angle_to_rot_f: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2). */
 int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
 {
     const float axis_0 = axis[0];
@@ -140,7 +140,7 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
     }
 }
 
-/* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation: w = log(R) (so3_log), */
+/* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3). */
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
 {
     const double R_0 = R[0];
@@ -230,7 +230,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     }
 }
 
-/* rbm_rot_to_axis_angle_f: The unit axis and the angle in [0, pi] of a rotation: w = log(R) (so3_log), */
+/* rbm_rot_to_axis_angle_f: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3). */
 void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
 {
     const float R_0 = R[0];

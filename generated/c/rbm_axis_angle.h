@@ -17,8 +17,9 @@
 extern "C" {
 #endif
 
-/* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation by `angle` about `axis`,
- * which need not be unit (so3_exp of the rotation vector).
+/* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2).
+ *
+ * so3_exp of the rotation vector; the axis need not be unit.
  *
  * Status 1 for a zero axis (|axis|^2 below the smallest normal number):
  * R = I.
@@ -50,8 +51,9 @@ extern "C" {
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9]);
 int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
 
-/* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation: w = log(R) (so3_log),
- * angle = |w|, axis = w/|w|.  At the identity (|w|^2 below the smallest
+/* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3).
+ *
+ * w = log(R) (so3_log), angle = |w|, axis = w/|w|.  At the identity (|w|^2 below the smallest
  * normal number) the axis is (1, 0, 0) and the angle 0; at pi, either of
  * +/-axis.
  *

@@ -8,7 +8,7 @@
 
 #include "rbm_cayley.h"
 
-/* rbm_cayley_to_rot: R = (I - B)^-1(I + B) = I + k (B + B^2), k = 2/(1 + b.b) (001 eq. 1.16, 1.51). */
+/* rbm_cayley_to_rot: R = (I - B)^-1(I + B), Cayley's formula (001 eq. 1.16, 1.51). */
 void rbm_cayley_to_rot(const double b[3], double R[9])
 {
     const double b_0 = b[0];
@@ -37,7 +37,7 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     R[8] = b_2*bw2 + t0;
 }
 
-/* rbm_cayley_to_rot_f: R = (I - B)^-1(I + B) = I + k (B + B^2), k = 2/(1 + b.b) (001 eq. 1.16, 1.51). */
+/* rbm_cayley_to_rot_f: R = (I - B)^-1(I + B), Cayley's formula (001 eq. 1.16, 1.51). */
 void rbm_cayley_to_rot_f(const float b[3], float R[9])
 {
     const float b_0 = b[0];
@@ -66,7 +66,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     R[8] = b_2*bw2 + t0;
 }
 
-/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch: */
+/* rbm_rot_to_cayley: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14). */
 int rbm_rot_to_cayley(const double R[9], double b[3])
 {
     const double R_0 = R[0];
@@ -137,7 +137,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
     }
 }
 
-/* rbm_rot_to_cayley_f: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch: */
+/* rbm_rot_to_cayley_f: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14). */
 int rbm_rot_to_cayley_f(const float R[9], float b[3])
 {
     const float R_0 = R[0];

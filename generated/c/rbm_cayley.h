@@ -17,7 +17,9 @@
 extern "C" {
 #endif
 
-/* rbm_cayley_to_rot: R = (I - B)^-1(I + B) = I + k (B + B^2), k = 2/(1 + b.b) (001 eq. 1.16, 1.51).
+/* rbm_cayley_to_rot: R = (I - B)^-1(I + B), Cayley's formula (001 eq. 1.16, 1.51).
+ *
+ * R = I + k (B + B^2), k = 2/(1 + b.b).
  *
  * Rodrigues' form (so3.rodrigues) with a = b = k, the alpha = beta of
  * coefficients() (an identity checks the emitted matrix against cayley(b)
@@ -40,7 +42,9 @@ extern "C" {
 void rbm_cayley_to_rot(const double b[3], double R[9]);
 void rbm_cayley_to_rot_f(const float b[3], float R[9]);
 
-/* rbm_rot_to_cayley: b with [b]x = (R - I)(R + I)^-1 (001 eq. 1.14), b = tan(phi/2) s, by branch:
+/* rbm_rot_to_cayley: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14).
+ *
+ * By branch:
  *
  * - phi <= pi/2 (1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as vee(R - R^T) =
  *   2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);

@@ -8,7 +8,7 @@
 
 #include "rbm_euler.h"
 
-/* rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyz_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -35,7 +35,7 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     R[8] = c0*c1;
 }
 
-/* rbm_euler_xyz_to_rot_f: R = X(a0) Y(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_xyz_to_rot_f: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -62,7 +62,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     R[8] = c0*c1;
 }
 
-/* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyz_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -84,7 +84,7 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     q[3] = c0*t3 + s0*t2;
 }
 
-/* rbm_euler_xyz_to_quat_f: q = q_x(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_xyz_to_quat_f: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -106,7 +106,7 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     q[3] = c0*t3 + s0*t2;
 }
 
-/* rbm_rot_to_euler_xyz: The angles (a0, a1, a2) with R = X(a0) Y(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyz(const double R[9], double a[3])
 {
     const double R_2 = R[2];
@@ -136,7 +136,7 @@ int rbm_rot_to_euler_xyz(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_xyz_f: The angles (a0, a1, a2) with R = X(a0) Y(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_xyz_f: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
 {
     const float R_2 = R[2];
@@ -166,7 +166,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzy_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -193,7 +193,7 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     R[8] = s1*t0 + t1;
 }
 
-/* rbm_euler_xzy_to_rot_f: R = X(a0) Z(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_xzy_to_rot_f: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -220,7 +220,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     R[8] = s1*t0 + t1;
 }
 
-/* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzy_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -241,7 +241,7 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     q[3] = c0*t2 + s0*t1;
 }
 
-/* rbm_euler_xzy_to_quat_f: q = q_x(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_xzy_to_quat_f: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -262,7 +262,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     q[3] = c0*t2 + s0*t1;
 }
 
-/* rbm_rot_to_euler_xzy: The angles (a0, a1, a2) with R = X(a0) Z(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzy(const double R[9], double a[3])
 {
     const double R_1 = R[1];
@@ -294,7 +294,7 @@ int rbm_rot_to_euler_xzy(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_xzy_f: The angles (a0, a1, a2) with R = X(a0) Z(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_xzy_f: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
 {
     const float R_1 = R[1];
@@ -326,7 +326,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxz_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -353,7 +353,7 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     R[8] = c0*c1;
 }
 
-/* rbm_euler_yxz_to_rot_f: R = Y(a0) X(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_yxz_to_rot_f: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -380,7 +380,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     R[8] = c0*c1;
 }
 
-/* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxz_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -402,7 +402,7 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     q[3] = c1*t2 - s1*t3;
 }
 
-/* rbm_euler_yxz_to_quat_f: q = q_y(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_yxz_to_quat_f: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -424,7 +424,7 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 - s1*t3;
 }
 
-/* rbm_rot_to_euler_yxz: The angles (a0, a1, a2) with R = Y(a0) X(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxz(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -456,7 +456,7 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_yxz_f: The angles (a0, a1, a2) with R = Y(a0) X(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_yxz_f: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -488,7 +488,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzx_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -515,7 +515,7 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     R[8] = -s1*t3 + t0;
 }
 
-/* rbm_euler_yzx_to_rot_f: R = Y(a0) Z(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_yzx_to_rot_f: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -542,7 +542,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     R[8] = -s1*t3 + t0;
 }
 
-/* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzx_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -564,7 +564,7 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     q[3] = c2*t2 - s2*t3;
 }
 
-/* rbm_euler_yzx_to_quat_f: q = q_y(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_yzx_to_quat_f: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -586,7 +586,7 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t2 - s2*t3;
 }
 
-/* rbm_rot_to_euler_yzx: The angles (a0, a1, a2) with R = Y(a0) Z(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzx(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -616,7 +616,7 @@ int rbm_rot_to_euler_yzx(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_yzx_f: The angles (a0, a1, a2) with R = Y(a0) Z(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_yzx_f: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -646,7 +646,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxy_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -673,7 +673,7 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     R[8] = c1*c2;
 }
 
-/* rbm_euler_zxy_to_rot_f: R = Z(a0) X(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_zxy_to_rot_f: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -700,7 +700,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     R[8] = c1*c2;
 }
 
-/* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxy_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -722,7 +722,7 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     q[3] = c1*t3 + s1*t2;
 }
 
-/* rbm_euler_zxy_to_quat_f: q = q_z(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_zxy_to_quat_f: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -744,7 +744,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t3 + s1*t2;
 }
 
-/* rbm_rot_to_euler_zxy: The angles (a0, a1, a2) with R = Z(a0) X(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxy(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -774,7 +774,7 @@ int rbm_rot_to_euler_zxy(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_zxy_f: The angles (a0, a1, a2) with R = Z(a0) X(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_zxy_f: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -804,7 +804,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyx_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -831,7 +831,7 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     R[8] = c1*c2;
 }
 
-/* rbm_euler_zyx_to_rot_f: R = Z(a0) Y(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_zyx_to_rot_f: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -858,7 +858,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     R[8] = c1*c2;
 }
 
-/* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyx_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -880,7 +880,7 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     q[3] = c2*t3 - s2*t2;
 }
 
-/* rbm_euler_zyx_to_quat_f: q = q_z(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_zyx_to_quat_f: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -902,7 +902,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t3 - s2*t2;
 }
 
-/* rbm_rot_to_euler_zyx: The angles (a0, a1, a2) with R = Z(a0) Y(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyx(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -934,7 +934,7 @@ int rbm_rot_to_euler_zyx(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_zyx_f: The angles (a0, a1, a2) with R = Z(a0) Y(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_zyx_f: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -966,7 +966,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyx_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -993,7 +993,7 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     R[8] = c1*t0 - t1;
 }
 
-/* rbm_euler_xyx_to_rot_f: R = X(a0) Y(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_xyx_to_rot_f: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1020,7 +1020,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     R[8] = c1*t0 - t1;
 }
 
-/* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyx_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1041,7 +1041,7 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     q[3] = -c0*t2 + c2*s0*s1;
 }
 
-/* rbm_euler_xyx_to_quat_f: q = q_x(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_xyx_to_quat_f: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1062,7 +1062,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     q[3] = -c0*t2 + c2*s0*s1;
 }
 
-/* rbm_rot_to_euler_xyx: The angles (a0, a1, a2) with R = X(a0) Y(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyx(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1093,7 +1093,7 @@ int rbm_rot_to_euler_xyx(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_xyx_f: The angles (a0, a1, a2) with R = X(a0) Y(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_xyx_f: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -1124,7 +1124,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzx_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -1151,7 +1151,7 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     R[8] = -c1*t0 + t1;
 }
 
-/* rbm_euler_xzx_to_rot_f: R = X(a0) Z(a1) X(a2), the product of the elementary rotations of */
+/* rbm_euler_xzx_to_rot_f: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1178,7 +1178,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     R[8] = -c1*t0 + t1;
 }
 
-/* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzx_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1200,7 +1200,7 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     q[3] = c2*t2 + s2*t3;
 }
 
-/* rbm_euler_xzx_to_quat_f: q = q_x(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary */
+/* rbm_euler_xzx_to_quat_f: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1222,7 +1222,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t2 + s2*t3;
 }
 
-/* rbm_rot_to_euler_xzx: The angles (a0, a1, a2) with R = X(a0) Z(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzx(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1253,7 +1253,7 @@ int rbm_rot_to_euler_xzx(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_xzx_f: The angles (a0, a1, a2) with R = X(a0) Z(a1) X(a2), a0, a2 in */
+/* rbm_rot_to_euler_xzx_f: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -1284,7 +1284,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxy_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -1311,7 +1311,7 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     R[8] = c1*t0 - t1;
 }
 
-/* rbm_euler_yxy_to_rot_f: R = Y(a0) X(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_yxy_to_rot_f: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1338,7 +1338,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     R[8] = c1*t0 - t1;
 }
 
-/* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxy_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1360,7 +1360,7 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     q[3] = s1*t2 - s1*t3;
 }
 
-/* rbm_euler_yxy_to_quat_f: q = q_y(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_yxy_to_quat_f: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1382,7 +1382,7 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     q[3] = s1*t2 - s1*t3;
 }
 
-/* rbm_rot_to_euler_yxy: The angles (a0, a1, a2) with R = Y(a0) X(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxy(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1413,7 +1413,7 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_yxy_f: The angles (a0, a1, a2) with R = Y(a0) X(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_yxy_f: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -1444,7 +1444,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzy_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -1471,7 +1471,7 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     R[8] = -c1*t0 + t1;
 }
 
-/* rbm_euler_yzy_to_rot_f: R = Y(a0) Z(a1) Y(a2), the product of the elementary rotations of */
+/* rbm_euler_yzy_to_rot_f: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1498,7 +1498,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     R[8] = -c1*t0 + t1;
 }
 
-/* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzy_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1519,7 +1519,7 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     q[3] = c0*c2*s1 + s0*t2;
 }
 
-/* rbm_euler_yzy_to_quat_f: q = q_y(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary */
+/* rbm_euler_yzy_to_quat_f: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1540,7 +1540,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     q[3] = c0*c2*s1 + s0*t2;
 }
 
-/* rbm_rot_to_euler_yzy: The angles (a0, a1, a2) with R = Y(a0) Z(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzy(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1571,7 +1571,7 @@ int rbm_rot_to_euler_yzy(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_yzy_f: The angles (a0, a1, a2) with R = Y(a0) Z(a1) Y(a2), a0, a2 in */
+/* rbm_rot_to_euler_yzy_f: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -1602,7 +1602,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxz_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -1629,7 +1629,7 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     R[8] = c1;
 }
 
-/* rbm_euler_zxz_to_rot_f: R = Z(a0) X(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_zxz_to_rot_f: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1656,7 +1656,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     R[8] = c1;
 }
 
-/* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxz_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1678,7 +1678,7 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
-/* rbm_euler_zxz_to_quat_f: q = q_z(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_zxz_to_quat_f: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1700,7 +1700,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
-/* rbm_rot_to_euler_zxz: The angles (a0, a1, a2) with R = Z(a0) X(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxz(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1731,7 +1731,7 @@ int rbm_rot_to_euler_zxz(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_zxz_f: The angles (a0, a1, a2) with R = Z(a0) X(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_zxz_f: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];
@@ -1762,7 +1762,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
     }
 }
 
-/* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyz_to_rot(const double a[3], double R[9])
 {
     const double a_0 = a[0];
@@ -1789,7 +1789,7 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     R[8] = c1;
 }
 
-/* rbm_euler_zyz_to_rot_f: R = Z(a0) Y(a1) Z(a2), the product of the elementary rotations of */
+/* rbm_euler_zyz_to_rot_f: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
 {
     const float a_0 = a[0];
@@ -1816,7 +1816,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     R[8] = c1;
 }
 
-/* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyz_to_quat(const double a[3], double q[4])
 {
     const double a_0 = a[0];
@@ -1838,7 +1838,7 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
-/* rbm_euler_zyz_to_quat_f: q = q_z(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary */
+/* rbm_euler_zyz_to_quat_f: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
 {
     const float a_0 = a[0];
@@ -1860,7 +1860,7 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
-/* rbm_rot_to_euler_zyz: The angles (a0, a1, a2) with R = Z(a0) Y(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyz(const double R[9], double a[3])
 {
     const double R_0 = R[0];
@@ -1891,7 +1891,7 @@ int rbm_rot_to_euler_zyz(const double R[9], double a[3])
     }
 }
 
-/* rbm_rot_to_euler_zyz_f: The angles (a0, a1, a2) with R = Z(a0) Y(a1) Z(a2), a0, a2 in */
+/* rbm_rot_to_euler_zyz_f: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
 {
     const float R_0 = R[0];

@@ -17,8 +17,9 @@
 extern "C" {
 #endif
 
-/* rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -36,9 +37,11 @@ extern "C" {
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
 void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -56,9 +59,9 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
 void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_xyz: The angles (a0, a1, a2) with R = X(a0) Y(a1) Z(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -83,9 +86,10 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[0], R[1] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_xyz (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -98,8 +102,9 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
 int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
 
-/* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -117,9 +122,11 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
 void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -137,9 +144,9 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
 void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_xzy: The angles (a0, a1, a2) with R = X(a0) Z(a1) Y(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -164,9 +171,10 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[0], R[2] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_xzy (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -179,8 +187,9 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
 int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
 
-/* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -198,9 +207,11 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
 void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -218,9 +229,9 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
 void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_yxz: The angles (a0, a1, a2) with R = Y(a0) X(a1) Z(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -245,9 +256,10 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[3], R[4] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_yxz (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -260,8 +272,9 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
 int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
 
-/* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -279,9 +292,11 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
 void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -299,9 +314,9 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
 void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_yzx: The angles (a0, a1, a2) with R = Y(a0) Z(a1) X(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -326,9 +341,10 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[4], R[5] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_yzx (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -341,8 +357,9 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
 int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
 
-/* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -360,9 +377,11 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
 void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -380,9 +399,9 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
 void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_zxy: The angles (a0, a1, a2) with R = Z(a0) X(a1) Y(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -407,9 +426,10 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[6], R[8] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_zxy (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -422,8 +442,9 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
 int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
 
-/* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -441,9 +462,11 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
 void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -461,9 +484,9 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
 void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_zyx: The angles (a0, a1, a2) with R = Z(a0) Y(a1) X(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -488,9 +511,10 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[7], R[8] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |cos a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_zyx (double):
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -503,8 +527,9 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
 int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
 
-/* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -522,9 +547,11 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
 void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -542,9 +569,9 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
 void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_xyx: The angles (a0, a1, a2) with R = X(a0) Y(a1) X(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -569,9 +596,10 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[1], R[2] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_xyx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -584,8 +612,9 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
 int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
 
-/* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -603,9 +632,11 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
 void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -623,9 +654,9 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
 void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_xzx: The angles (a0, a1, a2) with R = X(a0) Z(a1) X(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -650,9 +681,10 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[1], R[2] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_xzx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -665,8 +697,9 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
 int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
 
-/* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -684,9 +717,11 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
 void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -704,9 +739,9 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
 void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_yxy: The angles (a0, a1, a2) with R = Y(a0) X(a1) Y(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -731,9 +766,10 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[3], R[5] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_yxy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -746,8 +782,9 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
 int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
 
-/* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -765,9 +802,11 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
 void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -785,9 +824,9 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
 void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_yzy: The angles (a0, a1, a2) with R = Y(a0) Z(a1) Y(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -812,9 +851,10 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[3], R[5] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_yzy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -827,8 +867,9 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
 int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
 
-/* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -846,9 +887,11 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
 void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -866,9 +909,9 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
 void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_zxz: The angles (a0, a1, a2) with R = Z(a0) X(a1) Z(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -893,9 +936,10 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[6], R[7] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_zxz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
@@ -908,8 +952,9 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
 int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
 
-/* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the product of the elementary rotations of
- * eq. 1.49 in the order of the sequence (eq. 1.50).
+/* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
+ *
+ * Their product in the order of the sequence.
  *
  * a: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -927,9 +972,11 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
 void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
 
-/* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
- * quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
- * (verified); the sign of q is the product's (w may be negative).
+/* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+ *
+ * The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+ * sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+ * product's (w may be negative).
  *
  * a: 3-vector
  * q: 4-vector
@@ -947,9 +994,9 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
 void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 
-/* rbm_rot_to_euler_zyz: The angles (a0, a1, a2) with R = Z(a0) Y(a1) Z(a2), a0, a2 in
- * (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper); status 1 at
- * gimbal lock.
+/* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+ *
+ * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
  *
  * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
@@ -974,9 +1021,10 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (R[6], R[7] are not
  * read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when gimbal lock, |sin a1| <= u (the unit roundoff): a2 =
- * 0 and a0 carries the rotation about the locked axes; the outputs are finite
- * either way for finite input within the bound.
+ * regular result, 1 when gimbal lock, |cos a1| (|sin a1| where the first axis
+ * is repeated) at most u, the unit roundoff: a2 = 0 and a0 carries the
+ * rotation about the locked axes; the outputs are finite either way for finite
+ * input within the bound.
  *
  * rbm_rot_to_euler_zyz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1

@@ -72,7 +72,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     R[8] = bw2*q_3 + t0;
 }
 
-/* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, with w >= 0 (Shepperd). */
+/* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53). */
 void rbm_rot_to_quat(const double R[9], double q[4])
 {
     const double R_0 = R[0];
@@ -124,7 +124,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     }
 }
 
-/* rbm_rot_to_quat_f: q(R), the unit quaternion of a rotation matrix, with w >= 0 (Shepperd). */
+/* rbm_rot_to_quat_f: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53). */
 void rbm_rot_to_quat_f(const float R[9], float q[4])
 {
     const float R_0 = R[0];
@@ -176,7 +176,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     }
 }
 
-/* rbm_quat_mul:  */
+/* rbm_quat_mul: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1). */
 void rbm_quat_mul(const double p[4], const double q[4], double pq[4])
 {
     const double p_0 = p[0];
@@ -193,7 +193,7 @@ void rbm_quat_mul(const double p[4], const double q[4], double pq[4])
     pq[3] = p_0*q_3 + p_1*q_2 - p_2*q_1 + p_3*q_0;
 }
 
-/* rbm_quat_mul_f:  */
+/* rbm_quat_mul_f: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1). */
 void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4])
 {
     const float p_0 = p[0];
@@ -236,7 +236,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4])
     qc[3] = -q_3;
 }
 
-/* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (q = 0 gives p). */
+/* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53). */
 void rbm_quat_act(const double q[4], const double p[3], double v[3])
 {
     const double q_0 = q[0];
@@ -265,7 +265,7 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
 
-/* rbm_quat_act_f: R(q) p, the vector p rotated by any q != 0 (q = 0 gives p). */
+/* rbm_quat_act_f: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53). */
 void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
 {
     const float q_0 = q[0];
@@ -294,7 +294,7 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
 
-/* rbm_quat_normalize: q/|q| and status 0; a q with |q|^2 below the smallest normal number is */
+/* rbm_quat_normalize: q/|q|, the unit quaternion of the same rotation. */
 int rbm_quat_normalize(const double q[4], double qn[4])
 {
     const double q_0 = q[0];
@@ -320,7 +320,7 @@ int rbm_quat_normalize(const double q[4], double qn[4])
     }
 }
 
-/* rbm_quat_normalize_f: q/|q| and status 0; a q with |q|^2 below the smallest normal number is */
+/* rbm_quat_normalize_f: q/|q|, the unit quaternion of the same rotation. */
 int rbm_quat_normalize_f(const float q[4], float qn[4])
 {
     const float q_0 = q[0];
@@ -346,7 +346,7 @@ int rbm_quat_normalize_f(const float q[4], float qn[4])
     }
 }
 
-/* rbm_quat_exp: The unit quaternion of the rotation vector w: (cos theta/2, sin(theta/2)/theta w), */
+/* rbm_quat_exp: The unit quaternion of the rotation vector w (001 eq. 1.52). */
 void rbm_quat_exp(const double w[3], double q[4])
 {
     const double w_0 = w[0];
@@ -372,7 +372,7 @@ void rbm_quat_exp(const double w[3], double q[4])
     q[3] = t1*w_2;
 }
 
-/* rbm_quat_exp_f: The unit quaternion of the rotation vector w: (cos theta/2, sin(theta/2)/theta w), */
+/* rbm_quat_exp_f: The unit quaternion of the rotation vector w (001 eq. 1.52). */
 void rbm_quat_exp_f(const float w[3], float q[4])
 {
     const float w_0 = w[0];
@@ -398,7 +398,7 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     q[3] = t1*w_2;
 }
 
-/* rbm_quat_log: w = log(q), the rotation vector of R(q) with |w| <= pi, for any q != 0: */
+/* rbm_quat_log: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3). */
 void rbm_quat_log(const double q[4], double w[3])
 {
     const double q_0 = q[0];
@@ -441,7 +441,7 @@ void rbm_quat_log(const double q[4], double w[3])
     }
 }
 
-/* rbm_quat_log_f: w = log(q), the rotation vector of R(q) with |w| <= pi, for any q != 0: */
+/* rbm_quat_log_f: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3). */
 void rbm_quat_log_f(const float q[4], float w[3])
 {
     const float q_0 = q[0];
@@ -484,7 +484,7 @@ void rbm_quat_log_f(const float q[4], float w[3])
     }
 }
 
-/* rbm_quat_slerp: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p */
+/* rbm_quat_slerp: Spherical linear interpolation p (p* q)^s, on the shortest path. */
 void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
 {
     const double p_0 = p[0];
@@ -563,7 +563,7 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
 }
 
-/* rbm_quat_slerp_f: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p */
+/* rbm_quat_slerp_f: Spherical linear interpolation p (p* q)^s, on the shortest path. */
 void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
 {
     const float p_0 = p[0];

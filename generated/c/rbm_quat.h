@@ -45,8 +45,9 @@ extern "C" {
 void rbm_quat_to_rot(const double q[4], double R[9]);
 void rbm_quat_to_rot_f(const float q[4], float R[9]);
 
-/* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, with w >= 0 (Shepperd).
+/* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53).
  *
+ * Shepperd's method, derived:
  * products() gives 4 q_i q_j as linear forms in R.  The branch k is the
  * largest of 4w^2, 4x^2, 4y^2, 4z^2 (they sum to 4, so it is at least 1): 4w^2
  * is the largest when tr R >= R_jj for each j, 4x^2 when R00 >= R11, R22, ...
@@ -85,7 +86,10 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
 void rbm_rot_to_quat(const double R[9], double q[4]);
 void rbm_rot_to_quat_f(const float R[9], float q[4]);
 
-/* rbm_quat_mul: 
+/* rbm_quat_mul: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1).
+ *
+ * (p0 q0 - p.q, p0 q + q0 p + p x q) for p = (p0, p), q = (q0, q).
+ *
  * p: 4-vector
  * q: 4-vector
  * pq: 4-vector
@@ -123,7 +127,9 @@ void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4]);
 void rbm_quat_conj(const double q[4], double qc[4]);
 void rbm_quat_conj_f(const float q[4], float qc[4]);
 
-/* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (q = 0 gives p).
+/* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53).
+ *
+ * q = 0 gives p.
  *
  * q: 4-vector
  * p: 3-vector
@@ -144,20 +150,23 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
 void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
 
-/* rbm_quat_normalize: q/|q| and status 0; a q with |q|^2 below the smallest normal number is
- * taken as zero: (1, 0, 0, 0) and status 1.
+/* rbm_quat_normalize: q/|q|, the unit quaternion of the same rotation.
+ *
+ * A q with |q|^2 below the smallest normal number is taken as zero:
+ * (1, 0, 0, 0) and status 1.
  *
  * q: 4-vector
  * qn: 4-vector
  * status: scalar, returned
  *
- * Bad input: Any q is valid. Finite entries up to 1e152 in magnitude (float:
- * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
- * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
- * Zero and subnormal entries are ordinary input. Returns 0 for a regular
- * result, 1 when q is zero (q with |q|^2 below the smallest normal number (|q|
- * < 1.5e-154 in double, 1.1e-19 in float) is taken as zero): qn = (1, 0, 0,
- * 0); the outputs are finite either way for finite input within the bound.
+ * Bad input: Any q is valid; a q with |q|^2 below the smallest normal number
+ * (|q| < 1.5e-154 in double, 1.1e-19 in float) is taken as zero. Finite
+ * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input. Returns 0 for a regular result, 1 when q is zero (|q|^2
+ * below the smallest normal number): qn = (1, 0, 0, 0); the outputs are finite
+ * either way for finite input within the bound.
  *
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
@@ -170,8 +179,9 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
 int rbm_quat_normalize(const double q[4], double qn[4]);
 int rbm_quat_normalize_f(const float q[4], float qn[4]);
 
-/* rbm_quat_exp: The unit quaternion of the rotation vector w: (cos theta/2, sin(theta/2)/theta w),
- * theta = |w|, so that R(exp w) = so3_exp(w) (001 eq. 1.52 with phi = theta).
+/* rbm_quat_exp: The unit quaternion of the rotation vector w (001 eq. 1.52).
+ *
+ * (cos theta/2, sin(theta/2)/theta w), theta = |w|, so that R(exp w) = so3_exp(w).
  *
  * sin(theta/2)/theta = q/2 with q = sin h / h, h = theta/2: the coefficients of
  * so3.exp (so3.half_angle), polynomials in theta^2 in C up to theta = 3.2.
@@ -198,8 +208,9 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
 void rbm_quat_exp(const double w[3], double q[4]);
 void rbm_quat_exp_f(const float w[3], float q[4]);
 
-/* rbm_quat_log: w = log(q), the rotation vector of R(q) with |w| <= pi, for any q != 0:
- * the inverse of exp (the rotation-vector convention, not the log of the
+/* rbm_quat_log: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3).
+ *
+ * The inverse of exp (the rotation-vector convention, not the log of the
  * pure quaternion).
  *
  * With u = (x, y, z), r = |u|: theta/2 = atan2(r, |w|), and w = sign(w) theta u/r,
@@ -238,9 +249,10 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
 void rbm_quat_log(const double q[4], double w[3]);
 void rbm_quat_log_f(const float q[4], float w[3]);
 
-/* rbm_quat_slerp: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p
- * (s = 0) to q or -q (s = 1), whichever is nearer: the shortest path, as
- * log takes the rotation vector of least norm.  Where p and q are nearly
+/* rbm_quat_slerp: Spherical linear interpolation p (p* q)^s, on the shortest path.
+ *
+ * p exp(s log(p* q)), from p (s = 0) to q or -q (s = 1), whichever is
+ * nearer: log takes the rotation vector of least norm.  Where p and q are nearly
  * equal, log and exp take their Taylor branches: no division by sin of
  * the small angle.  For non-unit p and q the result has the norm of p.
  *

@@ -42,7 +42,7 @@ void rbm_so3_hat_f(const float w[3], float W[9])
     W[8] = 0.0F;
 }
 
-/* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10). */
+/* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3). */
 void rbm_so3_vee(const double W[9], double w[3])
 {
     const double W_2 = W[2];
@@ -53,7 +53,7 @@ void rbm_so3_vee(const double W[9], double w[3])
     w[2] = W_3;
 }
 
-/* rbm_so3_vee_f: The vector of a skew matrix, inverse of hat: (W21, W02, W10). */
+/* rbm_so3_vee_f: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3). */
 void rbm_so3_vee_f(const float W[9], float w[3])
 {
     const float W_2 = W[2];

@@ -35,7 +35,7 @@ extern "C" {
 void rbm_so3_hat(const double w[3], double W[9]);
 void rbm_so3_hat_f(const float w[3], float W[9]);
 
-/* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10).
+/* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3).
  *
  * W: 3x3 matrix, row-major W[3*i + j]
  * w: 3-vector

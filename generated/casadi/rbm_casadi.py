@@ -50,7 +50,7 @@ so3_hat = _so3_hat()
 
 
 def _so3_vee():
-    """rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10).
+    """rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 §1.3).
 
     W: 3x3 matrix, row-major W[3*i + j]
     w: 3-vector
@@ -605,8 +605,9 @@ quat_to_rot = _quat_to_rot()
 
 
 def _rot_to_quat():
-    """rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, with w ≥ 0 (Shepperd).
+    """rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w ≥ 0 (001 eq. 1.52–1.53).
 
+    Shepperd's method, derived:
     products() gives 4 q_i q_j as linear forms in R.  The branch k is the
     largest of 4w², 4x², 4y², 4z² (they sum to 4, so it is at least 1): 4w²
     is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
@@ -663,7 +664,10 @@ rot_to_quat = _rot_to_quat()
 
 
 def _quat_mul():
-    """rbm_quat_mul: 
+    """rbm_quat_mul: pq, the Hamilton product (i² = j² = k² = ijk = −1).
+
+    (p0 q0 − p·q, p0 q + q0 p + p × q) for p = (p0, p), q = (q0, q).
+
     p: 4-vector
     q: 4-vector
     pq: 4-vector
@@ -712,7 +716,9 @@ quat_conj = _quat_conj()
 
 
 def _quat_act():
-    """rbm_quat_act: R(q) p, the vector p rotated by any q ≠ 0 (q = 0 gives p).
+    """rbm_quat_act: R(q) p, the vector p rotated by any q ≠ 0 (001 eq. 1.53).
+
+    q = 0 gives p.
 
     q: 4-vector
     p: 3-vector
@@ -753,8 +759,10 @@ quat_act = _quat_act()
 
 
 def _quat_normalize():
-    """rbm_quat_normalize: q/|q| and status 0; a q with |q|² below the smallest normal number is
-    taken as zero: (1, 0, 0, 0) and status 1.
+    """rbm_quat_normalize: q/|q|, the unit quaternion of the same rotation.
+
+    A q with |q|² below the smallest normal number is taken as zero:
+    (1, 0, 0, 0) and status 1.
 
     q: 4-vector
     qn: 4-vector
@@ -786,8 +794,9 @@ quat_normalize = _quat_normalize()
 
 
 def _quat_exp():
-    """rbm_quat_exp: The unit quaternion of the rotation vector ω: (cos θ/2, sin(θ/2)/θ ω),
-    θ = |ω|, so that R(exp ω) = so3_exp(ω) (001 eq. 1.52 with φ = θ).
+    """rbm_quat_exp: The unit quaternion of the rotation vector ω (001 eq. 1.52).
+
+    (cos θ/2, sin(θ/2)/θ ω), θ = |ω|, so that R(exp ω) = so3_exp(ω).
 
     sin(θ/2)/θ = q/2 with q = sin h / h, h = θ/2: the coefficients of
     so3.exp (so3.half_angle), polynomials in θ² in C up to θ = 3.2.
@@ -825,8 +834,9 @@ quat_exp = _quat_exp()
 
 
 def _quat_log():
-    """rbm_quat_log: ω = log(q), the rotation vector of R(q) with |ω| ≤ π, for any q ≠ 0:
-    the inverse of exp (the rotation-vector convention, not the log of the
+    """rbm_quat_log: ω = log(q), the rotation vector of R(q), |ω| ≤ π, any q ≠ 0 (000 §1.3).
+
+    The inverse of exp (the rotation-vector convention, not the log of the
     pure quaternion).
 
     With u = (x, y, z), r = |u|: θ/2 = atan2(r, |w|), and ω = sign(w) θ u/r,
@@ -888,9 +898,10 @@ quat_log = _quat_log()
 
 
 def _quat_slerp():
-    """rbm_quat_slerp: p (p* q)^s = p exp(s log(p* q)), spherical linear interpolation from p
-    (s = 0) to q or −q (s = 1), whichever is nearer: the shortest path, as
-    log takes the rotation vector of least norm.  Where p and q are nearly
+    """rbm_quat_slerp: Spherical linear interpolation p (p* q)^s, on the shortest path.
+
+    p exp(s log(p* q)), from p (s = 0) to q or −q (s = 1), whichever is
+    nearer: log takes the rotation vector of least norm.  Where p and q are nearly
     equal, log and exp take their Taylor branches: no division by sin of
     the small angle.  For non-unit p and q the result has the norm of p.
 
@@ -982,7 +993,9 @@ quat_slerp = _quat_slerp()
 
 
 def _cayley_to_rot():
-    """rbm_cayley_to_rot: R = (I − B)⁻¹(I + B) = I + k (B + B²), k = 2/(1 + b·b) (001 eq. 1.16, 1.51).
+    """rbm_cayley_to_rot: R = (I − B)⁻¹(I + B), Cayley's formula (001 eq. 1.16, 1.51).
+
+    R = I + k (B + B²), k = 2/(1 + b·b).
 
     Rodrigues' form (so3.rodrigues) with a = b = k, the α = β of
     coefficients() (an identity checks the emitted matrix against cayley(b)
@@ -1019,7 +1032,9 @@ cayley_to_rot = _cayley_to_rot()
 
 
 def _rot_to_cayley():
-    """rbm_rot_to_cayley: b with [b]× = (R − I)(R + I)⁻¹ (001 eq. 1.14), b = tan(φ/2) s, by branch:
+    """rbm_rot_to_cayley: b = tan(φ/2) s with [b]× = (R − I)(R + I)⁻¹, the Cayley vector (001 eq. 1.14).
+
+    By branch:
 
     - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
       2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
@@ -1099,8 +1114,9 @@ rot_to_cayley = _rot_to_cayley()
 
 
 def _axis_angle_to_rot():
-    """rbm_axis_angle_to_rot: R = exp(angle · axis/|axis|), the rotation by `angle` about `axis`,
-    which need not be unit (so3_exp of the rotation vector).
+    """rbm_axis_angle_to_rot: R = exp(angle · axis/|axis|), the rotation about any axis ≠ 0 (000 §1.2).
+
+    so3_exp of the rotation vector; the axis need not be unit.
 
     Status 1 for a zero axis (|axis|² below the smallest normal number):
     R = I.
@@ -1165,8 +1181,9 @@ axis_angle_to_rot = _axis_angle_to_rot()
 
 
 def _rot_to_axis_angle():
-    """rbm_rot_to_axis_angle: The unit axis and the angle in [0, π] of a rotation: ω = log(R) (so3_log),
-    angle = |ω|, axis = ω/|ω|.  At the identity (|ω|² below the smallest
+    """rbm_rot_to_axis_angle: The unit axis and the angle in [0, π] of a rotation matrix (000 §1.3).
+
+    ω = log(R) (so3_log), angle = |ω|, axis = ω/|ω|.  At the identity (|ω|² below the smallest
     normal number) the axis is (1, 0, 0) and the angle 0; at π, either of
     ±axis.
 
@@ -1256,8 +1273,9 @@ rot_to_axis_angle = _rot_to_axis_angle()
 
 
 def _euler_xyz_to_rot():
-    """rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1288,9 +1306,11 @@ euler_xyz_to_rot = _euler_xyz_to_rot()
 
 
 def _euler_xyz_to_quat():
-    """rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1321,9 +1341,9 @@ euler_xyz_to_quat = _euler_xyz_to_quat()
 
 
 def _rot_to_euler_xyz():
-    """rbm_rot_to_euler_xyz: The angles (a0, a1, a2) with R = X(a0) Y(a1) Z(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1378,8 +1398,9 @@ rot_to_euler_xyz = _rot_to_euler_xyz()
 
 
 def _euler_xzy_to_rot():
-    """rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1410,9 +1431,11 @@ euler_xzy_to_rot = _euler_xzy_to_rot()
 
 
 def _euler_xzy_to_quat():
-    """rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1442,9 +1465,9 @@ euler_xzy_to_quat = _euler_xzy_to_quat()
 
 
 def _rot_to_euler_xzy():
-    """rbm_rot_to_euler_xzy: The angles (a0, a1, a2) with R = X(a0) Z(a1) Y(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1500,8 +1523,9 @@ rot_to_euler_xzy = _rot_to_euler_xzy()
 
 
 def _euler_yxz_to_rot():
-    """rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1532,9 +1556,11 @@ euler_yxz_to_rot = _euler_yxz_to_rot()
 
 
 def _euler_yxz_to_quat():
-    """rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1565,9 +1591,9 @@ euler_yxz_to_quat = _euler_yxz_to_quat()
 
 
 def _rot_to_euler_yxz():
-    """rbm_rot_to_euler_yxz: The angles (a0, a1, a2) with R = Y(a0) X(a1) Z(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1623,8 +1649,9 @@ rot_to_euler_yxz = _rot_to_euler_yxz()
 
 
 def _euler_yzx_to_rot():
-    """rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1655,9 +1682,11 @@ euler_yzx_to_rot = _euler_yzx_to_rot()
 
 
 def _euler_yzx_to_quat():
-    """rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1688,9 +1717,9 @@ euler_yzx_to_quat = _euler_yzx_to_quat()
 
 
 def _rot_to_euler_yzx():
-    """rbm_rot_to_euler_yzx: The angles (a0, a1, a2) with R = Y(a0) Z(a1) X(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1745,8 +1774,9 @@ rot_to_euler_yzx = _rot_to_euler_yzx()
 
 
 def _euler_zxy_to_rot():
-    """rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1777,9 +1807,11 @@ euler_zxy_to_rot = _euler_zxy_to_rot()
 
 
 def _euler_zxy_to_quat():
-    """rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1810,9 +1842,9 @@ euler_zxy_to_quat = _euler_zxy_to_quat()
 
 
 def _rot_to_euler_zxy():
-    """rbm_rot_to_euler_zxy: The angles (a0, a1, a2) with R = Z(a0) X(a1) Y(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1867,8 +1899,9 @@ rot_to_euler_zxy = _rot_to_euler_zxy()
 
 
 def _euler_zyx_to_rot():
-    """rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -1899,9 +1932,11 @@ euler_zyx_to_rot = _euler_zyx_to_rot()
 
 
 def _euler_zyx_to_quat():
-    """rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -1932,9 +1967,9 @@ euler_zyx_to_quat = _euler_zyx_to_quat()
 
 
 def _rot_to_euler_zyx():
-    """rbm_rot_to_euler_zyx: The angles (a0, a1, a2) with R = Z(a0) Y(a1) X(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -1990,8 +2025,9 @@ rot_to_euler_zyx = _rot_to_euler_zyx()
 
 
 def _euler_xyx_to_rot():
-    """rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2022,9 +2058,11 @@ euler_xyx_to_rot = _euler_xyx_to_rot()
 
 
 def _euler_xyx_to_quat():
-    """rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2054,9 +2092,9 @@ euler_xyx_to_quat = _euler_xyx_to_quat()
 
 
 def _rot_to_euler_xyx():
-    """rbm_rot_to_euler_xyx: The angles (a0, a1, a2) with R = X(a0) Y(a1) X(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -2112,8 +2150,9 @@ rot_to_euler_xyx = _rot_to_euler_xyx()
 
 
 def _euler_xzx_to_rot():
-    """rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2144,9 +2183,11 @@ euler_xzx_to_rot = _euler_xzx_to_rot()
 
 
 def _euler_xzx_to_quat():
-    """rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2177,9 +2218,9 @@ euler_xzx_to_quat = _euler_xzx_to_quat()
 
 
 def _rot_to_euler_xzx():
-    """rbm_rot_to_euler_xzx: The angles (a0, a1, a2) with R = X(a0) Z(a1) X(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -2234,8 +2275,9 @@ rot_to_euler_xzx = _rot_to_euler_xzx()
 
 
 def _euler_yxy_to_rot():
-    """rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2266,9 +2308,11 @@ euler_yxy_to_rot = _euler_yxy_to_rot()
 
 
 def _euler_yxy_to_quat():
-    """rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2299,9 +2343,9 @@ euler_yxy_to_quat = _euler_yxy_to_quat()
 
 
 def _rot_to_euler_yxy():
-    """rbm_rot_to_euler_yxy: The angles (a0, a1, a2) with R = Y(a0) X(a1) Y(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -2356,8 +2400,9 @@ rot_to_euler_yxy = _rot_to_euler_yxy()
 
 
 def _euler_yzy_to_rot():
-    """rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2388,9 +2433,11 @@ euler_yzy_to_rot = _euler_yzy_to_rot()
 
 
 def _euler_yzy_to_quat():
-    """rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2420,9 +2467,9 @@ euler_yzy_to_quat = _euler_yzy_to_quat()
 
 
 def _rot_to_euler_yzy():
-    """rbm_rot_to_euler_yzy: The angles (a0, a1, a2) with R = Y(a0) Z(a1) Y(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -2478,8 +2525,9 @@ rot_to_euler_yzy = _rot_to_euler_yzy()
 
 
 def _euler_zxz_to_rot():
-    """rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2510,9 +2558,11 @@ euler_zxz_to_rot = _euler_zxz_to_rot()
 
 
 def _euler_zxz_to_quat():
-    """rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2543,9 +2593,9 @@ euler_zxz_to_quat = _euler_zxz_to_quat()
 
 
 def _rot_to_euler_zxz():
-    """rbm_rot_to_euler_zxz: The angles (a0, a1, a2) with R = Z(a0) X(a1) Z(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -2601,8 +2651,9 @@ rot_to_euler_zxz = _rot_to_euler_zxz()
 
 
 def _euler_zyz_to_rot():
-    """rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the product of the elementary rotations of
-    eq. 1.49 in the order of the sequence (eq. 1.50).
+    """rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49–1.50).
+
+    Their product in the order of the sequence.
 
     a: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
@@ -2633,9 +2684,11 @@ euler_zyz_to_rot = _euler_zyz_to_rot()
 
 
 def _euler_zyz_to_quat():
-    """rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the Hamilton product of the elementary
-    quaternions q_e(t) = (cos t/2, sin t/2 e), so that R(q) is euler_to_rot
-    (verified); the sign of q is the product's (w may be negative).
+    """rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
+
+    The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
+    sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
+    product's (w may be negative).
 
     a: 3-vector
     q: 4-vector
@@ -2666,9 +2719,9 @@ euler_zyz_to_quat = _euler_zyz_to_quat()
 
 
 def _rot_to_euler_zyz():
-    """rbm_rot_to_euler_zyz: The angles (a0, a1, a2) with R = Z(a0) Y(a1) Z(a2), a0, a2 in
-    (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper); status 1 at
-    gimbal lock.
+    """rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
+
+    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
