@@ -47,13 +47,13 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
 
 /* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53).
  *
- * Shepperd's method, derived:
- * products() gives 4 q_i q_j as linear forms in R.  The branch k is the
+ * Shepperd's method, derived: products() gives 4 q_i q_j as linear forms
+ * in R.  The branch k is the
  * largest of 4w^2, 4x^2, 4y^2, 4z^2 (they sum to 4, so it is at least 1): 4w^2
  * is the largest when tr R >= R_jj for each j, 4x^2 when R00 >= R11, R22, ...
  * (4q_0^2 - 4q_j^2 = 2(tr R - R_jj), 4q_i^2 - 4q_j^2 = 2(R_ii - R_jj), verified).
- * Then t = 4 q_k^2, q_k = t s and q_j = 4 q_k q_j . s with s = 1/(2sqrt t),
- * its sign that of 4 q_k w, so that w >= 0.  In C, s reads max(t, 1), which
+ * Then t = 4 q_k^2, q_k = t s and q_j = 4 q_k q_j . s with s = +/-1/(2sqrt t),
+ * the sign that of 4 q_k w, so that w >= 0.  In C, s reads max(t, 1), which
  * changes nothing for a rotation (t >= 1 up to rounding) and keeps every
  * output finite for any finite matrix.
  *
