@@ -72,7 +72,9 @@ def build(cases, work: Path, with_eigen: bool) -> Path:
     (work / "bench.c").write_text(env.get_template("bench.c.j2").render(
         headers=headers, peer_prototypes=peers, cases=cases, k=K, reps=15, calls=200000))
     objs = []
-    for src in sorted((ROOT / "generated" / "c").glob("*.c")) + [work / "bench.c"]:
+    module_sources = [p for p in sorted((ROOT / "generated" / "c").glob("*.c"))
+                      if p.name != "rbm.c"]                 # not the amalgamation
+    for src in module_sources + [work / "bench.c"]:
         obj = work / (src.stem + ".o")
         subprocess.run(["gcc", "-std=c99", *CFLAGS, "-I", str(ROOT / "generated" / "c"),
                         "-c", str(src), "-o", str(obj)], check=True)

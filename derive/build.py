@@ -12,6 +12,7 @@ import argparse
 import difflib
 import multiprocessing
 import os
+import re
 import sys
 import tempfile
 import time
@@ -44,11 +45,36 @@ def _env() -> jinja2.Environment:
                               lstrip_blocks=True, keep_trailing_newline=True)
 
 
+def version() -> tuple[int, int, int]:
+    """The project's version, from pyproject.toml: (major, minor, patch)."""
+    text = (ROOT / "pyproject.toml").read_text()
+    found = re.search(r'^version\s*=\s*"(\d+)\.(\d+)\.(\d+)"', text, re.M)
+    if not found:
+        raise CatalogueError('pyproject.toml: no version = "MAJOR.MINOR.PATCH"')
+    return tuple(int(x) for x in found.groups())
+
+
 def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
-    """{relative path: text} of every generated file."""
+    """{relative path: text} of every generated file: per module a header and
+    a source, the version's, the amalgamation of them all (one header, one
+    source), the CMake project with its package and pkg-config file, and the
+    CasADi module."""
     env = _env()
-    files = {}
-    casadi_views = []
+    library = prefix.rstrip("_") or "rbm"
+    major, minor, patch = version()
+    common = dict(prefix=prefix, conventions=CONVENTIONS, macro=prefix.upper(),
+                  version=dict(major=major, minor=minor, patch=patch,
+                               text=f"{major}.{minor}.{patch}"))
+    files, casadi_views, every = {}, [], []
+
+    def c_pair(stem, title, source, functions, version_function=False):
+        parts = dict(common, title=title, source=source, functions=functions,
+                     header=f"{stem}.h", version_function=version_function)
+        files[f"c/{stem}.h"] = env.get_template("c_header.h.j2").render(
+            file=f"{stem}.h", guard=f"{stem.upper()}_H", **parts)
+        files[f"c/{stem}.c"] = env.get_template("c_source.c.j2").render(
+            file=f"{stem}.c", **parts)
+
     for module, declared in catalogue.MODULES.items():
         views = []
         for f in declared.FUNCTIONS:
@@ -58,16 +84,19 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
             ops = "/".join(line.split()[0] for line in views[-1].variants[0].ops)
             log(f"  emit {module}: {f.name:<14} {ops:<24} operations per branch"
                 f"  ({time.perf_counter() - t:.2f} s)")
-        stem = f"{prefix}{module}"
-        common = dict(module=module, title=declared.TITLE, prefix=prefix, functions=views,
-                      conventions=CONVENTIONS, header=f"{stem}.h")
-        files[f"c/{stem}.h"] = env.get_template("c_header.h.j2").render(
-            file=f"{stem}.h", guard=f"{stem.upper()}_H", **common)
-        files[f"c/{stem}.c"] = env.get_template("c_source.c.j2").render(
-            file=f"{stem}.c", **common)
+        c_pair(f"{prefix}{module}", declared.TITLE, f"derive/catalogue/{module}.py", views)
+        every += views
+    c_pair(f"{prefix}version", "the version of the generated C", "pyproject.toml", [],
+           version_function=True)
+    sources = sorted(p[2:] for p in files if p.endswith(".c"))
+    headers = sorted(p[2:] for p in files if p.endswith(".h")) + [f"{library}.h"]
+    c_pair(library, "every module in one header and one source (the amalgamation)",
+           "derive/catalogue/ (every module)", every, version_function=True)
+    cmake = dict(common, library=library, sources=sources, headers=sorted(headers))
     files["c/CMakeLists.txt"] = env.get_template("cmake.txt.j2").render(
-        file="CMakeLists.txt", library=prefix.rstrip("_") or "rbm",
-        sources=sorted(p[2:] for p in files if p.endswith(".c")))
+        file="CMakeLists.txt", **cmake)
+    files[f"c/{library}.pc.in"] = env.get_template("pkgconfig.pc.j2").render(
+        file=f"{library}.pc.in", **cmake)
     files[f"casadi/{prefix}casadi.py"] = env.get_template("casadi.py.j2").render(
         file=f"{prefix}casadi.py", functions=casadi_views)
     return files

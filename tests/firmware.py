@@ -90,8 +90,13 @@ def run(cmd, timeout=120, **kw) -> subprocess.CompletedProcess:
     return r
 
 
+AMALGAMATION = GENERATED_C / "rbm.c"       # every module in one source
+
+
 def sources() -> list[Path]:
-    return sorted(GENERATED_C.glob("*.c"))
+    """The module sources and the version's, not the amalgamation: linking
+    both would define every function twice."""
+    return sorted(p for p in GENERATED_C.glob("*.c") if p != AMALGAMATION)
 
 
 def cross_object(target: Target, source: Path, out: Path) -> Path:

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))            # the catalogue: names and signatures o
 from derive.catalogue import functions  # noqa: E402
 
 import oracle  # noqa: E402
-from firmware import STRICT  # noqa: E402
+from firmware import STRICT, sources  # noqa: E402
 
 GENERATED_C = ROOT / "generated" / "c"
 CFLAGS = [*STRICT, "-O2"]               # firmware.STRICT: the warnings the README promises
@@ -45,12 +45,12 @@ SANITIZE = ["-fsanitize=address,undefined,float-divide-by-zero", "-fno-sanitize-
 
 
 def build_library(out_dir: Path) -> Path:
-    """Compile generated/c/*.c into a shared library with the strict flags."""
+    """Compile the generated C (the module sources) into a shared library
+    with the strict flags."""
     lib = out_dir / "librbm.so"
-    sources = sorted(str(p) for p in GENERATED_C.glob("*.c"))
     extra = SANITIZE if os.environ.get("RBM_SANITIZE") == "1" else []
-    subprocess.run(["gcc", *CFLAGS, *extra, "-fPIC", "-shared", "-o", str(lib), *sources,
-                    "-lm"], check=True, capture_output=True, text=True)
+    subprocess.run(["gcc", *CFLAGS, *extra, "-fPIC", "-shared", "-o", str(lib),
+                    *map(str, sources()), "-lm"], check=True, capture_output=True, text=True)
     return lib
 
 

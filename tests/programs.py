@@ -65,7 +65,8 @@ def inputs_of(name: str, precision: str) -> list[list[np.ndarray]]:
     return [s for band in CASES[name].bands for s in list(samples(name, band, precision))[:PER_BAND]]
 
 
-def vectors_source(prefix: str = "rbm_") -> str:
+def vectors_source(prefix: str = "rbm_", headers=None) -> str:
+    """The test-vector program, including the module headers (or `headers`)."""
     variants = []
     for f in functions():
         for p in PRECISIONS:
@@ -77,7 +78,7 @@ def vectors_source(prefix: str = "rbm_") -> str:
                                  ctype=p.ctype, count=len(data), inputs=ins,
                                  outputs=outputs(f, p),
                                  call=call(f, prefix, p, f.name + p.suffix + "_{}[i]")))
-    headers = [f"{prefix}{m}.h" for m in catalogue.MODULES]
+    headers = headers or [f"{prefix}{m}.h" for m in catalogue.MODULES]
     statuses = any(o.ctype == "int" for v in variants for o in v["outputs"])
     return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants,
                                                       statuses=statuses, libm=LIBM)

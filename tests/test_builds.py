@@ -2,7 +2,7 @@
 with strict warnings, its headers as C++17, arm-none-eabi-gcc for Cortex-M4F
 and Cortex-M0; the float functions import only float functions; and the
 two ways of embedding it (CMake add_subdirectory, the example firmware)
-build and run."""
+build and run.  The module sources and the amalgamation (rbm.c) alike."""
 import re
 import shutil
 
@@ -26,6 +26,7 @@ def soft(kind: str) -> set[str]:
 # double.  The M4F's FPU is single precision, so double is soft there too.
 ALLOWED = {M4F.name: (FLOAT_LIBM, DOUBLE_LIBM | soft("d")),
            M0.name: (FLOAT_LIBM | soft("f"), DOUBLE_LIBM | soft("d"))}
+EVERY_SOURCE = firmware.sources() + [firmware.AMALGAMATION]
 
 
 def _cross():
@@ -39,8 +40,10 @@ def test_strict_c99(tmp_path, compiler):
     cc = "gcc" if compiler == "gcc" else firmware.clang()
     if cc is None:
         firmware.unavailable(f"clang not installed: {firmware.INSTALL}")
-    for source in firmware.sources():
-        firmware.run([cc, *firmware.STRICT, "-O2", "-c", source, "-o", tmp_path / "x.o"])
+    for source in EVERY_SOURCE:
+        for extra in ([], ["-DRBM_FLOAT_ONLY"]):
+            firmware.run([cc, *firmware.STRICT, *extra, "-O2", "-c", source, "-o",
+                          tmp_path / "x.o"])
 
 
 def _includes(path):
@@ -49,9 +52,11 @@ def _includes(path):
 
 
 def test_sources_include_only_math_h():
-    """Each source includes <math.h> and its own header; a header includes nothing."""
-    for source in firmware.sources():
-        assert _includes(source) == ["#include <math.h>", f'#include "{source.stem}.h"']
+    """Each source includes <math.h> (if it computes) and its own header; a
+    header includes nothing."""
+    for source in EVERY_SOURCE:
+        own = f'#include "{source.stem}.h"'
+        assert _includes(source) in (["#include <math.h>", own], [own]), source.name
     headers = sorted(GENERATED_C.glob("*.h"))
     assert headers and all(_includes(h) == [] for h in headers)
 
@@ -85,7 +90,7 @@ def cross_objects(tmp_path_factory):
     _cross()
     work = tmp_path_factory.mktemp("cross")
     return {(t.name, s.stem): firmware.cross_object(t, s, work / f"{s.stem}-{t.name}.o")
-            for t in TARGETS for s in firmware.sources()}
+            for t in TARGETS for s in EVERY_SOURCE}
 
 
 @pytest.mark.parametrize("target", [t.name for t in TARGETS])

@@ -85,8 +85,9 @@ def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
 def variant(f: Function, prefix: str, p: Precision) -> Variant:
     lowered = lower(f.block(p))
     body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1)
+    guard = f"{prefix.upper()}FLOAT_ONLY" if p.ctype == "double" else None
     return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
-                   ops_lines(lowered), tuple(body))
+                   ops_lines(lowered), tuple(body), guard)
 
 
 def view(f: Function, prefix: str) -> FunctionView:

@@ -21,6 +21,7 @@ class Variant:
     signature: str
     ops: tuple[str, ...]          # "36 operations after CSE: <branch labels>"
     body: tuple[str, ...]
+    guard: str | None = None      # left out where this macro is defined (RBM_FLOAT_ONLY)
 
 
 @dataclass(frozen=True)

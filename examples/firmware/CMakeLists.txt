@@ -12,8 +12,15 @@ if(NOT CMAKE_TOOLCHAIN_FILE)
 endif()
 project(rbm_firmware_example LANGUAGES C)
 
-# The generated code as the static library `rbm`.
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../generated/c rbm)
+# The generated code as the static library rbm::rbm: built here from
+# generated/c, or, with -DRBM_FROM_PACKAGE=ON, the one `cmake --install`
+# put under CMAKE_PREFIX_PATH (built with this toolchain file).
+option(RBM_FROM_PACKAGE "Link the installed rbm package instead of building generated/c" OFF)
+if(RBM_FROM_PACKAGE)
+  find_package(rbm CONFIG REQUIRED)
+else()
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../generated/c rbm)
+endif()
 
 add_executable(attitude main.c startup.c)
 set_target_properties(attitude PROPERTIES
@@ -23,7 +30,7 @@ set_target_properties(attitude PROPERTIES
 target_compile_options(attitude PRIVATE
   -Wall -Wextra -Wpedantic -Werror -Wconversion -Wdouble-promotion
   -Wshadow -Wcast-qual -Wstrict-prototypes)
-target_link_libraries(attitude PRIVATE rbm m)
+target_link_libraries(attitude PRIVATE rbm::rbm m)
 # newlib with semihosting (rdimon-crt0), our linker script, drop unused sections.
 target_link_options(attitude PRIVATE
   --specs=rdimon.specs -T ${CMAKE_CURRENT_SOURCE_DIR}/link.ld -Wl,--gc-sections)

@@ -8,6 +8,7 @@
 
 #include "rbm_axis_angle.h"
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2). */
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
 {
@@ -73,6 +74,7 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         return 0;
     }
 }
+#endif
 
 /* rbm_axis_angle_to_rot_f: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2). */
 int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
@@ -140,6 +142,7 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3). */
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
 {
@@ -229,6 +232,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = t11;
     }
 }
+#endif
 
 /* rbm_rot_to_axis_angle_f: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3). */
 void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)

@@ -9,9 +9,17 @@
  * version (suffix _f) that computes in float throughout. Only <math.h>.
  * A NaN or infinity in an entry a function reads makes at least one output
  * non-finite; no input makes it crash, trap or hang.
+ * Define RBM_FLOAT_ONLY to leave out the double versions.
  */
 #ifndef RBM_AXIS_ANGLE_H
 #define RBM_AXIS_ANGLE_H
+
+#ifndef RBM_VERSION_MAJOR
+#define RBM_VERSION_MAJOR 0
+#define RBM_VERSION_MINOR 1
+#define RBM_VERSION_PATCH 0
+#define RBM_VERSION "0.1.0"
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -48,7 +56,9 @@ extern "C" {
  *   68 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9]);
+#endif
 int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
 
 /* rbm_rot_to_axis_angle: The unit axis and the angle in [0, pi] of a rotation matrix (000 sec. 1.3).
@@ -95,7 +105,9 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  *   54 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
  *   59 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);
+#endif
 void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
 
 #ifdef __cplusplus

@@ -8,6 +8,7 @@
 
 #include "rbm_cayley.h"
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_cayley_to_rot: R = (I - B)^-1(I + B), Cayley's formula (001 eq. 1.16, 1.51). */
 void rbm_cayley_to_rot(const double b[3], double R[9])
 {
@@ -36,6 +37,7 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     R[7] = t4 + t6;
     R[8] = b_2*bw2 + t0;
 }
+#endif
 
 /* rbm_cayley_to_rot_f: R = (I - B)^-1(I + B), Cayley's formula (001 eq. 1.16, 1.51). */
 void rbm_cayley_to_rot_f(const float b[3], float R[9])
@@ -66,6 +68,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     R[8] = b_2*bw2 + t0;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_cayley: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14). */
 int rbm_rot_to_cayley(const double R[9], double b[3])
 {
@@ -136,6 +139,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         }
     }
 }
+#endif
 
 /* rbm_rot_to_cayley_f: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14). */
 int rbm_rot_to_cayley_f(const float R[9], float b[3])

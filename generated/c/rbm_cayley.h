@@ -9,9 +9,17 @@
  * version (suffix _f) that computes in float throughout. Only <math.h>.
  * A NaN or infinity in an entry a function reads makes at least one output
  * non-finite; no input makes it crash, trap or hang.
+ * Define RBM_FLOAT_ONLY to leave out the double versions.
  */
 #ifndef RBM_CAYLEY_H
 #define RBM_CAYLEY_H
+
+#ifndef RBM_VERSION_MAJOR
+#define RBM_VERSION_MAJOR 0
+#define RBM_VERSION_MINOR 1
+#define RBM_VERSION_PATCH 0
+#define RBM_VERSION "0.1.0"
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -39,7 +47,9 @@ extern "C" {
  * rbm_cayley_to_rot_f (float):
  *   31 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
+#endif
 void rbm_cayley_to_rot_f(const float b[3], float R[9]);
 
 /* rbm_rot_to_cayley: b = tan(phi/2) s with [b]x = (R - I)(R + I)^-1, the Cayley vector (001 eq. 1.14).
@@ -90,7 +100,9 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_cayley(const double R[9], double b[3]);
+#endif
 int rbm_rot_to_cayley_f(const float R[9], float b[3]);
 
 #ifdef __cplusplus

@@ -8,6 +8,7 @@
 
 #include "rbm_euler.h"
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xyz_to_rot: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyz_to_rot(const double a[3], double R[9])
 {
@@ -34,6 +35,7 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     R[7] = s1*t0 + t1;
     R[8] = c0*c1;
 }
+#endif
 
 /* rbm_euler_xyz_to_rot_f: R = X(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
@@ -62,6 +64,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     R[8] = c0*c1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyz_to_quat(const double a[3], double q[4])
 {
@@ -83,6 +86,7 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     q[2] = c0*t2 - s0*t3;
     q[3] = c0*t3 + s0*t2;
 }
+#endif
 
 /* rbm_euler_xyz_to_quat_f: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
@@ -106,6 +110,7 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     q[3] = c0*t3 + s0*t2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyz(const double R[9], double a[3])
 {
@@ -135,6 +140,7 @@ int rbm_rot_to_euler_xyz(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_xyz_f: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
@@ -166,6 +172,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzy_to_rot(const double a[3], double R[9])
 {
@@ -192,6 +199,7 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     R[7] = c1*s0;
     R[8] = s1*t0 + t1;
 }
+#endif
 
 /* rbm_euler_xzy_to_rot_f: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
@@ -220,6 +228,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     R[8] = s1*t0 + t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzy_to_quat(const double a[3], double q[4])
 {
@@ -240,6 +249,7 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     q[2] = c0*t1 - s0*t2;
     q[3] = c0*t2 + s0*t1;
 }
+#endif
 
 /* rbm_euler_xzy_to_quat_f: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
@@ -262,6 +272,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     q[3] = c0*t2 + s0*t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzy(const double R[9], double a[3])
 {
@@ -293,6 +304,7 @@ int rbm_rot_to_euler_xzy(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_xzy_f: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
@@ -326,6 +338,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxz_to_rot(const double a[3], double R[9])
 {
@@ -352,6 +365,7 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     R[7] = s1*t0 + t1;
     R[8] = c0*c1;
 }
+#endif
 
 /* rbm_euler_yxz_to_rot_f: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
@@ -380,6 +394,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     R[8] = c0*c1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxz_to_quat(const double a[3], double q[4])
 {
@@ -401,6 +416,7 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     q[2] = c1*t3 - s1*t2;
     q[3] = c1*t2 - s1*t3;
 }
+#endif
 
 /* rbm_euler_yxz_to_quat_f: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
@@ -424,6 +440,7 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 - s1*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxz(const double R[9], double a[3])
 {
@@ -455,6 +472,7 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_yxz_f: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
@@ -488,6 +506,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzx_to_rot(const double a[3], double R[9])
 {
@@ -514,6 +533,7 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     R[7] = s1*t1 + t2;
     R[8] = -s1*t3 + t0;
 }
+#endif
 
 /* rbm_euler_yzx_to_rot_f: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
@@ -542,6 +562,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     R[8] = -s1*t3 + t0;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzx_to_quat(const double a[3], double q[4])
 {
@@ -563,6 +584,7 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     q[2] = c2*t3 + s2*t2;
     q[3] = c2*t2 - s2*t3;
 }
+#endif
 
 /* rbm_euler_yzx_to_quat_f: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
@@ -586,6 +608,7 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t2 - s2*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzx(const double R[9], double a[3])
 {
@@ -615,6 +638,7 @@ int rbm_rot_to_euler_yzx(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_yzx_f: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
@@ -646,6 +670,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxy_to_rot(const double a[3], double R[9])
 {
@@ -672,6 +697,7 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     R[7] = s1;
     R[8] = c1*c2;
 }
+#endif
 
 /* rbm_euler_zxy_to_rot_f: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
@@ -700,6 +726,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     R[8] = c1*c2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxy_to_quat(const double a[3], double q[4])
 {
@@ -721,6 +748,7 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     q[2] = c1*t2 + s1*t3;
     q[3] = c1*t3 + s1*t2;
 }
+#endif
 
 /* rbm_euler_zxy_to_quat_f: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
@@ -744,6 +772,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t3 + s1*t2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxy(const double R[9], double a[3])
 {
@@ -773,6 +802,7 @@ int rbm_rot_to_euler_zxy(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_zxy_f: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
@@ -804,6 +834,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyx_to_rot(const double a[3], double R[9])
 {
@@ -830,6 +861,7 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     R[7] = c1*s2;
     R[8] = c1*c2;
 }
+#endif
 
 /* rbm_euler_zyx_to_rot_f: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
@@ -858,6 +890,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     R[8] = c1*c2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyx_to_quat(const double a[3], double q[4])
 {
@@ -879,6 +912,7 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     q[2] = c2*t2 + s2*t3;
     q[3] = c2*t3 - s2*t2;
 }
+#endif
 
 /* rbm_euler_zyx_to_quat_f: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
@@ -902,6 +936,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t3 - s2*t2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyx(const double R[9], double a[3])
 {
@@ -933,6 +968,7 @@ int rbm_rot_to_euler_zyx(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_zyx_f: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
@@ -966,6 +1002,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyx_to_rot(const double a[3], double R[9])
 {
@@ -992,6 +1029,7 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     R[7] = c1*t2 + t3;
     R[8] = c1*t0 - t1;
 }
+#endif
 
 /* rbm_euler_xyx_to_rot_f: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
@@ -1020,6 +1058,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     R[8] = c1*t0 - t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyx_to_quat(const double a[3], double q[4])
 {
@@ -1040,6 +1079,7 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     q[2] = c0*c2*s1 + s0*t2;
     q[3] = -c0*t2 + c2*s0*s1;
 }
+#endif
 
 /* rbm_euler_xyx_to_quat_f: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
@@ -1062,6 +1102,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     q[3] = -c0*t2 + c2*s0*s1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyx(const double R[9], double a[3])
 {
@@ -1092,6 +1133,7 @@ int rbm_rot_to_euler_xyx(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_xyx_f: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
@@ -1124,6 +1166,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzx_to_rot(const double a[3], double R[9])
 {
@@ -1150,6 +1193,7 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     R[7] = c1*t2 + t3;
     R[8] = -c1*t0 + t1;
 }
+#endif
 
 /* rbm_euler_xzx_to_rot_f: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
@@ -1178,6 +1222,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     R[8] = -c1*t0 + t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzx_to_quat(const double a[3], double q[4])
 {
@@ -1199,6 +1244,7 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     q[2] = -c2*t3 + s2*t2;
     q[3] = c2*t2 + s2*t3;
 }
+#endif
 
 /* rbm_euler_xzx_to_quat_f: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
@@ -1222,6 +1268,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     q[3] = c2*t2 + s2*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzx(const double R[9], double a[3])
 {
@@ -1252,6 +1299,7 @@ int rbm_rot_to_euler_xzx(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_xzx_f: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
@@ -1284,6 +1332,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxy_to_rot(const double a[3], double R[9])
 {
@@ -1310,6 +1359,7 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     R[7] = c0*s1;
     R[8] = c1*t0 - t1;
 }
+#endif
 
 /* rbm_euler_yxy_to_rot_f: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
@@ -1338,6 +1388,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     R[8] = c1*t0 - t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxy_to_quat(const double a[3], double q[4])
 {
@@ -1359,6 +1410,7 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     q[2] = c1*t2 + c1*t3;
     q[3] = s1*t2 - s1*t3;
 }
+#endif
 
 /* rbm_euler_yxy_to_quat_f: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
@@ -1382,6 +1434,7 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     q[3] = s1*t2 - s1*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxy(const double R[9], double a[3])
 {
@@ -1412,6 +1465,7 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_yxy_f: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
@@ -1444,6 +1498,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzy_to_rot(const double a[3], double R[9])
 {
@@ -1470,6 +1525,7 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     R[7] = s0*s1;
     R[8] = -c1*t0 + t1;
 }
+#endif
 
 /* rbm_euler_yzy_to_rot_f: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
@@ -1498,6 +1554,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     R[8] = -c1*t0 + t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzy_to_quat(const double a[3], double q[4])
 {
@@ -1518,6 +1575,7 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     q[2] = c2*t1 + s2*t0;
     q[3] = c0*c2*s1 + s0*t2;
 }
+#endif
 
 /* rbm_euler_yzy_to_quat_f: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
@@ -1540,6 +1598,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     q[3] = c0*c2*s1 + s0*t2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzy(const double R[9], double a[3])
 {
@@ -1570,6 +1629,7 @@ int rbm_rot_to_euler_yzy(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_yzy_f: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
@@ -1602,6 +1662,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxz_to_rot(const double a[3], double R[9])
 {
@@ -1628,6 +1689,7 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     R[7] = c2*s1;
     R[8] = c1;
 }
+#endif
 
 /* rbm_euler_zxz_to_rot_f: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
@@ -1656,6 +1718,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     R[8] = c1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxz_to_quat(const double a[3], double q[4])
 {
@@ -1677,6 +1740,7 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     q[2] = -s1*t2 + s1*t3;
     q[3] = c1*t2 + c1*t3;
 }
+#endif
 
 /* rbm_euler_zxz_to_quat_f: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
@@ -1700,6 +1764,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxz(const double R[9], double a[3])
 {
@@ -1730,6 +1795,7 @@ int rbm_rot_to_euler_zxz(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_zxz_f: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
@@ -1762,6 +1828,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyz_to_rot(const double a[3], double R[9])
 {
@@ -1788,6 +1855,7 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     R[7] = s1*s2;
     R[8] = c1;
 }
+#endif
 
 /* rbm_euler_zyz_to_rot_f: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
@@ -1816,6 +1884,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     R[8] = c1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyz_to_quat(const double a[3], double q[4])
 {
@@ -1837,6 +1906,7 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     q[2] = s1*t0 + s1*t1;
     q[3] = c1*t2 + c1*t3;
 }
+#endif
 
 /* rbm_euler_zyz_to_quat_f: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52). */
 void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
@@ -1860,6 +1930,7 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     q[3] = c1*t2 + c1*t3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyz(const double R[9], double a[3])
 {
@@ -1890,6 +1961,7 @@ int rbm_rot_to_euler_zyz(const double R[9], double a[3])
         return 0;
     }
 }
+#endif
 
 /* rbm_rot_to_euler_zyz_f: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50). */
 int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])

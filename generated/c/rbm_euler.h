@@ -9,9 +9,17 @@
  * version (suffix _f) that computes in float throughout. Only <math.h>.
  * A NaN or infinity in an entry a function reads makes at least one output
  * non-finite; no input makes it crash, trap or hang.
+ * Define RBM_FLOAT_ONLY to leave out the double versions.
  */
 #ifndef RBM_EULER_H
 #define RBM_EULER_H
+
+#ifndef RBM_VERSION_MAJOR
+#define RBM_VERSION_MAJOR 0
+#define RBM_VERSION_MINOR 1
+#define RBM_VERSION_PATCH 0
+#define RBM_VERSION "0.1.0"
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -34,7 +42,9 @@ extern "C" {
  * rbm_euler_xyz_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_xyz_to_quat: q = q_x(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
@@ -56,7 +66,9 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_xyz_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -99,7 +111,9 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
 
 /* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -119,7 +133,9 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  * rbm_euler_xzy_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_xzy_to_quat: q = q_x(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
@@ -141,7 +157,9 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_xzy_to_quat_f (float):
  *   29 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -184,7 +202,9 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
 
 /* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -204,7 +224,9 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  * rbm_euler_yxz_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_yxz_to_quat: q = q_y(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
@@ -226,7 +248,9 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_yxz_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -269,7 +293,9 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
 
 /* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -289,7 +315,9 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  * rbm_euler_yzx_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_yzx_to_quat: q = q_y(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
@@ -311,7 +339,9 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_yzx_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -354,7 +384,9 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
 
 /* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -374,7 +406,9 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  * rbm_euler_zxy_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_zxy_to_quat: q = q_z(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
@@ -396,7 +430,9 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_zxy_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -439,7 +475,9 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
 
 /* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -459,7 +497,9 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  * rbm_euler_zyx_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_zyx_to_quat: q = q_z(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
@@ -481,7 +521,9 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_zyx_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -524,7 +566,9 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  *   21 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
 
 /* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -544,7 +588,9 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  * rbm_euler_xyx_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_xyx_to_quat: q = q_x(a0) q_y(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
@@ -566,7 +612,9 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_xyx_to_quat_f (float):
  *   29 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -609,7 +657,9 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
 
 /* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -629,7 +679,9 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  * rbm_euler_xzx_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_xzx_to_quat: q = q_x(a0) q_z(a1) q_x(a2), the quaternion of the angles (001 eq. 1.52).
@@ -651,7 +703,9 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_xzx_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -694,7 +748,9 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
 
 /* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -714,7 +770,9 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  * rbm_euler_yxy_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_yxy_to_quat: q = q_y(a0) q_x(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
@@ -736,7 +794,9 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_yxy_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -779,7 +839,9 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
 
 /* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -799,7 +861,9 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  * rbm_euler_yzy_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_yzy_to_quat: q = q_y(a0) q_z(a1) q_y(a2), the quaternion of the angles (001 eq. 1.52).
@@ -821,7 +885,9 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_yzy_to_quat_f (float):
  *   29 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -864,7 +930,9 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
 
 /* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -884,7 +952,9 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  * rbm_euler_zxz_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_zxz_to_quat: q = q_z(a0) q_x(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
@@ -906,7 +976,9 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_zxz_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -949,7 +1021,9 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
 
 /* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
@@ -969,7 +1043,9 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  * rbm_euler_zyz_to_rot_f (float):
  *   22 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
+#endif
 void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
 
 /* rbm_euler_zyz_to_quat: q = q_z(a0) q_y(a1) q_z(a2), the quaternion of the angles (001 eq. 1.52).
@@ -991,7 +1067,9 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  * rbm_euler_zyz_to_quat_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
+#endif
 void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
@@ -1034,7 +1112,9 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   20 operations after CSE: a0 from column k, a2 completing it
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);
+#endif
 int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
 
 #ifdef __cplusplus

@@ -8,6 +8,7 @@
 
 #include "rbm_quat.h"
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53). */
 void rbm_quat_to_rot(const double q[4], double R[9])
 {
@@ -39,6 +40,7 @@ void rbm_quat_to_rot(const double q[4], double R[9])
     R[7] = t6 + t7;
     R[8] = bw2*q_3 + t0;
 }
+#endif
 
 /* rbm_quat_to_rot_f: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53). */
 void rbm_quat_to_rot_f(const float q[4], float R[9])
@@ -72,6 +74,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     R[8] = bw2*q_3 + t0;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53). */
 void rbm_rot_to_quat(const double R[9], double q[4])
 {
@@ -123,6 +126,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
         q[3] = s*t;
     }
 }
+#endif
 
 /* rbm_rot_to_quat_f: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53). */
 void rbm_rot_to_quat_f(const float R[9], float q[4])
@@ -176,6 +180,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_mul: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1). */
 void rbm_quat_mul(const double p[4], const double q[4], double pq[4])
 {
@@ -192,6 +197,7 @@ void rbm_quat_mul(const double p[4], const double q[4], double pq[4])
     pq[2] = p_0*q_2 - p_1*q_3 + p_2*q_0 + p_3*q_1;
     pq[3] = p_0*q_3 + p_1*q_2 - p_2*q_1 + p_3*q_0;
 }
+#endif
 
 /* rbm_quat_mul_f: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1). */
 void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4])
@@ -210,6 +216,7 @@ void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4])
     pq[3] = p_0*q_3 + p_1*q_2 - p_2*q_1 + p_3*q_0;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_conj: q* = (w, -x, -y, -z), the inverse of a unit quaternion. */
 void rbm_quat_conj(const double q[4], double qc[4])
 {
@@ -222,6 +229,7 @@ void rbm_quat_conj(const double q[4], double qc[4])
     qc[2] = -q_2;
     qc[3] = -q_3;
 }
+#endif
 
 /* rbm_quat_conj_f: q* = (w, -x, -y, -z), the inverse of a unit quaternion. */
 void rbm_quat_conj_f(const float q[4], float qc[4])
@@ -236,6 +244,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4])
     qc[3] = -q_3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53). */
 void rbm_quat_act(const double q[4], const double p[3], double v[3])
 {
@@ -264,6 +273,7 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
     v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
+#endif
 
 /* rbm_quat_act_f: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53). */
 void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
@@ -294,6 +304,7 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_normalize: q/|q|, the unit quaternion of the same rotation. */
 int rbm_quat_normalize(const double q[4], double qn[4])
 {
@@ -319,6 +330,7 @@ int rbm_quat_normalize(const double q[4], double qn[4])
         return 0;
     }
 }
+#endif
 
 /* rbm_quat_normalize_f: q/|q|, the unit quaternion of the same rotation. */
 int rbm_quat_normalize_f(const float q[4], float qn[4])
@@ -346,6 +358,7 @@ int rbm_quat_normalize_f(const float q[4], float qn[4])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_exp: The unit quaternion of the rotation vector w (001 eq. 1.52). */
 void rbm_quat_exp(const double w[3], double q[4])
 {
@@ -371,6 +384,7 @@ void rbm_quat_exp(const double w[3], double q[4])
     q[2] = t1*w_1;
     q[3] = t1*w_2;
 }
+#endif
 
 /* rbm_quat_exp_f: The unit quaternion of the rotation vector w (001 eq. 1.52). */
 void rbm_quat_exp_f(const float w[3], float q[4])
@@ -398,6 +412,7 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     q[3] = t1*w_2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_log: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3). */
 void rbm_quat_log(const double q[4], double w[3])
 {
@@ -440,6 +455,7 @@ void rbm_quat_log(const double q[4], double w[3])
         w[2] = q_3*t5 + t4;
     }
 }
+#endif
 
 /* rbm_quat_log_f: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3). */
 void rbm_quat_log_f(const float q[4], float w[3])
@@ -484,6 +500,7 @@ void rbm_quat_log_f(const float q[4], float w[3])
     }
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_slerp: Spherical linear interpolation p (p* q)^s, on the shortest path. */
 void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
 {
@@ -562,6 +579,7 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     r[2] = cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12;
     r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
 }
+#endif
 
 /* rbm_quat_slerp_f: Spherical linear interpolation p (p* q)^s, on the shortest path. */
 void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])

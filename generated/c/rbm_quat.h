@@ -9,9 +9,17 @@
  * version (suffix _f) that computes in float throughout. Only <math.h>.
  * A NaN or infinity in an entry a function reads makes at least one output
  * non-finite; no input makes it crash, trap or hang.
+ * Define RBM_FLOAT_ONLY to leave out the double versions.
  */
 #ifndef RBM_QUAT_H
 #define RBM_QUAT_H
+
+#ifndef RBM_VERSION_MAJOR
+#define RBM_VERSION_MAJOR 0
+#define RBM_VERSION_MINOR 1
+#define RBM_VERSION_PATCH 0
+#define RBM_VERSION "0.1.0"
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -42,7 +50,9 @@ extern "C" {
  * rbm_quat_to_rot_f (float):
  *   33 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_to_rot(const double q[4], double R[9]);
+#endif
 void rbm_quat_to_rot_f(const float q[4], float R[9]);
 
 /* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53).
@@ -83,7 +93,9 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   26 operations after CSE: y^2 largest
  *   26 operations after CSE: z^2 largest
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);
+#endif
 void rbm_rot_to_quat_f(const float R[9], float q[4]);
 
 /* rbm_quat_mul: pq, the Hamilton product (i^2 = j^2 = k^2 = ijk = -1).
@@ -106,7 +118,9 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_mul(const double p[4], const double q[4], double pq[4]);
+#endif
 void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4]);
 
 /* rbm_quat_conj: q* = (w, -x, -y, -z), the inverse of a unit quaternion.
@@ -124,7 +138,9 @@ void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4]);
  * rbm_quat_conj_f (float):
  *   0 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_conj(const double q[4], double qc[4]);
+#endif
 void rbm_quat_conj_f(const float q[4], float qc[4]);
 
 /* rbm_quat_act: R(q) p, the vector p rotated by any q != 0 (001 eq. 1.53).
@@ -147,7 +163,9 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  * rbm_quat_act_f (float):
  *   48 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
+#endif
 void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
 
 /* rbm_quat_normalize: q/|q|, the unit quaternion of the same rotation.
@@ -176,7 +194,9 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
  */
+#ifndef RBM_FLOAT_ONLY
 int rbm_quat_normalize(const double q[4], double qn[4]);
+#endif
 int rbm_quat_normalize_f(const float q[4], float qn[4]);
 
 /* rbm_quat_exp: The unit quaternion of the rotation vector w (001 eq. 1.52).
@@ -205,7 +225,9 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   35 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   15 operations after CSE: sin and cos of theta/2
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
+#endif
 void rbm_quat_exp_f(const float w[3], float q[4]);
 
 /* rbm_quat_log: w = log(q), the rotation vector of R(q), |w| <= pi, any q != 0 (000 sec. 1.3).
@@ -246,7 +268,9 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_log(const double q[4], double w[3]);
+#endif
 void rbm_quat_log_f(const float q[4], float w[3]);
 
 /* rbm_quat_slerp: Spherical linear interpolation p (p* q)^s, on the shortest path.
@@ -289,7 +313,9 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  *   120 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4]);
+#endif
 void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
 
 #ifdef __cplusplus

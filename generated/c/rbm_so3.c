@@ -8,6 +8,7 @@
 
 #include "rbm_so3.h"
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_hat: [w]x, the skew matrix with [w]x u = w x u (000 eq. 4). */
 void rbm_so3_hat(const double w[3], double W[9])
 {
@@ -24,6 +25,7 @@ void rbm_so3_hat(const double w[3], double W[9])
     W[7] = w_0;
     W[8] = 0.0;
 }
+#endif
 
 /* rbm_so3_hat_f: [w]x, the skew matrix with [w]x u = w x u (000 eq. 4). */
 void rbm_so3_hat_f(const float w[3], float W[9])
@@ -42,6 +44,7 @@ void rbm_so3_hat_f(const float w[3], float W[9])
     W[8] = 0.0F;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3). */
 void rbm_so3_vee(const double W[9], double w[3])
 {
@@ -52,6 +55,7 @@ void rbm_so3_vee(const double W[9], double w[3])
     w[1] = W_2;
     w[2] = W_3;
 }
+#endif
 
 /* rbm_so3_vee_f: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3). */
 void rbm_so3_vee_f(const float W[9], float w[3])
@@ -64,6 +68,7 @@ void rbm_so3_vee_f(const float W[9], float w[3])
     w[2] = W_3;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_exp: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major. */
 void rbm_so3_exp(const double w[3], double R[9])
 {
@@ -105,6 +110,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     R[7] = t4 + t7;
     R[8] = bw2*w_2 + t1;
 }
+#endif
 
 /* rbm_so3_exp_f: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major. */
 void rbm_so3_exp_f(const float w[3], float R[9])
@@ -148,6 +154,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     R[8] = bw2*w_2 + t1;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
 void rbm_so3_log(const double R[9], double w[3])
 {
@@ -223,6 +230,7 @@ void rbm_so3_log(const double R[9], double w[3])
     w[1] = f*u1;
     w[2] = f*u2;
 }
+#endif
 
 /* rbm_so3_log_f: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
 void rbm_so3_log_f(const float R[9], float w[3])
@@ -300,6 +308,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
     w[2] = f*u2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_compose: A B: first B, then A (001 eq. 1.19). */
 void rbm_so3_compose(const double A[9], const double B[9], double C[9])
 {
@@ -331,6 +340,7 @@ void rbm_so3_compose(const double A[9], const double B[9], double C[9])
     C[7] = A_6*B_1 + A_7*B_4 + A_8*B_7;
     C[8] = A_6*B_2 + A_7*B_5 + A_8*B_8;
 }
+#endif
 
 /* rbm_so3_compose_f: A B: first B, then A (001 eq. 1.19). */
 void rbm_so3_compose_f(const float A[9], const float B[9], float C[9])
@@ -364,6 +374,7 @@ void rbm_so3_compose_f(const float A[9], const float B[9], float C[9])
     C[8] = A_6*B_2 + A_7*B_5 + A_8*B_8;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_inverse: R^-1 = R^T (001 eq. 1.20). */
 void rbm_so3_inverse(const double R[9], double Ri[9])
 {
@@ -386,6 +397,7 @@ void rbm_so3_inverse(const double R[9], double Ri[9])
     Ri[7] = R_5;
     Ri[8] = R_8;
 }
+#endif
 
 /* rbm_so3_inverse_f: R^-1 = R^T (001 eq. 1.20). */
 void rbm_so3_inverse_f(const float R[9], float Ri[9])
@@ -410,6 +422,7 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9])
     Ri[8] = R_8;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_act: R p, the rotated point (001 eq. 1.5). */
 void rbm_so3_act(const double R[9], const double p[3], double q[3])
 {
@@ -429,6 +442,7 @@ void rbm_so3_act(const double R[9], const double p[3], double q[3])
     q[1] = R_3*p_0 + R_4*p_1 + R_5*p_2;
     q[2] = R_6*p_0 + R_7*p_1 + R_8*p_2;
 }
+#endif
 
 /* rbm_so3_act_f: R p, the rotated point (001 eq. 1.5). */
 void rbm_so3_act_f(const float R[9], const float p[3], float q[3])
@@ -450,6 +464,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3])
     q[2] = R_6*p_0 + R_7*p_1 + R_8*p_2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_plus: R (+) w = R exp(w) (000 sec. 5). */
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
 {
@@ -506,6 +521,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     Rn[7] = R_6*t9 + R_7*t10 + R_8*t8;
     Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
+#endif
 
 /* rbm_so3_plus_f: R (+) w = R exp(w) (000 sec. 5). */
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
@@ -564,6 +580,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_minus: R2 (-) R1 = log(R1^T R2) (000 sec. 5). */
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
 {
@@ -657,6 +674,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     w[1] = f*u1;
     w[2] = f*u2;
 }
+#endif
 
 /* rbm_so3_minus_f: R2 (-) R1 = log(R1^T R2) (000 sec. 5). */
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
@@ -752,6 +770,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     w[2] = f*u2;
 }
 
+#ifndef RBM_FLOAT_ONLY
 /* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4). */
 double rbm_so3_dist(const double R1[9], const double R2[9])
 {
@@ -844,6 +863,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
 }
+#endif
 
 /* rbm_so3_dist_f: d(R1, R2) = |log(R1^T R2)| (000 sec. 4). */
 float rbm_so3_dist_f(const float R1[9], const float R2[9])

@@ -9,9 +9,17 @@
  * version (suffix _f) that computes in float throughout. Only <math.h>.
  * A NaN or infinity in an entry a function reads makes at least one output
  * non-finite; no input makes it crash, trap or hang.
+ * Define RBM_FLOAT_ONLY to leave out the double versions.
  */
 #ifndef RBM_SO3_H
 #define RBM_SO3_H
+
+#ifndef RBM_VERSION_MAJOR
+#define RBM_VERSION_MAJOR 0
+#define RBM_VERSION_MINOR 1
+#define RBM_VERSION_PATCH 0
+#define RBM_VERSION "0.1.0"
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -32,7 +40,9 @@ extern "C" {
  * rbm_so3_hat_f (float):
  *   0 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_hat(const double w[3], double W[9]);
+#endif
 void rbm_so3_hat_f(const float w[3], float W[9]);
 
 /* rbm_so3_vee: The vector of a skew matrix, inverse of hat: (W21, W02, W10) (000 sec. 1.3).
@@ -51,7 +61,9 @@ void rbm_so3_hat_f(const float w[3], float W[9]);
  * rbm_so3_vee_f (float):
  *   0 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_vee(const double W[9], double w[3]);
+#endif
 void rbm_so3_vee_f(const float W[9], float w[3]);
 
 /* rbm_so3_exp: R = exp([w]x), Rodrigues' formula (000 sec. 1.2), row-major.
@@ -82,7 +94,9 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   57 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   37 operations after CSE: sin and cos of theta/2
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
+#endif
 void rbm_so3_exp_f(const float w[3], float R[9]);
 
 /* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3).
@@ -126,7 +140,9 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
  *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
+#endif
 void rbm_so3_log_f(const float R[9], float w[3]);
 
 /* rbm_so3_compose: A B: first B, then A (001 eq. 1.19).
@@ -147,7 +163,9 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_compose(const double A[9], const double B[9], double C[9]);
+#endif
 void rbm_so3_compose_f(const float A[9], const float B[9], float C[9]);
 
 /* rbm_so3_inverse: R^-1 = R^T (001 eq. 1.20).
@@ -166,7 +184,9 @@ void rbm_so3_compose_f(const float A[9], const float B[9], float C[9]);
  * rbm_so3_inverse_f (float):
  *   0 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_inverse(const double R[9], double Ri[9]);
+#endif
 void rbm_so3_inverse_f(const float R[9], float Ri[9]);
 
 /* rbm_so3_act: R p, the rotated point (001 eq. 1.5).
@@ -187,7 +207,9 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  * rbm_so3_act_f (float):
  *   15 operations after CSE
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_act(const double R[9], const double p[3], double q[3]);
+#endif
 void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
 
 /* rbm_so3_plus: R (+) w = R exp(w) (000 sec. 5).
@@ -210,7 +232,9 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   105 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   85 operations after CSE: sin and cos of theta/2
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
+#endif
 void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
 
 /* rbm_so3_minus: R2 (-) R1 = log(R1^T R2) (000 sec. 5).
@@ -243,7 +267,9 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
  *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
+#ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
+#endif
 void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 
 /* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4).
@@ -276,7 +302,9 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
  *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
+#ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
+#endif
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);
 
 #ifdef __cplusplus
