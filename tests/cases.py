@@ -187,6 +187,8 @@ def euler_error(seq):
             assert F <= 2 * u and got[2] == 0, ("status 1 off gimbal lock", F, got)
             return float(abs(got[1] - want[1]))
         assert F >= u / 2, ("status 0 at gimbal lock", F)
+        pi = oracle.mp.pi
+        assert all(-pi < a <= pi for a in got[:3:2]), ("a0 or a2 outside (-pi, pi]", got)
         err = max(_angle_difference(g, w) for g, w in zip(got[:3:2], want[::2]))
         return float(max(err * min(1, F), abs(got[1] - want[1])))
     return error
@@ -220,7 +222,8 @@ def _euler_cases():
             _rot_to_euler_inputs(seq),
             _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS,
             rotations=frozenset({0}), error=euler_error(seq),
-            ill_conditioned=("gimbal", "lock"))
+            # the identity is at gimbal lock where the first axis is repeated
+            ill_conditioned=("gimbal", "lock") + (("zero",) if seq[0] == seq[2] else ()))
     return cases
 
 
@@ -260,7 +263,7 @@ CASES = {
     "so3_minus": Case(_minus_inputs, oracle.so3_minus, rotations=frozenset({0, 1}),
                       others=_log_others),
     "so3_dist": Case(lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist,
-                     rotations=frozenset({0, 1})),
+                     rotations=frozenset({0, 1}), ill_conditioned=("zero",)),   # |w| at 0
     "quat_to_rot": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_to_rot,
                         QUAT_BANDS),
     "rot_to_quat": Case(_rot, oracle.rot_to_quat, rotations=frozenset({0}), others=_quat_others),
@@ -284,7 +287,8 @@ CASES = {
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0]))),
     "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle, rotations=frozenset({0}),
-                              others=_axis_angle_others),
+                              others=_axis_angle_others,
+                              ill_conditioned=("zero",)),    # the axis of the identity
     **_euler_cases(),
 }
 

@@ -125,7 +125,7 @@ def test_minus_plus_derivatives(theta, axis):
 # ones: near π the Cayley vector may take its status branch, and next to
 # gimbal lock the rounding of R off SO(3) (1e-16) times the second derivative
 # (1/cos² a1) exceeds 1e-12.
-SMOOTH = ("random", "small", "near_pi", "large", "non_unit")
+SMOOTH = ("random", "small", "near_pi", "zero", "large", "non_unit")
 
 
 @pytest.mark.parametrize("name, band", [(n, b) for n in sorted(CASES) for b in CASES[n].bands

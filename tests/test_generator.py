@@ -89,8 +89,7 @@ def test_bad_declaration_is_explained():
 
 # Rounding of some 40 operations in the precision of the C code, and the bands:
 # in float, near π the sign of log is decided by rounding (see test_c_values.py).
-FIDELITY = {"double": (DOUBLE, 4e-15, ("random", "small", "near_pi", "large")),
-            "float": (FLOAT, 1e-6, ("random", "small", "large"))}
+FIDELITY = {"double": (DOUBLE, 4e-15, ()), "float": (FLOAT, 1e-6, ("near_pi", "pi"))}
 
 
 @pytest.mark.parametrize("precision", sorted(FIDELITY))
@@ -98,12 +97,12 @@ FIDELITY = {"double": (DOUBLE, 4e-15, ("random", "small", "near_pi", "large")),
 def test_c_prints_its_expressions(clib, name, precision):
     """The C equals its own SymPy block evaluated at 30 digits (printing
     fidelity: a printer bug shows here even where the math is right)."""
-    target, tol, bands = FIDELITY[precision]
+    target, tol, left_out = FIDELITY[precision]
     spec = next(f for f in functions() if f.name == name)
     block = spec.block(target)
     symbols = [s for a in spec.inputs for s in a.symbols()]
     case = CASES[name]
-    for band in (b for b in bands if b in case.bands and b not in case.ill_conditioned):
+    for band in (b for b in case.bands if b not in case.ill_conditioned + left_out):
         for inputs in list(samples(name, band, precision))[:5]:
             values = np.concatenate([np.ravel(x) for x in inputs])
             env = {s: sp.Float(float(v), 30) for s, v in zip(symbols, values)}

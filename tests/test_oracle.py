@@ -557,7 +557,7 @@ def test_euler_gimbal_lock_values():
 
 
 def test_euler_against_scipy():
-    Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
+    from scipy.spatial.transform import Rotation   # a test dependency (pyproject.toml)
     rng = random.Random(26)
     for seq in EULER_SEQUENCES:
         for _ in range(3):

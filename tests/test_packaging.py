@@ -47,14 +47,16 @@ def _need(*tools):
 
 
 def install(work, *options):
-    """cmake -S generated/c, build, install into work/prefix; the prefix."""
+    """cmake -S generated/c, build, and install with --prefix (as the README
+    says) into work/staging, then moved to work/prefix: the package and the
+    .pc file must not depend on where they were installed.  The prefix."""
     _need("cmake")
-    prefix, build = work / "prefix", work / "build-rbm"
-    firmware.run(["cmake", "-S", GENERATED_C, "-B", build, f"-DCMAKE_INSTALL_PREFIX={prefix}",
-                  "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_C_FLAGS=" + " ".join(firmware.STRICT),
-                  *options], timeout=300)
+    staging, prefix, build = work / "staging", work / "prefix", work / "build-rbm"
+    firmware.run(["cmake", "-S", GENERATED_C, "-B", build, "-DCMAKE_BUILD_TYPE=Release",
+                  "-DCMAKE_C_FLAGS=" + " ".join(firmware.STRICT), *options], timeout=300)
     firmware.run(["cmake", "--build", build], timeout=300)
-    firmware.run(["cmake", "--install", build], timeout=300)
+    firmware.run(["cmake", "--install", build, "--prefix", staging], timeout=300)
+    staging.rename(prefix)
     return prefix
 
 
@@ -129,7 +131,9 @@ def test_float_only_package(float_prefix, tmp_path):
     result, out = consume(tmp_path, float_prefix, VERSION)
     assert out is not None, result.stdout + result.stderr
     result, out = consume(tmp_path, float_prefix, VERSION, DOUBLE_CONSUMER)
-    assert out is None and "rbm_so3_exp" in result.stdout + result.stderr
+    log = result.stdout + result.stderr
+    assert out is None and "implicit declaration of function" in log \
+        and "rbm_so3_exp" in log and "undefined reference" not in log, log
 
 
 @pytest.mark.parametrize("options", [[], ["-DRBM_FLOAT_ONLY=ON"]], ids=["all", "float-only"])
@@ -139,10 +143,9 @@ def test_package_for_the_cortex_m4f(tmp_path, options):
     _need(ARM_GCC, QEMU, "cmake")
     toolchain = f"-DCMAKE_TOOLCHAIN_FILE={firmware.EXAMPLE / 'arm-none-eabi.cmake'}"
     prefix, build = tmp_path / "prefix", tmp_path / "build-rbm"
-    firmware.run(["cmake", "-S", GENERATED_C, "-B", build, toolchain,
-                  f"-DCMAKE_INSTALL_PREFIX={prefix}", *options], timeout=300)
+    firmware.run(["cmake", "-S", GENERATED_C, "-B", build, toolchain, *options], timeout=300)
     firmware.run(["cmake", "--build", build], timeout=300)
-    firmware.run(["cmake", "--install", build], timeout=300)
+    firmware.run(["cmake", "--install", build, "--prefix", prefix], timeout=300)
     app = tmp_path / "build-app"
     firmware.run(["cmake", "-S", firmware.EXAMPLE, "-B", app, toolchain, "-DRBM_FROM_PACKAGE=ON",
                   f"-DCMAKE_PREFIX_PATH={prefix}"], timeout=300)
@@ -202,3 +205,21 @@ def test_version_everywhere(tmp_path):
     lib = ctypes.CDLL(str(harness.build_library(tmp_path)))
     lib.rbm_version.restype = ctypes.c_char_p
     assert lib.rbm_version().decode() == VERSION
+
+
+def test_add_subdirectory_installs_nothing(tmp_path):
+    """Under add_subdirectory, rbm's install rules stay out of the parent's
+    `cmake --install` (RBM_INSTALL defaults to on only at the top level)."""
+    _need("cmake")
+    app = tmp_path / "app"
+    app.mkdir()
+    (app / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.13)\nproject(app C)\n"
+        f"add_subdirectory({GENERATED_C} rbm)\n"
+        "add_executable(app main.c)\ntarget_link_libraries(app PRIVATE rbm::rbm)\n")
+    (app / "main.c").write_text(DOUBLE_CONSUMER)
+    firmware.run(["cmake", "-S", app, "-B", tmp_path / "build"], timeout=300)
+    firmware.run(["cmake", "--build", tmp_path / "build"], timeout=300)
+    firmware.run(["cmake", "--install", tmp_path / "build", "--prefix", tmp_path / "p"],
+                 timeout=300)
+    assert not (tmp_path / "p").exists() or not any((tmp_path / "p").rglob("*rbm*"))

@@ -5,10 +5,9 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation       # a test dependency (pyproject.toml)
 
 from cases import CASES, euler_angles
-
-Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
 SEQUENCES = sorted({n.split("_")[1] for n in CASES if n.startswith("euler_")})
 
 

@@ -12,6 +12,6 @@ FUNCTIONS = (
              codes=((1, "|b| would exceed 1/u, u the unit roundoff (a rotation by pi to "
                         "working precision): b is the unit axis"),),
              bad_input="R need not be orthogonal: b is formed from the trace and the "
-                       "antisymmetric part of R (and at status 1 from its symmetric part); "
-                       "any matrix gives a finite result."),
+                       "antisymmetric part of R (and, where tr R < 0, from its symmetric "
+                       "part); any matrix gives a finite result."),
 )

@@ -12,13 +12,16 @@ TITLE = "Euler angles, the 12 intrinsic sequences: to and from rotation matrices
 def _for(sequence: str, math):
     """math(sequence, ...) as a function of the remaining arguments, its
     docstring naming the sequence's axes."""
-    E = "E_i(a0) E_j(a1) E_k(a2)"
-    names = " ".join(f"{c.upper()}(a{n})" for n, c in enumerate(sequence))
-    qs = " ".join(f"q_{c}(a{n})" for n, c in enumerate(sequence))
+    doc = inspect.getdoc(math)
+    for role, axis in zip("ijk", sequence):
+        doc = (doc.replace(f"E_{role}", axis.upper()).replace(f"q_{role}", f"q_{axis}")
+               .replace(f"row {role}", f"row {'xyz'.index(axis)}")
+               .replace(f"column {role}", f"column {'xyz'.index(axis)}")
+               .replace(f"e_{role}", f"e_{axis}"))
 
     def f(*args, **kwargs):
         return math(sequence, *args, **kwargs)
-    f.__doc__ = inspect.getdoc(math).replace(E, names).replace("q_i(a0) q_j(a1) q_k(a2)", qs)
+    f.__doc__ = doc
     params = list(inspect.signature(math).parameters.values())[1:]
     f.__signature__ = inspect.Signature(params)
     f.__wrapped__ = math                  # the math common to every sequence

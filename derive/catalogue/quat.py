@@ -1,13 +1,18 @@
 """The quaternion functions emitted to generated/c/rbm_quat.[ch] and rbm_casadi."""
+import math
+
 from ..geometry import quat
+from ..geometry.series import DOUBLE, FLOAT
 from .spec import Function, matrix, returned, scalar, vector
 
 MODULE = "quat"
 TITLE = "Euler parameters (quaternions q = (w, x, y, z)): products, rotations, exp, log, slerp"
-ZERO = ("q with |q|^2 below the smallest normal number (|q| < 1.5e-154 in double, 1.1e-19 "
-        "in float) is taken as zero")
-TINY = ("q = 0 gives R = I; a q with |q| < 1.5e-154 (float: 1.1e-19), whose |q|^2 is below "
-        "the smallest normal number, a finite matrix of no meaning")
+# |q| below which |q|^2 is below the smallest normal number
+SMALL = {p.name: f"{math.sqrt(float(p.tiny)):.1e}" for p in (DOUBLE, FLOAT)}
+ZERO = (f"q with |q|^2 below the smallest normal number (|q| < {SMALL['double']} in double, "
+        f"{SMALL['float']} in float) is taken as zero")
+TINY = (f"q = 0 gives R = I; a q with |q| < {SMALL['double']} (float: {SMALL['float']}), whose "
+        f"|q|^2 is below the smallest normal number, a finite matrix of no meaning")
 FUNCTIONS = (
     Function("quat_to_rot", MODULE, quat.to_rot, (vector("q", 4),), (matrix("R", 3),),
              degree=2, note="Any q != 0; R(q) = R(-q) = R(q/|q|).",

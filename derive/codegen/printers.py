@@ -67,6 +67,10 @@ class CPrinter(C99CodePrinter):
         a, b = (self.parenthesize(x, precedence(e) + 1) for x in e.args)
         return f"({a} > {b} ? {a} : {b})"
 
+    def _print_plus_zero(self, e):           # -0 + 0 = +0 in round to nearest
+        x = self.parenthesize(e.args[0], precedence(sp.Add(1, 2, evaluate=False)))
+        return f"({x} + {float_literal(sp.Integer(0), self.precision)})"
+
     def _print_copysign(self, e):
         return f"{self._print_Function_name('copysign')}({', '.join(self._print(a) for a in e.args)})"
 
@@ -98,6 +102,9 @@ class CasadiPrinter(StrPrinter):
 
     def _print_zero_if_finite(self, e):      # CasADi graphs do not check their inputs
         return "0.0"
+
+    def _print_plus_zero(self, e):           # the sign of a zero does not matter here
+        return self._print(e.args[0])
 
     def _print_Function(self, e):
         name = self._functions.get(type(e).__name__)

@@ -56,9 +56,9 @@ def from_rot(R, precision: Precision) -> Block:
 
     By branch:
 
-    - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
-      2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
-    - φ > π/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+    - φ ≤ 2π/3 (tr R ≥ 0, 1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as
+      vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
+    - φ > 2π/3: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
       and tan(φ/2) = (1 − cos φ)/sin φ with 2 sin φ = vee(R − Rᵀ)·s (signed):
       b = 2 (1 − cos φ) s / (vee(R − Rᵀ)·s).  Near π the axis keeps its
       accuracy and |b| = tan(φ/2) its relative accuracy u/(π − φ), which is
@@ -84,6 +84,6 @@ def from_rot(R, precision: Precision) -> Block:
         lets=[Let(c, so3.half(c1) - 1), Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
         + [Let(sv, (v2.T * n)[0])])
     return select(
-        (c1 >= 1, regular, "phi <= pi/2: b = vee(R - R^T)/(1 + tr R)"),
-        (sp.true, beyond, "phi > pi/2: the axis from the symmetric part"),
+        (c1 >= 1, regular, "phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)"),
+        (sp.true, beyond, "phi > 2pi/3: the axis from the symmetric part"),
         lets=[Let(c1, 1 + R.trace())])

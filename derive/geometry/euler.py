@@ -15,7 +15,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import quat, so3
-from .functions import copysign, zero_if_finite
+from .functions import copysign, plus_zero, zero_if_finite
 from .piecewise import Block, Let, flat, leaf, select
 from .series import Precision
 
@@ -135,16 +135,15 @@ def extraction(seq: str) -> Extraction:
     return Extraction(proper, middle, Pair(*first), Pair(*third), Pair(*locked))
 
 
-def angle(sine, cosine) -> sp.Expr:
-    """atan2(sine, cosine), and NaN where either is ±Inf (atan2 would give a
-    finite angle)."""
-    return sp.atan2(sine, cosine) + zero_if_finite(sine + cosine)
+def angle(sine, cosine, strict: bool = True) -> sp.Expr:
+    """atan2(sine, cosine) in (−π, π] (a sine of −0 counts as +0), and, if
+    strict, NaN where either is ±Inf (atan2 would give a finite angle)."""
+    a = sp.atan2(plus_zero(sine), cosine)
+    return a + zero_if_finite(sine + cosine) if strict else a
 
 
 def from_rot(seq: str, R, precision: Precision) -> Block:
     """The angles of R = E_i(a0) E_j(a1) E_k(a2); status 1 at gimbal lock (001 eq. 1.50).
-
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
 
     With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
@@ -159,8 +158,8 @@ def from_rot(seq: str, R, precision: Precision) -> Block:
     """
     x = extraction(seq)
     i, j, _ = axes(seq)
-    S, C, Sg, Cg, F2, F2p, Ss, Cs, Sl, Cl = sp.symbols(
-        "S C S_pos C_pos F2 F2_pos S2 C2 S_lock C_lock", real=True)
+    S, C, Sg, Cg, F2, F2p, Sa2, Ca2, Sl, Cl = sp.symbols(
+        "S C S_pos C_pos F2 F2_pos S_a2 C_a2 S_lock C_lock", real=True)
     sm, rm, cm = x.middle
     mid = sm * R[rm, cm]
     # E_i(a0)ᵀ R, its row j times F: column j of E_i is linear in (cos a0, sin a0)
@@ -168,11 +167,11 @@ def from_rot(seq: str, R, precision: Precision) -> Block:
     third = x.third.of(N)
     lets_regular = [Let(Sg, S, safe=sp.Integer(0)), Let(Cg, C, safe=sp.Integer(1)),
                     Let(F2p, F2, safe=sp.Integer(1)),
-                    Let(Ss, third[0].xreplace({S: Sg, C: Cg}), safe=sp.Integer(0)),
-                    Let(Cs, third[1].xreplace({S: Sg, C: Cg}), safe=sp.Integer(1))]
+                    Let(Sa2, third[0].xreplace({S: Sg, C: Cg}), safe=sp.Integer(0)),
+                    Let(Ca2, third[1].xreplace({S: Sg, C: Cg}), safe=sp.Integer(1))]
     F = sp.sqrt(F2p)
     a1 = angle(F, mid) if x.proper else angle(mid, F)
-    regular = leaf((sp.atan2(Sg, Cg), a1, angle(Ss, Cs), 0), lets=lets_regular)
+    regular = leaf((angle(Sg, Cg, strict=False), a1, angle(Sa2, Ca2), 0), lets=lets_regular)
     lock_a1 = (sp.pi / 2 - copysign(sp.pi / 2, mid) if x.proper else copysign(sp.pi / 2, mid))
     locked = leaf((angle(Sl, Cl), lock_a1 + zero_if_finite(mid + F2),
                    zero_if_finite(third[0] + third[1]), 1),

@@ -14,6 +14,19 @@ class copysign(sp.Function):
         return None
 
 
+class plus_zero(sp.Function):
+    """x + 0: −0 becomes +0 (so that atan2(−0, −1) gives π, not −π).  C
+    prints it as (x + 0.0); CasADi as x."""
+    nargs = 1
+    is_real = True
+
+    @classmethod
+    def eval(cls, x):
+        if x.is_number:                      # SymPy has no −0
+            return x
+        return None
+
+
 class zero_if_finite(sp.Function):
     """0 for finite x, NaN for ±Inf or NaN: added to a result that would
     otherwise hide a non-finite input.  C prints it as (x - x); CasADi as 0."""

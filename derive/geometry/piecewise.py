@@ -104,17 +104,25 @@ class Block:
 
     def evaluate(self, env: dict, n: int = 50) -> tuple:
         """The result at the point `env` (symbol -> number), to n digits."""
-        env = dict(env)
+        return self.trace(env, n)[0]
+
+    def trace(self, env: dict, n: int = 50) -> tuple[tuple, tuple[str, ...]]:
+        """evaluate(env, n), and the labels of the branches taken (those of
+        the Chooses included)."""
+        env, labels = dict(env), ()
         for let in self.lets:
             if isinstance(let, Choose):
-                env.update(zip(let.symbols, let.block.evaluate(env, n)))
+                values, sub = let.block.trace(env, n)
+                env.update(zip(let.symbols, values))
+                labels += sub
             else:
                 env[let.symbol] = sp.N(let.value.xreplace(env), n)
         if self.result is not None:
-            return tuple(sp.N(r.xreplace(env), n) for r in self.result)
+            return tuple(sp.N(r.xreplace(env), n) for r in self.result), labels
         for b in self.branches:
             if b.condition is sp.true or bool(b.condition.xreplace(env)):
-                return b.body.evaluate(env, n)
+                values, sub = b.body.trace(env, n)
+                return values, labels + (b.label,) + sub
         raise AssertionError("unreachable: the last branch is always taken")
 
 

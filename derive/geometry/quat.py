@@ -37,11 +37,15 @@ def conj(q) -> sp.Matrix:
     return sp.Matrix([q[0], -q[1], -q[2], -q[3]])
 
 
+def rotated(q, p) -> sp.Matrix:
+    """The vector part of q (0, p) q*: |q|² times the rotation of p by q."""
+    return vector_part(mul(mul(q, sp.Matrix([0, *p])), conj(q)))
+
+
 def sandwich(q, p) -> sp.Matrix:
     """The vector part of q (0, p) q* / |q|²: the rotation of p by q, from the
     definition (001 §1.6.1)."""
-    n2 = sum(c**2 for c in q)
-    return vector_part(mul(mul(q, sp.Matrix([0, *p])), conj(q))) / n2
+    return rotated(q, p) / sum(c**2 for c in q)
 
 
 def to_rot(q, precision: Precision) -> Block:
@@ -66,8 +70,7 @@ def products() -> tuple[tuple[tuple[sp.Expr, ...], ...], sp.Matrix]:
     (1, R00 … R22) are solved for them."""
     c = sp.Matrix(sp.symbols("c0:4", real=True))
     R = sp.Matrix(3, 3, sp.symbols("R0:9", real=True))
-    Rq = sp.Matrix.hstack(*[vector_part(mul(mul(c, sp.Matrix([0, *I3[:, j]])), conj(c)))
-                            for j in range(3)])
+    Rq = sp.Matrix.hstack(*[rotated(c, I3[:, j]) for j in range(3)])
     pairs = [(i, j) for i in range(4) for j in range(i, 4)]
     m = sp.symbols("m0:10", real=True)
     index = {tuple(int(k in (i, j)) + int(i == j == k) for k in range(4)): m[n]
@@ -102,7 +105,8 @@ def from_rot(R, precision: Precision) -> Block:
 
     def branch(k):
         # 4w² = 1 + tr R, with the trace the conditions computed
-        lets = [Let(t, P[0][0].subs(R[0, 0], tr - R[1, 1] - R[2, 2]) if k == 0 else P[k][k])]
+        lets = [Let(t, P[0][0].subs(R[0, 0], tr - R[1, 1] - R[2, 2]) if k == 0 else P[k][k],
+                    safe=sp.Integer(1))]
         if not precision.derivatives:
             lets.append(Let(tc, sp.Max(t, 1)))
         scale = 1 / (2 * sp.sqrt(t if precision.derivatives else tc))

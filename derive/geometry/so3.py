@@ -158,7 +158,7 @@ def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
 
     Row k of R + Rᵀ − 2 cos θ I is 2 √m_k n (up to sign) with m_k = (1 − cos θ)
     (R_kk − cos θ); k is the largest diagonal entry, so m_k ≥ (1 − cos θ)²/3,
-    and for any matrix with cos θ < 0, R_kk − cos θ > 1/2.
+    and for any matrix with cos θ < 0, R_kk − cos θ ≥ (3 − tr R)/6 > 1/3.
     """
     r = sp.Matrix(sp.symbols("r0:3", real=True))
     rk, m = sp.symbols("r_k m", real=True)

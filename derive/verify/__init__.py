@@ -114,24 +114,9 @@ def resolve(block, subs: dict, pick: Callable[[str], bool] = lambda label: True)
 
 
 def taken(block, env: dict, n: int = 50) -> tuple[tuple, tuple[str, ...]]:
-    """Block.evaluate(env, n), and the labels of the branches it took (those
-    of its Chooses included), to show that a numeric check reaches every
-    branch."""
-    env, labels = dict(env), ()
-    for let in block.lets:
-        if isinstance(let, Choose):
-            values, sub = taken(let.block, env, n)
-            env.update(zip(let.symbols, values))
-            labels += sub
-        else:
-            env[let.symbol] = sp.N(let.value.xreplace(env), n)
-    if block.result is not None:
-        return tuple(sp.N(r.xreplace(env), n) for r in block.result), labels
-    for b in block.branches:
-        if b.condition is sp.true or bool(b.condition.xreplace(env)):
-            values, sub = taken(b.body, env, n)
-            return values, labels + (b.label,) + sub
-    raise AssertionError("unreachable: the last branch is always taken")
+    """Block.trace: the values and the labels of the branches taken, to show
+    that a numeric check reaches every branch."""
+    return block.trace(env, n)
 
 
 def branch_labels(block) -> set[str]:

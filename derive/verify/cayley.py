@@ -37,7 +37,7 @@ def finite(e):
 
 def regular(label: str) -> bool:
     """Pick the branch for φ ≤ π/2, b = vee(R − Rᵀ)/(1 + tr R)."""
-    return label.startswith("phi <= pi/2")
+    return label.startswith("phi <= 2pi/3")
 
 
 def tangent(k: int):

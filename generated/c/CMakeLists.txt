@@ -13,7 +13,9 @@
 #     target_link_libraries(app PRIVATE rbm::rbm)
 # or: cc app.c $(pkg-config --cflags --libs rbm).
 # -DRBM_FLOAT_ONLY=ON builds only the float (_f) functions, for an FPU
-# without double; the headers then declare only those.
+# without double: consumers of the package and of rbm.pc get
+# -DRBM_FLOAT_ONLY, with which the headers declare only those (the
+# package also sets rbm_FLOAT_ONLY).
 # The compiler flags are the project's own; do not add -ffast-math, which lets
 # the compiler drop the handling of NaN and infinity.
 cmake_minimum_required(VERSION 3.13)
@@ -45,7 +47,18 @@ if(NOT MSVC)
   target_link_libraries(rbm PUBLIC m)
 endif()
 
-# cmake --install: the library, the headers, the package and the .pc file.
+# cmake --install: the library, the headers, the package and the .pc file
+# (by default only where this is the top-level project, not under
+# add_subdirectory).
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(RBM_TOP_LEVEL ON)
+else()
+  set(RBM_TOP_LEVEL OFF)
+endif()
+option(RBM_INSTALL "Install the library, headers, package and pkg-config file" ${RBM_TOP_LEVEL})
+if(NOT RBM_INSTALL)
+  return()
+endif()
 include(CMakePackageConfigHelpers)
 set(RBM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rbm)
 install(TARGETS rbm EXPORT rbmTargets
@@ -61,12 +74,15 @@ install(FILES
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT rbmTargets NAMESPACE rbm:: DESTINATION ${RBM_CMAKE_DIR})
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/rbmConfig.cmake
-  "include(\"\${CMAKE_CURRENT_LIST_DIR}/rbmTargets.cmake\")\n")
+  "include(\"\${CMAKE_CURRENT_LIST_DIR}/rbmTargets.cmake\")\n"
+  "set(rbm_FLOAT_ONLY ${RBM_FLOAT_ONLY})\n")
 # The same major version, and a minor.patch at least the one asked for.
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rbmConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rbmConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/rbmConfigVersion.cmake DESTINATION ${RBM_CMAKE_DIR})
+# From lib/pkgconfig back up to the prefix: ../..
+string(REGEX REPLACE "[^/]+" ".." RBM_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
 configure_file(rbm.pc.in ${CMAKE_CURRENT_BINARY_DIR}/rbm.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rbm.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

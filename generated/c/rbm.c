@@ -1690,7 +1690,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
     const double R_8 = R[8];
     const double one_plus_trace = R_0 + R_4 + R_8 + 1.0;
     if (one_plus_trace >= 1.0) {
-        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
+        /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const double t0 = (one_plus_trace - one_plus_trace);
         const double t1 = 1.0/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -1698,7 +1698,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* phi > pi/2: the axis from the symmetric part */
+        /* phi > 2pi/3: the axis from the symmetric part */
         const double cos_theta = 0.5*one_plus_trace - 1.0;
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
@@ -1762,7 +1762,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
     const float R_8 = R[8];
     const float one_plus_trace = R_0 + R_4 + R_8 + 1.0F;
     if (one_plus_trace >= 1.0F) {
-        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
+        /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const float t0 = (one_plus_trace - one_plus_trace);
         const float t1 = 1.0F/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -1770,7 +1770,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* phi > pi/2: the axis from the symmetric part */
+        /* phi > 2pi/3: the axis from the symmetric part */
         const float cos_theta = 0.5F*one_plus_trace - 1.0F;
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
@@ -2252,18 +2252,18 @@ int rbm_rot_to_euler_xyz(const double R[9], double a[3])
     const double F2 = (R_8*R_8) + (S*S);
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2(R_7, R_4) + ((R_4 + R_7) - (R_4 + R_7));
+        a[0] = atan2((R_7 + 0.0), R_4) + ((R_4 + R_7) - (R_4 + R_7));
         a[1] = copysign(0.5*3.141592653589793, R_2) + ((F2 + R_2) - (F2 + R_2));
         a[2] = ((R_3*R_8 + R_4*R_8 + R_6*S + R_7*S) - (R_3*R_8 + R_4*R_8 + R_6*S + R_7*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = R_3*R_8 + R_6*S;
-        const double C2 = R_4*R_8 + R_7*S;
+        const double S_a2 = R_3*R_8 + R_6*S;
+        const double C_a2 = R_4*R_8 + R_7*S;
         const double t0 = sqrt(F2);
-        a[0] = atan2(S, R_8);
-        a[1] = atan2(R_2, t0) + ((R_2 + t0) - (R_2 + t0));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((S + 0.0), R_8);
+        a[1] = atan2((R_2 + 0.0), t0) + ((R_2 + t0) - (R_2 + t0));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2283,18 +2283,18 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
     const float F2 = (R_8*R_8) + (S*S);
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2f(R_7, R_4) + ((R_4 + R_7) - (R_4 + R_7));
+        a[0] = atan2f((R_7 + 0.0F), R_4) + ((R_4 + R_7) - (R_4 + R_7));
         a[1] = copysignf(0.5F*3.1415927F, R_2) + ((F2 + R_2) - (F2 + R_2));
         a[2] = ((R_3*R_8 + R_4*R_8 + R_6*S + R_7*S) - (R_3*R_8 + R_4*R_8 + R_6*S + R_7*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = R_3*R_8 + R_6*S;
-        const float C2 = R_4*R_8 + R_7*S;
+        const float S_a2 = R_3*R_8 + R_6*S;
+        const float C_a2 = R_4*R_8 + R_7*S;
         const float t0 = sqrtf(F2);
-        a[0] = atan2f(S, R_8);
-        a[1] = atan2f(R_2, t0) + ((R_2 + t0) - (R_2 + t0));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((S + 0.0F), R_8);
+        a[1] = atan2f((R_2 + 0.0F), t0) + ((R_2 + t0) - (R_2 + t0));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2415,19 +2415,19 @@ int rbm_rot_to_euler_xzy(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_5;
         const double t0 = -R_1;
-        a[0] = atan2(S_lock, R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
         a[1] = copysign(0.5*3.141592653589793, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_3*R_7 - R_4*R_6 + R_4*R_8 - R_5*R_7) - (R_3*R_7 - R_4*R_6 + R_4*R_8 - R_5*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = R_3*R_7 - R_4*R_6;
-        const double C2 = R_4*R_8 - R_5*R_7;
+        const double S_a2 = R_3*R_7 - R_4*R_6;
+        const double C_a2 = R_4*R_8 - R_5*R_7;
         const double t1 = -R_1;
         const double t2 = sqrt(F2);
-        a[0] = atan2(R_7, R_4);
-        a[1] = atan2(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_7 + 0.0), R_4);
+        a[1] = atan2((t1 + 0.0), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2448,19 +2448,19 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_5;
         const float t0 = -R_1;
-        a[0] = atan2f(S_lock, R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
         a[1] = copysignf(0.5F*3.1415927F, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_3*R_7 - R_4*R_6 + R_4*R_8 - R_5*R_7) - (R_3*R_7 - R_4*R_6 + R_4*R_8 - R_5*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = R_3*R_7 - R_4*R_6;
-        const float C2 = R_4*R_8 - R_5*R_7;
+        const float S_a2 = R_3*R_7 - R_4*R_6;
+        const float C_a2 = R_4*R_8 - R_5*R_7;
         const float t1 = -R_1;
         const float t2 = sqrtf(F2);
-        a[0] = atan2f(R_7, R_4);
-        a[1] = atan2f(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_7 + 0.0F), R_4);
+        a[1] = atan2f((t1 + 0.0F), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2583,19 +2583,19 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_6;
         const double t0 = -R_5;
-        a[0] = atan2(S_lock, R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
         a[1] = copysign(0.5*3.141592653589793, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_0*R_8 - R_1*R_8 - R_2*R_6 + R_2*R_7) - (R_0*R_8 - R_1*R_8 - R_2*R_6 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -R_1*R_8 + R_2*R_7;
-        const double C2 = R_0*R_8 - R_2*R_6;
+        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double C_a2 = R_0*R_8 - R_2*R_6;
         const double t1 = -R_5;
         const double t2 = sqrt(F2);
-        a[0] = atan2(R_2, R_8);
-        a[1] = atan2(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_2 + 0.0), R_8);
+        a[1] = atan2((t1 + 0.0), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2616,19 +2616,19 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_6;
         const float t0 = -R_5;
-        a[0] = atan2f(S_lock, R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
         a[1] = copysignf(0.5F*3.1415927F, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_0*R_8 - R_1*R_8 - R_2*R_6 + R_2*R_7) - (R_0*R_8 - R_1*R_8 - R_2*R_6 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -R_1*R_8 + R_2*R_7;
-        const float C2 = R_0*R_8 - R_2*R_6;
+        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float C_a2 = R_0*R_8 - R_2*R_6;
         const float t1 = -R_5;
         const float t2 = sqrtf(F2);
-        a[0] = atan2f(R_2, R_8);
-        a[1] = atan2f(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_2 + 0.0F), R_8);
+        a[1] = atan2f((t1 + 0.0F), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2750,18 +2750,18 @@ int rbm_rot_to_euler_yzx(const double R[9], double a[3])
     const double F2 = (R_0*R_0) + (S*S);
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2(R_2, R_8) + ((R_2 + R_8) - (R_2 + R_8));
+        a[0] = atan2((R_2 + 0.0), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = copysign(0.5*3.141592653589793, R_3) + ((F2 + R_3) - (F2 + R_3));
         a[2] = ((R_0*R_7 + R_0*R_8 + R_1*S + R_2*S) - (R_0*R_7 + R_0*R_8 + R_1*S + R_2*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = R_0*R_7 + R_1*S;
-        const double C2 = R_0*R_8 + R_2*S;
+        const double S_a2 = R_0*R_7 + R_1*S;
+        const double C_a2 = R_0*R_8 + R_2*S;
         const double t0 = sqrt(F2);
-        a[0] = atan2(S, R_0);
-        a[1] = atan2(R_3, t0) + ((R_3 + t0) - (R_3 + t0));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((S + 0.0), R_0);
+        a[1] = atan2((R_3 + 0.0), t0) + ((R_3 + t0) - (R_3 + t0));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2781,18 +2781,18 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
     const float F2 = (R_0*R_0) + (S*S);
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2f(R_2, R_8) + ((R_2 + R_8) - (R_2 + R_8));
+        a[0] = atan2f((R_2 + 0.0F), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = copysignf(0.5F*3.1415927F, R_3) + ((F2 + R_3) - (F2 + R_3));
         a[2] = ((R_0*R_7 + R_0*R_8 + R_1*S + R_2*S) - (R_0*R_7 + R_0*R_8 + R_1*S + R_2*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = R_0*R_7 + R_1*S;
-        const float C2 = R_0*R_8 + R_2*S;
+        const float S_a2 = R_0*R_7 + R_1*S;
+        const float C_a2 = R_0*R_8 + R_2*S;
         const float t0 = sqrtf(F2);
-        a[0] = atan2f(S, R_0);
-        a[1] = atan2f(R_3, t0) + ((R_3 + t0) - (R_3 + t0));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((S + 0.0F), R_0);
+        a[1] = atan2f((R_3 + 0.0F), t0) + ((R_3 + t0) - (R_3 + t0));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2914,18 +2914,18 @@ int rbm_rot_to_euler_zxy(const double R[9], double a[3])
     const double F2 = (R_4*R_4) + (S*S);
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2(R_3, R_0) + ((R_0 + R_3) - (R_0 + R_3));
+        a[0] = atan2((R_3 + 0.0), R_0) + ((R_0 + R_3) - (R_0 + R_3));
         a[1] = copysign(0.5*3.141592653589793, R_7) + ((F2 + R_7) - (F2 + R_7));
         a[2] = ((R_0*R_4 + R_2*R_4 + R_3*S + R_5*S) - (R_0*R_4 + R_2*R_4 + R_3*S + R_5*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = R_2*R_4 + R_5*S;
-        const double C2 = R_0*R_4 + R_3*S;
+        const double S_a2 = R_2*R_4 + R_5*S;
+        const double C_a2 = R_0*R_4 + R_3*S;
         const double t0 = sqrt(F2);
-        a[0] = atan2(S, R_4);
-        a[1] = atan2(R_7, t0) + ((R_7 + t0) - (R_7 + t0));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((S + 0.0), R_4);
+        a[1] = atan2((R_7 + 0.0), t0) + ((R_7 + t0) - (R_7 + t0));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -2945,18 +2945,18 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
     const float F2 = (R_4*R_4) + (S*S);
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
-        a[0] = atan2f(R_3, R_0) + ((R_0 + R_3) - (R_0 + R_3));
+        a[0] = atan2f((R_3 + 0.0F), R_0) + ((R_0 + R_3) - (R_0 + R_3));
         a[1] = copysignf(0.5F*3.1415927F, R_7) + ((F2 + R_7) - (F2 + R_7));
         a[2] = ((R_0*R_4 + R_2*R_4 + R_3*S + R_5*S) - (R_0*R_4 + R_2*R_4 + R_3*S + R_5*S));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = R_2*R_4 + R_5*S;
-        const float C2 = R_0*R_4 + R_3*S;
+        const float S_a2 = R_2*R_4 + R_5*S;
+        const float C_a2 = R_0*R_4 + R_3*S;
         const float t0 = sqrtf(F2);
-        a[0] = atan2f(S, R_4);
-        a[1] = atan2f(R_7, t0) + ((R_7 + t0) - (R_7 + t0));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((S + 0.0F), R_4);
+        a[1] = atan2f((R_7 + 0.0F), t0) + ((R_7 + t0) - (R_7 + t0));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3079,19 +3079,19 @@ int rbm_rot_to_euler_zyx(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_1;
         const double t0 = -R_6;
-        a[0] = atan2(S_lock, R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = copysign(0.5*3.141592653589793, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_0*R_4 - R_0*R_5 - R_1*R_3 + R_2*R_3) - (R_0*R_4 - R_0*R_5 - R_1*R_3 + R_2*R_3));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -R_0*R_5 + R_2*R_3;
-        const double C2 = R_0*R_4 - R_1*R_3;
+        const double S_a2 = -R_0*R_5 + R_2*R_3;
+        const double C_a2 = R_0*R_4 - R_1*R_3;
         const double t1 = -R_6;
         const double t2 = sqrt(F2);
-        a[0] = atan2(R_3, R_0);
-        a[1] = atan2(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_3 + 0.0), R_0);
+        a[1] = atan2((t1 + 0.0), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3112,19 +3112,19 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_1;
         const float t0 = -R_6;
-        a[0] = atan2f(S_lock, R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = copysignf(0.5F*3.1415927F, t0) + ((F2 + t0) - (F2 + t0));
         a[2] = ((R_0*R_4 - R_0*R_5 - R_1*R_3 + R_2*R_3) - (R_0*R_4 - R_0*R_5 - R_1*R_3 + R_2*R_3));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -R_0*R_5 + R_2*R_3;
-        const float C2 = R_0*R_4 - R_1*R_3;
+        const float S_a2 = -R_0*R_5 + R_2*R_3;
+        const float C_a2 = R_0*R_4 - R_1*R_3;
         const float t1 = -R_6;
         const float t2 = sqrtf(F2);
-        a[0] = atan2f(R_3, R_0);
-        a[1] = atan2f(t1, t2) + ((t1 + t2) - (t1 + t2));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_3 + 0.0F), R_0);
+        a[1] = atan2f((t1 + 0.0F), t2) + ((t1 + t2) - (t1 + t2));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3245,18 +3245,18 @@ int rbm_rot_to_euler_xyx(const double R[9], double a[3])
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(R_7, R_4) + ((R_4 + R_7) - (R_4 + R_7));
+        a[0] = atan2((R_7 + 0.0), R_4) + ((R_4 + R_7) - (R_4 + R_7));
         a[1] = t0 - copysign(t0, R_0) + ((F2 + R_0) - (F2 + R_0));
         a[2] = ((C*R_4 - C*R_5 + R_3*R_7 - R_3*R_8) - (C*R_4 - C*R_5 + R_3*R_7 - R_3*R_8));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -C*R_5 - R_3*R_8;
-        const double C2 = C*R_4 + R_3*R_7;
+        const double S_a2 = -C*R_5 - R_3*R_8;
+        const double C_a2 = C*R_4 + R_3*R_7;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_3, C);
-        a[1] = atan2(t1, R_0) + ((R_0 + t1) - (R_0 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_3 + 0.0), C);
+        a[1] = atan2((t1 + 0.0), R_0) + ((R_0 + t1) - (R_0 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3277,18 +3277,18 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(R_7, R_4) + ((R_4 + R_7) - (R_4 + R_7));
+        a[0] = atan2f((R_7 + 0.0F), R_4) + ((R_4 + R_7) - (R_4 + R_7));
         a[1] = t0 - copysignf(t0, R_0) + ((F2 + R_0) - (F2 + R_0));
         a[2] = ((C*R_4 - C*R_5 + R_3*R_7 - R_3*R_8) - (C*R_4 - C*R_5 + R_3*R_7 - R_3*R_8));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -C*R_5 - R_3*R_8;
-        const float C2 = C*R_4 + R_3*R_7;
+        const float S_a2 = -C*R_5 - R_3*R_8;
+        const float C_a2 = C*R_4 + R_3*R_7;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_3, C);
-        a[1] = atan2f(t1, R_0) + ((R_0 + t1) - (R_0 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_3 + 0.0F), C);
+        a[1] = atan2f((t1 + 0.0F), R_0) + ((R_0 + t1) - (R_0 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3411,18 +3411,18 @@ int rbm_rot_to_euler_xzx(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_5;
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(S_lock, R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
         a[1] = t0 - copysign(t0, R_0) + ((F2 + R_0) - (F2 + R_0));
         a[2] = ((R_3*R_7 + R_3*R_8 - R_4*R_6 - R_5*R_6) - (R_3*R_7 + R_3*R_8 - R_4*R_6 - R_5*R_6));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = R_3*R_7 - R_4*R_6;
-        const double C2 = R_3*R_8 - R_5*R_6;
+        const double S_a2 = R_3*R_7 - R_4*R_6;
+        const double C_a2 = R_3*R_8 - R_5*R_6;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_6, R_3);
-        a[1] = atan2(t1, R_0) + ((R_0 + t1) - (R_0 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_6 + 0.0), R_3);
+        a[1] = atan2((t1 + 0.0), R_0) + ((R_0 + t1) - (R_0 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3443,18 +3443,18 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_5;
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(S_lock, R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_8) + ((R_8 + S_lock) - (R_8 + S_lock));
         a[1] = t0 - copysignf(t0, R_0) + ((F2 + R_0) - (F2 + R_0));
         a[2] = ((R_3*R_7 + R_3*R_8 - R_4*R_6 - R_5*R_6) - (R_3*R_7 + R_3*R_8 - R_4*R_6 - R_5*R_6));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = R_3*R_7 - R_4*R_6;
-        const float C2 = R_3*R_8 - R_5*R_6;
+        const float S_a2 = R_3*R_7 - R_4*R_6;
+        const float C_a2 = R_3*R_8 - R_5*R_6;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_6, R_3);
-        a[1] = atan2f(t1, R_0) + ((R_0 + t1) - (R_0 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_6 + 0.0F), R_3);
+        a[1] = atan2f((t1 + 0.0F), R_0) + ((R_0 + t1) - (R_0 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3577,18 +3577,18 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_6;
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(S_lock, R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
         a[1] = t0 - copysign(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
         a[2] = ((R_0*R_7 - R_1*R_6 - R_1*R_8 + R_2*R_7) - (R_0*R_7 - R_1*R_6 - R_1*R_8 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -R_1*R_8 + R_2*R_7;
-        const double C2 = R_0*R_7 - R_1*R_6;
+        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double C_a2 = R_0*R_7 - R_1*R_6;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_1, R_7);
-        a[1] = atan2(t1, R_4) + ((R_4 + t1) - (R_4 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_1 + 0.0), R_7);
+        a[1] = atan2((t1 + 0.0), R_4) + ((R_4 + t1) - (R_4 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3609,18 +3609,18 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_6;
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(S_lock, R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_0) + ((R_0 + S_lock) - (R_0 + S_lock));
         a[1] = t0 - copysignf(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
         a[2] = ((R_0*R_7 - R_1*R_6 - R_1*R_8 + R_2*R_7) - (R_0*R_7 - R_1*R_6 - R_1*R_8 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -R_1*R_8 + R_2*R_7;
-        const float C2 = R_0*R_7 - R_1*R_6;
+        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float C_a2 = R_0*R_7 - R_1*R_6;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_1, R_7);
-        a[1] = atan2f(t1, R_4) + ((R_4 + t1) - (R_4 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_1 + 0.0F), R_7);
+        a[1] = atan2f((t1 + 0.0F), R_4) + ((R_4 + t1) - (R_4 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3741,18 +3741,18 @@ int rbm_rot_to_euler_yzy(const double R[9], double a[3])
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(R_2, R_8) + ((R_2 + R_8) - (R_2 + R_8));
+        a[0] = atan2((R_2 + 0.0), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysign(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
         a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -C*R_6 - R_0*R_7;
-        const double C2 = C*R_8 + R_2*R_7;
+        const double S_a2 = -C*R_6 - R_0*R_7;
+        const double C_a2 = C*R_8 + R_2*R_7;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_7, C);
-        a[1] = atan2(t1, R_4) + ((R_4 + t1) - (R_4 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_7 + 0.0), C);
+        a[1] = atan2((t1 + 0.0), R_4) + ((R_4 + t1) - (R_4 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3773,18 +3773,18 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(R_2, R_8) + ((R_2 + R_8) - (R_2 + R_8));
+        a[0] = atan2f((R_2 + 0.0F), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysignf(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
         a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -C*R_6 - R_0*R_7;
-        const float C2 = C*R_8 + R_2*R_7;
+        const float S_a2 = -C*R_6 - R_0*R_7;
+        const float C_a2 = C*R_8 + R_2*R_7;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_7, C);
-        a[1] = atan2f(t1, R_4) + ((R_4 + t1) - (R_4 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_7 + 0.0F), C);
+        a[1] = atan2f((t1 + 0.0F), R_4) + ((R_4 + t1) - (R_4 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3907,18 +3907,18 @@ int rbm_rot_to_euler_zxz(const double R[9], double a[3])
     if (F2 <= 1.232595164407831e-32) {
         /* gimbal lock: a2 = 0, status 1 */
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(R_3, R_0) + ((R_0 + R_3) - (R_0 + R_3));
+        a[0] = atan2((R_3 + 0.0), R_0) + ((R_0 + R_3) - (R_0 + R_3));
         a[1] = t0 - copysign(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
         a[2] = ((C*R_0 - C*R_1 + R_2*R_3 - R_2*R_4) - (C*R_0 - C*R_1 + R_2*R_3 - R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -C*R_1 - R_2*R_4;
-        const double C2 = C*R_0 + R_2*R_3;
+        const double S_a2 = -C*R_1 - R_2*R_4;
+        const double C_a2 = C*R_0 + R_2*R_3;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_2, C);
-        a[1] = atan2(t1, R_8) + ((R_8 + t1) - (R_8 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_2 + 0.0), C);
+        a[1] = atan2((t1 + 0.0), R_8) + ((R_8 + t1) - (R_8 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -3939,18 +3939,18 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
     if (F2 <= 3.5527137e-15F) {
         /* gimbal lock: a2 = 0, status 1 */
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(R_3, R_0) + ((R_0 + R_3) - (R_0 + R_3));
+        a[0] = atan2f((R_3 + 0.0F), R_0) + ((R_0 + R_3) - (R_0 + R_3));
         a[1] = t0 - copysignf(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
         a[2] = ((C*R_0 - C*R_1 + R_2*R_3 - R_2*R_4) - (C*R_0 - C*R_1 + R_2*R_3 - R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -C*R_1 - R_2*R_4;
-        const float C2 = C*R_0 + R_2*R_3;
+        const float S_a2 = -C*R_1 - R_2*R_4;
+        const float C_a2 = C*R_0 + R_2*R_3;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_2, C);
-        a[1] = atan2f(t1, R_8) + ((R_8 + t1) - (R_8 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_2 + 0.0F), C);
+        a[1] = atan2f((t1 + 0.0F), R_8) + ((R_8 + t1) - (R_8 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -4073,18 +4073,18 @@ int rbm_rot_to_euler_zyz(const double R[9], double a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const double S_lock = -R_1;
         const double t0 = 0.5*3.141592653589793;
-        a[0] = atan2(S_lock, R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
+        a[0] = atan2((S_lock + 0.0), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysign(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
         a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S2 = -R_0*R_5 + R_2*R_3;
-        const double C2 = -R_1*R_5 + R_2*R_4;
+        const double S_a2 = -R_0*R_5 + R_2*R_3;
+        const double C_a2 = -R_1*R_5 + R_2*R_4;
         const double t1 = sqrt(F2);
-        a[0] = atan2(R_5, R_2);
-        a[1] = atan2(t1, R_8) + ((R_8 + t1) - (R_8 + t1));
-        a[2] = atan2(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2((R_5 + 0.0), R_2);
+        a[1] = atan2((t1 + 0.0), R_8) + ((R_8 + t1) - (R_8 + t1));
+        a[2] = atan2((S_a2 + 0.0), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }
@@ -4105,18 +4105,18 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
         /* gimbal lock: a2 = 0, status 1 */
         const float S_lock = -R_1;
         const float t0 = 0.5F*3.1415927F;
-        a[0] = atan2f(S_lock, R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
+        a[0] = atan2f((S_lock + 0.0F), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysignf(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
         a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S2 = -R_0*R_5 + R_2*R_3;
-        const float C2 = -R_1*R_5 + R_2*R_4;
+        const float S_a2 = -R_0*R_5 + R_2*R_3;
+        const float C_a2 = -R_1*R_5 + R_2*R_4;
         const float t1 = sqrtf(F2);
-        a[0] = atan2f(R_5, R_2);
-        a[1] = atan2f(t1, R_8) + ((R_8 + t1) - (R_8 + t1));
-        a[2] = atan2f(S2, C2) + ((C2 + S2) - (C2 + S2));
+        a[0] = atan2f((R_5 + 0.0F), R_2);
+        a[1] = atan2f((t1 + 0.0F), R_8) + ((R_8 + t1) - (R_8 + t1));
+        a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
 }

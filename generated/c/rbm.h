@@ -14,12 +14,11 @@
 #ifndef RBM_H
 #define RBM_H
 
-#ifndef RBM_VERSION_MAJOR
+/* In every header: headers of two versions in one program do not compile. */
 #define RBM_VERSION_MAJOR 0
 #define RBM_VERSION_MINOR 1
 #define RBM_VERSION_PATCH 0
 #define RBM_VERSION "0.1.0"
-#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -635,9 +634,9 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *
  * By branch:
  *
- * - phi <= pi/2 (1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as vee(R - R^T) =
- *   2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);
- * - phi > pi/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+ * - phi <= 2pi/3 (tr R >= 0, 1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as
+ *   vee(R - R^T) = 2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);
+ * - phi > 2pi/3: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
  *   and tan(phi/2) = (1 - cos phi)/sin phi with 2 sin phi = vee(R - R^T).s (signed):
  *   b = 2 (1 - cos phi) s / (vee(R - R^T).s).  Near pi the axis keeps its
  *   accuracy and |b| = tan(phi/2) its relative accuracy u/(pi - phi), which is
@@ -652,7 +651,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  * status: scalar, returned
  *
  * Bad input: R need not be orthogonal: b is formed from the trace and the
- * antisymmetric part of R (and at status 1 from its symmetric part); any
+ * antisymmetric part of R (and, where tr R < 0, from its symmetric part); any
  * matrix gives a finite result. Finite entries up to 1e152 in magnitude
  * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
@@ -662,22 +661,22 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  * either way for finite input within the bound.
  *
  * rbm_rot_to_cayley (double):
- *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  *
  * rbm_rot_to_cayley_f (float):
- *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_cayley(const double R[9], double b[3]);
@@ -817,17 +816,15 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -848,12 +845,12 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xyz (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xyz_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
@@ -908,17 +905,15 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -939,12 +934,12 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xzy (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xzy_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
@@ -999,17 +994,15 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1030,12 +1023,12 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yxz (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yxz_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
@@ -1090,17 +1083,15 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1121,12 +1112,12 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yzx (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yzx_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
@@ -1181,17 +1172,15 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1212,12 +1201,12 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zxy (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zxy_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
@@ -1272,17 +1261,15 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1303,12 +1290,12 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zyx (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zyx_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
@@ -1363,17 +1350,15 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1394,12 +1379,12 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xyx (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xyx_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
@@ -1454,17 +1439,15 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1485,12 +1468,12 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xzx (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xzx_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
@@ -1545,17 +1528,15 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1576,12 +1557,12 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yxy (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yxy_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
@@ -1636,17 +1617,15 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1667,12 +1646,12 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yzy (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yzy_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
@@ -1727,17 +1706,15 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1758,12 +1735,12 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zxz (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zxz_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
@@ -1818,17 +1795,15 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1849,12 +1824,12 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zyz (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zyz_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);

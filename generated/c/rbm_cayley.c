@@ -83,7 +83,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
     const double R_8 = R[8];
     const double one_plus_trace = R_0 + R_4 + R_8 + 1.0;
     if (one_plus_trace >= 1.0) {
-        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
+        /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const double t0 = (one_plus_trace - one_plus_trace);
         const double t1 = 1.0/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -91,7 +91,7 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* phi > pi/2: the axis from the symmetric part */
+        /* phi > 2pi/3: the axis from the symmetric part */
         const double cos_theta = 0.5*one_plus_trace - 1.0;
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
@@ -155,7 +155,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
     const float R_8 = R[8];
     const float one_plus_trace = R_0 + R_4 + R_8 + 1.0F;
     if (one_plus_trace >= 1.0F) {
-        /* phi <= pi/2: b = vee(R - R^T)/(1 + tr R) */
+        /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const float t0 = (one_plus_trace - one_plus_trace);
         const float t1 = 1.0F/one_plus_trace;
         b[0] = t0 + t1*(-R_5 + R_7);
@@ -163,7 +163,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
         b[2] = t0 + t1*(-R_1 + R_3);
         return 0;
     } else {
-        /* phi > pi/2: the axis from the symmetric part */
+        /* phi > 2pi/3: the axis from the symmetric part */
         const float cos_theta = 0.5F*one_plus_trace - 1.0F;
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;

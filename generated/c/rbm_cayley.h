@@ -14,12 +14,11 @@
 #ifndef RBM_CAYLEY_H
 #define RBM_CAYLEY_H
 
-#ifndef RBM_VERSION_MAJOR
+/* In every header: headers of two versions in one program do not compile. */
 #define RBM_VERSION_MAJOR 0
 #define RBM_VERSION_MINOR 1
 #define RBM_VERSION_PATCH 0
 #define RBM_VERSION "0.1.0"
-#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -56,9 +55,9 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *
  * By branch:
  *
- * - phi <= pi/2 (1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as vee(R - R^T) =
- *   2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);
- * - phi > pi/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+ * - phi <= 2pi/3 (tr R >= 0, 1 + tr R >= 1): b = vee(R - R^T)/(1 + tr R), as
+ *   vee(R - R^T) = 2 sin phi s and 1 + tr R = 2 (1 + cos phi) (verified);
+ * - phi > 2pi/3: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
  *   and tan(phi/2) = (1 - cos phi)/sin phi with 2 sin phi = vee(R - R^T).s (signed):
  *   b = 2 (1 - cos phi) s / (vee(R - R^T).s).  Near pi the axis keeps its
  *   accuracy and |b| = tan(phi/2) its relative accuracy u/(pi - phi), which is
@@ -73,7 +72,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  * status: scalar, returned
  *
  * Bad input: R need not be orthogonal: b is formed from the trace and the
- * antisymmetric part of R (and at status 1 from its symmetric part); any
+ * antisymmetric part of R (and, where tr R < 0, from its symmetric part); any
  * matrix gives a finite result. Finite entries up to 1e152 in magnitude
  * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
@@ -83,22 +82,22 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  * either way for finite input within the bound.
  *
  * rbm_rot_to_cayley (double):
- *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  *
  * rbm_rot_to_cayley_f (float):
- *   15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_cayley(const double R[9], double b[3]);

@@ -14,12 +14,11 @@
 #ifndef RBM_EULER_H
 #define RBM_EULER_H
 
-#ifndef RBM_VERSION_MAJOR
+/* In every header: headers of two versions in one program do not compile. */
 #define RBM_VERSION_MAJOR 0
 #define RBM_VERSION_MINOR 1
 #define RBM_VERSION_PATCH 0
 #define RBM_VERSION "0.1.0"
-#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -73,17 +72,15 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -104,12 +101,12 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xyz (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xyz_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
@@ -164,17 +161,15 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -195,12 +190,12 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xzy (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xzy_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
@@ -255,17 +250,15 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -286,12 +279,12 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yxz (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yxz_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
@@ -346,17 +339,15 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -377,12 +368,12 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yzx (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yzx_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
@@ -437,17 +428,15 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -468,12 +457,12 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zxy (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zxy_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
@@ -528,17 +517,15 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -559,12 +546,12 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zyx (double):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zyx_f (float):
- *   21 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   22 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
@@ -619,17 +606,15 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -650,12 +635,12 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xyx (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xyx_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
@@ -710,17 +695,15 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of X(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -741,12 +724,12 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_xzx (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_xzx_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
@@ -801,17 +784,15 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -832,12 +813,12 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yxy (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yxy_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
@@ -892,17 +873,15 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 2 of Y(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -923,12 +902,12 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_yzy (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_yzy_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
@@ -983,17 +962,15 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 0 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1014,12 +991,12 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zxz (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zxz_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
@@ -1074,17 +1051,15 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 
 /* rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
  *
- * a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2] (Tait-Bryan) or [0, pi] (proper).
- *
- * With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F >= 0:
+ * With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F >= 0:
  * a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = sqrt (S^2 + C^2);
- * a2 = atan2 of the pair in row j of E_i(a0)^T R, formed with (C, S) in place
+ * a2 = atan2 of the pair in row 1 of Z(a0)^T R, formed with (C, S) in place
  * of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
  * angle that completes a0, so that the angles rebuild R to rounding even
  * where a0 and a2 alone are ill-conditioned, near gimbal lock.
  *
  * Gimbal lock, F^2 <= u^2 (u the unit roundoff): only a0 +/- a2 is defined;
- * a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = +/-pi/2 (Tait-Bryan) or
+ * a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = +/-pi/2 (Tait-Bryan) or
  * 0, pi (proper), status 1.
  *
  * a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -1105,12 +1080,12 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * input within the bound.
  *
  * rbm_rot_to_euler_zyz (double):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  *
  * rbm_rot_to_euler_zyz_f (float):
- *   22 operations after CSE: gimbal lock: a2 = 0, status 1
- *   20 operations after CSE: a0 from column k, a2 completing it
+ *   23 operations after CSE: gimbal lock: a2 = 0, status 1
+ *   23 operations after CSE: a0 from column k, a2 completing it
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);

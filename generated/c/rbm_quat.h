@@ -14,12 +14,11 @@
 #ifndef RBM_QUAT_H
 #define RBM_QUAT_H
 
-#ifndef RBM_VERSION_MAJOR
+/* In every header: headers of two versions in one program do not compile. */
 #define RBM_VERSION_MAJOR 0
 #define RBM_VERSION_MINOR 1
 #define RBM_VERSION_PATCH 0
 #define RBM_VERSION "0.1.0"
-#endif
 
 #ifdef __cplusplus
 extern "C" {

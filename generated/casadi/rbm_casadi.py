@@ -622,10 +622,10 @@ def _rot_to_quat():
     R: 3x3 matrix, row-major R[3*i + j]
     q: 4-vector
 
-    18 operations after CSE: w^2 largest
-    25 operations after CSE: x^2 largest
-    26 operations after CSE: y^2 largest
-    26 operations after CSE: z^2 largest
+    24 operations after CSE: w^2 largest
+    35 operations after CSE: x^2 largest
+    38 operations after CSE: y^2 largest
+    38 operations after CSE: z^2 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -639,19 +639,19 @@ def _rot_to_quat():
     R_8 = R[2, 2]
     trace = R_0 + R_4 + R_8
     # w^2 largest
-    t = trace + 1
+    t = ca.if_else(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), trace + 1, 1)
     s = 0.5*(1.0/ca.sqrt(t))
     _branch1 = [s*t, s*(-R_5 + R_7), s*(R_2 - R_6), s*(-R_1 + R_3)]
     # x^2 largest
-    t = R_0 - R_4 - R_8 + 1
+    t = ca.if_else(ca.logic_and(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), R_0 - R_4 - R_8 + 1, 1)
     s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_5 + R_7)
     _branch2 = [s*(-R_5 + R_7), s*t, s*(R_1 + R_3), s*(R_2 + R_6)]
     # y^2 largest
-    t = -R_0 + R_4 - R_8 + 1
+    t = ca.if_else(ca.logic_and(ca.logic_and((R_4 >= R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 + R_4 - R_8 + 1, 1)
     s = ca.copysign(0.5*(1.0/ca.sqrt(t)), R_2 - R_6)
     _branch3 = [s*(R_2 - R_6), s*(R_1 + R_3), s*t, s*(R_5 + R_7)]
     # z^2 largest
-    t = -R_0 - R_4 + R_8 + 1
+    t = ca.if_else(ca.logic_and(ca.logic_and((R_4 < R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 - R_4 + R_8 + 1, 1)
     s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_1 + R_3)
     _branch4 = [s*(-R_1 + R_3), s*(R_2 + R_6), s*(R_5 + R_7), s*t]
     _out = _select([(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), _branch1), (ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch2), ((R_4 >= R_8), _branch3)], _branch4)
@@ -1036,9 +1036,9 @@ def _rot_to_cayley():
 
     By branch:
 
-    - φ ≤ π/2 (1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as vee(R − Rᵀ) =
-      2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
-    - φ > π/2: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
+    - φ ≤ 2π/3 (tr R ≥ 0, 1 + tr R ≥ 1): b = vee(R − Rᵀ)/(1 + tr R), as
+      vee(R − Rᵀ) = 2 sin φ s and 1 + tr R = 2 (1 + cos φ) (verified);
+    - φ > 2π/3: s from the symmetric part of R, as in so3_log (so3.symmetric_axis),
       and tan(φ/2) = (1 − cos φ)/sin φ with 2 sin φ = vee(R − Rᵀ)·s (signed):
       b = 2 (1 − cos φ) s / (vee(R − Rᵀ)·s).  Near π the axis keeps its
       accuracy and |b| = tan(φ/2) its relative accuracy u/(π − φ), which is
@@ -1052,13 +1052,13 @@ def _rot_to_cayley():
     b: 3-vector
     status: scalar, returned
 
-    15 operations after CSE: phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
-    53 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    46 operations after CSE: phi > pi/2: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
-    54 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    47 operations after CSE: phi > pi/2: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
-    54 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    47 operations after CSE: phi > pi/2: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+    15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
+    53 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    46 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+    54 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    47 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+    54 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    47 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1071,12 +1071,12 @@ def _rot_to_cayley():
     R_7 = R[2, 1]
     R_8 = R[2, 2]
     one_plus_trace = R_0 + R_4 + R_8 + 1
-    # phi <= pi/2: b = vee(R - R^T)/(1 + tr R)
+    # phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
     one_plus_trace_pos = ca.fmax(0.5, one_plus_trace)
     t0 = 0.0
     t1 = 1/one_plus_trace_pos
     _branch1 = [t0 + t1*(-R_5 + R_7), t0 + t1*(R_2 - R_6), t0 + t1*(-R_1 + R_3), 0]
-    # phi > pi/2: the axis from the symmetric part
+    # phi > 2pi/3: the axis from the symmetric part
     cos_theta = 0.5*one_plus_trace - 1
     one_minus_cos = ca.if_else((one_plus_trace < 1), 1 - cos_theta, 2)
     # R00 largest
@@ -1343,17 +1343,15 @@ euler_xyz_to_quat = _euler_xyz_to_quat()
 def _rot_to_euler_xyz():
     """rbm_rot_to_euler_xyz: The angles of R = X(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 1 of X(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1362,8 +1360,8 @@ def _rot_to_euler_xyz():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_2 = R[0, 2]
@@ -1383,10 +1381,10 @@ def _rot_to_euler_xyz():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_8, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 + R_6*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 + R_6*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
     t0 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_2, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_2, t0) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -1467,17 +1465,15 @@ euler_xzy_to_quat = _euler_xzy_to_quat()
 def _rot_to_euler_xzy():
     """rbm_rot_to_euler_xzy: The angles of R = X(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 2 of X(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1486,8 +1482,8 @@ def _rot_to_euler_xzy():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_1 = R[0, 1]
@@ -1507,11 +1503,11 @@ def _rot_to_euler_xzy():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_4, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 + R_3*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 + R_3*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
     t1 = -R_1
     t2 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -1593,17 +1589,15 @@ euler_yxz_to_quat = _euler_yxz_to_quat()
 def _rot_to_euler_yxz():
     """rbm_rot_to_euler_yxz: The angles of R = Y(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 0 of Y(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1612,8 +1606,8 @@ def _rot_to_euler_yxz():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1633,11 +1627,11 @@ def _rot_to_euler_yxz():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_8, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 + R_7*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 + R_7*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
     t1 = -R_5
     t2 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -1719,17 +1713,15 @@ euler_yzx_to_quat = _euler_yzx_to_quat()
 def _rot_to_euler_yzx():
     """rbm_rot_to_euler_yzx: The angles of R = Y(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 2 of Y(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1738,8 +1730,8 @@ def _rot_to_euler_yzx():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1759,10 +1751,10 @@ def _rot_to_euler_yzx():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_0, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 + R_1*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 + R_1*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
     t0 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_3, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_3, t0) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -1844,17 +1836,15 @@ euler_zxy_to_quat = _euler_zxy_to_quat()
 def _rot_to_euler_zxy():
     """rbm_rot_to_euler_zxy: The angles of R = Z(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 0 of Z(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1863,8 +1853,8 @@ def _rot_to_euler_zxy():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1884,10 +1874,10 @@ def _rot_to_euler_zxy():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), S, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_4, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 + R_5*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 + R_5*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
     t0 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_7, t0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(R_7, t0) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -1969,17 +1959,15 @@ euler_zyx_to_quat = _euler_zyx_to_quat()
 def _rot_to_euler_zyx():
     """rbm_rot_to_euler_zyx: The angles of R = Z(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 1 of Z(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [-pi/2, pi/2].
@@ -1988,8 +1976,8 @@ def _rot_to_euler_zyx():
     a: 3-vector
     status: scalar, returned
 
-    25 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    26 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2009,11 +1997,11 @@ def _rot_to_euler_zyx():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_0, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 + R_2*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 + R_2*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
     t1 = -R_6
     t2 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, t2) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2094,17 +2082,15 @@ euler_xyx_to_quat = _euler_xyx_to_quat()
 def _rot_to_euler_xyx():
     """rbm_rot_to_euler_xyx: The angles of R = X(a0) Y(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 1 of X(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 1 of R (X(a0) e_y), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2113,8 +2099,8 @@ def _rot_to_euler_xyx():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2135,10 +2121,10 @@ def _rot_to_euler_xyx():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 - R_8*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_5 - R_8*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 + R_7*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2220,17 +2206,15 @@ euler_xzx_to_quat = _euler_xzx_to_quat()
 def _rot_to_euler_xzx():
     """rbm_rot_to_euler_xzx: The angles of R = X(a0) Z(a1) X(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 0 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 2 of X(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 2 of R (X(a0) e_z), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2239,8 +2223,8 @@ def _rot_to_euler_xzx():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2260,10 +2244,10 @@ def _rot_to_euler_xzx():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_6, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_3, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 - R_4*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_7 - R_4*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 - R_5*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_0) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2345,17 +2329,15 @@ euler_yxy_to_quat = _euler_yxy_to_quat()
 def _rot_to_euler_yxy():
     """rbm_rot_to_euler_yxy: The angles of R = Y(a0) X(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 0 of Y(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 0 of R (Y(a0) e_x), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2364,8 +2346,8 @@ def _rot_to_euler_yxy():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2385,10 +2367,10 @@ def _rot_to_euler_yxy():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_1, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 - R_8*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_2 - R_8*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 - R_6*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2469,17 +2451,15 @@ euler_yzy_to_quat = _euler_yzy_to_quat()
 def _rot_to_euler_yzy():
     """rbm_rot_to_euler_yzy: The angles of R = Y(a0) Z(a1) Y(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 1 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 2 of Y(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 2 of R (Y(a0) e_z), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2488,8 +2468,8 @@ def _rot_to_euler_yzy():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2510,10 +2490,10 @@ def _rot_to_euler_yzy():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_7, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 - R_0*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_6 - R_0*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_8 + R_2*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_4) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2595,17 +2575,15 @@ euler_zxz_to_quat = _euler_zxz_to_quat()
 def _rot_to_euler_zxz():
     """rbm_rot_to_euler_zxz: The angles of R = Z(a0) X(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 0 of Z(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 0 of R (Z(a0) e_x), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2614,8 +2592,8 @@ def _rot_to_euler_zxz():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2636,10 +2614,10 @@ def _rot_to_euler_zxz():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), C, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 - R_4*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), -C_pos*R_1 - R_4*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_0 + R_3*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)
@@ -2721,17 +2699,15 @@ euler_zyz_to_quat = _euler_zyz_to_quat()
 def _rot_to_euler_zyz():
     """rbm_rot_to_euler_zyz: The angles of R = Z(a0) Y(a1) Z(a2); status 1 at gimbal lock (001 eq. 1.50).
 
-    a0, a2 in (−π, π], a1 in [−π/2, π/2] (Tait–Bryan) or [0, π] (proper).
-
-    With (S, C) = F (sin a0, cos a0) from column k of R (extraction), F ≥ 0:
+    With (S, C) = F (sin a0, cos a0) from column 2 of R (extraction), F ≥ 0:
     a0 = atan2(S, C); a1 = atan2(sin a1, F) or atan2(F, cos a1), F = √(S² + C²);
-    a2 = atan2 of the pair in row j of E_i(a0)ᵀ R, formed with (C, S) in place
+    a2 = atan2 of the pair in row 1 of Z(a0)ᵀ R, formed with (C, S) in place
     of (cos a0, sin a0) (the common factor F cancels in atan2): a2 is the
     angle that completes a0, so that the angles rebuild R to rounding even
     where a0 and a2 alone are ill-conditioned, near gimbal lock.
 
     Gimbal lock, F² ≤ u² (u the unit roundoff): only a0 ± a2 is defined;
-    a2 = 0, a0 from column j of R (E_i(a0) e_j), a1 = ±π/2 (Tait–Bryan) or
+    a2 = 0, a0 from column 1 of R (Z(a0) e_y), a1 = ±π/2 (Tait–Bryan) or
     0, π (proper), status 1.
 
     a0, a2 in (-pi, pi], a1 in [0, pi].
@@ -2740,8 +2716,8 @@ def _rot_to_euler_zyz():
     a: 3-vector
     status: scalar, returned
 
-    26 operations after CSE: gimbal lock: a2 = 0, status 1
-    30 operations after CSE: a0 from column k, a2 completing it
+    27 operations after CSE: gimbal lock: a2 = 0, status 1
+    33 operations after CSE: a0 from column k, a2 completing it
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -2761,10 +2737,10 @@ def _rot_to_euler_zyz():
     S_pos = ca.if_else((F2 > 1.232595164407831e-32), R_5, 0)
     C_pos = ca.if_else((F2 > 1.232595164407831e-32), R_2, 1)
     F2_pos = ca.if_else((F2 > 1.232595164407831e-32), F2, 1)
-    S2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 - R_0*S_pos, 0)
-    C2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
+    S_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_3 - R_0*S_pos, 0)
+    C_a2 = ca.if_else((F2 > 1.232595164407831e-32), C_pos*R_4 - R_1*S_pos, 1)
     t1 = ca.sqrt(F2_pos)
-    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S2, C2) + 0.0, 0]
+    _branch2 = [ca.atan2(S_pos, C_pos), ca.atan2(t1, R_8) + 0.0, ca.atan2(S_a2, C_a2) + 0.0, 0]
     _out = _select([((F2 <= 1.232595164407831e-32), _branch1)], _branch2)
     a = _matrix(_out[0:3], 3, 1)
     status = _matrix(_out[3:4], 1, 1)

@@ -1,0 +1,122 @@
+"""The derivation report, generated/REPORT.md and REPORT.html: for every
+emitted function its definition, its branches in LaTeX (the closed forms and
+the series), its switch points, its operation counts before and after CSE
+and its C signatures; every identity with its source and how it was
+verified; and the accuracy against the oracle, measured by `make report`
+(generated/report/accuracy.json and the plots beside it).
+
+Plain data for templates/report.md.j2 and report.html.j2, as the emitters.
+"""
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import latex2mathml.converter
+import sympy as sp
+from sympy.printing.latex import LatexPrinter
+
+from ..catalogue.spec import Function
+from ..geometry.piecewise import Block, Choose
+from ..geometry.series import DOUBLE, FLOAT, PRECISIONS
+from .c import signature
+from .lower import count_ops, lower
+
+
+class Latex(LatexPrinter):
+    """SymPy's LaTeX, with names kept as they are in the code (theta2, not θ₂)."""
+
+    def _print_Symbol(self, s, style="plain"):
+        m = re.fullmatch(r"([A-Za-z]+)_?(\d+)", s.name)
+        if m and len(m.group(1)) <= 2:                   # R_0, w1, bw0: R_{0}
+            return f"{m.group(1)}_{{{m.group(2)}}}"
+        return r"\mathrm{" + s.name.replace("_", r"\_") + "}"
+
+    def _print_atan2(self, e):
+        return r"\operatorname{atan2}\left(%s, %s\right)" % tuple(map(self._print, e.args))
+
+    def _print_copysign(self, e):
+        return r"\operatorname{copysign}\left(%s, %s\right)" % tuple(map(self._print, e.args))
+
+    def _print_zero_if_finite(self, e):
+        return r"0_{\mathrm{NaN}}\left(%s\right)" % self._print(e.args[0])
+
+
+def latex(e) -> str:
+    return Latex().doprint(sp.sympify(e))
+
+
+def mathml(tex: str) -> str:
+    return latex2mathml.converter.convert(tex)
+
+
+@dataclass(frozen=True)
+class Line:
+    """One line of a block: depth, kind ('let', 'branch', 'result', 'choose'),
+    the text (a label) and the formula in LaTeX."""
+    depth: int
+    kind: str
+    text: str
+    tex: str
+
+
+def block_lines(block: Block, outputs, depth: int = 0) -> list[Line]:
+    """The block as indented lines: lets, chosen values, branches, results."""
+    lines = []
+    for let in block.lets:
+        if isinstance(let, Choose):
+            names = ", ".join(latex(s) for s in let.symbols)
+            lines.append(Line(depth, "choose", "chosen by branch", names))
+            lines += block_lines(let.block, [latex(s) for s in let.symbols], depth + 1)
+        else:
+            lines.append(Line(depth, "let", "", f"{latex(let.symbol)} = {latex(let.value)}"))
+    if block.result is not None:
+        lines += [Line(depth, "result", "", f"{name} = {latex(value)}")
+                  for name, value in zip(outputs, block.result)]
+    for b in block.branches or ():
+        condition = "" if b.condition is sp.true else latex(b.condition)
+        lines.append(Line(depth, "branch", b.label, condition))
+        lines += block_lines(b.body, outputs, depth + 1)
+    return lines
+
+
+def output_names(f: Function) -> list[str]:
+    names = []
+    for a in f.outputs:
+        names += [a.name] if a.size == 1 else [f"{a.name}_{{{i}}}" for i in range(a.size)]
+    return names
+
+
+def operation_counts(f: Function) -> list[tuple[str, int, int]]:
+    """(branch labels, operations with every let written out, after CSE) per path."""
+    block = f.block(DOUBLE)
+    before = {}
+    for labels, lets, result in block.leaves():
+        env = {}
+        for let in lets:
+            env[let.symbol] = let.value.xreplace(env)
+        before[labels] = sum(count_ops(sp.sympify(r).xreplace(env)) for r in result)
+    return [(" / ".join(labels) or "one branch", before[labels], ops)
+            for labels, ops in lower(block).paths()]
+
+
+def function_view(f: Function, prefix: str) -> dict:
+    block = f.block(DOUBLE)
+    doc = f.doc.splitlines()
+    return dict(name=f.name, module=f.module, summary=doc[0] if doc else "",
+                doc=[line for line in doc[1:]], note=f.note,
+                signatures=[signature(f, prefix, p) for p in PRECISIONS],
+                lines=block_lines(block, output_names(f)), ops=operation_counts(f),
+                float_switches=[b for b in _labels(f.block(FLOAT)) if "Taylor" in b])
+
+
+def _labels(block: Block) -> list[str]:
+    return sorted({label for labels, _, _ in block.leaves() for label in labels})
+
+
+def accuracy(path: Path) -> dict:
+    """generated/report/accuracy.json, written by `make report`: {function:
+    {precision: {band: worst error}}}, {} before the first run."""
+    return json.loads(path.read_text()) if path.exists() else {}
