@@ -3,6 +3,7 @@
 # make test   the whole test suite
 # make check  fail if generated/ is stale (quick: run it before every commit)
 # make bench  speed, instruction counts and operation counts of the generated C
+# make report the accuracy of every function for generated/REPORT.md (plots)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
 SHELL := /bin/bash
@@ -20,7 +21,7 @@ SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyprojec
 # A stamp: generated/ is up to date with SOURCES.
 GENERATED := $(ENV_DIR)/.rbm-generated
 
-.PHONY: all generate test check bench size fuzz clean
+.PHONY: all generate test check bench size fuzz report clean
 all: generate
 
 $(INSTALLED): pyproject.toml
@@ -47,6 +48,10 @@ bench: $(INSTALLED)
 
 size: $(INSTALLED)
 	$(PY) tests/firmware.py size
+
+report: $(INSTALLED)
+	@$(PY) -c 'import matplotlib' 2>/dev/null || $(PY) -m pip install -q -e '.[test,report]'
+	$(PY) tests/report.py
 
 fuzz: $(INSTALLED)
 	RBM_FUZZ_SECONDS=$${RBM_FUZZ_SECONDS:-600} $(PY) -m pytest tests/test_fuzz.py::test_fuzz

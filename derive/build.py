@@ -23,8 +23,8 @@ import jinja2
 
 from . import catalogue
 from .catalogue import CatalogueError
-from .codegen import c, casadi_, view
-from .verify import VerificationError, run_all
+from .codegen import c, casadi_, report, view
+from .verify import VerificationError, identities, run_all
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = ROOT / "templates"
@@ -99,6 +99,12 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
         file=f"{library}.pc.in", **cmake)
     files[f"casadi/{prefix}casadi.py"] = env.get_template("casadi.py.j2").render(
         file=f"{prefix}casadi.py", functions=casadi_views)
+    measured = report.accuracy(ROOT / "generated" / "report" / "accuracy.json")
+    plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
+    data = report.view(catalogue.functions(), identities(), measured, prefix, plots)
+    for name in ("REPORT.md", "REPORT.html"):
+        files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
+            file=name, **data)
     return files
 
 

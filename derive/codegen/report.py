@@ -45,7 +45,13 @@ class Latex(LatexPrinter):
 
 
 def latex(e) -> str:
-    return Latex().doprint(sp.sympify(e))
+    """LaTeX of e; a polynomial in one symbol (a Taylor branch, emitted in
+    Horner form) as the sum of its terms."""
+    e = sp.sympify(e)
+    if isinstance(e, sp.Expr) and len(e.free_symbols) == 1 and e.is_polynomial() \
+            and count_ops(e) > 4:
+        e = sp.expand(e)
+    return Latex(dict(order="old", mul_symbol="dot")).doprint(e)
 
 
 def mathml(tex: str) -> str:
@@ -60,6 +66,10 @@ class Line:
     kind: str
     text: str
     tex: str
+
+    @property
+    def mathml(self) -> str:
+        return mathml(self.tex) if self.tex else ""
 
 
 def block_lines(block: Block, outputs, depth: int = 0) -> list[Line]:
@@ -120,3 +130,37 @@ def accuracy(path: Path) -> dict:
     """generated/report/accuracy.json, written by `make report`: {function:
     {precision: {band: worst error}}}, {} before the first run."""
     return json.loads(path.read_text()) if path.exists() else {}
+
+
+def identity_view(ident) -> dict:
+    result = ("holds exactly" if ident.method == "exact"
+              else f"holds within {ident.tol:g}" + (" u" if ident.tol >= 1 else ""))
+    return dict(name=ident.name, equation=ident.equation, source=ident.source,
+                method=ident.method, result=result, where=ident.where)
+
+
+BOUND = {"double": 1e-14, "float": 2e-6}
+
+
+def accuracy_rows(measured: dict, functions) -> list[dict]:
+    """Per function and precision, the worst error per band (None where the
+    band is not the function's), and the margin to the bound."""
+    rows = []
+    bands = []
+    for f in functions:
+        for precision in ("double", "float"):
+            cells = measured.get(f.name, {}).get(precision)
+            if cells:
+                bands += [b for b in cells if b not in bands]
+                rows.append(dict(name=f.name, precision=precision, cells=cells,
+                                 worst=max(cells.values()), bound=BOUND[precision]))
+    return rows, bands
+
+
+def view(functions, identities, measured: dict, prefix: str, plots: list[str]) -> dict:
+    """Everything the report templates show."""
+    rows, bands = accuracy_rows(measured, functions)
+    missing = [f.name for f in functions if f.name not in measured]
+    return dict(functions=[function_view(f, prefix) for f in functions],
+                identities=[identity_view(i) for i in identities],
+                accuracy=rows, bands=bands, missing=missing, plots=plots, prefix=prefix)

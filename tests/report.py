@@ -1,0 +1,157 @@
+"""make report: the accuracy part of generated/REPORT.md.
+
+Runs every generated C function, double and float, on the samples of each of
+its bands (tests/cases.py), measures the error against the oracle as the
+tests do, and writes generated/report/accuracy.json (the worst error per
+band, two significant digits) and a plot per module: the error of each
+sample against the distance of its input from the nearest singular point
+(the angle from 0 or π, the distance from gimbal lock), log-scaled, beside
+the bound.  Then `python -m derive` renders the report with them.
+
+    python tests/report.py        (make report; needs matplotlib: the
+                                   'report' extra of pyproject.toml)
+
+The plots are not compared byte for byte (they depend on the version of
+matplotlib and its fonts); the tests check that they exist, and that the
+measured errors are within the bounds.
+"""
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import harness  # noqa: E402
+import oracle  # noqa: E402
+from cases import CASES, error, samples  # noqa: E402
+from harness import BOUND, ROOT  # noqa: E402
+
+OUT = ROOT / "generated" / "report"
+SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
+
+
+def _rotation_angle(x) -> float:
+    """The angle of a rotation given as a matrix (9), a rotation vector (3)
+    or a quaternion (4)."""
+    x = np.asarray(x, dtype=float).ravel()
+    if x.size == 9:
+        return float(oracle.mp.sqrt(sum(w * w for w in oracle.so3_log(x))))
+    if x.size == 4:
+        return 2 * math.atan2(float(np.linalg.norm(x[1:])), abs(float(x[0])))
+    return float(np.linalg.norm(x))
+
+
+def _lock(seq: str, a1: float) -> float:
+    return abs(math.sin(a1)) if seq[0] == seq[2] else abs(math.cos(a1))
+
+
+def distance(name: str, inputs) -> float:
+    """How far the input is from the nearest singular point of the function."""
+    if name.startswith("euler_"):
+        return _lock(name.split("_")[1], float(inputs[0][1]))
+    if name.startswith("rot_to_euler_"):
+        seq = name.split("_")[-1]
+        return _lock(seq, float(getattr(oracle, f"rot_to_euler_{seq}")(inputs[0])[1]))
+    if name == "quat_slerp":
+        theta = _rotation_angle(oracle.to_float(oracle.quat_mul(oracle.quat_conj(inputs[0]),
+                                                                inputs[1])))
+    elif name in ("so3_minus", "so3_dist"):
+        R2, R1 = (inputs if name == "so3_minus" else inputs[::-1])
+        theta = _rotation_angle(oracle.to_float(oracle.so3_compose(oracle.so3_inverse(R1), R2)))
+    elif name in ("quat_mul", "so3_compose", "so3_plus"):
+        theta = _rotation_angle(inputs[1])
+    elif name == "so3_vee":
+        W = np.asarray(inputs[0], dtype=float)
+        theta = float(np.linalg.norm([W[7], W[2], W[3]]))
+    elif name == "cayley_to_rot":
+        theta = 2 * math.atan(float(np.linalg.norm(inputs[0])))
+    elif name == "axis_angle_to_rot":
+        theta = abs(float(inputs[1][0]))
+    else:
+        theta = _rotation_angle(inputs[0])
+    return min(theta, abs(math.pi - theta))
+
+
+def measure(name: str) -> dict:
+    """{precision: {band: [(distance, error), ...]}} for one function."""
+    clib = harness.load(harness.build_library(Path(tempfile.mkdtemp())))
+    out = {}
+    for precision in ("double", "float"):
+        f = clib[(name, precision)]
+        out[precision] = {band: [(distance(name, x), error(name, precision, x, f(*x)))
+                                 for x in samples(name, band, precision)]
+                          for band in CASES[name].bands}
+    return out
+
+
+def family(name: str) -> str:
+    """euler_xyz_to_rot -> euler_SEQ_to_rot: the 12 sequences share a plot."""
+    return SEQUENCE.sub("SEQ", name)
+
+
+def plot(module: str, names: list[str], points: dict, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    groups = {}
+    for n in names:
+        groups.setdefault(family(n), []).append(n)
+    cols = 3
+    rows = math.ceil(len(groups) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    for ax, (title, members) in zip(axes.ravel(), groups.items()):
+        for precision, colour in (("double", "tab:blue"), ("float", "tab:orange")):
+            xs, ys = [], []
+            for n in members:
+                for band_points in points[n][precision].values():
+                    for x, y in band_points:
+                        xs.append(max(x, 1e-17))
+                        ys.append(max(y, 1e-22))
+            ax.scatter(xs, ys, s=6, color=colour, alpha=0.6, label=precision)
+            ax.axhline(BOUND[precision], color=colour, linestyle="--", linewidth=1)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylim(1e-22, 1e-4)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("distance from the singular point", fontsize=8)
+        ax.set_ylabel("error", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[len(groups):]:
+        ax.axis("off")
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    fig.suptitle(f"{module}: error against the oracle (dashed: the bound)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80, metadata={"Software": None})
+    plt.close(fig)
+
+
+def main() -> int:
+    from derive import catalogue
+    names = [f.name for f in catalogue.functions()]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        points = dict(zip(names, pool.map(measure, names)))
+    OUT.mkdir(parents=True, exist_ok=True)
+    worst = {n: {p: {b: float(f"{max(e for _, e in pts):.2g}") for b, pts in bands.items()}
+                 for p, bands in points[n].items()} for n in names}
+    (OUT / "accuracy.json").write_text(json.dumps(worst, indent=1, sort_keys=True) + "\n")
+    for module, declared in catalogue.MODULES.items():
+        plot(module, [f.name for f in declared.FUNCTIONS], points, OUT / f"accuracy_{module}.png")
+    over = [(n, p, b, e) for n, ps in worst.items() for p, bs in ps.items()
+            for b, e in bs.items() if e > BOUND[p]]
+    print(f"measured {len(names)} functions; written {OUT}")
+    subprocess.run([sys.executable, "-m", "derive", "--skip-verify"], cwd=ROOT, check=True)
+    if over:
+        print("over the bound:", over, file=sys.stderr)
+    return 1 if over else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
