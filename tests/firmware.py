@@ -179,17 +179,25 @@ def stack(obj: Path) -> dict[str, int]:
 
 
 def run_vectors(target: Target | None, work: Path) -> str:
-    """The output of the test vectors program (tests/programs.py) on
-    `target` under QEMU, or on the host (None)."""
+    """The output of the test vectors programs (tests/programs.py), one per
+    module so that each fits the flash of the emulated boards, on `target`
+    under QEMU, or on the host (None)."""
     import programs
-    source = work / "vectors.c"
-    if not source.exists():
-        source.write_text(programs.vectors_source())
-    if target is None:
-        host = work / "vectors"
-        run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", source, *sources(), "-lm", "-o", host])
-        return run([host]).stdout
-    return qemu(target, elf(target, [source], work / f"vectors-{target.name}.elf"))
+    from derive import catalogue
+    out = []
+    for module in catalogue.MODULES:
+        source = work / f"vectors_{module}.c"
+        if not source.exists():
+            source.write_text(programs.vectors_source(module=module))
+        if target is None:
+            host = work / f"vectors_{module}"
+            run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", source, *sources(), "-lm", "-o",
+                 host])
+            out.append(run([host]).stdout)
+        else:
+            out.append(qemu(target, elf(target, [source],
+                                        work / f"vectors_{module}-{target.name}.elf")))
+    return "".join(out)
 
 
 def size_report(work: Path, measure: bool) -> list[str]:

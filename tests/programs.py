@@ -65,10 +65,13 @@ def inputs_of(name: str, precision: str) -> list[list[np.ndarray]]:
     return [s for band in CASES[name].bands for s in list(samples(name, band, precision))[:PER_BAND]]
 
 
-def vectors_source(prefix: str = "rbm_", headers=None) -> str:
-    """The test-vector program, including the module headers (or `headers`)."""
+def vectors_source(prefix: str = "rbm_", headers=None, module=None) -> str:
+    """The test-vector program of every function (or of those of `module`),
+    including the module headers (or `headers`)."""
     variants = []
     for f in functions():
+        if module is not None and f.module != module:
+            continue
         for p in PRECISIONS:
             data = inputs_of(f.name, p.name)
             ins = [Param(a.name, a.size, rows=[[literal(v, p.ctype) for v in np.ravel(d[i])]

@@ -16,7 +16,7 @@ import sympy as sp
 
 from . import quat, so3
 from .functions import copysign, plus_zero, zero_if_finite
-from .piecewise import Block, Let, flat, leaf, select
+from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision
 
 SEQUENCES = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz")
@@ -46,29 +46,56 @@ def product(seq: str, a) -> sp.Matrix:
     return elementary(i, a[0]) * elementary(j, a[1]) * elementary(k, a[2])
 
 
-def _cos_sin(angles):
-    """Symbols c_n, s_n and the lets c_n = cos(angle n), s_n = sin(angle n)."""
+def half_angle(t, n: int, precision: Precision) -> Choose:
+    """(sin h, cos h) of h = t/2 as the symbols s_half{n}, c_half{n}: in C,
+    for |h| < π/2 (|t| < 3.2), h times the polynomial of sin h / h and the
+    polynomial of cos h that so3.exp uses (so3.exp_series), cheaper than a
+    libm sin and cos; beyond, sin and cos."""
+    sh, ch, h = sp.symbols(f"s_half{n} c_half{n} h{n}", real=True)
+    series = so3.exp_series(precision)
+    x = h**2
+    polynomial = leaf((h * series.polynomial(0, x), series.polynomial(1, x)))
+    return Choose((sh, ch), select(
+        (x < series.x_switch, polynomial, f"|a{n}| < {float(2 * series.y_switch):.6g}: "
+                                          f"Taylor polynomials, {series.terms} terms"),
+        (sp.true, leaf((sp.sin(h), sp.cos(h))), f"sin and cos of a{n}/2"),
+        lets=[Let(h, t / 2)]))
+
+
+def _cos_sin(angles, precision: Precision, half: bool = False):
+    """Symbols c_n, s_n and the lets c_n = cos(t_n), s_n = sin(t_n) of the
+    angles t_n, or of their halves.  Where polynomials are cheaper than libm
+    (C), from the half angles: sin t = 2 sin h cos h, cos t = (cos h − sin h)
+    (cos h + sin h), both with an absolute error of a few ulp."""
     cs, sn = sp.symbols("c0:3", real=True), sp.symbols("s0:3", real=True)
-    return cs, sn, ([Let(cs[n], sp.cos(t)) for n, t in enumerate(angles)]
-                    + [Let(sn[n], sp.sin(t)) for n, t in enumerate(angles)])
+    if not precision.polynomial_trig:
+        ts = [t / 2 for t in angles] if half else list(angles)
+        return cs, sn, ([Let(cs[n], sp.cos(t)) for n, t in enumerate(ts)]
+                        + [Let(sn[n], sp.sin(t)) for n, t in enumerate(ts)])
+    chosen = [half_angle(t, n, precision) for n, t in enumerate(angles)]
+    lets = list(chosen)
+    for n, (sh, ch) in enumerate(c.symbols for c in chosen):
+        lets += [Let(cs[n], ch), Let(sn[n], sh)] if half else \
+            [Let(cs[n], (ch - sh) * (ch + sh)), Let(sn[n], 2 * sh * ch)]
+    return cs, sn, lets
 
 
-def to_rot(seq: str, a) -> Block:
+def to_rot(seq: str, a, precision: Precision) -> Block:
     """R = E_i(a0) E_j(a1) E_k(a2), the elementary rotations (001 eq. 1.49–1.50).
 
     Their product in the order of the sequence."""
-    cs, sn, lets = _cos_sin(a)
+    cs, sn, lets = _cos_sin(a, precision)
     M = [rotation(ax, cs[n], sn[n]) for n, ax in enumerate(axes(seq))]
     return leaf(flat(sp.expand(M[0] * M[1] * M[2])), lets=lets)
 
 
-def to_quat(seq: str, a) -> Block:
+def to_quat(seq: str, a, precision: Precision) -> Block:
     """q = q_i(a0) q_j(a1) q_k(a2), the quaternion of the angles (001 eq. 1.52).
 
     The Hamilton product of the elementary quaternions q_e(t) = (cos t/2,
     sin t/2 e), so that R(q) is euler_to_rot (verified); the sign of q is the
     product's (w may be negative)."""
-    cs, sn, lets = _cos_sin([t / 2 for t in a])
+    cs, sn, lets = _cos_sin(a, precision, half=True)
     q = [sp.Matrix([cs[n], *(sn[n] * E[:, ax])]) for n, ax in enumerate(axes(seq))]
     return leaf(tuple(sp.expand(quat.mul(quat.mul(q[0], q[1]), q[2]))), lets=lets)
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..geometry import euler
-from ..geometry.series import TARGETS
+from ..geometry.series import CASADI, PRECISIONS, TARGETS
 from . import h, identity, max_error, resolve, taken, unreached
 from .quat import rot as quat_rot
 from .so3 import R_SYM, exp_closed
@@ -51,7 +51,7 @@ def _product_residual():
     out = []
     for seq in euler.SEQUENCES:
         i, j, k = euler.axes(seq)
-        R = sp.Matrix(3, 3, list(resolve(euler.to_rot(seq, A), {})))
+        R = sp.Matrix(3, 3, list(resolve(euler.to_rot(seq, A, CASADI), {})))
         out.append(to_z(R - eq_1_49(i, A[0]) * eq_1_49(j, A[1]) * eq_1_49(k, A[2])))
     return out
 
@@ -71,8 +71,8 @@ def _to_quat_residual():
     for seq in euler.SEQUENCES:
         for p in HALF_TAN:
             env = {a: 2 * sp.atan(t) for a, t in zip(A, p)}
-            q = resolve(euler.to_quat(seq, A), env)
-            R = sp.Matrix(3, 3, list(resolve(euler.to_rot(seq, A), env)))
+            q = resolve(euler.to_quat(seq, A, CASADI), env)
+            R = sp.Matrix(3, 3, list(resolve(euler.to_rot(seq, A, CASADI), env)))
             out.append(sp.expand_trig(quat_rot(q) - R))
     return out
 
@@ -96,7 +96,7 @@ def _inverts_error():
     near gimbal lock too, every sequence, within 4u."""
     worst = 0
     for seq in euler.SEQUENCES:
-        to_rot = euler.to_rot(seq, A)
+        to_rot = euler.to_rot(seq, A, CASADI)
         rots = [(a, to_rot.evaluate(dict(zip(A, a)))) for a in _points(seq[0] == seq[2])]
         for precision in TARGETS:
             block = euler.from_rot(seq, R_SYM, precision)
@@ -114,7 +114,7 @@ def _lock_error():
     for seq in euler.SEQUENCES:
         proper = seq[0] == seq[2]
         locks = [0, sp.pi] if proper else [sp.pi / 2, -sp.pi / 2]
-        to_rot = euler.to_rot(seq, A)
+        to_rot = euler.to_rot(seq, A, CASADI)
         for precision in TARGETS:
             u = precision.unit_roundoff
             block, reached, pairs = euler.from_rot(seq, R_SYM, precision), [], []
@@ -134,6 +134,27 @@ def _lock_error():
     return worst
 
 
+def _half_angle_error():
+    """The C variants (half-angle polynomials, and sin, cos beyond) against the
+    closed form, in units of u: angles in each branch, both signs."""
+    worst = 0
+    points = [(sp.Rational(1, 3), sp.Rational(-3, 2), sp.Rational(31, 10)),
+              (sp.Rational(-1, 10**6), sp.Rational(16, 5), sp.Rational(-7, 2)),
+              (sp.Rational(-19, 2), sp.Rational(1, 7), sp.Rational(15, 1))]
+    for seq in euler.SEQUENCES[::3] + euler.SEQUENCES[6::5]:
+        for make in (euler.to_rot, euler.to_quat):
+            exact = make(seq, A, CASADI)
+            for precision in PRECISIONS:
+                block, pairs, reached = make(seq, A, precision), [], []
+                for a in points:
+                    got, labels = taken(block, dict(zip(A, a)))
+                    pairs.append((got, exact.evaluate(dict(zip(A, a)))))
+                    reached.append(labels)
+                assert not unreached(block, reached), unreached(block, reached)
+                worst = max(worst, max_error(pairs) / precision.unit_roundoff)
+    return worst
+
+
 IDENTITIES = (
     identity("elementary_rotations_eq_1_49", "E_x, E_y, E_z = X, Y, Z of eq. 1.49 = exp(t [e]×)",
              "001 eq. 1.49", "exact", _elementary_residual),
@@ -142,6 +163,9 @@ IDENTITIES = (
     identity("euler_to_quat_agrees", "R(euler_SEQ_to_quat(a)) = euler_SEQ_to_rot(a), "
              "12 sequences, exact rational points", "001 eq. 1.50, 1.53", "exact",
              _to_quat_residual),
+    identity("euler_half_angles_in_c", "euler_SEQ_to_rot, _to_quat in C (half-angle "
+             "polynomials; sin 2h = 2 sin h cos h, cos 2h = (cos h − sin h)(cos h + sin h)) = the closed form, "
+             "every branch, within 4u", "001 eq. 1.49-1.52", "numeric", _half_angle_error, tol=4),
     identity("rot_to_euler_inverts", "rot_to_euler_SEQ(euler_SEQ_to_rot(a)) = a, status 0, "
              "in range, near lock, 12 sequences, within 4u", "001 eq. 1.50", "numeric",
              _inverts_error, tol=4),

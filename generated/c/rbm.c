@@ -2142,24 +2142,60 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*s2;
-    const double t1 = c2*s0;
-    const double t2 = c0*c2;
-    const double t3 = s0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*s2;
+    const double t4 = c2*s0;
+    const double t5 = c0*c2;
+    const double t6 = s0*s2;
     R[0] = c1*c2;
     R[1] = -c1*s2;
     R[2] = s1;
-    R[3] = s1*t1 + t0;
-    R[4] = -s1*t3 + t2;
+    R[3] = s1*t4 + t3;
+    R[4] = -s1*t6 + t5;
     R[5] = -c1*s0;
-    R[6] = -s1*t2 + t3;
-    R[7] = s1*t0 + t1;
+    R[6] = -s1*t5 + t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 #endif
@@ -2170,24 +2206,60 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*s2;
-    const float t1 = c2*s0;
-    const float t2 = c0*c2;
-    const float t3 = s0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*s2;
+    const float t4 = c2*s0;
+    const float t5 = c0*c2;
+    const float t6 = s0*s2;
     R[0] = c1*c2;
     R[1] = -c1*s2;
     R[2] = s1;
-    R[3] = s1*t1 + t0;
-    R[4] = -s1*t3 + t2;
+    R[3] = s1*t4 + t3;
+    R[4] = -s1*t6 + t5;
     R[5] = -c1*s0;
-    R[6] = -s1*t2 + t3;
-    R[7] = s1*t0 + t1;
+    R[6] = -s1*t5 + t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 
@@ -2198,20 +2270,50 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c1*c2;
-    const double t1 = s1*s2;
-    const double t2 = c2*s1;
-    const double t3 = c1*s2;
-    q[0] = c0*t0 - s0*t1;
-    q[1] = c0*t1 + s0*t0;
-    q[2] = c0*t2 - s0*t3;
-    q[3] = c0*t3 + s0*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half1*c_half2;
+    const double t4 = s_half1*s_half2;
+    const double t5 = c_half2*s_half1;
+    const double t6 = c_half1*s_half2;
+    q[0] = c_half0*t3 - s_half0*t4;
+    q[1] = c_half0*t4 + s_half0*t3;
+    q[2] = c_half0*t5 - s_half0*t6;
+    q[3] = c_half0*t6 + s_half0*t5;
 }
 #endif
 
@@ -2221,20 +2323,50 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c1*c2;
-    const float t1 = s1*s2;
-    const float t2 = c2*s1;
-    const float t3 = c1*s2;
-    q[0] = c0*t0 - s0*t1;
-    q[1] = c0*t1 + s0*t0;
-    q[2] = c0*t2 - s0*t3;
-    q[3] = c0*t3 + s0*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half1*c_half2;
+    const float t4 = s_half1*s_half2;
+    const float t5 = c_half2*s_half1;
+    const float t6 = c_half1*s_half2;
+    q[0] = c_half0*t3 - s_half0*t4;
+    q[1] = c_half0*t4 + s_half0*t3;
+    q[2] = c_half0*t5 - s_half0*t6;
+    q[3] = c_half0*t6 + s_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2306,25 +2438,61 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
     R[0] = c1*c2;
     R[1] = -s1;
     R[2] = c1*s2;
-    R[3] = s1*t1 + t0;
+    R[3] = s1*t4 + t3;
     R[4] = c0*c1;
-    R[5] = s1*t2 - t3;
-    R[6] = s1*t3 - t2;
+    R[5] = s1*t5 - t6;
+    R[6] = s1*t6 - t5;
     R[7] = c1*s0;
-    R[8] = s1*t0 + t1;
+    R[8] = s1*t3 + t4;
 }
 #endif
 
@@ -2334,25 +2502,61 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
     R[0] = c1*c2;
     R[1] = -s1;
     R[2] = c1*s2;
-    R[3] = s1*t1 + t0;
+    R[3] = s1*t4 + t3;
     R[4] = c0*c1;
-    R[5] = s1*t2 - t3;
-    R[6] = s1*t3 - t2;
+    R[5] = s1*t5 - t6;
+    R[6] = s1*t6 - t5;
     R[7] = c1*s0;
-    R[8] = s1*t0 + t1;
+    R[8] = s1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2362,19 +2566,49 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = s1*s2;
-    const double t1 = c1*s2;
-    const double t2 = c2*s1;
-    q[0] = c0*c1*c2 + s0*t0;
-    q[1] = -c0*t0 + c1*c2*s0;
-    q[2] = c0*t1 - s0*t2;
-    q[3] = c0*t2 + s0*t1;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = s_half1*s_half2;
+    const double t4 = c_half1*s_half2;
+    const double t5 = c_half2*s_half1;
+    q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
+    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[2] = c_half0*t4 - s_half0*t5;
+    q[3] = c_half0*t5 + s_half0*t4;
 }
 #endif
 
@@ -2384,19 +2618,49 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = s1*s2;
-    const float t1 = c1*s2;
-    const float t2 = c2*s1;
-    q[0] = c0*c1*c2 + s0*t0;
-    q[1] = -c0*t0 + c1*c2*s0;
-    q[2] = c0*t1 - s0*t2;
-    q[3] = c0*t2 + s0*t1;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = s_half1*s_half2;
+    const float t4 = c_half1*s_half2;
+    const float t5 = c_half2*s_half1;
+    q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
+    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[2] = c_half0*t4 - s_half0*t5;
+    q[3] = c_half0*t5 + s_half0*t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2472,24 +2736,60 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = s1*t1 + t0;
-    R[1] = s1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = s1*t4 + t3;
+    R[1] = s1*t6 - t5;
     R[2] = c1*s0;
     R[3] = c1*s2;
     R[4] = c1*c2;
     R[5] = -s1;
-    R[6] = s1*t2 - t3;
-    R[7] = s1*t0 + t1;
+    R[6] = s1*t5 - t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 #endif
@@ -2500,24 +2800,60 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = s1*t1 + t0;
-    R[1] = s1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = s1*t4 + t3;
+    R[1] = s1*t6 - t5;
     R[2] = c1*s0;
     R[3] = c1*s2;
     R[4] = c1*c2;
     R[5] = -s1;
-    R[6] = s1*t2 - t3;
-    R[7] = s1*t0 + t1;
+    R[6] = s1*t5 - t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 
@@ -2528,20 +2864,50 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 + s1*t1;
-    q[1] = c1*t1 + s1*t0;
-    q[2] = c1*t3 - s1*t2;
-    q[3] = c1*t2 - s1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 + s_half1*t4;
+    q[1] = c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t6 - s_half1*t5;
+    q[3] = c_half1*t5 - s_half1*t6;
 }
 #endif
 
@@ -2551,20 +2917,50 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 + s1*t1;
-    q[1] = c1*t1 + s1*t0;
-    q[2] = c1*t3 - s1*t2;
-    q[3] = c1*t2 - s1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 + s_half1*t4;
+    q[1] = c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t6 - s_half1*t5;
+    q[3] = c_half1*t5 - s_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2640,25 +3036,61 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = c2*s0;
-    const double t2 = c0*s2;
-    const double t3 = s0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = c2*s0;
+    const double t5 = c0*s2;
+    const double t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t0 + t3;
-    R[2] = s1*t2 + t1;
+    R[1] = -s1*t3 + t6;
+    R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
-    R[7] = s1*t1 + t2;
-    R[8] = -s1*t3 + t0;
+    R[7] = s1*t4 + t5;
+    R[8] = -s1*t6 + t3;
 }
 #endif
 
@@ -2668,25 +3100,61 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = c2*s0;
-    const float t2 = c0*s2;
-    const float t3 = s0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = c2*s0;
+    const float t5 = c0*s2;
+    const float t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t0 + t3;
-    R[2] = s1*t2 + t1;
+    R[1] = -s1*t3 + t6;
+    R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
-    R[7] = s1*t1 + t2;
-    R[8] = -s1*t3 + t0;
+    R[7] = s1*t4 + t5;
+    R[8] = -s1*t6 + t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2696,20 +3164,50 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = s0*s1;
-    const double t2 = c0*s1;
-    const double t3 = c1*s0;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c2*t3 + s2*t2;
-    q[3] = c2*t2 - s2*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = s_half0*s_half1;
+    const double t5 = c_half0*s_half1;
+    const double t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 - s_half2*t6;
 }
 #endif
 
@@ -2719,20 +3217,50 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = s0*s1;
-    const float t2 = c0*s1;
-    const float t3 = c1*s0;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c2*t3 + s2*t2;
-    q[3] = c2*t2 - s2*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = s_half0*s_half1;
+    const float t5 = c_half0*s_half1;
+    const float t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 - s_half2*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2804,22 +3332,58 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = c0*s2;
-    const double t2 = c2*s0;
-    const double t3 = s0*s2;
-    R[0] = -s1*t3 + t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = c0*s2;
+    const double t5 = c2*s0;
+    const double t6 = s0*s2;
+    R[0] = -s1*t6 + t3;
     R[1] = -c1*s0;
-    R[2] = s1*t2 + t1;
-    R[3] = s1*t1 + t2;
+    R[2] = s1*t5 + t4;
+    R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t0 + t3;
+    R[5] = -s1*t3 + t6;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -2832,22 +3396,58 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = c0*s2;
-    const float t2 = c2*s0;
-    const float t3 = s0*s2;
-    R[0] = -s1*t3 + t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = c0*s2;
+    const float t5 = c2*s0;
+    const float t6 = s0*s2;
+    R[0] = -s1*t6 + t3;
     R[1] = -c1*s0;
-    R[2] = s1*t2 + t1;
-    R[3] = s1*t1 + t2;
+    R[2] = s1*t5 + t4;
+    R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t0 + t3;
+    R[5] = -s1*t3 + t6;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -2860,20 +3460,50 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - s1*t1;
-    q[1] = -c1*t1 + s1*t0;
-    q[2] = c1*t2 + s1*t3;
-    q[3] = c1*t3 + s1*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - s_half1*t4;
+    q[1] = -c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t6 + s_half1*t5;
 }
 #endif
 
@@ -2883,20 +3513,50 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - s1*t1;
-    q[1] = -c1*t1 + s1*t0;
-    q[2] = c1*t2 + s1*t3;
-    q[3] = c1*t3 + s1*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - s_half1*t4;
+    q[1] = -c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t6 + s_half1*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2968,22 +3628,58 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*s2;
-    const double t1 = s0*s2;
-    const double t2 = c0*c2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*s2;
+    const double t4 = s0*s2;
+    const double t5 = c0*c2;
+    const double t6 = c2*s0;
     R[0] = c0*c1;
-    R[1] = s1*t0 - t3;
-    R[2] = s1*t2 + t1;
+    R[1] = s1*t3 - t6;
+    R[2] = s1*t5 + t4;
     R[3] = c1*s0;
-    R[4] = s1*t1 + t2;
-    R[5] = s1*t3 - t0;
+    R[4] = s1*t4 + t5;
+    R[5] = s1*t6 - t3;
     R[6] = -s1;
     R[7] = c1*s2;
     R[8] = c1*c2;
@@ -2996,22 +3692,58 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*s2;
-    const float t1 = s0*s2;
-    const float t2 = c0*c2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*s2;
+    const float t4 = s0*s2;
+    const float t5 = c0*c2;
+    const float t6 = c2*s0;
     R[0] = c0*c1;
-    R[1] = s1*t0 - t3;
-    R[2] = s1*t2 + t1;
+    R[1] = s1*t3 - t6;
+    R[2] = s1*t5 + t4;
     R[3] = c1*s0;
-    R[4] = s1*t1 + t2;
-    R[5] = s1*t3 - t0;
+    R[4] = s1*t4 + t5;
+    R[5] = s1*t6 - t3;
     R[6] = -s1;
     R[7] = c1*s2;
     R[8] = c1*c2;
@@ -3024,20 +3756,50 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = s0*s1;
-    const double t2 = c0*s1;
-    const double t3 = c1*s0;
-    q[0] = c2*t0 + s2*t1;
-    q[1] = -c2*t1 + s2*t0;
-    q[2] = c2*t2 + s2*t3;
-    q[3] = c2*t3 - s2*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = s_half0*s_half1;
+    const double t5 = c_half0*s_half1;
+    const double t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 + s_half2*t4;
+    q[1] = -c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t5 + s_half2*t6;
+    q[3] = c_half2*t6 - s_half2*t5;
 }
 #endif
 
@@ -3047,20 +3809,50 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = s0*s1;
-    const float t2 = c0*s1;
-    const float t3 = c1*s0;
-    q[0] = c2*t0 + s2*t1;
-    q[1] = -c2*t1 + s2*t0;
-    q[2] = c2*t2 + s2*t3;
-    q[3] = c2*t3 - s2*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = s_half0*s_half1;
+    const float t5 = c_half0*s_half1;
+    const float t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 + s_half2*t4;
+    q[1] = -c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t5 + s_half2*t6;
+    q[3] = c_half2*t6 - s_half2*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3136,25 +3928,61 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
     R[0] = c1;
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t1 + t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = -c1*t4 + t3;
+    R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = c1*t0 - t1;
+    R[7] = c1*t5 + t6;
+    R[8] = c1*t3 - t4;
 }
 #endif
 
@@ -3164,25 +3992,61 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
     R[0] = c1;
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t1 + t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = -c1*t4 + t3;
+    R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = c1*t0 - t1;
+    R[7] = c1*t5 + t6;
+    R[8] = c1*t3 - t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3192,19 +4056,49 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c0*c2*s1 + s0*t2;
-    q[3] = -c0*t2 + c2*s0*s1;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
+    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
 }
 #endif
 
@@ -3214,19 +4108,49 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c0*c2*s1 + s0*t2;
-    q[3] = -c0*t2 + c2*s0*s1;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
+    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3300,25 +4224,61 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
     R[0] = c1;
     R[1] = -c2*s1;
     R[2] = s1*s2;
     R[3] = c0*s1;
-    R[4] = c1*t1 - t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = c1*t4 - t3;
+    R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = -c1*t0 + t1;
+    R[7] = c1*t5 + t6;
+    R[8] = -c1*t3 + t4;
 }
 #endif
 
@@ -3328,25 +4288,61 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
     R[0] = c1;
     R[1] = -c2*s1;
     R[2] = s1*s2;
     R[3] = c0*s1;
-    R[4] = c1*t1 - t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = c1*t4 - t3;
+    R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = -c1*t0 + t1;
+    R[7] = c1*t5 + t6;
+    R[8] = -c1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3356,20 +4352,50 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = c0*s1;
-    const double t3 = s0*s1;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = -c2*t3 + s2*t2;
-    q[3] = c2*t2 + s2*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = c_half0*s_half1;
+    const double t6 = s_half0*s_half1;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = -c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 + s_half2*t6;
 }
 #endif
 
@@ -3379,20 +4405,50 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = c0*s1;
-    const float t3 = s0*s1;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = -c2*t3 + s2*t2;
-    q[3] = c2*t2 + s2*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = c_half0*s_half1;
+    const float t6 = s_half0*s_half1;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = -c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 + s_half2*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3466,25 +4522,61 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
     R[1] = s0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = s1*s2;
     R[4] = c1;
     R[5] = -c2*s1;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = c0*s1;
-    R[8] = c1*t0 - t1;
+    R[8] = c1*t3 - t4;
 }
 #endif
 
@@ -3494,25 +4586,61 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
     R[1] = s0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = s1*s2;
     R[4] = c1;
     R[5] = -c2*s1;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = c0*s1;
-    R[8] = c1*t0 - t1;
+    R[8] = c1*t3 - t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3522,20 +4650,50 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = c1*t2 + c1*t3;
-    q[3] = s1*t2 - s1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = c_half1*t5 + c_half1*t6;
+    q[3] = s_half1*t5 - s_half1*t6;
 }
 #endif
 
@@ -3545,20 +4703,50 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = c1*t2 + c1*t3;
-    q[3] = s1*t2 - s1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = c_half1*t5 + c_half1*t6;
+    q[3] = s_half1*t5 - s_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3632,25 +4820,61 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
-    R[0] = c1*t1 - t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
+    R[0] = c1*t4 - t3;
     R[1] = -c0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = c2*s1;
     R[4] = c1;
     R[5] = s1*s2;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t0 + t1;
+    R[8] = -c1*t3 + t4;
 }
 #endif
 
@@ -3660,25 +4884,61 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
-    R[0] = c1*t1 - t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
+    R[0] = c1*t4 - t3;
     R[1] = -c0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = c2*s1;
     R[4] = c1;
     R[5] = s1*s2;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t0 + t1;
+    R[8] = -c1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3688,19 +4948,49 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = -c0*t2 + c2*s0*s1;
-    q[2] = c2*t1 + s2*t0;
-    q[3] = c0*c2*s1 + s0*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[2] = c_half2*t4 + s_half2*t3;
+    q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
 #endif
 
@@ -3710,19 +5000,49 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = -c0*t2 + c2*s0*s1;
-    q[2] = c2*t1 + s2*t0;
-    q[3] = c0*c2*s1 + s0*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[2] = c_half2*t4 + s_half2*t3;
+    q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3796,21 +5116,57 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
-    R[1] = -c1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
+    R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = c1*t0 - t1;
+    R[3] = c1*t5 + t6;
+    R[4] = c1*t3 - t4;
     R[5] = -c0*s1;
     R[6] = s1*s2;
     R[7] = c2*s1;
@@ -3824,21 +5180,57 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
-    R[1] = -c1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
+    R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = c1*t0 - t1;
+    R[3] = c1*t5 + t6;
+    R[4] = c1*t3 - t4;
     R[5] = -c0*s1;
     R[6] = s1*s2;
     R[7] = c2*s1;
@@ -3852,20 +5244,50 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = -s1*t2 + s1*t3;
-    q[3] = c1*t2 + c1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = -s_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
 
@@ -3875,20 +5297,50 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = -s1*t2 + s1*t3;
-    q[3] = c1*t2 + c1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = -s_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3962,21 +5414,57 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
-    R[0] = c1*t1 - t0;
-    R[1] = -c1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
+    R[0] = c1*t4 - t3;
+    R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = -c1*t0 + t1;
+    R[3] = c1*t5 + t6;
+    R[4] = -c1*t3 + t4;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -3990,21 +5478,57 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
-    R[0] = c1*t1 - t0;
-    R[1] = -c1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
+    R[0] = c1*t4 - t3;
+    R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = -c1*t0 + t1;
+    R[3] = c1*t5 + t6;
+    R[4] = -c1*t3 + t4;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -4018,20 +5542,50 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t2 - s1*t3;
-    q[2] = s1*t0 + s1*t1;
-    q[3] = c1*t2 + c1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t5 - s_half1*t6;
+    q[2] = s_half1*t3 + s_half1*t4;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
 
@@ -4041,20 +5595,50 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t2 - s1*t3;
-    q[2] = s1*t0 + s1*t1;
-    q[3] = c1*t2 + c1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t5 - s_half1*t6;
+    q[2] = s_half1*t3 + s_half1*t4;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY

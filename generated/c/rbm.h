@@ -780,10 +780,24 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -804,10 +818,24 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -869,10 +897,24 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -893,10 +935,24 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -958,10 +1014,24 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -982,10 +1052,24 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -1047,10 +1131,24 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -1071,10 +1169,24 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -1136,10 +1248,24 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -1160,10 +1286,24 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -1225,10 +1365,24 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -1249,10 +1403,24 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -1314,10 +1482,24 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -1338,10 +1520,24 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -1403,10 +1599,24 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -1427,10 +1637,24 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -1492,10 +1716,24 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -1516,10 +1754,24 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -1581,10 +1833,24 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -1605,10 +1871,24 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -1670,10 +1950,24 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -1694,10 +1988,24 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -1759,10 +2067,24 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -1783,10 +2105,24 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);

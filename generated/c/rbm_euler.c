@@ -15,24 +15,60 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*s2;
-    const double t1 = c2*s0;
-    const double t2 = c0*c2;
-    const double t3 = s0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*s2;
+    const double t4 = c2*s0;
+    const double t5 = c0*c2;
+    const double t6 = s0*s2;
     R[0] = c1*c2;
     R[1] = -c1*s2;
     R[2] = s1;
-    R[3] = s1*t1 + t0;
-    R[4] = -s1*t3 + t2;
+    R[3] = s1*t4 + t3;
+    R[4] = -s1*t6 + t5;
     R[5] = -c1*s0;
-    R[6] = -s1*t2 + t3;
-    R[7] = s1*t0 + t1;
+    R[6] = -s1*t5 + t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 #endif
@@ -43,24 +79,60 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*s2;
-    const float t1 = c2*s0;
-    const float t2 = c0*c2;
-    const float t3 = s0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*s2;
+    const float t4 = c2*s0;
+    const float t5 = c0*c2;
+    const float t6 = s0*s2;
     R[0] = c1*c2;
     R[1] = -c1*s2;
     R[2] = s1;
-    R[3] = s1*t1 + t0;
-    R[4] = -s1*t3 + t2;
+    R[3] = s1*t4 + t3;
+    R[4] = -s1*t6 + t5;
     R[5] = -c1*s0;
-    R[6] = -s1*t2 + t3;
-    R[7] = s1*t0 + t1;
+    R[6] = -s1*t5 + t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 
@@ -71,20 +143,50 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c1*c2;
-    const double t1 = s1*s2;
-    const double t2 = c2*s1;
-    const double t3 = c1*s2;
-    q[0] = c0*t0 - s0*t1;
-    q[1] = c0*t1 + s0*t0;
-    q[2] = c0*t2 - s0*t3;
-    q[3] = c0*t3 + s0*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half1*c_half2;
+    const double t4 = s_half1*s_half2;
+    const double t5 = c_half2*s_half1;
+    const double t6 = c_half1*s_half2;
+    q[0] = c_half0*t3 - s_half0*t4;
+    q[1] = c_half0*t4 + s_half0*t3;
+    q[2] = c_half0*t5 - s_half0*t6;
+    q[3] = c_half0*t6 + s_half0*t5;
 }
 #endif
 
@@ -94,20 +196,50 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c1*c2;
-    const float t1 = s1*s2;
-    const float t2 = c2*s1;
-    const float t3 = c1*s2;
-    q[0] = c0*t0 - s0*t1;
-    q[1] = c0*t1 + s0*t0;
-    q[2] = c0*t2 - s0*t3;
-    q[3] = c0*t3 + s0*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half1*c_half2;
+    const float t4 = s_half1*s_half2;
+    const float t5 = c_half2*s_half1;
+    const float t6 = c_half1*s_half2;
+    q[0] = c_half0*t3 - s_half0*t4;
+    q[1] = c_half0*t4 + s_half0*t3;
+    q[2] = c_half0*t5 - s_half0*t6;
+    q[3] = c_half0*t6 + s_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -179,25 +311,61 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
     R[0] = c1*c2;
     R[1] = -s1;
     R[2] = c1*s2;
-    R[3] = s1*t1 + t0;
+    R[3] = s1*t4 + t3;
     R[4] = c0*c1;
-    R[5] = s1*t2 - t3;
-    R[6] = s1*t3 - t2;
+    R[5] = s1*t5 - t6;
+    R[6] = s1*t6 - t5;
     R[7] = c1*s0;
-    R[8] = s1*t0 + t1;
+    R[8] = s1*t3 + t4;
 }
 #endif
 
@@ -207,25 +375,61 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
     R[0] = c1*c2;
     R[1] = -s1;
     R[2] = c1*s2;
-    R[3] = s1*t1 + t0;
+    R[3] = s1*t4 + t3;
     R[4] = c0*c1;
-    R[5] = s1*t2 - t3;
-    R[6] = s1*t3 - t2;
+    R[5] = s1*t5 - t6;
+    R[6] = s1*t6 - t5;
     R[7] = c1*s0;
-    R[8] = s1*t0 + t1;
+    R[8] = s1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -235,19 +439,49 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = s1*s2;
-    const double t1 = c1*s2;
-    const double t2 = c2*s1;
-    q[0] = c0*c1*c2 + s0*t0;
-    q[1] = -c0*t0 + c1*c2*s0;
-    q[2] = c0*t1 - s0*t2;
-    q[3] = c0*t2 + s0*t1;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = s_half1*s_half2;
+    const double t4 = c_half1*s_half2;
+    const double t5 = c_half2*s_half1;
+    q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
+    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[2] = c_half0*t4 - s_half0*t5;
+    q[3] = c_half0*t5 + s_half0*t4;
 }
 #endif
 
@@ -257,19 +491,49 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = s1*s2;
-    const float t1 = c1*s2;
-    const float t2 = c2*s1;
-    q[0] = c0*c1*c2 + s0*t0;
-    q[1] = -c0*t0 + c1*c2*s0;
-    q[2] = c0*t1 - s0*t2;
-    q[3] = c0*t2 + s0*t1;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = s_half1*s_half2;
+    const float t4 = c_half1*s_half2;
+    const float t5 = c_half2*s_half1;
+    q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
+    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[2] = c_half0*t4 - s_half0*t5;
+    q[3] = c_half0*t5 + s_half0*t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -345,24 +609,60 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = s1*t1 + t0;
-    R[1] = s1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = s1*t4 + t3;
+    R[1] = s1*t6 - t5;
     R[2] = c1*s0;
     R[3] = c1*s2;
     R[4] = c1*c2;
     R[5] = -s1;
-    R[6] = s1*t2 - t3;
-    R[7] = s1*t0 + t1;
+    R[6] = s1*t5 - t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 #endif
@@ -373,24 +673,60 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = s1*t1 + t0;
-    R[1] = s1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = s1*t4 + t3;
+    R[1] = s1*t6 - t5;
     R[2] = c1*s0;
     R[3] = c1*s2;
     R[4] = c1*c2;
     R[5] = -s1;
-    R[6] = s1*t2 - t3;
-    R[7] = s1*t0 + t1;
+    R[6] = s1*t5 - t6;
+    R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
 
@@ -401,20 +737,50 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 + s1*t1;
-    q[1] = c1*t1 + s1*t0;
-    q[2] = c1*t3 - s1*t2;
-    q[3] = c1*t2 - s1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 + s_half1*t4;
+    q[1] = c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t6 - s_half1*t5;
+    q[3] = c_half1*t5 - s_half1*t6;
 }
 #endif
 
@@ -424,20 +790,50 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 + s1*t1;
-    q[1] = c1*t1 + s1*t0;
-    q[2] = c1*t3 - s1*t2;
-    q[3] = c1*t2 - s1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 + s_half1*t4;
+    q[1] = c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t6 - s_half1*t5;
+    q[3] = c_half1*t5 - s_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -513,25 +909,61 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = c2*s0;
-    const double t2 = c0*s2;
-    const double t3 = s0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = c2*s0;
+    const double t5 = c0*s2;
+    const double t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t0 + t3;
-    R[2] = s1*t2 + t1;
+    R[1] = -s1*t3 + t6;
+    R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
-    R[7] = s1*t1 + t2;
-    R[8] = -s1*t3 + t0;
+    R[7] = s1*t4 + t5;
+    R[8] = -s1*t6 + t3;
 }
 #endif
 
@@ -541,25 +973,61 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = c2*s0;
-    const float t2 = c0*s2;
-    const float t3 = s0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = c2*s0;
+    const float t5 = c0*s2;
+    const float t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t0 + t3;
-    R[2] = s1*t2 + t1;
+    R[1] = -s1*t3 + t6;
+    R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
-    R[7] = s1*t1 + t2;
-    R[8] = -s1*t3 + t0;
+    R[7] = s1*t4 + t5;
+    R[8] = -s1*t6 + t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -569,20 +1037,50 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = s0*s1;
-    const double t2 = c0*s1;
-    const double t3 = c1*s0;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c2*t3 + s2*t2;
-    q[3] = c2*t2 - s2*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = s_half0*s_half1;
+    const double t5 = c_half0*s_half1;
+    const double t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 - s_half2*t6;
 }
 #endif
 
@@ -592,20 +1090,50 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = s0*s1;
-    const float t2 = c0*s1;
-    const float t3 = c1*s0;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c2*t3 + s2*t2;
-    q[3] = c2*t2 - s2*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = s_half0*s_half1;
+    const float t5 = c_half0*s_half1;
+    const float t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 - s_half2*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -677,22 +1205,58 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = c0*s2;
-    const double t2 = c2*s0;
-    const double t3 = s0*s2;
-    R[0] = -s1*t3 + t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = c0*s2;
+    const double t5 = c2*s0;
+    const double t6 = s0*s2;
+    R[0] = -s1*t6 + t3;
     R[1] = -c1*s0;
-    R[2] = s1*t2 + t1;
-    R[3] = s1*t1 + t2;
+    R[2] = s1*t5 + t4;
+    R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t0 + t3;
+    R[5] = -s1*t3 + t6;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -705,22 +1269,58 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = c0*s2;
-    const float t2 = c2*s0;
-    const float t3 = s0*s2;
-    R[0] = -s1*t3 + t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = c0*s2;
+    const float t5 = c2*s0;
+    const float t6 = s0*s2;
+    R[0] = -s1*t6 + t3;
     R[1] = -c1*s0;
-    R[2] = s1*t2 + t1;
-    R[3] = s1*t1 + t2;
+    R[2] = s1*t5 + t4;
+    R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t0 + t3;
+    R[5] = -s1*t3 + t6;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -733,20 +1333,50 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - s1*t1;
-    q[1] = -c1*t1 + s1*t0;
-    q[2] = c1*t2 + s1*t3;
-    q[3] = c1*t3 + s1*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - s_half1*t4;
+    q[1] = -c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t6 + s_half1*t5;
 }
 #endif
 
@@ -756,20 +1386,50 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - s1*t1;
-    q[1] = -c1*t1 + s1*t0;
-    q[2] = c1*t2 + s1*t3;
-    q[3] = c1*t3 + s1*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - s_half1*t4;
+    q[1] = -c_half1*t4 + s_half1*t3;
+    q[2] = c_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t6 + s_half1*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -841,22 +1501,58 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*s2;
-    const double t1 = s0*s2;
-    const double t2 = c0*c2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*s2;
+    const double t4 = s0*s2;
+    const double t5 = c0*c2;
+    const double t6 = c2*s0;
     R[0] = c0*c1;
-    R[1] = s1*t0 - t3;
-    R[2] = s1*t2 + t1;
+    R[1] = s1*t3 - t6;
+    R[2] = s1*t5 + t4;
     R[3] = c1*s0;
-    R[4] = s1*t1 + t2;
-    R[5] = s1*t3 - t0;
+    R[4] = s1*t4 + t5;
+    R[5] = s1*t6 - t3;
     R[6] = -s1;
     R[7] = c1*s2;
     R[8] = c1*c2;
@@ -869,22 +1565,58 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*s2;
-    const float t1 = s0*s2;
-    const float t2 = c0*c2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*s2;
+    const float t4 = s0*s2;
+    const float t5 = c0*c2;
+    const float t6 = c2*s0;
     R[0] = c0*c1;
-    R[1] = s1*t0 - t3;
-    R[2] = s1*t2 + t1;
+    R[1] = s1*t3 - t6;
+    R[2] = s1*t5 + t4;
     R[3] = c1*s0;
-    R[4] = s1*t1 + t2;
-    R[5] = s1*t3 - t0;
+    R[4] = s1*t4 + t5;
+    R[5] = s1*t6 - t3;
     R[6] = -s1;
     R[7] = c1*s2;
     R[8] = c1*c2;
@@ -897,20 +1629,50 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = s0*s1;
-    const double t2 = c0*s1;
-    const double t3 = c1*s0;
-    q[0] = c2*t0 + s2*t1;
-    q[1] = -c2*t1 + s2*t0;
-    q[2] = c2*t2 + s2*t3;
-    q[3] = c2*t3 - s2*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = s_half0*s_half1;
+    const double t5 = c_half0*s_half1;
+    const double t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 + s_half2*t4;
+    q[1] = -c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t5 + s_half2*t6;
+    q[3] = c_half2*t6 - s_half2*t5;
 }
 #endif
 
@@ -920,20 +1682,50 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = s0*s1;
-    const float t2 = c0*s1;
-    const float t3 = c1*s0;
-    q[0] = c2*t0 + s2*t1;
-    q[1] = -c2*t1 + s2*t0;
-    q[2] = c2*t2 + s2*t3;
-    q[3] = c2*t3 - s2*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = s_half0*s_half1;
+    const float t5 = c_half0*s_half1;
+    const float t6 = c_half1*s_half0;
+    q[0] = c_half2*t3 + s_half2*t4;
+    q[1] = -c_half2*t4 + s_half2*t3;
+    q[2] = c_half2*t5 + s_half2*t6;
+    q[3] = c_half2*t6 - s_half2*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1009,25 +1801,61 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
     R[0] = c1;
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t1 + t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = -c1*t4 + t3;
+    R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = c1*t0 - t1;
+    R[7] = c1*t5 + t6;
+    R[8] = c1*t3 - t4;
 }
 #endif
 
@@ -1037,25 +1865,61 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
     R[0] = c1;
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t1 + t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = -c1*t4 + t3;
+    R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = c1*t0 - t1;
+    R[7] = c1*t5 + t6;
+    R[8] = c1*t3 - t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1065,19 +1929,49 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c0*c2*s1 + s0*t2;
-    q[3] = -c0*t2 + c2*s0*s1;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
+    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
 }
 #endif
 
@@ -1087,19 +1981,49 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = c0*c2*s1 + s0*t2;
-    q[3] = -c0*t2 + c2*s0*s1;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
+    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1173,25 +2097,61 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
     R[0] = c1;
     R[1] = -c2*s1;
     R[2] = s1*s2;
     R[3] = c0*s1;
-    R[4] = c1*t1 - t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = c1*t4 - t3;
+    R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = -c1*t0 + t1;
+    R[7] = c1*t5 + t6;
+    R[8] = -c1*t3 + t4;
 }
 #endif
 
@@ -1201,25 +2161,61 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
     R[0] = c1;
     R[1] = -c2*s1;
     R[2] = s1*s2;
     R[3] = c0*s1;
-    R[4] = c1*t1 - t0;
-    R[5] = -c1*t3 - t2;
+    R[4] = c1*t4 - t3;
+    R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
-    R[7] = c1*t2 + t3;
-    R[8] = -c1*t0 + t1;
+    R[7] = c1*t5 + t6;
+    R[8] = -c1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1229,20 +2225,50 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = c0*s1;
-    const double t3 = s0*s1;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = -c2*t3 + s2*t2;
-    q[3] = c2*t2 + s2*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = c_half0*s_half1;
+    const double t6 = s_half0*s_half1;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = -c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 + s_half2*t6;
 }
 #endif
 
@@ -1252,20 +2278,50 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = c0*s1;
-    const float t3 = s0*s1;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = c2*t1 + s2*t0;
-    q[2] = -c2*t3 + s2*t2;
-    q[3] = c2*t2 + s2*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = c_half0*s_half1;
+    const float t6 = s_half0*s_half1;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = c_half2*t4 + s_half2*t3;
+    q[2] = -c_half2*t6 + s_half2*t5;
+    q[3] = c_half2*t5 + s_half2*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1339,25 +2395,61 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
     R[1] = s0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = s1*s2;
     R[4] = c1;
     R[5] = -c2*s1;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = c0*s1;
-    R[8] = c1*t0 - t1;
+    R[8] = c1*t3 - t4;
 }
 #endif
 
@@ -1367,25 +2459,61 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
     R[1] = s0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = s1*s2;
     R[4] = c1;
     R[5] = -c2*s1;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = c0*s1;
-    R[8] = c1*t0 - t1;
+    R[8] = c1*t3 - t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1395,20 +2523,50 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = c1*t2 + c1*t3;
-    q[3] = s1*t2 - s1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = c_half1*t5 + c_half1*t6;
+    q[3] = s_half1*t5 - s_half1*t6;
 }
 #endif
 
@@ -1418,20 +2576,50 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = c1*t2 + c1*t3;
-    q[3] = s1*t2 - s1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = c_half1*t5 + c_half1*t6;
+    q[3] = s_half1*t5 - s_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1505,25 +2693,61 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
-    R[0] = c1*t1 - t0;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
+    R[0] = c1*t4 - t3;
     R[1] = -c0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = c2*s1;
     R[4] = c1;
     R[5] = s1*s2;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t0 + t1;
+    R[8] = -c1*t3 + t4;
 }
 #endif
 
@@ -1533,25 +2757,61 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
-    R[0] = c1*t1 - t0;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
+    R[0] = c1*t4 - t3;
     R[1] = -c0*s1;
-    R[2] = c1*t3 + t2;
+    R[2] = c1*t6 + t5;
     R[3] = c2*s1;
     R[4] = c1;
     R[5] = s1*s2;
-    R[6] = -c1*t2 - t3;
+    R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t0 + t1;
+    R[8] = -c1*t3 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1561,19 +2821,49 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c1;
-    const double t1 = c1*s0;
-    const double t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = -c0*t2 + c2*s0*s1;
-    q[2] = c2*t1 + s2*t0;
-    q[3] = c0*c2*s1 + s0*t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half1;
+    const double t4 = c_half1*s_half0;
+    const double t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[2] = c_half2*t4 + s_half2*t3;
+    q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
 #endif
 
@@ -1583,19 +2873,49 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c1;
-    const float t1 = c1*s0;
-    const float t2 = s1*s2;
-    q[0] = c2*t0 - s2*t1;
-    q[1] = -c0*t2 + c2*s0*s1;
-    q[2] = c2*t1 + s2*t0;
-    q[3] = c0*c2*s1 + s0*t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half1;
+    const float t4 = c_half1*s_half0;
+    const float t5 = s_half1*s_half2;
+    q[0] = c_half2*t3 - s_half2*t4;
+    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[2] = c_half2*t4 + s_half2*t3;
+    q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1669,21 +2989,57 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
-    R[1] = -c1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = c0*c2;
+    const double t4 = s0*s2;
+    const double t5 = c0*s2;
+    const double t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
+    R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = c1*t0 - t1;
+    R[3] = c1*t5 + t6;
+    R[4] = c1*t3 - t4;
     R[5] = -c0*s1;
     R[6] = s1*s2;
     R[7] = c2*s1;
@@ -1697,21 +3053,57 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    R[0] = -c1*t1 + t0;
-    R[1] = -c1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = c0*c2;
+    const float t4 = s0*s2;
+    const float t5 = c0*s2;
+    const float t6 = c2*s0;
+    R[0] = -c1*t4 + t3;
+    R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = c1*t0 - t1;
+    R[3] = c1*t5 + t6;
+    R[4] = c1*t3 - t4;
     R[5] = -c0*s1;
     R[6] = s1*s2;
     R[7] = c2*s1;
@@ -1725,20 +3117,50 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = -s1*t2 + s1*t3;
-    q[3] = c1*t2 + c1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = -s_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
 
@@ -1748,20 +3170,50 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t0 + s1*t1;
-    q[2] = -s1*t2 + s1*t3;
-    q[3] = c1*t2 + c1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t3 + s_half1*t4;
+    q[2] = -s_half1*t5 + s_half1*t6;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1835,21 +3287,57 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(a_0);
-    const double c1 = cos(a_1);
-    const double c2 = cos(a_2);
-    const double s0 = sin(a_0);
-    const double s1 = sin(a_1);
-    const double s2 = sin(a_2);
-    const double t0 = s0*s2;
-    const double t1 = c0*c2;
-    const double t2 = c2*s0;
-    const double t3 = c0*s2;
-    R[0] = c1*t1 - t0;
-    R[1] = -c1*t3 - t2;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const double s0 = 2.0*c_half0*s_half0;
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double t3 = s0*s2;
+    const double t4 = c0*c2;
+    const double t5 = c2*s0;
+    const double t6 = c0*s2;
+    R[0] = c1*t4 - t3;
+    R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = -c1*t0 + t1;
+    R[3] = c1*t5 + t6;
+    R[4] = -c1*t3 + t4;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -1863,21 +3351,57 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(a_0);
-    const float c1 = cosf(a_1);
-    const float c2 = cosf(a_2);
-    const float s0 = sinf(a_0);
-    const float s1 = sinf(a_1);
-    const float s2 = sinf(a_2);
-    const float t0 = s0*s2;
-    const float t1 = c0*c2;
-    const float t2 = c2*s0;
-    const float t3 = c0*s2;
-    R[0] = c1*t1 - t0;
-    R[1] = -c1*t3 - t2;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
+    const float s0 = 2.0F*c_half0*s_half0;
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float t3 = s0*s2;
+    const float t4 = c0*c2;
+    const float t5 = c2*s0;
+    const float t6 = c0*s2;
+    R[0] = c1*t4 - t3;
+    R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
-    R[3] = c1*t2 + t3;
-    R[4] = -c1*t0 + t1;
+    R[3] = c1*t5 + t6;
+    R[4] = -c1*t3 + t4;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -1891,20 +3415,50 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     const double a_0 = a[0];
     const double a_1 = a[1];
     const double a_2 = a[2];
-    const double c0 = cos(0.5*a_0);
-    const double c1 = cos(0.5*a_1);
-    const double c2 = cos(0.5*a_2);
-    const double s0 = sin(0.5*a_0);
-    const double s1 = sin(0.5*a_1);
-    const double s2 = sin(0.5*a_2);
-    const double t0 = c0*c2;
-    const double t1 = s0*s2;
-    const double t2 = c0*s2;
-    const double t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t2 - s1*t3;
-    q[2] = s1*t0 + s1*t1;
-    q[3] = c1*t2 + c1*t3;
+    double s_half0, c_half0;
+    const double h0 = 0.5*a_0;
+    if ((h0*h0) < 2.56) {
+        /* |a0| < 3.2: Taylor polynomials, 11 terms */
+        const double t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sin(h0);
+        c_half0 = cos(h0);
+    }
+    double s_half1, c_half1;
+    const double h1 = 0.5*a_1;
+    if ((h1*h1) < 2.56) {
+        /* |a1| < 3.2: Taylor polynomials, 11 terms */
+        const double t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sin(h1);
+        c_half1 = cos(h1);
+    }
+    double s_half2, c_half2;
+    const double h2 = 0.5*a_2;
+    if ((h2*h2) < 2.56) {
+        /* |a2| < 3.2: Taylor polynomials, 11 terms */
+        const double t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sin(h2);
+        c_half2 = cos(h2);
+    }
+    const double t3 = c_half0*c_half2;
+    const double t4 = s_half0*s_half2;
+    const double t5 = c_half0*s_half2;
+    const double t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t5 - s_half1*t6;
+    q[2] = s_half1*t3 + s_half1*t4;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
 
@@ -1914,20 +3468,50 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     const float a_0 = a[0];
     const float a_1 = a[1];
     const float a_2 = a[2];
-    const float c0 = cosf(0.5F*a_0);
-    const float c1 = cosf(0.5F*a_1);
-    const float c2 = cosf(0.5F*a_2);
-    const float s0 = sinf(0.5F*a_0);
-    const float s1 = sinf(0.5F*a_1);
-    const float s2 = sinf(0.5F*a_2);
-    const float t0 = c0*c2;
-    const float t1 = s0*s2;
-    const float t2 = c0*s2;
-    const float t3 = c2*s0;
-    q[0] = c1*t0 - c1*t1;
-    q[1] = s1*t2 - s1*t3;
-    q[2] = s1*t0 + s1*t1;
-    q[3] = c1*t2 + c1*t3;
+    float s_half0, c_half0;
+    const float h0 = 0.5F*a_0;
+    if ((h0*h0) < 2.56F) {
+        /* |a0| < 3.2: Taylor polynomials, 7 terms */
+        const float t0 = (h0*h0);
+        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a0/2 */
+        s_half0 = sinf(h0);
+        c_half0 = cosf(h0);
+    }
+    float s_half1, c_half1;
+    const float h1 = 0.5F*a_1;
+    if ((h1*h1) < 2.56F) {
+        /* |a1| < 3.2: Taylor polynomials, 7 terms */
+        const float t1 = (h1*h1);
+        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a1/2 */
+        s_half1 = sinf(h1);
+        c_half1 = cosf(h1);
+    }
+    float s_half2, c_half2;
+    const float h2 = 0.5F*a_2;
+    if ((h2*h2) < 2.56F) {
+        /* |a2| < 3.2: Taylor polynomials, 7 terms */
+        const float t2 = (h2*h2);
+        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of a2/2 */
+        s_half2 = sinf(h2);
+        c_half2 = cosf(h2);
+    }
+    const float t3 = c_half0*c_half2;
+    const float t4 = s_half0*s_half2;
+    const float t5 = c_half0*s_half2;
+    const float t6 = c_half2*s_half0;
+    q[0] = c_half1*t3 - c_half1*t4;
+    q[1] = s_half1*t5 - s_half1*t6;
+    q[2] = s_half1*t3 + s_half1*t4;
+    q[3] = c_half1*t5 + c_half1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY

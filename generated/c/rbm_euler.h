@@ -36,10 +36,24 @@ extern "C" {
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -60,10 +74,24 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -125,10 +153,24 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -149,10 +191,24 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -214,10 +270,24 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -238,10 +308,24 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -303,10 +387,24 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -327,10 +425,24 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -392,10 +504,24 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -416,10 +542,24 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -481,10 +621,24 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -505,10 +659,24 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -570,10 +738,24 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -594,10 +776,24 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -659,10 +855,24 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -683,10 +893,24 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -748,10 +972,24 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -772,10 +1010,24 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -837,10 +1089,24 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -861,10 +1127,24 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_quat (double):
- *   29 operations after CSE
+ *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_quat_f (float):
- *   29 operations after CSE
+ *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -926,10 +1206,24 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -950,10 +1244,24 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -1015,10 +1323,24 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_rot (double):
- *   22 operations after CSE
+ *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_rot_f (float):
- *   22 operations after CSE
+ *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -1039,10 +1361,24 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_quat (double):
- *   28 operations after CSE
+ *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_quat_f (float):
- *   28 operations after CSE
+ *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
+ *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
