@@ -101,7 +101,7 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
         file=f"{prefix}casadi.py", functions=casadi_views)
     measured = report.accuracy(ROOT / "generated" / "report" / "accuracy.json")
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
-    data = report.view(catalogue.functions(), identities(), measured, prefix, plots)
+    data = report.view(catalogue.functions(), every, identities(), measured, prefix, plots)
     for name in ("REPORT.md", "REPORT.html"):
         files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
             file=name, **data)

@@ -87,7 +87,7 @@ def variant(f: Function, prefix: str, p: Precision) -> Variant:
     body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1)
     guard = f"{prefix.upper()}FLOAT_ONLY" if p.ctype == "double" else None
     return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
-                   ops_lines(lowered), tuple(body), guard)
+                   ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))
 
 
 def view(f: Function, prefix: str) -> FunctionView:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import latex2mathml.converter
@@ -22,7 +23,7 @@ from ..catalogue.spec import Function
 from ..geometry.piecewise import Block, Choose
 from ..geometry.series import DOUBLE, FLOAT, PRECISIONS
 from .c import signature
-from .lower import count_ops, lower
+from .lower import count_ops
 
 
 class Latex(LatexPrinter):
@@ -44,6 +45,7 @@ class Latex(LatexPrinter):
         return r"0_{\mathrm{NaN}}\left(%s\right)" % self._print(e.args[0])
 
 
+@lru_cache(maxsize=None)                    # the same series recur in many functions
 def latex(e) -> str:
     """LaTeX of e; a polynomial in one symbol (a Taylor branch, emitted in
     Horner form) as the sum of its terms."""
@@ -54,6 +56,7 @@ def latex(e) -> str:
     return Latex(dict(order="old", mul_symbol="dot")).doprint(e)
 
 
+@lru_cache(maxsize=None)
 def mathml(tex: str) -> str:
     return latex2mathml.converter.convert(tex)
 
@@ -99,26 +102,26 @@ def output_names(f: Function) -> list[str]:
     return names
 
 
-def operation_counts(f: Function) -> list[tuple[str, int, int]]:
-    """(branch labels, operations with every let written out, after CSE) per path."""
-    block = f.block(DOUBLE)
-    before = {}
-    for labels, lets, result in block.leaves():
-        env = {}
-        for let in lets:
-            env[let.symbol] = let.value.xreplace(env)
-        before[labels] = sum(count_ops(sp.sympify(r).xreplace(env)) for r in result)
-    return [(" / ".join(labels) or "one branch", before[labels], ops)
-            for labels, ops in lower(block).paths()]
+def operation_counts(block: Block, lowered_paths) -> list[tuple[str, int, int]]:
+    """(branch labels, operations as the math is written, after CSE) per path:
+    the lets and outputs of the definition, then the emitted C (c.variant)."""
+    written = {labels: sum(count_ops(let.value) for let in lets)
+               + sum(count_ops(sp.sympify(r)) for r in result)
+               for labels, lets, result in block.leaves()}
+    return [(" / ".join(labels) or "one branch", written[labels], ops)
+            for labels, ops in lowered_paths]
 
 
-def function_view(f: Function, prefix: str) -> dict:
+def function_view(f: Function, prefix: str, c_view) -> dict:
+    """`c_view`: the function's view from the C emitter (its double variant's
+    operation counts after CSE)."""
     block = f.block(DOUBLE)
     doc = f.doc.splitlines()
     return dict(name=f.name, module=f.module, summary=doc[0] if doc else "",
                 doc=[line for line in doc[1:]], note=f.note,
                 signatures=[signature(f, prefix, p) for p in PRECISIONS],
-                lines=block_lines(block, output_names(f)), ops=operation_counts(f),
+                lines=block_lines(block, output_names(f)),
+                ops=operation_counts(block, c_view.variants[0].paths),
                 float_switches=[b for b in _labels(f.block(FLOAT)) if "Taylor" in b])
 
 
@@ -157,10 +160,10 @@ def accuracy_rows(measured: dict, functions) -> list[dict]:
     return rows, bands
 
 
-def view(functions, identities, measured: dict, prefix: str, plots: list[str]) -> dict:
-    """Everything the report templates show."""
+def view(functions, c_views, identities, measured: dict, prefix: str, plots: list[str]) -> dict:
+    """Everything the report templates show; c_views: the C emitter's views."""
     rows, bands = accuracy_rows(measured, functions)
     missing = [f.name for f in functions if f.name not in measured]
-    return dict(functions=[function_view(f, prefix) for f in functions],
+    return dict(functions=[function_view(f, prefix, v) for f, v in zip(functions, c_views)],
                 identities=[identity_view(i) for i in identities],
                 accuracy=rows, bands=bands, missing=missing, plots=plots, prefix=prefix)

@@ -22,6 +22,7 @@ class Variant:
     ops: tuple[str, ...]          # "36 operations after CSE: <branch labels>"
     body: tuple[str, ...]
     guard: str | None = None      # left out where this macro is defined (RBM_FLOAT_ONLY)
+    paths: tuple[tuple[tuple[str, ...], int], ...] = ()   # (branch labels, operations)
 
 
 @dataclass(frozen=True)
