@@ -17,6 +17,7 @@ import subprocess
 import numpy as np
 import pytest
 
+import firmware
 import harness
 import oracle
 from cases import CASES, EPS, error, floats, samples
@@ -138,11 +139,13 @@ DOUBLE_INSTRUCTIONS = {"addsd", "subsd", "mulsd", "divsd", "sqrtsd", "cvtss2sd",
                        "orpd", "movapd", "unpcklpd"}
 
 
-def test_float_variants_never_touch_double(tmp_path):
-    """In the x86-64 object, the _f functions use no double instruction and
-    call only float libm functions (sinf, not sin)."""
-    obj = tmp_path / "so3.o"
-    subprocess.run(["gcc", *harness.CFLAGS, "-c", str(harness.GENERATED_C / "rbm_so3.c"),
+@pytest.mark.parametrize("source", [p.name for p in harness.sources() + [firmware.AMALGAMATION]
+                                    if p.name != "rbm_version.c"])      # no float code there
+def test_float_variants_never_touch_double(tmp_path, source):
+    """In the x86-64 object of each module, the _f functions use no double
+    instruction and call only float libm functions (sinf, not sin)."""
+    obj = tmp_path / "module.o"
+    subprocess.run(["gcc", *harness.CFLAGS, "-c", str(harness.GENERATED_C / source),
                     "-o", str(obj)], check=True)
     listing = subprocess.run(["objdump", "-dr", "--no-show-raw-insn", str(obj)],
                              capture_output=True, text=True, check=True).stdout

@@ -30,7 +30,7 @@ FUNCTIONS = (
              bad_input="Any q is valid."),
     Function("quat_act", MODULE, quat.act, (vector("q", 4), vector("p", 3)),
              (vector("v", 3),), degree=2,
-             bad_input=f"Any q is valid: v = R(q/|q|) p; as quat_to_rot, q = 0 gives v = p "
+             bad_input="Any q is valid: v = R(q/|q|) p; as quat_to_rot, q = 0 gives v = p "
                        "and a tinier q a finite vector of no meaning."),
     Function("quat_normalize", MODULE, quat.normalize, (vector("q", 4),),
              (vector("qn", 4), returned("status", "int")), degree=2,

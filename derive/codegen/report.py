@@ -145,9 +145,9 @@ def identity_view(ident) -> dict:
 BOUND = {"double": 1e-14, "float": 2e-6}
 
 
-def accuracy_rows(measured: dict, functions) -> list[dict]:
-    """Per function and precision, the worst error per band (None where the
-    band is not the function's), and the margin to the bound."""
+def accuracy_rows(measured: dict, functions) -> tuple[list[dict], list[str]]:
+    """(rows, bands): per function and precision measured, the worst error
+    per band of the function and the worst over its bands; every band seen."""
     rows = []
     bands = []
     for f in functions:
