@@ -2,7 +2,8 @@
 #             verify every identity and regenerate generated/
 # make test   the whole test suite
 # make check  fail if generated/ is stale (quick: run it before every commit)
-# make bench  speed, instruction counts and operation counts of the generated C
+# make bench  speed, instruction counts and operation counts of the generated C, beside
+#             the peers that are installed (libeigen3-dev; pip install -e '.[bench]')
 # make report the accuracy of every function for generated/REPORT.md (plots)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)

@@ -1,10 +1,12 @@
 """make bench: for every generated C function (double and float) the median
 ns per call over 15 runs, the instructions per call counted by callgrind
 (loop and call overhead included, about 13), and the operation count after
-CSE; Eigen side by side where it has the function; then the time `python -m
-derive` takes from clean (verification included) and the time of a no-op
-`make`.  Inputs: the fixed samples of tests/cases.py (40 per band), cycled
-through 64 slots."""
+CSE; beside them, in double, every peer of bench/peers.py that has the
+function and is installed (Eigen, Sophus, Pinocchio, SymForce, wrenfold),
+once its results have been checked, and the ratio of rbm to the best peer;
+then the time `python -m derive` takes from clean (verification included)
+and the time of a no-op `make`.  Inputs: the fixed samples of tests/cases.py
+(40 per band), cycled through 64 slots."""
 from __future__ import annotations
 
 import os
@@ -16,36 +18,34 @@ import tempfile
 import time
 from pathlib import Path
 
-import platform
-
 import jinja2
 import numpy as np
 import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
-from cases import samples  # noqa: E402
+import peers  # noqa: E402
+from cases import CASES, samples  # noqa: E402
 from derive.catalogue import functions  # noqa: E402
-from derive.codegen.c import signature  # noqa: E402
 from derive.codegen.lower import lower  # noqa: E402
 from derive.codegen.printers import float_literal  # noqa: E402
 from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 
 K = 64
-CFLAGS = ["-O2", "-ffp-contract=off"] + (["-march=x86-64-v2"] if platform.machine() == "x86_64"
-                                         else [])
-PEERS = {name: "eigen" for name in ("so3_exp", "so3_log", "so3_compose", "quat_to_rot",
-                                    "rot_to_quat", "quat_mul", "quat_slerp", "euler_zyx_to_rot")}
-BANDS = {"so3_exp": ("random", "small", "near_pi"), "so3_log": ("random", "small", "near_pi"),
-         "rot_to_quat": ("random", "near_pi")}
-EIGEN = Path("/usr/include/eigen3")
+CFLAGS = peers.CFLAGS
+BANDS = {name: ("random", "small", "near_pi") for name in ("so3_exp", "so3_log", "se3_exp",
+                                                           "se3_log")}
+BANDS["rot_to_quat"] = ("random", "near_pi")
 
 
-def case(spec, precision, band, impl="rbm"):
+def case(spec, precision, band, impl="rbm", data=None):
+    """One benchmark case: spec's function (rbm's, or a peer's), on data or on
+    the samples of tests/cases.py for the band."""
     suffix = precision.suffix if impl == "rbm" else ""
     fname = f"{impl}_{spec.name}{suffix}"
     cid = f"{fname}_{band}"
-    data = list(samples(spec.name, band, precision.name))
+    if data is None:
+        data = list(samples(spec.name, band, precision.name))
     data = (data * (K // len(data) + 1))[:K]
     inputs = [(a.name, precision.ctype, a.size,
                [[float_literal(sp.Rational(float(v)), precision) for v in np.ravel(d[i])]
@@ -62,29 +62,29 @@ def case(spec, precision, band, impl="rbm"):
                 inputs=inputs, outputs=outputs, call=call, sink=sink)
 
 
-def build(cases, work: Path, with_eigen: bool) -> Path:
-    specs = {f.name: f for f in functions()}
-    peers = sorted({signature(specs[c["name"]], c["impl"] + "_", DOUBLE)
-                    for c in cases if c["impl"] != "rbm"})
+def build(cases, work: Path, peer_objects) -> Path:
+    """The harness of templates/bench.c.j2 for the cases, linked with the
+    generated C (if a case needs it) and the peers' objects."""
+    prototypes = sorted({peers.prototype(c["impl"], c["name"])
+                         for c in cases if c["impl"] != "rbm"})
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(ROOT / "templates"),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     headers = sorted(p.name for p in (ROOT / "generated" / "c").glob("*.h"))
     (work / "bench.c").write_text(env.get_template("bench.c.j2").render(
-        headers=headers, peer_prototypes=peers, cases=cases, k=K, reps=15, calls=200000))
+        headers=headers, peer_prototypes=prototypes, cases=cases, k=K, reps=15, calls=200000))
     objs = []
     module_sources = [p for p in sorted((ROOT / "generated" / "c").glob("*.c"))
                       if p.name != "rbm.c"]                 # not the amalgamation
+    if not any(c["impl"] == "rbm" for c in cases):
+        module_sources = []
     for src in module_sources + [work / "bench.c"]:
         obj = work / (src.stem + ".o")
         subprocess.run(["gcc", "-std=c99", *CFLAGS, "-I", str(ROOT / "generated" / "c"),
                         "-c", str(src), "-o", str(obj)], check=True)
         objs.append(str(obj))
-    if with_eigen:
-        subprocess.run(["g++", "-std=c++17", *CFLAGS, "-DNDEBUG", "-I", str(EIGEN), "-c",
-                        str(ROOT / "bench" / "peers.cpp"), "-o", str(work / "peers.o")], check=True)
-        objs.append(str(work / "peers.o"))
+    objs += [str(o) for o in peer_objects]
     exe = work / "bench"
-    subprocess.run(["g++" if with_eigen else "gcc", *objs, "-lm", "-o", str(exe)], check=True)
+    subprocess.run(["g++" if peer_objects else "gcc", *objs, "-lm", "-o", str(exe)], check=True)
     return exe
 
 
@@ -163,35 +163,80 @@ def regeneration_seconds() -> tuple[float, float | None]:
     return clean, (time.perf_counter() - t) if fresh == 0 else None
 
 
+def ratios(cases, ns, ir):
+    """rbm (double) against the best peer of each function and band, by
+    instructions and by ns."""
+    rows = {}
+    for c in cases:
+        if c["precision"] == "double":
+            rows.setdefault((c["name"], c["band"]), {})[c["impl"]] = c["id"]
+    rows = {k: v for k, v in rows.items() if len(v) > 1}
+    if not rows:
+        return
+    print(f"\n{'rbm / best peer':<26} {'instructions per call':<32} ns per call")
+    print(f"{'function':<17} {'band':<8} {'rbm':>5}  {'best peer':<18} {'ratio':>5}"
+          f"   {'rbm':>5}  {'best peer':<18} {'ratio':>5}")
+    for (name, band), ids in rows.items():
+        line = f"{name:<17} {band:<8}"
+        for measure, fmt in ((ir, ".0f"), (ns, ".1f")):
+            if not all(i in measure for i in ids.values()):
+                line += f" {'-':>5}  {'':<18} {'':>5}  "
+                continue
+            best = min((p for p in ids if p != "rbm"), key=lambda p: measure[ids[p]])
+            rbm, peer = measure[ids["rbm"]], measure[ids[best]]
+            line += f" {rbm:>5{fmt}}  {best + ' ' + format(peer, fmt):<18} {rbm / peer:>5.2f}  "
+        print(line.rstrip())
+
+
 def main():
-    with_eigen = (EIGEN / "Eigen" / "Geometry").exists() and shutil.which("g++") is not None
+    specs = [f for f in functions() if f.name in CASES]
+    unsampled = [f.name for f in functions() if f.name not in CASES]
+    found = peers.find()
+    for p in found:
+        print(f"peer {p.name:<10} {p.version if p.obj else 'skipped: ' + p.reason}")
+    bands = {f.name: [b for b in BANDS.get(f.name, ("random",)) if b in CASES[f.name].bands]
+             for f in specs}
+    wanted = [f.name for f in specs if any(f.name in p.ops for p in found)]
+    extra = {name: [tuple(x) for b in bands[name] for x in samples(name, b, "double")]
+             for name in wanted}
+    right = peers.check(found, wanted, extra)   # the peers' results, checked once
+    for name in wanted:
+        errors = [f"{p} {e:.1e}" for (p, op), e in right.items() if op == name]
+        if errors:
+            print(f"{name} checked against numpy/scipy, largest error: {', '.join(errors)}")
     cases = []
-    for spec in functions():
-        for band in BANDS.get(spec.name, ("random",)):
+    for spec in specs:
+        for band in bands[spec.name]:
             for precision in (DOUBLE, FLOAT):
                 cases.append(case(spec, precision, band))
-            if with_eigen and spec.name in PEERS:
-                cases.append(case(spec, DOUBLE, band, PEERS[spec.name]))
+            cases += [case(spec, DOUBLE, band, p.name)
+                      for p in found if (p.name, spec.name) in right]
+    used = {c["impl"] for c in cases}
     ops = {(f.name, p.name): [n for _, n in lower(f.block(p)).paths()]
-           for f in functions() for p in (DOUBLE, FLOAT)}
+           for f in specs for p in (DOUBLE, FLOAT)}
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        exe = build(cases, work, with_eigen)
+        exe = build(cases, work, [p.obj for p in found if p.name in used])
         ns = dict(line.split() for line in subprocess.run(
             [str(exe)], check=True, capture_output=True, text=True).stdout.splitlines())
+        ns = {k: float(v) for k, v in ns.items()}
         ir = instructions(exe, work)
-    print(f"{'function':<14} {'band':<8} {'impl':<6} {'ns/call':>8} {'instr/call':>11}  ops")
+    print(f"\n{'function':<17} {'band':<8} {'impl':<9} {'ns/call':>8} {'instr/call':>11}  ops")
     for c in cases:
         impl = c["impl"] if c["impl"] != "rbm" else ("rbm" if c["precision"] == "double" else "rbm_f")
         o = ops.get((c["name"], c["precision"])) if c["impl"] == "rbm" else None
         ops_text = "" if o is None else "/".join(map(str, o))
         i = ir.get(c["id"])
-        print(f"{c['name']:<14} {c['band']:<8} {impl:<6} {float(ns[c['id']]):>8.2f} "
+        print(f"{c['name']:<17} {c['band']:<8} {impl:<9} {ns[c['id']]:>8.2f} "
               f"{(f'{i:.0f}' if i is not None else '-'):>11}  {ops_text}")
-    if not with_eigen:
-        print("(Eigen not found at /usr/include/eigen3: apt-get install libeigen3-dev for the peer rows)")
     print("ops: operations after CSE along each branch, in the order of the C code "
           "(see the header comments)")
+    print("peers: in double, behind the same C interface, conversions to and from their own "
+          "storage included (bench/peers/)" if right else
+          f"(no peers: apt-get install libeigen3-dev; {peers.PIP} install -e '.[bench]')")
+    if unsampled:
+        print(f"(not measured, no samples in tests/cases.py yet: {', '.join(unsampled)})")
+    ratios(cases, ns, ir)
     print(f"\n{'CasADi':<14} {'impl':<9} {'SX nodes':>9} {'Hessian error, theta = 0':>25} {'1e-6':>9}"
           "  (log: of log(exp(u)); the textbook log has no near-pi branch)")
     for name, impl, nodes, errors in casadi_rows():

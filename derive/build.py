@@ -24,6 +24,7 @@ import jinja2
 from . import catalogue
 from .catalogue import CatalogueError
 from .codegen import c, casadi_, report, view
+from .geometry.series import TARGETS
 from .verify import VerificationError, identities, run_all
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,17 +76,19 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
         files[f"c/{stem}.c"] = env.get_template("c_source.c.j2").render(
             file=f"{stem}.c", **parts)
 
+    views = _function_views(prefix)
     for module, declared in catalogue.MODULES.items():
-        views = []
+        module_views = []
         for f in declared.FUNCTIONS:
-            t = time.perf_counter()
-            views.append(c.view(f, prefix))
-            casadi_views.append(casadi_.view(f, prefix))
-            ops = "/".join(line.split()[0] for line in views[-1].variants[0].ops)
+            c_view, casadi_view, _, seconds = views[f.name]
+            module_views.append(c_view)
+            casadi_views.append(casadi_view)
+            ops = "/".join(line.split()[0] for line in c_view.variants[0].ops)
             log(f"  emit {module}: {f.name:<14} {ops:<24} operations per branch"
-                f"  ({time.perf_counter() - t:.2f} s)")
-        c_pair(f"{prefix}{module}", declared.TITLE, f"derive/catalogue/{module}.py", views)
-        every += views
+                f"  ({seconds:.2f} s)")
+        c_pair(f"{prefix}{module}", declared.TITLE, f"derive/catalogue/{module}.py",
+               module_views)
+        every += module_views
     c_pair(f"{prefix}version", "the version of the generated C", "pyproject.toml", [],
            version_function=True)
     sources = sorted(p[2:] for p in files if p.endswith(".c"))
@@ -101,11 +104,37 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
         file=f"{prefix}casadi.py", functions=casadi_views)
     measured = report.accuracy(ROOT / "generated" / "report" / "accuracy.json")
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
-    data = report.view(catalogue.functions(), every, identities(), measured, prefix, plots)
+    data = report.view(catalogue.functions(), [views[f.name][2] for f in catalogue.functions()],
+                       identities(), measured, prefix, plots)
     for name in ("REPORT.md", "REPORT.html"):
         files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
             file=name, **data)
     return files
+
+
+def _views_of(name: str, prefix: str):
+    """(C view, CasADi view, report view, seconds) of one catalogue function."""
+    t = time.perf_counter()
+    f = next(f for f in catalogue.functions() if f.name == name)
+    c_view = c.view(f, prefix)
+    return c_view, casadi_.view(f, prefix), report.function_view(f, prefix, c_view), \
+        time.perf_counter() - t
+
+
+def _function_views(prefix: str) -> dict:
+    """{name: _views_of(name)} for the whole catalogue, shared between two
+    processes (the costliest functions first, so that they balance)."""
+    names = [f.name for f in catalogue.functions()]
+    for f in catalogue.functions():           # built once, here, for both processes
+        for precision in TARGETS:
+            f.block(precision)
+    order = sorted(names, key=lambda n: -_COST.get(n.split("_")[0], 0) - ("jac" in n))
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        done = dict(zip(order, pool.map(_views_of, order, [prefix] * len(order))))
+    return {n: done[n] for n in names}
+
+
+_COST = {"se3": 2, "so3": 1}
 
 
 README = ROOT / "README.md"

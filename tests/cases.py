@@ -14,13 +14,15 @@ is measured in the geometry instead (see `cayley_error`, `euler_error`).
 from __future__ import annotations
 
 import math
+import zlib
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
 import oracle
-from harness import BANDS, DTYPE, rotation, rotation_vector
+import oracle_se3 as se3
+from harness import BANDS, BOUND, DTYPE, rotation, rotation_vector
 
 COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8, "large": 100,
          "non_unit": 40, "gimbal": 40, "lock": 8}
@@ -28,6 +30,10 @@ EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
 QUAT_BANDS = BANDS + ("non_unit",)
 EULER_BANDS = ("random", "gimbal", "lock", "large")
+# inverse Jacobians exist for |w| < 2 pi: the 'large' band (up to 20) would meet its poles
+INVERSE_BANDS = ("random", "small", "near_pi", "zero", "pi")
+JACOBIAN = {"double": 1e-12, "float": 1e-5}
+JACOBIAN_SAMPLES = 12            # per band: the oracle's Jacobians take 10-100 ms each
 ROT_EULER_BANDS = ("random", "gimbal", "lock", "small", "near_pi", "zero", "pi")
 
 
@@ -57,6 +63,10 @@ class Case:
     # compare two evaluations of the same formula (printing fidelity,
     # derivatives) leave them out
     ill_conditioned: tuple = ()
+    # the bound per precision where it is not BOUND (the Jacobians')
+    bound: dict | None = None
+    # at most this many samples per band (where the oracle is slow)
+    count: int | None = None
 
 
 # ------------------------------------------------------------------ sampling
@@ -293,12 +303,223 @@ CASES = {
 }
 
 
+# ------------------------------------------------------------------- SE(3)
+def translation(rng):
+    """A random direction times a length log-uniform in [1e-3, 1e3]."""
+    d = rng.normal(size=3)
+    return d / np.linalg.norm(d) * 10 ** rng.uniform(-3, 3)
+
+
+def transform(rng, band, dtype=np.float64):
+    """T = [[exp(w), t], [0, 1]], w of the band, t as `translation`, rounded."""
+    R = rotation(rotation_vector(rng, band), dtype).reshape(3, 3)
+    T = np.eye(4, dtype=dtype)
+    T[:3, :3], T[:3, 3] = R, translation(rng)
+    return T.ravel()
+
+
+def twist(rng, band, dtype=np.float64):
+    """ξ = (v, w): v as `translation`, w a rotation vector of the band."""
+    return np.concatenate([translation(rng), rotation_vector(rng, band)]).astype(dtype)
+
+
+def _se3_minus_inputs(rng, band, dtype):
+    """(T2, T1): T1 random, T2 = T1 exp(ξ) with ξ of the band (rounded)."""
+    T1 = transform(rng, "random", dtype)
+    T2 = floats(se3.se3_plus(oracle.to_mp(T1), twist(rng, band)), dtype)
+    return T2, T1
+
+
+def _twist_of(w, t):
+    """(Jl(w)⁻¹ t, w): the twist with rotation vector w whose exp translates by t."""
+    v = se3.so3_jac_left_inv_series(w)
+    return [sum(v[3 * i + j] * t[j] for j in range(3)) for i in range(3)] + list(w)
+
+
+def _se3_log_others(precision, inputs, want):
+    """At θ = π the twist of −w as well."""
+    w = want[3:]
+    theta = oracle.mp.sqrt(sum(x * x for x in w))
+    if not near_pi(theta, precision):
+        return []
+    t = se3.se3_exp(want)[3:12:4]
+    return [_twist_of([-x for x in w], t)]
+
+
+def _interp_others(group):
+    """At a half turn between the ends, the other geodesic too."""
+    def others(precision, inputs, want):
+        A, B, s = (oracle.to_mp(x) for x in inputs)
+        if group == "se3":
+            d = se3.se3_minus(B, A)
+            w = d[3:]
+        else:
+            w = d = oracle.so3_minus(B, A)
+        if not near_pi(oracle.mp.sqrt(sum(x * x for x in w)), precision):
+            return []
+        if group == "so3":
+            return [oracle.so3_plus(A, [-s[0] * x for x in d])]
+        other = _twist_of([-x for x in w], se3.se3_exp(d)[3:12:4])
+        return [se3.se3_plus(A, [s[0] * x for x in other])]
+    return others
+
+
+def _interp_inputs(group):
+    def make(rng, band, dtype):
+        s = np.array([rng.uniform(-0.5, 1.5)], dtype)
+        if group == "so3":
+            return (*_minus_inputs(rng, band, dtype)[::-1], s)
+        return (*_se3_minus_inputs(rng, band, dtype)[::-1], s)
+    return make
+
+
+def _mat_vec(M, x):
+    n = len(x)
+    return [sum(M[n * i + j] * x[j] for j in range(n)) for i in range(len(M) // n)]
+
+
+def _neg(x):
+    return [-e for e in x]
+
+
+def _so3_minus_jac(R2, R1):
+    """Jr(w)⁻¹, −Jl(w)⁻¹ at w = R2 ⊖ R1 (tests/test_oracle_se3.py checks these
+    closed forms against the oracle's numerical Jacobians of the definitions)."""
+    w = oracle.so3_minus(R2, R1)
+    return se3.so3_jac_right_inv_series(w) + _neg(se3.so3_jac_left_inv_series(w))
+
+
+def _se3_minus_jac(T2, T1):
+    xi = se3.se3_minus(T2, T1)
+    return se3.se3_jac_right_inv_series(xi) + _neg(se3.se3_jac_left_inv_series(xi))
+
+
+def _minus_jac_others(group):
+    """At θ = π the Jacobians at the other log too."""
+    def others(precision, inputs, want):
+        A, B = (oracle.to_mp(x) for x in inputs)
+        if group == "so3":
+            w = oracle.so3_minus(A, B)
+            other = _neg(w)
+            jr, jl = se3.so3_jac_right_inv_series, se3.so3_jac_left_inv_series
+            theta = oracle.mp.sqrt(sum(x * x for x in w))
+        else:
+            xi = se3.se3_minus(A, B)
+            theta = oracle.mp.sqrt(sum(x * x for x in xi[3:]))
+            other = _twist_of(_neg(xi[3:]), se3.se3_exp(xi)[3:12:4])
+            jr, jl = se3.se3_jac_right_inv_series, se3.se3_jac_left_inv_series
+        if not near_pi(theta, precision):
+            return []
+        return [jr(other) + _neg(jl(other))]
+    return others
+
+
+def _so3_plus_jac(R, w):
+    """exp(w)ᵀ and Jr(w) (closed forms checked in tests/test_oracle_se3.py)."""
+    return oracle.so3_inverse(oracle.so3_exp(w)) + se3.so3_jac_right_series(w)
+
+
+def _se3_plus_jac(T, xi):
+    """Ad(exp(−ξ)) and Jr(ξ) (closed forms checked in tests/test_oracle_se3.py)."""
+    return se3.se3_adjoint(se3.se3_exp(_neg(xi))) + se3.se3_jac_right_series(xi)
+
+
+def _se3_act_jac(T, p):
+    """[R, −R [p]×] and R (checked in tests/test_oracle_se3.py)."""
+    R = se3.se3_to_rt(T)[:9]
+    RP = _neg(oracle.so3_compose(R, oracle.so3_hat(p)))
+    return [x for i in range(3) for x in R[3 * i:3 * i + 3] + RP[3 * i:3 * i + 3]] + R
+
+
+def _so3_act_jac(R, p):
+    return _neg(oracle.so3_compose(R, oracle.so3_hat(p))) + list(R)
+
+
+def _random_then(first, second):
+    """(first of a random rotation, second of the band)."""
+    return lambda rng, b, t: (first(rng, "random", t), second(rng, b, t))
+
+
+SE3_CASES = {
+    "se3_compose": Case(_random_then(transform, transform), se3.se3_compose, relative=True),
+    "se3_inverse": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_inverse,
+                        relative=True),
+    "se3_relative": Case(_random_then(transform, transform), se3.se3_relative,
+                         relative=True),
+    "se3_act": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
+                    se3.se3_act, relative=True),
+    "se3_act_dir": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
+                        se3.se3_act_dir, relative=True),
+    "se3_from_rt": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
+                                           translation(rng).astype(t)),
+                        se3.se3_from_rt, relative=True),
+    "se3_to_rt": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_to_rt, relative=True),
+    "se3_hat": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_hat, relative=True),
+    "se3_vee": Case(lambda rng, b, t: (floats(se3.se3_hat(twist(rng, b)), t),), se3.se3_vee,
+                    relative=True),
+    "se3_adjoint": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_adjoint,
+                        relative=True),
+    "se3_exp": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_exp, relative=True),
+    "se3_log": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_log,
+                    rotations=frozenset({0}), others=_se3_log_others, relative=True),
+    "se3_plus": Case(_random_then(transform, twist), se3.se3_plus,
+                     rotations=frozenset({0}), relative=True),
+    "se3_minus": Case(_se3_minus_inputs, se3.se3_minus, rotations=frozenset({0, 1}),
+                      others=_se3_log_others, relative=True),
+    "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist,
+                     rotations=frozenset({0, 1}), relative=True, ill_conditioned=("zero",)),
+    "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]),
+                       rotations=frozenset({0, 1}), others=_interp_others("se3"),
+                       relative=True),
+    "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]),
+                       rotations=frozenset({0, 1}), others=_interp_others("so3")),
+    "so3_jac_left": Case(lambda rng, b, t: (rotation_vector(rng, b),),
+                         se3.so3_jac_left_series, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_jac_right": Case(lambda rng, b, t: (rotation_vector(rng, b),),
+                          se3.so3_jac_right_series, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_jac_left_inv": Case(lambda rng, b, t: (rotation_vector(rng, b),),
+                             se3.so3_jac_left_inv_series, INVERSE_BANDS, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_jac_right_inv": Case(lambda rng, b, t: (rotation_vector(rng, b),),
+                              se3.so3_jac_right_inv_series, INVERSE_BANDS, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_jac_left": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_jac_left_series,
+                         relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_jac_right": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_jac_right_series,
+                          relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_jac_left_inv": Case(lambda rng, b, t: (twist(rng, b, t),),
+                             se3.se3_jac_left_inv_series, INVERSE_BANDS, relative=True,
+                             bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_jac_right_inv": Case(lambda rng, b, t: (twist(rng, b, t),),
+                              se3.se3_jac_right_inv_series, INVERSE_BANDS, relative=True,
+                              bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_plus_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
+                                            rotation_vector(rng, b)), _so3_plus_jac,
+                         bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_minus_jac": Case(_minus_inputs, _so3_minus_jac, rotations=frozenset({0, 1}),
+                          others=_minus_jac_others("so3"), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "so3_act_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
+                                           rng.normal(size=3)), _so3_act_jac,
+                        rotations=frozenset({0}), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac,
+                         rotations=frozenset({0}), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_minus_jac": Case(_se3_minus_inputs, _se3_minus_jac, rotations=frozenset({0, 1}),
+                          others=_minus_jac_others("se3"), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_act_jac": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
+                        _se3_act_jac, rotations=frozenset({0}), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+}
+CASES.update(SE3_CASES)
+
+
+def bound(name, precision):
+    """The bound of the function's error (BOUND, or the Jacobians' looser one)."""
+    return (CASES[name].bound or BOUND)[precision]
+
+
 def samples(name, band, precision):
     make = CASES[name].make
-    rng = np.random.default_rng([sorted(CASES).index(name), BANDS.index(band)
+    rng = np.random.default_rng([zlib.crc32(name.encode()), BANDS.index(band)
                                  if band in BANDS else len(BANDS) + sorted(COUNT).index(band),
                                  len(precision)])
-    for _ in range(COUNT[band]):
+    for _ in range(min(COUNT[band], CASES[name].count or COUNT[band])):
         yield [np.asarray(x, dtype=DTYPE[precision]) for x in make(rng, band, DTYPE[precision])]
 
 

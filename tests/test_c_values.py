@@ -20,7 +20,7 @@ import pytest
 import firmware
 import harness
 import oracle
-from cases import CASES, EPS, error, floats, samples
+from cases import CASES, EPS, bound, error, floats, samples
 from harness import BOUND, record
 from derive.geometry.series import DOUBLE, FLOAT
 
@@ -39,7 +39,7 @@ def test_against_oracle(clib, name, band, precision):
     for inputs in samples(name, band, precision):
         worst = max(worst, error(name, precision, inputs, f(*inputs)))
     record(name, precision, band, worst)
-    assert worst <= BOUND[precision], f"{name} {precision} {band}: worst error {worst:.3g}"
+    assert worst <= bound(name, precision), f"{name} {precision} {band}: worst error {worst:.3g}"
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])

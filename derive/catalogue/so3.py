@@ -4,7 +4,7 @@ Each declaration says what bad input gives (`bad_input`) and how fast the
 intermediates grow with the inputs (`degree`: 2 where entries are squared or
 multiplied together); the header's contract is generated from both."""
 from ..geometry import so3
-from .spec import Function, matrix, returned, vector
+from .spec import Function, matrix, returned, scalar, vector
 
 MODULE = "so3"
 TITLE = "SO(3): rotation matrices, exp, log and the group operations"
@@ -41,4 +41,41 @@ FUNCTIONS = (
              (returned("d"),), degree=4,
              bad_input="As so3_minus. d underflows to 0 when the angle is below about "
                        "1e-162 (double) or 1e-22 (float)."),
+)
+
+INVERSE_DOMAIN = ("Any vector is valid; the inverse exists for |w| < 2 pi: as |w| nears "
+                  "2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|).")
+FUNCTIONS += (
+    Function("so3_interp", MODULE, so3.interp, (matrix("R1", 3), matrix("R2", 3), scalar("s")),
+             (matrix("R", 3),), degree=4,
+             note="R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2; at a half turn "
+                  "between them, one of the two geodesics.",
+             bad_input="As so3_minus for R1 and R2; any real s (extrapolation beyond [0, 1])."),
+    Function("so3_jac_left", MODULE, so3.jac_left, (vector("w", 3),), (matrix("J", 3),),
+             degree=2, note="exp(w + d) = exp(J d) exp(w) to first order in d.",
+             bad_input="Any vector is valid."),
+    Function("so3_jac_right", MODULE, so3.jac_right, (vector("w", 3),), (matrix("J", 3),),
+             degree=2, note="exp(w + d) = exp(w) exp(J d) to first order in d.",
+             bad_input="Any vector is valid."),
+    Function("so3_jac_left_inv", MODULE, so3.jac_left_inv, (vector("w", 3),),
+             (matrix("J", 3),), degree=2, note="The inverse of so3_jac_left.",
+             bad_input=INVERSE_DOMAIN),
+    Function("so3_jac_right_inv", MODULE, so3.jac_right_inv, (vector("w", 3),),
+             (matrix("J", 3),), degree=2, note="The inverse of so3_jac_right.",
+             bad_input=INVERSE_DOMAIN),
+    Function("so3_plus_jac", MODULE, so3.plus_jac, (matrix("R", 3), vector("w", 3)),
+             (matrix("J_R", 3), matrix("J_w", 3)), degree=2,
+             note="Jacobians of R (+) w in tangent space: (R exp(e)) (+) w = (R (+) w) "
+                  "exp(J_R e) and R (+) (w + d) = (R (+) w) exp(J_w d) to first order.",
+             bad_input="Any w is valid; R is not read (J_R = exp(w)^T)."),
+    Function("so3_minus_jac", MODULE, so3.minus_jac, (matrix("R2", 3), matrix("R1", 3)),
+             (matrix("J_R2", 3), matrix("J_R1", 3)), degree=4,
+             note="Jacobians of w = R2 (-) R1 in tangent space: (R2 exp(e)) (-) R1 = w + "
+                  "J_R2 e and R2 (-) (R1 exp(e)) = w + J_R1 e to first order.",
+             bad_input="As so3_minus; at a half turn (|w| = pi) the Jacobians of the w "
+                       "chosen."),
+    Function("so3_act_jac", MODULE, so3.act_jac, (matrix("R", 3), vector("p", 3)),
+             (matrix("J_R", 3), matrix("J_p", 3)), degree=2,
+             note="Jacobians of R p: (R exp(e)) p = R p + J_R e to first order, J_p = R.",
+             bad_input="R need not be orthogonal: the plain products."),
 )

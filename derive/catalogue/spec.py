@@ -6,6 +6,7 @@ to fix the declaration.
 from __future__ import annotations
 
 import inspect
+from functools import lru_cache
 import math
 import keyword
 import re
@@ -14,7 +15,7 @@ from typing import Callable
 
 import sympy as sp
 
-from ..geometry.piecewise import Block, leaf
+from ..geometry.piecewise import Block, Choose, leaf
 from ..geometry.series import Precision
 
 
@@ -106,17 +107,23 @@ class Function:
 
     def block(self, precision: Precision) -> Block:
         """The math at `precision`, as a Block over the input symbols."""
-        args = [a.symbols()[0] if a.passing == "value" else a.symbols() for a in self.inputs]
-        if "precision" in inspect.signature(self.math).parameters:
-            out = self.math(*args, precision=precision)
-        else:
-            out = self.math(*args)
-        if isinstance(out, sp.MatrixBase):
-            out = leaf(tuple(out[i, j] for i in range(out.rows) for j in range(out.cols)))
-        elif not isinstance(out, Block):
-            out = leaf(tuple(out))
-        _validate(self, out)
-        return out
+        return _block(self, precision)
+
+
+@lru_cache(maxsize=None)
+def _block(f: Function, precision: Precision) -> Block:
+    """Function.block, built and validated once per precision."""
+    args = [a.symbols()[0] if a.passing == "value" else a.symbols() for a in f.inputs]
+    if "precision" in inspect.signature(f.math).parameters:
+        out = f.math(*args, precision=precision)
+    else:
+        out = f.math(*args)
+    if isinstance(out, sp.MatrixBase):
+        out = leaf(tuple(out[i, j] for i in range(out.rows) for j in range(out.cols)))
+    elif not isinstance(out, Block):
+        out = leaf(tuple(out))
+    _validate(f, out)
+    return out
 
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -151,24 +158,41 @@ def _validate(f: Function, block: Block) -> None:
                                      f"{a.passing!r}; use one of {_PASSING[role]} (scalars only "
                                      f"for all but 'array')")
     inputs = set().union(*(a.symbols().free_symbols for a in f.inputs))
-    size = sum(a.size for a in f.outputs)
-    for labels, lets, result in block.leaves():
-        branch = " / ".join(labels) or "result"
-        if len(result) != size:
-            raise CatalogueError(f"{where}, branch {branch!r}: {len(result)} values for "
-                                 f"outputs of total size {size}; check the outputs' shapes")
-        known = set(inputs)
-        for let in lets:
+    _validate_block(block, inputs, set(inputs), sum(a.size for a in f.outputs), names, where, ())
+
+
+def _validate_block(block, inputs, known, size, names, where, labels):
+    """Every let and result of `block` reads only inputs and earlier lets (a
+    walk of the tree, each binding once); every result has `size` values."""
+    known = set(known)
+    branch = " / ".join(labels) or "result"
+    for let in block.lets:
+        if isinstance(let, Choose):
+            _validate_block(let.block, inputs, known, len(let.symbols), names, where, labels)
+            symbols = let.symbols
+        else:
             _check_free(let.value, known, where, branch, f"let {let.symbol}")
-            if let.symbol in inputs or str(let.symbol) in names:
-                raise CatalogueError(f"{where}: let {let.symbol} shadows a parameter; rename it")
-            name = str(let.symbol)
+            symbols = (let.symbol,)
+        for symbol in symbols:
+            if symbol in known and symbol not in inputs:
+                raise CatalogueError(f"{where}: {symbol} is bound twice (here and in an "
+                                     f"enclosing block, which it would shadow); rename one")
+            if symbol in inputs or str(symbol) in names:
+                raise CatalogueError(f"{where}: let {symbol} shadows a parameter; rename it")
+            name = str(symbol)
             if not _IDENT.match(name) or keyword.iskeyword(name) or _RESERVED.match(name):
                 raise CatalogueError(f"{where}: let name {name!r} is not an identifier or is "
                                      f"reserved (t<digits>, a leading _, ca); rename it")
-            known.add(let.symbol)
-        for i, r in enumerate(result):
+        known.update(symbols)
+    if block.result is not None:
+        if len(block.result) != size:
+            raise CatalogueError(f"{where}, branch {branch!r}: {len(block.result)} values for "
+                                 f"outputs of total size {size}; check the outputs' shapes")
+        for i, r in enumerate(block.result):
             _check_free(r, known, where, branch, f"output entry {i}")
+    for b in block.branches or ():
+        _check_free(sp.sympify(b.condition), known, where, branch, "a branch condition")
+        _validate_block(b.body, inputs, known, size, names, where, labels + (b.label,))
 
 
 def _check_free(expr, known, where, branch, what):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..catalogue.spec import Function
 from ..geometry.series import PRECISIONS, Precision
-from .lower import Lowered, Select, lower
+from .lower import Assign, Lowered, Select, lower
 from .printers import CPrinter
 from .view import FunctionView, Variant, ascii_lines, doc_lines, ops_lines
 
@@ -46,7 +46,9 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) 
         rest = Lowered(lowered.assigns[i + 1:], lowered.outputs, lowered.branches)
         if isinstance(a, Select):                     # values chosen by branch
             lines.append(f"{ind}{ctype} {', '.join(map(str, a.targets))};")
-            lines += _body(a.body, [str(t) for t in a.targets], printer, ctype, depth)
+            scoped = any(isinstance(b, Assign) for b in a.body.assigns)
+            body = _body(a.body, [str(t) for t in a.targets], printer, ctype, depth + scoped)
+            lines += [f"{ind}{{"] + body + [f"{ind}}}"] if scoped else body
         elif a.name in rest.free_symbols():           # drop what no one reads
             lines.append(f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};")
     if lowered.outputs is not None:
@@ -75,6 +77,8 @@ def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
     used = lowered.free_symbols()
     lines = []
     for a in f.inputs:
+        if not any(s in used for s in a.symbols()):
+            lines.append(f"{INDENT}(void){a.name};                /* not read */")
         for i, s in enumerate(a.symbols()):
             if s in used:
                 src = a.name if a.passing == "value" else f"{a.name}[{i}]"

@@ -15,6 +15,7 @@ the CasADi emitters, which only print what this produces.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import count
 
 import sympy as sp
@@ -166,6 +167,7 @@ def _subs_block(block: Block, subs: dict) -> Block:
     return block.after(Let(s, v) for s, v in subs.items())
 
 
+@lru_cache(maxsize=None)
 def count_ops(e) -> int:
     """Floating-point operations as the C code performs them: + − × ÷, sqrt,
     comparisons and each libm call count 1; x**n is n−1 multiplications;

@@ -98,7 +98,8 @@ def block_lines(block: Block, outputs, depth: int = 0) -> list[Line]:
 def output_names(f: Function) -> list[str]:
     names = []
     for a in f.outputs:
-        names += [a.name] if a.size == 1 else [f"{a.name}_{{{i}}}" for i in range(a.size)]
+        name = a.name if "_" not in a.name else r"\mathrm{" + a.name.replace("_", r"\_") + "}"
+        names += [name] if a.size == 1 else [f"{name}_{{{i}}}" for i in range(a.size)]
     return names
 
 
@@ -120,7 +121,8 @@ def function_view(f: Function, prefix: str, c_view) -> dict:
     return dict(name=f.name, module=f.module, summary=doc[0] if doc else "",
                 doc=[line for line in doc[1:]], note=f.note,
                 signatures=[signature(f, prefix, p) for p in PRECISIONS],
-                lines=block_lines(block, output_names(f)),
+                lines=[dict(depth=line.depth, kind=line.kind, text=line.text, tex=line.tex,
+                            mathml=line.mathml) for line in block_lines(block, output_names(f))],
                 ops=operation_counts(block, c_view.variants[0].paths),
                 float_switches=[b for b in _labels(f.block(FLOAT)) if "Taylor" in b])
 
@@ -160,10 +162,11 @@ def accuracy_rows(measured: dict, functions) -> tuple[list[dict], list[str]]:
     return rows, bands
 
 
-def view(functions, c_views, identities, measured: dict, prefix: str, plots: list[str]) -> dict:
-    """Everything the report templates show; c_views: the C emitter's views."""
+def view(functions, function_views, identities, measured: dict, prefix: str,
+         plots: list[str]) -> dict:
+    """Everything the report templates show; function_views: function_view of each."""
     rows, bands = accuracy_rows(measured, functions)
     missing = [f.name for f in functions if f.name not in measured]
-    return dict(functions=[function_view(f, prefix, v) for f, v in zip(functions, c_views)],
+    return dict(functions=list(function_views),
                 identities=[identity_view(i) for i in identities],
                 accuracy=rows, bands=bands, missing=missing, plots=plots, prefix=prefix)

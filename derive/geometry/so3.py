@@ -43,14 +43,14 @@ def rodrigues_coefficients() -> tuple[sp.Expr, sp.Expr]:
     return sp.simplify(a), sp.simplify(b)
 
 
-def rodrigues(w, a, b, theta2) -> Block:
+def rodrigues(w, a, b, theta2, name="bw") -> Block:
     """I + a W + b W² = (1 − b θ²) I + b ω ωᵀ + a W, as W² = ω ωᵀ − θ² I.
 
     b ω ωᵀ is formed as (b ω_i) ω_j on and above the diagonal and mirrored:
-    6 products instead of 9.
+    6 products instead of 9 (the products are lets named name0 … name2).
     """
     w = sp.Matrix(w)
-    bw = sp.symbols("bw0:3", real=True)
+    bw = sp.symbols(f"{name}0:3", real=True)
     S = sp.Matrix(3, 3, lambda i, j: bw[min(i, j)] * w[max(i, j)])
     return leaf(flat((1 - b * theta2) * I3 + S + a * hat(w)),
                 lets=[Let(bw[i], b * w[i]) for i in range(3)])
@@ -98,10 +98,31 @@ def exp(w, precision: Precision) -> Block:
     beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
     serve near 0 only.
     """
-    x, q, ch, a, b = sp.symbols("theta2 q cos_half a b", real=True)
-    return rodrigues(w, a, b, x).after(
-        [Let(x, (sp.Matrix(w).T * sp.Matrix(w))[0]), Choose((q, ch), half_angle(x, precision)),
-         Let(a, q * ch), Let(b, q**2 / 2)])
+    return rodrigues(w, A, B, THETA2).after(coefficients(w, precision))
+
+
+# The coefficients of exp and of the Jacobians, as functions of θ² = |ω|²,
+# shared by every function that needs them (names fixed, so that the
+# formulas that use them read the same everywhere).
+THETA2, Q, COS_HALF, A, B, C, B1, C1, E, K = sp.symbols(
+    "theta2 q cos_half a b c b1 c1 e cot_half", real=True)
+JACOBIAN_RANGE = sp.Rational(32, 10)      # θ up to which c, b1, c1 are polynomials
+
+
+def coefficients(w, precision: Precision, jacobian=False, derivatives=False,
+                 inverse=False) -> list:
+    """Lets for θ² = |ω|², a, b (exp) and, as asked, c (the left Jacobian),
+    b1, c1 (its derivative, se3's Q) and e (the inverse Jacobians)."""
+    lets = [Let(THETA2, (sp.Matrix(w).T * sp.Matrix(w))[0]),
+            Choose((Q, COS_HALF), half_angle(THETA2, precision)),
+            Let(A, Q * COS_HALF), Let(B, Q**2 / 2)]
+    if jacobian or derivatives:
+        lets.append(Choose((C,), jacobian_coefficients(THETA2, precision, (C,))))
+    if derivatives:
+        lets.append(Choose((B1, C1), jacobian_coefficients(THETA2, precision, (B1, C1))))
+    if inverse:
+        lets += [Let(K, COS_HALF / Q), Choose((E,), inverse_coefficient(THETA2, K, precision))]
+    return lets
 
 
 def log_series(precision: Precision):
@@ -110,6 +131,18 @@ def log_series(precision: Precision):
 
 
 def log(R: sp.Matrix, precision: Precision) -> Block:
+    """ω = log(R), the rotation vector of least norm (log_parts)."""
+    return log_parts(R, precision)
+
+
+def log_with_cot(R: sp.Matrix, precision: Precision) -> Block:
+    """(ω, k): ω = log(R) and k = (θ/2) cot(θ/2), which the inverse Jacobians
+    need (inverse_coefficient): in the branch cos θ ≥ 0, k = (θ/sin θ)(1 +
+    cos θ)/2; near π, k = θ sin θ / (2 (1 − cos θ)), where θ sin θ is f (v·n)."""
+    return log_parts(R, precision, cot=True)
+
+
+def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
     """ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
 
     With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
@@ -132,7 +165,8 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
     n_lets, n = symmetric_axis(R, c, omc)
     sin_signed = (v.T * n)[0]
     angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
-    near_pi = leaf((angle + zero_if_finite(sin_signed),) + flat(n),
+    f_pi = angle + zero_if_finite(sin_signed)
+    near_pi = leaf((f_pi,) + flat(n) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
                    lets=[Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets)
     s = sp.sqrt(xp)
     theta_over_sin = select(
@@ -142,13 +176,17 @@ def log(R: sp.Matrix, precision: Precision) -> Block:
          "2 atan(sin theta / (1 + cos theta)) / sin theta"))
     # cos θ ≥ 0 comes first, so that a NaN trace falls to the branch that
     # propagates it; zero_if_finite passes on what atan would saturate.
+    k = sp.Symbol("k_half", real=True)
+    cot_half = (half(g * (1 + c)),) if cot else ()
     factor_and_direction = select(
-        (c >= 0, leaf((g + zero_if_finite(c),) + flat(v), lets=[Choose((g,), theta_over_sin)]),
+        (c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
+                      lets=[Choose((g,), theta_over_sin)]),
          "cos theta >= 0: u = v"),
         (sp.true, near_pi, "cos theta < 0: axis from the symmetric part"))
-    return leaf(flat(f * u), lets=[Let(c, half(R.trace() - 1))]
+    chosen = (f,) + tuple(u) + ((k,) if cot else ())
+    return leaf(flat(f * u) + ((k,) if cot else ()), lets=[Let(c, half(R.trace() - 1))]
                 + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
-                + [Let(x, (v.T * v)[0]), Choose((f,) + tuple(u), factor_and_direction)])
+                + [Let(x, (v.T * v)[0]), Choose(chosen, factor_and_direction)])
 
 
 def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
@@ -220,13 +258,161 @@ def dist(R1, R2, precision: Precision) -> Block:
     differentiated (CasADi) a branch returns 0 there, so that automatic
     differentiation gives 0 (a subgradient), not NaN.
     """
+    return minus(R2, R1, precision).map(norm(precision))
+
+
+def norm(precision: Precision):
+    """The Euclidean norm of a result, as a function of the result; where the
+    code is differentiated, 0 by its own branch at the origin (see dist)."""
     d2, d2p = sp.symbols("d2 d2_pos", real=True)
 
-    def norm(w):
+    def of(w):
         if not precision.derivatives:
             return leaf((sp.sqrt(d2),), lets=[Let(d2, sum(e**2 for e in w))])
         return select(
-            (d2 <= 0, leaf((sp.Integer(0),)), "R1 = R2"),
+            (d2 <= 0, leaf((sp.Integer(0),)), "d = 0"),
             (sp.true, leaf((sp.sqrt(d2p),), lets=[Let(d2p, d2, safe=sp.Integer(1))]), "norm"),
             lets=[Let(d2, sum(e**2 for e in w))])
-    return minus(R2, R1, precision).map(norm)
+    return of
+
+
+# ------------------------------------------------------------------ Jacobians
+@lru_cache(maxsize=None)
+def left_jacobian_coefficients() -> tuple[sp.Expr, sp.Expr]:
+    """b(θ), c(θ) with Jl(ω) = Σ Wⁿ/(n+1)! = I + b W + c W², W = [ω]×.
+
+    As for exp (rodrigues_coefficients), W³ = −θ² W collects the odd powers
+    into b = Σ (−θ²)^k/(2k+2)! (exp's b) and the even ones into
+    c = Σ (−θ²)^k/(2k+3)!, summed by SymPy.  Jl is the left Jacobian:
+    exp(ω + δ) = exp(Jl(ω) δ) exp(ω) + O(δ²); Jr(ω) = Jl(−ω) = Jlᵀ.
+    """
+    k = sp.Symbol("k", integer=True, nonnegative=True)
+    b = sp.summation((-theta**2)**k / sp.factorial(2*k + 2), (k, 0, sp.oo))
+    c = sp.summation((-theta**2)**k / sp.factorial(2*k + 3), (k, 0, sp.oo))
+    return sp.simplify(b), sp.simplify(c)
+
+
+@lru_cache(maxsize=None)
+def jacobian_closed_forms() -> dict:
+    """The even functions of θ the Jacobians use, by symbol: c, and b1 = b′(θ)/θ,
+    c1 = c′(θ)/θ (derivatives of b and c along ω: ∂b/∂ω = b1 ωᵀ), and
+    e = (1 − (θ/2) cot(θ/2))/θ², the W² coefficient of Jl⁻¹ = I − W/2 + e W²."""
+    b, c = left_jacobian_coefficients()
+    return {C: c, B1: sp.simplify(sp.diff(b, theta) / theta),
+            C1: sp.simplify(sp.diff(c, theta) / theta),
+            E: (1 - theta / 2 * sp.cot(theta / 2)) / theta**2}
+
+
+def jacobian_closed_branch() -> dict:
+    """The same functions as the emitted code writes them beyond the
+    polynomials, from exp's a, b, q = sin h/h and cos h (h = θ/2), without
+    cancellation there (verified against jacobian_closed_forms):
+    c = (1 − a)/θ², b1 = q (cos h − q)/θ², c1 = (b − 3c)/θ², e = (1 − k)/θ²
+    with k = (θ/2) cot(θ/2) = cos h / q."""
+    return {C: (1 - A) / THETA2, B1: Q * (COS_HALF - Q) / THETA2,
+            C1: (B - 3 * C) / THETA2, E: (1 - K) / THETA2}
+
+
+@lru_cache(maxsize=None)
+def jacobian_series(symbols: tuple, precision: Precision):
+    """Taylor polynomials in θ² of the entire functions `symbols` (c, b1, c1)
+    on all of |θ| ≤ 3.2, in C and in CasADi alike (their closed forms cancel
+    to O(θ²) or O(θ⁴) relative to their size, so the polynomials serve well
+    beyond the neighbourhood of 0)."""
+    forms = jacobian_closed_forms()
+    return domain_series(tuple(forms[s] for s in symbols), theta, JACOBIAN_RANGE, precision)
+
+
+def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
+    """The functions `symbols` of θ² = x: polynomials for θ < 3.2, the closed
+    branch beyond (which reads a, b, q, cos h and c)."""
+    series = jacobian_series(symbols, precision)
+    closed = jacobian_closed_branch()
+    return select(
+        (x < series.x_switch, leaf([series.polynomial(i, x) for i in range(len(symbols))]),
+         f"theta < {float(series.y_switch):.6g}: Taylor polynomials in theta^2, "
+         f"{series.terms} terms"),
+        (sp.true, leaf([closed[s] for s in symbols]), "closed form"))
+
+
+@lru_cache(maxsize=None)
+def inverse_series(precision: Precision):
+    """The Taylor branch of e(θ) near 0 (series.py): its closed form is 0/0 at 0."""
+    return small_series((jacobian_closed_forms()[E],), theta, precision)
+
+
+def inverse_coefficient(x, k, precision: Precision) -> Block:
+    """e = (1 − k)/θ² from θ² = x and k = (θ/2) cot(θ/2); for small θ its
+    series.  The cancellation in 1 − k costs an absolute error of about u/θ²
+    in e, which the Jacobians multiply by W² (size θ²): u in every entry."""
+    series = inverse_series(precision)
+    xp = sp.Symbol("theta2_inv", real=True)
+    return select(
+        (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("theta^2")),
+        (sp.true, leaf(((1 - k) / xp,), lets=[Let(xp, x, safe=series.x_switch)]),
+         "(1 - (theta/2) cot(theta/2)) / theta^2"))
+
+
+def jac_left(w, precision: Precision) -> Block:
+    """Jl(ω) = I + b W + c W², exp(ω + δ) = exp(Jl δ) exp(ω) + O(δ²)
+    (left_jacobian_coefficients)."""
+    return rodrigues(w, B, C, THETA2).after(coefficients(w, precision, jacobian=True))
+
+
+def jac_right(w, precision: Precision) -> Block:
+    """Jr(ω) = Jl(−ω) = I − b W + c W², exp(ω + δ) = exp(ω) exp(Jr δ) + O(δ²)."""
+    return rodrigues(w, -B, C, THETA2).after(coefficients(w, precision, jacobian=True))
+
+
+def jac_left_inv(w, precision: Precision) -> Block:
+    """Jl(ω)⁻¹ = I − W/2 + e W² (jacobian_closed_forms; (I + bW + cW²)(I − W/2
+    + eW²) = I verified), |ω| < 2π."""
+    return rodrigues(w, -sp.Rational(1, 2), E, THETA2).after(
+        coefficients(w, precision, inverse=True))
+
+
+def jac_right_inv(w, precision: Precision) -> Block:
+    """Jr(ω)⁻¹ = Jl(−ω)⁻¹ = I + W/2 + e W², |ω| < 2π."""
+    return rodrigues(w, sp.Rational(1, 2), E, THETA2).after(
+        coefficients(w, precision, inverse=True))
+
+
+TRANSPOSE = (0, 3, 6, 1, 4, 7, 2, 5, 8)      # row-major 3×3 indices of Mᵀ
+
+
+def transposed(entries) -> tuple:
+    return tuple(entries[i] for i in TRANSPOSE)
+
+
+def plus_jac(R, w, precision: Precision) -> Block:
+    """The Jacobians of R ⊕ ω = R exp(ω) in tangent space (right perturbations):
+    J_R = exp(ω)ᵀ, as (R exp(ε)) exp(ω) = R exp(ω) exp(exp(ω)ᵀ ε); J_ω = Jr(ω)."""
+    E_ = rodrigues(w, A, B, THETA2)
+    Jr = rodrigues(w, -B, C, THETA2, name="cw")
+    return leaf(transposed(E_.result) + Jr.result, lets=coefficients(w, precision, jacobian=True)
+                + list(E_.lets + Jr.lets))
+
+
+def minus_jac(R2, R1, precision: Precision) -> Block:
+    """The Jacobians of ω = R2 ⊖ R1 = log(R1ᵀ R2): J_R2 = Jr(ω)⁻¹ (from
+    log(R1ᵀ R2 exp(ε)) = ω + Jr⁻¹ ε) and J_R1 = −Jl(ω)⁻¹ = −Jr(ω)⁻ᵀ (from
+    log(exp(−ε) R1ᵀ R2) = ω − Jl⁻¹ ε), |ω| ≤ π."""
+    M = sp.Matrix(3, 3, sp.symbols("M0:9", real=True))
+    w = sp.Matrix(sp.symbols("w0:3", real=True))
+    Ji = rodrigues(w, sp.Rational(1, 2), E, THETA2)
+    return leaf(Ji.result + tuple(-e for e in transposed(Ji.result)), lets=[
+        *(Let(M[i], e) for i, e in enumerate(flat(R1.T * R2))),
+        Choose(tuple(w) + (K,), log_with_cot(M, precision)),
+        Let(THETA2, (w.T * w)[0]), Choose((E,), inverse_coefficient(THETA2, K, precision)),
+        *Ji.lets])
+
+
+def act_jac(R, p) -> tuple:
+    """The Jacobians of R p: J_R = −R [p]× (R exp(ε) p = R p + R (ε × p)), J_p = R."""
+    return flat(-R * hat(p)) + flat(R)
+
+
+def interp(R1, R2, s, precision: Precision) -> Block:
+    """R1 exp(s log(R1ᵀ R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic)."""
+    w = sp.Matrix(sp.symbols("w0:3", real=True))
+    return plus(R1, s * w, precision).after([Choose(tuple(w), minus(R2, R1, precision))])

@@ -13,6 +13,7 @@ Two ways to check:
 from __future__ import annotations
 
 import inspect
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,11 +59,11 @@ class Identity:
 
 def identity(name, equation, source, method, residual, tol=1e-40) -> Identity:
     """An Identity that remembers the file and line declaring it."""
-    caller = inspect.stack()[1]
-    path = Path(caller.filename).resolve()
+    caller = sys._getframe(1)                 # inspect.stack() reads every source file
+    path = Path(caller.f_code.co_filename).resolve()
     if path.is_relative_to(_ROOT):
         path = path.relative_to(_ROOT)
-    return Identity(name, equation, source, method, residual, tol, f"{path}:{caller.lineno}")
+    return Identity(name, equation, source, method, residual, tol, f"{path}:{caller.f_lineno}")
 
 
 def _flatten(x):

@@ -28,6 +28,7 @@ add_library(rbm STATIC
   rbm_cayley.c
   rbm_euler.c
   rbm_quat.c
+  rbm_se3.c
   rbm_so3.c
   rbm_version.c
 )
@@ -69,6 +70,7 @@ install(FILES
   rbm_cayley.h
   rbm_euler.h
   rbm_quat.h
+  rbm_se3.h
   rbm_so3.h
   rbm_version.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

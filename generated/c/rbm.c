@@ -160,7 +160,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
+/* rbm_so3_log: w = log(R), the rotation vector of least norm (log_parts). */
 void rbm_so3_log(const double R[9], double w[3])
 {
     const double R_0 = R[0];
@@ -237,7 +237,7 @@ void rbm_so3_log(const double R[9], double w[3])
 }
 #endif
 
-/* rbm_so3_log_f: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
+/* rbm_so3_log_f: w = log(R), the rotation vector of least norm (log_parts). */
 void rbm_so3_log_f(const float R[9], float w[3])
 {
     const float R_0 = R[0];
@@ -964,6 +964,1206 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_so3_interp: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic). */
+void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9])
+{
+    const double R1_0 = R1[0];
+    const double R1_1 = R1[1];
+    const double R1_2 = R1[2];
+    const double R1_3 = R1[3];
+    const double R1_4 = R1[4];
+    const double R1_5 = R1[5];
+    const double R1_6 = R1[6];
+    const double R1_7 = R1[7];
+    const double R1_8 = R1[8];
+    const double R2_0 = R2[0];
+    const double R2_1 = R2[1];
+    const double R2_2 = R2[2];
+    const double R2_3 = R2[3];
+    const double R2_4 = R2[4];
+    const double R2_5 = R2[5];
+    const double R2_6 = R2[6];
+    const double R2_7 = R2[7];
+    const double R2_8 = R2[8];
+    const double s_0 = s;
+    double w0, w1, w2;
+    {
+        const double M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+        const double M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+        const double M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+        const double M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+        const double M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+        const double M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+        const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+        const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+        const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+        const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+        const double v0 = 0.5*(-M5 + M7);
+        const double v1 = 0.5*(M2 - M6);
+        const double v2 = 0.5*(-M1 + M3);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const double t3 = 2.0*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+    }
+    const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t10 = 0.25*theta2;
+        q = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    const double bw0 = b*s_0*w0;
+    const double bw1 = b*s_0*w1;
+    const double bw2 = b*s_0*w2;
+    const double t11 = a*s_0;
+    const double t12 = t11*w2;
+    const double t13 = bw0*s_0;
+    const double t14 = t12 + t13*w1;
+    const double t15 = -b*theta2 + 1.0;
+    const double t16 = t13*w0 + t15;
+    const double t17 = t11*w1;
+    const double t18 = bw0*s_0*w2 - t17;
+    const double t19 = t11*w0;
+    const double t20 = bw1*s_0;
+    const double t21 = t19 + t20*w2;
+    const double t22 = bw0*s_0*w1 - t12;
+    const double t23 = t15 + t20*w1;
+    const double t24 = t13*w2 + t17;
+    const double t25 = bw1*s_0*w2 - t19;
+    const double t26 = bw2*s_0*w2 + t15;
+    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
+    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
+    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
+    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
+    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
+    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
+    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
+    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
+    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+}
+#endif
+
+/* rbm_so3_interp_f: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic). */
+void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
+{
+    const float R1_0 = R1[0];
+    const float R1_1 = R1[1];
+    const float R1_2 = R1[2];
+    const float R1_3 = R1[3];
+    const float R1_4 = R1[4];
+    const float R1_5 = R1[5];
+    const float R1_6 = R1[6];
+    const float R1_7 = R1[7];
+    const float R1_8 = R1[8];
+    const float R2_0 = R2[0];
+    const float R2_1 = R2[1];
+    const float R2_2 = R2[2];
+    const float R2_3 = R2[3];
+    const float R2_4 = R2[4];
+    const float R2_5 = R2[5];
+    const float R2_6 = R2[6];
+    const float R2_7 = R2[7];
+    const float R2_8 = R2[8];
+    const float s_0 = s;
+    float w0, w1, w2;
+    {
+        const float M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+        const float M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+        const float M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+        const float M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+        const float M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+        const float M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+        const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+        const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+        const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+        const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+        const float v0 = 0.5F*(-M5 + M7);
+        const float v1 = 0.5F*(M2 - M6);
+        const float v2 = 0.5F*(-M1 + M3);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+    }
+    const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t10 = 0.25F*theta2;
+        q = t10*(t10*(t10*(t10*(t10*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t10*(t10*(t10*(t10*(t10*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    const float bw0 = b*s_0*w0;
+    const float bw1 = b*s_0*w1;
+    const float bw2 = b*s_0*w2;
+    const float t11 = a*s_0;
+    const float t12 = t11*w2;
+    const float t13 = bw0*s_0;
+    const float t14 = t12 + t13*w1;
+    const float t15 = -b*theta2 + 1.0F;
+    const float t16 = t13*w0 + t15;
+    const float t17 = t11*w1;
+    const float t18 = bw0*s_0*w2 - t17;
+    const float t19 = t11*w0;
+    const float t20 = bw1*s_0;
+    const float t21 = t19 + t20*w2;
+    const float t22 = bw0*s_0*w1 - t12;
+    const float t23 = t15 + t20*w1;
+    const float t24 = t13*w2 + t17;
+    const float t25 = bw1*s_0*w2 - t19;
+    const float t26 = bw2*s_0*w2 + t15;
+    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
+    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
+    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
+    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
+    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
+    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
+    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
+    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
+    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_left: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2) */
+void rbm_so3_jac_left(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = c*w_0;
+    const double bw1 = c*w_1;
+    const double bw2 = c*w_2;
+    const double t1 = -c*theta2 + 1.0;
+    const double t2 = b*w_2;
+    const double t3 = b*w_1;
+    const double t4 = b*w_0;
+    const double t5 = bw0*w_1;
+    const double t6 = bw0*w_2;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t5;
+    J[2] = t3 + t6;
+    J[3] = t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t4 + t7;
+    J[6] = -t3 + t6;
+    J[7] = t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_left_f: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2) */
+void rbm_so3_jac_left_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = c*w_0;
+    const float bw1 = c*w_1;
+    const float bw2 = c*w_2;
+    const float t1 = -c*theta2 + 1.0F;
+    const float t2 = b*w_2;
+    const float t3 = b*w_1;
+    const float t4 = b*w_0;
+    const float t5 = bw0*w_1;
+    const float t6 = bw0*w_2;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t5;
+    J[2] = t3 + t6;
+    J[3] = t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t4 + t7;
+    J[6] = -t3 + t6;
+    J[7] = t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_right: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2). */
+void rbm_so3_jac_right(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = c*w_0;
+    const double bw1 = c*w_1;
+    const double bw2 = c*w_2;
+    const double t1 = -c*theta2 + 1.0;
+    const double t2 = b*w_2;
+    const double t3 = b*w_1;
+    const double t4 = b*w_0;
+    const double t5 = bw0*w_1;
+    const double t6 = bw0*w_2;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t5;
+    J[2] = -t3 + t6;
+    J[3] = -t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t4 + t7;
+    J[6] = t3 + t6;
+    J[7] = -t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_right_f: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2). */
+void rbm_so3_jac_right_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = c*w_0;
+    const float bw1 = c*w_1;
+    const float bw2 = c*w_2;
+    const float t1 = -c*theta2 + 1.0F;
+    const float t2 = b*w_2;
+    const float t3 = b*w_1;
+    const float t4 = b*w_0;
+    const float t5 = bw0*w_1;
+    const float t6 = bw0*w_2;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t5;
+    J[2] = -t3 + t6;
+    J[3] = -t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t4 + t7;
+    J[6] = t3 + t6;
+    J[7] = -t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_left_inv: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2 */
+void rbm_so3_jac_left_inv(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w_0;
+    const double bw1 = e*w_1;
+    const double bw2 = e*w_2;
+    const double t1 = -e*theta2 + 1.0;
+    const double t2 = 0.5*w_2;
+    const double t3 = bw0*w_1;
+    const double t4 = 0.5*w_1;
+    const double t5 = bw0*w_2;
+    const double t6 = 0.5*w_0;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t3;
+    J[2] = -t4 + t5;
+    J[3] = -t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t6 + t7;
+    J[6] = t4 + t5;
+    J[7] = -t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_left_inv_f: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2 */
+void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w_0;
+    const float bw1 = e*w_1;
+    const float bw2 = e*w_2;
+    const float t1 = -e*theta2 + 1.0F;
+    const float t2 = 0.5F*w_2;
+    const float t3 = bw0*w_1;
+    const float t4 = 0.5F*w_1;
+    const float t5 = bw0*w_2;
+    const float t6 = 0.5F*w_0;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t3;
+    J[2] = -t4 + t5;
+    J[3] = -t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t6 + t7;
+    J[6] = t4 + t5;
+    J[7] = -t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_right_inv: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi. */
+void rbm_so3_jac_right_inv(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w_0;
+    const double bw1 = e*w_1;
+    const double bw2 = e*w_2;
+    const double t1 = -e*theta2 + 1.0;
+    const double t2 = 0.5*w_2;
+    const double t3 = bw0*w_1;
+    const double t4 = 0.5*w_1;
+    const double t5 = bw0*w_2;
+    const double t6 = 0.5*w_0;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t3;
+    J[2] = t4 + t5;
+    J[3] = t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t6 + t7;
+    J[6] = -t4 + t5;
+    J[7] = t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_right_inv_f: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi. */
+void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w_0;
+    const float bw1 = e*w_1;
+    const float bw2 = e*w_2;
+    const float t1 = -e*theta2 + 1.0F;
+    const float t2 = 0.5F*w_2;
+    const float t3 = bw0*w_1;
+    const float t4 = 0.5F*w_1;
+    const float t5 = bw0*w_2;
+    const float t6 = 0.5F*w_0;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t3;
+    J[2] = t4 + t5;
+    J[3] = t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t6 + t7;
+    J[6] = -t4 + t5;
+    J[7] = t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_plus_jac: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations): */
+void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9])
+{
+    (void)R;                /* not read */
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = b*w_0;
+    const double bw1 = b*w_1;
+    const double bw2 = b*w_2;
+    const double cw0 = c*w_0;
+    const double cw1 = c*w_1;
+    const double cw2 = c*w_2;
+    const double t1 = -b*theta2 + 1.0;
+    const double t2 = a*w_2;
+    const double t3 = a*w_1;
+    const double t4 = a*w_0;
+    const double t5 = -c*theta2 + 1.0;
+    const double t6 = b*w_2;
+    const double t7 = b*w_1;
+    const double t8 = b*w_0;
+    const double t9 = bw0*w_1;
+    const double t10 = bw0*w_2;
+    const double t11 = bw1*w_2;
+    const double t12 = cw0*w_1;
+    const double t13 = cw0*w_2;
+    const double t14 = cw1*w_2;
+    J_R[0] = bw0*w_0 + t1;
+    J_R[1] = t2 + t9;
+    J_R[2] = t10 - t3;
+    J_R[3] = -t2 + t9;
+    J_R[4] = bw1*w_1 + t1;
+    J_R[5] = t11 + t4;
+    J_R[6] = t10 + t3;
+    J_R[7] = t11 - t4;
+    J_R[8] = bw2*w_2 + t1;
+    J_w[0] = cw0*w_0 + t5;
+    J_w[1] = t12 + t6;
+    J_w[2] = t13 - t7;
+    J_w[3] = t12 - t6;
+    J_w[4] = cw1*w_1 + t5;
+    J_w[5] = t14 + t8;
+    J_w[6] = t13 + t7;
+    J_w[7] = t14 - t8;
+    J_w[8] = cw2*w_2 + t5;
+}
+#endif
+
+/* rbm_so3_plus_jac_f: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations): */
+void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float J_w[9])
+{
+    (void)R;                /* not read */
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = b*w_0;
+    const float bw1 = b*w_1;
+    const float bw2 = b*w_2;
+    const float cw0 = c*w_0;
+    const float cw1 = c*w_1;
+    const float cw2 = c*w_2;
+    const float t1 = -b*theta2 + 1.0F;
+    const float t2 = a*w_2;
+    const float t3 = a*w_1;
+    const float t4 = a*w_0;
+    const float t5 = -c*theta2 + 1.0F;
+    const float t6 = b*w_2;
+    const float t7 = b*w_1;
+    const float t8 = b*w_0;
+    const float t9 = bw0*w_1;
+    const float t10 = bw0*w_2;
+    const float t11 = bw1*w_2;
+    const float t12 = cw0*w_1;
+    const float t13 = cw0*w_2;
+    const float t14 = cw1*w_2;
+    J_R[0] = bw0*w_0 + t1;
+    J_R[1] = t2 + t9;
+    J_R[2] = t10 - t3;
+    J_R[3] = -t2 + t9;
+    J_R[4] = bw1*w_1 + t1;
+    J_R[5] = t11 + t4;
+    J_R[6] = t10 + t3;
+    J_R[7] = t11 - t4;
+    J_R[8] = bw2*w_2 + t1;
+    J_w[0] = cw0*w_0 + t5;
+    J_w[1] = t12 + t6;
+    J_w[2] = t13 - t7;
+    J_w[3] = t12 - t6;
+    J_w[4] = cw1*w_1 + t5;
+    J_w[5] = t14 + t8;
+    J_w[6] = t13 + t7;
+    J_w[7] = t14 - t8;
+    J_w[8] = cw2*w_2 + t5;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_minus_jac: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from */
+void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9])
+{
+    const double R2_0 = R2[0];
+    const double R2_1 = R2[1];
+    const double R2_2 = R2[2];
+    const double R2_3 = R2[3];
+    const double R2_4 = R2[4];
+    const double R2_5 = R2[5];
+    const double R2_6 = R2[6];
+    const double R2_7 = R2[7];
+    const double R2_8 = R2[8];
+    const double R1_0 = R1[0];
+    const double R1_1 = R1[1];
+    const double R1_2 = R1[2];
+    const double R1_3 = R1[3];
+    const double R1_4 = R1[4];
+    const double R1_5 = R1[5];
+    const double R1_6 = R1[6];
+    const double R1_7 = R1[7];
+    const double R1_8 = R1[8];
+    const double M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+    const double M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+    const double M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+    const double M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+    const double M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+    const double M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+    const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+    const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+    const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+    double w0, w1, w2, cot_half;
+    {
+        const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+        const double v0 = 0.5*(-M5 + M7);
+        const double v1 = 0.5*(M2 - M6);
+        const double v2 = 0.5*(-M1 + M3);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*(g*(cos_theta + 1.0));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const double t3 = 2.0*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            const double t10 = t9/one_minus_cos;
+            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w0;
+    const double bw1 = e*w1;
+    const double bw2 = e*w2;
+    const double t12 = -e*theta2 + 1.0;
+    const double t13 = bw0*w0 + t12;
+    const double t14 = 0.5*w2;
+    const double t15 = bw0*w1;
+    const double t16 = -t14 + t15;
+    const double t17 = 0.5*w1;
+    const double t18 = bw0*w2;
+    const double t19 = t17 + t18;
+    const double t20 = t14 + t15;
+    const double t21 = bw1*w1 + t12;
+    const double t22 = 0.5*w0;
+    const double t23 = bw1*w2;
+    const double t24 = -t22 + t23;
+    const double t25 = -t17 + t18;
+    const double t26 = t22 + t23;
+    const double t27 = bw2*w2 + t12;
+    J_R2[0] = t13;
+    J_R2[1] = t16;
+    J_R2[2] = t19;
+    J_R2[3] = t20;
+    J_R2[4] = t21;
+    J_R2[5] = t24;
+    J_R2[6] = t25;
+    J_R2[7] = t26;
+    J_R2[8] = t27;
+    J_R1[0] = -t13;
+    J_R1[1] = -t20;
+    J_R1[2] = -t25;
+    J_R1[3] = -t16;
+    J_R1[4] = -t21;
+    J_R1[5] = -t26;
+    J_R1[6] = -t19;
+    J_R1[7] = -t24;
+    J_R1[8] = -t27;
+}
+#endif
+
+/* rbm_so3_minus_jac_f: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from */
+void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], float J_R1[9])
+{
+    const float R2_0 = R2[0];
+    const float R2_1 = R2[1];
+    const float R2_2 = R2[2];
+    const float R2_3 = R2[3];
+    const float R2_4 = R2[4];
+    const float R2_5 = R2[5];
+    const float R2_6 = R2[6];
+    const float R2_7 = R2[7];
+    const float R2_8 = R2[8];
+    const float R1_0 = R1[0];
+    const float R1_1 = R1[1];
+    const float R1_2 = R1[2];
+    const float R1_3 = R1[3];
+    const float R1_4 = R1[4];
+    const float R1_5 = R1[5];
+    const float R1_6 = R1[6];
+    const float R1_7 = R1[7];
+    const float R1_8 = R1[8];
+    const float M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+    const float M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+    const float M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+    const float M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+    const float M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+    const float M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+    const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+    const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+    const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+    float w0, w1, w2, cot_half;
+    {
+        const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+        const float v0 = 0.5F*(-M5 + M7);
+        const float v1 = 0.5F*(M2 - M6);
+        const float v2 = 0.5F*(-M1 + M3);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            const float t10 = t9/one_minus_cos;
+            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5F*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w0;
+    const float bw1 = e*w1;
+    const float bw2 = e*w2;
+    const float t12 = -e*theta2 + 1.0F;
+    const float t13 = bw0*w0 + t12;
+    const float t14 = 0.5F*w2;
+    const float t15 = bw0*w1;
+    const float t16 = -t14 + t15;
+    const float t17 = 0.5F*w1;
+    const float t18 = bw0*w2;
+    const float t19 = t17 + t18;
+    const float t20 = t14 + t15;
+    const float t21 = bw1*w1 + t12;
+    const float t22 = 0.5F*w0;
+    const float t23 = bw1*w2;
+    const float t24 = -t22 + t23;
+    const float t25 = -t17 + t18;
+    const float t26 = t22 + t23;
+    const float t27 = bw2*w2 + t12;
+    J_R2[0] = t13;
+    J_R2[1] = t16;
+    J_R2[2] = t19;
+    J_R2[3] = t20;
+    J_R2[4] = t21;
+    J_R2[5] = t24;
+    J_R2[6] = t25;
+    J_R2[7] = t26;
+    J_R2[8] = t27;
+    J_R1[0] = -t13;
+    J_R1[1] = -t20;
+    J_R1[2] = -t25;
+    J_R1[3] = -t16;
+    J_R1[4] = -t21;
+    J_R1[5] = -t26;
+    J_R1[6] = -t19;
+    J_R1[7] = -t24;
+    J_R1[8] = -t27;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_act_jac: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R. */
+void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9])
+{
+    const double R_0 = R[0];
+    const double R_1 = R[1];
+    const double R_2 = R[2];
+    const double R_3 = R[3];
+    const double R_4 = R[4];
+    const double R_5 = R[5];
+    const double R_6 = R[6];
+    const double R_7 = R[7];
+    const double R_8 = R[8];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[1] = R_0*p_2 - R_2*p_0;
+    J_R[2] = -R_0*p_1 + R_1*p_0;
+    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[4] = R_3*p_2 - R_5*p_0;
+    J_R[5] = -R_3*p_1 + R_4*p_0;
+    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[7] = R_6*p_2 - R_8*p_0;
+    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_p[0] = R_0;
+    J_p[1] = R_1;
+    J_p[2] = R_2;
+    J_p[3] = R_3;
+    J_p[4] = R_4;
+    J_p[5] = R_5;
+    J_p[6] = R_6;
+    J_p[7] = R_7;
+    J_p[8] = R_8;
+}
+#endif
+
+/* rbm_so3_act_jac_f: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R. */
+void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J_p[9])
+{
+    const float R_0 = R[0];
+    const float R_1 = R[1];
+    const float R_2 = R[2];
+    const float R_3 = R[3];
+    const float R_4 = R[4];
+    const float R_5 = R[5];
+    const float R_6 = R[6];
+    const float R_7 = R[7];
+    const float R_8 = R[8];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[1] = R_0*p_2 - R_2*p_0;
+    J_R[2] = -R_0*p_1 + R_1*p_0;
+    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[4] = R_3*p_2 - R_5*p_0;
+    J_R[5] = -R_3*p_1 + R_4*p_0;
+    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[7] = R_6*p_2 - R_8*p_0;
+    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_p[0] = R_0;
+    J_p[1] = R_1;
+    J_p[2] = R_2;
+    J_p[3] = R_3;
+    J_p[4] = R_4;
+    J_p[5] = R_5;
+    J_p[6] = R_6;
+    J_p[7] = R_7;
+    J_p[8] = R_8;
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53). */
 void rbm_quat_to_rot(const double q[4], double R[9])
 {
@@ -1473,39 +2673,41 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1;
     const double d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0;
     double om0, om1, om2;
-    const double uu = (d1*d1) + (d2*d2) + (d3*d3);
-    const double w2 = (d0*d0);
-    const double n2 = uu + w2;
-    if (!(n2 >= 2.2250738585072014e-308)) {
-        /* q = 0 or NaN: w = 0 (or NaN) */
-        const double t0 = (n2 - n2);
-        om0 = t0;
-        om1 = t0;
-        om2 = t0;
-    } else if (w2 < uu) {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const double t1 = 1.0/sqrt(uu);
-        const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
-        om0 = d1*t2;
-        om1 = d2*t2;
-        om2 = d3*t2;
-    } else {
-        /* w^2 >= |u|^2: theta <= pi/2 */
-        const double y2 = uu/(d0*d0);
-        double g;
-        if (y2 < 7.29e-06) {
-            /* y^2 < 7.29e-06: Taylor series, 3 terms */
-            g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+    {
+        const double uu = (d1*d1) + (d2*d2) + (d3*d3);
+        const double w2 = (d0*d0);
+        const double n2 = uu + w2;
+        if (!(n2 >= 2.2250738585072014e-308)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const double t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+        } else if (w2 < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const double t1 = 1.0/sqrt(uu);
+            const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
+            om0 = d1*t2;
+            om1 = d2*t2;
+            om2 = d3*t2;
         } else {
-            /* atan(y)/y */
-            const double t3 = sqrt(y2);
-            g = atan(t3)/t3;
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const double y2 = uu/(d0*d0);
+            double g;
+            if (y2 < 7.29e-06) {
+                /* y^2 < 7.29e-06: Taylor series, 3 terms */
+                g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+            } else {
+                /* atan(y)/y */
+                const double t3 = sqrt(y2);
+                g = atan(t3)/t3;
+            }
+            const double t4 = (d0 - d0);
+            const double t5 = 2.0*g/d0;
+            om0 = d1*t5 + t4;
+            om1 = d2*t5 + t4;
+            om2 = d3*t5 + t4;
         }
-        const double t4 = (d0 - d0);
-        const double t5 = 2.0*g/d0;
-        om0 = d1*t5 + t4;
-        om1 = d2*t5 + t4;
-        om2 = d3*t5 + t4;
     }
     const double sw0 = om0*s_0;
     const double sw1 = om1*s_0;
@@ -1553,39 +2755,41 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1;
     const float d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0;
     float om0, om1, om2;
-    const float uu = (d1*d1) + (d2*d2) + (d3*d3);
-    const float w2 = (d0*d0);
-    const float n2 = uu + w2;
-    if (!(n2 >= 1.1754944e-38F)) {
-        /* q = 0 or NaN: w = 0 (or NaN) */
-        const float t0 = (n2 - n2);
-        om0 = t0;
-        om1 = t0;
-        om2 = t0;
-    } else if (w2 < uu) {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const float t1 = 1.0F/sqrtf(uu);
-        const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
-        om0 = d1*t2;
-        om1 = d2*t2;
-        om2 = d3*t2;
-    } else {
-        /* w^2 >= |u|^2: theta <= pi/2 */
-        const float y2 = uu/(d0*d0);
-        float g;
-        if (y2 < 0.005929F) {
-            /* y^2 < 0.005929: Taylor series, 3 terms */
-            g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+    {
+        const float uu = (d1*d1) + (d2*d2) + (d3*d3);
+        const float w2 = (d0*d0);
+        const float n2 = uu + w2;
+        if (!(n2 >= 1.1754944e-38F)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const float t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+        } else if (w2 < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const float t1 = 1.0F/sqrtf(uu);
+            const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
+            om0 = d1*t2;
+            om1 = d2*t2;
+            om2 = d3*t2;
         } else {
-            /* atan(y)/y */
-            const float t3 = sqrtf(y2);
-            g = atanf(t3)/t3;
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const float y2 = uu/(d0*d0);
+            float g;
+            if (y2 < 0.005929F) {
+                /* y^2 < 0.005929: Taylor series, 3 terms */
+                g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+            } else {
+                /* atan(y)/y */
+                const float t3 = sqrtf(y2);
+                g = atanf(t3)/t3;
+            }
+            const float t4 = (d0 - d0);
+            const float t5 = 2.0F*g/d0;
+            om0 = d1*t5 + t4;
+            om1 = d2*t5 + t4;
+            om2 = d3*t5 + t4;
         }
-        const float t4 = (d0 - d0);
-        const float t5 = 2.0F*g/d0;
-        om0 = d1*t5 + t4;
-        om1 = d2*t5 + t4;
-        om2 = d3*t5 + t4;
     }
     const float sw0 = om0*s_0;
     const float sw1 = om1*s_0;
@@ -2143,40 +3347,46 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -2207,40 +3417,46 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -2271,40 +3487,46 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half1*c_half2;
     const double t4 = s_half1*s_half2;
@@ -2324,40 +3546,46 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half1*c_half2;
     const float t4 = s_half1*s_half2;
@@ -2439,40 +3667,46 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -2503,40 +3737,46 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -2567,40 +3807,46 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = s_half1*s_half2;
     const double t4 = c_half1*s_half2;
@@ -2619,40 +3865,46 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = s_half1*s_half2;
     const float t4 = c_half1*s_half2;
@@ -2737,40 +3989,46 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -2801,40 +4059,46 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -2865,40 +4129,46 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half2;
     const double t4 = s_half0*s_half2;
@@ -2918,40 +4188,46 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half2;
     const float t4 = s_half0*s_half2;
@@ -3037,40 +4313,46 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -3101,40 +4383,46 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -3165,40 +4453,46 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half1;
     const double t4 = s_half0*s_half1;
@@ -3218,40 +4512,46 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half1;
     const float t4 = s_half0*s_half1;
@@ -3333,40 +4633,46 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -3397,40 +4703,46 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -3461,40 +4773,46 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half2;
     const double t4 = s_half0*s_half2;
@@ -3514,40 +4832,46 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half2;
     const float t4 = s_half0*s_half2;
@@ -3629,40 +4953,46 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -3693,40 +5023,46 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -3757,40 +5093,46 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half1;
     const double t4 = s_half0*s_half1;
@@ -3810,40 +5152,46 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half1;
     const float t4 = s_half0*s_half1;
@@ -3929,40 +5277,46 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -3993,40 +5347,46 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -4057,40 +5417,46 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half1;
     const double t4 = c_half1*s_half0;
@@ -4109,40 +5475,46 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half1;
     const float t4 = c_half1*s_half0;
@@ -4225,40 +5597,46 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -4289,40 +5667,46 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -4353,40 +5737,46 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half1;
     const double t4 = c_half1*s_half0;
@@ -4406,40 +5796,46 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half1;
     const float t4 = c_half1*s_half0;
@@ -4523,40 +5919,46 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -4587,40 +5989,46 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -4651,40 +6059,46 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half2;
     const double t4 = s_half0*s_half2;
@@ -4704,40 +6118,46 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half2;
     const float t4 = s_half0*s_half2;
@@ -4821,40 +6241,46 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -4885,40 +6311,46 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -4949,40 +6381,46 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half1;
     const double t4 = c_half1*s_half0;
@@ -5001,40 +6439,46 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half1;
     const float t4 = c_half1*s_half0;
@@ -5117,40 +6561,46 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -5181,40 +6631,46 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -5245,40 +6701,46 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half2;
     const double t4 = s_half0*s_half2;
@@ -5298,40 +6760,46 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half2;
     const float t4 = s_half0*s_half2;
@@ -5415,40 +6883,46 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const double s0 = 2.0*c_half0*s_half0;
@@ -5479,40 +6953,46 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float c0 = (c_half0 - s_half0)*(c_half0 + s_half0);
     const float s0 = 2.0F*c_half0*s_half0;
@@ -5543,40 +7023,46 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     const double a_1 = a[1];
     const double a_2 = a[2];
     double s_half0, c_half0;
-    const double h0 = 0.5*a_0;
-    if ((h0*h0) < 2.56) {
-        /* |a0| < 3.2: Taylor polynomials, 11 terms */
-        const double t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sin(h0);
-        c_half0 = cos(h0);
+    {
+        const double h0 = 0.5*a_0;
+        if ((h0*h0) < 2.56) {
+            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            const double t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sin(h0);
+            c_half0 = cos(h0);
+        }
     }
     double s_half1, c_half1;
-    const double h1 = 0.5*a_1;
-    if ((h1*h1) < 2.56) {
-        /* |a1| < 3.2: Taylor polynomials, 11 terms */
-        const double t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sin(h1);
-        c_half1 = cos(h1);
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            const double t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
     }
     double s_half2, c_half2;
-    const double h2 = 0.5*a_2;
-    if ((h2*h2) < 2.56) {
-        /* |a2| < 3.2: Taylor polynomials, 11 terms */
-        const double t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sin(h2);
-        c_half2 = cos(h2);
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            const double t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
     }
     const double t3 = c_half0*c_half2;
     const double t4 = s_half0*s_half2;
@@ -5596,40 +7082,46 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     const float a_1 = a[1];
     const float a_2 = a[2];
     float s_half0, c_half0;
-    const float h0 = 0.5F*a_0;
-    if ((h0*h0) < 2.56F) {
-        /* |a0| < 3.2: Taylor polynomials, 7 terms */
-        const float t0 = (h0*h0);
-        s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a0/2 */
-        s_half0 = sinf(h0);
-        c_half0 = cosf(h0);
+    {
+        const float h0 = 0.5F*a_0;
+        if ((h0*h0) < 2.56F) {
+            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            const float t0 = (h0*h0);
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a0/2 */
+            s_half0 = sinf(h0);
+            c_half0 = cosf(h0);
+        }
     }
     float s_half1, c_half1;
-    const float h1 = 0.5F*a_1;
-    if ((h1*h1) < 2.56F) {
-        /* |a1| < 3.2: Taylor polynomials, 7 terms */
-        const float t1 = (h1*h1);
-        s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a1/2 */
-        s_half1 = sinf(h1);
-        c_half1 = cosf(h1);
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            const float t1 = (h1*h1);
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
     }
     float s_half2, c_half2;
-    const float h2 = 0.5F*a_2;
-    if ((h2*h2) < 2.56F) {
-        /* |a2| < 3.2: Taylor polynomials, 7 terms */
-        const float t2 = (h2*h2);
-        s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-        c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
-    } else {
-        /* sin and cos of a2/2 */
-        s_half2 = sinf(h2);
-        c_half2 = cosf(h2);
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            const float t2 = (h2*h2);
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
     }
     const float t3 = c_half0*c_half2;
     const float t4 = s_half0*s_half2;
@@ -5703,4 +7195,4264 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
     }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_compose: A B = [[R_A R_B, R_A t_B + t_A], [0, 1]]: first B, then A (001 eq. 1.19). */
+void rbm_se3_compose(const double A[16], const double B[16], double C[16])
+{
+    const double A_0 = A[0];
+    const double A_1 = A[1];
+    const double A_2 = A[2];
+    const double A_3 = A[3];
+    const double A_4 = A[4];
+    const double A_5 = A[5];
+    const double A_6 = A[6];
+    const double A_7 = A[7];
+    const double A_8 = A[8];
+    const double A_9 = A[9];
+    const double A_10 = A[10];
+    const double A_11 = A[11];
+    const double B_0 = B[0];
+    const double B_1 = B[1];
+    const double B_2 = B[2];
+    const double B_3 = B[3];
+    const double B_4 = B[4];
+    const double B_5 = B[5];
+    const double B_6 = B[6];
+    const double B_7 = B[7];
+    const double B_8 = B[8];
+    const double B_9 = B[9];
+    const double B_10 = B[10];
+    const double B_11 = B[11];
+    C[0] = A_0*B_0 + A_1*B_4 + A_2*B_8;
+    C[1] = A_0*B_1 + A_1*B_5 + A_2*B_9;
+    C[2] = A_0*B_2 + A_1*B_6 + A_2*B_10;
+    C[3] = A_0*B_3 + A_1*B_7 + A_2*B_11 + A_3;
+    C[4] = A_4*B_0 + A_5*B_4 + A_6*B_8;
+    C[5] = A_4*B_1 + A_5*B_5 + A_6*B_9;
+    C[6] = A_4*B_2 + A_5*B_6 + A_6*B_10;
+    C[7] = A_4*B_3 + A_5*B_7 + A_6*B_11 + A_7;
+    C[8] = A_10*B_8 + A_8*B_0 + A_9*B_4;
+    C[9] = A_10*B_9 + A_8*B_1 + A_9*B_5;
+    C[10] = A_10*B_10 + A_8*B_2 + A_9*B_6;
+    C[11] = A_10*B_11 + A_11 + A_8*B_3 + A_9*B_7;
+    C[12] = 0.0;
+    C[13] = 0.0;
+    C[14] = 0.0;
+    C[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_compose_f: A B = [[R_A R_B, R_A t_B + t_A], [0, 1]]: first B, then A (001 eq. 1.19). */
+void rbm_se3_compose_f(const float A[16], const float B[16], float C[16])
+{
+    const float A_0 = A[0];
+    const float A_1 = A[1];
+    const float A_2 = A[2];
+    const float A_3 = A[3];
+    const float A_4 = A[4];
+    const float A_5 = A[5];
+    const float A_6 = A[6];
+    const float A_7 = A[7];
+    const float A_8 = A[8];
+    const float A_9 = A[9];
+    const float A_10 = A[10];
+    const float A_11 = A[11];
+    const float B_0 = B[0];
+    const float B_1 = B[1];
+    const float B_2 = B[2];
+    const float B_3 = B[3];
+    const float B_4 = B[4];
+    const float B_5 = B[5];
+    const float B_6 = B[6];
+    const float B_7 = B[7];
+    const float B_8 = B[8];
+    const float B_9 = B[9];
+    const float B_10 = B[10];
+    const float B_11 = B[11];
+    C[0] = A_0*B_0 + A_1*B_4 + A_2*B_8;
+    C[1] = A_0*B_1 + A_1*B_5 + A_2*B_9;
+    C[2] = A_0*B_2 + A_1*B_6 + A_2*B_10;
+    C[3] = A_0*B_3 + A_1*B_7 + A_2*B_11 + A_3;
+    C[4] = A_4*B_0 + A_5*B_4 + A_6*B_8;
+    C[5] = A_4*B_1 + A_5*B_5 + A_6*B_9;
+    C[6] = A_4*B_2 + A_5*B_6 + A_6*B_10;
+    C[7] = A_4*B_3 + A_5*B_7 + A_6*B_11 + A_7;
+    C[8] = A_10*B_8 + A_8*B_0 + A_9*B_4;
+    C[9] = A_10*B_9 + A_8*B_1 + A_9*B_5;
+    C[10] = A_10*B_10 + A_8*B_2 + A_9*B_6;
+    C[11] = A_10*B_11 + A_11 + A_8*B_3 + A_9*B_7;
+    C[12] = 0.0F;
+    C[13] = 0.0F;
+    C[14] = 0.0F;
+    C[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_inverse: T^-1 = [[R^T, -R^T t], [0, 1]] (001 eq. 1.20). */
+void rbm_se3_inverse(const double T[16], double Ti[16])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    Ti[0] = T_0;
+    Ti[1] = T_4;
+    Ti[2] = T_8;
+    Ti[3] = -T_0*T_3 - T_11*T_8 - T_4*T_7;
+    Ti[4] = T_1;
+    Ti[5] = T_5;
+    Ti[6] = T_9;
+    Ti[7] = -T_1*T_3 - T_11*T_9 - T_5*T_7;
+    Ti[8] = T_2;
+    Ti[9] = T_6;
+    Ti[10] = T_10;
+    Ti[11] = -T_10*T_11 - T_2*T_3 - T_6*T_7;
+    Ti[12] = 0.0;
+    Ti[13] = 0.0;
+    Ti[14] = 0.0;
+    Ti[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_inverse_f: T^-1 = [[R^T, -R^T t], [0, 1]] (001 eq. 1.20). */
+void rbm_se3_inverse_f(const float T[16], float Ti[16])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    Ti[0] = T_0;
+    Ti[1] = T_4;
+    Ti[2] = T_8;
+    Ti[3] = -T_0*T_3 - T_11*T_8 - T_4*T_7;
+    Ti[4] = T_1;
+    Ti[5] = T_5;
+    Ti[6] = T_9;
+    Ti[7] = -T_1*T_3 - T_11*T_9 - T_5*T_7;
+    Ti[8] = T_2;
+    Ti[9] = T_6;
+    Ti[10] = T_10;
+    Ti[11] = -T_10*T_11 - T_2*T_3 - T_6*T_7;
+    Ti[12] = 0.0F;
+    Ti[13] = 0.0F;
+    Ti[14] = 0.0F;
+    Ti[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_relative: T2 T1^-1 = [[R2 R1^T, t2 - R2 R1^T t1], [0, 1]]: the displacement that takes */
+void rbm_se3_relative(const double T2[16], const double T1[16], double T12[16])
+{
+    const double T2_0 = T2[0];
+    const double T2_1 = T2[1];
+    const double T2_2 = T2[2];
+    const double T2_3 = T2[3];
+    const double T2_4 = T2[4];
+    const double T2_5 = T2[5];
+    const double T2_6 = T2[6];
+    const double T2_7 = T2[7];
+    const double T2_8 = T2[8];
+    const double T2_9 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double T1_0 = T1[0];
+    const double T1_1 = T1[1];
+    const double T1_2 = T1[2];
+    const double T1_3 = T1[3];
+    const double T1_4 = T1[4];
+    const double T1_5 = T1[5];
+    const double T1_6 = T1[6];
+    const double T1_7 = T1[7];
+    const double T1_8 = T1[8];
+    const double T1_9 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double t0 = T1_0*T2_0 + T1_1*T2_1 + T1_2*T2_2;
+    const double t1 = T1_4*T2_0 + T1_5*T2_1 + T1_6*T2_2;
+    const double t2 = T1_10*T2_2 + T1_8*T2_0 + T1_9*T2_1;
+    const double t3 = T1_0*T2_4 + T1_1*T2_5 + T1_2*T2_6;
+    const double t4 = T1_4*T2_4 + T1_5*T2_5 + T1_6*T2_6;
+    const double t5 = T1_10*T2_6 + T1_8*T2_4 + T1_9*T2_5;
+    const double t6 = T1_0*T2_8 + T1_1*T2_9 + T1_2*T2_10;
+    const double t7 = T1_4*T2_8 + T1_5*T2_9 + T1_6*T2_10;
+    const double t8 = T1_10*T2_10 + T1_8*T2_8 + T1_9*T2_9;
+    T12[0] = t0;
+    T12[1] = t1;
+    T12[2] = t2;
+    T12[3] = -T1_11*t2 - T1_3*t0 - T1_7*t1 + T2_3;
+    T12[4] = t3;
+    T12[5] = t4;
+    T12[6] = t5;
+    T12[7] = -T1_11*t5 - T1_3*t3 - T1_7*t4 + T2_7;
+    T12[8] = t6;
+    T12[9] = t7;
+    T12[10] = t8;
+    T12[11] = -T1_11*t8 - T1_3*t6 - T1_7*t7 + T2_11;
+    T12[12] = 0.0;
+    T12[13] = 0.0;
+    T12[14] = 0.0;
+    T12[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_relative_f: T2 T1^-1 = [[R2 R1^T, t2 - R2 R1^T t1], [0, 1]]: the displacement that takes */
+void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16])
+{
+    const float T2_0 = T2[0];
+    const float T2_1 = T2[1];
+    const float T2_2 = T2[2];
+    const float T2_3 = T2[3];
+    const float T2_4 = T2[4];
+    const float T2_5 = T2[5];
+    const float T2_6 = T2[6];
+    const float T2_7 = T2[7];
+    const float T2_8 = T2[8];
+    const float T2_9 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float T1_0 = T1[0];
+    const float T1_1 = T1[1];
+    const float T1_2 = T1[2];
+    const float T1_3 = T1[3];
+    const float T1_4 = T1[4];
+    const float T1_5 = T1[5];
+    const float T1_6 = T1[6];
+    const float T1_7 = T1[7];
+    const float T1_8 = T1[8];
+    const float T1_9 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float t0 = T1_0*T2_0 + T1_1*T2_1 + T1_2*T2_2;
+    const float t1 = T1_4*T2_0 + T1_5*T2_1 + T1_6*T2_2;
+    const float t2 = T1_10*T2_2 + T1_8*T2_0 + T1_9*T2_1;
+    const float t3 = T1_0*T2_4 + T1_1*T2_5 + T1_2*T2_6;
+    const float t4 = T1_4*T2_4 + T1_5*T2_5 + T1_6*T2_6;
+    const float t5 = T1_10*T2_6 + T1_8*T2_4 + T1_9*T2_5;
+    const float t6 = T1_0*T2_8 + T1_1*T2_9 + T1_2*T2_10;
+    const float t7 = T1_4*T2_8 + T1_5*T2_9 + T1_6*T2_10;
+    const float t8 = T1_10*T2_10 + T1_8*T2_8 + T1_9*T2_9;
+    T12[0] = t0;
+    T12[1] = t1;
+    T12[2] = t2;
+    T12[3] = -T1_11*t2 - T1_3*t0 - T1_7*t1 + T2_3;
+    T12[4] = t3;
+    T12[5] = t4;
+    T12[6] = t5;
+    T12[7] = -T1_11*t5 - T1_3*t3 - T1_7*t4 + T2_7;
+    T12[8] = t6;
+    T12[9] = t7;
+    T12[10] = t8;
+    T12[11] = -T1_11*t8 - T1_3*t6 - T1_7*t7 + T2_11;
+    T12[12] = 0.0F;
+    T12[13] = 0.0F;
+    T12[14] = 0.0F;
+    T12[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_act: R p + t, the moved point (000 sec. 2.1). */
+void rbm_se3_act(const double T[16], const double p[3], double q[3])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    q[0] = T_0*p_0 + T_1*p_1 + T_2*p_2 + T_3;
+    q[1] = T_4*p_0 + T_5*p_1 + T_6*p_2 + T_7;
+    q[2] = T_10*p_2 + T_11 + T_8*p_0 + T_9*p_1;
+}
+#endif
+
+/* rbm_se3_act_f: R p + t, the moved point (000 sec. 2.1). */
+void rbm_se3_act_f(const float T[16], const float p[3], float q[3])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    q[0] = T_0*p_0 + T_1*p_1 + T_2*p_2 + T_3;
+    q[1] = T_4*p_0 + T_5*p_1 + T_6*p_2 + T_7;
+    q[2] = T_10*p_2 + T_11 + T_8*p_0 + T_9*p_1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_act_dir: R d, the moved direction: the fourth homogeneous coordinate is 0 */
+void rbm_se3_act_dir(const double T[16], const double d[3], double e[3])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double d_0 = d[0];
+    const double d_1 = d[1];
+    const double d_2 = d[2];
+    e[0] = T_0*d_0 + T_1*d_1 + T_2*d_2;
+    e[1] = T_4*d_0 + T_5*d_1 + T_6*d_2;
+    e[2] = T_10*d_2 + T_8*d_0 + T_9*d_1;
+}
+#endif
+
+/* rbm_se3_act_dir_f: R d, the moved direction: the fourth homogeneous coordinate is 0 */
+void rbm_se3_act_dir_f(const float T[16], const float d[3], float e[3])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float d_0 = d[0];
+    const float d_1 = d[1];
+    const float d_2 = d[2];
+    e[0] = T_0*d_0 + T_1*d_1 + T_2*d_2;
+    e[1] = T_4*d_0 + T_5*d_1 + T_6*d_2;
+    e[2] = T_10*d_2 + T_8*d_0 + T_9*d_1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_from_rt: T = [[R, t], [0, 1]]. */
+void rbm_se3_from_rt(const double R[9], const double t[3], double T[16])
+{
+    const double R_0 = R[0];
+    const double R_1 = R[1];
+    const double R_2 = R[2];
+    const double R_3 = R[3];
+    const double R_4 = R[4];
+    const double R_5 = R[5];
+    const double R_6 = R[6];
+    const double R_7 = R[7];
+    const double R_8 = R[8];
+    const double t_0 = t[0];
+    const double t_1 = t[1];
+    const double t_2 = t[2];
+    T[0] = R_0;
+    T[1] = R_1;
+    T[2] = R_2;
+    T[3] = t_0;
+    T[4] = R_3;
+    T[5] = R_4;
+    T[6] = R_5;
+    T[7] = t_1;
+    T[8] = R_6;
+    T[9] = R_7;
+    T[10] = R_8;
+    T[11] = t_2;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_from_rt_f: T = [[R, t], [0, 1]]. */
+void rbm_se3_from_rt_f(const float R[9], const float t[3], float T[16])
+{
+    const float R_0 = R[0];
+    const float R_1 = R[1];
+    const float R_2 = R[2];
+    const float R_3 = R[3];
+    const float R_4 = R[4];
+    const float R_5 = R[5];
+    const float R_6 = R[6];
+    const float R_7 = R[7];
+    const float R_8 = R[8];
+    const float t_0 = t[0];
+    const float t_1 = t[1];
+    const float t_2 = t[2];
+    T[0] = R_0;
+    T[1] = R_1;
+    T[2] = R_2;
+    T[3] = t_0;
+    T[4] = R_3;
+    T[5] = R_4;
+    T[6] = R_5;
+    T[7] = t_1;
+    T[8] = R_6;
+    T[9] = R_7;
+    T[10] = R_8;
+    T[11] = t_2;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_to_rt: (R, t) of T = [[R, t], [0, 1]]. */
+void rbm_se3_to_rt(const double T[16], double R[9], double t[3])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    R[0] = T_0;
+    R[1] = T_1;
+    R[2] = T_2;
+    R[3] = T_4;
+    R[4] = T_5;
+    R[5] = T_6;
+    R[6] = T_8;
+    R[7] = T_9;
+    R[8] = T_10;
+    t[0] = T_3;
+    t[1] = T_7;
+    t[2] = T_11;
+}
+#endif
+
+/* rbm_se3_to_rt_f: (R, t) of T = [[R, t], [0, 1]]. */
+void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    R[0] = T_0;
+    R[1] = T_1;
+    R[2] = T_2;
+    R[3] = T_4;
+    R[4] = T_5;
+    R[5] = T_6;
+    R[6] = T_8;
+    R[7] = T_9;
+    R[8] = T_10;
+    t[0] = T_3;
+    t[1] = T_7;
+    t[2] = T_11;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_hat: xi^ = [[ [w]x, v ], [0, 0]], the 4x4 twist matrix (000 eq. 5). */
+void rbm_se3_hat(const double xi[6], double X[16])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    X[0] = 0.0;
+    X[1] = -xi_5;
+    X[2] = xi_4;
+    X[3] = xi_0;
+    X[4] = xi_5;
+    X[5] = 0.0;
+    X[6] = -xi_3;
+    X[7] = xi_1;
+    X[8] = -xi_4;
+    X[9] = xi_3;
+    X[10] = 0.0;
+    X[11] = xi_2;
+    X[12] = 0.0;
+    X[13] = 0.0;
+    X[14] = 0.0;
+    X[15] = 0.0;
+}
+#endif
+
+/* rbm_se3_hat_f: xi^ = [[ [w]x, v ], [0, 0]], the 4x4 twist matrix (000 eq. 5). */
+void rbm_se3_hat_f(const float xi[6], float X[16])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    X[0] = 0.0F;
+    X[1] = -xi_5;
+    X[2] = xi_4;
+    X[3] = xi_0;
+    X[4] = xi_5;
+    X[5] = 0.0F;
+    X[6] = -xi_3;
+    X[7] = xi_1;
+    X[8] = -xi_4;
+    X[9] = xi_3;
+    X[10] = 0.0F;
+    X[11] = xi_2;
+    X[12] = 0.0F;
+    X[13] = 0.0F;
+    X[14] = 0.0F;
+    X[15] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_vee: xi = (v, w) of a 4x4 twist matrix: v its last column, w = vee of its */
+void rbm_se3_vee(const double X[16], double xi[6])
+{
+    const double X_2 = X[2];
+    const double X_3 = X[3];
+    const double X_4 = X[4];
+    const double X_7 = X[7];
+    const double X_9 = X[9];
+    const double X_11 = X[11];
+    xi[0] = X_3;
+    xi[1] = X_7;
+    xi[2] = X_11;
+    xi[3] = X_9;
+    xi[4] = X_2;
+    xi[5] = X_4;
+}
+#endif
+
+/* rbm_se3_vee_f: xi = (v, w) of a 4x4 twist matrix: v its last column, w = vee of its */
+void rbm_se3_vee_f(const float X[16], float xi[6])
+{
+    const float X_2 = X[2];
+    const float X_3 = X[3];
+    const float X_4 = X[4];
+    const float X_7 = X[7];
+    const float X_9 = X[9];
+    const float X_11 = X[11];
+    xi[0] = X_3;
+    xi[1] = X_7;
+    xi[2] = X_11;
+    xi[3] = X_9;
+    xi[4] = X_2;
+    xi[5] = X_4;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_adjoint: Ad_T = [[R, [t]x R], [0, R]], so that T exp(xi) T^-1 = exp(Ad_T xi) for */
+void rbm_se3_adjoint(const double T[16], double Ad[36])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    Ad[0] = T_0;
+    Ad[1] = T_1;
+    Ad[2] = T_2;
+    Ad[3] = -T_11*T_4 + T_7*T_8;
+    Ad[4] = -T_11*T_5 + T_7*T_9;
+    Ad[5] = T_10*T_7 - T_11*T_6;
+    Ad[6] = T_4;
+    Ad[7] = T_5;
+    Ad[8] = T_6;
+    Ad[9] = T_0*T_11 - T_3*T_8;
+    Ad[10] = T_1*T_11 - T_3*T_9;
+    Ad[11] = -T_10*T_3 + T_11*T_2;
+    Ad[12] = T_8;
+    Ad[13] = T_9;
+    Ad[14] = T_10;
+    Ad[15] = -T_0*T_7 + T_3*T_4;
+    Ad[16] = -T_1*T_7 + T_3*T_5;
+    Ad[17] = -T_2*T_7 + T_3*T_6;
+    Ad[18] = 0.0;
+    Ad[19] = 0.0;
+    Ad[20] = 0.0;
+    Ad[21] = T_0;
+    Ad[22] = T_1;
+    Ad[23] = T_2;
+    Ad[24] = 0.0;
+    Ad[25] = 0.0;
+    Ad[26] = 0.0;
+    Ad[27] = T_4;
+    Ad[28] = T_5;
+    Ad[29] = T_6;
+    Ad[30] = 0.0;
+    Ad[31] = 0.0;
+    Ad[32] = 0.0;
+    Ad[33] = T_8;
+    Ad[34] = T_9;
+    Ad[35] = T_10;
+}
+#endif
+
+/* rbm_se3_adjoint_f: Ad_T = [[R, [t]x R], [0, R]], so that T exp(xi) T^-1 = exp(Ad_T xi) for */
+void rbm_se3_adjoint_f(const float T[16], float Ad[36])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    Ad[0] = T_0;
+    Ad[1] = T_1;
+    Ad[2] = T_2;
+    Ad[3] = -T_11*T_4 + T_7*T_8;
+    Ad[4] = -T_11*T_5 + T_7*T_9;
+    Ad[5] = T_10*T_7 - T_11*T_6;
+    Ad[6] = T_4;
+    Ad[7] = T_5;
+    Ad[8] = T_6;
+    Ad[9] = T_0*T_11 - T_3*T_8;
+    Ad[10] = T_1*T_11 - T_3*T_9;
+    Ad[11] = -T_10*T_3 + T_11*T_2;
+    Ad[12] = T_8;
+    Ad[13] = T_9;
+    Ad[14] = T_10;
+    Ad[15] = -T_0*T_7 + T_3*T_4;
+    Ad[16] = -T_1*T_7 + T_3*T_5;
+    Ad[17] = -T_2*T_7 + T_3*T_6;
+    Ad[18] = 0.0F;
+    Ad[19] = 0.0F;
+    Ad[20] = 0.0F;
+    Ad[21] = T_0;
+    Ad[22] = T_1;
+    Ad[23] = T_2;
+    Ad[24] = 0.0F;
+    Ad[25] = 0.0F;
+    Ad[26] = 0.0F;
+    Ad[27] = T_4;
+    Ad[28] = T_5;
+    Ad[29] = T_6;
+    Ad[30] = 0.0F;
+    Ad[31] = 0.0F;
+    Ad[32] = 0.0F;
+    Ad[33] = T_8;
+    Ad[34] = T_9;
+    Ad[35] = T_10;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_exp: exp(xi) = [[exp([w]x), V v], [0, 1]] (000 sec. 3): the power series of the 4x4 */
+void rbm_se3_exp(const double xi[6], double T[16])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = b*xi_3;
+    const double bw1 = b*xi_4;
+    const double bw2 = b*xi_5;
+    const double t1 = -b*theta2 + 1.0;
+    const double t2 = a*xi_5;
+    const double t3 = a*xi_4;
+    const double t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double t5 = a*xi_3;
+    const double t6 = bw0*xi_4;
+    const double t7 = bw0*xi_5;
+    const double t8 = bw1*xi_5;
+    T[0] = bw0*xi_3 + t1;
+    T[1] = -t2 + t6;
+    T[2] = t3 + t7;
+    T[3] = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3;
+    T[4] = t2 + t6;
+    T[5] = bw1*xi_4 + t1;
+    T[6] = -t5 + t8;
+    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
+    T[8] = -t3 + t7;
+    T[9] = t5 + t8;
+    T[10] = bw2*xi_5 + t1;
+    T[11] = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_exp_f: exp(xi) = [[exp([w]x), V v], [0, 1]] (000 sec. 3): the power series of the 4x4 */
+void rbm_se3_exp_f(const float xi[6], float T[16])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = b*xi_3;
+    const float bw1 = b*xi_4;
+    const float bw2 = b*xi_5;
+    const float t1 = -b*theta2 + 1.0F;
+    const float t2 = a*xi_5;
+    const float t3 = a*xi_4;
+    const float t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float t5 = a*xi_3;
+    const float t6 = bw0*xi_4;
+    const float t7 = bw0*xi_5;
+    const float t8 = bw1*xi_5;
+    T[0] = bw0*xi_3 + t1;
+    T[1] = -t2 + t6;
+    T[2] = t3 + t7;
+    T[3] = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3;
+    T[4] = t2 + t6;
+    T[5] = bw1*xi_4 + t1;
+    T[6] = -t5 + t8;
+    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
+    T[8] = -t3 + t7;
+    T[9] = t5 + t8;
+    T[10] = bw2*xi_5 + t1;
+    T[11] = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_log: xi = log(T) = (Jl(w)^-1 t, w) with w = log(R), |w| <= pi (000 sec. 3): the twist */
+void rbm_se3_log(const double T[16], double xi[6])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    double w0, w1, w2, cot_half;
+    {
+        const double cos_theta = 0.5*(T_0 + T_10 + T_5 - 1.0);
+        const double v0 = 0.5*(-T_6 + T_9);
+        const double v1 = 0.5*(T_2 - T_8);
+        const double v2 = 0.5*(-T_1 + T_4);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*(g*(cos_theta + 1.0));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (T_0 >= T_10 && T_0 >= T_5) {
+                /* R00 largest */
+                const double t2 = 2.0*(T_0 - cos_theta);
+                r0 = t2;
+                r1 = T_1 + T_4;
+                r2 = T_2 + T_8;
+                r_k = t2;
+            } else if (T_5 >= T_10) {
+                /* R11 largest */
+                const double t3 = 2.0*(T_5 - cos_theta);
+                r0 = T_1 + T_4;
+                r1 = t3;
+                r2 = T_6 + T_9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(T_10 - cos_theta);
+                r0 = T_2 + T_8;
+                r1 = T_6 + T_9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            const double t10 = t9/one_minus_cos;
+            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double t12 = 0.5*T_11;
+    const double t13 = 0.5*w2;
+    const double t14 = -e*theta2 + 1.0;
+    const double t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
+    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
+    xi[2] = T_11*t14 + 0.5*T_3*w1 - 0.5*T_7*w0 + t15*w2;
+    xi[3] = w0;
+    xi[4] = w1;
+    xi[5] = w2;
+}
+#endif
+
+/* rbm_se3_log_f: xi = log(T) = (Jl(w)^-1 t, w) with w = log(R), |w| <= pi (000 sec. 3): the twist */
+void rbm_se3_log_f(const float T[16], float xi[6])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    float w0, w1, w2, cot_half;
+    {
+        const float cos_theta = 0.5F*(T_0 + T_10 + T_5 - 1.0F);
+        const float v0 = 0.5F*(-T_6 + T_9);
+        const float v1 = 0.5F*(T_2 - T_8);
+        const float v2 = 0.5F*(-T_1 + T_4);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (T_0 >= T_10 && T_0 >= T_5) {
+                /* R00 largest */
+                const float t2 = 2.0F*(T_0 - cos_theta);
+                r0 = t2;
+                r1 = T_1 + T_4;
+                r2 = T_2 + T_8;
+                r_k = t2;
+            } else if (T_5 >= T_10) {
+                /* R11 largest */
+                const float t3 = 2.0F*(T_5 - cos_theta);
+                r0 = T_1 + T_4;
+                r1 = t3;
+                r2 = T_6 + T_9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(T_10 - cos_theta);
+                r0 = T_2 + T_8;
+                r1 = T_6 + T_9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            const float t10 = t9/one_minus_cos;
+            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5F*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float t12 = 0.5F*T_11;
+    const float t13 = 0.5F*w2;
+    const float t14 = -e*theta2 + 1.0F;
+    const float t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
+    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
+    xi[2] = T_11*t14 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t15*w2;
+    xi[3] = w0;
+    xi[4] = w1;
+    xi[5] = w2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_plus: T (+) xi = T exp(xi) (000 sec. 5). */
+void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_3 = T[3];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_7 = T[7];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = b*xi_3;
+    const double bw1 = b*xi_4;
+    const double bw2 = b*xi_5;
+    const double t1 = a*xi_5;
+    const double t2 = bw0*xi_4 + t1;
+    const double t3 = a*xi_4;
+    const double t4 = bw0*xi_5 - t3;
+    const double t5 = -b*theta2 + 1.0;
+    const double t6 = bw0*xi_3 + t5;
+    const double t7 = a*xi_3;
+    const double t8 = bw1*xi_5 + t7;
+    const double t9 = bw0*xi_4 - t1;
+    const double t10 = bw1*xi_4 + t5;
+    const double t11 = bw0*xi_5 + t3;
+    const double t12 = bw1*xi_5 - t7;
+    const double t13 = bw2*xi_5 + t5;
+    const double t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3;
+    const double t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
+    const double t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5;
+    Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
+    Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
+    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13;
+    Tn[3] = T_0*t15 + T_1*t16 + T_2*t17 + T_3;
+    Tn[4] = T_4*t6 + T_5*t2 + T_6*t4;
+    Tn[5] = T_4*t9 + T_5*t10 + T_6*t8;
+    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13;
+    Tn[7] = T_4*t15 + T_5*t16 + T_6*t17 + T_7;
+    Tn[8] = T_10*t4 + T_8*t6 + T_9*t2;
+    Tn[9] = T_10*t8 + T_8*t9 + T_9*t10;
+    Tn[10] = T_10*t13 + T_8*t11 + T_9*t12;
+    Tn[11] = T_10*t17 + T_11 + T_8*t15 + T_9*t16;
+    Tn[12] = 0.0;
+    Tn[13] = 0.0;
+    Tn[14] = 0.0;
+    Tn[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_plus_f: T (+) xi = T exp(xi) (000 sec. 5). */
+void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_3 = T[3];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_7 = T[7];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = b*xi_3;
+    const float bw1 = b*xi_4;
+    const float bw2 = b*xi_5;
+    const float t1 = a*xi_5;
+    const float t2 = bw0*xi_4 + t1;
+    const float t3 = a*xi_4;
+    const float t4 = bw0*xi_5 - t3;
+    const float t5 = -b*theta2 + 1.0F;
+    const float t6 = bw0*xi_3 + t5;
+    const float t7 = a*xi_3;
+    const float t8 = bw1*xi_5 + t7;
+    const float t9 = bw0*xi_4 - t1;
+    const float t10 = bw1*xi_4 + t5;
+    const float t11 = bw0*xi_5 + t3;
+    const float t12 = bw1*xi_5 - t7;
+    const float t13 = bw2*xi_5 + t5;
+    const float t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3;
+    const float t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
+    const float t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5;
+    Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
+    Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
+    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13;
+    Tn[3] = T_0*t15 + T_1*t16 + T_2*t17 + T_3;
+    Tn[4] = T_4*t6 + T_5*t2 + T_6*t4;
+    Tn[5] = T_4*t9 + T_5*t10 + T_6*t8;
+    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13;
+    Tn[7] = T_4*t15 + T_5*t16 + T_6*t17 + T_7;
+    Tn[8] = T_10*t4 + T_8*t6 + T_9*t2;
+    Tn[9] = T_10*t8 + T_8*t9 + T_9*t10;
+    Tn[10] = T_10*t13 + T_8*t11 + T_9*t12;
+    Tn[11] = T_10*t17 + T_11 + T_8*t15 + T_9*t16;
+    Tn[12] = 0.0F;
+    Tn[13] = 0.0F;
+    Tn[14] = 0.0F;
+    Tn[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_minus: T2 (-) T1 = log(T1^-1 T2) (000 sec. 5), with T1^-1 T2 = [[R1^T R2, R1^T (t2 - t1)], */
+void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
+{
+    const double T2_0 = T2[0];
+    const double T2_1 = T2[1];
+    const double T2_2 = T2[2];
+    const double T2_3 = T2[3];
+    const double T2_4 = T2[4];
+    const double T2_5 = T2[5];
+    const double T2_6 = T2[6];
+    const double T2_7 = T2[7];
+    const double T2_8 = T2[8];
+    const double T2_9 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double T1_0 = T1[0];
+    const double T1_1 = T1[1];
+    const double T1_2 = T1[2];
+    const double T1_3 = T1[3];
+    const double T1_4 = T1[4];
+    const double T1_5 = T1[5];
+    const double T1_6 = T1[6];
+    const double T1_7 = T1[7];
+    const double T1_8 = T1[8];
+    const double T1_9 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+    const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+    const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+    const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+    const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+    const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+    const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+    const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+    const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+    const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    double w0, w1, w2, cot_half;
+    {
+        const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
+        const double v0 = 0.5*(-M6 + M9);
+        const double v1 = 0.5*(M2 - M8);
+        const double v2 = 0.5*(-M1 + M4);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*(g*(cos_theta + 1.0));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M10 && M0 >= M5) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M4;
+                r2 = M2 + M8;
+                r_k = t2;
+            } else if (M5 >= M10) {
+                /* R11 largest */
+                const double t3 = 2.0*(M5 - cos_theta);
+                r0 = M1 + M4;
+                r1 = t3;
+                r2 = M6 + M9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M10 - cos_theta);
+                r0 = M2 + M8;
+                r1 = M6 + M9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            const double t10 = t9/one_minus_cos;
+            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double t12 = 0.5*M11;
+    const double t13 = 0.5*w2;
+    const double t14 = -e*theta2 + 1.0;
+    const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+    xi[2] = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+    xi[3] = w0;
+    xi[4] = w1;
+    xi[5] = w2;
+}
+#endif
+
+/* rbm_se3_minus_f: T2 (-) T1 = log(T1^-1 T2) (000 sec. 5), with T1^-1 T2 = [[R1^T R2, R1^T (t2 - t1)], */
+void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
+{
+    const float T2_0 = T2[0];
+    const float T2_1 = T2[1];
+    const float T2_2 = T2[2];
+    const float T2_3 = T2[3];
+    const float T2_4 = T2[4];
+    const float T2_5 = T2[5];
+    const float T2_6 = T2[6];
+    const float T2_7 = T2[7];
+    const float T2_8 = T2[8];
+    const float T2_9 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float T1_0 = T1[0];
+    const float T1_1 = T1[1];
+    const float T1_2 = T1[2];
+    const float T1_3 = T1[3];
+    const float T1_4 = T1[4];
+    const float T1_5 = T1[5];
+    const float T1_6 = T1[6];
+    const float T1_7 = T1[7];
+    const float T1_8 = T1[8];
+    const float T1_9 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+    const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+    const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+    const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+    const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+    const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+    const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+    const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+    const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+    const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    float w0, w1, w2, cot_half;
+    {
+        const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
+        const float v0 = 0.5F*(-M6 + M9);
+        const float v1 = 0.5F*(M2 - M8);
+        const float v2 = 0.5F*(-M1 + M4);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M10 && M0 >= M5) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M4;
+                r2 = M2 + M8;
+                r_k = t2;
+            } else if (M5 >= M10) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M5 - cos_theta);
+                r0 = M1 + M4;
+                r1 = t3;
+                r2 = M6 + M9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M10 - cos_theta);
+                r0 = M2 + M8;
+                r1 = M6 + M9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            const float t10 = t9/one_minus_cos;
+            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5F*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float t12 = 0.5F*M11;
+    const float t13 = 0.5F*w2;
+    const float t14 = -e*theta2 + 1.0F;
+    const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+    xi[2] = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+    xi[3] = w0;
+    xi[4] = w1;
+    xi[5] = w2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_dist: d(T1, T2) = |log(T1^-1 T2)|, the Euclidean norm of the twist (000 sec. 4); */
+double rbm_se3_dist(const double T1[16], const double T2[16])
+{
+    const double T1_0 = T1[0];
+    const double T1_1 = T1[1];
+    const double T1_2 = T1[2];
+    const double T1_3 = T1[3];
+    const double T1_4 = T1[4];
+    const double T1_5 = T1[5];
+    const double T1_6 = T1[6];
+    const double T1_7 = T1[7];
+    const double T1_8 = T1[8];
+    const double T1_9 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double T2_0 = T2[0];
+    const double T2_1 = T2[1];
+    const double T2_2 = T2[2];
+    const double T2_3 = T2[3];
+    const double T2_4 = T2[4];
+    const double T2_5 = T2[5];
+    const double T2_6 = T2[6];
+    const double T2_7 = T2[7];
+    const double T2_8 = T2[8];
+    const double T2_9 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+    const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+    const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+    const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+    const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+    const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+    const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+    const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+    const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+    const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    double w0, w1, w2, cot_half;
+    {
+        const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
+        const double v0 = 0.5*(-M6 + M9);
+        const double v1 = 0.5*(M2 - M8);
+        const double v2 = 0.5*(-M1 + M4);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*(g*(cos_theta + 1.0));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M10 && M0 >= M5) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M4;
+                r2 = M2 + M8;
+                r_k = t2;
+            } else if (M5 >= M10) {
+                /* R11 largest */
+                const double t3 = 2.0*(M5 - cos_theta);
+                r0 = M1 + M4;
+                r1 = t3;
+                r2 = M6 + M9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M10 - cos_theta);
+                r0 = M2 + M8;
+                r1 = M6 + M9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            const double t10 = t9/one_minus_cos;
+            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((0.5*M11*w0 - 0.5*M3*w2 + M7*(-e*theta2 + 1.0) + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5*M11*w0 - 0.5*M3*w2 + M7*(-e*theta2 + 1.0) + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5*M11*w1 + M3*(-e*theta2 + 1.0) + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5*M11*w1 + M3*(-e*theta2 + 1.0) + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))) + ((M11*(-e*theta2 + 1.0) + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*(-e*theta2 + 1.0) + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1)));
+    return sqrt(d2);
+}
+#endif
+
+/* rbm_se3_dist_f: d(T1, T2) = |log(T1^-1 T2)|, the Euclidean norm of the twist (000 sec. 4); */
+float rbm_se3_dist_f(const float T1[16], const float T2[16])
+{
+    const float T1_0 = T1[0];
+    const float T1_1 = T1[1];
+    const float T1_2 = T1[2];
+    const float T1_3 = T1[3];
+    const float T1_4 = T1[4];
+    const float T1_5 = T1[5];
+    const float T1_6 = T1[6];
+    const float T1_7 = T1[7];
+    const float T1_8 = T1[8];
+    const float T1_9 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float T2_0 = T2[0];
+    const float T2_1 = T2[1];
+    const float T2_2 = T2[2];
+    const float T2_3 = T2[3];
+    const float T2_4 = T2[4];
+    const float T2_5 = T2[5];
+    const float T2_6 = T2[6];
+    const float T2_7 = T2[7];
+    const float T2_8 = T2[8];
+    const float T2_9 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+    const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+    const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+    const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+    const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+    const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+    const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+    const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+    const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+    const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    float w0, w1, w2, cot_half;
+    {
+        const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
+        const float v0 = 0.5F*(-M6 + M9);
+        const float v1 = 0.5F*(M2 - M8);
+        const float v2 = 0.5F*(-M1 + M4);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M10 && M0 >= M5) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M4;
+                r2 = M2 + M8;
+                r_k = t2;
+            } else if (M5 >= M10) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M5 - cos_theta);
+                r0 = M1 + M4;
+                r1 = t3;
+                r2 = M6 + M9;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M10 - cos_theta);
+                r0 = M2 + M8;
+                r1 = M6 + M9;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            const float t10 = t9/one_minus_cos;
+            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5F*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((0.5F*M11*w0 - 0.5F*M3*w2 + M7*(-e*theta2 + 1.0F) + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5F*M11*w0 - 0.5F*M3*w2 + M7*(-e*theta2 + 1.0F) + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5F*M11*w1 + M3*(-e*theta2 + 1.0F) + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5F*M11*w1 + M3*(-e*theta2 + 1.0F) + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))) + ((M11*(-e*theta2 + 1.0F) + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*(-e*theta2 + 1.0F) + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1)));
+    return sqrtf(d2);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw */
+void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16])
+{
+    const double T1_0 = T1[0];
+    const double T1_1 = T1[1];
+    const double T1_2 = T1[2];
+    const double T1_3 = T1[3];
+    const double T1_4 = T1[4];
+    const double T1_5 = T1[5];
+    const double T1_6 = T1[6];
+    const double T1_7 = T1[7];
+    const double T1_8 = T1[8];
+    const double T1_9 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double T2_0 = T2[0];
+    const double T2_1 = T2[1];
+    const double T2_2 = T2[2];
+    const double T2_3 = T2[3];
+    const double T2_4 = T2[4];
+    const double T2_5 = T2[5];
+    const double T2_6 = T2[6];
+    const double T2_7 = T2[7];
+    const double T2_8 = T2[8];
+    const double T2_9 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double s_0 = s;
+    double xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+        const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+        const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+        const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+        const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+        const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+        const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+        const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+        const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+        const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        double w0, w1, w2, cot_half;
+        {
+            const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
+            const double v0 = 0.5*(-M6 + M9);
+            const double v1 = 0.5*(M2 - M8);
+            const double v2 = 0.5*(-M1 + M4);
+            const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+            double f, u0, u1, u2, k_half;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: u = v */
+                double g;
+                if (s2 < 1.024e-05) {
+                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+                } else {
+                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                    const double t0 = sqrt(s2);
+                    const double t1 = cos_theta + 1.0;
+                    g = 2.0*atan(t0/t1)/t0;
+                }
+                f = g + (cos_theta - cos_theta);
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: axis from the symmetric part */
+                const double one_minus_cos = 1.0 - cos_theta;
+                double r0, r1, r2, r_k;
+                if (M0 >= M10 && M0 >= M5) {
+                    /* R00 largest */
+                    const double t2 = 2.0*(M0 - cos_theta);
+                    r0 = t2;
+                    r1 = M1 + M4;
+                    r2 = M2 + M8;
+                    r_k = t2;
+                } else if (M5 >= M10) {
+                    /* R11 largest */
+                    const double t3 = 2.0*(M5 - cos_theta);
+                    r0 = M1 + M4;
+                    r1 = t3;
+                    r2 = M6 + M9;
+                    r_k = t3;
+                } else {
+                    /* R22 largest */
+                    const double t4 = 2.0*(M10 - cos_theta);
+                    r0 = M2 + M8;
+                    r1 = M6 + M9;
+                    r2 = t4;
+                    r_k = t4;
+                }
+                const double m = 2.0*one_minus_cos*r_k;
+                const double t5 = 1.0/sqrt(m);
+                const double t6 = r0*t5;
+                const double t7 = r1*t5;
+                const double t8 = r2*t5;
+                const double t9 = t6*v0 + t7*v1 + t8*v2;
+                const double t10 = t9/one_minus_cos;
+                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+                f = t11;
+                u0 = t6;
+                u1 = t7;
+                u2 = t8;
+                k_half = 0.5*t10*t11;
+            }
+            w0 = f*u0;
+            w1 = f*u1;
+            w2 = f*u2;
+            cot_half = k_half;
+        }
+        const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+        double e;
+        if (theta2 < 0.0004) {
+            /* theta^2 < 0.0004: Taylor series, 3 terms */
+            e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0 - cot_half)/theta2;
+        }
+        const double t12 = 0.5*M11;
+        const double t13 = 0.5*w2;
+        const double t14 = -e*theta2 + 1.0;
+        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        xi3 = w0;
+        xi4 = w1;
+        xi5 = w2;
+    }
+    const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t16 = 0.25*theta2;
+        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = b*s_0*xi3;
+    const double bw1 = b*s_0*xi4;
+    const double bw2 = b*s_0*xi5;
+    const double t17 = a*s_0;
+    const double t18 = t17*xi5;
+    const double t19 = bw0*s_0;
+    const double t20 = t18 + t19*xi4;
+    const double t21 = -b*theta2 + 1.0;
+    const double t22 = t19*xi3 + t21;
+    const double t23 = t17*xi4;
+    const double t24 = bw0*s_0*xi5 - t23;
+    const double t25 = t17*xi3;
+    const double t26 = bw1*s_0;
+    const double t27 = t25 + t26*xi5;
+    const double t28 = bw0*s_0*xi4 - t18;
+    const double t29 = t21 + t26*xi4;
+    const double t30 = t19*xi5 + t23;
+    const double t31 = bw1*s_0*xi5 - t25;
+    const double t32 = s_0*xi5;
+    const double t33 = bw2*t32 + t21;
+    const double t34 = (s_0*s_0);
+    const double t35 = t34*xi5;
+    const double t36 = t34*xi3;
+    const double t37 = t34*xi4;
+    const double t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
+    const double t39 = s_0*t38;
+    const double t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
+    const double t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
+    const double t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
+    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
+    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
+    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
+    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
+    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
+    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
+    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
+    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
+    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
+    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
+    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
+    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_se3_interp_f: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw */
+void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[16])
+{
+    const float T1_0 = T1[0];
+    const float T1_1 = T1[1];
+    const float T1_2 = T1[2];
+    const float T1_3 = T1[3];
+    const float T1_4 = T1[4];
+    const float T1_5 = T1[5];
+    const float T1_6 = T1[6];
+    const float T1_7 = T1[7];
+    const float T1_8 = T1[8];
+    const float T1_9 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float T2_0 = T2[0];
+    const float T2_1 = T2[1];
+    const float T2_2 = T2[2];
+    const float T2_3 = T2[3];
+    const float T2_4 = T2[4];
+    const float T2_5 = T2[5];
+    const float T2_6 = T2[6];
+    const float T2_7 = T2[7];
+    const float T2_8 = T2[8];
+    const float T2_9 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float s_0 = s;
+    float xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+        const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+        const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+        const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+        const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+        const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+        const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+        const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+        const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+        const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        float w0, w1, w2, cot_half;
+        {
+            const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
+            const float v0 = 0.5F*(-M6 + M9);
+            const float v1 = 0.5F*(M2 - M8);
+            const float v2 = 0.5F*(-M1 + M4);
+            const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+            float f, u0, u1, u2, k_half;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: u = v */
+                float g;
+                if (s2 < 0.008649F) {
+                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+                } else {
+                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                    const float t0 = sqrtf(s2);
+                    const float t1 = cos_theta + 1.0F;
+                    g = 2.0F*atanf(t0/t1)/t0;
+                }
+                f = g + (cos_theta - cos_theta);
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: axis from the symmetric part */
+                const float one_minus_cos = 1.0F - cos_theta;
+                float r0, r1, r2, r_k;
+                if (M0 >= M10 && M0 >= M5) {
+                    /* R00 largest */
+                    const float t2 = 2.0F*(M0 - cos_theta);
+                    r0 = t2;
+                    r1 = M1 + M4;
+                    r2 = M2 + M8;
+                    r_k = t2;
+                } else if (M5 >= M10) {
+                    /* R11 largest */
+                    const float t3 = 2.0F*(M5 - cos_theta);
+                    r0 = M1 + M4;
+                    r1 = t3;
+                    r2 = M6 + M9;
+                    r_k = t3;
+                } else {
+                    /* R22 largest */
+                    const float t4 = 2.0F*(M10 - cos_theta);
+                    r0 = M2 + M8;
+                    r1 = M6 + M9;
+                    r2 = t4;
+                    r_k = t4;
+                }
+                const float m = 2.0F*one_minus_cos*r_k;
+                const float t5 = 1.0F/sqrtf(m);
+                const float t6 = r0*t5;
+                const float t7 = r1*t5;
+                const float t8 = r2*t5;
+                const float t9 = t6*v0 + t7*v1 + t8*v2;
+                const float t10 = t9/one_minus_cos;
+                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+                f = t11;
+                u0 = t6;
+                u1 = t7;
+                u2 = t8;
+                k_half = 0.5F*t10*t11;
+            }
+            w0 = f*u0;
+            w1 = f*u1;
+            w2 = f*u2;
+            cot_half = k_half;
+        }
+        const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+        float e;
+        if (theta2 < 0.0289F) {
+            /* theta^2 < 0.0289: Taylor series, 2 terms */
+            e = 0.0013888889F*theta2 + 0.083333336F;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0F - cot_half)/theta2;
+        }
+        const float t12 = 0.5F*M11;
+        const float t13 = 0.5F*w2;
+        const float t14 = -e*theta2 + 1.0F;
+        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        xi3 = w0;
+        xi4 = w1;
+        xi5 = w2;
+    }
+    const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t16 = 0.25F*theta2;
+        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = b*s_0*xi3;
+    const float bw1 = b*s_0*xi4;
+    const float bw2 = b*s_0*xi5;
+    const float t17 = a*s_0;
+    const float t18 = t17*xi5;
+    const float t19 = bw0*s_0;
+    const float t20 = t18 + t19*xi4;
+    const float t21 = -b*theta2 + 1.0F;
+    const float t22 = t19*xi3 + t21;
+    const float t23 = t17*xi4;
+    const float t24 = bw0*s_0*xi5 - t23;
+    const float t25 = t17*xi3;
+    const float t26 = bw1*s_0;
+    const float t27 = t25 + t26*xi5;
+    const float t28 = bw0*s_0*xi4 - t18;
+    const float t29 = t21 + t26*xi4;
+    const float t30 = t19*xi5 + t23;
+    const float t31 = bw1*s_0*xi5 - t25;
+    const float t32 = s_0*xi5;
+    const float t33 = bw2*t32 + t21;
+    const float t34 = (s_0*s_0);
+    const float t35 = t34*xi5;
+    const float t36 = t34*xi3;
+    const float t37 = t34*xi4;
+    const float t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
+    const float t39 = s_0*t38;
+    const float t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
+    const float t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
+    const float t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
+    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
+    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
+    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
+    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
+    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
+    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
+    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
+    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
+    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
+    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
+    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
+    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_jac_left: Jl(xi) = [[Jl(w), Q(v, w)], [0, Jl(w)]]: exp(xi + d) = exp(Jl d) exp(xi) + O(d^2) */
+void rbm_se3_jac_left(const double xi[6], double J[36])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t1 = 1.0/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0*c);
+    }
+    const double cw0 = c*xi_3;
+    const double cw1 = c*xi_4;
+    const double cw2 = c*xi_5;
+    const double J0 = -c*theta2 + cw0*xi_3 + 1.0;
+    const double J1 = -b*xi_5 + cw0*xi_4;
+    const double J2 = b*xi_4 + cw0*xi_5;
+    const double J3 = b*xi_5 + cw0*xi_4;
+    const double J4 = -c*theta2 + cw1*xi_4 + 1.0;
+    const double J5 = -b*xi_3 + cw1*xi_5;
+    const double J6 = -b*xi_4 + cw0*xi_5;
+    const double J7 = b*xi_3 + cw1*xi_5;
+    const double J8 = -c*theta2 + cw2*xi_5 + 1.0;
+    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const double wwv1 = wv0*xi_5 - wv2*xi_3;
+    const double wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const double u0 = b*wv0 + c*wwv0 + xi_0;
+    const double u1 = b*wv1 + c*wwv1 + xi_1;
+    const double u2 = b*wv2 + c*wwv2 + xi_2;
+    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = -J4*u2 + J7*u1 + b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = -J5*u2 + J8*u1 - b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const double Q3 = J0*u2 - J6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
+    const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
+    const double Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = -J0*u1 + J3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = -J1*u1 + J4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = Q0;
+    J[4] = Q1;
+    J[5] = Q2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = Q3;
+    J[10] = Q4;
+    J[11] = Q5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = Q6;
+    J[16] = Q7;
+    J[17] = Q8;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0;
+    J[25] = 0.0;
+    J[26] = 0.0;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0;
+    J[31] = 0.0;
+    J[32] = 0.0;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+#endif
+
+/* rbm_se3_jac_left_f: Jl(xi) = [[Jl(w), Q(v, w)], [0, Jl(w)]]: exp(xi + d) = exp(Jl d) exp(xi) + O(d^2) */
+void rbm_se3_jac_left_f(const float xi[6], float J[36])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t1 = 1.0F/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0F*c);
+    }
+    const float cw0 = c*xi_3;
+    const float cw1 = c*xi_4;
+    const float cw2 = c*xi_5;
+    const float J0 = -c*theta2 + cw0*xi_3 + 1.0F;
+    const float J1 = -b*xi_5 + cw0*xi_4;
+    const float J2 = b*xi_4 + cw0*xi_5;
+    const float J3 = b*xi_5 + cw0*xi_4;
+    const float J4 = -c*theta2 + cw1*xi_4 + 1.0F;
+    const float J5 = -b*xi_3 + cw1*xi_5;
+    const float J6 = -b*xi_4 + cw0*xi_5;
+    const float J7 = b*xi_3 + cw1*xi_5;
+    const float J8 = -c*theta2 + cw2*xi_5 + 1.0F;
+    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const float wwv1 = wv0*xi_5 - wv2*xi_3;
+    const float wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const float u0 = b*wv0 + c*wwv0 + xi_0;
+    const float u1 = b*wv1 + c*wwv1 + xi_1;
+    const float u2 = b*wv2 + c*wwv2 + xi_2;
+    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = -J4*u2 + J7*u1 + b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = -J5*u2 + J8*u1 - b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const float Q3 = J0*u2 - J6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
+    const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
+    const float Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = -J0*u1 + J3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = -J1*u1 + J4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = Q0;
+    J[4] = Q1;
+    J[5] = Q2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = Q3;
+    J[10] = Q4;
+    J[11] = Q5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = Q6;
+    J[16] = Q7;
+    J[17] = Q8;
+    J[18] = 0.0F;
+    J[19] = 0.0F;
+    J[20] = 0.0F;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0F;
+    J[25] = 0.0F;
+    J[26] = 0.0F;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0F;
+    J[31] = 0.0F;
+    J[32] = 0.0F;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_jac_right: Jr(xi) = Jl(-xi): exp(xi + d) = exp(xi) exp(Jr d) + O(d^2). */
+void rbm_se3_jac_right(const double xi[6], double J[36])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t1 = 1.0/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0*c);
+    }
+    const double cw0 = -c*xi_3;
+    const double cw1 = -c*xi_4;
+    const double cw2 = -c*xi_5;
+    const double J0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double J1 = b*xi_5 - cw0*xi_4;
+    const double J2 = -b*xi_4 - cw0*xi_5;
+    const double J3 = -b*xi_5 - cw0*xi_4;
+    const double J4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double J5 = b*xi_3 - cw1*xi_5;
+    const double J6 = b*xi_4 - cw0*xi_5;
+    const double J7 = -b*xi_3 - cw1*xi_5;
+    const double J8 = -c*theta2 - cw2*xi_5 + 1.0;
+    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wwv0 = wv1*xi_5 - wv2*xi_4;
+    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv2 = wv0*xi_4 - wv1*xi_3;
+    const double u0 = b*wv0 + c*wwv0 - xi_0;
+    const double u1 = b*wv1 + c*wwv1 - xi_1;
+    const double u2 = b*wv2 + c*wwv2 - xi_2;
+    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = Q0;
+    J[4] = Q1;
+    J[5] = Q2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = Q3;
+    J[10] = Q4;
+    J[11] = Q5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = Q6;
+    J[16] = Q7;
+    J[17] = Q8;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0;
+    J[25] = 0.0;
+    J[26] = 0.0;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0;
+    J[31] = 0.0;
+    J[32] = 0.0;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+#endif
+
+/* rbm_se3_jac_right_f: Jr(xi) = Jl(-xi): exp(xi + d) = exp(xi) exp(Jr d) + O(d^2). */
+void rbm_se3_jac_right_f(const float xi[6], float J[36])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t1 = 1.0F/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0F*c);
+    }
+    const float cw0 = -c*xi_3;
+    const float cw1 = -c*xi_4;
+    const float cw2 = -c*xi_5;
+    const float J0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float J1 = b*xi_5 - cw0*xi_4;
+    const float J2 = -b*xi_4 - cw0*xi_5;
+    const float J3 = -b*xi_5 - cw0*xi_4;
+    const float J4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float J5 = b*xi_3 - cw1*xi_5;
+    const float J6 = b*xi_4 - cw0*xi_5;
+    const float J7 = -b*xi_3 - cw1*xi_5;
+    const float J8 = -c*theta2 - cw2*xi_5 + 1.0F;
+    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wwv0 = wv1*xi_5 - wv2*xi_4;
+    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv2 = wv0*xi_4 - wv1*xi_3;
+    const float u0 = b*wv0 + c*wwv0 - xi_0;
+    const float u1 = b*wv1 + c*wwv1 - xi_1;
+    const float u2 = b*wv2 + c*wwv2 - xi_2;
+    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = Q0;
+    J[4] = Q1;
+    J[5] = Q2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = Q3;
+    J[10] = Q4;
+    J[11] = Q5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = Q6;
+    J[16] = Q7;
+    J[17] = Q8;
+    J[18] = 0.0F;
+    J[19] = 0.0F;
+    J[20] = 0.0F;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0F;
+    J[25] = 0.0F;
+    J[26] = 0.0F;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0F;
+    J[31] = 0.0F;
+    J[32] = 0.0F;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_jac_left_inv: Jl(xi)^-1 = [[Jl^-1, -Jl^-1 Q Jl^-1], [0, Jl^-1]] (Jl^-1 = Jl(w)^-1), |w| < 2pi. */
+void rbm_se3_jac_left_inv(const double xi[6], double J[36])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t1 = 1.0/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0*c);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double ew0 = e*xi_3;
+    const double ew1 = e*xi_4;
+    const double ew2 = e*xi_5;
+    const double J0 = -e*theta2 + ew0*xi_3 + 1.0;
+    const double J1 = ew0*xi_4 + 0.5*xi_5;
+    const double J2 = ew0*xi_5 - 0.5*xi_4;
+    const double J3 = ew0*xi_4 - 0.5*xi_5;
+    const double J4 = -e*theta2 + ew1*xi_4 + 1.0;
+    const double J5 = ew1*xi_5 + 0.5*xi_3;
+    const double J6 = ew0*xi_5 + 0.5*xi_4;
+    const double J7 = ew1*xi_5 - 0.5*xi_3;
+    const double J8 = -e*theta2 + ew2*xi_5 + 1.0;
+    const double cw0 = c*xi_3;
+    const double cw1 = c*xi_4;
+    const double cw2 = c*xi_5;
+    const double F0 = -c*theta2 + cw0*xi_3 + 1.0;
+    const double F1 = -b*xi_5 + cw0*xi_4;
+    const double F2 = b*xi_4 + cw0*xi_5;
+    const double F3 = b*xi_5 + cw0*xi_4;
+    const double F4 = -c*theta2 + cw1*xi_4 + 1.0;
+    const double F5 = -b*xi_3 + cw1*xi_5;
+    const double F6 = -b*xi_4 + cw0*xi_5;
+    const double F7 = b*xi_3 + cw1*xi_5;
+    const double F8 = -c*theta2 + cw2*xi_5 + 1.0;
+    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const double wwv1 = wv0*xi_5 - wv2*xi_3;
+    const double wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const double u0 = b*wv0 + c*wwv0 + xi_0;
+    const double u1 = b*wv1 + c*wwv1 + xi_1;
+    const double u2 = b*wv2 + c*wwv2 + xi_2;
+    const double Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = -F4*u2 + F7*u1 + b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = -F5*u2 + F8*u1 - b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const double Q3 = F0*u2 - F6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
+    const double Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
+    const double Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = -F0*u1 + F3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = -F1*u1 + F4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const double P0 = J0*Q0 + J1*Q3 + J2*Q6;
+    const double P1 = J0*Q1 + J1*Q4 + J2*Q7;
+    const double P2 = J0*Q2 + J1*Q5 + J2*Q8;
+    const double P3 = J3*Q0 + J4*Q3 + J5*Q6;
+    const double P4 = J3*Q1 + J4*Q4 + J5*Q7;
+    const double P5 = J3*Q2 + J4*Q5 + J5*Q8;
+    const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
+    const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
+    const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[4] = -J1*P0 - J4*P1 - J7*P2;
+    J[5] = -J2*P0 - J5*P1 - J8*P2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[10] = -J1*P3 - J4*P4 - J7*P5;
+    J[11] = -J2*P3 - J5*P4 - J8*P5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[16] = -J1*P6 - J4*P7 - J7*P8;
+    J[17] = -J2*P6 - J5*P7 - J8*P8;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0;
+    J[25] = 0.0;
+    J[26] = 0.0;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0;
+    J[31] = 0.0;
+    J[32] = 0.0;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+#endif
+
+/* rbm_se3_jac_left_inv_f: Jl(xi)^-1 = [[Jl^-1, -Jl^-1 Q Jl^-1], [0, Jl^-1]] (Jl^-1 = Jl(w)^-1), |w| < 2pi. */
+void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t1 = 1.0F/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0F*c);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float ew0 = e*xi_3;
+    const float ew1 = e*xi_4;
+    const float ew2 = e*xi_5;
+    const float J0 = -e*theta2 + ew0*xi_3 + 1.0F;
+    const float J1 = ew0*xi_4 + 0.5F*xi_5;
+    const float J2 = ew0*xi_5 - 0.5F*xi_4;
+    const float J3 = ew0*xi_4 - 0.5F*xi_5;
+    const float J4 = -e*theta2 + ew1*xi_4 + 1.0F;
+    const float J5 = ew1*xi_5 + 0.5F*xi_3;
+    const float J6 = ew0*xi_5 + 0.5F*xi_4;
+    const float J7 = ew1*xi_5 - 0.5F*xi_3;
+    const float J8 = -e*theta2 + ew2*xi_5 + 1.0F;
+    const float cw0 = c*xi_3;
+    const float cw1 = c*xi_4;
+    const float cw2 = c*xi_5;
+    const float F0 = -c*theta2 + cw0*xi_3 + 1.0F;
+    const float F1 = -b*xi_5 + cw0*xi_4;
+    const float F2 = b*xi_4 + cw0*xi_5;
+    const float F3 = b*xi_5 + cw0*xi_4;
+    const float F4 = -c*theta2 + cw1*xi_4 + 1.0F;
+    const float F5 = -b*xi_3 + cw1*xi_5;
+    const float F6 = -b*xi_4 + cw0*xi_5;
+    const float F7 = b*xi_3 + cw1*xi_5;
+    const float F8 = -c*theta2 + cw2*xi_5 + 1.0F;
+    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const float wwv1 = wv0*xi_5 - wv2*xi_3;
+    const float wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const float u0 = b*wv0 + c*wwv0 + xi_0;
+    const float u1 = b*wv1 + c*wwv1 + xi_1;
+    const float u2 = b*wv2 + c*wwv2 + xi_2;
+    const float Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = -F4*u2 + F7*u1 + b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = -F5*u2 + F8*u1 - b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const float Q3 = F0*u2 - F6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
+    const float Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
+    const float Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = -F0*u1 + F3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = -F1*u1 + F4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const float P0 = J0*Q0 + J1*Q3 + J2*Q6;
+    const float P1 = J0*Q1 + J1*Q4 + J2*Q7;
+    const float P2 = J0*Q2 + J1*Q5 + J2*Q8;
+    const float P3 = J3*Q0 + J4*Q3 + J5*Q6;
+    const float P4 = J3*Q1 + J4*Q4 + J5*Q7;
+    const float P5 = J3*Q2 + J4*Q5 + J5*Q8;
+    const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
+    const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
+    const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[4] = -J1*P0 - J4*P1 - J7*P2;
+    J[5] = -J2*P0 - J5*P1 - J8*P2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[10] = -J1*P3 - J4*P4 - J7*P5;
+    J[11] = -J2*P3 - J5*P4 - J8*P5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[16] = -J1*P6 - J4*P7 - J7*P8;
+    J[17] = -J2*P6 - J5*P7 - J8*P8;
+    J[18] = 0.0F;
+    J[19] = 0.0F;
+    J[20] = 0.0F;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0F;
+    J[25] = 0.0F;
+    J[26] = 0.0F;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0F;
+    J[31] = 0.0F;
+    J[32] = 0.0F;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_jac_right_inv: Jr(xi)^-1 = Jl(-xi)^-1, |w| < 2pi. */
+void rbm_se3_jac_right_inv(const double xi[6], double J[36])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t1 = 1.0/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0*c);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double ew0 = -e*xi_3;
+    const double ew1 = -e*xi_4;
+    const double ew2 = -e*xi_5;
+    const double J0 = -e*theta2 - ew0*xi_3 + 1.0;
+    const double J1 = -ew0*xi_4 - 0.5*xi_5;
+    const double J2 = -ew0*xi_5 + 0.5*xi_4;
+    const double J3 = -ew0*xi_4 + 0.5*xi_5;
+    const double J4 = -e*theta2 - ew1*xi_4 + 1.0;
+    const double J5 = -ew1*xi_5 - 0.5*xi_3;
+    const double J6 = -ew0*xi_5 - 0.5*xi_4;
+    const double J7 = -ew1*xi_5 + 0.5*xi_3;
+    const double J8 = -e*theta2 - ew2*xi_5 + 1.0;
+    const double cw0 = -c*xi_3;
+    const double cw1 = -c*xi_4;
+    const double cw2 = -c*xi_5;
+    const double F0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double F1 = b*xi_5 - cw0*xi_4;
+    const double F2 = -b*xi_4 - cw0*xi_5;
+    const double F3 = -b*xi_5 - cw0*xi_4;
+    const double F4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double F5 = b*xi_3 - cw1*xi_5;
+    const double F6 = b*xi_4 - cw0*xi_5;
+    const double F7 = -b*xi_3 - cw1*xi_5;
+    const double F8 = -c*theta2 - cw2*xi_5 + 1.0;
+    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wwv0 = wv1*xi_5 - wv2*xi_4;
+    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv2 = wv0*xi_4 - wv1*xi_3;
+    const double u0 = b*wv0 + c*wwv0 - xi_0;
+    const double u1 = b*wv1 + c*wwv1 - xi_1;
+    const double u2 = b*wv2 + c*wwv2 - xi_2;
+    const double Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = -F4*u2 + F7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = -F5*u2 + F8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q3 = F0*u2 - F6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const double Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const double Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = -F0*u1 + F3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = -F1*u1 + F4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const double P0 = J0*Q0 + J1*Q3 + J2*Q6;
+    const double P1 = J0*Q1 + J1*Q4 + J2*Q7;
+    const double P2 = J0*Q2 + J1*Q5 + J2*Q8;
+    const double P3 = J3*Q0 + J4*Q3 + J5*Q6;
+    const double P4 = J3*Q1 + J4*Q4 + J5*Q7;
+    const double P5 = J3*Q2 + J4*Q5 + J5*Q8;
+    const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
+    const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
+    const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[4] = -J1*P0 - J4*P1 - J7*P2;
+    J[5] = -J2*P0 - J5*P1 - J8*P2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[10] = -J1*P3 - J4*P4 - J7*P5;
+    J[11] = -J2*P3 - J5*P4 - J8*P5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[16] = -J1*P6 - J4*P7 - J7*P8;
+    J[17] = -J2*P6 - J5*P7 - J8*P8;
+    J[18] = 0.0;
+    J[19] = 0.0;
+    J[20] = 0.0;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0;
+    J[25] = 0.0;
+    J[26] = 0.0;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0;
+    J[31] = 0.0;
+    J[32] = 0.0;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+#endif
+
+/* rbm_se3_jac_right_inv_f: Jr(xi)^-1 = Jl(-xi)^-1, |w| < 2pi. */
+void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t1 = 1.0F/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0F*c);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float ew0 = -e*xi_3;
+    const float ew1 = -e*xi_4;
+    const float ew2 = -e*xi_5;
+    const float J0 = -e*theta2 - ew0*xi_3 + 1.0F;
+    const float J1 = -ew0*xi_4 - 0.5F*xi_5;
+    const float J2 = -ew0*xi_5 + 0.5F*xi_4;
+    const float J3 = -ew0*xi_4 + 0.5F*xi_5;
+    const float J4 = -e*theta2 - ew1*xi_4 + 1.0F;
+    const float J5 = -ew1*xi_5 - 0.5F*xi_3;
+    const float J6 = -ew0*xi_5 - 0.5F*xi_4;
+    const float J7 = -ew1*xi_5 + 0.5F*xi_3;
+    const float J8 = -e*theta2 - ew2*xi_5 + 1.0F;
+    const float cw0 = -c*xi_3;
+    const float cw1 = -c*xi_4;
+    const float cw2 = -c*xi_5;
+    const float F0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float F1 = b*xi_5 - cw0*xi_4;
+    const float F2 = -b*xi_4 - cw0*xi_5;
+    const float F3 = -b*xi_5 - cw0*xi_4;
+    const float F4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float F5 = b*xi_3 - cw1*xi_5;
+    const float F6 = b*xi_4 - cw0*xi_5;
+    const float F7 = -b*xi_3 - cw1*xi_5;
+    const float F8 = -c*theta2 - cw2*xi_5 + 1.0F;
+    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wwv0 = wv1*xi_5 - wv2*xi_4;
+    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv2 = wv0*xi_4 - wv1*xi_3;
+    const float u0 = b*wv0 + c*wwv0 - xi_0;
+    const float u1 = b*wv1 + c*wwv1 - xi_1;
+    const float u2 = b*wv2 + c*wwv2 - xi_2;
+    const float Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = -F4*u2 + F7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = -F5*u2 + F8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q3 = F0*u2 - F6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const float Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const float Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = -F0*u1 + F3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = -F1*u1 + F4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const float P0 = J0*Q0 + J1*Q3 + J2*Q6;
+    const float P1 = J0*Q1 + J1*Q4 + J2*Q7;
+    const float P2 = J0*Q2 + J1*Q5 + J2*Q8;
+    const float P3 = J3*Q0 + J4*Q3 + J5*Q6;
+    const float P4 = J3*Q1 + J4*Q4 + J5*Q7;
+    const float P5 = J3*Q2 + J4*Q5 + J5*Q8;
+    const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
+    const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
+    const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    J[0] = J0;
+    J[1] = J1;
+    J[2] = J2;
+    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[4] = -J1*P0 - J4*P1 - J7*P2;
+    J[5] = -J2*P0 - J5*P1 - J8*P2;
+    J[6] = J3;
+    J[7] = J4;
+    J[8] = J5;
+    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[10] = -J1*P3 - J4*P4 - J7*P5;
+    J[11] = -J2*P3 - J5*P4 - J8*P5;
+    J[12] = J6;
+    J[13] = J7;
+    J[14] = J8;
+    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[16] = -J1*P6 - J4*P7 - J7*P8;
+    J[17] = -J2*P6 - J5*P7 - J8*P8;
+    J[18] = 0.0F;
+    J[19] = 0.0F;
+    J[20] = 0.0F;
+    J[21] = J0;
+    J[22] = J1;
+    J[23] = J2;
+    J[24] = 0.0F;
+    J[25] = 0.0F;
+    J[26] = 0.0F;
+    J[27] = J3;
+    J[28] = J4;
+    J[29] = J5;
+    J[30] = 0.0F;
+    J[31] = 0.0F;
+    J[32] = 0.0F;
+    J[33] = J6;
+    J[34] = J7;
+    J[35] = J8;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_plus_jac: The Jacobians of T (+) xi = T exp(xi) in tangent space: J_T = Ad(exp(xi))^-1 = */
+void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], double J_xi[36])
+{
+    (void)T;                /* not read */
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t1 = 1.0/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0*c);
+    }
+    const double cw0 = -c*xi_3;
+    const double cw1 = -c*xi_4;
+    const double cw2 = -c*xi_5;
+    const double J0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double J1 = b*xi_5 - cw0*xi_4;
+    const double J2 = -b*xi_4 - cw0*xi_5;
+    const double J3 = -b*xi_5 - cw0*xi_4;
+    const double J4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double J5 = b*xi_3 - cw1*xi_5;
+    const double J6 = b*xi_4 - cw0*xi_5;
+    const double J7 = -b*xi_3 - cw1*xi_5;
+    const double J8 = -c*theta2 - cw2*xi_5 + 1.0;
+    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wwv0 = wv1*xi_5 - wv2*xi_4;
+    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv2 = wv0*xi_4 - wv1*xi_3;
+    const double u0 = b*wv0 + c*wwv0 - xi_0;
+    const double u1 = b*wv1 + c*wwv1 - xi_1;
+    const double u2 = b*wv2 + c*wwv2 - xi_2;
+    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const double aw0 = b*xi_3;
+    const double aw1 = b*xi_4;
+    const double aw2 = b*xi_5;
+    const double E0 = aw0*xi_3 - b*theta2 + 1.0;
+    const double E1 = -a*xi_5 + aw0*xi_4;
+    const double E2 = a*xi_4 + aw0*xi_5;
+    const double E3 = a*xi_5 + aw0*xi_4;
+    const double E4 = aw1*xi_4 - b*theta2 + 1.0;
+    const double E5 = -a*xi_3 + aw1*xi_5;
+    const double E6 = -a*xi_4 + aw0*xi_5;
+    const double E7 = a*xi_3 + aw1*xi_5;
+    const double E8 = aw2*xi_5 - b*theta2 + 1.0;
+    const double s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    J_T[0] = E0;
+    J_T[1] = E3;
+    J_T[2] = E6;
+    J_T[3] = -E3*s2 + E6*s1;
+    J_T[4] = E0*s2 - E6*s0;
+    J_T[5] = -E0*s1 + E3*s0;
+    J_T[6] = E1;
+    J_T[7] = E4;
+    J_T[8] = E7;
+    J_T[9] = -E4*s2 + E7*s1;
+    J_T[10] = E1*s2 - E7*s0;
+    J_T[11] = -E1*s1 + E4*s0;
+    J_T[12] = E2;
+    J_T[13] = E5;
+    J_T[14] = E8;
+    J_T[15] = -E5*s2 + E8*s1;
+    J_T[16] = E2*s2 - E8*s0;
+    J_T[17] = -E2*s1 + E5*s0;
+    J_T[18] = 0.0;
+    J_T[19] = 0.0;
+    J_T[20] = 0.0;
+    J_T[21] = E0;
+    J_T[22] = E3;
+    J_T[23] = E6;
+    J_T[24] = 0.0;
+    J_T[25] = 0.0;
+    J_T[26] = 0.0;
+    J_T[27] = E1;
+    J_T[28] = E4;
+    J_T[29] = E7;
+    J_T[30] = 0.0;
+    J_T[31] = 0.0;
+    J_T[32] = 0.0;
+    J_T[33] = E2;
+    J_T[34] = E5;
+    J_T[35] = E8;
+    J_xi[0] = J0;
+    J_xi[1] = J1;
+    J_xi[2] = J2;
+    J_xi[3] = Q0;
+    J_xi[4] = Q1;
+    J_xi[5] = Q2;
+    J_xi[6] = J3;
+    J_xi[7] = J4;
+    J_xi[8] = J5;
+    J_xi[9] = Q3;
+    J_xi[10] = Q4;
+    J_xi[11] = Q5;
+    J_xi[12] = J6;
+    J_xi[13] = J7;
+    J_xi[14] = J8;
+    J_xi[15] = Q6;
+    J_xi[16] = Q7;
+    J_xi[17] = Q8;
+    J_xi[18] = 0.0;
+    J_xi[19] = 0.0;
+    J_xi[20] = 0.0;
+    J_xi[21] = J0;
+    J_xi[22] = J1;
+    J_xi[23] = J2;
+    J_xi[24] = 0.0;
+    J_xi[25] = 0.0;
+    J_xi[26] = 0.0;
+    J_xi[27] = J3;
+    J_xi[28] = J4;
+    J_xi[29] = J5;
+    J_xi[30] = 0.0;
+    J_xi[31] = 0.0;
+    J_xi[32] = 0.0;
+    J_xi[33] = J6;
+    J_xi[34] = J7;
+    J_xi[35] = J8;
+}
+#endif
+
+/* rbm_se3_plus_jac_f: The Jacobians of T (+) xi = T exp(xi) in tangent space: J_T = Ad(exp(xi))^-1 = */
+void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], float J_xi[36])
+{
+    (void)T;                /* not read */
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t1 = 1.0F/theta2;
+        b1 = q*t1*(cos_half - q);
+        c1 = t1*(b - 3.0F*c);
+    }
+    const float cw0 = -c*xi_3;
+    const float cw1 = -c*xi_4;
+    const float cw2 = -c*xi_5;
+    const float J0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float J1 = b*xi_5 - cw0*xi_4;
+    const float J2 = -b*xi_4 - cw0*xi_5;
+    const float J3 = -b*xi_5 - cw0*xi_4;
+    const float J4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float J5 = b*xi_3 - cw1*xi_5;
+    const float J6 = b*xi_4 - cw0*xi_5;
+    const float J7 = -b*xi_3 - cw1*xi_5;
+    const float J8 = -c*theta2 - cw2*xi_5 + 1.0F;
+    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float wv1 = xi_0*xi_5 - xi_2*xi_3;
+    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wwv0 = wv1*xi_5 - wv2*xi_4;
+    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv2 = wv0*xi_4 - wv1*xi_3;
+    const float u0 = b*wv0 + c*wwv0 - xi_0;
+    const float u1 = b*wv1 + c*wwv1 - xi_1;
+    const float u2 = b*wv2 + c*wwv2 - xi_2;
+    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
+    const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
+    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const float aw0 = b*xi_3;
+    const float aw1 = b*xi_4;
+    const float aw2 = b*xi_5;
+    const float E0 = aw0*xi_3 - b*theta2 + 1.0F;
+    const float E1 = -a*xi_5 + aw0*xi_4;
+    const float E2 = a*xi_4 + aw0*xi_5;
+    const float E3 = a*xi_5 + aw0*xi_4;
+    const float E4 = aw1*xi_4 - b*theta2 + 1.0F;
+    const float E5 = -a*xi_3 + aw1*xi_5;
+    const float E6 = -a*xi_4 + aw0*xi_5;
+    const float E7 = a*xi_3 + aw1*xi_5;
+    const float E8 = aw2*xi_5 - b*theta2 + 1.0F;
+    const float s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    J_T[0] = E0;
+    J_T[1] = E3;
+    J_T[2] = E6;
+    J_T[3] = -E3*s2 + E6*s1;
+    J_T[4] = E0*s2 - E6*s0;
+    J_T[5] = -E0*s1 + E3*s0;
+    J_T[6] = E1;
+    J_T[7] = E4;
+    J_T[8] = E7;
+    J_T[9] = -E4*s2 + E7*s1;
+    J_T[10] = E1*s2 - E7*s0;
+    J_T[11] = -E1*s1 + E4*s0;
+    J_T[12] = E2;
+    J_T[13] = E5;
+    J_T[14] = E8;
+    J_T[15] = -E5*s2 + E8*s1;
+    J_T[16] = E2*s2 - E8*s0;
+    J_T[17] = -E2*s1 + E5*s0;
+    J_T[18] = 0.0F;
+    J_T[19] = 0.0F;
+    J_T[20] = 0.0F;
+    J_T[21] = E0;
+    J_T[22] = E3;
+    J_T[23] = E6;
+    J_T[24] = 0.0F;
+    J_T[25] = 0.0F;
+    J_T[26] = 0.0F;
+    J_T[27] = E1;
+    J_T[28] = E4;
+    J_T[29] = E7;
+    J_T[30] = 0.0F;
+    J_T[31] = 0.0F;
+    J_T[32] = 0.0F;
+    J_T[33] = E2;
+    J_T[34] = E5;
+    J_T[35] = E8;
+    J_xi[0] = J0;
+    J_xi[1] = J1;
+    J_xi[2] = J2;
+    J_xi[3] = Q0;
+    J_xi[4] = Q1;
+    J_xi[5] = Q2;
+    J_xi[6] = J3;
+    J_xi[7] = J4;
+    J_xi[8] = J5;
+    J_xi[9] = Q3;
+    J_xi[10] = Q4;
+    J_xi[11] = Q5;
+    J_xi[12] = J6;
+    J_xi[13] = J7;
+    J_xi[14] = J8;
+    J_xi[15] = Q6;
+    J_xi[16] = Q7;
+    J_xi[17] = Q8;
+    J_xi[18] = 0.0F;
+    J_xi[19] = 0.0F;
+    J_xi[20] = 0.0F;
+    J_xi[21] = J0;
+    J_xi[22] = J1;
+    J_xi[23] = J2;
+    J_xi[24] = 0.0F;
+    J_xi[25] = 0.0F;
+    J_xi[26] = 0.0F;
+    J_xi[27] = J3;
+    J_xi[28] = J4;
+    J_xi[29] = J5;
+    J_xi[30] = 0.0F;
+    J_xi[31] = 0.0F;
+    J_xi[32] = 0.0F;
+    J_xi[33] = J6;
+    J_xi[34] = J7;
+    J_xi[35] = J8;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_minus_jac: The Jacobians of xi = T2 (-) T1 = log(T1^-1 T2): J_T2 = Jr(xi)^-1 and */
+void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36], double J_T1[36])
+{
+    const double T2_0 = T2[0];
+    const double T2_1 = T2[1];
+    const double T2_2 = T2[2];
+    const double T2_3 = T2[3];
+    const double T2_4 = T2[4];
+    const double T2_5 = T2[5];
+    const double T2_6 = T2[6];
+    const double T2_7 = T2[7];
+    const double T2_8 = T2[8];
+    const double T2_9 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double T1_0 = T1[0];
+    const double T1_1 = T1[1];
+    const double T1_2 = T1[2];
+    const double T1_3 = T1[3];
+    const double T1_4 = T1[4];
+    const double T1_5 = T1[5];
+    const double T1_6 = T1[6];
+    const double T1_7 = T1[7];
+    const double T1_8 = T1[8];
+    const double T1_9 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    double xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+        const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+        const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+        const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+        const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+        const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+        const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+        const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+        const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+        const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        double w0, w1, w2, cot_half;
+        {
+            const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
+            const double v0 = 0.5*(-M6 + M9);
+            const double v1 = 0.5*(M2 - M8);
+            const double v2 = 0.5*(-M1 + M4);
+            const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+            double f, u0, u1, u2, k_half;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: u = v */
+                double g;
+                if (s2 < 1.024e-05) {
+                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+                } else {
+                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                    const double t0 = sqrt(s2);
+                    const double t1 = cos_theta + 1.0;
+                    g = 2.0*atan(t0/t1)/t0;
+                }
+                f = g + (cos_theta - cos_theta);
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: axis from the symmetric part */
+                const double one_minus_cos = 1.0 - cos_theta;
+                double r0, r1, r2, r_k;
+                if (M0 >= M10 && M0 >= M5) {
+                    /* R00 largest */
+                    const double t2 = 2.0*(M0 - cos_theta);
+                    r0 = t2;
+                    r1 = M1 + M4;
+                    r2 = M2 + M8;
+                    r_k = t2;
+                } else if (M5 >= M10) {
+                    /* R11 largest */
+                    const double t3 = 2.0*(M5 - cos_theta);
+                    r0 = M1 + M4;
+                    r1 = t3;
+                    r2 = M6 + M9;
+                    r_k = t3;
+                } else {
+                    /* R22 largest */
+                    const double t4 = 2.0*(M10 - cos_theta);
+                    r0 = M2 + M8;
+                    r1 = M6 + M9;
+                    r2 = t4;
+                    r_k = t4;
+                }
+                const double m = 2.0*one_minus_cos*r_k;
+                const double t5 = 1.0/sqrt(m);
+                const double t6 = r0*t5;
+                const double t7 = r1*t5;
+                const double t8 = r2*t5;
+                const double t9 = t6*v0 + t7*v1 + t8*v2;
+                const double t10 = t9/one_minus_cos;
+                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+                f = t11;
+                u0 = t6;
+                u1 = t7;
+                u2 = t8;
+                k_half = 0.5*t10*t11;
+            }
+            w0 = f*u0;
+            w1 = f*u1;
+            w2 = f*u2;
+            cot_half = k_half;
+        }
+        const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+        double e;
+        if (theta2 < 0.0004) {
+            /* theta^2 < 0.0004: Taylor series, 3 terms */
+            e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0 - cot_half)/theta2;
+        }
+        const double t12 = 0.5*M11;
+        const double t13 = 0.5*w2;
+        const double t14 = -e*theta2 + 1.0;
+        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        xi3 = w0;
+        xi4 = w1;
+        xi5 = w2;
+    }
+    const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t16 = 0.25*theta2;
+        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    double b1, c1;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
+    } else {
+        /* closed form */
+        const double t17 = 1.0/theta2;
+        b1 = q*t17*(cos_half - q);
+        c1 = t17*(b - 3.0*c);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double ewr0 = -e*xi3;
+    const double ewr1 = -e*xi4;
+    const double ewr2 = -e*xi5;
+    const double Jr0 = -e*theta2 - ewr0*xi3 + 1.0;
+    const double Jr1 = -ewr0*xi4 - 0.5*xi5;
+    const double Jr2 = -ewr0*xi5 + 0.5*xi4;
+    const double Jr3 = -ewr0*xi4 + 0.5*xi5;
+    const double Jr4 = -e*theta2 - ewr1*xi4 + 1.0;
+    const double Jr5 = -ewr1*xi5 - 0.5*xi3;
+    const double Jr6 = -ewr0*xi5 - 0.5*xi4;
+    const double Jr7 = -ewr1*xi5 + 0.5*xi3;
+    const double Jr8 = -e*theta2 - ewr2*xi5 + 1.0;
+    const double cwr0 = -c*xi3;
+    const double cwr1 = -c*xi4;
+    const double cwr2 = -c*xi5;
+    const double Fr0 = -c*theta2 - cwr0*xi3 + 1.0;
+    const double Fr1 = b*xi5 - cwr0*xi4;
+    const double Fr2 = -b*xi4 - cwr0*xi5;
+    const double Fr3 = -b*xi5 - cwr0*xi4;
+    const double Fr4 = -c*theta2 - cwr1*xi4 + 1.0;
+    const double Fr5 = b*xi3 - cwr1*xi5;
+    const double Fr6 = b*xi4 - cwr0*xi5;
+    const double Fr7 = -b*xi3 - cwr1*xi5;
+    const double Fr8 = -c*theta2 - cwr2*xi5 + 1.0;
+    const double wvr0 = -xi1*xi5 + xi2*xi4;
+    const double wvr1 = xi0*xi5 - xi2*xi3;
+    const double wvr2 = -xi0*xi4 + xi1*xi3;
+    const double wwvr0 = wvr1*xi5 - wvr2*xi4;
+    const double wwvr1 = -wvr0*xi5 + wvr2*xi3;
+    const double wwvr2 = wvr0*xi4 - wvr1*xi3;
+    const double ur0 = b*wvr0 + c*wwvr0 - xi0;
+    const double ur1 = b*wvr1 + c*wwvr1 - xi1;
+    const double ur2 = b*wvr2 + c*wwvr2 - xi2;
+    const double Qr0 = -Fr3*ur2 + Fr6*ur1 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
+    const double Qr1 = -Fr4*ur2 + Fr7*ur1 - b*xi2 + c*(-2.0*xi0*xi4 + xi1*xi3) - xi4*(b1*wvr0 + c1*wwvr0);
+    const double Qr2 = -Fr5*ur2 + Fr8*ur1 + b*xi1 + c*(-2.0*xi0*xi5 + xi2*xi3) - xi5*(b1*wvr0 + c1*wwvr0);
+    const double Qr3 = Fr0*ur2 - Fr6*ur0 + b*xi2 + c*(xi0*xi4 - 2.0*xi1*xi3) - xi3*(b1*wvr1 + c1*wwvr1);
+    const double Qr4 = Fr1*ur2 - Fr7*ur0 + c*(xi0*xi3 + xi2*xi5) - xi4*(b1*wvr1 + c1*wwvr1);
+    const double Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(-2.0*xi1*xi5 + xi2*xi4) - xi5*(b1*wvr1 + c1*wwvr1);
+    const double Qr6 = -Fr0*ur1 + Fr3*ur0 - b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
+    const double Qr7 = -Fr1*ur1 + Fr4*ur0 + b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
+    const double Qr8 = -Fr2*ur1 + Fr5*ur0 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
+    const double Pr0 = Jr0*Qr0 + Jr1*Qr3 + Jr2*Qr6;
+    const double Pr1 = Jr0*Qr1 + Jr1*Qr4 + Jr2*Qr7;
+    const double Pr2 = Jr0*Qr2 + Jr1*Qr5 + Jr2*Qr8;
+    const double Pr3 = Jr3*Qr0 + Jr4*Qr3 + Jr5*Qr6;
+    const double Pr4 = Jr3*Qr1 + Jr4*Qr4 + Jr5*Qr7;
+    const double Pr5 = Jr3*Qr2 + Jr4*Qr5 + Jr5*Qr8;
+    const double Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6;
+    const double Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7;
+    const double Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8;
+    const double ewl0 = e*xi3;
+    const double ewl1 = e*xi4;
+    const double ewl2 = e*xi5;
+    const double Jl0 = -e*theta2 + ewl0*xi3 + 1.0;
+    const double Jl1 = ewl0*xi4 + 0.5*xi5;
+    const double Jl2 = ewl0*xi5 - 0.5*xi4;
+    const double Jl3 = ewl0*xi4 - 0.5*xi5;
+    const double Jl4 = -e*theta2 + ewl1*xi4 + 1.0;
+    const double Jl5 = ewl1*xi5 + 0.5*xi3;
+    const double Jl6 = ewl0*xi5 + 0.5*xi4;
+    const double Jl7 = ewl1*xi5 - 0.5*xi3;
+    const double Jl8 = -e*theta2 + ewl2*xi5 + 1.0;
+    const double cwl0 = c*xi3;
+    const double cwl1 = c*xi4;
+    const double cwl2 = c*xi5;
+    const double Fl0 = -c*theta2 + cwl0*xi3 + 1.0;
+    const double Fl1 = -b*xi5 + cwl0*xi4;
+    const double Fl2 = b*xi4 + cwl0*xi5;
+    const double Fl3 = b*xi5 + cwl0*xi4;
+    const double Fl4 = -c*theta2 + cwl1*xi4 + 1.0;
+    const double Fl5 = -b*xi3 + cwl1*xi5;
+    const double Fl6 = -b*xi4 + cwl0*xi5;
+    const double Fl7 = b*xi3 + cwl1*xi5;
+    const double Fl8 = -c*theta2 + cwl2*xi5 + 1.0;
+    const double wvl0 = -xi1*xi5 + xi2*xi4;
+    const double wvl1 = xi0*xi5 - xi2*xi3;
+    const double wvl2 = -xi0*xi4 + xi1*xi3;
+    const double wwvl0 = -wvl1*xi5 + wvl2*xi4;
+    const double wwvl1 = wvl0*xi5 - wvl2*xi3;
+    const double wwvl2 = -wvl0*xi4 + wvl1*xi3;
+    const double ul0 = b*wvl0 + c*wwvl0 + xi0;
+    const double ul1 = b*wvl1 + c*wwvl1 + xi1;
+    const double ul2 = b*wvl2 + c*wwvl2 + xi2;
+    const double Ql0 = -Fl3*ul2 + Fl6*ul1 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
+    const double Ql1 = -Fl4*ul2 + Fl7*ul1 + b*xi2 + c*(-2.0*xi0*xi4 + xi1*xi3) + xi4*(b1*wvl0 + c1*wwvl0);
+    const double Ql2 = -Fl5*ul2 + Fl8*ul1 - b*xi1 + c*(-2.0*xi0*xi5 + xi2*xi3) + xi5*(b1*wvl0 + c1*wwvl0);
+    const double Ql3 = Fl0*ul2 - Fl6*ul0 - b*xi2 + c*(xi0*xi4 - 2.0*xi1*xi3) + xi3*(b1*wvl1 + c1*wwvl1);
+    const double Ql4 = Fl1*ul2 - Fl7*ul0 + c*(xi0*xi3 + xi2*xi5) + xi4*(b1*wvl1 + c1*wwvl1);
+    const double Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(-2.0*xi1*xi5 + xi2*xi4) + xi5*(b1*wvl1 + c1*wwvl1);
+    const double Ql6 = -Fl0*ul1 + Fl3*ul0 + b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
+    const double Ql7 = -Fl1*ul1 + Fl4*ul0 - b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
+    const double Ql8 = -Fl2*ul1 + Fl5*ul0 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
+    const double Pl0 = Jl0*Ql0 + Jl1*Ql3 + Jl2*Ql6;
+    const double Pl1 = Jl0*Ql1 + Jl1*Ql4 + Jl2*Ql7;
+    const double Pl2 = Jl0*Ql2 + Jl1*Ql5 + Jl2*Ql8;
+    const double Pl3 = Jl3*Ql0 + Jl4*Ql3 + Jl5*Ql6;
+    const double Pl4 = Jl3*Ql1 + Jl4*Ql4 + Jl5*Ql7;
+    const double Pl5 = Jl3*Ql2 + Jl4*Ql5 + Jl5*Ql8;
+    const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
+    const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
+    const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
+    const double t18 = -Jl0;
+    const double t19 = -Jl1;
+    const double t20 = -Jl2;
+    const double t21 = -Jl3;
+    const double t22 = -Jl4;
+    const double t23 = -Jl5;
+    const double t24 = -Jl6;
+    const double t25 = -Jl7;
+    const double t26 = -Jl8;
+    J_T2[0] = Jr0;
+    J_T2[1] = Jr1;
+    J_T2[2] = Jr2;
+    J_T2[3] = -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
+    J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
+    J_T2[6] = Jr3;
+    J_T2[7] = Jr4;
+    J_T2[8] = Jr5;
+    J_T2[9] = -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
+    J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
+    J_T2[12] = Jr6;
+    J_T2[13] = Jr7;
+    J_T2[14] = Jr8;
+    J_T2[15] = -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
+    J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
+    J_T2[18] = 0.0;
+    J_T2[19] = 0.0;
+    J_T2[20] = 0.0;
+    J_T2[21] = Jr0;
+    J_T2[22] = Jr1;
+    J_T2[23] = Jr2;
+    J_T2[24] = 0.0;
+    J_T2[25] = 0.0;
+    J_T2[26] = 0.0;
+    J_T2[27] = Jr3;
+    J_T2[28] = Jr4;
+    J_T2[29] = Jr5;
+    J_T2[30] = 0.0;
+    J_T2[31] = 0.0;
+    J_T2[32] = 0.0;
+    J_T2[33] = Jr6;
+    J_T2[34] = Jr7;
+    J_T2[35] = Jr8;
+    J_T1[0] = t18;
+    J_T1[1] = t19;
+    J_T1[2] = t20;
+    J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
+    J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
+    J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
+    J_T1[6] = t21;
+    J_T1[7] = t22;
+    J_T1[8] = t23;
+    J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
+    J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
+    J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
+    J_T1[12] = t24;
+    J_T1[13] = t25;
+    J_T1[14] = t26;
+    J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
+    J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
+    J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
+    J_T1[18] = 0.0;
+    J_T1[19] = 0.0;
+    J_T1[20] = 0.0;
+    J_T1[21] = t18;
+    J_T1[22] = t19;
+    J_T1[23] = t20;
+    J_T1[24] = 0.0;
+    J_T1[25] = 0.0;
+    J_T1[26] = 0.0;
+    J_T1[27] = t21;
+    J_T1[28] = t22;
+    J_T1[29] = t23;
+    J_T1[30] = 0.0;
+    J_T1[31] = 0.0;
+    J_T1[32] = 0.0;
+    J_T1[33] = t24;
+    J_T1[34] = t25;
+    J_T1[35] = t26;
+}
+#endif
+
+/* rbm_se3_minus_jac_f: The Jacobians of xi = T2 (-) T1 = log(T1^-1 T2): J_T2 = Jr(xi)^-1 and */
+void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36], float J_T1[36])
+{
+    const float T2_0 = T2[0];
+    const float T2_1 = T2[1];
+    const float T2_2 = T2[2];
+    const float T2_3 = T2[3];
+    const float T2_4 = T2[4];
+    const float T2_5 = T2[5];
+    const float T2_6 = T2[6];
+    const float T2_7 = T2[7];
+    const float T2_8 = T2[8];
+    const float T2_9 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float T1_0 = T1[0];
+    const float T1_1 = T1[1];
+    const float T1_2 = T1[2];
+    const float T1_3 = T1[3];
+    const float T1_4 = T1[4];
+    const float T1_5 = T1[5];
+    const float T1_6 = T1[6];
+    const float T1_7 = T1[7];
+    const float T1_8 = T1[8];
+    const float T1_9 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    float xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
+        const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
+        const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
+        const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
+        const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
+        const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
+        const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
+        const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
+        const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
+        const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        float w0, w1, w2, cot_half;
+        {
+            const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
+            const float v0 = 0.5F*(-M6 + M9);
+            const float v1 = 0.5F*(M2 - M8);
+            const float v2 = 0.5F*(-M1 + M4);
+            const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+            float f, u0, u1, u2, k_half;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: u = v */
+                float g;
+                if (s2 < 0.008649F) {
+                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+                } else {
+                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                    const float t0 = sqrtf(s2);
+                    const float t1 = cos_theta + 1.0F;
+                    g = 2.0F*atanf(t0/t1)/t0;
+                }
+                f = g + (cos_theta - cos_theta);
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: axis from the symmetric part */
+                const float one_minus_cos = 1.0F - cos_theta;
+                float r0, r1, r2, r_k;
+                if (M0 >= M10 && M0 >= M5) {
+                    /* R00 largest */
+                    const float t2 = 2.0F*(M0 - cos_theta);
+                    r0 = t2;
+                    r1 = M1 + M4;
+                    r2 = M2 + M8;
+                    r_k = t2;
+                } else if (M5 >= M10) {
+                    /* R11 largest */
+                    const float t3 = 2.0F*(M5 - cos_theta);
+                    r0 = M1 + M4;
+                    r1 = t3;
+                    r2 = M6 + M9;
+                    r_k = t3;
+                } else {
+                    /* R22 largest */
+                    const float t4 = 2.0F*(M10 - cos_theta);
+                    r0 = M2 + M8;
+                    r1 = M6 + M9;
+                    r2 = t4;
+                    r_k = t4;
+                }
+                const float m = 2.0F*one_minus_cos*r_k;
+                const float t5 = 1.0F/sqrtf(m);
+                const float t6 = r0*t5;
+                const float t7 = r1*t5;
+                const float t8 = r2*t5;
+                const float t9 = t6*v0 + t7*v1 + t8*v2;
+                const float t10 = t9/one_minus_cos;
+                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+                f = t11;
+                u0 = t6;
+                u1 = t7;
+                u2 = t8;
+                k_half = 0.5F*t10*t11;
+            }
+            w0 = f*u0;
+            w1 = f*u1;
+            w2 = f*u2;
+            cot_half = k_half;
+        }
+        const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+        float e;
+        if (theta2 < 0.0289F) {
+            /* theta^2 < 0.0289: Taylor series, 2 terms */
+            e = 0.0013888889F*theta2 + 0.083333336F;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0F - cot_half)/theta2;
+        }
+        const float t12 = 0.5F*M11;
+        const float t13 = 0.5F*w2;
+        const float t14 = -e*theta2 + 1.0F;
+        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
+        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
+        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        xi3 = w0;
+        xi4 = w1;
+        xi5 = w2;
+    }
+    const float theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t16 = 0.25F*theta2;
+        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    float b1, c1;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
+        c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
+    } else {
+        /* closed form */
+        const float t17 = 1.0F/theta2;
+        b1 = q*t17*(cos_half - q);
+        c1 = t17*(b - 3.0F*c);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float ewr0 = -e*xi3;
+    const float ewr1 = -e*xi4;
+    const float ewr2 = -e*xi5;
+    const float Jr0 = -e*theta2 - ewr0*xi3 + 1.0F;
+    const float Jr1 = -ewr0*xi4 - 0.5F*xi5;
+    const float Jr2 = -ewr0*xi5 + 0.5F*xi4;
+    const float Jr3 = -ewr0*xi4 + 0.5F*xi5;
+    const float Jr4 = -e*theta2 - ewr1*xi4 + 1.0F;
+    const float Jr5 = -ewr1*xi5 - 0.5F*xi3;
+    const float Jr6 = -ewr0*xi5 - 0.5F*xi4;
+    const float Jr7 = -ewr1*xi5 + 0.5F*xi3;
+    const float Jr8 = -e*theta2 - ewr2*xi5 + 1.0F;
+    const float cwr0 = -c*xi3;
+    const float cwr1 = -c*xi4;
+    const float cwr2 = -c*xi5;
+    const float Fr0 = -c*theta2 - cwr0*xi3 + 1.0F;
+    const float Fr1 = b*xi5 - cwr0*xi4;
+    const float Fr2 = -b*xi4 - cwr0*xi5;
+    const float Fr3 = -b*xi5 - cwr0*xi4;
+    const float Fr4 = -c*theta2 - cwr1*xi4 + 1.0F;
+    const float Fr5 = b*xi3 - cwr1*xi5;
+    const float Fr6 = b*xi4 - cwr0*xi5;
+    const float Fr7 = -b*xi3 - cwr1*xi5;
+    const float Fr8 = -c*theta2 - cwr2*xi5 + 1.0F;
+    const float wvr0 = -xi1*xi5 + xi2*xi4;
+    const float wvr1 = xi0*xi5 - xi2*xi3;
+    const float wvr2 = -xi0*xi4 + xi1*xi3;
+    const float wwvr0 = wvr1*xi5 - wvr2*xi4;
+    const float wwvr1 = -wvr0*xi5 + wvr2*xi3;
+    const float wwvr2 = wvr0*xi4 - wvr1*xi3;
+    const float ur0 = b*wvr0 + c*wwvr0 - xi0;
+    const float ur1 = b*wvr1 + c*wwvr1 - xi1;
+    const float ur2 = b*wvr2 + c*wwvr2 - xi2;
+    const float Qr0 = -Fr3*ur2 + Fr6*ur1 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
+    const float Qr1 = -Fr4*ur2 + Fr7*ur1 - b*xi2 + c*(-2.0F*xi0*xi4 + xi1*xi3) - xi4*(b1*wvr0 + c1*wwvr0);
+    const float Qr2 = -Fr5*ur2 + Fr8*ur1 + b*xi1 + c*(-2.0F*xi0*xi5 + xi2*xi3) - xi5*(b1*wvr0 + c1*wwvr0);
+    const float Qr3 = Fr0*ur2 - Fr6*ur0 + b*xi2 + c*(xi0*xi4 - 2.0F*xi1*xi3) - xi3*(b1*wvr1 + c1*wwvr1);
+    const float Qr4 = Fr1*ur2 - Fr7*ur0 + c*(xi0*xi3 + xi2*xi5) - xi4*(b1*wvr1 + c1*wwvr1);
+    const float Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(-2.0F*xi1*xi5 + xi2*xi4) - xi5*(b1*wvr1 + c1*wwvr1);
+    const float Qr6 = -Fr0*ur1 + Fr3*ur0 - b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
+    const float Qr7 = -Fr1*ur1 + Fr4*ur0 + b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
+    const float Qr8 = -Fr2*ur1 + Fr5*ur0 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
+    const float Pr0 = Jr0*Qr0 + Jr1*Qr3 + Jr2*Qr6;
+    const float Pr1 = Jr0*Qr1 + Jr1*Qr4 + Jr2*Qr7;
+    const float Pr2 = Jr0*Qr2 + Jr1*Qr5 + Jr2*Qr8;
+    const float Pr3 = Jr3*Qr0 + Jr4*Qr3 + Jr5*Qr6;
+    const float Pr4 = Jr3*Qr1 + Jr4*Qr4 + Jr5*Qr7;
+    const float Pr5 = Jr3*Qr2 + Jr4*Qr5 + Jr5*Qr8;
+    const float Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6;
+    const float Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7;
+    const float Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8;
+    const float ewl0 = e*xi3;
+    const float ewl1 = e*xi4;
+    const float ewl2 = e*xi5;
+    const float Jl0 = -e*theta2 + ewl0*xi3 + 1.0F;
+    const float Jl1 = ewl0*xi4 + 0.5F*xi5;
+    const float Jl2 = ewl0*xi5 - 0.5F*xi4;
+    const float Jl3 = ewl0*xi4 - 0.5F*xi5;
+    const float Jl4 = -e*theta2 + ewl1*xi4 + 1.0F;
+    const float Jl5 = ewl1*xi5 + 0.5F*xi3;
+    const float Jl6 = ewl0*xi5 + 0.5F*xi4;
+    const float Jl7 = ewl1*xi5 - 0.5F*xi3;
+    const float Jl8 = -e*theta2 + ewl2*xi5 + 1.0F;
+    const float cwl0 = c*xi3;
+    const float cwl1 = c*xi4;
+    const float cwl2 = c*xi5;
+    const float Fl0 = -c*theta2 + cwl0*xi3 + 1.0F;
+    const float Fl1 = -b*xi5 + cwl0*xi4;
+    const float Fl2 = b*xi4 + cwl0*xi5;
+    const float Fl3 = b*xi5 + cwl0*xi4;
+    const float Fl4 = -c*theta2 + cwl1*xi4 + 1.0F;
+    const float Fl5 = -b*xi3 + cwl1*xi5;
+    const float Fl6 = -b*xi4 + cwl0*xi5;
+    const float Fl7 = b*xi3 + cwl1*xi5;
+    const float Fl8 = -c*theta2 + cwl2*xi5 + 1.0F;
+    const float wvl0 = -xi1*xi5 + xi2*xi4;
+    const float wvl1 = xi0*xi5 - xi2*xi3;
+    const float wvl2 = -xi0*xi4 + xi1*xi3;
+    const float wwvl0 = -wvl1*xi5 + wvl2*xi4;
+    const float wwvl1 = wvl0*xi5 - wvl2*xi3;
+    const float wwvl2 = -wvl0*xi4 + wvl1*xi3;
+    const float ul0 = b*wvl0 + c*wwvl0 + xi0;
+    const float ul1 = b*wvl1 + c*wwvl1 + xi1;
+    const float ul2 = b*wvl2 + c*wwvl2 + xi2;
+    const float Ql0 = -Fl3*ul2 + Fl6*ul1 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
+    const float Ql1 = -Fl4*ul2 + Fl7*ul1 + b*xi2 + c*(-2.0F*xi0*xi4 + xi1*xi3) + xi4*(b1*wvl0 + c1*wwvl0);
+    const float Ql2 = -Fl5*ul2 + Fl8*ul1 - b*xi1 + c*(-2.0F*xi0*xi5 + xi2*xi3) + xi5*(b1*wvl0 + c1*wwvl0);
+    const float Ql3 = Fl0*ul2 - Fl6*ul0 - b*xi2 + c*(xi0*xi4 - 2.0F*xi1*xi3) + xi3*(b1*wvl1 + c1*wwvl1);
+    const float Ql4 = Fl1*ul2 - Fl7*ul0 + c*(xi0*xi3 + xi2*xi5) + xi4*(b1*wvl1 + c1*wwvl1);
+    const float Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(-2.0F*xi1*xi5 + xi2*xi4) + xi5*(b1*wvl1 + c1*wwvl1);
+    const float Ql6 = -Fl0*ul1 + Fl3*ul0 + b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
+    const float Ql7 = -Fl1*ul1 + Fl4*ul0 - b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
+    const float Ql8 = -Fl2*ul1 + Fl5*ul0 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
+    const float Pl0 = Jl0*Ql0 + Jl1*Ql3 + Jl2*Ql6;
+    const float Pl1 = Jl0*Ql1 + Jl1*Ql4 + Jl2*Ql7;
+    const float Pl2 = Jl0*Ql2 + Jl1*Ql5 + Jl2*Ql8;
+    const float Pl3 = Jl3*Ql0 + Jl4*Ql3 + Jl5*Ql6;
+    const float Pl4 = Jl3*Ql1 + Jl4*Ql4 + Jl5*Ql7;
+    const float Pl5 = Jl3*Ql2 + Jl4*Ql5 + Jl5*Ql8;
+    const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
+    const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
+    const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
+    const float t18 = -Jl0;
+    const float t19 = -Jl1;
+    const float t20 = -Jl2;
+    const float t21 = -Jl3;
+    const float t22 = -Jl4;
+    const float t23 = -Jl5;
+    const float t24 = -Jl6;
+    const float t25 = -Jl7;
+    const float t26 = -Jl8;
+    J_T2[0] = Jr0;
+    J_T2[1] = Jr1;
+    J_T2[2] = Jr2;
+    J_T2[3] = -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
+    J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
+    J_T2[6] = Jr3;
+    J_T2[7] = Jr4;
+    J_T2[8] = Jr5;
+    J_T2[9] = -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
+    J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
+    J_T2[12] = Jr6;
+    J_T2[13] = Jr7;
+    J_T2[14] = Jr8;
+    J_T2[15] = -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
+    J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
+    J_T2[18] = 0.0F;
+    J_T2[19] = 0.0F;
+    J_T2[20] = 0.0F;
+    J_T2[21] = Jr0;
+    J_T2[22] = Jr1;
+    J_T2[23] = Jr2;
+    J_T2[24] = 0.0F;
+    J_T2[25] = 0.0F;
+    J_T2[26] = 0.0F;
+    J_T2[27] = Jr3;
+    J_T2[28] = Jr4;
+    J_T2[29] = Jr5;
+    J_T2[30] = 0.0F;
+    J_T2[31] = 0.0F;
+    J_T2[32] = 0.0F;
+    J_T2[33] = Jr6;
+    J_T2[34] = Jr7;
+    J_T2[35] = Jr8;
+    J_T1[0] = t18;
+    J_T1[1] = t19;
+    J_T1[2] = t20;
+    J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
+    J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
+    J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
+    J_T1[6] = t21;
+    J_T1[7] = t22;
+    J_T1[8] = t23;
+    J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
+    J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
+    J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
+    J_T1[12] = t24;
+    J_T1[13] = t25;
+    J_T1[14] = t26;
+    J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
+    J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
+    J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
+    J_T1[18] = 0.0F;
+    J_T1[19] = 0.0F;
+    J_T1[20] = 0.0F;
+    J_T1[21] = t18;
+    J_T1[22] = t19;
+    J_T1[23] = t20;
+    J_T1[24] = 0.0F;
+    J_T1[25] = 0.0F;
+    J_T1[26] = 0.0F;
+    J_T1[27] = t21;
+    J_T1[28] = t22;
+    J_T1[29] = t23;
+    J_T1[30] = 0.0F;
+    J_T1[31] = 0.0F;
+    J_T1[32] = 0.0F;
+    J_T1[33] = t24;
+    J_T1[34] = t25;
+    J_T1[35] = t26;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_act_jac: The Jacobians of T p = R p + t: J_T = [R, -R [p]x] (3x6, from T exp(e) p */
+void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], double J_p[9])
+{
+    const double T_0 = T[0];
+    const double T_1 = T[1];
+    const double T_2 = T[2];
+    const double T_4 = T[4];
+    const double T_5 = T[5];
+    const double T_6 = T[6];
+    const double T_8 = T[8];
+    const double T_9 = T[9];
+    const double T_10 = T[10];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    J_T[0] = T_0;
+    J_T[1] = T_1;
+    J_T[2] = T_2;
+    J_T[3] = -T_1*p_2 + T_2*p_1;
+    J_T[4] = T_0*p_2 - T_2*p_0;
+    J_T[5] = -T_0*p_1 + T_1*p_0;
+    J_T[6] = T_4;
+    J_T[7] = T_5;
+    J_T[8] = T_6;
+    J_T[9] = -T_5*p_2 + T_6*p_1;
+    J_T[10] = T_4*p_2 - T_6*p_0;
+    J_T[11] = -T_4*p_1 + T_5*p_0;
+    J_T[12] = T_8;
+    J_T[13] = T_9;
+    J_T[14] = T_10;
+    J_T[15] = T_10*p_1 - T_9*p_2;
+    J_T[16] = -T_10*p_0 + T_8*p_2;
+    J_T[17] = -T_8*p_1 + T_9*p_0;
+    J_p[0] = T_0;
+    J_p[1] = T_1;
+    J_p[2] = T_2;
+    J_p[3] = T_4;
+    J_p[4] = T_5;
+    J_p[5] = T_6;
+    J_p[6] = T_8;
+    J_p[7] = T_9;
+    J_p[8] = T_10;
+}
+#endif
+
+/* rbm_se3_act_jac_f: The Jacobians of T p = R p + t: J_T = [R, -R [p]x] (3x6, from T exp(e) p */
+void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float J_p[9])
+{
+    const float T_0 = T[0];
+    const float T_1 = T[1];
+    const float T_2 = T[2];
+    const float T_4 = T[4];
+    const float T_5 = T[5];
+    const float T_6 = T[6];
+    const float T_8 = T[8];
+    const float T_9 = T[9];
+    const float T_10 = T[10];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    J_T[0] = T_0;
+    J_T[1] = T_1;
+    J_T[2] = T_2;
+    J_T[3] = -T_1*p_2 + T_2*p_1;
+    J_T[4] = T_0*p_2 - T_2*p_0;
+    J_T[5] = -T_0*p_1 + T_1*p_0;
+    J_T[6] = T_4;
+    J_T[7] = T_5;
+    J_T[8] = T_6;
+    J_T[9] = -T_5*p_2 + T_6*p_1;
+    J_T[10] = T_4*p_2 - T_6*p_0;
+    J_T[11] = -T_4*p_1 + T_5*p_0;
+    J_T[12] = T_8;
+    J_T[13] = T_9;
+    J_T[14] = T_10;
+    J_T[15] = T_10*p_1 - T_9*p_2;
+    J_T[16] = -T_10*p_0 + T_8*p_2;
+    J_T[17] = -T_8*p_1 + T_9*p_0;
+    J_p[0] = T_0;
+    J_p[1] = T_1;
+    J_p[2] = T_2;
+    J_p[3] = T_4;
+    J_p[4] = T_5;
+    J_p[5] = T_6;
+    J_p[6] = T_8;
+    J_p[7] = T_9;
+    J_p[8] = T_10;
 }

@@ -102,18 +102,7 @@ void rbm_so3_exp(const double w[3], double R[9]);
 #endif
 void rbm_so3_exp_f(const float w[3], float R[9]);
 
-/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3).
- *
- * With R = exp(theta n): cos theta = (tr R - 1)/2, and v = vee(R - R^T)/2 = sin theta n.
- * w = f u, where by branch:
- * - theta <= pi/2 (cos theta >= 0): u = v and f = theta/sin theta, with the half-angle
- *   tangent theta = 2 atan(sin theta/(1 + cos theta)), sin theta = |v| (one atan, and a
- *   denominator >= 1); for small |v| the Taylor series of asin(s)/s in s^2.
- * - theta > pi/2: u = n from the symmetric part, (R + R^T)/2 = cos theta I +
- *   (1 - cos theta) n n^T: row k of R + R^T - 2 cos theta I, k the largest diagonal
- *   entry, normalised (symmetric_axis).  f is the signed angle of sin = v.n, cos theta:
- *   f = +/-pi - 2 atan(v.n/(1 - cos theta)) (as tan(theta/2) = (1 - cos theta)/sin theta), which
- *   fixes the sign of w smoothly, also at theta = pi (w or -w, both valid).
+/* rbm_so3_log: w = log(R), the rotation vector of least norm (log_parts).
  *
  * |w| <= pi; at theta = pi exactly, w or -w.
  *
@@ -309,6 +298,277 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 #endif
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);
+
+/* rbm_so3_interp: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic).
+ *
+ * R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2; at a half turn
+ * between them, one of the two geodesics.
+ *
+ * R1: 3x3 matrix, row-major R1[3*i + j]
+ * R2: 3x3 matrix, row-major R2[3*i + j]
+ * s: scalar
+ * R: 3x3 matrix, row-major R[3*i + j]
+ *
+ * Bad input: As so3_minus for R1 and R2; any real s (extrapolation beyond [0,
+ * 1]). Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_so3_interp (double):
+ *   208 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / sin and cos of theta/2
+ *   210 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *
+ * rbm_so3_interp_f (float):
+ *   192 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / sin and cos of theta/2
+ *   194 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+ *   212 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
+#endif
+void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9]);
+
+/* rbm_so3_jac_left: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2)
+ * (left_jacobian_coefficients).
+ *
+ * exp(w + d) = exp(J d) exp(w) to first order in d.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_left (double):
+ *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_jac_left_f (float):
+ *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_left(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_left_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_right: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2).
+ *
+ * exp(w + d) = exp(w) exp(J d) to first order in d.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_right (double):
+ *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_jac_right_f (float):
+ *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_right(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_right_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_left_inv: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2
+ * + eW^2) = I verified), |w| < 2pi.
+ *
+ * The inverse of so3_jac_left.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_left_inv (double):
+ *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_jac_left_inv_f (float):
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_left_inv(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_right_inv: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi.
+ *
+ * The inverse of so3_jac_right.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_right_inv (double):
+ *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_jac_right_inv_f (float):
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_right_inv(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
+
+/* rbm_so3_plus_jac: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations):
+ * J_R = exp(w)^T, as (R exp(e)) exp(w) = R exp(w) exp(exp(w)^T e); J_w = Jr(w).
+ *
+ * Jacobians of R (+) w in tangent space: (R exp(e)) (+) w = (R (+) w) exp(J_R
+ * e) and R (+) (w + d) = (R (+) w) exp(J_w d) to first order.
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * w: 3-vector
+ * J_R: 3x3 matrix, row-major J_R[3*i + j]
+ * J_w: 3x3 matrix, row-major J_w[3*i + j]
+ *
+ * Bad input: Any w is valid; R is not read (J_R = exp(w)^T). Finite entries up
+ * to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite (R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7],
+ * R[8] are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_plus_jac (double):
+ *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   99 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   63 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_plus_jac_f (float):
+ *   95 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   83 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   63 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9]);
+#endif
+void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float J_w[9]);
+
+/* rbm_so3_minus_jac: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from
+ * log(R1^T R2 exp(e)) = w + Jr^-1 e) and J_R1 = -Jl(w)^-1 = -Jr(w)^-^T (from
+ * log(exp(-e) R1^T R2) = w - Jl^-1 e), |w| <= pi.
+ *
+ * Jacobians of w = R2 (-) R1 in tangent space: (R2 exp(e)) (-) R1 = w + J_R2 e
+ * and R2 (-) (R1 exp(e)) = w + J_R1 e to first order.
+ *
+ * R2: 3x3 matrix, row-major R2[3*i + j]
+ * R1: 3x3 matrix, row-major R1[3*i + j]
+ * J_R2: 3x3 matrix, row-major J_R2[3*i + j]
+ * J_R1: 3x3 matrix, row-major J_R1[3*i + j]
+ *
+ * Bad input: As so3_minus; at a half turn (|w| = pi) the Jacobians of the w
+ * chosen. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_so3_minus_jac (double):
+ *   107 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   109 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_minus_jac_f (float):
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
+#endif
+void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], float J_R1[9]);
+
+/* rbm_so3_act_jac: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R.
+ *
+ * Jacobians of R p: (R exp(e)) p = R p + J_R e to first order, J_p = R.
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * p: 3-vector
+ * J_R: 3x3 matrix, row-major J_R[3*i + j]
+ * J_p: 3x3 matrix, row-major J_p[3*i + j]
+ *
+ * Bad input: R need not be orthogonal: the plain products. Finite entries up
+ * to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_act_jac (double):
+ *   27 operations after CSE
+ *
+ * rbm_so3_act_jac_f (float):
+ *   27 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9]);
+#endif
+void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J_p[9]);
 
 /* rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53).
  *
@@ -2171,6 +2431,1159 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
+
+/* rbm_se3_compose: A B = [[R_A R_B, R_A t_B + t_A], [0, 1]]: first B, then A (001 eq. 1.19).
+ *
+ * A: 4x4 matrix, row-major A[4*i + j]
+ * B: 4x4 matrix, row-major B[4*i + j]
+ * C: 4x4 matrix, row-major C[4*i + j]
+ *
+ * Bad input: A and B need not be rigid: the rotation blocks and translations
+ * are multiplied as in the product of [[R, t], [0, 1]] matrices; the last rows
+ * are not read and C's is (0, 0, 0, 1). Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite (A[12], A[13], A[14], A[15], B[12], B[13], B[14], B[15]
+ * are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_compose (double):
+ *   63 operations after CSE
+ *
+ * rbm_se3_compose_f (float):
+ *   63 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_compose(const double A[16], const double B[16], double C[16]);
+#endif
+void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
+
+/* rbm_se3_inverse: T^-1 = [[R^T, -R^T t], [0, 1]] (001 eq. 1.20).
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * Ti: 4x4 matrix, row-major Ti[4*i + j]
+ *
+ * Bad input: T need not be rigid: Ti = [[R^T, -R^T t], [0, 1]] (the inverse
+ * only for a rotation R); the last row is not read. Finite entries up to 1e152
+ * in magnitude (float: 1e17) give finite outputs; beyond, products may
+ * overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite (T[12], T[13], T[14], T[15] are not read). Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_se3_inverse (double):
+ *   15 operations after CSE
+ *
+ * rbm_se3_inverse_f (float):
+ *   15 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_inverse(const double T[16], double Ti[16]);
+#endif
+void rbm_se3_inverse_f(const float T[16], float Ti[16]);
+
+/* rbm_se3_relative: T2 T1^-1 = [[R2 R1^T, t2 - R2 R1^T t1], [0, 1]]: the displacement that takes
+ * the pose T1 to T2, X2 = T2 T1^-1 X1 (001 eq. 1.21-1.22).
+ *
+ * T12 = T2 T1^-1: the displacement that takes pose T1 to T2.
+ *
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * T12: 4x4 matrix, row-major T12[4*i + j]
+ *
+ * Bad input: As se3_inverse: T1's rotation block is transposed, not inverted.
+ * Finite entries up to 1e101 in magnitude (float: 1e11) give finite outputs;
+ * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
+ * reads makes at least one output non-finite (T2[12], T2[13], T2[14], T2[15],
+ * T1[12], T1[13], T1[14], T1[15] are not read). Zero and subnormal entries are
+ * ordinary input.
+ *
+ * rbm_se3_relative (double):
+ *   63 operations after CSE
+ *
+ * rbm_se3_relative_f (float):
+ *   63 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_relative(const double T2[16], const double T1[16], double T12[16]);
+#endif
+void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
+
+/* rbm_se3_act: R p + t, the moved point (000 sec. 2.1).
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * p: 3-vector
+ * q: 3-vector
+ *
+ * Bad input: T need not be rigid: the rotation block is used as it is (the
+ * plain products). Finite entries up to 1e152 in magnitude (float: 1e17) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite (T[12], T[13],
+ * T[14], T[15] are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_act (double):
+ *   18 operations after CSE
+ *
+ * rbm_se3_act_f (float):
+ *   18 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_act(const double T[16], const double p[3], double q[3]);
+#endif
+void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
+
+/* rbm_se3_act_dir: R d, the moved direction: the fourth homogeneous coordinate is 0
+ * (001 eq. 1.56).
+ *
+ * e = R d: a direction is not translated.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * d: 3-vector
+ * e: 3-vector
+ *
+ * Bad input: T need not be rigid: the rotation block is used as it is (the
+ * plain products). Finite entries up to 1e152 in magnitude (float: 1e17) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite (T[3], T[7],
+ * T[11], T[12], T[13], T[14], T[15] are not read). Zero and subnormal entries
+ * are ordinary input.
+ *
+ * rbm_se3_act_dir (double):
+ *   15 operations after CSE
+ *
+ * rbm_se3_act_dir_f (float):
+ *   15 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_act_dir(const double T[16], const double d[3], double e[3]);
+#endif
+void rbm_se3_act_dir_f(const float T[16], const float d[3], float e[3]);
+
+/* rbm_se3_from_rt: T = [[R, t], [0, 1]].
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * t: 3-vector
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Any R and t: they are copied. Any finite input gives finite
+ * outputs. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_from_rt (double):
+ *   0 operations after CSE
+ *
+ * rbm_se3_from_rt_f (float):
+ *   0 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_from_rt(const double R[9], const double t[3], double T[16]);
+#endif
+void rbm_se3_from_rt_f(const float R[9], const float t[3], float T[16]);
+
+/* rbm_se3_to_rt: (R, t) of T = [[R, t], [0, 1]].
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * t: 3-vector
+ *
+ * Bad input: Any T: the blocks are copied. Any finite input gives finite
+ * outputs. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite (T[12], T[13], T[14], T[15] are not read). Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_se3_to_rt (double):
+ *   0 operations after CSE
+ *
+ * rbm_se3_to_rt_f (float):
+ *   0 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_to_rt(const double T[16], double R[9], double t[3]);
+#endif
+void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3]);
+
+/* rbm_se3_hat: xi^ = [[ [w]x, v ], [0, 0]], the 4x4 twist matrix (000 eq. 5).
+ *
+ * X = [[ [w]x, v ], [0, 0]] for xi = (v, w).
+ *
+ * xi: 6-vector
+ * X: 4x4 matrix, row-major X[4*i + j]
+ *
+ * Bad input: Any twist is valid. Any finite input gives finite outputs. A NaN
+ * or +/-Inf in any entry it reads makes at least one output non-finite. Zero
+ * and subnormal entries are ordinary input.
+ *
+ * rbm_se3_hat (double):
+ *   0 operations after CSE
+ *
+ * rbm_se3_hat_f (float):
+ *   0 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_hat(const double xi[6], double X[16]);
+#endif
+void rbm_se3_hat_f(const float xi[6], float X[16]);
+
+/* rbm_se3_vee: xi = (v, w) of a 4x4 twist matrix: v its last column, w = vee of its
+ * rotation block; the inverse of se3_hat.
+ *
+ * X: 4x4 matrix, row-major X[4*i + j]
+ * xi: 6-vector
+ *
+ * Bad input: X need not be a twist matrix: v is its last column, w the vee of
+ * its rotation block (read as so3_vee); the last row is not read. Any finite
+ * input gives finite outputs. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite (X[0], X[1], X[5], X[6], X[8], X[10], X[12],
+ * X[13], X[14], X[15] are not read). Zero and subnormal entries are ordinary
+ * input.
+ *
+ * rbm_se3_vee (double):
+ *   0 operations after CSE
+ *
+ * rbm_se3_vee_f (float):
+ *   0 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_vee(const double X[16], double xi[6]);
+#endif
+void rbm_se3_vee_f(const float X[16], float xi[6]);
+
+/* rbm_se3_adjoint: Ad_T = [[R, [t]x R], [0, R]], so that T exp(xi) T^-1 = exp(Ad_T xi) for
+ * xi = (v, w) (verified).
+ *
+ * T exp(xi) T^-1 = exp(Ad xi).
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * Ad: 6x6 matrix, row-major Ad[6*i + j]
+ *
+ * Bad input: T need not be rigid: the rotation block is used as it is (the
+ * plain products). Finite entries up to 1e152 in magnitude (float: 1e17) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite (T[12], T[13],
+ * T[14], T[15] are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_adjoint (double):
+ *   27 operations after CSE
+ *
+ * rbm_se3_adjoint_f (float):
+ *   27 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_adjoint(const double T[16], double Ad[36]);
+#endif
+void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
+
+/* rbm_se3_exp: exp(xi) = [[exp([w]x), V v], [0, 1]] (000 sec. 3): the power series of the 4x4
+ * twist matrix, whose blocks are exp([w]x) and V = sum  [w]x^n/(n+1)! = Jl(w),
+ * the left Jacobian of SO(3) (so3.left_jacobian_coefficients).
+ *
+ * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as
+ * 1 - c theta^2 = a; a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up
+ * to theta = 3.2.
+ *
+ * xi: 6-vector
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Any twist is valid. The error grows like |w| times the unit
+ * roundoff, as for so3_exp, relative to max(1, |v|). Finite entries up to
+ * 1e101 in magnitude (float: 1e11) give finite outputs; beyond, products may
+ * overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_exp (double):
+ *   128 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   106 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   92 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_se3_exp_f (float):
+ *   102 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   90 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   82 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   70 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_exp(const double xi[6], double T[16]);
+#endif
+void rbm_se3_exp_f(const float xi[6], float T[16]);
+
+/* rbm_se3_log: xi = log(T) = (Jl(w)^-1 t, w) with w = log(R), |w| <= pi (000 sec. 3): the twist
+ * of least norm whose exp is T.
+ *
+ * Jl^-1 t = t - w x t / 2 + e w x (w x t) = (1 - e theta^2) t + e (w.t) w - w x t / 2,
+ * with e = (1 - k)/theta^2, k = (theta/2) cot(theta/2) from the SO(3) log (log_with_cot),
+ * which is finite and accurate up to theta = pi; near 0 e is a Taylor series.
+ *
+ * |w| <= pi; at a half turn exactly, the twist of w or of -w.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * xi: 6-vector
+ *
+ * Bad input: T need not be rigid: the rotation block is read as by so3_log: if
+ * it is within e of a rotation Q (each entry; rounding, drift), exp of the
+ * result is within about 2 e of Q; any other matrix gives a finite result of
+ * no meaning. No division by zero can occur. The last row of T is not read.
+ * Finite entries up to 1e152 in magnitude (float: 1e17) give finite outputs;
+ * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
+ * reads makes at least one output non-finite (T[12], T[13], T[14], T[15] are
+ * not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_log (double):
+ *   72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   70 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   74 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   72 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_log_f (float):
+ *   70 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   70 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   72 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   72 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_log(const double T[16], double xi[6]);
+#endif
+void rbm_se3_log_f(const float T[16], float xi[6]);
+
+/* rbm_se3_plus: T (+) xi = T exp(xi) (000 sec. 5).
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * xi: 6-vector
+ * Tn: 4x4 matrix, row-major Tn[4*i + j]
+ *
+ * Bad input: T need not be rigid: Tn = T exp(xi), the plain product. Finite
+ * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite (T[12], T[13], T[14], T[15] are not
+ * read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_plus (double):
+ *   194 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   172 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   158 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   136 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_se3_plus_f (float):
+ *   168 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   156 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   148 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   136 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16]);
+#endif
+void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16]);
+
+/* rbm_se3_minus: T2 (-) T1 = log(T1^-1 T2) (000 sec. 5), with T1^-1 T2 = [[R1^T R2, R1^T (t2 - t1)],
+ * [0, 1]]: the difference of the translations first, so that nearby poses far
+ * from the origin lose no digits to cancellation.
+ *
+ * log(T1^-1 T2), |w| <= pi.
+ *
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * xi: 6-vector
+ *
+ * Bad input: T1 and T2 need not be rigid: T1^-1 T2 is formed as for rigid ones
+ * (se3_inverse), then the rotation block is read as by so3_log: if it is
+ * within e of a rotation Q (each entry; rounding, drift), exp of the result is
+ * within about 2 e of Q; any other matrix gives a finite result of no meaning.
+ * No division by zero can occur. The last row of T is not read. Finite entries
+ * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite (T2[12], T2[13], T2[14], T2[15], T1[12], T1[13],
+ * T1[14], T1[15] are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_minus (double):
+ *   141 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   139 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   143 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   141 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   160 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_minus_f (float):
+ *   139 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   139 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   141 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   141 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   159 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6]);
+#endif
+void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6]);
+
+/* rbm_se3_dist: d(T1, T2) = |log(T1^-1 T2)|, the Euclidean norm of the twist (000 sec. 4);
+ * 0 (a subgradient) at T1 = T2 where the code is differentiated (so3.dist).
+ *
+ * |log(T1^-1 T2)|, the Euclidean norm of the twist (v and w alike).
+ *
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * d: scalar, returned
+ *
+ * Bad input: As se3_minus. Finite entries up to 1e76 in magnitude (float: 1e8)
+ * give finite outputs; beyond, products may overflow to Inf or NaN. A NaN or
+ * +/-Inf in any entry it reads makes at least one output non-finite (T1[12],
+ * T1[13], T1[14], T1[15], T2[12], T2[13], T2[14], T2[15] are not read). Zero
+ * and subnormal entries are ordinary input.
+ *
+ * rbm_se3_dist (double):
+ *   171 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   169 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   173 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   171 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   190 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   188 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_dist_f (float):
+ *   169 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   169 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   171 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   171 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   188 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   188 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_se3_dist(const double T1[16], const double T2[16]);
+#endif
+float rbm_se3_dist_f(const float T1[16], const float T2[16]);
+
+/* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw
+ * motion between them.
+ *
+ * T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw
+ * motion between them.
+ *
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * s: scalar
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: As se3_minus for T1 and T2; any real s (extrapolation). Finite
+ * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite (T1[12], T1[13], T1[14], T1[15],
+ * T2[12], T2[13], T2[14], T2[15] are not read). Zero and subnormal entries are
+ * ordinary input.
+ *
+ * rbm_se3_interp (double):
+ *   358 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   336 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   322 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   300 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   356 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   320 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   298 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   360 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   338 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   324 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   302 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   358 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   322 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   300 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   377 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   341 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   319 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   375 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   339 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   317 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   342 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   320 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   340 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   342 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   320 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   340 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *
+ * rbm_se3_interp_f (float):
+ *   330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   298 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   298 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   320 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   300 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   320 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   300 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   337 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   317 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   337 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   317 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   338 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   338 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   338 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   338 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   318 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16]);
+#endif
+void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[16]);
+
+/* rbm_se3_jac_left: Jl(xi) = [[Jl(w), Q(v, w)], [0, Jl(w)]]: exp(xi + d) = exp(Jl d) exp(xi) + O(d^2)
+ * (q_matrix).
+ *
+ * exp(xi + d) = exp(J d) exp(xi) to first order in d.
+ *
+ * xi: 6-vector
+ * J: 6x6 matrix, row-major J[6*i + j]
+ *
+ * Bad input: Any twist is valid. Finite entries up to 1e76 in magnitude
+ * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_jac_left (double):
+ *   322 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   281 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   300 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   259 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *
+ * rbm_se3_jac_left_f (float):
+ *   272 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   255 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   260 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   243 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_jac_left(const double xi[6], double J[36]);
+#endif
+void rbm_se3_jac_left_f(const float xi[6], float J[36]);
+
+/* rbm_se3_jac_right: Jr(xi) = Jl(-xi): exp(xi + d) = exp(xi) exp(Jr d) + O(d^2).
+ *
+ * exp(xi + d) = exp(xi) exp(J d) to first order in d.
+ *
+ * xi: 6-vector
+ * J: 6x6 matrix, row-major J[6*i + j]
+ *
+ * Bad input: Any twist is valid. Finite entries up to 1e76 in magnitude
+ * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_jac_right (double):
+ *   322 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   281 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   300 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   259 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *
+ * rbm_se3_jac_right_f (float):
+ *   272 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   255 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   260 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   243 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_jac_right(const double xi[6], double J[36]);
+#endif
+void rbm_se3_jac_right_f(const float xi[6], float J[36]);
+
+/* rbm_se3_jac_left_inv: Jl(xi)^-1 = [[Jl^-1, -Jl^-1 Q Jl^-1], [0, Jl^-1]] (Jl^-1 = Jl(w)^-1), |w| < 2pi.
+ *
+ * The inverse of se3_jac_left.
+ *
+ * xi: 6-vector
+ * J: 6x6 matrix, row-major J[6*i + j]
+ *
+ * Bad input: Any twist is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_jac_left_inv (double):
+ *   451 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   449 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   410 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   408 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   429 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   427 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   388 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   386 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   372 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   393 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   391 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   352 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_jac_left_inv_f (float):
+ *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   367 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   367 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_jac_left_inv(const double xi[6], double J[36]);
+#endif
+void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
+
+/* rbm_se3_jac_right_inv: Jr(xi)^-1 = Jl(-xi)^-1, |w| < 2pi.
+ *
+ * The inverse of se3_jac_right.
+ *
+ * xi: 6-vector
+ * J: 6x6 matrix, row-major J[6*i + j]
+ *
+ * Bad input: Any twist is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_jac_right_inv (double):
+ *   451 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   449 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   410 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   408 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   429 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   427 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   388 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   386 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   372 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   393 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   391 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   352 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_jac_right_inv_f (float):
+ *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   367 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   367 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_jac_right_inv(const double xi[6], double J[36]);
+#endif
+void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
+
+/* rbm_se3_plus_jac: The Jacobians of T (+) xi = T exp(xi) in tangent space: J_T = Ad(exp(xi))^-1 =
+ * [[R^T, -R^T [t]x], [0, R^T]] for exp(xi) = (R, t), and J_xi = Jr(xi).
+ *
+ * Jacobians of T (+) xi in tangent space: (T exp(e)) (+) xi = (T (+) xi)
+ * exp(J_T e) and T (+) (xi + d) = (T (+) xi) exp(J_xi d) to first order.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * xi: 6-vector
+ * J_T: 6x6 matrix, row-major J_T[6*i + j]
+ * J_xi: 6x6 matrix, row-major J_xi[6*i + j]
+ *
+ * Bad input: Any xi is valid; T is not read (J_T = Ad(exp(xi))^-1). Finite
+ * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite (T[0], T[1], T[2], T[3], T[4], T[5],
+ * T[6], T[7], T[8], T[9], T[10], T[11], T[12], T[13], T[14], T[15] are not
+ * read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_plus_jac (double):
+ *   424 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   383 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   402 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   361 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   388 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   347 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   366 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   325 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *
+ * rbm_se3_plus_jac_f (float):
+ *   374 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   357 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   362 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   345 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   354 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   337 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   342 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   325 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], double J_xi[36]);
+#endif
+void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], float J_xi[36]);
+
+/* rbm_se3_minus_jac: The Jacobians of xi = T2 (-) T1 = log(T1^-1 T2): J_T2 = Jr(xi)^-1 and
+ * J_T1 = -Jl(xi)^-1 (as so3.minus_jac), |w| <= pi.
+ *
+ * Jacobians of xi = T2 (-) T1 in tangent space: (T2 exp(e)) (-) T1 = xi + J_T2
+ * e and T2 (-) (T1 exp(e)) = xi + J_T1 e to first order.
+ *
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * J_T2: 6x6 matrix, row-major J_T2[6*i + j]
+ * J_T1: 6x6 matrix, row-major J_T1[6*i + j]
+ *
+ * Bad input: As se3_minus; at a half turn (|w| = pi) the Jacobians of the xi
+ * chosen. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite (T2[12], T2[13], T2[14],
+ * T2[15], T1[12], T1[13], T1[14], T1[15] are not read). Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_se3_minus_jac (double):
+ *   913 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   911 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   870 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   848 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   877 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   875 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   836 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   834 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   853 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   814 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   911 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   909 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   848 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   873 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   834 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   832 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   853 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   851 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   810 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   915 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   913 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   872 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   850 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   877 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   838 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   836 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   855 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   816 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   913 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   911 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   877 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   875 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   836 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   834 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   853 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   812 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   932 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   853 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   833 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   831 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   853 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   851 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   831 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   829 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   854 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   834 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   832 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   854 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   852 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   832 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   854 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   834 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   832 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   854 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   852 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   832 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_se3_minus_jac_f (float):
+ *   859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   839 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   839 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   810 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   810 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   839 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   839 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   810 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   810 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   812 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   812 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   812 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   812 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   829 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   829 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   829 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   829 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   830 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36], double J_T1[36]);
+#endif
+void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36], float J_T1[36]);
+
+/* rbm_se3_act_jac: The Jacobians of T p = R p + t: J_T = [R, -R [p]x] (3x6, from T exp(e) p
+ * = T p + R e_v + R (e_w x p)), J_p = R.
+ *
+ * Jacobians of T p: (T exp(e)) p = T p + J_T e to first order, J_p = R.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * p: 3-vector
+ * J_T: 3x6 matrix, row-major J_T[6*i + j]
+ * J_p: 3x3 matrix, row-major J_p[3*i + j]
+ *
+ * Bad input: T need not be rigid: the rotation block is used as it is (the
+ * plain products). Finite entries up to 1e152 in magnitude (float: 1e17) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite (T[3], T[7],
+ * T[11], T[12], T[13], T[14], T[15] are not read). Zero and subnormal entries
+ * are ordinary input.
+ *
+ * rbm_se3_act_jac (double):
+ *   27 operations after CSE
+ *
+ * rbm_se3_act_jac_f (float):
+ *   27 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], double J_p[9]);
+#endif
+void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float J_p[9]);
 
 #ifdef __cplusplus
 }

@@ -518,39 +518,41 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1;
     const double d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0;
     double om0, om1, om2;
-    const double uu = (d1*d1) + (d2*d2) + (d3*d3);
-    const double w2 = (d0*d0);
-    const double n2 = uu + w2;
-    if (!(n2 >= 2.2250738585072014e-308)) {
-        /* q = 0 or NaN: w = 0 (or NaN) */
-        const double t0 = (n2 - n2);
-        om0 = t0;
-        om1 = t0;
-        om2 = t0;
-    } else if (w2 < uu) {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const double t1 = 1.0/sqrt(uu);
-        const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
-        om0 = d1*t2;
-        om1 = d2*t2;
-        om2 = d3*t2;
-    } else {
-        /* w^2 >= |u|^2: theta <= pi/2 */
-        const double y2 = uu/(d0*d0);
-        double g;
-        if (y2 < 7.29e-06) {
-            /* y^2 < 7.29e-06: Taylor series, 3 terms */
-            g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+    {
+        const double uu = (d1*d1) + (d2*d2) + (d3*d3);
+        const double w2 = (d0*d0);
+        const double n2 = uu + w2;
+        if (!(n2 >= 2.2250738585072014e-308)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const double t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+        } else if (w2 < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const double t1 = 1.0/sqrt(uu);
+            const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
+            om0 = d1*t2;
+            om1 = d2*t2;
+            om2 = d3*t2;
         } else {
-            /* atan(y)/y */
-            const double t3 = sqrt(y2);
-            g = atan(t3)/t3;
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const double y2 = uu/(d0*d0);
+            double g;
+            if (y2 < 7.29e-06) {
+                /* y^2 < 7.29e-06: Taylor series, 3 terms */
+                g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+            } else {
+                /* atan(y)/y */
+                const double t3 = sqrt(y2);
+                g = atan(t3)/t3;
+            }
+            const double t4 = (d0 - d0);
+            const double t5 = 2.0*g/d0;
+            om0 = d1*t5 + t4;
+            om1 = d2*t5 + t4;
+            om2 = d3*t5 + t4;
         }
-        const double t4 = (d0 - d0);
-        const double t5 = 2.0*g/d0;
-        om0 = d1*t5 + t4;
-        om1 = d2*t5 + t4;
-        om2 = d3*t5 + t4;
     }
     const double sw0 = om0*s_0;
     const double sw1 = om1*s_0;
@@ -598,39 +600,41 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1;
     const float d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0;
     float om0, om1, om2;
-    const float uu = (d1*d1) + (d2*d2) + (d3*d3);
-    const float w2 = (d0*d0);
-    const float n2 = uu + w2;
-    if (!(n2 >= 1.1754944e-38F)) {
-        /* q = 0 or NaN: w = 0 (or NaN) */
-        const float t0 = (n2 - n2);
-        om0 = t0;
-        om1 = t0;
-        om2 = t0;
-    } else if (w2 < uu) {
-        /* w^2 < |u|^2: theta > pi/2 */
-        const float t1 = 1.0F/sqrtf(uu);
-        const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
-        om0 = d1*t2;
-        om1 = d2*t2;
-        om2 = d3*t2;
-    } else {
-        /* w^2 >= |u|^2: theta <= pi/2 */
-        const float y2 = uu/(d0*d0);
-        float g;
-        if (y2 < 0.005929F) {
-            /* y^2 < 0.005929: Taylor series, 3 terms */
-            g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+    {
+        const float uu = (d1*d1) + (d2*d2) + (d3*d3);
+        const float w2 = (d0*d0);
+        const float n2 = uu + w2;
+        if (!(n2 >= 1.1754944e-38F)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const float t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+        } else if (w2 < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const float t1 = 1.0F/sqrtf(uu);
+            const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
+            om0 = d1*t2;
+            om1 = d2*t2;
+            om2 = d3*t2;
         } else {
-            /* atan(y)/y */
-            const float t3 = sqrtf(y2);
-            g = atanf(t3)/t3;
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const float y2 = uu/(d0*d0);
+            float g;
+            if (y2 < 0.005929F) {
+                /* y^2 < 0.005929: Taylor series, 3 terms */
+                g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+            } else {
+                /* atan(y)/y */
+                const float t3 = sqrtf(y2);
+                g = atanf(t3)/t3;
+            }
+            const float t4 = (d0 - d0);
+            const float t5 = 2.0F*g/d0;
+            om0 = d1*t5 + t4;
+            om1 = d2*t5 + t4;
+            om2 = d3*t5 + t4;
         }
-        const float t4 = (d0 - d0);
-        const float t5 = 2.0F*g/d0;
-        om0 = d1*t5 + t4;
-        om1 = d2*t5 + t4;
-        om2 = d3*t5 + t4;
     }
     const float sw0 = om0*s_0;
     const float sw1 = om1*s_0;

@@ -155,7 +155,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
+/* rbm_so3_log: w = log(R), the rotation vector of least norm (log_parts). */
 void rbm_so3_log(const double R[9], double w[3])
 {
     const double R_0 = R[0];
@@ -232,7 +232,7 @@ void rbm_so3_log(const double R[9], double w[3])
 }
 #endif
 
-/* rbm_so3_log_f: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3). */
+/* rbm_so3_log_f: w = log(R), the rotation vector of least norm (log_parts). */
 void rbm_so3_log_f(const float R[9], float w[3])
 {
     const float R_0 = R[0];
@@ -956,4 +956,1204 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_interp: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic). */
+void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9])
+{
+    const double R1_0 = R1[0];
+    const double R1_1 = R1[1];
+    const double R1_2 = R1[2];
+    const double R1_3 = R1[3];
+    const double R1_4 = R1[4];
+    const double R1_5 = R1[5];
+    const double R1_6 = R1[6];
+    const double R1_7 = R1[7];
+    const double R1_8 = R1[8];
+    const double R2_0 = R2[0];
+    const double R2_1 = R2[1];
+    const double R2_2 = R2[2];
+    const double R2_3 = R2[3];
+    const double R2_4 = R2[4];
+    const double R2_5 = R2[5];
+    const double R2_6 = R2[6];
+    const double R2_7 = R2[7];
+    const double R2_8 = R2[8];
+    const double s_0 = s;
+    double w0, w1, w2;
+    {
+        const double M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+        const double M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+        const double M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+        const double M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+        const double M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+        const double M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+        const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+        const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+        const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+        const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+        const double v0 = 0.5*(-M5 + M7);
+        const double v1 = 0.5*(M2 - M6);
+        const double v2 = 0.5*(-M1 + M3);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const double t3 = 2.0*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+    }
+    const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t10 = 0.25*theta2;
+        q = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    const double bw0 = b*s_0*w0;
+    const double bw1 = b*s_0*w1;
+    const double bw2 = b*s_0*w2;
+    const double t11 = a*s_0;
+    const double t12 = t11*w2;
+    const double t13 = bw0*s_0;
+    const double t14 = t12 + t13*w1;
+    const double t15 = -b*theta2 + 1.0;
+    const double t16 = t13*w0 + t15;
+    const double t17 = t11*w1;
+    const double t18 = bw0*s_0*w2 - t17;
+    const double t19 = t11*w0;
+    const double t20 = bw1*s_0;
+    const double t21 = t19 + t20*w2;
+    const double t22 = bw0*s_0*w1 - t12;
+    const double t23 = t15 + t20*w1;
+    const double t24 = t13*w2 + t17;
+    const double t25 = bw1*s_0*w2 - t19;
+    const double t26 = bw2*s_0*w2 + t15;
+    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
+    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
+    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
+    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
+    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
+    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
+    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
+    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
+    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+}
+#endif
+
+/* rbm_so3_interp_f: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic). */
+void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
+{
+    const float R1_0 = R1[0];
+    const float R1_1 = R1[1];
+    const float R1_2 = R1[2];
+    const float R1_3 = R1[3];
+    const float R1_4 = R1[4];
+    const float R1_5 = R1[5];
+    const float R1_6 = R1[6];
+    const float R1_7 = R1[7];
+    const float R1_8 = R1[8];
+    const float R2_0 = R2[0];
+    const float R2_1 = R2[1];
+    const float R2_2 = R2[2];
+    const float R2_3 = R2[3];
+    const float R2_4 = R2[4];
+    const float R2_5 = R2[5];
+    const float R2_6 = R2[6];
+    const float R2_7 = R2[7];
+    const float R2_8 = R2[8];
+    const float s_0 = s;
+    float w0, w1, w2;
+    {
+        const float M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+        const float M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+        const float M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+        const float M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+        const float M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+        const float M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+        const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+        const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+        const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+        const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+        const float v0 = 0.5F*(-M5 + M7);
+        const float v1 = 0.5F*(M2 - M6);
+        const float v2 = 0.5F*(-M1 + M3);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+    }
+    const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t10 = 0.25F*theta2;
+        q = t10*(t10*(t10*(t10*(t10*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t10*(t10*(t10*(t10*(t10*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    const float bw0 = b*s_0*w0;
+    const float bw1 = b*s_0*w1;
+    const float bw2 = b*s_0*w2;
+    const float t11 = a*s_0;
+    const float t12 = t11*w2;
+    const float t13 = bw0*s_0;
+    const float t14 = t12 + t13*w1;
+    const float t15 = -b*theta2 + 1.0F;
+    const float t16 = t13*w0 + t15;
+    const float t17 = t11*w1;
+    const float t18 = bw0*s_0*w2 - t17;
+    const float t19 = t11*w0;
+    const float t20 = bw1*s_0;
+    const float t21 = t19 + t20*w2;
+    const float t22 = bw0*s_0*w1 - t12;
+    const float t23 = t15 + t20*w1;
+    const float t24 = t13*w2 + t17;
+    const float t25 = bw1*s_0*w2 - t19;
+    const float t26 = bw2*s_0*w2 + t15;
+    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
+    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
+    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
+    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
+    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
+    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
+    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
+    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
+    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_left: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2) */
+void rbm_so3_jac_left(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = c*w_0;
+    const double bw1 = c*w_1;
+    const double bw2 = c*w_2;
+    const double t1 = -c*theta2 + 1.0;
+    const double t2 = b*w_2;
+    const double t3 = b*w_1;
+    const double t4 = b*w_0;
+    const double t5 = bw0*w_1;
+    const double t6 = bw0*w_2;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t5;
+    J[2] = t3 + t6;
+    J[3] = t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t4 + t7;
+    J[6] = -t3 + t6;
+    J[7] = t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_left_f: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2) */
+void rbm_so3_jac_left_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = c*w_0;
+    const float bw1 = c*w_1;
+    const float bw2 = c*w_2;
+    const float t1 = -c*theta2 + 1.0F;
+    const float t2 = b*w_2;
+    const float t3 = b*w_1;
+    const float t4 = b*w_0;
+    const float t5 = bw0*w_1;
+    const float t6 = bw0*w_2;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t5;
+    J[2] = t3 + t6;
+    J[3] = t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t4 + t7;
+    J[6] = -t3 + t6;
+    J[7] = t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_right: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2). */
+void rbm_so3_jac_right(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = c*w_0;
+    const double bw1 = c*w_1;
+    const double bw2 = c*w_2;
+    const double t1 = -c*theta2 + 1.0;
+    const double t2 = b*w_2;
+    const double t3 = b*w_1;
+    const double t4 = b*w_0;
+    const double t5 = bw0*w_1;
+    const double t6 = bw0*w_2;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t5;
+    J[2] = -t3 + t6;
+    J[3] = -t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t4 + t7;
+    J[6] = t3 + t6;
+    J[7] = -t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_right_f: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2). */
+void rbm_so3_jac_right_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = c*w_0;
+    const float bw1 = c*w_1;
+    const float bw2 = c*w_2;
+    const float t1 = -c*theta2 + 1.0F;
+    const float t2 = b*w_2;
+    const float t3 = b*w_1;
+    const float t4 = b*w_0;
+    const float t5 = bw0*w_1;
+    const float t6 = bw0*w_2;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t5;
+    J[2] = -t3 + t6;
+    J[3] = -t2 + t5;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t4 + t7;
+    J[6] = t3 + t6;
+    J[7] = -t4 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_left_inv: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2 */
+void rbm_so3_jac_left_inv(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w_0;
+    const double bw1 = e*w_1;
+    const double bw2 = e*w_2;
+    const double t1 = -e*theta2 + 1.0;
+    const double t2 = 0.5*w_2;
+    const double t3 = bw0*w_1;
+    const double t4 = 0.5*w_1;
+    const double t5 = bw0*w_2;
+    const double t6 = 0.5*w_0;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t3;
+    J[2] = -t4 + t5;
+    J[3] = -t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t6 + t7;
+    J[6] = t4 + t5;
+    J[7] = -t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_left_inv_f: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2 */
+void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w_0;
+    const float bw1 = e*w_1;
+    const float bw2 = e*w_2;
+    const float t1 = -e*theta2 + 1.0F;
+    const float t2 = 0.5F*w_2;
+    const float t3 = bw0*w_1;
+    const float t4 = 0.5F*w_1;
+    const float t5 = bw0*w_2;
+    const float t6 = 0.5F*w_0;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = t2 + t3;
+    J[2] = -t4 + t5;
+    J[3] = -t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = t6 + t7;
+    J[6] = t4 + t5;
+    J[7] = -t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_jac_right_inv: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi. */
+void rbm_so3_jac_right_inv(const double w[3], double J[9])
+{
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double cot_half = cos_half/q;
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w_0;
+    const double bw1 = e*w_1;
+    const double bw2 = e*w_2;
+    const double t1 = -e*theta2 + 1.0;
+    const double t2 = 0.5*w_2;
+    const double t3 = bw0*w_1;
+    const double t4 = 0.5*w_1;
+    const double t5 = bw0*w_2;
+    const double t6 = 0.5*w_0;
+    const double t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t3;
+    J[2] = t4 + t5;
+    J[3] = t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t6 + t7;
+    J[6] = -t4 + t5;
+    J[7] = t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+#endif
+
+/* rbm_so3_jac_right_inv_f: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi. */
+void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
+{
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float cot_half = cos_half/q;
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w_0;
+    const float bw1 = e*w_1;
+    const float bw2 = e*w_2;
+    const float t1 = -e*theta2 + 1.0F;
+    const float t2 = 0.5F*w_2;
+    const float t3 = bw0*w_1;
+    const float t4 = 0.5F*w_1;
+    const float t5 = bw0*w_2;
+    const float t6 = 0.5F*w_0;
+    const float t7 = bw1*w_2;
+    J[0] = bw0*w_0 + t1;
+    J[1] = -t2 + t3;
+    J[2] = t4 + t5;
+    J[3] = t2 + t3;
+    J[4] = bw1*w_1 + t1;
+    J[5] = -t6 + t7;
+    J[6] = -t4 + t5;
+    J[7] = t6 + t7;
+    J[8] = bw2*w_2 + t1;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_plus_jac: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations): */
+void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9])
+{
+    (void)R;                /* not read */
+    const double w_0 = w[0];
+    const double w_1 = w[1];
+    const double w_2 = w[2];
+    const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    double q, cos_half;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        const double t0 = 0.25*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double bw0 = b*w_0;
+    const double bw1 = b*w_1;
+    const double bw2 = b*w_2;
+    const double cw0 = c*w_0;
+    const double cw1 = c*w_1;
+    const double cw2 = c*w_2;
+    const double t1 = -b*theta2 + 1.0;
+    const double t2 = a*w_2;
+    const double t3 = a*w_1;
+    const double t4 = a*w_0;
+    const double t5 = -c*theta2 + 1.0;
+    const double t6 = b*w_2;
+    const double t7 = b*w_1;
+    const double t8 = b*w_0;
+    const double t9 = bw0*w_1;
+    const double t10 = bw0*w_2;
+    const double t11 = bw1*w_2;
+    const double t12 = cw0*w_1;
+    const double t13 = cw0*w_2;
+    const double t14 = cw1*w_2;
+    J_R[0] = bw0*w_0 + t1;
+    J_R[1] = t2 + t9;
+    J_R[2] = t10 - t3;
+    J_R[3] = -t2 + t9;
+    J_R[4] = bw1*w_1 + t1;
+    J_R[5] = t11 + t4;
+    J_R[6] = t10 + t3;
+    J_R[7] = t11 - t4;
+    J_R[8] = bw2*w_2 + t1;
+    J_w[0] = cw0*w_0 + t5;
+    J_w[1] = t12 + t6;
+    J_w[2] = t13 - t7;
+    J_w[3] = t12 - t6;
+    J_w[4] = cw1*w_1 + t5;
+    J_w[5] = t14 + t8;
+    J_w[6] = t13 + t7;
+    J_w[7] = t14 - t8;
+    J_w[8] = cw2*w_2 + t5;
+}
+#endif
+
+/* rbm_so3_plus_jac_f: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations): */
+void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float J_w[9])
+{
+    (void)R;                /* not read */
+    const float w_0 = w[0];
+    const float w_1 = w[1];
+    const float w_2 = w[2];
+    const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
+    float q, cos_half;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        const float t0 = 0.25F*theta2;
+        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float bw0 = b*w_0;
+    const float bw1 = b*w_1;
+    const float bw2 = b*w_2;
+    const float cw0 = c*w_0;
+    const float cw1 = c*w_1;
+    const float cw2 = c*w_2;
+    const float t1 = -b*theta2 + 1.0F;
+    const float t2 = a*w_2;
+    const float t3 = a*w_1;
+    const float t4 = a*w_0;
+    const float t5 = -c*theta2 + 1.0F;
+    const float t6 = b*w_2;
+    const float t7 = b*w_1;
+    const float t8 = b*w_0;
+    const float t9 = bw0*w_1;
+    const float t10 = bw0*w_2;
+    const float t11 = bw1*w_2;
+    const float t12 = cw0*w_1;
+    const float t13 = cw0*w_2;
+    const float t14 = cw1*w_2;
+    J_R[0] = bw0*w_0 + t1;
+    J_R[1] = t2 + t9;
+    J_R[2] = t10 - t3;
+    J_R[3] = -t2 + t9;
+    J_R[4] = bw1*w_1 + t1;
+    J_R[5] = t11 + t4;
+    J_R[6] = t10 + t3;
+    J_R[7] = t11 - t4;
+    J_R[8] = bw2*w_2 + t1;
+    J_w[0] = cw0*w_0 + t5;
+    J_w[1] = t12 + t6;
+    J_w[2] = t13 - t7;
+    J_w[3] = t12 - t6;
+    J_w[4] = cw1*w_1 + t5;
+    J_w[5] = t14 + t8;
+    J_w[6] = t13 + t7;
+    J_w[7] = t14 - t8;
+    J_w[8] = cw2*w_2 + t5;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_minus_jac: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from */
+void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9])
+{
+    const double R2_0 = R2[0];
+    const double R2_1 = R2[1];
+    const double R2_2 = R2[2];
+    const double R2_3 = R2[3];
+    const double R2_4 = R2[4];
+    const double R2_5 = R2[5];
+    const double R2_6 = R2[6];
+    const double R2_7 = R2[7];
+    const double R2_8 = R2[8];
+    const double R1_0 = R1[0];
+    const double R1_1 = R1[1];
+    const double R1_2 = R1[2];
+    const double R1_3 = R1[3];
+    const double R1_4 = R1[4];
+    const double R1_5 = R1[5];
+    const double R1_6 = R1[6];
+    const double R1_7 = R1[7];
+    const double R1_8 = R1[8];
+    const double M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+    const double M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+    const double M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+    const double M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+    const double M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+    const double M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+    const double M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+    const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+    const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+    double w0, w1, w2, cot_half;
+    {
+        const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+        const double v0 = 0.5*(-M5 + M7);
+        const double v1 = 0.5*(M2 - M6);
+        const double v2 = 0.5*(-M1 + M3);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: u = v */
+            double g;
+            if (s2 < 1.024e-05) {
+                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
+                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const double t0 = sqrt(s2);
+                const double t1 = cos_theta + 1.0;
+                g = 2.0*atan(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*(g*(cos_theta + 1.0));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const double t3 = 2.0*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double t5 = 1.0/sqrt(m);
+            const double t6 = r0*t5;
+            const double t7 = r1*t5;
+            const double t8 = r2*t5;
+            const double t9 = t6*v0 + t7*v1 + t8*v2;
+            const double t10 = t9/one_minus_cos;
+            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double bw0 = e*w0;
+    const double bw1 = e*w1;
+    const double bw2 = e*w2;
+    const double t12 = -e*theta2 + 1.0;
+    const double t13 = bw0*w0 + t12;
+    const double t14 = 0.5*w2;
+    const double t15 = bw0*w1;
+    const double t16 = -t14 + t15;
+    const double t17 = 0.5*w1;
+    const double t18 = bw0*w2;
+    const double t19 = t17 + t18;
+    const double t20 = t14 + t15;
+    const double t21 = bw1*w1 + t12;
+    const double t22 = 0.5*w0;
+    const double t23 = bw1*w2;
+    const double t24 = -t22 + t23;
+    const double t25 = -t17 + t18;
+    const double t26 = t22 + t23;
+    const double t27 = bw2*w2 + t12;
+    J_R2[0] = t13;
+    J_R2[1] = t16;
+    J_R2[2] = t19;
+    J_R2[3] = t20;
+    J_R2[4] = t21;
+    J_R2[5] = t24;
+    J_R2[6] = t25;
+    J_R2[7] = t26;
+    J_R2[8] = t27;
+    J_R1[0] = -t13;
+    J_R1[1] = -t20;
+    J_R1[2] = -t25;
+    J_R1[3] = -t16;
+    J_R1[4] = -t21;
+    J_R1[5] = -t26;
+    J_R1[6] = -t19;
+    J_R1[7] = -t24;
+    J_R1[8] = -t27;
+}
+#endif
+
+/* rbm_so3_minus_jac_f: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from */
+void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], float J_R1[9])
+{
+    const float R2_0 = R2[0];
+    const float R2_1 = R2[1];
+    const float R2_2 = R2[2];
+    const float R2_3 = R2[3];
+    const float R2_4 = R2[4];
+    const float R2_5 = R2[5];
+    const float R2_6 = R2[6];
+    const float R2_7 = R2[7];
+    const float R2_8 = R2[8];
+    const float R1_0 = R1[0];
+    const float R1_1 = R1[1];
+    const float R1_2 = R1[2];
+    const float R1_3 = R1[3];
+    const float R1_4 = R1[4];
+    const float R1_5 = R1[5];
+    const float R1_6 = R1[6];
+    const float R1_7 = R1[7];
+    const float R1_8 = R1[8];
+    const float M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6;
+    const float M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7;
+    const float M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8;
+    const float M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6;
+    const float M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7;
+    const float M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8;
+    const float M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6;
+    const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
+    const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
+    float w0, w1, w2, cot_half;
+    {
+        const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+        const float v0 = 0.5F*(-M5 + M7);
+        const float v1 = 0.5F*(M2 - M6);
+        const float v2 = 0.5F*(-M1 + M3);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: u = v */
+            float g;
+            if (s2 < 0.008649F) {
+                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
+                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
+            } else {
+                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
+                const float t0 = sqrtf(s2);
+                const float t1 = cos_theta + 1.0F;
+                g = 2.0F*atanf(t0/t1)/t0;
+            }
+            f = g + (cos_theta - cos_theta);
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else {
+            /* cos theta < 0: axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (M0 >= M4 && M0 >= M8) {
+                /* R00 largest */
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
+                r1 = M1 + M3;
+                r2 = M2 + M6;
+                r_k = t2;
+            } else if (M4 >= M8) {
+                /* R11 largest */
+                const float t3 = 2.0F*(M4 - cos_theta);
+                r0 = M1 + M3;
+                r1 = t3;
+                r2 = M5 + M7;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(M8 - cos_theta);
+                r0 = M2 + M6;
+                r1 = M5 + M7;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float t5 = 1.0F/sqrtf(m);
+            const float t6 = r0*t5;
+            const float t7 = r1*t5;
+            const float t8 = r2*t5;
+            const float t9 = t6*v0 + t7*v1 + t8*v2;
+            const float t10 = t9/one_minus_cos;
+            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
+            f = t11;
+            u0 = t6;
+            u1 = t7;
+            u2 = t8;
+            k_half = 0.5F*t10*t11;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        cot_half = k_half;
+    }
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float bw0 = e*w0;
+    const float bw1 = e*w1;
+    const float bw2 = e*w2;
+    const float t12 = -e*theta2 + 1.0F;
+    const float t13 = bw0*w0 + t12;
+    const float t14 = 0.5F*w2;
+    const float t15 = bw0*w1;
+    const float t16 = -t14 + t15;
+    const float t17 = 0.5F*w1;
+    const float t18 = bw0*w2;
+    const float t19 = t17 + t18;
+    const float t20 = t14 + t15;
+    const float t21 = bw1*w1 + t12;
+    const float t22 = 0.5F*w0;
+    const float t23 = bw1*w2;
+    const float t24 = -t22 + t23;
+    const float t25 = -t17 + t18;
+    const float t26 = t22 + t23;
+    const float t27 = bw2*w2 + t12;
+    J_R2[0] = t13;
+    J_R2[1] = t16;
+    J_R2[2] = t19;
+    J_R2[3] = t20;
+    J_R2[4] = t21;
+    J_R2[5] = t24;
+    J_R2[6] = t25;
+    J_R2[7] = t26;
+    J_R2[8] = t27;
+    J_R1[0] = -t13;
+    J_R1[1] = -t20;
+    J_R1[2] = -t25;
+    J_R1[3] = -t16;
+    J_R1[4] = -t21;
+    J_R1[5] = -t26;
+    J_R1[6] = -t19;
+    J_R1[7] = -t24;
+    J_R1[8] = -t27;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_so3_act_jac: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R. */
+void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9])
+{
+    const double R_0 = R[0];
+    const double R_1 = R[1];
+    const double R_2 = R[2];
+    const double R_3 = R[3];
+    const double R_4 = R[4];
+    const double R_5 = R[5];
+    const double R_6 = R[6];
+    const double R_7 = R[7];
+    const double R_8 = R[8];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[1] = R_0*p_2 - R_2*p_0;
+    J_R[2] = -R_0*p_1 + R_1*p_0;
+    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[4] = R_3*p_2 - R_5*p_0;
+    J_R[5] = -R_3*p_1 + R_4*p_0;
+    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[7] = R_6*p_2 - R_8*p_0;
+    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_p[0] = R_0;
+    J_p[1] = R_1;
+    J_p[2] = R_2;
+    J_p[3] = R_3;
+    J_p[4] = R_4;
+    J_p[5] = R_5;
+    J_p[6] = R_6;
+    J_p[7] = R_7;
+    J_p[8] = R_8;
+}
+#endif
+
+/* rbm_so3_act_jac_f: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R. */
+void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J_p[9])
+{
+    const float R_0 = R[0];
+    const float R_1 = R[1];
+    const float R_2 = R[2];
+    const float R_3 = R[3];
+    const float R_4 = R[4];
+    const float R_5 = R[5];
+    const float R_6 = R[6];
+    const float R_7 = R[7];
+    const float R_8 = R[8];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[1] = R_0*p_2 - R_2*p_0;
+    J_R[2] = -R_0*p_1 + R_1*p_0;
+    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[4] = R_3*p_2 - R_5*p_0;
+    J_R[5] = -R_3*p_1 + R_4*p_0;
+    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[7] = R_6*p_2 - R_8*p_0;
+    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_p[0] = R_0;
+    J_p[1] = R_1;
+    J_p[2] = R_2;
+    J_p[3] = R_3;
+    J_p[4] = R_4;
+    J_p[5] = R_5;
+    J_p[6] = R_6;
+    J_p[7] = R_7;
+    J_p[8] = R_8;
 }

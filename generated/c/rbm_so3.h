@@ -98,18 +98,7 @@ void rbm_so3_exp(const double w[3], double R[9]);
 #endif
 void rbm_so3_exp_f(const float w[3], float R[9]);
 
-/* rbm_so3_log: w = log(R), the rotation vector of least norm, |w| <= pi (000 sec. 1.3).
- *
- * With R = exp(theta n): cos theta = (tr R - 1)/2, and v = vee(R - R^T)/2 = sin theta n.
- * w = f u, where by branch:
- * - theta <= pi/2 (cos theta >= 0): u = v and f = theta/sin theta, with the half-angle
- *   tangent theta = 2 atan(sin theta/(1 + cos theta)), sin theta = |v| (one atan, and a
- *   denominator >= 1); for small |v| the Taylor series of asin(s)/s in s^2.
- * - theta > pi/2: u = n from the symmetric part, (R + R^T)/2 = cos theta I +
- *   (1 - cos theta) n n^T: row k of R + R^T - 2 cos theta I, k the largest diagonal
- *   entry, normalised (symmetric_axis).  f is the signed angle of sin = v.n, cos theta:
- *   f = +/-pi - 2 atan(v.n/(1 - cos theta)) (as tan(theta/2) = (1 - cos theta)/sin theta), which
- *   fixes the sign of w smoothly, also at theta = pi (w or -w, both valid).
+/* rbm_so3_log: w = log(R), the rotation vector of least norm (log_parts).
  *
  * |w| <= pi; at theta = pi exactly, w or -w.
  *
@@ -305,6 +294,277 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 double rbm_so3_dist(const double R1[9], const double R2[9]);
 #endif
 float rbm_so3_dist_f(const float R1[9], const float R2[9]);
+
+/* rbm_so3_interp: R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic).
+ *
+ * R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2; at a half turn
+ * between them, one of the two geodesics.
+ *
+ * R1: 3x3 matrix, row-major R1[3*i + j]
+ * R2: 3x3 matrix, row-major R2[3*i + j]
+ * s: scalar
+ * R: 3x3 matrix, row-major R[3*i + j]
+ *
+ * Bad input: As so3_minus for R1 and R2; any real s (extrapolation beyond [0,
+ * 1]). Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_so3_interp (double):
+ *   208 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / sin and cos of theta/2
+ *   210 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *
+ * rbm_so3_interp_f (float):
+ *   192 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / sin and cos of theta/2
+ *   194 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+ *   212 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
+#endif
+void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9]);
+
+/* rbm_so3_jac_left: Jl(w) = I + b W + c W^2, exp(w + d) = exp(Jl d) exp(w) + O(d^2)
+ * (left_jacobian_coefficients).
+ *
+ * exp(w + d) = exp(J d) exp(w) to first order in d.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_left (double):
+ *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_jac_left_f (float):
+ *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_left(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_left_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_right: Jr(w) = Jl(-w) = I - b W + c W^2, exp(w + d) = exp(w) exp(Jr d) + O(d^2).
+ *
+ * exp(w + d) = exp(w) exp(J d) to first order in d.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_right (double):
+ *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_jac_right_f (float):
+ *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   40 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_right(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_right_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_left_inv: Jl(w)^-1 = I - W/2 + e W^2 (jacobian_closed_forms; (I + bW + cW^2)(I - W/2
+ * + eW^2) = I verified), |w| < 2pi.
+ *
+ * The inverse of so3_jac_left.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_left_inv (double):
+ *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_jac_left_inv_f (float):
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_left_inv(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
+
+/* rbm_so3_jac_right_inv: Jr(w)^-1 = Jl(-w)^-1 = I + W/2 + e W^2, |w| < 2pi.
+ *
+ * The inverse of so3_jac_right.
+ *
+ * w: 3-vector
+ * J: 3x3 matrix, row-major J[3*i + j]
+ *
+ * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
+ * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_jac_right_inv (double):
+ *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_jac_right_inv_f (float):
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_jac_right_inv(const double w[3], double J[9]);
+#endif
+void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
+
+/* rbm_so3_plus_jac: The Jacobians of R (+) w = R exp(w) in tangent space (right perturbations):
+ * J_R = exp(w)^T, as (R exp(e)) exp(w) = R exp(w) exp(exp(w)^T e); J_w = Jr(w).
+ *
+ * Jacobians of R (+) w in tangent space: (R exp(e)) (+) w = (R (+) w) exp(J_R
+ * e) and R (+) (w + d) = (R (+) w) exp(J_w d) to first order.
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * w: 3-vector
+ * J_R: 3x3 matrix, row-major J_R[3*i + j]
+ * J_w: 3x3 matrix, row-major J_w[3*i + j]
+ *
+ * Bad input: Any w is valid; R is not read (J_R = exp(w)^T). Finite entries up
+ * to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite (R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7],
+ * R[8] are not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_plus_jac (double):
+ *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   99 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   63 operations after CSE: sin and cos of theta/2 / closed form
+ *
+ * rbm_so3_plus_jac_f (float):
+ *   95 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   83 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   63 operations after CSE: sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9]);
+#endif
+void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float J_w[9]);
+
+/* rbm_so3_minus_jac: The Jacobians of w = R2 (-) R1 = log(R1^T R2): J_R2 = Jr(w)^-1 (from
+ * log(R1^T R2 exp(e)) = w + Jr^-1 e) and J_R1 = -Jl(w)^-1 = -Jr(w)^-^T (from
+ * log(exp(-e) R1^T R2) = w - Jl^-1 e), |w| <= pi.
+ *
+ * Jacobians of w = R2 (-) R1 in tangent space: (R2 exp(e)) (-) R1 = w + J_R2 e
+ * and R2 (-) (R1 exp(e)) = w + J_R1 e to first order.
+ *
+ * R2: 3x3 matrix, row-major R2[3*i + j]
+ * R1: 3x3 matrix, row-major R1[3*i + j]
+ * J_R2: 3x3 matrix, row-major J_R2[3*i + j]
+ * J_R1: 3x3 matrix, row-major J_R1[3*i + j]
+ *
+ * Bad input: As so3_minus; at a half turn (|w| = pi) the Jacobians of the w
+ * chosen. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_so3_minus_jac (double):
+ *   107 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   109 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_so3_minus_jac_f (float):
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
+#endif
+void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], float J_R1[9]);
+
+/* rbm_so3_act_jac: The Jacobians of R p: J_R = -R [p]x (R exp(e) p = R p + R (e x p)), J_p = R.
+ *
+ * Jacobians of R p: (R exp(e)) p = R p + J_R e to first order, J_p = R.
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * p: 3-vector
+ * J_R: 3x3 matrix, row-major J_R[3*i + j]
+ * J_p: 3x3 matrix, row-major J_p[3*i + j]
+ *
+ * Bad input: R need not be orthogonal: the plain products. Finite entries up
+ * to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_so3_act_jac (double):
+ *   27 operations after CSE
+ *
+ * rbm_so3_act_jac_f (float):
+ *   27 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9]);
+#endif
+void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J_p[9]);
 
 #ifdef __cplusplus
 }

@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac"]
 
 
 def _select(cases, otherwise):
@@ -123,18 +123,7 @@ so3_exp = _so3_exp()
 
 
 def _so3_log():
-    """rbm_so3_log: ω = log(R), the rotation vector of least norm, |ω| ≤ π (000 §1.3).
-
-    With R = exp(θ n): cos θ = (tr R − 1)/2, and v = vee(R − Rᵀ)/2 = sin θ n.
-    ω = f u, where by branch:
-    - θ ≤ π/2 (cos θ ≥ 0): u = v and f = θ/sin θ, with the half-angle
-      tangent θ = 2 atan(sin θ/(1 + cos θ)), sin θ = |v| (one atan, and a
-      denominator ≥ 1); for small |v| the Taylor series of asin(s)/s in s².
-    - θ > π/2: u = n from the symmetric part, (R + Rᵀ)/2 = cos θ I +
-      (1 − cos θ) n nᵀ: row k of R + Rᵀ − 2 cos θ I, k the largest diagonal
-      entry, normalised (symmetric_axis).  f is the signed angle of sin = v·n, cos θ:
-      f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
-      fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+    """rbm_so3_log: ω = log(R), the rotation vector of least norm (log_parts).
 
     |w| <= pi; at theta = pi exactly, w or -w.
 
@@ -466,15 +455,15 @@ def _so3_dist():
     R2: 3x3 matrix, row-major R2[3*i + j]
     d: scalar, returned
 
-    82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / R1 = R2
+    82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / d = 0
     85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
-    84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / R1 = R2
+    84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / d = 0
     87 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / R1 = R2
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
     105 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    103 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / R1 = R2
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
     106 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    103 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / R1 = R2
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
     106 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
@@ -547,7 +536,7 @@ def _so3_dist():
     f, u0, u1, u2, = _chosen1
     t10 = f**2
     d2 = t10*u0**2 + t10*u1**2 + t10*u2**2
-    # R1 = R2
+    # d = 0
     _branch11 = [0]
     # norm
     d2_pos = ca.if_else((d2 > 0), d2, 1)
@@ -559,6 +548,601 @@ def _so3_dist():
 
 
 so3_dist = _so3_dist()
+
+
+def _so3_interp():
+    """rbm_so3_interp: R1 exp(s log(R1ᵀ R2)): s = 0 gives R1, s = 1 gives R2 (the geodesic).
+
+    R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2; at a half turn
+    between them, one of the two geodesics.
+
+    R1: 3x3 matrix, row-major R1[3*i + j]
+    R2: 3x3 matrix, row-major R2[3*i + j]
+    s: scalar
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    184 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    176 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
+    186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    178 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+    204 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    196 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+    205 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    197 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+    205 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    197 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+    """
+    R1 = ca.SX.sym("R1", 3, 3)
+    R2 = ca.SX.sym("R2", 3, 3)
+    s = ca.SX.sym("s", 1, 1)
+    R1_0 = R1[0, 0]
+    R1_1 = R1[0, 1]
+    R1_2 = R1[0, 2]
+    R1_3 = R1[1, 0]
+    R1_4 = R1[1, 1]
+    R1_5 = R1[1, 2]
+    R1_6 = R1[2, 0]
+    R1_7 = R1[2, 1]
+    R1_8 = R1[2, 2]
+    R2_0 = R2[0, 0]
+    R2_1 = R2[0, 1]
+    R2_2 = R2[0, 2]
+    R2_3 = R2[1, 0]
+    R2_4 = R2[1, 1]
+    R2_5 = R2[1, 2]
+    R2_6 = R2[2, 0]
+    R2_7 = R2[2, 1]
+    R2_8 = R2[2, 2]
+    s_0 = s[0, 0]
+    M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6
+    M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7
+    M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8
+    M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6
+    M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7
+    M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8
+    M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
+    M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
+    M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
+    cos_theta = 0.5*(M0 + M4 + M8 - 1)
+    v0 = 0.5*(-M5 + M7)
+    v1 = 0.5*(M2 - M6)
+    v2 = 0.5*(-M1 + M3)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch9 = [t2, M1 + M3, M2 + M6, t2]
+    # R11 largest
+    t3 = 2*(M4 - cos_theta)
+    _branch10 = [M1 + M3, t3, M5 + M7, t3]
+    # R22 largest
+    t4 = 2*(M8 - cos_theta)
+    _branch11 = [M2 + M6, M5 + M7, t4, t4]
+    _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    _branch7 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2]
+    w0, w1, w2, = _chosen1
+    theta2 = s_0**2*w0**2 + s_0**2*w1**2 + s_0**2*w2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t10 = 0.25*theta2
+    _branch13 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch14 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen12 = _select([((theta2 < 0.00013456), _branch13)], _branch14)
+    q, cos_half, = _chosen12
+    a = cos_half*q
+    b = 0.5*q**2
+    bw0 = b*s_0*w0
+    bw1 = b*s_0*w1
+    bw2 = b*s_0*w2
+    t11 = a*s_0
+    t12 = t11*w2
+    t13 = bw0*s_0
+    t14 = t12 + t13*w1
+    t15 = -b*theta2 + 1
+    t16 = t13*w0 + t15
+    t17 = t11*w1
+    t18 = bw0*s_0*w2 - t17
+    t19 = t11*w0
+    t20 = bw1*s_0
+    t21 = t19 + t20*w2
+    t22 = bw0*s_0*w1 - t12
+    t23 = t15 + t20*w1
+    t24 = t13*w2 + t17
+    t25 = bw1*s_0*w2 - t19
+    t26 = bw2*s_0*w2 + t15
+    _out = [R1_0*t16 + R1_1*t14 + R1_2*t18, R1_0*t22 + R1_1*t23 + R1_2*t21, R1_0*t24 + R1_1*t25 + R1_2*t26, R1_3*t16 + R1_4*t14 + R1_5*t18, R1_3*t22 + R1_4*t23 + R1_5*t21, R1_3*t24 + R1_4*t25 + R1_5*t26, R1_6*t16 + R1_7*t14 + R1_8*t18, R1_6*t22 + R1_7*t23 + R1_8*t21, R1_6*t24 + R1_7*t25 + R1_8*t26]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_so3_interp", [R1, R2, s], [R],
+                       ["R1", "R2", "s"], ["R"])
+
+
+so3_interp = _so3_interp()
+
+
+def _so3_jac_left():
+    """rbm_so3_jac_left: Jl(ω) = I + b W + c W², exp(ω + δ) = exp(Jl δ) exp(ω) + O(δ²)
+    (left_jacobian_coefficients).
+
+    exp(w + d) = exp(J d) exp(w) to first order in d.
+
+    w: 3-vector
+    J: 3x3 matrix, row-major J[3*i + j]
+
+    72 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    40 operations after CSE: sin and cos of theta/2 / closed form
+    """
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    bw0 = c*w_0
+    bw1 = c*w_1
+    bw2 = c*w_2
+    t1 = -c*theta2 + 1
+    t2 = b*w_2
+    t3 = b*w_1
+    t4 = b*w_0
+    t5 = bw0*w_1
+    t6 = bw0*w_2
+    t7 = bw1*w_2
+    _out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
+    J = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_so3_jac_left", [w], [J],
+                       ["w"], ["J"])
+
+
+so3_jac_left = _so3_jac_left()
+
+
+def _so3_jac_right():
+    """rbm_so3_jac_right: Jr(ω) = Jl(−ω) = I − b W + c W², exp(ω + δ) = exp(ω) exp(Jr δ) + O(δ²).
+
+    exp(w + d) = exp(w) exp(J d) to first order in d.
+
+    w: 3-vector
+    J: 3x3 matrix, row-major J[3*i + j]
+
+    72 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    40 operations after CSE: sin and cos of theta/2 / closed form
+    """
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    bw0 = c*w_0
+    bw1 = c*w_1
+    bw2 = c*w_2
+    t1 = -c*theta2 + 1
+    t2 = b*w_2
+    t3 = b*w_1
+    t4 = b*w_0
+    t5 = bw0*w_1
+    t6 = bw0*w_2
+    t7 = bw1*w_2
+    _out = [bw0*w_0 + t1, t2 + t5, -t3 + t6, -t2 + t5, bw1*w_1 + t1, t4 + t7, t3 + t6, -t4 + t7, bw2*w_2 + t1]
+    J = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_so3_jac_right", [w], [J],
+                       ["w"], ["J"])
+
+
+so3_jac_right = _so3_jac_right()
+
+
+def _so3_jac_left_inv():
+    """rbm_so3_jac_left_inv: Jl(ω)⁻¹ = I − W/2 + e W² (jacobian_closed_forms; (I + bW + cW²)(I − W/2
+    + eW²) = I verified), |ω| < 2π.
+
+    The inverse of so3_jac_left.
+
+    w: 3-vector
+    J: 3x3 matrix, row-major J[3*i + j]
+
+    53 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
+    41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    cot_half = cos_half/q
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch6 = [(1 - cot_half)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000361), _branch5)], _branch6)
+    e, = _chosen4
+    bw0 = e*w_0
+    bw1 = e*w_1
+    bw2 = e*w_2
+    t1 = -e*theta2 + 1
+    t2 = 0.5*w_2
+    t3 = bw0*w_1
+    t4 = 0.5*w_1
+    t5 = bw0*w_2
+    t6 = 0.5*w_0
+    t7 = bw1*w_2
+    _out = [bw0*w_0 + t1, t2 + t3, -t4 + t5, -t2 + t3, bw1*w_1 + t1, t6 + t7, t4 + t5, -t6 + t7, bw2*w_2 + t1]
+    J = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_so3_jac_left_inv", [w], [J],
+                       ["w"], ["J"])
+
+
+so3_jac_left_inv = _so3_jac_left_inv()
+
+
+def _so3_jac_right_inv():
+    """rbm_so3_jac_right_inv: Jr(ω)⁻¹ = Jl(−ω)⁻¹ = I + W/2 + e W², |ω| < 2π.
+
+    The inverse of so3_jac_right.
+
+    w: 3-vector
+    J: 3x3 matrix, row-major J[3*i + j]
+
+    53 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
+    41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    cot_half = cos_half/q
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch6 = [(1 - cot_half)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000361), _branch5)], _branch6)
+    e, = _chosen4
+    bw0 = e*w_0
+    bw1 = e*w_1
+    bw2 = e*w_2
+    t1 = -e*theta2 + 1
+    t2 = 0.5*w_2
+    t3 = bw0*w_1
+    t4 = 0.5*w_1
+    t5 = bw0*w_2
+    t6 = 0.5*w_0
+    t7 = bw1*w_2
+    _out = [bw0*w_0 + t1, -t2 + t3, t4 + t5, t2 + t3, bw1*w_1 + t1, -t6 + t7, -t4 + t5, t6 + t7, bw2*w_2 + t1]
+    J = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_so3_jac_right_inv", [w], [J],
+                       ["w"], ["J"])
+
+
+so3_jac_right_inv = _so3_jac_right_inv()
+
+
+def _so3_plus_jac():
+    """rbm_so3_plus_jac: The Jacobians of R ⊕ ω = R exp(ω) in tangent space (right perturbations):
+    J_R = exp(ω)ᵀ, as (R exp(ε)) exp(ω) = R exp(ω) exp(exp(ω)ᵀ ε); J_ω = Jr(ω).
+
+    Jacobians of R (+) w in tangent space: (R exp(e)) (+) w = (R (+) w) exp(J_R
+    e) and R (+) (w + d) = (R (+) w) exp(J_w d) to first order.
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    w: 3-vector
+    J_R: 3x3 matrix, row-major J_R[3*i + j]
+    J_w: 3x3 matrix, row-major J_w[3*i + j]
+
+    95 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    71 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    63 operations after CSE: sin and cos of theta/2 / closed form
+    """
+    R = ca.SX.sym("R", 3, 3)
+    w = ca.SX.sym("w", 3, 1)
+    w_0 = w[0, 0]
+    w_1 = w[1, 0]
+    w_2 = w[2, 0]
+    theta2 = w_0**2 + w_1**2 + w_2**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    bw0 = b*w_0
+    bw1 = b*w_1
+    bw2 = b*w_2
+    cw0 = c*w_0
+    cw1 = c*w_1
+    cw2 = c*w_2
+    t1 = -b*theta2 + 1
+    t2 = a*w_2
+    t3 = a*w_1
+    t4 = a*w_0
+    t5 = -c*theta2 + 1
+    t6 = b*w_2
+    t7 = b*w_1
+    t8 = b*w_0
+    t9 = bw0*w_1
+    t10 = bw0*w_2
+    t11 = bw1*w_2
+    t12 = cw0*w_1
+    t13 = cw0*w_2
+    t14 = cw1*w_2
+    _out = [bw0*w_0 + t1, t2 + t9, t10 - t3, -t2 + t9, bw1*w_1 + t1, t11 + t4, t10 + t3, t11 - t4, bw2*w_2 + t1, cw0*w_0 + t5, t12 + t6, t13 - t7, t12 - t6, cw1*w_1 + t5, t14 + t8, t13 + t7, t14 - t8, cw2*w_2 + t5]
+    J_R = _matrix(_out[0:9], 3, 3)
+    J_w = _matrix(_out[9:18], 3, 3)
+    return ca.Function("rbm_so3_plus_jac", [R, w], [J_R, J_w],
+                       ["R", "w"], ["J_R", "J_w"])
+
+
+so3_plus_jac = _so3_plus_jac()
+
+
+def _so3_minus_jac():
+    """rbm_so3_minus_jac: The Jacobians of ω = R2 ⊖ R1 = log(R1ᵀ R2): J_R2 = Jr(ω)⁻¹ (from
+    log(R1ᵀ R2 exp(ε)) = ω + Jr⁻¹ ε) and J_R1 = −Jl(ω)⁻¹ = −Jr(ω)⁻ᵀ (from
+    log(exp(−ε) R1ᵀ R2) = ω − Jl⁻¹ ε), |ω| ≤ π.
+
+    Jacobians of w = R2 (-) R1 in tangent space: (R2 exp(e)) (-) R1 = w + J_R2 e
+    and R2 (-) (R1 exp(e)) = w + J_R1 e to first order.
+
+    R2: 3x3 matrix, row-major R2[3*i + j]
+    R1: 3x3 matrix, row-major R1[3*i + j]
+    J_R2: 3x3 matrix, row-major J_R2[3*i + j]
+    J_R1: 3x3 matrix, row-major J_R1[3*i + j]
+
+    113 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    109 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    115 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
+    111 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+    132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    128 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    129 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    129 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    R2 = ca.SX.sym("R2", 3, 3)
+    R1 = ca.SX.sym("R1", 3, 3)
+    R2_0 = R2[0, 0]
+    R2_1 = R2[0, 1]
+    R2_2 = R2[0, 2]
+    R2_3 = R2[1, 0]
+    R2_4 = R2[1, 1]
+    R2_5 = R2[1, 2]
+    R2_6 = R2[2, 0]
+    R2_7 = R2[2, 1]
+    R2_8 = R2[2, 2]
+    R1_0 = R1[0, 0]
+    R1_1 = R1[0, 1]
+    R1_2 = R1[0, 2]
+    R1_3 = R1[1, 0]
+    R1_4 = R1[1, 1]
+    R1_5 = R1[1, 2]
+    R1_6 = R1[2, 0]
+    R1_7 = R1[2, 1]
+    R1_8 = R1[2, 2]
+    M0 = R1_0*R2_0 + R1_3*R2_3 + R1_6*R2_6
+    M1 = R1_0*R2_1 + R1_3*R2_4 + R1_6*R2_7
+    M2 = R1_0*R2_2 + R1_3*R2_5 + R1_6*R2_8
+    M3 = R1_1*R2_0 + R1_4*R2_3 + R1_7*R2_6
+    M4 = R1_1*R2_1 + R1_4*R2_4 + R1_7*R2_7
+    M5 = R1_1*R2_2 + R1_4*R2_5 + R1_7*R2_8
+    M6 = R1_2*R2_0 + R1_5*R2_3 + R1_8*R2_6
+    M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7
+    M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8
+    cos_theta = 0.5*(M0 + M4 + M8 - 1)
+    v0 = 0.5*(-M5 + M7)
+    v1 = 0.5*(M2 - M6)
+    v2 = 0.5*(-M1 + M3)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch9 = [t2, M1 + M3, M2 + M6, t2]
+    # R11 largest
+    t3 = 2*(M4 - cos_theta)
+    _branch10 = [M1 + M3, t3, M5 + M7, t3]
+    # R22 largest
+    t4 = 2*(M8 - cos_theta)
+    _branch11 = [M2 + M6, M5 + M7, t4, t4]
+    _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, k_half, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen1
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch13 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch14 = [(1 - cot_half)/theta2_inv]
+    _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
+    e, = _chosen12
+    bw0 = e*w0
+    bw1 = e*w1
+    bw2 = e*w2
+    t12 = -e*theta2 + 1
+    t13 = bw0*w0 + t12
+    t14 = 0.5*w2
+    t15 = bw0*w1
+    t16 = -t14 + t15
+    t17 = 0.5*w1
+    t18 = bw0*w2
+    t19 = t17 + t18
+    t20 = t14 + t15
+    t21 = bw1*w1 + t12
+    t22 = 0.5*w0
+    t23 = bw1*w2
+    t24 = -t22 + t23
+    t25 = -t17 + t18
+    t26 = t22 + t23
+    t27 = bw2*w2 + t12
+    _out = [t13, t16, t19, t20, t21, t24, t25, t26, t27, -t13, -t20, -t25, -t16, -t21, -t26, -t19, -t24, -t27]
+    J_R2 = _matrix(_out[0:9], 3, 3)
+    J_R1 = _matrix(_out[9:18], 3, 3)
+    return ca.Function("rbm_so3_minus_jac", [R2, R1], [J_R2, J_R1],
+                       ["R2", "R1"], ["J_R2", "J_R1"])
+
+
+so3_minus_jac = _so3_minus_jac()
+
+
+def _so3_act_jac():
+    """rbm_so3_act_jac: The Jacobians of R p: J_R = −R [p]× (R exp(ε) p = R p + R (ε × p)), J_p = R.
+
+    Jacobians of R p: (R exp(e)) p = R p + J_R e to first order, J_p = R.
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    p: 3-vector
+    J_R: 3x3 matrix, row-major J_R[3*i + j]
+    J_p: 3x3 matrix, row-major J_p[3*i + j]
+
+    27 operations after CSE
+    """
+    R = ca.SX.sym("R", 3, 3)
+    p = ca.SX.sym("p", 3, 1)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    _out = [-R_1*p_2 + R_2*p_1, R_0*p_2 - R_2*p_0, -R_0*p_1 + R_1*p_0, -R_4*p_2 + R_5*p_1, R_3*p_2 - R_5*p_0, -R_3*p_1 + R_4*p_0, -R_7*p_2 + R_8*p_1, R_6*p_2 - R_8*p_0, -R_6*p_1 + R_7*p_0, R_0, R_1, R_2, R_3, R_4, R_5, R_6, R_7, R_8]
+    J_R = _matrix(_out[0:9], 3, 3)
+    J_p = _matrix(_out[9:18], 3, 3)
+    return ca.Function("rbm_so3_act_jac", [R, p], [J_R, J_p],
+                       ["R", "p"], ["J_R", "J_p"])
+
+
+so3_act_jac = _so3_act_jac()
 
 
 def _quat_to_rot():
@@ -2749,3 +3333,2060 @@ def _rot_to_euler_zyz():
 
 
 rot_to_euler_zyz = _rot_to_euler_zyz()
+
+
+def _se3_compose():
+    """rbm_se3_compose: A B = [[R_A R_B, R_A t_B + t_A], [0, 1]]: first B, then A (001 eq. 1.19).
+
+    A: 4x4 matrix, row-major A[4*i + j]
+    B: 4x4 matrix, row-major B[4*i + j]
+    C: 4x4 matrix, row-major C[4*i + j]
+
+    63 operations after CSE
+    """
+    A = ca.SX.sym("A", 4, 4)
+    B = ca.SX.sym("B", 4, 4)
+    A_0 = A[0, 0]
+    A_1 = A[0, 1]
+    A_2 = A[0, 2]
+    A_3 = A[0, 3]
+    A_4 = A[1, 0]
+    A_5 = A[1, 1]
+    A_6 = A[1, 2]
+    A_7 = A[1, 3]
+    A_8 = A[2, 0]
+    A_9 = A[2, 1]
+    A_10 = A[2, 2]
+    A_11 = A[2, 3]
+    B_0 = B[0, 0]
+    B_1 = B[0, 1]
+    B_2 = B[0, 2]
+    B_3 = B[0, 3]
+    B_4 = B[1, 0]
+    B_5 = B[1, 1]
+    B_6 = B[1, 2]
+    B_7 = B[1, 3]
+    B_8 = B[2, 0]
+    B_9 = B[2, 1]
+    B_10 = B[2, 2]
+    B_11 = B[2, 3]
+    _out = [A_0*B_0 + A_1*B_4 + A_2*B_8, A_0*B_1 + A_1*B_5 + A_2*B_9, A_0*B_2 + A_1*B_6 + A_2*B_10, A_0*B_3 + A_1*B_7 + A_2*B_11 + A_3, A_4*B_0 + A_5*B_4 + A_6*B_8, A_4*B_1 + A_5*B_5 + A_6*B_9, A_4*B_2 + A_5*B_6 + A_6*B_10, A_4*B_3 + A_5*B_7 + A_6*B_11 + A_7, A_10*B_8 + A_8*B_0 + A_9*B_4, A_10*B_9 + A_8*B_1 + A_9*B_5, A_10*B_10 + A_8*B_2 + A_9*B_6, A_10*B_11 + A_11 + A_8*B_3 + A_9*B_7, 0, 0, 0, 1]
+    C = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_compose", [A, B], [C],
+                       ["A", "B"], ["C"])
+
+
+se3_compose = _se3_compose()
+
+
+def _se3_inverse():
+    """rbm_se3_inverse: T⁻¹ = [[Rᵀ, −Rᵀ t], [0, 1]] (001 eq. 1.20).
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    Ti: 4x4 matrix, row-major Ti[4*i + j]
+
+    15 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    _out = [T_0, T_4, T_8, -T_0*T_3 - T_11*T_8 - T_4*T_7, T_1, T_5, T_9, -T_1*T_3 - T_11*T_9 - T_5*T_7, T_2, T_6, T_10, -T_10*T_11 - T_2*T_3 - T_6*T_7, 0, 0, 0, 1]
+    Ti = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_inverse", [T], [Ti],
+                       ["T"], ["Ti"])
+
+
+se3_inverse = _se3_inverse()
+
+
+def _se3_relative():
+    """rbm_se3_relative: T2 T1⁻¹ = [[R2 R1ᵀ, t2 − R2 R1ᵀ t1], [0, 1]]: the displacement that takes
+    the pose T1 to T2, X2 = T2 T1⁻¹ X1 (001 eq. 1.21–1.22).
+
+    T12 = T2 T1^-1: the displacement that takes pose T1 to T2.
+
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    T12: 4x4 matrix, row-major T12[4*i + j]
+
+    63 operations after CSE
+    """
+    T2 = ca.SX.sym("T2", 4, 4)
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2_0 = T2[0, 0]
+    T2_1 = T2[0, 1]
+    T2_2 = T2[0, 2]
+    T2_3 = T2[0, 3]
+    T2_4 = T2[1, 0]
+    T2_5 = T2[1, 1]
+    T2_6 = T2[1, 2]
+    T2_7 = T2[1, 3]
+    T2_8 = T2[2, 0]
+    T2_9 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    T1_0 = T1[0, 0]
+    T1_1 = T1[0, 1]
+    T1_2 = T1[0, 2]
+    T1_3 = T1[0, 3]
+    T1_4 = T1[1, 0]
+    T1_5 = T1[1, 1]
+    T1_6 = T1[1, 2]
+    T1_7 = T1[1, 3]
+    T1_8 = T1[2, 0]
+    T1_9 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    t0 = T1_0*T2_0 + T1_1*T2_1 + T1_2*T2_2
+    t1 = T1_4*T2_0 + T1_5*T2_1 + T1_6*T2_2
+    t2 = T1_10*T2_2 + T1_8*T2_0 + T1_9*T2_1
+    t3 = T1_0*T2_4 + T1_1*T2_5 + T1_2*T2_6
+    t4 = T1_4*T2_4 + T1_5*T2_5 + T1_6*T2_6
+    t5 = T1_10*T2_6 + T1_8*T2_4 + T1_9*T2_5
+    t6 = T1_0*T2_8 + T1_1*T2_9 + T1_2*T2_10
+    t7 = T1_4*T2_8 + T1_5*T2_9 + T1_6*T2_10
+    t8 = T1_10*T2_10 + T1_8*T2_8 + T1_9*T2_9
+    _out = [t0, t1, t2, -T1_11*t2 - T1_3*t0 - T1_7*t1 + T2_3, t3, t4, t5, -T1_11*t5 - T1_3*t3 - T1_7*t4 + T2_7, t6, t7, t8, -T1_11*t8 - T1_3*t6 - T1_7*t7 + T2_11, 0, 0, 0, 1]
+    T12 = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_relative", [T2, T1], [T12],
+                       ["T2", "T1"], ["T12"])
+
+
+se3_relative = _se3_relative()
+
+
+def _se3_act():
+    """rbm_se3_act: R p + t, the moved point (000 §2.1).
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    p: 3-vector
+    q: 3-vector
+
+    18 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    p = ca.SX.sym("p", 3, 1)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    _out = [T_0*p_0 + T_1*p_1 + T_2*p_2 + T_3, T_4*p_0 + T_5*p_1 + T_6*p_2 + T_7, T_10*p_2 + T_11 + T_8*p_0 + T_9*p_1]
+    q = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_se3_act", [T, p], [q],
+                       ["T", "p"], ["q"])
+
+
+se3_act = _se3_act()
+
+
+def _se3_act_dir():
+    """rbm_se3_act_dir: R d, the moved direction: the fourth homogeneous coordinate is 0
+    (001 eq. 1.56).
+
+    e = R d: a direction is not translated.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    d: 3-vector
+    e: 3-vector
+
+    15 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    d = ca.SX.sym("d", 3, 1)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    d_0 = d[0, 0]
+    d_1 = d[1, 0]
+    d_2 = d[2, 0]
+    _out = [T_0*d_0 + T_1*d_1 + T_2*d_2, T_4*d_0 + T_5*d_1 + T_6*d_2, T_10*d_2 + T_8*d_0 + T_9*d_1]
+    e = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_se3_act_dir", [T, d], [e],
+                       ["T", "d"], ["e"])
+
+
+se3_act_dir = _se3_act_dir()
+
+
+def _se3_from_rt():
+    """rbm_se3_from_rt: T = [[R, t], [0, 1]].
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    t: 3-vector
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    0 operations after CSE
+    """
+    R = ca.SX.sym("R", 3, 3)
+    t = ca.SX.sym("t", 3, 1)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    t_0 = t[0, 0]
+    t_1 = t[1, 0]
+    t_2 = t[2, 0]
+    _out = [R_0, R_1, R_2, t_0, R_3, R_4, R_5, t_1, R_6, R_7, R_8, t_2, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_from_rt", [R, t], [T],
+                       ["R", "t"], ["T"])
+
+
+se3_from_rt = _se3_from_rt()
+
+
+def _se3_to_rt():
+    """rbm_se3_to_rt: (R, t) of T = [[R, t], [0, 1]].
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    R: 3x3 matrix, row-major R[3*i + j]
+    t: 3-vector
+
+    0 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    _out = [T_0, T_1, T_2, T_4, T_5, T_6, T_8, T_9, T_10, T_3, T_7, T_11]
+    R = _matrix(_out[0:9], 3, 3)
+    t = _matrix(_out[9:12], 3, 1)
+    return ca.Function("rbm_se3_to_rt", [T], [R, t],
+                       ["T"], ["R", "t"])
+
+
+se3_to_rt = _se3_to_rt()
+
+
+def _se3_hat():
+    """rbm_se3_hat: ξ^ = [[ [ω]×, v ], [0, 0]], the 4×4 twist matrix (000 eq. 5).
+
+    X = [[ [w]x, v ], [0, 0]] for xi = (v, w).
+
+    xi: 6-vector
+    X: 4x4 matrix, row-major X[4*i + j]
+
+    0 operations after CSE
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    _out = [0, -xi_5, xi_4, xi_0, xi_5, 0, -xi_3, xi_1, -xi_4, xi_3, 0, xi_2, 0, 0, 0, 0]
+    X = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_hat", [xi], [X],
+                       ["xi"], ["X"])
+
+
+se3_hat = _se3_hat()
+
+
+def _se3_vee():
+    """rbm_se3_vee: ξ = (v, ω) of a 4×4 twist matrix: v its last column, ω = vee of its
+    rotation block; the inverse of se3_hat.
+
+    X: 4x4 matrix, row-major X[4*i + j]
+    xi: 6-vector
+
+    0 operations after CSE
+    """
+    X = ca.SX.sym("X", 4, 4)
+    X_2 = X[0, 2]
+    X_3 = X[0, 3]
+    X_4 = X[1, 0]
+    X_7 = X[1, 3]
+    X_9 = X[2, 1]
+    X_11 = X[2, 3]
+    _out = [X_3, X_7, X_11, X_9, X_2, X_4]
+    xi = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_se3_vee", [X], [xi],
+                       ["X"], ["xi"])
+
+
+se3_vee = _se3_vee()
+
+
+def _se3_adjoint():
+    """rbm_se3_adjoint: Ad_T = [[R, [t]× R], [0, R]], so that T exp(ξ) T⁻¹ = exp(Ad_T ξ) for
+    ξ = (v, ω) (verified).
+
+    T exp(xi) T^-1 = exp(Ad xi).
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    Ad: 6x6 matrix, row-major Ad[6*i + j]
+
+    27 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    _out = [T_0, T_1, T_2, -T_11*T_4 + T_7*T_8, -T_11*T_5 + T_7*T_9, T_10*T_7 - T_11*T_6, T_4, T_5, T_6, T_0*T_11 - T_3*T_8, T_1*T_11 - T_3*T_9, -T_10*T_3 + T_11*T_2, T_8, T_9, T_10, -T_0*T_7 + T_3*T_4, -T_1*T_7 + T_3*T_5, -T_2*T_7 + T_3*T_6, 0, 0, 0, T_0, T_1, T_2, 0, 0, 0, T_4, T_5, T_6, 0, 0, 0, T_8, T_9, T_10]
+    Ad = _matrix(_out[0:36], 6, 6)
+    return ca.Function("rbm_se3_adjoint", [T], [Ad],
+                       ["T"], ["Ad"])
+
+
+se3_adjoint = _se3_adjoint()
+
+
+def _se3_exp():
+    """rbm_se3_exp: exp(ξ) = [[exp([ω]×), V v], [0, 1]] (000 §3): the power series of the 4×4
+    twist matrix, whose blocks are exp([ω]×) and V = Σ [ω]×ⁿ/(n+1)! = Jl(ω),
+    the left Jacobian of SO(3) (so3.left_jacobian_coefficients).
+
+    V v = v + b ω × v + c ω × (ω × v) = a v + c (ω·v) ω + b ω × v, as
+    1 − c θ² = a; a, b are exp's, c = (θ − sin θ)/θ³ a polynomial in θ² up
+    to θ = 3.2.
+
+    xi: 6-vector
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    102 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    94 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    70 operations after CSE: sin and cos of theta/2 / closed form
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    bw0 = b*xi_3
+    bw1 = b*xi_4
+    bw2 = b*xi_5
+    t1 = -b*theta2 + 1
+    t2 = a*xi_5
+    t3 = a*xi_4
+    t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    t5 = a*xi_3
+    t6 = bw0*xi_4
+    t7 = bw0*xi_5
+    t8 = bw1*xi_5
+    _out = [bw0*xi_3 + t1, -t2 + t6, t3 + t7, a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3, t2 + t6, bw1*xi_4 + t1, -t5 + t8, a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4, -t3 + t7, t5 + t8, bw2*xi_5 + t1, a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_exp", [xi], [T],
+                       ["xi"], ["T"])
+
+
+se3_exp = _se3_exp()
+
+
+def _se3_log():
+    """rbm_se3_log: ξ = log(T) = (Jl(ω)⁻¹ t, ω) with ω = log(R), |ω| ≤ π (000 §3): the twist
+    of least norm whose exp is T.
+
+    Jl⁻¹ t = t − ω × t / 2 + e ω × (ω × t) = (1 − e θ²) t + e (ω·t) ω − ω × t / 2,
+    with e = (1 − k)/θ², k = (θ/2) cot(θ/2) from the SO(3) log (log_with_cot),
+    which is finite and accurate up to θ = π; near 0 e is a Taylor series.
+
+    |w| <= pi; at a half turn exactly, the twist of w or of -w.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    xi: 6-vector
+
+    78 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    74 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
+    76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+    97 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    98 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    94 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    98 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    94 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    cos_theta = 0.5*(T_0 + T_10 + T_5 - 1)
+    v0 = 0.5*(-T_6 + T_9)
+    v1 = 0.5*(T_2 - T_8)
+    v2 = 0.5*(-T_1 + T_4)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(T_0 - cos_theta)
+    _branch9 = [t2, T_1 + T_4, T_2 + T_8, t2]
+    # R11 largest
+    t3 = 2*(T_5 - cos_theta)
+    _branch10 = [T_1 + T_4, t3, T_6 + T_9, t3]
+    # R22 largest
+    t4 = 2*(T_10 - cos_theta)
+    _branch11 = [T_2 + T_8, T_6 + T_9, t4, t4]
+    _chosen8 = _select([(ca.logic_and((T_0 >= T_10), (T_0 >= T_5)), _branch9), ((T_5 >= T_10), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, k_half, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen1
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch13 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch14 = [(1 - cot_half)/theta2_inv]
+    _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
+    e, = _chosen12
+    t12 = 0.5*T_11
+    t13 = 0.5*w2
+    t14 = -e*theta2 + 1
+    t15 = e*(T_11*w2 + T_3*w0 + T_7*w1)
+    _out = [T_3*t14 + T_7*t13 - t12*w1 + t15*w0, -T_3*t13 + T_7*t14 + t12*w0 + t15*w1, T_11*t14 + 0.5*(T_3*w1) - 0.5*T_7*w0 + t15*w2, w0, w1, w2]
+    xi = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_se3_log", [T], [xi],
+                       ["T"], ["xi"])
+
+
+se3_log = _se3_log()
+
+
+def _se3_plus():
+    """rbm_se3_plus: T ⊕ ξ = T exp(ξ) (000 §5).
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    xi: 6-vector
+    Tn: 4x4 matrix, row-major Tn[4*i + j]
+
+    168 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    160 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    136 operations after CSE: sin and cos of theta/2 / closed form
+    """
+    T = ca.SX.sym("T", 4, 4)
+    xi = ca.SX.sym("xi", 6, 1)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_3 = T[0, 3]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_7 = T[1, 3]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    bw0 = b*xi_3
+    bw1 = b*xi_4
+    bw2 = b*xi_5
+    t1 = a*xi_5
+    t2 = bw0*xi_4 + t1
+    t3 = a*xi_4
+    t4 = bw0*xi_5 - t3
+    t5 = -b*theta2 + 1
+    t6 = bw0*xi_3 + t5
+    t7 = a*xi_3
+    t8 = bw1*xi_5 + t7
+    t9 = bw0*xi_4 - t1
+    t10 = bw1*xi_4 + t5
+    t11 = bw0*xi_5 + t3
+    t12 = bw1*xi_5 - t7
+    t13 = bw2*xi_5 + t5
+    t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3
+    t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4
+    t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5
+    _out = [T_0*t6 + T_1*t2 + T_2*t4, T_0*t9 + T_1*t10 + T_2*t8, T_0*t11 + T_1*t12 + T_2*t13, T_0*t15 + T_1*t16 + T_2*t17 + T_3, T_4*t6 + T_5*t2 + T_6*t4, T_4*t9 + T_5*t10 + T_6*t8, T_4*t11 + T_5*t12 + T_6*t13, T_4*t15 + T_5*t16 + T_6*t17 + T_7, T_10*t4 + T_8*t6 + T_9*t2, T_10*t8 + T_8*t9 + T_9*t10, T_10*t13 + T_8*t11 + T_9*t12, T_10*t17 + T_11 + T_8*t15 + T_9*t16, 0, 0, 0, 1]
+    Tn = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_plus", [T, xi], [Tn],
+                       ["T", "xi"], ["Tn"])
+
+
+se3_plus = _se3_plus()
+
+
+def _se3_minus():
+    """rbm_se3_minus: T2 ⊖ T1 = log(T1⁻¹ T2) (000 §5), with T1⁻¹ T2 = [[R1ᵀ R2, R1ᵀ (t2 − t1)],
+    [0, 1]]: the difference of the translations first, so that nearby poses far
+    from the origin lose no digits to cancellation.
+
+    log(T1^-1 T2), |w| <= pi.
+
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    xi: 6-vector
+
+    147 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    143 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    149 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
+    145 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+    166 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    162 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    167 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    163 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    167 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    163 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    T2 = ca.SX.sym("T2", 4, 4)
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2_0 = T2[0, 0]
+    T2_1 = T2[0, 1]
+    T2_2 = T2[0, 2]
+    T2_3 = T2[0, 3]
+    T2_4 = T2[1, 0]
+    T2_5 = T2[1, 1]
+    T2_6 = T2[1, 2]
+    T2_7 = T2[1, 3]
+    T2_8 = T2[2, 0]
+    T2_9 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    T1_0 = T1[0, 0]
+    T1_1 = T1[0, 1]
+    T1_2 = T1[0, 2]
+    T1_3 = T1[0, 3]
+    T1_4 = T1[1, 0]
+    T1_5 = T1[1, 1]
+    T1_6 = T1[1, 2]
+    T1_7 = T1[1, 3]
+    T1_8 = T1[2, 0]
+    T1_9 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8
+    M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9
+    M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10
+    M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11)
+    M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8
+    M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9
+    M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10
+    M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11)
+    M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4
+    M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5
+    M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6
+    M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7)
+    cos_theta = 0.5*(M0 + M10 + M5 - 1)
+    v0 = 0.5*(-M6 + M9)
+    v1 = 0.5*(M2 - M8)
+    v2 = 0.5*(-M1 + M4)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch9 = [t2, M1 + M4, M2 + M8, t2]
+    # R11 largest
+    t3 = 2*(M5 - cos_theta)
+    _branch10 = [M1 + M4, t3, M6 + M9, t3]
+    # R22 largest
+    t4 = 2*(M10 - cos_theta)
+    _branch11 = [M2 + M8, M6 + M9, t4, t4]
+    _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, k_half, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen1
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch13 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch14 = [(1 - cot_half)/theta2_inv]
+    _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
+    e, = _chosen12
+    t12 = 0.5*M11
+    t13 = 0.5*w2
+    t14 = -e*theta2 + 1
+    t15 = e*(M11*w2 + M3*w0 + M7*w1)
+    _out = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    xi = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_se3_minus", [T2, T1], [xi],
+                       ["T2", "T1"], ["xi"])
+
+
+se3_minus = _se3_minus()
+
+
+def _se3_dist():
+    """rbm_se3_dist: d(T1, T2) = |log(T1⁻¹ T2)|, the Euclidean norm of the twist (000 §4);
+    0 (a subgradient) at T1 = T2 where the code is differentiated (so3.dist).
+
+    |log(T1^-1 T2)|, the Euclidean norm of the twist (v and w alike).
+
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    d: scalar, returned
+
+    159 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    162 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    155 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    158 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    161 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    164 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    157 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    160 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    178 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    181 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    174 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    177 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    179 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    182 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    175 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    178 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    179 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    182 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    175 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    178 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    """
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2 = ca.SX.sym("T2", 4, 4)
+    T1_0 = T1[0, 0]
+    T1_1 = T1[0, 1]
+    T1_2 = T1[0, 2]
+    T1_3 = T1[0, 3]
+    T1_4 = T1[1, 0]
+    T1_5 = T1[1, 1]
+    T1_6 = T1[1, 2]
+    T1_7 = T1[1, 3]
+    T1_8 = T1[2, 0]
+    T1_9 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    T2_0 = T2[0, 0]
+    T2_1 = T2[0, 1]
+    T2_2 = T2[0, 2]
+    T2_3 = T2[0, 3]
+    T2_4 = T2[1, 0]
+    T2_5 = T2[1, 1]
+    T2_6 = T2[1, 2]
+    T2_7 = T2[1, 3]
+    T2_8 = T2[2, 0]
+    T2_9 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8
+    M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9
+    M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10
+    M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11)
+    M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8
+    M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9
+    M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10
+    M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11)
+    M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4
+    M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5
+    M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6
+    M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7)
+    cos_theta = 0.5*(M0 + M10 + M5 - 1)
+    v0 = 0.5*(-M6 + M9)
+    v1 = 0.5*(M2 - M8)
+    v2 = 0.5*(-M1 + M4)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch9 = [t2, M1 + M4, M2 + M8, t2]
+    # R11 largest
+    t3 = 2*(M5 - cos_theta)
+    _branch10 = [M1 + M4, t3, M6 + M9, t3]
+    # R22 largest
+    t4 = 2*(M10 - cos_theta)
+    _branch11 = [M2 + M8, M6 + M9, t4, t4]
+    _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, k_half, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen1
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch13 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch14 = [(1 - cot_half)/theta2_inv]
+    _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
+    e, = _chosen12
+    t12 = -e*theta2 + 1
+    t13 = e*(M11*w2 + M3*w0 + M7*w1)
+    t14 = 0.5*w1
+    t15 = 0.5*M7
+    t16 = M11*t12 + M3*t14 + t13*w2 - t15*w0
+    t17 = -M11*t14 + M3*t12 + t13*w0 + t15*w2
+    t18 = 0.5*(M11*w0) - 0.5*M3*w2 + M7*t12 + t13*w1
+    d2 = t16**2 + t17**2 + t18**2 + w0**2 + w1**2 + w2**2
+    # d = 0
+    _branch15 = [0]
+    # norm
+    d2_pos = ca.if_else((d2 > 0), d2, 1)
+    _branch16 = [ca.sqrt(d2_pos)]
+    _out = _select([((d2 <= 0), _branch15)], _branch16)
+    d = _matrix(_out[0:1], 1, 1)
+    return ca.Function("rbm_se3_dist", [T1, T2], [d],
+                       ["T1", "T2"], ["d"])
+
+
+se3_dist = _se3_dist()
+
+
+def _se3_interp():
+    """rbm_se3_interp: T1 exp(s log(T1⁻¹ T2)): s = 0 gives T1, s = 1 gives T2, along the screw
+    motion between them.
+
+    T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw
+    motion between them.
+
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    s: scalar
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    338 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    314 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    326 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    302 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    340 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    316 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    328 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    304 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    333 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    325 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    321 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    334 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    326 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    322 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    334 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    326 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    322 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    """
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2 = ca.SX.sym("T2", 4, 4)
+    s = ca.SX.sym("s", 1, 1)
+    T1_0 = T1[0, 0]
+    T1_1 = T1[0, 1]
+    T1_2 = T1[0, 2]
+    T1_3 = T1[0, 3]
+    T1_4 = T1[1, 0]
+    T1_5 = T1[1, 1]
+    T1_6 = T1[1, 2]
+    T1_7 = T1[1, 3]
+    T1_8 = T1[2, 0]
+    T1_9 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    T2_0 = T2[0, 0]
+    T2_1 = T2[0, 1]
+    T2_2 = T2[0, 2]
+    T2_3 = T2[0, 3]
+    T2_4 = T2[1, 0]
+    T2_5 = T2[1, 1]
+    T2_6 = T2[1, 2]
+    T2_7 = T2[1, 3]
+    T2_8 = T2[2, 0]
+    T2_9 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    s_0 = s[0, 0]
+    M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8
+    M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9
+    M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10
+    M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11)
+    M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8
+    M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9
+    M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10
+    M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11)
+    M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4
+    M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5
+    M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6
+    M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7)
+    cos_theta = 0.5*(M0 + M10 + M5 - 1)
+    v0 = 0.5*(-M6 + M9)
+    v1 = 0.5*(M2 - M8)
+    v2 = 0.5*(-M1 + M4)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch6 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch7 = [2*ca.atan(t0/t1)/t0]
+    _chosen5 = _select([((s2 < 7.225e-05), _branch6)], _branch7)
+    g, = _chosen5
+    _branch4 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch10 = [t2, M1 + M4, M2 + M8, t2]
+    # R11 largest
+    t3 = 2*(M5 - cos_theta)
+    _branch11 = [M1 + M4, t3, M6 + M9, t3]
+    # R22 largest
+    t4 = 2*(M10 - cos_theta)
+    _branch12 = [M2 + M8, M6 + M9, t4, t4]
+    _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
+    r0, r1, r2, r_k, = _chosen9
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch8 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
+    f, u0, u1, u2, k_half, = _chosen3
+    _chosen2 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen2
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch14 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch15 = [(1 - cot_half)/theta2_inv]
+    _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
+    e, = _chosen13
+    t12 = 0.5*M11
+    t13 = 0.5*w2
+    t14 = -e*theta2 + 1
+    t15 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
+    theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t16 = 0.25*theta2
+    _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch18 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen16 = _select([((theta2 < 0.00013456), _branch17)], _branch18)
+    q, cos_half, = _chosen16
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch20 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch21 = [(1 - a)/theta2]
+    _chosen19 = _select([((theta2 < 10.24), _branch20)], _branch21)
+    c, = _chosen19
+    bw0 = b*s_0*xi3
+    bw1 = b*s_0*xi4
+    bw2 = b*s_0*xi5
+    t17 = a*s_0
+    t18 = t17*xi5
+    t19 = bw0*s_0
+    t20 = t18 + t19*xi4
+    t21 = -b*theta2 + 1
+    t22 = t19*xi3 + t21
+    t23 = t17*xi4
+    t24 = bw0*s_0*xi5 - t23
+    t25 = t17*xi3
+    t26 = bw1*s_0
+    t27 = t25 + t26*xi5
+    t28 = bw0*s_0*xi4 - t18
+    t29 = t21 + t26*xi4
+    t30 = t19*xi5 + t23
+    t31 = bw1*s_0*xi5 - t25
+    t32 = s_0*xi5
+    t33 = bw2*t32 + t21
+    t34 = s_0**2
+    t35 = t34*xi5
+    t36 = t34*xi3
+    t37 = t34*xi4
+    t38 = c*(t35*xi2 + t36*xi0 + t37*xi1)
+    t39 = s_0*t38
+    t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3
+    t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4
+    t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38
+    _out = [T1_0*t22 + T1_1*t20 + T1_2*t24, T1_0*t28 + T1_1*t29 + T1_2*t27, T1_0*t30 + T1_1*t31 + T1_2*t33, T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3, T1_4*t22 + T1_5*t20 + T1_6*t24, T1_4*t28 + T1_5*t29 + T1_6*t27, T1_4*t30 + T1_5*t31 + T1_6*t33, T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7, T1_10*t24 + T1_8*t22 + T1_9*t20, T1_10*t27 + T1_8*t28 + T1_9*t29, T1_10*t33 + T1_8*t30 + T1_9*t31, T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_se3_interp", [T1, T2, s], [T],
+                       ["T1", "T2", "s"], ["T"])
+
+
+se3_interp = _se3_interp()
+
+
+def _se3_jac_left():
+    """rbm_se3_jac_left: Jl(ξ) = [[Jl(ω), Q(v, ω)], [0, Jl(ω)]]: exp(ξ + δ) = exp(Jl δ) exp(ξ) + O(δ²)
+    (q_matrix).
+
+    exp(xi + d) = exp(J d) exp(xi) to first order in d.
+
+    xi: 6-vector
+    J: 6x6 matrix, row-major J[6*i + j]
+
+    300 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    255 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    276 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    231 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t1 = 1/theta2
+    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
+    b1, c1, = _chosen7
+    cw0 = c*xi_3
+    cw1 = c*xi_4
+    cw2 = c*xi_5
+    J0 = -c*theta2 + cw0*xi_3 + 1
+    J1 = -b*xi_5 + cw0*xi_4
+    J2 = b*xi_4 + cw0*xi_5
+    J3 = b*xi_5 + cw0*xi_4
+    J4 = -c*theta2 + cw1*xi_4 + 1
+    J5 = -b*xi_3 + cw1*xi_5
+    J6 = -b*xi_4 + cw0*xi_5
+    J7 = b*xi_3 + cw1*xi_5
+    J8 = -c*theta2 + cw2*xi_5 + 1
+    wv0 = -xi_1*xi_5 + xi_2*xi_4
+    wv1 = xi_0*xi_5 - xi_2*xi_3
+    wv2 = -xi_0*xi_4 + xi_1*xi_3
+    wwv0 = -wv1*xi_5 + wv2*xi_4
+    wwv1 = wv0*xi_5 - wv2*xi_3
+    wwv2 = -wv0*xi_4 + wv1*xi_3
+    u0 = b*wv0 + c*wwv0 + xi_0
+    u1 = b*wv1 + c*wwv1 + xi_1
+    u2 = b*wv2 + c*wwv2 + xi_2
+    Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0)
+    Q1 = -J4*u2 + J7*u1 + b*xi_2 + c*(-2*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0)
+    Q2 = -J5*u2 + J8*u1 - b*xi_1 + c*(-2*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0)
+    Q3 = J0*u2 - J6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1)
+    Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1)
+    Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(-2*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1)
+    Q6 = -J0*u1 + J3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2)
+    Q7 = -J1*u1 + J4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2)
+    Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2)
+    _out = [J0, J1, J2, Q0, Q1, Q2, J3, J4, J5, Q3, Q4, Q5, J6, J7, J8, Q6, Q7, Q8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    J = _matrix(_out[0:36], 6, 6)
+    return ca.Function("rbm_se3_jac_left", [xi], [J],
+                       ["xi"], ["J"])
+
+
+se3_jac_left = _se3_jac_left()
+
+
+def _se3_jac_right():
+    """rbm_se3_jac_right: Jr(ξ) = Jl(−ξ): exp(ξ + δ) = exp(ξ) exp(Jr δ) + O(δ²).
+
+    exp(xi + d) = exp(xi) exp(J d) to first order in d.
+
+    xi: 6-vector
+    J: 6x6 matrix, row-major J[6*i + j]
+
+    300 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    255 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    276 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    231 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t1 = 1/theta2
+    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
+    b1, c1, = _chosen7
+    cw0 = -c*xi_3
+    cw1 = -c*xi_4
+    cw2 = -c*xi_5
+    J0 = -c*theta2 - cw0*xi_3 + 1
+    J1 = b*xi_5 - cw0*xi_4
+    J2 = -b*xi_4 - cw0*xi_5
+    J3 = -b*xi_5 - cw0*xi_4
+    J4 = -c*theta2 - cw1*xi_4 + 1
+    J5 = b*xi_3 - cw1*xi_5
+    J6 = b*xi_4 - cw0*xi_5
+    J7 = -b*xi_3 - cw1*xi_5
+    J8 = -c*theta2 - cw2*xi_5 + 1
+    wv0 = -xi_1*xi_5 + xi_2*xi_4
+    wv1 = xi_0*xi_5 - xi_2*xi_3
+    wv2 = -xi_0*xi_4 + xi_1*xi_3
+    wwv0 = wv1*xi_5 - wv2*xi_4
+    wwv1 = -wv0*xi_5 + wv2*xi_3
+    wwv2 = wv0*xi_4 - wv1*xi_3
+    u0 = b*wv0 + c*wwv0 - xi_0
+    u1 = b*wv1 + c*wwv1 - xi_1
+    u2 = b*wv2 + c*wwv2 - xi_2
+    Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0)
+    Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0)
+    Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0)
+    Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1)
+    Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1)
+    Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1)
+    Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2)
+    Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2)
+    Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2)
+    _out = [J0, J1, J2, Q0, Q1, Q2, J3, J4, J5, Q3, Q4, Q5, J6, J7, J8, Q6, Q7, Q8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    J = _matrix(_out[0:36], 6, 6)
+    return ca.Function("rbm_se3_jac_right", [xi], [J],
+                       ["xi"], ["J"])
+
+
+se3_jac_right = _se3_jac_right()
+
+
+def _se3_jac_left_inv():
+    """rbm_se3_jac_left_inv: Jl(ξ)⁻¹ = [[Jl⁻¹, −Jl⁻¹ Q Jl⁻¹], [0, Jl⁻¹]] (Jl⁻¹ = Jl(ω)⁻¹), |ω| < 2π.
+
+    The inverse of se3_jac_left.
+
+    xi: 6-vector
+    J: 6x6 matrix, row-major J[6*i + j]
+
+    431 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    427 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    386 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    382 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    407 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    403 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    362 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    358 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t1 = 1/theta2
+    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
+    b1, c1, = _chosen7
+    cot_half = cos_half/q
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch11 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch12 = [(1 - cot_half)/theta2_inv]
+    _chosen10 = _select([((theta2 < 0.000361), _branch11)], _branch12)
+    e, = _chosen10
+    ew0 = e*xi_3
+    ew1 = e*xi_4
+    ew2 = e*xi_5
+    J0 = -e*theta2 + ew0*xi_3 + 1
+    J1 = ew0*xi_4 + 0.5*xi_5
+    J2 = ew0*xi_5 - 0.5*xi_4
+    J3 = ew0*xi_4 - 0.5*xi_5
+    J4 = -e*theta2 + ew1*xi_4 + 1
+    J5 = ew1*xi_5 + 0.5*xi_3
+    J6 = ew0*xi_5 + 0.5*xi_4
+    J7 = ew1*xi_5 - 0.5*xi_3
+    J8 = -e*theta2 + ew2*xi_5 + 1
+    cw0 = c*xi_3
+    cw1 = c*xi_4
+    cw2 = c*xi_5
+    F0 = -c*theta2 + cw0*xi_3 + 1
+    F1 = -b*xi_5 + cw0*xi_4
+    F2 = b*xi_4 + cw0*xi_5
+    F3 = b*xi_5 + cw0*xi_4
+    F4 = -c*theta2 + cw1*xi_4 + 1
+    F5 = -b*xi_3 + cw1*xi_5
+    F6 = -b*xi_4 + cw0*xi_5
+    F7 = b*xi_3 + cw1*xi_5
+    F8 = -c*theta2 + cw2*xi_5 + 1
+    wv0 = -xi_1*xi_5 + xi_2*xi_4
+    wv1 = xi_0*xi_5 - xi_2*xi_3
+    wv2 = -xi_0*xi_4 + xi_1*xi_3
+    wwv0 = -wv1*xi_5 + wv2*xi_4
+    wwv1 = wv0*xi_5 - wv2*xi_3
+    wwv2 = -wv0*xi_4 + wv1*xi_3
+    u0 = b*wv0 + c*wwv0 + xi_0
+    u1 = b*wv1 + c*wwv1 + xi_1
+    u2 = b*wv2 + c*wwv2 + xi_2
+    Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0)
+    Q1 = -F4*u2 + F7*u1 + b*xi_2 + c*(-2*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0)
+    Q2 = -F5*u2 + F8*u1 - b*xi_1 + c*(-2*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0)
+    Q3 = F0*u2 - F6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1)
+    Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1)
+    Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(-2*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1)
+    Q6 = -F0*u1 + F3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2)
+    Q7 = -F1*u1 + F4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2)
+    Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2)
+    P0 = J0*Q0 + J1*Q3 + J2*Q6
+    P1 = J0*Q1 + J1*Q4 + J2*Q7
+    P2 = J0*Q2 + J1*Q5 + J2*Q8
+    P3 = J3*Q0 + J4*Q3 + J5*Q6
+    P4 = J3*Q1 + J4*Q4 + J5*Q7
+    P5 = J3*Q2 + J4*Q5 + J5*Q8
+    P6 = J6*Q0 + J7*Q3 + J8*Q6
+    P7 = J6*Q1 + J7*Q4 + J8*Q7
+    P8 = J6*Q2 + J7*Q5 + J8*Q8
+    _out = [J0, J1, J2, -J0*P0 - J3*P1 - J6*P2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J0*P3 - J3*P4 - J6*P5, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J0*P6 - J3*P7 - J6*P8, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    J = _matrix(_out[0:36], 6, 6)
+    return ca.Function("rbm_se3_jac_left_inv", [xi], [J],
+                       ["xi"], ["J"])
+
+
+se3_jac_left_inv = _se3_jac_left_inv()
+
+
+def _se3_jac_right_inv():
+    """rbm_se3_jac_right_inv: Jr(ξ)⁻¹ = Jl(−ξ)⁻¹, |ω| < 2π.
+
+    The inverse of se3_jac_right.
+
+    xi: 6-vector
+    J: 6x6 matrix, row-major J[6*i + j]
+
+    431 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    427 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    386 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    382 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    407 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    403 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    362 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    358 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t1 = 1/theta2
+    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
+    b1, c1, = _chosen7
+    cot_half = cos_half/q
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch11 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch12 = [(1 - cot_half)/theta2_inv]
+    _chosen10 = _select([((theta2 < 0.000361), _branch11)], _branch12)
+    e, = _chosen10
+    ew0 = -e*xi_3
+    ew1 = -e*xi_4
+    ew2 = -e*xi_5
+    J0 = -e*theta2 - ew0*xi_3 + 1
+    J1 = -ew0*xi_4 - 0.5*xi_5
+    J2 = -ew0*xi_5 + 0.5*xi_4
+    J3 = -ew0*xi_4 + 0.5*xi_5
+    J4 = -e*theta2 - ew1*xi_4 + 1
+    J5 = -ew1*xi_5 - 0.5*xi_3
+    J6 = -ew0*xi_5 - 0.5*xi_4
+    J7 = -ew1*xi_5 + 0.5*xi_3
+    J8 = -e*theta2 - ew2*xi_5 + 1
+    cw0 = -c*xi_3
+    cw1 = -c*xi_4
+    cw2 = -c*xi_5
+    F0 = -c*theta2 - cw0*xi_3 + 1
+    F1 = b*xi_5 - cw0*xi_4
+    F2 = -b*xi_4 - cw0*xi_5
+    F3 = -b*xi_5 - cw0*xi_4
+    F4 = -c*theta2 - cw1*xi_4 + 1
+    F5 = b*xi_3 - cw1*xi_5
+    F6 = b*xi_4 - cw0*xi_5
+    F7 = -b*xi_3 - cw1*xi_5
+    F8 = -c*theta2 - cw2*xi_5 + 1
+    wv0 = -xi_1*xi_5 + xi_2*xi_4
+    wv1 = xi_0*xi_5 - xi_2*xi_3
+    wv2 = -xi_0*xi_4 + xi_1*xi_3
+    wwv0 = wv1*xi_5 - wv2*xi_4
+    wwv1 = -wv0*xi_5 + wv2*xi_3
+    wwv2 = wv0*xi_4 - wv1*xi_3
+    u0 = b*wv0 + c*wwv0 - xi_0
+    u1 = b*wv1 + c*wwv1 - xi_1
+    u2 = b*wv2 + c*wwv2 - xi_2
+    Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0)
+    Q1 = -F4*u2 + F7*u1 - b*xi_2 + c*(-2*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0)
+    Q2 = -F5*u2 + F8*u1 + b*xi_1 + c*(-2*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0)
+    Q3 = F0*u2 - F6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1)
+    Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1)
+    Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(-2*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1)
+    Q6 = -F0*u1 + F3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2)
+    Q7 = -F1*u1 + F4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2)
+    Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2)
+    P0 = J0*Q0 + J1*Q3 + J2*Q6
+    P1 = J0*Q1 + J1*Q4 + J2*Q7
+    P2 = J0*Q2 + J1*Q5 + J2*Q8
+    P3 = J3*Q0 + J4*Q3 + J5*Q6
+    P4 = J3*Q1 + J4*Q4 + J5*Q7
+    P5 = J3*Q2 + J4*Q5 + J5*Q8
+    P6 = J6*Q0 + J7*Q3 + J8*Q6
+    P7 = J6*Q1 + J7*Q4 + J8*Q7
+    P8 = J6*Q2 + J7*Q5 + J8*Q8
+    _out = [J0, J1, J2, -J0*P0 - J3*P1 - J6*P2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J0*P3 - J3*P4 - J6*P5, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J0*P6 - J3*P7 - J6*P8, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    J = _matrix(_out[0:36], 6, 6)
+    return ca.Function("rbm_se3_jac_right_inv", [xi], [J],
+                       ["xi"], ["J"])
+
+
+se3_jac_right_inv = _se3_jac_right_inv()
+
+
+def _se3_plus_jac():
+    """rbm_se3_plus_jac: The Jacobians of T ⊕ ξ = T exp(ξ) in tangent space: J_T = Ad(exp(ξ))⁻¹ =
+    [[Rᵀ, −Rᵀ [t]×], [0, Rᵀ]] for exp(ξ) = (R, t), and J_ξ = Jr(ξ).
+
+    Jacobians of T (+) xi in tangent space: (T exp(e)) (+) xi = (T (+) xi)
+    exp(J_T e) and T (+) (xi + d) = (T (+) xi) exp(J_xi d) to first order.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    xi: 6-vector
+    J_T: 6x6 matrix, row-major J_T[6*i + j]
+    J_xi: 6x6 matrix, row-major J_xi[6*i + j]
+
+    402 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    357 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    378 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    333 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    394 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    349 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    370 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    325 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    """
+    T = ca.SX.sym("T", 4, 4)
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t0 = 0.25*theta2
+    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch6 = [(1 - a)/theta2]
+    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    c, = _chosen4
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t1 = 1/theta2
+    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
+    b1, c1, = _chosen7
+    cw0 = -c*xi_3
+    cw1 = -c*xi_4
+    cw2 = -c*xi_5
+    J0 = -c*theta2 - cw0*xi_3 + 1
+    J1 = b*xi_5 - cw0*xi_4
+    J2 = -b*xi_4 - cw0*xi_5
+    J3 = -b*xi_5 - cw0*xi_4
+    J4 = -c*theta2 - cw1*xi_4 + 1
+    J5 = b*xi_3 - cw1*xi_5
+    J6 = b*xi_4 - cw0*xi_5
+    J7 = -b*xi_3 - cw1*xi_5
+    J8 = -c*theta2 - cw2*xi_5 + 1
+    wv0 = -xi_1*xi_5 + xi_2*xi_4
+    wv1 = xi_0*xi_5 - xi_2*xi_3
+    wv2 = -xi_0*xi_4 + xi_1*xi_3
+    wwv0 = wv1*xi_5 - wv2*xi_4
+    wwv1 = -wv0*xi_5 + wv2*xi_3
+    wwv2 = wv0*xi_4 - wv1*xi_3
+    u0 = b*wv0 + c*wwv0 - xi_0
+    u1 = b*wv1 + c*wwv1 - xi_1
+    u2 = b*wv2 + c*wwv2 - xi_2
+    Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0)
+    Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0)
+    Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0)
+    Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1)
+    Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1)
+    Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1)
+    Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2)
+    Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2)
+    Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2)
+    aw0 = b*xi_3
+    aw1 = b*xi_4
+    aw2 = b*xi_5
+    E0 = aw0*xi_3 - b*theta2 + 1
+    E1 = -a*xi_5 + aw0*xi_4
+    E2 = a*xi_4 + aw0*xi_5
+    E3 = a*xi_5 + aw0*xi_4
+    E4 = aw1*xi_4 - b*theta2 + 1
+    E5 = -a*xi_3 + aw1*xi_5
+    E6 = -a*xi_4 + aw0*xi_5
+    E7 = a*xi_3 + aw1*xi_5
+    E8 = aw2*xi_5 - b*theta2 + 1
+    s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    _out = [E0, E3, E6, -E3*s2 + E6*s1, E0*s2 - E6*s0, -E0*s1 + E3*s0, E1, E4, E7, -E4*s2 + E7*s1, E1*s2 - E7*s0, -E1*s1 + E4*s0, E2, E5, E8, -E5*s2 + E8*s1, E2*s2 - E8*s0, -E2*s1 + E5*s0, 0, 0, 0, E0, E3, E6, 0, 0, 0, E1, E4, E7, 0, 0, 0, E2, E5, E8, J0, J1, J2, Q0, Q1, Q2, J3, J4, J5, Q3, Q4, Q5, J6, J7, J8, Q6, Q7, Q8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    J_T = _matrix(_out[0:36], 6, 6)
+    J_xi = _matrix(_out[36:72], 6, 6)
+    return ca.Function("rbm_se3_plus_jac", [T, xi], [J_T, J_xi],
+                       ["T", "xi"], ["J_T", "J_xi"])
+
+
+se3_plus_jac = _se3_plus_jac()
+
+
+def _se3_minus_jac():
+    """rbm_se3_minus_jac: The Jacobians of ξ = T2 ⊖ T1 = log(T1⁻¹ T2): J_T2 = Jr(ξ)⁻¹ and
+    J_T1 = −Jl(ξ)⁻¹ (as so3.minus_jac), |ω| ≤ π.
+
+    Jacobians of xi = T2 (-) T1 in tangent space: (T2 exp(e)) (-) T1 = xi + J_T2
+    e and T2 (-) (T1 exp(e)) = xi + J_T1 e to first order.
+
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    J_T2: 6x6 matrix, row-major J_T2[6*i + j]
+    J_T1: 6x6 matrix, row-major J_T1[6*i + j]
+
+    899 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    854 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    875 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    818 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    863 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    818 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    814 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    901 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    856 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    877 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    889 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    869 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    865 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    820 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    869 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    889 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    885 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    840 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    865 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    820 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    816 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    833 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    T2 = ca.SX.sym("T2", 4, 4)
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2_0 = T2[0, 0]
+    T2_1 = T2[0, 1]
+    T2_2 = T2[0, 2]
+    T2_3 = T2[0, 3]
+    T2_4 = T2[1, 0]
+    T2_5 = T2[1, 1]
+    T2_6 = T2[1, 2]
+    T2_7 = T2[1, 3]
+    T2_8 = T2[2, 0]
+    T2_9 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    T1_0 = T1[0, 0]
+    T1_1 = T1[0, 1]
+    T1_2 = T1[0, 2]
+    T1_3 = T1[0, 3]
+    T1_4 = T1[1, 0]
+    T1_5 = T1[1, 1]
+    T1_6 = T1[1, 2]
+    T1_7 = T1[1, 3]
+    T1_8 = T1[2, 0]
+    T1_9 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8
+    M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9
+    M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10
+    M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11)
+    M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8
+    M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9
+    M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10
+    M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11)
+    M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4
+    M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5
+    M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6
+    M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7)
+    cos_theta = 0.5*(M0 + M10 + M5 - 1)
+    v0 = 0.5*(-M6 + M9)
+    v1 = 0.5*(M2 - M8)
+    v2 = 0.5*(-M1 + M4)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch6 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch7 = [2*ca.atan(t0/t1)/t0]
+    _chosen5 = _select([((s2 < 7.225e-05), _branch6)], _branch7)
+    g, = _chosen5
+    _branch4 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch10 = [t2, M1 + M4, M2 + M8, t2]
+    # R11 largest
+    t3 = 2*(M5 - cos_theta)
+    _branch11 = [M1 + M4, t3, M6 + M9, t3]
+    # R22 largest
+    t4 = 2*(M10 - cos_theta)
+    _branch12 = [M2 + M8, M6 + M9, t4, t4]
+    _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
+    r0, r1, r2, r_k, = _chosen9
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    t5 = (1.0/ca.sqrt(m))
+    t6 = r0*t5
+    t7 = r1*t5
+    t8 = r2*t5
+    t9 = t6*v0 + t7*v1 + t8*v2
+    t10 = t9/one_minus_cos
+    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
+    _branch8 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
+    f, u0, u1, u2, k_half, = _chosen3
+    _chosen2 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, cot_half, = _chosen2
+    theta2 = w0**2 + w1**2 + w2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch14 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch15 = [(1 - cot_half)/theta2_inv]
+    _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
+    e, = _chosen13
+    t12 = 0.5*M11
+    t13 = 0.5*w2
+    t14 = -e*theta2 + 1
+    t15 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
+    theta2 = xi3**2 + xi4**2 + xi5**2
+    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    t16 = 0.25*theta2
+    _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch18 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen16 = _select([((theta2 < 0.00013456), _branch17)], _branch18)
+    q, cos_half, = _chosen16
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch20 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
+    # closed form
+    _branch21 = [(1 - a)/theta2]
+    _chosen19 = _select([((theta2 < 10.24), _branch20)], _branch21)
+    c, = _chosen19
+    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    _branch23 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
+    # closed form
+    t17 = 1/theta2
+    _branch24 = [q*t17*(cos_half - q), t17*(b - 3*c)]
+    _chosen22 = _select([((theta2 < 10.24), _branch23)], _branch24)
+    b1, c1, = _chosen22
+    cot_half = cos_half/q
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch26 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch27 = [(1 - cot_half)/theta2_inv]
+    _chosen25 = _select([((theta2 < 0.000361), _branch26)], _branch27)
+    e, = _chosen25
+    ewr0 = -e*xi3
+    ewr1 = -e*xi4
+    ewr2 = -e*xi5
+    Jr0 = -e*theta2 - ewr0*xi3 + 1
+    Jr1 = -ewr0*xi4 - 0.5*xi5
+    Jr2 = -ewr0*xi5 + 0.5*xi4
+    Jr3 = -ewr0*xi4 + 0.5*xi5
+    Jr4 = -e*theta2 - ewr1*xi4 + 1
+    Jr5 = -ewr1*xi5 - 0.5*xi3
+    Jr6 = -ewr0*xi5 - 0.5*xi4
+    Jr7 = -ewr1*xi5 + 0.5*xi3
+    Jr8 = -e*theta2 - ewr2*xi5 + 1
+    cwr0 = -c*xi3
+    cwr1 = -c*xi4
+    cwr2 = -c*xi5
+    Fr0 = -c*theta2 - cwr0*xi3 + 1
+    Fr1 = b*xi5 - cwr0*xi4
+    Fr2 = -b*xi4 - cwr0*xi5
+    Fr3 = -b*xi5 - cwr0*xi4
+    Fr4 = -c*theta2 - cwr1*xi4 + 1
+    Fr5 = b*xi3 - cwr1*xi5
+    Fr6 = b*xi4 - cwr0*xi5
+    Fr7 = -b*xi3 - cwr1*xi5
+    Fr8 = -c*theta2 - cwr2*xi5 + 1
+    wvr0 = -xi1*xi5 + xi2*xi4
+    wvr1 = xi0*xi5 - xi2*xi3
+    wvr2 = -xi0*xi4 + xi1*xi3
+    wwvr0 = wvr1*xi5 - wvr2*xi4
+    wwvr1 = -wvr0*xi5 + wvr2*xi3
+    wwvr2 = wvr0*xi4 - wvr1*xi3
+    ur0 = b*wvr0 + c*wwvr0 - xi0
+    ur1 = b*wvr1 + c*wwvr1 - xi1
+    ur2 = b*wvr2 + c*wwvr2 - xi2
+    Qr0 = -Fr3*ur2 + Fr6*ur1 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0)
+    Qr1 = -Fr4*ur2 + Fr7*ur1 - b*xi2 + c*(-2*xi0*xi4 + xi1*xi3) - xi4*(b1*wvr0 + c1*wwvr0)
+    Qr2 = -Fr5*ur2 + Fr8*ur1 + b*xi1 + c*(-2*xi0*xi5 + xi2*xi3) - xi5*(b1*wvr0 + c1*wwvr0)
+    Qr3 = Fr0*ur2 - Fr6*ur0 + b*xi2 + c*(xi0*xi4 - 2*xi1*xi3) - xi3*(b1*wvr1 + c1*wwvr1)
+    Qr4 = Fr1*ur2 - Fr7*ur0 + c*(xi0*xi3 + xi2*xi5) - xi4*(b1*wvr1 + c1*wwvr1)
+    Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(-2*xi1*xi5 + xi2*xi4) - xi5*(b1*wvr1 + c1*wwvr1)
+    Qr6 = -Fr0*ur1 + Fr3*ur0 - b*xi1 + c*(xi0*xi5 - 2*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2)
+    Qr7 = -Fr1*ur1 + Fr4*ur0 + b*xi0 + c*(xi1*xi5 - 2*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2)
+    Qr8 = -Fr2*ur1 + Fr5*ur0 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2)
+    Pr0 = Jr0*Qr0 + Jr1*Qr3 + Jr2*Qr6
+    Pr1 = Jr0*Qr1 + Jr1*Qr4 + Jr2*Qr7
+    Pr2 = Jr0*Qr2 + Jr1*Qr5 + Jr2*Qr8
+    Pr3 = Jr3*Qr0 + Jr4*Qr3 + Jr5*Qr6
+    Pr4 = Jr3*Qr1 + Jr4*Qr4 + Jr5*Qr7
+    Pr5 = Jr3*Qr2 + Jr4*Qr5 + Jr5*Qr8
+    Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6
+    Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7
+    Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8
+    ewl0 = e*xi3
+    ewl1 = e*xi4
+    ewl2 = e*xi5
+    Jl0 = -e*theta2 + ewl0*xi3 + 1
+    Jl1 = ewl0*xi4 + 0.5*xi5
+    Jl2 = ewl0*xi5 - 0.5*xi4
+    Jl3 = ewl0*xi4 - 0.5*xi5
+    Jl4 = -e*theta2 + ewl1*xi4 + 1
+    Jl5 = ewl1*xi5 + 0.5*xi3
+    Jl6 = ewl0*xi5 + 0.5*xi4
+    Jl7 = ewl1*xi5 - 0.5*xi3
+    Jl8 = -e*theta2 + ewl2*xi5 + 1
+    cwl0 = c*xi3
+    cwl1 = c*xi4
+    cwl2 = c*xi5
+    Fl0 = -c*theta2 + cwl0*xi3 + 1
+    Fl1 = -b*xi5 + cwl0*xi4
+    Fl2 = b*xi4 + cwl0*xi5
+    Fl3 = b*xi5 + cwl0*xi4
+    Fl4 = -c*theta2 + cwl1*xi4 + 1
+    Fl5 = -b*xi3 + cwl1*xi5
+    Fl6 = -b*xi4 + cwl0*xi5
+    Fl7 = b*xi3 + cwl1*xi5
+    Fl8 = -c*theta2 + cwl2*xi5 + 1
+    wvl0 = -xi1*xi5 + xi2*xi4
+    wvl1 = xi0*xi5 - xi2*xi3
+    wvl2 = -xi0*xi4 + xi1*xi3
+    wwvl0 = -wvl1*xi5 + wvl2*xi4
+    wwvl1 = wvl0*xi5 - wvl2*xi3
+    wwvl2 = -wvl0*xi4 + wvl1*xi3
+    ul0 = b*wvl0 + c*wwvl0 + xi0
+    ul1 = b*wvl1 + c*wwvl1 + xi1
+    ul2 = b*wvl2 + c*wwvl2 + xi2
+    Ql0 = -Fl3*ul2 + Fl6*ul1 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0)
+    Ql1 = -Fl4*ul2 + Fl7*ul1 + b*xi2 + c*(-2*xi0*xi4 + xi1*xi3) + xi4*(b1*wvl0 + c1*wwvl0)
+    Ql2 = -Fl5*ul2 + Fl8*ul1 - b*xi1 + c*(-2*xi0*xi5 + xi2*xi3) + xi5*(b1*wvl0 + c1*wwvl0)
+    Ql3 = Fl0*ul2 - Fl6*ul0 - b*xi2 + c*(xi0*xi4 - 2*xi1*xi3) + xi3*(b1*wvl1 + c1*wwvl1)
+    Ql4 = Fl1*ul2 - Fl7*ul0 + c*(xi0*xi3 + xi2*xi5) + xi4*(b1*wvl1 + c1*wwvl1)
+    Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(-2*xi1*xi5 + xi2*xi4) + xi5*(b1*wvl1 + c1*wwvl1)
+    Ql6 = -Fl0*ul1 + Fl3*ul0 + b*xi1 + c*(xi0*xi5 - 2*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2)
+    Ql7 = -Fl1*ul1 + Fl4*ul0 - b*xi0 + c*(xi1*xi5 - 2*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2)
+    Ql8 = -Fl2*ul1 + Fl5*ul0 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2)
+    Pl0 = Jl0*Ql0 + Jl1*Ql3 + Jl2*Ql6
+    Pl1 = Jl0*Ql1 + Jl1*Ql4 + Jl2*Ql7
+    Pl2 = Jl0*Ql2 + Jl1*Ql5 + Jl2*Ql8
+    Pl3 = Jl3*Ql0 + Jl4*Ql3 + Jl5*Ql6
+    Pl4 = Jl3*Ql1 + Jl4*Ql4 + Jl5*Ql7
+    Pl5 = Jl3*Ql2 + Jl4*Ql5 + Jl5*Ql8
+    Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6
+    Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7
+    Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8
+    t18 = -Jl0
+    t19 = -Jl1
+    t20 = -Jl2
+    t21 = -Jl3
+    t22 = -Jl4
+    t23 = -Jl5
+    t24 = -Jl6
+    t25 = -Jl7
+    t26 = -Jl8
+    _out = [Jr0, Jr1, Jr2, -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t18, t19, t20, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t21, t22, t23, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t24, t25, t26, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t18, t19, t20, 0, 0, 0, t21, t22, t23, 0, 0, 0, t24, t25, t26]
+    J_T2 = _matrix(_out[0:36], 6, 6)
+    J_T1 = _matrix(_out[36:72], 6, 6)
+    return ca.Function("rbm_se3_minus_jac", [T2, T1], [J_T2, J_T1],
+                       ["T2", "T1"], ["J_T2", "J_T1"])
+
+
+se3_minus_jac = _se3_minus_jac()
+
+
+def _se3_act_jac():
+    """rbm_se3_act_jac: The Jacobians of T p = R p + t: J_T = [R, −R [p]×] (3×6, from T exp(ε) p
+    = T p + R ε_v + R (ε_ω × p)), J_p = R.
+
+    Jacobians of T p: (T exp(e)) p = T p + J_T e to first order, J_p = R.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    p: 3-vector
+    J_T: 3x6 matrix, row-major J_T[6*i + j]
+    J_p: 3x3 matrix, row-major J_p[3*i + j]
+
+    27 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    p = ca.SX.sym("p", 3, 1)
+    T_0 = T[0, 0]
+    T_1 = T[0, 1]
+    T_2 = T[0, 2]
+    T_4 = T[1, 0]
+    T_5 = T[1, 1]
+    T_6 = T[1, 2]
+    T_8 = T[2, 0]
+    T_9 = T[2, 1]
+    T_10 = T[2, 2]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    _out = [T_0, T_1, T_2, -T_1*p_2 + T_2*p_1, T_0*p_2 - T_2*p_0, -T_0*p_1 + T_1*p_0, T_4, T_5, T_6, -T_5*p_2 + T_6*p_1, T_4*p_2 - T_6*p_0, -T_4*p_1 + T_5*p_0, T_8, T_9, T_10, T_10*p_1 - T_9*p_2, -T_10*p_0 + T_8*p_2, -T_8*p_1 + T_9*p_0, T_0, T_1, T_2, T_4, T_5, T_6, T_8, T_9, T_10]
+    J_T = _matrix(_out[0:18], 3, 6)
+    J_p = _matrix(_out[18:27], 3, 3)
+    return ca.Function("rbm_se3_act_jac", [T, p], [J_T, J_p],
+                       ["T", "p"], ["J_T", "J_p"])
+
+
+se3_act_jac = _se3_act_jac()

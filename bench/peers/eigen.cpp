@@ -1,9 +1,11 @@
-// Peers behind the row-major C interface of conventions.md, so that the
-// conversions to and from their own storage are counted, as for a user.
-// Eigen 3.4 (Debian's libeigen3-dev): AngleAxis for exp and log.
+// Eigen behind the row-major C interface of the generated C, so that the
+// conversions to and from its own storage are counted, as for a user.
+// Eigen 3.4 (Debian's libeigen3-dev): AngleAxis for exp and log, Isometry3d
+// for SE(3).
 #include <Eigen/Geometry>
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+using RowMat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
 
 extern "C" void eigen_so3_exp(const double w[3], double R[9])
 {
@@ -76,4 +78,23 @@ extern "C" void eigen_euler_zyx_to_rot(const double a[3], double R[9])
     out = (Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitZ())
            * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY())
            * Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitX())).toRotationMatrix();
+}
+
+static Eigen::Isometry3d isometry(const double T[16])
+{
+    Eigen::Isometry3d m;
+    m.matrix() = Eigen::Map<const RowMat4>(T);
+    return m;
+}
+
+extern "C" void eigen_se3_compose(const double A[16], const double B[16], double C[16])
+{
+    Eigen::Map<RowMat4> out(C);
+    out = (isometry(A) * isometry(B)).matrix();
+}
+
+extern "C" void eigen_se3_inverse(const double T[16], double Ti[16])
+{
+    Eigen::Map<RowMat4> out(Ti);
+    out = isometry(T).inverse().matrix();
 }
