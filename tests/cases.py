@@ -13,6 +13,7 @@ is measured in the geometry instead (see `cayley_error`, `euler_error`).
 """
 from __future__ import annotations
 
+import functools
 import math
 import zlib
 from dataclasses import dataclass, field
@@ -67,6 +68,9 @@ class Case:
     bound: dict | None = None
     # at most this many samples per band (where the oracle is slow)
     count: int | None = None
+    # inputs -> the factor by which rounding errors grow with them (the error
+    # is divided by it): e.g. |angle|/π for an angle that multiplies the axis
+    growth: Callable | None = None
 
 
 # ------------------------------------------------------------------ sampling
@@ -294,8 +298,11 @@ CASES = {
                           ("random", "small", "near_pi", "zero")),
     "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley), rotations=frozenset({0}),
                           error=cayley_error, ill_conditioned=("near_pi", "pi")),
+    # the angle multiplies the (normalised) axis: a relative rounding error u of
+    # the rotation vector is an error |angle| u of the rotation ('large': |angle| ≤ 20)
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
-        lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0]))),
+        lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0])),
+        growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi)),
     "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle, rotations=frozenset({0}),
                               others=_axis_angle_others,
                               ill_conditioned=("zero",)),    # the axis of the identity
@@ -326,7 +333,7 @@ def twist(rng, band, dtype=np.float64):
 def _se3_minus_inputs(rng, band, dtype):
     """(T2, T1): T1 random, T2 = T1 exp(ξ) with ξ of the band (rounded)."""
     T1 = transform(rng, "random", dtype)
-    T2 = floats(se3.se3_plus(oracle.to_mp(T1), twist(rng, band)), dtype)
+    T2 = floats(se3.se3_compose(oracle.to_mp(T1), se3.se3_exp_closed(twist(rng, band))), dtype)
     return T2, T1
 
 
@@ -515,17 +522,31 @@ def bound(name, precision):
 
 
 def samples(name, band, precision):
+    """The inputs of the function in the band, a fixed list (seeded by the name)."""
+    for inputs in _samples(name, band, precision):
+        yield [x.copy() for x in inputs]
+
+
+@functools.lru_cache(maxsize=None)
+def _samples(name, band, precision):
     make = CASES[name].make
     rng = np.random.default_rng([zlib.crc32(name.encode()), BANDS.index(band)
                                  if band in BANDS else len(BANDS) + sorted(COUNT).index(band),
                                  len(precision)])
-    for _ in range(min(COUNT[band], CASES[name].count or COUNT[band])):
-        yield [np.asarray(x, dtype=DTYPE[precision]) for x in make(rng, band, DTYPE[precision])]
+    return tuple([np.asarray(x, dtype=DTYPE[precision]) for x in make(rng, band, DTYPE[precision])]
+                 for _ in range(min(COUNT[band], CASES[name].count or COUNT[band])))
 
 
 def reference(name, inputs):
-    """The oracle's outputs at the exact inputs, as a flat list of mpf."""
-    return oracle.to_mp(CASES[name].reference(*[oracle.to_mp(x) for x in inputs]))
+    """The oracle's outputs at the exact inputs, as a flat list of mpf
+    (remembered: several tests and platforms ask for the same)."""
+    key = (name,) + tuple((np.asarray(x).dtype.str, np.asarray(x).tobytes()) for x in inputs)
+    if key not in _REFERENCES:
+        _REFERENCES[key] = oracle.to_mp(CASES[name].reference(*[oracle.to_mp(x) for x in inputs]))
+    return list(_REFERENCES[key])
+
+
+_REFERENCES = {}
 
 
 def error(name, precision, inputs, got):
@@ -538,5 +559,7 @@ def error(name, precision, inputs, got):
     want = reference(name, inputs)
     assert len(got) == len(want), (name, len(got), len(want))
     scale = max(1, max(abs(w) for w in want)) if case.relative else 1
+    if case.growth is not None:
+        scale *= case.growth(inputs)
     return min(float(max(abs(g - w) for g, w in zip(got, answer)) / scale)
                for answer in [want] + case.others(precision, inputs, want))

@@ -31,8 +31,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import harness  # noqa: E402
 import oracle  # noqa: E402
-from cases import CASES, error, samples  # noqa: E402
-from harness import BOUND, ROOT  # noqa: E402
+from cases import CASES, bound, error, samples  # noqa: E402
+from harness import ROOT  # noqa: E402
 
 OUT = ROOT / "generated" / "report"
 SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
@@ -42,6 +42,10 @@ def _rotation_angle(x) -> float:
     """The angle of a rotation given as a matrix (9), a rotation vector (3)
     or a quaternion (4)."""
     x = np.asarray(x, dtype=float).ravel()
+    if x.size == 16:                              # a transform: its rotation
+        x = x.reshape(4, 4)[:3, :3].ravel()
+    elif x.size == 6:                             # a twist: its rotation vector
+        x = x[3:]
     if x.size == 9:
         return float(oracle.mp.sqrt(sum(w * w for w in oracle.so3_log(x))))
     if x.size == 4:
@@ -63,13 +67,19 @@ def distance(name: str, inputs) -> float:
     if name == "quat_slerp":
         theta = _rotation_angle(oracle.to_float(oracle.quat_mul(oracle.quat_conj(inputs[0]),
                                                                 inputs[1])))
-    elif name in ("so3_minus", "so3_dist"):
-        R2, R1 = (inputs if name == "so3_minus" else inputs[::-1])
+    elif name in ("so3_minus", "so3_dist", "so3_interp", "so3_minus_jac", "se3_minus",
+                  "se3_dist", "se3_interp", "se3_minus_jac"):
+        A, B = (np.asarray(x, dtype=float).ravel() for x in inputs[:2])
+        if A.size == 16:
+            A, B = A.reshape(4, 4)[:3, :3].ravel(), B.reshape(4, 4)[:3, :3].ravel()
+        R2, R1 = (A, B) if name.endswith(("minus", "minus_jac")) else (B, A)
         theta = _rotation_angle(oracle.to_float(oracle.so3_compose(oracle.so3_inverse(R1), R2)))
-    elif name in ("quat_mul", "so3_compose", "so3_plus"):
+    elif name in ("quat_mul", "so3_compose", "so3_plus", "se3_compose", "se3_plus",
+                  "so3_plus_jac", "se3_plus_jac"):
         theta = _rotation_angle(inputs[1])
-    elif name == "so3_vee":
-        W = np.asarray(inputs[0], dtype=float)
+    elif name in ("so3_vee", "se3_vee"):
+        W = np.asarray(inputs[0], dtype=float).reshape(-1)
+        W = W.reshape(4, 4)[:3, :3].ravel() if W.size == 16 else W
         theta = float(np.linalg.norm([W[7], W[2], W[3]]))
     elif name == "cayley_to_rot":
         theta = 2 * math.atan(float(np.linalg.norm(inputs[0])))
@@ -116,7 +126,7 @@ def plot(module: str, names: list[str], points: dict, path: Path) -> None:
                         xs.append(max(x, 1e-17))
                         ys.append(max(y, 1e-22))
             ax.scatter(xs, ys, s=6, color=colour, alpha=0.6, label=precision)
-            ax.axhline(BOUND[precision], color=colour, linestyle="--", linewidth=1)
+            ax.axhline(bound(members[0], precision), color=colour, linestyle="--", linewidth=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylim(1e-22, 1e-4)
@@ -141,11 +151,13 @@ def main() -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     worst = {n: {p: {b: float(f"{max(e for _, e in pts):.2g}") for b, pts in bands.items()}
                  for p, bands in points[n].items()} for n in names}
-    (OUT / "accuracy.json").write_text(json.dumps(worst, indent=1, sort_keys=True) + "\n")
+    bounds = {n: {p: bound(n, p) for p in ("double", "float")} for n in names}
+    (OUT / "accuracy.json").write_text(json.dumps(
+        {n: dict(worst[n], bound=bounds[n]) for n in names}, indent=1, sort_keys=True) + "\n")
     for module, declared in catalogue.MODULES.items():
         plot(module, [f.name for f in declared.FUNCTIONS], points, OUT / f"accuracy_{module}.png")
     over = [(n, p, b, e) for n, ps in worst.items() for p, bs in ps.items()
-            for b, e in bs.items() if e > BOUND[p]]
+            for b, e in bs.items() if e > bound(n, p)]
     print(f"measured {len(names)} functions; written {OUT}")
     subprocess.run([sys.executable, "-m", "derive", "--skip-verify"], cwd=ROOT, check=True)
     if over:

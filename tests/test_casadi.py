@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import oracle
+import oracle_se3
 import rbm_casadi
 from cases import CASES, error, samples
 from harness import BOUND, DERIVATIVES, ROOT, functions, record
@@ -135,15 +136,22 @@ def test_jacobians_on_the_band_inputs(name, band):
     central differences of the oracle; rotations are perturbed on the group."""
     f, spec = getattr(rbm_casadi, name), SPECS[name]
     rotations = CASES[name].rotations
-    for inputs in list(samples(name, band, "double"))[:2]:
-        sizes = [3 if i in rotations else a.size for i, a in enumerate(spec.inputs)]
+    count = 1 if CASES[name].count else 2        # the Jacobians' oracle is slow
+    for inputs in list(samples(name, band, "double"))[:count]:
+        # a rotation (3×3) is perturbed by exp(u), u ∈ R³, a transform (4×4) by
+        # exp(ξ), ξ ∈ R⁶; other inputs additively
+        sizes = [(6 if a.size == 16 else 3) if i in rotations else a.size
+                 for i, a in enumerate(spec.inputs)]
         x = ca.SX.sym("x", sum(sizes))
         parts = ca.vertsplit(x, list(np.cumsum([0] + sizes)))
         args = []
         for i, (a, value, part) in enumerate(zip(spec.inputs, inputs, parts)):
             base = ca.DM(np.reshape(value, (a.rows, a.cols)))
-            args.append(base @ rbm_casadi.so3_exp(part) if i in rotations
-                        else base + ca.reshape(part, a.cols, a.rows).T)
+            if i in rotations:
+                args.append(base @ (rbm_casadi.se3_exp(part) if a.size == 16
+                                    else rbm_casadi.so3_exp(part)))
+            else:
+                args.append(base + ca.reshape(part, a.cols, a.rows).T)
         out = f(*args)
         y = ca.vertcat(*[ca.vec(o.T) for o in (out if isinstance(out, tuple) else (out,))])
         got = np.array(ca.Function("J", [x], [ca.jacobian(y, x)])(np.zeros(x.shape[0])))
@@ -155,15 +163,18 @@ def test_jacobians_on_the_band_inputs(name, band):
                 dz = z[k:k + n]
                 k += n
                 v = oracle.to_mp(value)
-                pieces.append(oracle.so3_plus(v, dz) if i in rotations
-                              else [p + q for p, q in zip(v, dz)])
+                if i in rotations:
+                    pieces.append(oracle_se3.se3_plus(v, dz) if a.size == 16
+                                  else oracle.so3_plus(v, dz))
+                else:
+                    pieces.append([p + q for p, q in zip(v, dz)])
             r = CASES[name].reference(*pieces)
             return r if isinstance(r, list) else [r]
 
         want = np.array([[float(v) for v in row] for row in
                          oracle.jacobian(reference, [0.0] * x.shape[0])])
         tol = 1e-12 * max(1.0, np.max(np.abs(want)))
-        if name == "so3_dist":      # d dist = ω/|ω|·dω: the rounding of the inputs (off
+        if name in ("so3_dist", "se3_dist"):      # d dist = ω/|ω|·dω: the rounding of the inputs (off
             # SO(3) by ~1e-16, which the oracle projects away) turns ω/|ω| by 1e-16/|ω|
             tol += 4e-16 / float(CASES[name].reference(*[oracle.to_mp(v) for v in inputs]))
         assert np.max(np.abs(got - want)) <= tol, band
@@ -242,3 +253,41 @@ def test_quat_slerp_derivatives_at_equal_endpoints(s):
     _compare(f"quat_slerp, p = q, s = {s}", 0.0, fun,
              lambda x: oracle.quat_slerp(x[:4], x[4:], s), np.concatenate([p, p]),
              DERIVATIVE_TOL)
+
+
+# SE(3): exp at the angles of the SO(3) tests with a translation part of
+# size 3; log, minus and the Jacobians on the group, at u = 0.
+XI_V = np.array([1.5, -2.0, 0.5])
+
+
+@pytest.mark.parametrize("theta, axis", POINTS)
+def test_se3_exp_derivatives(theta, axis):
+    fun = _derivatives(lambda xi: rbm_casadi.se3_exp(xi), 6)
+    _compare("se3_exp", theta, fun, oracle_se3.se3_exp, np.concatenate([XI_V, theta * axis]),
+             DERIVATIVE_TOL * 10)
+
+
+def _transform(theta, axis):
+    xi = oracle.to_mp(np.concatenate([XI_V, theta * axis]))
+    T_mp = oracle_se3.se3_exp(xi)
+    return T_mp, ca.DM(np.reshape([float(v) for v in T_mp], (4, 4)))
+
+
+@pytest.mark.parametrize("theta, axis", POINTS)
+def test_se3_log_derivatives_on_the_group(theta, axis):
+    """u ↦ log(T0 exp(u)) at u = 0 (exp evaluated at exactly zero)."""
+    T_mp, T0 = _transform(theta, axis)
+    fun = _derivatives(lambda u: rbm_casadi.se3_log(T0 @ rbm_casadi.se3_exp(u)), 6)
+    _compare("se3 log(T0 exp(u))", theta, fun,
+             lambda u: oracle_se3.se3_log(oracle_se3.se3_plus(T_mp, u)), np.zeros(6),
+             DERIVATIVE_TOL * 10)
+
+
+@pytest.mark.parametrize("theta, axis", POINTS[::2])
+def test_se3_jacobian_derivatives(theta, axis):
+    """The right Jacobian and its inverse at ξ, differentiated again: finite and
+    correct (they feed second-order methods)."""
+    xi0 = np.concatenate([XI_V, theta * axis])
+    for name in ("se3_jac_right", "se3_jac_right_inv"):
+        fun = _derivatives(lambda xi: getattr(rbm_casadi, name)(xi), 6)
+        _compare(name, theta, fun, CASES[name].reference, xi0, 1e-8)

@@ -16,11 +16,11 @@ import pytest
 import firmware
 import harness
 import programs
-from cases import error
-from harness import BOUND
+from cases import CASES, bound, error
+
 from derive.geometry.series import PRECISIONS
 
-ULP_BUDGET = 4
+ULP_BUDGET = 4          # 16 for the Jacobians, whose closed forms beyond |w| = 3.2 cancel more
 PLATFORMS = ("host",) + tuple(t.name for t in firmware.TARGETS)
 
 
@@ -83,7 +83,8 @@ def test_same_results_as_the_host(outputs, platform):
                 identical += a == b
                 total += 1
                 worst[precision] = max(worst.get(precision, 0.0), ulps)
-                assert ulps <= ULP_BUDGET, (name, i, x, y, ulps)
+                budget = ULP_BUDGET * (4 if CASES[f.name].bound else 1)     # Jacobians
+                assert ulps <= budget, (name, i, x, y, ulps)
             i += 1
     harness.SUMMARY["QEMU against the host"].append(
         f"{platform}: {identical} of {total} output entries bit-identical; worst "
@@ -98,4 +99,4 @@ def test_against_oracle(outputs, platform):
             assert len(got[(name, i)]) == len(ctypes), (name, i)
             values = [programs.from_bits(b, c) for b, c in zip(got[(name, i)], ctypes)]
             err = error(f.name, precision, inputs, np.array(values))
-            assert err <= BOUND[precision], (name, i, err)
+            assert err <= bound(f.name, precision), (name, i, err)

@@ -11,7 +11,7 @@ import pytest
 
 import firmware
 from cases import CASES
-from harness import BOUND, ROOT, functions
+from harness import ROOT, functions
 
 from derive import catalogue  # noqa: E402
 
@@ -27,7 +27,7 @@ def test_accuracy_is_measured_for_every_function_within_the_bounds():
         for precision in ("double", "float"):
             bands = measured[f.name][precision]
             assert sorted(bands) == sorted(CASES[f.name].bands), (f.name, "run `make report`")
-            assert all(e <= BOUND[precision] for e in bands.values()), (f.name, bands)
+            assert all(e <= bound(f.name, precision) for e in bands.values()), (f.name, bands)
 
 
 def test_every_module_has_its_plot_in_the_report():

@@ -157,8 +157,9 @@ def accuracy_rows(measured: dict, functions) -> tuple[list[dict], list[str]]:
             cells = measured.get(f.name, {}).get(precision)
             if cells:
                 bands += [b for b in cells if b not in bands]
+                bound = measured[f.name].get("bound", BOUND)[precision]
                 rows.append(dict(name=f.name, precision=precision, cells=cells,
-                                 worst=max(cells.values()), bound=BOUND[precision]))
+                                 worst=max(cells.values()), bound=bound))
     return rows, bands
 
 

@@ -108,20 +108,34 @@ class Block:
 
     def trace(self, env: dict, n: int = 50) -> tuple[tuple, tuple[str, ...]]:
         """evaluate(env, n), and the labels of the branches taken (those of
-        the Chooses included)."""
-        env, labels = dict(env), ()
+        the Chooses included).  The values are SymPy Floats of n digits,
+        computed with mpmath (numeric.py) at n + 10 digits."""
+        import mpmath
+        from .numeric import value
+        with mpmath.workdps(n + 10):
+            start = {k: value(sp.sympify(v), {}, {}) for k, v in env.items()}
+            values, labels = self._trace(start)
+        return tuple(sp.Float(v, n) for v in values), labels
+
+    def _trace(self, env: dict) -> tuple[tuple, tuple[str, ...]]:
+        from .numeric import value
+        env, labels, memo = dict(env), (), {}
         for let in self.lets:
             if isinstance(let, Choose):
-                values, sub = let.block.trace(env, n)
+                values, sub = let.block._trace(env)
                 env.update(zip(let.symbols, values))
                 labels += sub
+                memo = {}
             else:
-                env[let.symbol] = sp.N(let.value.xreplace(env), n)
+                new = value(let.value, env, memo)
+                if let.symbol in env:            # a symbol bound again: forget what read it
+                    memo = {}
+                env[let.symbol] = new
         if self.result is not None:
-            return tuple(sp.N(r.xreplace(env), n) for r in self.result), labels
+            return tuple(value(sp.sympify(r), env, memo) for r in self.result), labels
         for b in self.branches:
-            if b.condition is sp.true or bool(b.condition.xreplace(env)):
-                values, sub = b.body.trace(env, n)
+            if b.condition is sp.true or value(b.condition, env, memo):
+                values, sub = b.body._trace(env)
                 return values, labels + (b.label,) + sub
         raise AssertionError("unreachable: the last branch is always taken")
 

@@ -85,6 +85,8 @@ def is_zero(e) -> bool:
         if not k.is_Integer:
             raise VerificationError(f"exact check: {arg} is not a multiple of h")
         return _z ** k
+    e = e.replace(sp.cot, lambda a: sp.cos(a) / sp.sin(a))
+    e = e.replace(sp.tan, lambda a: sp.sin(a) / sp.cos(a))
     e = e.replace(sp.sin, lambda a: (zk(a) - 1 / zk(a)) / (2 * sp.I))
     e = e.replace(sp.cos, lambda a: (zk(a) + 1 / zk(a)) / 2)
     return sp.cancel(sp.together(sp.expand(e))) == 0
@@ -136,8 +138,8 @@ def max_error(pairs) -> sp.Float:
 
 
 def identities():
-    from . import axis_angle, cayley, euler, quat, so3
-    return [i for m in (so3, quat, cayley, axis_angle, euler) for i in m.IDENTITIES]
+    from . import axis_angle, cayley, euler, quat, se3, so3
+    return [i for m in (so3, quat, cayley, axis_angle, euler, se3) for i in m.IDENTITIES]
 
 
 def check(ident: Identity) -> str:

@@ -139,7 +139,7 @@ def _half_angle_error():
     closed form, in units of u: angles in each branch, both signs."""
     worst = 0
     points = [(sp.Rational(1, 3), sp.Rational(-3, 2), sp.Rational(31, 10)),
-              (sp.Rational(-1, 10**6), sp.Rational(16, 5), sp.Rational(-7, 2)),
+              (sp.Rational(-1, 10**6), sp.Rational(33, 10), sp.Rational(-7, 2)),
               (sp.Rational(-19, 2), sp.Rational(1, 7), sp.Rational(15, 1))]
     for seq in euler.SEQUENCES[::3] + euler.SEQUENCES[6::5]:
         for make in (euler.to_rot, euler.to_quat):

@@ -47,6 +47,28 @@ def _all_series():
     for precision in TARGETS:
         yield precision, so3.exp_series(precision)
         yield precision, so3.log_series(precision)
+        yield precision, so3.inverse_series(precision)
+
+
+def _jacobian_series_residual():
+    """The Taylor coefficients of c, b1, c1 (from SymPy's series of their closed
+    forms) are those of the sums that define them: with b = Σ (−1)^k θ^(2k)/(2k+2)!
+    and c = Σ (−1)^k θ^(2k)/(2k+3)! (left_jacobian_coefficients), b1 = b′/θ and
+    c1 = c′/θ termwise: coefficient k of f′/θ is 2(k+1) times coefficient k+1 of f."""
+    def b_k(k):
+        return sp.Integer(-1)**k / sp.factorial(2 * k + 2)
+
+    def c_k(k):
+        return sp.Integer(-1)**k / sp.factorial(2 * k + 3)
+    want = {so3.C: c_k, so3.B1: lambda k: 2 * (k + 1) * b_k(k + 1),
+            so3.C1: lambda k: 2 * (k + 1) * c_k(k + 1)}
+    out = []
+    for precision in TARGETS:
+        for symbols in ((so3.C,), (so3.B1, so3.C1)):
+            series = so3.jacobian_series(symbols, precision)
+            out += [c - want[s](k) for s, cs in zip(symbols, series.coefficients)
+                    for k, c in enumerate(cs)]
+    return out
 
 
 def _series_order_residuals():
@@ -115,13 +137,31 @@ def _minus_plus_error():
 def _series_error():
     """max |polynomial − closed form| on [0, y_switch], in units of u."""
     worst = 0
-    for precision, series in _all_series():
+    jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
+                 for symbols in ((so3.C,), (so3.B1, so3.C1))]
+    for precision, series in list(_all_series()) + jacobians:
         for k in range(1, 33):
             y = series.y_switch * sp.Rational(k, 32)
             for i, f in enumerate(series.closed):
                 err = abs(sp.N(series.polynomial(i, y**2) - f.subs(series.y, y), 50))
                 worst = max(worst, err / precision.unit_roundoff)
     return worst
+
+
+def _jacobian_closed_branch_residual():
+    """The closed branch of the Jacobians' coefficients (in exp's a, b, q, cos h
+    and k = cos h/q) equals their definitions at θ = 2h: c = (θ − sin θ)/θ³,
+    b1 = b′/θ, c1 = c′/θ, e = (1 − (θ/2) cot(θ/2))/θ²; and Jl of the summed
+    series has exp's b."""
+    q, ch = sp.sin(h) / h, sp.cos(h)
+    env = {so3.Q: q, so3.COS_HALF: ch, so3.A: q * ch, so3.B: q**2 / 2, so3.THETA2: 4 * h**2,
+           so3.K: ch / q}
+    forms, closed = so3.jacobian_closed_forms(), so3.jacobian_closed_branch()
+    env[so3.C] = closed[so3.C].xreplace(env)
+    b, _ = so3.left_jacobian_coefficients()
+    a_exp, b_exp = so3.rodrigues_coefficients()
+    return [closed[s].xreplace(env) - forms[s].subs(so3.theta, 2 * h) for s in closed] + \
+        [b - b_exp]
 
 
 R = exp_closed()
@@ -150,6 +190,10 @@ IDENTITIES = (
              lambda: [so3.compose(Ri, so3.inverse(Ri)) - sp.eye(3) for Ri in R_AT]),
     identity("exp_is_the_summed_series", "exp(ω) = I + aW + bW², a, b = Σ (−θ²)^k/(2k+1)!, …",
              "000 §1.2", "exact", _summed_series_residual),
+    identity("jacobian_coefficients", "c, b1, c1, e: closed branch = definition; Jl's b = "
+             "exp's b", "000 §1.2, §5", "exact", _jacobian_closed_branch_residual),
+    identity("jacobian_series", "Taylor coefficients of c, b1, c1 = those of their defining "
+             "sums", "000 §5", "exact", _jacobian_series_residual),
     identity("series_order", "closed form − Taylor polynomial = O(y^(2N))", "series.py",
              "exact", _series_order_residuals),
     identity("series_within_u", "|Taylor − closed form| ≤ u up to the switch point",

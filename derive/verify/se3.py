@@ -1,0 +1,268 @@
+"""Identities of SE(3) (000 §2–5, 001 eq. 1.19–1.22) and of the Jacobians of
+SO(3) and SE(3), checked on the expressions that are emitted: the branches
+of derive/geometry/se3.py and the Jacobians of derive/geometry/so3.py."""
+from __future__ import annotations
+
+import random
+
+import sympy as sp
+
+from ..geometry import se3, so3
+from ..geometry.series import CASADI, DOUBLE, TARGETS
+from . import h, identity, max_error, resolve, taken, unit_vector, unreached
+from .so3 import closed_form
+
+XI = sp.Matrix(sp.symbols("xi0:6", real=True))
+W3 = sp.Matrix(sp.symbols("w0:3", real=True))
+T_SYM = sp.Matrix(4, 4, sp.symbols("T0:16", real=True))
+T2_SYM = sp.Matrix(4, 4, sp.symbols("U0:16", real=True))
+P3 = sp.Matrix(sp.symbols("p0:3", real=True))
+EPS = sp.Matrix(sp.symbols("eps0:6", real=True))
+I3, I4 = sp.eye(3), sp.eye(4)
+AXES = [unit_vector(sp.Rational(3, 7), sp.Rational(-2, 5)),
+        unit_vector(sp.Rational(-5, 11), sp.Rational(1, 3))]
+U = [sp.Matrix([2, -1, 3]), sp.Matrix([sp.Rational(-1, 2), 5, 1])]
+
+
+def rational_rotation(q) -> sp.Matrix:
+    """R(q) of eq. 1.53 at a rational q: a rotation with rational entries."""
+    w, x, y, z = q
+    n = w**2 + x**2 + y**2 + z**2
+    return sp.Matrix([[w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y)],
+                      [2*(x*y + w*z), w*w - x*x + y*y - z*z, 2*(y*z - w*x)],
+                      [2*(x*z - w*y), 2*(y*z + w*x), w*w - x*x - y*y + z*z]]) / n
+
+
+T_AT = se3.homogeneous(rational_rotation((1, 2, -3, 4)), sp.Matrix([3, -7, sp.Rational(1, 2)]))
+
+
+def exp_at(xi, pick=closed_form) -> sp.Matrix:
+    """The emitted se3_exp (double) at ξ, through the branches `pick` accepts, 4×4."""
+    return sp.Matrix(4, 4, list(resolve(se3.exp(XI, DOUBLE), dict(zip(XI, xi)), pick)))
+
+
+def _pure_translation_residual():
+    """ω = 0: exp(v, 0) = [[I, v], [0, 1]] through the Taylor branches (000 §3)."""
+    v = XI[:3, 0]
+    return exp_at(list(v) + [0, 0, 0], pick=lambda label: True) - se3.homogeneous(I3, v)
+
+
+def _ode_residual():
+    """H(h) = exp(2h ξ0): dH/dh = H (2 ξ0)^ (000 eq. 5), ξ0 = (u, n) with n a
+    unit axis, through the closed-form branches."""
+    out = []
+    for n, u in zip(AXES, U):
+        xi0 = sp.Matrix.vstack(u, n)
+        H = exp_at(list(2 * h * xi0))
+        out.append(sp.diff(H, h) - H * se3.se3_hat(2 * xi0))
+    return out
+
+
+def _inverse_residual():
+    """T T⁻¹ = T⁻¹ T = I, and T2 T1⁻¹ = relative(T2, T1) (001 eq. 1.20–1.22),
+    for T = exp(2h (u, n)) and a rational T."""
+    out = []
+    for n, u in zip(AXES, U):
+        T = exp_at(list(2 * h * sp.Matrix.vstack(u, n)))
+        out += [se3.compose(T, se3.inverse(T)) - I4, se3.compose(se3.inverse(T), T) - I4,
+                se3.relative(T, T_AT) - T * T_AT.inv()]
+    return out
+
+
+def _adjoint_residual():
+    """exp(Ad_T ξ) = T exp(ξ) T⁻¹ at a rational T, ξ = 2h (u, n): Ad_T ξ has the
+    rotation vector 2h R n, of the same angle."""
+    out = []
+    for n, u in zip(AXES, U):
+        xi = 2 * h * sp.Matrix.vstack(u, n)
+        out.append(exp_at(list(se3.adjoint(T_AT) * xi))
+                   - T_AT * exp_at(list(xi)) * se3.inverse(T_AT))
+    return out
+
+
+def _hat_vee_residual():
+    """vee(ξ^) = ξ, and T p through the 4×4 product (000 §2.1), T d with a 0 (001 eq. 1.56)."""
+    p1 = sp.Matrix.vstack(P3, sp.Matrix([1]))
+    p0 = sp.Matrix.vstack(P3, sp.Matrix([0]))
+    A, B = (sp.Matrix.vstack(M[:3, :], se3.BOTTOM) for M in (T_SYM, T2_SYM))
+    return [se3.se3_vee(se3.se3_hat(XI)) - XI, (A * p1)[:3, 0] - se3.act(A, P3),
+            (A * p0)[:3, 0] - se3.act_dir(A, P3), se3.compose(A, B) - A * B]
+
+
+def _points(rng):
+    """Twists that reach every branch: generic, small, large (θ > 3.2, beyond the
+    polynomials), near π with each diagonal entry the largest; |v| up to 100."""
+    def vec(scale):
+        return sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)]) * scale
+    ws = [vec(1), vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**6)), vec(0)]
+    for k in range(3):
+        axis = sp.Matrix([sp.Rational(1, 10)] * 3)
+        axis[k] = 1
+        ws.append(axis / sp.sqrt((axis.T * axis)[0]) * (sp.pi - sp.Rational(1, 100)))
+    return [sp.Matrix.vstack(vec(10 ** rng.randint(0, 2)), w) for w in ws]
+
+
+def _log_exp_error():
+    """log(exp ξ) = ξ, (T ⊕ ξ) ⊖ T = ξ, d(T, T ⊕ ξ) = |ξ| = d(T ⊕ ξ, T), d(T, T) = 0,
+    for |ω| < π, every branch, in units of u times max(1, |v|)."""
+    rng = random.Random(7)
+    worst = 0
+    for precision in TARGETS:
+        log_block = se3.log(T_SYM, precision)
+        reached, pairs = [], []
+        for xi in _points(rng):
+            T = se3.exp(XI, precision).evaluate(dict(zip(XI, xi)))
+            env = dict(zip(T_SYM, T))
+            got, labels = taken(log_block, env)
+            reached.append(labels)
+            Tn = se3.plus(T_SYM, XI, precision).evaluate(dict(zip(T_SYM, T_AT)) | dict(zip(XI, xi)))
+            ends = dict(zip(T2_SYM, Tn)) | dict(zip(T_SYM, T_AT))
+            back = se3.minus(T2_SYM, T_SYM, precision).evaluate(ends)
+            d = [se3.dist(*pair, precision).evaluate(ends)[0]
+                 for pair in ((T_SYM, T2_SYM), (T2_SYM, T_SYM), (T_SYM, T_SYM))]
+            scale = max(1, max(abs(x) for x in xi))
+            norm = sp.sqrt((xi.T * xi)[0])
+            pairs += [([x / scale for x in got], [x / scale for x in xi]),
+                      ([x / scale for x in back], [x / scale for x in xi]),
+                      ([x / scale for x in d], [norm / scale, norm / scale, 0])]
+        if unreached(log_block, reached):
+            raise AssertionError(f"branches not reached: {unreached(log_block, reached)}")
+        worst = max(worst, max_error(pairs) / precision.unit_roundoff)
+    return worst
+
+
+# ------------------------------------------------------------------ Jacobians
+def _tangent_columns(F0, dF, right: bool, n: int) -> sp.Matrix:
+    """The Jacobian of a map into the group from F0 and its derivatives dF[i]
+    along the inputs: column i is vee(F0⁻¹ dF_i) (right) or vee(dF_i F0⁻¹)."""
+    inv = F0.T if n == 3 else se3.inverse(F0)
+    vee = so3.vee if n == 3 else se3.se3_vee
+    return sp.Matrix.hstack(*[vee(inv * d if right else d * inv) for d in dF])
+
+
+def _exp_jacobian(x0, n: int, right: bool) -> sp.Matrix:
+    """Jr(x0) or Jl(x0) as the derivative of the emitted exp along x0 + ε:
+    central differences of step 1e-25 at 70 digits (error about 1e-45), of
+    the CasADi variant (its Taylor branches bound their derivatives too)."""
+    sym = W3 if n == 3 else XI
+    block = so3.exp(W3, CASADI) if n == 3 else se3.exp(XI, CASADI)
+    m = 3 if n == 3 else 4
+    step = sp.Rational(1, 10**25)
+
+    def F(x):
+        return sp.Matrix(m, m, list(block.evaluate(dict(zip(sym, x)), 60)))
+    basis = sp.eye(n)
+    dF = [(F(x0 + step * basis[:, i]) - F(x0 - step * basis[:, i])) / (2 * step)
+          for i in range(n)]
+    return _tangent_columns(F(x0), dF, right, n)
+
+
+JACOBIANS = {(3, False): so3.jac_left, (3, True): so3.jac_right,
+             (6, False): se3.jac_left, (6, True): se3.jac_right}
+INVERSES = {(3, False): so3.jac_left_inv, (3, True): so3.jac_right_inv,
+            (6, False): se3.jac_left_inv, (6, True): se3.jac_right_inv}
+
+
+def _jacobian_points():
+    """Tangent vectors through every branch of the Jacobians: generic, small
+    (the polynomials), θ = 4 (beyond them) and near π, with |v| up to 10."""
+    axis = unit_vector(sp.Rational(2, 9), sp.Rational(-3, 4))
+    v = sp.Matrix([sp.Rational(7, 2), -2, sp.Rational(9, 5)])
+    return [(v, axis * theta) for theta in
+            (sp.Rational(6, 5), sp.Rational(1, 1000), sp.Rational(4), sp.pi - sp.Rational(1, 10**4))]
+
+
+def _jacobian_error():
+    """Jl, Jr of SO(3) and SE(3), emitted (every target) against the derivative
+    of the emitted exp; Jl⁻¹, Jr⁻¹ as their inverses (J J⁻¹ = I, 000 §5:
+    d log(exp(ξ) exp(ε))/dε = Jr⁻¹); in units of u times max(1, |v|)."""
+    worst = 0
+    for v, w in _jacobian_points():
+        for n in (3, 6):
+            x0 = w if n == 3 else sp.Matrix.vstack(v, w)
+            sym = W3 if n == 3 else XI
+            env = dict(zip(sym, x0))
+            scale = max(1, max(abs(x) for x in x0))
+            for right in (False, True):
+                want = _exp_jacobian(x0, n, right)
+                for precision in TARGETS:
+                    u = precision.unit_roundoff
+                    J = sp.Matrix(n, n, JACOBIANS[n, right](sym, precision).evaluate(env))
+                    Ji = sp.Matrix(n, n, INVERSES[n, right](sym, precision).evaluate(env))
+                    worst = max(worst, max_error([(J, want)]) / (u * scale),
+                                max_error([(J * Ji, sp.eye(n))]) / (u * scale**2))
+    return worst
+
+
+def _operation_jacobian_error():
+    """The Jacobians of ⊕, ⊖ and act against their definitions: for ⊕ the
+    derivatives of (R exp(ε)) exp(ω) and R exp(ω + ε) (by SymPy, through the
+    emitted exp); for ⊖ that J_2 Jr = I and J_1 = −J_2ᵀ... as Jl⁻¹; for act
+    the derivative of R exp(ε) p; in units of u times max(1, |v|)²."""
+    worst = 0
+    R0 = rational_rotation((3, -1, 2, 5))
+    T0 = se3.homogeneous(R0, sp.Matrix([1, sp.Rational(-5, 2), 4]))
+    for v, w in [p for p in _jacobian_points() if (p[1].T * p[1])[0] < sp.pi**2]:   # log: |ω| < π
+        for precision in TARGETS:
+            u = precision.unit_roundoff
+            xi = sp.Matrix.vstack(v, w)
+            scale = max(1, max(abs(x) for x in xi)) ** 2
+            # so3: J_R = exp(w)^T, J_w = Jr(w)
+            got = so3.plus_jac(T_SYM[:3, :3], W3, precision).evaluate(dict(zip(W3, w)))
+            E = sp.Matrix(3, 3, list(so3.exp(W3, precision).evaluate(dict(zip(W3, w)))))
+            want = list(E.T) + list(_exp_jacobian(w, 3, True))
+            worst = max(worst, max_error([(got, want)]) / (u * scale))
+            # se3: J_T = Ad(exp(xi))^-1, J_xi = Jr(xi)
+            got = se3.plus_jac(T_SYM, XI, precision).evaluate(dict(zip(XI, xi)))
+            Ex = exp_at(list(xi)).evalf(50)
+            want = list(se3.adjoint(se3.inverse(Ex))) + list(_exp_jacobian(xi, 6, True))
+            worst = max(worst, max_error([(got, want)]) / (u * scale))
+            # minus: at T2 = T0 exp(xi): J_T2 = Jr(xi)^-1, J_T1 = -Jl(xi)^-1
+            T2 = (T0 * Ex).evalf(50)
+            env = dict(zip(T2_SYM, T2)) | dict(zip(T_SYM, T0))
+            got = se3.minus_jac(T2_SYM, T_SYM, precision).evaluate(env)
+            Jr, Jl = (_exp_jacobian(xi, 6, r) for r in (True, False))
+            worst = max(worst, max_error([(sp.Matrix(6, 6, got[:36]) * Jr, sp.eye(6)),
+                                          (sp.Matrix(6, 6, got[36:]) * Jl, -sp.eye(6))])
+                        / (u * scale))
+            R2 = (R0 * E).evalf(50)
+            env = dict(zip(T2_SYM[:3, :3], R2)) | dict(zip(T_SYM[:3, :3], R0))
+            got = so3.minus_jac(T2_SYM[:3, :3], T_SYM[:3, :3], precision).evaluate(env)
+            Jr, Jl = (_exp_jacobian(w, 3, r) for r in (True, False))
+            worst = max(worst, max_error([(sp.Matrix(3, 3, got[:9]) * Jr, I3),
+                                          (sp.Matrix(3, 3, got[9:]) * Jl, -I3)]) / (u * scale))
+    return worst
+
+
+def _act_jacobian_residual():
+    """d/dε of R exp(ε) p and of T exp(ε) p at ε = 0, with exp(ε) = I + ε^ to
+    first order (000 §1.2, §3), are the emitted act Jacobians."""
+    eps3, eps6 = EPS[:3, 0], EPS
+    R = T_SYM[:3, :3]
+    moved3 = R * (I3 + so3.hat(eps3)) * P3
+    moved6 = (T_SYM * (I4 + se3.se3_hat(eps6)) * sp.Matrix.vstack(P3, sp.Matrix([1])))[:3, 0]
+    return [sp.Matrix(3, 3, so3.act_jac(R, P3)[:9]) - moved3.jacobian(eps3),
+            sp.Matrix(3, 6, se3.act_jac(T_SYM, P3)[:18]) - moved6.jacobian(eps6)]
+
+
+IDENTITIES = (
+    identity("se3_pure_translation", "exp(v, 0) = [[I, v], [0, 1]]", "000 §3", "exact",
+             _pure_translation_residual),
+    identity("se3_exp_solves_ode", "d/dt exp(t ξ) = exp(t ξ) ξ^", "000 eq. 5", "exact",
+             _ode_residual),
+    identity("se3_inverse_is_inverse", "T T⁻¹ = T⁻¹ T = I, relative(T2, T1) = T2 T1⁻¹",
+             "001 eq. 1.20-1.22", "exact", _inverse_residual),
+    identity("se3_adjoint_conjugates", "exp(Ad_T ξ) = T exp(ξ) T⁻¹", "000 §3", "exact",
+             _adjoint_residual),
+    identity("se3_hat_vee_act", "vee(ξ^) = ξ; T (p, 1), T (d, 0), compose = 4×4 product",
+             "000 §2.1, 001 eq. 1.19, 1.56", "exact", _hat_vee_residual),
+    identity("se3_log_inverts_exp", "log(exp ξ) = (T ⊕ ξ) ⊖ T = ξ, d(T, T ⊕ ξ) = d(T ⊕ ξ, T) "
+             "= |ξ|, d(T, T) = 0, |ω| < π, within 16u", "000 §3-5", "numeric",
+             _log_exp_error, tol=16),
+    identity("jacobians_are_derivatives", "Jl, Jr = derivatives of exp; J J⁻¹ = I (SO(3), "
+             "SE(3)), within 16u", "000 §5", "numeric", _jacobian_error, tol=16),
+    identity("operation_jacobians", "Jacobians of ⊕ and ⊖ from their definitions, within "
+             "16u", "000 §5", "numeric", _operation_jacobian_error, tol=16),
+    identity("act_jacobians", "d(R exp(ε) p)/dε, d(T exp(ε) p)/dε at 0", "000 §5", "exact",
+             _act_jacobian_residual),
+)
