@@ -176,3 +176,26 @@ def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision
             return SmallSeries(tuple(closed), y, tuple(c[:N] for c in coeffs), y_switch)
     raise ValueError(f"no Taylor branch of at most {MAX_TERMS} terms for {closed} "
                      f"in {precision.name}")
+
+
+def minimax_even(closed: sp.Expr, y: sp.Symbol, y_max: sp.Rational,
+                 precision: Precision) -> SmallSeries:
+    """A polynomial in x = y² for the even function `closed` on |y| ≤ y_max that
+    is within u/16 of it there: Chebyshev interpolation in x on [0, y_max²]
+    (mpmath.chebyfit, near-minimax), the fewest terms that reach the bound.
+    Cheaper than the Taylor polynomial, whose error is all at y_max; for C only
+    (it does not bound the derivatives)."""
+    import mpmath
+    c0 = _even_coefficients(closed, y, 1)[0]
+    f = sp.lambdify(y, closed, "mpmath")
+    with mpmath.workdps(40):
+        def g(x):
+            return mpmath.mpf(c0.p) / c0.q if x == 0 else f(mpmath.sqrt(x))
+        X = mpmath.mpf(y_max.p) / y_max.q
+        for N in range(2, MAX_TERMS + 1):
+            coeffs, err = mpmath.chebyfit(g, [0, X**2], N, error=True)
+            if err <= mpmath.mpf(precision.unit_roundoff.p) / precision.unit_roundoff.q / 16:
+                exact = tuple(sp.Rational(sp.Float(c, 40)) for c in reversed(coeffs))
+                return SmallSeries((closed,), y, (exact,), y_max)
+    raise ValueError(f"no polynomial of at most {MAX_TERMS} terms for {closed} on "
+                     f"|{y}| <= {y_max} in {precision.name}")

@@ -12,7 +12,7 @@ import sympy as sp
 
 from .functions import copysign, zero_if_finite
 from .piecewise import Block, Choose, Let, flat, leaf, select
-from .series import Precision, domain_series, round_to_digits, small_series
+from .series import Precision, domain_series, minimax_even, round_to_digits, small_series
 
 theta = sp.Symbol("theta", positive=True)     # rotation angle
 y = sp.Symbol("y", positive=True)             # small quantity of a Taylor branch
@@ -130,6 +130,35 @@ def log_series(precision: Precision):
     return small_series((sp.asin(y) / y,), y, precision)
 
 
+EIGHTH_TANGENT = round_to_digits(sp.tan(sp.pi / 16), up=True)    # tan(θ/8) for θ ≤ π/2
+
+
+@lru_cache(maxsize=None)
+def atan_series(precision: Precision):
+    """atan(y)/y as a polynomial in y² on |y| ≤ tan(π/16) (rounded up), within
+    u/16 (series.minimax_even: 8 terms in double where Taylor needs 11)."""
+    return minimax_even(sp.atan(y) / y, y, EIGHTH_TANGENT, precision)
+
+
+def angle_over_sine(c, x, precision: Precision) -> Block:
+    """θ/sin θ for θ ∈ [0, π/2], from c = cos θ ≥ 0 and x = sin²θ, without
+    atan and without a branch at θ = 0 (for C).
+
+    Halving twice: cos(θ/2) = √((1 + c)/2), cos(θ/4) = √((1 + cos(θ/2))/2)
+    and tan(θ/8) = sin θ / (4 p), p = cos(θ/2) cos(θ/4) (1 + cos(θ/4)) (from
+    tan(α/2) = sin α/(1 + cos α) and sin α = 2 sin(α/2) cos(α/2)); then
+    θ = 8 atan(tan(θ/8)), with atan(z)/z a polynomial in z² ≤ tan²(π/16)
+    (atan_series),
+    gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.
+    """
+    m2, c2, m4, c4, p, z2 = sp.symbols(
+        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth tan2_eighth", real=True)
+    series = atan_series(precision)
+    return leaf((2 * series.polynomial(0, z2) / p,), lets=[
+        Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2)), Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)),
+        Let(p, c2 * c4 * (1 + c4)), Let(z2, x / (16 * p**2))])
+
+
 def log(R: sp.Matrix, precision: Precision) -> Block:
     """ω = log(R), the rotation vector of least norm (log_parts)."""
     return log_parts(R, precision)
@@ -155,27 +184,34 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
       entry, normalised (symmetric_axis).  f is the signed angle of sin = v·n, cos θ:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
+    In C both atans are replaced by angle_over_sine (for θ, and for π − θ
+    near π): no libm call, no branch at θ = 0.
     """
-    c, cp, x, xp, f, g, omc = sp.symbols("cos_theta cos_theta_pos s2 s2_pos f g one_minus_cos",
-                                         real=True)
+    c, cp, x, xp, f, g, gp, omc = sp.symbols(
+        "cos_theta cos_theta_pos s2 s2_pos f g g_pi one_minus_cos", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
-    series = log_series(precision)
 
     n_lets, n = symmetric_axis(R, c, omc)
     sin_signed = (v.T * n)[0]
-    angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
+    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
+    if precision.polynomial_trig:     # φ = π − θ ≤ π/2: 2 atan(v·n/(1 − cos θ)) = ±φ
+        lets_pi.append(Choose((gp,), angle_over_sine(-c, sin_signed**2, precision)))
+        angle = copysign(sp.pi, sin_signed) - gp * sin_signed
+        theta_over_sin = angle_over_sine(c, x, precision)
+    else:
+        angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
+        series = log_series(precision)
+        s = sp.sqrt(xp)
+        theta_over_sin = select(
+            (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
+            (sp.true, leaf((2 * sp.atan(s / (1 + cp)) / s,),
+                           lets=[Let(xp, x, safe=series.x_switch),
+                                 Let(cp, c, safe=sp.Integer(1))]),
+             "2 atan(sin theta / (1 + cos theta)) / sin theta"))
     f_pi = angle + zero_if_finite(sin_signed)
     near_pi = leaf((f_pi,) + flat(n) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
-                   lets=[Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets)
-    s = sp.sqrt(xp)
-    theta_over_sin = select(
-        (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
-        (sp.true, leaf((2 * sp.atan(s / (1 + cp)) / s,),
-                       lets=[Let(xp, x, safe=series.x_switch), Let(cp, c, safe=sp.Integer(1))]),
-         "2 atan(sin theta / (1 + cos theta)) / sin theta"))
-    # cos θ ≥ 0 comes first, so that a NaN trace falls to the branch that
-    # propagates it; zero_if_finite passes on what atan would saturate.
+                   lets=lets_pi)
     k = sp.Symbol("k_half", real=True)
     cot_half = (half(g * (1 + c)),) if cot else ()
     factor_and_direction = select(

@@ -139,6 +139,7 @@ def _series_error():
     worst = 0
     jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
                  for symbols in ((so3.C,), (so3.B1, so3.C1))]
+    jacobians += [(p, so3.atan_series(p)) for p in PRECISIONS]    # not Taylor: C only
     for precision, series in list(_all_series()) + jacobians:
         for k in range(1, 33):
             y = series.y_switch * sp.Rational(k, 32)

@@ -181,14 +181,14 @@ void rbm_so3_log(const double R[9], double w[3])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -200,36 +200,46 @@ void rbm_so3_log(const double R[9], double w[3])
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t2 = 2.0*(R_0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t3 = 2.0*(R_4 - cos_theta);
+            const double t1 = 2.0*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(R_8 - cos_theta);
+            const double t2 = 2.0*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -258,14 +268,14 @@ void rbm_so3_log_f(const float R[9], float w[3])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -277,36 +287,46 @@ void rbm_so3_log_f(const float R[9], float w[3])
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t2 = 2.0F*(R_0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t3 = 2.0F*(R_4 - cos_theta);
+            const float t1 = 2.0F*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(R_8 - cos_theta);
+            const float t2 = 2.0F*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -625,14 +645,14 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -644,36 +664,46 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*(M0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*(M4 - cos_theta);
+            const double t1 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(M8 - cos_theta);
+            const double t2 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -720,14 +750,14 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -739,36 +769,46 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*(M0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*(M4 - cos_theta);
+            const float t1 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(M8 - cos_theta);
+            const float t2 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -815,14 +855,14 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -834,36 +874,46 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*(M0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*(M4 - cos_theta);
+            const double t1 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(M8 - cos_theta);
+            const double t2 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -909,14 +959,14 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -928,36 +978,46 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*(M0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*(M4 - cos_theta);
+            const float t1 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(M8 - cos_theta);
+            const float t2 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1006,14 +1066,14 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1025,36 +1085,46 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t3 = 2.0*(M4 - cos_theta);
+                const double t1 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M8 - cos_theta);
+                const double t2 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1064,9 +1134,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t10 = 0.25*theta2;
-        q = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t8 = 0.25*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1078,31 +1148,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t11 = a*s_0;
-    const double t12 = t11*w2;
-    const double t13 = bw0*s_0;
-    const double t14 = t12 + t13*w1;
-    const double t15 = -b*theta2 + 1.0;
-    const double t16 = t13*w0 + t15;
-    const double t17 = t11*w1;
-    const double t18 = bw0*s_0*w2 - t17;
-    const double t19 = t11*w0;
-    const double t20 = bw1*s_0;
-    const double t21 = t19 + t20*w2;
-    const double t22 = bw0*s_0*w1 - t12;
-    const double t23 = t15 + t20*w1;
-    const double t24 = t13*w2 + t17;
-    const double t25 = bw1*s_0*w2 - t19;
-    const double t26 = bw2*s_0*w2 + t15;
-    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
-    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
-    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
-    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
-    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
-    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
-    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
-    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
-    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+    const double t9 = a*s_0;
+    const double t10 = t9*w2;
+    const double t11 = bw0*s_0;
+    const double t12 = t10 + t11*w1;
+    const double t13 = -b*theta2 + 1.0;
+    const double t14 = t11*w0 + t13;
+    const double t15 = t9*w1;
+    const double t16 = bw0*s_0*w2 - t15;
+    const double t17 = t9*w0;
+    const double t18 = bw1*s_0;
+    const double t19 = t17 + t18*w2;
+    const double t20 = bw0*s_0*w1 - t10;
+    const double t21 = t13 + t18*w1;
+    const double t22 = t11*w2 + t15;
+    const double t23 = bw1*s_0*w2 - t17;
+    const double t24 = bw2*s_0*w2 + t13;
+    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
+    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
+    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
+    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
+    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
+    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
+    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
+    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
+    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
 }
 #endif
 
@@ -1148,14 +1218,14 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1167,36 +1237,46 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M4 - cos_theta);
+                const float t1 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M8 - cos_theta);
+                const float t2 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1206,9 +1286,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t10 = 0.25F*theta2;
-        q = t10*(t10*(t10*(t10*(t10*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t10*(t10*(t10*(t10*(t10*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t8 = 0.25F*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(t8*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1220,31 +1300,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t11 = a*s_0;
-    const float t12 = t11*w2;
-    const float t13 = bw0*s_0;
-    const float t14 = t12 + t13*w1;
-    const float t15 = -b*theta2 + 1.0F;
-    const float t16 = t13*w0 + t15;
-    const float t17 = t11*w1;
-    const float t18 = bw0*s_0*w2 - t17;
-    const float t19 = t11*w0;
-    const float t20 = bw1*s_0;
-    const float t21 = t19 + t20*w2;
-    const float t22 = bw0*s_0*w1 - t12;
-    const float t23 = t15 + t20*w1;
-    const float t24 = t13*w2 + t17;
-    const float t25 = bw1*s_0*w2 - t19;
-    const float t26 = bw2*s_0*w2 + t15;
-    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
-    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
-    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
-    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
-    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
-    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
-    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
-    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
-    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+    const float t9 = a*s_0;
+    const float t10 = t9*w2;
+    const float t11 = bw0*s_0;
+    const float t12 = t10 + t11*w1;
+    const float t13 = -b*theta2 + 1.0F;
+    const float t14 = t11*w0 + t13;
+    const float t15 = t9*w1;
+    const float t16 = bw0*s_0*w2 - t15;
+    const float t17 = t9*w0;
+    const float t18 = bw1*s_0;
+    const float t19 = t17 + t18*w2;
+    const float t20 = bw0*s_0*w1 - t10;
+    const float t21 = t13 + t18*w1;
+    const float t22 = t11*w2 + t15;
+    const float t23 = bw1*s_0*w2 - t17;
+    const float t24 = bw2*s_0*w2 + t13;
+    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
+    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
+    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
+    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
+    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
+    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
+    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
+    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
+    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1835,14 +1915,14 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1855,39 +1935,48 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t3 = 2.0*(M4 - cos_theta);
+                const double t1 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M8 - cos_theta);
+                const double t2 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1906,40 +1995,40 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t12 = -e*theta2 + 1.0;
-    const double t13 = bw0*w0 + t12;
-    const double t14 = 0.5*w2;
-    const double t15 = bw0*w1;
-    const double t16 = -t14 + t15;
-    const double t17 = 0.5*w1;
-    const double t18 = bw0*w2;
-    const double t19 = t17 + t18;
-    const double t20 = t14 + t15;
-    const double t21 = bw1*w1 + t12;
-    const double t22 = 0.5*w0;
-    const double t23 = bw1*w2;
-    const double t24 = -t22 + t23;
-    const double t25 = -t17 + t18;
-    const double t26 = t22 + t23;
-    const double t27 = bw2*w2 + t12;
-    J_R2[0] = t13;
-    J_R2[1] = t16;
-    J_R2[2] = t19;
-    J_R2[3] = t20;
-    J_R2[4] = t21;
-    J_R2[5] = t24;
-    J_R2[6] = t25;
-    J_R2[7] = t26;
-    J_R2[8] = t27;
-    J_R1[0] = -t13;
-    J_R1[1] = -t20;
-    J_R1[2] = -t25;
-    J_R1[3] = -t16;
-    J_R1[4] = -t21;
-    J_R1[5] = -t26;
-    J_R1[6] = -t19;
-    J_R1[7] = -t24;
-    J_R1[8] = -t27;
+    const double t9 = -e*theta2 + 1.0;
+    const double t10 = bw0*w0 + t9;
+    const double t11 = 0.5*w2;
+    const double t12 = bw0*w1;
+    const double t13 = -t11 + t12;
+    const double t14 = 0.5*w1;
+    const double t15 = bw0*w2;
+    const double t16 = t14 + t15;
+    const double t17 = t11 + t12;
+    const double t18 = bw1*w1 + t9;
+    const double t19 = 0.5*w0;
+    const double t20 = bw1*w2;
+    const double t21 = -t19 + t20;
+    const double t22 = -t14 + t15;
+    const double t23 = t19 + t20;
+    const double t24 = bw2*w2 + t9;
+    J_R2[0] = t10;
+    J_R2[1] = t13;
+    J_R2[2] = t16;
+    J_R2[3] = t17;
+    J_R2[4] = t18;
+    J_R2[5] = t21;
+    J_R2[6] = t22;
+    J_R2[7] = t23;
+    J_R2[8] = t24;
+    J_R1[0] = -t10;
+    J_R1[1] = -t17;
+    J_R1[2] = -t22;
+    J_R1[3] = -t13;
+    J_R1[4] = -t18;
+    J_R1[5] = -t23;
+    J_R1[6] = -t16;
+    J_R1[7] = -t21;
+    J_R1[8] = -t24;
 }
 #endif
 
@@ -1984,14 +2073,14 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -2004,39 +2093,48 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M4 - cos_theta);
+                const float t1 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M8 - cos_theta);
+                const float t2 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2055,40 +2153,40 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t12 = -e*theta2 + 1.0F;
-    const float t13 = bw0*w0 + t12;
-    const float t14 = 0.5F*w2;
-    const float t15 = bw0*w1;
-    const float t16 = -t14 + t15;
-    const float t17 = 0.5F*w1;
-    const float t18 = bw0*w2;
-    const float t19 = t17 + t18;
-    const float t20 = t14 + t15;
-    const float t21 = bw1*w1 + t12;
-    const float t22 = 0.5F*w0;
-    const float t23 = bw1*w2;
-    const float t24 = -t22 + t23;
-    const float t25 = -t17 + t18;
-    const float t26 = t22 + t23;
-    const float t27 = bw2*w2 + t12;
-    J_R2[0] = t13;
-    J_R2[1] = t16;
-    J_R2[2] = t19;
-    J_R2[3] = t20;
-    J_R2[4] = t21;
-    J_R2[5] = t24;
-    J_R2[6] = t25;
-    J_R2[7] = t26;
-    J_R2[8] = t27;
-    J_R1[0] = -t13;
-    J_R1[1] = -t20;
-    J_R1[2] = -t25;
-    J_R1[3] = -t16;
-    J_R1[4] = -t21;
-    J_R1[5] = -t26;
-    J_R1[6] = -t19;
-    J_R1[7] = -t24;
-    J_R1[8] = -t27;
+    const float t9 = -e*theta2 + 1.0F;
+    const float t10 = bw0*w0 + t9;
+    const float t11 = 0.5F*w2;
+    const float t12 = bw0*w1;
+    const float t13 = -t11 + t12;
+    const float t14 = 0.5F*w1;
+    const float t15 = bw0*w2;
+    const float t16 = t14 + t15;
+    const float t17 = t11 + t12;
+    const float t18 = bw1*w1 + t9;
+    const float t19 = 0.5F*w0;
+    const float t20 = bw1*w2;
+    const float t21 = -t19 + t20;
+    const float t22 = -t14 + t15;
+    const float t23 = t19 + t20;
+    const float t24 = bw2*w2 + t9;
+    J_R2[0] = t10;
+    J_R2[1] = t13;
+    J_R2[2] = t16;
+    J_R2[3] = t17;
+    J_R2[4] = t18;
+    J_R2[5] = t21;
+    J_R2[6] = t22;
+    J_R2[7] = t23;
+    J_R2[8] = t24;
+    J_R1[0] = -t10;
+    J_R1[1] = -t17;
+    J_R1[2] = -t22;
+    J_R1[3] = -t13;
+    J_R1[4] = -t18;
+    J_R1[5] = -t23;
+    J_R1[6] = -t16;
+    J_R1[7] = -t21;
+    J_R1[8] = -t24;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3179,14 +3277,14 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -3198,39 +3296,49 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t2 = 2.0*(R_0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t3 = 2.0*(R_4 - cos_theta);
+            const double t1 = 2.0*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(R_8 - cos_theta);
+            const double t2 = 2.0*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
-    const double t10 = (f*f);
-    const double d2 = t10*(u0*u0) + t10*(u1*u1) + t10*(u2*u2);
+    const double t8 = (f*f);
+    const double d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -3239,12 +3347,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t11 = sqrt(d2);
-        const double t12 = f/t11;
-        axis[0] = t12*u0;
-        axis[1] = t12*u1;
-        axis[2] = t12*u2;
-        *angle = t11;
+        const double t9 = sqrt(d2);
+        const double t10 = f/t9;
+        axis[0] = t10*u0;
+        axis[1] = t10*u1;
+        axis[2] = t10*u2;
+        *angle = t9;
     }
 }
 #endif
@@ -3270,14 +3378,14 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -3289,39 +3397,49 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t2 = 2.0F*(R_0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t3 = 2.0F*(R_4 - cos_theta);
+            const float t1 = 2.0F*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(R_8 - cos_theta);
+            const float t2 = 2.0F*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
-    const float t10 = (f*f);
-    const float d2 = t10*(u0*u0) + t10*(u1*u1) + t10*(u2*u2);
+    const float t8 = (f*f);
+    const float d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -3330,12 +3448,12 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t11 = sqrtf(d2);
-        const float t12 = f/t11;
-        axis[0] = t12*u0;
-        axis[1] = t12*u1;
-        axis[2] = t12*u2;
-        *angle = t11;
+        const float t9 = sqrtf(d2);
+        const float t10 = f/t9;
+        axis[0] = t10*u0;
+        axis[1] = t10*u1;
+        axis[2] = t10*u2;
+        *angle = t9;
     }
 }
 
@@ -8036,14 +8154,14 @@ void rbm_se3_log(const double T[16], double xi[6])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8056,39 +8174,48 @@ void rbm_se3_log(const double T[16], double xi[6])
             double r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const double t2 = 2.0*(T_0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(T_0 - cos_theta);
+                r0 = t0;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t2;
+                r_k = t0;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const double t3 = 2.0*(T_5 - cos_theta);
+                const double t1 = 2.0*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t3;
+                r1 = t1;
                 r2 = T_6 + T_9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(T_10 - cos_theta);
+                const double t2 = 2.0*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8104,13 +8231,13 @@ void rbm_se3_log(const double T[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t12 = 0.5*T_11;
-    const double t13 = 0.5*w2;
-    const double t14 = -e*theta2 + 1.0;
-    const double t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
-    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
-    xi[2] = T_11*t14 + 0.5*T_3*w1 - 0.5*T_7*w0 + t15*w2;
+    const double t9 = 0.5*T_11;
+    const double t10 = 0.5*w2;
+    const double t11 = -e*theta2 + 1.0;
+    const double t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
+    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
+    xi[2] = T_11*t11 + 0.5*T_3*w1 - 0.5*T_7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8143,14 +8270,14 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8163,39 +8290,48 @@ void rbm_se3_log_f(const float T[16], float xi[6])
             float r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(T_0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(T_0 - cos_theta);
+                r0 = t0;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t2;
+                r_k = t0;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(T_5 - cos_theta);
+                const float t1 = 2.0F*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t3;
+                r1 = t1;
                 r2 = T_6 + T_9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(T_10 - cos_theta);
+                const float t2 = 2.0F*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8211,13 +8347,13 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t12 = 0.5F*T_11;
-    const float t13 = 0.5F*w2;
-    const float t14 = -e*theta2 + 1.0F;
-    const float t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
-    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
-    xi[2] = T_11*t14 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t15*w2;
+    const float t9 = 0.5F*T_11;
+    const float t10 = 0.5F*w2;
+    const float t11 = -e*theta2 + 1.0F;
+    const float t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
+    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
+    xi[2] = T_11*t11 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8440,14 +8576,14 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8460,39 +8596,48 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t3 = 2.0*(M5 - cos_theta);
+                const double t1 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M10 - cos_theta);
+                const double t2 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8508,13 +8653,13 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t12 = 0.5*M11;
-    const double t13 = 0.5*w2;
-    const double t14 = -e*theta2 + 1.0;
-    const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-    xi[2] = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+    const double t9 = 0.5*M11;
+    const double t10 = 0.5*w2;
+    const double t11 = -e*theta2 + 1.0;
+    const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+    xi[2] = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8571,14 +8716,14 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8591,39 +8736,48 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M5 - cos_theta);
+                const float t1 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M10 - cos_theta);
+                const float t2 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8639,13 +8793,13 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t12 = 0.5F*M11;
-    const float t13 = 0.5F*w2;
-    const float t14 = -e*theta2 + 1.0F;
-    const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-    xi[2] = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+    const float t9 = 0.5F*M11;
+    const float t10 = 0.5F*w2;
+    const float t11 = -e*theta2 + 1.0F;
+    const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+    xi[2] = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8702,14 +8856,14 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8722,39 +8876,48 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t3 = 2.0*(M5 - cos_theta);
+                const double t1 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M10 - cos_theta);
+                const double t2 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8825,14 +8988,14 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8845,39 +9008,48 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M5 - cos_theta);
+                const float t1 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M10 - cos_theta);
+                const float t2 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8951,14 +9123,14 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             if (cos_theta >= 0.0) {
                 /* cos theta >= 0: u = v */
                 double g;
-                if (s2 < 1.024e-05) {
-                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const double t0 = sqrt(s2);
-                    const double t1 = cos_theta + 1.0;
-                    g = 2.0*atan(t0/t1)/t0;
+                {
+                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -8971,39 +9143,48 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t2 = 2.0*(M0 - cos_theta);
-                    r0 = t2;
+                    const double t0 = 2.0*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t3 = 2.0*(M5 - cos_theta);
+                    const double t1 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const double t4 = 2.0*(M10 - cos_theta);
+                    const double t2 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double t5 = 1.0/sqrt(m);
-                const double t6 = r0*t5;
-                const double t7 = r1*t5;
-                const double t8 = r2*t5;
-                const double t9 = t6*v0 + t7*v1 + t8*v2;
-                const double t10 = t9/one_minus_cos;
-                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5*t10*t11;
+                double g_pi;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                }
+                const double t3 = 1.0/sqrt(m);
+                const double t4 = r0*t3;
+                const double t5 = r1*t3;
+                const double t6 = r2*t3;
+                const double t7 = t4*v0 + t5*v1 + t6*v2;
+                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9019,13 +9200,13 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t12 = 0.5*M11;
-        const double t13 = 0.5*w2;
-        const double t14 = -e*theta2 + 1.0;
-        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        const double t9 = 0.5*M11;
+        const double t10 = 0.5*w2;
+        const double t11 = -e*theta2 + 1.0;
+        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9034,9 +9215,9 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t16 = 0.25*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t13 = 0.25*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9056,44 +9237,44 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double bw0 = b*s_0*xi3;
     const double bw1 = b*s_0*xi4;
     const double bw2 = b*s_0*xi5;
-    const double t17 = a*s_0;
-    const double t18 = t17*xi5;
-    const double t19 = bw0*s_0;
-    const double t20 = t18 + t19*xi4;
-    const double t21 = -b*theta2 + 1.0;
-    const double t22 = t19*xi3 + t21;
-    const double t23 = t17*xi4;
-    const double t24 = bw0*s_0*xi5 - t23;
-    const double t25 = t17*xi3;
-    const double t26 = bw1*s_0;
-    const double t27 = t25 + t26*xi5;
-    const double t28 = bw0*s_0*xi4 - t18;
-    const double t29 = t21 + t26*xi4;
-    const double t30 = t19*xi5 + t23;
-    const double t31 = bw1*s_0*xi5 - t25;
-    const double t32 = s_0*xi5;
-    const double t33 = bw2*t32 + t21;
-    const double t34 = (s_0*s_0);
-    const double t35 = t34*xi5;
-    const double t36 = t34*xi3;
-    const double t37 = t34*xi4;
-    const double t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
-    const double t39 = s_0*t38;
-    const double t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
-    const double t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
-    const double t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
-    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
-    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
-    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
-    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
-    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
-    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
-    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
-    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
-    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
-    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
-    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
-    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    const double t14 = a*s_0;
+    const double t15 = t14*xi5;
+    const double t16 = bw0*s_0;
+    const double t17 = t15 + t16*xi4;
+    const double t18 = -b*theta2 + 1.0;
+    const double t19 = t16*xi3 + t18;
+    const double t20 = t14*xi4;
+    const double t21 = bw0*s_0*xi5 - t20;
+    const double t22 = t14*xi3;
+    const double t23 = bw1*s_0;
+    const double t24 = t22 + t23*xi5;
+    const double t25 = bw0*s_0*xi4 - t15;
+    const double t26 = t18 + t23*xi4;
+    const double t27 = t16*xi5 + t20;
+    const double t28 = bw1*s_0*xi5 - t22;
+    const double t29 = s_0*xi5;
+    const double t30 = bw2*t29 + t18;
+    const double t31 = (s_0*s_0);
+    const double t32 = t31*xi5;
+    const double t33 = t31*xi3;
+    const double t34 = t31*xi4;
+    const double t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
+    const double t36 = s_0*t35;
+    const double t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
+    const double t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
+    const double t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
+    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
+    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
+    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
+    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
+    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
+    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
+    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
+    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
+    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
+    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
+    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
+    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -9154,14 +9335,14 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             if (cos_theta >= 0.0F) {
                 /* cos theta >= 0: u = v */
                 float g;
-                if (s2 < 0.008649F) {
-                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const float t0 = sqrtf(s2);
-                    const float t1 = cos_theta + 1.0F;
-                    g = 2.0F*atanf(t0/t1)/t0;
+                {
+                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -9174,39 +9355,48 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t2 = 2.0F*(M0 - cos_theta);
-                    r0 = t2;
+                    const float t0 = 2.0F*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t3 = 2.0F*(M5 - cos_theta);
+                    const float t1 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const float t4 = 2.0F*(M10 - cos_theta);
+                    const float t2 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float t5 = 1.0F/sqrtf(m);
-                const float t6 = r0*t5;
-                const float t7 = r1*t5;
-                const float t8 = r2*t5;
-                const float t9 = t6*v0 + t7*v1 + t8*v2;
-                const float t10 = t9/one_minus_cos;
-                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5F*t10*t11;
+                float g_pi;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                }
+                const float t3 = 1.0F/sqrtf(m);
+                const float t4 = r0*t3;
+                const float t5 = r1*t3;
+                const float t6 = r2*t3;
+                const float t7 = t4*v0 + t5*v1 + t6*v2;
+                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5F*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9222,13 +9412,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t12 = 0.5F*M11;
-        const float t13 = 0.5F*w2;
-        const float t14 = -e*theta2 + 1.0F;
-        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        const float t9 = 0.5F*M11;
+        const float t10 = 0.5F*w2;
+        const float t11 = -e*theta2 + 1.0F;
+        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9237,9 +9427,9 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t16 = 0.25F*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t13 = 0.25F*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9259,44 +9449,44 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float bw0 = b*s_0*xi3;
     const float bw1 = b*s_0*xi4;
     const float bw2 = b*s_0*xi5;
-    const float t17 = a*s_0;
-    const float t18 = t17*xi5;
-    const float t19 = bw0*s_0;
-    const float t20 = t18 + t19*xi4;
-    const float t21 = -b*theta2 + 1.0F;
-    const float t22 = t19*xi3 + t21;
-    const float t23 = t17*xi4;
-    const float t24 = bw0*s_0*xi5 - t23;
-    const float t25 = t17*xi3;
-    const float t26 = bw1*s_0;
-    const float t27 = t25 + t26*xi5;
-    const float t28 = bw0*s_0*xi4 - t18;
-    const float t29 = t21 + t26*xi4;
-    const float t30 = t19*xi5 + t23;
-    const float t31 = bw1*s_0*xi5 - t25;
-    const float t32 = s_0*xi5;
-    const float t33 = bw2*t32 + t21;
-    const float t34 = (s_0*s_0);
-    const float t35 = t34*xi5;
-    const float t36 = t34*xi3;
-    const float t37 = t34*xi4;
-    const float t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
-    const float t39 = s_0*t38;
-    const float t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
-    const float t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
-    const float t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
-    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
-    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
-    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
-    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
-    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
-    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
-    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
-    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
-    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
-    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
-    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
-    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    const float t14 = a*s_0;
+    const float t15 = t14*xi5;
+    const float t16 = bw0*s_0;
+    const float t17 = t15 + t16*xi4;
+    const float t18 = -b*theta2 + 1.0F;
+    const float t19 = t16*xi3 + t18;
+    const float t20 = t14*xi4;
+    const float t21 = bw0*s_0*xi5 - t20;
+    const float t22 = t14*xi3;
+    const float t23 = bw1*s_0;
+    const float t24 = t22 + t23*xi5;
+    const float t25 = bw0*s_0*xi4 - t15;
+    const float t26 = t18 + t23*xi4;
+    const float t27 = t16*xi5 + t20;
+    const float t28 = bw1*s_0*xi5 - t22;
+    const float t29 = s_0*xi5;
+    const float t30 = bw2*t29 + t18;
+    const float t31 = (s_0*s_0);
+    const float t32 = t31*xi5;
+    const float t33 = t31*xi3;
+    const float t34 = t31*xi4;
+    const float t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
+    const float t36 = s_0*t35;
+    const float t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
+    const float t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
+    const float t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
+    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
+    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
+    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
+    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
+    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
+    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
+    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
+    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
+    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
+    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
+    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
+    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -10700,14 +10890,14 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             if (cos_theta >= 0.0) {
                 /* cos theta >= 0: u = v */
                 double g;
-                if (s2 < 1.024e-05) {
-                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const double t0 = sqrt(s2);
-                    const double t1 = cos_theta + 1.0;
-                    g = 2.0*atan(t0/t1)/t0;
+                {
+                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -10720,39 +10910,48 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t2 = 2.0*(M0 - cos_theta);
-                    r0 = t2;
+                    const double t0 = 2.0*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t3 = 2.0*(M5 - cos_theta);
+                    const double t1 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const double t4 = 2.0*(M10 - cos_theta);
+                    const double t2 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double t5 = 1.0/sqrt(m);
-                const double t6 = r0*t5;
-                const double t7 = r1*t5;
-                const double t8 = r2*t5;
-                const double t9 = t6*v0 + t7*v1 + t8*v2;
-                const double t10 = t9/one_minus_cos;
-                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5*t10*t11;
+                double g_pi;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                }
+                const double t3 = 1.0/sqrt(m);
+                const double t4 = r0*t3;
+                const double t5 = r1*t3;
+                const double t6 = r2*t3;
+                const double t7 = t4*v0 + t5*v1 + t6*v2;
+                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -10768,13 +10967,13 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t12 = 0.5*M11;
-        const double t13 = 0.5*w2;
-        const double t14 = -e*theta2 + 1.0;
-        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        const double t9 = 0.5*M11;
+        const double t10 = 0.5*w2;
+        const double t11 = -e*theta2 + 1.0;
+        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -10783,9 +10982,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t16 = 0.25*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t13 = 0.25*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -10809,9 +11008,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t17 = 1.0/theta2;
-        b1 = q*t17*(cos_half - q);
-        c1 = t17*(b - 3.0*c);
+        const double t14 = 1.0/theta2;
+        b1 = q*t14*(cos_half - q);
+        c1 = t14*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -10924,15 +11123,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t18 = -Jl0;
-    const double t19 = -Jl1;
-    const double t20 = -Jl2;
-    const double t21 = -Jl3;
-    const double t22 = -Jl4;
-    const double t23 = -Jl5;
-    const double t24 = -Jl6;
-    const double t25 = -Jl7;
-    const double t26 = -Jl8;
+    const double t15 = -Jl0;
+    const double t16 = -Jl1;
+    const double t17 = -Jl2;
+    const double t18 = -Jl3;
+    const double t19 = -Jl4;
+    const double t20 = -Jl5;
+    const double t21 = -Jl6;
+    const double t22 = -Jl7;
+    const double t23 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -10969,42 +11168,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t18;
-    J_T1[1] = t19;
-    J_T1[2] = t20;
+    J_T1[0] = t15;
+    J_T1[1] = t16;
+    J_T1[2] = t17;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t21;
-    J_T1[7] = t22;
-    J_T1[8] = t23;
+    J_T1[6] = t18;
+    J_T1[7] = t19;
+    J_T1[8] = t20;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t24;
-    J_T1[13] = t25;
-    J_T1[14] = t26;
+    J_T1[12] = t21;
+    J_T1[13] = t22;
+    J_T1[14] = t23;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t18;
-    J_T1[22] = t19;
-    J_T1[23] = t20;
+    J_T1[21] = t15;
+    J_T1[22] = t16;
+    J_T1[23] = t17;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t21;
-    J_T1[28] = t22;
-    J_T1[29] = t23;
+    J_T1[27] = t18;
+    J_T1[28] = t19;
+    J_T1[29] = t20;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t24;
-    J_T1[34] = t25;
-    J_T1[35] = t26;
+    J_T1[33] = t21;
+    J_T1[34] = t22;
+    J_T1[35] = t23;
 }
 #endif
 
@@ -11060,14 +11259,14 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             if (cos_theta >= 0.0F) {
                 /* cos theta >= 0: u = v */
                 float g;
-                if (s2 < 0.008649F) {
-                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const float t0 = sqrtf(s2);
-                    const float t1 = cos_theta + 1.0F;
-                    g = 2.0F*atanf(t0/t1)/t0;
+                {
+                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -11080,39 +11279,48 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t2 = 2.0F*(M0 - cos_theta);
-                    r0 = t2;
+                    const float t0 = 2.0F*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t3 = 2.0F*(M5 - cos_theta);
+                    const float t1 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const float t4 = 2.0F*(M10 - cos_theta);
+                    const float t2 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float t5 = 1.0F/sqrtf(m);
-                const float t6 = r0*t5;
-                const float t7 = r1*t5;
-                const float t8 = r2*t5;
-                const float t9 = t6*v0 + t7*v1 + t8*v2;
-                const float t10 = t9/one_minus_cos;
-                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5F*t10*t11;
+                float g_pi;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                }
+                const float t3 = 1.0F/sqrtf(m);
+                const float t4 = r0*t3;
+                const float t5 = r1*t3;
+                const float t6 = r2*t3;
+                const float t7 = t4*v0 + t5*v1 + t6*v2;
+                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5F*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -11128,13 +11336,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t12 = 0.5F*M11;
-        const float t13 = 0.5F*w2;
-        const float t14 = -e*theta2 + 1.0F;
-        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        const float t9 = 0.5F*M11;
+        const float t10 = 0.5F*w2;
+        const float t11 = -e*theta2 + 1.0F;
+        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -11143,9 +11351,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t16 = 0.25F*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t13 = 0.25F*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -11169,9 +11377,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t17 = 1.0F/theta2;
-        b1 = q*t17*(cos_half - q);
-        c1 = t17*(b - 3.0F*c);
+        const float t14 = 1.0F/theta2;
+        b1 = q*t14*(cos_half - q);
+        c1 = t14*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -11284,15 +11492,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t18 = -Jl0;
-    const float t19 = -Jl1;
-    const float t20 = -Jl2;
-    const float t21 = -Jl3;
-    const float t22 = -Jl4;
-    const float t23 = -Jl5;
-    const float t24 = -Jl6;
-    const float t25 = -Jl7;
-    const float t26 = -Jl8;
+    const float t15 = -Jl0;
+    const float t16 = -Jl1;
+    const float t17 = -Jl2;
+    const float t18 = -Jl3;
+    const float t19 = -Jl4;
+    const float t20 = -Jl5;
+    const float t21 = -Jl6;
+    const float t22 = -Jl7;
+    const float t23 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -11329,42 +11537,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t18;
-    J_T1[1] = t19;
-    J_T1[2] = t20;
+    J_T1[0] = t15;
+    J_T1[1] = t16;
+    J_T1[2] = t17;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t21;
-    J_T1[7] = t22;
-    J_T1[8] = t23;
+    J_T1[6] = t18;
+    J_T1[7] = t19;
+    J_T1[8] = t20;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t24;
-    J_T1[13] = t25;
-    J_T1[14] = t26;
+    J_T1[12] = t21;
+    J_T1[13] = t22;
+    J_T1[14] = t23;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t18;
-    J_T1[22] = t19;
-    J_T1[23] = t20;
+    J_T1[21] = t15;
+    J_T1[22] = t16;
+    J_T1[23] = t17;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t21;
-    J_T1[28] = t22;
-    J_T1[29] = t23;
+    J_T1[27] = t18;
+    J_T1[28] = t19;
+    J_T1[29] = t20;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t24;
-    J_T1[34] = t25;
-    J_T1[35] = t26;
+    J_T1[33] = t21;
+    J_T1[34] = t22;
+    J_T1[35] = t23;
 }
 
 #ifndef RBM_FLOAT_ONLY

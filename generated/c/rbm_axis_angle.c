@@ -164,14 +164,14 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -183,39 +183,49 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t2 = 2.0*(R_0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t3 = 2.0*(R_4 - cos_theta);
+            const double t1 = 2.0*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(R_8 - cos_theta);
+            const double t2 = 2.0*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
-    const double t10 = (f*f);
-    const double d2 = t10*(u0*u0) + t10*(u1*u1) + t10*(u2*u2);
+    const double t8 = (f*f);
+    const double d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -224,12 +234,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t11 = sqrt(d2);
-        const double t12 = f/t11;
-        axis[0] = t12*u0;
-        axis[1] = t12*u1;
-        axis[2] = t12*u2;
-        *angle = t11;
+        const double t9 = sqrt(d2);
+        const double t10 = f/t9;
+        axis[0] = t10*u0;
+        axis[1] = t10*u1;
+        axis[2] = t10*u2;
+        *angle = t9;
     }
 }
 #endif
@@ -255,14 +265,14 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -274,39 +284,49 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t2 = 2.0F*(R_0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t3 = 2.0F*(R_4 - cos_theta);
+            const float t1 = 2.0F*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(R_8 - cos_theta);
+            const float t2 = 2.0F*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
-    const float t10 = (f*f);
-    const float d2 = t10*(u0*u0) + t10*(u1*u1) + t10*(u2*u2);
+    const float t8 = (f*f);
+    const float d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -315,11 +335,11 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t11 = sqrtf(d2);
-        const float t12 = f/t11;
-        axis[0] = t12*u0;
-        axis[1] = t12*u1;
-        axis[2] = t12*u2;
-        *angle = t11;
+        const float t9 = sqrtf(d2);
+        const float t10 = f/t9;
+        axis[0] = t10*u0;
+        axis[1] = t10*u1;
+        axis[2] = t10*u2;
+        *angle = t9;
     }
 }

@@ -81,28 +81,24 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  * subnormal entries are ordinary input.
  *
  * rbm_rot_to_axis_angle (double):
- *   33 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / identity: axis (1, 0, 0), angle 0
- *   38 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / axis w/|w|, angle |w|
- *   35 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
- *   40 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
- *   53 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   58 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   54 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   59 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   54 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   59 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   58 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
+ *   63 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  *
  * rbm_rot_to_axis_angle_f (float):
- *   33 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / identity: axis (1, 0, 0), angle 0
- *   38 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / axis w/|w|, angle |w|
- *   35 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
- *   40 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
- *   53 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   58 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   54 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   59 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   54 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   59 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   48 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
+ *   53 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
+ *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);

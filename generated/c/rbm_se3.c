@@ -847,14 +847,14 @@ void rbm_se3_log(const double T[16], double xi[6])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -867,39 +867,48 @@ void rbm_se3_log(const double T[16], double xi[6])
             double r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const double t2 = 2.0*(T_0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(T_0 - cos_theta);
+                r0 = t0;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t2;
+                r_k = t0;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const double t3 = 2.0*(T_5 - cos_theta);
+                const double t1 = 2.0*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t3;
+                r1 = t1;
                 r2 = T_6 + T_9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(T_10 - cos_theta);
+                const double t2 = 2.0*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -915,13 +924,13 @@ void rbm_se3_log(const double T[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t12 = 0.5*T_11;
-    const double t13 = 0.5*w2;
-    const double t14 = -e*theta2 + 1.0;
-    const double t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
-    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
-    xi[2] = T_11*t14 + 0.5*T_3*w1 - 0.5*T_7*w0 + t15*w2;
+    const double t9 = 0.5*T_11;
+    const double t10 = 0.5*w2;
+    const double t11 = -e*theta2 + 1.0;
+    const double t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
+    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
+    xi[2] = T_11*t11 + 0.5*T_3*w1 - 0.5*T_7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -954,14 +963,14 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -974,39 +983,48 @@ void rbm_se3_log_f(const float T[16], float xi[6])
             float r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(T_0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(T_0 - cos_theta);
+                r0 = t0;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t2;
+                r_k = t0;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(T_5 - cos_theta);
+                const float t1 = 2.0F*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t3;
+                r1 = t1;
                 r2 = T_6 + T_9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(T_10 - cos_theta);
+                const float t2 = 2.0F*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1022,13 +1040,13 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t12 = 0.5F*T_11;
-    const float t13 = 0.5F*w2;
-    const float t14 = -e*theta2 + 1.0F;
-    const float t15 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t14 + T_7*t13 - t12*w1 + t15*w0;
-    xi[1] = -T_3*t13 + T_7*t14 + t12*w0 + t15*w1;
-    xi[2] = T_11*t14 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t15*w2;
+    const float t9 = 0.5F*T_11;
+    const float t10 = 0.5F*w2;
+    const float t11 = -e*theta2 + 1.0F;
+    const float t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
+    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
+    xi[2] = T_11*t11 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1251,14 +1269,14 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1271,39 +1289,48 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t3 = 2.0*(M5 - cos_theta);
+                const double t1 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M10 - cos_theta);
+                const double t2 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1319,13 +1346,13 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t12 = 0.5*M11;
-    const double t13 = 0.5*w2;
-    const double t14 = -e*theta2 + 1.0;
-    const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-    xi[2] = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+    const double t9 = 0.5*M11;
+    const double t10 = 0.5*w2;
+    const double t11 = -e*theta2 + 1.0;
+    const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+    xi[2] = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1382,14 +1409,14 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1402,39 +1429,48 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M5 - cos_theta);
+                const float t1 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M10 - cos_theta);
+                const float t2 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1450,13 +1486,13 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t12 = 0.5F*M11;
-    const float t13 = 0.5F*w2;
-    const float t14 = -e*theta2 + 1.0F;
-    const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-    xi[1] = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-    xi[2] = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+    const float t9 = 0.5F*M11;
+    const float t10 = 0.5F*w2;
+    const float t11 = -e*theta2 + 1.0F;
+    const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+    xi[2] = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1513,14 +1549,14 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1533,39 +1569,48 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t3 = 2.0*(M5 - cos_theta);
+                const double t1 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M10 - cos_theta);
+                const double t2 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1636,14 +1681,14 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1656,39 +1701,48 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t2;
+                r_k = t0;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M5 - cos_theta);
+                const float t1 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t3;
+                r1 = t1;
                 r2 = M6 + M9;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M10 - cos_theta);
+                const float t2 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1762,14 +1816,14 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             if (cos_theta >= 0.0) {
                 /* cos theta >= 0: u = v */
                 double g;
-                if (s2 < 1.024e-05) {
-                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const double t0 = sqrt(s2);
-                    const double t1 = cos_theta + 1.0;
-                    g = 2.0*atan(t0/t1)/t0;
+                {
+                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -1782,39 +1836,48 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t2 = 2.0*(M0 - cos_theta);
-                    r0 = t2;
+                    const double t0 = 2.0*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t3 = 2.0*(M5 - cos_theta);
+                    const double t1 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const double t4 = 2.0*(M10 - cos_theta);
+                    const double t2 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double t5 = 1.0/sqrt(m);
-                const double t6 = r0*t5;
-                const double t7 = r1*t5;
-                const double t8 = r2*t5;
-                const double t9 = t6*v0 + t7*v1 + t8*v2;
-                const double t10 = t9/one_minus_cos;
-                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5*t10*t11;
+                double g_pi;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                }
+                const double t3 = 1.0/sqrt(m);
+                const double t4 = r0*t3;
+                const double t5 = r1*t3;
+                const double t6 = r2*t3;
+                const double t7 = t4*v0 + t5*v1 + t6*v2;
+                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -1830,13 +1893,13 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t12 = 0.5*M11;
-        const double t13 = 0.5*w2;
-        const double t14 = -e*theta2 + 1.0;
-        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        const double t9 = 0.5*M11;
+        const double t10 = 0.5*w2;
+        const double t11 = -e*theta2 + 1.0;
+        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -1845,9 +1908,9 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t16 = 0.25*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t13 = 0.25*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1867,44 +1930,44 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double bw0 = b*s_0*xi3;
     const double bw1 = b*s_0*xi4;
     const double bw2 = b*s_0*xi5;
-    const double t17 = a*s_0;
-    const double t18 = t17*xi5;
-    const double t19 = bw0*s_0;
-    const double t20 = t18 + t19*xi4;
-    const double t21 = -b*theta2 + 1.0;
-    const double t22 = t19*xi3 + t21;
-    const double t23 = t17*xi4;
-    const double t24 = bw0*s_0*xi5 - t23;
-    const double t25 = t17*xi3;
-    const double t26 = bw1*s_0;
-    const double t27 = t25 + t26*xi5;
-    const double t28 = bw0*s_0*xi4 - t18;
-    const double t29 = t21 + t26*xi4;
-    const double t30 = t19*xi5 + t23;
-    const double t31 = bw1*s_0*xi5 - t25;
-    const double t32 = s_0*xi5;
-    const double t33 = bw2*t32 + t21;
-    const double t34 = (s_0*s_0);
-    const double t35 = t34*xi5;
-    const double t36 = t34*xi3;
-    const double t37 = t34*xi4;
-    const double t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
-    const double t39 = s_0*t38;
-    const double t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
-    const double t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
-    const double t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
-    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
-    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
-    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
-    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
-    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
-    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
-    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
-    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
-    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
-    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
-    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
-    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    const double t14 = a*s_0;
+    const double t15 = t14*xi5;
+    const double t16 = bw0*s_0;
+    const double t17 = t15 + t16*xi4;
+    const double t18 = -b*theta2 + 1.0;
+    const double t19 = t16*xi3 + t18;
+    const double t20 = t14*xi4;
+    const double t21 = bw0*s_0*xi5 - t20;
+    const double t22 = t14*xi3;
+    const double t23 = bw1*s_0;
+    const double t24 = t22 + t23*xi5;
+    const double t25 = bw0*s_0*xi4 - t15;
+    const double t26 = t18 + t23*xi4;
+    const double t27 = t16*xi5 + t20;
+    const double t28 = bw1*s_0*xi5 - t22;
+    const double t29 = s_0*xi5;
+    const double t30 = bw2*t29 + t18;
+    const double t31 = (s_0*s_0);
+    const double t32 = t31*xi5;
+    const double t33 = t31*xi3;
+    const double t34 = t31*xi4;
+    const double t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
+    const double t36 = s_0*t35;
+    const double t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
+    const double t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
+    const double t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
+    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
+    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
+    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
+    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
+    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
+    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
+    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
+    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
+    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
+    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
+    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
+    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -1965,14 +2028,14 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             if (cos_theta >= 0.0F) {
                 /* cos theta >= 0: u = v */
                 float g;
-                if (s2 < 0.008649F) {
-                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const float t0 = sqrtf(s2);
-                    const float t1 = cos_theta + 1.0F;
-                    g = 2.0F*atanf(t0/t1)/t0;
+                {
+                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -1985,39 +2048,48 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t2 = 2.0F*(M0 - cos_theta);
-                    r0 = t2;
+                    const float t0 = 2.0F*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t3 = 2.0F*(M5 - cos_theta);
+                    const float t1 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const float t4 = 2.0F*(M10 - cos_theta);
+                    const float t2 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float t5 = 1.0F/sqrtf(m);
-                const float t6 = r0*t5;
-                const float t7 = r1*t5;
-                const float t8 = r2*t5;
-                const float t9 = t6*v0 + t7*v1 + t8*v2;
-                const float t10 = t9/one_minus_cos;
-                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5F*t10*t11;
+                float g_pi;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                }
+                const float t3 = 1.0F/sqrtf(m);
+                const float t4 = r0*t3;
+                const float t5 = r1*t3;
+                const float t6 = r2*t3;
+                const float t7 = t4*v0 + t5*v1 + t6*v2;
+                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5F*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -2033,13 +2105,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t12 = 0.5F*M11;
-        const float t13 = 0.5F*w2;
-        const float t14 = -e*theta2 + 1.0F;
-        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        const float t9 = 0.5F*M11;
+        const float t10 = 0.5F*w2;
+        const float t11 = -e*theta2 + 1.0F;
+        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -2048,9 +2120,9 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t16 = 0.25F*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t13 = 0.25F*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2070,44 +2142,44 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float bw0 = b*s_0*xi3;
     const float bw1 = b*s_0*xi4;
     const float bw2 = b*s_0*xi5;
-    const float t17 = a*s_0;
-    const float t18 = t17*xi5;
-    const float t19 = bw0*s_0;
-    const float t20 = t18 + t19*xi4;
-    const float t21 = -b*theta2 + 1.0F;
-    const float t22 = t19*xi3 + t21;
-    const float t23 = t17*xi4;
-    const float t24 = bw0*s_0*xi5 - t23;
-    const float t25 = t17*xi3;
-    const float t26 = bw1*s_0;
-    const float t27 = t25 + t26*xi5;
-    const float t28 = bw0*s_0*xi4 - t18;
-    const float t29 = t21 + t26*xi4;
-    const float t30 = t19*xi5 + t23;
-    const float t31 = bw1*s_0*xi5 - t25;
-    const float t32 = s_0*xi5;
-    const float t33 = bw2*t32 + t21;
-    const float t34 = (s_0*s_0);
-    const float t35 = t34*xi5;
-    const float t36 = t34*xi3;
-    const float t37 = t34*xi4;
-    const float t38 = c*(t35*xi2 + t36*xi0 + t37*xi1);
-    const float t39 = s_0*t38;
-    const float t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3;
-    const float t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4;
-    const float t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38;
-    T[0] = T1_0*t22 + T1_1*t20 + T1_2*t24;
-    T[1] = T1_0*t28 + T1_1*t29 + T1_2*t27;
-    T[2] = T1_0*t30 + T1_1*t31 + T1_2*t33;
-    T[3] = T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3;
-    T[4] = T1_4*t22 + T1_5*t20 + T1_6*t24;
-    T[5] = T1_4*t28 + T1_5*t29 + T1_6*t27;
-    T[6] = T1_4*t30 + T1_5*t31 + T1_6*t33;
-    T[7] = T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7;
-    T[8] = T1_10*t24 + T1_8*t22 + T1_9*t20;
-    T[9] = T1_10*t27 + T1_8*t28 + T1_9*t29;
-    T[10] = T1_10*t33 + T1_8*t30 + T1_9*t31;
-    T[11] = T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41;
+    const float t14 = a*s_0;
+    const float t15 = t14*xi5;
+    const float t16 = bw0*s_0;
+    const float t17 = t15 + t16*xi4;
+    const float t18 = -b*theta2 + 1.0F;
+    const float t19 = t16*xi3 + t18;
+    const float t20 = t14*xi4;
+    const float t21 = bw0*s_0*xi5 - t20;
+    const float t22 = t14*xi3;
+    const float t23 = bw1*s_0;
+    const float t24 = t22 + t23*xi5;
+    const float t25 = bw0*s_0*xi4 - t15;
+    const float t26 = t18 + t23*xi4;
+    const float t27 = t16*xi5 + t20;
+    const float t28 = bw1*s_0*xi5 - t22;
+    const float t29 = s_0*xi5;
+    const float t30 = bw2*t29 + t18;
+    const float t31 = (s_0*s_0);
+    const float t32 = t31*xi5;
+    const float t33 = t31*xi3;
+    const float t34 = t31*xi4;
+    const float t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
+    const float t36 = s_0*t35;
+    const float t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
+    const float t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
+    const float t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
+    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
+    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
+    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
+    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
+    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
+    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
+    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
+    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
+    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
+    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
+    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
+    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -3511,14 +3583,14 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             if (cos_theta >= 0.0) {
                 /* cos theta >= 0: u = v */
                 double g;
-                if (s2 < 1.024e-05) {
-                    /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                    g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const double t0 = sqrt(s2);
-                    const double t1 = cos_theta + 1.0;
-                    g = 2.0*atan(t0/t1)/t0;
+                {
+                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -3531,39 +3603,48 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t2 = 2.0*(M0 - cos_theta);
-                    r0 = t2;
+                    const double t0 = 2.0*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t3 = 2.0*(M5 - cos_theta);
+                    const double t1 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const double t4 = 2.0*(M10 - cos_theta);
+                    const double t2 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double t5 = 1.0/sqrt(m);
-                const double t6 = r0*t5;
-                const double t7 = r1*t5;
-                const double t8 = r2*t5;
-                const double t9 = t6*v0 + t7*v1 + t8*v2;
-                const double t10 = t9/one_minus_cos;
-                const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5*t10*t11;
+                double g_pi;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                }
+                const double t3 = 1.0/sqrt(m);
+                const double t4 = r0*t3;
+                const double t5 = r1*t3;
+                const double t6 = r2*t3;
+                const double t7 = t4*v0 + t5*v1 + t6*v2;
+                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -3579,13 +3660,13 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t12 = 0.5*M11;
-        const double t13 = 0.5*w2;
-        const double t14 = -e*theta2 + 1.0;
-        const double t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5*M3*w1 - 0.5*M7*w0 + t15*w2;
+        const double t9 = 0.5*M11;
+        const double t10 = 0.5*w2;
+        const double t11 = -e*theta2 + 1.0;
+        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -3594,9 +3675,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t16 = 0.25*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(t16*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t13 = 0.25*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3620,9 +3701,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t17 = 1.0/theta2;
-        b1 = q*t17*(cos_half - q);
-        c1 = t17*(b - 3.0*c);
+        const double t14 = 1.0/theta2;
+        b1 = q*t14*(cos_half - q);
+        c1 = t14*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -3735,15 +3816,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t18 = -Jl0;
-    const double t19 = -Jl1;
-    const double t20 = -Jl2;
-    const double t21 = -Jl3;
-    const double t22 = -Jl4;
-    const double t23 = -Jl5;
-    const double t24 = -Jl6;
-    const double t25 = -Jl7;
-    const double t26 = -Jl8;
+    const double t15 = -Jl0;
+    const double t16 = -Jl1;
+    const double t17 = -Jl2;
+    const double t18 = -Jl3;
+    const double t19 = -Jl4;
+    const double t20 = -Jl5;
+    const double t21 = -Jl6;
+    const double t22 = -Jl7;
+    const double t23 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -3780,42 +3861,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t18;
-    J_T1[1] = t19;
-    J_T1[2] = t20;
+    J_T1[0] = t15;
+    J_T1[1] = t16;
+    J_T1[2] = t17;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t21;
-    J_T1[7] = t22;
-    J_T1[8] = t23;
+    J_T1[6] = t18;
+    J_T1[7] = t19;
+    J_T1[8] = t20;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t24;
-    J_T1[13] = t25;
-    J_T1[14] = t26;
+    J_T1[12] = t21;
+    J_T1[13] = t22;
+    J_T1[14] = t23;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t18;
-    J_T1[22] = t19;
-    J_T1[23] = t20;
+    J_T1[21] = t15;
+    J_T1[22] = t16;
+    J_T1[23] = t17;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t21;
-    J_T1[28] = t22;
-    J_T1[29] = t23;
+    J_T1[27] = t18;
+    J_T1[28] = t19;
+    J_T1[29] = t20;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t24;
-    J_T1[34] = t25;
-    J_T1[35] = t26;
+    J_T1[33] = t21;
+    J_T1[34] = t22;
+    J_T1[35] = t23;
 }
 #endif
 
@@ -3871,14 +3952,14 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             if (cos_theta >= 0.0F) {
                 /* cos theta >= 0: u = v */
                 float g;
-                if (s2 < 0.008649F) {
-                    /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                    g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-                } else {
-                    /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                    const float t0 = sqrtf(s2);
-                    const float t1 = cos_theta + 1.0F;
-                    g = 2.0F*atanf(t0/t1)/t0;
+                {
+                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -3891,39 +3972,48 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t2 = 2.0F*(M0 - cos_theta);
-                    r0 = t2;
+                    const float t0 = 2.0F*(M0 - cos_theta);
+                    r0 = t0;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t2;
+                    r_k = t0;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t3 = 2.0F*(M5 - cos_theta);
+                    const float t1 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t3;
+                    r1 = t1;
                     r2 = M6 + M9;
-                    r_k = t3;
+                    r_k = t1;
                 } else {
                     /* R22 largest */
-                    const float t4 = 2.0F*(M10 - cos_theta);
+                    const float t2 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t4;
-                    r_k = t4;
+                    r2 = t2;
+                    r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float t5 = 1.0F/sqrtf(m);
-                const float t6 = r0*t5;
-                const float t7 = r1*t5;
-                const float t8 = r2*t5;
-                const float t9 = t6*v0 + t7*v1 + t8*v2;
-                const float t10 = t9/one_minus_cos;
-                const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-                f = t11;
-                u0 = t6;
-                u1 = t7;
-                u2 = t8;
-                k_half = 0.5F*t10*t11;
+                float g_pi;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                }
+                const float t3 = 1.0F/sqrtf(m);
+                const float t4 = r0*t3;
+                const float t5 = r1*t3;
+                const float t6 = r2*t3;
+                const float t7 = t4*v0 + t5*v1 + t6*v2;
+                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+                f = t8;
+                u0 = t4;
+                u1 = t5;
+                u2 = t6;
+                k_half = 0.5F*t7*t8/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -3939,13 +4029,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t12 = 0.5F*M11;
-        const float t13 = 0.5F*w2;
-        const float t14 = -e*theta2 + 1.0F;
-        const float t15 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t14 + M7*t13 - t12*w1 + t15*w0;
-        xi1 = -M3*t13 + M7*t14 + t12*w0 + t15*w1;
-        xi2 = M11*t14 + 0.5F*M3*w1 - 0.5F*M7*w0 + t15*w2;
+        const float t9 = 0.5F*M11;
+        const float t10 = 0.5F*w2;
+        const float t11 = -e*theta2 + 1.0F;
+        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
+        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
+        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -3954,9 +4044,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t16 = 0.25F*theta2;
-        q = t16*(t16*(t16*(t16*(t16*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t16*(t16*(t16*(t16*(t16*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t13 = 0.25F*theta2;
+        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3980,9 +4070,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t17 = 1.0F/theta2;
-        b1 = q*t17*(cos_half - q);
-        c1 = t17*(b - 3.0F*c);
+        const float t14 = 1.0F/theta2;
+        b1 = q*t14*(cos_half - q);
+        c1 = t14*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -4095,15 +4185,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t18 = -Jl0;
-    const float t19 = -Jl1;
-    const float t20 = -Jl2;
-    const float t21 = -Jl3;
-    const float t22 = -Jl4;
-    const float t23 = -Jl5;
-    const float t24 = -Jl6;
-    const float t25 = -Jl7;
-    const float t26 = -Jl8;
+    const float t15 = -Jl0;
+    const float t16 = -Jl1;
+    const float t17 = -Jl2;
+    const float t18 = -Jl3;
+    const float t19 = -Jl4;
+    const float t20 = -Jl5;
+    const float t21 = -Jl6;
+    const float t22 = -Jl7;
+    const float t23 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -4140,42 +4230,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t18;
-    J_T1[1] = t19;
-    J_T1[2] = t20;
+    J_T1[0] = t15;
+    J_T1[1] = t16;
+    J_T1[2] = t17;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t21;
-    J_T1[7] = t22;
-    J_T1[8] = t23;
+    J_T1[6] = t18;
+    J_T1[7] = t19;
+    J_T1[8] = t20;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t24;
-    J_T1[13] = t25;
-    J_T1[14] = t26;
+    J_T1[12] = t21;
+    J_T1[13] = t22;
+    J_T1[14] = t23;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t18;
-    J_T1[22] = t19;
-    J_T1[23] = t20;
+    J_T1[21] = t15;
+    J_T1[22] = t16;
+    J_T1[23] = t17;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t21;
-    J_T1[28] = t22;
-    J_T1[29] = t23;
+    J_T1[27] = t18;
+    J_T1[28] = t19;
+    J_T1[29] = t20;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t24;
-    J_T1[34] = t25;
-    J_T1[35] = t26;
+    J_T1[33] = t21;
+    J_T1[34] = t22;
+    J_T1[35] = t23;
 }
 
 #ifndef RBM_FLOAT_ONLY

@@ -176,14 +176,14 @@ void rbm_so3_log(const double R[9], double w[3])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -195,36 +195,46 @@ void rbm_so3_log(const double R[9], double w[3])
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const double t2 = 2.0*(R_0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const double t3 = 2.0*(R_4 - cos_theta);
+            const double t1 = 2.0*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(R_8 - cos_theta);
+            const double t2 = 2.0*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -253,14 +263,14 @@ void rbm_so3_log_f(const float R[9], float w[3])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -272,36 +282,46 @@ void rbm_so3_log_f(const float R[9], float w[3])
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
             /* R00 largest */
-            const float t2 = 2.0F*(R_0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(R_0 - cos_theta);
+            r0 = t0;
             r1 = R_1 + R_3;
             r2 = R_2 + R_6;
-            r_k = t2;
+            r_k = t0;
         } else if (R_4 >= R_8) {
             /* R11 largest */
-            const float t3 = 2.0F*(R_4 - cos_theta);
+            const float t1 = 2.0F*(R_4 - cos_theta);
             r0 = R_1 + R_3;
-            r1 = t3;
+            r1 = t1;
             r2 = R_5 + R_7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(R_8 - cos_theta);
+            const float t2 = 2.0F*(R_8 - cos_theta);
             r0 = R_2 + R_6;
             r1 = R_5 + R_7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -620,14 +640,14 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -639,36 +659,46 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*(M0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*(M4 - cos_theta);
+            const double t1 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(M8 - cos_theta);
+            const double t2 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -715,14 +745,14 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -734,36 +764,46 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*(M0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*(M4 - cos_theta);
+            const float t1 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(M8 - cos_theta);
+            const float t2 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -810,14 +850,14 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     if (cos_theta >= 0.0) {
         /* cos theta >= 0: u = v */
         double g;
-        if (s2 < 1.024e-05) {
-            /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-            g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const double t0 = sqrt(s2);
-            const double t1 = cos_theta + 1.0;
-            g = 2.0*atan(t0/t1)/t0;
+        {
+            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -829,36 +869,46 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const double t2 = 2.0*(M0 - cos_theta);
-            r0 = t2;
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const double t3 = 2.0*(M4 - cos_theta);
+            const double t1 = 2.0*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const double t4 = 2.0*(M8 - cos_theta);
+            const double t2 = 2.0*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double t6 = r0*t5;
-        const double t7 = r1*t5;
-        const double t8 = r2*t5;
-        const double t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+        }
+        const double t3 = 1.0/sqrt(m);
+        const double t4 = r0*t3;
+        const double t5 = r1*t3;
+        const double t6 = r2*t3;
+        const double t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -904,14 +954,14 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     if (cos_theta >= 0.0F) {
         /* cos theta >= 0: u = v */
         float g;
-        if (s2 < 0.008649F) {
-            /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-            g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-        } else {
-            /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-            const float t0 = sqrtf(s2);
-            const float t1 = cos_theta + 1.0F;
-            g = 2.0F*atanf(t0/t1)/t0;
+        {
+            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -923,36 +973,46 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
             /* R00 largest */
-            const float t2 = 2.0F*(M0 - cos_theta);
-            r0 = t2;
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
             r1 = M1 + M3;
             r2 = M2 + M6;
-            r_k = t2;
+            r_k = t0;
         } else if (M4 >= M8) {
             /* R11 largest */
-            const float t3 = 2.0F*(M4 - cos_theta);
+            const float t1 = 2.0F*(M4 - cos_theta);
             r0 = M1 + M3;
-            r1 = t3;
+            r1 = t1;
             r2 = M5 + M7;
-            r_k = t3;
+            r_k = t1;
         } else {
             /* R22 largest */
-            const float t4 = 2.0F*(M8 - cos_theta);
+            const float t2 = 2.0F*(M8 - cos_theta);
             r0 = M2 + M6;
             r1 = M5 + M7;
-            r2 = t4;
-            r_k = t4;
+            r2 = t2;
+            r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float t6 = r0*t5;
-        const float t7 = r1*t5;
-        const float t8 = r2*t5;
-        const float t9 = t6*v0 + t7*v1 + t8*v2;
-        f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-        u0 = t6;
-        u1 = t7;
-        u2 = t8;
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+        }
+        const float t3 = 1.0F/sqrtf(m);
+        const float t4 = r0*t3;
+        const float t5 = r1*t3;
+        const float t6 = r2*t3;
+        const float t7 = t4*v0 + t5*v1 + t6*v2;
+        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+        u0 = t4;
+        u1 = t5;
+        u2 = t6;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1001,14 +1061,14 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1020,36 +1080,46 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t3 = 2.0*(M4 - cos_theta);
+                const double t1 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M8 - cos_theta);
+                const double t2 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            f = -2.0*atan(t9/one_minus_cos) + copysign(3.141592653589793, t9) + (t9 - t9);
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1059,9 +1129,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
-        const double t10 = 0.25*theta2;
-        q = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(t10*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t8 = 0.25*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1073,31 +1143,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t11 = a*s_0;
-    const double t12 = t11*w2;
-    const double t13 = bw0*s_0;
-    const double t14 = t12 + t13*w1;
-    const double t15 = -b*theta2 + 1.0;
-    const double t16 = t13*w0 + t15;
-    const double t17 = t11*w1;
-    const double t18 = bw0*s_0*w2 - t17;
-    const double t19 = t11*w0;
-    const double t20 = bw1*s_0;
-    const double t21 = t19 + t20*w2;
-    const double t22 = bw0*s_0*w1 - t12;
-    const double t23 = t15 + t20*w1;
-    const double t24 = t13*w2 + t17;
-    const double t25 = bw1*s_0*w2 - t19;
-    const double t26 = bw2*s_0*w2 + t15;
-    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
-    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
-    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
-    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
-    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
-    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
-    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
-    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
-    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+    const double t9 = a*s_0;
+    const double t10 = t9*w2;
+    const double t11 = bw0*s_0;
+    const double t12 = t10 + t11*w1;
+    const double t13 = -b*theta2 + 1.0;
+    const double t14 = t11*w0 + t13;
+    const double t15 = t9*w1;
+    const double t16 = bw0*s_0*w2 - t15;
+    const double t17 = t9*w0;
+    const double t18 = bw1*s_0;
+    const double t19 = t17 + t18*w2;
+    const double t20 = bw0*s_0*w1 - t10;
+    const double t21 = t13 + t18*w1;
+    const double t22 = t11*w2 + t15;
+    const double t23 = bw1*s_0*w2 - t17;
+    const double t24 = bw2*s_0*w2 + t13;
+    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
+    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
+    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
+    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
+    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
+    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
+    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
+    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
+    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
 }
 #endif
 
@@ -1143,14 +1213,14 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1162,36 +1232,46 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M4 - cos_theta);
+                const float t1 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M8 - cos_theta);
+                const float t2 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            f = -2.0F*atanf(t9/one_minus_cos) + copysignf(3.1415927F, t9) + (t9 - t9);
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1201,9 +1281,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
-        const float t10 = 0.25F*theta2;
-        q = t10*(t10*(t10*(t10*(t10*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t10*(t10*(t10*(t10*(t10*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        const float t8 = 0.25F*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(t8*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1215,31 +1295,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t11 = a*s_0;
-    const float t12 = t11*w2;
-    const float t13 = bw0*s_0;
-    const float t14 = t12 + t13*w1;
-    const float t15 = -b*theta2 + 1.0F;
-    const float t16 = t13*w0 + t15;
-    const float t17 = t11*w1;
-    const float t18 = bw0*s_0*w2 - t17;
-    const float t19 = t11*w0;
-    const float t20 = bw1*s_0;
-    const float t21 = t19 + t20*w2;
-    const float t22 = bw0*s_0*w1 - t12;
-    const float t23 = t15 + t20*w1;
-    const float t24 = t13*w2 + t17;
-    const float t25 = bw1*s_0*w2 - t19;
-    const float t26 = bw2*s_0*w2 + t15;
-    R[0] = R1_0*t16 + R1_1*t14 + R1_2*t18;
-    R[1] = R1_0*t22 + R1_1*t23 + R1_2*t21;
-    R[2] = R1_0*t24 + R1_1*t25 + R1_2*t26;
-    R[3] = R1_3*t16 + R1_4*t14 + R1_5*t18;
-    R[4] = R1_3*t22 + R1_4*t23 + R1_5*t21;
-    R[5] = R1_3*t24 + R1_4*t25 + R1_5*t26;
-    R[6] = R1_6*t16 + R1_7*t14 + R1_8*t18;
-    R[7] = R1_6*t22 + R1_7*t23 + R1_8*t21;
-    R[8] = R1_6*t24 + R1_7*t25 + R1_8*t26;
+    const float t9 = a*s_0;
+    const float t10 = t9*w2;
+    const float t11 = bw0*s_0;
+    const float t12 = t10 + t11*w1;
+    const float t13 = -b*theta2 + 1.0F;
+    const float t14 = t11*w0 + t13;
+    const float t15 = t9*w1;
+    const float t16 = bw0*s_0*w2 - t15;
+    const float t17 = t9*w0;
+    const float t18 = bw1*s_0;
+    const float t19 = t17 + t18*w2;
+    const float t20 = bw0*s_0*w1 - t10;
+    const float t21 = t13 + t18*w1;
+    const float t22 = t11*w2 + t15;
+    const float t23 = bw1*s_0*w2 - t17;
+    const float t24 = bw2*s_0*w2 + t13;
+    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
+    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
+    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
+    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
+    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
+    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
+    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
+    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
+    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1830,14 +1910,14 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         if (cos_theta >= 0.0) {
             /* cos theta >= 0: u = v */
             double g;
-            if (s2 < 1.024e-05) {
-                /* sin^2 theta < 1.024e-05: Taylor series, 3 terms */
-                g = s2*(0.075*s2 + 0.16666666666666666) + 1.0;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const double t0 = sqrt(s2);
-                const double t1 = cos_theta + 1.0;
-                g = 2.0*atan(t0/t1)/t0;
+            {
+                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1850,39 +1930,48 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t2 = 2.0*(M0 - cos_theta);
-                r0 = t2;
+                const double t0 = 2.0*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t3 = 2.0*(M4 - cos_theta);
+                const double t1 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const double t4 = 2.0*(M8 - cos_theta);
+                const double t2 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double t5 = 1.0/sqrt(m);
-            const double t6 = r0*t5;
-            const double t7 = r1*t5;
-            const double t8 = r2*t5;
-            const double t9 = t6*v0 + t7*v1 + t8*v2;
-            const double t10 = t9/one_minus_cos;
-            const double t11 = -2.0*atan(t10) + copysign(3.141592653589793, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5*t10*t11;
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            }
+            const double t3 = 1.0/sqrt(m);
+            const double t4 = r0*t3;
+            const double t5 = r1*t3;
+            const double t6 = r2*t3;
+            const double t7 = t4*v0 + t5*v1 + t6*v2;
+            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1901,40 +1990,40 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t12 = -e*theta2 + 1.0;
-    const double t13 = bw0*w0 + t12;
-    const double t14 = 0.5*w2;
-    const double t15 = bw0*w1;
-    const double t16 = -t14 + t15;
-    const double t17 = 0.5*w1;
-    const double t18 = bw0*w2;
-    const double t19 = t17 + t18;
-    const double t20 = t14 + t15;
-    const double t21 = bw1*w1 + t12;
-    const double t22 = 0.5*w0;
-    const double t23 = bw1*w2;
-    const double t24 = -t22 + t23;
-    const double t25 = -t17 + t18;
-    const double t26 = t22 + t23;
-    const double t27 = bw2*w2 + t12;
-    J_R2[0] = t13;
-    J_R2[1] = t16;
-    J_R2[2] = t19;
-    J_R2[3] = t20;
-    J_R2[4] = t21;
-    J_R2[5] = t24;
-    J_R2[6] = t25;
-    J_R2[7] = t26;
-    J_R2[8] = t27;
-    J_R1[0] = -t13;
-    J_R1[1] = -t20;
-    J_R1[2] = -t25;
-    J_R1[3] = -t16;
-    J_R1[4] = -t21;
-    J_R1[5] = -t26;
-    J_R1[6] = -t19;
-    J_R1[7] = -t24;
-    J_R1[8] = -t27;
+    const double t9 = -e*theta2 + 1.0;
+    const double t10 = bw0*w0 + t9;
+    const double t11 = 0.5*w2;
+    const double t12 = bw0*w1;
+    const double t13 = -t11 + t12;
+    const double t14 = 0.5*w1;
+    const double t15 = bw0*w2;
+    const double t16 = t14 + t15;
+    const double t17 = t11 + t12;
+    const double t18 = bw1*w1 + t9;
+    const double t19 = 0.5*w0;
+    const double t20 = bw1*w2;
+    const double t21 = -t19 + t20;
+    const double t22 = -t14 + t15;
+    const double t23 = t19 + t20;
+    const double t24 = bw2*w2 + t9;
+    J_R2[0] = t10;
+    J_R2[1] = t13;
+    J_R2[2] = t16;
+    J_R2[3] = t17;
+    J_R2[4] = t18;
+    J_R2[5] = t21;
+    J_R2[6] = t22;
+    J_R2[7] = t23;
+    J_R2[8] = t24;
+    J_R1[0] = -t10;
+    J_R1[1] = -t17;
+    J_R1[2] = -t22;
+    J_R1[3] = -t13;
+    J_R1[4] = -t18;
+    J_R1[5] = -t23;
+    J_R1[6] = -t16;
+    J_R1[7] = -t21;
+    J_R1[8] = -t24;
 }
 #endif
 
@@ -1979,14 +2068,14 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         if (cos_theta >= 0.0F) {
             /* cos theta >= 0: u = v */
             float g;
-            if (s2 < 0.008649F) {
-                /* sin^2 theta < 0.008649: Taylor series, 3 terms */
-                g = s2*(0.075F*s2 + 0.16666667F) + 1.0F;
-            } else {
-                /* 2 atan(sin theta / (1 + cos theta)) / sin theta */
-                const float t0 = sqrtf(s2);
-                const float t1 = cos_theta + 1.0F;
-                g = 2.0F*atanf(t0/t1)/t0;
+            {
+                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1999,39 +2088,48 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t2 = 2.0F*(M0 - cos_theta);
-                r0 = t2;
+                const float t0 = 2.0F*(M0 - cos_theta);
+                r0 = t0;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t2;
+                r_k = t0;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t3 = 2.0F*(M4 - cos_theta);
+                const float t1 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t3;
+                r1 = t1;
                 r2 = M5 + M7;
-                r_k = t3;
+                r_k = t1;
             } else {
                 /* R22 largest */
-                const float t4 = 2.0F*(M8 - cos_theta);
+                const float t2 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t4;
-                r_k = t4;
+                r2 = t2;
+                r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float t5 = 1.0F/sqrtf(m);
-            const float t6 = r0*t5;
-            const float t7 = r1*t5;
-            const float t8 = r2*t5;
-            const float t9 = t6*v0 + t7*v1 + t8*v2;
-            const float t10 = t9/one_minus_cos;
-            const float t11 = -2.0F*atanf(t10) + copysignf(3.1415927F, t9) + (t9 - t9);
-            f = t11;
-            u0 = t6;
-            u1 = t7;
-            u2 = t8;
-            k_half = 0.5F*t10*t11;
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            }
+            const float t3 = 1.0F/sqrtf(m);
+            const float t4 = r0*t3;
+            const float t5 = r1*t3;
+            const float t6 = r2*t3;
+            const float t7 = t4*v0 + t5*v1 + t6*v2;
+            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
+            f = t8;
+            u0 = t4;
+            u1 = t5;
+            u2 = t6;
+            k_half = 0.5F*t7*t8/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2050,40 +2148,40 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t12 = -e*theta2 + 1.0F;
-    const float t13 = bw0*w0 + t12;
-    const float t14 = 0.5F*w2;
-    const float t15 = bw0*w1;
-    const float t16 = -t14 + t15;
-    const float t17 = 0.5F*w1;
-    const float t18 = bw0*w2;
-    const float t19 = t17 + t18;
-    const float t20 = t14 + t15;
-    const float t21 = bw1*w1 + t12;
-    const float t22 = 0.5F*w0;
-    const float t23 = bw1*w2;
-    const float t24 = -t22 + t23;
-    const float t25 = -t17 + t18;
-    const float t26 = t22 + t23;
-    const float t27 = bw2*w2 + t12;
-    J_R2[0] = t13;
-    J_R2[1] = t16;
-    J_R2[2] = t19;
-    J_R2[3] = t20;
-    J_R2[4] = t21;
-    J_R2[5] = t24;
-    J_R2[6] = t25;
-    J_R2[7] = t26;
-    J_R2[8] = t27;
-    J_R1[0] = -t13;
-    J_R1[1] = -t20;
-    J_R1[2] = -t25;
-    J_R1[3] = -t16;
-    J_R1[4] = -t21;
-    J_R1[5] = -t26;
-    J_R1[6] = -t19;
-    J_R1[7] = -t24;
-    J_R1[8] = -t27;
+    const float t9 = -e*theta2 + 1.0F;
+    const float t10 = bw0*w0 + t9;
+    const float t11 = 0.5F*w2;
+    const float t12 = bw0*w1;
+    const float t13 = -t11 + t12;
+    const float t14 = 0.5F*w1;
+    const float t15 = bw0*w2;
+    const float t16 = t14 + t15;
+    const float t17 = t11 + t12;
+    const float t18 = bw1*w1 + t9;
+    const float t19 = 0.5F*w0;
+    const float t20 = bw1*w2;
+    const float t21 = -t19 + t20;
+    const float t22 = -t14 + t15;
+    const float t23 = t19 + t20;
+    const float t24 = bw2*w2 + t9;
+    J_R2[0] = t10;
+    J_R2[1] = t13;
+    J_R2[2] = t16;
+    J_R2[3] = t17;
+    J_R2[4] = t18;
+    J_R2[5] = t21;
+    J_R2[6] = t22;
+    J_R2[7] = t23;
+    J_R2[8] = t24;
+    J_R1[0] = -t10;
+    J_R1[1] = -t17;
+    J_R1[2] = -t22;
+    J_R1[3] = -t13;
+    J_R1[4] = -t18;
+    J_R1[5] = -t23;
+    J_R1[6] = -t16;
+    J_R1[7] = -t21;
+    J_R1[8] = -t24;
 }
 
 #ifndef RBM_FLOAT_ONLY

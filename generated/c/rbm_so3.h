@@ -115,18 +115,16 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * entries are ordinary input.
  *
  * rbm_so3_log (double):
- *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
- *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   51 operations after CSE: cos theta >= 0: u = v
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
- *   26 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
- *   28 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   46 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   47 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   41 operations after CSE: cos theta >= 0: u = v
+ *   76 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -242,18 +240,16 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * subnormal entries are ordinary input.
  *
  * rbm_so3_minus (double):
- *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
- *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   96 operations after CSE: cos theta >= 0: u = v
+ *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
- *   71 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
- *   73 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   92 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   86 operations after CSE: cos theta >= 0: u = v
+ *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -277,18 +273,16 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_dist (double):
- *   80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms
- *   82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   105 operations after CSE: cos theta >= 0: u = v
+ *   140 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
- *   80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms
- *   82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
- *   100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   95 operations after CSE: cos theta >= 0: u = v
+ *   130 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -312,28 +306,24 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   208 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / sin and cos of theta/2
- *   210 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
- *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
- *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   233 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   268 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   192 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   172 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / sin and cos of theta/2
- *   194 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   174 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
- *   212 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   213 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   207 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   187 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   242 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -513,28 +503,24 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * entries are ordinary input.
  *
  * rbm_so3_minus_jac (double):
- *   107 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 1.024e-05: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   109 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0004: Taylor series, 3 terms
- *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
- *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   167 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   165 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   105 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 0.008649: Taylor series, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.0289: Taylor series, 2 terms
- *   107 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   120 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   120 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
