@@ -124,7 +124,7 @@ def function_view(f: Function, prefix: str, c_view) -> dict:
                 lines=[dict(depth=line.depth, kind=line.kind, text=line.text, tex=line.tex,
                             mathml=line.mathml) for line in block_lines(block, output_names(f))],
                 ops=operation_counts(block, c_view.variants[0].paths),
-                float_switches=[b for b in _labels(f.block(FLOAT)) if "Taylor" in b])
+                float_switches=[b for b in _labels(f.block(FLOAT)) if "Taylor" in b or "polynomials" in b])
 
 
 def _labels(block: Block) -> list[str]:

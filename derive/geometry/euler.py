@@ -57,7 +57,7 @@ def half_angle(t, n: int, precision: Precision) -> Choose:
     polynomial = leaf((h * series.polynomial(0, x), series.polynomial(1, x)))
     return Choose((sh, ch), select(
         (x < series.x_switch, polynomial, f"|a{n}| < {float(2 * series.y_switch):.6g}: "
-                                          f"Taylor polynomials, {series.terms} terms"),
+                                          f"polynomials, {series.terms} terms"),
         (sp.true, leaf((sp.sin(h), sp.cos(h))), f"sin and cos of a{n}/2"),
         lets=[Let(h, t / 2)]))
 

@@ -178,24 +178,34 @@ def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision
                      f"in {precision.name}")
 
 
-def minimax_even(closed: sp.Expr, y: sp.Symbol, y_max: sp.Rational,
-                 precision: Precision) -> SmallSeries:
-    """A polynomial in x = y² for the even function `closed` on |y| ≤ y_max that
-    is within u/16 of it there: Chebyshev interpolation in x on [0, y_max²]
-    (mpmath.chebyfit, near-minimax), the fewest terms that reach the bound.
-    Cheaper than the Taylor polynomial, whose error is all at y_max; for C only
-    (it does not bound the derivatives)."""
+def minimax_even(closed, y: sp.Symbol, y_max: sp.Rational, precision: Precision) -> SmallSeries:
+    """Polynomials in x = y² for the even functions `closed` (one or a tuple)
+    on |y| ≤ y_max, each within u/8 of its function there: Chebyshev
+    interpolation in x on [0, y_max²] (mpmath.chebyfit, near-minimax) of
+    (f − f(0))/x, so that the constant term is f(0) exactly; the fewest
+    terms that reach the bound.  Cheaper than Taylor polynomials,
+    whose error is all at y_max; for C only (the derivatives are not bounded)."""
     import mpmath
-    c0 = _even_coefficients(closed, y, 1)[0]
-    f = sp.lambdify(y, closed, "mpmath")
+    closed = closed if isinstance(closed, tuple) else (closed,)
+    coefficients = []
     with mpmath.workdps(40):
-        def g(x):
-            return mpmath.mpf(c0.p) / c0.q if x == 0 else f(mpmath.sqrt(x))
         X = mpmath.mpf(y_max.p) / y_max.q
-        for N in range(2, MAX_TERMS + 1):
-            coeffs, err = mpmath.chebyfit(g, [0, X**2], N, error=True)
-            if err <= mpmath.mpf(precision.unit_roundoff.p) / precision.unit_roundoff.q / 16:
-                exact = tuple(sp.Rational(sp.Float(c, 40)) for c in reversed(coeffs))
-                return SmallSeries((closed,), y, (exact,), y_max)
-    raise ValueError(f"no polynomial of at most {MAX_TERMS} terms for {closed} on "
-                     f"|{y}| <= {y_max} in {precision.name}")
+        bound = mpmath.mpf(precision.unit_roundoff.p) / precision.unit_roundoff.q / 8
+        for f in closed:
+            c0, c1 = _even_coefficients(f, y, 2)
+            fn = sp.lambdify(y, f, "mpmath")
+
+            def g(x, fn=fn, c0=c0, c1=c1):    # (f − f(0))/x: the constant term stays exact
+                if x == 0:
+                    return mpmath.mpf(c1.p) / c1.q
+                return (fn(mpmath.sqrt(x)) - mpmath.mpf(c0.p) / c0.q) / x
+            for N in range(2, MAX_TERMS + 1):
+                cs, err = mpmath.chebyfit(g, [0, X**2], N - 1, error=True)
+                if err * X**2 <= bound:
+                    coefficients.append((c0,) + tuple(sp.Rational(sp.Float(c, 40))
+                                                      for c in reversed(cs)))
+                    break
+            else:
+                raise ValueError(f"no polynomial of at most {MAX_TERMS} terms for {f} on "
+                                 f"|{y}| <= {y_max} in {precision.name}")
+    return SmallSeries(closed, y, tuple(coefficients), y_max)

@@ -59,10 +59,11 @@ def rodrigues(w, a, b, theta2, name="bw") -> Block:
 def exp_series(precision: Precision):
     """q(h) = sin h / h and cos h as polynomials in h² (series.py): in C on
     all of |h| ≤ π/2 (rounded up), i.e. |θ| ≤ π, the range of log, without
-    libm calls; in CasADi, where sin is one node, only near 0."""
+    libm calls (near-minimax, series.minimax_even); in CasADi, where sin is
+    one node, Taylor polynomials near 0 only."""
     closed = (sp.sin(y) / y, sp.cos(y))
     if precision.polynomial_trig:
-        return domain_series(closed, y, round_to_digits(sp.pi / 2, up=True), precision)
+        return minimax_even(closed, y, round_to_digits(sp.pi / 2, up=True), precision)
     return small_series(closed, y, precision)
 
 
@@ -70,8 +71,8 @@ def half_angle(x, precision: Precision) -> Block:
     """(sin h / h, cos h) for h = θ/2, from x = θ² (the coefficients of exp
     and of the quaternion of a rotation vector).
 
-    In C, for θ < 3.2 (all of the range of log) Taylor polynomials in h²
-    whose truncation is below the unit roundoff: smooth at θ = 0 and cheaper
+    In C, for θ < 3.2 (all of the range of log) polynomials in h² whose
+    error is below the unit roundoff: smooth at θ = 0 and cheaper
     than sin and cos; beyond, sin and cos.  In CasADi, where sin is one node,
     the polynomials serve near 0 only.
     """
@@ -80,7 +81,7 @@ def half_angle(x, precision: Precision) -> Block:
     x_max = 4 * series.x_switch                       # θ² = 4 h²
     return select(
         (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
-         f"theta < {float(2 * series.y_switch):.6g}: Taylor polynomials in theta^2, "
+         f"theta < {float(2 * series.y_switch):.6g}: polynomials in theta^2, "
          f"{series.terms} terms"),
         (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
                        lets=[Let(xp, x, safe=x_max), Let(h, sp.sqrt(xp) / 2)]),
@@ -136,7 +137,7 @@ EIGHTH_TANGENT = round_to_digits(sp.tan(sp.pi / 16), up=True)    # tan(θ/8) for
 @lru_cache(maxsize=None)
 def atan_series(precision: Precision):
     """atan(y)/y as a polynomial in y² on |y| ≤ tan(π/16) (rounded up), within
-    u/16 (series.minimax_even: 8 terms in double where Taylor needs 11)."""
+    u/8 (series.minimax_even: 8 terms in double where Taylor needs 11)."""
     return minimax_even(sp.atan(y) / y, y, EIGHTH_TANGENT, precision)
 
 

@@ -18,8 +18,8 @@ R_SYM = sp.Matrix(3, 3, sp.symbols("R0:9", real=True))
 
 
 def closed_form(label: str) -> bool:
-    """Pick the closed-form branches, not the Taylor ones."""
-    return "Taylor" not in label
+    """Pick the closed-form branches, not the polynomial ones."""
+    return "Taylor" not in label and "polynomials" not in label
 
 
 def exp_closed(axis=n, angle=2 * h, precision=PRECISIONS[0]) -> sp.Matrix:
@@ -44,8 +44,11 @@ def _partial_sum_residual(order=7):
 
 
 def _all_series():
+    """The Taylor branches (the C variants' polynomials of exp are near-minimax:
+    series_within_u checks them)."""
     for precision in TARGETS:
-        yield precision, so3.exp_series(precision)
+        if not precision.polynomial_trig:
+            yield precision, so3.exp_series(precision)
         yield precision, so3.log_series(precision)
         yield precision, so3.inverse_series(precision)
 
@@ -139,7 +142,7 @@ def _series_error():
     worst = 0
     jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
                  for symbols in ((so3.C,), (so3.B1, so3.C1))]
-    jacobians += [(p, so3.atan_series(p)) for p in PRECISIONS]    # not Taylor: C only
+    jacobians += [(p, f(p)) for p in PRECISIONS for f in (so3.atan_series, so3.exp_series)]
     for precision, series in list(_all_series()) + jacobians:
         for k in range(1, 33):
             y = series.y_switch * sp.Rational(k, 32)

@@ -83,10 +83,10 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -126,10 +126,10 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -188,7 +188,7 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -229,7 +229,7 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -275,7 +275,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -316,7 +316,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -508,10 +508,10 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -566,10 +566,10 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -652,7 +652,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -693,7 +693,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -757,7 +757,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -798,7 +798,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -862,7 +862,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -903,7 +903,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -966,7 +966,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -1007,7 +1007,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -1073,7 +1073,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1114,7 +1114,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -1133,10 +1133,10 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1225,7 +1225,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1266,7 +1266,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -1285,10 +1285,10 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(t8*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1337,10 +1337,10 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1388,10 +1388,10 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1439,10 +1439,10 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1490,10 +1490,10 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1541,10 +1541,10 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1591,10 +1591,10 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1641,10 +1641,10 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1691,10 +1691,10 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1742,10 +1742,10 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1813,10 +1813,10 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1922,7 +1922,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1964,7 +1964,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -2080,7 +2080,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -2122,7 +2122,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -2621,10 +2621,10 @@ void rbm_quat_exp(const double w[3], double q[4])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2648,10 +2648,10 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        sinc_half = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2813,10 +2813,10 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t6 = 0.25*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2895,10 +2895,10 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t6 = 0.25F*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(t6*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t6*(t6*(t6*(t6*(t6*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        sinc_half = t6*(t6*(t6*(t6*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t6*(t6*(t6*(t6*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3153,10 +3153,10 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         double q, cos_half;
         if (theta2 < 10.24) {
-            /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+            /* theta < 3.2: polynomials in theta^2, 9 terms */
             const double t2 = 0.25*theta2;
-            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of theta/2 */
             const double half_theta = 0.5*sqrt(theta2);
@@ -3220,10 +3220,10 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         float q, cos_half;
         if (theta2 < 10.24F) {
-            /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+            /* theta < 3.2: polynomials in theta^2, 6 terms */
             const float t2 = 0.25F*theta2;
-            q = t2*(t2*(t2*(t2*(t2*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-            cos_half = t2*(t2*(t2*(t2*(t2*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            q = t2*(t2*(t2*(t2*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+            cos_half = t2*(t2*(t2*(t2*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of theta/2 */
             const float half_theta = 0.5F*sqrtf(theta2);
@@ -3284,7 +3284,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -3325,7 +3325,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -3385,7 +3385,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -3426,7 +3426,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -3468,10 +3468,10 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -3482,10 +3482,10 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -3496,10 +3496,10 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -3538,10 +3538,10 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -3552,10 +3552,10 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -3566,10 +3566,10 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -3608,10 +3608,10 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -3622,10 +3622,10 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -3636,10 +3636,10 @@ void rbm_euler_xyz_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -3667,10 +3667,10 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -3681,10 +3681,10 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -3695,10 +3695,10 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -3788,10 +3788,10 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -3802,10 +3802,10 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -3816,10 +3816,10 @@ void rbm_euler_xzy_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -3858,10 +3858,10 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -3872,10 +3872,10 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -3886,10 +3886,10 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -3928,10 +3928,10 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -3942,10 +3942,10 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -3956,10 +3956,10 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -3986,10 +3986,10 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4000,10 +4000,10 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4014,10 +4014,10 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4110,10 +4110,10 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4124,10 +4124,10 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4138,10 +4138,10 @@ void rbm_euler_yxz_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4180,10 +4180,10 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4194,10 +4194,10 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4208,10 +4208,10 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4250,10 +4250,10 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4264,10 +4264,10 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4278,10 +4278,10 @@ void rbm_euler_yxz_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4309,10 +4309,10 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4323,10 +4323,10 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4337,10 +4337,10 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4434,10 +4434,10 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4448,10 +4448,10 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4462,10 +4462,10 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4504,10 +4504,10 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4518,10 +4518,10 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4532,10 +4532,10 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4574,10 +4574,10 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4588,10 +4588,10 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4602,10 +4602,10 @@ void rbm_euler_yzx_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4633,10 +4633,10 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4647,10 +4647,10 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4661,10 +4661,10 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4754,10 +4754,10 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4768,10 +4768,10 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4782,10 +4782,10 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4824,10 +4824,10 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4838,10 +4838,10 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4852,10 +4852,10 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -4894,10 +4894,10 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -4908,10 +4908,10 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -4922,10 +4922,10 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -4953,10 +4953,10 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -4967,10 +4967,10 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -4981,10 +4981,10 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5074,10 +5074,10 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5088,10 +5088,10 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5102,10 +5102,10 @@ void rbm_euler_zyx_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5144,10 +5144,10 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5158,10 +5158,10 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5172,10 +5172,10 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5214,10 +5214,10 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5228,10 +5228,10 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5242,10 +5242,10 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5273,10 +5273,10 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5287,10 +5287,10 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5301,10 +5301,10 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5398,10 +5398,10 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5412,10 +5412,10 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5426,10 +5426,10 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5468,10 +5468,10 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5482,10 +5482,10 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5496,10 +5496,10 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5538,10 +5538,10 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5552,10 +5552,10 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5566,10 +5566,10 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5596,10 +5596,10 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5610,10 +5610,10 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5624,10 +5624,10 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5718,10 +5718,10 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5732,10 +5732,10 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5746,10 +5746,10 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5788,10 +5788,10 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5802,10 +5802,10 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5816,10 +5816,10 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -5858,10 +5858,10 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -5872,10 +5872,10 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -5886,10 +5886,10 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -5917,10 +5917,10 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -5931,10 +5931,10 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -5945,10 +5945,10 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6040,10 +6040,10 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6054,10 +6054,10 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6068,10 +6068,10 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6110,10 +6110,10 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6124,10 +6124,10 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6138,10 +6138,10 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6180,10 +6180,10 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6194,10 +6194,10 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6208,10 +6208,10 @@ void rbm_euler_yxy_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6239,10 +6239,10 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6253,10 +6253,10 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6267,10 +6267,10 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6362,10 +6362,10 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6376,10 +6376,10 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6390,10 +6390,10 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6432,10 +6432,10 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6446,10 +6446,10 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6460,10 +6460,10 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6502,10 +6502,10 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6516,10 +6516,10 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6530,10 +6530,10 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6560,10 +6560,10 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6574,10 +6574,10 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6588,10 +6588,10 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6682,10 +6682,10 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6696,10 +6696,10 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6710,10 +6710,10 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6752,10 +6752,10 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6766,10 +6766,10 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6780,10 +6780,10 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -6822,10 +6822,10 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -6836,10 +6836,10 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -6850,10 +6850,10 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -6881,10 +6881,10 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -6895,10 +6895,10 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -6909,10 +6909,10 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -7004,10 +7004,10 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -7018,10 +7018,10 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -7032,10 +7032,10 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -7074,10 +7074,10 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -7088,10 +7088,10 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -7102,10 +7102,10 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -7144,10 +7144,10 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     {
         const double h0 = 0.5*a_0;
         if ((h0*h0) < 2.56) {
-            /* |a0| < 3.2: Taylor polynomials, 11 terms */
+            /* |a0| < 3.2: polynomials, 9 terms */
             const double t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.9572941063391263e-20*t0 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.110317623312165e-19*t0 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half0 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sin(h0);
@@ -7158,10 +7158,10 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     {
         const double h1 = 0.5*a_1;
         if ((h1*h1) < 2.56) {
-            /* |a1| < 3.2: Taylor polynomials, 11 terms */
+            /* |a1| < 3.2: polynomials, 9 terms */
             const double t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(1.9572941063391263e-20*t1 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.110317623312165e-19*t1 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sin(h1);
@@ -7172,10 +7172,10 @@ void rbm_euler_zyz_to_quat(const double a[3], double q[4])
     {
         const double h2 = 0.5*a_2;
         if ((h2*h2) < 2.56) {
-            /* |a2| < 3.2: Taylor polynomials, 11 terms */
+            /* |a2| < 3.2: polynomials, 9 terms */
             const double t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.9572941063391263e-20*t2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.110317623312165e-19*t2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(2.72848526429958e-15*t2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 1.5152522067794733e-16*t2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sin(h2);
@@ -7203,10 +7203,10 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     {
         const float h0 = 0.5F*a_0;
         if ((h0*h0) < 2.56F) {
-            /* |a0| < 3.2: Taylor polynomials, 7 terms */
+            /* |a0| < 3.2: polynomials, 6 terms */
             const float t0 = (h0*h0);
-            s_half0 = h0*(t0*(t0*(t0*(t0*(t0*(1.6059044e-10F*t0 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half0 = t0*(t0*(t0*(t0*(t0*(2.0876756e-09F*t0 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half0 = h0*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half0 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a0/2 */
             s_half0 = sinf(h0);
@@ -7217,10 +7217,10 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     {
         const float h1 = 0.5F*a_1;
         if ((h1*h1) < 2.56F) {
-            /* |a1| < 3.2: Taylor polynomials, 7 terms */
+            /* |a1| < 3.2: polynomials, 6 terms */
             const float t1 = (h1*h1);
-            s_half1 = h1*(t1*(t1*(t1*(t1*(t1*(1.6059044e-10F*t1 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half1 = t1*(t1*(t1*(t1*(t1*(2.0876756e-09F*t1 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half1 = h1*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a1/2 */
             s_half1 = sinf(h1);
@@ -7231,10 +7231,10 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4])
     {
         const float h2 = 0.5F*a_2;
         if ((h2*h2) < 2.56F) {
-            /* |a2| < 3.2: Taylor polynomials, 7 terms */
+            /* |a2| < 3.2: polynomials, 6 terms */
             const float t2 = (h2*h2);
-            s_half2 = h2*(t2*(t2*(t2*(t2*(t2*(1.6059044e-10F*t2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F);
-            c_half2 = t2*(t2*(t2*(t2*(t2*(2.0876756e-09F*t2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            s_half2 = h2*(t2*(t2*(t2*(t2*(2.753489e-06F - 2.4044434e-08F*t2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t2*(t2*(t2*(t2*(2.4772546e-05F - 2.625131e-07F*t2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of a2/2 */
             s_half2 = sinf(h2);
@@ -8016,10 +8016,10 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -8078,10 +8078,10 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -8161,7 +8161,7 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8203,7 +8203,7 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -8277,7 +8277,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8319,7 +8319,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -8384,10 +8384,10 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -8467,10 +8467,10 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -8583,7 +8583,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8625,7 +8625,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -8723,7 +8723,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8765,7 +8765,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -8863,7 +8863,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -8905,7 +8905,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -8995,7 +8995,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -9037,7 +9037,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -9130,7 +9130,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -9172,7 +9172,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 const double t3 = 1.0/sqrt(m);
                 const double t4 = r0*t3;
@@ -9214,10 +9214,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9342,7 +9342,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -9384,7 +9384,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 const float t3 = 1.0F/sqrtf(m);
                 const float t4 = r0*t3;
@@ -9426,10 +9426,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9506,10 +9506,10 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9618,10 +9618,10 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9730,10 +9730,10 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9842,10 +9842,10 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9954,10 +9954,10 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -10096,10 +10096,10 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -10238,10 +10238,10 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -10380,10 +10380,10 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -10523,10 +10523,10 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -10687,10 +10687,10 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -10897,7 +10897,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -10939,7 +10939,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 const double t3 = 1.0/sqrt(m);
                 const double t4 = r0*t3;
@@ -10981,10 +10981,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -11266,7 +11266,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -11308,7 +11308,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 const float t3 = 1.0F/sqrtf(m);
                 const float t4 = r0*t3;
@@ -11350,10 +11350,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);

@@ -90,11 +90,11 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   73 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   37 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   57 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   53 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   37 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -125,10 +125,10 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
- *   41 operations after CSE: cos theta >= 0: u = v
- *   76 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   43 operations after CSE: cos theta >= 0: u = v
+ *   78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -215,11 +215,11 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   85 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   105 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   101 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -250,10 +250,10 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
- *   86 operations after CSE: cos theta >= 0: u = v
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   88 operations after CSE: cos theta >= 0: u = v
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -283,10 +283,10 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
- *   95 operations after CSE: cos theta >= 0: u = v
- *   130 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   97 operations after CSE: cos theta >= 0: u = v
+ *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -310,24 +310,24 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   233 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   268 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   262 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   207 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   187 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   242 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
+ *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   240 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -348,14 +348,14 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
- *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -377,14 +377,14 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
- *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -408,14 +408,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
@@ -438,14 +438,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
@@ -472,14 +472,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   99 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
- *   95 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   83 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   91 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   79 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -517,14 +517,14 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   120 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   120 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
@@ -749,11 +749,11 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   51 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   15 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
- *   35 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   15 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -825,23 +825,23 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   121 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 9 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   132 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 9 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   137 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   136 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 9 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   105 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   101 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   116 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   112 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   121 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
- *   120 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -952,12 +952,12 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3]);
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   84 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 9 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   68 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   64 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -996,14 +996,14 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  *
  * rbm_rot_to_axis_angle_f (float):
- *   48 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
- *   53 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
- *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   50 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
+ *   55 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
+ *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);
@@ -1022,23 +1022,23 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1060,23 +1060,23 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1139,23 +1139,23 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1177,23 +1177,23 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1256,23 +1256,23 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1294,23 +1294,23 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1373,23 +1373,23 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1411,23 +1411,23 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1490,23 +1490,23 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1528,23 +1528,23 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1607,23 +1607,23 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1645,23 +1645,23 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1724,23 +1724,23 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1762,23 +1762,23 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1841,23 +1841,23 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1879,23 +1879,23 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1958,23 +1958,23 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1996,23 +1996,23 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2075,23 +2075,23 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2113,23 +2113,23 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2192,23 +2192,23 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2230,23 +2230,23 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2309,23 +2309,23 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2347,23 +2347,23 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2671,14 +2671,14 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_exp (double):
- *   128 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   106 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   122 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   100 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   92 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   70 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_se3_exp_f (float):
- *   102 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   90 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   98 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   86 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   82 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   70 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -2719,14 +2719,14 @@ void rbm_se3_exp_f(const float xi[6], float T[16]);
  *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_log_f (float):
- *   85 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   85 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   120 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   120 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   87 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   87 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_log(const double T[16], double xi[6]);
@@ -2746,14 +2746,14 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus (double):
- *   194 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   172 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   188 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   166 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   158 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   136 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_se3_plus_f (float):
- *   168 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   156 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   164 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   152 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   148 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   136 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -2793,14 +2793,14 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16]);
  *   200 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_f (float):
- *   154 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   154 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   189 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   190 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   190 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   190 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   190 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   156 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   156 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6]);
@@ -2833,14 +2833,14 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6]);
  *   230 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_dist_f (float):
- *   184 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   184 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   186 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   186 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_se3_dist(const double T1[16], const double T2[16]);
@@ -2866,72 +2866,72 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  * ordinary input.
  *
  * rbm_se3_interp (double):
- *   383 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   361 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   377 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   355 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   347 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   325 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   381 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   359 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   375 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   353 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   345 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   323 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   418 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   396 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   412 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   390 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   382 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   416 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   394 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   410 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   388 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   380 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   419 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   397 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   413 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   391 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   417 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   395 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   411 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   389 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   419 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   397 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   413 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   391 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   417 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   395 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   411 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   389 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  *
  * rbm_se3_interp_f (float):
- *   345 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   333 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   325 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   313 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   345 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   333 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   325 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   313 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   380 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   368 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   348 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   380 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   368 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   348 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   369 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   369 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   369 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   369 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   349 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   343 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   331 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   327 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   315 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   343 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   331 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   327 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   315 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   366 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   366 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16]);
@@ -2952,20 +2952,20 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left (double):
- *   322 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   281 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   300 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   259 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
  *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_jac_left_f (float):
- *   272 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   255 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   260 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   243 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   268 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   251 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   256 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   239 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
  *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
  *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
@@ -2989,20 +2989,20 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right (double):
- *   322 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   281 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   300 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   259 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
  *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_jac_right_f (float):
- *   272 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   255 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   260 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   243 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   268 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   251 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   256 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   239 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
  *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
  *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
@@ -3027,14 +3027,14 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left_inv (double):
- *   451 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   449 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   410 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   408 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   429 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   427 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   388 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   386 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3045,14 +3045,14 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36]);
  *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_jac_left_inv_f (float):
- *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3081,14 +3081,14 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right_inv (double):
- *   451 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   449 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   410 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   408 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   429 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   427 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   388 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   386 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3099,14 +3099,14 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
  *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_jac_right_inv_f (float):
- *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   399 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   382 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   387 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   370 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3140,20 +3140,20 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus_jac (double):
- *   424 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   383 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   402 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   361 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form
+ *   418 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   396 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   355 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
  *   388 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   347 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   366 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   325 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_plus_jac_f (float):
- *   374 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   357 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   362 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   345 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form
+ *   370 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   353 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   358 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   341 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
  *   354 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   337 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
  *   342 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
@@ -3183,14 +3183,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  * entries are ordinary input.
  *
  * rbm_se3_minus_jac (double):
- *   938 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   936 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   895 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   916 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   914 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   873 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   932 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   930 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   910 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   908 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   867 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   902 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   900 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   861 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3199,14 +3199,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   878 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   936 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   934 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   895 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   893 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   914 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   912 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   871 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   930 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   928 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   906 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   865 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   900 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   898 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3215,14 +3215,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   876 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   835 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   973 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   971 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   932 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   951 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   949 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   967 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   965 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   926 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   924 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   945 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   943 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   904 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3231,14 +3231,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   913 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   971 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   969 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   949 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   947 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   965 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   924 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   943 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3247,14 +3247,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   974 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   972 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   952 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   950 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   968 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   946 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3263,14 +3263,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   972 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   970 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   950 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   948 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   964 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   923 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   942 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   934 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3279,14 +3279,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   974 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   972 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   952 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   950 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   968 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   946 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3295,14 +3295,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   972 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   970 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   950 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   948 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   964 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   923 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   942 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   934 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3313,134 +3313,134 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_jac_f (float):
- *   874 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   857 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   857 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   862 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   862 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   845 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   845 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   842 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   842 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   862 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   862 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   845 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   845 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   842 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   842 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   877 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   877 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   860 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   860 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   877 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   877 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   860 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   860 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   861 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   855 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   860 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   860 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   843 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   843 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   844 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   844 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   827 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   827 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   855 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   860 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   860 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   843 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   843 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   839 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   839 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   844 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   844 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36], double J_T1[36]);

@@ -40,10 +40,10 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         double q, cos_half;
         if (theta2 < 10.24) {
-            /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+            /* theta < 3.2: polynomials in theta^2, 9 terms */
             const double t2 = 0.25*theta2;
-            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
         } else {
             /* sin and cos of theta/2 */
             const double half_theta = 0.5*sqrt(theta2);
@@ -107,10 +107,10 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         float q, cos_half;
         if (theta2 < 10.24F) {
-            /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+            /* theta < 3.2: polynomials in theta^2, 6 terms */
             const float t2 = 0.25F*theta2;
-            q = t2*(t2*(t2*(t2*(t2*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-            cos_half = t2*(t2*(t2*(t2*(t2*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+            q = t2*(t2*(t2*(t2*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+            cos_half = t2*(t2*(t2*(t2*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
         } else {
             /* sin and cos of theta/2 */
             const float half_theta = 0.5F*sqrtf(theta2);
@@ -171,7 +171,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -212,7 +212,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -272,7 +272,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -313,7 +313,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;

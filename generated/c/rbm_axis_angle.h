@@ -47,12 +47,12 @@ extern "C" {
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   84 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 9 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   68 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   64 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -91,14 +91,14 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  *
  * rbm_rot_to_axis_angle_f (float):
- *   48 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
- *   53 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
- *   83 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   84 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   50 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
+ *   55 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
+ *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);

@@ -36,23 +36,23 @@ extern "C" {
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -74,23 +74,23 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -153,23 +153,23 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -191,23 +191,23 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzy_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzy_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -270,23 +270,23 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -308,23 +308,23 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -387,23 +387,23 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -425,23 +425,23 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -504,23 +504,23 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -542,23 +542,23 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxy_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxy_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -621,23 +621,23 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -659,23 +659,23 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -738,23 +738,23 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -776,23 +776,23 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xyx_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xyx_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -855,23 +855,23 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -893,23 +893,23 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_xzx_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_xzx_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -972,23 +972,23 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1010,23 +1010,23 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yxy_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yxy_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1089,23 +1089,23 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1127,23 +1127,23 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_yzy_to_quat (double):
- *   152 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   112 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   112 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   72 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   134 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   100 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   100 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_yzy_to_quat_f (float):
- *   104 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   80 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   56 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   56 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   72 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   72 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1206,23 +1206,23 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1244,23 +1244,23 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zxz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zxz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1323,23 +1323,23 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_rot (double):
- *   166 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   126 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   126 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   86 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   148 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   114 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   114 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_rot_f (float):
- *   118 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   94 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   94 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   70 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   70 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   86 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   86 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1361,23 +1361,23 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_euler_zyz_to_quat (double):
- *   151 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   111 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: |a0| < 3.2: Taylor polynomials, 11 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   111 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / |a2| < 3.2: Taylor polynomials, 11 terms
- *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 11 terms / sin and cos of a2/2
- *   71 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 11 terms
+ *   133 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   99 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: |a0| < 3.2: polynomials, 9 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   99 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  *
  * rbm_euler_zyz_to_quat_f (float):
- *   103 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   79 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: |a0| < 3.2: Taylor polynomials, 7 terms / sin and cos of a1/2 / sin and cos of a2/2
- *   79 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / |a2| < 3.2: Taylor polynomials, 7 terms
- *   55 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: Taylor polynomials, 7 terms / sin and cos of a2/2
- *   55 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: Taylor polynomials, 7 terms
+ *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   71 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: |a0| < 3.2: polynomials, 6 terms / sin and cos of a1/2 / sin and cos of a2/2
+ *   71 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
  */
 #ifndef RBM_FLOAT_ONLY

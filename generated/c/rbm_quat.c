@@ -368,10 +368,10 @@ void rbm_quat_exp(const double w[3], double q[4])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -395,10 +395,10 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        sinc_half = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -560,10 +560,10 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t6 = 0.25*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -642,10 +642,10 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t6 = 0.25F*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(t6*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t6*(t6*(t6*(t6*(t6*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        sinc_half = t6*(t6*(t6*(t6*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t6*(t6*(t6*(t6*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);

@@ -217,11 +217,11 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   51 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   15 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
- *   35 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   15 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -293,23 +293,23 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   121 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 9 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   132 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 9 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   137 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   136 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 9 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   105 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   101 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   116 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   112 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   121 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
- *   120 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY

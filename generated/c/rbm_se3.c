@@ -709,10 +709,10 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -771,10 +771,10 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -854,7 +854,7 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -896,7 +896,7 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -970,7 +970,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1012,7 +1012,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -1077,10 +1077,10 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1160,10 +1160,10 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1276,7 +1276,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1318,7 +1318,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -1416,7 +1416,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1458,7 +1458,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -1556,7 +1556,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1598,7 +1598,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -1688,7 +1688,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1730,7 +1730,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -1823,7 +1823,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -1865,7 +1865,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 const double t3 = 1.0/sqrt(m);
                 const double t4 = r0*t3;
@@ -1907,10 +1907,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2035,7 +2035,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -2077,7 +2077,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 const float t3 = 1.0F/sqrtf(m);
                 const float t4 = r0*t3;
@@ -2119,10 +2119,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2199,10 +2199,10 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2311,10 +2311,10 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2423,10 +2423,10 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2535,10 +2535,10 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2647,10 +2647,10 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2789,10 +2789,10 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2931,10 +2931,10 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3073,10 +3073,10 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3216,10 +3216,10 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3380,10 +3380,10 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3590,7 +3590,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -3632,7 +3632,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 const double t3 = 1.0/sqrt(m);
                 const double t4 = r0*t3;
@@ -3674,10 +3674,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3959,7 +3959,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
                 u0 = v0;
@@ -4001,7 +4001,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 const float t3 = 1.0F/sqrtf(m);
                 const float t4 = r0*t3;
@@ -4043,10 +4043,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(t13*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);

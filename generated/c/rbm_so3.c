@@ -78,10 +78,10 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -121,10 +121,10 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -183,7 +183,7 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -224,7 +224,7 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -270,7 +270,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -311,7 +311,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -503,10 +503,10 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -561,10 +561,10 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -647,7 +647,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -688,7 +688,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -752,7 +752,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -793,7 +793,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -857,7 +857,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -898,7 +898,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
         const double t4 = r0*t3;
@@ -961,7 +961,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
         u0 = v0;
@@ -1002,7 +1002,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
         const float t4 = r0*t3;
@@ -1068,7 +1068,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1109,7 +1109,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -1128,10 +1128,10 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1220,7 +1220,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1261,7 +1261,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;
@@ -1280,10 +1280,10 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(t8*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1332,10 +1332,10 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1383,10 +1383,10 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1434,10 +1434,10 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1485,10 +1485,10 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1536,10 +1536,10 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1586,10 +1586,10 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1636,10 +1636,10 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1686,10 +1686,10 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1737,10 +1737,10 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 11 terms */
+        /* theta < 3.2: polynomials in theta^2, 9 terms */
         const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.893235265847816e-21*theta2 - 8.22063524662433e-18) + 2.8114572543455206e-15) - 7.647163731819816e-13) + 1.6059043836821613e-10) - 2.505210838544172e-08) + 2.7557319223985893e-06) - 0.0001984126984126984) + 0.008333333333333333) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(1.0275794058280412e-19*theta2 - 1.5619206968586225e-16) + 4.779477332387385e-14) - 1.1470745597729725e-11) + 2.08767569878681e-09) - 2.755731922398589e-07) + 2.48015873015873e-05) - 0.001388888888888889) + 0.041666666666666664) - 0.5) + 1.0;
+        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1808,10 +1808,10 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
     if (theta2 < 10.24F) {
-        /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
         const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(4.014761e-11F*theta2 - 2.5052108e-08F) + 2.7557319e-06F) - 0.0001984127F) + 0.008333334F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(t0*(5.219189e-10F*theta2 - 2.755732e-07F) + 2.4801588e-05F) - 0.0013888889F) + 0.041666668F) - 0.5F) + 1.0F;
+        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1917,7 +1917,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -1959,7 +1959,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.05018776290333905*tan2_eighth - 0.06603893967475127) + 0.07689807477154746) - 0.09090850674619268) + 0.11111110306700517) - 0.14285714279479672) + 0.19999999999975762) - 0.333333333333333) + 2.0)/p_eighth;
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
             const double t4 = r0*t3;
@@ -2075,7 +2075,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                g = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
             u0 = v0;
@@ -2117,7 +2117,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(0.19979031F - 0.13435283F*tan2_eighth) - 0.33333167F) + 2.0F)/p_eighth;
+                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
             const float t4 = r0*t3;

@@ -86,11 +86,11 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   73 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   37 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   57 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   53 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   37 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -121,10 +121,10 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
- *   41 operations after CSE: cos theta >= 0: u = v
- *   76 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   77 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   43 operations after CSE: cos theta >= 0: u = v
+ *   78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -211,11 +211,11 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
  *   85 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   105 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   101 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -246,10 +246,10 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
- *   86 operations after CSE: cos theta >= 0: u = v
- *   121 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   88 operations after CSE: cos theta >= 0: u = v
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -279,10 +279,10 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
- *   95 operations after CSE: cos theta >= 0: u = v
- *   130 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   97 operations after CSE: cos theta >= 0: u = v
+ *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -306,24 +306,24 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   233 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   268 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   262 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   269 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 11 terms
+ *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
  *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   207 operations after CSE: cos theta >= 0: u = v / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   187 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   242 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   243 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
+ *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   240 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -344,14 +344,14 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
- *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -373,14 +373,14 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   98 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   76 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
- *   72 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -404,14 +404,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
@@ -434,14 +434,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * least one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   79 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   77 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   61 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
@@ -468,14 +468,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   121 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   99 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 11 terms / closed form
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
- *   95 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   83 operations after CSE: theta < 3.2: Taylor polynomials in theta^2, 7 terms / closed form
+ *   91 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   79 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -513,14 +513,14 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   120 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   120 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   155 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   156 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);

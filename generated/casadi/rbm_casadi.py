@@ -84,7 +84,7 @@ def _so3_exp():
     w: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    45 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    45 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
     37 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
@@ -92,7 +92,7 @@ def _so3_exp():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -298,7 +298,7 @@ def _so3_plus():
     w: 3-vector
     Rn: 3x3 matrix, row-major Rn[3*i + j]
 
-    93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    93 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
     85 operations after CSE: sin and cos of theta/2
     """
     R = ca.SX.sym("R", 3, 3)
@@ -316,7 +316,7 @@ def _so3_plus():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -561,15 +561,15 @@ def _so3_interp():
     s: scalar
     R: 3x3 matrix, row-major R[3*i + j]
 
-    184 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    184 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
     176 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
-    186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: polynomials in theta^2, 4 terms
     178 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
-    204 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    204 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
     196 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
-    205 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    205 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
     197 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
-    205 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    205 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
     197 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
     """
     R1 = ca.SX.sym("R1", 3, 3)
@@ -645,7 +645,7 @@ def _so3_interp():
     _chosen1 = [f*u0, f*u1, f*u2]
     w0, w1, w2, = _chosen1
     theta2 = s_0**2*w0**2 + s_0**2*w1**2 + s_0**2*w2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t10 = 0.25*theta2
     _branch13 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -693,8 +693,8 @@ def _so3_jac_left():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    72 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    72 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    48 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     40 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -703,7 +703,7 @@ def _so3_jac_left():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -747,8 +747,8 @@ def _so3_jac_right():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    72 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    72 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    48 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     40 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -757,7 +757,7 @@ def _so3_jac_right():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -802,8 +802,8 @@ def _so3_jac_left_inv():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    53 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    53 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    49 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
     41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
@@ -812,7 +812,7 @@ def _so3_jac_left_inv():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -858,8 +858,8 @@ def _so3_jac_right_inv():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    53 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    53 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    49 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
     41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
@@ -868,7 +868,7 @@ def _so3_jac_right_inv():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -918,8 +918,8 @@ def _so3_plus_jac():
     J_R: 3x3 matrix, row-major J_R[3*i + j]
     J_w: 3x3 matrix, row-major J_w[3*i + j]
 
-    95 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    71 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    95 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    71 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     63 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -929,7 +929,7 @@ def _so3_plus_jac():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -1390,7 +1390,7 @@ def _quat_exp():
     w: 3-vector
     q: 4-vector
 
-    23 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    23 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
     15 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
@@ -1398,7 +1398,7 @@ def _quat_exp():
     w_1 = w[1, 0]
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -1496,13 +1496,13 @@ def _quat_slerp():
     s: scalar
     r: 4-vector
 
-    93 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    93 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: polynomials in theta^2, 4 terms
     85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
-    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: polynomials in theta^2, 4 terms
     100 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
-    117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
     109 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / sin and cos of theta/2
-    112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: polynomials in theta^2, 4 terms
     104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
     """
     p = ca.SX.sym("p", 4, 1)
@@ -1552,7 +1552,7 @@ def _quat_slerp():
     sw1 = om1*s_0
     sw2 = om2*s_0
     theta2 = sw0**2 + sw1**2 + sw2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t6 = 0.25*theta2
     _branch9 = [t6*(t6*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t6*(t6*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -1711,7 +1711,7 @@ def _axis_angle_to_rot():
     status: scalar, returned
 
     8 operations after CSE: zero axis: R = I, status 1
-    56 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    56 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: polynomials in theta^2, 4 terms
     48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
     """
     axis = ca.SX.sym("axis", 3, 1)
@@ -1732,7 +1732,7 @@ def _axis_angle_to_rot():
     w1 = axis_1*k
     w2 = axis_2*k
     theta2 = w0**2 + w1**2 + w2**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t2 = 0.25*theta2
     _branch4 = [t2*(t2*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t2*(t2*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -3695,8 +3695,8 @@ def _se3_exp():
     xi: 6-vector
     T: 4x4 matrix, row-major T[4*i + j]
 
-    102 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    102 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    78 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     94 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     70 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -3708,7 +3708,7 @@ def _se3_exp():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -3853,8 +3853,8 @@ def _se3_plus():
     xi: 6-vector
     Tn: 4x4 matrix, row-major Tn[4*i + j]
 
-    168 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    168 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    144 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     160 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     136 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -3879,7 +3879,7 @@ def _se3_plus():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4203,44 +4203,44 @@ def _se3_interp():
     s: scalar
     T: 4x4 matrix, row-major T[4*i + j]
 
-    338 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    314 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    338 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    314 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     326 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     302 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    340 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    316 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    340 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    316 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     328 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     304 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    333 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    333 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     325 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     321 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    334 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     326 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     322 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    334 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     326 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form
+    354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     322 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
     """
@@ -4342,7 +4342,7 @@ def _se3_interp():
     _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t16 = 0.25*theta2
     _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4406,10 +4406,10 @@ def _se3_jac_left():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    300 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    255 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    276 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    231 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    300 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    255 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    276 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    231 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
     268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
@@ -4423,7 +4423,7 @@ def _se3_jac_left():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4494,10 +4494,10 @@ def _se3_jac_right():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    300 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    255 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    276 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    231 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    300 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    255 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    276 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    231 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
     268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
@@ -4511,7 +4511,7 @@ def _se3_jac_right():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4582,14 +4582,14 @@ def _se3_jac_left_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    431 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    427 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    386 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    382 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    407 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    403 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    362 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    358 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    431 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    427 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    386 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    382 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    407 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    403 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    362 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    358 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4607,7 +4607,7 @@ def _se3_jac_left_inv():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4707,14 +4707,14 @@ def _se3_jac_right_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    431 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    427 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    386 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    382 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    407 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    403 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    362 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    358 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    431 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    427 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    386 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    382 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    407 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    403 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    362 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    358 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4732,7 +4732,7 @@ def _se3_jac_right_inv():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4836,10 +4836,10 @@ def _se3_plus_jac():
     J_T: 6x6 matrix, row-major J_T[6*i + j]
     J_xi: 6x6 matrix, row-major J_xi[6*i + j]
 
-    402 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    357 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    378 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    333 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form
+    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    378 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    333 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     394 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     349 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
     370 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
@@ -4854,7 +4854,7 @@ def _se3_plus_jac():
     xi_4 = xi[4, 0]
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t0 = 0.25*theta2
     _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
@@ -4945,14 +4945,14 @@ def _se3_minus_jac():
     J_T2: 6x6 matrix, row-major J_T2[6*i + j]
     J_T1: 6x6 matrix, row-major J_T1[6*i + j]
 
-    899 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    854 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    875 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    899 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    854 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    875 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    830 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     887 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4961,14 +4961,14 @@ def _se3_minus_jac():
     863 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     818 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    867 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    826 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    822 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     887 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     883 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     842 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4977,14 +4977,14 @@ def _se3_minus_jac():
     859 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     818 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     814 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    901 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    856 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    877 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    901 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    856 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    877 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    832 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     889 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4993,14 +4993,14 @@ def _se3_minus_jac():
     865 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     820 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    869 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    897 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    893 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    852 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    848 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    873 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    869 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    828 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    824 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     889 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     885 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     844 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5009,14 +5009,14 @@ def _se3_minus_jac():
     861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     820 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     816 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5025,14 +5025,14 @@ def _se3_minus_jac():
     882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5041,14 +5041,14 @@ def _se3_minus_jac():
     878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     833 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5057,14 +5057,14 @@ def _se3_minus_jac():
     883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5073,14 +5073,14 @@ def _se3_minus_jac():
     879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     834 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5089,14 +5089,14 @@ def _se3_minus_jac():
     883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: Taylor polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5202,7 +5202,7 @@ def _se3_minus_jac():
     _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = xi3**2 + xi4**2 + xi5**2
-    # theta < 0.0116: Taylor polynomials in theta^2, 4 terms
+    # theta < 0.0116: polynomials in theta^2, 4 terms
     t16 = 0.25*theta2
     _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
