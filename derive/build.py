@@ -125,9 +125,7 @@ def _function_views(prefix: str) -> dict:
     """{name: _views_of(name)} for the whole catalogue, shared between two
     processes (the costliest functions first, so that they balance)."""
     names = [f.name for f in catalogue.functions()]
-    for f in catalogue.functions():           # built once, here, for both processes
-        for precision in TARGETS:
-            f.block(precision)
+    warm()
     order = sorted(names, key=lambda n: -_COST.get(n.split("_")[0], 0) - ("jac" in n))
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
         done = dict(zip(order, pool.map(_views_of, order, [prefix] * len(order))))
@@ -135,6 +133,15 @@ def _function_views(prefix: str) -> dict:
 
 
 _COST = {"se3": 2, "so3": 1}
+
+
+def warm() -> None:
+    """Every function's block at every target (and with them every series),
+    built once in this process, before it forks the verifier and emitter
+    processes, which inherit them."""
+    for f in catalogue.functions():
+        for precision in TARGETS:
+            f.block(precision)
 
 
 README = ROOT / "README.md"
@@ -233,6 +240,11 @@ def main(argv=None) -> int:
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0
     # Verify in two more processes while this one renders.
+    try:
+        warm()
+    except CatalogueError as e:
+        print(f"\nthe catalogue failed; {args.out} left untouched.\n{e}", file=sys.stderr)
+        return 1
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
         jobs = [] if args.skip_verify else [
             pool.submit(run_all, None, part, 2) for part in range(2)]

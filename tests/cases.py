@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 import zlib
 from dataclasses import dataclass, field
 from typing import Callable
@@ -292,8 +293,10 @@ CASES = {
     "quat_exp": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.quat_exp),
     "quat_log": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_log, QUAT_BANDS,
                      others=_log_others),
+    # 'pi': a half turn between the ends, two paths (either is right; the
+    # rounding of the inputs picks one): no derivative, no printing comparison
     "quat_slerp": Case(_slerp_inputs, lambda p, q, s: oracle.quat_slerp(p, q, s[0]), QUAT_BANDS,
-                       others=_slerp_others, relative=True),
+                       others=_slerp_others, relative=True, ill_conditioned=("pi",)),
     "cayley_to_rot": Case(_cayley_vector, oracle.cayley_to_rot,
                           ("random", "small", "near_pi", "zero")),
     "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley), rotations=frozenset({0}),
@@ -477,9 +480,10 @@ SE3_CASES = {
                      rotations=frozenset({0, 1}), relative=True, ill_conditioned=("zero",)),
     "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]),
                        rotations=frozenset({0, 1}), others=_interp_others("se3"),
-                       relative=True),
+                       relative=True, ill_conditioned=("pi",)),     # two paths, as slerp
     "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]),
-                       rotations=frozenset({0, 1}), others=_interp_others("so3")),
+                       rotations=frozenset({0, 1}), others=_interp_others("so3"),
+                       ill_conditioned=("pi",)),
     "so3_jac_left": Case(lambda rng, b, t: (rotation_vector(rng, b),),
                          se3.so3_jac_left_series, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "so3_jac_right": Case(lambda rng, b, t: (rotation_vector(rng, b),),
@@ -533,8 +537,14 @@ def _samples(name, band, precision):
     rng = np.random.default_rng([zlib.crc32(name.encode()), BANDS.index(band)
                                  if band in BANDS else len(BANDS) + sorted(COUNT).index(band),
                                  len(precision)])
+    count = min(COUNT[band], CASES[name].count or COUNT[band], CAP or COUNT[band])
     return tuple([np.asarray(x, dtype=DTYPE[precision]) for x in make(rng, band, DTYPE[precision])]
-                 for _ in range(min(COUNT[band], CASES[name].count or COUNT[band])))
+                 for _ in range(count))
+
+
+# RBM_SAMPLES=n: at most n samples per band (the sanitizer run: memory errors
+# do not need 40 samples of every band to show)
+CAP = int(os.environ.get("RBM_SAMPLES", "0"))
 
 
 def reference(name, inputs):

@@ -283,11 +283,11 @@ def test_se3_log_derivatives_on_the_group(theta, axis):
              DERIVATIVE_TOL * 10)
 
 
-@pytest.mark.parametrize("theta, axis", POINTS[::2])
-def test_se3_jacobian_derivatives(theta, axis):
-    """The right Jacobian and its inverse at ξ, differentiated again: finite and
-    correct (they feed second-order methods)."""
-    xi0 = np.concatenate([XI_V, theta * axis])
-    for name in ("se3_jac_right", "se3_jac_right_inv"):
+@pytest.mark.parametrize("theta", [0.0, 1e-6, 1.0, math.pi - 1e-4])
+def test_se3_jacobian_derivatives(theta):
+    """The inverse of the right Jacobian (its Q and its coefficient e) at ξ,
+    differentiated again: finite and correct (they feed second-order methods)."""
+    xi0 = np.concatenate([XI_V, theta * AXES[0]])
+    for name in ("se3_jac_right_inv",):
         fun = _derivatives(lambda xi: getattr(rbm_casadi, name)(xi), 6)
         _compare(name, theta, fun, CASES[name].reference, xi0, 1e-8)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from cases import CASES, samples
-from harness import ROOT, functions
+from cases import CASES, bound, samples
+from harness import BOUND, ROOT, functions
 
 sys.path.insert(0, str(ROOT))
 from derive import build, verify  # noqa: E402
@@ -110,6 +110,8 @@ def test_c_prints_its_expressions(clib, name, precision):
             got = clib[(name, precision)](*inputs)
             got = np.concatenate([np.ravel(g) for g in (got if isinstance(got, list) else [got])])
             scale = max(1.0, float(np.max(np.abs(want))))   # quaternions of norm up to 1e3
+            scale *= case.growth(inputs) if case.growth else 1.0
+            scale *= bound(name, precision) / BOUND[precision]      # the Jacobians' looser bound
             assert np.allclose(got.astype(float), want, rtol=0, atol=tol * scale), (band, got,
                                                                                    want)
 

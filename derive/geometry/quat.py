@@ -150,6 +150,7 @@ def exp(w, precision: Precision) -> Block:
         Let(x, (w.T * w)[0]), Choose((qh, ch), so3.half_angle(x, precision))])
 
 
+@lru_cache(maxsize=None)
 def log_series(precision: Precision):
     """Taylor branch of atan(y)/y as a series in y², y = |u|/|w|."""
     return small_series((sp.atan(so3.y) / so3.y,), so3.y, precision)

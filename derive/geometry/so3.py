@@ -56,6 +56,7 @@ def rodrigues(w, a, b, theta2, name="bw") -> Block:
                 lets=[Let(bw[i], b * w[i]) for i in range(3)])
 
 
+@lru_cache(maxsize=None)
 def exp_series(precision: Precision):
     """q(h) = sin h / h and cos h as polynomials in h² (series.py): in C on
     all of |h| ≤ π/2 (rounded up), i.e. |θ| ≤ π, the range of log, without
@@ -126,6 +127,7 @@ def coefficients(w, precision: Precision, jacobian=False, derivatives=False,
     return lets
 
 
+@lru_cache(maxsize=None)
 def log_series(precision: Precision):
     """Taylor branch of θ/sin θ = asin(s)/s as a series in s² = sin²θ."""
     return small_series((sp.asin(y) / y,), y, precision)
