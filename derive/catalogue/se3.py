@@ -54,22 +54,22 @@ FUNCTIONS = (
     Function("se3_exp", MODULE, se3.exp, (vector("xi", 6),), (transform("T"),), degree=3,
              bad_input="Any twist is valid. The error grows like |w| times the unit "
                        "roundoff, as for so3_exp, relative to max(1, |v|)."),
-    Function("se3_log", MODULE, se3.log, (transform("T"),), (vector("xi", 6),), degree=2,
+    Function("se3_log", MODULE, se3.log, (transform("T"),), (vector("xi", 6),), degree=3,
              note="|w| <= pi; at a half turn exactly, the twist of w or of -w.",
              bad_input="T need not be rigid: " + OFF_SE3),
     Function("se3_plus", MODULE, se3.plus, (transform("T"), vector("xi", 6)),
              (transform("Tn"),), degree=4,
              bad_input="T need not be rigid: Tn = T exp(xi), the plain product."),
     Function("se3_minus", MODULE, se3.minus, (transform("T2"), transform("T1")),
-             (vector("xi", 6),), degree=4, note="log(T1^-1 T2), |w| <= pi.",
+             (vector("xi", 6),), degree=6, note="log(T1^-1 T2), |w| <= pi.",
              bad_input="T1 and T2 need not be rigid: T1^-1 T2 is formed as for rigid ones "
                        "(se3_inverse), then " + OFF_SE3),
     Function("se3_dist", MODULE, se3.dist, (transform("T1"), transform("T2")),
-             (returned("d"),), degree=4,
+             (returned("d"),), degree=12,
              note="|log(T1^-1 T2)|, the Euclidean norm of the twist (v and w alike).",
              bad_input="As se3_minus."),
     Function("se3_interp", MODULE, se3.interp, (transform("T1"), transform("T2"), scalar("s")),
-             (transform("T"),), degree=4,
+             (transform("T"),), degree=20,
              note="T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw "
                   "motion between them.",
              bad_input="As se3_minus for T1 and T2; any real s (extrapolation)."),
@@ -92,7 +92,7 @@ FUNCTIONS = (
                   "exp(J_T e) and T (+) (xi + d) = (T (+) xi) exp(J_xi d) to first order.",
              bad_input="Any xi is valid; T is not read (J_T = Ad(exp(xi))^-1)."),
     Function("se3_minus_jac", MODULE, se3.minus_jac, (transform("T2"), transform("T1")),
-             (tangent_matrix("J_T2"), tangent_matrix("J_T1")), degree=4,
+             (tangent_matrix("J_T2"), tangent_matrix("J_T1")), degree=24,
              note="Jacobians of xi = T2 (-) T1 in tangent space: (T2 exp(e)) (-) T1 = xi + "
                   "J_T2 e and T2 (-) (T1 exp(e)) = xi + J_T1 e to first order.",
              bad_input="As se3_minus; at a half turn (|w| = pi) the Jacobians of the xi "

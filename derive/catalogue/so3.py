@@ -47,7 +47,7 @@ INVERSE_DOMAIN = ("Any vector is valid; the inverse exists for |w| < 2 pi: as |w
                   "2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|).")
 FUNCTIONS += (
     Function("so3_interp", MODULE, so3.interp, (matrix("R1", 3), matrix("R2", 3), scalar("s")),
-             (matrix("R", 3),), degree=4,
+             (matrix("R", 3),), degree=5,
              note="R1 exp(s log(R1^T R2)): s = 0 gives R1, s = 1 gives R2; at a half turn "
                   "between them, one of the two geodesics.",
              bad_input="As so3_minus for R1 and R2; any real s (extrapolation beyond [0, 1])."),

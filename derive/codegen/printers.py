@@ -67,6 +67,11 @@ class CPrinter(C99CodePrinter):
         a, b = (self.parenthesize(x, precedence(e) + 1) for x in e.args)
         return f"({a} > {b} ? {a} : {b})"
 
+    def _print_Min(self, e):                 # (x > k ? k : x): one minsd; a NaN x passes
+        x, k = sorted(e.args, key=lambda a: a.is_number)
+        x, k = (self.parenthesize(a, precedence(e) + 1) for a in (x, k))
+        return f"({x} > {k} ? {k} : {x})"
+
     def _print_plus_zero(self, e):           # -0 + 0 = +0 in round to nearest
         x = self.parenthesize(e.args[0], precedence(sp.Add(1, 2, evaluate=False)))
         return f"({x} + {float_literal(sp.Integer(0), self.precision)})"

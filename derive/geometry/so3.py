@@ -152,14 +152,18 @@ def angle_over_sine(c, x, precision: Precision) -> Block:
     tan(α/2) = sin α/(1 + cos α) and sin α = 2 sin(α/2) cos(α/2)); then
     θ = 8 atan(tan(θ/8)), with atan(z)/z a polynomial in z² ≤ tan²(π/16)
     (atan_series),
-    gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.
+    gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.  The argument
+    is clamped to the polynomial's domain, so that a matrix far from SO(3)
+    gives a finite result (a NaN passes the clamp).
     """
-    m2, c2, m4, c4, p, z2 = sp.symbols(
-        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth tan2_eighth", real=True)
+    m2, c2, m4, c4, p, t2, z2 = sp.symbols(
+        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth",
+        real=True)
     series = atan_series(precision)
     return leaf((2 * series.polynomial(0, z2) / p,), lets=[
         Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2)), Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)),
-        Let(p, c2 * c4 * (1 + c4)), Let(z2, x / (16 * p**2))])
+        Let(p, c2 * c4 * (1 + c4)), Let(t2, x / (16 * p**2)),
+        Let(z2, sp.Min(t2, EIGHTH_TANGENT**2))])
 
 
 def log(R: sp.Matrix, precision: Precision) -> Block:
@@ -196,11 +200,13 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
     u = sp.Matrix(sp.symbols("u0:3", real=True))
 
     n_lets, n = symmetric_axis(R, c, omc)
-    sin_signed = (v.T * n)[0]
-    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
+    sin_signed = sp.Symbol("sin_signed", real=True)             # v·n = ± sin θ
+    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets + [Let(sin_signed, (v.T * n)[0])]
     if precision.polynomial_trig:     # φ = π − θ ≤ π/2: 2 atan(v·n/(1 − cos θ)) = ±φ
-        lets_pi.append(Choose((gp,), angle_over_sine(-c, sin_signed**2, precision)))
-        angle = copysign(sp.pi, sin_signed) - gp * sin_signed
+        sc = sp.Symbol("sin_clamped", real=True)   # |v·n| ≤ 1 but for rounding; bounds
+        lets_pi += [Let(sc, sp.Max(sp.Min(sin_signed, 1), -1)),       # f for any matrix
+                    Choose((gp,), angle_over_sine(-c, sc**2, precision))]
+        angle = copysign(sp.pi, sin_signed) - gp * sc
         theta_over_sin = angle_over_sine(c, x, precision)
     else:
         angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)

@@ -187,7 +187,8 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -221,6 +222,8 @@ void rbm_so3_log(const double R[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -228,18 +231,15 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -274,7 +274,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -308,6 +309,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -315,18 +318,15 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -651,7 +651,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -685,6 +686,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -692,18 +695,15 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -756,7 +756,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -790,6 +791,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -797,18 +800,15 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -861,7 +861,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -895,6 +896,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -902,18 +905,15 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -965,7 +965,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -999,6 +1000,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1006,18 +1009,15 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1072,7 +1072,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1106,6 +1107,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1113,18 +1116,15 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
+            f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            u0 = r0*t3;
+            u1 = r1*t3;
+            u2 = r2*t3;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1134,9 +1134,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t4 = 0.25*theta2;
+        q = t4*(t4*(t4*(t4*(t4*(t4*(t4*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t4*(t4*(t4*(t4*(t4*(t4*(t4*(t4*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1148,31 +1148,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t9 = a*s_0;
-    const double t10 = t9*w2;
-    const double t11 = bw0*s_0;
-    const double t12 = t10 + t11*w1;
-    const double t13 = -b*theta2 + 1.0;
-    const double t14 = t11*w0 + t13;
-    const double t15 = t9*w1;
-    const double t16 = bw0*s_0*w2 - t15;
-    const double t17 = t9*w0;
-    const double t18 = bw1*s_0;
-    const double t19 = t17 + t18*w2;
-    const double t20 = bw0*s_0*w1 - t10;
-    const double t21 = t13 + t18*w1;
-    const double t22 = t11*w2 + t15;
-    const double t23 = bw1*s_0*w2 - t17;
-    const double t24 = bw2*s_0*w2 + t13;
-    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
-    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
-    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
-    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
-    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
-    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
-    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
-    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
-    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
+    const double t5 = a*s_0;
+    const double t6 = t5*w2;
+    const double t7 = bw0*s_0;
+    const double t8 = t6 + t7*w1;
+    const double t9 = -b*theta2 + 1.0;
+    const double t10 = t7*w0 + t9;
+    const double t11 = t5*w1;
+    const double t12 = bw0*s_0*w2 - t11;
+    const double t13 = t5*w0;
+    const double t14 = bw1*s_0;
+    const double t15 = t13 + t14*w2;
+    const double t16 = bw0*s_0*w1 - t6;
+    const double t17 = t14*w1 + t9;
+    const double t18 = t11 + t7*w2;
+    const double t19 = bw1*s_0*w2 - t13;
+    const double t20 = bw2*s_0*w2 + t9;
+    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
+    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
+    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
+    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
+    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
+    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
+    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
+    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
+    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
 }
 #endif
 
@@ -1224,7 +1224,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1258,6 +1259,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1265,18 +1268,15 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
+            f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            u0 = r0*t3;
+            u1 = r1*t3;
+            u2 = r2*t3;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1286,9 +1286,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t4 = 0.25F*theta2;
+        q = t4*(t4*(t4*(t4*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t4*(t4*(t4*(t4*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1300,31 +1300,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t9 = a*s_0;
-    const float t10 = t9*w2;
-    const float t11 = bw0*s_0;
-    const float t12 = t10 + t11*w1;
-    const float t13 = -b*theta2 + 1.0F;
-    const float t14 = t11*w0 + t13;
-    const float t15 = t9*w1;
-    const float t16 = bw0*s_0*w2 - t15;
-    const float t17 = t9*w0;
-    const float t18 = bw1*s_0;
-    const float t19 = t17 + t18*w2;
-    const float t20 = bw0*s_0*w1 - t10;
-    const float t21 = t13 + t18*w1;
-    const float t22 = t11*w2 + t15;
-    const float t23 = bw1*s_0*w2 - t17;
-    const float t24 = bw2*s_0*w2 + t13;
-    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
-    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
-    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
-    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
-    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
-    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
-    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
-    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
-    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
+    const float t5 = a*s_0;
+    const float t6 = t5*w2;
+    const float t7 = bw0*s_0;
+    const float t8 = t6 + t7*w1;
+    const float t9 = -b*theta2 + 1.0F;
+    const float t10 = t7*w0 + t9;
+    const float t11 = t5*w1;
+    const float t12 = bw0*s_0*w2 - t11;
+    const float t13 = t5*w0;
+    const float t14 = bw1*s_0;
+    const float t15 = t13 + t14*w2;
+    const float t16 = bw0*s_0*w1 - t6;
+    const float t17 = t14*w1 + t9;
+    const float t18 = t11 + t7*w2;
+    const float t19 = bw1*s_0*w2 - t13;
+    const float t20 = bw2*s_0*w2 + t9;
+    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
+    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
+    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
+    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
+    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
+    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
+    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
+    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
+    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1921,7 +1921,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1956,6 +1957,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1963,20 +1966,17 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1995,40 +1995,40 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t9 = -e*theta2 + 1.0;
-    const double t10 = bw0*w0 + t9;
-    const double t11 = 0.5*w2;
-    const double t12 = bw0*w1;
-    const double t13 = -t11 + t12;
-    const double t14 = 0.5*w1;
-    const double t15 = bw0*w2;
-    const double t16 = t14 + t15;
-    const double t17 = t11 + t12;
-    const double t18 = bw1*w1 + t9;
-    const double t19 = 0.5*w0;
-    const double t20 = bw1*w2;
-    const double t21 = -t19 + t20;
-    const double t22 = -t14 + t15;
-    const double t23 = t19 + t20;
-    const double t24 = bw2*w2 + t9;
-    J_R2[0] = t10;
-    J_R2[1] = t13;
-    J_R2[2] = t16;
-    J_R2[3] = t17;
-    J_R2[4] = t18;
-    J_R2[5] = t21;
-    J_R2[6] = t22;
-    J_R2[7] = t23;
-    J_R2[8] = t24;
-    J_R1[0] = -t10;
-    J_R1[1] = -t17;
-    J_R1[2] = -t22;
-    J_R1[3] = -t13;
-    J_R1[4] = -t18;
-    J_R1[5] = -t23;
-    J_R1[6] = -t16;
-    J_R1[7] = -t21;
-    J_R1[8] = -t24;
+    const double t5 = -e*theta2 + 1.0;
+    const double t6 = bw0*w0 + t5;
+    const double t7 = 0.5*w2;
+    const double t8 = bw0*w1;
+    const double t9 = -t7 + t8;
+    const double t10 = 0.5*w1;
+    const double t11 = bw0*w2;
+    const double t12 = t10 + t11;
+    const double t13 = t7 + t8;
+    const double t14 = bw1*w1 + t5;
+    const double t15 = 0.5*w0;
+    const double t16 = bw1*w2;
+    const double t17 = -t15 + t16;
+    const double t18 = -t10 + t11;
+    const double t19 = t15 + t16;
+    const double t20 = bw2*w2 + t5;
+    J_R2[0] = t6;
+    J_R2[1] = t9;
+    J_R2[2] = t12;
+    J_R2[3] = t13;
+    J_R2[4] = t14;
+    J_R2[5] = t17;
+    J_R2[6] = t18;
+    J_R2[7] = t19;
+    J_R2[8] = t20;
+    J_R1[0] = -t6;
+    J_R1[1] = -t13;
+    J_R1[2] = -t18;
+    J_R1[3] = -t9;
+    J_R1[4] = -t14;
+    J_R1[5] = -t19;
+    J_R1[6] = -t12;
+    J_R1[7] = -t17;
+    J_R1[8] = -t20;
 }
 #endif
 
@@ -2079,7 +2079,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -2114,6 +2115,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -2121,20 +2124,17 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2153,40 +2153,40 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t9 = -e*theta2 + 1.0F;
-    const float t10 = bw0*w0 + t9;
-    const float t11 = 0.5F*w2;
-    const float t12 = bw0*w1;
-    const float t13 = -t11 + t12;
-    const float t14 = 0.5F*w1;
-    const float t15 = bw0*w2;
-    const float t16 = t14 + t15;
-    const float t17 = t11 + t12;
-    const float t18 = bw1*w1 + t9;
-    const float t19 = 0.5F*w0;
-    const float t20 = bw1*w2;
-    const float t21 = -t19 + t20;
-    const float t22 = -t14 + t15;
-    const float t23 = t19 + t20;
-    const float t24 = bw2*w2 + t9;
-    J_R2[0] = t10;
-    J_R2[1] = t13;
-    J_R2[2] = t16;
-    J_R2[3] = t17;
-    J_R2[4] = t18;
-    J_R2[5] = t21;
-    J_R2[6] = t22;
-    J_R2[7] = t23;
-    J_R2[8] = t24;
-    J_R1[0] = -t10;
-    J_R1[1] = -t17;
-    J_R1[2] = -t22;
-    J_R1[3] = -t13;
-    J_R1[4] = -t18;
-    J_R1[5] = -t23;
-    J_R1[6] = -t16;
-    J_R1[7] = -t21;
-    J_R1[8] = -t24;
+    const float t5 = -e*theta2 + 1.0F;
+    const float t6 = bw0*w0 + t5;
+    const float t7 = 0.5F*w2;
+    const float t8 = bw0*w1;
+    const float t9 = -t7 + t8;
+    const float t10 = 0.5F*w1;
+    const float t11 = bw0*w2;
+    const float t12 = t10 + t11;
+    const float t13 = t7 + t8;
+    const float t14 = bw1*w1 + t5;
+    const float t15 = 0.5F*w0;
+    const float t16 = bw1*w2;
+    const float t17 = -t15 + t16;
+    const float t18 = -t10 + t11;
+    const float t19 = t15 + t16;
+    const float t20 = bw2*w2 + t5;
+    J_R2[0] = t6;
+    J_R2[1] = t9;
+    J_R2[2] = t12;
+    J_R2[3] = t13;
+    J_R2[4] = t14;
+    J_R2[5] = t17;
+    J_R2[6] = t18;
+    J_R2[7] = t19;
+    J_R2[8] = t20;
+    J_R1[0] = -t6;
+    J_R1[1] = -t13;
+    J_R1[2] = -t18;
+    J_R1[3] = -t9;
+    J_R1[4] = -t14;
+    J_R1[5] = -t19;
+    J_R1[6] = -t12;
+    J_R1[7] = -t17;
+    J_R1[8] = -t20;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3283,7 +3283,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -3317,6 +3318,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -3324,21 +3327,18 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
-    const double t8 = (f*f);
-    const double d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
+    const double t4 = (f*f);
+    const double d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -3347,12 +3347,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t9 = sqrt(d2);
-        const double t10 = f/t9;
-        axis[0] = t10*u0;
-        axis[1] = t10*u1;
-        axis[2] = t10*u2;
-        *angle = t9;
+        const double t5 = sqrt(d2);
+        const double t6 = f/t5;
+        axis[0] = t6*u0;
+        axis[1] = t6*u1;
+        axis[2] = t6*u2;
+        *angle = t5;
     }
 }
 #endif
@@ -3384,7 +3384,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -3418,6 +3419,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -3425,21 +3428,18 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
-    const float t8 = (f*f);
-    const float d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
+    const float t4 = (f*f);
+    const float d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -3448,12 +3448,12 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t9 = sqrtf(d2);
-        const float t10 = f/t9;
-        axis[0] = t10*u0;
-        axis[1] = t10*u1;
-        axis[2] = t10*u2;
-        *angle = t9;
+        const float t5 = sqrtf(d2);
+        const float t6 = f/t5;
+        axis[0] = t6*u0;
+        axis[1] = t6*u1;
+        axis[2] = t6*u2;
+        *angle = t5;
     }
 }
 
@@ -8160,7 +8160,8 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -8195,6 +8196,8 @@ void rbm_se3_log(const double T[16], double xi[6])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -8202,20 +8205,17 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8231,13 +8231,13 @@ void rbm_se3_log(const double T[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t9 = 0.5*T_11;
-    const double t10 = 0.5*w2;
-    const double t11 = -e*theta2 + 1.0;
-    const double t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
-    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
-    xi[2] = T_11*t11 + 0.5*T_3*w1 - 0.5*T_7*w0 + t12*w2;
+    const double t5 = 0.5*T_11;
+    const double t6 = 0.5*w2;
+    const double t7 = -e*theta2 + 1.0;
+    const double t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
+    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
+    xi[2] = T_11*t7 + 0.5*T_3*w1 - 0.5*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8276,7 +8276,8 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -8311,6 +8312,8 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -8318,20 +8321,17 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8347,13 +8347,13 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t9 = 0.5F*T_11;
-    const float t10 = 0.5F*w2;
-    const float t11 = -e*theta2 + 1.0F;
-    const float t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
-    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
-    xi[2] = T_11*t11 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t12*w2;
+    const float t5 = 0.5F*T_11;
+    const float t6 = 0.5F*w2;
+    const float t7 = -e*theta2 + 1.0F;
+    const float t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
+    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
+    xi[2] = T_11*t7 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8582,7 +8582,8 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -8617,6 +8618,8 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -8624,20 +8627,17 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8653,13 +8653,13 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t9 = 0.5*M11;
-    const double t10 = 0.5*w2;
-    const double t11 = -e*theta2 + 1.0;
-    const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-    xi[2] = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+    const double t5 = 0.5*M11;
+    const double t6 = 0.5*w2;
+    const double t7 = -e*theta2 + 1.0;
+    const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+    xi[2] = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8722,7 +8722,8 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -8757,6 +8758,8 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -8764,20 +8767,17 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8793,13 +8793,13 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t9 = 0.5F*M11;
-    const float t10 = 0.5F*w2;
-    const float t11 = -e*theta2 + 1.0F;
-    const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-    xi[2] = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+    const float t5 = 0.5F*M11;
+    const float t6 = 0.5F*w2;
+    const float t7 = -e*theta2 + 1.0F;
+    const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+    xi[2] = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8862,7 +8862,8 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -8897,6 +8898,8 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -8904,20 +8907,17 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8994,7 +8994,8 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -9029,6 +9030,8 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -9036,20 +9039,17 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -9129,7 +9129,8 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -9164,6 +9165,8 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
+                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -9171,20 +9174,17 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                const double t3 = 1.0/sqrt(m);
-                const double t4 = r0*t3;
-                const double t5 = r1*t3;
-                const double t6 = r2*t3;
-                const double t7 = t4*v0 + t5*v1 + t6*v2;
-                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5*t7*t8/one_minus_cos;
+                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+                const double t4 = 1.0/sqrt(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9200,13 +9200,13 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t9 = 0.5*M11;
-        const double t10 = 0.5*w2;
-        const double t11 = -e*theta2 + 1.0;
-        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+        const double t5 = 0.5*M11;
+        const double t6 = 0.5*w2;
+        const double t7 = -e*theta2 + 1.0;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9215,9 +9215,9 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t9 = 0.25*theta2;
+        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9237,44 +9237,44 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double bw0 = b*s_0*xi3;
     const double bw1 = b*s_0*xi4;
     const double bw2 = b*s_0*xi5;
-    const double t14 = a*s_0;
-    const double t15 = t14*xi5;
-    const double t16 = bw0*s_0;
-    const double t17 = t15 + t16*xi4;
-    const double t18 = -b*theta2 + 1.0;
-    const double t19 = t16*xi3 + t18;
-    const double t20 = t14*xi4;
-    const double t21 = bw0*s_0*xi5 - t20;
-    const double t22 = t14*xi3;
-    const double t23 = bw1*s_0;
-    const double t24 = t22 + t23*xi5;
-    const double t25 = bw0*s_0*xi4 - t15;
-    const double t26 = t18 + t23*xi4;
-    const double t27 = t16*xi5 + t20;
-    const double t28 = bw1*s_0*xi5 - t22;
-    const double t29 = s_0*xi5;
-    const double t30 = bw2*t29 + t18;
-    const double t31 = (s_0*s_0);
-    const double t32 = t31*xi5;
-    const double t33 = t31*xi3;
-    const double t34 = t31*xi4;
-    const double t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
-    const double t36 = s_0*t35;
-    const double t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
-    const double t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
-    const double t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
-    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
-    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
-    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
-    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
-    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
-    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
-    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
-    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
-    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
-    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
-    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
-    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
+    const double t10 = a*s_0;
+    const double t11 = t10*xi5;
+    const double t12 = bw0*s_0;
+    const double t13 = t11 + t12*xi4;
+    const double t14 = -b*theta2 + 1.0;
+    const double t15 = t12*xi3 + t14;
+    const double t16 = t10*xi4;
+    const double t17 = bw0*s_0*xi5 - t16;
+    const double t18 = t10*xi3;
+    const double t19 = bw1*s_0;
+    const double t20 = t18 + t19*xi5;
+    const double t21 = bw0*s_0*xi4 - t11;
+    const double t22 = t14 + t19*xi4;
+    const double t23 = t12*xi5 + t16;
+    const double t24 = bw1*s_0*xi5 - t18;
+    const double t25 = s_0*xi5;
+    const double t26 = bw2*t25 + t14;
+    const double t27 = (s_0*s_0);
+    const double t28 = t27*xi5;
+    const double t29 = t27*xi3;
+    const double t30 = t27*xi4;
+    const double t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
+    const double t32 = s_0*t31;
+    const double t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
+    const double t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
+    const double t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
+    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
+    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
+    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
+    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
+    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
+    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
+    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
+    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
+    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
+    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
+    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
+    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -9341,7 +9341,8 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -9376,6 +9377,8 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
+                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -9383,20 +9386,17 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                const float t3 = 1.0F/sqrtf(m);
-                const float t4 = r0*t3;
-                const float t5 = r1*t3;
-                const float t6 = r2*t3;
-                const float t7 = t4*v0 + t5*v1 + t6*v2;
-                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5F*t7*t8/one_minus_cos;
+                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+                const float t4 = 1.0F/sqrtf(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5F*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9412,13 +9412,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t9 = 0.5F*M11;
-        const float t10 = 0.5F*w2;
-        const float t11 = -e*theta2 + 1.0F;
-        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+        const float t5 = 0.5F*M11;
+        const float t6 = 0.5F*w2;
+        const float t7 = -e*theta2 + 1.0F;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9427,9 +9427,9 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t9 = 0.25F*theta2;
+        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9449,44 +9449,44 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float bw0 = b*s_0*xi3;
     const float bw1 = b*s_0*xi4;
     const float bw2 = b*s_0*xi5;
-    const float t14 = a*s_0;
-    const float t15 = t14*xi5;
-    const float t16 = bw0*s_0;
-    const float t17 = t15 + t16*xi4;
-    const float t18 = -b*theta2 + 1.0F;
-    const float t19 = t16*xi3 + t18;
-    const float t20 = t14*xi4;
-    const float t21 = bw0*s_0*xi5 - t20;
-    const float t22 = t14*xi3;
-    const float t23 = bw1*s_0;
-    const float t24 = t22 + t23*xi5;
-    const float t25 = bw0*s_0*xi4 - t15;
-    const float t26 = t18 + t23*xi4;
-    const float t27 = t16*xi5 + t20;
-    const float t28 = bw1*s_0*xi5 - t22;
-    const float t29 = s_0*xi5;
-    const float t30 = bw2*t29 + t18;
-    const float t31 = (s_0*s_0);
-    const float t32 = t31*xi5;
-    const float t33 = t31*xi3;
-    const float t34 = t31*xi4;
-    const float t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
-    const float t36 = s_0*t35;
-    const float t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
-    const float t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
-    const float t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
-    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
-    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
-    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
-    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
-    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
-    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
-    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
-    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
-    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
-    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
-    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
-    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
+    const float t10 = a*s_0;
+    const float t11 = t10*xi5;
+    const float t12 = bw0*s_0;
+    const float t13 = t11 + t12*xi4;
+    const float t14 = -b*theta2 + 1.0F;
+    const float t15 = t12*xi3 + t14;
+    const float t16 = t10*xi4;
+    const float t17 = bw0*s_0*xi5 - t16;
+    const float t18 = t10*xi3;
+    const float t19 = bw1*s_0;
+    const float t20 = t18 + t19*xi5;
+    const float t21 = bw0*s_0*xi4 - t11;
+    const float t22 = t14 + t19*xi4;
+    const float t23 = t12*xi5 + t16;
+    const float t24 = bw1*s_0*xi5 - t18;
+    const float t25 = s_0*xi5;
+    const float t26 = bw2*t25 + t14;
+    const float t27 = (s_0*s_0);
+    const float t28 = t27*xi5;
+    const float t29 = t27*xi3;
+    const float t30 = t27*xi4;
+    const float t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
+    const float t32 = s_0*t31;
+    const float t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
+    const float t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
+    const float t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
+    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
+    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
+    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
+    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
+    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
+    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
+    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
+    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
+    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
+    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
+    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
+    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -10896,7 +10896,8 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -10931,6 +10932,8 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
+                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -10938,20 +10941,17 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                const double t3 = 1.0/sqrt(m);
-                const double t4 = r0*t3;
-                const double t5 = r1*t3;
-                const double t6 = r2*t3;
-                const double t7 = t4*v0 + t5*v1 + t6*v2;
-                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5*t7*t8/one_minus_cos;
+                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+                const double t4 = 1.0/sqrt(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -10967,13 +10967,13 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t9 = 0.5*M11;
-        const double t10 = 0.5*w2;
-        const double t11 = -e*theta2 + 1.0;
-        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+        const double t5 = 0.5*M11;
+        const double t6 = 0.5*w2;
+        const double t7 = -e*theta2 + 1.0;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -10982,9 +10982,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t9 = 0.25*theta2;
+        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -11008,9 +11008,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t14 = 1.0/theta2;
-        b1 = q*t14*(cos_half - q);
-        c1 = t14*(b - 3.0*c);
+        const double t10 = 1.0/theta2;
+        b1 = q*t10*(cos_half - q);
+        c1 = t10*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -11123,15 +11123,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t15 = -Jl0;
-    const double t16 = -Jl1;
-    const double t17 = -Jl2;
-    const double t18 = -Jl3;
-    const double t19 = -Jl4;
-    const double t20 = -Jl5;
-    const double t21 = -Jl6;
-    const double t22 = -Jl7;
-    const double t23 = -Jl8;
+    const double t11 = -Jl0;
+    const double t12 = -Jl1;
+    const double t13 = -Jl2;
+    const double t14 = -Jl3;
+    const double t15 = -Jl4;
+    const double t16 = -Jl5;
+    const double t17 = -Jl6;
+    const double t18 = -Jl7;
+    const double t19 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -11168,42 +11168,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t15;
-    J_T1[1] = t16;
-    J_T1[2] = t17;
+    J_T1[0] = t11;
+    J_T1[1] = t12;
+    J_T1[2] = t13;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t18;
-    J_T1[7] = t19;
-    J_T1[8] = t20;
+    J_T1[6] = t14;
+    J_T1[7] = t15;
+    J_T1[8] = t16;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t21;
-    J_T1[13] = t22;
-    J_T1[14] = t23;
+    J_T1[12] = t17;
+    J_T1[13] = t18;
+    J_T1[14] = t19;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t15;
-    J_T1[22] = t16;
-    J_T1[23] = t17;
+    J_T1[21] = t11;
+    J_T1[22] = t12;
+    J_T1[23] = t13;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t18;
-    J_T1[28] = t19;
-    J_T1[29] = t20;
+    J_T1[27] = t14;
+    J_T1[28] = t15;
+    J_T1[29] = t16;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t21;
-    J_T1[34] = t22;
-    J_T1[35] = t23;
+    J_T1[33] = t17;
+    J_T1[34] = t18;
+    J_T1[35] = t19;
 }
 #endif
 
@@ -11265,7 +11265,8 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -11300,6 +11301,8 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
+                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -11307,20 +11310,17 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                const float t3 = 1.0F/sqrtf(m);
-                const float t4 = r0*t3;
-                const float t5 = r1*t3;
-                const float t6 = r2*t3;
-                const float t7 = t4*v0 + t5*v1 + t6*v2;
-                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5F*t7*t8/one_minus_cos;
+                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+                const float t4 = 1.0F/sqrtf(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5F*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -11336,13 +11336,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t9 = 0.5F*M11;
-        const float t10 = 0.5F*w2;
-        const float t11 = -e*theta2 + 1.0F;
-        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+        const float t5 = 0.5F*M11;
+        const float t6 = 0.5F*w2;
+        const float t7 = -e*theta2 + 1.0F;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -11351,9 +11351,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t9 = 0.25F*theta2;
+        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -11377,9 +11377,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t14 = 1.0F/theta2;
-        b1 = q*t14*(cos_half - q);
-        c1 = t14*(b - 3.0F*c);
+        const float t10 = 1.0F/theta2;
+        b1 = q*t10*(cos_half - q);
+        c1 = t10*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -11492,15 +11492,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t15 = -Jl0;
-    const float t16 = -Jl1;
-    const float t17 = -Jl2;
-    const float t18 = -Jl3;
-    const float t19 = -Jl4;
-    const float t20 = -Jl5;
-    const float t21 = -Jl6;
-    const float t22 = -Jl7;
-    const float t23 = -Jl8;
+    const float t11 = -Jl0;
+    const float t12 = -Jl1;
+    const float t13 = -Jl2;
+    const float t14 = -Jl3;
+    const float t15 = -Jl4;
+    const float t16 = -Jl5;
+    const float t17 = -Jl6;
+    const float t18 = -Jl7;
+    const float t19 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -11537,42 +11537,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t15;
-    J_T1[1] = t16;
-    J_T1[2] = t17;
+    J_T1[0] = t11;
+    J_T1[1] = t12;
+    J_T1[2] = t13;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t18;
-    J_T1[7] = t19;
-    J_T1[8] = t20;
+    J_T1[6] = t14;
+    J_T1[7] = t15;
+    J_T1[8] = t16;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t21;
-    J_T1[13] = t22;
-    J_T1[14] = t23;
+    J_T1[12] = t17;
+    J_T1[13] = t18;
+    J_T1[14] = t19;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t15;
-    J_T1[22] = t16;
-    J_T1[23] = t17;
+    J_T1[21] = t11;
+    J_T1[22] = t12;
+    J_T1[23] = t13;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t18;
-    J_T1[28] = t19;
-    J_T1[29] = t20;
+    J_T1[27] = t14;
+    J_T1[28] = t15;
+    J_T1[29] = t16;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t21;
-    J_T1[34] = t22;
-    J_T1[35] = t23;
+    J_T1[33] = t17;
+    J_T1[34] = t18;
+    J_T1[35] = t19;
 }
 
 #ifndef RBM_FLOAT_ONLY

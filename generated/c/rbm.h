@@ -120,15 +120,15 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *
  * rbm_so3_log (double):
  *   51 operations after CSE: cos theta >= 0: u = v
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   81 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
  *   43 operations after CSE: cos theta >= 0: u = v
- *   78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   73 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -245,15 +245,15 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *
  * rbm_so3_minus (double):
  *   96 operations after CSE: cos theta >= 0: u = v
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
  *   88 operations after CSE: cos theta >= 0: u = v
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -278,15 +278,15 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *
  * rbm_so3_dist (double):
  *   105 operations after CSE: cos theta >= 0: u = v
- *   140 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   135 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
  *   97 operations after CSE: cos theta >= 0: u = v
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -304,7 +304,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * R: 3x3 matrix, row-major R[3*i + j]
  *
  * Bad input: As so3_minus for R1 and R2; any real s (extrapolation beyond [0,
- * 1]). Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * 1]). Finite entries up to 1e60 in magnitude (float: 1e6) give finite
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite. Zero and subnormal
  * entries are ordinary input.
@@ -312,22 +312,22 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * rbm_so3_interp (double):
  *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   262 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
  *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
  *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   240 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   235 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -509,22 +509,22 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * rbm_so3_minus_jac (double):
  *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   167 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   165 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   162 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   160 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
  *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
@@ -988,22 +988,22 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  * rbm_rot_to_axis_angle (double):
  *   58 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
  *   63 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
- *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   88 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   89 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   94 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  *
  * rbm_rot_to_axis_angle_f (float):
  *   50 operations after CSE: cos theta >= 0: u = v / identity: axis (1, 0, 0), angle 0
  *   55 operations after CSE: cos theta >= 0: u = v / axis w/|w|, angle |w|
- *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   90 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   91 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   80 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   85 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   81 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   81 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);
@@ -2703,7 +2703,7 @@ void rbm_se3_exp_f(const float xi[6], float T[16]);
  * it is within e of a rotation Q (each entry; rounding, drift), exp of the
  * result is within about 2 e of Q; any other matrix gives a finite result of
  * no meaning. No division by zero can occur. The last row of T is not read.
- * Finite entries up to 1e152 in magnitude (float: 1e17) give finite outputs;
+ * Finite entries up to 1e101 in magnitude (float: 1e11) give finite outputs;
  * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
  * reads makes at least one output non-finite (T[12], T[13], T[14], T[15] are
  * not read). Zero and subnormal entries are ordinary input.
@@ -2711,22 +2711,22 @@ void rbm_se3_exp_f(const float xi[6], float T[16]);
  * rbm_se3_log (double):
  *   97 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   95 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   130 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_log_f (float):
  *   87 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   87 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   122 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   117 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   117 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_log(const double T[16], double xi[6]);
@@ -2777,7 +2777,7 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16]);
  * within e of a rotation Q (each entry; rounding, drift), exp of the result is
  * within about 2 e of Q; any other matrix gives a finite result of no meaning.
  * No division by zero can occur. The last row of T is not read. Finite entries
- * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
+ * up to 1e50 in magnitude (float: 1e5) give finite outputs; beyond, products
  * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
  * least one output non-finite (T2[12], T2[13], T2[14], T2[15], T1[12], T1[13],
  * T1[14], T1[15] are not read). Zero and subnormal entries are ordinary input.
@@ -2785,22 +2785,22 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16]);
  * rbm_se3_minus (double):
  *   166 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   164 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   201 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   199 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   202 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   200 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   202 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   200 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   196 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   194 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   197 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   197 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_f (float):
  *   156 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   156 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   191 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   186 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   186 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6]);
@@ -2816,7 +2816,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6]);
  * T2: 4x4 matrix, row-major T2[4*i + j]
  * d: scalar, returned
  *
- * Bad input: As se3_minus. Finite entries up to 1e76 in magnitude (float: 1e8)
+ * Bad input: As se3_minus. Finite entries up to 1e25 in magnitude (float: 1e2)
  * give finite outputs; beyond, products may overflow to Inf or NaN. A NaN or
  * +/-Inf in any entry it reads makes at least one output non-finite (T1[12],
  * T1[13], T1[14], T1[15], T2[12], T2[13], T2[14], T2[15] are not read). Zero
@@ -2825,22 +2825,22 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6]);
  * rbm_se3_dist (double):
  *   196 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   194 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   231 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   229 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   230 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   230 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   226 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_dist_f (float):
  *   186 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   186 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   222 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   216 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   216 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_se3_dist(const double T1[16], const double T2[16]);
@@ -2859,7 +2859,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  * T: 4x4 matrix, row-major T[4*i + j]
  *
  * Bad input: As se3_minus for T1 and T2; any real s (extrapolation). Finite
- * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * entries up to 1e15 in magnitude (float: 1e1) give finite outputs; beyond,
  * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
  * makes at least one output non-finite (T1[12], T1[13], T1[14], T1[15],
  * T2[12], T2[13], T2[14], T2[15] are not read). Zero and subnormal entries are
@@ -2874,30 +2874,30 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  *   353 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
  *   345 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   323 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   412 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   390 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   382 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   410 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   388 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   380 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   413 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   391 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   411 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   389 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   413 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   391 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   411 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   389 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   407 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   385 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   377 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   405 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   375 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   408 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   386 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   408 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   386 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  *
  * rbm_se3_interp_f (float):
  *   343 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
@@ -2908,30 +2908,30 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  *   331 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   327 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   315 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   366 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   366 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   379 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   367 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   363 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   373 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   373 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16]);
@@ -3176,7 +3176,7 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  * J_T1: 6x6 matrix, row-major J_T1[6*i + j]
  *
  * Bad input: As se3_minus; at a half turn (|w| = pi) the Jacobians of the xi
- * chosen. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * chosen. Finite entries up to 1e12 in magnitude (float: 1e1) give finite
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite (T2[12], T2[13], T2[14],
  * T2[15], T1[12], T1[13], T1[14], T1[15] are not read). Zero and subnormal
@@ -3215,102 +3215,102 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   876 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   835 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   967 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   965 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   926 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   924 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   945 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   943 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   904 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   915 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   913 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   965 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   924 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   943 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   913 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   968 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   946 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   916 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   964 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   923 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   942 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   934 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   968 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   946 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   916 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   966 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   964 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   925 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   923 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   944 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   942 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   934 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   914 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   912 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   962 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   960 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   921 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   919 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   940 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   932 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   960 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   958 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   919 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   917 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_jac_f (float):
  *   872 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3345,102 +3345,102 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   844 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36], double J_T1[36]);

@@ -170,7 +170,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -204,6 +205,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -211,21 +214,18 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
-    const double t8 = (f*f);
-    const double d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
+    const double t4 = (f*f);
+    const double d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -234,12 +234,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t9 = sqrt(d2);
-        const double t10 = f/t9;
-        axis[0] = t10*u0;
-        axis[1] = t10*u1;
-        axis[2] = t10*u2;
-        *angle = t9;
+        const double t5 = sqrt(d2);
+        const double t6 = f/t5;
+        axis[0] = t6*u0;
+        axis[1] = t6*u1;
+        axis[2] = t6*u2;
+        *angle = t5;
     }
 }
 #endif
@@ -271,7 +271,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -305,6 +306,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -312,21 +315,18 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
-    const float t8 = (f*f);
-    const float d2 = t8*(u0*u0) + t8*(u1*u1) + t8*(u2*u2);
+    const float t4 = (f*f);
+    const float d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -335,11 +335,11 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t9 = sqrtf(d2);
-        const float t10 = f/t9;
-        axis[0] = t10*u0;
-        axis[1] = t10*u1;
-        axis[2] = t10*u2;
-        *angle = t9;
+        const float t5 = sqrtf(d2);
+        const float t6 = f/t5;
+        axis[0] = t6*u0;
+        axis[1] = t6*u1;
+        axis[2] = t6*u2;
+        *angle = t5;
     }
 }

@@ -853,7 +853,8 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -888,6 +889,8 @@ void rbm_se3_log(const double T[16], double xi[6])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -895,20 +898,17 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -924,13 +924,13 @@ void rbm_se3_log(const double T[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t9 = 0.5*T_11;
-    const double t10 = 0.5*w2;
-    const double t11 = -e*theta2 + 1.0;
-    const double t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
-    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
-    xi[2] = T_11*t11 + 0.5*T_3*w1 - 0.5*T_7*w0 + t12*w2;
+    const double t5 = 0.5*T_11;
+    const double t6 = 0.5*w2;
+    const double t7 = -e*theta2 + 1.0;
+    const double t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
+    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
+    xi[2] = T_11*t7 + 0.5*T_3*w1 - 0.5*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -969,7 +969,8 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1004,6 +1005,8 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1011,20 +1014,17 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1040,13 +1040,13 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t9 = 0.5F*T_11;
-    const float t10 = 0.5F*w2;
-    const float t11 = -e*theta2 + 1.0F;
-    const float t12 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t11 + T_7*t10 + t12*w0 - t9*w1;
-    xi[1] = -T_3*t10 + T_7*t11 + t12*w1 + t9*w0;
-    xi[2] = T_11*t11 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t12*w2;
+    const float t5 = 0.5F*T_11;
+    const float t6 = 0.5F*w2;
+    const float t7 = -e*theta2 + 1.0F;
+    const float t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
+    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
+    xi[2] = T_11*t7 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1275,7 +1275,8 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1310,6 +1311,8 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1317,20 +1320,17 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1346,13 +1346,13 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t9 = 0.5*M11;
-    const double t10 = 0.5*w2;
-    const double t11 = -e*theta2 + 1.0;
-    const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-    xi[2] = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+    const double t5 = 0.5*M11;
+    const double t6 = 0.5*w2;
+    const double t7 = -e*theta2 + 1.0;
+    const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+    xi[2] = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1415,7 +1415,8 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1450,6 +1451,8 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1457,20 +1460,17 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1486,13 +1486,13 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t9 = 0.5F*M11;
-    const float t10 = 0.5F*w2;
-    const float t11 = -e*theta2 + 1.0F;
-    const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-    xi[1] = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-    xi[2] = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+    const float t5 = 0.5F*M11;
+    const float t6 = 0.5F*w2;
+    const float t7 = -e*theta2 + 1.0F;
+    const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+    xi[2] = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1555,7 +1555,8 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1590,6 +1591,8 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1597,20 +1600,17 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1687,7 +1687,8 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1722,6 +1723,8 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1729,20 +1732,17 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1822,7 +1822,8 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -1857,6 +1858,8 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
+                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1864,20 +1867,17 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                const double t3 = 1.0/sqrt(m);
-                const double t4 = r0*t3;
-                const double t5 = r1*t3;
-                const double t6 = r2*t3;
-                const double t7 = t4*v0 + t5*v1 + t6*v2;
-                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5*t7*t8/one_minus_cos;
+                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+                const double t4 = 1.0/sqrt(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -1893,13 +1893,13 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t9 = 0.5*M11;
-        const double t10 = 0.5*w2;
-        const double t11 = -e*theta2 + 1.0;
-        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+        const double t5 = 0.5*M11;
+        const double t6 = 0.5*w2;
+        const double t7 = -e*theta2 + 1.0;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -1908,9 +1908,9 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t9 = 0.25*theta2;
+        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1930,44 +1930,44 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double bw0 = b*s_0*xi3;
     const double bw1 = b*s_0*xi4;
     const double bw2 = b*s_0*xi5;
-    const double t14 = a*s_0;
-    const double t15 = t14*xi5;
-    const double t16 = bw0*s_0;
-    const double t17 = t15 + t16*xi4;
-    const double t18 = -b*theta2 + 1.0;
-    const double t19 = t16*xi3 + t18;
-    const double t20 = t14*xi4;
-    const double t21 = bw0*s_0*xi5 - t20;
-    const double t22 = t14*xi3;
-    const double t23 = bw1*s_0;
-    const double t24 = t22 + t23*xi5;
-    const double t25 = bw0*s_0*xi4 - t15;
-    const double t26 = t18 + t23*xi4;
-    const double t27 = t16*xi5 + t20;
-    const double t28 = bw1*s_0*xi5 - t22;
-    const double t29 = s_0*xi5;
-    const double t30 = bw2*t29 + t18;
-    const double t31 = (s_0*s_0);
-    const double t32 = t31*xi5;
-    const double t33 = t31*xi3;
-    const double t34 = t31*xi4;
-    const double t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
-    const double t36 = s_0*t35;
-    const double t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
-    const double t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
-    const double t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
-    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
-    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
-    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
-    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
-    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
-    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
-    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
-    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
-    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
-    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
-    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
-    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
+    const double t10 = a*s_0;
+    const double t11 = t10*xi5;
+    const double t12 = bw0*s_0;
+    const double t13 = t11 + t12*xi4;
+    const double t14 = -b*theta2 + 1.0;
+    const double t15 = t12*xi3 + t14;
+    const double t16 = t10*xi4;
+    const double t17 = bw0*s_0*xi5 - t16;
+    const double t18 = t10*xi3;
+    const double t19 = bw1*s_0;
+    const double t20 = t18 + t19*xi5;
+    const double t21 = bw0*s_0*xi4 - t11;
+    const double t22 = t14 + t19*xi4;
+    const double t23 = t12*xi5 + t16;
+    const double t24 = bw1*s_0*xi5 - t18;
+    const double t25 = s_0*xi5;
+    const double t26 = bw2*t25 + t14;
+    const double t27 = (s_0*s_0);
+    const double t28 = t27*xi5;
+    const double t29 = t27*xi3;
+    const double t30 = t27*xi4;
+    const double t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
+    const double t32 = s_0*t31;
+    const double t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
+    const double t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
+    const double t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
+    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
+    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
+    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
+    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
+    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
+    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
+    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
+    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
+    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
+    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
+    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
+    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -2034,7 +2034,8 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -2069,6 +2070,8 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
+                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -2076,20 +2079,17 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                const float t3 = 1.0F/sqrtf(m);
-                const float t4 = r0*t3;
-                const float t5 = r1*t3;
-                const float t6 = r2*t3;
-                const float t7 = t4*v0 + t5*v1 + t6*v2;
-                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5F*t7*t8/one_minus_cos;
+                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+                const float t4 = 1.0F/sqrtf(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5F*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -2105,13 +2105,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t9 = 0.5F*M11;
-        const float t10 = 0.5F*w2;
-        const float t11 = -e*theta2 + 1.0F;
-        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+        const float t5 = 0.5F*M11;
+        const float t6 = 0.5F*w2;
+        const float t7 = -e*theta2 + 1.0F;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -2120,9 +2120,9 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t9 = 0.25F*theta2;
+        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2142,44 +2142,44 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float bw0 = b*s_0*xi3;
     const float bw1 = b*s_0*xi4;
     const float bw2 = b*s_0*xi5;
-    const float t14 = a*s_0;
-    const float t15 = t14*xi5;
-    const float t16 = bw0*s_0;
-    const float t17 = t15 + t16*xi4;
-    const float t18 = -b*theta2 + 1.0F;
-    const float t19 = t16*xi3 + t18;
-    const float t20 = t14*xi4;
-    const float t21 = bw0*s_0*xi5 - t20;
-    const float t22 = t14*xi3;
-    const float t23 = bw1*s_0;
-    const float t24 = t22 + t23*xi5;
-    const float t25 = bw0*s_0*xi4 - t15;
-    const float t26 = t18 + t23*xi4;
-    const float t27 = t16*xi5 + t20;
-    const float t28 = bw1*s_0*xi5 - t22;
-    const float t29 = s_0*xi5;
-    const float t30 = bw2*t29 + t18;
-    const float t31 = (s_0*s_0);
-    const float t32 = t31*xi5;
-    const float t33 = t31*xi3;
-    const float t34 = t31*xi4;
-    const float t35 = c*(t32*xi2 + t33*xi0 + t34*xi1);
-    const float t36 = s_0*t35;
-    const float t37 = b*(t31*xi2*xi4 - t32*xi1) + t14*xi0 + t36*xi3;
-    const float t38 = b*(t32*xi0 - t33*xi2) + t14*xi1 + t36*xi4;
-    const float t39 = b*(t31*xi1*xi3 - t34*xi0) + t14*xi2 + t29*t35;
-    T[0] = T1_0*t19 + T1_1*t17 + T1_2*t21;
-    T[1] = T1_0*t25 + T1_1*t26 + T1_2*t24;
-    T[2] = T1_0*t27 + T1_1*t28 + T1_2*t30;
-    T[3] = T1_0*t37 + T1_1*t38 + T1_2*t39 + T1_3;
-    T[4] = T1_4*t19 + T1_5*t17 + T1_6*t21;
-    T[5] = T1_4*t25 + T1_5*t26 + T1_6*t24;
-    T[6] = T1_4*t27 + T1_5*t28 + T1_6*t30;
-    T[7] = T1_4*t37 + T1_5*t38 + T1_6*t39 + T1_7;
-    T[8] = T1_10*t21 + T1_8*t19 + T1_9*t17;
-    T[9] = T1_10*t24 + T1_8*t25 + T1_9*t26;
-    T[10] = T1_10*t30 + T1_8*t27 + T1_9*t28;
-    T[11] = T1_10*t39 + T1_11 + T1_8*t37 + T1_9*t38;
+    const float t10 = a*s_0;
+    const float t11 = t10*xi5;
+    const float t12 = bw0*s_0;
+    const float t13 = t11 + t12*xi4;
+    const float t14 = -b*theta2 + 1.0F;
+    const float t15 = t12*xi3 + t14;
+    const float t16 = t10*xi4;
+    const float t17 = bw0*s_0*xi5 - t16;
+    const float t18 = t10*xi3;
+    const float t19 = bw1*s_0;
+    const float t20 = t18 + t19*xi5;
+    const float t21 = bw0*s_0*xi4 - t11;
+    const float t22 = t14 + t19*xi4;
+    const float t23 = t12*xi5 + t16;
+    const float t24 = bw1*s_0*xi5 - t18;
+    const float t25 = s_0*xi5;
+    const float t26 = bw2*t25 + t14;
+    const float t27 = (s_0*s_0);
+    const float t28 = t27*xi5;
+    const float t29 = t27*xi3;
+    const float t30 = t27*xi4;
+    const float t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
+    const float t32 = s_0*t31;
+    const float t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
+    const float t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
+    const float t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
+    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
+    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
+    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
+    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
+    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
+    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
+    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
+    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
+    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
+    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
+    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
+    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -3589,7 +3589,8 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -3624,6 +3625,8 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     r_k = t2;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
+                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -3631,20 +3634,17 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                const double t3 = 1.0/sqrt(m);
-                const double t4 = r0*t3;
-                const double t5 = r1*t3;
-                const double t6 = r2*t3;
-                const double t7 = t4*v0 + t5*v1 + t6*v2;
-                const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5*t7*t8/one_minus_cos;
+                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+                const double t4 = 1.0/sqrt(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -3660,13 +3660,13 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t9 = 0.5*M11;
-        const double t10 = 0.5*w2;
-        const double t11 = -e*theta2 + 1.0;
-        const double t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5*M3*w1 - 0.5*M7*w0 + t12*w2;
+        const double t5 = 0.5*M11;
+        const double t6 = 0.5*w2;
+        const double t7 = -e*theta2 + 1.0;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -3675,9 +3675,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t13 = 0.25*theta2;
-        q = t13*(t13*(t13*(t13*(t13*(t13*(t13*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t13*(t13*(t13*(t13*(t13*(t13*(t13*(t13*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t9 = 0.25*theta2;
+        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3701,9 +3701,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t14 = 1.0/theta2;
-        b1 = q*t14*(cos_half - q);
-        c1 = t14*(b - 3.0*c);
+        const double t10 = 1.0/theta2;
+        b1 = q*t10*(cos_half - q);
+        c1 = t10*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -3816,15 +3816,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t15 = -Jl0;
-    const double t16 = -Jl1;
-    const double t17 = -Jl2;
-    const double t18 = -Jl3;
-    const double t19 = -Jl4;
-    const double t20 = -Jl5;
-    const double t21 = -Jl6;
-    const double t22 = -Jl7;
-    const double t23 = -Jl8;
+    const double t11 = -Jl0;
+    const double t12 = -Jl1;
+    const double t13 = -Jl2;
+    const double t14 = -Jl3;
+    const double t15 = -Jl4;
+    const double t16 = -Jl5;
+    const double t17 = -Jl6;
+    const double t18 = -Jl7;
+    const double t19 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -3861,42 +3861,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t15;
-    J_T1[1] = t16;
-    J_T1[2] = t17;
+    J_T1[0] = t11;
+    J_T1[1] = t12;
+    J_T1[2] = t13;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t18;
-    J_T1[7] = t19;
-    J_T1[8] = t20;
+    J_T1[6] = t14;
+    J_T1[7] = t15;
+    J_T1[8] = t16;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t21;
-    J_T1[13] = t22;
-    J_T1[14] = t23;
+    J_T1[12] = t17;
+    J_T1[13] = t18;
+    J_T1[14] = t19;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t15;
-    J_T1[22] = t16;
-    J_T1[23] = t17;
+    J_T1[21] = t11;
+    J_T1[22] = t12;
+    J_T1[23] = t13;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t18;
-    J_T1[28] = t19;
-    J_T1[29] = t20;
+    J_T1[27] = t14;
+    J_T1[28] = t15;
+    J_T1[29] = t16;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t21;
-    J_T1[34] = t22;
-    J_T1[35] = t23;
+    J_T1[33] = t17;
+    J_T1[34] = t18;
+    J_T1[35] = t19;
 }
 #endif
 
@@ -3958,7 +3958,8 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
                 f = g + (cos_theta - cos_theta);
@@ -3993,6 +3994,8 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     r_k = t2;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
+                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -4000,20 +4003,17 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                const float t3 = 1.0F/sqrtf(m);
-                const float t4 = r0*t3;
-                const float t5 = r1*t3;
-                const float t6 = r2*t3;
-                const float t7 = t4*v0 + t5*v1 + t6*v2;
-                const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-                f = t8;
-                u0 = t4;
-                u1 = t5;
-                u2 = t6;
-                k_half = 0.5F*t7*t8/one_minus_cos;
+                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+                const float t4 = 1.0F/sqrtf(m);
+                f = t3;
+                u0 = r0*t4;
+                u1 = r1*t4;
+                u2 = r2*t4;
+                k_half = 0.5F*sin_signed*t3/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -4029,13 +4029,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t9 = 0.5F*M11;
-        const float t10 = 0.5F*w2;
-        const float t11 = -e*theta2 + 1.0F;
-        const float t12 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t11 + M7*t10 + t12*w0 - t9*w1;
-        xi1 = -M3*t10 + M7*t11 + t12*w1 + t9*w0;
-        xi2 = M11*t11 + 0.5F*M3*w1 - 0.5F*M7*w0 + t12*w2;
+        const float t5 = 0.5F*M11;
+        const float t6 = 0.5F*w2;
+        const float t7 = -e*theta2 + 1.0F;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
+        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
+        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -4044,9 +4044,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t13 = 0.25F*theta2;
-        q = t13*(t13*(t13*(t13*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t13*(t13*(t13*(t13*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t9 = 0.25F*theta2;
+        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -4070,9 +4070,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t14 = 1.0F/theta2;
-        b1 = q*t14*(cos_half - q);
-        c1 = t14*(b - 3.0F*c);
+        const float t10 = 1.0F/theta2;
+        b1 = q*t10*(cos_half - q);
+        c1 = t10*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -4185,15 +4185,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t15 = -Jl0;
-    const float t16 = -Jl1;
-    const float t17 = -Jl2;
-    const float t18 = -Jl3;
-    const float t19 = -Jl4;
-    const float t20 = -Jl5;
-    const float t21 = -Jl6;
-    const float t22 = -Jl7;
-    const float t23 = -Jl8;
+    const float t11 = -Jl0;
+    const float t12 = -Jl1;
+    const float t13 = -Jl2;
+    const float t14 = -Jl3;
+    const float t15 = -Jl4;
+    const float t16 = -Jl5;
+    const float t17 = -Jl6;
+    const float t18 = -Jl7;
+    const float t19 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -4230,42 +4230,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t15;
-    J_T1[1] = t16;
-    J_T1[2] = t17;
+    J_T1[0] = t11;
+    J_T1[1] = t12;
+    J_T1[2] = t13;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t18;
-    J_T1[7] = t19;
-    J_T1[8] = t20;
+    J_T1[6] = t14;
+    J_T1[7] = t15;
+    J_T1[8] = t16;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t21;
-    J_T1[13] = t22;
-    J_T1[14] = t23;
+    J_T1[12] = t17;
+    J_T1[13] = t18;
+    J_T1[14] = t19;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t15;
-    J_T1[22] = t16;
-    J_T1[23] = t17;
+    J_T1[21] = t11;
+    J_T1[22] = t12;
+    J_T1[23] = t13;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t18;
-    J_T1[28] = t19;
-    J_T1[29] = t20;
+    J_T1[27] = t14;
+    J_T1[28] = t15;
+    J_T1[29] = t16;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t21;
-    J_T1[34] = t22;
-    J_T1[35] = t23;
+    J_T1[33] = t17;
+    J_T1[34] = t18;
+    J_T1[35] = t19;
 }
 
 #ifndef RBM_FLOAT_ONLY

@@ -182,7 +182,8 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -216,6 +217,8 @@ void rbm_so3_log(const double R[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -223,18 +226,15 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -269,7 +269,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -303,6 +304,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -310,18 +313,15 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -646,7 +646,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -680,6 +681,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -687,18 +690,15 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -751,7 +751,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -785,6 +786,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -792,18 +795,15 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -856,7 +856,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -890,6 +891,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
+        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -897,18 +900,15 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
         const double t3 = 1.0/sqrt(m);
-        const double t4 = r0*t3;
-        const double t5 = r1*t3;
-        const double t6 = r2*t3;
-        const double t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -960,7 +960,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         f = g + (cos_theta - cos_theta);
@@ -994,6 +995,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
+        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1001,18 +1004,15 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
         const float t3 = 1.0F/sqrtf(m);
-        const float t4 = r0*t3;
-        const float t5 = r1*t3;
-        const float t6 = r2*t3;
-        const float t7 = t4*v0 + t5*v1 + t6*v2;
-        f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-        u0 = t4;
-        u1 = t5;
-        u2 = t6;
+        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+        u0 = r0*t3;
+        u1 = r1*t3;
+        u2 = r2*t3;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1067,7 +1067,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1101,6 +1102,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1108,18 +1111,15 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            f = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
+            f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            u0 = r0*t3;
+            u1 = r1*t3;
+            u2 = r2*t3;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1129,9 +1129,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t4 = 0.25*theta2;
+        q = t4*(t4*(t4*(t4*(t4*(t4*(t4*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t4*(t4*(t4*(t4*(t4*(t4*(t4*(t4*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1143,31 +1143,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t9 = a*s_0;
-    const double t10 = t9*w2;
-    const double t11 = bw0*s_0;
-    const double t12 = t10 + t11*w1;
-    const double t13 = -b*theta2 + 1.0;
-    const double t14 = t11*w0 + t13;
-    const double t15 = t9*w1;
-    const double t16 = bw0*s_0*w2 - t15;
-    const double t17 = t9*w0;
-    const double t18 = bw1*s_0;
-    const double t19 = t17 + t18*w2;
-    const double t20 = bw0*s_0*w1 - t10;
-    const double t21 = t13 + t18*w1;
-    const double t22 = t11*w2 + t15;
-    const double t23 = bw1*s_0*w2 - t17;
-    const double t24 = bw2*s_0*w2 + t13;
-    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
-    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
-    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
-    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
-    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
-    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
-    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
-    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
-    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
+    const double t5 = a*s_0;
+    const double t6 = t5*w2;
+    const double t7 = bw0*s_0;
+    const double t8 = t6 + t7*w1;
+    const double t9 = -b*theta2 + 1.0;
+    const double t10 = t7*w0 + t9;
+    const double t11 = t5*w1;
+    const double t12 = bw0*s_0*w2 - t11;
+    const double t13 = t5*w0;
+    const double t14 = bw1*s_0;
+    const double t15 = t13 + t14*w2;
+    const double t16 = bw0*s_0*w1 - t6;
+    const double t17 = t14*w1 + t9;
+    const double t18 = t11 + t7*w2;
+    const double t19 = bw1*s_0*w2 - t13;
+    const double t20 = bw2*s_0*w2 + t9;
+    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
+    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
+    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
+    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
+    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
+    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
+    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
+    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
+    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
 }
 #endif
 
@@ -1219,7 +1219,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1253,6 +1254,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -1260,18 +1263,15 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            f = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
+            f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            u0 = r0*t3;
+            u1 = r1*t3;
+            u2 = r2*t3;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1281,9 +1281,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t4 = 0.25F*theta2;
+        q = t4*(t4*(t4*(t4*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t4*(t4*(t4*(t4*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1295,31 +1295,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t9 = a*s_0;
-    const float t10 = t9*w2;
-    const float t11 = bw0*s_0;
-    const float t12 = t10 + t11*w1;
-    const float t13 = -b*theta2 + 1.0F;
-    const float t14 = t11*w0 + t13;
-    const float t15 = t9*w1;
-    const float t16 = bw0*s_0*w2 - t15;
-    const float t17 = t9*w0;
-    const float t18 = bw1*s_0;
-    const float t19 = t17 + t18*w2;
-    const float t20 = bw0*s_0*w1 - t10;
-    const float t21 = t13 + t18*w1;
-    const float t22 = t11*w2 + t15;
-    const float t23 = bw1*s_0*w2 - t17;
-    const float t24 = bw2*s_0*w2 + t13;
-    R[0] = R1_0*t14 + R1_1*t12 + R1_2*t16;
-    R[1] = R1_0*t20 + R1_1*t21 + R1_2*t19;
-    R[2] = R1_0*t22 + R1_1*t23 + R1_2*t24;
-    R[3] = R1_3*t14 + R1_4*t12 + R1_5*t16;
-    R[4] = R1_3*t20 + R1_4*t21 + R1_5*t19;
-    R[5] = R1_3*t22 + R1_4*t23 + R1_5*t24;
-    R[6] = R1_6*t14 + R1_7*t12 + R1_8*t16;
-    R[7] = R1_6*t20 + R1_7*t21 + R1_8*t19;
-    R[8] = R1_6*t22 + R1_7*t23 + R1_8*t24;
+    const float t5 = a*s_0;
+    const float t6 = t5*w2;
+    const float t7 = bw0*s_0;
+    const float t8 = t6 + t7*w1;
+    const float t9 = -b*theta2 + 1.0F;
+    const float t10 = t7*w0 + t9;
+    const float t11 = t5*w1;
+    const float t12 = bw0*s_0*w2 - t11;
+    const float t13 = t5*w0;
+    const float t14 = bw1*s_0;
+    const float t15 = t13 + t14*w2;
+    const float t16 = bw0*s_0*w1 - t6;
+    const float t17 = t14*w1 + t9;
+    const float t18 = t11 + t7*w2;
+    const float t19 = bw1*s_0*w2 - t13;
+    const float t20 = bw2*s_0*w2 + t9;
+    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
+    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
+    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
+    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
+    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
+    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
+    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
+    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
+    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1916,7 +1916,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -1951,6 +1952,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
+            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
@@ -1958,20 +1961,17 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double tan2_eighth = 0.0625*((r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m))*(r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m)))/(p_eighth*p_eighth);
+                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            const double t4 = r0*t3;
-            const double t5 = r1*t3;
-            const double t6 = r2*t3;
-            const double t7 = t4*v0 + t5*v1 + t6*v2;
-            const double t8 = -g_pi*t7 + copysign(3.141592653589793, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5*t7*t8/one_minus_cos;
+            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
+            const double t4 = 1.0/sqrt(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1990,40 +1990,40 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t9 = -e*theta2 + 1.0;
-    const double t10 = bw0*w0 + t9;
-    const double t11 = 0.5*w2;
-    const double t12 = bw0*w1;
-    const double t13 = -t11 + t12;
-    const double t14 = 0.5*w1;
-    const double t15 = bw0*w2;
-    const double t16 = t14 + t15;
-    const double t17 = t11 + t12;
-    const double t18 = bw1*w1 + t9;
-    const double t19 = 0.5*w0;
-    const double t20 = bw1*w2;
-    const double t21 = -t19 + t20;
-    const double t22 = -t14 + t15;
-    const double t23 = t19 + t20;
-    const double t24 = bw2*w2 + t9;
-    J_R2[0] = t10;
-    J_R2[1] = t13;
-    J_R2[2] = t16;
-    J_R2[3] = t17;
-    J_R2[4] = t18;
-    J_R2[5] = t21;
-    J_R2[6] = t22;
-    J_R2[7] = t23;
-    J_R2[8] = t24;
-    J_R1[0] = -t10;
-    J_R1[1] = -t17;
-    J_R1[2] = -t22;
-    J_R1[3] = -t13;
-    J_R1[4] = -t18;
-    J_R1[5] = -t23;
-    J_R1[6] = -t16;
-    J_R1[7] = -t21;
-    J_R1[8] = -t24;
+    const double t5 = -e*theta2 + 1.0;
+    const double t6 = bw0*w0 + t5;
+    const double t7 = 0.5*w2;
+    const double t8 = bw0*w1;
+    const double t9 = -t7 + t8;
+    const double t10 = 0.5*w1;
+    const double t11 = bw0*w2;
+    const double t12 = t10 + t11;
+    const double t13 = t7 + t8;
+    const double t14 = bw1*w1 + t5;
+    const double t15 = 0.5*w0;
+    const double t16 = bw1*w2;
+    const double t17 = -t15 + t16;
+    const double t18 = -t10 + t11;
+    const double t19 = t15 + t16;
+    const double t20 = bw2*w2 + t5;
+    J_R2[0] = t6;
+    J_R2[1] = t9;
+    J_R2[2] = t12;
+    J_R2[3] = t13;
+    J_R2[4] = t14;
+    J_R2[5] = t17;
+    J_R2[6] = t18;
+    J_R2[7] = t19;
+    J_R2[8] = t20;
+    J_R1[0] = -t6;
+    J_R1[1] = -t13;
+    J_R1[2] = -t18;
+    J_R1[3] = -t9;
+    J_R1[4] = -t14;
+    J_R1[5] = -t19;
+    J_R1[6] = -t12;
+    J_R1[7] = -t17;
+    J_R1[8] = -t20;
 }
 #endif
 
@@ -2074,7 +2074,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
             f = g + (cos_theta - cos_theta);
@@ -2109,6 +2110,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
+            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
@@ -2116,20 +2119,17 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float tan2_eighth = 0.0625F*((r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m))*(r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m)))/(p_eighth*p_eighth);
+                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            const float t4 = r0*t3;
-            const float t5 = r1*t3;
-            const float t6 = r2*t3;
-            const float t7 = t4*v0 + t5*v1 + t6*v2;
-            const float t8 = -g_pi*t7 + copysignf(3.1415927F, t7) + (t7 - t7);
-            f = t8;
-            u0 = t4;
-            u1 = t5;
-            u2 = t6;
-            k_half = 0.5F*t7*t8/one_minus_cos;
+            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
+            const float t4 = 1.0F/sqrtf(m);
+            f = t3;
+            u0 = r0*t4;
+            u1 = r1*t4;
+            u2 = r2*t4;
+            k_half = 0.5F*sin_signed*t3/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2148,40 +2148,40 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t9 = -e*theta2 + 1.0F;
-    const float t10 = bw0*w0 + t9;
-    const float t11 = 0.5F*w2;
-    const float t12 = bw0*w1;
-    const float t13 = -t11 + t12;
-    const float t14 = 0.5F*w1;
-    const float t15 = bw0*w2;
-    const float t16 = t14 + t15;
-    const float t17 = t11 + t12;
-    const float t18 = bw1*w1 + t9;
-    const float t19 = 0.5F*w0;
-    const float t20 = bw1*w2;
-    const float t21 = -t19 + t20;
-    const float t22 = -t14 + t15;
-    const float t23 = t19 + t20;
-    const float t24 = bw2*w2 + t9;
-    J_R2[0] = t10;
-    J_R2[1] = t13;
-    J_R2[2] = t16;
-    J_R2[3] = t17;
-    J_R2[4] = t18;
-    J_R2[5] = t21;
-    J_R2[6] = t22;
-    J_R2[7] = t23;
-    J_R2[8] = t24;
-    J_R1[0] = -t10;
-    J_R1[1] = -t17;
-    J_R1[2] = -t22;
-    J_R1[3] = -t13;
-    J_R1[4] = -t18;
-    J_R1[5] = -t23;
-    J_R1[6] = -t16;
-    J_R1[7] = -t21;
-    J_R1[8] = -t24;
+    const float t5 = -e*theta2 + 1.0F;
+    const float t6 = bw0*w0 + t5;
+    const float t7 = 0.5F*w2;
+    const float t8 = bw0*w1;
+    const float t9 = -t7 + t8;
+    const float t10 = 0.5F*w1;
+    const float t11 = bw0*w2;
+    const float t12 = t10 + t11;
+    const float t13 = t7 + t8;
+    const float t14 = bw1*w1 + t5;
+    const float t15 = 0.5F*w0;
+    const float t16 = bw1*w2;
+    const float t17 = -t15 + t16;
+    const float t18 = -t10 + t11;
+    const float t19 = t15 + t16;
+    const float t20 = bw2*w2 + t5;
+    J_R2[0] = t6;
+    J_R2[1] = t9;
+    J_R2[2] = t12;
+    J_R2[3] = t13;
+    J_R2[4] = t14;
+    J_R2[5] = t17;
+    J_R2[6] = t18;
+    J_R2[7] = t19;
+    J_R2[8] = t20;
+    J_R1[0] = -t6;
+    J_R1[1] = -t13;
+    J_R1[2] = -t18;
+    J_R1[3] = -t9;
+    J_R1[4] = -t14;
+    J_R1[5] = -t19;
+    J_R1[6] = -t12;
+    J_R1[7] = -t17;
+    J_R1[8] = -t20;
 }
 
 #ifndef RBM_FLOAT_ONLY

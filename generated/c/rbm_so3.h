@@ -116,15 +116,15 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *
  * rbm_so3_log (double):
  *   51 operations after CSE: cos theta >= 0: u = v
- *   86 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   87 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   81 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
  *   43 operations after CSE: cos theta >= 0: u = v
- *   78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   73 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -241,15 +241,15 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *
  * rbm_so3_minus (double):
  *   96 operations after CSE: cos theta >= 0: u = v
- *   131 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
  *   88 operations after CSE: cos theta >= 0: u = v
- *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -274,15 +274,15 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *
  * rbm_so3_dist (double):
  *   105 operations after CSE: cos theta >= 0: u = v
- *   140 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   141 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   135 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
  *   97 operations after CSE: cos theta >= 0: u = v
- *   132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+ *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -300,7 +300,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * R: 3x3 matrix, row-major R[3*i + j]
  *
  * Bad input: As so3_minus for R1 and R2; any real s (extrapolation beyond [0,
- * 1]). Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * 1]). Finite entries up to 1e60 in magnitude (float: 1e6) give finite
  * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
  * entry it reads makes at least one output non-finite. Zero and subnormal
  * entries are ordinary input.
@@ -308,22 +308,22 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * rbm_so3_interp (double):
  *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   262 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   232 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   263 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
- *   233 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
  *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
  *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   240 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   241 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   235 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -505,22 +505,22 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * rbm_so3_minus_jac (double):
  *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   167 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   165 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   168 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   166 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   162 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   160 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
  *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   157 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   158 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);

@@ -132,9 +132,9 @@ def _so3_log():
 
     30 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     32 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    50 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    51 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    51 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    56 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    57 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    57 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -177,12 +177,9 @@ def _so3_log():
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
     t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
     _out = [f*u0, f*u1, f*u2]
@@ -363,9 +360,9 @@ def _so3_minus():
 
     75 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     77 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    95 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    96 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    96 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    101 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -427,12 +424,9 @@ def _so3_minus():
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
     t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
     _out = [f*u0, f*u1, f*u2]
@@ -459,12 +453,12 @@ def _so3_dist():
     85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
     84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / d = 0
     87 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
-    105 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    103 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
-    106 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    103 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
-    106 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    108 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
+    111 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    109 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
+    112 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    109 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
+    112 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -526,16 +520,13 @@ def _so3_dist():
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
     t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
-    t10 = f**2
-    d2 = t10*u0**2 + t10*u1**2 + t10*u2**2
+    t6 = f**2
+    d2 = t6*u0**2 + t6*u1**2 + t6*u2**2
     # d = 0
     _branch11 = [0]
     # norm
@@ -565,12 +556,12 @@ def _so3_interp():
     176 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
     186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: polynomials in theta^2, 4 terms
     178 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
-    204 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    196 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
-    205 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    197 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
-    205 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    197 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+    210 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    202 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+    211 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    203 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+    211 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    203 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -634,20 +625,17 @@ def _so3_interp():
     _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
     t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    _branch7 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _branch7 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2]
     w0, w1, w2, = _chosen1
     theta2 = s_0**2*w0**2 + s_0**2*w1**2 + s_0**2*w2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t10 = 0.25*theta2
-    _branch13 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t6 = 0.25*theta2
+    _branch13 = [t6*(t6*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t6*(t6*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -659,23 +647,23 @@ def _so3_interp():
     bw0 = b*s_0*w0
     bw1 = b*s_0*w1
     bw2 = b*s_0*w2
-    t11 = a*s_0
-    t12 = t11*w2
-    t13 = bw0*s_0
-    t14 = t12 + t13*w1
-    t15 = -b*theta2 + 1
-    t16 = t13*w0 + t15
-    t17 = t11*w1
-    t18 = bw0*s_0*w2 - t17
-    t19 = t11*w0
-    t20 = bw1*s_0
-    t21 = t19 + t20*w2
-    t22 = bw0*s_0*w1 - t12
-    t23 = t15 + t20*w1
-    t24 = t13*w2 + t17
-    t25 = bw1*s_0*w2 - t19
-    t26 = bw2*s_0*w2 + t15
-    _out = [R1_0*t16 + R1_1*t14 + R1_2*t18, R1_0*t22 + R1_1*t23 + R1_2*t21, R1_0*t24 + R1_1*t25 + R1_2*t26, R1_3*t16 + R1_4*t14 + R1_5*t18, R1_3*t22 + R1_4*t23 + R1_5*t21, R1_3*t24 + R1_4*t25 + R1_5*t26, R1_6*t16 + R1_7*t14 + R1_8*t18, R1_6*t22 + R1_7*t23 + R1_8*t21, R1_6*t24 + R1_7*t25 + R1_8*t26]
+    t7 = a*s_0
+    t8 = t7*w2
+    t9 = bw0*s_0
+    t10 = t8 + t9*w1
+    t11 = -b*theta2 + 1
+    t12 = t11 + t9*w0
+    t13 = t7*w1
+    t14 = bw0*s_0*w2 - t13
+    t15 = t7*w0
+    t16 = bw1*s_0
+    t17 = t15 + t16*w2
+    t18 = bw0*s_0*w1 - t8
+    t19 = t11 + t16*w1
+    t20 = t13 + t9*w2
+    t21 = bw1*s_0*w2 - t15
+    t22 = bw2*s_0*w2 + t11
+    _out = [R1_0*t12 + R1_1*t10 + R1_2*t14, R1_0*t18 + R1_1*t19 + R1_2*t17, R1_0*t20 + R1_1*t21 + R1_2*t22, R1_3*t12 + R1_4*t10 + R1_5*t14, R1_3*t18 + R1_4*t19 + R1_5*t17, R1_3*t20 + R1_4*t21 + R1_5*t22, R1_6*t12 + R1_7*t10 + R1_8*t14, R1_6*t18 + R1_7*t19 + R1_8*t17, R1_6*t20 + R1_7*t21 + R1_8*t22]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_interp", [R1, R2, s], [R],
                        ["R1", "R2", "s"], ["R"])
@@ -993,12 +981,12 @@ def _so3_minus_jac():
     109 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     115 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     111 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    132 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    128 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    133 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    129 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    133 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    129 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    138 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    134 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    139 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    135 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    139 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    135 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -1060,14 +1048,11 @@ def _so3_minus_jac():
     _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -1083,23 +1068,23 @@ def _so3_minus_jac():
     bw0 = e*w0
     bw1 = e*w1
     bw2 = e*w2
-    t12 = -e*theta2 + 1
-    t13 = bw0*w0 + t12
-    t14 = 0.5*w2
-    t15 = bw0*w1
-    t16 = -t14 + t15
-    t17 = 0.5*w1
-    t18 = bw0*w2
-    t19 = t17 + t18
-    t20 = t14 + t15
-    t21 = bw1*w1 + t12
-    t22 = 0.5*w0
-    t23 = bw1*w2
-    t24 = -t22 + t23
-    t25 = -t17 + t18
-    t26 = t22 + t23
-    t27 = bw2*w2 + t12
-    _out = [t13, t16, t19, t20, t21, t24, t25, t26, t27, -t13, -t20, -t25, -t16, -t21, -t26, -t19, -t24, -t27]
+    t8 = -e*theta2 + 1
+    t9 = bw0*w0 + t8
+    t10 = 0.5*w2
+    t11 = bw0*w1
+    t12 = -t10 + t11
+    t13 = 0.5*w1
+    t14 = bw0*w2
+    t15 = t13 + t14
+    t16 = t10 + t11
+    t17 = bw1*w1 + t8
+    t18 = 0.5*w0
+    t19 = bw1*w2
+    t20 = -t18 + t19
+    t21 = -t13 + t14
+    t22 = t18 + t19
+    t23 = bw2*w2 + t8
+    _out = [t9, t12, t15, t16, t17, t20, t21, t22, t23, -t9, -t16, -t21, -t12, -t17, -t22, -t15, -t20, -t23]
     J_R2 = _matrix(_out[0:9], 3, 3)
     J_R1 = _matrix(_out[9:18], 3, 3)
     return ca.Function("rbm_so3_minus_jac", [R2, R1], [J_R2, J_R1],
@@ -1781,12 +1766,12 @@ def _rot_to_axis_angle():
     42 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / axis w/|w|, angle |w|
     39 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
     44 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
-    57 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
-    62 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
-    58 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
-    63 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
-    58 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
-    63 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+    63 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+    68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+    64 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+    64 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1829,23 +1814,20 @@ def _rot_to_axis_angle():
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
     t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    _branch6 = [-2*ca.atan(t9/one_minus_cos) + ca.copysign(ca.pi, t9) + 0.0, t6, t7, t8]
+    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
-    t10 = f**2
-    d2 = t10*u0**2 + t10*u1**2 + t10*u2**2
+    t6 = f**2
+    d2 = t6*u0**2 + t6*u1**2 + t6*u2**2
     # identity: axis (1, 0, 0), angle 0
     _branch11 = [1, 0, 0, 0]
     # axis w/|w|, angle |w|
     d2_pos = ca.fmax(1.1125369292536007e-308, d2)
-    t11 = ca.sqrt(d2_pos)
-    t12 = f/t11
-    _branch12 = [t12*u0, t12*u1, t12*u2, t11]
+    t7 = ca.sqrt(d2_pos)
+    t8 = f/t7
+    _branch12 = [t8*u0, t8*u1, t8*u2, t7]
     _out = _select([((d2 < 2.2250738585072014e-308), _branch11)], _branch12)
     axis = _matrix(_out[0:3], 3, 1)
     angle = _matrix(_out[3:4], 1, 1)
@@ -3762,12 +3744,12 @@ def _se3_log():
     74 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     80 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     76 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    97 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    93 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    94 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    94 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    103 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    99 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    104 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    100 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    104 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    100 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T = ca.SX.sym("T", 4, 4)
     T_0 = T[0, 0]
@@ -3813,14 +3795,11 @@ def _se3_log():
     _chosen8 = _select([(ca.logic_and((T_0 >= T_10), (T_0 >= T_5)), _branch9), ((T_5 >= T_10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -3833,11 +3812,11 @@ def _se3_log():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t12 = 0.5*T_11
-    t13 = 0.5*w2
-    t14 = -e*theta2 + 1
-    t15 = e*(T_11*w2 + T_3*w0 + T_7*w1)
-    _out = [T_3*t14 + T_7*t13 - t12*w1 + t15*w0, -T_3*t13 + T_7*t14 + t12*w0 + t15*w1, T_11*t14 + 0.5*(T_3*w1) - 0.5*T_7*w0 + t15*w2, w0, w1, w2]
+    t8 = 0.5*T_11
+    t9 = 0.5*w2
+    t10 = -e*theta2 + 1
+    t11 = e*(T_11*w2 + T_3*w0 + T_7*w1)
+    _out = [T_3*t10 + T_7*t9 + t11*w0 - t8*w1, -T_3*t9 + T_7*t10 + t11*w1 + t8*w0, T_11*t10 + 0.5*(T_3*w1) - 0.5*T_7*w0 + t11*w2, w0, w1, w2]
     xi = _matrix(_out[0:6], 6, 1)
     return ca.Function("rbm_se3_log", [T], [xi],
                        ["T"], ["xi"])
@@ -3940,12 +3919,12 @@ def _se3_minus():
     143 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     149 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     145 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    166 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    162 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    167 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    163 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    167 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    163 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    172 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    168 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    173 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    169 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    173 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    169 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
     T1 = ca.SX.sym("T1", 4, 4)
@@ -4016,14 +3995,11 @@ def _se3_minus():
     _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -4036,11 +4012,11 @@ def _se3_minus():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t12 = 0.5*M11
-    t13 = 0.5*w2
-    t14 = -e*theta2 + 1
-    t15 = e*(M11*w2 + M3*w0 + M7*w1)
-    _out = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    t8 = 0.5*M11
+    t9 = 0.5*w2
+    t10 = -e*theta2 + 1
+    t11 = e*(M11*w2 + M3*w0 + M7*w1)
+    _out = [M3*t10 + M7*t9 + t11*w0 - t8*w1, -M3*t9 + M7*t10 + t11*w1 + t8*w0, M11*t10 + 0.5*(M3*w1) - 0.5*M7*w0 + t11*w2, w0, w1, w2]
     xi = _matrix(_out[0:6], 6, 1)
     return ca.Function("rbm_se3_minus", [T2, T1], [xi],
                        ["T2", "T1"], ["xi"])
@@ -4067,18 +4043,18 @@ def _se3_dist():
     164 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / norm
     157 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
     160 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    178 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    181 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    174 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    177 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    179 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    182 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    175 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    178 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    179 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    182 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    175 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    178 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    184 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    187 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    180 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    183 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    185 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    188 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    181 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    184 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    185 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    188 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    181 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    184 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4149,14 +4125,11 @@ def _se3_dist():
     _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch7 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -4169,14 +4142,14 @@ def _se3_dist():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t12 = -e*theta2 + 1
-    t13 = e*(M11*w2 + M3*w0 + M7*w1)
-    t14 = 0.5*w1
-    t15 = 0.5*M7
-    t16 = M11*t12 + M3*t14 + t13*w2 - t15*w0
-    t17 = -M11*t14 + M3*t12 + t13*w0 + t15*w2
-    t18 = 0.5*(M11*w0) - 0.5*M3*w2 + M7*t12 + t13*w1
-    d2 = t16**2 + t17**2 + t18**2 + w0**2 + w1**2 + w2**2
+    t8 = -e*theta2 + 1
+    t9 = e*(M11*w2 + M3*w0 + M7*w1)
+    t10 = 0.5*w1
+    t11 = 0.5*M7
+    t12 = -M11*t10 + M3*t8 + t11*w2 + t9*w0
+    t13 = M11*t8 + M3*t10 - t11*w0 + t9*w2
+    t14 = 0.5*(M11*w0) - 0.5*M3*w2 + M7*t8 + t9*w1
+    d2 = t12**2 + t13**2 + t14**2 + w0**2 + w1**2 + w2**2
     # d = 0
     _branch15 = [0]
     # norm
@@ -4219,30 +4192,30 @@ def _se3_interp():
     312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     328 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     304 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    333 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    325 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    321 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    326 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    322 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    326 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    322 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    363 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    339 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    331 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    359 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    351 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    327 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    364 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    340 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    360 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    352 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    328 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    364 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    340 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    360 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    352 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    328 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4315,14 +4288,11 @@ def _se3_interp():
     _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
     r0, r1, r2, r_k, = _chosen9
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch8 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch8 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
     f, u0, u1, u2, k_half, = _chosen3
     _chosen2 = [f*u0, f*u1, f*u2, k_half]
@@ -4335,16 +4305,16 @@ def _se3_interp():
     _branch15 = [(1 - cot_half)/theta2_inv]
     _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
     e, = _chosen13
-    t12 = 0.5*M11
-    t13 = 0.5*w2
-    t14 = -e*theta2 + 1
-    t15 = e*(M11*w2 + M3*w0 + M7*w1)
-    _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    t8 = 0.5*M11
+    t9 = 0.5*w2
+    t10 = -e*theta2 + 1
+    t11 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*t10 + M7*t9 + t11*w0 - t8*w1, -M3*t9 + M7*t10 + t11*w1 + t8*w0, M11*t10 + 0.5*(M3*w1) - 0.5*M7*w0 + t11*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t16 = 0.25*theta2
-    _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t12 = 0.25*theta2
+    _branch17 = [t12*(t12*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t12*(t12*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4362,33 +4332,33 @@ def _se3_interp():
     bw0 = b*s_0*xi3
     bw1 = b*s_0*xi4
     bw2 = b*s_0*xi5
-    t17 = a*s_0
-    t18 = t17*xi5
-    t19 = bw0*s_0
-    t20 = t18 + t19*xi4
-    t21 = -b*theta2 + 1
-    t22 = t19*xi3 + t21
-    t23 = t17*xi4
-    t24 = bw0*s_0*xi5 - t23
-    t25 = t17*xi3
-    t26 = bw1*s_0
-    t27 = t25 + t26*xi5
-    t28 = bw0*s_0*xi4 - t18
-    t29 = t21 + t26*xi4
-    t30 = t19*xi5 + t23
-    t31 = bw1*s_0*xi5 - t25
-    t32 = s_0*xi5
-    t33 = bw2*t32 + t21
-    t34 = s_0**2
-    t35 = t34*xi5
-    t36 = t34*xi3
-    t37 = t34*xi4
-    t38 = c*(t35*xi2 + t36*xi0 + t37*xi1)
-    t39 = s_0*t38
-    t40 = b*(t34*xi2*xi4 - t35*xi1) + t17*xi0 + t39*xi3
-    t41 = b*(t35*xi0 - t36*xi2) + t17*xi1 + t39*xi4
-    t42 = b*(t34*xi1*xi3 - t37*xi0) + t17*xi2 + t32*t38
-    _out = [T1_0*t22 + T1_1*t20 + T1_2*t24, T1_0*t28 + T1_1*t29 + T1_2*t27, T1_0*t30 + T1_1*t31 + T1_2*t33, T1_0*t40 + T1_1*t41 + T1_2*t42 + T1_3, T1_4*t22 + T1_5*t20 + T1_6*t24, T1_4*t28 + T1_5*t29 + T1_6*t27, T1_4*t30 + T1_5*t31 + T1_6*t33, T1_4*t40 + T1_5*t41 + T1_6*t42 + T1_7, T1_10*t24 + T1_8*t22 + T1_9*t20, T1_10*t27 + T1_8*t28 + T1_9*t29, T1_10*t33 + T1_8*t30 + T1_9*t31, T1_10*t42 + T1_11 + T1_8*t40 + T1_9*t41, 0, 0, 0, 1]
+    t13 = a*s_0
+    t14 = t13*xi5
+    t15 = bw0*s_0
+    t16 = t14 + t15*xi4
+    t17 = -b*theta2 + 1
+    t18 = t15*xi3 + t17
+    t19 = t13*xi4
+    t20 = bw0*s_0*xi5 - t19
+    t21 = t13*xi3
+    t22 = bw1*s_0
+    t23 = t21 + t22*xi5
+    t24 = bw0*s_0*xi4 - t14
+    t25 = t17 + t22*xi4
+    t26 = t15*xi5 + t19
+    t27 = bw1*s_0*xi5 - t21
+    t28 = s_0*xi5
+    t29 = bw2*t28 + t17
+    t30 = s_0**2
+    t31 = t30*xi5
+    t32 = t30*xi3
+    t33 = t30*xi4
+    t34 = c*(t31*xi2 + t32*xi0 + t33*xi1)
+    t35 = s_0*t34
+    t36 = b*(t30*xi2*xi4 - t31*xi1) + t13*xi0 + t35*xi3
+    t37 = b*(t31*xi0 - t32*xi2) + t13*xi1 + t35*xi4
+    t38 = b*(t30*xi1*xi3 - t33*xi0) + t13*xi2 + t28*t34
+    _out = [T1_0*t18 + T1_1*t16 + T1_2*t20, T1_0*t24 + T1_1*t25 + T1_2*t23, T1_0*t26 + T1_1*t27 + T1_2*t29, T1_0*t36 + T1_1*t37 + T1_2*t38 + T1_3, T1_4*t18 + T1_5*t16 + T1_6*t20, T1_4*t24 + T1_5*t25 + T1_6*t23, T1_4*t26 + T1_5*t27 + T1_6*t29, T1_4*t36 + T1_5*t37 + T1_6*t38 + T1_7, T1_10*t20 + T1_8*t18 + T1_9*t16, T1_10*t23 + T1_8*t24 + T1_9*t25, T1_10*t29 + T1_8*t26 + T1_9*t27, T1_10*t38 + T1_11 + T1_8*t36 + T1_9*t37, 0, 0, 0, 1]
     T = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_interp", [T1, T2, s], [T],
                        ["T1", "T2", "s"], ["T"])
@@ -5009,102 +4979,102 @@ def _se3_minus_jac():
     861 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     820 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     816 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    878 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    833 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    924 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    920 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    896 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    851 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    916 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    847 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    920 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    916 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    896 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    892 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    851 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    847 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    925 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    921 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    897 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    852 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    917 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    913 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    848 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    844 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    921 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    917 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    897 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    893 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    852 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    848 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    913 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    864 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    885 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    844 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    840 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    925 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    921 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    897 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    852 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    917 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    913 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    848 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    844 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    921 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    917 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    897 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    893 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    852 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    848 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    913 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    864 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    885 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    844 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    840 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
     T1 = ca.SX.sym("T1", 4, 4)
@@ -5175,14 +5145,11 @@ def _se3_minus_jac():
     _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
     r0, r1, r2, r_k, = _chosen9
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    t6 = r0*t5
-    t7 = r1*t5
-    t8 = r2*t5
-    t9 = t6*v0 + t7*v1 + t8*v2
-    t10 = t9/one_minus_cos
-    t11 = -2*ca.atan(t10) + ca.copysign(ca.pi, t9) + 0.0
-    _branch8 = [t11, t6, t7, t8, 0.5*(t10*t11)]
+    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    t7 = (1.0/ca.sqrt(m))
+    _branch8 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
     _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
     f, u0, u1, u2, k_half, = _chosen3
     _chosen2 = [f*u0, f*u1, f*u2, k_half]
@@ -5195,16 +5162,16 @@ def _se3_minus_jac():
     _branch15 = [(1 - cot_half)/theta2_inv]
     _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
     e, = _chosen13
-    t12 = 0.5*M11
-    t13 = 0.5*w2
-    t14 = -e*theta2 + 1
-    t15 = e*(M11*w2 + M3*w0 + M7*w1)
-    _chosen1 = [M3*t14 + M7*t13 - t12*w1 + t15*w0, -M3*t13 + M7*t14 + t12*w0 + t15*w1, M11*t14 + 0.5*(M3*w1) - 0.5*M7*w0 + t15*w2, w0, w1, w2]
+    t8 = 0.5*M11
+    t9 = 0.5*w2
+    t10 = -e*theta2 + 1
+    t11 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*t10 + M7*t9 + t11*w0 - t8*w1, -M3*t9 + M7*t10 + t11*w1 + t8*w0, M11*t10 + 0.5*(M3*w1) - 0.5*M7*w0 + t11*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = xi3**2 + xi4**2 + xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t16 = 0.25*theta2
-    _branch17 = [t16*(t16*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t16*(t16*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t12 = 0.25*theta2
+    _branch17 = [t12*(t12*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t12*(t12*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -5222,8 +5189,8 @@ def _se3_minus_jac():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch23 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t17 = 1/theta2
-    _branch24 = [q*t17*(cos_half - q), t17*(b - 3*c)]
+    t13 = 1/theta2
+    _branch24 = [q*t13*(cos_half - q), t13*(b - 3*c)]
     _chosen22 = _select([((theta2 < 10.24), _branch23)], _branch24)
     b1, c1, = _chosen22
     cot_half = cos_half/q
@@ -5336,16 +5303,16 @@ def _se3_minus_jac():
     Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6
     Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7
     Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8
-    t18 = -Jl0
-    t19 = -Jl1
-    t20 = -Jl2
-    t21 = -Jl3
-    t22 = -Jl4
-    t23 = -Jl5
-    t24 = -Jl6
-    t25 = -Jl7
-    t26 = -Jl8
-    _out = [Jr0, Jr1, Jr2, -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t18, t19, t20, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t21, t22, t23, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t24, t25, t26, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t18, t19, t20, 0, 0, 0, t21, t22, t23, 0, 0, 0, t24, t25, t26]
+    t14 = -Jl0
+    t15 = -Jl1
+    t16 = -Jl2
+    t17 = -Jl3
+    t18 = -Jl4
+    t19 = -Jl5
+    t20 = -Jl6
+    t21 = -Jl7
+    t22 = -Jl8
+    _out = [Jr0, Jr1, Jr2, -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t14, t15, t16, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t17, t18, t19, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t20, t21, t22, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t14, t15, t16, 0, 0, 0, t17, t18, t19, 0, 0, 0, t20, t21, t22]
     J_T2 = _matrix(_out[0:36], 6, 6)
     J_T1 = _matrix(_out[36:72], 6, 6)
     return ca.Function("rbm_se3_minus_jac", [T2, T1], [J_T2, J_T1],
