@@ -509,13 +509,13 @@ SE3_CASES = {
                           others=_minus_jac_others("so3"), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "so3_act_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
                                            rng.normal(size=3)), _so3_act_jac,
-                        rotations=frozenset({0}), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+                        rotations=frozenset({0})),      # plain products: the plain bound
     "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac,
                          rotations=frozenset({0}), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "se3_minus_jac": Case(_se3_minus_inputs, _se3_minus_jac, rotations=frozenset({0, 1}),
                           others=_minus_jac_others("se3"), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "se3_act_jac": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
-                        _se3_act_jac, rotations=frozenset({0}), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+                        _se3_act_jac, rotations=frozenset({0}), relative=True),
 }
 CASES.update(SE3_CASES)
 

@@ -1,7 +1,7 @@
 """The SE(3) functions emitted to generated/c/rbm_se3.[ch] and rbm_casadi:
 homogeneous transforms T (4x4, row-major), twists xi = (v, w)."""
 from ..geometry import se3
-from .so3 import OFF_SO3
+from .so3 import INVERSE_POLES, OFF_SO3
 from .spec import Arg, Function, matrix, returned, scalar, vector
 
 MODULE = "se3"
@@ -9,8 +9,7 @@ TITLE = "SE(3): homogeneous transforms, twists, exp, log, Jacobians and interpol
 PLAIN = "T need not be rigid: the rotation block is used as it is (the plain products)."
 OFF_SE3 = ("the rotation block is read as by so3_log: if it " + OFF_SO3 + " The last row "
            "of T is not read.")
-INVERSE_DOMAIN = ("Any twist is valid; the inverse exists for |w| < 2 pi: as |w| nears "
-                  "2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|).")
+INVERSE_DOMAIN = "Any twist is valid. " + INVERSE_POLES
 
 
 def transform(name):

@@ -43,8 +43,9 @@ FUNCTIONS = (
                        "1e-162 (double) or 1e-22 (float)."),
 )
 
-INVERSE_DOMAIN = ("Any vector is valid; the inverse exists for |w| < 2 pi: as |w| nears "
-                  "2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|).")
+INVERSE_POLES = ("The inverse does not exist at |w| = 2 pi k (k >= 1), where the entries "
+                 "grow like 1/(2 pi k - |w|) (the Q block of SE(3)'s like its square).")
+INVERSE_DOMAIN = "Any vector is valid. " + INVERSE_POLES
 FUNCTIONS += (
     Function("so3_interp", MODULE, so3.interp, (matrix("R1", 3), matrix("R2", 3), scalar("s")),
              (matrix("R", 3),), degree=5,

@@ -119,13 +119,13 @@ def log(T, precision: Precision) -> Block:
     """ξ = log(T) = (Jl(ω)⁻¹ t, ω) with ω = log(R), |ω| ≤ π (000 §3): the twist
     of least norm whose exp is T.
 
-    Jl⁻¹ t = t − ω × t / 2 + e ω × (ω × t) = (1 − e θ²) t + e (ω·t) ω − ω × t / 2,
-    with e = (1 − k)/θ², k = (θ/2) cot(θ/2) from the SO(3) log (log_with_cot),
-    which is finite and accurate up to θ = π; near 0 e is a Taylor series.
+    Jl⁻¹ t = t − ω × t / 2 + e ω × (ω × t) = k t + e (ω·t) ω − ω × t / 2, with
+    k = (θ/2) cot(θ/2) = 1 − e θ² from the SO(3) log (log_with_cot), finite and
+    accurate up to θ = π (0 there), and e = (1 − k)/θ², near 0 a Taylor series.
     """
     w = sp.Matrix(sp.symbols("w0:3", real=True))
     t = translation(T)
-    v = (1 - E * THETA2) * t + E * w.dot(t) * w - w.cross(t) / 2
+    v = K * t + E * w.dot(t) * w - w.cross(t) / 2
     return leaf(flat(v) + flat(w), lets=[
         Choose(tuple(w) + (K,), so3.log_with_cot(rotation(T), precision)),
         Let(THETA2, (w.T * w)[0]), Choose((E,), so3.inverse_coefficient(THETA2, K, precision))])

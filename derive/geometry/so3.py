@@ -83,7 +83,7 @@ def half_angle(x, precision: Precision) -> Block:
     return select(
         (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
          f"theta < {float(2 * series.y_switch):.6g}: polynomials in theta^2, "
-         f"{series.terms} terms"),
+         f"{max(len(c) for c in series.coefficients)} terms"),
         (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
                        lets=[Let(xp, x, safe=x_max), Let(h, sp.sqrt(xp) / 2)]),
          "sin and cos of theta/2"))
@@ -95,8 +95,8 @@ def exp(w, precision: Precision) -> Block:
     R = I + a [ω]× + b [ω]×² with a = sin θ/θ and b = (1 − cos θ)/θ², written
     with the half angle h = θ/2: a = q cos h and b = q²/2 with q = sin h / h,
     which has no cancellation for small θ.  In C, for |θ| < 3.2 (all of the
-    range of log), q and cos h are Taylor polynomials in h² whose truncation
-    is below the unit roundoff: smooth at θ = 0 and cheaper than sin and cos;
+    range of log), q and cos h are polynomials in h² (exp_series) within the
+    unit roundoff: smooth at θ = 0 and cheaper than sin and cos;
     beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
     serve near 0 only.
     """
@@ -139,7 +139,7 @@ EIGHTH_TANGENT = round_to_digits(sp.tan(sp.pi / 16), up=True)    # tan(θ/8) for
 @lru_cache(maxsize=None)
 def atan_series(precision: Precision):
     """atan(y)/y as a polynomial in y² on |y| ≤ tan(π/16) (rounded up), within
-    u/8 (series.minimax_even: 8 terms in double where Taylor needs 11)."""
+    u/8 (series.minimax_even: 9 terms in double, 5 in float; Taylor needs 11 and 5)."""
     return minimax_even(sp.atan(y) / y, y, EIGHTH_TANGENT, precision)
 
 

@@ -90,8 +90,8 @@ def _hat_vee_residual():
 
 
 def _points(rng):
-    """Twists that reach every branch: generic, small, large (θ > 3.2, beyond the
-    polynomials), near π with each diagonal entry the largest; |v| up to 100."""
+    """Twists that reach every branch of log (|ω| < π): generic, small, zero,
+    near π with each diagonal entry the largest; |v| up to 100."""
     def vec(scale):
         return sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)]) * scale
     ws = [vec(1), vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**6)), vec(0)]
@@ -199,7 +199,7 @@ def _operation_jacobian_error():
     derivatives of (R exp(ε)) exp(ω) and R exp(ω + ε) (by SymPy, through the
     emitted exp); for ⊖ that J_2 Jr = I and J_1 = −J_2ᵀ... as Jl⁻¹; for act
     the derivative of R exp(ε) p; in units of u times max(1, |v|)²."""
-    worst = 0
+    worst, numeric = 0, {}
     R0 = rational_rotation((3, -1, 2, 5))
     T0 = se3.homogeneous(R0, sp.Matrix([1, sp.Rational(-5, 2), 4]))
     for v, w in [p for p in _jacobian_points() if (p[1].T * p[1])[0] < sp.pi**2]:   # log: |ω| < π
@@ -217,21 +217,35 @@ def _operation_jacobian_error():
             Ex = exp_at(list(xi)).evalf(50)
             want = list(se3.adjoint(se3.inverse(Ex))) + list(_exp_jacobian(xi, 6, True))
             worst = max(worst, max_error([(got, want)]) / (u * scale))
-            # minus: at T2 = T0 exp(xi): J_T2 = Jr(xi)^-1, J_T1 = -Jl(xi)^-1
+            # minus: J_T2, J_T1 against central differences of the emitted minus
+            # at T2 exp(±hε) and T1 exp(±hε), T2 = T0 exp(xi)
             T2 = (T0 * Ex).evalf(50)
             env = dict(zip(T2_SYM, T2)) | dict(zip(T_SYM, T0))
             got = se3.minus_jac(T2_SYM, T_SYM, precision).evaluate(env)
-            Jr, Jl = (_exp_jacobian(xi, 6, r) for r in (True, False))
-            worst = max(worst, max_error([(sp.Matrix(6, 6, got[:36]) * Jr, sp.eye(6)),
-                                          (sp.Matrix(6, 6, got[36:]) * Jl, -sp.eye(6))])
-                        / (u * scale))
-            R2 = (R0 * E).evalf(50)
-            env = dict(zip(T2_SYM[:3, :3], R2)) | dict(zip(T_SYM[:3, :3], R0))
-            got = so3.minus_jac(T2_SYM[:3, :3], T_SYM[:3, :3], precision).evaluate(env)
-            Jr, Jl = (_exp_jacobian(w, 3, r) for r in (True, False))
-            worst = max(worst, max_error([(sp.Matrix(3, 3, got[:9]) * Jr, I3),
-                                          (sp.Matrix(3, 3, got[9:]) * Jl, -I3)]) / (u * scale))
+            key = tuple(xi)
+            if key not in numeric:           # the same for every target
+                minus = se3.minus(T2_SYM, T_SYM, CASADI)
+                numeric[key] = [_minus_derivative(minus, T2_SYM, T2, T_SYM, T0),
+                                _minus_derivative(minus, T_SYM, T0, T2_SYM, T2)]
+            for k, J in enumerate(numeric[key]):
+                worst = max(worst, max_error([(got[36 * k:36 * k + 36], list(J))]) / (u * scale))
     return worst
+
+
+def _minus_derivative(minus, moved, value, other, other_value) -> sp.Matrix:
+    """d/dε minus(..., X exp(ε), ...) at ε = 0 for the argument `moved` (= X),
+    by central differences (step 1e-25, 70 digits) of the emitted minus, with
+    exp(ε) the emitted CasADi exp."""
+    step, cols = sp.Rational(1, 10**25), []
+    for i in range(6):
+        e = sp.zeros(6, 1)
+        e[i] = step
+        ends = []
+        for sign in (1, -1):
+            X = value * sp.Matrix(4, 4, list(se3.exp(XI, CASADI).evaluate(dict(zip(XI, sign * e)), 60)))
+            ends.append(sp.Matrix(minus.evaluate(dict(zip(moved, X)) | dict(zip(other, other_value)), 60)))
+        cols.append((ends[0] - ends[1]) / (2 * step))
+    return sp.Matrix.hstack(*cols)
 
 
 def _act_jacobian_residual():

@@ -83,7 +83,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -508,7 +508,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1133,7 +1133,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t4 = 0.25*theta2;
         q = t4*(t4*(t4*(t4*(t4*(t4*(t4*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t4*(t4*(t4*(t4*(t4*(t4*(t4*(t4*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1337,7 +1337,7 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1439,7 +1439,7 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1541,7 +1541,7 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1641,7 +1641,7 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -1742,7 +1742,7 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -2621,7 +2621,7 @@ void rbm_quat_exp(const double w[3], double q[4])
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -2813,7 +2813,7 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t6 = 0.25*theta2;
         sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -3153,7 +3153,7 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         double q, cos_half;
         if (theta2 < 10.24) {
-            /* theta < 3.2: polynomials in theta^2, 9 terms */
+            /* theta < 3.2: polynomials in theta^2, 10 terms */
             const double t2 = 0.25*theta2;
             q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
             cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -8016,7 +8016,7 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -8233,11 +8233,10 @@ void rbm_se3_log(const double T[16], double xi[6])
     }
     const double t5 = 0.5*T_11;
     const double t6 = 0.5*w2;
-    const double t7 = -e*theta2 + 1.0;
-    const double t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
-    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
-    xi[2] = T_11*t7 + 0.5*T_3*w1 - 0.5*T_7*w0 + t8*w2;
+    const double t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
+    xi[1] = -T_3*t6 + T_7*cot_half + t5*w0 + t7*w1;
+    xi[2] = T_11*cot_half + 0.5*T_3*w1 - 0.5*T_7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8349,11 +8348,10 @@ void rbm_se3_log_f(const float T[16], float xi[6])
     }
     const float t5 = 0.5F*T_11;
     const float t6 = 0.5F*w2;
-    const float t7 = -e*theta2 + 1.0F;
-    const float t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*t7 + T_7*t6 - t5*w1 + t8*w0;
-    xi[1] = -T_3*t6 + T_7*t7 + t5*w0 + t8*w1;
-    xi[2] = T_11*t7 + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t8*w2;
+    const float t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
+    xi[1] = -T_3*t6 + T_7*cot_half + t5*w0 + t7*w1;
+    xi[2] = T_11*cot_half + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8384,7 +8382,7 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -8655,11 +8653,10 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
     }
     const double t5 = 0.5*M11;
     const double t6 = 0.5*w2;
-    const double t7 = -e*theta2 + 1.0;
-    const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-    xi[2] = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
+    const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+    xi[1] = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+    xi[2] = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8795,11 +8792,10 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
     }
     const float t5 = 0.5F*M11;
     const float t6 = 0.5F*w2;
-    const float t7 = -e*theta2 + 1.0F;
-    const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-    xi[1] = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-    xi[2] = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
+    const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+    xi[1] = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+    xi[2] = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -8933,7 +8929,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((0.5*M11*w0 - 0.5*M3*w2 + M7*(-e*theta2 + 1.0) + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5*M11*w0 - 0.5*M3*w2 + M7*(-e*theta2 + 1.0) + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5*M11*w1 + M3*(-e*theta2 + 1.0) + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5*M11*w1 + M3*(-e*theta2 + 1.0) + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))) + ((M11*(-e*theta2 + 1.0) + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*(-e*theta2 + 1.0) + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1)));
+    const double d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5*M11*w1 + M3*cot_half + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5*M11*w1 + M3*cot_half + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
     return sqrt(d2);
 }
 #endif
@@ -9065,7 +9061,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((0.5F*M11*w0 - 0.5F*M3*w2 + M7*(-e*theta2 + 1.0F) + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5F*M11*w0 - 0.5F*M3*w2 + M7*(-e*theta2 + 1.0F) + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5F*M11*w1 + M3*(-e*theta2 + 1.0F) + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5F*M11*w1 + M3*(-e*theta2 + 1.0F) + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))) + ((M11*(-e*theta2 + 1.0F) + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*(-e*theta2 + 1.0F) + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1)));
+    const float d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5F*M11*w1 + M3*cot_half + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5F*M11*w1 + M3*cot_half + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
     return sqrtf(d2);
 }
 
@@ -9202,11 +9198,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
         }
         const double t5 = 0.5*M11;
         const double t6 = 0.5*w2;
-        const double t7 = -e*theta2 + 1.0;
-        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
+        const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9214,10 +9209,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t9 = 0.25*theta2;
-        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
+        const double t8 = 0.25*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -9237,44 +9232,44 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double bw0 = b*s_0*xi3;
     const double bw1 = b*s_0*xi4;
     const double bw2 = b*s_0*xi5;
-    const double t10 = a*s_0;
-    const double t11 = t10*xi5;
-    const double t12 = bw0*s_0;
-    const double t13 = t11 + t12*xi4;
-    const double t14 = -b*theta2 + 1.0;
-    const double t15 = t12*xi3 + t14;
-    const double t16 = t10*xi4;
-    const double t17 = bw0*s_0*xi5 - t16;
-    const double t18 = t10*xi3;
-    const double t19 = bw1*s_0;
-    const double t20 = t18 + t19*xi5;
-    const double t21 = bw0*s_0*xi4 - t11;
-    const double t22 = t14 + t19*xi4;
-    const double t23 = t12*xi5 + t16;
-    const double t24 = bw1*s_0*xi5 - t18;
-    const double t25 = s_0*xi5;
-    const double t26 = bw2*t25 + t14;
-    const double t27 = (s_0*s_0);
-    const double t28 = t27*xi5;
-    const double t29 = t27*xi3;
-    const double t30 = t27*xi4;
-    const double t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
-    const double t32 = s_0*t31;
-    const double t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
-    const double t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
-    const double t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
-    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
-    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
-    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
-    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
-    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
-    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
-    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
-    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
-    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
-    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
-    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
-    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
+    const double t9 = a*s_0;
+    const double t10 = t9*xi5;
+    const double t11 = bw0*s_0;
+    const double t12 = t10 + t11*xi4;
+    const double t13 = -b*theta2 + 1.0;
+    const double t14 = t11*xi3 + t13;
+    const double t15 = t9*xi4;
+    const double t16 = bw0*s_0*xi5 - t15;
+    const double t17 = t9*xi3;
+    const double t18 = bw1*s_0;
+    const double t19 = t17 + t18*xi5;
+    const double t20 = bw0*s_0*xi4 - t10;
+    const double t21 = t13 + t18*xi4;
+    const double t22 = t11*xi5 + t15;
+    const double t23 = bw1*s_0*xi5 - t17;
+    const double t24 = s_0*xi5;
+    const double t25 = bw2*t24 + t13;
+    const double t26 = (s_0*s_0);
+    const double t27 = t26*xi5;
+    const double t28 = t26*xi3;
+    const double t29 = t26*xi4;
+    const double t30 = c*(t27*xi2 + t28*xi0 + t29*xi1);
+    const double t31 = s_0*t30;
+    const double t32 = b*(t26*xi2*xi4 - t27*xi1) + t31*xi3 + t9*xi0;
+    const double t33 = b*(t27*xi0 - t28*xi2) + t31*xi4 + t9*xi1;
+    const double t34 = b*(t26*xi1*xi3 - t29*xi0) + t24*t30 + t9*xi2;
+    T[0] = T1_0*t14 + T1_1*t12 + T1_2*t16;
+    T[1] = T1_0*t20 + T1_1*t21 + T1_2*t19;
+    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25;
+    T[3] = T1_0*t32 + T1_1*t33 + T1_2*t34 + T1_3;
+    T[4] = T1_4*t14 + T1_5*t12 + T1_6*t16;
+    T[5] = T1_4*t20 + T1_5*t21 + T1_6*t19;
+    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25;
+    T[7] = T1_4*t32 + T1_5*t33 + T1_6*t34 + T1_7;
+    T[8] = T1_10*t16 + T1_8*t14 + T1_9*t12;
+    T[9] = T1_10*t19 + T1_8*t20 + T1_9*t21;
+    T[10] = T1_10*t25 + T1_8*t22 + T1_9*t23;
+    T[11] = T1_10*t34 + T1_11 + T1_8*t32 + T1_9*t33;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -9414,11 +9409,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
         }
         const float t5 = 0.5F*M11;
         const float t6 = 0.5F*w2;
-        const float t7 = -e*theta2 + 1.0F;
-        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
+        const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -9427,9 +9421,9 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t9 = 0.25F*theta2;
-        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t8 = 0.25F*theta2;
+        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -9449,44 +9443,44 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float bw0 = b*s_0*xi3;
     const float bw1 = b*s_0*xi4;
     const float bw2 = b*s_0*xi5;
-    const float t10 = a*s_0;
-    const float t11 = t10*xi5;
-    const float t12 = bw0*s_0;
-    const float t13 = t11 + t12*xi4;
-    const float t14 = -b*theta2 + 1.0F;
-    const float t15 = t12*xi3 + t14;
-    const float t16 = t10*xi4;
-    const float t17 = bw0*s_0*xi5 - t16;
-    const float t18 = t10*xi3;
-    const float t19 = bw1*s_0;
-    const float t20 = t18 + t19*xi5;
-    const float t21 = bw0*s_0*xi4 - t11;
-    const float t22 = t14 + t19*xi4;
-    const float t23 = t12*xi5 + t16;
-    const float t24 = bw1*s_0*xi5 - t18;
-    const float t25 = s_0*xi5;
-    const float t26 = bw2*t25 + t14;
-    const float t27 = (s_0*s_0);
-    const float t28 = t27*xi5;
-    const float t29 = t27*xi3;
-    const float t30 = t27*xi4;
-    const float t31 = c*(t28*xi2 + t29*xi0 + t30*xi1);
-    const float t32 = s_0*t31;
-    const float t33 = b*(t27*xi2*xi4 - t28*xi1) + t10*xi0 + t32*xi3;
-    const float t34 = b*(t28*xi0 - t29*xi2) + t10*xi1 + t32*xi4;
-    const float t35 = b*(t27*xi1*xi3 - t30*xi0) + t10*xi2 + t25*t31;
-    T[0] = T1_0*t15 + T1_1*t13 + T1_2*t17;
-    T[1] = T1_0*t21 + T1_1*t22 + T1_2*t20;
-    T[2] = T1_0*t23 + T1_1*t24 + T1_2*t26;
-    T[3] = T1_0*t33 + T1_1*t34 + T1_2*t35 + T1_3;
-    T[4] = T1_4*t15 + T1_5*t13 + T1_6*t17;
-    T[5] = T1_4*t21 + T1_5*t22 + T1_6*t20;
-    T[6] = T1_4*t23 + T1_5*t24 + T1_6*t26;
-    T[7] = T1_4*t33 + T1_5*t34 + T1_6*t35 + T1_7;
-    T[8] = T1_10*t17 + T1_8*t15 + T1_9*t13;
-    T[9] = T1_10*t20 + T1_8*t21 + T1_9*t22;
-    T[10] = T1_10*t26 + T1_8*t23 + T1_9*t24;
-    T[11] = T1_10*t35 + T1_11 + T1_8*t33 + T1_9*t34;
+    const float t9 = a*s_0;
+    const float t10 = t9*xi5;
+    const float t11 = bw0*s_0;
+    const float t12 = t10 + t11*xi4;
+    const float t13 = -b*theta2 + 1.0F;
+    const float t14 = t11*xi3 + t13;
+    const float t15 = t9*xi4;
+    const float t16 = bw0*s_0*xi5 - t15;
+    const float t17 = t9*xi3;
+    const float t18 = bw1*s_0;
+    const float t19 = t17 + t18*xi5;
+    const float t20 = bw0*s_0*xi4 - t10;
+    const float t21 = t13 + t18*xi4;
+    const float t22 = t11*xi5 + t15;
+    const float t23 = bw1*s_0*xi5 - t17;
+    const float t24 = s_0*xi5;
+    const float t25 = bw2*t24 + t13;
+    const float t26 = (s_0*s_0);
+    const float t27 = t26*xi5;
+    const float t28 = t26*xi3;
+    const float t29 = t26*xi4;
+    const float t30 = c*(t27*xi2 + t28*xi0 + t29*xi1);
+    const float t31 = s_0*t30;
+    const float t32 = b*(t26*xi2*xi4 - t27*xi1) + t31*xi3 + t9*xi0;
+    const float t33 = b*(t27*xi0 - t28*xi2) + t31*xi4 + t9*xi1;
+    const float t34 = b*(t26*xi1*xi3 - t29*xi0) + t24*t30 + t9*xi2;
+    T[0] = T1_0*t14 + T1_1*t12 + T1_2*t16;
+    T[1] = T1_0*t20 + T1_1*t21 + T1_2*t19;
+    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25;
+    T[3] = T1_0*t32 + T1_1*t33 + T1_2*t34 + T1_3;
+    T[4] = T1_4*t14 + T1_5*t12 + T1_6*t16;
+    T[5] = T1_4*t20 + T1_5*t21 + T1_6*t19;
+    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25;
+    T[7] = T1_4*t32 + T1_5*t33 + T1_6*t34 + T1_7;
+    T[8] = T1_10*t16 + T1_8*t14 + T1_9*t12;
+    T[9] = T1_10*t19 + T1_8*t20 + T1_9*t21;
+    T[10] = T1_10*t25 + T1_8*t22 + T1_9*t23;
+    T[11] = T1_10*t34 + T1_11 + T1_8*t32 + T1_9*t33;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -9506,7 +9500,7 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -9730,7 +9724,7 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -9954,7 +9948,7 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -10238,7 +10232,7 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -10523,7 +10517,7 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
         const double t0 = 0.25*theta2;
         q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
         cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
@@ -10969,11 +10963,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         }
         const double t5 = 0.5*M11;
         const double t6 = 0.5*w2;
-        const double t7 = -e*theta2 + 1.0;
-        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-        xi2 = M11*t7 + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
+        const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -10981,10 +10974,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     double q, cos_half;
     if (theta2 < 10.24) {
-        /* theta < 3.2: polynomials in theta^2, 9 terms */
-        const double t9 = 0.25*theta2;
-        q = t9*(t9*(t9*(t9*(t9*(t9*(t9*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t9*(t9*(t9*(t9*(t9*(t9*(t9*(t9*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
+        const double t8 = 0.25*theta2;
+        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -11008,9 +11001,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t10 = 1.0/theta2;
-        b1 = q*t10*(cos_half - q);
-        c1 = t10*(b - 3.0*c);
+        const double t9 = 1.0/theta2;
+        b1 = q*t9*(cos_half - q);
+        c1 = t9*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -11123,15 +11116,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t11 = -Jl0;
-    const double t12 = -Jl1;
-    const double t13 = -Jl2;
-    const double t14 = -Jl3;
-    const double t15 = -Jl4;
-    const double t16 = -Jl5;
-    const double t17 = -Jl6;
-    const double t18 = -Jl7;
-    const double t19 = -Jl8;
+    const double t10 = -Jl0;
+    const double t11 = -Jl1;
+    const double t12 = -Jl2;
+    const double t13 = -Jl3;
+    const double t14 = -Jl4;
+    const double t15 = -Jl5;
+    const double t16 = -Jl6;
+    const double t17 = -Jl7;
+    const double t18 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -11168,42 +11161,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t11;
-    J_T1[1] = t12;
-    J_T1[2] = t13;
+    J_T1[0] = t10;
+    J_T1[1] = t11;
+    J_T1[2] = t12;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t14;
-    J_T1[7] = t15;
-    J_T1[8] = t16;
+    J_T1[6] = t13;
+    J_T1[7] = t14;
+    J_T1[8] = t15;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t17;
-    J_T1[13] = t18;
-    J_T1[14] = t19;
+    J_T1[12] = t16;
+    J_T1[13] = t17;
+    J_T1[14] = t18;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t11;
-    J_T1[22] = t12;
-    J_T1[23] = t13;
+    J_T1[21] = t10;
+    J_T1[22] = t11;
+    J_T1[23] = t12;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t14;
-    J_T1[28] = t15;
-    J_T1[29] = t16;
+    J_T1[27] = t13;
+    J_T1[28] = t14;
+    J_T1[29] = t15;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t17;
-    J_T1[34] = t18;
-    J_T1[35] = t19;
+    J_T1[33] = t16;
+    J_T1[34] = t17;
+    J_T1[35] = t18;
 }
 #endif
 
@@ -11338,11 +11331,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         }
         const float t5 = 0.5F*M11;
         const float t6 = 0.5F*w2;
-        const float t7 = -e*theta2 + 1.0F;
-        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*t7 + M7*t6 - t5*w1 + t8*w0;
-        xi1 = -M3*t6 + M7*t7 + t5*w0 + t8*w1;
-        xi2 = M11*t7 + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
+        const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
+        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -11351,9 +11343,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t9 = 0.25F*theta2;
-        q = t9*(t9*(t9*(t9*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t9*(t9*(t9*(t9*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t8 = 0.25F*theta2;
+        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -11377,9 +11369,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t10 = 1.0F/theta2;
-        b1 = q*t10*(cos_half - q);
-        c1 = t10*(b - 3.0F*c);
+        const float t9 = 1.0F/theta2;
+        b1 = q*t9*(cos_half - q);
+        c1 = t9*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -11492,15 +11484,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t11 = -Jl0;
-    const float t12 = -Jl1;
-    const float t13 = -Jl2;
-    const float t14 = -Jl3;
-    const float t15 = -Jl4;
-    const float t16 = -Jl5;
-    const float t17 = -Jl6;
-    const float t18 = -Jl7;
-    const float t19 = -Jl8;
+    const float t10 = -Jl0;
+    const float t11 = -Jl1;
+    const float t12 = -Jl2;
+    const float t13 = -Jl3;
+    const float t14 = -Jl4;
+    const float t15 = -Jl5;
+    const float t16 = -Jl6;
+    const float t17 = -Jl7;
+    const float t18 = -Jl8;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
@@ -11537,42 +11529,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t11;
-    J_T1[1] = t12;
-    J_T1[2] = t13;
+    J_T1[0] = t10;
+    J_T1[1] = t11;
+    J_T1[2] = t12;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t14;
-    J_T1[7] = t15;
-    J_T1[8] = t16;
+    J_T1[6] = t13;
+    J_T1[7] = t14;
+    J_T1[8] = t15;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t17;
-    J_T1[13] = t18;
-    J_T1[14] = t19;
+    J_T1[12] = t16;
+    J_T1[13] = t17;
+    J_T1[14] = t18;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t11;
-    J_T1[22] = t12;
-    J_T1[23] = t13;
+    J_T1[21] = t10;
+    J_T1[22] = t11;
+    J_T1[23] = t12;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t14;
-    J_T1[28] = t15;
-    J_T1[29] = t16;
+    J_T1[27] = t13;
+    J_T1[28] = t14;
+    J_T1[29] = t15;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t17;
-    J_T1[34] = t18;
-    J_T1[35] = t19;
+    J_T1[33] = t16;
+    J_T1[34] = t17;
+    J_T1[35] = t18;
 }
 
 #ifndef RBM_FLOAT_ONLY

@@ -74,8 +74,8 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * R = I + a [w]x + b [w]x^2 with a = sin theta/theta and b = (1 - cos theta)/theta^2, written
  * with the half angle h = theta/2: a = q cos h and b = q^2/2 with q = sin h / h,
  * which has no cancellation for small theta.  In C, for |theta| < 3.2 (all of the
- * range of log), q and cos h are Taylor polynomials in h^2 whose truncation
- * is below the unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
+ * range of log), q and cos h are polynomials in h^2 (exp_series) within the
+ * unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
  * beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
  * serve near 0 only.
  *
@@ -90,7 +90,7 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
+ *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   37 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
@@ -215,7 +215,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   85 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
@@ -310,13 +310,13 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
+ *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
@@ -348,8 +348,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -377,8 +377,8 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -401,15 +401,16 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * w: 3-vector
  * J: 3x3 matrix, row-major J[3*i + j]
  *
- * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any vector is valid. The inverse does not exist at |w| = 2 pi k
+ * (k >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of
+ * SE(3)'s like its square). Finite entries up to 1e152 in magnitude (float:
+ * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
@@ -431,15 +432,16 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * w: 3-vector
  * J: 3x3 matrix, row-major J[3*i + j]
  *
- * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any vector is valid. The inverse does not exist at |w| = 2 pi k
+ * (k >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of
+ * SE(3)'s like its square). Finite entries up to 1e152 in magnitude (float:
+ * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
@@ -472,8 +474,8 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -749,7 +751,7 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
+ *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   15 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
@@ -825,13 +827,13 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 9 terms
+ *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 9 terms
+ *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms
+ *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 9 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
@@ -952,7 +954,7 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3]);
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 9 terms
+ *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
@@ -2671,8 +2673,8 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_exp (double):
- *   122 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   100 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   122 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   100 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   92 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   70 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -2690,9 +2692,9 @@ void rbm_se3_exp_f(const float xi[6], float T[16]);
 /* rbm_se3_log: xi = log(T) = (Jl(w)^-1 t, w) with w = log(R), |w| <= pi (000 sec. 3): the twist
  * of least norm whose exp is T.
  *
- * Jl^-1 t = t - w x t / 2 + e w x (w x t) = (1 - e theta^2) t + e (w.t) w - w x t / 2,
- * with e = (1 - k)/theta^2, k = (theta/2) cot(theta/2) from the SO(3) log (log_with_cot),
- * which is finite and accurate up to theta = pi; near 0 e is a Taylor series.
+ * Jl^-1 t = t - w x t / 2 + e w x (w x t) = k t + e (w.t) w - w x t / 2, with
+ * k = (theta/2) cot(theta/2) = 1 - e theta^2 from the SO(3) log (log_with_cot), finite and
+ * accurate up to theta = pi (0 there), and e = (1 - k)/theta^2, near 0 a Taylor series.
  *
  * |w| <= pi; at a half turn exactly, the twist of w or of -w.
  *
@@ -2709,24 +2711,24 @@ void rbm_se3_exp_f(const float xi[6], float T[16]);
  * not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_log (double):
- *   97 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   95 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   95 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   93 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   123 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   124 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_log_f (float):
- *   87 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   87 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   117 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   117 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   85 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   85 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   115 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   115 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   116 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   116 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   116 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   116 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_log(const double T[16], double xi[6]);
@@ -2746,8 +2748,8 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus (double):
- *   188 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   166 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   188 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   166 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   158 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   136 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -2783,24 +2785,24 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16]);
  * T1[14], T1[15] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_minus (double):
- *   166 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   164 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   196 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   194 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   197 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   197 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   164 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   162 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   194 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   192 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   195 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   193 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_f (float):
- *   156 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   156 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   186 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   186 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   187 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   154 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   184 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   184 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   185 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   185 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   185 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   185 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6]);
@@ -2823,24 +2825,24 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6]);
  * and subnormal entries are ordinary input.
  *
  * rbm_se3_dist (double):
- *   196 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   194 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   226 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   224 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   225 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   190 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   188 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   218 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   221 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_dist_f (float):
- *   186 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   186 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   216 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   216 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   217 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   180 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   180 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   210 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   210 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   211 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   211 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   211 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   211 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_se3_dist(const double T1[16], const double T2[16]);
@@ -2866,72 +2868,72 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  * ordinary input.
  *
  * rbm_se3_interp (double):
- *   377 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   355 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   347 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   325 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   375 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   353 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   345 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   323 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   407 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   385 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   377 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   405 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   375 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   408 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   386 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   408 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   386 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   378 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form
- *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   375 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   353 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   345 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   323 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   373 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   351 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   343 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   321 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   405 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   383 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   375 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   403 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   381 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   373 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   351 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   404 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   382 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   352 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   406 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   384 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   376 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   404 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   382 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   352 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  *
  * rbm_se3_interp_f (float):
- *   343 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   331 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   327 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   315 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   343 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   331 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   327 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   315 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   373 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   373 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   361 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   345 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   374 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   362 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   346 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   341 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   329 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   325 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   313 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   341 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   329 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   325 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   313 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   371 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   343 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   371 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   359 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   343 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   372 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   344 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   372 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   344 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   372 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   344 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   372 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   360 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   344 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16]);
@@ -2952,10 +2954,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left (double):
- *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
+ *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
  *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
@@ -2989,10 +2991,10 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right (double):
- *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
+ *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
  *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
@@ -3020,21 +3022,22 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36]);
  * xi: 6-vector
  * J: 6x6 matrix, row-major J[6*i + j]
  *
- * Bad input: Any twist is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any twist is valid. The inverse does not exist at |w| = 2 pi k (k
+ * >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of SE(3)'s
+ * like its square). Finite entries up to 1e76 in magnitude (float: 1e8) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left_inv (double):
- *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3074,21 +3077,22 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
  * xi: 6-vector
  * J: 6x6 matrix, row-major J[6*i + j]
  *
- * Bad input: Any twist is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any twist is valid. The inverse does not exist at |w| = 2 pi k (k
+ * >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of SE(3)'s
+ * like its square). Finite entries up to 1e76 in magnitude (float: 1e8) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right_inv (double):
- *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3140,10 +3144,10 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus_jac (double):
- *   418 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   396 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   355 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form
+ *   418 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   396 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   355 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
  *   388 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   347 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   366 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
@@ -3183,264 +3187,264 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  * entries are ordinary input.
  *
  * rbm_se3_minus_jac (double):
- *   932 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   930 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   889 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   908 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   869 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   867 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   902 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   900 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   861 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   859 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   878 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   930 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   928 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   889 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   887 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   867 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   865 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   900 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   898 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   859 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   878 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   876 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   835 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   962 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   960 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   921 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   919 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   940 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   932 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   960 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   958 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   919 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   917 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   963 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   922 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   941 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   933 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 9 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   930 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   928 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   906 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   865 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   900 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   898 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   859 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   857 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   878 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   876 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   835 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   928 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   926 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   885 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   906 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   904 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   865 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   863 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   898 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   896 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   855 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   876 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   874 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   835 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   833 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   960 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   958 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   919 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   917 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   938 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   897 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   930 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   908 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   958 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   956 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   917 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   915 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   936 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   934 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   895 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   893 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   928 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   926 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   904 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   863 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   957 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   916 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   864 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   961 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   920 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   939 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   898 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   931 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   909 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   959 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   957 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   918 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   916 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   937 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   935 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   896 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   894 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   929 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   927 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   905 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   864 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_jac_f (float):
- *   872 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   872 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   855 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   855 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   860 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   860 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   843 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   843 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   856 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   856 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   839 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   844 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   844 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   827 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   827 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   872 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   872 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   855 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   855 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   860 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   860 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   843 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   843 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   856 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   856 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   839 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   839 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   844 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   844 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   827 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   902 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   857 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   903 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   886 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   853 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   853 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   870 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   870 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   853 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   853 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   858 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   858 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   841 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   841 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   842 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   842 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   900 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   888 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   871 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   867 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   855 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   901 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   889 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   872 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   885 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   868 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   873 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   856 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36], double J_T1[36]);

@@ -47,7 +47,7 @@ extern "C" {
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 9 terms
+ *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
  *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):

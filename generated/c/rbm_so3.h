@@ -70,8 +70,8 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * R = I + a [w]x + b [w]x^2 with a = sin theta/theta and b = (1 - cos theta)/theta^2, written
  * with the half angle h = theta/2: a = q cos h and b = q^2/2 with q = sin h / h,
  * which has no cancellation for small theta.  In C, for |theta| < 3.2 (all of the
- * range of log), q and cos h are Taylor polynomials in h^2 whose truncation
- * is below the unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
+ * range of log), q and cos h are polynomials in h^2 (exp_series) within the
+ * unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
  * beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
  * serve near 0 only.
  *
@@ -86,7 +86,7 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
+ *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   37 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
@@ -211,7 +211,7 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   85 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
@@ -306,13 +306,13 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 9 terms
+ *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 9 terms
+ *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
  *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
@@ -344,8 +344,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -373,8 +373,8 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   40 operations after CSE: sin and cos of theta/2 / closed form
  *
@@ -397,15 +397,16 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * w: 3-vector
  * J: 3x3 matrix, row-major J[3*i + j]
  *
- * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any vector is valid. The inverse does not exist at |w| = 2 pi k
+ * (k >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of
+ * SE(3)'s like its square). Finite entries up to 1e152 in magnitude (float:
+ * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
@@ -427,15 +428,16 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * w: 3-vector
  * J: 3x3 matrix, row-major J[3*i + j]
  *
- * Bad input: Any vector is valid; the inverse exists for |w| < 2 pi: as |w|
- * nears 2 pi k (k >= 1) the entries grow like 1/(2 pi k - |w|). Finite entries
- * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
- * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
- * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Bad input: Any vector is valid. The inverse does not exist at |w| = 2 pi k
+ * (k >= 1), where the entries grow like 1/(2 pi k - |w|) (the Q block of
+ * SE(3)'s like its square). Finite entries up to 1e152 in magnitude (float:
+ * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
@@ -468,8 +470,8 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 9 terms / closed form
+ *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
