@@ -6,7 +6,7 @@ function and is installed (Eigen, Sophus, Pinocchio, SymForce, wrenfold),
 once its results have been checked, and the ratio of rbm to the best peer;
 then the time `python -m derive` takes from clean (verification included)
 and the time of a no-op `make`.  Inputs: the fixed samples of tests/cases.py
-(40 per band), cycled through 64 slots."""
+(24 per band), cycled through 64 slots."""
 from __future__ import annotations
 
 import os

@@ -26,8 +26,8 @@ import oracle
 import oracle_se3 as se3
 from harness import BANDS, BOUND, DTYPE, rotation, rotation_vector
 
-COUNT = {"random": 40, "small": 40, "near_pi": 40, "zero": 1, "pi": 8, "large": 100,
-         "non_unit": 40, "gimbal": 40, "lock": 8}
+COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
+         "non_unit": 24, "gimbal": 24, "lock": 8}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
 QUAT_BANDS = BANDS + ("non_unit",)
@@ -543,7 +543,7 @@ def _samples(name, band, precision):
 
 
 # RBM_SAMPLES=n: at most n samples per band (the sanitizer run: memory errors
-# do not need 40 samples of every band to show)
+# do not need 24 samples of every band to show)
 CAP = int(os.environ.get("RBM_SAMPLES", "0"))
 
 

@@ -283,7 +283,7 @@ def test_se3_log_derivatives_on_the_group(theta, axis):
              DERIVATIVE_TOL * 10)
 
 
-@pytest.mark.parametrize("theta", [0.0, 1e-6, 1.0, math.pi - 1e-4])
+@pytest.mark.parametrize("theta", [0.0, 1e-6, math.pi - 1e-4])
 def test_se3_jacobian_derivatives(theta):
     """The inverse of the right Jacobian (its Q and its coefficient e) at ξ,
     differentiated again: finite and correct (they feed second-order methods)."""

@@ -10,7 +10,7 @@ import subprocess
 import pytest
 
 import firmware
-from cases import CASES
+from cases import CASES, bound
 from harness import ROOT, functions
 
 from derive import catalogue  # noqa: E402

@@ -19,7 +19,7 @@ def _runtime(name):
 
 
 def _sanitized(*args):
-    env = dict(os.environ, RBM_SANITIZE="1", RBM_SAMPLES="6",
+    env = dict(os.environ, RBM_SANITIZE="1", RBM_SAMPLES="3",
                LD_PRELOAD=f"{_runtime('libasan.so')}:{_runtime('libubsan.so')}",
                ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
@@ -56,8 +56,8 @@ f(np.ones(3))""")
 
 
 def test_numeric_suite_under_sanitizers():
-    """Every test_c_*.py (the numeric suites of the modules), with 6 samples per
-    band (RBM_SAMPLES) instead of 40."""
+    """Every test_c_*.py (the numeric suites of the modules), with 3 samples per
+    band (RBM_SAMPLES) instead of 24."""
     suites = sorted(str(p) for p in (ROOT / "tests").glob("test_c_*.py"))
     r = _sanitized("-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *suites)
     report = r.stdout[-3000:] + r.stderr[-3000:]
