@@ -219,7 +219,8 @@ def se3_log(T):
     """xi = (v, w) with exp(xi) = T and |w| <= pi.
     w = oracle.so3_log(R) (R projected to SO(3) first; accurate near 0 and pi), then
     v solves t = V(w) v, V(w) = sum_n [w]x^n / (n+1)! the left Jacobian of SO(3)
-    (so3_jac_left_series), by LU at 10 extra digits; for |w| <= pi the singular values
+    (in closed form, as in se3_exp_closed; the self-tests compare it with the
+    series, so3_jac_left_series), by LU at 10 extra digits; for |w| <= pi the singular values
     of V lie in [2/pi, 1], so this is well conditioned.  t is used as given.
     At theta = pi exactly, (v, w) and (V(-w)^-1 t, -w) are both logs of T, of equal
     norm; the returned w follows so3_log's rule (its largest-magnitude component is
@@ -227,14 +228,16 @@ def se3_log(T):
     R, t = _rt(T)
     w = so3_log(_flat(R))
     with mp.workdps(mp.dps + 10):
-        V = _mat(so3_jac_left_series(w), 3)
+        th, W = _norm(w), _M(so3_hat(w))
+        V = mp.eye(3) + _c1(th) * W + _c2(th) * (W * W)    # the closed form of the series
         v = _flat(mp.lu_solve(V, t))
     return _round(v) + w
 
 
 def se3_plus(T, xi):
-    """T (+) xi = T exp(xi), T used as given, flat 16."""
-    return se3_compose(T, se3_exp(xi))
+    """T (+) xi = T exp(xi), T used as given, flat 16; exp by its closed form
+    (se3_exp_closed, which the self-tests hold to the summed series)."""
+    return se3_compose(T, se3_exp_closed(xi))
 
 
 def se3_minus(T2, T1):
