@@ -110,9 +110,14 @@ def exp(xi, precision: Precision) -> Block:
     """
     v, w = twist(xi)
     R = so3.rodrigues(w, A, B, THETA2)
-    t = A * v + C * w.dot(v) * w + B * w.cross(v)
+    t = exp_translation(v, w)
     return leaf(flat(homogeneous(sp.Matrix(3, 3, R.result), t)),
                 lets=so3.coefficients(w, precision, jacobian=True) + list(R.lets))
+
+
+def exp_translation(v, w) -> sp.Matrix:
+    """Jl(ω) v = a v + c (ω·v) ω + b ω × v, with exp's a, b and Jl's c in scope."""
+    return A * v + C * w.dot(v) * w + B * w.cross(v)
 
 
 def log(T, precision: Precision) -> Block:
@@ -255,7 +260,7 @@ def plus_jac(T, xi, precision: Precision) -> Block:
     Rs, ts = sp.Matrix(3, 3, list(named("E", 9))), named("s", 3)
     lets, jr = _jacobian_blocks(v, w, right=True, inverse_=False)
     lets += list(R.lets) + [Let(Rs[i], e) for i, e in enumerate(R.result)]
-    lets += [Let(ts[i], e) for i, e in enumerate(A * v + C * w.dot(v) * w + B * w.cross(v))]
+    lets += [Let(ts[i], e) for i, e in enumerate(exp_translation(v, w))]
     return leaf(_blocks(Rs.T, -Rs.T * hat(ts), Rs.T) + jr,
                 so3.coefficients(w, precision, derivatives=True) + lets)
 
