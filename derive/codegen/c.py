@@ -2,10 +2,14 @@
 and templates/c_header.h.j2, templates/c_source.c.j2."""
 from __future__ import annotations
 
+import re
+
+import sympy as sp
+
 from ..catalogue.spec import Function
 from ..geometry.series import PRECISIONS, Precision
 from .lower import Assign, Lowered, Select, lower
-from .printers import CPrinter
+from .printers import CPrinter, float_literal
 from .view import FunctionView, Variant, ascii_lines, doc_lines, ops_lines
 
 INDENT = "    "
@@ -39,6 +43,45 @@ def _targets(f: Function) -> list[str]:
     return out
 
 
+def _shape(e):
+    """The form of an expression with its symbols and constants left out
+    (−1 kept: a negated term is a subtraction)."""
+    if e.is_Symbol:
+        return "x"
+    if e.is_Number:
+        return -1 if e == -1 else "k"
+    return (type(e).__name__,) + tuple(_shape(a) for a in e.args)
+
+
+def _paired(targets, outputs, printer: CPrinter) -> list[str]:
+    """Each output entry printed.  In double, entries 2m and 2m + 1 of an array
+    are one SSE2/NEON register: where one of the two is the other's sum of
+    products plus a lone symbol (the translation in A B), the other gets
+    `+ 0.0` in that place, so both have one form and compilers evaluate the
+    pair in vector operations (rbm_se3_compose: 147 instructions become 79)."""
+    printed = [printer.doprint(e) for e in outputs]
+    if printer.precision.bits != 53:
+        return printed
+    index = [re.fullmatch(r"(\w+)\[(\d+)\]", t) for t in targets]
+    for k in range(len(targets) - 1):
+        a, b = index[k], index[k + 1]
+        if not (a and b and a[1] == b[1] and int(a[2]) % 2 == 0 and int(b[2]) == int(a[2]) + 1):
+            continue
+        for short, long in ((k, k + 1), (k + 1, k)):
+            if not (outputs[short].is_Add and outputs[long].is_Add):
+                continue
+            s = printer.terms(outputs[short])
+            t = printer.terms(outputs[long])
+            lone = [i for i, x in enumerate(t) if x.is_Symbol]
+            if len(t) != len(s) + 1 or not lone:
+                continue
+            i = lone[0]
+            if [_shape(x) for x in t[:i] + t[i + 1:]] == [_shape(x) for x in s]:
+                zero = float_literal(sp.Integer(0), printer.precision)
+                printed[short] = printer.sum(s[:i] + [zero] + s[i:])
+    return printed
+
+
 def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) -> list[str]:
     ind = INDENT * depth
     lines = []
@@ -53,13 +96,14 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) 
             lines.append(f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};")
     if lowered.outputs is not None:
         ret = None
-        for target, e in zip(targets, lowered.outputs):
+        for target, e, text in zip(targets, lowered.outputs,
+                                   _paired(targets, lowered.outputs, printer)):
             if target == "return":
                 ret = printer.doprint(e)
             elif target == "return status":          # an int: 0, 1, ...
                 ret = str(int(e)) if e.is_Integer else f"(int)({printer.doprint(e)})"
             else:
-                lines.append(f"{ind}{target} = {printer.doprint(e)};")
+                lines.append(f"{ind}{target} = {text};")
         if ret is not None:
             lines.append(f"{ind}return {ret};")
         return lines

@@ -112,6 +112,35 @@ def _cse(exprs, counter):
     return assigns, [name_bases(e) for e in reduced]
 
 
+def _shared_negation(outputs, counter):
+    """Outputs that are sums of negated products, −x a − b − c (as in −Rᵀt),
+    each cost a sign flip; where two or more share a factor x, flip x once
+    instead: n = −x, then n a − b − c (exact: a sign flip rounds nothing)."""
+    def negated_sum(e):
+        return e.is_Add and all(t.is_Mul and t.args[0] == -1 for t in e.args)
+    sums = [e for e in outputs if negated_sum(e)]
+    factors = {}
+    for e in sums:
+        for x in set().union(*(t.free_symbols for t in e.args)):
+            if any(x in t.args for t in e.args):
+                factors[x] = factors.get(x, 0) + 1
+    if not factors or max(factors.values()) < 2:
+        return [], outputs
+    x = min(factors, key=lambda s: (-factors[s], sp.default_sort_key(s)))
+    n = sp.Symbol(f"t{next(counter)}", real=True)
+
+    def flip(e):
+        if not negated_sum(e):
+            return e
+        terms = list(e.args)
+        for i, t in enumerate(terms):
+            if x in t.args:
+                terms[i] = t.xreplace({x: -n})
+                break
+        return sp.Add(*terms)
+    return [Assign(n, -x)], [flip(e) for e in outputs]
+
+
 def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
     subs = {}
     kept = []
@@ -129,7 +158,8 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
             kept.append(Assign(let.symbol, value))
     if block.result is not None:
         assigns, outputs = _cse([r.xreplace(subs) for r in block.result], counter)
-        return Lowered(tuple(kept + assigns), outputs=tuple(outputs))
+        negation, outputs = _shared_negation(outputs, counter)
+        return Lowered(tuple(kept + assigns + negation), outputs=tuple(outputs))
     # Materialise the lets, in order, before the branches (a let may read an
     # earlier one, so each gets its own CSE).
     assigns = []

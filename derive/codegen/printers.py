@@ -6,7 +6,7 @@ import numpy as np
 import sympy as sp
 from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
-from sympy.printing.precedence import precedence
+from sympy.printing.precedence import PRECEDENCE, precedence
 from sympy.printing.str import StrPrinter
 
 from ..geometry.series import Precision
@@ -55,6 +55,33 @@ class CPrinter(C99CodePrinter):
         if n.is_Integer and n < 0:
             return f"{one}/({'*'.join([base] * int(-n))})"
         raise ValueError(f"no C form for the power {e}")
+
+    def _print_Add(self, e, order=None):
+        return self.sum(self.terms(e))
+
+    def terms(self, e) -> list:
+        """The terms of a sum in printing order: SymPy's, but led by a positive
+        term where there is one (b - a, not -a + b: no sign flip to add)."""
+        terms = self._as_ordered_terms(e, order=None)
+        first = next((t for t in terms if not t.could_extract_minus_sign()), None)
+        if first is not None and terms[0].could_extract_minus_sign():
+            terms.remove(first)
+            terms.insert(0, first)
+        return terms
+
+    def sum(self, terms) -> str:
+        """The terms (expressions, or printed text) as one sum, in this order."""
+        out = []
+        for term in terms:
+            text = term if isinstance(term, str) else self._print(term)
+            sign = "+"
+            if text.startswith("-") and not getattr(term, "is_Add", False):
+                sign, text = "-", text[1:]
+            if not isinstance(term, str) and (precedence(term) < PRECEDENCE["Add"]
+                                              or term.is_Add):
+                text = f"({text})"
+            out += [sign, text]
+        return ("-" if out[0] == "-" else "") + " ".join(out[1:])
 
     def _print_Pi(self, e):                  # M_PI is POSIX, not C99
         return float_literal(sp.Rational(sp.N(sp.pi, 40)), self.precision)

@@ -71,7 +71,8 @@ def from_rot(R, precision: Precision) -> Block:
     c1, c1p, c, omc, sv, svp = sp.symbols("one_plus_trace one_plus_trace_pos cos_theta "
                                           "one_minus_cos twice_sin twice_sin_pos", real=True)
     v2 = so3.vee(R - R.T)
-    n_lets, n = so3.symmetric_axis(R, c, omc)
+    n_lets, r, rho = so3.symmetric_axis(R, c, omc)
+    n = r * rho
     regular = leaf(tuple(e / c1p + zero_if_finite(c1) for e in v2) + (0,),
                    lets=[Let(c1p, c1, safe=sp.Integer(1))])
     tangent = leaf(tuple(2 * omc / svp * e + zero_if_finite(sv) for e in n) + (0,),
@@ -82,7 +83,7 @@ def from_rot(R, precision: Precision) -> Block:
          "b = 2 (1 - cos phi) s / (vee(R - R^T) . s)"),
         (sp.true, axis, "|b| >= 1/u: the unit axis, status 1"),
         lets=[Let(c, so3.half(c1) - 1), Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets
-        + [Let(sv, (v2.T * n)[0])])
+        + [Let(sv, sp.Mul(rho, (v2.T * r)[0], evaluate=False))])
     return select(
         (c1 >= 1, regular, "phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)"),
         (sp.true, beyond, "phi > 2pi/3: the axis from the symmetric part"),

@@ -133,24 +133,33 @@ def log_series(precision: Precision):
     return small_series((sp.asin(y) / y,), y, precision)
 
 
-EIGHTH_TANGENT = round_to_digits(sp.tan(sp.pi / 16), up=True)    # tan(θ/8) for θ ≤ π/2
+# Near π the axis comes from the symmetric part of R (below π − δ0 from v):
+# cos θ < −NEAR_PI_COS, i.e. π − θ < δ0 = acos(NEAR_PI_COS) ≈ 0.318.
+NEAR_PI_COS = sp.Rational(95, 100)
+MIDDLE_SIN2 = sp.Rational(1, 20)        # sin²θ ≥ 1 − 0.95² > 0.0975 there, for a rotation
+
+
+def eighth_tangent(theta_max) -> sp.Rational:
+    """tan(θ/8) for θ ≤ theta_max, rounded up: the domain of atan_series."""
+    return round_to_digits(sp.tan(theta_max / 8), up=True)
 
 
 @lru_cache(maxsize=None)
-def atan_series(precision: Precision):
-    """atan(y)/y as a polynomial in y² on |y| ≤ tan(π/16) (rounded up), within
-    u/8 (series.minimax_even: 9 terms in double, 5 in float; Taylor needs 11 and 5)."""
-    return minimax_even(sp.atan(y) / y, y, EIGHTH_TANGENT, precision)
+def atan_series(precision: Precision, theta_max=sp.pi / 2):
+    """atan(y)/y as a polynomial in y² on |y| ≤ tan(theta_max/8) (rounded up),
+    within u/8 (series.minimax_even; for θ ≤ π/2: 9 terms in double, 5 in
+    float, where Taylor needs 11 and 5)."""
+    return minimax_even(sp.atan(y) / y, y, eighth_tangent(theta_max), precision)
 
 
-def angle_over_sine(c, x, precision: Precision) -> Block:
-    """θ/sin θ for θ ∈ [0, π/2], from c = cos θ ≥ 0 and x = sin²θ, without
-    atan and without a branch at θ = 0 (for C).
+def angle_over_sine(c, x, precision: Precision, theta_max=sp.pi / 2) -> Block:
+    """θ/sin θ for θ ∈ [0, theta_max] (theta_max ≤ π/2), from c = cos θ ≥ 0
+    and x = sin²θ, without atan and without a branch at θ = 0 (for C).
 
     Halving twice: cos(θ/2) = √((1 + c)/2), cos(θ/4) = √((1 + cos(θ/2))/2)
     and tan(θ/8) = sin θ / (4 p), p = cos(θ/2) cos(θ/4) (1 + cos(θ/4)) (from
     tan(α/2) = sin α/(1 + cos α) and sin α = 2 sin(α/2) cos(α/2)); then
-    θ = 8 atan(tan(θ/8)), with atan(z)/z a polynomial in z² ≤ tan²(π/16)
+    θ = 8 atan(tan(θ/8)), with atan(z)/z a polynomial in z² ≤ tan²(theta_max/8)
     (atan_series),
     gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.  The argument
     is clamped to the polynomial's domain, so that a matrix far from SO(3)
@@ -159,11 +168,11 @@ def angle_over_sine(c, x, precision: Precision) -> Block:
     m2, c2, m4, c4, p, t2, z2 = sp.symbols(
         "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth",
         real=True)
-    series = atan_series(precision)
+    series = atan_series(precision, theta_max)
     return leaf((2 * series.polynomial(0, z2) / p,), lets=[
         Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2)), Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)),
         Let(p, c2 * c4 * (1 + c4)), Let(t2, x / (16 * p**2)),
-        Let(z2, sp.Min(t2, EIGHTH_TANGENT**2))])
+        Let(z2, sp.Min(t2, eighth_tangent(theta_max)**2))])
 
 
 def log(R: sp.Matrix, precision: Precision) -> Block:
@@ -192,20 +201,25 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
       f = ±π − 2 atan(v·n/(1 − cos θ)) (as tan(θ/2) = (1 − cos θ)/sin θ), which
       fixes the sign of ω smoothly, also at θ = π (ω or −ω, both valid).
     In C both atans are replaced by angle_over_sine (for θ, and for π − θ
-    near π): no libm call, no branch at θ = 0.
+    near π): no libm call, no branch at θ = 0; and the symmetric part is
+    needed only near π (cos θ < −NEAR_PI_COS): below, u = v still and
+    f = θ/sin θ = π/sin θ − (π − θ)/sin(π − θ), whose error is a few units
+    of roundoff times θ/sin θ ≤ 10 (the axis of a rounded R is as accurate).
     """
     c, cp, x, xp, f, g, gp, omc = sp.symbols(
         "cos_theta cos_theta_pos s2 s2_pos f g g_pi one_minus_cos", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
 
-    n_lets, n = symmetric_axis(R, c, omc)
+    n_lets, r, rho = symmetric_axis(R, c, omc)
     sin_signed = sp.Symbol("sin_signed", real=True)             # v·n = ± sin θ
-    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets + [Let(sin_signed, (v.T * n)[0])]
-    if precision.polynomial_trig:     # φ = π − θ ≤ π/2: 2 atan(v·n/(1 − cos θ)) = ±φ
+    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets + [
+        Let(sin_signed, sp.Mul(rho, (v.T * r)[0], evaluate=False))]
+    if precision.polynomial_trig:     # φ = π − θ ≤ δ0: 2 atan(v·n/(1 − cos θ)) = ±φ
         sc = sp.Symbol("sin_clamped", real=True)   # |v·n| ≤ 1 but for rounding; bounds
         lets_pi += [Let(sc, sp.Max(sp.Min(sin_signed, 1), -1)),       # f for any matrix
-                    Choose((gp,), angle_over_sine(-c, sc**2, precision))]
+                    Choose((gp,), angle_over_sine(-c, sc**2, precision,
+                                                  sp.acos(NEAR_PI_COS)))]
         angle = copysign(sp.pi, sin_signed) - gp * sc
         theta_over_sin = angle_over_sine(c, x, precision)
     else:
@@ -219,23 +233,34 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
                                  Let(cp, c, safe=sp.Integer(1))]),
              "2 atan(sin theta / (1 + cos theta)) / sin theta"))
     f_pi = angle + zero_if_finite(sin_signed)
-    near_pi = leaf((f_pi,) + flat(n) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
-                   lets=lets_pi)
+    near_pi = leaf((f_pi * rho,) + flat(r) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
+                   lets=lets_pi)       # f u = (f ρ) r
     k = sp.Symbol("k_half", real=True)
     cot_half = (half(g * (1 + c)),) if cot else ()
+    branches = [(c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
+                              lets=[Choose((g,), theta_over_sin)]),
+                 "cos theta >= 0: u = v")]
+    if precision.polynomial_trig:
+        sn, gm = sp.symbols("sin_theta g_mid", real=True)
+        f_mid = sp.pi / sn - gm
+        branches.append((
+            sp.And(c >= -NEAR_PI_COS, x >= MIDDLE_SIN2),
+            leaf((f_mid,) + flat(v) + ((half(f_mid * x / omc),) if cot else ()),
+                 lets=[Let(sn, sp.sqrt(x)), Let(omc, 1 - c),
+                       Choose((gm,), angle_over_sine(-c, x, precision))]),
+            "cos theta >= -0.95: u = v, theta = pi - (pi - theta)"))
     factor_and_direction = select(
-        (c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
-                      lets=[Choose((g,), theta_over_sin)]),
-         "cos theta >= 0: u = v"),
-        (sp.true, near_pi, "cos theta < 0: axis from the symmetric part"))
+        *branches, (sp.true, near_pi, ("cos theta < -0.95 (or not a rotation)"
+                                       if precision.polynomial_trig else "cos theta < 0")
+                    + ": axis from the symmetric part"))
     chosen = (f,) + tuple(u) + ((k,) if cot else ())
     return leaf(flat(f * u) + ((k,) if cot else ()), lets=[Let(c, half(R.trace() - 1))]
                 + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
                 + [Let(x, (v.T * v)[0]), Choose(chosen, factor_and_direction)])
 
 
-def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
-    """(lets, n): the unit axis n, up to sign, of a rotation R by θ > π/2 from
+def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix, sp.Symbol]:
+    """(lets, r, ρ): the unit axis n = ρ r, up to sign, of a rotation R by θ > π/2 from
     its symmetric part (R + Rᵀ)/2 = cos θ I + (1 − cos θ) n nᵀ (000 §1.3),
     given c = cos θ and omc = 1 − cos θ.
 
@@ -244,7 +269,7 @@ def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
     and for any matrix with cos θ < 0, R_kk − cos θ ≥ (3 − tr R)/6 > 1/3.
     """
     r = sp.Matrix(sp.symbols("r0:3", real=True))
-    rk, m = sp.symbols("r_k m", real=True)
+    rk, m, rho = sp.symbols("r_k m rho", real=True)
 
     def row(k):       # row k of R + Rᵀ − 2 cos θ I, and its diagonal entry
         entries = [R[j, k] + R[k, j] if j != k else twice(R[k, k] - c) for j in range(3)]
@@ -254,9 +279,9 @@ def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix]:
         (sp.And(R[0, 0] >= R[1, 1], R[0, 0] >= R[2, 2]), row(0), "R00 largest"),
         (R[1, 1] >= R[2, 2], row(1), "R11 largest"),
         (sp.true, row(2), "R22 largest"))
-    # r = 2 √m_k n, and 4 m_k = 2 (1 − cos θ) r_k = m
-    return [Choose(tuple(r) + (rk,), rows), Let(m, 2 * omc * rk, safe=sp.Integer(1))], \
-        r / sp.sqrt(m)
+    # r = 2 √m_k n, and 4 m_k = 2 (1 − cos θ) r_k = m: n = r/√m
+    return [Choose(tuple(r) + (rk,), rows), Let(m, 2 * omc * rk, safe=sp.Integer(1)),
+            Let(rho, 1 / sp.sqrt(m))], r, rho
 
 
 def half(e) -> sp.Expr:

@@ -10,7 +10,7 @@ import sympy as sp
 from ..geometry import quat
 from ..geometry.series import PRECISIONS, TARGETS
 from . import h, identity, max_error, resolve, taken, unit_vector, unreached
-from .so3 import R_SYM, W_SYM, closed_form, exp_closed
+from .so3 import R_SYM, W_SYM, closed_form, exp_closed, rotation_vectors
 from .so3 import n as AXIS
 
 C = sp.Matrix(sp.symbols("c0:4", real=True))      # a quaternion, the c_i of eq. 1.52
@@ -162,23 +162,13 @@ def _rot_to_quat_error():
     return worst
 
 
-def _log_points(rng):
-    """Rotation vectors, |ω| < π, for every branch of log and of exp."""
-    def vec(scale):
-        return sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)]) * scale
-    pts = [vec(1) for _ in range(3)] + [vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**5))]
-    for axis, angle in zip(AXES_AT, (2, sp.Rational(5, 2), sp.pi - sp.Rational(1, 100))):
-        pts.append(axis * angle)
-    return pts
-
-
 def _log_exp_error():
     """log(exp ω) = ω, and log(k exp ω) = ω for k = 3, 1/1000 and −2."""
     rng = random.Random(4)
     worst = 0
     for precision in TARGETS:
         block, reached, pairs = quat.log(Q_IN, precision), [], []
-        for w in _log_points(rng):
+        for w in rotation_vectors(rng):
             q = quat.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             for scale in (1, 3, sp.Rational(1, 1000), -2):
                 got, labels = taken(block, dict(zip(Q_IN, [scale * e for e in q])))

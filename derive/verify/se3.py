@@ -10,7 +10,7 @@ import sympy as sp
 from ..geometry import se3, so3
 from ..geometry.series import CASADI, DOUBLE, TARGETS
 from . import h, identity, max_error, resolve, taken, unit_vector, unreached
-from .so3 import closed_form
+from .so3 import closed_form, rotation_vectors
 
 XI = sp.Matrix(sp.symbols("xi0:6", real=True))
 W3 = sp.Matrix(sp.symbols("w0:3", real=True))
@@ -90,16 +90,12 @@ def _hat_vee_residual():
 
 
 def _points(rng):
-    """Twists that reach every branch of log (|ω| < π): generic, small, zero,
-    near π with each diagonal entry the largest; |v| up to 100."""
+    """Twists that reach every branch of log (|ω| < π): the rotation vectors
+    of so3.rotation_vectors and zero, with |v| up to 100."""
     def vec(scale):
         return sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)]) * scale
-    ws = [vec(1), vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**6)), vec(0)]
-    for k in range(3):
-        axis = sp.Matrix([sp.Rational(1, 10)] * 3)
-        axis[k] = 1
-        ws.append(axis / sp.sqrt((axis.T * axis)[0]) * (sp.pi - sp.Rational(1, 100)))
-    return [sp.Matrix.vstack(vec(10 ** rng.randint(0, 2)), w) for w in ws]
+    return [sp.Matrix.vstack(vec(10 ** rng.randint(0, 2)), w)
+            for w in rotation_vectors(rng) + [sp.zeros(3, 1)]]
 
 
 def _log_exp_error():

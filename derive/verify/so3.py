@@ -90,17 +90,19 @@ def _summed_series_residual():
     return sp.Matrix(3, 3, list(summed)) - R
 
 
-def _points(rng):
-    """Rotation vectors that reach every branch of log: generic, small, and
-    near π with each diagonal entry the largest."""
+def rotation_vectors(rng):
+    """Rotation vectors, |ω| < π, that reach every branch of exp and log:
+    generic, small, θ = 2.5 (cos θ = −0.80: u = v beyond π/2), and near π with
+    each diagonal entry the largest."""
     def vec(scale):
         v = sp.Matrix([sp.Rational(rng.randint(-999, 999), 1000) for _ in range(3)])
         return v * scale
     pts = [vec(1) for _ in range(3)] + [vec(sp.Rational(1, 1000)), vec(sp.Rational(1, 10**5))]
-    for k in range(3):
+    for k, angle in ((0, sp.Rational(5, 2)),) + tuple((k, sp.pi - sp.Rational(1, 100))
+                                                     for k in range(3)):
         axis = sp.Matrix([sp.Rational(1, 10)] * 3)
         axis[k] = 1
-        pts.append(axis / sp.sqrt((axis.T * axis)[0]) * (sp.pi - sp.Rational(1, 100)))
+        pts.append(axis / sp.sqrt((axis.T * axis)[0]) * angle)
     return pts
 
 
@@ -113,7 +115,7 @@ def _log_exp_error():
     worst = 0
     for precision in TARGETS:
         pairs = []
-        for w in _points(rng):
+        for w in rotation_vectors(rng):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             pairs.append((so3.log(R_SYM, precision).evaluate(dict(zip(R_SYM, R))), list(w)))
         worst = max(worst, max_error(pairs) / precision.unit_roundoff)
@@ -126,7 +128,7 @@ def _minus_plus_error():
     R1 = sp.Matrix(3, 3, sp.symbols("A0:9", real=True))
     for precision in TARGETS:
         pairs = []
-        for w, d in zip(_points(rng), _points(rng)):
+        for w, d in zip(rotation_vectors(rng), rotation_vectors(rng)):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
             env = dict(zip(R_SYM, R)) | dict(zip(W_SYM, d / 2))
             Rn = so3.plus(R_SYM, W_SYM, precision).evaluate(env)

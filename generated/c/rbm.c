@@ -98,7 +98,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
-    const double t1 = -b*theta2 + 1.0;
+    const double t1 = 1.0 - b*theta2;
     const double t2 = a*w_2;
     const double t3 = a*w_1;
     const double t4 = a*w_0;
@@ -106,12 +106,12 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double t6 = bw0*w_2;
     const double t7 = bw1*w_2;
     R[0] = bw0*w_0 + t1;
-    R[1] = -t2 + t5;
+    R[1] = t5 - t2;
     R[2] = t3 + t6;
     R[3] = t2 + t5;
     R[4] = bw1*w_1 + t1;
-    R[5] = -t4 + t7;
-    R[6] = -t3 + t6;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
     R[7] = t4 + t7;
     R[8] = bw2*w_2 + t1;
 }
@@ -141,7 +141,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
-    const float t1 = -b*theta2 + 1.0F;
+    const float t1 = 1.0F - b*theta2;
     const float t2 = a*w_2;
     const float t3 = a*w_1;
     const float t4 = a*w_0;
@@ -149,12 +149,12 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float t6 = bw0*w_2;
     const float t7 = bw1*w_2;
     R[0] = bw0*w_0 + t1;
-    R[1] = -t2 + t5;
+    R[1] = t5 - t2;
     R[2] = t3 + t6;
     R[3] = t2 + t5;
     R[4] = bw1*w_1 + t1;
-    R[5] = -t4 + t7;
-    R[6] = -t3 + t6;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
     R[7] = t4 + t7;
     R[8] = bw2*w_2 + t1;
 }
@@ -173,9 +173,9 @@ void rbm_so3_log(const double R[9], double w[3])
     const double R_7 = R[7];
     const double R_8 = R[8];
     const double cos_theta = 0.5*(R_0 + R_4 + R_8 - 1.0);
-    const double v0 = 0.5*(-R_5 + R_7);
+    const double v0 = 0.5*(R_7 - R_5);
     const double v1 = 0.5*(R_2 - R_6);
-    const double v2 = 0.5*(-R_1 + R_3);
+    const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -195,8 +195,26 @@ void rbm_so3_log(const double R[9], double w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -222,7 +240,8 @@ void rbm_so3_log(const double R[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -232,14 +251,13 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -260,9 +278,9 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float R_7 = R[7];
     const float R_8 = R[8];
     const float cos_theta = 0.5F*(R_0 + R_4 + R_8 - 1.0F);
-    const float v0 = 0.5F*(-R_5 + R_7);
+    const float v0 = 0.5F*(R_7 - R_5);
     const float v1 = 0.5F*(R_2 - R_6);
-    const float v2 = 0.5F*(-R_1 + R_3);
+    const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -282,8 +300,26 @@ void rbm_so3_log_f(const float R[9], float w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -309,7 +345,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -319,14 +356,13 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -527,7 +563,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double t2 = bw0*w_1 + t1;
     const double t3 = a*w_1;
     const double t4 = bw0*w_2 - t3;
-    const double t5 = -b*theta2 + 1.0;
+    const double t5 = 1.0 - b*theta2;
     const double t6 = bw0*w_0 + t5;
     const double t7 = a*w_0;
     const double t8 = bw1*w_2 + t7;
@@ -585,7 +621,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float t2 = bw0*w_1 + t1;
     const float t3 = a*w_1;
     const float t4 = bw0*w_2 - t3;
-    const float t5 = -b*theta2 + 1.0F;
+    const float t5 = 1.0F - b*theta2;
     const float t6 = bw0*w_0 + t5;
     const float t7 = a*w_0;
     const float t8 = bw1*w_2 + t7;
@@ -637,9 +673,9 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-    const double v0 = 0.5*(-M5 + M7);
+    const double v0 = 0.5*(M7 - M5);
     const double v1 = 0.5*(M2 - M6);
-    const double v2 = 0.5*(-M1 + M3);
+    const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -659,8 +695,26 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -686,7 +740,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -696,14 +751,13 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -742,9 +796,9 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-    const float v0 = 0.5F*(-M5 + M7);
+    const float v0 = 0.5F*(M7 - M5);
     const float v1 = 0.5F*(M2 - M6);
-    const float v2 = 0.5F*(-M1 + M3);
+    const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -764,8 +818,26 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -791,7 +863,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -801,14 +874,13 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -847,9 +919,9 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-    const double v0 = 0.5*(-M5 + M7);
+    const double v0 = 0.5*(M7 - M5);
     const double v1 = 0.5*(M2 - M6);
-    const double v2 = 0.5*(-M1 + M3);
+    const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -869,8 +941,26 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -896,7 +986,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -906,14 +997,13 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -951,9 +1041,9 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-    const float v0 = 0.5F*(-M5 + M7);
+    const float v0 = 0.5F*(M7 - M5);
     const float v1 = 0.5F*(M2 - M6);
-    const float v2 = 0.5F*(-M1 + M3);
+    const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -973,8 +1063,26 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -1000,7 +1108,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -1010,14 +1119,13 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1058,9 +1166,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
         const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
         const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-        const double v0 = 0.5*(-M5 + M7);
+        const double v0 = 0.5*(M7 - M5);
         const double v1 = 0.5*(M2 - M6);
-        const double v2 = 0.5*(-M1 + M3);
+        const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2;
         if (cos_theta >= 0.0) {
@@ -1080,8 +1188,26 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
             u0 = v0;
             u1 = v1;
             u2 = v2;
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            f = 3.141592653589793/sin_theta - g_mid;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
@@ -1107,7 +1233,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -1117,14 +1244,13 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            u0 = r0*t3;
-            u1 = r1*t3;
-            u2 = r2*t3;
+            f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1134,9 +1260,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t4 = 0.25*theta2;
-        q = t4*(t4*(t4*(t4*(t4*(t4*(t4*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t4*(t4*(t4*(t4*(t4*(t4*(t4*(t4*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t3 = 0.25*theta2;
+        q = t3*(t3*(t3*(t3*(t3*(t3*(t3*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t3*(t3*(t3*(t3*(t3*(t3*(t3*(t3*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1148,31 +1274,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t5 = a*s_0;
-    const double t6 = t5*w2;
-    const double t7 = bw0*s_0;
-    const double t8 = t6 + t7*w1;
-    const double t9 = -b*theta2 + 1.0;
-    const double t10 = t7*w0 + t9;
-    const double t11 = t5*w1;
-    const double t12 = bw0*s_0*w2 - t11;
-    const double t13 = t5*w0;
-    const double t14 = bw1*s_0;
-    const double t15 = t13 + t14*w2;
-    const double t16 = bw0*s_0*w1 - t6;
-    const double t17 = t14*w1 + t9;
-    const double t18 = t11 + t7*w2;
-    const double t19 = bw1*s_0*w2 - t13;
-    const double t20 = bw2*s_0*w2 + t9;
-    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
-    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
-    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
-    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
-    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
-    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
-    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
-    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
-    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
+    const double t4 = a*s_0;
+    const double t5 = t4*w2;
+    const double t6 = bw0*s_0;
+    const double t7 = t5 + t6*w1;
+    const double t8 = 1.0 - b*theta2;
+    const double t9 = t6*w0 + t8;
+    const double t10 = t4*w1;
+    const double t11 = bw0*s_0*w2 - t10;
+    const double t12 = t4*w0;
+    const double t13 = bw1*s_0;
+    const double t14 = t12 + t13*w2;
+    const double t15 = bw0*s_0*w1 - t5;
+    const double t16 = t13*w1 + t8;
+    const double t17 = t10 + t6*w2;
+    const double t18 = bw1*s_0*w2 - t12;
+    const double t19 = bw2*s_0*w2 + t8;
+    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
+    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
+    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
+    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
+    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
+    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
+    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
+    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
+    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
 }
 #endif
 
@@ -1210,9 +1336,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
         const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
         const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-        const float v0 = 0.5F*(-M5 + M7);
+        const float v0 = 0.5F*(M7 - M5);
         const float v1 = 0.5F*(M2 - M6);
-        const float v2 = 0.5F*(-M1 + M3);
+        const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2;
         if (cos_theta >= 0.0F) {
@@ -1232,8 +1358,26 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
             u0 = v0;
             u1 = v1;
             u2 = v2;
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            f = 3.1415927F/sin_theta - g_mid;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
@@ -1259,7 +1403,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -1269,14 +1414,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            u0 = r0*t3;
-            u1 = r1*t3;
-            u2 = r2*t3;
+            f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1286,9 +1430,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t4 = 0.25F*theta2;
-        q = t4*(t4*(t4*(t4*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t4*(t4*(t4*(t4*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t3 = 0.25F*theta2;
+        q = t3*(t3*(t3*(t3*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t3*(t3*(t3*(t3*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1300,31 +1444,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t5 = a*s_0;
-    const float t6 = t5*w2;
-    const float t7 = bw0*s_0;
-    const float t8 = t6 + t7*w1;
-    const float t9 = -b*theta2 + 1.0F;
-    const float t10 = t7*w0 + t9;
-    const float t11 = t5*w1;
-    const float t12 = bw0*s_0*w2 - t11;
-    const float t13 = t5*w0;
-    const float t14 = bw1*s_0;
-    const float t15 = t13 + t14*w2;
-    const float t16 = bw0*s_0*w1 - t6;
-    const float t17 = t14*w1 + t9;
-    const float t18 = t11 + t7*w2;
-    const float t19 = bw1*s_0*w2 - t13;
-    const float t20 = bw2*s_0*w2 + t9;
-    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
-    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
-    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
-    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
-    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
-    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
-    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
-    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
-    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
+    const float t4 = a*s_0;
+    const float t5 = t4*w2;
+    const float t6 = bw0*s_0;
+    const float t7 = t5 + t6*w1;
+    const float t8 = 1.0F - b*theta2;
+    const float t9 = t6*w0 + t8;
+    const float t10 = t4*w1;
+    const float t11 = bw0*s_0*w2 - t10;
+    const float t12 = t4*w0;
+    const float t13 = bw1*s_0;
+    const float t14 = t12 + t13*w2;
+    const float t15 = bw0*s_0*w1 - t5;
+    const float t16 = t13*w1 + t8;
+    const float t17 = t10 + t6*w2;
+    const float t18 = bw1*s_0*w2 - t12;
+    const float t19 = bw2*s_0*w2 + t8;
+    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
+    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
+    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
+    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
+    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
+    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
+    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
+    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
+    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1360,7 +1504,7 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double bw0 = c*w_0;
     const double bw1 = c*w_1;
     const double bw2 = c*w_2;
-    const double t1 = -c*theta2 + 1.0;
+    const double t1 = 1.0 - c*theta2;
     const double t2 = b*w_2;
     const double t3 = b*w_1;
     const double t4 = b*w_0;
@@ -1368,12 +1512,12 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double t6 = bw0*w_2;
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t5;
+    J[1] = t5 - t2;
     J[2] = t3 + t6;
     J[3] = t2 + t5;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t4 + t7;
-    J[6] = -t3 + t6;
+    J[5] = t7 - t4;
+    J[6] = t6 - t3;
     J[7] = t4 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1411,7 +1555,7 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float bw0 = c*w_0;
     const float bw1 = c*w_1;
     const float bw2 = c*w_2;
-    const float t1 = -c*theta2 + 1.0F;
+    const float t1 = 1.0F - c*theta2;
     const float t2 = b*w_2;
     const float t3 = b*w_1;
     const float t4 = b*w_0;
@@ -1419,12 +1563,12 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float t6 = bw0*w_2;
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t5;
+    J[1] = t5 - t2;
     J[2] = t3 + t6;
     J[3] = t2 + t5;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t4 + t7;
-    J[6] = -t3 + t6;
+    J[5] = t7 - t4;
+    J[6] = t6 - t3;
     J[7] = t4 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1462,7 +1606,7 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double bw0 = c*w_0;
     const double bw1 = c*w_1;
     const double bw2 = c*w_2;
-    const double t1 = -c*theta2 + 1.0;
+    const double t1 = 1.0 - c*theta2;
     const double t2 = b*w_2;
     const double t3 = b*w_1;
     const double t4 = b*w_0;
@@ -1471,12 +1615,12 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t5;
-    J[2] = -t3 + t6;
-    J[3] = -t2 + t5;
+    J[2] = t6 - t3;
+    J[3] = t5 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t4 + t7;
     J[6] = t3 + t6;
-    J[7] = -t4 + t7;
+    J[7] = t7 - t4;
     J[8] = bw2*w_2 + t1;
 }
 #endif
@@ -1513,7 +1657,7 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float bw0 = c*w_0;
     const float bw1 = c*w_1;
     const float bw2 = c*w_2;
-    const float t1 = -c*theta2 + 1.0F;
+    const float t1 = 1.0F - c*theta2;
     const float t2 = b*w_2;
     const float t3 = b*w_1;
     const float t4 = b*w_0;
@@ -1522,12 +1666,12 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t5;
-    J[2] = -t3 + t6;
-    J[3] = -t2 + t5;
+    J[2] = t6 - t3;
+    J[3] = t5 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t4 + t7;
     J[6] = t3 + t6;
-    J[7] = -t4 + t7;
+    J[7] = t7 - t4;
     J[8] = bw2*w_2 + t1;
 }
 
@@ -1563,7 +1707,7 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double bw0 = e*w_0;
     const double bw1 = e*w_1;
     const double bw2 = e*w_2;
-    const double t1 = -e*theta2 + 1.0;
+    const double t1 = 1.0 - e*theta2;
     const double t2 = 0.5*w_2;
     const double t3 = bw0*w_1;
     const double t4 = 0.5*w_1;
@@ -1572,12 +1716,12 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t3;
-    J[2] = -t4 + t5;
-    J[3] = -t2 + t3;
+    J[2] = t5 - t4;
+    J[3] = t3 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t6 + t7;
     J[6] = t4 + t5;
-    J[7] = -t6 + t7;
+    J[7] = t7 - t6;
     J[8] = bw2*w_2 + t1;
 }
 #endif
@@ -1613,7 +1757,7 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float bw0 = e*w_0;
     const float bw1 = e*w_1;
     const float bw2 = e*w_2;
-    const float t1 = -e*theta2 + 1.0F;
+    const float t1 = 1.0F - e*theta2;
     const float t2 = 0.5F*w_2;
     const float t3 = bw0*w_1;
     const float t4 = 0.5F*w_1;
@@ -1622,12 +1766,12 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t3;
-    J[2] = -t4 + t5;
-    J[3] = -t2 + t3;
+    J[2] = t5 - t4;
+    J[3] = t3 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t6 + t7;
     J[6] = t4 + t5;
-    J[7] = -t6 + t7;
+    J[7] = t7 - t6;
     J[8] = bw2*w_2 + t1;
 }
 
@@ -1663,7 +1807,7 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double bw0 = e*w_0;
     const double bw1 = e*w_1;
     const double bw2 = e*w_2;
-    const double t1 = -e*theta2 + 1.0;
+    const double t1 = 1.0 - e*theta2;
     const double t2 = 0.5*w_2;
     const double t3 = bw0*w_1;
     const double t4 = 0.5*w_1;
@@ -1671,12 +1815,12 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double t6 = 0.5*w_0;
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t3;
+    J[1] = t3 - t2;
     J[2] = t4 + t5;
     J[3] = t2 + t3;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t6 + t7;
-    J[6] = -t4 + t5;
+    J[5] = t7 - t6;
+    J[6] = t5 - t4;
     J[7] = t6 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1713,7 +1857,7 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float bw0 = e*w_0;
     const float bw1 = e*w_1;
     const float bw2 = e*w_2;
-    const float t1 = -e*theta2 + 1.0F;
+    const float t1 = 1.0F - e*theta2;
     const float t2 = 0.5F*w_2;
     const float t3 = bw0*w_1;
     const float t4 = 0.5F*w_1;
@@ -1721,12 +1865,12 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float t6 = 0.5F*w_0;
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t3;
+    J[1] = t3 - t2;
     J[2] = t4 + t5;
     J[3] = t2 + t3;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t6 + t7;
-    J[6] = -t4 + t5;
+    J[5] = t7 - t6;
+    J[6] = t5 - t4;
     J[7] = t6 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1768,11 +1912,11 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double cw0 = c*w_0;
     const double cw1 = c*w_1;
     const double cw2 = c*w_2;
-    const double t1 = -b*theta2 + 1.0;
+    const double t1 = 1.0 - b*theta2;
     const double t2 = a*w_2;
     const double t3 = a*w_1;
     const double t4 = a*w_0;
-    const double t5 = -c*theta2 + 1.0;
+    const double t5 = 1.0 - c*theta2;
     const double t6 = b*w_2;
     const double t7 = b*w_1;
     const double t8 = b*w_0;
@@ -1785,7 +1929,7 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     J_R[0] = bw0*w_0 + t1;
     J_R[1] = t2 + t9;
     J_R[2] = t10 - t3;
-    J_R[3] = -t2 + t9;
+    J_R[3] = t9 - t2;
     J_R[4] = bw1*w_1 + t1;
     J_R[5] = t11 + t4;
     J_R[6] = t10 + t3;
@@ -1839,11 +1983,11 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float cw0 = c*w_0;
     const float cw1 = c*w_1;
     const float cw2 = c*w_2;
-    const float t1 = -b*theta2 + 1.0F;
+    const float t1 = 1.0F - b*theta2;
     const float t2 = a*w_2;
     const float t3 = a*w_1;
     const float t4 = a*w_0;
-    const float t5 = -c*theta2 + 1.0F;
+    const float t5 = 1.0F - c*theta2;
     const float t6 = b*w_2;
     const float t7 = b*w_1;
     const float t8 = b*w_0;
@@ -1856,7 +2000,7 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     J_R[0] = bw0*w_0 + t1;
     J_R[1] = t2 + t9;
     J_R[2] = t10 - t3;
-    J_R[3] = -t2 + t9;
+    J_R[3] = t9 - t2;
     J_R[4] = bw1*w_1 + t1;
     J_R[5] = t11 + t4;
     J_R[6] = t10 + t3;
@@ -1907,9 +2051,9 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     double w0, w1, w2, cot_half;
     {
         const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-        const double v0 = 0.5*(-M5 + M7);
+        const double v0 = 0.5*(M7 - M5);
         const double v1 = 0.5*(M2 - M6);
-        const double v2 = 0.5*(-M1 + M3);
+        const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0) {
@@ -1930,34 +2074,56 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
             u1 = v1;
             u2 = v2;
             k_half = 0.5*(g*(cos_theta + 1.0));
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            const double one_minus_cos = 1.0 - cos_theta;
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            const double t0 = 3.141592653589793/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t0 = 2.0*(M0 - cos_theta);
-                r0 = t0;
+                const double t1 = 2.0*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t0;
+                r_k = t1;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t1 = 2.0*(M4 - cos_theta);
+                const double t2 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t1;
+                r1 = t2;
                 r2 = M5 + M7;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const double t2 = 2.0*(M8 - cos_theta);
+                const double t3 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -1967,16 +2133,15 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            const double t4 = 1.0/sqrt(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5*sin_signed*t3/one_minus_cos;
+            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1995,11 +2160,11 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t5 = -e*theta2 + 1.0;
+    const double t5 = 1.0 - e*theta2;
     const double t6 = bw0*w0 + t5;
     const double t7 = 0.5*w2;
     const double t8 = bw0*w1;
-    const double t9 = -t7 + t8;
+    const double t9 = t8 - t7;
     const double t10 = 0.5*w1;
     const double t11 = bw0*w2;
     const double t12 = t10 + t11;
@@ -2007,8 +2172,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double t14 = bw1*w1 + t5;
     const double t15 = 0.5*w0;
     const double t16 = bw1*w2;
-    const double t17 = -t15 + t16;
-    const double t18 = -t10 + t11;
+    const double t17 = t16 - t15;
+    const double t18 = t11 - t10;
     const double t19 = t15 + t16;
     const double t20 = bw2*w2 + t5;
     J_R2[0] = t6;
@@ -2065,9 +2230,9 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     float w0, w1, w2, cot_half;
     {
         const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-        const float v0 = 0.5F*(-M5 + M7);
+        const float v0 = 0.5F*(M7 - M5);
         const float v1 = 0.5F*(M2 - M6);
-        const float v2 = 0.5F*(-M1 + M3);
+        const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F) {
@@ -2088,34 +2253,56 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
             u1 = v1;
             u2 = v2;
             k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            const float one_minus_cos = 1.0F - cos_theta;
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            const float t0 = 3.1415927F/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t0 = 2.0F*(M0 - cos_theta);
-                r0 = t0;
+                const float t1 = 2.0F*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t0;
+                r_k = t1;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t1 = 2.0F*(M4 - cos_theta);
+                const float t2 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t1;
+                r1 = t2;
                 r2 = M5 + M7;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const float t2 = 2.0F*(M8 - cos_theta);
+                const float t3 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -2125,16 +2312,15 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            const float t4 = 1.0F/sqrtf(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5F*sin_signed*t3/one_minus_cos;
+            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2153,11 +2339,11 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t5 = -e*theta2 + 1.0F;
+    const float t5 = 1.0F - e*theta2;
     const float t6 = bw0*w0 + t5;
     const float t7 = 0.5F*w2;
     const float t8 = bw0*w1;
-    const float t9 = -t7 + t8;
+    const float t9 = t8 - t7;
     const float t10 = 0.5F*w1;
     const float t11 = bw0*w2;
     const float t12 = t10 + t11;
@@ -2165,8 +2351,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float t14 = bw1*w1 + t5;
     const float t15 = 0.5F*w0;
     const float t16 = bw1*w2;
-    const float t17 = -t15 + t16;
-    const float t18 = -t10 + t11;
+    const float t17 = t16 - t15;
+    const float t18 = t11 - t10;
     const float t19 = t15 + t16;
     const float t20 = bw2*w2 + t5;
     J_R2[0] = t6;
@@ -2205,15 +2391,15 @@ void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[0] = R_2*p_1 - R_1*p_2;
     J_R[1] = R_0*p_2 - R_2*p_0;
-    J_R[2] = -R_0*p_1 + R_1*p_0;
-    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[2] = R_1*p_0 - R_0*p_1;
+    J_R[3] = R_5*p_1 - R_4*p_2;
     J_R[4] = R_3*p_2 - R_5*p_0;
-    J_R[5] = -R_3*p_1 + R_4*p_0;
-    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[5] = R_4*p_0 - R_3*p_1;
+    J_R[6] = R_8*p_1 - R_7*p_2;
     J_R[7] = R_6*p_2 - R_8*p_0;
-    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_R[8] = R_7*p_0 - R_6*p_1;
     J_p[0] = R_0;
     J_p[1] = R_1;
     J_p[2] = R_2;
@@ -2241,15 +2427,15 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
     const float p_0 = p[0];
     const float p_1 = p[1];
     const float p_2 = p[2];
-    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[0] = R_2*p_1 - R_1*p_2;
     J_R[1] = R_0*p_2 - R_2*p_0;
-    J_R[2] = -R_0*p_1 + R_1*p_0;
-    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[2] = R_1*p_0 - R_0*p_1;
+    J_R[3] = R_5*p_1 - R_4*p_2;
     J_R[4] = R_3*p_2 - R_5*p_0;
-    J_R[5] = -R_3*p_1 + R_4*p_0;
-    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[5] = R_4*p_0 - R_3*p_1;
+    J_R[6] = R_8*p_1 - R_7*p_2;
     J_R[7] = R_6*p_2 - R_8*p_0;
-    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_R[8] = R_7*p_0 - R_6*p_1;
     J_p[0] = R_0;
     J_p[1] = R_1;
     J_p[2] = R_2;
@@ -2275,7 +2461,7 @@ void rbm_quat_to_rot(const double q[4], double R[9])
     const double bw0 = q_1*s;
     const double bw1 = q_2*s;
     const double bw2 = q_3*s;
-    const double t0 = -s*uu + 1.0;
+    const double t0 = 1.0 - s*uu;
     const double t1 = bw0*q_2;
     const double t2 = q_0*s;
     const double t3 = q_3*t2;
@@ -2308,7 +2494,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     const float bw0 = q_1*s;
     const float bw1 = q_2*s;
     const float bw2 = q_3*s;
-    const float t0 = -s*uu + 1.0F;
+    const float t0 = 1.0F - s*uu;
     const float t1 = bw0*q_2;
     const float t2 = q_0*s;
     const float t3 = q_3*t2;
@@ -2347,21 +2533,21 @@ void rbm_rot_to_quat(const double R[9], double q[4])
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = 0.5/sqrt(t_clamped);
         q[0] = s*t;
-        q[1] = s*(-R_5 + R_7);
+        q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
-        q[3] = s*(-R_1 + R_3);
+        q[3] = s*(R_3 - R_1);
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const double t = R_0 - R_4 - R_8 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), -R_5 + R_7);
-        q[0] = s*(-R_5 + R_7);
+        const double s = copysign(0.5/sqrt(t_clamped), R_7 - R_5);
+        q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
         q[3] = s*(R_2 + R_6);
     } else if (R_4 >= R_8) {
         /* y^2 largest */
-        const double t = -R_0 + R_4 - R_8 + 1.0;
+        const double t = R_4 - R_0 - R_8 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = copysign(0.5/sqrt(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
@@ -2370,10 +2556,10 @@ void rbm_rot_to_quat(const double R[9], double q[4])
         q[3] = s*(R_5 + R_7);
     } else {
         /* z^2 largest */
-        const double t = -R_0 - R_4 + R_8 + 1.0;
+        const double t = R_8 - R_0 - R_4 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), -R_1 + R_3);
-        q[0] = s*(-R_1 + R_3);
+        const double s = copysign(0.5/sqrt(t_clamped), R_3 - R_1);
+        q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
         q[3] = s*t;
@@ -2400,21 +2586,21 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = 0.5F/sqrtf(t_clamped);
         q[0] = s*t;
-        q[1] = s*(-R_5 + R_7);
+        q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
-        q[3] = s*(-R_1 + R_3);
+        q[3] = s*(R_3 - R_1);
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const float t = R_0 - R_4 - R_8 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), -R_5 + R_7);
-        q[0] = s*(-R_5 + R_7);
+        const float s = copysignf(0.5F/sqrtf(t_clamped), R_7 - R_5);
+        q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
         q[3] = s*(R_2 + R_6);
     } else if (R_4 >= R_8) {
         /* y^2 largest */
-        const float t = -R_0 + R_4 - R_8 + 1.0F;
+        const float t = R_4 - R_0 - R_8 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = copysignf(0.5F/sqrtf(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
@@ -2423,10 +2609,10 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
         q[3] = s*(R_5 + R_7);
     } else {
         /* z^2 largest */
-        const float t = -R_0 - R_4 + R_8 + 1.0F;
+        const float t = R_8 - R_0 - R_4 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), -R_1 + R_3);
-        q[0] = s*(-R_1 + R_3);
+        const float s = copysignf(0.5F/sqrtf(t_clamped), R_3 - R_1);
+        q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
         q[3] = s*t;
@@ -2517,7 +2703,7 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     const double t0 = bw0*q_3;
     const double t1 = q_0*s;
     const double t2 = q_2*t1;
-    const double t3 = -s*uu + 1.0;
+    const double t3 = 1.0 - s*uu;
     const double t4 = bw0*q_2;
     const double t5 = q_3*t1;
     const double t6 = bw1*q_3;
@@ -2547,7 +2733,7 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     const float t0 = bw0*q_3;
     const float t1 = q_0*s;
     const float t2 = q_2*t1;
-    const float t3 = -s*uu + 1.0F;
+    const float t3 = 1.0F - s*uu;
     const float t4 = bw0*q_2;
     const float t5 = q_3*t1;
     const float t6 = bw1*q_3;
@@ -2685,7 +2871,7 @@ void rbm_quat_log(const double q[4], double w[3])
     } else if (w2 < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const double t1 = 1.0/sqrt(uu);
-        const double t2 = t1*(-2.0*atan(q_0*t1) + copysign(3.141592653589793, q_0));
+        const double t2 = t1*(copysign(3.141592653589793, q_0) - 2.0*atan(q_0*t1));
         w[0] = q_1*t2;
         w[1] = q_2*t2;
         w[2] = q_3*t2;
@@ -2729,7 +2915,7 @@ void rbm_quat_log_f(const float q[4], float w[3])
     } else if (w2 < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const float t1 = 1.0F/sqrtf(uu);
-        const float t2 = t1*(-2.0F*atanf(q_0*t1) + copysignf(3.1415927F, q_0));
+        const float t2 = t1*(copysignf(3.1415927F, q_0) - 2.0F*atanf(q_0*t1));
         w[0] = q_1*t2;
         w[1] = q_2*t2;
         w[2] = q_3*t2;
@@ -2784,7 +2970,7 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
         } else if (w2 < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const double t1 = 1.0/sqrt(uu);
-            const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
+            const double t2 = t1*(copysign(3.141592653589793, d0) - 2.0*atan(d0*t1));
             om0 = d1*t2;
             om1 = d2*t2;
             om2 = d3*t2;
@@ -2866,7 +3052,7 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
         } else if (w2 < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const float t1 = 1.0F/sqrtf(uu);
-            const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
+            const float t2 = t1*(copysignf(3.1415927F, d0) - 2.0F*atanf(d0*t1));
             om0 = d1*t2;
             om1 = d2*t2;
             om2 = d3*t2;
@@ -2929,7 +3115,7 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     const double bw0 = b_0*k;
     const double bw1 = b_1*k;
     const double bw2 = b_2*k;
-    const double t0 = -bb*k + 1.0;
+    const double t0 = 1.0 - bb*k;
     const double t1 = b_1*bw0;
     const double t2 = b_2*k;
     const double t3 = b_1*k;
@@ -2941,8 +3127,8 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     R[2] = t3 + t5;
     R[3] = t1 + t2;
     R[4] = b_1*bw1 + t0;
-    R[5] = -t4 + t6;
-    R[6] = -t3 + t5;
+    R[5] = t6 - t4;
+    R[6] = t5 - t3;
     R[7] = t4 + t6;
     R[8] = b_2*bw2 + t0;
 }
@@ -2959,7 +3145,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     const float bw0 = b_0*k;
     const float bw1 = b_1*k;
     const float bw2 = b_2*k;
-    const float t0 = -bb*k + 1.0F;
+    const float t0 = 1.0F - bb*k;
     const float t1 = b_1*bw0;
     const float t2 = b_2*k;
     const float t3 = b_1*k;
@@ -2971,8 +3157,8 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     R[2] = t3 + t5;
     R[3] = t1 + t2;
     R[4] = b_1*bw1 + t0;
-    R[5] = -t4 + t6;
-    R[6] = -t3 + t5;
+    R[5] = t6 - t4;
+    R[6] = t5 - t3;
     R[7] = t4 + t6;
     R[8] = b_2*bw2 + t0;
 }
@@ -2995,9 +3181,9 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const double t0 = (one_plus_trace - one_plus_trace);
         const double t1 = 1.0/one_plus_trace;
-        b[0] = t0 + t1*(-R_5 + R_7);
+        b[0] = t0 + t1*(R_7 - R_5);
         b[1] = t0 + t1*(R_2 - R_6);
-        b[2] = t0 + t1*(-R_1 + R_3);
+        b[2] = t0 + t1*(R_3 - R_1);
         return 0;
     } else {
         /* phi > 2pi/3: the axis from the symmetric part */
@@ -3027,23 +3213,23 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
             r_k = t4;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        const double rho = 1.0/sqrt(m);
+        const double twice_sin = rho*(r0*(R_7 - R_5) + r1*(R_2 - R_6) + r2*(R_3 - R_1));
         if (fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos) {
             /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
-            const double t6 = (twice_sin - twice_sin);
-            const double t7 = 2.0*one_minus_cos/(sqrt(m)*twice_sin);
-            b[0] = r0*t7 + t6;
-            b[1] = r1*t7 + t6;
-            b[2] = r2*t7 + t6;
+            const double t5 = (twice_sin - twice_sin);
+            const double t6 = 2.0*one_minus_cos*rho/twice_sin;
+            b[0] = r0*t6 + t5;
+            b[1] = r1*t6 + t5;
+            b[2] = r2*t6 + t5;
             return 0;
         } else {
             /* |b| >= 1/u: the unit axis, status 1 */
-            const double t8 = (twice_sin - twice_sin);
-            const double t9 = copysign(1.0, twice_sin)/sqrt(m);
-            b[0] = r0*t9 + t8;
-            b[1] = r1*t9 + t8;
-            b[2] = r2*t9 + t8;
+            const double t7 = (twice_sin - twice_sin);
+            const double t8 = rho*copysign(1.0, twice_sin);
+            b[0] = r0*t8 + t7;
+            b[1] = r1*t8 + t7;
+            b[2] = r2*t8 + t7;
             return 1;
         }
     }
@@ -3067,9 +3253,9 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
         /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const float t0 = (one_plus_trace - one_plus_trace);
         const float t1 = 1.0F/one_plus_trace;
-        b[0] = t0 + t1*(-R_5 + R_7);
+        b[0] = t0 + t1*(R_7 - R_5);
         b[1] = t0 + t1*(R_2 - R_6);
-        b[2] = t0 + t1*(-R_1 + R_3);
+        b[2] = t0 + t1*(R_3 - R_1);
         return 0;
     } else {
         /* phi > 2pi/3: the axis from the symmetric part */
@@ -3099,23 +3285,23 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
             r_k = t4;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        const float rho = 1.0F/sqrtf(m);
+        const float twice_sin = rho*(r0*(R_7 - R_5) + r1*(R_2 - R_6) + r2*(R_3 - R_1));
         if (fabsf(twice_sin) > 1.1920929e-07F*one_minus_cos) {
             /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
-            const float t6 = (twice_sin - twice_sin);
-            const float t7 = 2.0F*one_minus_cos/(sqrtf(m)*twice_sin);
-            b[0] = r0*t7 + t6;
-            b[1] = r1*t7 + t6;
-            b[2] = r2*t7 + t6;
+            const float t5 = (twice_sin - twice_sin);
+            const float t6 = 2.0F*one_minus_cos*rho/twice_sin;
+            b[0] = r0*t6 + t5;
+            b[1] = r1*t6 + t5;
+            b[2] = r2*t6 + t5;
             return 0;
         } else {
             /* |b| >= 1/u: the unit axis, status 1 */
-            const float t8 = (twice_sin - twice_sin);
-            const float t9 = copysignf(1.0F, twice_sin)/sqrtf(m);
-            b[0] = r0*t9 + t8;
-            b[1] = r1*t9 + t8;
-            b[2] = r2*t9 + t8;
+            const float t7 = (twice_sin - twice_sin);
+            const float t8 = rho*copysignf(1.0F, twice_sin);
+            b[0] = r0*t8 + t7;
+            b[1] = r1*t8 + t7;
+            b[2] = r2*t8 + t7;
             return 1;
         }
     }
@@ -3168,7 +3354,7 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double bw0 = b*w0;
         const double bw1 = b*w1;
         const double bw2 = b*w2;
-        const double t3 = -b*theta2 + 1.0;
+        const double t3 = 1.0 - b*theta2;
         const double t4 = a*w2;
         const double t5 = a*w1;
         const double t6 = a*w0;
@@ -3176,12 +3362,12 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double t8 = bw0*w2;
         const double t9 = bw1*w2;
         R[0] = bw0*w0 + t3;
-        R[1] = -t4 + t7;
+        R[1] = t7 - t4;
         R[2] = t5 + t8;
         R[3] = t4 + t7;
         R[4] = bw1*w1 + t3;
-        R[5] = -t6 + t9;
-        R[6] = -t5 + t8;
+        R[5] = t9 - t6;
+        R[6] = t8 - t5;
         R[7] = t6 + t9;
         R[8] = bw2*w2 + t3;
         return 0;
@@ -3235,7 +3421,7 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float bw0 = b*w0;
         const float bw1 = b*w1;
         const float bw2 = b*w2;
-        const float t3 = -b*theta2 + 1.0F;
+        const float t3 = 1.0F - b*theta2;
         const float t4 = a*w2;
         const float t5 = a*w1;
         const float t6 = a*w0;
@@ -3243,12 +3429,12 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float t8 = bw0*w2;
         const float t9 = bw1*w2;
         R[0] = bw0*w0 + t3;
-        R[1] = -t4 + t7;
+        R[1] = t7 - t4;
         R[2] = t5 + t8;
         R[3] = t4 + t7;
         R[4] = bw1*w1 + t3;
-        R[5] = -t6 + t9;
-        R[6] = -t5 + t8;
+        R[5] = t9 - t6;
+        R[6] = t8 - t5;
         R[7] = t6 + t9;
         R[8] = bw2*w2 + t3;
         return 0;
@@ -3269,9 +3455,9 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     const double R_7 = R[7];
     const double R_8 = R[8];
     const double cos_theta = 0.5*(R_0 + R_4 + R_8 - 1.0);
-    const double v0 = 0.5*(-R_5 + R_7);
+    const double v0 = 0.5*(R_7 - R_5);
     const double v1 = 0.5*(R_2 - R_6);
-    const double v2 = 0.5*(-R_1 + R_3);
+    const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -3291,8 +3477,26 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -3318,7 +3522,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -3328,17 +3533,16 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
-    const double t4 = (f*f);
-    const double d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
+    const double t3 = (f*f);
+    const double d2 = t3*(u0*u0) + t3*(u1*u1) + t3*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -3347,12 +3551,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t5 = sqrt(d2);
-        const double t6 = f/t5;
-        axis[0] = t6*u0;
-        axis[1] = t6*u1;
-        axis[2] = t6*u2;
-        *angle = t5;
+        const double t4 = sqrt(d2);
+        const double t5 = f/t4;
+        axis[0] = t5*u0;
+        axis[1] = t5*u1;
+        axis[2] = t5*u2;
+        *angle = t4;
     }
 }
 #endif
@@ -3370,9 +3574,9 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     const float R_7 = R[7];
     const float R_8 = R[8];
     const float cos_theta = 0.5F*(R_0 + R_4 + R_8 - 1.0F);
-    const float v0 = 0.5F*(-R_5 + R_7);
+    const float v0 = 0.5F*(R_7 - R_5);
     const float v1 = 0.5F*(R_2 - R_6);
-    const float v2 = 0.5F*(-R_1 + R_3);
+    const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -3392,8 +3596,26 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -3419,7 +3641,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -3429,17 +3652,16 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
-    const float t4 = (f*f);
-    const float d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
+    const float t3 = (f*f);
+    const float d2 = t3*(u0*u0) + t3*(u1*u1) + t3*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -3448,12 +3670,12 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t5 = sqrtf(d2);
-        const float t6 = f/t5;
-        axis[0] = t6*u0;
-        axis[1] = t6*u1;
-        axis[2] = t6*u2;
-        *angle = t5;
+        const float t4 = sqrtf(d2);
+        const float t5 = f/t4;
+        axis[0] = t5*u0;
+        axis[1] = t5*u1;
+        axis[2] = t5*u2;
+        *angle = t4;
     }
 }
 
@@ -3520,9 +3742,9 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     R[1] = -c1*s2;
     R[2] = s1;
     R[3] = s1*t4 + t3;
-    R[4] = -s1*t6 + t5;
+    R[4] = t5 - s1*t6;
     R[5] = -c1*s0;
-    R[6] = -s1*t5 + t6;
+    R[6] = t6 - s1*t5;
     R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
@@ -3590,9 +3812,9 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     R[1] = -c1*s2;
     R[2] = s1;
     R[3] = s1*t4 + t3;
-    R[4] = -s1*t6 + t5;
+    R[4] = t5 - s1*t6;
     R[5] = -c1*s0;
-    R[6] = -s1*t5 + t6;
+    R[6] = t6 - s1*t5;
     R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
@@ -3970,7 +4192,7 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     const double t4 = c_half1*s_half2;
     const double t5 = c_half2*s_half1;
     q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
-    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[1] = c_half1*c_half2*s_half0 - c_half0*t3;
     q[2] = c_half0*t4 - s_half0*t5;
     q[3] = c_half0*t5 + s_half0*t4;
 }
@@ -4028,7 +4250,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     const float t4 = c_half1*s_half2;
     const float t5 = c_half2*s_half1;
     q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
-    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[1] = c_half1*c_half2*s_half0 - c_half0*t3;
     q[2] = c_half0*t4 - s_half0*t5;
     q[3] = c_half0*t5 + s_half0*t4;
 }
@@ -4379,7 +4601,7 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double S_a2 = R_2*R_7 - R_1*R_8;
         const double C_a2 = R_0*R_8 - R_2*R_6;
         const double t1 = -R_5;
         const double t2 = sqrt(F2);
@@ -4412,7 +4634,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float S_a2 = R_2*R_7 - R_1*R_8;
         const float C_a2 = R_0*R_8 - R_2*R_6;
         const float t1 = -R_5;
         const float t2 = sqrtf(F2);
@@ -4483,14 +4705,14 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     const double t5 = c0*s2;
     const double t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t3 + t6;
+    R[1] = t6 - s1*t3;
     R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
     R[7] = s1*t4 + t5;
-    R[8] = -s1*t6 + t3;
+    R[8] = t3 - s1*t6;
 }
 #endif
 
@@ -4553,14 +4775,14 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     const float t5 = c0*s2;
     const float t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t3 + t6;
+    R[1] = t6 - s1*t3;
     R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
     R[7] = s1*t4 + t5;
-    R[8] = -s1*t6 + t3;
+    R[8] = t3 - s1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -4802,12 +5024,12 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     const double t4 = c0*s2;
     const double t5 = c2*s0;
     const double t6 = s0*s2;
-    R[0] = -s1*t6 + t3;
+    R[0] = t3 - s1*t6;
     R[1] = -c1*s0;
     R[2] = s1*t5 + t4;
     R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t3 + t6;
+    R[5] = t6 - s1*t3;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -4872,12 +5094,12 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     const float t4 = c0*s2;
     const float t5 = c2*s0;
     const float t6 = s0*s2;
-    R[0] = -s1*t6 + t3;
+    R[0] = t3 - s1*t6;
     R[1] = -c1*s0;
     R[2] = s1*t5 + t4;
     R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t3 + t6;
+    R[5] = t6 - s1*t3;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -4937,7 +5159,7 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     const double t5 = c_half0*s_half2;
     const double t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - s_half1*t4;
-    q[1] = -c_half1*t4 + s_half1*t3;
+    q[1] = s_half1*t3 - c_half1*t4;
     q[2] = c_half1*t5 + s_half1*t6;
     q[3] = c_half1*t6 + s_half1*t5;
 }
@@ -4996,7 +5218,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     const float t5 = c_half0*s_half2;
     const float t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - s_half1*t4;
-    q[1] = -c_half1*t4 + s_half1*t3;
+    q[1] = s_half1*t3 - c_half1*t4;
     q[2] = c_half1*t5 + s_half1*t6;
     q[3] = c_half1*t6 + s_half1*t5;
 }
@@ -5257,7 +5479,7 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     const double t5 = c_half0*s_half1;
     const double t6 = c_half1*s_half0;
     q[0] = c_half2*t3 + s_half2*t4;
-    q[1] = -c_half2*t4 + s_half2*t3;
+    q[1] = s_half2*t3 - c_half2*t4;
     q[2] = c_half2*t5 + s_half2*t6;
     q[3] = c_half2*t6 - s_half2*t5;
 }
@@ -5316,7 +5538,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     const float t5 = c_half0*s_half1;
     const float t6 = c_half1*s_half0;
     q[0] = c_half2*t3 + s_half2*t4;
-    q[1] = -c_half2*t4 + s_half2*t3;
+    q[1] = s_half2*t3 - c_half2*t4;
     q[2] = c_half2*t5 + s_half2*t6;
     q[3] = c_half2*t6 - s_half2*t5;
 }
@@ -5343,7 +5565,7 @@ int rbm_rot_to_euler_zyx(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_0*R_5 + R_2*R_3;
+        const double S_a2 = R_2*R_3 - R_0*R_5;
         const double C_a2 = R_0*R_4 - R_1*R_3;
         const double t1 = -R_6;
         const double t2 = sqrt(F2);
@@ -5376,7 +5598,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_0*R_5 + R_2*R_3;
+        const float S_a2 = R_2*R_3 - R_0*R_5;
         const float C_a2 = R_0*R_4 - R_1*R_3;
         const float t1 = -R_6;
         const float t2 = sqrtf(F2);
@@ -5450,7 +5672,7 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t4 + t3;
+    R[4] = t3 - c1*t4;
     R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
     R[7] = c1*t5 + t6;
@@ -5520,7 +5742,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t4 + t3;
+    R[4] = t3 - c1*t4;
     R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
     R[7] = c1*t5 + t6;
@@ -5582,7 +5804,7 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
     q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
-    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[3] = c_half2*s_half0*s_half1 - c_half0*t5;
 }
 #endif
 
@@ -5640,7 +5862,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
     q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
-    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[3] = c_half2*s_half0*s_half1 - c_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -5774,7 +5996,7 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
     R[7] = c1*t5 + t6;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 #endif
 
@@ -5844,7 +6066,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
     R[7] = c1*t5 + t6;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -5902,7 +6124,7 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     const double t6 = s_half0*s_half1;
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
-    q[2] = -c_half2*t6 + s_half2*t5;
+    q[2] = s_half2*t5 - c_half2*t6;
     q[3] = c_half2*t5 + s_half2*t6;
 }
 #endif
@@ -5961,7 +6183,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     const float t6 = s_half0*s_half1;
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
-    q[2] = -c_half2*t6 + s_half2*t5;
+    q[2] = s_half2*t5 - c_half2*t6;
     q[3] = c_half2*t5 + s_half2*t6;
 }
 
@@ -6088,7 +6310,7 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     const double t4 = s0*s2;
     const double t5 = c0*s2;
     const double t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = s0*s1;
     R[2] = c1*t6 + t5;
     R[3] = s1*s2;
@@ -6158,7 +6380,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     const float t4 = s0*s2;
     const float t5 = c0*s2;
     const float t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = s0*s1;
     R[2] = c1*t6 + t5;
     R[3] = s1*s2;
@@ -6309,7 +6531,7 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double S_a2 = R_2*R_7 - R_1*R_8;
         const double C_a2 = R_0*R_7 - R_1*R_6;
         const double t1 = sqrt(F2);
         a[0] = atan2((R_1 + 0.0), R_7);
@@ -6341,7 +6563,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float S_a2 = R_2*R_7 - R_1*R_8;
         const float C_a2 = R_0*R_7 - R_1*R_6;
         const float t1 = sqrtf(F2);
         a[0] = atan2f((R_1 + 0.0F), R_7);
@@ -6418,7 +6640,7 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     R[5] = s1*s2;
     R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 #endif
 
@@ -6488,7 +6710,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     R[5] = s1*s2;
     R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -6544,7 +6766,7 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     const double t4 = c_half1*s_half0;
     const double t5 = s_half1*s_half2;
     q[0] = c_half2*t3 - s_half2*t4;
-    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[1] = c_half2*s_half0*s_half1 - c_half0*t5;
     q[2] = c_half2*t4 + s_half2*t3;
     q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
@@ -6602,7 +6824,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     const float t4 = c_half1*s_half0;
     const float t5 = s_half1*s_half2;
     q[0] = c_half2*t3 - s_half2*t4;
-    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[1] = c_half2*s_half0*s_half1 - c_half0*t5;
     q[2] = c_half2*t4 + s_half2*t3;
     q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
@@ -6625,7 +6847,7 @@ int rbm_rot_to_euler_yzy(const double R[9], double a[3])
         const double t0 = 0.5*3.141592653589793;
         a[0] = atan2((R_2 + 0.0), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysign(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
-        a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
+        a[2] = ((C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7) - (C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
@@ -6657,7 +6879,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
         const float t0 = 0.5F*3.1415927F;
         a[0] = atan2f((R_2 + 0.0F), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysignf(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
-        a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
+        a[2] = ((C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7) - (C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
@@ -6730,7 +6952,7 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     const double t4 = s0*s2;
     const double t5 = c0*s2;
     const double t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
     R[3] = c1*t5 + t6;
@@ -6800,7 +7022,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     const float t4 = s0*s2;
     const float t5 = c0*s2;
     const float t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
     R[3] = c1*t5 + t6;
@@ -6866,7 +7088,7 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     const double t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - c_half1*t4;
     q[1] = s_half1*t3 + s_half1*t4;
-    q[2] = -s_half1*t5 + s_half1*t6;
+    q[2] = s_half1*t6 - s_half1*t5;
     q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
@@ -6925,7 +7147,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     const float t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - c_half1*t4;
     q[1] = s_half1*t3 + s_half1*t4;
-    q[2] = -s_half1*t5 + s_half1*t6;
+    q[2] = s_half1*t6 - s_half1*t5;
     q[3] = c_half1*t5 + c_half1*t6;
 }
 
@@ -7056,7 +7278,7 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
     R[3] = c1*t5 + t6;
-    R[4] = -c1*t3 + t4;
+    R[4] = t4 - c1*t3;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -7126,7 +7348,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
     R[3] = c1*t5 + t6;
-    R[4] = -c1*t3 + t4;
+    R[4] = t4 - c1*t3;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -7269,12 +7491,12 @@ int rbm_rot_to_euler_zyz(const double R[9], double a[3])
         const double t0 = 0.5*3.141592653589793;
         a[0] = atan2((S_lock + 0.0), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysign(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
-        a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
+        a[2] = ((R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4) - (R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_0*R_5 + R_2*R_3;
-        const double C_a2 = -R_1*R_5 + R_2*R_4;
+        const double S_a2 = R_2*R_3 - R_0*R_5;
+        const double C_a2 = R_2*R_4 - R_1*R_5;
         const double t1 = sqrt(F2);
         a[0] = atan2((R_5 + 0.0), R_2);
         a[1] = atan2((t1 + 0.0), R_8) + ((R_8 + t1) - (R_8 + t1));
@@ -7301,12 +7523,12 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
         const float t0 = 0.5F*3.1415927F;
         a[0] = atan2f((S_lock + 0.0F), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysignf(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
-        a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
+        a[2] = ((R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4) - (R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_0*R_5 + R_2*R_3;
-        const float C_a2 = -R_1*R_5 + R_2*R_4;
+        const float S_a2 = R_2*R_3 - R_0*R_5;
+        const float C_a2 = R_2*R_4 - R_1*R_5;
         const float t1 = sqrtf(F2);
         a[0] = atan2f((R_5 + 0.0F), R_2);
         a[1] = atan2f((t1 + 0.0F), R_8) + ((R_8 + t1) - (R_8 + t1));
@@ -7345,15 +7567,15 @@ void rbm_se3_compose(const double A[16], const double B[16], double C[16])
     const double B_11 = B[11];
     C[0] = A_0*B_0 + A_1*B_4 + A_2*B_8;
     C[1] = A_0*B_1 + A_1*B_5 + A_2*B_9;
-    C[2] = A_0*B_2 + A_1*B_6 + A_2*B_10;
+    C[2] = A_0*B_2 + A_1*B_6 + A_2*B_10 + 0.0;
     C[3] = A_0*B_3 + A_1*B_7 + A_2*B_11 + A_3;
     C[4] = A_4*B_0 + A_5*B_4 + A_6*B_8;
     C[5] = A_4*B_1 + A_5*B_5 + A_6*B_9;
-    C[6] = A_4*B_2 + A_5*B_6 + A_6*B_10;
+    C[6] = A_4*B_2 + A_5*B_6 + A_6*B_10 + 0.0;
     C[7] = A_4*B_3 + A_5*B_7 + A_6*B_11 + A_7;
     C[8] = A_10*B_8 + A_8*B_0 + A_9*B_4;
     C[9] = A_10*B_9 + A_8*B_1 + A_9*B_5;
-    C[10] = A_10*B_10 + A_8*B_2 + A_9*B_6;
+    C[10] = A_10*B_10 + 0.0 + A_8*B_2 + A_9*B_6;
     C[11] = A_10*B_11 + A_11 + A_8*B_3 + A_9*B_7;
     C[12] = 0.0;
     C[13] = 0.0;
@@ -7423,18 +7645,19 @@ void rbm_se3_inverse(const double T[16], double Ti[16])
     const double T_9 = T[9];
     const double T_10 = T[10];
     const double T_11 = T[11];
+    const double t0 = -T_11;
     Ti[0] = T_0;
     Ti[1] = T_4;
     Ti[2] = T_8;
-    Ti[3] = -T_0*T_3 - T_11*T_8 - T_4*T_7;
+    Ti[3] = T_8*t0 - T_0*T_3 - T_4*T_7;
     Ti[4] = T_1;
     Ti[5] = T_5;
     Ti[6] = T_9;
-    Ti[7] = -T_1*T_3 - T_11*T_9 - T_5*T_7;
+    Ti[7] = T_9*t0 - T_1*T_3 - T_5*T_7;
     Ti[8] = T_2;
     Ti[9] = T_6;
     Ti[10] = T_10;
-    Ti[11] = -T_10*T_11 - T_2*T_3 - T_6*T_7;
+    Ti[11] = T_10*t0 - T_2*T_3 - T_6*T_7;
     Ti[12] = 0.0;
     Ti[13] = 0.0;
     Ti[14] = 0.0;
@@ -7457,18 +7680,19 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16])
     const float T_9 = T[9];
     const float T_10 = T[10];
     const float T_11 = T[11];
+    const float t0 = -T_11;
     Ti[0] = T_0;
     Ti[1] = T_4;
     Ti[2] = T_8;
-    Ti[3] = -T_0*T_3 - T_11*T_8 - T_4*T_7;
+    Ti[3] = T_8*t0 - T_0*T_3 - T_4*T_7;
     Ti[4] = T_1;
     Ti[5] = T_5;
     Ti[6] = T_9;
-    Ti[7] = -T_1*T_3 - T_11*T_9 - T_5*T_7;
+    Ti[7] = T_9*t0 - T_1*T_3 - T_5*T_7;
     Ti[8] = T_2;
     Ti[9] = T_6;
     Ti[10] = T_10;
-    Ti[11] = -T_10*T_11 - T_2*T_3 - T_6*T_7;
+    Ti[11] = T_10*t0 - T_2*T_3 - T_6*T_7;
     Ti[12] = 0.0F;
     Ti[13] = 0.0F;
     Ti[14] = 0.0F;
@@ -7515,15 +7739,15 @@ void rbm_se3_relative(const double T2[16], const double T1[16], double T12[16])
     T12[0] = t0;
     T12[1] = t1;
     T12[2] = t2;
-    T12[3] = -T1_11*t2 - T1_3*t0 - T1_7*t1 + T2_3;
+    T12[3] = T2_3 - T1_11*t2 - T1_3*t0 - T1_7*t1;
     T12[4] = t3;
     T12[5] = t4;
     T12[6] = t5;
-    T12[7] = -T1_11*t5 - T1_3*t3 - T1_7*t4 + T2_7;
+    T12[7] = T2_7 - T1_11*t5 - T1_3*t3 - T1_7*t4;
     T12[8] = t6;
     T12[9] = t7;
     T12[10] = t8;
-    T12[11] = -T1_11*t8 - T1_3*t6 - T1_7*t7 + T2_11;
+    T12[11] = T2_11 - T1_11*t8 - T1_3*t6 - T1_7*t7;
     T12[12] = 0.0;
     T12[13] = 0.0;
     T12[14] = 0.0;
@@ -7570,15 +7794,15 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16])
     T12[0] = t0;
     T12[1] = t1;
     T12[2] = t2;
-    T12[3] = -T1_11*t2 - T1_3*t0 - T1_7*t1 + T2_3;
+    T12[3] = T2_3 - T1_11*t2 - T1_3*t0 - T1_7*t1;
     T12[4] = t3;
     T12[5] = t4;
     T12[6] = t5;
-    T12[7] = -T1_11*t5 - T1_3*t3 - T1_7*t4 + T2_7;
+    T12[7] = T2_7 - T1_11*t5 - T1_3*t3 - T1_7*t4;
     T12[8] = t6;
     T12[9] = t7;
     T12[10] = t8;
-    T12[11] = -T1_11*t8 - T1_3*t6 - T1_7*t7 + T2_11;
+    T12[11] = T2_11 - T1_11*t8 - T1_3*t6 - T1_7*t7;
     T12[12] = 0.0F;
     T12[13] = 0.0F;
     T12[14] = 0.0F;
@@ -7914,21 +8138,21 @@ void rbm_se3_adjoint(const double T[16], double Ad[36])
     Ad[0] = T_0;
     Ad[1] = T_1;
     Ad[2] = T_2;
-    Ad[3] = -T_11*T_4 + T_7*T_8;
-    Ad[4] = -T_11*T_5 + T_7*T_9;
+    Ad[3] = T_7*T_8 - T_11*T_4;
+    Ad[4] = T_7*T_9 - T_11*T_5;
     Ad[5] = T_10*T_7 - T_11*T_6;
     Ad[6] = T_4;
     Ad[7] = T_5;
     Ad[8] = T_6;
     Ad[9] = T_0*T_11 - T_3*T_8;
     Ad[10] = T_1*T_11 - T_3*T_9;
-    Ad[11] = -T_10*T_3 + T_11*T_2;
+    Ad[11] = T_11*T_2 - T_10*T_3;
     Ad[12] = T_8;
     Ad[13] = T_9;
     Ad[14] = T_10;
-    Ad[15] = -T_0*T_7 + T_3*T_4;
-    Ad[16] = -T_1*T_7 + T_3*T_5;
-    Ad[17] = -T_2*T_7 + T_3*T_6;
+    Ad[15] = T_3*T_4 - T_0*T_7;
+    Ad[16] = T_3*T_5 - T_1*T_7;
+    Ad[17] = T_3*T_6 - T_2*T_7;
     Ad[18] = 0.0;
     Ad[19] = 0.0;
     Ad[20] = 0.0;
@@ -7968,21 +8192,21 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36])
     Ad[0] = T_0;
     Ad[1] = T_1;
     Ad[2] = T_2;
-    Ad[3] = -T_11*T_4 + T_7*T_8;
-    Ad[4] = -T_11*T_5 + T_7*T_9;
+    Ad[3] = T_7*T_8 - T_11*T_4;
+    Ad[4] = T_7*T_9 - T_11*T_5;
     Ad[5] = T_10*T_7 - T_11*T_6;
     Ad[6] = T_4;
     Ad[7] = T_5;
     Ad[8] = T_6;
     Ad[9] = T_0*T_11 - T_3*T_8;
     Ad[10] = T_1*T_11 - T_3*T_9;
-    Ad[11] = -T_10*T_3 + T_11*T_2;
+    Ad[11] = T_11*T_2 - T_10*T_3;
     Ad[12] = T_8;
     Ad[13] = T_9;
     Ad[14] = T_10;
-    Ad[15] = -T_0*T_7 + T_3*T_4;
-    Ad[16] = -T_1*T_7 + T_3*T_5;
-    Ad[17] = -T_2*T_7 + T_3*T_6;
+    Ad[15] = T_3*T_4 - T_0*T_7;
+    Ad[16] = T_3*T_5 - T_1*T_7;
+    Ad[17] = T_3*T_6 - T_2*T_7;
     Ad[18] = 0.0F;
     Ad[19] = 0.0F;
     Ad[20] = 0.0F;
@@ -8039,7 +8263,7 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double bw0 = b*xi_3;
     const double bw1 = b*xi_4;
     const double bw2 = b*xi_5;
-    const double t1 = -b*theta2 + 1.0;
+    const double t1 = 1.0 - b*theta2;
     const double t2 = a*xi_5;
     const double t3 = a*xi_4;
     const double t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
@@ -8048,17 +8272,17 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double t7 = bw0*xi_5;
     const double t8 = bw1*xi_5;
     T[0] = bw0*xi_3 + t1;
-    T[1] = -t2 + t6;
+    T[1] = t6 - t2;
     T[2] = t3 + t7;
-    T[3] = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3;
+    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t4*xi_3;
     T[4] = t2 + t6;
     T[5] = bw1*xi_4 + t1;
-    T[6] = -t5 + t8;
+    T[6] = t8 - t5;
     T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
-    T[8] = -t3 + t7;
+    T[8] = t7 - t3;
     T[9] = t5 + t8;
     T[10] = bw2*xi_5 + t1;
-    T[11] = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5;
+    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t4*xi_5;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -8101,7 +8325,7 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float bw0 = b*xi_3;
     const float bw1 = b*xi_4;
     const float bw2 = b*xi_5;
-    const float t1 = -b*theta2 + 1.0F;
+    const float t1 = 1.0F - b*theta2;
     const float t2 = a*xi_5;
     const float t3 = a*xi_4;
     const float t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
@@ -8110,17 +8334,17 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float t7 = bw0*xi_5;
     const float t8 = bw1*xi_5;
     T[0] = bw0*xi_3 + t1;
-    T[1] = -t2 + t6;
+    T[1] = t6 - t2;
     T[2] = t3 + t7;
-    T[3] = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3;
+    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t4*xi_3;
     T[4] = t2 + t6;
     T[5] = bw1*xi_4 + t1;
-    T[6] = -t5 + t8;
+    T[6] = t8 - t5;
     T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
-    T[8] = -t3 + t7;
+    T[8] = t7 - t3;
     T[9] = t5 + t8;
     T[10] = bw2*xi_5 + t1;
-    T[11] = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5;
+    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t4*xi_5;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -8146,9 +8370,9 @@ void rbm_se3_log(const double T[16], double xi[6])
     double w0, w1, w2, cot_half;
     {
         const double cos_theta = 0.5*(T_0 + T_10 + T_5 - 1.0);
-        const double v0 = 0.5*(-T_6 + T_9);
+        const double v0 = 0.5*(T_9 - T_6);
         const double v1 = 0.5*(T_2 - T_8);
-        const double v2 = 0.5*(-T_1 + T_4);
+        const double v2 = 0.5*(T_4 - T_1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0) {
@@ -8169,34 +8393,56 @@ void rbm_se3_log(const double T[16], double xi[6])
             u1 = v1;
             u2 = v2;
             k_half = 0.5*(g*(cos_theta + 1.0));
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            const double one_minus_cos = 1.0 - cos_theta;
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            const double t0 = 3.141592653589793/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const double t0 = 2.0*(T_0 - cos_theta);
-                r0 = t0;
+                const double t1 = 2.0*(T_0 - cos_theta);
+                r0 = t1;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t0;
+                r_k = t1;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const double t1 = 2.0*(T_5 - cos_theta);
+                const double t2 = 2.0*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t1;
+                r1 = t2;
                 r2 = T_6 + T_9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const double t2 = 2.0*(T_10 - cos_theta);
+                const double t3 = 2.0*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -8206,16 +8452,15 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            const double t4 = 1.0/sqrt(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5*sin_signed*t3/one_minus_cos;
+            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8235,7 +8480,7 @@ void rbm_se3_log(const double T[16], double xi[6])
     const double t6 = 0.5*w2;
     const double t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
     xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
-    xi[1] = -T_3*t6 + T_7*cot_half + t5*w0 + t7*w1;
+    xi[1] = T_7*cot_half - T_3*t6 + t5*w0 + t7*w1;
     xi[2] = T_11*cot_half + 0.5*T_3*w1 - 0.5*T_7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
@@ -8261,9 +8506,9 @@ void rbm_se3_log_f(const float T[16], float xi[6])
     float w0, w1, w2, cot_half;
     {
         const float cos_theta = 0.5F*(T_0 + T_10 + T_5 - 1.0F);
-        const float v0 = 0.5F*(-T_6 + T_9);
+        const float v0 = 0.5F*(T_9 - T_6);
         const float v1 = 0.5F*(T_2 - T_8);
-        const float v2 = 0.5F*(-T_1 + T_4);
+        const float v2 = 0.5F*(T_4 - T_1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F) {
@@ -8284,34 +8529,56 @@ void rbm_se3_log_f(const float T[16], float xi[6])
             u1 = v1;
             u2 = v2;
             k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            const float one_minus_cos = 1.0F - cos_theta;
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            const float t0 = 3.1415927F/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const float t0 = 2.0F*(T_0 - cos_theta);
-                r0 = t0;
+                const float t1 = 2.0F*(T_0 - cos_theta);
+                r0 = t1;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t0;
+                r_k = t1;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const float t1 = 2.0F*(T_5 - cos_theta);
+                const float t2 = 2.0F*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t1;
+                r1 = t2;
                 r2 = T_6 + T_9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const float t2 = 2.0F*(T_10 - cos_theta);
+                const float t3 = 2.0F*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -8321,16 +8588,15 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            const float t4 = 1.0F/sqrtf(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5F*sin_signed*t3/one_minus_cos;
+            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8350,7 +8616,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
     const float t6 = 0.5F*w2;
     const float t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
     xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
-    xi[1] = -T_3*t6 + T_7*cot_half + t5*w0 + t7*w1;
+    xi[1] = T_7*cot_half - T_3*t6 + t5*w0 + t7*w1;
     xi[2] = T_11*cot_half + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
@@ -8409,7 +8675,7 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double t2 = bw0*xi_4 + t1;
     const double t3 = a*xi_4;
     const double t4 = bw0*xi_5 - t3;
-    const double t5 = -b*theta2 + 1.0;
+    const double t5 = 1.0 - b*theta2;
     const double t6 = bw0*xi_3 + t5;
     const double t7 = a*xi_3;
     const double t8 = bw1*xi_5 + t7;
@@ -8419,20 +8685,20 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double t12 = bw1*xi_5 - t7;
     const double t13 = bw2*xi_5 + t5;
     const double t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const double t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3;
+    const double t15 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t14*xi_3;
     const double t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
-    const double t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5;
+    const double t17 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t14*xi_5;
     Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
     Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
-    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13;
+    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13 + 0.0;
     Tn[3] = T_0*t15 + T_1*t16 + T_2*t17 + T_3;
     Tn[4] = T_4*t6 + T_5*t2 + T_6*t4;
     Tn[5] = T_4*t9 + T_5*t10 + T_6*t8;
-    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13;
+    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13 + 0.0;
     Tn[7] = T_4*t15 + T_5*t16 + T_6*t17 + T_7;
     Tn[8] = T_10*t4 + T_8*t6 + T_9*t2;
     Tn[9] = T_10*t8 + T_8*t9 + T_9*t10;
-    Tn[10] = T_10*t13 + T_8*t11 + T_9*t12;
+    Tn[10] = T_10*t13 + 0.0 + T_8*t11 + T_9*t12;
     Tn[11] = T_10*t17 + T_11 + T_8*t15 + T_9*t16;
     Tn[12] = 0.0;
     Tn[13] = 0.0;
@@ -8492,7 +8758,7 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float t2 = bw0*xi_4 + t1;
     const float t3 = a*xi_4;
     const float t4 = bw0*xi_5 - t3;
-    const float t5 = -b*theta2 + 1.0F;
+    const float t5 = 1.0F - b*theta2;
     const float t6 = bw0*xi_3 + t5;
     const float t7 = a*xi_3;
     const float t8 = bw1*xi_5 + t7;
@@ -8502,9 +8768,9 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float t12 = bw1*xi_5 - t7;
     const float t13 = bw2*xi_5 + t5;
     const float t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const float t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3;
+    const float t15 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t14*xi_3;
     const float t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
-    const float t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5;
+    const float t17 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t14*xi_5;
     Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
     Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
     Tn[2] = T_0*t11 + T_1*t12 + T_2*t13;
@@ -8554,21 +8820,21 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
     const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
     const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
     const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-    const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const double M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
     const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
     const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
     const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-    const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const double M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
     const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
     const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
     const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-    const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    const double M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
     double w0, w1, w2, cot_half;
     {
         const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
-        const double v0 = 0.5*(-M6 + M9);
+        const double v0 = 0.5*(M9 - M6);
         const double v1 = 0.5*(M2 - M8);
-        const double v2 = 0.5*(-M1 + M4);
+        const double v2 = 0.5*(M4 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0) {
@@ -8589,34 +8855,56 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
             u1 = v1;
             u2 = v2;
             k_half = 0.5*(g*(cos_theta + 1.0));
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            const double one_minus_cos = 1.0 - cos_theta;
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            const double t0 = 3.141592653589793/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t0 = 2.0*(M0 - cos_theta);
-                r0 = t0;
+                const double t1 = 2.0*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t0;
+                r_k = t1;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t1 = 2.0*(M5 - cos_theta);
+                const double t2 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t1;
+                r1 = t2;
                 r2 = M6 + M9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const double t2 = 2.0*(M10 - cos_theta);
+                const double t3 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -8626,16 +8914,15 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            const double t4 = 1.0/sqrt(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5*sin_signed*t3/one_minus_cos;
+            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8655,7 +8942,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
     const double t6 = 0.5*w2;
     const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
     xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-    xi[1] = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+    xi[1] = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
     xi[2] = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
@@ -8693,21 +8980,21 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
     const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
     const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
     const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-    const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const float M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
     const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
     const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
     const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-    const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const float M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
     const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
     const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
     const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-    const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    const float M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
     float w0, w1, w2, cot_half;
     {
         const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
-        const float v0 = 0.5F*(-M6 + M9);
+        const float v0 = 0.5F*(M9 - M6);
         const float v1 = 0.5F*(M2 - M8);
-        const float v2 = 0.5F*(-M1 + M4);
+        const float v2 = 0.5F*(M4 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F) {
@@ -8728,34 +9015,56 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
             u1 = v1;
             u2 = v2;
             k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            const float one_minus_cos = 1.0F - cos_theta;
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            const float t0 = 3.1415927F/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t0 = 2.0F*(M0 - cos_theta);
-                r0 = t0;
+                const float t1 = 2.0F*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t0;
+                r_k = t1;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t1 = 2.0F*(M5 - cos_theta);
+                const float t2 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t1;
+                r1 = t2;
                 r2 = M6 + M9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const float t2 = 2.0F*(M10 - cos_theta);
+                const float t3 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -8765,16 +9074,15 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            const float t4 = 1.0F/sqrtf(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5F*sin_signed*t3/one_minus_cos;
+            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8794,7 +9102,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
     const float t6 = 0.5F*w2;
     const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
     xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-    xi[1] = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+    xi[1] = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
     xi[2] = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
     xi[3] = w0;
     xi[4] = w1;
@@ -8832,21 +9140,21 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
     const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
     const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
     const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-    const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const double M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
     const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
     const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
     const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-    const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const double M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
     const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
     const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
     const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-    const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    const double M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
     double w0, w1, w2, cot_half;
     {
         const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
-        const double v0 = 0.5*(-M6 + M9);
+        const double v0 = 0.5*(M9 - M6);
         const double v1 = 0.5*(M2 - M8);
-        const double v2 = 0.5*(-M1 + M4);
+        const double v2 = 0.5*(M4 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0) {
@@ -8867,34 +9175,56 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
             u1 = v1;
             u2 = v2;
             k_half = 0.5*(g*(cos_theta + 1.0));
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            const double one_minus_cos = 1.0 - cos_theta;
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            const double t0 = 3.141592653589793/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t0 = 2.0*(M0 - cos_theta);
-                r0 = t0;
+                const double t1 = 2.0*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t0;
+                r_k = t1;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t1 = 2.0*(M5 - cos_theta);
+                const double t2 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t1;
+                r1 = t2;
                 r2 = M6 + M9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const double t2 = 2.0*(M10 - cos_theta);
+                const double t3 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -8904,16 +9234,15 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            const double t4 = 1.0/sqrt(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5*sin_signed*t3/one_minus_cos;
+            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -8929,7 +9258,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5*M11*w1 + M3*cot_half + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5*M11*w1 + M3*cot_half + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
+    const double d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5*M11*w0 - 0.5*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((M3*cot_half - 0.5*M11*w1 + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(M3*cot_half - 0.5*M11*w1 + 0.5*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
     return sqrt(d2);
 }
 #endif
@@ -8964,21 +9293,21 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
     const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
     const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
     const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-    const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+    const float M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
     const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
     const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
     const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-    const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+    const float M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
     const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
     const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
     const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-    const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+    const float M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
     float w0, w1, w2, cot_half;
     {
         const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
-        const float v0 = 0.5F*(-M6 + M9);
+        const float v0 = 0.5F*(M9 - M6);
         const float v1 = 0.5F*(M2 - M8);
-        const float v2 = 0.5F*(-M1 + M4);
+        const float v2 = 0.5F*(M4 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F) {
@@ -8999,34 +9328,56 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
             u1 = v1;
             u2 = v2;
             k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            const float one_minus_cos = 1.0F - cos_theta;
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            const float t0 = 3.1415927F/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t0 = 2.0F*(M0 - cos_theta);
-                r0 = t0;
+                const float t1 = 2.0F*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t0;
+                r_k = t1;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t1 = 2.0F*(M5 - cos_theta);
+                const float t2 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t1;
+                r1 = t2;
                 r2 = M6 + M9;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const float t2 = 2.0F*(M10 - cos_theta);
+                const float t3 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -9036,16 +9387,15 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            const float t4 = 1.0F/sqrtf(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5F*sin_signed*t3/one_minus_cos;
+            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -9061,7 +9411,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((-0.5F*M11*w1 + M3*cot_half + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(-0.5F*M11*w1 + M3*cot_half + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
+    const float d2 = (w0*w0) + (w1*w1) + (w2*w2) + ((M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))*(M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + e*w2*(M11*w2 + M3*w0 + M7*w1))) + ((0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))*(0.5F*M11*w0 - 0.5F*M3*w2 + M7*cot_half + e*w1*(M11*w2 + M3*w0 + M7*w1))) + ((M3*cot_half - 0.5F*M11*w1 + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1))*(M3*cot_half - 0.5F*M11*w1 + 0.5F*M7*w2 + e*w0*(M11*w2 + M3*w0 + M7*w1)));
     return sqrtf(d2);
 }
 
@@ -9099,21 +9449,21 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
         const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
         const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
         const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-        const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const double M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
         const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
         const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
         const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-        const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const double M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
         const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
         const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
         const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-        const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        const double M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
         double w0, w1, w2, cot_half;
         {
             const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
-            const double v0 = 0.5*(-M6 + M9);
+            const double v0 = 0.5*(M9 - M6);
             const double v1 = 0.5*(M2 - M8);
-            const double v2 = 0.5*(-M1 + M4);
+            const double v2 = 0.5*(M4 - M1);
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0) {
@@ -9134,34 +9484,56 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                 u1 = v1;
                 u2 = v2;
                 k_half = 0.5*(g*(cos_theta + 1.0));
+            } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+                const double sin_theta = sqrt(s2);
+                const double one_minus_cos = 1.0 - cos_theta;
+                double g_mid;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                    g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                }
+                const double t0 = 3.141592653589793/sin_theta - g_mid;
+                f = t0;
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5*s2*t0/one_minus_cos;
             } else {
-                /* cos theta < 0: axis from the symmetric part */
+                /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const double one_minus_cos = 1.0 - cos_theta;
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t0 = 2.0*(M0 - cos_theta);
-                    r0 = t0;
+                    const double t1 = 2.0*(M0 - cos_theta);
+                    r0 = t1;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t0;
+                    r_k = t1;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t1 = 2.0*(M5 - cos_theta);
+                    const double t2 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t1;
+                    r1 = t2;
                     r2 = M6 + M9;
-                    r_k = t1;
+                    r_k = t2;
                 } else {
                     /* R22 largest */
-                    const double t2 = 2.0*(M10 - cos_theta);
+                    const double t3 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t2;
-                    r_k = t2;
+                    r2 = t3;
+                    r_k = t3;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double rho = 1.0/sqrt(m);
+                const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
                 const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
@@ -9171,16 +9543,15 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                    const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
                 }
-                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-                const double t4 = 1.0/sqrt(m);
-                f = t3;
-                u0 = r0*t4;
-                u1 = r1*t4;
-                u2 = r2*t4;
-                k_half = 0.5*sin_signed*t3/one_minus_cos;
+                const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t4;
+                u0 = r0;
+                u1 = r1;
+                u2 = r2;
+                k_half = 0.5*sin_signed*t4/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9200,7 +9571,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
         const double t6 = 0.5*w2;
         const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
         xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
         xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
@@ -9236,7 +9607,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double t10 = t9*xi5;
     const double t11 = bw0*s_0;
     const double t12 = t10 + t11*xi4;
-    const double t13 = -b*theta2 + 1.0;
+    const double t13 = 1.0 - b*theta2;
     const double t14 = t11*xi3 + t13;
     const double t15 = t9*xi4;
     const double t16 = bw0*s_0*xi5 - t15;
@@ -9260,15 +9631,15 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double t34 = b*(t26*xi1*xi3 - t29*xi0) + t24*t30 + t9*xi2;
     T[0] = T1_0*t14 + T1_1*t12 + T1_2*t16;
     T[1] = T1_0*t20 + T1_1*t21 + T1_2*t19;
-    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25;
+    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25 + 0.0;
     T[3] = T1_0*t32 + T1_1*t33 + T1_2*t34 + T1_3;
     T[4] = T1_4*t14 + T1_5*t12 + T1_6*t16;
     T[5] = T1_4*t20 + T1_5*t21 + T1_6*t19;
-    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25;
+    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25 + 0.0;
     T[7] = T1_4*t32 + T1_5*t33 + T1_6*t34 + T1_7;
     T[8] = T1_10*t16 + T1_8*t14 + T1_9*t12;
     T[9] = T1_10*t19 + T1_8*t20 + T1_9*t21;
-    T[10] = T1_10*t25 + T1_8*t22 + T1_9*t23;
+    T[10] = T1_10*t25 + 0.0 + T1_8*t22 + T1_9*t23;
     T[11] = T1_10*t34 + T1_11 + T1_8*t32 + T1_9*t33;
     T[12] = 0.0;
     T[13] = 0.0;
@@ -9310,21 +9681,21 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
         const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
         const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
         const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-        const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const float M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
         const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
         const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
         const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-        const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const float M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
         const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
         const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
         const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-        const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        const float M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
         float w0, w1, w2, cot_half;
         {
             const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
-            const float v0 = 0.5F*(-M6 + M9);
+            const float v0 = 0.5F*(M9 - M6);
             const float v1 = 0.5F*(M2 - M8);
-            const float v2 = 0.5F*(-M1 + M4);
+            const float v2 = 0.5F*(M4 - M1);
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F) {
@@ -9345,34 +9716,56 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                 u1 = v1;
                 u2 = v2;
                 k_half = 0.5F*(g*(cos_theta + 1.0F));
+            } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+                const float sin_theta = sqrtf(s2);
+                const float one_minus_cos = 1.0F - cos_theta;
+                float g_mid;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                    g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                }
+                const float t0 = 3.1415927F/sin_theta - g_mid;
+                f = t0;
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5F*s2*t0/one_minus_cos;
             } else {
-                /* cos theta < 0: axis from the symmetric part */
+                /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const float one_minus_cos = 1.0F - cos_theta;
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t0 = 2.0F*(M0 - cos_theta);
-                    r0 = t0;
+                    const float t1 = 2.0F*(M0 - cos_theta);
+                    r0 = t1;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t0;
+                    r_k = t1;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t1 = 2.0F*(M5 - cos_theta);
+                    const float t2 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t1;
+                    r1 = t2;
                     r2 = M6 + M9;
-                    r_k = t1;
+                    r_k = t2;
                 } else {
                     /* R22 largest */
-                    const float t2 = 2.0F*(M10 - cos_theta);
+                    const float t3 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t2;
-                    r_k = t2;
+                    r2 = t3;
+                    r_k = t3;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float rho = 1.0F/sqrtf(m);
+                const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
                 const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
@@ -9382,16 +9775,15 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                    const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                    g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
                 }
-                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-                const float t4 = 1.0F/sqrtf(m);
-                f = t3;
-                u0 = r0*t4;
-                u1 = r1*t4;
-                u2 = r2*t4;
-                k_half = 0.5F*sin_signed*t3/one_minus_cos;
+                const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t4;
+                u0 = r0;
+                u1 = r1;
+                u2 = r2;
+                k_half = 0.5F*sin_signed*t4/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -9411,7 +9803,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
         const float t6 = 0.5F*w2;
         const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
         xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
         xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
@@ -9447,7 +9839,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float t10 = t9*xi5;
     const float t11 = bw0*s_0;
     const float t12 = t10 + t11*xi4;
-    const float t13 = -b*theta2 + 1.0F;
+    const float t13 = 1.0F - b*theta2;
     const float t14 = t11*xi3 + t13;
     const float t15 = t9*xi4;
     const float t16 = bw0*s_0*xi5 - t15;
@@ -9534,33 +9926,33 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double cw0 = c*xi_3;
     const double cw1 = c*xi_4;
     const double cw2 = c*xi_5;
-    const double J0 = -c*theta2 + cw0*xi_3 + 1.0;
-    const double J1 = -b*xi_5 + cw0*xi_4;
+    const double J0 = cw0*xi_3 - c*theta2 + 1.0;
+    const double J1 = cw0*xi_4 - b*xi_5;
     const double J2 = b*xi_4 + cw0*xi_5;
     const double J3 = b*xi_5 + cw0*xi_4;
-    const double J4 = -c*theta2 + cw1*xi_4 + 1.0;
-    const double J5 = -b*xi_3 + cw1*xi_5;
-    const double J6 = -b*xi_4 + cw0*xi_5;
+    const double J4 = cw1*xi_4 - c*theta2 + 1.0;
+    const double J5 = cw1*xi_5 - b*xi_3;
+    const double J6 = cw0*xi_5 - b*xi_4;
     const double J7 = b*xi_3 + cw1*xi_5;
-    const double J8 = -c*theta2 + cw2*xi_5 + 1.0;
-    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double J8 = cw2*xi_5 - c*theta2 + 1.0;
+    const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
-    const double wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const double wv2 = xi_1*xi_3 - xi_0*xi_4;
+    const double wwv0 = wv2*xi_4 - wv1*xi_5;
     const double wwv1 = wv0*xi_5 - wv2*xi_3;
-    const double wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const double wwv2 = wv1*xi_3 - wv0*xi_4;
     const double u0 = b*wv0 + c*wwv0 + xi_0;
     const double u1 = b*wv1 + c*wwv1 + xi_1;
     const double u2 = b*wv2 + c*wwv2 + xi_2;
-    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
-    const double Q1 = -J4*u2 + J7*u1 + b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
-    const double Q2 = -J5*u2 + J8*u1 - b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const double Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = J7*u1 - J4*u2 + b*xi_2 + c*(xi_1*xi_3 - 2.0*xi_0*xi_4) + xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = J8*u1 - J5*u2 - b*xi_1 + c*(xi_2*xi_3 - 2.0*xi_0*xi_5) + xi_5*(b1*wv0 + c1*wwv0);
     const double Q3 = J0*u2 - J6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
     const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
-    const double Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
-    const double Q6 = -J0*u1 + J3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
-    const double Q7 = -J1*u1 + J4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
-    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const double Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(xi_2*xi_4 - 2.0*xi_1*xi_5) + xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = J3*u0 - J0*u1 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = J4*u0 - J1*u1 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
@@ -9646,33 +10038,33 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float cw0 = c*xi_3;
     const float cw1 = c*xi_4;
     const float cw2 = c*xi_5;
-    const float J0 = -c*theta2 + cw0*xi_3 + 1.0F;
-    const float J1 = -b*xi_5 + cw0*xi_4;
+    const float J0 = cw0*xi_3 - c*theta2 + 1.0F;
+    const float J1 = cw0*xi_4 - b*xi_5;
     const float J2 = b*xi_4 + cw0*xi_5;
     const float J3 = b*xi_5 + cw0*xi_4;
-    const float J4 = -c*theta2 + cw1*xi_4 + 1.0F;
-    const float J5 = -b*xi_3 + cw1*xi_5;
-    const float J6 = -b*xi_4 + cw0*xi_5;
+    const float J4 = cw1*xi_4 - c*theta2 + 1.0F;
+    const float J5 = cw1*xi_5 - b*xi_3;
+    const float J6 = cw0*xi_5 - b*xi_4;
     const float J7 = b*xi_3 + cw1*xi_5;
-    const float J8 = -c*theta2 + cw2*xi_5 + 1.0F;
-    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float J8 = cw2*xi_5 - c*theta2 + 1.0F;
+    const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
-    const float wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const float wv2 = xi_1*xi_3 - xi_0*xi_4;
+    const float wwv0 = wv2*xi_4 - wv1*xi_5;
     const float wwv1 = wv0*xi_5 - wv2*xi_3;
-    const float wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const float wwv2 = wv1*xi_3 - wv0*xi_4;
     const float u0 = b*wv0 + c*wwv0 + xi_0;
     const float u1 = b*wv1 + c*wwv1 + xi_1;
     const float u2 = b*wv2 + c*wwv2 + xi_2;
-    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
-    const float Q1 = -J4*u2 + J7*u1 + b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
-    const float Q2 = -J5*u2 + J8*u1 - b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const float Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = J7*u1 - J4*u2 + b*xi_2 + c*(xi_1*xi_3 - 2.0F*xi_0*xi_4) + xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = J8*u1 - J5*u2 - b*xi_1 + c*(xi_2*xi_3 - 2.0F*xi_0*xi_5) + xi_5*(b1*wv0 + c1*wwv0);
     const float Q3 = J0*u2 - J6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
     const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
-    const float Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
-    const float Q6 = -J0*u1 + J3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
-    const float Q7 = -J1*u1 + J4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
-    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const float Q5 = J2*u2 - J8*u0 + b*xi_0 + c*(xi_2*xi_4 - 2.0F*xi_1*xi_5) + xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = J3*u0 - J0*u1 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = J4*u0 - J1*u1 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
@@ -9758,33 +10150,33 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double cw0 = -c*xi_3;
     const double cw1 = -c*xi_4;
     const double cw2 = -c*xi_5;
-    const double J0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double J0 = 1.0 - c*theta2 - cw0*xi_3;
     const double J1 = b*xi_5 - cw0*xi_4;
     const double J2 = -b*xi_4 - cw0*xi_5;
     const double J3 = -b*xi_5 - cw0*xi_4;
-    const double J4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double J4 = 1.0 - c*theta2 - cw1*xi_4;
     const double J5 = b*xi_3 - cw1*xi_5;
     const double J6 = b*xi_4 - cw0*xi_5;
     const double J7 = -b*xi_3 - cw1*xi_5;
-    const double J8 = -c*theta2 - cw2*xi_5 + 1.0;
-    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double J8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wv2 = xi_1*xi_3 - xi_0*xi_4;
     const double wwv0 = wv1*xi_5 - wv2*xi_4;
-    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv1 = wv2*xi_3 - wv0*xi_5;
     const double wwv2 = wv0*xi_4 - wv1*xi_3;
     const double u0 = b*wv0 + c*wwv0 - xi_0;
     const double u1 = b*wv1 + c*wwv1 - xi_1;
     const double u2 = b*wv2 + c*wwv2 - xi_2;
-    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const double Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const double Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = J7*u1 - J4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = J8*u1 - J5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const double Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const double Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const double Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
@@ -9870,33 +10262,33 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float cw0 = -c*xi_3;
     const float cw1 = -c*xi_4;
     const float cw2 = -c*xi_5;
-    const float J0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float J0 = 1.0F - c*theta2 - cw0*xi_3;
     const float J1 = b*xi_5 - cw0*xi_4;
     const float J2 = -b*xi_4 - cw0*xi_5;
     const float J3 = -b*xi_5 - cw0*xi_4;
-    const float J4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float J4 = 1.0F - c*theta2 - cw1*xi_4;
     const float J5 = b*xi_3 - cw1*xi_5;
     const float J6 = b*xi_4 - cw0*xi_5;
     const float J7 = -b*xi_3 - cw1*xi_5;
-    const float J8 = -c*theta2 - cw2*xi_5 + 1.0F;
-    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float J8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wv2 = xi_1*xi_3 - xi_0*xi_4;
     const float wwv0 = wv1*xi_5 - wv2*xi_4;
-    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv1 = wv2*xi_3 - wv0*xi_5;
     const float wwv2 = wv0*xi_4 - wv1*xi_3;
     const float u0 = b*wv0 + c*wwv0 - xi_0;
     const float u1 = b*wv1 + c*wwv1 - xi_1;
     const float u2 = b*wv2 + c*wwv2 - xi_2;
-    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const float Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const float Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = J7*u1 - J4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0F*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = J8*u1 - J5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0F*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const float Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const float Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const float Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0F*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
@@ -9991,45 +10383,45 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double ew0 = e*xi_3;
     const double ew1 = e*xi_4;
     const double ew2 = e*xi_5;
-    const double J0 = -e*theta2 + ew0*xi_3 + 1.0;
+    const double J0 = ew0*xi_3 - e*theta2 + 1.0;
     const double J1 = ew0*xi_4 + 0.5*xi_5;
     const double J2 = ew0*xi_5 - 0.5*xi_4;
     const double J3 = ew0*xi_4 - 0.5*xi_5;
-    const double J4 = -e*theta2 + ew1*xi_4 + 1.0;
+    const double J4 = ew1*xi_4 - e*theta2 + 1.0;
     const double J5 = ew1*xi_5 + 0.5*xi_3;
     const double J6 = ew0*xi_5 + 0.5*xi_4;
     const double J7 = ew1*xi_5 - 0.5*xi_3;
-    const double J8 = -e*theta2 + ew2*xi_5 + 1.0;
+    const double J8 = ew2*xi_5 - e*theta2 + 1.0;
     const double cw0 = c*xi_3;
     const double cw1 = c*xi_4;
     const double cw2 = c*xi_5;
-    const double F0 = -c*theta2 + cw0*xi_3 + 1.0;
-    const double F1 = -b*xi_5 + cw0*xi_4;
+    const double F0 = cw0*xi_3 - c*theta2 + 1.0;
+    const double F1 = cw0*xi_4 - b*xi_5;
     const double F2 = b*xi_4 + cw0*xi_5;
     const double F3 = b*xi_5 + cw0*xi_4;
-    const double F4 = -c*theta2 + cw1*xi_4 + 1.0;
-    const double F5 = -b*xi_3 + cw1*xi_5;
-    const double F6 = -b*xi_4 + cw0*xi_5;
+    const double F4 = cw1*xi_4 - c*theta2 + 1.0;
+    const double F5 = cw1*xi_5 - b*xi_3;
+    const double F6 = cw0*xi_5 - b*xi_4;
     const double F7 = b*xi_3 + cw1*xi_5;
-    const double F8 = -c*theta2 + cw2*xi_5 + 1.0;
-    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double F8 = cw2*xi_5 - c*theta2 + 1.0;
+    const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
-    const double wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const double wv2 = xi_1*xi_3 - xi_0*xi_4;
+    const double wwv0 = wv2*xi_4 - wv1*xi_5;
     const double wwv1 = wv0*xi_5 - wv2*xi_3;
-    const double wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const double wwv2 = wv1*xi_3 - wv0*xi_4;
     const double u0 = b*wv0 + c*wwv0 + xi_0;
     const double u1 = b*wv1 + c*wwv1 + xi_1;
     const double u2 = b*wv2 + c*wwv2 + xi_2;
-    const double Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
-    const double Q1 = -F4*u2 + F7*u1 + b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
-    const double Q2 = -F5*u2 + F8*u1 - b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const double Q0 = F6*u1 - F3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = F7*u1 - F4*u2 + b*xi_2 + c*(xi_1*xi_3 - 2.0*xi_0*xi_4) + xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = F8*u1 - F5*u2 - b*xi_1 + c*(xi_2*xi_3 - 2.0*xi_0*xi_5) + xi_5*(b1*wv0 + c1*wwv0);
     const double Q3 = F0*u2 - F6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
     const double Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
-    const double Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
-    const double Q6 = -F0*u1 + F3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
-    const double Q7 = -F1*u1 + F4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
-    const double Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const double Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(xi_2*xi_4 - 2.0*xi_1*xi_5) + xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = F3*u0 - F0*u1 + b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = F4*u0 - F1*u1 - b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = F5*u0 - F2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
     const double P0 = J0*Q0 + J1*Q3 + J2*Q6;
     const double P1 = J0*Q1 + J1*Q4 + J2*Q7;
     const double P2 = J0*Q2 + J1*Q5 + J2*Q8;
@@ -10039,22 +10431,23 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    const double t2 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[3] = P0*t2 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[9] = P3*t2 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[15] = P6*t2 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0;
@@ -10133,45 +10526,45 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float ew0 = e*xi_3;
     const float ew1 = e*xi_4;
     const float ew2 = e*xi_5;
-    const float J0 = -e*theta2 + ew0*xi_3 + 1.0F;
+    const float J0 = ew0*xi_3 - e*theta2 + 1.0F;
     const float J1 = ew0*xi_4 + 0.5F*xi_5;
     const float J2 = ew0*xi_5 - 0.5F*xi_4;
     const float J3 = ew0*xi_4 - 0.5F*xi_5;
-    const float J4 = -e*theta2 + ew1*xi_4 + 1.0F;
+    const float J4 = ew1*xi_4 - e*theta2 + 1.0F;
     const float J5 = ew1*xi_5 + 0.5F*xi_3;
     const float J6 = ew0*xi_5 + 0.5F*xi_4;
     const float J7 = ew1*xi_5 - 0.5F*xi_3;
-    const float J8 = -e*theta2 + ew2*xi_5 + 1.0F;
+    const float J8 = ew2*xi_5 - e*theta2 + 1.0F;
     const float cw0 = c*xi_3;
     const float cw1 = c*xi_4;
     const float cw2 = c*xi_5;
-    const float F0 = -c*theta2 + cw0*xi_3 + 1.0F;
-    const float F1 = -b*xi_5 + cw0*xi_4;
+    const float F0 = cw0*xi_3 - c*theta2 + 1.0F;
+    const float F1 = cw0*xi_4 - b*xi_5;
     const float F2 = b*xi_4 + cw0*xi_5;
     const float F3 = b*xi_5 + cw0*xi_4;
-    const float F4 = -c*theta2 + cw1*xi_4 + 1.0F;
-    const float F5 = -b*xi_3 + cw1*xi_5;
-    const float F6 = -b*xi_4 + cw0*xi_5;
+    const float F4 = cw1*xi_4 - c*theta2 + 1.0F;
+    const float F5 = cw1*xi_5 - b*xi_3;
+    const float F6 = cw0*xi_5 - b*xi_4;
     const float F7 = b*xi_3 + cw1*xi_5;
-    const float F8 = -c*theta2 + cw2*xi_5 + 1.0F;
-    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float F8 = cw2*xi_5 - c*theta2 + 1.0F;
+    const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
-    const float wwv0 = -wv1*xi_5 + wv2*xi_4;
+    const float wv2 = xi_1*xi_3 - xi_0*xi_4;
+    const float wwv0 = wv2*xi_4 - wv1*xi_5;
     const float wwv1 = wv0*xi_5 - wv2*xi_3;
-    const float wwv2 = -wv0*xi_4 + wv1*xi_3;
+    const float wwv2 = wv1*xi_3 - wv0*xi_4;
     const float u0 = b*wv0 + c*wwv0 + xi_0;
     const float u1 = b*wv1 + c*wwv1 + xi_1;
     const float u2 = b*wv2 + c*wwv2 + xi_2;
-    const float Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
-    const float Q1 = -F4*u2 + F7*u1 + b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) + xi_4*(b1*wv0 + c1*wwv0);
-    const float Q2 = -F5*u2 + F8*u1 - b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) + xi_5*(b1*wv0 + c1*wwv0);
+    const float Q0 = F6*u1 - F3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) + xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = F7*u1 - F4*u2 + b*xi_2 + c*(xi_1*xi_3 - 2.0F*xi_0*xi_4) + xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = F8*u1 - F5*u2 - b*xi_1 + c*(xi_2*xi_3 - 2.0F*xi_0*xi_5) + xi_5*(b1*wv0 + c1*wwv0);
     const float Q3 = F0*u2 - F6*u0 - b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) + xi_3*(b1*wv1 + c1*wwv1);
     const float Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) + xi_4*(b1*wv1 + c1*wwv1);
-    const float Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) + xi_5*(b1*wv1 + c1*wwv1);
-    const float Q6 = -F0*u1 + F3*u0 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
-    const float Q7 = -F1*u1 + F4*u0 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
-    const float Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
+    const float Q5 = F2*u2 - F8*u0 + b*xi_0 + c*(xi_2*xi_4 - 2.0F*xi_1*xi_5) + xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = F3*u0 - F0*u1 + b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) + xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = F4*u0 - F1*u1 - b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) + xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = F5*u0 - F2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) + xi_5*(b1*wv2 + c1*wwv2);
     const float P0 = J0*Q0 + J1*Q3 + J2*Q6;
     const float P1 = J0*Q1 + J1*Q4 + J2*Q7;
     const float P2 = J0*Q2 + J1*Q5 + J2*Q8;
@@ -10181,22 +10574,23 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    const float t2 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[3] = P0*t2 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[9] = P3*t2 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[15] = P6*t2 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0F;
@@ -10275,45 +10669,45 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double ew0 = -e*xi_3;
     const double ew1 = -e*xi_4;
     const double ew2 = -e*xi_5;
-    const double J0 = -e*theta2 - ew0*xi_3 + 1.0;
+    const double J0 = 1.0 - e*theta2 - ew0*xi_3;
     const double J1 = -ew0*xi_4 - 0.5*xi_5;
-    const double J2 = -ew0*xi_5 + 0.5*xi_4;
-    const double J3 = -ew0*xi_4 + 0.5*xi_5;
-    const double J4 = -e*theta2 - ew1*xi_4 + 1.0;
+    const double J2 = 0.5*xi_4 - ew0*xi_5;
+    const double J3 = 0.5*xi_5 - ew0*xi_4;
+    const double J4 = 1.0 - e*theta2 - ew1*xi_4;
     const double J5 = -ew1*xi_5 - 0.5*xi_3;
     const double J6 = -ew0*xi_5 - 0.5*xi_4;
-    const double J7 = -ew1*xi_5 + 0.5*xi_3;
-    const double J8 = -e*theta2 - ew2*xi_5 + 1.0;
+    const double J7 = 0.5*xi_3 - ew1*xi_5;
+    const double J8 = 1.0 - e*theta2 - ew2*xi_5;
     const double cw0 = -c*xi_3;
     const double cw1 = -c*xi_4;
     const double cw2 = -c*xi_5;
-    const double F0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double F0 = 1.0 - c*theta2 - cw0*xi_3;
     const double F1 = b*xi_5 - cw0*xi_4;
     const double F2 = -b*xi_4 - cw0*xi_5;
     const double F3 = -b*xi_5 - cw0*xi_4;
-    const double F4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double F4 = 1.0 - c*theta2 - cw1*xi_4;
     const double F5 = b*xi_3 - cw1*xi_5;
     const double F6 = b*xi_4 - cw0*xi_5;
     const double F7 = -b*xi_3 - cw1*xi_5;
-    const double F8 = -c*theta2 - cw2*xi_5 + 1.0;
-    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double F8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wv2 = xi_1*xi_3 - xi_0*xi_4;
     const double wwv0 = wv1*xi_5 - wv2*xi_4;
-    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv1 = wv2*xi_3 - wv0*xi_5;
     const double wwv2 = wv0*xi_4 - wv1*xi_3;
     const double u0 = b*wv0 + c*wwv0 - xi_0;
     const double u1 = b*wv1 + c*wwv1 - xi_1;
     const double u2 = b*wv2 + c*wwv2 - xi_2;
-    const double Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const double Q1 = -F4*u2 + F7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const double Q2 = -F5*u2 + F8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q0 = F6*u1 - F3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = F7*u1 - F4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = F8*u1 - F5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const double Q3 = F0*u2 - F6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const double Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const double Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const double Q6 = -F0*u1 + F3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const double Q7 = -F1*u1 + F4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const double Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const double Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = F3*u0 - F0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = F4*u0 - F1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = F5*u0 - F2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     const double P0 = J0*Q0 + J1*Q3 + J2*Q6;
     const double P1 = J0*Q1 + J1*Q4 + J2*Q7;
     const double P2 = J0*Q2 + J1*Q5 + J2*Q8;
@@ -10323,22 +10717,23 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    const double t2 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[3] = P0*t2 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[9] = P3*t2 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[15] = P6*t2 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0;
@@ -10417,45 +10812,45 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float ew0 = -e*xi_3;
     const float ew1 = -e*xi_4;
     const float ew2 = -e*xi_5;
-    const float J0 = -e*theta2 - ew0*xi_3 + 1.0F;
+    const float J0 = 1.0F - e*theta2 - ew0*xi_3;
     const float J1 = -ew0*xi_4 - 0.5F*xi_5;
-    const float J2 = -ew0*xi_5 + 0.5F*xi_4;
-    const float J3 = -ew0*xi_4 + 0.5F*xi_5;
-    const float J4 = -e*theta2 - ew1*xi_4 + 1.0F;
+    const float J2 = 0.5F*xi_4 - ew0*xi_5;
+    const float J3 = 0.5F*xi_5 - ew0*xi_4;
+    const float J4 = 1.0F - e*theta2 - ew1*xi_4;
     const float J5 = -ew1*xi_5 - 0.5F*xi_3;
     const float J6 = -ew0*xi_5 - 0.5F*xi_4;
-    const float J7 = -ew1*xi_5 + 0.5F*xi_3;
-    const float J8 = -e*theta2 - ew2*xi_5 + 1.0F;
+    const float J7 = 0.5F*xi_3 - ew1*xi_5;
+    const float J8 = 1.0F - e*theta2 - ew2*xi_5;
     const float cw0 = -c*xi_3;
     const float cw1 = -c*xi_4;
     const float cw2 = -c*xi_5;
-    const float F0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float F0 = 1.0F - c*theta2 - cw0*xi_3;
     const float F1 = b*xi_5 - cw0*xi_4;
     const float F2 = -b*xi_4 - cw0*xi_5;
     const float F3 = -b*xi_5 - cw0*xi_4;
-    const float F4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float F4 = 1.0F - c*theta2 - cw1*xi_4;
     const float F5 = b*xi_3 - cw1*xi_5;
     const float F6 = b*xi_4 - cw0*xi_5;
     const float F7 = -b*xi_3 - cw1*xi_5;
-    const float F8 = -c*theta2 - cw2*xi_5 + 1.0F;
-    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float F8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wv2 = xi_1*xi_3 - xi_0*xi_4;
     const float wwv0 = wv1*xi_5 - wv2*xi_4;
-    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv1 = wv2*xi_3 - wv0*xi_5;
     const float wwv2 = wv0*xi_4 - wv1*xi_3;
     const float u0 = b*wv0 + c*wwv0 - xi_0;
     const float u1 = b*wv1 + c*wwv1 - xi_1;
     const float u2 = b*wv2 + c*wwv2 - xi_2;
-    const float Q0 = -F3*u2 + F6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const float Q1 = -F4*u2 + F7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const float Q2 = -F5*u2 + F8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q0 = F6*u1 - F3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = F7*u1 - F4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0F*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = F8*u1 - F5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0F*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const float Q3 = F0*u2 - F6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const float Q4 = F1*u2 - F7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const float Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const float Q6 = -F0*u1 + F3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const float Q7 = -F1*u1 + F4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const float Q8 = -F2*u1 + F5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const float Q5 = F2*u2 - F8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0F*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = F3*u0 - F0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = F4*u0 - F1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = F5*u0 - F2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     const float P0 = J0*Q0 + J1*Q3 + J2*Q6;
     const float P1 = J0*Q1 + J1*Q4 + J2*Q7;
     const float P2 = J0*Q2 + J1*Q5 + J2*Q8;
@@ -10465,22 +10860,23 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
+    const float t2 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = -J0*P0 - J3*P1 - J6*P2;
+    J[3] = P0*t2 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = -J0*P3 - J3*P4 - J6*P5;
+    J[9] = P3*t2 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = -J0*P6 - J3*P7 - J6*P8;
+    J[15] = P6*t2 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0F;
@@ -10551,66 +10947,66 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double cw0 = -c*xi_3;
     const double cw1 = -c*xi_4;
     const double cw2 = -c*xi_5;
-    const double J0 = -c*theta2 - cw0*xi_3 + 1.0;
+    const double J0 = 1.0 - c*theta2 - cw0*xi_3;
     const double J1 = b*xi_5 - cw0*xi_4;
     const double J2 = -b*xi_4 - cw0*xi_5;
     const double J3 = -b*xi_5 - cw0*xi_4;
-    const double J4 = -c*theta2 - cw1*xi_4 + 1.0;
+    const double J4 = 1.0 - c*theta2 - cw1*xi_4;
     const double J5 = b*xi_3 - cw1*xi_5;
     const double J6 = b*xi_4 - cw0*xi_5;
     const double J7 = -b*xi_3 - cw1*xi_5;
-    const double J8 = -c*theta2 - cw2*xi_5 + 1.0;
-    const double wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const double J8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const double wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const double wv2 = xi_1*xi_3 - xi_0*xi_4;
     const double wwv0 = wv1*xi_5 - wv2*xi_4;
-    const double wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const double wwv1 = wv2*xi_3 - wv0*xi_5;
     const double wwv2 = wv0*xi_4 - wv1*xi_3;
     const double u0 = b*wv0 + c*wwv0 - xi_0;
     const double u1 = b*wv1 + c*wwv1 - xi_1;
     const double u2 = b*wv2 + c*wwv2 - xi_2;
-    const double Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const double Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const double Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const double Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const double Q1 = J7*u1 - J4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const double Q2 = J8*u1 - J5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const double Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const double Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const double Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const double Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const double Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const double Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const double Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const double Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const double Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     const double aw0 = b*xi_3;
     const double aw1 = b*xi_4;
     const double aw2 = b*xi_5;
     const double E0 = aw0*xi_3 - b*theta2 + 1.0;
-    const double E1 = -a*xi_5 + aw0*xi_4;
+    const double E1 = aw0*xi_4 - a*xi_5;
     const double E2 = a*xi_4 + aw0*xi_5;
     const double E3 = a*xi_5 + aw0*xi_4;
     const double E4 = aw1*xi_4 - b*theta2 + 1.0;
-    const double E5 = -a*xi_3 + aw1*xi_5;
-    const double E6 = -a*xi_4 + aw0*xi_5;
+    const double E5 = aw1*xi_5 - a*xi_3;
+    const double E6 = aw0*xi_5 - a*xi_4;
     const double E7 = a*xi_3 + aw1*xi_5;
     const double E8 = aw2*xi_5 - b*theta2 + 1.0;
-    const double s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double s0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const double s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const double s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double s2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     J_T[0] = E0;
     J_T[1] = E3;
     J_T[2] = E6;
-    J_T[3] = -E3*s2 + E6*s1;
+    J_T[3] = E6*s1 - E3*s2;
     J_T[4] = E0*s2 - E6*s0;
-    J_T[5] = -E0*s1 + E3*s0;
+    J_T[5] = E3*s0 - E0*s1;
     J_T[6] = E1;
     J_T[7] = E4;
     J_T[8] = E7;
-    J_T[9] = -E4*s2 + E7*s1;
+    J_T[9] = E7*s1 - E4*s2;
     J_T[10] = E1*s2 - E7*s0;
-    J_T[11] = -E1*s1 + E4*s0;
+    J_T[11] = E4*s0 - E1*s1;
     J_T[12] = E2;
     J_T[13] = E5;
     J_T[14] = E8;
-    J_T[15] = -E5*s2 + E8*s1;
+    J_T[15] = E8*s1 - E5*s2;
     J_T[16] = E2*s2 - E8*s0;
-    J_T[17] = -E2*s1 + E5*s0;
+    J_T[17] = E5*s0 - E2*s1;
     J_T[18] = 0.0;
     J_T[19] = 0.0;
     J_T[20] = 0.0;
@@ -10715,66 +11111,66 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float cw0 = -c*xi_3;
     const float cw1 = -c*xi_4;
     const float cw2 = -c*xi_5;
-    const float J0 = -c*theta2 - cw0*xi_3 + 1.0F;
+    const float J0 = 1.0F - c*theta2 - cw0*xi_3;
     const float J1 = b*xi_5 - cw0*xi_4;
     const float J2 = -b*xi_4 - cw0*xi_5;
     const float J3 = -b*xi_5 - cw0*xi_4;
-    const float J4 = -c*theta2 - cw1*xi_4 + 1.0F;
+    const float J4 = 1.0F - c*theta2 - cw1*xi_4;
     const float J5 = b*xi_3 - cw1*xi_5;
     const float J6 = b*xi_4 - cw0*xi_5;
     const float J7 = -b*xi_3 - cw1*xi_5;
-    const float J8 = -c*theta2 - cw2*xi_5 + 1.0F;
-    const float wv0 = -xi_1*xi_5 + xi_2*xi_4;
+    const float J8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
-    const float wv2 = -xi_0*xi_4 + xi_1*xi_3;
+    const float wv2 = xi_1*xi_3 - xi_0*xi_4;
     const float wwv0 = wv1*xi_5 - wv2*xi_4;
-    const float wwv1 = -wv0*xi_5 + wv2*xi_3;
+    const float wwv1 = wv2*xi_3 - wv0*xi_5;
     const float wwv2 = wv0*xi_4 - wv1*xi_3;
     const float u0 = b*wv0 + c*wwv0 - xi_0;
     const float u1 = b*wv1 + c*wwv1 - xi_1;
     const float u2 = b*wv2 + c*wwv2 - xi_2;
-    const float Q0 = -J3*u2 + J6*u1 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
-    const float Q1 = -J4*u2 + J7*u1 - b*xi_2 + c*(-2.0F*xi_0*xi_4 + xi_1*xi_3) - xi_4*(b1*wv0 + c1*wwv0);
-    const float Q2 = -J5*u2 + J8*u1 + b*xi_1 + c*(-2.0F*xi_0*xi_5 + xi_2*xi_3) - xi_5*(b1*wv0 + c1*wwv0);
+    const float Q0 = J6*u1 - J3*u2 + c*(xi_1*xi_4 + xi_2*xi_5) - xi_3*(b1*wv0 + c1*wwv0);
+    const float Q1 = J7*u1 - J4*u2 - b*xi_2 + c*(xi_1*xi_3 - 2.0F*xi_0*xi_4) - xi_4*(b1*wv0 + c1*wwv0);
+    const float Q2 = J8*u1 - J5*u2 + b*xi_1 + c*(xi_2*xi_3 - 2.0F*xi_0*xi_5) - xi_5*(b1*wv0 + c1*wwv0);
     const float Q3 = J0*u2 - J6*u0 + b*xi_2 + c*(xi_0*xi_4 - 2.0F*xi_1*xi_3) - xi_3*(b1*wv1 + c1*wwv1);
     const float Q4 = J1*u2 - J7*u0 + c*(xi_0*xi_3 + xi_2*xi_5) - xi_4*(b1*wv1 + c1*wwv1);
-    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(-2.0F*xi_1*xi_5 + xi_2*xi_4) - xi_5*(b1*wv1 + c1*wwv1);
-    const float Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
-    const float Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
-    const float Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
+    const float Q5 = J2*u2 - J8*u0 - b*xi_0 + c*(xi_2*xi_4 - 2.0F*xi_1*xi_5) - xi_5*(b1*wv1 + c1*wwv1);
+    const float Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
+    const float Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
+    const float Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
     const float aw0 = b*xi_3;
     const float aw1 = b*xi_4;
     const float aw2 = b*xi_5;
     const float E0 = aw0*xi_3 - b*theta2 + 1.0F;
-    const float E1 = -a*xi_5 + aw0*xi_4;
+    const float E1 = aw0*xi_4 - a*xi_5;
     const float E2 = a*xi_4 + aw0*xi_5;
     const float E3 = a*xi_5 + aw0*xi_4;
     const float E4 = aw1*xi_4 - b*theta2 + 1.0F;
-    const float E5 = -a*xi_3 + aw1*xi_5;
-    const float E6 = -a*xi_4 + aw0*xi_5;
+    const float E5 = aw1*xi_5 - a*xi_3;
+    const float E6 = aw0*xi_5 - a*xi_4;
     const float E7 = a*xi_3 + aw1*xi_5;
     const float E8 = aw2*xi_5 - b*theta2 + 1.0F;
-    const float s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float s0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const float s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const float s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float s2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     J_T[0] = E0;
     J_T[1] = E3;
     J_T[2] = E6;
-    J_T[3] = -E3*s2 + E6*s1;
+    J_T[3] = E6*s1 - E3*s2;
     J_T[4] = E0*s2 - E6*s0;
-    J_T[5] = -E0*s1 + E3*s0;
+    J_T[5] = E3*s0 - E0*s1;
     J_T[6] = E1;
     J_T[7] = E4;
     J_T[8] = E7;
-    J_T[9] = -E4*s2 + E7*s1;
+    J_T[9] = E7*s1 - E4*s2;
     J_T[10] = E1*s2 - E7*s0;
-    J_T[11] = -E1*s1 + E4*s0;
+    J_T[11] = E4*s0 - E1*s1;
     J_T[12] = E2;
     J_T[13] = E5;
     J_T[14] = E8;
-    J_T[15] = -E5*s2 + E8*s1;
+    J_T[15] = E8*s1 - E5*s2;
     J_T[16] = E2*s2 - E8*s0;
-    J_T[17] = -E2*s1 + E5*s0;
+    J_T[17] = E5*s0 - E2*s1;
     J_T[18] = 0.0F;
     J_T[19] = 0.0F;
     J_T[20] = 0.0F;
@@ -10864,21 +11260,21 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         const double M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
         const double M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
         const double M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-        const double M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const double M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
         const double M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
         const double M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
         const double M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-        const double M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const double M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
         const double M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
         const double M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
         const double M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-        const double M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        const double M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
         double w0, w1, w2, cot_half;
         {
             const double cos_theta = 0.5*(M0 + M10 + M5 - 1.0);
-            const double v0 = 0.5*(-M6 + M9);
+            const double v0 = 0.5*(M9 - M6);
             const double v1 = 0.5*(M2 - M8);
-            const double v2 = 0.5*(-M1 + M4);
+            const double v2 = 0.5*(M4 - M1);
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0) {
@@ -10899,34 +11295,56 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                 u1 = v1;
                 u2 = v2;
                 k_half = 0.5*(g*(cos_theta + 1.0));
+            } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+                const double sin_theta = sqrt(s2);
+                const double one_minus_cos = 1.0 - cos_theta;
+                double g_mid;
+                {
+                    const double cos2_half = 0.5*(1.0 - cos_theta);
+                    const double cos_half_theta = sqrt(cos2_half);
+                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                    const double cos_quarter_theta = sqrt(cos2_quarter);
+                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                    g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                }
+                const double t0 = 3.141592653589793/sin_theta - g_mid;
+                f = t0;
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5*s2*t0/one_minus_cos;
             } else {
-                /* cos theta < 0: axis from the symmetric part */
+                /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const double one_minus_cos = 1.0 - cos_theta;
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t0 = 2.0*(M0 - cos_theta);
-                    r0 = t0;
+                    const double t1 = 2.0*(M0 - cos_theta);
+                    r0 = t1;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t0;
+                    r_k = t1;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t1 = 2.0*(M5 - cos_theta);
+                    const double t2 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t1;
+                    r1 = t2;
                     r2 = M6 + M9;
-                    r_k = t1;
+                    r_k = t2;
                 } else {
                     /* R22 largest */
-                    const double t2 = 2.0*(M10 - cos_theta);
+                    const double t3 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t2;
-                    r_k = t2;
+                    r2 = t3;
+                    r_k = t3;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
-                const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+                const double rho = 1.0/sqrt(m);
+                const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
                 const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
                 double g_pi;
                 {
@@ -10936,16 +11354,15 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double cos_quarter_theta = sqrt(cos2_quarter);
                     const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                     const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                    const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
                 }
-                const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-                const double t4 = 1.0/sqrt(m);
-                f = t3;
-                u0 = r0*t4;
-                u1 = r1*t4;
-                u2 = r2*t4;
-                k_half = 0.5*sin_signed*t3/one_minus_cos;
+                const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t4;
+                u0 = r0;
+                u1 = r1;
+                u2 = r2;
+                k_half = 0.5*sin_signed*t4/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -10965,7 +11382,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         const double t6 = 0.5*w2;
         const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
         xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
         xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
@@ -11017,45 +11434,45 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double ewr0 = -e*xi3;
     const double ewr1 = -e*xi4;
     const double ewr2 = -e*xi5;
-    const double Jr0 = -e*theta2 - ewr0*xi3 + 1.0;
+    const double Jr0 = 1.0 - e*theta2 - ewr0*xi3;
     const double Jr1 = -ewr0*xi4 - 0.5*xi5;
-    const double Jr2 = -ewr0*xi5 + 0.5*xi4;
-    const double Jr3 = -ewr0*xi4 + 0.5*xi5;
-    const double Jr4 = -e*theta2 - ewr1*xi4 + 1.0;
+    const double Jr2 = 0.5*xi4 - ewr0*xi5;
+    const double Jr3 = 0.5*xi5 - ewr0*xi4;
+    const double Jr4 = 1.0 - e*theta2 - ewr1*xi4;
     const double Jr5 = -ewr1*xi5 - 0.5*xi3;
     const double Jr6 = -ewr0*xi5 - 0.5*xi4;
-    const double Jr7 = -ewr1*xi5 + 0.5*xi3;
-    const double Jr8 = -e*theta2 - ewr2*xi5 + 1.0;
+    const double Jr7 = 0.5*xi3 - ewr1*xi5;
+    const double Jr8 = 1.0 - e*theta2 - ewr2*xi5;
     const double cwr0 = -c*xi3;
     const double cwr1 = -c*xi4;
     const double cwr2 = -c*xi5;
-    const double Fr0 = -c*theta2 - cwr0*xi3 + 1.0;
+    const double Fr0 = 1.0 - c*theta2 - cwr0*xi3;
     const double Fr1 = b*xi5 - cwr0*xi4;
     const double Fr2 = -b*xi4 - cwr0*xi5;
     const double Fr3 = -b*xi5 - cwr0*xi4;
-    const double Fr4 = -c*theta2 - cwr1*xi4 + 1.0;
+    const double Fr4 = 1.0 - c*theta2 - cwr1*xi4;
     const double Fr5 = b*xi3 - cwr1*xi5;
     const double Fr6 = b*xi4 - cwr0*xi5;
     const double Fr7 = -b*xi3 - cwr1*xi5;
-    const double Fr8 = -c*theta2 - cwr2*xi5 + 1.0;
-    const double wvr0 = -xi1*xi5 + xi2*xi4;
+    const double Fr8 = 1.0 - c*theta2 - cwr2*xi5;
+    const double wvr0 = xi2*xi4 - xi1*xi5;
     const double wvr1 = xi0*xi5 - xi2*xi3;
-    const double wvr2 = -xi0*xi4 + xi1*xi3;
+    const double wvr2 = xi1*xi3 - xi0*xi4;
     const double wwvr0 = wvr1*xi5 - wvr2*xi4;
-    const double wwvr1 = -wvr0*xi5 + wvr2*xi3;
+    const double wwvr1 = wvr2*xi3 - wvr0*xi5;
     const double wwvr2 = wvr0*xi4 - wvr1*xi3;
     const double ur0 = b*wvr0 + c*wwvr0 - xi0;
     const double ur1 = b*wvr1 + c*wwvr1 - xi1;
     const double ur2 = b*wvr2 + c*wwvr2 - xi2;
-    const double Qr0 = -Fr3*ur2 + Fr6*ur1 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
-    const double Qr1 = -Fr4*ur2 + Fr7*ur1 - b*xi2 + c*(-2.0*xi0*xi4 + xi1*xi3) - xi4*(b1*wvr0 + c1*wwvr0);
-    const double Qr2 = -Fr5*ur2 + Fr8*ur1 + b*xi1 + c*(-2.0*xi0*xi5 + xi2*xi3) - xi5*(b1*wvr0 + c1*wwvr0);
+    const double Qr0 = Fr6*ur1 - Fr3*ur2 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
+    const double Qr1 = Fr7*ur1 - Fr4*ur2 - b*xi2 + c*(xi1*xi3 - 2.0*xi0*xi4) - xi4*(b1*wvr0 + c1*wwvr0);
+    const double Qr2 = Fr8*ur1 - Fr5*ur2 + b*xi1 + c*(xi2*xi3 - 2.0*xi0*xi5) - xi5*(b1*wvr0 + c1*wwvr0);
     const double Qr3 = Fr0*ur2 - Fr6*ur0 + b*xi2 + c*(xi0*xi4 - 2.0*xi1*xi3) - xi3*(b1*wvr1 + c1*wwvr1);
     const double Qr4 = Fr1*ur2 - Fr7*ur0 + c*(xi0*xi3 + xi2*xi5) - xi4*(b1*wvr1 + c1*wwvr1);
-    const double Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(-2.0*xi1*xi5 + xi2*xi4) - xi5*(b1*wvr1 + c1*wwvr1);
-    const double Qr6 = -Fr0*ur1 + Fr3*ur0 - b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
-    const double Qr7 = -Fr1*ur1 + Fr4*ur0 + b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
-    const double Qr8 = -Fr2*ur1 + Fr5*ur0 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
+    const double Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(xi2*xi4 - 2.0*xi1*xi5) - xi5*(b1*wvr1 + c1*wwvr1);
+    const double Qr6 = Fr3*ur0 - Fr0*ur1 - b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
+    const double Qr7 = Fr4*ur0 - Fr1*ur1 + b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
+    const double Qr8 = Fr5*ur0 - Fr2*ur1 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
     const double Pr0 = Jr0*Qr0 + Jr1*Qr3 + Jr2*Qr6;
     const double Pr1 = Jr0*Qr1 + Jr1*Qr4 + Jr2*Qr7;
     const double Pr2 = Jr0*Qr2 + Jr1*Qr5 + Jr2*Qr8;
@@ -11068,45 +11485,45 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double ewl0 = e*xi3;
     const double ewl1 = e*xi4;
     const double ewl2 = e*xi5;
-    const double Jl0 = -e*theta2 + ewl0*xi3 + 1.0;
+    const double Jl0 = ewl0*xi3 - e*theta2 + 1.0;
     const double Jl1 = ewl0*xi4 + 0.5*xi5;
     const double Jl2 = ewl0*xi5 - 0.5*xi4;
     const double Jl3 = ewl0*xi4 - 0.5*xi5;
-    const double Jl4 = -e*theta2 + ewl1*xi4 + 1.0;
+    const double Jl4 = ewl1*xi4 - e*theta2 + 1.0;
     const double Jl5 = ewl1*xi5 + 0.5*xi3;
     const double Jl6 = ewl0*xi5 + 0.5*xi4;
     const double Jl7 = ewl1*xi5 - 0.5*xi3;
-    const double Jl8 = -e*theta2 + ewl2*xi5 + 1.0;
+    const double Jl8 = ewl2*xi5 - e*theta2 + 1.0;
     const double cwl0 = c*xi3;
     const double cwl1 = c*xi4;
     const double cwl2 = c*xi5;
-    const double Fl0 = -c*theta2 + cwl0*xi3 + 1.0;
-    const double Fl1 = -b*xi5 + cwl0*xi4;
+    const double Fl0 = cwl0*xi3 - c*theta2 + 1.0;
+    const double Fl1 = cwl0*xi4 - b*xi5;
     const double Fl2 = b*xi4 + cwl0*xi5;
     const double Fl3 = b*xi5 + cwl0*xi4;
-    const double Fl4 = -c*theta2 + cwl1*xi4 + 1.0;
-    const double Fl5 = -b*xi3 + cwl1*xi5;
-    const double Fl6 = -b*xi4 + cwl0*xi5;
+    const double Fl4 = cwl1*xi4 - c*theta2 + 1.0;
+    const double Fl5 = cwl1*xi5 - b*xi3;
+    const double Fl6 = cwl0*xi5 - b*xi4;
     const double Fl7 = b*xi3 + cwl1*xi5;
-    const double Fl8 = -c*theta2 + cwl2*xi5 + 1.0;
-    const double wvl0 = -xi1*xi5 + xi2*xi4;
+    const double Fl8 = cwl2*xi5 - c*theta2 + 1.0;
+    const double wvl0 = xi2*xi4 - xi1*xi5;
     const double wvl1 = xi0*xi5 - xi2*xi3;
-    const double wvl2 = -xi0*xi4 + xi1*xi3;
-    const double wwvl0 = -wvl1*xi5 + wvl2*xi4;
+    const double wvl2 = xi1*xi3 - xi0*xi4;
+    const double wwvl0 = wvl2*xi4 - wvl1*xi5;
     const double wwvl1 = wvl0*xi5 - wvl2*xi3;
-    const double wwvl2 = -wvl0*xi4 + wvl1*xi3;
+    const double wwvl2 = wvl1*xi3 - wvl0*xi4;
     const double ul0 = b*wvl0 + c*wwvl0 + xi0;
     const double ul1 = b*wvl1 + c*wwvl1 + xi1;
     const double ul2 = b*wvl2 + c*wwvl2 + xi2;
-    const double Ql0 = -Fl3*ul2 + Fl6*ul1 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
-    const double Ql1 = -Fl4*ul2 + Fl7*ul1 + b*xi2 + c*(-2.0*xi0*xi4 + xi1*xi3) + xi4*(b1*wvl0 + c1*wwvl0);
-    const double Ql2 = -Fl5*ul2 + Fl8*ul1 - b*xi1 + c*(-2.0*xi0*xi5 + xi2*xi3) + xi5*(b1*wvl0 + c1*wwvl0);
+    const double Ql0 = Fl6*ul1 - Fl3*ul2 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
+    const double Ql1 = Fl7*ul1 - Fl4*ul2 + b*xi2 + c*(xi1*xi3 - 2.0*xi0*xi4) + xi4*(b1*wvl0 + c1*wwvl0);
+    const double Ql2 = Fl8*ul1 - Fl5*ul2 - b*xi1 + c*(xi2*xi3 - 2.0*xi0*xi5) + xi5*(b1*wvl0 + c1*wwvl0);
     const double Ql3 = Fl0*ul2 - Fl6*ul0 - b*xi2 + c*(xi0*xi4 - 2.0*xi1*xi3) + xi3*(b1*wvl1 + c1*wwvl1);
     const double Ql4 = Fl1*ul2 - Fl7*ul0 + c*(xi0*xi3 + xi2*xi5) + xi4*(b1*wvl1 + c1*wwvl1);
-    const double Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(-2.0*xi1*xi5 + xi2*xi4) + xi5*(b1*wvl1 + c1*wwvl1);
-    const double Ql6 = -Fl0*ul1 + Fl3*ul0 + b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
-    const double Ql7 = -Fl1*ul1 + Fl4*ul0 - b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
-    const double Ql8 = -Fl2*ul1 + Fl5*ul0 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
+    const double Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(xi2*xi4 - 2.0*xi1*xi5) + xi5*(b1*wvl1 + c1*wwvl1);
+    const double Ql6 = Fl3*ul0 - Fl0*ul1 + b*xi1 + c*(xi0*xi5 - 2.0*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
+    const double Ql7 = Fl4*ul0 - Fl1*ul1 - b*xi0 + c*(xi1*xi5 - 2.0*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
+    const double Ql8 = Fl5*ul0 - Fl2*ul1 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
     const double Pl0 = Jl0*Ql0 + Jl1*Ql3 + Jl2*Ql6;
     const double Pl1 = Jl0*Ql1 + Jl1*Ql4 + Jl2*Ql7;
     const double Pl2 = Jl0*Ql2 + Jl1*Ql5 + Jl2*Ql8;
@@ -11125,22 +11542,23 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double t16 = -Jl6;
     const double t17 = -Jl7;
     const double t18 = -Jl8;
+    const double t19 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0;
@@ -11232,21 +11650,21 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         const float M0 = T1_0*T2_0 + T1_4*T2_4 + T1_8*T2_8;
         const float M1 = T1_0*T2_1 + T1_4*T2_5 + T1_8*T2_9;
         const float M2 = T1_0*T2_2 + T1_4*T2_6 + T1_8*T2_10;
-        const float M3 = T1_0*(-T1_3 + T2_3) + T1_4*(-T1_7 + T2_7) + T1_8*(-T1_11 + T2_11);
+        const float M3 = T1_0*(T2_3 - T1_3) + T1_4*(T2_7 - T1_7) + T1_8*(T2_11 - T1_11);
         const float M4 = T1_1*T2_0 + T1_5*T2_4 + T1_9*T2_8;
         const float M5 = T1_1*T2_1 + T1_5*T2_5 + T1_9*T2_9;
         const float M6 = T1_1*T2_2 + T1_5*T2_6 + T1_9*T2_10;
-        const float M7 = T1_1*(-T1_3 + T2_3) + T1_5*(-T1_7 + T2_7) + T1_9*(-T1_11 + T2_11);
+        const float M7 = T1_1*(T2_3 - T1_3) + T1_5*(T2_7 - T1_7) + T1_9*(T2_11 - T1_11);
         const float M8 = T1_10*T2_8 + T1_2*T2_0 + T1_6*T2_4;
         const float M9 = T1_10*T2_9 + T1_2*T2_1 + T1_6*T2_5;
         const float M10 = T1_10*T2_10 + T1_2*T2_2 + T1_6*T2_6;
-        const float M11 = T1_10*(-T1_11 + T2_11) + T1_2*(-T1_3 + T2_3) + T1_6*(-T1_7 + T2_7);
+        const float M11 = T1_10*(T2_11 - T1_11) + T1_2*(T2_3 - T1_3) + T1_6*(T2_7 - T1_7);
         float w0, w1, w2, cot_half;
         {
             const float cos_theta = 0.5F*(M0 + M10 + M5 - 1.0F);
-            const float v0 = 0.5F*(-M6 + M9);
+            const float v0 = 0.5F*(M9 - M6);
             const float v1 = 0.5F*(M2 - M8);
-            const float v2 = 0.5F*(-M1 + M4);
+            const float v2 = 0.5F*(M4 - M1);
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F) {
@@ -11267,34 +11685,56 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                 u1 = v1;
                 u2 = v2;
                 k_half = 0.5F*(g*(cos_theta + 1.0F));
+            } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+                const float sin_theta = sqrtf(s2);
+                const float one_minus_cos = 1.0F - cos_theta;
+                float g_mid;
+                {
+                    const float cos2_half = 0.5F*(1.0F - cos_theta);
+                    const float cos_half_theta = sqrtf(cos2_half);
+                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                    const float cos_quarter_theta = sqrtf(cos2_quarter);
+                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                    g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                }
+                const float t0 = 3.1415927F/sin_theta - g_mid;
+                f = t0;
+                u0 = v0;
+                u1 = v1;
+                u2 = v2;
+                k_half = 0.5F*s2*t0/one_minus_cos;
             } else {
-                /* cos theta < 0: axis from the symmetric part */
+                /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const float one_minus_cos = 1.0F - cos_theta;
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t0 = 2.0F*(M0 - cos_theta);
-                    r0 = t0;
+                    const float t1 = 2.0F*(M0 - cos_theta);
+                    r0 = t1;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t0;
+                    r_k = t1;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t1 = 2.0F*(M5 - cos_theta);
+                    const float t2 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t1;
+                    r1 = t2;
                     r2 = M6 + M9;
-                    r_k = t1;
+                    r_k = t2;
                 } else {
                     /* R22 largest */
-                    const float t2 = 2.0F*(M10 - cos_theta);
+                    const float t3 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t2;
-                    r_k = t2;
+                    r2 = t3;
+                    r_k = t3;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
-                const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+                const float rho = 1.0F/sqrtf(m);
+                const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
                 const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
                 float g_pi;
                 {
@@ -11304,16 +11744,15 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
                     const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                     const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                    g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                    const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                    g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
                 }
-                const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-                const float t4 = 1.0F/sqrtf(m);
-                f = t3;
-                u0 = r0*t4;
-                u1 = r1*t4;
-                u2 = r2*t4;
-                k_half = 0.5F*sin_signed*t3/one_minus_cos;
+                const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t4;
+                u0 = r0;
+                u1 = r1;
+                u2 = r2;
+                k_half = 0.5F*sin_signed*t4/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -11333,7 +11772,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         const float t6 = 0.5F*w2;
         const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
         xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = -M3*t6 + M7*cot_half + t5*w0 + t7*w1;
+        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
         xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
         xi3 = w0;
         xi4 = w1;
@@ -11385,45 +11824,45 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float ewr0 = -e*xi3;
     const float ewr1 = -e*xi4;
     const float ewr2 = -e*xi5;
-    const float Jr0 = -e*theta2 - ewr0*xi3 + 1.0F;
+    const float Jr0 = 1.0F - e*theta2 - ewr0*xi3;
     const float Jr1 = -ewr0*xi4 - 0.5F*xi5;
-    const float Jr2 = -ewr0*xi5 + 0.5F*xi4;
-    const float Jr3 = -ewr0*xi4 + 0.5F*xi5;
-    const float Jr4 = -e*theta2 - ewr1*xi4 + 1.0F;
+    const float Jr2 = 0.5F*xi4 - ewr0*xi5;
+    const float Jr3 = 0.5F*xi5 - ewr0*xi4;
+    const float Jr4 = 1.0F - e*theta2 - ewr1*xi4;
     const float Jr5 = -ewr1*xi5 - 0.5F*xi3;
     const float Jr6 = -ewr0*xi5 - 0.5F*xi4;
-    const float Jr7 = -ewr1*xi5 + 0.5F*xi3;
-    const float Jr8 = -e*theta2 - ewr2*xi5 + 1.0F;
+    const float Jr7 = 0.5F*xi3 - ewr1*xi5;
+    const float Jr8 = 1.0F - e*theta2 - ewr2*xi5;
     const float cwr0 = -c*xi3;
     const float cwr1 = -c*xi4;
     const float cwr2 = -c*xi5;
-    const float Fr0 = -c*theta2 - cwr0*xi3 + 1.0F;
+    const float Fr0 = 1.0F - c*theta2 - cwr0*xi3;
     const float Fr1 = b*xi5 - cwr0*xi4;
     const float Fr2 = -b*xi4 - cwr0*xi5;
     const float Fr3 = -b*xi5 - cwr0*xi4;
-    const float Fr4 = -c*theta2 - cwr1*xi4 + 1.0F;
+    const float Fr4 = 1.0F - c*theta2 - cwr1*xi4;
     const float Fr5 = b*xi3 - cwr1*xi5;
     const float Fr6 = b*xi4 - cwr0*xi5;
     const float Fr7 = -b*xi3 - cwr1*xi5;
-    const float Fr8 = -c*theta2 - cwr2*xi5 + 1.0F;
-    const float wvr0 = -xi1*xi5 + xi2*xi4;
+    const float Fr8 = 1.0F - c*theta2 - cwr2*xi5;
+    const float wvr0 = xi2*xi4 - xi1*xi5;
     const float wvr1 = xi0*xi5 - xi2*xi3;
-    const float wvr2 = -xi0*xi4 + xi1*xi3;
+    const float wvr2 = xi1*xi3 - xi0*xi4;
     const float wwvr0 = wvr1*xi5 - wvr2*xi4;
-    const float wwvr1 = -wvr0*xi5 + wvr2*xi3;
+    const float wwvr1 = wvr2*xi3 - wvr0*xi5;
     const float wwvr2 = wvr0*xi4 - wvr1*xi3;
     const float ur0 = b*wvr0 + c*wwvr0 - xi0;
     const float ur1 = b*wvr1 + c*wwvr1 - xi1;
     const float ur2 = b*wvr2 + c*wwvr2 - xi2;
-    const float Qr0 = -Fr3*ur2 + Fr6*ur1 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
-    const float Qr1 = -Fr4*ur2 + Fr7*ur1 - b*xi2 + c*(-2.0F*xi0*xi4 + xi1*xi3) - xi4*(b1*wvr0 + c1*wwvr0);
-    const float Qr2 = -Fr5*ur2 + Fr8*ur1 + b*xi1 + c*(-2.0F*xi0*xi5 + xi2*xi3) - xi5*(b1*wvr0 + c1*wwvr0);
+    const float Qr0 = Fr6*ur1 - Fr3*ur2 + c*(xi1*xi4 + xi2*xi5) - xi3*(b1*wvr0 + c1*wwvr0);
+    const float Qr1 = Fr7*ur1 - Fr4*ur2 - b*xi2 + c*(xi1*xi3 - 2.0F*xi0*xi4) - xi4*(b1*wvr0 + c1*wwvr0);
+    const float Qr2 = Fr8*ur1 - Fr5*ur2 + b*xi1 + c*(xi2*xi3 - 2.0F*xi0*xi5) - xi5*(b1*wvr0 + c1*wwvr0);
     const float Qr3 = Fr0*ur2 - Fr6*ur0 + b*xi2 + c*(xi0*xi4 - 2.0F*xi1*xi3) - xi3*(b1*wvr1 + c1*wwvr1);
     const float Qr4 = Fr1*ur2 - Fr7*ur0 + c*(xi0*xi3 + xi2*xi5) - xi4*(b1*wvr1 + c1*wwvr1);
-    const float Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(-2.0F*xi1*xi5 + xi2*xi4) - xi5*(b1*wvr1 + c1*wwvr1);
-    const float Qr6 = -Fr0*ur1 + Fr3*ur0 - b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
-    const float Qr7 = -Fr1*ur1 + Fr4*ur0 + b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
-    const float Qr8 = -Fr2*ur1 + Fr5*ur0 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
+    const float Qr5 = Fr2*ur2 - Fr8*ur0 - b*xi0 + c*(xi2*xi4 - 2.0F*xi1*xi5) - xi5*(b1*wvr1 + c1*wwvr1);
+    const float Qr6 = Fr3*ur0 - Fr0*ur1 - b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) - xi3*(b1*wvr2 + c1*wwvr2);
+    const float Qr7 = Fr4*ur0 - Fr1*ur1 + b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) - xi4*(b1*wvr2 + c1*wwvr2);
+    const float Qr8 = Fr5*ur0 - Fr2*ur1 + c*(xi0*xi3 + xi1*xi4) - xi5*(b1*wvr2 + c1*wwvr2);
     const float Pr0 = Jr0*Qr0 + Jr1*Qr3 + Jr2*Qr6;
     const float Pr1 = Jr0*Qr1 + Jr1*Qr4 + Jr2*Qr7;
     const float Pr2 = Jr0*Qr2 + Jr1*Qr5 + Jr2*Qr8;
@@ -11436,45 +11875,45 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float ewl0 = e*xi3;
     const float ewl1 = e*xi4;
     const float ewl2 = e*xi5;
-    const float Jl0 = -e*theta2 + ewl0*xi3 + 1.0F;
+    const float Jl0 = ewl0*xi3 - e*theta2 + 1.0F;
     const float Jl1 = ewl0*xi4 + 0.5F*xi5;
     const float Jl2 = ewl0*xi5 - 0.5F*xi4;
     const float Jl3 = ewl0*xi4 - 0.5F*xi5;
-    const float Jl4 = -e*theta2 + ewl1*xi4 + 1.0F;
+    const float Jl4 = ewl1*xi4 - e*theta2 + 1.0F;
     const float Jl5 = ewl1*xi5 + 0.5F*xi3;
     const float Jl6 = ewl0*xi5 + 0.5F*xi4;
     const float Jl7 = ewl1*xi5 - 0.5F*xi3;
-    const float Jl8 = -e*theta2 + ewl2*xi5 + 1.0F;
+    const float Jl8 = ewl2*xi5 - e*theta2 + 1.0F;
     const float cwl0 = c*xi3;
     const float cwl1 = c*xi4;
     const float cwl2 = c*xi5;
-    const float Fl0 = -c*theta2 + cwl0*xi3 + 1.0F;
-    const float Fl1 = -b*xi5 + cwl0*xi4;
+    const float Fl0 = cwl0*xi3 - c*theta2 + 1.0F;
+    const float Fl1 = cwl0*xi4 - b*xi5;
     const float Fl2 = b*xi4 + cwl0*xi5;
     const float Fl3 = b*xi5 + cwl0*xi4;
-    const float Fl4 = -c*theta2 + cwl1*xi4 + 1.0F;
-    const float Fl5 = -b*xi3 + cwl1*xi5;
-    const float Fl6 = -b*xi4 + cwl0*xi5;
+    const float Fl4 = cwl1*xi4 - c*theta2 + 1.0F;
+    const float Fl5 = cwl1*xi5 - b*xi3;
+    const float Fl6 = cwl0*xi5 - b*xi4;
     const float Fl7 = b*xi3 + cwl1*xi5;
-    const float Fl8 = -c*theta2 + cwl2*xi5 + 1.0F;
-    const float wvl0 = -xi1*xi5 + xi2*xi4;
+    const float Fl8 = cwl2*xi5 - c*theta2 + 1.0F;
+    const float wvl0 = xi2*xi4 - xi1*xi5;
     const float wvl1 = xi0*xi5 - xi2*xi3;
-    const float wvl2 = -xi0*xi4 + xi1*xi3;
-    const float wwvl0 = -wvl1*xi5 + wvl2*xi4;
+    const float wvl2 = xi1*xi3 - xi0*xi4;
+    const float wwvl0 = wvl2*xi4 - wvl1*xi5;
     const float wwvl1 = wvl0*xi5 - wvl2*xi3;
-    const float wwvl2 = -wvl0*xi4 + wvl1*xi3;
+    const float wwvl2 = wvl1*xi3 - wvl0*xi4;
     const float ul0 = b*wvl0 + c*wwvl0 + xi0;
     const float ul1 = b*wvl1 + c*wwvl1 + xi1;
     const float ul2 = b*wvl2 + c*wwvl2 + xi2;
-    const float Ql0 = -Fl3*ul2 + Fl6*ul1 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
-    const float Ql1 = -Fl4*ul2 + Fl7*ul1 + b*xi2 + c*(-2.0F*xi0*xi4 + xi1*xi3) + xi4*(b1*wvl0 + c1*wwvl0);
-    const float Ql2 = -Fl5*ul2 + Fl8*ul1 - b*xi1 + c*(-2.0F*xi0*xi5 + xi2*xi3) + xi5*(b1*wvl0 + c1*wwvl0);
+    const float Ql0 = Fl6*ul1 - Fl3*ul2 + c*(xi1*xi4 + xi2*xi5) + xi3*(b1*wvl0 + c1*wwvl0);
+    const float Ql1 = Fl7*ul1 - Fl4*ul2 + b*xi2 + c*(xi1*xi3 - 2.0F*xi0*xi4) + xi4*(b1*wvl0 + c1*wwvl0);
+    const float Ql2 = Fl8*ul1 - Fl5*ul2 - b*xi1 + c*(xi2*xi3 - 2.0F*xi0*xi5) + xi5*(b1*wvl0 + c1*wwvl0);
     const float Ql3 = Fl0*ul2 - Fl6*ul0 - b*xi2 + c*(xi0*xi4 - 2.0F*xi1*xi3) + xi3*(b1*wvl1 + c1*wwvl1);
     const float Ql4 = Fl1*ul2 - Fl7*ul0 + c*(xi0*xi3 + xi2*xi5) + xi4*(b1*wvl1 + c1*wwvl1);
-    const float Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(-2.0F*xi1*xi5 + xi2*xi4) + xi5*(b1*wvl1 + c1*wwvl1);
-    const float Ql6 = -Fl0*ul1 + Fl3*ul0 + b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
-    const float Ql7 = -Fl1*ul1 + Fl4*ul0 - b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
-    const float Ql8 = -Fl2*ul1 + Fl5*ul0 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
+    const float Ql5 = Fl2*ul2 - Fl8*ul0 + b*xi0 + c*(xi2*xi4 - 2.0F*xi1*xi5) + xi5*(b1*wvl1 + c1*wwvl1);
+    const float Ql6 = Fl3*ul0 - Fl0*ul1 + b*xi1 + c*(xi0*xi5 - 2.0F*xi2*xi3) + xi3*(b1*wvl2 + c1*wwvl2);
+    const float Ql7 = Fl4*ul0 - Fl1*ul1 - b*xi0 + c*(xi1*xi5 - 2.0F*xi2*xi4) + xi4*(b1*wvl2 + c1*wwvl2);
+    const float Ql8 = Fl5*ul0 - Fl2*ul1 + c*(xi0*xi3 + xi1*xi4) + xi5*(b1*wvl2 + c1*wwvl2);
     const float Pl0 = Jl0*Ql0 + Jl1*Ql3 + Jl2*Ql6;
     const float Pl1 = Jl0*Ql1 + Jl1*Ql4 + Jl2*Ql7;
     const float Pl2 = Jl0*Ql2 + Jl1*Ql5 + Jl2*Ql8;
@@ -11493,22 +11932,23 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float t16 = -Jl6;
     const float t17 = -Jl7;
     const float t18 = -Jl8;
+    const float t19 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0F;
@@ -11586,21 +12026,21 @@ void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], doub
     J_T[0] = T_0;
     J_T[1] = T_1;
     J_T[2] = T_2;
-    J_T[3] = -T_1*p_2 + T_2*p_1;
+    J_T[3] = T_2*p_1 - T_1*p_2;
     J_T[4] = T_0*p_2 - T_2*p_0;
-    J_T[5] = -T_0*p_1 + T_1*p_0;
+    J_T[5] = T_1*p_0 - T_0*p_1;
     J_T[6] = T_4;
     J_T[7] = T_5;
     J_T[8] = T_6;
-    J_T[9] = -T_5*p_2 + T_6*p_1;
+    J_T[9] = T_6*p_1 - T_5*p_2;
     J_T[10] = T_4*p_2 - T_6*p_0;
-    J_T[11] = -T_4*p_1 + T_5*p_0;
+    J_T[11] = T_5*p_0 - T_4*p_1;
     J_T[12] = T_8;
     J_T[13] = T_9;
     J_T[14] = T_10;
     J_T[15] = T_10*p_1 - T_9*p_2;
-    J_T[16] = -T_10*p_0 + T_8*p_2;
-    J_T[17] = -T_8*p_1 + T_9*p_0;
+    J_T[16] = T_8*p_2 - T_10*p_0;
+    J_T[17] = T_9*p_0 - T_8*p_1;
     J_p[0] = T_0;
     J_p[1] = T_1;
     J_p[2] = T_2;
@@ -11631,21 +12071,21 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
     J_T[0] = T_0;
     J_T[1] = T_1;
     J_T[2] = T_2;
-    J_T[3] = -T_1*p_2 + T_2*p_1;
+    J_T[3] = T_2*p_1 - T_1*p_2;
     J_T[4] = T_0*p_2 - T_2*p_0;
-    J_T[5] = -T_0*p_1 + T_1*p_0;
+    J_T[5] = T_1*p_0 - T_0*p_1;
     J_T[6] = T_4;
     J_T[7] = T_5;
     J_T[8] = T_6;
-    J_T[9] = -T_5*p_2 + T_6*p_1;
+    J_T[9] = T_6*p_1 - T_5*p_2;
     J_T[10] = T_4*p_2 - T_6*p_0;
-    J_T[11] = -T_4*p_1 + T_5*p_0;
+    J_T[11] = T_5*p_0 - T_4*p_1;
     J_T[12] = T_8;
     J_T[13] = T_9;
     J_T[14] = T_10;
     J_T[15] = T_10*p_1 - T_9*p_2;
-    J_T[16] = -T_10*p_0 + T_8*p_2;
-    J_T[17] = -T_8*p_1 + T_9*p_0;
+    J_T[16] = T_8*p_2 - T_10*p_0;
+    J_T[17] = T_9*p_0 - T_8*p_1;
     J_p[0] = T_0;
     J_p[1] = T_1;
     J_p[2] = T_2;

@@ -55,7 +55,7 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double bw0 = b*w0;
         const double bw1 = b*w1;
         const double bw2 = b*w2;
-        const double t3 = -b*theta2 + 1.0;
+        const double t3 = 1.0 - b*theta2;
         const double t4 = a*w2;
         const double t5 = a*w1;
         const double t6 = a*w0;
@@ -63,12 +63,12 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double t8 = bw0*w2;
         const double t9 = bw1*w2;
         R[0] = bw0*w0 + t3;
-        R[1] = -t4 + t7;
+        R[1] = t7 - t4;
         R[2] = t5 + t8;
         R[3] = t4 + t7;
         R[4] = bw1*w1 + t3;
-        R[5] = -t6 + t9;
-        R[6] = -t5 + t8;
+        R[5] = t9 - t6;
+        R[6] = t8 - t5;
         R[7] = t6 + t9;
         R[8] = bw2*w2 + t3;
         return 0;
@@ -122,7 +122,7 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float bw0 = b*w0;
         const float bw1 = b*w1;
         const float bw2 = b*w2;
-        const float t3 = -b*theta2 + 1.0F;
+        const float t3 = 1.0F - b*theta2;
         const float t4 = a*w2;
         const float t5 = a*w1;
         const float t6 = a*w0;
@@ -130,12 +130,12 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float t8 = bw0*w2;
         const float t9 = bw1*w2;
         R[0] = bw0*w0 + t3;
-        R[1] = -t4 + t7;
+        R[1] = t7 - t4;
         R[2] = t5 + t8;
         R[3] = t4 + t7;
         R[4] = bw1*w1 + t3;
-        R[5] = -t6 + t9;
-        R[6] = -t5 + t8;
+        R[5] = t9 - t6;
+        R[6] = t8 - t5;
         R[7] = t6 + t9;
         R[8] = bw2*w2 + t3;
         return 0;
@@ -156,9 +156,9 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     const double R_7 = R[7];
     const double R_8 = R[8];
     const double cos_theta = 0.5*(R_0 + R_4 + R_8 - 1.0);
-    const double v0 = 0.5*(-R_5 + R_7);
+    const double v0 = 0.5*(R_7 - R_5);
     const double v1 = 0.5*(R_2 - R_6);
-    const double v2 = 0.5*(-R_1 + R_3);
+    const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -178,8 +178,26 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -205,7 +223,8 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -215,17 +234,16 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
-    const double t4 = (f*f);
-    const double d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
+    const double t3 = (f*f);
+    const double d2 = t3*(u0*u0) + t3*(u1*u1) + t3*(u2*u2);
     if (d2 < 2.2250738585072014e-308) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0;
@@ -234,12 +252,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         *angle = 0.0;
     } else {
         /* axis w/|w|, angle |w| */
-        const double t5 = sqrt(d2);
-        const double t6 = f/t5;
-        axis[0] = t6*u0;
-        axis[1] = t6*u1;
-        axis[2] = t6*u2;
-        *angle = t5;
+        const double t4 = sqrt(d2);
+        const double t5 = f/t4;
+        axis[0] = t5*u0;
+        axis[1] = t5*u1;
+        axis[2] = t5*u2;
+        *angle = t4;
     }
 }
 #endif
@@ -257,9 +275,9 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     const float R_7 = R[7];
     const float R_8 = R[8];
     const float cos_theta = 0.5F*(R_0 + R_4 + R_8 - 1.0F);
-    const float v0 = 0.5F*(-R_5 + R_7);
+    const float v0 = 0.5F*(R_7 - R_5);
     const float v1 = 0.5F*(R_2 - R_6);
-    const float v2 = 0.5F*(-R_1 + R_3);
+    const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -279,8 +297,26 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -306,7 +342,8 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -316,17 +353,16 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
-    const float t4 = (f*f);
-    const float d2 = t4*(u0*u0) + t4*(u1*u1) + t4*(u2*u2);
+    const float t3 = (f*f);
+    const float d2 = t3*(u0*u0) + t3*(u1*u1) + t3*(u2*u2);
     if (d2 < 1.1754944e-38F) {
         /* identity: axis (1, 0, 0), angle 0 */
         axis[0] = 1.0F;
@@ -335,11 +371,11 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         *angle = 0.0F;
     } else {
         /* axis w/|w|, angle |w| */
-        const float t5 = sqrtf(d2);
-        const float t6 = f/t5;
-        axis[0] = t6*u0;
-        axis[1] = t6*u1;
-        axis[2] = t6*u2;
-        *angle = t5;
+        const float t4 = sqrtf(d2);
+        const float t5 = f/t4;
+        axis[0] = t5*u0;
+        axis[1] = t5*u1;
+        axis[2] = t5*u2;
+        *angle = t4;
     }
 }

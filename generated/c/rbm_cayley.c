@@ -20,7 +20,7 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     const double bw0 = b_0*k;
     const double bw1 = b_1*k;
     const double bw2 = b_2*k;
-    const double t0 = -bb*k + 1.0;
+    const double t0 = 1.0 - bb*k;
     const double t1 = b_1*bw0;
     const double t2 = b_2*k;
     const double t3 = b_1*k;
@@ -32,8 +32,8 @@ void rbm_cayley_to_rot(const double b[3], double R[9])
     R[2] = t3 + t5;
     R[3] = t1 + t2;
     R[4] = b_1*bw1 + t0;
-    R[5] = -t4 + t6;
-    R[6] = -t3 + t5;
+    R[5] = t6 - t4;
+    R[6] = t5 - t3;
     R[7] = t4 + t6;
     R[8] = b_2*bw2 + t0;
 }
@@ -50,7 +50,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     const float bw0 = b_0*k;
     const float bw1 = b_1*k;
     const float bw2 = b_2*k;
-    const float t0 = -bb*k + 1.0F;
+    const float t0 = 1.0F - bb*k;
     const float t1 = b_1*bw0;
     const float t2 = b_2*k;
     const float t3 = b_1*k;
@@ -62,8 +62,8 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9])
     R[2] = t3 + t5;
     R[3] = t1 + t2;
     R[4] = b_1*bw1 + t0;
-    R[5] = -t4 + t6;
-    R[6] = -t3 + t5;
+    R[5] = t6 - t4;
+    R[6] = t5 - t3;
     R[7] = t4 + t6;
     R[8] = b_2*bw2 + t0;
 }
@@ -86,9 +86,9 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
         /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const double t0 = (one_plus_trace - one_plus_trace);
         const double t1 = 1.0/one_plus_trace;
-        b[0] = t0 + t1*(-R_5 + R_7);
+        b[0] = t0 + t1*(R_7 - R_5);
         b[1] = t0 + t1*(R_2 - R_6);
-        b[2] = t0 + t1*(-R_1 + R_3);
+        b[2] = t0 + t1*(R_3 - R_1);
         return 0;
     } else {
         /* phi > 2pi/3: the axis from the symmetric part */
@@ -118,23 +118,23 @@ int rbm_rot_to_cayley(const double R[9], double b[3])
             r_k = t4;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double t5 = 1.0/sqrt(m);
-        const double twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        const double rho = 1.0/sqrt(m);
+        const double twice_sin = rho*(r0*(R_7 - R_5) + r1*(R_2 - R_6) + r2*(R_3 - R_1));
         if (fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos) {
             /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
-            const double t6 = (twice_sin - twice_sin);
-            const double t7 = 2.0*one_minus_cos/(sqrt(m)*twice_sin);
-            b[0] = r0*t7 + t6;
-            b[1] = r1*t7 + t6;
-            b[2] = r2*t7 + t6;
+            const double t5 = (twice_sin - twice_sin);
+            const double t6 = 2.0*one_minus_cos*rho/twice_sin;
+            b[0] = r0*t6 + t5;
+            b[1] = r1*t6 + t5;
+            b[2] = r2*t6 + t5;
             return 0;
         } else {
             /* |b| >= 1/u: the unit axis, status 1 */
-            const double t8 = (twice_sin - twice_sin);
-            const double t9 = copysign(1.0, twice_sin)/sqrt(m);
-            b[0] = r0*t9 + t8;
-            b[1] = r1*t9 + t8;
-            b[2] = r2*t9 + t8;
+            const double t7 = (twice_sin - twice_sin);
+            const double t8 = rho*copysign(1.0, twice_sin);
+            b[0] = r0*t8 + t7;
+            b[1] = r1*t8 + t7;
+            b[2] = r2*t8 + t7;
             return 1;
         }
     }
@@ -158,9 +158,9 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
         /* phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R) */
         const float t0 = (one_plus_trace - one_plus_trace);
         const float t1 = 1.0F/one_plus_trace;
-        b[0] = t0 + t1*(-R_5 + R_7);
+        b[0] = t0 + t1*(R_7 - R_5);
         b[1] = t0 + t1*(R_2 - R_6);
-        b[2] = t0 + t1*(-R_1 + R_3);
+        b[2] = t0 + t1*(R_3 - R_1);
         return 0;
     } else {
         /* phi > 2pi/3: the axis from the symmetric part */
@@ -190,23 +190,23 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
             r_k = t4;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float t5 = 1.0F/sqrtf(m);
-        const float twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3);
+        const float rho = 1.0F/sqrtf(m);
+        const float twice_sin = rho*(r0*(R_7 - R_5) + r1*(R_2 - R_6) + r2*(R_3 - R_1));
         if (fabsf(twice_sin) > 1.1920929e-07F*one_minus_cos) {
             /* b = 2 (1 - cos phi) s / (vee(R - R^T) . s) */
-            const float t6 = (twice_sin - twice_sin);
-            const float t7 = 2.0F*one_minus_cos/(sqrtf(m)*twice_sin);
-            b[0] = r0*t7 + t6;
-            b[1] = r1*t7 + t6;
-            b[2] = r2*t7 + t6;
+            const float t5 = (twice_sin - twice_sin);
+            const float t6 = 2.0F*one_minus_cos*rho/twice_sin;
+            b[0] = r0*t6 + t5;
+            b[1] = r1*t6 + t5;
+            b[2] = r2*t6 + t5;
             return 0;
         } else {
             /* |b| >= 1/u: the unit axis, status 1 */
-            const float t8 = (twice_sin - twice_sin);
-            const float t9 = copysignf(1.0F, twice_sin)/sqrtf(m);
-            b[0] = r0*t9 + t8;
-            b[1] = r1*t9 + t8;
-            b[2] = r2*t9 + t8;
+            const float t7 = (twice_sin - twice_sin);
+            const float t8 = rho*copysignf(1.0F, twice_sin);
+            b[0] = r0*t8 + t7;
+            b[1] = r1*t8 + t7;
+            b[2] = r2*t8 + t7;
             return 1;
         }
     }

@@ -83,21 +83,21 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *
  * rbm_rot_to_cayley (double):
  *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   39 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  *
  * rbm_rot_to_cayley_f (float):
  *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   42 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
- *   44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
- *   43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   39 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+ *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+ *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+ *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_cayley(const double R[9], double b[3]);

@@ -71,9 +71,9 @@ void rbm_euler_xyz_to_rot(const double a[3], double R[9])
     R[1] = -c1*s2;
     R[2] = s1;
     R[3] = s1*t4 + t3;
-    R[4] = -s1*t6 + t5;
+    R[4] = t5 - s1*t6;
     R[5] = -c1*s0;
-    R[6] = -s1*t5 + t6;
+    R[6] = t6 - s1*t5;
     R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
@@ -141,9 +141,9 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9])
     R[1] = -c1*s2;
     R[2] = s1;
     R[3] = s1*t4 + t3;
-    R[4] = -s1*t6 + t5;
+    R[4] = t5 - s1*t6;
     R[5] = -c1*s0;
-    R[6] = -s1*t5 + t6;
+    R[6] = t6 - s1*t5;
     R[7] = s1*t3 + t4;
     R[8] = c0*c1;
 }
@@ -521,7 +521,7 @@ void rbm_euler_xzy_to_quat(const double a[3], double q[4])
     const double t4 = c_half1*s_half2;
     const double t5 = c_half2*s_half1;
     q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
-    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[1] = c_half1*c_half2*s_half0 - c_half0*t3;
     q[2] = c_half0*t4 - s_half0*t5;
     q[3] = c_half0*t5 + s_half0*t4;
 }
@@ -579,7 +579,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4])
     const float t4 = c_half1*s_half2;
     const float t5 = c_half2*s_half1;
     q[0] = c_half0*c_half1*c_half2 + s_half0*t3;
-    q[1] = -c_half0*t3 + c_half1*c_half2*s_half0;
+    q[1] = c_half1*c_half2*s_half0 - c_half0*t3;
     q[2] = c_half0*t4 - s_half0*t5;
     q[3] = c_half0*t5 + s_half0*t4;
 }
@@ -930,7 +930,7 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double S_a2 = R_2*R_7 - R_1*R_8;
         const double C_a2 = R_0*R_8 - R_2*R_6;
         const double t1 = -R_5;
         const double t2 = sqrt(F2);
@@ -963,7 +963,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float S_a2 = R_2*R_7 - R_1*R_8;
         const float C_a2 = R_0*R_8 - R_2*R_6;
         const float t1 = -R_5;
         const float t2 = sqrtf(F2);
@@ -1034,14 +1034,14 @@ void rbm_euler_yzx_to_rot(const double a[3], double R[9])
     const double t5 = c0*s2;
     const double t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t3 + t6;
+    R[1] = t6 - s1*t3;
     R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
     R[7] = s1*t4 + t5;
-    R[8] = -s1*t6 + t3;
+    R[8] = t3 - s1*t6;
 }
 #endif
 
@@ -1104,14 +1104,14 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9])
     const float t5 = c0*s2;
     const float t6 = s0*s2;
     R[0] = c0*c1;
-    R[1] = -s1*t3 + t6;
+    R[1] = t6 - s1*t3;
     R[2] = s1*t5 + t4;
     R[3] = s1;
     R[4] = c1*c2;
     R[5] = -c1*s2;
     R[6] = -c1*s0;
     R[7] = s1*t4 + t5;
-    R[8] = -s1*t6 + t3;
+    R[8] = t3 - s1*t6;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1353,12 +1353,12 @@ void rbm_euler_zxy_to_rot(const double a[3], double R[9])
     const double t4 = c0*s2;
     const double t5 = c2*s0;
     const double t6 = s0*s2;
-    R[0] = -s1*t6 + t3;
+    R[0] = t3 - s1*t6;
     R[1] = -c1*s0;
     R[2] = s1*t5 + t4;
     R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t3 + t6;
+    R[5] = t6 - s1*t3;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -1423,12 +1423,12 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9])
     const float t4 = c0*s2;
     const float t5 = c2*s0;
     const float t6 = s0*s2;
-    R[0] = -s1*t6 + t3;
+    R[0] = t3 - s1*t6;
     R[1] = -c1*s0;
     R[2] = s1*t5 + t4;
     R[3] = s1*t4 + t5;
     R[4] = c0*c1;
-    R[5] = -s1*t3 + t6;
+    R[5] = t6 - s1*t3;
     R[6] = -c1*s2;
     R[7] = s1;
     R[8] = c1*c2;
@@ -1488,7 +1488,7 @@ void rbm_euler_zxy_to_quat(const double a[3], double q[4])
     const double t5 = c_half0*s_half2;
     const double t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - s_half1*t4;
-    q[1] = -c_half1*t4 + s_half1*t3;
+    q[1] = s_half1*t3 - c_half1*t4;
     q[2] = c_half1*t5 + s_half1*t6;
     q[3] = c_half1*t6 + s_half1*t5;
 }
@@ -1547,7 +1547,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4])
     const float t5 = c_half0*s_half2;
     const float t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - s_half1*t4;
-    q[1] = -c_half1*t4 + s_half1*t3;
+    q[1] = s_half1*t3 - c_half1*t4;
     q[2] = c_half1*t5 + s_half1*t6;
     q[3] = c_half1*t6 + s_half1*t5;
 }
@@ -1808,7 +1808,7 @@ void rbm_euler_zyx_to_quat(const double a[3], double q[4])
     const double t5 = c_half0*s_half1;
     const double t6 = c_half1*s_half0;
     q[0] = c_half2*t3 + s_half2*t4;
-    q[1] = -c_half2*t4 + s_half2*t3;
+    q[1] = s_half2*t3 - c_half2*t4;
     q[2] = c_half2*t5 + s_half2*t6;
     q[3] = c_half2*t6 - s_half2*t5;
 }
@@ -1867,7 +1867,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4])
     const float t5 = c_half0*s_half1;
     const float t6 = c_half1*s_half0;
     q[0] = c_half2*t3 + s_half2*t4;
-    q[1] = -c_half2*t4 + s_half2*t3;
+    q[1] = s_half2*t3 - c_half2*t4;
     q[2] = c_half2*t5 + s_half2*t6;
     q[3] = c_half2*t6 - s_half2*t5;
 }
@@ -1894,7 +1894,7 @@ int rbm_rot_to_euler_zyx(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_0*R_5 + R_2*R_3;
+        const double S_a2 = R_2*R_3 - R_0*R_5;
         const double C_a2 = R_0*R_4 - R_1*R_3;
         const double t1 = -R_6;
         const double t2 = sqrt(F2);
@@ -1927,7 +1927,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_0*R_5 + R_2*R_3;
+        const float S_a2 = R_2*R_3 - R_0*R_5;
         const float C_a2 = R_0*R_4 - R_1*R_3;
         const float t1 = -R_6;
         const float t2 = sqrtf(F2);
@@ -2001,7 +2001,7 @@ void rbm_euler_xyx_to_rot(const double a[3], double R[9])
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t4 + t3;
+    R[4] = t3 - c1*t4;
     R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
     R[7] = c1*t5 + t6;
@@ -2071,7 +2071,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9])
     R[1] = s1*s2;
     R[2] = c2*s1;
     R[3] = s0*s1;
-    R[4] = -c1*t4 + t3;
+    R[4] = t3 - c1*t4;
     R[5] = -c1*t6 - t5;
     R[6] = -c0*s1;
     R[7] = c1*t5 + t6;
@@ -2133,7 +2133,7 @@ void rbm_euler_xyx_to_quat(const double a[3], double q[4])
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
     q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
-    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[3] = c_half2*s_half0*s_half1 - c_half0*t5;
 }
 #endif
 
@@ -2191,7 +2191,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4])
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
     q[2] = c_half0*c_half2*s_half1 + s_half0*t5;
-    q[3] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[3] = c_half2*s_half0*s_half1 - c_half0*t5;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2325,7 +2325,7 @@ void rbm_euler_xzx_to_rot(const double a[3], double R[9])
     R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
     R[7] = c1*t5 + t6;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 #endif
 
@@ -2395,7 +2395,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9])
     R[5] = -c1*t6 - t5;
     R[6] = s0*s1;
     R[7] = c1*t5 + t6;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2453,7 +2453,7 @@ void rbm_euler_xzx_to_quat(const double a[3], double q[4])
     const double t6 = s_half0*s_half1;
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
-    q[2] = -c_half2*t6 + s_half2*t5;
+    q[2] = s_half2*t5 - c_half2*t6;
     q[3] = c_half2*t5 + s_half2*t6;
 }
 #endif
@@ -2512,7 +2512,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4])
     const float t6 = s_half0*s_half1;
     q[0] = c_half2*t3 - s_half2*t4;
     q[1] = c_half2*t4 + s_half2*t3;
-    q[2] = -c_half2*t6 + s_half2*t5;
+    q[2] = s_half2*t5 - c_half2*t6;
     q[3] = c_half2*t5 + s_half2*t6;
 }
 
@@ -2639,7 +2639,7 @@ void rbm_euler_yxy_to_rot(const double a[3], double R[9])
     const double t4 = s0*s2;
     const double t5 = c0*s2;
     const double t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = s0*s1;
     R[2] = c1*t6 + t5;
     R[3] = s1*s2;
@@ -2709,7 +2709,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9])
     const float t4 = s0*s2;
     const float t5 = c0*s2;
     const float t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = s0*s1;
     R[2] = c1*t6 + t5;
     R[3] = s1*s2;
@@ -2860,7 +2860,7 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_1*R_8 + R_2*R_7;
+        const double S_a2 = R_2*R_7 - R_1*R_8;
         const double C_a2 = R_0*R_7 - R_1*R_6;
         const double t1 = sqrt(F2);
         a[0] = atan2((R_1 + 0.0), R_7);
@@ -2892,7 +2892,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_1*R_8 + R_2*R_7;
+        const float S_a2 = R_2*R_7 - R_1*R_8;
         const float C_a2 = R_0*R_7 - R_1*R_6;
         const float t1 = sqrtf(F2);
         a[0] = atan2f((R_1 + 0.0F), R_7);
@@ -2969,7 +2969,7 @@ void rbm_euler_yzy_to_rot(const double a[3], double R[9])
     R[5] = s1*s2;
     R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 #endif
 
@@ -3039,7 +3039,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9])
     R[5] = s1*s2;
     R[6] = -c1*t5 - t6;
     R[7] = s0*s1;
-    R[8] = -c1*t3 + t4;
+    R[8] = t4 - c1*t3;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -3095,7 +3095,7 @@ void rbm_euler_yzy_to_quat(const double a[3], double q[4])
     const double t4 = c_half1*s_half0;
     const double t5 = s_half1*s_half2;
     q[0] = c_half2*t3 - s_half2*t4;
-    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[1] = c_half2*s_half0*s_half1 - c_half0*t5;
     q[2] = c_half2*t4 + s_half2*t3;
     q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
@@ -3153,7 +3153,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4])
     const float t4 = c_half1*s_half0;
     const float t5 = s_half1*s_half2;
     q[0] = c_half2*t3 - s_half2*t4;
-    q[1] = -c_half0*t5 + c_half2*s_half0*s_half1;
+    q[1] = c_half2*s_half0*s_half1 - c_half0*t5;
     q[2] = c_half2*t4 + s_half2*t3;
     q[3] = c_half0*c_half2*s_half1 + s_half0*t5;
 }
@@ -3176,7 +3176,7 @@ int rbm_rot_to_euler_yzy(const double R[9], double a[3])
         const double t0 = 0.5*3.141592653589793;
         a[0] = atan2((R_2 + 0.0), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysign(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
-        a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
+        a[2] = ((C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7) - (C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
@@ -3208,7 +3208,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
         const float t0 = 0.5F*3.1415927F;
         a[0] = atan2f((R_2 + 0.0F), R_8) + ((R_2 + R_8) - (R_2 + R_8));
         a[1] = t0 - copysignf(t0, R_4) + ((F2 + R_4) - (F2 + R_4));
-        a[2] = ((-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7) - (-C*R_6 + C*R_8 - R_0*R_7 + R_2*R_7));
+        a[2] = ((C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7) - (C*R_8 - C*R_6 - R_0*R_7 + R_2*R_7));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
@@ -3281,7 +3281,7 @@ void rbm_euler_zxz_to_rot(const double a[3], double R[9])
     const double t4 = s0*s2;
     const double t5 = c0*s2;
     const double t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
     R[3] = c1*t5 + t6;
@@ -3351,7 +3351,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9])
     const float t4 = s0*s2;
     const float t5 = c0*s2;
     const float t6 = c2*s0;
-    R[0] = -c1*t4 + t3;
+    R[0] = t3 - c1*t4;
     R[1] = -c1*t6 - t5;
     R[2] = s0*s1;
     R[3] = c1*t5 + t6;
@@ -3417,7 +3417,7 @@ void rbm_euler_zxz_to_quat(const double a[3], double q[4])
     const double t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - c_half1*t4;
     q[1] = s_half1*t3 + s_half1*t4;
-    q[2] = -s_half1*t5 + s_half1*t6;
+    q[2] = s_half1*t6 - s_half1*t5;
     q[3] = c_half1*t5 + c_half1*t6;
 }
 #endif
@@ -3476,7 +3476,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4])
     const float t6 = c_half2*s_half0;
     q[0] = c_half1*t3 - c_half1*t4;
     q[1] = s_half1*t3 + s_half1*t4;
-    q[2] = -s_half1*t5 + s_half1*t6;
+    q[2] = s_half1*t6 - s_half1*t5;
     q[3] = c_half1*t5 + c_half1*t6;
 }
 
@@ -3607,7 +3607,7 @@ void rbm_euler_zyz_to_rot(const double a[3], double R[9])
     R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
     R[3] = c1*t5 + t6;
-    R[4] = -c1*t3 + t4;
+    R[4] = t4 - c1*t3;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -3677,7 +3677,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9])
     R[1] = -c1*t6 - t5;
     R[2] = c0*s1;
     R[3] = c1*t5 + t6;
-    R[4] = -c1*t3 + t4;
+    R[4] = t4 - c1*t3;
     R[5] = s0*s1;
     R[6] = -c2*s1;
     R[7] = s1*s2;
@@ -3820,12 +3820,12 @@ int rbm_rot_to_euler_zyz(const double R[9], double a[3])
         const double t0 = 0.5*3.141592653589793;
         a[0] = atan2((S_lock + 0.0), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysign(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
-        a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
+        a[2] = ((R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4) - (R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const double S_a2 = -R_0*R_5 + R_2*R_3;
-        const double C_a2 = -R_1*R_5 + R_2*R_4;
+        const double S_a2 = R_2*R_3 - R_0*R_5;
+        const double C_a2 = R_2*R_4 - R_1*R_5;
         const double t1 = sqrt(F2);
         a[0] = atan2((R_5 + 0.0), R_2);
         a[1] = atan2((t1 + 0.0), R_8) + ((R_8 + t1) - (R_8 + t1));
@@ -3852,12 +3852,12 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
         const float t0 = 0.5F*3.1415927F;
         a[0] = atan2f((S_lock + 0.0F), R_4) + ((R_4 + S_lock) - (R_4 + S_lock));
         a[1] = t0 - copysignf(t0, R_8) + ((F2 + R_8) - (F2 + R_8));
-        a[2] = ((-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4) - (-R_0*R_5 - R_1*R_5 + R_2*R_3 + R_2*R_4));
+        a[2] = ((R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4) - (R_2*R_3 - R_0*R_5 - R_1*R_5 + R_2*R_4));
         return 1;
     } else {
         /* a0 from column k, a2 completing it */
-        const float S_a2 = -R_0*R_5 + R_2*R_3;
-        const float C_a2 = -R_1*R_5 + R_2*R_4;
+        const float S_a2 = R_2*R_3 - R_0*R_5;
+        const float C_a2 = R_2*R_4 - R_1*R_5;
         const float t1 = sqrtf(F2);
         a[0] = atan2f((R_5 + 0.0F), R_2);
         a[1] = atan2f((t1 + 0.0F), R_8) + ((R_8 + t1) - (R_8 + t1));

@@ -22,7 +22,7 @@ void rbm_quat_to_rot(const double q[4], double R[9])
     const double bw0 = q_1*s;
     const double bw1 = q_2*s;
     const double bw2 = q_3*s;
-    const double t0 = -s*uu + 1.0;
+    const double t0 = 1.0 - s*uu;
     const double t1 = bw0*q_2;
     const double t2 = q_0*s;
     const double t3 = q_3*t2;
@@ -55,7 +55,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     const float bw0 = q_1*s;
     const float bw1 = q_2*s;
     const float bw2 = q_3*s;
-    const float t0 = -s*uu + 1.0F;
+    const float t0 = 1.0F - s*uu;
     const float t1 = bw0*q_2;
     const float t2 = q_0*s;
     const float t3 = q_3*t2;
@@ -94,21 +94,21 @@ void rbm_rot_to_quat(const double R[9], double q[4])
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = 0.5/sqrt(t_clamped);
         q[0] = s*t;
-        q[1] = s*(-R_5 + R_7);
+        q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
-        q[3] = s*(-R_1 + R_3);
+        q[3] = s*(R_3 - R_1);
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const double t = R_0 - R_4 - R_8 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), -R_5 + R_7);
-        q[0] = s*(-R_5 + R_7);
+        const double s = copysign(0.5/sqrt(t_clamped), R_7 - R_5);
+        q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
         q[3] = s*(R_2 + R_6);
     } else if (R_4 >= R_8) {
         /* y^2 largest */
-        const double t = -R_0 + R_4 - R_8 + 1.0;
+        const double t = R_4 - R_0 - R_8 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
         const double s = copysign(0.5/sqrt(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
@@ -117,10 +117,10 @@ void rbm_rot_to_quat(const double R[9], double q[4])
         q[3] = s*(R_5 + R_7);
     } else {
         /* z^2 largest */
-        const double t = -R_0 - R_4 + R_8 + 1.0;
+        const double t = R_8 - R_0 - R_4 + 1.0;
         const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), -R_1 + R_3);
-        q[0] = s*(-R_1 + R_3);
+        const double s = copysign(0.5/sqrt(t_clamped), R_3 - R_1);
+        q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
         q[3] = s*t;
@@ -147,21 +147,21 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = 0.5F/sqrtf(t_clamped);
         q[0] = s*t;
-        q[1] = s*(-R_5 + R_7);
+        q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
-        q[3] = s*(-R_1 + R_3);
+        q[3] = s*(R_3 - R_1);
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const float t = R_0 - R_4 - R_8 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), -R_5 + R_7);
-        q[0] = s*(-R_5 + R_7);
+        const float s = copysignf(0.5F/sqrtf(t_clamped), R_7 - R_5);
+        q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
         q[3] = s*(R_2 + R_6);
     } else if (R_4 >= R_8) {
         /* y^2 largest */
-        const float t = -R_0 + R_4 - R_8 + 1.0F;
+        const float t = R_4 - R_0 - R_8 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
         const float s = copysignf(0.5F/sqrtf(t_clamped), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
@@ -170,10 +170,10 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
         q[3] = s*(R_5 + R_7);
     } else {
         /* z^2 largest */
-        const float t = -R_0 - R_4 + R_8 + 1.0F;
+        const float t = R_8 - R_0 - R_4 + 1.0F;
         const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), -R_1 + R_3);
-        q[0] = s*(-R_1 + R_3);
+        const float s = copysignf(0.5F/sqrtf(t_clamped), R_3 - R_1);
+        q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
         q[3] = s*t;
@@ -264,7 +264,7 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     const double t0 = bw0*q_3;
     const double t1 = q_0*s;
     const double t2 = q_2*t1;
-    const double t3 = -s*uu + 1.0;
+    const double t3 = 1.0 - s*uu;
     const double t4 = bw0*q_2;
     const double t5 = q_3*t1;
     const double t6 = bw1*q_3;
@@ -294,7 +294,7 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     const float t0 = bw0*q_3;
     const float t1 = q_0*s;
     const float t2 = q_2*t1;
-    const float t3 = -s*uu + 1.0F;
+    const float t3 = 1.0F - s*uu;
     const float t4 = bw0*q_2;
     const float t5 = q_3*t1;
     const float t6 = bw1*q_3;
@@ -432,7 +432,7 @@ void rbm_quat_log(const double q[4], double w[3])
     } else if (w2 < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const double t1 = 1.0/sqrt(uu);
-        const double t2 = t1*(-2.0*atan(q_0*t1) + copysign(3.141592653589793, q_0));
+        const double t2 = t1*(copysign(3.141592653589793, q_0) - 2.0*atan(q_0*t1));
         w[0] = q_1*t2;
         w[1] = q_2*t2;
         w[2] = q_3*t2;
@@ -476,7 +476,7 @@ void rbm_quat_log_f(const float q[4], float w[3])
     } else if (w2 < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const float t1 = 1.0F/sqrtf(uu);
-        const float t2 = t1*(-2.0F*atanf(q_0*t1) + copysignf(3.1415927F, q_0));
+        const float t2 = t1*(copysignf(3.1415927F, q_0) - 2.0F*atanf(q_0*t1));
         w[0] = q_1*t2;
         w[1] = q_2*t2;
         w[2] = q_3*t2;
@@ -531,7 +531,7 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
         } else if (w2 < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const double t1 = 1.0/sqrt(uu);
-            const double t2 = t1*(-2.0*atan(d0*t1) + copysign(3.141592653589793, d0));
+            const double t2 = t1*(copysign(3.141592653589793, d0) - 2.0*atan(d0*t1));
             om0 = d1*t2;
             om1 = d2*t2;
             om2 = d3*t2;
@@ -613,7 +613,7 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
         } else if (w2 < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const float t1 = 1.0F/sqrtf(uu);
-            const float t2 = t1*(-2.0F*atanf(d0*t1) + copysignf(3.1415927F, d0));
+            const float t2 = t1*(copysignf(3.1415927F, d0) - 2.0F*atanf(d0*t1));
             om0 = d1*t2;
             om1 = d2*t2;
             om2 = d3*t2;

@@ -93,7 +93,7 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double bw0 = b*w_0;
     const double bw1 = b*w_1;
     const double bw2 = b*w_2;
-    const double t1 = -b*theta2 + 1.0;
+    const double t1 = 1.0 - b*theta2;
     const double t2 = a*w_2;
     const double t3 = a*w_1;
     const double t4 = a*w_0;
@@ -101,12 +101,12 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double t6 = bw0*w_2;
     const double t7 = bw1*w_2;
     R[0] = bw0*w_0 + t1;
-    R[1] = -t2 + t5;
+    R[1] = t5 - t2;
     R[2] = t3 + t6;
     R[3] = t2 + t5;
     R[4] = bw1*w_1 + t1;
-    R[5] = -t4 + t7;
-    R[6] = -t3 + t6;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
     R[7] = t4 + t7;
     R[8] = bw2*w_2 + t1;
 }
@@ -136,7 +136,7 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float bw0 = b*w_0;
     const float bw1 = b*w_1;
     const float bw2 = b*w_2;
-    const float t1 = -b*theta2 + 1.0F;
+    const float t1 = 1.0F - b*theta2;
     const float t2 = a*w_2;
     const float t3 = a*w_1;
     const float t4 = a*w_0;
@@ -144,12 +144,12 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float t6 = bw0*w_2;
     const float t7 = bw1*w_2;
     R[0] = bw0*w_0 + t1;
-    R[1] = -t2 + t5;
+    R[1] = t5 - t2;
     R[2] = t3 + t6;
     R[3] = t2 + t5;
     R[4] = bw1*w_1 + t1;
-    R[5] = -t4 + t7;
-    R[6] = -t3 + t6;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
     R[7] = t4 + t7;
     R[8] = bw2*w_2 + t1;
 }
@@ -168,9 +168,9 @@ void rbm_so3_log(const double R[9], double w[3])
     const double R_7 = R[7];
     const double R_8 = R[8];
     const double cos_theta = 0.5*(R_0 + R_4 + R_8 - 1.0);
-    const double v0 = 0.5*(-R_5 + R_7);
+    const double v0 = 0.5*(R_7 - R_5);
     const double v1 = 0.5*(R_2 - R_6);
-    const double v2 = 0.5*(-R_1 + R_3);
+    const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -190,8 +190,26 @@ void rbm_so3_log(const double R[9], double w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -217,7 +235,8 @@ void rbm_so3_log(const double R[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -227,14 +246,13 @@ void rbm_so3_log(const double R[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -255,9 +273,9 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float R_7 = R[7];
     const float R_8 = R[8];
     const float cos_theta = 0.5F*(R_0 + R_4 + R_8 - 1.0F);
-    const float v0 = 0.5F*(-R_5 + R_7);
+    const float v0 = 0.5F*(R_7 - R_5);
     const float v1 = 0.5F*(R_2 - R_6);
-    const float v2 = 0.5F*(-R_1 + R_3);
+    const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -277,8 +295,26 @@ void rbm_so3_log_f(const float R[9], float w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (R_0 >= R_4 && R_0 >= R_8) {
@@ -304,7 +340,8 @@ void rbm_so3_log_f(const float R[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -314,14 +351,13 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -522,7 +558,7 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double t2 = bw0*w_1 + t1;
     const double t3 = a*w_1;
     const double t4 = bw0*w_2 - t3;
-    const double t5 = -b*theta2 + 1.0;
+    const double t5 = 1.0 - b*theta2;
     const double t6 = bw0*w_0 + t5;
     const double t7 = a*w_0;
     const double t8 = bw1*w_2 + t7;
@@ -580,7 +616,7 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float t2 = bw0*w_1 + t1;
     const float t3 = a*w_1;
     const float t4 = bw0*w_2 - t3;
-    const float t5 = -b*theta2 + 1.0F;
+    const float t5 = 1.0F - b*theta2;
     const float t6 = bw0*w_0 + t5;
     const float t7 = a*w_0;
     const float t8 = bw1*w_2 + t7;
@@ -632,9 +668,9 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-    const double v0 = 0.5*(-M5 + M7);
+    const double v0 = 0.5*(M7 - M5);
     const double v1 = 0.5*(M2 - M6);
-    const double v2 = 0.5*(-M1 + M3);
+    const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -654,8 +690,26 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -681,7 +735,8 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -691,14 +746,13 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -737,9 +791,9 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-    const float v0 = 0.5F*(-M5 + M7);
+    const float v0 = 0.5F*(M7 - M5);
     const float v1 = 0.5F*(M2 - M6);
-    const float v2 = 0.5F*(-M1 + M3);
+    const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -759,8 +813,26 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -786,7 +858,8 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -796,14 +869,13 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     w[0] = f*u0;
     w[1] = f*u1;
@@ -842,9 +914,9 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-    const double v0 = 0.5*(-M5 + M7);
+    const double v0 = 0.5*(M7 - M5);
     const double v1 = 0.5*(M2 - M6);
-    const double v2 = 0.5*(-M1 + M3);
+    const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0) {
@@ -864,8 +936,26 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const double sin_theta = sqrt(s2);
+        double g_mid;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        f = 3.141592653589793/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const double one_minus_cos = 1.0 - cos_theta;
         double r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -891,7 +981,8 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             r_k = t2;
         }
         const double m = 2.0*one_minus_cos*r_k;
-        const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
         double g_pi;
         {
@@ -901,14 +992,13 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double cos_quarter_theta = sqrt(cos2_quarter);
             const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
             const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
         }
-        const double t3 = 1.0/sqrt(m);
-        f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     const double d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrt(d2);
@@ -946,9 +1036,9 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
     const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
     const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-    const float v0 = 0.5F*(-M5 + M7);
+    const float v0 = 0.5F*(M7 - M5);
     const float v1 = 0.5F*(M2 - M6);
-    const float v2 = 0.5F*(-M1 + M3);
+    const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F) {
@@ -968,8 +1058,26 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         u0 = v0;
         u1 = v1;
         u2 = v2;
+    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+        const float sin_theta = sqrtf(s2);
+        float g_mid;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        f = 3.1415927F/sin_theta - g_mid;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
     } else {
-        /* cos theta < 0: axis from the symmetric part */
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
         const float one_minus_cos = 1.0F - cos_theta;
         float r0, r1, r2, r_k;
         if (M0 >= M4 && M0 >= M8) {
@@ -995,7 +1103,8 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             r_k = t2;
         }
         const float m = 2.0F*one_minus_cos*r_k;
-        const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
         const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
         float g_pi;
         {
@@ -1005,14 +1114,13 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float cos_quarter_theta = sqrtf(cos2_quarter);
             const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
             const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
         }
-        const float t3 = 1.0F/sqrtf(m);
-        f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-        u0 = r0*t3;
-        u1 = r1*t3;
-        u2 = r2*t3;
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
     }
     const float d2 = (f*f)*(u0*u0) + (f*f)*(u1*u1) + (f*f)*(u2*u2);
     return sqrtf(d2);
@@ -1053,9 +1161,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         const double M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
         const double M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
         const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-        const double v0 = 0.5*(-M5 + M7);
+        const double v0 = 0.5*(M7 - M5);
         const double v1 = 0.5*(M2 - M6);
-        const double v2 = 0.5*(-M1 + M3);
+        const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2;
         if (cos_theta >= 0.0) {
@@ -1075,8 +1183,26 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
             u0 = v0;
             u1 = v1;
             u2 = v2;
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            f = 3.141592653589793/sin_theta - g_mid;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
@@ -1102,7 +1228,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 r_k = t2;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -1112,14 +1239,13 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = 1.0/sqrt(m);
-            f = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            u0 = r0*t3;
-            u1 = r1*t3;
-            u2 = r2*t3;
+            f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1129,9 +1255,9 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t4 = 0.25*theta2;
-        q = t4*(t4*(t4*(t4*(t4*(t4*(t4*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t4*(t4*(t4*(t4*(t4*(t4*(t4*(t4*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        const double t3 = 0.25*theta2;
+        q = t3*(t3*(t3*(t3*(t3*(t3*(t3*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
+        cos_half = t3*(t3*(t3*(t3*(t3*(t3*(t3*(t3*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1143,31 +1269,31 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     const double bw0 = b*s_0*w0;
     const double bw1 = b*s_0*w1;
     const double bw2 = b*s_0*w2;
-    const double t5 = a*s_0;
-    const double t6 = t5*w2;
-    const double t7 = bw0*s_0;
-    const double t8 = t6 + t7*w1;
-    const double t9 = -b*theta2 + 1.0;
-    const double t10 = t7*w0 + t9;
-    const double t11 = t5*w1;
-    const double t12 = bw0*s_0*w2 - t11;
-    const double t13 = t5*w0;
-    const double t14 = bw1*s_0;
-    const double t15 = t13 + t14*w2;
-    const double t16 = bw0*s_0*w1 - t6;
-    const double t17 = t14*w1 + t9;
-    const double t18 = t11 + t7*w2;
-    const double t19 = bw1*s_0*w2 - t13;
-    const double t20 = bw2*s_0*w2 + t9;
-    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
-    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
-    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
-    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
-    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
-    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
-    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
-    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
-    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
+    const double t4 = a*s_0;
+    const double t5 = t4*w2;
+    const double t6 = bw0*s_0;
+    const double t7 = t5 + t6*w1;
+    const double t8 = 1.0 - b*theta2;
+    const double t9 = t6*w0 + t8;
+    const double t10 = t4*w1;
+    const double t11 = bw0*s_0*w2 - t10;
+    const double t12 = t4*w0;
+    const double t13 = bw1*s_0;
+    const double t14 = t12 + t13*w2;
+    const double t15 = bw0*s_0*w1 - t5;
+    const double t16 = t13*w1 + t8;
+    const double t17 = t10 + t6*w2;
+    const double t18 = bw1*s_0*w2 - t12;
+    const double t19 = bw2*s_0*w2 + t8;
+    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
+    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
+    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
+    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
+    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
+    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
+    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
+    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
+    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
 }
 #endif
 
@@ -1205,9 +1331,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         const float M7 = R1_2*R2_1 + R1_5*R2_4 + R1_8*R2_7;
         const float M8 = R1_2*R2_2 + R1_5*R2_5 + R1_8*R2_8;
         const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-        const float v0 = 0.5F*(-M5 + M7);
+        const float v0 = 0.5F*(M7 - M5);
         const float v1 = 0.5F*(M2 - M6);
-        const float v2 = 0.5F*(-M1 + M3);
+        const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2;
         if (cos_theta >= 0.0F) {
@@ -1227,8 +1353,26 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
             u0 = v0;
             u1 = v1;
             u2 = v2;
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            f = 3.1415927F/sin_theta - g_mid;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
@@ -1254,7 +1398,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 r_k = t2;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -1264,14 +1409,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = 1.0F/sqrtf(m);
-            f = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            u0 = r0*t3;
-            u1 = r1*t3;
-            u2 = r2*t3;
+            f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1281,9 +1425,9 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t4 = 0.25F*theta2;
-        q = t4*(t4*(t4*(t4*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t4*(t4*(t4*(t4*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        const float t3 = 0.25F*theta2;
+        q = t3*(t3*(t3*(t3*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
+        cos_half = t3*(t3*(t3*(t3*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1295,31 +1439,31 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     const float bw0 = b*s_0*w0;
     const float bw1 = b*s_0*w1;
     const float bw2 = b*s_0*w2;
-    const float t5 = a*s_0;
-    const float t6 = t5*w2;
-    const float t7 = bw0*s_0;
-    const float t8 = t6 + t7*w1;
-    const float t9 = -b*theta2 + 1.0F;
-    const float t10 = t7*w0 + t9;
-    const float t11 = t5*w1;
-    const float t12 = bw0*s_0*w2 - t11;
-    const float t13 = t5*w0;
-    const float t14 = bw1*s_0;
-    const float t15 = t13 + t14*w2;
-    const float t16 = bw0*s_0*w1 - t6;
-    const float t17 = t14*w1 + t9;
-    const float t18 = t11 + t7*w2;
-    const float t19 = bw1*s_0*w2 - t13;
-    const float t20 = bw2*s_0*w2 + t9;
-    R[0] = R1_0*t10 + R1_1*t8 + R1_2*t12;
-    R[1] = R1_0*t16 + R1_1*t17 + R1_2*t15;
-    R[2] = R1_0*t18 + R1_1*t19 + R1_2*t20;
-    R[3] = R1_3*t10 + R1_4*t8 + R1_5*t12;
-    R[4] = R1_3*t16 + R1_4*t17 + R1_5*t15;
-    R[5] = R1_3*t18 + R1_4*t19 + R1_5*t20;
-    R[6] = R1_6*t10 + R1_7*t8 + R1_8*t12;
-    R[7] = R1_6*t16 + R1_7*t17 + R1_8*t15;
-    R[8] = R1_6*t18 + R1_7*t19 + R1_8*t20;
+    const float t4 = a*s_0;
+    const float t5 = t4*w2;
+    const float t6 = bw0*s_0;
+    const float t7 = t5 + t6*w1;
+    const float t8 = 1.0F - b*theta2;
+    const float t9 = t6*w0 + t8;
+    const float t10 = t4*w1;
+    const float t11 = bw0*s_0*w2 - t10;
+    const float t12 = t4*w0;
+    const float t13 = bw1*s_0;
+    const float t14 = t12 + t13*w2;
+    const float t15 = bw0*s_0*w1 - t5;
+    const float t16 = t13*w1 + t8;
+    const float t17 = t10 + t6*w2;
+    const float t18 = bw1*s_0*w2 - t12;
+    const float t19 = bw2*s_0*w2 + t8;
+    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
+    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
+    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
+    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
+    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
+    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
+    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
+    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
+    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1355,7 +1499,7 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double bw0 = c*w_0;
     const double bw1 = c*w_1;
     const double bw2 = c*w_2;
-    const double t1 = -c*theta2 + 1.0;
+    const double t1 = 1.0 - c*theta2;
     const double t2 = b*w_2;
     const double t3 = b*w_1;
     const double t4 = b*w_0;
@@ -1363,12 +1507,12 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double t6 = bw0*w_2;
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t5;
+    J[1] = t5 - t2;
     J[2] = t3 + t6;
     J[3] = t2 + t5;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t4 + t7;
-    J[6] = -t3 + t6;
+    J[5] = t7 - t4;
+    J[6] = t6 - t3;
     J[7] = t4 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1406,7 +1550,7 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float bw0 = c*w_0;
     const float bw1 = c*w_1;
     const float bw2 = c*w_2;
-    const float t1 = -c*theta2 + 1.0F;
+    const float t1 = 1.0F - c*theta2;
     const float t2 = b*w_2;
     const float t3 = b*w_1;
     const float t4 = b*w_0;
@@ -1414,12 +1558,12 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float t6 = bw0*w_2;
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t5;
+    J[1] = t5 - t2;
     J[2] = t3 + t6;
     J[3] = t2 + t5;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t4 + t7;
-    J[6] = -t3 + t6;
+    J[5] = t7 - t4;
+    J[6] = t6 - t3;
     J[7] = t4 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1457,7 +1601,7 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double bw0 = c*w_0;
     const double bw1 = c*w_1;
     const double bw2 = c*w_2;
-    const double t1 = -c*theta2 + 1.0;
+    const double t1 = 1.0 - c*theta2;
     const double t2 = b*w_2;
     const double t3 = b*w_1;
     const double t4 = b*w_0;
@@ -1466,12 +1610,12 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t5;
-    J[2] = -t3 + t6;
-    J[3] = -t2 + t5;
+    J[2] = t6 - t3;
+    J[3] = t5 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t4 + t7;
     J[6] = t3 + t6;
-    J[7] = -t4 + t7;
+    J[7] = t7 - t4;
     J[8] = bw2*w_2 + t1;
 }
 #endif
@@ -1508,7 +1652,7 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float bw0 = c*w_0;
     const float bw1 = c*w_1;
     const float bw2 = c*w_2;
-    const float t1 = -c*theta2 + 1.0F;
+    const float t1 = 1.0F - c*theta2;
     const float t2 = b*w_2;
     const float t3 = b*w_1;
     const float t4 = b*w_0;
@@ -1517,12 +1661,12 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t5;
-    J[2] = -t3 + t6;
-    J[3] = -t2 + t5;
+    J[2] = t6 - t3;
+    J[3] = t5 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t4 + t7;
     J[6] = t3 + t6;
-    J[7] = -t4 + t7;
+    J[7] = t7 - t4;
     J[8] = bw2*w_2 + t1;
 }
 
@@ -1558,7 +1702,7 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double bw0 = e*w_0;
     const double bw1 = e*w_1;
     const double bw2 = e*w_2;
-    const double t1 = -e*theta2 + 1.0;
+    const double t1 = 1.0 - e*theta2;
     const double t2 = 0.5*w_2;
     const double t3 = bw0*w_1;
     const double t4 = 0.5*w_1;
@@ -1567,12 +1711,12 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t3;
-    J[2] = -t4 + t5;
-    J[3] = -t2 + t3;
+    J[2] = t5 - t4;
+    J[3] = t3 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t6 + t7;
     J[6] = t4 + t5;
-    J[7] = -t6 + t7;
+    J[7] = t7 - t6;
     J[8] = bw2*w_2 + t1;
 }
 #endif
@@ -1608,7 +1752,7 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float bw0 = e*w_0;
     const float bw1 = e*w_1;
     const float bw2 = e*w_2;
-    const float t1 = -e*theta2 + 1.0F;
+    const float t1 = 1.0F - e*theta2;
     const float t2 = 0.5F*w_2;
     const float t3 = bw0*w_1;
     const float t4 = 0.5F*w_1;
@@ -1617,12 +1761,12 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
     J[1] = t2 + t3;
-    J[2] = -t4 + t5;
-    J[3] = -t2 + t3;
+    J[2] = t5 - t4;
+    J[3] = t3 - t2;
     J[4] = bw1*w_1 + t1;
     J[5] = t6 + t7;
     J[6] = t4 + t5;
-    J[7] = -t6 + t7;
+    J[7] = t7 - t6;
     J[8] = bw2*w_2 + t1;
 }
 
@@ -1658,7 +1802,7 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double bw0 = e*w_0;
     const double bw1 = e*w_1;
     const double bw2 = e*w_2;
-    const double t1 = -e*theta2 + 1.0;
+    const double t1 = 1.0 - e*theta2;
     const double t2 = 0.5*w_2;
     const double t3 = bw0*w_1;
     const double t4 = 0.5*w_1;
@@ -1666,12 +1810,12 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double t6 = 0.5*w_0;
     const double t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t3;
+    J[1] = t3 - t2;
     J[2] = t4 + t5;
     J[3] = t2 + t3;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t6 + t7;
-    J[6] = -t4 + t5;
+    J[5] = t7 - t6;
+    J[6] = t5 - t4;
     J[7] = t6 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1708,7 +1852,7 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float bw0 = e*w_0;
     const float bw1 = e*w_1;
     const float bw2 = e*w_2;
-    const float t1 = -e*theta2 + 1.0F;
+    const float t1 = 1.0F - e*theta2;
     const float t2 = 0.5F*w_2;
     const float t3 = bw0*w_1;
     const float t4 = 0.5F*w_1;
@@ -1716,12 +1860,12 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float t6 = 0.5F*w_0;
     const float t7 = bw1*w_2;
     J[0] = bw0*w_0 + t1;
-    J[1] = -t2 + t3;
+    J[1] = t3 - t2;
     J[2] = t4 + t5;
     J[3] = t2 + t3;
     J[4] = bw1*w_1 + t1;
-    J[5] = -t6 + t7;
-    J[6] = -t4 + t5;
+    J[5] = t7 - t6;
+    J[6] = t5 - t4;
     J[7] = t6 + t7;
     J[8] = bw2*w_2 + t1;
 }
@@ -1763,11 +1907,11 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double cw0 = c*w_0;
     const double cw1 = c*w_1;
     const double cw2 = c*w_2;
-    const double t1 = -b*theta2 + 1.0;
+    const double t1 = 1.0 - b*theta2;
     const double t2 = a*w_2;
     const double t3 = a*w_1;
     const double t4 = a*w_0;
-    const double t5 = -c*theta2 + 1.0;
+    const double t5 = 1.0 - c*theta2;
     const double t6 = b*w_2;
     const double t7 = b*w_1;
     const double t8 = b*w_0;
@@ -1780,7 +1924,7 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     J_R[0] = bw0*w_0 + t1;
     J_R[1] = t2 + t9;
     J_R[2] = t10 - t3;
-    J_R[3] = -t2 + t9;
+    J_R[3] = t9 - t2;
     J_R[4] = bw1*w_1 + t1;
     J_R[5] = t11 + t4;
     J_R[6] = t10 + t3;
@@ -1834,11 +1978,11 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float cw0 = c*w_0;
     const float cw1 = c*w_1;
     const float cw2 = c*w_2;
-    const float t1 = -b*theta2 + 1.0F;
+    const float t1 = 1.0F - b*theta2;
     const float t2 = a*w_2;
     const float t3 = a*w_1;
     const float t4 = a*w_0;
-    const float t5 = -c*theta2 + 1.0F;
+    const float t5 = 1.0F - c*theta2;
     const float t6 = b*w_2;
     const float t7 = b*w_1;
     const float t8 = b*w_0;
@@ -1851,7 +1995,7 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     J_R[0] = bw0*w_0 + t1;
     J_R[1] = t2 + t9;
     J_R[2] = t10 - t3;
-    J_R[3] = -t2 + t9;
+    J_R[3] = t9 - t2;
     J_R[4] = bw1*w_1 + t1;
     J_R[5] = t11 + t4;
     J_R[6] = t10 + t3;
@@ -1902,9 +2046,9 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     double w0, w1, w2, cot_half;
     {
         const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
-        const double v0 = 0.5*(-M5 + M7);
+        const double v0 = 0.5*(M7 - M5);
         const double v1 = 0.5*(M2 - M6);
-        const double v2 = 0.5*(-M1 + M3);
+        const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0) {
@@ -1925,34 +2069,56 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
             u1 = v1;
             u2 = v2;
             k_half = 0.5*(g*(cos_theta + 1.0));
+        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const double sin_theta = sqrt(s2);
+            const double one_minus_cos = 1.0 - cos_theta;
+            double g_mid;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            const double t0 = 3.141592653589793/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t0 = 2.0*(M0 - cos_theta);
-                r0 = t0;
+                const double t1 = 2.0*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t0;
+                r_k = t1;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t1 = 2.0*(M4 - cos_theta);
+                const double t2 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t1;
+                r1 = t2;
                 r2 = M5 + M7;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const double t2 = 2.0*(M8 - cos_theta);
+                const double t3 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const double m = 2.0*one_minus_cos*r_k;
-            const double sin_signed = r0*v0/sqrt(m) + r1*v1/sqrt(m) + r2*v2/sqrt(m);
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
             double g_pi;
             {
@@ -1962,16 +2128,15 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double cos_quarter_theta = sqrt(cos2_quarter);
                 const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
                 const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
+                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t3 = -g_pi*sin_clamped + copysign(3.141592653589793, sin_signed) + (sin_signed - sin_signed);
-            const double t4 = 1.0/sqrt(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5*sin_signed*t3/one_minus_cos;
+            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1990,11 +2155,11 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double bw0 = e*w0;
     const double bw1 = e*w1;
     const double bw2 = e*w2;
-    const double t5 = -e*theta2 + 1.0;
+    const double t5 = 1.0 - e*theta2;
     const double t6 = bw0*w0 + t5;
     const double t7 = 0.5*w2;
     const double t8 = bw0*w1;
-    const double t9 = -t7 + t8;
+    const double t9 = t8 - t7;
     const double t10 = 0.5*w1;
     const double t11 = bw0*w2;
     const double t12 = t10 + t11;
@@ -2002,8 +2167,8 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double t14 = bw1*w1 + t5;
     const double t15 = 0.5*w0;
     const double t16 = bw1*w2;
-    const double t17 = -t15 + t16;
-    const double t18 = -t10 + t11;
+    const double t17 = t16 - t15;
+    const double t18 = t11 - t10;
     const double t19 = t15 + t16;
     const double t20 = bw2*w2 + t5;
     J_R2[0] = t6;
@@ -2060,9 +2225,9 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     float w0, w1, w2, cot_half;
     {
         const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
-        const float v0 = 0.5F*(-M5 + M7);
+        const float v0 = 0.5F*(M7 - M5);
         const float v1 = 0.5F*(M2 - M6);
-        const float v2 = 0.5F*(-M1 + M3);
+        const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F) {
@@ -2083,34 +2248,56 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
             u1 = v1;
             u2 = v2;
             k_half = 0.5F*(g*(cos_theta + 1.0F));
+        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
+            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
+            const float sin_theta = sqrtf(s2);
+            const float one_minus_cos = 1.0F - cos_theta;
+            float g_mid;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            const float t0 = 3.1415927F/sin_theta - g_mid;
+            f = t0;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = 0.5F*s2*t0/one_minus_cos;
         } else {
-            /* cos theta < 0: axis from the symmetric part */
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t0 = 2.0F*(M0 - cos_theta);
-                r0 = t0;
+                const float t1 = 2.0F*(M0 - cos_theta);
+                r0 = t1;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t0;
+                r_k = t1;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t1 = 2.0F*(M4 - cos_theta);
+                const float t2 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t1;
+                r1 = t2;
                 r2 = M5 + M7;
-                r_k = t1;
+                r_k = t2;
             } else {
                 /* R22 largest */
-                const float t2 = 2.0F*(M8 - cos_theta);
+                const float t3 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t2;
-                r_k = t2;
+                r2 = t3;
+                r_k = t3;
             }
             const float m = 2.0F*one_minus_cos*r_k;
-            const float sin_signed = r0*v0/sqrtf(m) + r1*v1/sqrtf(m) + r2*v2/sqrtf(m);
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
             const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
             float g_pi;
             {
@@ -2120,16 +2307,15 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
                 const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
                 const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
+                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t3 = -g_pi*sin_clamped + copysignf(3.1415927F, sin_signed) + (sin_signed - sin_signed);
-            const float t4 = 1.0F/sqrtf(m);
-            f = t3;
-            u0 = r0*t4;
-            u1 = r1*t4;
-            u2 = r2*t4;
-            k_half = 0.5F*sin_signed*t3/one_minus_cos;
+            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t4;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t4/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2148,11 +2334,11 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float bw0 = e*w0;
     const float bw1 = e*w1;
     const float bw2 = e*w2;
-    const float t5 = -e*theta2 + 1.0F;
+    const float t5 = 1.0F - e*theta2;
     const float t6 = bw0*w0 + t5;
     const float t7 = 0.5F*w2;
     const float t8 = bw0*w1;
-    const float t9 = -t7 + t8;
+    const float t9 = t8 - t7;
     const float t10 = 0.5F*w1;
     const float t11 = bw0*w2;
     const float t12 = t10 + t11;
@@ -2160,8 +2346,8 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float t14 = bw1*w1 + t5;
     const float t15 = 0.5F*w0;
     const float t16 = bw1*w2;
-    const float t17 = -t15 + t16;
-    const float t18 = -t10 + t11;
+    const float t17 = t16 - t15;
+    const float t18 = t11 - t10;
     const float t19 = t15 + t16;
     const float t20 = bw2*w2 + t5;
     J_R2[0] = t6;
@@ -2200,15 +2386,15 @@ void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[0] = R_2*p_1 - R_1*p_2;
     J_R[1] = R_0*p_2 - R_2*p_0;
-    J_R[2] = -R_0*p_1 + R_1*p_0;
-    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[2] = R_1*p_0 - R_0*p_1;
+    J_R[3] = R_5*p_1 - R_4*p_2;
     J_R[4] = R_3*p_2 - R_5*p_0;
-    J_R[5] = -R_3*p_1 + R_4*p_0;
-    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[5] = R_4*p_0 - R_3*p_1;
+    J_R[6] = R_8*p_1 - R_7*p_2;
     J_R[7] = R_6*p_2 - R_8*p_0;
-    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_R[8] = R_7*p_0 - R_6*p_1;
     J_p[0] = R_0;
     J_p[1] = R_1;
     J_p[2] = R_2;
@@ -2236,15 +2422,15 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
     const float p_0 = p[0];
     const float p_1 = p[1];
     const float p_2 = p[2];
-    J_R[0] = -R_1*p_2 + R_2*p_1;
+    J_R[0] = R_2*p_1 - R_1*p_2;
     J_R[1] = R_0*p_2 - R_2*p_0;
-    J_R[2] = -R_0*p_1 + R_1*p_0;
-    J_R[3] = -R_4*p_2 + R_5*p_1;
+    J_R[2] = R_1*p_0 - R_0*p_1;
+    J_R[3] = R_5*p_1 - R_4*p_2;
     J_R[4] = R_3*p_2 - R_5*p_0;
-    J_R[5] = -R_3*p_1 + R_4*p_0;
-    J_R[6] = -R_7*p_2 + R_8*p_1;
+    J_R[5] = R_4*p_0 - R_3*p_1;
+    J_R[6] = R_8*p_1 - R_7*p_2;
     J_R[7] = R_6*p_2 - R_8*p_0;
-    J_R[8] = -R_6*p_1 + R_7*p_0;
+    J_R[8] = R_7*p_0 - R_6*p_1;
     J_p[0] = R_0;
     J_p[1] = R_1;
     J_p[2] = R_2;

@@ -116,15 +116,17 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *
  * rbm_so3_log (double):
  *   51 operations after CSE: cos theta >= 0: u = v
- *   81 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   82 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   56 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
  *   43 operations after CSE: cos theta >= 0: u = v
- *   73 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   74 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   48 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   65 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -241,15 +243,17 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  *
  * rbm_so3_minus (double):
  *   96 operations after CSE: cos theta >= 0: u = v
- *   126 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   101 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   114 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
  *   88 operations after CSE: cos theta >= 0: u = v
- *   118 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   119 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   93 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   110 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -274,15 +278,17 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  *
  * rbm_so3_dist (double):
  *   105 operations after CSE: cos theta >= 0: u = v
- *   135 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   136 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   110 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   123 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
  *   97 operations after CSE: cos theta >= 0: u = v
- *   127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
- *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
- *   128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+ *   102 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
+ *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -308,22 +314,26 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * rbm_so3_interp (double):
  *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
  *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   257 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   227 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   258 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   228 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   232 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   202 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   245 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   215 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
  *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
  *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   235 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   219 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   236 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   220 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   210 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   194 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   227 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   211 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -507,22 +517,26 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * rbm_so3_minus_jac (double):
  *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
  *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   162 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   160 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   163 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   161 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   137 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
+ *   135 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   150 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
  *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
  *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   152 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   153 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
+ *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);

@@ -132,9 +132,9 @@ def _so3_log():
 
     30 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     32 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    56 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    57 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    57 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    49 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    50 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    50 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -177,9 +177,9 @@ def _so3_log():
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
-    t5 = (1.0/ca.sqrt(m))
-    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch6 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
     _out = [f*u0, f*u1, f*u2]
@@ -360,9 +360,9 @@ def _so3_minus():
 
     75 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms
     77 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta
-    101 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
+    94 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -424,9 +424,9 @@ def _so3_minus():
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
-    t5 = (1.0/ca.sqrt(m))
-    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch6 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
     _out = [f*u0, f*u1, f*u2]
@@ -453,12 +453,12 @@ def _so3_dist():
     85 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
     84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / d = 0
     87 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
-    108 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
-    111 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
-    109 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
-    112 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
-    109 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
-    112 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    101 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
+    104 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
+    105 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    102 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
+    105 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -520,13 +520,13 @@ def _so3_dist():
     _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
-    t5 = (1.0/ca.sqrt(m))
-    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch6 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
-    t6 = f**2
-    d2 = t6*u0**2 + t6*u1**2 + t6*u2**2
+    t5 = f**2
+    d2 = t5*u0**2 + t5*u1**2 + t5*u2**2
     # d = 0
     _branch11 = [0]
     # norm
@@ -556,12 +556,12 @@ def _so3_interp():
     176 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
     186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: polynomials in theta^2, 4 terms
     178 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
-    210 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    202 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
-    211 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    203 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
-    211 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    203 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+    203 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    195 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+    204 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    196 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+    204 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    196 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -625,17 +625,17 @@ def _so3_interp():
     _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
-    t5 = (1.0/ca.sqrt(m))
-    _branch7 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch7 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2]
     w0, w1, w2, = _chosen1
     theta2 = s_0**2*w0**2 + s_0**2*w1**2 + s_0**2*w2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t6 = 0.25*theta2
-    _branch13 = [t6*(t6*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t6*(t6*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t5 = 0.25*theta2
+    _branch13 = [t5*(t5*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t5*(t5*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -647,23 +647,23 @@ def _so3_interp():
     bw0 = b*s_0*w0
     bw1 = b*s_0*w1
     bw2 = b*s_0*w2
-    t7 = a*s_0
-    t8 = t7*w2
-    t9 = bw0*s_0
-    t10 = t8 + t9*w1
-    t11 = -b*theta2 + 1
-    t12 = t11 + t9*w0
-    t13 = t7*w1
-    t14 = bw0*s_0*w2 - t13
-    t15 = t7*w0
-    t16 = bw1*s_0
-    t17 = t15 + t16*w2
-    t18 = bw0*s_0*w1 - t8
-    t19 = t11 + t16*w1
-    t20 = t13 + t9*w2
-    t21 = bw1*s_0*w2 - t15
-    t22 = bw2*s_0*w2 + t11
-    _out = [R1_0*t12 + R1_1*t10 + R1_2*t14, R1_0*t18 + R1_1*t19 + R1_2*t17, R1_0*t20 + R1_1*t21 + R1_2*t22, R1_3*t12 + R1_4*t10 + R1_5*t14, R1_3*t18 + R1_4*t19 + R1_5*t17, R1_3*t20 + R1_4*t21 + R1_5*t22, R1_6*t12 + R1_7*t10 + R1_8*t14, R1_6*t18 + R1_7*t19 + R1_8*t17, R1_6*t20 + R1_7*t21 + R1_8*t22]
+    t6 = a*s_0
+    t7 = t6*w2
+    t8 = bw0*s_0
+    t9 = t7 + t8*w1
+    t10 = -b*theta2 + 1
+    t11 = t10 + t8*w0
+    t12 = t6*w1
+    t13 = bw0*s_0*w2 - t12
+    t14 = t6*w0
+    t15 = bw1*s_0
+    t16 = t14 + t15*w2
+    t17 = bw0*s_0*w1 - t7
+    t18 = t10 + t15*w1
+    t19 = t12 + t8*w2
+    t20 = bw1*s_0*w2 - t14
+    t21 = bw2*s_0*w2 + t10
+    _out = [R1_0*t11 + R1_1*t9 + R1_2*t13, R1_0*t17 + R1_1*t18 + R1_2*t16, R1_0*t19 + R1_1*t20 + R1_2*t21, R1_3*t11 + R1_4*t9 + R1_5*t13, R1_3*t17 + R1_4*t18 + R1_5*t16, R1_3*t19 + R1_4*t20 + R1_5*t21, R1_6*t11 + R1_7*t9 + R1_8*t13, R1_6*t17 + R1_7*t18 + R1_8*t16, R1_6*t19 + R1_7*t20 + R1_8*t21]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_interp", [R1, R2, s], [R],
                        ["R1", "R2", "s"], ["R"])
@@ -981,12 +981,12 @@ def _so3_minus_jac():
     109 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     115 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     111 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    138 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    134 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    139 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    135 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    139 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    135 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    131 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    132 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -1048,11 +1048,11 @@ def _so3_minus_jac():
     _chosen8 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch9), ((M4 >= M8), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch7 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -1068,23 +1068,23 @@ def _so3_minus_jac():
     bw0 = e*w0
     bw1 = e*w1
     bw2 = e*w2
-    t8 = -e*theta2 + 1
-    t9 = bw0*w0 + t8
-    t10 = 0.5*w2
-    t11 = bw0*w1
-    t12 = -t10 + t11
-    t13 = 0.5*w1
-    t14 = bw0*w2
-    t15 = t13 + t14
-    t16 = t10 + t11
-    t17 = bw1*w1 + t8
-    t18 = 0.5*w0
-    t19 = bw1*w2
-    t20 = -t18 + t19
-    t21 = -t13 + t14
-    t22 = t18 + t19
-    t23 = bw2*w2 + t8
-    _out = [t9, t12, t15, t16, t17, t20, t21, t22, t23, -t9, -t16, -t21, -t12, -t17, -t22, -t15, -t20, -t23]
+    t7 = -e*theta2 + 1
+    t8 = bw0*w0 + t7
+    t9 = 0.5*w2
+    t10 = bw0*w1
+    t11 = t10 - t9
+    t12 = 0.5*w1
+    t13 = bw0*w2
+    t14 = t12 + t13
+    t15 = t10 + t9
+    t16 = bw1*w1 + t7
+    t17 = 0.5*w0
+    t18 = bw1*w2
+    t19 = -t17 + t18
+    t20 = -t12 + t13
+    t21 = t17 + t18
+    t22 = bw2*w2 + t7
+    _out = [t8, t11, t14, t15, t16, t19, t20, t21, t22, -t8, -t15, -t20, -t11, -t16, -t21, -t14, -t19, -t22]
     J_R2 = _matrix(_out[0:9], 3, 3)
     J_R1 = _matrix(_out[9:18], 3, 3)
     return ca.Function("rbm_so3_minus_jac", [R2, R1], [J_R2, J_R1],
@@ -1622,12 +1622,12 @@ def _rot_to_cayley():
     status: scalar, returned
 
     15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
-    53 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    46 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
-    54 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    47 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
-    54 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
-    47 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+    50 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    43 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R00 largest / |b| >= 1/u: the unit axis, status 1
+    51 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
+    51 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
+    44 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1660,17 +1660,17 @@ def _rot_to_cayley():
     _chosen3 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch4), ((R_4 >= R_8), _branch5)], _branch6)
     r0, r1, r2, r_k, = _chosen3
     m = ca.if_else((one_plus_trace < 1), 2*one_minus_cos*r_k, 1)
-    t5 = (1.0/ca.sqrt(m))
-    twice_sin = r0*t5*(-R_5 + R_7) + r1*t5*(R_2 - R_6) + r2*t5*(-R_1 + R_3)
+    rho = (1.0/ca.sqrt(m))
+    twice_sin = rho*(r0*(-R_5 + R_7) + r1*(R_2 - R_6) + r2*(-R_1 + R_3))
     # b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
     twice_sin_pos = ca.if_else(ca.logic_and((one_plus_trace < 1), (ca.fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos)), twice_sin, 1)
-    t6 = 0.0
-    t7 = 2*one_minus_cos/(ca.sqrt(m)*twice_sin_pos)
-    _branch7 = [r0*t7 + t6, r1*t7 + t6, r2*t7 + t6, 0]
+    t5 = 0.0
+    t6 = 2*one_minus_cos*rho/twice_sin_pos
+    _branch7 = [r0*t6 + t5, r1*t6 + t5, r2*t6 + t5, 0]
     # |b| >= 1/u: the unit axis, status 1
-    t8 = 0.0
-    t9 = ca.copysign(1, twice_sin)/ca.sqrt(m)
-    _branch8 = [r0*t9 + t8, r1*t9 + t8, r2*t9 + t8, 1]
+    t7 = 0.0
+    t8 = rho*ca.copysign(1, twice_sin)
+    _branch8 = [r0*t8 + t7, r1*t8 + t7, r2*t8 + t7, 1]
     _branch2 = _select([((ca.fabs(twice_sin) > 2.220446049250313e-16*one_minus_cos), _branch7)], _branch8)
     _out = _select([((one_plus_trace >= 1), _branch1)], _branch2)
     b = _matrix(_out[0:3], 3, 1)
@@ -1766,12 +1766,12 @@ def _rot_to_axis_angle():
     42 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / axis w/|w|, angle |w|
     39 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
     44 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
-    63 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
-    68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
-    64 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
-    69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
-    64 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
-    69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+    56 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+    61 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+    57 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+    62 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+    57 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+    62 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1814,20 +1814,20 @@ def _rot_to_axis_angle():
     _chosen7 = _select([(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch8), ((R_4 >= R_8), _branch9)], _branch10)
     r0, r1, r2, r_k, = _chosen7
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
-    t5 = (1.0/ca.sqrt(m))
-    _branch6 = [-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0, r0*t5, r1*t5, r2*t5]
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch6 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
     _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
     f, u0, u1, u2, = _chosen1
-    t6 = f**2
-    d2 = t6*u0**2 + t6*u1**2 + t6*u2**2
+    t5 = f**2
+    d2 = t5*u0**2 + t5*u1**2 + t5*u2**2
     # identity: axis (1, 0, 0), angle 0
     _branch11 = [1, 0, 0, 0]
     # axis w/|w|, angle |w|
     d2_pos = ca.fmax(1.1125369292536007e-308, d2)
-    t7 = ca.sqrt(d2_pos)
-    t8 = f/t7
-    _branch12 = [t8*u0, t8*u1, t8*u2, t7]
+    t6 = ca.sqrt(d2_pos)
+    t7 = f/t6
+    _branch12 = [t7*u0, t7*u1, t7*u2, t6]
     _out = _select([((d2 < 2.2250738585072014e-308), _branch11)], _branch12)
     axis = _matrix(_out[0:3], 3, 1)
     angle = _matrix(_out[3:4], 1, 1)
@@ -3382,7 +3382,8 @@ def _se3_inverse():
     T_9 = T[2, 1]
     T_10 = T[2, 2]
     T_11 = T[2, 3]
-    _out = [T_0, T_4, T_8, -T_0*T_3 - T_11*T_8 - T_4*T_7, T_1, T_5, T_9, -T_1*T_3 - T_11*T_9 - T_5*T_7, T_2, T_6, T_10, -T_10*T_11 - T_2*T_3 - T_6*T_7, 0, 0, 0, 1]
+    t0 = -T_11
+    _out = [T_0, T_4, T_8, -T_0*T_3 - T_4*T_7 + T_8*t0, T_1, T_5, T_9, -T_1*T_3 - T_5*T_7 + T_9*t0, T_2, T_6, T_10, T_10*t0 - T_2*T_3 - T_6*T_7, 0, 0, 0, 1]
     Ti = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_inverse", [T], [Ti],
                        ["T"], ["Ti"])
@@ -3744,12 +3745,12 @@ def _se3_log():
     72 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     78 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     74 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    101 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    97 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    102 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    94 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    90 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    91 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    95 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    91 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T = ca.SX.sym("T", 4, 4)
     T_0 = T[0, 0]
@@ -3795,11 +3796,11 @@ def _se3_log():
     _chosen8 = _select([(ca.logic_and((T_0 >= T_10), (T_0 >= T_5)), _branch9), ((T_5 >= T_10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch7 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -3812,10 +3813,10 @@ def _se3_log():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t8 = 0.5*T_11
-    t9 = 0.5*w2
-    t10 = e*(T_11*w2 + T_3*w0 + T_7*w1)
-    _out = [T_3*cot_half + T_7*t9 + t10*w0 - t8*w1, -T_3*t9 + T_7*cot_half + t10*w1 + t8*w0, T_11*cot_half + 0.5*(T_3*w1) - 0.5*T_7*w0 + t10*w2, w0, w1, w2]
+    t7 = 0.5*T_11
+    t8 = 0.5*w2
+    t9 = e*(T_11*w2 + T_3*w0 + T_7*w1)
+    _out = [T_3*cot_half + T_7*t8 - t7*w1 + t9*w0, -T_3*t8 + T_7*cot_half + t7*w0 + t9*w1, T_11*cot_half + 0.5*(T_3*w1) - 0.5*T_7*w0 + t9*w2, w0, w1, w2]
     xi = _matrix(_out[0:6], 6, 1)
     return ca.Function("rbm_se3_log", [T], [xi],
                        ["T"], ["xi"])
@@ -3918,12 +3919,12 @@ def _se3_minus():
     141 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     147 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
     143 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    170 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    166 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    171 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    167 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    171 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    167 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    163 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    159 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    164 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    160 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    164 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    160 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
     T1 = ca.SX.sym("T1", 4, 4)
@@ -3994,11 +3995,11 @@ def _se3_minus():
     _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch7 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -4011,10 +4012,10 @@ def _se3_minus():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t8 = 0.5*M11
-    t9 = 0.5*w2
-    t10 = e*(M11*w2 + M3*w0 + M7*w1)
-    _out = [M3*cot_half + M7*t9 + t10*w0 - t8*w1, -M3*t9 + M7*cot_half + t10*w1 + t8*w0, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t10*w2, w0, w1, w2]
+    t7 = 0.5*M11
+    t8 = 0.5*w2
+    t9 = e*(M11*w2 + M3*w0 + M7*w1)
+    _out = [M3*cot_half + M7*t8 - t7*w1 + t9*w0, -M3*t8 + M7*cot_half + t7*w0 + t9*w1, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t9*w2, w0, w1, w2]
     xi = _matrix(_out[0:6], 6, 1)
     return ca.Function("rbm_se3_minus", [T2, T1], [xi],
                        ["T2", "T1"], ["xi"])
@@ -4041,18 +4042,18 @@ def _se3_dist():
     162 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / norm
     155 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
     158 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    182 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    185 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    178 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    181 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    183 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    186 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    179 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    182 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
-    183 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
-    186 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
-    179 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
-    182 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    175 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    178 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    171 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    174 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    176 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    179 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    172 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    175 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
+    176 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / d = 0
+    179 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / norm
+    172 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / d = 0
+    175 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / norm
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4123,11 +4124,11 @@ def _se3_dist():
     _chosen8 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch9), ((M5 >= M10), _branch10)], _branch11)
     r0, r1, r2, r_k, = _chosen8
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch7 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch7 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
     f, u0, u1, u2, k_half, = _chosen2
     _chosen1 = [f*u0, f*u1, f*u2, k_half]
@@ -4140,13 +4141,13 @@ def _se3_dist():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    t8 = 0.5*w1
-    t9 = 0.5*M7
-    t10 = e*(M11*w2 + M3*w0 + M7*w1)
-    t11 = M11*cot_half + M3*t8 + t10*w2 - t9*w0
-    t12 = -M11*t8 + M3*cot_half + t10*w0 + t9*w2
-    t13 = 0.5*(M11*w0) - 0.5*M3*w2 + M7*cot_half + t10*w1
-    d2 = t11**2 + t12**2 + t13**2 + w0**2 + w1**2 + w2**2
+    t7 = 0.5*w1
+    t8 = 0.5*M7
+    t9 = e*(M11*w2 + M3*w0 + M7*w1)
+    t10 = M11*cot_half + M3*t7 - t8*w0 + t9*w2
+    t11 = -M11*t7 + M3*cot_half + t8*w2 + t9*w0
+    t12 = 0.5*(M11*w0) - 0.5*M3*w2 + M7*cot_half + t9*w1
+    d2 = t10**2 + t11**2 + t12**2 + w0**2 + w1**2 + w2**2
     # d = 0
     _branch15 = [0]
     # norm
@@ -4189,30 +4190,30 @@ def _se3_interp():
     310 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     326 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     302 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    361 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    337 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    353 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    357 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    333 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    349 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    325 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    362 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    338 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    350 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    326 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    362 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    338 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    358 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    334 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    350 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    326 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    354 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    330 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    346 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    322 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    326 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    342 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    318 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    355 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    331 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    347 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    323 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    327 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    343 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    319 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    355 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    331 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    347 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    323 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    327 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    343 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    319 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4285,11 +4286,11 @@ def _se3_interp():
     _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
     r0, r1, r2, r_k, = _chosen9
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch8 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch8 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
     f, u0, u1, u2, k_half, = _chosen3
     _chosen2 = [f*u0, f*u1, f*u2, k_half]
@@ -4302,15 +4303,15 @@ def _se3_interp():
     _branch15 = [(1 - cot_half)/theta2_inv]
     _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
     e, = _chosen13
-    t8 = 0.5*M11
-    t9 = 0.5*w2
-    t10 = e*(M11*w2 + M3*w0 + M7*w1)
-    _chosen1 = [M3*cot_half + M7*t9 + t10*w0 - t8*w1, -M3*t9 + M7*cot_half + t10*w1 + t8*w0, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t10*w2, w0, w1, w2]
+    t7 = 0.5*M11
+    t8 = 0.5*w2
+    t9 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*cot_half + M7*t8 - t7*w1 + t9*w0, -M3*t8 + M7*cot_half + t7*w0 + t9*w1, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t9*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t11 = 0.25*theta2
-    _branch17 = [t11*(t11*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t11*(t11*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t10 = 0.25*theta2
+    _branch17 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4328,33 +4329,33 @@ def _se3_interp():
     bw0 = b*s_0*xi3
     bw1 = b*s_0*xi4
     bw2 = b*s_0*xi5
-    t12 = a*s_0
-    t13 = t12*xi5
-    t14 = bw0*s_0
-    t15 = t13 + t14*xi4
-    t16 = -b*theta2 + 1
-    t17 = t14*xi3 + t16
-    t18 = t12*xi4
-    t19 = bw0*s_0*xi5 - t18
-    t20 = t12*xi3
-    t21 = bw1*s_0
-    t22 = t20 + t21*xi5
-    t23 = bw0*s_0*xi4 - t13
-    t24 = t16 + t21*xi4
-    t25 = t14*xi5 + t18
-    t26 = bw1*s_0*xi5 - t20
-    t27 = s_0*xi5
-    t28 = bw2*t27 + t16
-    t29 = s_0**2
-    t30 = t29*xi5
-    t31 = t29*xi3
-    t32 = t29*xi4
-    t33 = c*(t30*xi2 + t31*xi0 + t32*xi1)
-    t34 = s_0*t33
-    t35 = b*(t29*xi2*xi4 - t30*xi1) + t12*xi0 + t34*xi3
-    t36 = b*(t30*xi0 - t31*xi2) + t12*xi1 + t34*xi4
-    t37 = b*(t29*xi1*xi3 - t32*xi0) + t12*xi2 + t27*t33
-    _out = [T1_0*t17 + T1_1*t15 + T1_2*t19, T1_0*t23 + T1_1*t24 + T1_2*t22, T1_0*t25 + T1_1*t26 + T1_2*t28, T1_0*t35 + T1_1*t36 + T1_2*t37 + T1_3, T1_4*t17 + T1_5*t15 + T1_6*t19, T1_4*t23 + T1_5*t24 + T1_6*t22, T1_4*t25 + T1_5*t26 + T1_6*t28, T1_4*t35 + T1_5*t36 + T1_6*t37 + T1_7, T1_10*t19 + T1_8*t17 + T1_9*t15, T1_10*t22 + T1_8*t23 + T1_9*t24, T1_10*t28 + T1_8*t25 + T1_9*t26, T1_10*t37 + T1_11 + T1_8*t35 + T1_9*t36, 0, 0, 0, 1]
+    t11 = a*s_0
+    t12 = t11*xi5
+    t13 = bw0*s_0
+    t14 = t12 + t13*xi4
+    t15 = -b*theta2 + 1
+    t16 = t13*xi3 + t15
+    t17 = t11*xi4
+    t18 = bw0*s_0*xi5 - t17
+    t19 = t11*xi3
+    t20 = bw1*s_0
+    t21 = t19 + t20*xi5
+    t22 = bw0*s_0*xi4 - t12
+    t23 = t15 + t20*xi4
+    t24 = t13*xi5 + t17
+    t25 = bw1*s_0*xi5 - t19
+    t26 = s_0*xi5
+    t27 = bw2*t26 + t15
+    t28 = s_0**2
+    t29 = t28*xi5
+    t30 = t28*xi3
+    t31 = t28*xi4
+    t32 = c*(t29*xi2 + t30*xi0 + t31*xi1)
+    t33 = s_0*t32
+    t34 = b*(t28*xi2*xi4 - t29*xi1) + t11*xi0 + t33*xi3
+    t35 = b*(t29*xi0 - t30*xi2) + t11*xi1 + t33*xi4
+    t36 = b*(t28*xi1*xi3 - t31*xi0) + t11*xi2 + t26*t32
+    _out = [T1_0*t16 + T1_1*t14 + T1_2*t18, T1_0*t22 + T1_1*t23 + T1_2*t21, T1_0*t24 + T1_1*t25 + T1_2*t27, T1_0*t34 + T1_1*t35 + T1_2*t36 + T1_3, T1_4*t16 + T1_5*t14 + T1_6*t18, T1_4*t22 + T1_5*t23 + T1_6*t21, T1_4*t24 + T1_5*t25 + T1_6*t27, T1_4*t34 + T1_5*t35 + T1_6*t36 + T1_7, T1_10*t18 + T1_8*t16 + T1_9*t14, T1_10*t21 + T1_8*t22 + T1_9*t23, T1_10*t27 + T1_8*t24 + T1_9*t25, T1_10*t36 + T1_11 + T1_8*t34 + T1_9*t35, 0, 0, 0, 1]
     T = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_interp", [T1, T2, s], [T],
                        ["T1", "T2", "s"], ["T"])
@@ -4656,7 +4657,8 @@ def _se3_jac_left_inv():
     P6 = J6*Q0 + J7*Q3 + J8*Q6
     P7 = J6*Q1 + J7*Q4 + J8*Q7
     P8 = J6*Q2 + J7*Q5 + J8*Q8
-    _out = [J0, J1, J2, -J0*P0 - J3*P1 - J6*P2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J0*P3 - J3*P4 - J6*P5, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J0*P6 - J3*P7 - J6*P8, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    t2 = -J0
+    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t2, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t2, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
     J = _matrix(_out[0:36], 6, 6)
     return ca.Function("rbm_se3_jac_left_inv", [xi], [J],
                        ["xi"], ["J"])
@@ -4781,7 +4783,8 @@ def _se3_jac_right_inv():
     P6 = J6*Q0 + J7*Q3 + J8*Q6
     P7 = J6*Q1 + J7*Q4 + J8*Q7
     P8 = J6*Q2 + J7*Q5 + J8*Q8
-    _out = [J0, J1, J2, -J0*P0 - J3*P1 - J6*P2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J0*P3 - J3*P4 - J6*P5, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J0*P6 - J3*P7 - J6*P8, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    t2 = -J0
+    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t2, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t2, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
     J = _matrix(_out[0:36], 6, 6)
     return ca.Function("rbm_se3_jac_right_inv", [xi], [J],
                        ["xi"], ["J"])
@@ -4975,102 +4978,102 @@ def _se3_minus_jac():
     859 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    922 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    877 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    898 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    853 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    918 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    873 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    923 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    878 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    899 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    854 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    923 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    878 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    899 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    854 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    919 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    854 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    830 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    916 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    855 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    831 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    916 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    912 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    855 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    831 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
     T1 = ca.SX.sym("T1", 4, 4)
@@ -5141,11 +5144,11 @@ def _se3_minus_jac():
     _chosen9 = _select([(ca.logic_and((M0 >= M10), (M0 >= M5)), _branch10), ((M5 >= M10), _branch11)], _branch12)
     r0, r1, r2, r_k, = _chosen9
     m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
-    sin_signed = r0*v0/ca.sqrt(m) + r1*v1/ca.sqrt(m) + r2*v2/ca.sqrt(m)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
     t5 = sin_signed/one_minus_cos
     t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
-    t7 = (1.0/ca.sqrt(m))
-    _branch8 = [t6, r0*t7, r1*t7, r2*t7, 0.5*(t5*t6)]
+    _branch8 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
     _chosen3 = _select([((cos_theta >= 0), _branch4)], _branch8)
     f, u0, u1, u2, k_half, = _chosen3
     _chosen2 = [f*u0, f*u1, f*u2, k_half]
@@ -5158,15 +5161,15 @@ def _se3_minus_jac():
     _branch15 = [(1 - cot_half)/theta2_inv]
     _chosen13 = _select([((theta2 < 0.000361), _branch14)], _branch15)
     e, = _chosen13
-    t8 = 0.5*M11
-    t9 = 0.5*w2
-    t10 = e*(M11*w2 + M3*w0 + M7*w1)
-    _chosen1 = [M3*cot_half + M7*t9 + t10*w0 - t8*w1, -M3*t9 + M7*cot_half + t10*w1 + t8*w0, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t10*w2, w0, w1, w2]
+    t7 = 0.5*M11
+    t8 = 0.5*w2
+    t9 = e*(M11*w2 + M3*w0 + M7*w1)
+    _chosen1 = [M3*cot_half + M7*t8 - t7*w1 + t9*w0, -M3*t8 + M7*cot_half + t7*w0 + t9*w1, M11*cot_half + 0.5*(M3*w1) - 0.5*M7*w0 + t9*w2, w0, w1, w2]
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = xi3**2 + xi4**2 + xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t11 = 0.25*theta2
-    _branch17 = [t11*(t11*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t11*(t11*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    t10 = 0.25*theta2
+    _branch17 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -5184,8 +5187,8 @@ def _se3_minus_jac():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch23 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t12 = 1/theta2
-    _branch24 = [q*t12*(cos_half - q), t12*(b - 3*c)]
+    t11 = 1/theta2
+    _branch24 = [q*t11*(cos_half - q), t11*(b - 3*c)]
     _chosen22 = _select([((theta2 < 10.24), _branch23)], _branch24)
     b1, c1, = _chosen22
     cot_half = cos_half/q
@@ -5298,16 +5301,17 @@ def _se3_minus_jac():
     Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6
     Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7
     Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8
-    t13 = -Jl0
-    t14 = -Jl1
-    t15 = -Jl2
-    t16 = -Jl3
-    t17 = -Jl4
-    t18 = -Jl5
-    t19 = -Jl6
-    t20 = -Jl7
-    t21 = -Jl8
-    _out = [Jr0, Jr1, Jr2, -Jr0*Pr0 - Jr3*Pr1 - Jr6*Pr2, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr0*Pr3 - Jr3*Pr4 - Jr6*Pr5, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr0*Pr6 - Jr3*Pr7 - Jr6*Pr8, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t13, t14, t15, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t16, t17, t18, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t19, t20, t21, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t13, t14, t15, 0, 0, 0, t16, t17, t18, 0, 0, 0, t19, t20, t21]
+    t12 = -Jl0
+    t13 = -Jl1
+    t14 = -Jl2
+    t15 = -Jl3
+    t16 = -Jl4
+    t17 = -Jl5
+    t18 = -Jl6
+    t19 = -Jl7
+    t20 = -Jl8
+    t21 = -Jr0
+    _out = [Jr0, Jr1, Jr2, -Jr3*Pr1 - Jr6*Pr2 + Pr0*t21, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr3*Pr4 - Jr6*Pr5 + Pr3*t21, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr3*Pr7 - Jr6*Pr8 + Pr6*t21, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t12, t13, t14, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t15, t16, t17, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t18, t19, t20, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t12, t13, t14, 0, 0, 0, t15, t16, t17, 0, 0, 0, t18, t19, t20]
     J_T2 = _matrix(_out[0:36], 6, 6)
     J_T1 = _matrix(_out[36:72], 6, 6)
     return ca.Function("rbm_se3_minus_jac", [T2, T1], [J_T2, J_T1],
