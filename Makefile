@@ -1,6 +1,6 @@
 # make        set up (a local .venv unless a virtual environment is active),
 #             verify every identity and regenerate generated/
-# make test   the whole test suite
+# make test   the whole test suite, one process per core (pytest-xdist)
 # make check  fail if generated/ is stale (quick: run it before every commit)
 # make bench  speed, instruction counts and operation counts of the generated C, beside
 #             the peers that are installed (libeigen3-dev; pip install -e '.[bench]')
@@ -39,7 +39,7 @@ $(GENERATED): $(SOURCES) $(INSTALLED)
 	@touch $@
 
 test: $(INSTALLED)
-	$(PY) -m pytest
+	$(PY) -m pytest -n auto --dist loadfile
 
 check: $(INSTALLED)
 	$(PY) -m derive --check

@@ -1,3 +1,4 @@
+import json
 import sys
 from pathlib import Path
 
@@ -11,6 +12,28 @@ import harness  # noqa: E402
 def clib(tmp_path_factory):
     """The generated C, compiled with the strict flags and loaded."""
     return harness.load(harness.build_library(tmp_path_factory.mktemp("c")))
+
+
+# Under pytest-xdist (make test: -n auto) each worker collects its own
+# results; the controller merges them for the report below.
+def pytest_sessionfinish(session):
+    if hasattr(session.config, "workeroutput"):              # an xdist worker
+        session.config.workeroutput["rbm"] = json.dumps({
+            "worst": [[list(k), v] for k, v in harness.WORST.items()],
+            "derivatives": [[list(k), list(v)] for k, v in harness.DERIVATIVES.items()],
+            "summary": dict(harness.SUMMARY)})
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):                         # the xdist controller
+    data = json.loads(node.workeroutput.get("rbm", "{}") or "{}")
+    for k, v in data.get("worst", ()):
+        harness.WORST[tuple(k)] = max(harness.WORST[tuple(k)], v)
+    for k, v in data.get("derivatives", ()):
+        before = harness.DERIVATIVES.get(tuple(k), v)
+        harness.DERIVATIVES[tuple(k)] = tuple(max(a, b) for a, b in zip(before, v))
+    for section, lines in data.get("summary", {}).items():
+        harness.SUMMARY[section] += lines
 
 
 def pytest_terminal_summary(terminalreporter):

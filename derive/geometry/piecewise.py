@@ -154,7 +154,8 @@ def _through(lets, path):
 
 
 def leaf(result, lets=()) -> Block:
-    return Block(tuple(lets), tuple(sp.sympify(r) for r in result))
+    """A block with a result; a let given twice (the same symbol and value) is bound once."""
+    return Block(tuple(dict.fromkeys(lets)), tuple(sp.sympify(r) for r in result))
 
 
 def select(*branches: tuple[sp.Basic, Block, str], lets=()) -> Block:

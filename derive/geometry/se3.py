@@ -206,12 +206,12 @@ def _jacobian_blocks(v, w, right: bool, inverse_: bool, tag: str = "") -> tuple[
     sign = -1 if right else 1
     Js, Qs, Ps = (sp.Matrix(3, 3, list(named(p + tag, 9))) for p in ("J", "Q", "P"))
     if inverse_:
-        Jb = so3.rodrigues(sign * w, -sp.Rational(1, 2), E, THETA2, name="ew" + tag)
+        Jb = so3.rodrigues(sign * w, -sp.Rational(1, 2), E, THETA2, name="ww" + tag)
     else:
-        Jb = so3.rodrigues(sign * w, B, C, THETA2, name="cw" + tag)
+        Jb = so3.rodrigues(sign * w, B, C, THETA2, name="ww" + tag)
     lets = list(Jb.lets) + [Let(Js[i], e) for i, e in enumerate(Jb.result)]
     if inverse_:          # Q needs Jl(±ω) itself: its entries from b and c
-        Jl = so3.rodrigues(sign * w, B, C, THETA2, name="cw" + tag)
+        Jl = so3.rodrigues(sign * w, B, C, THETA2, name="ww" + tag)
         Jf = sp.Matrix(3, 3, list(named("F" + tag, 9)))
         lets += list(Jl.lets) + [Let(Jf[i], e) for i, e in enumerate(Jl.result)]
     else:
@@ -256,7 +256,7 @@ def plus_jac(T, xi, precision: Precision) -> Block:
     """The Jacobians of T ⊕ ξ = T exp(ξ) in tangent space: J_T = Ad(exp(ξ))⁻¹ =
     [[Rᵀ, −Rᵀ [t]×], [0, Rᵀ]] for exp(ξ) = (R, t), and J_ξ = Jr(ξ)."""
     v, w = twist(xi)
-    R = so3.rodrigues(w, A, B, THETA2, name="aw")
+    R = so3.rodrigues(w, A, B, THETA2)
     Rs, ts = sp.Matrix(3, 3, list(named("E", 9))), named("s", 3)
     lets, jr = _jacobian_blocks(v, w, right=True, inverse_=False)
     lets += list(R.lets) + [Let(Rs[i], e) for i, e in enumerate(R.result)]

@@ -97,11 +97,12 @@ class SmallSeries:
         """Branch label for the C comment: the condition and the term count."""
         return f"{x_name} < {float(self.x_switch):.6g}: Taylor series, {self.terms} terms"
 
-    def polynomial(self, i: int, x: sp.Expr) -> sp.Expr:
-        """Horner form of the i-th truncated series, in x = y²."""
+    def polynomial(self, i: int, x: sp.Expr, scale=sp.Integer(1)) -> sp.Expr:
+        """Horner form of the i-th truncated series, in y² = scale·x; the
+        scale goes into the coefficients, c_k scaleᵏ (exact for a power of 2)."""
         p = sp.Integer(0)
-        for c in reversed(self.coefficients[i]):
-            p = c + x * p if p != 0 else c
+        for k, c in reversed(list(enumerate(self.coefficients[i]))):
+            p = c * scale**k + x * p if p != 0 else c * scale**k
         return p
 
 

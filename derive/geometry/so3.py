@@ -43,17 +43,20 @@ def rodrigues_coefficients() -> tuple[sp.Expr, sp.Expr]:
     return sp.simplify(a), sp.simplify(b)
 
 
-def rodrigues(w, a, b, theta2, name="bw") -> Block:
+def rodrigues(w, a, b, theta2, name="ww") -> Block:
     """I + a W + b W² = (1 − b θ²) I + b ω ωᵀ + a W, as W² = ω ωᵀ − θ² I.
 
-    b ω ωᵀ is formed as (b ω_i) ω_j on and above the diagonal and mirrored:
-    6 products instead of 9 (the products are lets named name0 … name2).
+    b ω ωᵀ is formed as b (ω_i ω_j) on and above the diagonal and mirrored:
+    the products (lets named name00 … name22) are those of θ² on the
+    diagonal, and this form lets compilers keep float code scalar where
+    (b ω_i) ω_j tempted them into slow SIMD shuffles (so3_exp_f: 106 → 89
+    instructions with GCC 12 on x86-64).
     """
     w = sp.Matrix(w)
-    bw = sp.symbols(f"{name}0:3", real=True)
-    S = sp.Matrix(3, 3, lambda i, j: bw[min(i, j)] * w[max(i, j)])
+    ww = {(i, j): sp.Symbol(f"{name}{i}{j}", real=True) for i in range(3) for j in range(i, 3)}
+    S = sp.Matrix(3, 3, lambda i, j: b * ww[min(i, j), max(i, j)])
     return leaf(flat((1 - b * theta2) * I3 + S + a * hat(w)),
-                lets=[Let(bw[i], b * w[i]) for i in range(3)])
+                lets=[Let(ww[i, j], w[i] * w[j]) for (i, j) in ww])
 
 
 @lru_cache(maxsize=None)
@@ -81,7 +84,8 @@ def half_angle(x, precision: Precision) -> Block:
     series = exp_series(precision)
     x_max = 4 * series.x_switch                       # θ² = 4 h²
     return select(
-        (x < x_max, leaf((series.polynomial(0, x / 4), series.polynomial(1, x / 4))),
+        (x < x_max, leaf((series.polynomial(0, x, sp.Rational(1, 4)),
+                            series.polynomial(1, x, sp.Rational(1, 4)))),
          f"theta < {float(2 * series.y_switch):.6g}: polynomials in theta^2, "
          f"{max(len(c) for c in series.coefficients)} terms"),
         (sp.true, leaf((sp.sin(h) / h, sp.cos(h)),
@@ -458,7 +462,7 @@ def plus_jac(R, w, precision: Precision) -> Block:
     """The Jacobians of R ⊕ ω = R exp(ω) in tangent space (right perturbations):
     J_R = exp(ω)ᵀ, as (R exp(ε)) exp(ω) = R exp(ω) exp(exp(ω)ᵀ ε); J_ω = Jr(ω)."""
     E_ = rodrigues(w, A, B, THETA2)
-    Jr = rodrigues(w, -B, C, THETA2, name="cw")
+    Jr = rodrigues(w, -B, C, THETA2)
     return leaf(transposed(E_.result) + Jr.result, lets=coefficients(w, precision, jacobian=True)
                 + list(E_.lets + Jr.lets))
 

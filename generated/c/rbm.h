@@ -90,12 +90,12 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   37 operations after CSE: sin and cos of theta/2
+ *   69 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   40 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   53 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   37 operations after CSE: sin and cos of theta/2
+ *   55 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   40 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -217,12 +217,12 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   85 operations after CSE: sin and cos of theta/2
+ *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   88 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   101 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   85 operations after CSE: sin and cos of theta/2
+ *   103 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   88 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
@@ -316,28 +316,28 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
- *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   232 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
- *   202 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   245 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   215 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   232 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
+ *   203 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   237 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   208 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   250 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
- *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   210 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
- *   194 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   227 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   211 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   210 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
+ *   195 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   215 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   200 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   232 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   217 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -358,16 +358,16 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
- *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -387,16 +387,16 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
- *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -419,16 +419,16 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -450,16 +450,16 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -484,14 +484,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   114 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
- *   91 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   79 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   90 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   78 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -519,28 +519,28 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * entries are ordinary input.
  *
  * rbm_so3_minus_jac (double):
- *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   137 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
- *   135 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   150 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   135 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   133 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   140 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
+ *   138 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
- *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
+ *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
@@ -592,10 +592,10 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
  * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_to_rot (double):
- *   33 operations after CSE
+ *   36 operations after CSE
  *
  * rbm_quat_to_rot_f (float):
- *   33 operations after CSE
+ *   36 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_to_rot(const double q[4], double R[9]);
@@ -705,10 +705,10 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_act (double):
- *   48 operations after CSE
+ *   51 operations after CSE
  *
  * rbm_quat_act_f (float):
- *   48 operations after CSE
+ *   51 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
@@ -765,11 +765,11 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   44 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   15 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
- *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   30 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   15 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -841,23 +841,23 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   114 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
+ *   125 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
+ *   129 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   101 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   100 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   112 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
+ *   111 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
+ *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
- *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
+ *   115 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -882,10 +882,10 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_cayley_to_rot (double):
- *   31 operations after CSE
+ *   34 operations after CSE
  *
  * rbm_cayley_to_rot_f (float):
- *   31 operations after CSE
+ *   34 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -968,13 +968,13 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3]);
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
- *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   80 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   64 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
- *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   66 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9]);
@@ -2691,16 +2691,16 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_exp (double):
- *   122 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   100 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   92 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: sin and cos of theta/2 / closed form
+ *   124 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   95 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   73 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_se3_exp_f (float):
- *   98 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   86 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   82 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   70 operations after CSE: sin and cos of theta/2 / closed form
+ *   100 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   88 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   73 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -2770,16 +2770,16 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus (double):
- *   188 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   166 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   158 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   136 operations after CSE: sin and cos of theta/2 / closed form
+ *   190 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   161 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   139 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_se3_plus_f (float):
- *   164 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   152 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   148 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   136 operations after CSE: sin and cos of theta/2 / closed form
+ *   166 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   154 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   151 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   139 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16]);
@@ -2898,88 +2898,88 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16]);
  * ordinary input.
  *
  * rbm_se3_interp (double):
- *   375 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   353 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   345 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   323 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   373 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   351 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   343 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   321 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   380 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   358 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   350 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   328 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   378 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   356 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   348 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   326 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   393 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   371 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   363 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   341 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   391 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   361 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   339 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   394 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   372 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   392 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   370 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   362 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   340 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   394 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   372 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
- *   392 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   370 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   362 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   340 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   380 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   358 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   351 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   329 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   378 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   356 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   349 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   327 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   385 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   363 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   356 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   334 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   383 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   361 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   354 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   332 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   398 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   376 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   347 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   396 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   374 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   367 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   345 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   399 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   377 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   370 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   397 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   375 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   368 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   346 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   399 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   377 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   370 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form
+ *   397 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   375 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   368 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   346 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  *
  * rbm_se3_interp_f (float):
- *   341 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   329 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   325 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   313 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   341 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   329 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   325 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   313 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   346 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   334 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   330 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   318 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   346 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   334 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   330 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   318 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   363 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   347 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   335 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   363 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   351 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   347 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   335 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   352 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   336 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   352 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   336 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   352 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   336 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
- *   364 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   352 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   348 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   336 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   346 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   334 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   331 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   319 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   346 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   334 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   331 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   319 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   351 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   339 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   336 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   324 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   351 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   339 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   336 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   324 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   368 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   356 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   353 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   341 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   368 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   356 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   353 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   341 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   357 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   354 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   357 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   354 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   357 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   354 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form
+ *   369 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   357 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   354 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   342 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16]);
@@ -3000,24 +3000,24 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left (double):
- *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
- *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   318 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   277 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   296 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   255 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
+ *   289 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   248 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   267 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   226 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_jac_left_f (float):
- *   268 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   251 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   256 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   239 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
- *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   270 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   258 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   241 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
+ *   255 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   238 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   243 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   226 operations after CSE: sin and cos of theta/2 / closed form / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -3037,24 +3037,24 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right (double):
- *   316 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   275 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   294 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
- *   286 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   245 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   264 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   318 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   277 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   296 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   255 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
+ *   289 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   248 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   267 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   226 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_jac_right_f (float):
- *   268 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   251 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   256 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   239 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
- *   252 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   235 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   240 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   270 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   253 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   258 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   241 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
+ *   255 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   238 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   243 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   226 operations after CSE: sin and cos of theta/2 / closed form / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -3076,14 +3076,14 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36]);
  * subnormal entries are ordinary input.
  *
  * rbm_se3_jac_left_inv (double):
- *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   444 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   442 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   403 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   401 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   422 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   381 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   379 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3094,14 +3094,14 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36]);
  *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_jac_left_inv_f (float):
- *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   394 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   394 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   365 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   365 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3131,14 +3131,14 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
  * subnormal entries are ordinary input.
  *
  * rbm_se3_jac_right_inv (double):
- *   445 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   443 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   404 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   402 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   423 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   421 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   380 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   444 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   442 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   403 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   401 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   422 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   381 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   379 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   415 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   413 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3149,14 +3149,14 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36]);
  *   350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_jac_right_inv_f (float):
- *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   378 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   383 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   366 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   394 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   394 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   382 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   365 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   365 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   379 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   362 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3190,20 +3190,20 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  * read). Zero and subnormal entries are ordinary input.
  *
  * rbm_se3_plus_jac (double):
- *   418 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   377 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
- *   396 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   355 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
+ *   417 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   376 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
+ *   395 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   354 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form
  *   388 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   347 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form
  *   366 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   325 operations after CSE: sin and cos of theta/2 / closed form / closed form
  *
  * rbm_se3_plus_jac_f (float):
- *   370 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   353 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
- *   358 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
- *   341 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
+ *   369 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   352 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
+ *   357 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
+ *   340 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form
  *   354 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   337 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form
  *   342 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms
@@ -3233,14 +3233,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  * entries are ordinary input.
  *
  * rbm_se3_minus_jac (double):
- *   930 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   928 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   889 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   887 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   867 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   865 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   929 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   927 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   888 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   886 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   905 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   866 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   864 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   900 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   898 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3249,14 +3249,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   876 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   835 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   928 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   926 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   887 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   885 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   906 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   904 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   865 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   863 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   927 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   925 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   886 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   884 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   905 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   903 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   864 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   862 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   898 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   896 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3265,14 +3265,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   874 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   835 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   833 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   935 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   933 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   894 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   892 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   913 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   911 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   872 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   870 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   934 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   932 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   893 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   891 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   912 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   910 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   871 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   869 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   905 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   903 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   864 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3281,14 +3281,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   881 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   842 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   840 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   933 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   931 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   890 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   911 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   909 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   868 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   932 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   930 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   889 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   910 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   908 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   867 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   903 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   901 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   862 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3297,14 +3297,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   879 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   840 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   838 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   948 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   907 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   926 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   885 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   947 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   945 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   906 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   904 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   925 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   923 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   884 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   882 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   918 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   916 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3313,14 +3313,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   894 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   855 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   853 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   944 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   903 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   922 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   945 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   943 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   904 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   902 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   923 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   921 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   882 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   916 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   914 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3329,14 +3329,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   853 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   851 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   949 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   947 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   927 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   925 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   884 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   948 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   926 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   919 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   917 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   878 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3345,14 +3345,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   895 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   856 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   854 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   947 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   945 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   906 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   904 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   925 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   923 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   884 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   882 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   944 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   903 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   922 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   917 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   915 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3361,14 +3361,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   854 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   852 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   949 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   947 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   908 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   906 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   927 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   925 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   886 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   884 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   948 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   907 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   926 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   885 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   919 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   917 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   878 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3377,14 +3377,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   895 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   856 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
  *   854 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   947 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   945 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   906 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   904 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   925 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   923 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   884 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
- *   882 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   946 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   944 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   905 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   903 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   924 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   922 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   883 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / theta^2 < 0.0004: Taylor series, 3 terms
+ *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   917 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   915 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms / closed form / theta^2 < 0.0004: Taylor series, 3 terms
@@ -3395,14 +3395,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   852 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_se3_minus_jac_f (float):
- *   870 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   853 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   853 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   841 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   841 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   869 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   852 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   852 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   840 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   840 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   854 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   837 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3411,14 +3411,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   842 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   825 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   870 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   870 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   853 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   853 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   841 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   841 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   869 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   869 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   852 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   852 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   840 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   840 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   854 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   837 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3427,14 +3427,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   842 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   825 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   846 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   846 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   845 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   845 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   859 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   842 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3443,14 +3443,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   847 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   830 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   830 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   858 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   858 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   846 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   846 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   857 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   857 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   845 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   845 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   859 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   842 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3459,14 +3459,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   847 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   830 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   830 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3475,14 +3475,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   847 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   847 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   891 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   891 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   874 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   874 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   879 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   879 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   862 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   862 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   859 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3491,14 +3491,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   847 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   847 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   860 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3507,14 +3507,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   865 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   860 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3523,14 +3523,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   865 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   860 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
@@ -3539,14 +3539,14 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
  *   865 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
  *   848 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   893 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   876 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   881 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
- *   864 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   892 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   875 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   880 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / theta^2 < 0.0289: Taylor series, 2 terms
+ *   863 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   877 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   860 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms / closed form / theta^2 < 0.0289: Taylor series, 2 terms

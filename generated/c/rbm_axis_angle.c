@@ -41,9 +41,8 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         double q, cos_half;
         if (theta2 < 10.24) {
             /* theta < 3.2: polynomials in theta^2, 10 terms */
-            const double t2 = 0.25*theta2;
-            q = t2*(t2*(t2*(t2*(t2*(t2*(t2*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-            cos_half = t2*(t2*(t2*(t2*(t2*(t2*(t2*(t2*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+            q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+            cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
         } else {
             /* sin and cos of theta/2 */
             const double half_theta = 0.5*sqrt(theta2);
@@ -52,25 +51,28 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         }
         const double a = cos_half*q;
         const double b = 0.5*(q*q);
-        const double bw0 = b*w0;
-        const double bw1 = b*w1;
-        const double bw2 = b*w2;
-        const double t3 = 1.0 - b*theta2;
-        const double t4 = a*w2;
-        const double t5 = a*w1;
-        const double t6 = a*w0;
-        const double t7 = bw0*w1;
-        const double t8 = bw0*w2;
-        const double t9 = bw1*w2;
-        R[0] = bw0*w0 + t3;
-        R[1] = t7 - t4;
-        R[2] = t5 + t8;
-        R[3] = t4 + t7;
-        R[4] = bw1*w1 + t3;
-        R[5] = t9 - t6;
-        R[6] = t8 - t5;
-        R[7] = t6 + t9;
-        R[8] = bw2*w2 + t3;
+        const double ww00 = (w0*w0);
+        const double ww01 = w0*w1;
+        const double ww02 = w0*w2;
+        const double ww11 = (w1*w1);
+        const double ww12 = w1*w2;
+        const double ww22 = (w2*w2);
+        const double t2 = 1.0 - b*theta2;
+        const double t3 = a*w2;
+        const double t4 = a*w1;
+        const double t5 = a*w0;
+        const double t6 = b*ww01;
+        const double t7 = b*ww02;
+        const double t8 = b*ww12;
+        R[0] = b*ww00 + t2;
+        R[1] = t6 - t3;
+        R[2] = t4 + t7;
+        R[3] = t3 + t6;
+        R[4] = b*ww11 + t2;
+        R[5] = t8 - t5;
+        R[6] = t7 - t4;
+        R[7] = t5 + t8;
+        R[8] = b*ww22 + t2;
         return 0;
     }
 }
@@ -108,9 +110,8 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         float q, cos_half;
         if (theta2 < 10.24F) {
             /* theta < 3.2: polynomials in theta^2, 6 terms */
-            const float t2 = 0.25F*theta2;
-            q = t2*(t2*(t2*(t2*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-            cos_half = t2*(t2*(t2*(t2*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+            q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+            cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
         } else {
             /* sin and cos of theta/2 */
             const float half_theta = 0.5F*sqrtf(theta2);
@@ -119,25 +120,28 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         }
         const float a = cos_half*q;
         const float b = 0.5F*(q*q);
-        const float bw0 = b*w0;
-        const float bw1 = b*w1;
-        const float bw2 = b*w2;
-        const float t3 = 1.0F - b*theta2;
-        const float t4 = a*w2;
-        const float t5 = a*w1;
-        const float t6 = a*w0;
-        const float t7 = bw0*w1;
-        const float t8 = bw0*w2;
-        const float t9 = bw1*w2;
-        R[0] = bw0*w0 + t3;
-        R[1] = t7 - t4;
-        R[2] = t5 + t8;
-        R[3] = t4 + t7;
-        R[4] = bw1*w1 + t3;
-        R[5] = t9 - t6;
-        R[6] = t8 - t5;
-        R[7] = t6 + t9;
-        R[8] = bw2*w2 + t3;
+        const float ww00 = (w0*w0);
+        const float ww01 = w0*w1;
+        const float ww02 = w0*w2;
+        const float ww11 = (w1*w1);
+        const float ww12 = w1*w2;
+        const float ww22 = (w2*w2);
+        const float t2 = 1.0F - b*theta2;
+        const float t3 = a*w2;
+        const float t4 = a*w1;
+        const float t5 = a*w0;
+        const float t6 = b*ww01;
+        const float t7 = b*ww02;
+        const float t8 = b*ww12;
+        R[0] = b*ww00 + t2;
+        R[1] = t6 - t3;
+        R[2] = t4 + t7;
+        R[3] = t3 + t6;
+        R[4] = b*ww11 + t2;
+        R[5] = t8 - t5;
+        R[6] = t7 - t4;
+        R[7] = t5 + t8;
+        R[8] = b*ww22 + t2;
         return 0;
     }
 }

@@ -47,13 +47,13 @@ extern "C" {
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   78 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
- *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   80 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   64 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
- *   48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   66 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9]);

@@ -41,10 +41,10 @@ extern "C" {
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_cayley_to_rot (double):
- *   31 operations after CSE
+ *   34 operations after CSE
  *
  * rbm_cayley_to_rot_f (float):
- *   31 operations after CSE
+ *   34 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);

@@ -19,26 +19,29 @@ void rbm_quat_to_rot(const double q[4], double R[9])
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const double n2 = (q_0*q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
-    const double bw0 = q_1*s;
-    const double bw1 = q_2*s;
-    const double bw2 = q_3*s;
+    const double ww00 = (q_1*q_1);
+    const double ww01 = q_1*q_2;
+    const double ww02 = q_1*q_3;
+    const double ww11 = (q_2*q_2);
+    const double ww12 = q_2*q_3;
+    const double ww22 = (q_3*q_3);
     const double t0 = 1.0 - s*uu;
-    const double t1 = bw0*q_2;
-    const double t2 = q_0*s;
-    const double t3 = q_3*t2;
-    const double t4 = bw0*q_3;
-    const double t5 = q_2*t2;
-    const double t6 = bw1*q_3;
-    const double t7 = q_1*t2;
-    R[0] = bw0*q_1 + t0;
-    R[1] = t1 - t3;
-    R[2] = t4 + t5;
-    R[3] = t1 + t3;
-    R[4] = bw1*q_2 + t0;
-    R[5] = t6 - t7;
-    R[6] = t4 - t5;
-    R[7] = t6 + t7;
-    R[8] = bw2*q_3 + t0;
+    const double t1 = q_0*s;
+    const double t2 = q_3*t1;
+    const double t3 = q_2*t1;
+    const double t4 = q_1*t1;
+    const double t5 = s*ww01;
+    const double t6 = s*ww02;
+    const double t7 = s*ww12;
+    R[0] = s*ww00 + t0;
+    R[1] = t5 - t2;
+    R[2] = t3 + t6;
+    R[3] = t2 + t5;
+    R[4] = s*ww11 + t0;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
+    R[7] = t4 + t7;
+    R[8] = s*ww22 + t0;
 }
 #endif
 
@@ -52,26 +55,29 @@ void rbm_quat_to_rot_f(const float q[4], float R[9])
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const float n2 = (q_0*q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
-    const float bw0 = q_1*s;
-    const float bw1 = q_2*s;
-    const float bw2 = q_3*s;
+    const float ww00 = (q_1*q_1);
+    const float ww01 = q_1*q_2;
+    const float ww02 = q_1*q_3;
+    const float ww11 = (q_2*q_2);
+    const float ww12 = q_2*q_3;
+    const float ww22 = (q_3*q_3);
     const float t0 = 1.0F - s*uu;
-    const float t1 = bw0*q_2;
-    const float t2 = q_0*s;
-    const float t3 = q_3*t2;
-    const float t4 = bw0*q_3;
-    const float t5 = q_2*t2;
-    const float t6 = bw1*q_3;
-    const float t7 = q_1*t2;
-    R[0] = bw0*q_1 + t0;
-    R[1] = t1 - t3;
-    R[2] = t4 + t5;
-    R[3] = t1 + t3;
-    R[4] = bw1*q_2 + t0;
-    R[5] = t6 - t7;
-    R[6] = t4 - t5;
-    R[7] = t6 + t7;
-    R[8] = bw2*q_3 + t0;
+    const float t1 = q_0*s;
+    const float t2 = q_3*t1;
+    const float t3 = q_2*t1;
+    const float t4 = q_1*t1;
+    const float t5 = s*ww01;
+    const float t6 = s*ww02;
+    const float t7 = s*ww12;
+    R[0] = s*ww00 + t0;
+    R[1] = t5 - t2;
+    R[2] = t3 + t6;
+    R[3] = t2 + t5;
+    R[4] = s*ww11 + t0;
+    R[5] = t7 - t4;
+    R[6] = t6 - t3;
+    R[7] = t4 + t7;
+    R[8] = s*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -258,20 +264,23 @@ void rbm_quat_act(const double q[4], const double p[3], double v[3])
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const double n2 = (q_0*q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
-    const double bw0 = q_1*s;
-    const double bw1 = q_2*s;
-    const double bw2 = q_3*s;
-    const double t0 = bw0*q_3;
-    const double t1 = q_0*s;
-    const double t2 = q_2*t1;
-    const double t3 = 1.0 - s*uu;
-    const double t4 = bw0*q_2;
-    const double t5 = q_3*t1;
-    const double t6 = bw1*q_3;
-    const double t7 = q_1*t1;
-    v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
-    v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
-    v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
+    const double ww00 = (q_1*q_1);
+    const double ww01 = q_1*q_2;
+    const double ww02 = q_1*q_3;
+    const double ww11 = (q_2*q_2);
+    const double ww12 = q_2*q_3;
+    const double ww22 = (q_3*q_3);
+    const double t0 = q_0*s;
+    const double t1 = q_2*t0;
+    const double t2 = 1.0 - s*uu;
+    const double t3 = q_3*t0;
+    const double t4 = q_1*t0;
+    const double t5 = s*ww02;
+    const double t6 = s*ww01;
+    const double t7 = s*ww12;
+    v[0] = p_0*(s*ww00 + t2) + p_1*(t6 - t3) + p_2*(t1 + t5);
+    v[1] = p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(t7 - t4);
+    v[2] = p_0*(t5 - t1) + p_1*(t4 + t7) + p_2*(s*ww22 + t2);
 }
 #endif
 
@@ -288,20 +297,23 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3])
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
     const float n2 = (q_0*q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
-    const float bw0 = q_1*s;
-    const float bw1 = q_2*s;
-    const float bw2 = q_3*s;
-    const float t0 = bw0*q_3;
-    const float t1 = q_0*s;
-    const float t2 = q_2*t1;
-    const float t3 = 1.0F - s*uu;
-    const float t4 = bw0*q_2;
-    const float t5 = q_3*t1;
-    const float t6 = bw1*q_3;
-    const float t7 = q_1*t1;
-    v[0] = p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2);
-    v[1] = p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7);
-    v[2] = p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3);
+    const float ww00 = (q_1*q_1);
+    const float ww01 = q_1*q_2;
+    const float ww02 = q_1*q_3;
+    const float ww11 = (q_2*q_2);
+    const float ww12 = q_2*q_3;
+    const float ww22 = (q_3*q_3);
+    const float t0 = q_0*s;
+    const float t1 = q_2*t0;
+    const float t2 = 1.0F - s*uu;
+    const float t3 = q_3*t0;
+    const float t4 = q_1*t0;
+    const float t5 = s*ww02;
+    const float t6 = s*ww01;
+    const float t7 = s*ww12;
+    v[0] = p_0*(s*ww00 + t2) + p_1*(t6 - t3) + p_2*(t1 + t5);
+    v[1] = p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(t7 - t4);
+    v[2] = p_0*(t5 - t1) + p_1*(t4 + t7) + p_2*(s*ww22 + t2);
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -369,20 +381,19 @@ void rbm_quat_exp(const double w[3], double q[4])
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
         sinc_half = sin(half_theta)/half_theta;
         cos_half = cos(half_theta);
     }
-    const double t1 = 0.5*sinc_half;
+    const double t0 = 0.5*sinc_half;
     q[0] = cos_half;
-    q[1] = t1*w_0;
-    q[2] = t1*w_1;
-    q[3] = t1*w_2;
+    q[1] = t0*w_0;
+    q[2] = t0*w_1;
+    q[3] = t0*w_2;
 }
 #endif
 
@@ -396,20 +407,19 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        sinc_half = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
         sinc_half = sinf(half_theta)/half_theta;
         cos_half = cosf(half_theta);
     }
-    const float t1 = 0.5F*sinc_half;
+    const float t0 = 0.5F*sinc_half;
     q[0] = cos_half;
-    q[1] = t1*w_0;
-    q[2] = t1*w_1;
-    q[3] = t1*w_2;
+    q[1] = t0*w_0;
+    q[2] = t0*w_1;
+    q[3] = t0*w_2;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -561,25 +571,24 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     double sinc_half, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t6 = 0.25*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t6*(t6*(t6*(t6*(t6*(t6*(t6*(t6*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
         sinc_half = sin(half_theta)/half_theta;
         cos_half = cos(half_theta);
     }
-    const double t7 = 0.5*sinc_half;
-    const double t8 = sw0*t7;
-    const double t9 = p_2*t7;
-    const double t10 = p_3*t7;
-    const double t11 = p_0*t7;
-    const double t12 = p_1*t7;
-    r[0] = cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10;
-    r[1] = cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9;
-    r[2] = cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12;
-    r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
+    const double t6 = 0.5*sinc_half;
+    const double t7 = sw0*t6;
+    const double t8 = p_2*t6;
+    const double t9 = p_3*t6;
+    const double t10 = p_0*t6;
+    const double t11 = p_1*t6;
+    r[0] = cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9;
+    r[1] = cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8;
+    r[2] = cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11;
+    r[3] = cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10;
 }
 #endif
 
@@ -643,23 +652,22 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     float sinc_half, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t6 = 0.25F*theta2;
-        sinc_half = t6*(t6*(t6*(t6*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t6*(t6*(t6*(t6*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
         sinc_half = sinf(half_theta)/half_theta;
         cos_half = cosf(half_theta);
     }
-    const float t7 = 0.5F*sinc_half;
-    const float t8 = sw0*t7;
-    const float t9 = p_2*t7;
-    const float t10 = p_3*t7;
-    const float t11 = p_0*t7;
-    const float t12 = p_1*t7;
-    r[0] = cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10;
-    r[1] = cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9;
-    r[2] = cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12;
-    r[3] = cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11;
+    const float t6 = 0.5F*sinc_half;
+    const float t7 = sw0*t6;
+    const float t8 = p_2*t6;
+    const float t9 = p_3*t6;
+    const float t10 = p_0*t6;
+    const float t11 = p_1*t6;
+    r[0] = cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9;
+    r[1] = cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8;
+    r[2] = cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11;
+    r[3] = cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10;
 }

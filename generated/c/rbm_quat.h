@@ -44,10 +44,10 @@ extern "C" {
  * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_to_rot (double):
- *   33 operations after CSE
+ *   36 operations after CSE
  *
  * rbm_quat_to_rot_f (float):
- *   33 operations after CSE
+ *   36 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_to_rot(const double q[4], double R[9]);
@@ -157,10 +157,10 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  * output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_act (double):
- *   48 operations after CSE
+ *   51 operations after CSE
  *
  * rbm_quat_act_f (float):
- *   48 operations after CSE
+ *   51 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
@@ -217,11 +217,11 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   44 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   15 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
- *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   30 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   15 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -293,23 +293,23 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   114 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
+ *   125 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
+ *   129 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   101 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   100 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
  *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   112 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
+ *   111 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
  *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
+ *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
  *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
- *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
+ *   115 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
  *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY

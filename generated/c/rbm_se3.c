@@ -712,9 +712,8 @@ void rbm_se3_exp(const double xi[6], double T[16])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -731,29 +730,32 @@ void rbm_se3_exp(const double xi[6], double T[16])
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = b*xi_3;
-    const double bw1 = b*xi_4;
-    const double bw2 = b*xi_5;
-    const double t1 = 1.0 - b*theta2;
-    const double t2 = a*xi_5;
-    const double t3 = a*xi_4;
-    const double t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const double t5 = a*xi_3;
-    const double t6 = bw0*xi_4;
-    const double t7 = bw0*xi_5;
-    const double t8 = bw1*xi_5;
-    T[0] = bw0*xi_3 + t1;
-    T[1] = t6 - t2;
-    T[2] = t3 + t7;
-    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t4*xi_3;
-    T[4] = t2 + t6;
-    T[5] = bw1*xi_4 + t1;
-    T[6] = t8 - t5;
-    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
-    T[8] = t7 - t3;
-    T[9] = t5 + t8;
-    T[10] = bw2*xi_5 + t1;
-    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t4*xi_5;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double t0 = 1.0 - b*theta2;
+    const double t1 = a*xi_5;
+    const double t2 = a*xi_4;
+    const double t3 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double t4 = a*xi_3;
+    const double t5 = b*ww01;
+    const double t6 = b*ww02;
+    const double t7 = b*ww12;
+    T[0] = b*ww00 + t0;
+    T[1] = t5 - t1;
+    T[2] = t2 + t6;
+    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t3*xi_3;
+    T[4] = t1 + t5;
+    T[5] = b*ww11 + t0;
+    T[6] = t7 - t4;
+    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t3*xi_4;
+    T[8] = t6 - t2;
+    T[9] = t4 + t7;
+    T[10] = b*ww22 + t0;
+    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t3*xi_5;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -774,9 +776,8 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -793,29 +794,32 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = b*xi_3;
-    const float bw1 = b*xi_4;
-    const float bw2 = b*xi_5;
-    const float t1 = 1.0F - b*theta2;
-    const float t2 = a*xi_5;
-    const float t3 = a*xi_4;
-    const float t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const float t5 = a*xi_3;
-    const float t6 = bw0*xi_4;
-    const float t7 = bw0*xi_5;
-    const float t8 = bw1*xi_5;
-    T[0] = bw0*xi_3 + t1;
-    T[1] = t6 - t2;
-    T[2] = t3 + t7;
-    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t4*xi_3;
-    T[4] = t2 + t6;
-    T[5] = bw1*xi_4 + t1;
-    T[6] = t8 - t5;
-    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4;
-    T[8] = t7 - t3;
-    T[9] = t5 + t8;
-    T[10] = bw2*xi_5 + t1;
-    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t4*xi_5;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float t0 = 1.0F - b*theta2;
+    const float t1 = a*xi_5;
+    const float t2 = a*xi_4;
+    const float t3 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float t4 = a*xi_3;
+    const float t5 = b*ww01;
+    const float t6 = b*ww02;
+    const float t7 = b*ww12;
+    T[0] = b*ww00 + t0;
+    T[1] = t5 - t1;
+    T[2] = t2 + t6;
+    T[3] = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t3*xi_3;
+    T[4] = t1 + t5;
+    T[5] = b*ww11 + t0;
+    T[6] = t7 - t4;
+    T[7] = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t3*xi_4;
+    T[8] = t6 - t2;
+    T[9] = t4 + t7;
+    T[10] = b*ww22 + t0;
+    T[11] = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t3*xi_5;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -1120,9 +1124,8 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1139,38 +1142,41 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = b*xi_3;
-    const double bw1 = b*xi_4;
-    const double bw2 = b*xi_5;
-    const double t1 = a*xi_5;
-    const double t2 = bw0*xi_4 + t1;
-    const double t3 = a*xi_4;
-    const double t4 = bw0*xi_5 - t3;
-    const double t5 = 1.0 - b*theta2;
-    const double t6 = bw0*xi_3 + t5;
-    const double t7 = a*xi_3;
-    const double t8 = bw1*xi_5 + t7;
-    const double t9 = bw0*xi_4 - t1;
-    const double t10 = bw1*xi_4 + t5;
-    const double t11 = bw0*xi_5 + t3;
-    const double t12 = bw1*xi_5 - t7;
-    const double t13 = bw2*xi_5 + t5;
-    const double t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const double t15 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t14*xi_3;
-    const double t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
-    const double t17 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t14*xi_5;
-    Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
-    Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
-    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13 + 0.0;
-    Tn[3] = T_0*t15 + T_1*t16 + T_2*t17 + T_3;
-    Tn[4] = T_4*t6 + T_5*t2 + T_6*t4;
-    Tn[5] = T_4*t9 + T_5*t10 + T_6*t8;
-    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13 + 0.0;
-    Tn[7] = T_4*t15 + T_5*t16 + T_6*t17 + T_7;
-    Tn[8] = T_10*t4 + T_8*t6 + T_9*t2;
-    Tn[9] = T_10*t8 + T_8*t9 + T_9*t10;
-    Tn[10] = T_10*t13 + 0.0 + T_8*t11 + T_9*t12;
-    Tn[11] = T_10*t17 + T_11 + T_8*t15 + T_9*t16;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double t0 = a*xi_5;
+    const double t1 = b*ww01 + t0;
+    const double t2 = a*xi_4;
+    const double t3 = b*ww02 - t2;
+    const double t4 = 1.0 - b*theta2;
+    const double t5 = b*ww00 + t4;
+    const double t6 = a*xi_3;
+    const double t7 = b*ww12 + t6;
+    const double t8 = b*ww01 - t0;
+    const double t9 = b*ww11 + t4;
+    const double t10 = b*ww02 + t2;
+    const double t11 = b*ww12 - t6;
+    const double t12 = b*ww22 + t4;
+    const double t13 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double t14 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t13*xi_3;
+    const double t15 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t13*xi_4;
+    const double t16 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t13*xi_5;
+    Tn[0] = T_0*t5 + T_1*t1 + T_2*t3;
+    Tn[1] = T_0*t8 + T_1*t9 + T_2*t7;
+    Tn[2] = T_0*t10 + T_1*t11 + T_2*t12 + 0.0;
+    Tn[3] = T_0*t14 + T_1*t15 + T_2*t16 + T_3;
+    Tn[4] = T_4*t5 + T_5*t1 + T_6*t3;
+    Tn[5] = T_4*t8 + T_5*t9 + T_6*t7;
+    Tn[6] = T_4*t10 + T_5*t11 + T_6*t12 + 0.0;
+    Tn[7] = T_4*t14 + T_5*t15 + T_6*t16 + T_7;
+    Tn[8] = T_10*t3 + T_8*t5 + T_9*t1;
+    Tn[9] = T_10*t7 + T_8*t8 + T_9*t9;
+    Tn[10] = T_10*t12 + 0.0 + T_8*t10 + T_9*t11;
+    Tn[11] = T_10*t16 + T_11 + T_8*t14 + T_9*t15;
     Tn[12] = 0.0;
     Tn[13] = 0.0;
     Tn[14] = 0.0;
@@ -1203,9 +1209,8 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1222,38 +1227,41 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = b*xi_3;
-    const float bw1 = b*xi_4;
-    const float bw2 = b*xi_5;
-    const float t1 = a*xi_5;
-    const float t2 = bw0*xi_4 + t1;
-    const float t3 = a*xi_4;
-    const float t4 = bw0*xi_5 - t3;
-    const float t5 = 1.0F - b*theta2;
-    const float t6 = bw0*xi_3 + t5;
-    const float t7 = a*xi_3;
-    const float t8 = bw1*xi_5 + t7;
-    const float t9 = bw0*xi_4 - t1;
-    const float t10 = bw1*xi_4 + t5;
-    const float t11 = bw0*xi_5 + t3;
-    const float t12 = bw1*xi_5 - t7;
-    const float t13 = bw2*xi_5 + t5;
-    const float t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
-    const float t15 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t14*xi_3;
-    const float t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4;
-    const float t17 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t14*xi_5;
-    Tn[0] = T_0*t6 + T_1*t2 + T_2*t4;
-    Tn[1] = T_0*t9 + T_1*t10 + T_2*t8;
-    Tn[2] = T_0*t11 + T_1*t12 + T_2*t13;
-    Tn[3] = T_0*t15 + T_1*t16 + T_2*t17 + T_3;
-    Tn[4] = T_4*t6 + T_5*t2 + T_6*t4;
-    Tn[5] = T_4*t9 + T_5*t10 + T_6*t8;
-    Tn[6] = T_4*t11 + T_5*t12 + T_6*t13;
-    Tn[7] = T_4*t15 + T_5*t16 + T_6*t17 + T_7;
-    Tn[8] = T_10*t4 + T_8*t6 + T_9*t2;
-    Tn[9] = T_10*t8 + T_8*t9 + T_9*t10;
-    Tn[10] = T_10*t13 + T_8*t11 + T_9*t12;
-    Tn[11] = T_10*t17 + T_11 + T_8*t15 + T_9*t16;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float t0 = a*xi_5;
+    const float t1 = b*ww01 + t0;
+    const float t2 = a*xi_4;
+    const float t3 = b*ww02 - t2;
+    const float t4 = 1.0F - b*theta2;
+    const float t5 = b*ww00 + t4;
+    const float t6 = a*xi_3;
+    const float t7 = b*ww12 + t6;
+    const float t8 = b*ww01 - t0;
+    const float t9 = b*ww11 + t4;
+    const float t10 = b*ww02 + t2;
+    const float t11 = b*ww12 - t6;
+    const float t12 = b*ww22 + t4;
+    const float t13 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float t14 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + t13*xi_3;
+    const float t15 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t13*xi_4;
+    const float t16 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + t13*xi_5;
+    Tn[0] = T_0*t5 + T_1*t1 + T_2*t3;
+    Tn[1] = T_0*t8 + T_1*t9 + T_2*t7;
+    Tn[2] = T_0*t10 + T_1*t11 + T_2*t12;
+    Tn[3] = T_0*t14 + T_1*t15 + T_2*t16 + T_3;
+    Tn[4] = T_4*t5 + T_5*t1 + T_6*t3;
+    Tn[5] = T_4*t8 + T_5*t9 + T_6*t7;
+    Tn[6] = T_4*t10 + T_5*t11 + T_6*t12;
+    Tn[7] = T_4*t14 + T_5*t15 + T_6*t16 + T_7;
+    Tn[8] = T_10*t3 + T_8*t5 + T_9*t1;
+    Tn[9] = T_10*t7 + T_8*t8 + T_9*t9;
+    Tn[10] = T_10*t12 + T_8*t10 + T_9*t11;
+    Tn[11] = T_10*t16 + T_11 + T_8*t14 + T_9*t15;
     Tn[12] = 0.0F;
     Tn[13] = 0.0F;
     Tn[14] = 0.0F;
@@ -2052,9 +2060,8 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2071,47 +2078,46 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = b*s_0*xi3;
-    const double bw1 = b*s_0*xi4;
-    const double bw2 = b*s_0*xi5;
-    const double t9 = a*s_0;
-    const double t10 = t9*xi5;
-    const double t11 = bw0*s_0;
-    const double t12 = t10 + t11*xi4;
-    const double t13 = 1.0 - b*theta2;
-    const double t14 = t11*xi3 + t13;
-    const double t15 = t9*xi4;
-    const double t16 = bw0*s_0*xi5 - t15;
-    const double t17 = t9*xi3;
-    const double t18 = bw1*s_0;
-    const double t19 = t17 + t18*xi5;
-    const double t20 = bw0*s_0*xi4 - t10;
-    const double t21 = t13 + t18*xi4;
-    const double t22 = t11*xi5 + t15;
-    const double t23 = bw1*s_0*xi5 - t17;
-    const double t24 = s_0*xi5;
-    const double t25 = bw2*t24 + t13;
-    const double t26 = (s_0*s_0);
-    const double t27 = t26*xi5;
-    const double t28 = t26*xi3;
-    const double t29 = t26*xi4;
-    const double t30 = c*(t27*xi2 + t28*xi0 + t29*xi1);
-    const double t31 = s_0*t30;
-    const double t32 = b*(t26*xi2*xi4 - t27*xi1) + t31*xi3 + t9*xi0;
-    const double t33 = b*(t27*xi0 - t28*xi2) + t31*xi4 + t9*xi1;
-    const double t34 = b*(t26*xi1*xi3 - t29*xi0) + t24*t30 + t9*xi2;
-    T[0] = T1_0*t14 + T1_1*t12 + T1_2*t16;
-    T[1] = T1_0*t20 + T1_1*t21 + T1_2*t19;
-    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25 + 0.0;
-    T[3] = T1_0*t32 + T1_1*t33 + T1_2*t34 + T1_3;
-    T[4] = T1_4*t14 + T1_5*t12 + T1_6*t16;
-    T[5] = T1_4*t20 + T1_5*t21 + T1_6*t19;
-    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25 + 0.0;
-    T[7] = T1_4*t32 + T1_5*t33 + T1_6*t34 + T1_7;
-    T[8] = T1_10*t16 + T1_8*t14 + T1_9*t12;
-    T[9] = T1_10*t19 + T1_8*t20 + T1_9*t21;
-    T[10] = T1_10*t25 + 0.0 + T1_8*t22 + T1_9*t23;
-    T[11] = T1_10*t34 + T1_11 + T1_8*t32 + T1_9*t33;
+    const double ww00 = (s_0*s_0)*(xi3*xi3);
+    const double ww01 = (s_0*s_0)*xi3*xi4;
+    const double ww02 = (s_0*s_0)*xi3*xi5;
+    const double ww11 = (s_0*s_0)*(xi4*xi4);
+    const double ww12 = (s_0*s_0)*xi4*xi5;
+    const double ww22 = (s_0*s_0)*(xi5*xi5);
+    const double t8 = a*s_0;
+    const double t9 = t8*xi5;
+    const double t10 = b*ww01 + t9;
+    const double t11 = 1.0 - b*theta2;
+    const double t12 = b*ww00 + t11;
+    const double t13 = t8*xi4;
+    const double t14 = b*ww02 - t13;
+    const double t15 = t8*xi3;
+    const double t16 = b*ww12 + t15;
+    const double t17 = b*ww01 - t9;
+    const double t18 = b*ww11 + t11;
+    const double t19 = b*ww02 + t13;
+    const double t20 = b*ww12 - t15;
+    const double t21 = b*ww22 + t11;
+    const double t22 = (s_0*s_0);
+    const double t23 = t22*xi5;
+    const double t24 = t22*xi3;
+    const double t25 = t22*xi4;
+    const double t26 = c*s_0*(t23*xi2 + t24*xi0 + t25*xi1);
+    const double t27 = b*(t22*xi2*xi4 - t23*xi1) + t26*xi3 + t8*xi0;
+    const double t28 = b*(t23*xi0 - t24*xi2) + t26*xi4 + t8*xi1;
+    const double t29 = b*(t22*xi1*xi3 - t25*xi0) + t26*xi5 + t8*xi2;
+    T[0] = T1_0*t12 + T1_1*t10 + T1_2*t14;
+    T[1] = T1_0*t17 + T1_1*t18 + T1_2*t16;
+    T[2] = T1_0*t19 + T1_1*t20 + T1_2*t21 + 0.0;
+    T[3] = T1_0*t27 + T1_1*t28 + T1_2*t29 + T1_3;
+    T[4] = T1_4*t12 + T1_5*t10 + T1_6*t14;
+    T[5] = T1_4*t17 + T1_5*t18 + T1_6*t16;
+    T[6] = T1_4*t19 + T1_5*t20 + T1_6*t21 + 0.0;
+    T[7] = T1_4*t27 + T1_5*t28 + T1_6*t29 + T1_7;
+    T[8] = T1_10*t14 + T1_8*t12 + T1_9*t10;
+    T[9] = T1_10*t16 + T1_8*t17 + T1_9*t18;
+    T[10] = T1_10*t21 + 0.0 + T1_8*t19 + T1_9*t20;
+    T[11] = T1_10*t29 + T1_11 + T1_8*t27 + T1_9*t28;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -2284,9 +2290,8 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2303,47 +2308,46 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = b*s_0*xi3;
-    const float bw1 = b*s_0*xi4;
-    const float bw2 = b*s_0*xi5;
-    const float t9 = a*s_0;
-    const float t10 = t9*xi5;
-    const float t11 = bw0*s_0;
-    const float t12 = t10 + t11*xi4;
-    const float t13 = 1.0F - b*theta2;
-    const float t14 = t11*xi3 + t13;
-    const float t15 = t9*xi4;
-    const float t16 = bw0*s_0*xi5 - t15;
-    const float t17 = t9*xi3;
-    const float t18 = bw1*s_0;
-    const float t19 = t17 + t18*xi5;
-    const float t20 = bw0*s_0*xi4 - t10;
-    const float t21 = t13 + t18*xi4;
-    const float t22 = t11*xi5 + t15;
-    const float t23 = bw1*s_0*xi5 - t17;
-    const float t24 = s_0*xi5;
-    const float t25 = bw2*t24 + t13;
-    const float t26 = (s_0*s_0);
-    const float t27 = t26*xi5;
-    const float t28 = t26*xi3;
-    const float t29 = t26*xi4;
-    const float t30 = c*(t27*xi2 + t28*xi0 + t29*xi1);
-    const float t31 = s_0*t30;
-    const float t32 = b*(t26*xi2*xi4 - t27*xi1) + t31*xi3 + t9*xi0;
-    const float t33 = b*(t27*xi0 - t28*xi2) + t31*xi4 + t9*xi1;
-    const float t34 = b*(t26*xi1*xi3 - t29*xi0) + t24*t30 + t9*xi2;
-    T[0] = T1_0*t14 + T1_1*t12 + T1_2*t16;
-    T[1] = T1_0*t20 + T1_1*t21 + T1_2*t19;
-    T[2] = T1_0*t22 + T1_1*t23 + T1_2*t25;
-    T[3] = T1_0*t32 + T1_1*t33 + T1_2*t34 + T1_3;
-    T[4] = T1_4*t14 + T1_5*t12 + T1_6*t16;
-    T[5] = T1_4*t20 + T1_5*t21 + T1_6*t19;
-    T[6] = T1_4*t22 + T1_5*t23 + T1_6*t25;
-    T[7] = T1_4*t32 + T1_5*t33 + T1_6*t34 + T1_7;
-    T[8] = T1_10*t16 + T1_8*t14 + T1_9*t12;
-    T[9] = T1_10*t19 + T1_8*t20 + T1_9*t21;
-    T[10] = T1_10*t25 + T1_8*t22 + T1_9*t23;
-    T[11] = T1_10*t34 + T1_11 + T1_8*t32 + T1_9*t33;
+    const float ww00 = (s_0*s_0)*(xi3*xi3);
+    const float ww01 = (s_0*s_0)*xi3*xi4;
+    const float ww02 = (s_0*s_0)*xi3*xi5;
+    const float ww11 = (s_0*s_0)*(xi4*xi4);
+    const float ww12 = (s_0*s_0)*xi4*xi5;
+    const float ww22 = (s_0*s_0)*(xi5*xi5);
+    const float t8 = a*s_0;
+    const float t9 = t8*xi5;
+    const float t10 = b*ww01 + t9;
+    const float t11 = 1.0F - b*theta2;
+    const float t12 = b*ww00 + t11;
+    const float t13 = t8*xi4;
+    const float t14 = b*ww02 - t13;
+    const float t15 = t8*xi3;
+    const float t16 = b*ww12 + t15;
+    const float t17 = b*ww01 - t9;
+    const float t18 = b*ww11 + t11;
+    const float t19 = b*ww02 + t13;
+    const float t20 = b*ww12 - t15;
+    const float t21 = b*ww22 + t11;
+    const float t22 = (s_0*s_0);
+    const float t23 = t22*xi5;
+    const float t24 = t22*xi3;
+    const float t25 = t22*xi4;
+    const float t26 = c*s_0*(t23*xi2 + t24*xi0 + t25*xi1);
+    const float t27 = b*(t22*xi2*xi4 - t23*xi1) + t26*xi3 + t8*xi0;
+    const float t28 = b*(t23*xi0 - t24*xi2) + t26*xi4 + t8*xi1;
+    const float t29 = b*(t22*xi1*xi3 - t25*xi0) + t26*xi5 + t8*xi2;
+    T[0] = T1_0*t12 + T1_1*t10 + T1_2*t14;
+    T[1] = T1_0*t17 + T1_1*t18 + T1_2*t16;
+    T[2] = T1_0*t19 + T1_1*t20 + T1_2*t21;
+    T[3] = T1_0*t27 + T1_1*t28 + T1_2*t29 + T1_3;
+    T[4] = T1_4*t12 + T1_5*t10 + T1_6*t14;
+    T[5] = T1_4*t17 + T1_5*t18 + T1_6*t16;
+    T[6] = T1_4*t19 + T1_5*t20 + T1_6*t21;
+    T[7] = T1_4*t27 + T1_5*t28 + T1_6*t29 + T1_7;
+    T[8] = T1_10*t14 + T1_8*t12 + T1_9*t10;
+    T[9] = T1_10*t16 + T1_8*t17 + T1_9*t18;
+    T[10] = T1_10*t21 + T1_8*t19 + T1_9*t20;
+    T[11] = T1_10*t29 + T1_11 + T1_8*t27 + T1_9*t28;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -2364,9 +2368,8 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2390,22 +2393,25 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t1 = 1.0/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0*c);
+        const double t0 = 1.0/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0*c);
     }
-    const double cw0 = c*xi_3;
-    const double cw1 = c*xi_4;
-    const double cw2 = c*xi_5;
-    const double J0 = cw0*xi_3 - c*theta2 + 1.0;
-    const double J1 = cw0*xi_4 - b*xi_5;
-    const double J2 = b*xi_4 + cw0*xi_5;
-    const double J3 = b*xi_5 + cw0*xi_4;
-    const double J4 = cw1*xi_4 - c*theta2 + 1.0;
-    const double J5 = cw1*xi_5 - b*xi_3;
-    const double J6 = cw0*xi_5 - b*xi_4;
-    const double J7 = b*xi_3 + cw1*xi_5;
-    const double J8 = cw2*xi_5 - c*theta2 + 1.0;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double J0 = c*ww00 - c*theta2 + 1.0;
+    const double J1 = c*ww01 - b*xi_5;
+    const double J2 = b*xi_4 + c*ww02;
+    const double J3 = b*xi_5 + c*ww01;
+    const double J4 = c*ww11 - c*theta2 + 1.0;
+    const double J5 = c*ww12 - b*xi_3;
+    const double J6 = c*ww02 - b*xi_4;
+    const double J7 = b*xi_3 + c*ww12;
+    const double J8 = c*ww22 - c*theta2 + 1.0;
     const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
     const double wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -2476,9 +2482,8 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2502,22 +2507,25 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t1 = 1.0F/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0F*c);
+        const float t0 = 1.0F/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0F*c);
     }
-    const float cw0 = c*xi_3;
-    const float cw1 = c*xi_4;
-    const float cw2 = c*xi_5;
-    const float J0 = cw0*xi_3 - c*theta2 + 1.0F;
-    const float J1 = cw0*xi_4 - b*xi_5;
-    const float J2 = b*xi_4 + cw0*xi_5;
-    const float J3 = b*xi_5 + cw0*xi_4;
-    const float J4 = cw1*xi_4 - c*theta2 + 1.0F;
-    const float J5 = cw1*xi_5 - b*xi_3;
-    const float J6 = cw0*xi_5 - b*xi_4;
-    const float J7 = b*xi_3 + cw1*xi_5;
-    const float J8 = cw2*xi_5 - c*theta2 + 1.0F;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float J0 = c*ww00 - c*theta2 + 1.0F;
+    const float J1 = c*ww01 - b*xi_5;
+    const float J2 = b*xi_4 + c*ww02;
+    const float J3 = b*xi_5 + c*ww01;
+    const float J4 = c*ww11 - c*theta2 + 1.0F;
+    const float J5 = c*ww12 - b*xi_3;
+    const float J6 = c*ww02 - b*xi_4;
+    const float J7 = b*xi_3 + c*ww12;
+    const float J8 = c*ww22 - c*theta2 + 1.0F;
     const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
     const float wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -2588,9 +2596,8 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2614,22 +2621,25 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t1 = 1.0/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0*c);
+        const double t0 = 1.0/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0*c);
     }
-    const double cw0 = -c*xi_3;
-    const double cw1 = -c*xi_4;
-    const double cw2 = -c*xi_5;
-    const double J0 = 1.0 - c*theta2 - cw0*xi_3;
-    const double J1 = b*xi_5 - cw0*xi_4;
-    const double J2 = -b*xi_4 - cw0*xi_5;
-    const double J3 = -b*xi_5 - cw0*xi_4;
-    const double J4 = 1.0 - c*theta2 - cw1*xi_4;
-    const double J5 = b*xi_3 - cw1*xi_5;
-    const double J6 = b*xi_4 - cw0*xi_5;
-    const double J7 = -b*xi_3 - cw1*xi_5;
-    const double J8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double J0 = c*ww00 - c*theta2 + 1.0;
+    const double J1 = b*xi_5 + c*ww01;
+    const double J2 = c*ww02 - b*xi_4;
+    const double J3 = c*ww01 - b*xi_5;
+    const double J4 = c*ww11 - c*theta2 + 1.0;
+    const double J5 = b*xi_3 + c*ww12;
+    const double J6 = b*xi_4 + c*ww02;
+    const double J7 = c*ww12 - b*xi_3;
+    const double J8 = c*ww22 - c*theta2 + 1.0;
     const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
     const double wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -2700,9 +2710,8 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2726,22 +2735,25 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t1 = 1.0F/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0F*c);
+        const float t0 = 1.0F/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0F*c);
     }
-    const float cw0 = -c*xi_3;
-    const float cw1 = -c*xi_4;
-    const float cw2 = -c*xi_5;
-    const float J0 = 1.0F - c*theta2 - cw0*xi_3;
-    const float J1 = b*xi_5 - cw0*xi_4;
-    const float J2 = -b*xi_4 - cw0*xi_5;
-    const float J3 = -b*xi_5 - cw0*xi_4;
-    const float J4 = 1.0F - c*theta2 - cw1*xi_4;
-    const float J5 = b*xi_3 - cw1*xi_5;
-    const float J6 = b*xi_4 - cw0*xi_5;
-    const float J7 = -b*xi_3 - cw1*xi_5;
-    const float J8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float J0 = c*ww00 - c*theta2 + 1.0F;
+    const float J1 = b*xi_5 + c*ww01;
+    const float J2 = c*ww02 - b*xi_4;
+    const float J3 = c*ww01 - b*xi_5;
+    const float J4 = c*ww11 - c*theta2 + 1.0F;
+    const float J5 = b*xi_3 + c*ww12;
+    const float J6 = b*xi_4 + c*ww02;
+    const float J7 = c*ww12 - b*xi_3;
+    const float J8 = c*ww22 - c*theta2 + 1.0F;
     const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
     const float wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -2812,9 +2824,8 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -2838,9 +2849,9 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t1 = 1.0/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0*c);
+        const double t0 = 1.0/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -2851,30 +2862,30 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double ew0 = e*xi_3;
-    const double ew1 = e*xi_4;
-    const double ew2 = e*xi_5;
-    const double J0 = ew0*xi_3 - e*theta2 + 1.0;
-    const double J1 = ew0*xi_4 + 0.5*xi_5;
-    const double J2 = ew0*xi_5 - 0.5*xi_4;
-    const double J3 = ew0*xi_4 - 0.5*xi_5;
-    const double J4 = ew1*xi_4 - e*theta2 + 1.0;
-    const double J5 = ew1*xi_5 + 0.5*xi_3;
-    const double J6 = ew0*xi_5 + 0.5*xi_4;
-    const double J7 = ew1*xi_5 - 0.5*xi_3;
-    const double J8 = ew2*xi_5 - e*theta2 + 1.0;
-    const double cw0 = c*xi_3;
-    const double cw1 = c*xi_4;
-    const double cw2 = c*xi_5;
-    const double F0 = cw0*xi_3 - c*theta2 + 1.0;
-    const double F1 = cw0*xi_4 - b*xi_5;
-    const double F2 = b*xi_4 + cw0*xi_5;
-    const double F3 = b*xi_5 + cw0*xi_4;
-    const double F4 = cw1*xi_4 - c*theta2 + 1.0;
-    const double F5 = cw1*xi_5 - b*xi_3;
-    const double F6 = cw0*xi_5 - b*xi_4;
-    const double F7 = b*xi_3 + cw1*xi_5;
-    const double F8 = cw2*xi_5 - c*theta2 + 1.0;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double J0 = e*ww00 - e*theta2 + 1.0;
+    const double J1 = e*ww01 + 0.5*xi_5;
+    const double J2 = e*ww02 - 0.5*xi_4;
+    const double J3 = e*ww01 - 0.5*xi_5;
+    const double J4 = e*ww11 - e*theta2 + 1.0;
+    const double J5 = e*ww12 + 0.5*xi_3;
+    const double J6 = e*ww02 + 0.5*xi_4;
+    const double J7 = e*ww12 - 0.5*xi_3;
+    const double J8 = e*ww22 - e*theta2 + 1.0;
+    const double F0 = c*ww00 - c*theta2 + 1.0;
+    const double F1 = c*ww01 - b*xi_5;
+    const double F2 = b*xi_4 + c*ww02;
+    const double F3 = b*xi_5 + c*ww01;
+    const double F4 = c*ww11 - c*theta2 + 1.0;
+    const double F5 = c*ww12 - b*xi_3;
+    const double F6 = c*ww02 - b*xi_4;
+    const double F7 = b*xi_3 + c*ww12;
+    const double F8 = c*ww22 - c*theta2 + 1.0;
     const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
     const double wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -2902,23 +2913,23 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
-    const double t2 = -J0;
+    const double t1 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = P0*t2 - J3*P1 - J6*P2;
+    J[3] = P0*t1 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = P3*t2 - J3*P4 - J6*P5;
+    J[9] = P3*t1 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = P6*t2 - J3*P7 - J6*P8;
+    J[15] = P6*t1 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0;
@@ -2955,9 +2966,8 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -2981,9 +2991,9 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t1 = 1.0F/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0F*c);
+        const float t0 = 1.0F/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -2994,30 +3004,30 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float ew0 = e*xi_3;
-    const float ew1 = e*xi_4;
-    const float ew2 = e*xi_5;
-    const float J0 = ew0*xi_3 - e*theta2 + 1.0F;
-    const float J1 = ew0*xi_4 + 0.5F*xi_5;
-    const float J2 = ew0*xi_5 - 0.5F*xi_4;
-    const float J3 = ew0*xi_4 - 0.5F*xi_5;
-    const float J4 = ew1*xi_4 - e*theta2 + 1.0F;
-    const float J5 = ew1*xi_5 + 0.5F*xi_3;
-    const float J6 = ew0*xi_5 + 0.5F*xi_4;
-    const float J7 = ew1*xi_5 - 0.5F*xi_3;
-    const float J8 = ew2*xi_5 - e*theta2 + 1.0F;
-    const float cw0 = c*xi_3;
-    const float cw1 = c*xi_4;
-    const float cw2 = c*xi_5;
-    const float F0 = cw0*xi_3 - c*theta2 + 1.0F;
-    const float F1 = cw0*xi_4 - b*xi_5;
-    const float F2 = b*xi_4 + cw0*xi_5;
-    const float F3 = b*xi_5 + cw0*xi_4;
-    const float F4 = cw1*xi_4 - c*theta2 + 1.0F;
-    const float F5 = cw1*xi_5 - b*xi_3;
-    const float F6 = cw0*xi_5 - b*xi_4;
-    const float F7 = b*xi_3 + cw1*xi_5;
-    const float F8 = cw2*xi_5 - c*theta2 + 1.0F;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float J0 = e*ww00 - e*theta2 + 1.0F;
+    const float J1 = e*ww01 + 0.5F*xi_5;
+    const float J2 = e*ww02 - 0.5F*xi_4;
+    const float J3 = e*ww01 - 0.5F*xi_5;
+    const float J4 = e*ww11 - e*theta2 + 1.0F;
+    const float J5 = e*ww12 + 0.5F*xi_3;
+    const float J6 = e*ww02 + 0.5F*xi_4;
+    const float J7 = e*ww12 - 0.5F*xi_3;
+    const float J8 = e*ww22 - e*theta2 + 1.0F;
+    const float F0 = c*ww00 - c*theta2 + 1.0F;
+    const float F1 = c*ww01 - b*xi_5;
+    const float F2 = b*xi_4 + c*ww02;
+    const float F3 = b*xi_5 + c*ww01;
+    const float F4 = c*ww11 - c*theta2 + 1.0F;
+    const float F5 = c*ww12 - b*xi_3;
+    const float F6 = c*ww02 - b*xi_4;
+    const float F7 = b*xi_3 + c*ww12;
+    const float F8 = c*ww22 - c*theta2 + 1.0F;
     const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
     const float wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -3045,23 +3055,23 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
-    const float t2 = -J0;
+    const float t1 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = P0*t2 - J3*P1 - J6*P2;
+    J[3] = P0*t1 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = P3*t2 - J3*P4 - J6*P5;
+    J[9] = P3*t1 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = P6*t2 - J3*P7 - J6*P8;
+    J[15] = P6*t1 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0F;
@@ -3098,9 +3108,8 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3124,9 +3133,9 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t1 = 1.0/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0*c);
+        const double t0 = 1.0/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -3137,30 +3146,30 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double ew0 = -e*xi_3;
-    const double ew1 = -e*xi_4;
-    const double ew2 = -e*xi_5;
-    const double J0 = 1.0 - e*theta2 - ew0*xi_3;
-    const double J1 = -ew0*xi_4 - 0.5*xi_5;
-    const double J2 = 0.5*xi_4 - ew0*xi_5;
-    const double J3 = 0.5*xi_5 - ew0*xi_4;
-    const double J4 = 1.0 - e*theta2 - ew1*xi_4;
-    const double J5 = -ew1*xi_5 - 0.5*xi_3;
-    const double J6 = -ew0*xi_5 - 0.5*xi_4;
-    const double J7 = 0.5*xi_3 - ew1*xi_5;
-    const double J8 = 1.0 - e*theta2 - ew2*xi_5;
-    const double cw0 = -c*xi_3;
-    const double cw1 = -c*xi_4;
-    const double cw2 = -c*xi_5;
-    const double F0 = 1.0 - c*theta2 - cw0*xi_3;
-    const double F1 = b*xi_5 - cw0*xi_4;
-    const double F2 = -b*xi_4 - cw0*xi_5;
-    const double F3 = -b*xi_5 - cw0*xi_4;
-    const double F4 = 1.0 - c*theta2 - cw1*xi_4;
-    const double F5 = b*xi_3 - cw1*xi_5;
-    const double F6 = b*xi_4 - cw0*xi_5;
-    const double F7 = -b*xi_3 - cw1*xi_5;
-    const double F8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double J0 = e*ww00 - e*theta2 + 1.0;
+    const double J1 = e*ww01 - 0.5*xi_5;
+    const double J2 = e*ww02 + 0.5*xi_4;
+    const double J3 = e*ww01 + 0.5*xi_5;
+    const double J4 = e*ww11 - e*theta2 + 1.0;
+    const double J5 = e*ww12 - 0.5*xi_3;
+    const double J6 = e*ww02 - 0.5*xi_4;
+    const double J7 = e*ww12 + 0.5*xi_3;
+    const double J8 = e*ww22 - e*theta2 + 1.0;
+    const double F0 = c*ww00 - c*theta2 + 1.0;
+    const double F1 = b*xi_5 + c*ww01;
+    const double F2 = c*ww02 - b*xi_4;
+    const double F3 = c*ww01 - b*xi_5;
+    const double F4 = c*ww11 - c*theta2 + 1.0;
+    const double F5 = b*xi_3 + c*ww12;
+    const double F6 = b*xi_4 + c*ww02;
+    const double F7 = c*ww12 - b*xi_3;
+    const double F8 = c*ww22 - c*theta2 + 1.0;
     const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
     const double wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -3188,23 +3197,23 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const double P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const double P8 = J6*Q2 + J7*Q5 + J8*Q8;
-    const double t2 = -J0;
+    const double t1 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = P0*t2 - J3*P1 - J6*P2;
+    J[3] = P0*t1 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = P3*t2 - J3*P4 - J6*P5;
+    J[9] = P3*t1 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = P6*t2 - J3*P7 - J6*P8;
+    J[15] = P6*t1 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0;
@@ -3241,9 +3250,8 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3267,9 +3275,9 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t1 = 1.0F/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0F*c);
+        const float t0 = 1.0F/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -3280,30 +3288,30 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float ew0 = -e*xi_3;
-    const float ew1 = -e*xi_4;
-    const float ew2 = -e*xi_5;
-    const float J0 = 1.0F - e*theta2 - ew0*xi_3;
-    const float J1 = -ew0*xi_4 - 0.5F*xi_5;
-    const float J2 = 0.5F*xi_4 - ew0*xi_5;
-    const float J3 = 0.5F*xi_5 - ew0*xi_4;
-    const float J4 = 1.0F - e*theta2 - ew1*xi_4;
-    const float J5 = -ew1*xi_5 - 0.5F*xi_3;
-    const float J6 = -ew0*xi_5 - 0.5F*xi_4;
-    const float J7 = 0.5F*xi_3 - ew1*xi_5;
-    const float J8 = 1.0F - e*theta2 - ew2*xi_5;
-    const float cw0 = -c*xi_3;
-    const float cw1 = -c*xi_4;
-    const float cw2 = -c*xi_5;
-    const float F0 = 1.0F - c*theta2 - cw0*xi_3;
-    const float F1 = b*xi_5 - cw0*xi_4;
-    const float F2 = -b*xi_4 - cw0*xi_5;
-    const float F3 = -b*xi_5 - cw0*xi_4;
-    const float F4 = 1.0F - c*theta2 - cw1*xi_4;
-    const float F5 = b*xi_3 - cw1*xi_5;
-    const float F6 = b*xi_4 - cw0*xi_5;
-    const float F7 = -b*xi_3 - cw1*xi_5;
-    const float F8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float J0 = e*ww00 - e*theta2 + 1.0F;
+    const float J1 = e*ww01 - 0.5F*xi_5;
+    const float J2 = e*ww02 + 0.5F*xi_4;
+    const float J3 = e*ww01 + 0.5F*xi_5;
+    const float J4 = e*ww11 - e*theta2 + 1.0F;
+    const float J5 = e*ww12 - 0.5F*xi_3;
+    const float J6 = e*ww02 - 0.5F*xi_4;
+    const float J7 = e*ww12 + 0.5F*xi_3;
+    const float J8 = e*ww22 - e*theta2 + 1.0F;
+    const float F0 = c*ww00 - c*theta2 + 1.0F;
+    const float F1 = b*xi_5 + c*ww01;
+    const float F2 = c*ww02 - b*xi_4;
+    const float F3 = c*ww01 - b*xi_5;
+    const float F4 = c*ww11 - c*theta2 + 1.0F;
+    const float F5 = b*xi_3 + c*ww12;
+    const float F6 = b*xi_4 + c*ww02;
+    const float F7 = c*ww12 - b*xi_3;
+    const float F8 = c*ww22 - c*theta2 + 1.0F;
     const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
     const float wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -3331,23 +3339,23 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float P6 = J6*Q0 + J7*Q3 + J8*Q6;
     const float P7 = J6*Q1 + J7*Q4 + J8*Q7;
     const float P8 = J6*Q2 + J7*Q5 + J8*Q8;
-    const float t2 = -J0;
+    const float t1 = -J0;
     J[0] = J0;
     J[1] = J1;
     J[2] = J2;
-    J[3] = P0*t2 - J3*P1 - J6*P2;
+    J[3] = P0*t1 - J3*P1 - J6*P2;
     J[4] = -J1*P0 - J4*P1 - J7*P2;
     J[5] = -J2*P0 - J5*P1 - J8*P2;
     J[6] = J3;
     J[7] = J4;
     J[8] = J5;
-    J[9] = P3*t2 - J3*P4 - J6*P5;
+    J[9] = P3*t1 - J3*P4 - J6*P5;
     J[10] = -J1*P3 - J4*P4 - J7*P5;
     J[11] = -J2*P3 - J5*P4 - J8*P5;
     J[12] = J6;
     J[13] = J7;
     J[14] = J8;
-    J[15] = P6*t2 - J3*P7 - J6*P8;
+    J[15] = P6*t1 - J3*P7 - J6*P8;
     J[16] = -J1*P6 - J4*P7 - J7*P8;
     J[17] = -J2*P6 - J5*P7 - J8*P8;
     J[18] = 0.0F;
@@ -3385,9 +3393,8 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3411,22 +3418,25 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t1 = 1.0/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0*c);
+        const double t0 = 1.0/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0*c);
     }
-    const double cw0 = -c*xi_3;
-    const double cw1 = -c*xi_4;
-    const double cw2 = -c*xi_5;
-    const double J0 = 1.0 - c*theta2 - cw0*xi_3;
-    const double J1 = b*xi_5 - cw0*xi_4;
-    const double J2 = -b*xi_4 - cw0*xi_5;
-    const double J3 = -b*xi_5 - cw0*xi_4;
-    const double J4 = 1.0 - c*theta2 - cw1*xi_4;
-    const double J5 = b*xi_3 - cw1*xi_5;
-    const double J6 = b*xi_4 - cw0*xi_5;
-    const double J7 = -b*xi_3 - cw1*xi_5;
-    const double J8 = 1.0 - c*theta2 - cw2*xi_5;
+    const double ww00 = (xi_3*xi_3);
+    const double ww01 = xi_3*xi_4;
+    const double ww02 = xi_3*xi_5;
+    const double ww11 = (xi_4*xi_4);
+    const double ww12 = xi_4*xi_5;
+    const double ww22 = (xi_5*xi_5);
+    const double J0 = c*ww00 - c*theta2 + 1.0;
+    const double J1 = b*xi_5 + c*ww01;
+    const double J2 = c*ww02 - b*xi_4;
+    const double J3 = c*ww01 - b*xi_5;
+    const double J4 = c*ww11 - c*theta2 + 1.0;
+    const double J5 = b*xi_3 + c*ww12;
+    const double J6 = b*xi_4 + c*ww02;
+    const double J7 = c*ww12 - b*xi_3;
+    const double J8 = c*ww22 - c*theta2 + 1.0;
     const double wv0 = xi_2*xi_4 - xi_1*xi_5;
     const double wv1 = xi_0*xi_5 - xi_2*xi_3;
     const double wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -3445,18 +3455,15 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
     const double Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
     const double Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
-    const double aw0 = b*xi_3;
-    const double aw1 = b*xi_4;
-    const double aw2 = b*xi_5;
-    const double E0 = aw0*xi_3 - b*theta2 + 1.0;
-    const double E1 = aw0*xi_4 - a*xi_5;
-    const double E2 = a*xi_4 + aw0*xi_5;
-    const double E3 = a*xi_5 + aw0*xi_4;
-    const double E4 = aw1*xi_4 - b*theta2 + 1.0;
-    const double E5 = aw1*xi_5 - a*xi_3;
-    const double E6 = aw0*xi_5 - a*xi_4;
-    const double E7 = a*xi_3 + aw1*xi_5;
-    const double E8 = aw2*xi_5 - b*theta2 + 1.0;
+    const double E0 = b*ww00 - b*theta2 + 1.0;
+    const double E1 = b*ww01 - a*xi_5;
+    const double E2 = a*xi_4 + b*ww02;
+    const double E3 = a*xi_5 + b*ww01;
+    const double E4 = b*ww11 - b*theta2 + 1.0;
+    const double E5 = b*ww12 - a*xi_3;
+    const double E6 = b*ww02 - a*xi_4;
+    const double E7 = a*xi_3 + b*ww12;
+    const double E8 = b*ww22 - b*theta2 + 1.0;
     const double s0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const double s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const double s2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
@@ -3549,9 +3556,8 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -3575,22 +3581,25 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t1 = 1.0F/theta2;
-        b1 = q*t1*(cos_half - q);
-        c1 = t1*(b - 3.0F*c);
+        const float t0 = 1.0F/theta2;
+        b1 = q*t0*(cos_half - q);
+        c1 = t0*(b - 3.0F*c);
     }
-    const float cw0 = -c*xi_3;
-    const float cw1 = -c*xi_4;
-    const float cw2 = -c*xi_5;
-    const float J0 = 1.0F - c*theta2 - cw0*xi_3;
-    const float J1 = b*xi_5 - cw0*xi_4;
-    const float J2 = -b*xi_4 - cw0*xi_5;
-    const float J3 = -b*xi_5 - cw0*xi_4;
-    const float J4 = 1.0F - c*theta2 - cw1*xi_4;
-    const float J5 = b*xi_3 - cw1*xi_5;
-    const float J6 = b*xi_4 - cw0*xi_5;
-    const float J7 = -b*xi_3 - cw1*xi_5;
-    const float J8 = 1.0F - c*theta2 - cw2*xi_5;
+    const float ww00 = (xi_3*xi_3);
+    const float ww01 = xi_3*xi_4;
+    const float ww02 = xi_3*xi_5;
+    const float ww11 = (xi_4*xi_4);
+    const float ww12 = xi_4*xi_5;
+    const float ww22 = (xi_5*xi_5);
+    const float J0 = c*ww00 - c*theta2 + 1.0F;
+    const float J1 = b*xi_5 + c*ww01;
+    const float J2 = c*ww02 - b*xi_4;
+    const float J3 = c*ww01 - b*xi_5;
+    const float J4 = c*ww11 - c*theta2 + 1.0F;
+    const float J5 = b*xi_3 + c*ww12;
+    const float J6 = b*xi_4 + c*ww02;
+    const float J7 = c*ww12 - b*xi_3;
+    const float J8 = c*ww22 - c*theta2 + 1.0F;
     const float wv0 = xi_2*xi_4 - xi_1*xi_5;
     const float wv1 = xi_0*xi_5 - xi_2*xi_3;
     const float wv2 = xi_1*xi_3 - xi_0*xi_4;
@@ -3609,18 +3618,15 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float Q6 = J3*u0 - J0*u1 - b*xi_1 + c*(xi_0*xi_5 - 2.0F*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2);
     const float Q7 = J4*u0 - J1*u1 + b*xi_0 + c*(xi_1*xi_5 - 2.0F*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2);
     const float Q8 = J5*u0 - J2*u1 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2);
-    const float aw0 = b*xi_3;
-    const float aw1 = b*xi_4;
-    const float aw2 = b*xi_5;
-    const float E0 = aw0*xi_3 - b*theta2 + 1.0F;
-    const float E1 = aw0*xi_4 - a*xi_5;
-    const float E2 = a*xi_4 + aw0*xi_5;
-    const float E3 = a*xi_5 + aw0*xi_4;
-    const float E4 = aw1*xi_4 - b*theta2 + 1.0F;
-    const float E5 = aw1*xi_5 - a*xi_3;
-    const float E6 = aw0*xi_5 - a*xi_4;
-    const float E7 = a*xi_3 + aw1*xi_5;
-    const float E8 = aw2*xi_5 - b*theta2 + 1.0F;
+    const float E0 = b*ww00 - b*theta2 + 1.0F;
+    const float E1 = b*ww01 - a*xi_5;
+    const float E2 = a*xi_4 + b*ww02;
+    const float E3 = a*xi_5 + b*ww01;
+    const float E4 = b*ww11 - b*theta2 + 1.0F;
+    const float E5 = b*ww12 - a*xi_3;
+    const float E6 = b*ww02 - a*xi_4;
+    const float E7 = a*xi_3 + b*ww12;
+    const float E8 = b*ww22 - b*theta2 + 1.0F;
     const float s0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const float s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
     const float s2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
@@ -3863,9 +3869,8 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t8 = 0.25*theta2;
-        q = t8*(t8*(t8*(t8*(t8*(t8*(t8*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t8*(t8*(t8*(t8*(t8*(t8*(t8*(t8*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -3889,9 +3894,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t9 = 1.0/theta2;
-        b1 = q*t9*(cos_half - q);
-        c1 = t9*(b - 3.0*c);
+        const double t8 = 1.0/theta2;
+        b1 = q*t8*(cos_half - q);
+        c1 = t8*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -3902,30 +3907,30 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double ewr0 = -e*xi3;
-    const double ewr1 = -e*xi4;
-    const double ewr2 = -e*xi5;
-    const double Jr0 = 1.0 - e*theta2 - ewr0*xi3;
-    const double Jr1 = -ewr0*xi4 - 0.5*xi5;
-    const double Jr2 = 0.5*xi4 - ewr0*xi5;
-    const double Jr3 = 0.5*xi5 - ewr0*xi4;
-    const double Jr4 = 1.0 - e*theta2 - ewr1*xi4;
-    const double Jr5 = -ewr1*xi5 - 0.5*xi3;
-    const double Jr6 = -ewr0*xi5 - 0.5*xi4;
-    const double Jr7 = 0.5*xi3 - ewr1*xi5;
-    const double Jr8 = 1.0 - e*theta2 - ewr2*xi5;
-    const double cwr0 = -c*xi3;
-    const double cwr1 = -c*xi4;
-    const double cwr2 = -c*xi5;
-    const double Fr0 = 1.0 - c*theta2 - cwr0*xi3;
-    const double Fr1 = b*xi5 - cwr0*xi4;
-    const double Fr2 = -b*xi4 - cwr0*xi5;
-    const double Fr3 = -b*xi5 - cwr0*xi4;
-    const double Fr4 = 1.0 - c*theta2 - cwr1*xi4;
-    const double Fr5 = b*xi3 - cwr1*xi5;
-    const double Fr6 = b*xi4 - cwr0*xi5;
-    const double Fr7 = -b*xi3 - cwr1*xi5;
-    const double Fr8 = 1.0 - c*theta2 - cwr2*xi5;
+    const double wwr00 = (xi3*xi3);
+    const double wwr01 = xi3*xi4;
+    const double wwr02 = xi3*xi5;
+    const double wwr11 = (xi4*xi4);
+    const double wwr12 = xi4*xi5;
+    const double wwr22 = (xi5*xi5);
+    const double Jr0 = e*wwr00 - e*theta2 + 1.0;
+    const double Jr1 = e*wwr01 - 0.5*xi5;
+    const double Jr2 = e*wwr02 + 0.5*xi4;
+    const double Jr3 = e*wwr01 + 0.5*xi5;
+    const double Jr4 = e*wwr11 - e*theta2 + 1.0;
+    const double Jr5 = e*wwr12 - 0.5*xi3;
+    const double Jr6 = e*wwr02 - 0.5*xi4;
+    const double Jr7 = e*wwr12 + 0.5*xi3;
+    const double Jr8 = e*wwr22 - e*theta2 + 1.0;
+    const double Fr0 = c*wwr00 - c*theta2 + 1.0;
+    const double Fr1 = b*xi5 + c*wwr01;
+    const double Fr2 = c*wwr02 - b*xi4;
+    const double Fr3 = c*wwr01 - b*xi5;
+    const double Fr4 = c*wwr11 - c*theta2 + 1.0;
+    const double Fr5 = b*xi3 + c*wwr12;
+    const double Fr6 = b*xi4 + c*wwr02;
+    const double Fr7 = c*wwr12 - b*xi3;
+    const double Fr8 = c*wwr22 - c*theta2 + 1.0;
     const double wvr0 = xi2*xi4 - xi1*xi5;
     const double wvr1 = xi0*xi5 - xi2*xi3;
     const double wvr2 = xi1*xi3 - xi0*xi4;
@@ -3953,30 +3958,30 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6;
     const double Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7;
     const double Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8;
-    const double ewl0 = e*xi3;
-    const double ewl1 = e*xi4;
-    const double ewl2 = e*xi5;
-    const double Jl0 = ewl0*xi3 - e*theta2 + 1.0;
-    const double Jl1 = ewl0*xi4 + 0.5*xi5;
-    const double Jl2 = ewl0*xi5 - 0.5*xi4;
-    const double Jl3 = ewl0*xi4 - 0.5*xi5;
-    const double Jl4 = ewl1*xi4 - e*theta2 + 1.0;
-    const double Jl5 = ewl1*xi5 + 0.5*xi3;
-    const double Jl6 = ewl0*xi5 + 0.5*xi4;
-    const double Jl7 = ewl1*xi5 - 0.5*xi3;
-    const double Jl8 = ewl2*xi5 - e*theta2 + 1.0;
-    const double cwl0 = c*xi3;
-    const double cwl1 = c*xi4;
-    const double cwl2 = c*xi5;
-    const double Fl0 = cwl0*xi3 - c*theta2 + 1.0;
-    const double Fl1 = cwl0*xi4 - b*xi5;
-    const double Fl2 = b*xi4 + cwl0*xi5;
-    const double Fl3 = b*xi5 + cwl0*xi4;
-    const double Fl4 = cwl1*xi4 - c*theta2 + 1.0;
-    const double Fl5 = cwl1*xi5 - b*xi3;
-    const double Fl6 = cwl0*xi5 - b*xi4;
-    const double Fl7 = b*xi3 + cwl1*xi5;
-    const double Fl8 = cwl2*xi5 - c*theta2 + 1.0;
+    const double wwl00 = (xi3*xi3);
+    const double wwl01 = xi3*xi4;
+    const double wwl02 = xi3*xi5;
+    const double wwl11 = (xi4*xi4);
+    const double wwl12 = xi4*xi5;
+    const double wwl22 = (xi5*xi5);
+    const double Jl0 = e*wwl00 - e*theta2 + 1.0;
+    const double Jl1 = e*wwl01 + 0.5*xi5;
+    const double Jl2 = e*wwl02 - 0.5*xi4;
+    const double Jl3 = e*wwl01 - 0.5*xi5;
+    const double Jl4 = e*wwl11 - e*theta2 + 1.0;
+    const double Jl5 = e*wwl12 + 0.5*xi3;
+    const double Jl6 = e*wwl02 + 0.5*xi4;
+    const double Jl7 = e*wwl12 - 0.5*xi3;
+    const double Jl8 = e*wwl22 - e*theta2 + 1.0;
+    const double Fl0 = c*wwl00 - c*theta2 + 1.0;
+    const double Fl1 = c*wwl01 - b*xi5;
+    const double Fl2 = b*xi4 + c*wwl02;
+    const double Fl3 = b*xi5 + c*wwl01;
+    const double Fl4 = c*wwl11 - c*theta2 + 1.0;
+    const double Fl5 = c*wwl12 - b*xi3;
+    const double Fl6 = c*wwl02 - b*xi4;
+    const double Fl7 = b*xi3 + c*wwl12;
+    const double Fl8 = c*wwl22 - c*theta2 + 1.0;
     const double wvl0 = xi2*xi4 - xi1*xi5;
     const double wvl1 = xi0*xi5 - xi2*xi3;
     const double wvl2 = xi1*xi3 - xi0*xi4;
@@ -4004,32 +4009,32 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t10 = -Jl0;
-    const double t11 = -Jl1;
-    const double t12 = -Jl2;
-    const double t13 = -Jl3;
-    const double t14 = -Jl4;
-    const double t15 = -Jl5;
-    const double t16 = -Jl6;
-    const double t17 = -Jl7;
-    const double t18 = -Jl8;
-    const double t19 = -Jr0;
+    const double t9 = -Jl0;
+    const double t10 = -Jl1;
+    const double t11 = -Jl2;
+    const double t12 = -Jl3;
+    const double t13 = -Jl4;
+    const double t14 = -Jl5;
+    const double t15 = -Jl6;
+    const double t16 = -Jl7;
+    const double t17 = -Jl8;
+    const double t18 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t18 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t18 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t18 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0;
@@ -4050,42 +4055,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t10;
-    J_T1[1] = t11;
-    J_T1[2] = t12;
+    J_T1[0] = t9;
+    J_T1[1] = t10;
+    J_T1[2] = t11;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t13;
-    J_T1[7] = t14;
-    J_T1[8] = t15;
+    J_T1[6] = t12;
+    J_T1[7] = t13;
+    J_T1[8] = t14;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t16;
-    J_T1[13] = t17;
-    J_T1[14] = t18;
+    J_T1[12] = t15;
+    J_T1[13] = t16;
+    J_T1[14] = t17;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t10;
-    J_T1[22] = t11;
-    J_T1[23] = t12;
+    J_T1[21] = t9;
+    J_T1[22] = t10;
+    J_T1[23] = t11;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t13;
-    J_T1[28] = t14;
-    J_T1[29] = t15;
+    J_T1[27] = t12;
+    J_T1[28] = t13;
+    J_T1[29] = t14;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t16;
-    J_T1[34] = t17;
-    J_T1[35] = t18;
+    J_T1[33] = t15;
+    J_T1[34] = t16;
+    J_T1[35] = t17;
 }
 #endif
 
@@ -4253,9 +4258,8 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t8 = 0.25F*theta2;
-        q = t8*(t8*(t8*(t8*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t8*(t8*(t8*(t8*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -4279,9 +4283,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t9 = 1.0F/theta2;
-        b1 = q*t9*(cos_half - q);
-        c1 = t9*(b - 3.0F*c);
+        const float t8 = 1.0F/theta2;
+        b1 = q*t8*(cos_half - q);
+        c1 = t8*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -4292,30 +4296,30 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float ewr0 = -e*xi3;
-    const float ewr1 = -e*xi4;
-    const float ewr2 = -e*xi5;
-    const float Jr0 = 1.0F - e*theta2 - ewr0*xi3;
-    const float Jr1 = -ewr0*xi4 - 0.5F*xi5;
-    const float Jr2 = 0.5F*xi4 - ewr0*xi5;
-    const float Jr3 = 0.5F*xi5 - ewr0*xi4;
-    const float Jr4 = 1.0F - e*theta2 - ewr1*xi4;
-    const float Jr5 = -ewr1*xi5 - 0.5F*xi3;
-    const float Jr6 = -ewr0*xi5 - 0.5F*xi4;
-    const float Jr7 = 0.5F*xi3 - ewr1*xi5;
-    const float Jr8 = 1.0F - e*theta2 - ewr2*xi5;
-    const float cwr0 = -c*xi3;
-    const float cwr1 = -c*xi4;
-    const float cwr2 = -c*xi5;
-    const float Fr0 = 1.0F - c*theta2 - cwr0*xi3;
-    const float Fr1 = b*xi5 - cwr0*xi4;
-    const float Fr2 = -b*xi4 - cwr0*xi5;
-    const float Fr3 = -b*xi5 - cwr0*xi4;
-    const float Fr4 = 1.0F - c*theta2 - cwr1*xi4;
-    const float Fr5 = b*xi3 - cwr1*xi5;
-    const float Fr6 = b*xi4 - cwr0*xi5;
-    const float Fr7 = -b*xi3 - cwr1*xi5;
-    const float Fr8 = 1.0F - c*theta2 - cwr2*xi5;
+    const float wwr00 = (xi3*xi3);
+    const float wwr01 = xi3*xi4;
+    const float wwr02 = xi3*xi5;
+    const float wwr11 = (xi4*xi4);
+    const float wwr12 = xi4*xi5;
+    const float wwr22 = (xi5*xi5);
+    const float Jr0 = e*wwr00 - e*theta2 + 1.0F;
+    const float Jr1 = e*wwr01 - 0.5F*xi5;
+    const float Jr2 = e*wwr02 + 0.5F*xi4;
+    const float Jr3 = e*wwr01 + 0.5F*xi5;
+    const float Jr4 = e*wwr11 - e*theta2 + 1.0F;
+    const float Jr5 = e*wwr12 - 0.5F*xi3;
+    const float Jr6 = e*wwr02 - 0.5F*xi4;
+    const float Jr7 = e*wwr12 + 0.5F*xi3;
+    const float Jr8 = e*wwr22 - e*theta2 + 1.0F;
+    const float Fr0 = c*wwr00 - c*theta2 + 1.0F;
+    const float Fr1 = b*xi5 + c*wwr01;
+    const float Fr2 = c*wwr02 - b*xi4;
+    const float Fr3 = c*wwr01 - b*xi5;
+    const float Fr4 = c*wwr11 - c*theta2 + 1.0F;
+    const float Fr5 = b*xi3 + c*wwr12;
+    const float Fr6 = b*xi4 + c*wwr02;
+    const float Fr7 = c*wwr12 - b*xi3;
+    const float Fr8 = c*wwr22 - c*theta2 + 1.0F;
     const float wvr0 = xi2*xi4 - xi1*xi5;
     const float wvr1 = xi0*xi5 - xi2*xi3;
     const float wvr2 = xi1*xi3 - xi0*xi4;
@@ -4343,30 +4347,30 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6;
     const float Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7;
     const float Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8;
-    const float ewl0 = e*xi3;
-    const float ewl1 = e*xi4;
-    const float ewl2 = e*xi5;
-    const float Jl0 = ewl0*xi3 - e*theta2 + 1.0F;
-    const float Jl1 = ewl0*xi4 + 0.5F*xi5;
-    const float Jl2 = ewl0*xi5 - 0.5F*xi4;
-    const float Jl3 = ewl0*xi4 - 0.5F*xi5;
-    const float Jl4 = ewl1*xi4 - e*theta2 + 1.0F;
-    const float Jl5 = ewl1*xi5 + 0.5F*xi3;
-    const float Jl6 = ewl0*xi5 + 0.5F*xi4;
-    const float Jl7 = ewl1*xi5 - 0.5F*xi3;
-    const float Jl8 = ewl2*xi5 - e*theta2 + 1.0F;
-    const float cwl0 = c*xi3;
-    const float cwl1 = c*xi4;
-    const float cwl2 = c*xi5;
-    const float Fl0 = cwl0*xi3 - c*theta2 + 1.0F;
-    const float Fl1 = cwl0*xi4 - b*xi5;
-    const float Fl2 = b*xi4 + cwl0*xi5;
-    const float Fl3 = b*xi5 + cwl0*xi4;
-    const float Fl4 = cwl1*xi4 - c*theta2 + 1.0F;
-    const float Fl5 = cwl1*xi5 - b*xi3;
-    const float Fl6 = cwl0*xi5 - b*xi4;
-    const float Fl7 = b*xi3 + cwl1*xi5;
-    const float Fl8 = cwl2*xi5 - c*theta2 + 1.0F;
+    const float wwl00 = (xi3*xi3);
+    const float wwl01 = xi3*xi4;
+    const float wwl02 = xi3*xi5;
+    const float wwl11 = (xi4*xi4);
+    const float wwl12 = xi4*xi5;
+    const float wwl22 = (xi5*xi5);
+    const float Jl0 = e*wwl00 - e*theta2 + 1.0F;
+    const float Jl1 = e*wwl01 + 0.5F*xi5;
+    const float Jl2 = e*wwl02 - 0.5F*xi4;
+    const float Jl3 = e*wwl01 - 0.5F*xi5;
+    const float Jl4 = e*wwl11 - e*theta2 + 1.0F;
+    const float Jl5 = e*wwl12 + 0.5F*xi3;
+    const float Jl6 = e*wwl02 + 0.5F*xi4;
+    const float Jl7 = e*wwl12 - 0.5F*xi3;
+    const float Jl8 = e*wwl22 - e*theta2 + 1.0F;
+    const float Fl0 = c*wwl00 - c*theta2 + 1.0F;
+    const float Fl1 = c*wwl01 - b*xi5;
+    const float Fl2 = b*xi4 + c*wwl02;
+    const float Fl3 = b*xi5 + c*wwl01;
+    const float Fl4 = c*wwl11 - c*theta2 + 1.0F;
+    const float Fl5 = c*wwl12 - b*xi3;
+    const float Fl6 = c*wwl02 - b*xi4;
+    const float Fl7 = b*xi3 + c*wwl12;
+    const float Fl8 = c*wwl22 - c*theta2 + 1.0F;
     const float wvl0 = xi2*xi4 - xi1*xi5;
     const float wvl1 = xi0*xi5 - xi2*xi3;
     const float wvl2 = xi1*xi3 - xi0*xi4;
@@ -4394,32 +4398,32 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t10 = -Jl0;
-    const float t11 = -Jl1;
-    const float t12 = -Jl2;
-    const float t13 = -Jl3;
-    const float t14 = -Jl4;
-    const float t15 = -Jl5;
-    const float t16 = -Jl6;
-    const float t17 = -Jl7;
-    const float t18 = -Jl8;
-    const float t19 = -Jr0;
+    const float t9 = -Jl0;
+    const float t10 = -Jl1;
+    const float t11 = -Jl2;
+    const float t12 = -Jl3;
+    const float t13 = -Jl4;
+    const float t14 = -Jl5;
+    const float t15 = -Jl6;
+    const float t16 = -Jl7;
+    const float t17 = -Jl8;
+    const float t18 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t18 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t18 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t18 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0F;
@@ -4440,42 +4444,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t10;
-    J_T1[1] = t11;
-    J_T1[2] = t12;
+    J_T1[0] = t9;
+    J_T1[1] = t10;
+    J_T1[2] = t11;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t13;
-    J_T1[7] = t14;
-    J_T1[8] = t15;
+    J_T1[6] = t12;
+    J_T1[7] = t13;
+    J_T1[8] = t14;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t16;
-    J_T1[13] = t17;
-    J_T1[14] = t18;
+    J_T1[12] = t15;
+    J_T1[13] = t16;
+    J_T1[14] = t17;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t10;
-    J_T1[22] = t11;
-    J_T1[23] = t12;
+    J_T1[21] = t9;
+    J_T1[22] = t10;
+    J_T1[23] = t11;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t13;
-    J_T1[28] = t14;
-    J_T1[29] = t15;
+    J_T1[27] = t12;
+    J_T1[28] = t13;
+    J_T1[29] = t14;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t16;
-    J_T1[34] = t17;
-    J_T1[35] = t18;
+    J_T1[33] = t15;
+    J_T1[34] = t16;
+    J_T1[35] = t17;
 }
 
 #ifndef RBM_FLOAT_ONLY

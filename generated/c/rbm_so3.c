@@ -79,9 +79,8 @@ void rbm_so3_exp(const double w[3], double R[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -90,25 +89,28 @@ void rbm_so3_exp(const double w[3], double R[9])
     }
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
-    const double bw0 = b*w_0;
-    const double bw1 = b*w_1;
-    const double bw2 = b*w_2;
-    const double t1 = 1.0 - b*theta2;
-    const double t2 = a*w_2;
-    const double t3 = a*w_1;
-    const double t4 = a*w_0;
-    const double t5 = bw0*w_1;
-    const double t6 = bw0*w_2;
-    const double t7 = bw1*w_2;
-    R[0] = bw0*w_0 + t1;
-    R[1] = t5 - t2;
-    R[2] = t3 + t6;
-    R[3] = t2 + t5;
-    R[4] = bw1*w_1 + t1;
-    R[5] = t7 - t4;
-    R[6] = t6 - t3;
-    R[7] = t4 + t7;
-    R[8] = bw2*w_2 + t1;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - b*theta2;
+    const double t1 = a*w_2;
+    const double t2 = a*w_1;
+    const double t3 = a*w_0;
+    const double t4 = b*ww01;
+    const double t5 = b*ww02;
+    const double t6 = b*ww12;
+    R[0] = b*ww00 + t0;
+    R[1] = t4 - t1;
+    R[2] = t2 + t5;
+    R[3] = t1 + t4;
+    R[4] = b*ww11 + t0;
+    R[5] = t6 - t3;
+    R[6] = t5 - t2;
+    R[7] = t3 + t6;
+    R[8] = b*ww22 + t0;
 }
 #endif
 
@@ -122,9 +124,8 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -133,25 +134,28 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     }
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
-    const float bw0 = b*w_0;
-    const float bw1 = b*w_1;
-    const float bw2 = b*w_2;
-    const float t1 = 1.0F - b*theta2;
-    const float t2 = a*w_2;
-    const float t3 = a*w_1;
-    const float t4 = a*w_0;
-    const float t5 = bw0*w_1;
-    const float t6 = bw0*w_2;
-    const float t7 = bw1*w_2;
-    R[0] = bw0*w_0 + t1;
-    R[1] = t5 - t2;
-    R[2] = t3 + t6;
-    R[3] = t2 + t5;
-    R[4] = bw1*w_1 + t1;
-    R[5] = t7 - t4;
-    R[6] = t6 - t3;
-    R[7] = t4 + t7;
-    R[8] = bw2*w_2 + t1;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - b*theta2;
+    const float t1 = a*w_2;
+    const float t2 = a*w_1;
+    const float t3 = a*w_0;
+    const float t4 = b*ww01;
+    const float t5 = b*ww02;
+    const float t6 = b*ww12;
+    R[0] = b*ww00 + t0;
+    R[1] = t4 - t1;
+    R[2] = t2 + t5;
+    R[3] = t1 + t4;
+    R[4] = b*ww11 + t0;
+    R[5] = t6 - t3;
+    R[6] = t5 - t2;
+    R[7] = t3 + t6;
+    R[8] = b*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -540,9 +544,8 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -551,31 +554,34 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     }
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
-    const double bw0 = b*w_0;
-    const double bw1 = b*w_1;
-    const double bw2 = b*w_2;
-    const double t1 = a*w_2;
-    const double t2 = bw0*w_1 + t1;
-    const double t3 = a*w_1;
-    const double t4 = bw0*w_2 - t3;
-    const double t5 = 1.0 - b*theta2;
-    const double t6 = bw0*w_0 + t5;
-    const double t7 = a*w_0;
-    const double t8 = bw1*w_2 + t7;
-    const double t9 = bw0*w_1 - t1;
-    const double t10 = bw1*w_1 + t5;
-    const double t11 = bw0*w_2 + t3;
-    const double t12 = bw1*w_2 - t7;
-    const double t13 = bw2*w_2 + t5;
-    Rn[0] = R_0*t6 + R_1*t2 + R_2*t4;
-    Rn[1] = R_0*t9 + R_1*t10 + R_2*t8;
-    Rn[2] = R_0*t11 + R_1*t12 + R_2*t13;
-    Rn[3] = R_3*t6 + R_4*t2 + R_5*t4;
-    Rn[4] = R_3*t9 + R_4*t10 + R_5*t8;
-    Rn[5] = R_3*t11 + R_4*t12 + R_5*t13;
-    Rn[6] = R_6*t6 + R_7*t2 + R_8*t4;
-    Rn[7] = R_6*t9 + R_7*t10 + R_8*t8;
-    Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = a*w_2;
+    const double t1 = b*ww01 + t0;
+    const double t2 = a*w_1;
+    const double t3 = b*ww02 - t2;
+    const double t4 = 1.0 - b*theta2;
+    const double t5 = b*ww00 + t4;
+    const double t6 = a*w_0;
+    const double t7 = b*ww12 + t6;
+    const double t8 = b*ww01 - t0;
+    const double t9 = b*ww11 + t4;
+    const double t10 = b*ww02 + t2;
+    const double t11 = b*ww12 - t6;
+    const double t12 = b*ww22 + t4;
+    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
+    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
+    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
+    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
+    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
+    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
+    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
+    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
+    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
 }
 #endif
 
@@ -598,9 +604,8 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -609,31 +614,34 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     }
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
-    const float bw0 = b*w_0;
-    const float bw1 = b*w_1;
-    const float bw2 = b*w_2;
-    const float t1 = a*w_2;
-    const float t2 = bw0*w_1 + t1;
-    const float t3 = a*w_1;
-    const float t4 = bw0*w_2 - t3;
-    const float t5 = 1.0F - b*theta2;
-    const float t6 = bw0*w_0 + t5;
-    const float t7 = a*w_0;
-    const float t8 = bw1*w_2 + t7;
-    const float t9 = bw0*w_1 - t1;
-    const float t10 = bw1*w_1 + t5;
-    const float t11 = bw0*w_2 + t3;
-    const float t12 = bw1*w_2 - t7;
-    const float t13 = bw2*w_2 + t5;
-    Rn[0] = R_0*t6 + R_1*t2 + R_2*t4;
-    Rn[1] = R_0*t9 + R_1*t10 + R_2*t8;
-    Rn[2] = R_0*t11 + R_1*t12 + R_2*t13;
-    Rn[3] = R_3*t6 + R_4*t2 + R_5*t4;
-    Rn[4] = R_3*t9 + R_4*t10 + R_5*t8;
-    Rn[5] = R_3*t11 + R_4*t12 + R_5*t13;
-    Rn[6] = R_6*t6 + R_7*t2 + R_8*t4;
-    Rn[7] = R_6*t9 + R_7*t10 + R_8*t8;
-    Rn[8] = R_6*t11 + R_7*t12 + R_8*t13;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = a*w_2;
+    const float t1 = b*ww01 + t0;
+    const float t2 = a*w_1;
+    const float t3 = b*ww02 - t2;
+    const float t4 = 1.0F - b*theta2;
+    const float t5 = b*ww00 + t4;
+    const float t6 = a*w_0;
+    const float t7 = b*ww12 + t6;
+    const float t8 = b*ww01 - t0;
+    const float t9 = b*ww11 + t4;
+    const float t10 = b*ww02 + t2;
+    const float t11 = b*ww12 - t6;
+    const float t12 = b*ww22 + t4;
+    Rn[0] = R_0*t5 + R_1*t1 + R_2*t3;
+    Rn[1] = R_0*t8 + R_1*t9 + R_2*t7;
+    Rn[2] = R_0*t10 + R_1*t11 + R_2*t12;
+    Rn[3] = R_3*t5 + R_4*t1 + R_5*t3;
+    Rn[4] = R_3*t8 + R_4*t9 + R_5*t7;
+    Rn[5] = R_3*t10 + R_4*t11 + R_5*t12;
+    Rn[6] = R_6*t5 + R_7*t1 + R_8*t3;
+    Rn[7] = R_6*t8 + R_7*t9 + R_8*t7;
+    Rn[8] = R_6*t10 + R_7*t11 + R_8*t12;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1255,9 +1263,8 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t3 = 0.25*theta2;
-        q = t3*(t3*(t3*(t3*(t3*(t3*(t3*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t3*(t3*(t3*(t3*(t3*(t3*(t3*(t3*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1266,34 +1273,35 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     }
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
-    const double bw0 = b*s_0*w0;
-    const double bw1 = b*s_0*w1;
-    const double bw2 = b*s_0*w2;
-    const double t4 = a*s_0;
-    const double t5 = t4*w2;
-    const double t6 = bw0*s_0;
-    const double t7 = t5 + t6*w1;
-    const double t8 = 1.0 - b*theta2;
-    const double t9 = t6*w0 + t8;
-    const double t10 = t4*w1;
-    const double t11 = bw0*s_0*w2 - t10;
-    const double t12 = t4*w0;
-    const double t13 = bw1*s_0;
-    const double t14 = t12 + t13*w2;
-    const double t15 = bw0*s_0*w1 - t5;
-    const double t16 = t13*w1 + t8;
-    const double t17 = t10 + t6*w2;
-    const double t18 = bw1*s_0*w2 - t12;
-    const double t19 = bw2*s_0*w2 + t8;
-    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
-    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
-    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
-    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
-    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
-    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
-    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
-    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
-    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
+    const double ww00 = (s_0*s_0)*(w0*w0);
+    const double ww01 = (s_0*s_0)*w0*w1;
+    const double ww02 = (s_0*s_0)*w0*w2;
+    const double ww11 = (s_0*s_0)*(w1*w1);
+    const double ww12 = (s_0*s_0)*w1*w2;
+    const double ww22 = (s_0*s_0)*(w2*w2);
+    const double t3 = a*s_0;
+    const double t4 = t3*w2;
+    const double t5 = b*ww01 + t4;
+    const double t6 = 1.0 - b*theta2;
+    const double t7 = b*ww00 + t6;
+    const double t8 = t3*w1;
+    const double t9 = b*ww02 - t8;
+    const double t10 = t3*w0;
+    const double t11 = b*ww12 + t10;
+    const double t12 = b*ww01 - t4;
+    const double t13 = b*ww11 + t6;
+    const double t14 = b*ww02 + t8;
+    const double t15 = b*ww12 - t10;
+    const double t16 = b*ww22 + t6;
+    R[0] = R1_0*t7 + R1_1*t5 + R1_2*t9;
+    R[1] = R1_0*t12 + R1_1*t13 + R1_2*t11;
+    R[2] = R1_0*t14 + R1_1*t15 + R1_2*t16;
+    R[3] = R1_3*t7 + R1_4*t5 + R1_5*t9;
+    R[4] = R1_3*t12 + R1_4*t13 + R1_5*t11;
+    R[5] = R1_3*t14 + R1_4*t15 + R1_5*t16;
+    R[6] = R1_6*t7 + R1_7*t5 + R1_8*t9;
+    R[7] = R1_6*t12 + R1_7*t13 + R1_8*t11;
+    R[8] = R1_6*t14 + R1_7*t15 + R1_8*t16;
 }
 #endif
 
@@ -1425,9 +1433,8 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t3 = 0.25F*theta2;
-        q = t3*(t3*(t3*(t3*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t3*(t3*(t3*(t3*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1436,34 +1443,35 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     }
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
-    const float bw0 = b*s_0*w0;
-    const float bw1 = b*s_0*w1;
-    const float bw2 = b*s_0*w2;
-    const float t4 = a*s_0;
-    const float t5 = t4*w2;
-    const float t6 = bw0*s_0;
-    const float t7 = t5 + t6*w1;
-    const float t8 = 1.0F - b*theta2;
-    const float t9 = t6*w0 + t8;
-    const float t10 = t4*w1;
-    const float t11 = bw0*s_0*w2 - t10;
-    const float t12 = t4*w0;
-    const float t13 = bw1*s_0;
-    const float t14 = t12 + t13*w2;
-    const float t15 = bw0*s_0*w1 - t5;
-    const float t16 = t13*w1 + t8;
-    const float t17 = t10 + t6*w2;
-    const float t18 = bw1*s_0*w2 - t12;
-    const float t19 = bw2*s_0*w2 + t8;
-    R[0] = R1_0*t9 + R1_1*t7 + R1_2*t11;
-    R[1] = R1_0*t15 + R1_1*t16 + R1_2*t14;
-    R[2] = R1_0*t17 + R1_1*t18 + R1_2*t19;
-    R[3] = R1_3*t9 + R1_4*t7 + R1_5*t11;
-    R[4] = R1_3*t15 + R1_4*t16 + R1_5*t14;
-    R[5] = R1_3*t17 + R1_4*t18 + R1_5*t19;
-    R[6] = R1_6*t9 + R1_7*t7 + R1_8*t11;
-    R[7] = R1_6*t15 + R1_7*t16 + R1_8*t14;
-    R[8] = R1_6*t17 + R1_7*t18 + R1_8*t19;
+    const float ww00 = (s_0*s_0)*(w0*w0);
+    const float ww01 = (s_0*s_0)*w0*w1;
+    const float ww02 = (s_0*s_0)*w0*w2;
+    const float ww11 = (s_0*s_0)*(w1*w1);
+    const float ww12 = (s_0*s_0)*w1*w2;
+    const float ww22 = (s_0*s_0)*(w2*w2);
+    const float t3 = a*s_0;
+    const float t4 = t3*w2;
+    const float t5 = b*ww01 + t4;
+    const float t6 = 1.0F - b*theta2;
+    const float t7 = b*ww00 + t6;
+    const float t8 = t3*w1;
+    const float t9 = b*ww02 - t8;
+    const float t10 = t3*w0;
+    const float t11 = b*ww12 + t10;
+    const float t12 = b*ww01 - t4;
+    const float t13 = b*ww11 + t6;
+    const float t14 = b*ww02 + t8;
+    const float t15 = b*ww12 - t10;
+    const float t16 = b*ww22 + t6;
+    R[0] = R1_0*t7 + R1_1*t5 + R1_2*t9;
+    R[1] = R1_0*t12 + R1_1*t13 + R1_2*t11;
+    R[2] = R1_0*t14 + R1_1*t15 + R1_2*t16;
+    R[3] = R1_3*t7 + R1_4*t5 + R1_5*t9;
+    R[4] = R1_3*t12 + R1_4*t13 + R1_5*t11;
+    R[5] = R1_3*t14 + R1_4*t15 + R1_5*t16;
+    R[6] = R1_6*t7 + R1_7*t5 + R1_8*t9;
+    R[7] = R1_6*t12 + R1_7*t13 + R1_8*t11;
+    R[8] = R1_6*t14 + R1_7*t15 + R1_8*t16;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1477,9 +1485,8 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1496,25 +1503,28 @@ void rbm_so3_jac_left(const double w[3], double J[9])
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = c*w_0;
-    const double bw1 = c*w_1;
-    const double bw2 = c*w_2;
-    const double t1 = 1.0 - c*theta2;
-    const double t2 = b*w_2;
-    const double t3 = b*w_1;
-    const double t4 = b*w_0;
-    const double t5 = bw0*w_1;
-    const double t6 = bw0*w_2;
-    const double t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t5 - t2;
-    J[2] = t3 + t6;
-    J[3] = t2 + t5;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t7 - t4;
-    J[6] = t6 - t3;
-    J[7] = t4 + t7;
-    J[8] = bw2*w_2 + t1;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - c*theta2;
+    const double t1 = b*w_2;
+    const double t2 = b*w_1;
+    const double t3 = b*w_0;
+    const double t4 = c*ww01;
+    const double t5 = c*ww02;
+    const double t6 = c*ww12;
+    J[0] = c*ww00 + t0;
+    J[1] = t4 - t1;
+    J[2] = t2 + t5;
+    J[3] = t1 + t4;
+    J[4] = c*ww11 + t0;
+    J[5] = t6 - t3;
+    J[6] = t5 - t2;
+    J[7] = t3 + t6;
+    J[8] = c*ww22 + t0;
 }
 #endif
 
@@ -1528,9 +1538,8 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1547,25 +1556,28 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = c*w_0;
-    const float bw1 = c*w_1;
-    const float bw2 = c*w_2;
-    const float t1 = 1.0F - c*theta2;
-    const float t2 = b*w_2;
-    const float t3 = b*w_1;
-    const float t4 = b*w_0;
-    const float t5 = bw0*w_1;
-    const float t6 = bw0*w_2;
-    const float t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t5 - t2;
-    J[2] = t3 + t6;
-    J[3] = t2 + t5;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t7 - t4;
-    J[6] = t6 - t3;
-    J[7] = t4 + t7;
-    J[8] = bw2*w_2 + t1;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - c*theta2;
+    const float t1 = b*w_2;
+    const float t2 = b*w_1;
+    const float t3 = b*w_0;
+    const float t4 = c*ww01;
+    const float t5 = c*ww02;
+    const float t6 = c*ww12;
+    J[0] = c*ww00 + t0;
+    J[1] = t4 - t1;
+    J[2] = t2 + t5;
+    J[3] = t1 + t4;
+    J[4] = c*ww11 + t0;
+    J[5] = t6 - t3;
+    J[6] = t5 - t2;
+    J[7] = t3 + t6;
+    J[8] = c*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1579,9 +1591,8 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1598,25 +1609,28 @@ void rbm_so3_jac_right(const double w[3], double J[9])
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = c*w_0;
-    const double bw1 = c*w_1;
-    const double bw2 = c*w_2;
-    const double t1 = 1.0 - c*theta2;
-    const double t2 = b*w_2;
-    const double t3 = b*w_1;
-    const double t4 = b*w_0;
-    const double t5 = bw0*w_1;
-    const double t6 = bw0*w_2;
-    const double t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t2 + t5;
-    J[2] = t6 - t3;
-    J[3] = t5 - t2;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t4 + t7;
-    J[6] = t3 + t6;
-    J[7] = t7 - t4;
-    J[8] = bw2*w_2 + t1;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - c*theta2;
+    const double t1 = b*w_2;
+    const double t2 = b*w_1;
+    const double t3 = b*w_0;
+    const double t4 = c*ww01;
+    const double t5 = c*ww02;
+    const double t6 = c*ww12;
+    J[0] = c*ww00 + t0;
+    J[1] = t1 + t4;
+    J[2] = t5 - t2;
+    J[3] = t4 - t1;
+    J[4] = c*ww11 + t0;
+    J[5] = t3 + t6;
+    J[6] = t2 + t5;
+    J[7] = t6 - t3;
+    J[8] = c*ww22 + t0;
 }
 #endif
 
@@ -1630,9 +1644,8 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1649,25 +1662,28 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = c*w_0;
-    const float bw1 = c*w_1;
-    const float bw2 = c*w_2;
-    const float t1 = 1.0F - c*theta2;
-    const float t2 = b*w_2;
-    const float t3 = b*w_1;
-    const float t4 = b*w_0;
-    const float t5 = bw0*w_1;
-    const float t6 = bw0*w_2;
-    const float t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t2 + t5;
-    J[2] = t6 - t3;
-    J[3] = t5 - t2;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t4 + t7;
-    J[6] = t3 + t6;
-    J[7] = t7 - t4;
-    J[8] = bw2*w_2 + t1;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - c*theta2;
+    const float t1 = b*w_2;
+    const float t2 = b*w_1;
+    const float t3 = b*w_0;
+    const float t4 = c*ww01;
+    const float t5 = c*ww02;
+    const float t6 = c*ww12;
+    J[0] = c*ww00 + t0;
+    J[1] = t1 + t4;
+    J[2] = t5 - t2;
+    J[3] = t4 - t1;
+    J[4] = c*ww11 + t0;
+    J[5] = t3 + t6;
+    J[6] = t2 + t5;
+    J[7] = t6 - t3;
+    J[8] = c*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1681,9 +1697,8 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1699,25 +1714,28 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double bw0 = e*w_0;
-    const double bw1 = e*w_1;
-    const double bw2 = e*w_2;
-    const double t1 = 1.0 - e*theta2;
-    const double t2 = 0.5*w_2;
-    const double t3 = bw0*w_1;
-    const double t4 = 0.5*w_1;
-    const double t5 = bw0*w_2;
-    const double t6 = 0.5*w_0;
-    const double t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t2 + t3;
-    J[2] = t5 - t4;
-    J[3] = t3 - t2;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t6 + t7;
-    J[6] = t4 + t5;
-    J[7] = t7 - t6;
-    J[8] = bw2*w_2 + t1;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - e*theta2;
+    const double t1 = 0.5*w_2;
+    const double t2 = e*ww01;
+    const double t3 = 0.5*w_1;
+    const double t4 = e*ww02;
+    const double t5 = 0.5*w_0;
+    const double t6 = e*ww12;
+    J[0] = e*ww00 + t0;
+    J[1] = t1 + t2;
+    J[2] = t4 - t3;
+    J[3] = t2 - t1;
+    J[4] = e*ww11 + t0;
+    J[5] = t5 + t6;
+    J[6] = t3 + t4;
+    J[7] = t6 - t5;
+    J[8] = e*ww22 + t0;
 }
 #endif
 
@@ -1731,9 +1749,8 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1749,25 +1766,28 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float bw0 = e*w_0;
-    const float bw1 = e*w_1;
-    const float bw2 = e*w_2;
-    const float t1 = 1.0F - e*theta2;
-    const float t2 = 0.5F*w_2;
-    const float t3 = bw0*w_1;
-    const float t4 = 0.5F*w_1;
-    const float t5 = bw0*w_2;
-    const float t6 = 0.5F*w_0;
-    const float t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t2 + t3;
-    J[2] = t5 - t4;
-    J[3] = t3 - t2;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t6 + t7;
-    J[6] = t4 + t5;
-    J[7] = t7 - t6;
-    J[8] = bw2*w_2 + t1;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - e*theta2;
+    const float t1 = 0.5F*w_2;
+    const float t2 = e*ww01;
+    const float t3 = 0.5F*w_1;
+    const float t4 = e*ww02;
+    const float t5 = 0.5F*w_0;
+    const float t6 = e*ww12;
+    J[0] = e*ww00 + t0;
+    J[1] = t1 + t2;
+    J[2] = t4 - t3;
+    J[3] = t2 - t1;
+    J[4] = e*ww11 + t0;
+    J[5] = t5 + t6;
+    J[6] = t3 + t4;
+    J[7] = t6 - t5;
+    J[8] = e*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1781,9 +1801,8 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1799,25 +1818,28 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double bw0 = e*w_0;
-    const double bw1 = e*w_1;
-    const double bw2 = e*w_2;
-    const double t1 = 1.0 - e*theta2;
-    const double t2 = 0.5*w_2;
-    const double t3 = bw0*w_1;
-    const double t4 = 0.5*w_1;
-    const double t5 = bw0*w_2;
-    const double t6 = 0.5*w_0;
-    const double t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t3 - t2;
-    J[2] = t4 + t5;
-    J[3] = t2 + t3;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t7 - t6;
-    J[6] = t5 - t4;
-    J[7] = t6 + t7;
-    J[8] = bw2*w_2 + t1;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - e*theta2;
+    const double t1 = 0.5*w_2;
+    const double t2 = e*ww01;
+    const double t3 = 0.5*w_1;
+    const double t4 = e*ww02;
+    const double t5 = 0.5*w_0;
+    const double t6 = e*ww12;
+    J[0] = e*ww00 + t0;
+    J[1] = t2 - t1;
+    J[2] = t3 + t4;
+    J[3] = t1 + t2;
+    J[4] = e*ww11 + t0;
+    J[5] = t6 - t5;
+    J[6] = t4 - t3;
+    J[7] = t5 + t6;
+    J[8] = e*ww22 + t0;
 }
 #endif
 
@@ -1831,9 +1853,8 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1849,25 +1870,28 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float bw0 = e*w_0;
-    const float bw1 = e*w_1;
-    const float bw2 = e*w_2;
-    const float t1 = 1.0F - e*theta2;
-    const float t2 = 0.5F*w_2;
-    const float t3 = bw0*w_1;
-    const float t4 = 0.5F*w_1;
-    const float t5 = bw0*w_2;
-    const float t6 = 0.5F*w_0;
-    const float t7 = bw1*w_2;
-    J[0] = bw0*w_0 + t1;
-    J[1] = t3 - t2;
-    J[2] = t4 + t5;
-    J[3] = t2 + t3;
-    J[4] = bw1*w_1 + t1;
-    J[5] = t7 - t6;
-    J[6] = t5 - t4;
-    J[7] = t6 + t7;
-    J[8] = bw2*w_2 + t1;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - e*theta2;
+    const float t1 = 0.5F*w_2;
+    const float t2 = e*ww01;
+    const float t3 = 0.5F*w_1;
+    const float t4 = e*ww02;
+    const float t5 = 0.5F*w_0;
+    const float t6 = e*ww12;
+    J[0] = e*ww00 + t0;
+    J[1] = t2 - t1;
+    J[2] = t3 + t4;
+    J[3] = t1 + t2;
+    J[4] = e*ww11 + t0;
+    J[5] = t6 - t5;
+    J[6] = t4 - t3;
+    J[7] = t5 + t6;
+    J[8] = e*ww22 + t0;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -1882,9 +1906,8 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     double q, cos_half;
     if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
-        const double t0 = 0.25*theta2;
-        q = t0*(t0*(t0*(t0*(t0*(t0*(t0*(6.82121316074895e-16*theta2 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0;
-        cos_half = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 3.788130516948683e-17*theta2) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
     } else {
         /* sin and cos of theta/2 */
         const double half_theta = 0.5*sqrt(theta2);
@@ -1901,44 +1924,44 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
         /* closed form */
         c = (1.0 - a)/theta2;
     }
-    const double bw0 = b*w_0;
-    const double bw1 = b*w_1;
-    const double bw2 = b*w_2;
-    const double cw0 = c*w_0;
-    const double cw1 = c*w_1;
-    const double cw2 = c*w_2;
-    const double t1 = 1.0 - b*theta2;
-    const double t2 = a*w_2;
-    const double t3 = a*w_1;
-    const double t4 = a*w_0;
-    const double t5 = 1.0 - c*theta2;
-    const double t6 = b*w_2;
-    const double t7 = b*w_1;
-    const double t8 = b*w_0;
-    const double t9 = bw0*w_1;
-    const double t10 = bw0*w_2;
-    const double t11 = bw1*w_2;
-    const double t12 = cw0*w_1;
-    const double t13 = cw0*w_2;
-    const double t14 = cw1*w_2;
-    J_R[0] = bw0*w_0 + t1;
-    J_R[1] = t2 + t9;
-    J_R[2] = t10 - t3;
-    J_R[3] = t9 - t2;
-    J_R[4] = bw1*w_1 + t1;
-    J_R[5] = t11 + t4;
-    J_R[6] = t10 + t3;
-    J_R[7] = t11 - t4;
-    J_R[8] = bw2*w_2 + t1;
-    J_w[0] = cw0*w_0 + t5;
-    J_w[1] = t12 + t6;
-    J_w[2] = t13 - t7;
-    J_w[3] = t12 - t6;
-    J_w[4] = cw1*w_1 + t5;
-    J_w[5] = t14 + t8;
-    J_w[6] = t13 + t7;
-    J_w[7] = t14 - t8;
-    J_w[8] = cw2*w_2 + t5;
+    const double ww00 = (w_0*w_0);
+    const double ww01 = w_0*w_1;
+    const double ww02 = w_0*w_2;
+    const double ww11 = (w_1*w_1);
+    const double ww12 = w_1*w_2;
+    const double ww22 = (w_2*w_2);
+    const double t0 = 1.0 - b*theta2;
+    const double t1 = a*w_2;
+    const double t2 = a*w_1;
+    const double t3 = a*w_0;
+    const double t4 = 1.0 - c*theta2;
+    const double t5 = b*w_2;
+    const double t6 = b*w_1;
+    const double t7 = b*w_0;
+    const double t8 = b*ww01;
+    const double t9 = b*ww02;
+    const double t10 = b*ww12;
+    const double t11 = c*ww01;
+    const double t12 = c*ww02;
+    const double t13 = c*ww12;
+    J_R[0] = b*ww00 + t0;
+    J_R[1] = t1 + t8;
+    J_R[2] = t9 - t2;
+    J_R[3] = t8 - t1;
+    J_R[4] = b*ww11 + t0;
+    J_R[5] = t10 + t3;
+    J_R[6] = t2 + t9;
+    J_R[7] = t10 - t3;
+    J_R[8] = b*ww22 + t0;
+    J_w[0] = c*ww00 + t4;
+    J_w[1] = t11 + t5;
+    J_w[2] = t12 - t6;
+    J_w[3] = t11 - t5;
+    J_w[4] = c*ww11 + t4;
+    J_w[5] = t13 + t7;
+    J_w[6] = t12 + t6;
+    J_w[7] = t13 - t7;
+    J_w[8] = c*ww22 + t4;
 }
 #endif
 
@@ -1953,9 +1976,8 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     float q, cos_half;
     if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
-        const float t0 = 0.25F*theta2;
-        q = t0*(t0*(t0*(t0*(2.753489e-06F - 6.0111085e-09F*theta2) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F;
-        cos_half = t0*(t0*(t0*(t0*(2.4772546e-05F - 6.562828e-08F*theta2) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
     } else {
         /* sin and cos of theta/2 */
         const float half_theta = 0.5F*sqrtf(theta2);
@@ -1972,44 +1994,44 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
         /* closed form */
         c = (1.0F - a)/theta2;
     }
-    const float bw0 = b*w_0;
-    const float bw1 = b*w_1;
-    const float bw2 = b*w_2;
-    const float cw0 = c*w_0;
-    const float cw1 = c*w_1;
-    const float cw2 = c*w_2;
-    const float t1 = 1.0F - b*theta2;
-    const float t2 = a*w_2;
-    const float t3 = a*w_1;
-    const float t4 = a*w_0;
-    const float t5 = 1.0F - c*theta2;
-    const float t6 = b*w_2;
-    const float t7 = b*w_1;
-    const float t8 = b*w_0;
-    const float t9 = bw0*w_1;
-    const float t10 = bw0*w_2;
-    const float t11 = bw1*w_2;
-    const float t12 = cw0*w_1;
-    const float t13 = cw0*w_2;
-    const float t14 = cw1*w_2;
-    J_R[0] = bw0*w_0 + t1;
-    J_R[1] = t2 + t9;
-    J_R[2] = t10 - t3;
-    J_R[3] = t9 - t2;
-    J_R[4] = bw1*w_1 + t1;
-    J_R[5] = t11 + t4;
-    J_R[6] = t10 + t3;
-    J_R[7] = t11 - t4;
-    J_R[8] = bw2*w_2 + t1;
-    J_w[0] = cw0*w_0 + t5;
-    J_w[1] = t12 + t6;
-    J_w[2] = t13 - t7;
-    J_w[3] = t12 - t6;
-    J_w[4] = cw1*w_1 + t5;
-    J_w[5] = t14 + t8;
-    J_w[6] = t13 + t7;
-    J_w[7] = t14 - t8;
-    J_w[8] = cw2*w_2 + t5;
+    const float ww00 = (w_0*w_0);
+    const float ww01 = w_0*w_1;
+    const float ww02 = w_0*w_2;
+    const float ww11 = (w_1*w_1);
+    const float ww12 = w_1*w_2;
+    const float ww22 = (w_2*w_2);
+    const float t0 = 1.0F - b*theta2;
+    const float t1 = a*w_2;
+    const float t2 = a*w_1;
+    const float t3 = a*w_0;
+    const float t4 = 1.0F - c*theta2;
+    const float t5 = b*w_2;
+    const float t6 = b*w_1;
+    const float t7 = b*w_0;
+    const float t8 = b*ww01;
+    const float t9 = b*ww02;
+    const float t10 = b*ww12;
+    const float t11 = c*ww01;
+    const float t12 = c*ww02;
+    const float t13 = c*ww12;
+    J_R[0] = b*ww00 + t0;
+    J_R[1] = t1 + t8;
+    J_R[2] = t9 - t2;
+    J_R[3] = t8 - t1;
+    J_R[4] = b*ww11 + t0;
+    J_R[5] = t10 + t3;
+    J_R[6] = t2 + t9;
+    J_R[7] = t10 - t3;
+    J_R[8] = b*ww22 + t0;
+    J_w[0] = c*ww00 + t4;
+    J_w[1] = t11 + t5;
+    J_w[2] = t12 - t6;
+    J_w[3] = t11 - t5;
+    J_w[4] = c*ww11 + t4;
+    J_w[5] = t13 + t7;
+    J_w[6] = t12 + t6;
+    J_w[7] = t13 - t7;
+    J_w[8] = c*ww22 + t4;
 }
 
 #ifndef RBM_FLOAT_ONLY
@@ -2152,25 +2174,28 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double bw0 = e*w0;
-    const double bw1 = e*w1;
-    const double bw2 = e*w2;
+    const double ww00 = (w0*w0);
+    const double ww01 = w0*w1;
+    const double ww02 = w0*w2;
+    const double ww11 = (w1*w1);
+    const double ww12 = w1*w2;
+    const double ww22 = (w2*w2);
     const double t5 = 1.0 - e*theta2;
-    const double t6 = bw0*w0 + t5;
+    const double t6 = e*ww00 + t5;
     const double t7 = 0.5*w2;
-    const double t8 = bw0*w1;
+    const double t8 = e*ww01;
     const double t9 = t8 - t7;
     const double t10 = 0.5*w1;
-    const double t11 = bw0*w2;
+    const double t11 = e*ww02;
     const double t12 = t10 + t11;
     const double t13 = t7 + t8;
-    const double t14 = bw1*w1 + t5;
+    const double t14 = e*ww11 + t5;
     const double t15 = 0.5*w0;
-    const double t16 = bw1*w2;
+    const double t16 = e*ww12;
     const double t17 = t16 - t15;
     const double t18 = t11 - t10;
     const double t19 = t15 + t16;
-    const double t20 = bw2*w2 + t5;
+    const double t20 = e*ww22 + t5;
     J_R2[0] = t6;
     J_R2[1] = t9;
     J_R2[2] = t12;
@@ -2331,25 +2356,28 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float bw0 = e*w0;
-    const float bw1 = e*w1;
-    const float bw2 = e*w2;
+    const float ww00 = (w0*w0);
+    const float ww01 = w0*w1;
+    const float ww02 = w0*w2;
+    const float ww11 = (w1*w1);
+    const float ww12 = w1*w2;
+    const float ww22 = (w2*w2);
     const float t5 = 1.0F - e*theta2;
-    const float t6 = bw0*w0 + t5;
+    const float t6 = e*ww00 + t5;
     const float t7 = 0.5F*w2;
-    const float t8 = bw0*w1;
+    const float t8 = e*ww01;
     const float t9 = t8 - t7;
     const float t10 = 0.5F*w1;
-    const float t11 = bw0*w2;
+    const float t11 = e*ww02;
     const float t12 = t10 + t11;
     const float t13 = t7 + t8;
-    const float t14 = bw1*w1 + t5;
+    const float t14 = e*ww11 + t5;
     const float t15 = 0.5F*w0;
-    const float t16 = bw1*w2;
+    const float t16 = e*ww12;
     const float t17 = t16 - t15;
     const float t18 = t11 - t10;
     const float t19 = t15 + t16;
-    const float t20 = bw2*w2 + t5;
+    const float t20 = e*ww22 + t5;
     J_R2[0] = t6;
     J_R2[1] = t9;
     J_R2[2] = t12;

@@ -86,12 +86,12 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   67 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   37 operations after CSE: sin and cos of theta/2
+ *   69 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   40 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   53 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   37 operations after CSE: sin and cos of theta/2
+ *   55 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   40 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -213,12 +213,12 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   85 operations after CSE: sin and cos of theta/2
+ *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   88 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   101 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   85 operations after CSE: sin and cos of theta/2
+ *   103 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   88 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
@@ -312,28 +312,28 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   227 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
- *   197 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   232 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
- *   202 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   245 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   215 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   246 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   232 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
+ *   203 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   237 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   208 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   250 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   205 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
- *   189 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   210 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
- *   194 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   227 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   211 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   228 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   212 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   210 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
+ *   195 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
+ *   215 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   200 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
+ *   232 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   217 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -354,16 +354,16 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
- *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -383,16 +383,16 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   62 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
- *   68 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   52 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   40 operations after CSE: sin and cos of theta/2 / closed form
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   43 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -415,16 +415,16 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -446,16 +446,16 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   43 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   41 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -480,14 +480,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   115 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   93 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   114 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
  *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
- *   91 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   79 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   90 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   78 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
  *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   63 operations after CSE: sin and cos of theta/2 / closed form
  */
@@ -515,28 +515,28 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * entries are ordinary input.
  *
  * rbm_so3_minus_jac (double):
- *   132 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   130 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   137 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
- *   135 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   150 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   135 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
+ *   133 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   140 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
+ *   138 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   122 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   122 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
- *   127 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   125 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
+ *   125 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
+ *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);

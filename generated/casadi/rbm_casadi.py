@@ -84,8 +84,8 @@ def _so3_exp():
     w: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    45 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
-    37 operations after CSE: sin and cos of theta/2
+    47 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
+    40 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -93,8 +93,7 @@ def _so3_exp():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -103,17 +102,20 @@ def _so3_exp():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    bw0 = b*w_0
-    bw1 = b*w_1
-    bw2 = b*w_2
-    t1 = -b*theta2 + 1
-    t2 = a*w_2
-    t3 = a*w_1
-    t4 = a*w_0
-    t5 = bw0*w_1
-    t6 = bw0*w_2
-    t7 = bw1*w_2
-    _out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -b*theta2 + 1
+    t1 = a*w_2
+    t2 = a*w_1
+    t3 = a*w_0
+    t4 = b*ww01
+    t5 = b*ww02
+    t6 = b*ww12
+    _out = [b*ww00 + t0, -t1 + t4, t2 + t5, t1 + t4, b*ww11 + t0, -t3 + t6, -t2 + t5, t3 + t6, b*ww22 + t0]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_exp", [w], [R],
                        ["w"], ["R"])
@@ -295,8 +297,8 @@ def _so3_plus():
     w: 3-vector
     Rn: 3x3 matrix, row-major Rn[3*i + j]
 
-    93 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
-    85 operations after CSE: sin and cos of theta/2
+    95 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
+    88 operations after CSE: sin and cos of theta/2
     """
     R = ca.SX.sym("R", 3, 3)
     w = ca.SX.sym("w", 3, 1)
@@ -314,8 +316,7 @@ def _so3_plus():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -324,23 +325,26 @@ def _so3_plus():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    bw0 = b*w_0
-    bw1 = b*w_1
-    bw2 = b*w_2
-    t1 = a*w_2
-    t2 = bw0*w_1 + t1
-    t3 = a*w_1
-    t4 = bw0*w_2 - t3
-    t5 = -b*theta2 + 1
-    t6 = bw0*w_0 + t5
-    t7 = a*w_0
-    t8 = bw1*w_2 + t7
-    t9 = bw0*w_1 - t1
-    t10 = bw1*w_1 + t5
-    t11 = bw0*w_2 + t3
-    t12 = bw1*w_2 - t7
-    t13 = bw2*w_2 + t5
-    _out = [R_0*t6 + R_1*t2 + R_2*t4, R_0*t9 + R_1*t10 + R_2*t8, R_0*t11 + R_1*t12 + R_2*t13, R_3*t6 + R_4*t2 + R_5*t4, R_3*t9 + R_4*t10 + R_5*t8, R_3*t11 + R_4*t12 + R_5*t13, R_6*t6 + R_7*t2 + R_8*t4, R_6*t9 + R_7*t10 + R_8*t8, R_6*t11 + R_7*t12 + R_8*t13]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = a*w_2
+    t1 = b*ww01 + t0
+    t2 = a*w_1
+    t3 = b*ww02 - t2
+    t4 = -b*theta2 + 1
+    t5 = b*ww00 + t4
+    t6 = a*w_0
+    t7 = b*ww12 + t6
+    t8 = b*ww01 - t0
+    t9 = b*ww11 + t4
+    t10 = b*ww02 + t2
+    t11 = b*ww12 - t6
+    t12 = b*ww22 + t4
+    _out = [R_0*t5 + R_1*t1 + R_2*t3, R_0*t8 + R_1*t9 + R_2*t7, R_0*t10 + R_1*t11 + R_2*t12, R_3*t5 + R_4*t1 + R_5*t3, R_3*t8 + R_4*t9 + R_5*t7, R_3*t10 + R_4*t11 + R_5*t12, R_6*t5 + R_7*t1 + R_8*t3, R_6*t8 + R_7*t9 + R_8*t7, R_6*t10 + R_7*t11 + R_8*t12]
     Rn = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_plus", [R, w], [Rn],
                        ["R", "w"], ["Rn"])
@@ -552,16 +556,16 @@ def _so3_interp():
     s: scalar
     R: 3x3 matrix, row-major R[3*i + j]
 
-    184 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
-    176 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
-    186 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: polynomials in theta^2, 4 terms
-    178 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
-    203 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    195 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
-    204 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    196 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
-    204 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
-    196 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
+    189 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
+    182 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / sin and cos of theta/2
+    191 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta < 0.0116: polynomials in theta^2, 4 terms
+    184 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / sin and cos of theta/2
+    208 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    201 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / sin and cos of theta/2
+    209 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    202 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / sin and cos of theta/2
+    209 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta < 0.0116: polynomials in theta^2, 4 terms
+    202 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / sin and cos of theta/2
     """
     R1 = ca.SX.sym("R1", 3, 3)
     R2 = ca.SX.sym("R2", 3, 3)
@@ -634,8 +638,7 @@ def _so3_interp():
     w0, w1, w2, = _chosen1
     theta2 = s_0**2*w0**2 + s_0**2*w1**2 + s_0**2*w2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t5 = 0.25*theta2
-    _branch13 = [t5*(t5*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t5*(t5*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch13 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -644,26 +647,27 @@ def _so3_interp():
     q, cos_half, = _chosen12
     a = cos_half*q
     b = 0.5*q**2
-    bw0 = b*s_0*w0
-    bw1 = b*s_0*w1
-    bw2 = b*s_0*w2
-    t6 = a*s_0
-    t7 = t6*w2
-    t8 = bw0*s_0
-    t9 = t7 + t8*w1
-    t10 = -b*theta2 + 1
-    t11 = t10 + t8*w0
-    t12 = t6*w1
-    t13 = bw0*s_0*w2 - t12
-    t14 = t6*w0
-    t15 = bw1*s_0
-    t16 = t14 + t15*w2
-    t17 = bw0*s_0*w1 - t7
-    t18 = t10 + t15*w1
-    t19 = t12 + t8*w2
-    t20 = bw1*s_0*w2 - t14
-    t21 = bw2*s_0*w2 + t10
-    _out = [R1_0*t11 + R1_1*t9 + R1_2*t13, R1_0*t17 + R1_1*t18 + R1_2*t16, R1_0*t19 + R1_1*t20 + R1_2*t21, R1_3*t11 + R1_4*t9 + R1_5*t13, R1_3*t17 + R1_4*t18 + R1_5*t16, R1_3*t19 + R1_4*t20 + R1_5*t21, R1_6*t11 + R1_7*t9 + R1_8*t13, R1_6*t17 + R1_7*t18 + R1_8*t16, R1_6*t19 + R1_7*t20 + R1_8*t21]
+    ww00 = s_0**2*w0**2
+    ww01 = s_0**2*w0*w1
+    ww02 = s_0**2*w0*w2
+    ww11 = s_0**2*w1**2
+    ww12 = s_0**2*w1*w2
+    ww22 = s_0**2*w2**2
+    t5 = a*s_0
+    t6 = t5*w2
+    t7 = b*ww01 + t6
+    t8 = -b*theta2 + 1
+    t9 = b*ww00 + t8
+    t10 = t5*w1
+    t11 = b*ww02 - t10
+    t12 = t5*w0
+    t13 = b*ww12 + t12
+    t14 = b*ww01 - t6
+    t15 = b*ww11 + t8
+    t16 = b*ww02 + t10
+    t17 = b*ww12 - t12
+    t18 = b*ww22 + t8
+    _out = [R1_0*t9 + R1_1*t7 + R1_2*t11, R1_0*t14 + R1_1*t15 + R1_2*t13, R1_0*t16 + R1_1*t17 + R1_2*t18, R1_3*t9 + R1_4*t7 + R1_5*t11, R1_3*t14 + R1_4*t15 + R1_5*t13, R1_3*t16 + R1_4*t17 + R1_5*t18, R1_6*t9 + R1_7*t7 + R1_8*t11, R1_6*t14 + R1_7*t15 + R1_8*t13, R1_6*t16 + R1_7*t17 + R1_8*t18]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_interp", [R1, R2, s], [R],
                        ["R1", "R2", "s"], ["R"])
@@ -681,10 +685,10 @@ def _so3_jac_left():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    72 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    48 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    40 operations after CSE: sin and cos of theta/2 / closed form
+    74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    43 operations after CSE: sin and cos of theta/2 / closed form
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -692,8 +696,7 @@ def _so3_jac_left():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -708,17 +711,20 @@ def _so3_jac_left():
     _branch6 = [(1 - a)/theta2]
     _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
     c, = _chosen4
-    bw0 = c*w_0
-    bw1 = c*w_1
-    bw2 = c*w_2
-    t1 = -c*theta2 + 1
-    t2 = b*w_2
-    t3 = b*w_1
-    t4 = b*w_0
-    t5 = bw0*w_1
-    t6 = bw0*w_2
-    t7 = bw1*w_2
-    _out = [bw0*w_0 + t1, -t2 + t5, t3 + t6, t2 + t5, bw1*w_1 + t1, -t4 + t7, -t3 + t6, t4 + t7, bw2*w_2 + t1]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -c*theta2 + 1
+    t1 = b*w_2
+    t2 = b*w_1
+    t3 = b*w_0
+    t4 = c*ww01
+    t5 = c*ww02
+    t6 = c*ww12
+    _out = [c*ww00 + t0, -t1 + t4, t2 + t5, t1 + t4, c*ww11 + t0, -t3 + t6, -t2 + t5, t3 + t6, c*ww22 + t0]
     J = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_jac_left", [w], [J],
                        ["w"], ["J"])
@@ -735,10 +741,10 @@ def _so3_jac_right():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    72 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    48 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    64 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    40 operations after CSE: sin and cos of theta/2 / closed form
+    74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    43 operations after CSE: sin and cos of theta/2 / closed form
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -746,8 +752,7 @@ def _so3_jac_right():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -762,17 +767,20 @@ def _so3_jac_right():
     _branch6 = [(1 - a)/theta2]
     _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
     c, = _chosen4
-    bw0 = c*w_0
-    bw1 = c*w_1
-    bw2 = c*w_2
-    t1 = -c*theta2 + 1
-    t2 = b*w_2
-    t3 = b*w_1
-    t4 = b*w_0
-    t5 = bw0*w_1
-    t6 = bw0*w_2
-    t7 = bw1*w_2
-    _out = [bw0*w_0 + t1, t2 + t5, -t3 + t6, -t2 + t5, bw1*w_1 + t1, t4 + t7, t3 + t6, -t4 + t7, bw2*w_2 + t1]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -c*theta2 + 1
+    t1 = b*w_2
+    t2 = b*w_1
+    t3 = b*w_0
+    t4 = c*ww01
+    t5 = c*ww02
+    t6 = c*ww12
+    _out = [c*ww00 + t0, t1 + t4, -t2 + t5, -t1 + t4, c*ww11 + t0, t3 + t6, t2 + t5, -t3 + t6, c*ww22 + t0]
     J = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_jac_right", [w], [J],
                        ["w"], ["J"])
@@ -790,10 +798,10 @@ def _so3_jac_left_inv():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    53 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    49 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
-    41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    55 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    51 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    48 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
+    44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -801,8 +809,7 @@ def _so3_jac_left_inv():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -819,17 +826,20 @@ def _so3_jac_left_inv():
     _branch6 = [(1 - cot_half)/theta2_inv]
     _chosen4 = _select([((theta2 < 0.000361), _branch5)], _branch6)
     e, = _chosen4
-    bw0 = e*w_0
-    bw1 = e*w_1
-    bw2 = e*w_2
-    t1 = -e*theta2 + 1
-    t2 = 0.5*w_2
-    t3 = bw0*w_1
-    t4 = 0.5*w_1
-    t5 = bw0*w_2
-    t6 = 0.5*w_0
-    t7 = bw1*w_2
-    _out = [bw0*w_0 + t1, t2 + t3, -t4 + t5, -t2 + t3, bw1*w_1 + t1, t6 + t7, t4 + t5, -t6 + t7, bw2*w_2 + t1]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -e*theta2 + 1
+    t1 = 0.5*w_2
+    t2 = e*ww01
+    t3 = 0.5*w_1
+    t4 = e*ww02
+    t5 = 0.5*w_0
+    t6 = e*ww12
+    _out = [e*ww00 + t0, t1 + t2, -t3 + t4, -t1 + t2, e*ww11 + t0, t5 + t6, t3 + t4, -t5 + t6, e*ww22 + t0]
     J = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_jac_left_inv", [w], [J],
                        ["w"], ["J"])
@@ -846,10 +856,10 @@ def _so3_jac_right_inv():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    53 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    49 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
-    41 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    55 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    51 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    48 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
+    44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -857,8 +867,7 @@ def _so3_jac_right_inv():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -875,17 +884,20 @@ def _so3_jac_right_inv():
     _branch6 = [(1 - cot_half)/theta2_inv]
     _chosen4 = _select([((theta2 < 0.000361), _branch5)], _branch6)
     e, = _chosen4
-    bw0 = e*w_0
-    bw1 = e*w_1
-    bw2 = e*w_2
-    t1 = -e*theta2 + 1
-    t2 = 0.5*w_2
-    t3 = bw0*w_1
-    t4 = 0.5*w_1
-    t5 = bw0*w_2
-    t6 = 0.5*w_0
-    t7 = bw1*w_2
-    _out = [bw0*w_0 + t1, -t2 + t3, t4 + t5, t2 + t3, bw1*w_1 + t1, -t6 + t7, -t4 + t5, t6 + t7, bw2*w_2 + t1]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -e*theta2 + 1
+    t1 = 0.5*w_2
+    t2 = e*ww01
+    t3 = 0.5*w_1
+    t4 = e*ww02
+    t5 = 0.5*w_0
+    t6 = e*ww12
+    _out = [e*ww00 + t0, -t1 + t2, t3 + t4, t1 + t2, e*ww11 + t0, -t5 + t6, -t3 + t4, t5 + t6, e*ww22 + t0]
     J = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_so3_jac_right_inv", [w], [J],
                        ["w"], ["J"])
@@ -906,8 +918,8 @@ def _so3_plus_jac():
     J_R: 3x3 matrix, row-major J_R[3*i + j]
     J_w: 3x3 matrix, row-major J_w[3*i + j]
 
-    95 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    71 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    94 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    70 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
     87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     63 operations after CSE: sin and cos of theta/2 / closed form
     """
@@ -918,8 +930,7 @@ def _so3_plus_jac():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -934,27 +945,27 @@ def _so3_plus_jac():
     _branch6 = [(1 - a)/theta2]
     _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
     c, = _chosen4
-    bw0 = b*w_0
-    bw1 = b*w_1
-    bw2 = b*w_2
-    cw0 = c*w_0
-    cw1 = c*w_1
-    cw2 = c*w_2
-    t1 = -b*theta2 + 1
-    t2 = a*w_2
-    t3 = a*w_1
-    t4 = a*w_0
-    t5 = -c*theta2 + 1
-    t6 = b*w_2
-    t7 = b*w_1
-    t8 = b*w_0
-    t9 = bw0*w_1
-    t10 = bw0*w_2
-    t11 = bw1*w_2
-    t12 = cw0*w_1
-    t13 = cw0*w_2
-    t14 = cw1*w_2
-    _out = [bw0*w_0 + t1, t2 + t9, t10 - t3, -t2 + t9, bw1*w_1 + t1, t11 + t4, t10 + t3, t11 - t4, bw2*w_2 + t1, cw0*w_0 + t5, t12 + t6, t13 - t7, t12 - t6, cw1*w_1 + t5, t14 + t8, t13 + t7, t14 - t8, cw2*w_2 + t5]
+    ww00 = w_0**2
+    ww01 = w_0*w_1
+    ww02 = w_0*w_2
+    ww11 = w_1**2
+    ww12 = w_1*w_2
+    ww22 = w_2**2
+    t0 = -b*theta2 + 1
+    t1 = a*w_2
+    t2 = a*w_1
+    t3 = a*w_0
+    t4 = -c*theta2 + 1
+    t5 = b*w_2
+    t6 = b*w_1
+    t7 = b*w_0
+    t8 = b*ww01
+    t9 = b*ww02
+    t10 = b*ww12
+    t11 = c*ww01
+    t12 = c*ww02
+    t13 = c*ww12
+    _out = [b*ww00 + t0, t1 + t8, -t2 + t9, -t1 + t8, b*ww11 + t0, t10 + t3, t2 + t9, t10 - t3, b*ww22 + t0, c*ww00 + t4, t11 + t5, t12 - t6, t11 - t5, c*ww11 + t4, t13 + t7, t12 + t6, t13 - t7, c*ww22 + t4]
     J_R = _matrix(_out[0:9], 3, 3)
     J_w = _matrix(_out[9:18], 3, 3)
     return ca.Function("rbm_so3_plus_jac", [R, w], [J_R, J_w],
@@ -977,16 +988,16 @@ def _so3_minus_jac():
     J_R2: 3x3 matrix, row-major J_R2[3*i + j]
     J_R1: 3x3 matrix, row-major J_R1[3*i + j]
 
-    113 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    109 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    115 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
-    111 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
-    131 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    127 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    132 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    128 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
-    132 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
-    128 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    116 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    112 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    118 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms
+    114 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+    134 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    130 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    135 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    131 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+    135 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms
+    131 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     R2 = ca.SX.sym("R2", 3, 3)
     R1 = ca.SX.sym("R1", 3, 3)
@@ -1065,25 +1076,28 @@ def _so3_minus_jac():
     _branch14 = [(1 - cot_half)/theta2_inv]
     _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
     e, = _chosen12
-    bw0 = e*w0
-    bw1 = e*w1
-    bw2 = e*w2
+    ww00 = w0**2
+    ww01 = w0*w1
+    ww02 = w0*w2
+    ww11 = w1**2
+    ww12 = w1*w2
+    ww22 = w2**2
     t7 = -e*theta2 + 1
-    t8 = bw0*w0 + t7
+    t8 = e*ww00 + t7
     t9 = 0.5*w2
-    t10 = bw0*w1
+    t10 = e*ww01
     t11 = t10 - t9
     t12 = 0.5*w1
-    t13 = bw0*w2
+    t13 = e*ww02
     t14 = t12 + t13
     t15 = t10 + t9
-    t16 = bw1*w1 + t7
+    t16 = e*ww11 + t7
     t17 = 0.5*w0
-    t18 = bw1*w2
+    t18 = e*ww12
     t19 = -t17 + t18
     t20 = -t12 + t13
     t21 = t17 + t18
-    t22 = bw2*w2 + t7
+    t22 = e*ww22 + t7
     _out = [t8, t11, t14, t15, t16, t19, t20, t21, t22, -t8, -t15, -t20, -t11, -t16, -t21, -t14, -t19, -t22]
     J_R2 = _matrix(_out[0:9], 3, 3)
     J_R1 = _matrix(_out[9:18], 3, 3)
@@ -1143,7 +1157,7 @@ def _quat_to_rot():
     q: 4-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    33 operations after CSE
+    36 operations after CSE
     """
     q = ca.SX.sym("q", 4, 1)
     q_0 = q[0, 0]
@@ -1153,18 +1167,21 @@ def _quat_to_rot():
     uu = q_1**2 + q_2**2 + q_3**2
     n2 = q_0**2 + uu
     s = 2/ca.fmax(2.2250738585072014e-308, n2)
-    bw0 = q_1*s
-    bw1 = q_2*s
-    bw2 = q_3*s
+    ww00 = q_1**2
+    ww01 = q_1*q_2
+    ww02 = q_1*q_3
+    ww11 = q_2**2
+    ww12 = q_2*q_3
+    ww22 = q_3**2
     t0 = -s*uu + 1
-    t1 = bw0*q_2
-    t2 = q_0*s
-    t3 = q_3*t2
-    t4 = bw0*q_3
-    t5 = q_2*t2
-    t6 = bw1*q_3
-    t7 = q_1*t2
-    _out = [bw0*q_1 + t0, t1 - t3, t4 + t5, t1 + t3, bw1*q_2 + t0, t6 - t7, t4 - t5, t6 + t7, bw2*q_3 + t0]
+    t1 = q_0*s
+    t2 = q_3*t1
+    t3 = q_2*t1
+    t4 = q_1*t1
+    t5 = s*ww01
+    t6 = s*ww02
+    t7 = s*ww12
+    _out = [s*ww00 + t0, -t2 + t5, t3 + t6, t2 + t5, s*ww11 + t0, -t4 + t7, -t3 + t6, t4 + t7, s*ww22 + t0]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_quat_to_rot", [q], [R],
                        ["q"], ["R"])
@@ -1293,7 +1310,7 @@ def _quat_act():
     p: 3-vector
     v: 3-vector
 
-    48 operations after CSE
+    51 operations after CSE
     """
     q = ca.SX.sym("q", 4, 1)
     p = ca.SX.sym("p", 3, 1)
@@ -1307,18 +1324,21 @@ def _quat_act():
     uu = q_1**2 + q_2**2 + q_3**2
     n2 = q_0**2 + uu
     s = 2/ca.fmax(2.2250738585072014e-308, n2)
-    bw0 = q_1*s
-    bw1 = q_2*s
-    bw2 = q_3*s
-    t0 = bw0*q_3
-    t1 = q_0*s
-    t2 = q_2*t1
-    t3 = -s*uu + 1
-    t4 = bw0*q_2
-    t5 = q_3*t1
-    t6 = bw1*q_3
-    t7 = q_1*t1
-    _out = [p_0*(bw0*q_1 + t3) + p_1*(t4 - t5) + p_2*(t0 + t2), p_0*(t4 + t5) + p_1*(bw1*q_2 + t3) + p_2*(t6 - t7), p_0*(t0 - t2) + p_1*(t6 + t7) + p_2*(bw2*q_3 + t3)]
+    ww00 = q_1**2
+    ww01 = q_1*q_2
+    ww02 = q_1*q_3
+    ww11 = q_2**2
+    ww12 = q_2*q_3
+    ww22 = q_3**2
+    t0 = q_0*s
+    t1 = q_2*t0
+    t2 = -s*uu + 1
+    t3 = q_3*t0
+    t4 = q_1*t0
+    t5 = s*ww02
+    t6 = s*ww01
+    t7 = s*ww12
+    _out = [p_0*(s*ww00 + t2) + p_1*(-t3 + t6) + p_2*(t1 + t5), p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(-t4 + t7), p_0*(-t1 + t5) + p_1*(t4 + t7) + p_2*(s*ww22 + t2)]
     v = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_quat_act", [q, p], [v],
                        ["q", "p"], ["v"])
@@ -1375,7 +1395,7 @@ def _quat_exp():
     w: 3-vector
     q: 4-vector
 
-    23 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
+    22 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms
     15 operations after CSE: sin and cos of theta/2
     """
     w = ca.SX.sym("w", 3, 1)
@@ -1384,16 +1404,15 @@ def _quat_exp():
     w_2 = w[2, 0]
     theta2 = w_0**2 + w_1**2 + w_2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
     _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
     sinc_half, cos_half, = _chosen1
-    t1 = 0.5*sinc_half
-    _out = [cos_half, t1*w_0, t1*w_1, t1*w_2]
+    t0 = 0.5*sinc_half
+    _out = [cos_half, t0*w_0, t0*w_1, t0*w_2]
     q = _matrix(_out[0:4], 4, 1)
     return ca.Function("rbm_quat_exp", [w], [q],
                        ["w"], ["q"])
@@ -1481,13 +1500,13 @@ def _quat_slerp():
     s: scalar
     r: 4-vector
 
-    93 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: polynomials in theta^2, 4 terms
+    92 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: polynomials in theta^2, 4 terms
     85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
-    108 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: polynomials in theta^2, 4 terms
+    107 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: polynomials in theta^2, 4 terms
     100 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
-    117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
+    116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / theta < 0.0116: polynomials in theta^2, 4 terms
     109 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / sin and cos of theta/2
-    112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: polynomials in theta^2, 4 terms
+    111 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: polynomials in theta^2, 4 terms
     104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
     """
     p = ca.SX.sym("p", 4, 1)
@@ -1538,21 +1557,20 @@ def _quat_slerp():
     sw2 = om2*s_0
     theta2 = sw0**2 + sw1**2 + sw2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t6 = 0.25*theta2
-    _branch9 = [t6*(t6*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t6*(t6*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch9 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
     _branch10 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
     _chosen8 = _select([((theta2 < 0.00013456), _branch9)], _branch10)
     sinc_half, cos_half, = _chosen8
-    t7 = 0.5*sinc_half
-    t8 = sw0*t7
-    t9 = p_2*t7
-    t10 = p_3*t7
-    t11 = p_0*t7
-    t12 = p_1*t7
-    _out = [cos_half*p_0 - p_1*t8 - sw1*t9 - sw2*t10, cos_half*p_1 + p_0*t8 - sw1*t10 + sw2*t9, cos_half*p_2 + p_3*t8 + sw1*t11 - sw2*t12, cos_half*p_3 - p_2*t8 + sw1*t12 + sw2*t11]
+    t6 = 0.5*sinc_half
+    t7 = sw0*t6
+    t8 = p_2*t6
+    t9 = p_3*t6
+    t10 = p_0*t6
+    t11 = p_1*t6
+    _out = [cos_half*p_0 - p_1*t7 - sw1*t8 - sw2*t9, cos_half*p_1 + p_0*t7 - sw1*t9 + sw2*t8, cos_half*p_2 + p_3*t7 + sw1*t10 - sw2*t11, cos_half*p_3 - p_2*t7 + sw1*t11 + sw2*t10]
     r = _matrix(_out[0:4], 4, 1)
     return ca.Function("rbm_quat_slerp", [p, q, s], [r],
                        ["p", "q", "s"], ["r"])
@@ -1573,7 +1591,7 @@ def _cayley_to_rot():
     b: 3-vector
     R: 3x3 matrix, row-major R[3*i + j]
 
-    31 operations after CSE
+    34 operations after CSE
     """
     b = ca.SX.sym("b", 3, 1)
     b_0 = b[0, 0]
@@ -1581,17 +1599,20 @@ def _cayley_to_rot():
     b_2 = b[2, 0]
     bb = b_0**2 + b_1**2 + b_2**2
     k = 2/(bb + 1)
-    bw0 = b_0*k
-    bw1 = b_1*k
-    bw2 = b_2*k
+    ww00 = b_0**2
+    ww01 = b_0*b_1
+    ww02 = b_0*b_2
+    ww11 = b_1**2
+    ww12 = b_1*b_2
+    ww22 = b_2**2
     t0 = -bb*k + 1
-    t1 = b_1*bw0
-    t2 = b_2*k
-    t3 = b_1*k
-    t4 = b_0*k
-    t5 = b_2*bw0
-    t6 = b_2*bw1
-    _out = [b_0*bw0 + t0, t1 - t2, t3 + t5, t1 + t2, b_1*bw1 + t0, -t4 + t6, -t3 + t5, t4 + t6, b_2*bw2 + t0]
+    t1 = b_2*k
+    t2 = b_1*k
+    t3 = b_0*k
+    t4 = k*ww01
+    t5 = k*ww02
+    t6 = k*ww12
+    _out = [k*ww00 + t0, -t1 + t4, t2 + t5, t1 + t4, k*ww11 + t0, -t3 + t6, -t2 + t5, t3 + t6, k*ww22 + t0]
     R = _matrix(_out[0:9], 3, 3)
     return ca.Function("rbm_cayley_to_rot", [b], [R],
                        ["b"], ["R"])
@@ -1696,8 +1717,8 @@ def _axis_angle_to_rot():
     status: scalar, returned
 
     8 operations after CSE: zero axis: R = I, status 1
-    56 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: polynomials in theta^2, 4 terms
-    48 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+    58 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: polynomials in theta^2, 4 terms
+    51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
     """
     axis = ca.SX.sym("axis", 3, 1)
     angle = ca.SX.sym("angle", 1, 1)
@@ -1718,8 +1739,7 @@ def _axis_angle_to_rot():
     w2 = axis_2*k
     theta2 = w0**2 + w1**2 + w2**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t2 = 0.25*theta2
-    _branch4 = [t2*(t2*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t2*(t2*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch4 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -1728,17 +1748,20 @@ def _axis_angle_to_rot():
     q, cos_half, = _chosen3
     a = cos_half*q
     b = 0.5*q**2
-    bw0 = b*w0
-    bw1 = b*w1
-    bw2 = b*w2
-    t3 = -b*theta2 + 1
-    t4 = a*w2
-    t5 = a*w1
-    t6 = a*w0
-    t7 = bw0*w1
-    t8 = bw0*w2
-    t9 = bw1*w2
-    _branch2 = [bw0*w0 + t3, -t4 + t7, t5 + t8, t4 + t7, bw1*w1 + t3, -t6 + t9, -t5 + t8, t6 + t9, bw2*w2 + t3, 0]
+    ww00 = w0**2
+    ww01 = w0*w1
+    ww02 = w0*w2
+    ww11 = w1**2
+    ww12 = w1*w2
+    ww22 = w2**2
+    t2 = -b*theta2 + 1
+    t3 = a*w2
+    t4 = a*w1
+    t5 = a*w0
+    t6 = b*ww01
+    t7 = b*ww02
+    t8 = b*ww12
+    _branch2 = [b*ww00 + t2, -t3 + t6, t4 + t7, t3 + t6, b*ww11 + t2, -t5 + t8, -t4 + t7, t5 + t8, b*ww22 + t2, 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
     R = _matrix(_out[0:9], 3, 3)
     status = _matrix(_out[9:10], 1, 1)
@@ -3678,10 +3701,10 @@ def _se3_exp():
     xi: 6-vector
     T: 4x4 matrix, row-major T[4*i + j]
 
-    102 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    78 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    94 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    70 operations after CSE: sin and cos of theta/2 / closed form
+    104 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    80 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    97 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    73 operations after CSE: sin and cos of theta/2 / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -3692,8 +3715,7 @@ def _se3_exp():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -3708,18 +3730,21 @@ def _se3_exp():
     _branch6 = [(1 - a)/theta2]
     _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
     c, = _chosen4
-    bw0 = b*xi_3
-    bw1 = b*xi_4
-    bw2 = b*xi_5
-    t1 = -b*theta2 + 1
-    t2 = a*xi_5
-    t3 = a*xi_4
-    t4 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
-    t5 = a*xi_3
-    t6 = bw0*xi_4
-    t7 = bw0*xi_5
-    t8 = bw1*xi_5
-    _out = [bw0*xi_3 + t1, -t2 + t6, t3 + t7, a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t4*xi_3, t2 + t6, bw1*xi_4 + t1, -t5 + t8, a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t4*xi_4, -t3 + t7, t5 + t8, bw2*xi_5 + t1, a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t4*xi_5, 0, 0, 0, 1]
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    t0 = -b*theta2 + 1
+    t1 = a*xi_5
+    t2 = a*xi_4
+    t3 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    t4 = a*xi_3
+    t5 = b*ww01
+    t6 = b*ww02
+    t7 = b*ww12
+    _out = [b*ww00 + t0, -t1 + t5, t2 + t6, a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t3*xi_3, t1 + t5, b*ww11 + t0, -t4 + t7, a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t3*xi_4, -t2 + t6, t4 + t7, b*ww22 + t0, a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t3*xi_5, 0, 0, 0, 1]
     T = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_exp", [xi], [T],
                        ["xi"], ["T"])
@@ -3832,10 +3857,10 @@ def _se3_plus():
     xi: 6-vector
     Tn: 4x4 matrix, row-major Tn[4*i + j]
 
-    168 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    144 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    160 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    136 operations after CSE: sin and cos of theta/2 / closed form
+    170 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    146 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    163 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    139 operations after CSE: sin and cos of theta/2 / closed form
     """
     T = ca.SX.sym("T", 4, 4)
     xi = ca.SX.sym("xi", 6, 1)
@@ -3859,8 +3884,7 @@ def _se3_plus():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -3875,27 +3899,30 @@ def _se3_plus():
     _branch6 = [(1 - a)/theta2]
     _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
     c, = _chosen4
-    bw0 = b*xi_3
-    bw1 = b*xi_4
-    bw2 = b*xi_5
-    t1 = a*xi_5
-    t2 = bw0*xi_4 + t1
-    t3 = a*xi_4
-    t4 = bw0*xi_5 - t3
-    t5 = -b*theta2 + 1
-    t6 = bw0*xi_3 + t5
-    t7 = a*xi_3
-    t8 = bw1*xi_5 + t7
-    t9 = bw0*xi_4 - t1
-    t10 = bw1*xi_4 + t5
-    t11 = bw0*xi_5 + t3
-    t12 = bw1*xi_5 - t7
-    t13 = bw2*xi_5 + t5
-    t14 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
-    t15 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t14*xi_3
-    t16 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t14*xi_4
-    t17 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t14*xi_5
-    _out = [T_0*t6 + T_1*t2 + T_2*t4, T_0*t9 + T_1*t10 + T_2*t8, T_0*t11 + T_1*t12 + T_2*t13, T_0*t15 + T_1*t16 + T_2*t17 + T_3, T_4*t6 + T_5*t2 + T_6*t4, T_4*t9 + T_5*t10 + T_6*t8, T_4*t11 + T_5*t12 + T_6*t13, T_4*t15 + T_5*t16 + T_6*t17 + T_7, T_10*t4 + T_8*t6 + T_9*t2, T_10*t8 + T_8*t9 + T_9*t10, T_10*t13 + T_8*t11 + T_9*t12, T_10*t17 + T_11 + T_8*t15 + T_9*t16, 0, 0, 0, 1]
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    t0 = a*xi_5
+    t1 = b*ww01 + t0
+    t2 = a*xi_4
+    t3 = b*ww02 - t2
+    t4 = -b*theta2 + 1
+    t5 = b*ww00 + t4
+    t6 = a*xi_3
+    t7 = b*ww12 + t6
+    t8 = b*ww01 - t0
+    t9 = b*ww11 + t4
+    t10 = b*ww02 + t2
+    t11 = b*ww12 - t6
+    t12 = b*ww22 + t4
+    t13 = c*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    t14 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + t13*xi_3
+    t15 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + t13*xi_4
+    t16 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + t13*xi_5
+    _out = [T_0*t5 + T_1*t1 + T_2*t3, T_0*t8 + T_1*t9 + T_2*t7, T_0*t10 + T_1*t11 + T_2*t12, T_0*t14 + T_1*t15 + T_2*t16 + T_3, T_4*t5 + T_5*t1 + T_6*t3, T_4*t8 + T_5*t9 + T_6*t7, T_4*t10 + T_5*t11 + T_6*t12, T_4*t14 + T_5*t15 + T_6*t16 + T_7, T_10*t3 + T_8*t5 + T_9*t1, T_10*t7 + T_8*t8 + T_9*t9, T_10*t12 + T_8*t10 + T_9*t11, T_10*t16 + T_11 + T_8*t14 + T_9*t15, 0, 0, 0, 1]
     Tn = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_plus", [T, xi], [Tn],
                        ["T", "xi"], ["Tn"])
@@ -4174,46 +4201,46 @@ def _se3_interp():
     s: scalar
     T: 4x4 matrix, row-major T[4*i + j]
 
-    336 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    312 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    328 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    304 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    332 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    308 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    324 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    300 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    338 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    314 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    330 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    306 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    334 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    310 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    326 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    302 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    354 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    330 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    346 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    322 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    350 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    326 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    342 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    318 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    355 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    331 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    347 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    323 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    351 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    327 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    343 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    319 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    355 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    331 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    347 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    323 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    351 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    327 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    343 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    319 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    341 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    337 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    313 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    343 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    339 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    315 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    359 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    352 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    331 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    348 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    324 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    360 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    353 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    349 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    325 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    360 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    353 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
+    356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
+    349 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    325 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4310,8 +4337,7 @@ def _se3_interp():
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t10 = 0.25*theta2
-    _branch17 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch17 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4326,36 +4352,35 @@ def _se3_interp():
     _branch21 = [(1 - a)/theta2]
     _chosen19 = _select([((theta2 < 10.24), _branch20)], _branch21)
     c, = _chosen19
-    bw0 = b*s_0*xi3
-    bw1 = b*s_0*xi4
-    bw2 = b*s_0*xi5
-    t11 = a*s_0
-    t12 = t11*xi5
-    t13 = bw0*s_0
-    t14 = t12 + t13*xi4
-    t15 = -b*theta2 + 1
-    t16 = t13*xi3 + t15
-    t17 = t11*xi4
-    t18 = bw0*s_0*xi5 - t17
-    t19 = t11*xi3
-    t20 = bw1*s_0
-    t21 = t19 + t20*xi5
-    t22 = bw0*s_0*xi4 - t12
-    t23 = t15 + t20*xi4
-    t24 = t13*xi5 + t17
-    t25 = bw1*s_0*xi5 - t19
-    t26 = s_0*xi5
-    t27 = bw2*t26 + t15
-    t28 = s_0**2
-    t29 = t28*xi5
-    t30 = t28*xi3
-    t31 = t28*xi4
-    t32 = c*(t29*xi2 + t30*xi0 + t31*xi1)
-    t33 = s_0*t32
-    t34 = b*(t28*xi2*xi4 - t29*xi1) + t11*xi0 + t33*xi3
-    t35 = b*(t29*xi0 - t30*xi2) + t11*xi1 + t33*xi4
-    t36 = b*(t28*xi1*xi3 - t31*xi0) + t11*xi2 + t26*t32
-    _out = [T1_0*t16 + T1_1*t14 + T1_2*t18, T1_0*t22 + T1_1*t23 + T1_2*t21, T1_0*t24 + T1_1*t25 + T1_2*t27, T1_0*t34 + T1_1*t35 + T1_2*t36 + T1_3, T1_4*t16 + T1_5*t14 + T1_6*t18, T1_4*t22 + T1_5*t23 + T1_6*t21, T1_4*t24 + T1_5*t25 + T1_6*t27, T1_4*t34 + T1_5*t35 + T1_6*t36 + T1_7, T1_10*t18 + T1_8*t16 + T1_9*t14, T1_10*t21 + T1_8*t22 + T1_9*t23, T1_10*t27 + T1_8*t24 + T1_9*t25, T1_10*t36 + T1_11 + T1_8*t34 + T1_9*t35, 0, 0, 0, 1]
+    ww00 = s_0**2*xi3**2
+    ww01 = s_0**2*xi3*xi4
+    ww02 = s_0**2*xi3*xi5
+    ww11 = s_0**2*xi4**2
+    ww12 = s_0**2*xi4*xi5
+    ww22 = s_0**2*xi5**2
+    t10 = a*s_0
+    t11 = t10*xi5
+    t12 = b*ww01 + t11
+    t13 = -b*theta2 + 1
+    t14 = b*ww00 + t13
+    t15 = t10*xi4
+    t16 = b*ww02 - t15
+    t17 = t10*xi3
+    t18 = b*ww12 + t17
+    t19 = b*ww01 - t11
+    t20 = b*ww11 + t13
+    t21 = b*ww02 + t15
+    t22 = b*ww12 - t17
+    t23 = b*ww22 + t13
+    t24 = s_0**2
+    t25 = t24*xi5
+    t26 = t24*xi3
+    t27 = t24*xi4
+    t28 = c*s_0*(t25*xi2 + t26*xi0 + t27*xi1)
+    t29 = b*(t24*xi2*xi4 - t25*xi1) + t10*xi0 + t28*xi3
+    t30 = b*(t25*xi0 - t26*xi2) + t10*xi1 + t28*xi4
+    t31 = b*(t24*xi1*xi3 - t27*xi0) + t10*xi2 + t28*xi5
+    _out = [T1_0*t14 + T1_1*t12 + T1_2*t16, T1_0*t19 + T1_1*t20 + T1_2*t18, T1_0*t21 + T1_1*t22 + T1_2*t23, T1_0*t29 + T1_1*t30 + T1_2*t31 + T1_3, T1_4*t14 + T1_5*t12 + T1_6*t16, T1_4*t19 + T1_5*t20 + T1_6*t18, T1_4*t21 + T1_5*t22 + T1_6*t23, T1_4*t29 + T1_5*t30 + T1_6*t31 + T1_7, T1_10*t16 + T1_8*t14 + T1_9*t12, T1_10*t18 + T1_8*t19 + T1_9*t20, T1_10*t23 + T1_8*t21 + T1_9*t22, T1_10*t31 + T1_11 + T1_8*t29 + T1_9*t30, 0, 0, 0, 1]
     T = _matrix(_out[0:16], 4, 4)
     return ca.Function("rbm_se3_interp", [T1, T2, s], [T],
                        ["T1", "T2", "s"], ["T"])
@@ -4373,14 +4398,14 @@ def _se3_jac_left():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    300 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    255 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    276 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    231 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
-    292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
+    295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    226 operations after CSE: sin and cos of theta/2 / closed form / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4391,8 +4416,7 @@ def _se3_jac_left():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4410,22 +4434,25 @@ def _se3_jac_left():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t1 = 1/theta2
-    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    t0 = 1/theta2
+    _branch9 = [q*t0*(cos_half - q), t0*(b - 3*c)]
     _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
     b1, c1, = _chosen7
-    cw0 = c*xi_3
-    cw1 = c*xi_4
-    cw2 = c*xi_5
-    J0 = -c*theta2 + cw0*xi_3 + 1
-    J1 = -b*xi_5 + cw0*xi_4
-    J2 = b*xi_4 + cw0*xi_5
-    J3 = b*xi_5 + cw0*xi_4
-    J4 = -c*theta2 + cw1*xi_4 + 1
-    J5 = -b*xi_3 + cw1*xi_5
-    J6 = -b*xi_4 + cw0*xi_5
-    J7 = b*xi_3 + cw1*xi_5
-    J8 = -c*theta2 + cw2*xi_5 + 1
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    J0 = -c*theta2 + c*ww00 + 1
+    J1 = -b*xi_5 + c*ww01
+    J2 = b*xi_4 + c*ww02
+    J3 = b*xi_5 + c*ww01
+    J4 = -c*theta2 + c*ww11 + 1
+    J5 = -b*xi_3 + c*ww12
+    J6 = -b*xi_4 + c*ww02
+    J7 = b*xi_3 + c*ww12
+    J8 = -c*theta2 + c*ww22 + 1
     wv0 = -xi_1*xi_5 + xi_2*xi_4
     wv1 = xi_0*xi_5 - xi_2*xi_3
     wv2 = -xi_0*xi_4 + xi_1*xi_3
@@ -4461,14 +4488,14 @@ def _se3_jac_right():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    300 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    255 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    276 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    231 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
-    292 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    247 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    268 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    223 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
+    295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    226 operations after CSE: sin and cos of theta/2 / closed form / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4479,8 +4506,7 @@ def _se3_jac_right():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4498,22 +4524,25 @@ def _se3_jac_right():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t1 = 1/theta2
-    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    t0 = 1/theta2
+    _branch9 = [q*t0*(cos_half - q), t0*(b - 3*c)]
     _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
     b1, c1, = _chosen7
-    cw0 = -c*xi_3
-    cw1 = -c*xi_4
-    cw2 = -c*xi_5
-    J0 = -c*theta2 - cw0*xi_3 + 1
-    J1 = b*xi_5 - cw0*xi_4
-    J2 = -b*xi_4 - cw0*xi_5
-    J3 = -b*xi_5 - cw0*xi_4
-    J4 = -c*theta2 - cw1*xi_4 + 1
-    J5 = b*xi_3 - cw1*xi_5
-    J6 = b*xi_4 - cw0*xi_5
-    J7 = -b*xi_3 - cw1*xi_5
-    J8 = -c*theta2 - cw2*xi_5 + 1
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    J0 = -c*theta2 + c*ww00 + 1
+    J1 = b*xi_5 + c*ww01
+    J2 = -b*xi_4 + c*ww02
+    J3 = -b*xi_5 + c*ww01
+    J4 = -c*theta2 + c*ww11 + 1
+    J5 = b*xi_3 + c*ww12
+    J6 = b*xi_4 + c*ww02
+    J7 = -b*xi_3 + c*ww12
+    J8 = -c*theta2 + c*ww22 + 1
     wv0 = -xi_1*xi_5 + xi_2*xi_4
     wv1 = xi_0*xi_5 - xi_2*xi_3
     wv2 = -xi_0*xi_4 + xi_1*xi_3
@@ -4549,14 +4578,14 @@ def _se3_jac_left_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    431 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    427 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    386 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    382 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    407 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    403 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    362 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    358 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4575,8 +4604,7 @@ def _se3_jac_left_inv():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4594,8 +4622,8 @@ def _se3_jac_left_inv():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t1 = 1/theta2
-    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    t0 = 1/theta2
+    _branch9 = [q*t0*(cos_half - q), t0*(b - 3*c)]
     _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
     b1, c1, = _chosen7
     cot_half = cos_half/q
@@ -4606,30 +4634,30 @@ def _se3_jac_left_inv():
     _branch12 = [(1 - cot_half)/theta2_inv]
     _chosen10 = _select([((theta2 < 0.000361), _branch11)], _branch12)
     e, = _chosen10
-    ew0 = e*xi_3
-    ew1 = e*xi_4
-    ew2 = e*xi_5
-    J0 = -e*theta2 + ew0*xi_3 + 1
-    J1 = ew0*xi_4 + 0.5*xi_5
-    J2 = ew0*xi_5 - 0.5*xi_4
-    J3 = ew0*xi_4 - 0.5*xi_5
-    J4 = -e*theta2 + ew1*xi_4 + 1
-    J5 = ew1*xi_5 + 0.5*xi_3
-    J6 = ew0*xi_5 + 0.5*xi_4
-    J7 = ew1*xi_5 - 0.5*xi_3
-    J8 = -e*theta2 + ew2*xi_5 + 1
-    cw0 = c*xi_3
-    cw1 = c*xi_4
-    cw2 = c*xi_5
-    F0 = -c*theta2 + cw0*xi_3 + 1
-    F1 = -b*xi_5 + cw0*xi_4
-    F2 = b*xi_4 + cw0*xi_5
-    F3 = b*xi_5 + cw0*xi_4
-    F4 = -c*theta2 + cw1*xi_4 + 1
-    F5 = -b*xi_3 + cw1*xi_5
-    F6 = -b*xi_4 + cw0*xi_5
-    F7 = b*xi_3 + cw1*xi_5
-    F8 = -c*theta2 + cw2*xi_5 + 1
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    J0 = -e*theta2 + e*ww00 + 1
+    J1 = e*ww01 + 0.5*xi_5
+    J2 = e*ww02 - 0.5*xi_4
+    J3 = e*ww01 - 0.5*xi_5
+    J4 = -e*theta2 + e*ww11 + 1
+    J5 = e*ww12 + 0.5*xi_3
+    J6 = e*ww02 + 0.5*xi_4
+    J7 = e*ww12 - 0.5*xi_3
+    J8 = -e*theta2 + e*ww22 + 1
+    F0 = -c*theta2 + c*ww00 + 1
+    F1 = -b*xi_5 + c*ww01
+    F2 = b*xi_4 + c*ww02
+    F3 = b*xi_5 + c*ww01
+    F4 = -c*theta2 + c*ww11 + 1
+    F5 = -b*xi_3 + c*ww12
+    F6 = -b*xi_4 + c*ww02
+    F7 = b*xi_3 + c*ww12
+    F8 = -c*theta2 + c*ww22 + 1
     wv0 = -xi_1*xi_5 + xi_2*xi_4
     wv1 = xi_0*xi_5 - xi_2*xi_3
     wv2 = -xi_0*xi_4 + xi_1*xi_3
@@ -4657,8 +4685,8 @@ def _se3_jac_left_inv():
     P6 = J6*Q0 + J7*Q3 + J8*Q6
     P7 = J6*Q1 + J7*Q4 + J8*Q7
     P8 = J6*Q2 + J7*Q5 + J8*Q8
-    t2 = -J0
-    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t2, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t2, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    t1 = -J0
+    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t1, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t1, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t1, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
     J = _matrix(_out[0:36], 6, 6)
     return ca.Function("rbm_se3_jac_left_inv", [xi], [J],
                        ["xi"], ["J"])
@@ -4675,14 +4703,14 @@ def _se3_jac_right_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    431 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    427 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    386 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    382 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    407 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    403 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    362 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    358 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4701,8 +4729,7 @@ def _se3_jac_right_inv():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4720,8 +4747,8 @@ def _se3_jac_right_inv():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t1 = 1/theta2
-    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    t0 = 1/theta2
+    _branch9 = [q*t0*(cos_half - q), t0*(b - 3*c)]
     _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
     b1, c1, = _chosen7
     cot_half = cos_half/q
@@ -4732,30 +4759,30 @@ def _se3_jac_right_inv():
     _branch12 = [(1 - cot_half)/theta2_inv]
     _chosen10 = _select([((theta2 < 0.000361), _branch11)], _branch12)
     e, = _chosen10
-    ew0 = -e*xi_3
-    ew1 = -e*xi_4
-    ew2 = -e*xi_5
-    J0 = -e*theta2 - ew0*xi_3 + 1
-    J1 = -ew0*xi_4 - 0.5*xi_5
-    J2 = -ew0*xi_5 + 0.5*xi_4
-    J3 = -ew0*xi_4 + 0.5*xi_5
-    J4 = -e*theta2 - ew1*xi_4 + 1
-    J5 = -ew1*xi_5 - 0.5*xi_3
-    J6 = -ew0*xi_5 - 0.5*xi_4
-    J7 = -ew1*xi_5 + 0.5*xi_3
-    J8 = -e*theta2 - ew2*xi_5 + 1
-    cw0 = -c*xi_3
-    cw1 = -c*xi_4
-    cw2 = -c*xi_5
-    F0 = -c*theta2 - cw0*xi_3 + 1
-    F1 = b*xi_5 - cw0*xi_4
-    F2 = -b*xi_4 - cw0*xi_5
-    F3 = -b*xi_5 - cw0*xi_4
-    F4 = -c*theta2 - cw1*xi_4 + 1
-    F5 = b*xi_3 - cw1*xi_5
-    F6 = b*xi_4 - cw0*xi_5
-    F7 = -b*xi_3 - cw1*xi_5
-    F8 = -c*theta2 - cw2*xi_5 + 1
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    J0 = -e*theta2 + e*ww00 + 1
+    J1 = e*ww01 - 0.5*xi_5
+    J2 = e*ww02 + 0.5*xi_4
+    J3 = e*ww01 + 0.5*xi_5
+    J4 = -e*theta2 + e*ww11 + 1
+    J5 = e*ww12 - 0.5*xi_3
+    J6 = e*ww02 - 0.5*xi_4
+    J7 = e*ww12 + 0.5*xi_3
+    J8 = -e*theta2 + e*ww22 + 1
+    F0 = -c*theta2 + c*ww00 + 1
+    F1 = b*xi_5 + c*ww01
+    F2 = -b*xi_4 + c*ww02
+    F3 = -b*xi_5 + c*ww01
+    F4 = -c*theta2 + c*ww11 + 1
+    F5 = b*xi_3 + c*ww12
+    F6 = b*xi_4 + c*ww02
+    F7 = -b*xi_3 + c*ww12
+    F8 = -c*theta2 + c*ww22 + 1
     wv0 = -xi_1*xi_5 + xi_2*xi_4
     wv1 = xi_0*xi_5 - xi_2*xi_3
     wv2 = -xi_0*xi_4 + xi_1*xi_3
@@ -4783,8 +4810,8 @@ def _se3_jac_right_inv():
     P6 = J6*Q0 + J7*Q3 + J8*Q6
     P7 = J6*Q1 + J7*Q4 + J8*Q7
     P8 = J6*Q2 + J7*Q5 + J8*Q8
-    t2 = -J0
-    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t2, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t2, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t2, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
+    t1 = -J0
+    _out = [J0, J1, J2, -J3*P1 - J6*P2 + P0*t1, -J1*P0 - J4*P1 - J7*P2, -J2*P0 - J5*P1 - J8*P2, J3, J4, J5, -J3*P4 - J6*P5 + P3*t1, -J1*P3 - J4*P4 - J7*P5, -J2*P3 - J5*P4 - J8*P5, J6, J7, J8, -J3*P7 - J6*P8 + P6*t1, -J1*P6 - J4*P7 - J7*P8, -J2*P6 - J5*P7 - J8*P8, 0, 0, 0, J0, J1, J2, 0, 0, 0, J3, J4, J5, 0, 0, 0, J6, J7, J8]
     J = _matrix(_out[0:36], 6, 6)
     return ca.Function("rbm_se3_jac_right_inv", [xi], [J],
                        ["xi"], ["J"])
@@ -4805,10 +4832,10 @@ def _se3_plus_jac():
     J_T: 6x6 matrix, row-major J_T[6*i + j]
     J_xi: 6x6 matrix, row-major J_xi[6*i + j]
 
-    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    378 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    333 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
+    401 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    356 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
+    377 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     394 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     349 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
     370 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
@@ -4824,8 +4851,7 @@ def _se3_plus_jac():
     xi_5 = xi[5, 0]
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t0 = 0.25*theta2
-    _branch2 = [t0*(t0*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t0*(t0*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -4843,22 +4869,25 @@ def _se3_plus_jac():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t1 = 1/theta2
-    _branch9 = [q*t1*(cos_half - q), t1*(b - 3*c)]
+    t0 = 1/theta2
+    _branch9 = [q*t0*(cos_half - q), t0*(b - 3*c)]
     _chosen7 = _select([((theta2 < 10.24), _branch8)], _branch9)
     b1, c1, = _chosen7
-    cw0 = -c*xi_3
-    cw1 = -c*xi_4
-    cw2 = -c*xi_5
-    J0 = -c*theta2 - cw0*xi_3 + 1
-    J1 = b*xi_5 - cw0*xi_4
-    J2 = -b*xi_4 - cw0*xi_5
-    J3 = -b*xi_5 - cw0*xi_4
-    J4 = -c*theta2 - cw1*xi_4 + 1
-    J5 = b*xi_3 - cw1*xi_5
-    J6 = b*xi_4 - cw0*xi_5
-    J7 = -b*xi_3 - cw1*xi_5
-    J8 = -c*theta2 - cw2*xi_5 + 1
+    ww00 = xi_3**2
+    ww01 = xi_3*xi_4
+    ww02 = xi_3*xi_5
+    ww11 = xi_4**2
+    ww12 = xi_4*xi_5
+    ww22 = xi_5**2
+    J0 = -c*theta2 + c*ww00 + 1
+    J1 = b*xi_5 + c*ww01
+    J2 = -b*xi_4 + c*ww02
+    J3 = -b*xi_5 + c*ww01
+    J4 = -c*theta2 + c*ww11 + 1
+    J5 = b*xi_3 + c*ww12
+    J6 = b*xi_4 + c*ww02
+    J7 = -b*xi_3 + c*ww12
+    J8 = -c*theta2 + c*ww22 + 1
     wv0 = -xi_1*xi_5 + xi_2*xi_4
     wv1 = xi_0*xi_5 - xi_2*xi_3
     wv2 = -xi_0*xi_4 + xi_1*xi_3
@@ -4877,18 +4906,15 @@ def _se3_plus_jac():
     Q6 = -J0*u1 + J3*u0 - b*xi_1 + c*(xi_0*xi_5 - 2*xi_2*xi_3) - xi_3*(b1*wv2 + c1*wwv2)
     Q7 = -J1*u1 + J4*u0 + b*xi_0 + c*(xi_1*xi_5 - 2*xi_2*xi_4) - xi_4*(b1*wv2 + c1*wwv2)
     Q8 = -J2*u1 + J5*u0 + c*(xi_0*xi_3 + xi_1*xi_4) - xi_5*(b1*wv2 + c1*wwv2)
-    aw0 = b*xi_3
-    aw1 = b*xi_4
-    aw2 = b*xi_5
-    E0 = aw0*xi_3 - b*theta2 + 1
-    E1 = -a*xi_5 + aw0*xi_4
-    E2 = a*xi_4 + aw0*xi_5
-    E3 = a*xi_5 + aw0*xi_4
-    E4 = aw1*xi_4 - b*theta2 + 1
-    E5 = -a*xi_3 + aw1*xi_5
-    E6 = -a*xi_4 + aw0*xi_5
-    E7 = a*xi_3 + aw1*xi_5
-    E8 = aw2*xi_5 - b*theta2 + 1
+    E0 = -b*theta2 + b*ww00 + 1
+    E1 = -a*xi_5 + b*ww01
+    E2 = a*xi_4 + b*ww02
+    E3 = a*xi_5 + b*ww01
+    E4 = -b*theta2 + b*ww11 + 1
+    E5 = -a*xi_3 + b*ww12
+    E6 = -a*xi_4 + b*ww02
+    E7 = a*xi_3 + b*ww12
+    E8 = -b*theta2 + b*ww22 + 1
     s0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
     s1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
     s2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
@@ -4914,14 +4940,14 @@ def _se3_minus_jac():
     J_T2: 6x6 matrix, row-major J_T2[6*i + j]
     J_T1: 6x6 matrix, row-major J_T1[6*i + j]
 
-    897 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    893 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    852 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    848 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    873 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    869 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    828 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    824 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    896 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    851 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     844 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4930,14 +4956,14 @@ def _se3_minus_jac():
     861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    893 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    848 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    844 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    824 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    888 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    843 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    864 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    819 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     881 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     840 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4946,14 +4972,14 @@ def _se3_minus_jac():
     857 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    899 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    895 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    854 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    850 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    875 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    871 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    830 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    826 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    898 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    853 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     846 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4962,14 +4988,14 @@ def _se3_minus_jac():
     863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    895 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    850 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    846 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    871 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    826 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    890 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    845 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    821 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     883 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     842 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4978,14 +5004,14 @@ def _se3_minus_jac():
     859 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -4994,14 +5020,14 @@ def _se3_minus_jac():
     879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5010,14 +5036,14 @@ def _se3_minus_jac():
     875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     830 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    916 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    871 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    892 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    847 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    843 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5026,14 +5052,14 @@ def _se3_minus_jac():
     880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    912 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    867 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    843 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5042,14 +5068,14 @@ def _se3_minus_jac():
     876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     831 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    916 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    912 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    871 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    892 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    847 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    843 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5058,14 +5084,14 @@ def _se3_minus_jac():
     880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    912 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    867 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    843 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
@@ -5168,8 +5194,7 @@ def _se3_minus_jac():
     xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
     theta2 = xi3**2 + xi4**2 + xi5**2
     # theta < 0.0116: polynomials in theta^2, 4 terms
-    t10 = 0.25*theta2
-    _branch17 = [t10*(t10*(0.008333333333333333 - 4.96031746031746e-05*theta2) - 0.16666666666666666) + 1, t10*(t10*(0.041666666666666664 - 0.00034722222222222224*theta2) - 0.5) + 1]
+    _branch17 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
     # sin and cos of theta/2
     theta2_pos = ca.fmax(6.728e-05, theta2)
     half_theta = 0.5*ca.sqrt(theta2_pos)
@@ -5187,8 +5212,8 @@ def _se3_minus_jac():
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch23 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
     # closed form
-    t11 = 1/theta2
-    _branch24 = [q*t11*(cos_half - q), t11*(b - 3*c)]
+    t10 = 1/theta2
+    _branch24 = [q*t10*(cos_half - q), t10*(b - 3*c)]
     _chosen22 = _select([((theta2 < 10.24), _branch23)], _branch24)
     b1, c1, = _chosen22
     cot_half = cos_half/q
@@ -5199,30 +5224,30 @@ def _se3_minus_jac():
     _branch27 = [(1 - cot_half)/theta2_inv]
     _chosen25 = _select([((theta2 < 0.000361), _branch26)], _branch27)
     e, = _chosen25
-    ewr0 = -e*xi3
-    ewr1 = -e*xi4
-    ewr2 = -e*xi5
-    Jr0 = -e*theta2 - ewr0*xi3 + 1
-    Jr1 = -ewr0*xi4 - 0.5*xi5
-    Jr2 = -ewr0*xi5 + 0.5*xi4
-    Jr3 = -ewr0*xi4 + 0.5*xi5
-    Jr4 = -e*theta2 - ewr1*xi4 + 1
-    Jr5 = -ewr1*xi5 - 0.5*xi3
-    Jr6 = -ewr0*xi5 - 0.5*xi4
-    Jr7 = -ewr1*xi5 + 0.5*xi3
-    Jr8 = -e*theta2 - ewr2*xi5 + 1
-    cwr0 = -c*xi3
-    cwr1 = -c*xi4
-    cwr2 = -c*xi5
-    Fr0 = -c*theta2 - cwr0*xi3 + 1
-    Fr1 = b*xi5 - cwr0*xi4
-    Fr2 = -b*xi4 - cwr0*xi5
-    Fr3 = -b*xi5 - cwr0*xi4
-    Fr4 = -c*theta2 - cwr1*xi4 + 1
-    Fr5 = b*xi3 - cwr1*xi5
-    Fr6 = b*xi4 - cwr0*xi5
-    Fr7 = -b*xi3 - cwr1*xi5
-    Fr8 = -c*theta2 - cwr2*xi5 + 1
+    wwr00 = xi3**2
+    wwr01 = xi3*xi4
+    wwr02 = xi3*xi5
+    wwr11 = xi4**2
+    wwr12 = xi4*xi5
+    wwr22 = xi5**2
+    Jr0 = -e*theta2 + e*wwr00 + 1
+    Jr1 = e*wwr01 - 0.5*xi5
+    Jr2 = e*wwr02 + 0.5*xi4
+    Jr3 = e*wwr01 + 0.5*xi5
+    Jr4 = -e*theta2 + e*wwr11 + 1
+    Jr5 = e*wwr12 - 0.5*xi3
+    Jr6 = e*wwr02 - 0.5*xi4
+    Jr7 = e*wwr12 + 0.5*xi3
+    Jr8 = -e*theta2 + e*wwr22 + 1
+    Fr0 = -c*theta2 + c*wwr00 + 1
+    Fr1 = b*xi5 + c*wwr01
+    Fr2 = -b*xi4 + c*wwr02
+    Fr3 = -b*xi5 + c*wwr01
+    Fr4 = -c*theta2 + c*wwr11 + 1
+    Fr5 = b*xi3 + c*wwr12
+    Fr6 = b*xi4 + c*wwr02
+    Fr7 = -b*xi3 + c*wwr12
+    Fr8 = -c*theta2 + c*wwr22 + 1
     wvr0 = -xi1*xi5 + xi2*xi4
     wvr1 = xi0*xi5 - xi2*xi3
     wvr2 = -xi0*xi4 + xi1*xi3
@@ -5250,30 +5275,30 @@ def _se3_minus_jac():
     Pr6 = Jr6*Qr0 + Jr7*Qr3 + Jr8*Qr6
     Pr7 = Jr6*Qr1 + Jr7*Qr4 + Jr8*Qr7
     Pr8 = Jr6*Qr2 + Jr7*Qr5 + Jr8*Qr8
-    ewl0 = e*xi3
-    ewl1 = e*xi4
-    ewl2 = e*xi5
-    Jl0 = -e*theta2 + ewl0*xi3 + 1
-    Jl1 = ewl0*xi4 + 0.5*xi5
-    Jl2 = ewl0*xi5 - 0.5*xi4
-    Jl3 = ewl0*xi4 - 0.5*xi5
-    Jl4 = -e*theta2 + ewl1*xi4 + 1
-    Jl5 = ewl1*xi5 + 0.5*xi3
-    Jl6 = ewl0*xi5 + 0.5*xi4
-    Jl7 = ewl1*xi5 - 0.5*xi3
-    Jl8 = -e*theta2 + ewl2*xi5 + 1
-    cwl0 = c*xi3
-    cwl1 = c*xi4
-    cwl2 = c*xi5
-    Fl0 = -c*theta2 + cwl0*xi3 + 1
-    Fl1 = -b*xi5 + cwl0*xi4
-    Fl2 = b*xi4 + cwl0*xi5
-    Fl3 = b*xi5 + cwl0*xi4
-    Fl4 = -c*theta2 + cwl1*xi4 + 1
-    Fl5 = -b*xi3 + cwl1*xi5
-    Fl6 = -b*xi4 + cwl0*xi5
-    Fl7 = b*xi3 + cwl1*xi5
-    Fl8 = -c*theta2 + cwl2*xi5 + 1
+    wwl00 = xi3**2
+    wwl01 = xi3*xi4
+    wwl02 = xi3*xi5
+    wwl11 = xi4**2
+    wwl12 = xi4*xi5
+    wwl22 = xi5**2
+    Jl0 = -e*theta2 + e*wwl00 + 1
+    Jl1 = e*wwl01 + 0.5*xi5
+    Jl2 = e*wwl02 - 0.5*xi4
+    Jl3 = e*wwl01 - 0.5*xi5
+    Jl4 = -e*theta2 + e*wwl11 + 1
+    Jl5 = e*wwl12 + 0.5*xi3
+    Jl6 = e*wwl02 + 0.5*xi4
+    Jl7 = e*wwl12 - 0.5*xi3
+    Jl8 = -e*theta2 + e*wwl22 + 1
+    Fl0 = -c*theta2 + c*wwl00 + 1
+    Fl1 = -b*xi5 + c*wwl01
+    Fl2 = b*xi4 + c*wwl02
+    Fl3 = b*xi5 + c*wwl01
+    Fl4 = -c*theta2 + c*wwl11 + 1
+    Fl5 = -b*xi3 + c*wwl12
+    Fl6 = -b*xi4 + c*wwl02
+    Fl7 = b*xi3 + c*wwl12
+    Fl8 = -c*theta2 + c*wwl22 + 1
     wvl0 = -xi1*xi5 + xi2*xi4
     wvl1 = xi0*xi5 - xi2*xi3
     wvl2 = -xi0*xi4 + xi1*xi3
@@ -5301,17 +5326,17 @@ def _se3_minus_jac():
     Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6
     Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7
     Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8
-    t12 = -Jl0
-    t13 = -Jl1
-    t14 = -Jl2
-    t15 = -Jl3
-    t16 = -Jl4
-    t17 = -Jl5
-    t18 = -Jl6
-    t19 = -Jl7
-    t20 = -Jl8
-    t21 = -Jr0
-    _out = [Jr0, Jr1, Jr2, -Jr3*Pr1 - Jr6*Pr2 + Pr0*t21, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr3*Pr4 - Jr6*Pr5 + Pr3*t21, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr3*Pr7 - Jr6*Pr8 + Pr6*t21, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t12, t13, t14, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t15, t16, t17, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t18, t19, t20, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t12, t13, t14, 0, 0, 0, t15, t16, t17, 0, 0, 0, t18, t19, t20]
+    t11 = -Jl0
+    t12 = -Jl1
+    t13 = -Jl2
+    t14 = -Jl3
+    t15 = -Jl4
+    t16 = -Jl5
+    t17 = -Jl6
+    t18 = -Jl7
+    t19 = -Jl8
+    t20 = -Jr0
+    _out = [Jr0, Jr1, Jr2, -Jr3*Pr1 - Jr6*Pr2 + Pr0*t20, -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2, -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2, Jr3, Jr4, Jr5, -Jr3*Pr4 - Jr6*Pr5 + Pr3*t20, -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5, -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5, Jr6, Jr7, Jr8, -Jr3*Pr7 - Jr6*Pr8 + Pr6*t20, -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8, -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8, 0, 0, 0, Jr0, Jr1, Jr2, 0, 0, 0, Jr3, Jr4, Jr5, 0, 0, 0, Jr6, Jr7, Jr8, t11, t12, t13, Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2, Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2, Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2, t14, t15, t16, Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5, Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5, Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5, t17, t18, t19, Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8, Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8, Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8, 0, 0, 0, t11, t12, t13, 0, 0, 0, t14, t15, t16, 0, 0, 0, t17, t18, t19]
     J_T2 = _matrix(_out[0:36], 6, 6)
     J_T1 = _matrix(_out[36:72], 6, 6)
     return ca.Function("rbm_se3_minus_jac", [T2, T1], [J_T2, J_T1],
