@@ -83,6 +83,10 @@ class CPrinter(C99CodePrinter):
             out += [sign, text]
         return ("-" if out[0] == "-" else "") + " ".join(out[1:])
 
+    def _print_Or(self, e):                  # (a && b) || c: no -Wparentheses warning
+        return " || ".join(f"({self._print(a)})" if isinstance(a, sp.And) else self._print(a)
+                           for a in e.args)
+
     def _print_Pi(self, e):                  # M_PI is POSIX, not C99
         return float_literal(sp.Rational(sp.N(sp.pi, 40)), self.precision)
 

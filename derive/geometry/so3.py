@@ -225,7 +225,6 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
                     Choose((gp,), angle_over_sine(-c, sc**2, precision,
                                                   sp.acos(NEAR_PI_COS)))]
         angle = copysign(sp.pi, sin_signed) - gp * sc
-        theta_over_sin = angle_over_sine(c, x, precision)
     else:
         angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
         series = log_series(precision)
@@ -241,18 +240,24 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
                    lets=lets_pi)       # f u = (f ρ) r
     k = sp.Symbol("k_half", real=True)
     cot_half = (half(g * (1 + c)),) if cot else ()
-    branches = [(c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
-                              lets=[Choose((g,), theta_over_sin)]),
-                 "cos theta >= 0: u = v")]
     if precision.polynomial_trig:
-        sn, gm = sp.symbols("sin_theta g_mid", real=True)
-        f_mid = sp.pi / sn - gm
-        branches.append((
-            sp.And(c >= -NEAR_PI_COS, x >= MIDDLE_SIN2),
-            leaf((f_mid,) + flat(v) + ((half(f_mid * x / omc),) if cot else ()),
-                 lets=[Let(sn, sp.sqrt(x)), Let(omc, 1 - c),
-                       Choose((gm,), angle_over_sine(-c, x, precision))]),
-            "cos theta >= -0.95: u = v, theta = pi - (pi - theta)"))
+        # u = v for cos θ ≥ 0, and for cos θ ≥ −0.95 as well: one θ/sin θ of
+        # |cos θ| serves θ and π − θ, θ/sin θ = π/sin θ − (π − θ)/sin(π − θ)
+        ca, fv, kv = sp.symbols("cos_abs f_v k_v", real=True)
+        f_mid = sp.pi / sp.sqrt(x) - g
+        sides = select(
+            (c >= 0, leaf((g + zero_if_finite(c),) + cot_half), "cos theta >= 0: theta/sin theta"),
+            (sp.true, leaf((f_mid,) + ((half(f_mid * x / (1 - c)),) if cot else ())),
+             "cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)"))
+        branches = [(sp.Or(c >= 0, sp.And(c >= -NEAR_PI_COS, x >= MIDDLE_SIN2)),
+                     leaf((fv,) + flat(v) + ((kv,) if cot else ()), lets=[
+                         Let(ca, sp.Abs(c)), Choose((g,), angle_over_sine(ca, x, precision)),
+                         Choose((fv,) + ((kv,) if cot else ()), sides)]),
+                     "cos theta >= -0.95: u = v")]
+    else:
+        branches = [(c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
+                                  lets=[Choose((g,), theta_over_sin)]),
+                     "cos theta >= 0: u = v")]
     factor_and_direction = select(
         *branches, (sp.true, near_pi, ("cos theta < -0.95 (or not a rotation)"
                                        if precision.polynomial_trig else "cos theta < 0")

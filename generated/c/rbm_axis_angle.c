@@ -165,11 +165,12 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
-    if (cos_theta >= 0.0) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= -0.95: u = v */
+        const double cos_abs = fabs(cos_theta);
         double g;
         {
-            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos2_half = 0.5*(cos_abs + 1.0);
             const double cos_half_theta = sqrt(cos2_half);
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -178,25 +179,15 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
             const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const double sin_theta = sqrt(s2);
-        double g_mid;
-        {
-            const double cos2_half = 0.5*(1.0 - cos_theta);
-            const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
         }
-        f = 3.141592653589793/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -284,11 +275,12 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
-    if (cos_theta >= 0.0F) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= -0.95: u = v */
+        const float cos_abs = fabsf(cos_theta);
         float g;
         {
-            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
             const float cos_half_theta = sqrtf(cos2_half);
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -297,25 +289,15 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
             const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const float sin_theta = sqrtf(s2);
-        float g_mid;
-        {
-            const float cos2_half = 0.5F*(1.0F - cos_theta);
-            const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
         }
-        f = 3.1415927F/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;

@@ -850,11 +850,12 @@ void rbm_se3_log(const double T[16], double xi[6])
         const double v2 = 0.5*(T_4 - T_1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= -0.95: u = v */
+            const double cos_abs = fabs(cos_theta);
             double g;
             {
-                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos2_half = 0.5*(cos_abs + 1.0);
                 const double cos_half_theta = sqrt(cos2_half);
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -863,57 +864,48 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5*(g*(cos_theta + 1.0));
-        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const double sin_theta = sqrt(s2);
-            const double one_minus_cos = 1.0 - cos_theta;
-            double g_mid;
-            {
-                const double cos2_half = 0.5*(1.0 - cos_theta);
-                const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            double f_v, k_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const double t0 = 3.141592653589793/sqrt(s2) - g;
+                const double t1 = 1.0 - cos_theta;
+                f_v = t0;
+                k_v = 0.5*s2*t0/t1;
             }
-            const double t0 = 3.141592653589793/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const double t1 = 2.0*(T_0 - cos_theta);
-                r0 = t1;
+                const double t2 = 2.0*(T_0 - cos_theta);
+                r0 = t2;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t1;
+                r_k = t2;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const double t2 = 2.0*(T_5 - cos_theta);
+                const double t3 = 2.0*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t2;
+                r1 = t3;
                 r2 = T_6 + T_9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const double t3 = 2.0*(T_10 - cos_theta);
+                const double t4 = 2.0*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const double m = 2.0*one_minus_cos*r_k;
             const double rho = 1.0/sqrt(m);
@@ -930,12 +922,12 @@ void rbm_se3_log(const double T[16], double xi[6])
                 const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5*sin_signed*t4/one_minus_cos;
+            k_half = 0.5*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -951,12 +943,12 @@ void rbm_se3_log(const double T[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t5 = 0.5*T_11;
-    const double t6 = 0.5*w2;
-    const double t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
-    xi[1] = T_7*cot_half - T_3*t6 + t5*w0 + t7*w1;
-    xi[2] = T_11*cot_half + 0.5*T_3*w1 - 0.5*T_7*w0 + t7*w2;
+    const double t6 = 0.5*T_11;
+    const double t7 = 0.5*w2;
+    const double t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*cot_half + T_7*t7 - t6*w1 + t8*w0;
+    xi[1] = T_7*cot_half - T_3*t7 + t6*w0 + t8*w1;
+    xi[2] = T_11*cot_half + 0.5*T_3*w1 - 0.5*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -986,11 +978,12 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         const float v2 = 0.5F*(T_4 - T_1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0F) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= -0.95: u = v */
+            const float cos_abs = fabsf(cos_theta);
             float g;
             {
-                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
                 const float cos_half_theta = sqrtf(cos2_half);
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -999,57 +992,48 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5F*(g*(cos_theta + 1.0F));
-        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const float sin_theta = sqrtf(s2);
-            const float one_minus_cos = 1.0F - cos_theta;
-            float g_mid;
-            {
-                const float cos2_half = 0.5F*(1.0F - cos_theta);
-                const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            float f_v, k_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const float t0 = 3.1415927F/sqrtf(s2) - g;
+                const float t1 = 1.0F - cos_theta;
+                f_v = t0;
+                k_v = 0.5F*s2*t0/t1;
             }
-            const float t0 = 3.1415927F/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5F*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (T_0 >= T_10 && T_0 >= T_5) {
                 /* R00 largest */
-                const float t1 = 2.0F*(T_0 - cos_theta);
-                r0 = t1;
+                const float t2 = 2.0F*(T_0 - cos_theta);
+                r0 = t2;
                 r1 = T_1 + T_4;
                 r2 = T_2 + T_8;
-                r_k = t1;
+                r_k = t2;
             } else if (T_5 >= T_10) {
                 /* R11 largest */
-                const float t2 = 2.0F*(T_5 - cos_theta);
+                const float t3 = 2.0F*(T_5 - cos_theta);
                 r0 = T_1 + T_4;
-                r1 = t2;
+                r1 = t3;
                 r2 = T_6 + T_9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const float t3 = 2.0F*(T_10 - cos_theta);
+                const float t4 = 2.0F*(T_10 - cos_theta);
                 r0 = T_2 + T_8;
                 r1 = T_6 + T_9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const float m = 2.0F*one_minus_cos*r_k;
             const float rho = 1.0F/sqrtf(m);
@@ -1066,12 +1050,12 @@ void rbm_se3_log_f(const float T[16], float xi[6])
                 const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5F*sin_signed*t4/one_minus_cos;
+            k_half = 0.5F*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1087,12 +1071,12 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t5 = 0.5F*T_11;
-    const float t6 = 0.5F*w2;
-    const float t7 = e*(T_11*w2 + T_3*w0 + T_7*w1);
-    xi[0] = T_3*cot_half + T_7*t6 - t5*w1 + t7*w0;
-    xi[1] = T_7*cot_half - T_3*t6 + t5*w0 + t7*w1;
-    xi[2] = T_11*cot_half + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t7*w2;
+    const float t6 = 0.5F*T_11;
+    const float t7 = 0.5F*w2;
+    const float t8 = e*(T_11*w2 + T_3*w0 + T_7*w1);
+    xi[0] = T_3*cot_half + T_7*t7 - t6*w1 + t8*w0;
+    xi[1] = T_7*cot_half - T_3*t7 + t6*w0 + t8*w1;
+    xi[2] = T_11*cot_half + 0.5F*T_3*w1 - 0.5F*T_7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1316,11 +1300,12 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         const double v2 = 0.5*(M4 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= -0.95: u = v */
+            const double cos_abs = fabs(cos_theta);
             double g;
             {
-                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos2_half = 0.5*(cos_abs + 1.0);
                 const double cos_half_theta = sqrt(cos2_half);
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -1329,57 +1314,48 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5*(g*(cos_theta + 1.0));
-        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const double sin_theta = sqrt(s2);
-            const double one_minus_cos = 1.0 - cos_theta;
-            double g_mid;
-            {
-                const double cos2_half = 0.5*(1.0 - cos_theta);
-                const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            double f_v, k_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const double t0 = 3.141592653589793/sqrt(s2) - g;
+                const double t1 = 1.0 - cos_theta;
+                f_v = t0;
+                k_v = 0.5*s2*t0/t1;
             }
-            const double t0 = 3.141592653589793/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t1 = 2.0*(M0 - cos_theta);
-                r0 = t1;
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t1;
+                r_k = t2;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t2 = 2.0*(M5 - cos_theta);
+                const double t3 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t2;
+                r1 = t3;
                 r2 = M6 + M9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const double t3 = 2.0*(M10 - cos_theta);
+                const double t4 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const double m = 2.0*one_minus_cos*r_k;
             const double rho = 1.0/sqrt(m);
@@ -1396,12 +1372,12 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
                 const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5*sin_signed*t4/one_minus_cos;
+            k_half = 0.5*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1417,12 +1393,12 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0 - cot_half)/theta2;
     }
-    const double t5 = 0.5*M11;
-    const double t6 = 0.5*w2;
-    const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-    xi[1] = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-    xi[2] = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
+    const double t6 = 0.5*M11;
+    const double t7 = 0.5*w2;
+    const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+    xi[1] = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+    xi[2] = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1476,11 +1452,12 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         const float v2 = 0.5F*(M4 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0F) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= -0.95: u = v */
+            const float cos_abs = fabsf(cos_theta);
             float g;
             {
-                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
                 const float cos_half_theta = sqrtf(cos2_half);
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -1489,57 +1466,48 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5F*(g*(cos_theta + 1.0F));
-        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const float sin_theta = sqrtf(s2);
-            const float one_minus_cos = 1.0F - cos_theta;
-            float g_mid;
-            {
-                const float cos2_half = 0.5F*(1.0F - cos_theta);
-                const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            float f_v, k_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const float t0 = 3.1415927F/sqrtf(s2) - g;
+                const float t1 = 1.0F - cos_theta;
+                f_v = t0;
+                k_v = 0.5F*s2*t0/t1;
             }
-            const float t0 = 3.1415927F/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5F*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t1 = 2.0F*(M0 - cos_theta);
-                r0 = t1;
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t1;
+                r_k = t2;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t2 = 2.0F*(M5 - cos_theta);
+                const float t3 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t2;
+                r1 = t3;
                 r2 = M6 + M9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const float t3 = 2.0F*(M10 - cos_theta);
+                const float t4 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const float m = 2.0F*one_minus_cos*r_k;
             const float rho = 1.0F/sqrtf(m);
@@ -1556,12 +1524,12 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
                 const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5F*sin_signed*t4/one_minus_cos;
+            k_half = 0.5F*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1577,12 +1545,12 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         /* (1 - (theta/2) cot(theta/2)) / theta^2 */
         e = (1.0F - cot_half)/theta2;
     }
-    const float t5 = 0.5F*M11;
-    const float t6 = 0.5F*w2;
-    const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
-    xi[0] = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-    xi[1] = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-    xi[2] = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
+    const float t6 = 0.5F*M11;
+    const float t7 = 0.5F*w2;
+    const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+    xi[0] = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+    xi[1] = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+    xi[2] = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
     xi[3] = w0;
     xi[4] = w1;
     xi[5] = w2;
@@ -1636,11 +1604,12 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         const double v2 = 0.5*(M4 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= -0.95: u = v */
+            const double cos_abs = fabs(cos_theta);
             double g;
             {
-                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos2_half = 0.5*(cos_abs + 1.0);
                 const double cos_half_theta = sqrt(cos2_half);
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -1649,57 +1618,48 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5*(g*(cos_theta + 1.0));
-        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const double sin_theta = sqrt(s2);
-            const double one_minus_cos = 1.0 - cos_theta;
-            double g_mid;
-            {
-                const double cos2_half = 0.5*(1.0 - cos_theta);
-                const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            double f_v, k_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const double t0 = 3.141592653589793/sqrt(s2) - g;
+                const double t1 = 1.0 - cos_theta;
+                f_v = t0;
+                k_v = 0.5*s2*t0/t1;
             }
-            const double t0 = 3.141592653589793/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const double t1 = 2.0*(M0 - cos_theta);
-                r0 = t1;
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t1;
+                r_k = t2;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const double t2 = 2.0*(M5 - cos_theta);
+                const double t3 = 2.0*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t2;
+                r1 = t3;
                 r2 = M6 + M9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const double t3 = 2.0*(M10 - cos_theta);
+                const double t4 = 2.0*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const double m = 2.0*one_minus_cos*r_k;
             const double rho = 1.0/sqrt(m);
@@ -1716,12 +1676,12 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
                 const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5*sin_signed*t4/one_minus_cos;
+            k_half = 0.5*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1789,11 +1749,12 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         const float v2 = 0.5F*(M4 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0F) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= -0.95: u = v */
+            const float cos_abs = fabsf(cos_theta);
             float g;
             {
-                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
                 const float cos_half_theta = sqrtf(cos2_half);
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -1802,57 +1763,48 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5F*(g*(cos_theta + 1.0F));
-        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const float sin_theta = sqrtf(s2);
-            const float one_minus_cos = 1.0F - cos_theta;
-            float g_mid;
-            {
-                const float cos2_half = 0.5F*(1.0F - cos_theta);
-                const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            float f_v, k_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const float t0 = 3.1415927F/sqrtf(s2) - g;
+                const float t1 = 1.0F - cos_theta;
+                f_v = t0;
+                k_v = 0.5F*s2*t0/t1;
             }
-            const float t0 = 3.1415927F/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5F*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M10 && M0 >= M5) {
                 /* R00 largest */
-                const float t1 = 2.0F*(M0 - cos_theta);
-                r0 = t1;
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M4;
                 r2 = M2 + M8;
-                r_k = t1;
+                r_k = t2;
             } else if (M5 >= M10) {
                 /* R11 largest */
-                const float t2 = 2.0F*(M5 - cos_theta);
+                const float t3 = 2.0F*(M5 - cos_theta);
                 r0 = M1 + M4;
-                r1 = t2;
+                r1 = t3;
                 r2 = M6 + M9;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const float t3 = 2.0F*(M10 - cos_theta);
+                const float t4 = 2.0F*(M10 - cos_theta);
                 r0 = M2 + M8;
                 r1 = M6 + M9;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const float m = 2.0F*one_minus_cos*r_k;
             const float rho = 1.0F/sqrtf(m);
@@ -1869,12 +1821,12 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
                 const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5F*sin_signed*t4/one_minus_cos;
+            k_half = 0.5F*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -1945,11 +1897,12 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             const double v2 = 0.5*(M4 - M1);
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
-            if (cos_theta >= 0.0) {
-                /* cos theta >= 0: u = v */
+            if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+                /* cos theta >= -0.95: u = v */
+                const double cos_abs = fabs(cos_theta);
                 double g;
                 {
-                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos2_half = 0.5*(cos_abs + 1.0);
                     const double cos_half_theta = sqrt(cos2_half);
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -1958,57 +1911,48 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                f = g + (cos_theta - cos_theta);
-                u0 = v0;
-                u1 = v1;
-                u2 = v2;
-                k_half = 0.5*(g*(cos_theta + 1.0));
-            } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-                const double sin_theta = sqrt(s2);
-                const double one_minus_cos = 1.0 - cos_theta;
-                double g_mid;
-                {
-                    const double cos2_half = 0.5*(1.0 - cos_theta);
-                    const double cos_half_theta = sqrt(cos2_half);
-                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                    const double cos_quarter_theta = sqrt(cos2_quarter);
-                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                    g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                double f_v, k_v;
+                if (cos_theta >= 0.0) {
+                    /* cos theta >= 0: theta/sin theta */
+                    f_v = g + (cos_theta - cos_theta);
+                    k_v = 0.5*(g*(cos_theta + 1.0));
+                } else {
+                    /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                    const double t0 = 3.141592653589793/sqrt(s2) - g;
+                    const double t1 = 1.0 - cos_theta;
+                    f_v = t0;
+                    k_v = 0.5*s2*t0/t1;
                 }
-                const double t0 = 3.141592653589793/sin_theta - g_mid;
-                f = t0;
+                f = f_v;
                 u0 = v0;
                 u1 = v1;
                 u2 = v2;
-                k_half = 0.5*s2*t0/one_minus_cos;
+                k_half = k_v;
             } else {
                 /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const double one_minus_cos = 1.0 - cos_theta;
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t1 = 2.0*(M0 - cos_theta);
-                    r0 = t1;
+                    const double t2 = 2.0*(M0 - cos_theta);
+                    r0 = t2;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t1;
+                    r_k = t2;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t2 = 2.0*(M5 - cos_theta);
+                    const double t3 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t2;
+                    r1 = t3;
                     r2 = M6 + M9;
-                    r_k = t2;
+                    r_k = t3;
                 } else {
                     /* R22 largest */
-                    const double t3 = 2.0*(M10 - cos_theta);
+                    const double t4 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t3;
-                    r_k = t3;
+                    r2 = t4;
+                    r_k = t4;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
                 const double rho = 1.0/sqrt(m);
@@ -2025,12 +1969,12 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                     const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
                 }
-                const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-                f = rho*t4;
+                const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t5;
                 u0 = r0;
                 u1 = r1;
                 u2 = r2;
-                k_half = 0.5*sin_signed*t4/one_minus_cos;
+                k_half = 0.5*sin_signed*t5/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -2046,12 +1990,12 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t5 = 0.5*M11;
-        const double t6 = 0.5*w2;
-        const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
+        const double t6 = 0.5*M11;
+        const double t7 = 0.5*w2;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+        xi1 = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -2084,40 +2028,40 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double ww11 = (s_0*s_0)*(xi4*xi4);
     const double ww12 = (s_0*s_0)*xi4*xi5;
     const double ww22 = (s_0*s_0)*(xi5*xi5);
-    const double t8 = a*s_0;
-    const double t9 = t8*xi5;
-    const double t10 = b*ww01 + t9;
-    const double t11 = 1.0 - b*theta2;
-    const double t12 = b*ww00 + t11;
-    const double t13 = t8*xi4;
-    const double t14 = b*ww02 - t13;
-    const double t15 = t8*xi3;
-    const double t16 = b*ww12 + t15;
-    const double t17 = b*ww01 - t9;
-    const double t18 = b*ww11 + t11;
-    const double t19 = b*ww02 + t13;
-    const double t20 = b*ww12 - t15;
-    const double t21 = b*ww22 + t11;
-    const double t22 = (s_0*s_0);
-    const double t23 = t22*xi5;
-    const double t24 = t22*xi3;
-    const double t25 = t22*xi4;
-    const double t26 = c*s_0*(t23*xi2 + t24*xi0 + t25*xi1);
-    const double t27 = b*(t22*xi2*xi4 - t23*xi1) + t26*xi3 + t8*xi0;
-    const double t28 = b*(t23*xi0 - t24*xi2) + t26*xi4 + t8*xi1;
-    const double t29 = b*(t22*xi1*xi3 - t25*xi0) + t26*xi5 + t8*xi2;
-    T[0] = T1_0*t12 + T1_1*t10 + T1_2*t14;
-    T[1] = T1_0*t17 + T1_1*t18 + T1_2*t16;
-    T[2] = T1_0*t19 + T1_1*t20 + T1_2*t21 + 0.0;
-    T[3] = T1_0*t27 + T1_1*t28 + T1_2*t29 + T1_3;
-    T[4] = T1_4*t12 + T1_5*t10 + T1_6*t14;
-    T[5] = T1_4*t17 + T1_5*t18 + T1_6*t16;
-    T[6] = T1_4*t19 + T1_5*t20 + T1_6*t21 + 0.0;
-    T[7] = T1_4*t27 + T1_5*t28 + T1_6*t29 + T1_7;
-    T[8] = T1_10*t14 + T1_8*t12 + T1_9*t10;
-    T[9] = T1_10*t16 + T1_8*t17 + T1_9*t18;
-    T[10] = T1_10*t21 + 0.0 + T1_8*t19 + T1_9*t20;
-    T[11] = T1_10*t29 + T1_11 + T1_8*t27 + T1_9*t28;
+    const double t9 = a*s_0;
+    const double t10 = t9*xi5;
+    const double t11 = b*ww01 + t10;
+    const double t12 = 1.0 - b*theta2;
+    const double t13 = b*ww00 + t12;
+    const double t14 = t9*xi4;
+    const double t15 = b*ww02 - t14;
+    const double t16 = t9*xi3;
+    const double t17 = b*ww12 + t16;
+    const double t18 = b*ww01 - t10;
+    const double t19 = b*ww11 + t12;
+    const double t20 = b*ww02 + t14;
+    const double t21 = b*ww12 - t16;
+    const double t22 = b*ww22 + t12;
+    const double t23 = (s_0*s_0);
+    const double t24 = t23*xi5;
+    const double t25 = t23*xi3;
+    const double t26 = t23*xi4;
+    const double t27 = c*s_0*(t24*xi2 + t25*xi0 + t26*xi1);
+    const double t28 = b*(t23*xi2*xi4 - t24*xi1) + t27*xi3 + t9*xi0;
+    const double t29 = b*(t24*xi0 - t25*xi2) + t27*xi4 + t9*xi1;
+    const double t30 = b*(t23*xi1*xi3 - t26*xi0) + t27*xi5 + t9*xi2;
+    T[0] = T1_0*t13 + T1_1*t11 + T1_2*t15;
+    T[1] = T1_0*t18 + T1_1*t19 + T1_2*t17;
+    T[2] = T1_0*t20 + T1_1*t21 + T1_2*t22 + 0.0;
+    T[3] = T1_0*t28 + T1_1*t29 + T1_2*t30 + T1_3;
+    T[4] = T1_4*t13 + T1_5*t11 + T1_6*t15;
+    T[5] = T1_4*t18 + T1_5*t19 + T1_6*t17;
+    T[6] = T1_4*t20 + T1_5*t21 + T1_6*t22 + 0.0;
+    T[7] = T1_4*t28 + T1_5*t29 + T1_6*t30 + T1_7;
+    T[8] = T1_10*t15 + T1_8*t13 + T1_9*t11;
+    T[9] = T1_10*t17 + T1_8*t18 + T1_9*t19;
+    T[10] = T1_10*t22 + 0.0 + T1_8*t20 + T1_9*t21;
+    T[11] = T1_10*t30 + T1_11 + T1_8*t28 + T1_9*t29;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -2175,11 +2119,12 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             const float v2 = 0.5F*(M4 - M1);
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
-            if (cos_theta >= 0.0F) {
-                /* cos theta >= 0: u = v */
+            if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+                /* cos theta >= -0.95: u = v */
+                const float cos_abs = fabsf(cos_theta);
                 float g;
                 {
-                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos2_half = 0.5F*(cos_abs + 1.0F);
                     const float cos_half_theta = sqrtf(cos2_half);
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -2188,57 +2133,48 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                f = g + (cos_theta - cos_theta);
-                u0 = v0;
-                u1 = v1;
-                u2 = v2;
-                k_half = 0.5F*(g*(cos_theta + 1.0F));
-            } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-                const float sin_theta = sqrtf(s2);
-                const float one_minus_cos = 1.0F - cos_theta;
-                float g_mid;
-                {
-                    const float cos2_half = 0.5F*(1.0F - cos_theta);
-                    const float cos_half_theta = sqrtf(cos2_half);
-                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                    const float cos_quarter_theta = sqrtf(cos2_quarter);
-                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                    g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                float f_v, k_v;
+                if (cos_theta >= 0.0F) {
+                    /* cos theta >= 0: theta/sin theta */
+                    f_v = g + (cos_theta - cos_theta);
+                    k_v = 0.5F*(g*(cos_theta + 1.0F));
+                } else {
+                    /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                    const float t0 = 3.1415927F/sqrtf(s2) - g;
+                    const float t1 = 1.0F - cos_theta;
+                    f_v = t0;
+                    k_v = 0.5F*s2*t0/t1;
                 }
-                const float t0 = 3.1415927F/sin_theta - g_mid;
-                f = t0;
+                f = f_v;
                 u0 = v0;
                 u1 = v1;
                 u2 = v2;
-                k_half = 0.5F*s2*t0/one_minus_cos;
+                k_half = k_v;
             } else {
                 /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const float one_minus_cos = 1.0F - cos_theta;
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t1 = 2.0F*(M0 - cos_theta);
-                    r0 = t1;
+                    const float t2 = 2.0F*(M0 - cos_theta);
+                    r0 = t2;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t1;
+                    r_k = t2;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t2 = 2.0F*(M5 - cos_theta);
+                    const float t3 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t2;
+                    r1 = t3;
                     r2 = M6 + M9;
-                    r_k = t2;
+                    r_k = t3;
                 } else {
                     /* R22 largest */
-                    const float t3 = 2.0F*(M10 - cos_theta);
+                    const float t4 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t3;
-                    r_k = t3;
+                    r2 = t4;
+                    r_k = t4;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
                 const float rho = 1.0F/sqrtf(m);
@@ -2255,12 +2191,12 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                     const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
                 }
-                const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-                f = rho*t4;
+                const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t5;
                 u0 = r0;
                 u1 = r1;
                 u2 = r2;
-                k_half = 0.5F*sin_signed*t4/one_minus_cos;
+                k_half = 0.5F*sin_signed*t5/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -2276,12 +2212,12 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t5 = 0.5F*M11;
-        const float t6 = 0.5F*w2;
-        const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
+        const float t6 = 0.5F*M11;
+        const float t7 = 0.5F*w2;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+        xi1 = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -2314,40 +2250,40 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float ww11 = (s_0*s_0)*(xi4*xi4);
     const float ww12 = (s_0*s_0)*xi4*xi5;
     const float ww22 = (s_0*s_0)*(xi5*xi5);
-    const float t8 = a*s_0;
-    const float t9 = t8*xi5;
-    const float t10 = b*ww01 + t9;
-    const float t11 = 1.0F - b*theta2;
-    const float t12 = b*ww00 + t11;
-    const float t13 = t8*xi4;
-    const float t14 = b*ww02 - t13;
-    const float t15 = t8*xi3;
-    const float t16 = b*ww12 + t15;
-    const float t17 = b*ww01 - t9;
-    const float t18 = b*ww11 + t11;
-    const float t19 = b*ww02 + t13;
-    const float t20 = b*ww12 - t15;
-    const float t21 = b*ww22 + t11;
-    const float t22 = (s_0*s_0);
-    const float t23 = t22*xi5;
-    const float t24 = t22*xi3;
-    const float t25 = t22*xi4;
-    const float t26 = c*s_0*(t23*xi2 + t24*xi0 + t25*xi1);
-    const float t27 = b*(t22*xi2*xi4 - t23*xi1) + t26*xi3 + t8*xi0;
-    const float t28 = b*(t23*xi0 - t24*xi2) + t26*xi4 + t8*xi1;
-    const float t29 = b*(t22*xi1*xi3 - t25*xi0) + t26*xi5 + t8*xi2;
-    T[0] = T1_0*t12 + T1_1*t10 + T1_2*t14;
-    T[1] = T1_0*t17 + T1_1*t18 + T1_2*t16;
-    T[2] = T1_0*t19 + T1_1*t20 + T1_2*t21;
-    T[3] = T1_0*t27 + T1_1*t28 + T1_2*t29 + T1_3;
-    T[4] = T1_4*t12 + T1_5*t10 + T1_6*t14;
-    T[5] = T1_4*t17 + T1_5*t18 + T1_6*t16;
-    T[6] = T1_4*t19 + T1_5*t20 + T1_6*t21;
-    T[7] = T1_4*t27 + T1_5*t28 + T1_6*t29 + T1_7;
-    T[8] = T1_10*t14 + T1_8*t12 + T1_9*t10;
-    T[9] = T1_10*t16 + T1_8*t17 + T1_9*t18;
-    T[10] = T1_10*t21 + T1_8*t19 + T1_9*t20;
-    T[11] = T1_10*t29 + T1_11 + T1_8*t27 + T1_9*t28;
+    const float t9 = a*s_0;
+    const float t10 = t9*xi5;
+    const float t11 = b*ww01 + t10;
+    const float t12 = 1.0F - b*theta2;
+    const float t13 = b*ww00 + t12;
+    const float t14 = t9*xi4;
+    const float t15 = b*ww02 - t14;
+    const float t16 = t9*xi3;
+    const float t17 = b*ww12 + t16;
+    const float t18 = b*ww01 - t10;
+    const float t19 = b*ww11 + t12;
+    const float t20 = b*ww02 + t14;
+    const float t21 = b*ww12 - t16;
+    const float t22 = b*ww22 + t12;
+    const float t23 = (s_0*s_0);
+    const float t24 = t23*xi5;
+    const float t25 = t23*xi3;
+    const float t26 = t23*xi4;
+    const float t27 = c*s_0*(t24*xi2 + t25*xi0 + t26*xi1);
+    const float t28 = b*(t23*xi2*xi4 - t24*xi1) + t27*xi3 + t9*xi0;
+    const float t29 = b*(t24*xi0 - t25*xi2) + t27*xi4 + t9*xi1;
+    const float t30 = b*(t23*xi1*xi3 - t26*xi0) + t27*xi5 + t9*xi2;
+    T[0] = T1_0*t13 + T1_1*t11 + T1_2*t15;
+    T[1] = T1_0*t18 + T1_1*t19 + T1_2*t17;
+    T[2] = T1_0*t20 + T1_1*t21 + T1_2*t22;
+    T[3] = T1_0*t28 + T1_1*t29 + T1_2*t30 + T1_3;
+    T[4] = T1_4*t13 + T1_5*t11 + T1_6*t15;
+    T[5] = T1_4*t18 + T1_5*t19 + T1_6*t17;
+    T[6] = T1_4*t20 + T1_5*t21 + T1_6*t22;
+    T[7] = T1_4*t28 + T1_5*t29 + T1_6*t30 + T1_7;
+    T[8] = T1_10*t15 + T1_8*t13 + T1_9*t11;
+    T[9] = T1_10*t17 + T1_8*t18 + T1_9*t19;
+    T[10] = T1_10*t22 + T1_8*t20 + T1_9*t21;
+    T[11] = T1_10*t30 + T1_11 + T1_8*t28 + T1_9*t29;
     T[12] = 0.0F;
     T[13] = 0.0F;
     T[14] = 0.0F;
@@ -3754,11 +3690,12 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             const double v2 = 0.5*(M4 - M1);
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
-            if (cos_theta >= 0.0) {
-                /* cos theta >= 0: u = v */
+            if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+                /* cos theta >= -0.95: u = v */
+                const double cos_abs = fabs(cos_theta);
                 double g;
                 {
-                    const double cos2_half = 0.5*(cos_theta + 1.0);
+                    const double cos2_half = 0.5*(cos_abs + 1.0);
                     const double cos_half_theta = sqrt(cos2_half);
                     const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                     const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -3767,57 +3704,48 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                     g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
                 }
-                f = g + (cos_theta - cos_theta);
-                u0 = v0;
-                u1 = v1;
-                u2 = v2;
-                k_half = 0.5*(g*(cos_theta + 1.0));
-            } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-                const double sin_theta = sqrt(s2);
-                const double one_minus_cos = 1.0 - cos_theta;
-                double g_mid;
-                {
-                    const double cos2_half = 0.5*(1.0 - cos_theta);
-                    const double cos_half_theta = sqrt(cos2_half);
-                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                    const double cos_quarter_theta = sqrt(cos2_quarter);
-                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                    g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+                double f_v, k_v;
+                if (cos_theta >= 0.0) {
+                    /* cos theta >= 0: theta/sin theta */
+                    f_v = g + (cos_theta - cos_theta);
+                    k_v = 0.5*(g*(cos_theta + 1.0));
+                } else {
+                    /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                    const double t0 = 3.141592653589793/sqrt(s2) - g;
+                    const double t1 = 1.0 - cos_theta;
+                    f_v = t0;
+                    k_v = 0.5*s2*t0/t1;
                 }
-                const double t0 = 3.141592653589793/sin_theta - g_mid;
-                f = t0;
+                f = f_v;
                 u0 = v0;
                 u1 = v1;
                 u2 = v2;
-                k_half = 0.5*s2*t0/one_minus_cos;
+                k_half = k_v;
             } else {
                 /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const double one_minus_cos = 1.0 - cos_theta;
                 double r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const double t1 = 2.0*(M0 - cos_theta);
-                    r0 = t1;
+                    const double t2 = 2.0*(M0 - cos_theta);
+                    r0 = t2;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t1;
+                    r_k = t2;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const double t2 = 2.0*(M5 - cos_theta);
+                    const double t3 = 2.0*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t2;
+                    r1 = t3;
                     r2 = M6 + M9;
-                    r_k = t2;
+                    r_k = t3;
                 } else {
                     /* R22 largest */
-                    const double t3 = 2.0*(M10 - cos_theta);
+                    const double t4 = 2.0*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t3;
-                    r_k = t3;
+                    r2 = t4;
+                    r_k = t4;
                 }
                 const double m = 2.0*one_minus_cos*r_k;
                 const double rho = 1.0/sqrt(m);
@@ -3834,12 +3762,12 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                     const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                     g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
                 }
-                const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-                f = rho*t4;
+                const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t5;
                 u0 = r0;
                 u1 = r1;
                 u2 = r2;
-                k_half = 0.5*sin_signed*t4/one_minus_cos;
+                k_half = 0.5*sin_signed*t5/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -3855,12 +3783,12 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0 - cot_half)/theta2;
         }
-        const double t5 = 0.5*M11;
-        const double t6 = 0.5*w2;
-        const double t7 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t7*w2;
+        const double t6 = 0.5*M11;
+        const double t7 = 0.5*w2;
+        const double t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+        xi1 = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+        xi2 = M11*cot_half + 0.5*M3*w1 - 0.5*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -3894,9 +3822,9 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
     } else {
         /* closed form */
-        const double t8 = 1.0/theta2;
-        b1 = q*t8*(cos_half - q);
-        c1 = t8*(b - 3.0*c);
+        const double t9 = 1.0/theta2;
+        b1 = q*t9*(cos_half - q);
+        c1 = t9*(b - 3.0*c);
     }
     const double cot_half = cos_half/q;
     double e;
@@ -4009,32 +3937,32 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const double Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const double Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const double t9 = -Jl0;
-    const double t10 = -Jl1;
-    const double t11 = -Jl2;
-    const double t12 = -Jl3;
-    const double t13 = -Jl4;
-    const double t14 = -Jl5;
-    const double t15 = -Jl6;
-    const double t16 = -Jl7;
-    const double t17 = -Jl8;
-    const double t18 = -Jr0;
+    const double t10 = -Jl0;
+    const double t11 = -Jl1;
+    const double t12 = -Jl2;
+    const double t13 = -Jl3;
+    const double t14 = -Jl4;
+    const double t15 = -Jl5;
+    const double t16 = -Jl6;
+    const double t17 = -Jl7;
+    const double t18 = -Jl8;
+    const double t19 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = Pr0*t18 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = Pr3*t18 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = Pr6*t18 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0;
@@ -4055,42 +3983,42 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t9;
-    J_T1[1] = t10;
-    J_T1[2] = t11;
+    J_T1[0] = t10;
+    J_T1[1] = t11;
+    J_T1[2] = t12;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t12;
-    J_T1[7] = t13;
-    J_T1[8] = t14;
+    J_T1[6] = t13;
+    J_T1[7] = t14;
+    J_T1[8] = t15;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t15;
-    J_T1[13] = t16;
-    J_T1[14] = t17;
+    J_T1[12] = t16;
+    J_T1[13] = t17;
+    J_T1[14] = t18;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0;
     J_T1[19] = 0.0;
     J_T1[20] = 0.0;
-    J_T1[21] = t9;
-    J_T1[22] = t10;
-    J_T1[23] = t11;
+    J_T1[21] = t10;
+    J_T1[22] = t11;
+    J_T1[23] = t12;
     J_T1[24] = 0.0;
     J_T1[25] = 0.0;
     J_T1[26] = 0.0;
-    J_T1[27] = t12;
-    J_T1[28] = t13;
-    J_T1[29] = t14;
+    J_T1[27] = t13;
+    J_T1[28] = t14;
+    J_T1[29] = t15;
     J_T1[30] = 0.0;
     J_T1[31] = 0.0;
     J_T1[32] = 0.0;
-    J_T1[33] = t15;
-    J_T1[34] = t16;
-    J_T1[35] = t17;
+    J_T1[33] = t16;
+    J_T1[34] = t17;
+    J_T1[35] = t18;
 }
 #endif
 
@@ -4143,11 +4071,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             const float v2 = 0.5F*(M4 - M1);
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
-            if (cos_theta >= 0.0F) {
-                /* cos theta >= 0: u = v */
+            if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+                /* cos theta >= -0.95: u = v */
+                const float cos_abs = fabsf(cos_theta);
                 float g;
                 {
-                    const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                    const float cos2_half = 0.5F*(cos_abs + 1.0F);
                     const float cos_half_theta = sqrtf(cos2_half);
                     const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                     const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -4156,57 +4085,48 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                     g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
                 }
-                f = g + (cos_theta - cos_theta);
-                u0 = v0;
-                u1 = v1;
-                u2 = v2;
-                k_half = 0.5F*(g*(cos_theta + 1.0F));
-            } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-                /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-                const float sin_theta = sqrtf(s2);
-                const float one_minus_cos = 1.0F - cos_theta;
-                float g_mid;
-                {
-                    const float cos2_half = 0.5F*(1.0F - cos_theta);
-                    const float cos_half_theta = sqrtf(cos2_half);
-                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                    const float cos_quarter_theta = sqrtf(cos2_quarter);
-                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                    g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+                float f_v, k_v;
+                if (cos_theta >= 0.0F) {
+                    /* cos theta >= 0: theta/sin theta */
+                    f_v = g + (cos_theta - cos_theta);
+                    k_v = 0.5F*(g*(cos_theta + 1.0F));
+                } else {
+                    /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                    const float t0 = 3.1415927F/sqrtf(s2) - g;
+                    const float t1 = 1.0F - cos_theta;
+                    f_v = t0;
+                    k_v = 0.5F*s2*t0/t1;
                 }
-                const float t0 = 3.1415927F/sin_theta - g_mid;
-                f = t0;
+                f = f_v;
                 u0 = v0;
                 u1 = v1;
                 u2 = v2;
-                k_half = 0.5F*s2*t0/one_minus_cos;
+                k_half = k_v;
             } else {
                 /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
                 const float one_minus_cos = 1.0F - cos_theta;
                 float r0, r1, r2, r_k;
                 if (M0 >= M10 && M0 >= M5) {
                     /* R00 largest */
-                    const float t1 = 2.0F*(M0 - cos_theta);
-                    r0 = t1;
+                    const float t2 = 2.0F*(M0 - cos_theta);
+                    r0 = t2;
                     r1 = M1 + M4;
                     r2 = M2 + M8;
-                    r_k = t1;
+                    r_k = t2;
                 } else if (M5 >= M10) {
                     /* R11 largest */
-                    const float t2 = 2.0F*(M5 - cos_theta);
+                    const float t3 = 2.0F*(M5 - cos_theta);
                     r0 = M1 + M4;
-                    r1 = t2;
+                    r1 = t3;
                     r2 = M6 + M9;
-                    r_k = t2;
+                    r_k = t3;
                 } else {
                     /* R22 largest */
-                    const float t3 = 2.0F*(M10 - cos_theta);
+                    const float t4 = 2.0F*(M10 - cos_theta);
                     r0 = M2 + M8;
                     r1 = M6 + M9;
-                    r2 = t3;
-                    r_k = t3;
+                    r2 = t4;
+                    r_k = t4;
                 }
                 const float m = 2.0F*one_minus_cos*r_k;
                 const float rho = 1.0F/sqrtf(m);
@@ -4223,12 +4143,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                     const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                     g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
                 }
-                const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-                f = rho*t4;
+                const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+                f = rho*t5;
                 u0 = r0;
                 u1 = r1;
                 u2 = r2;
-                k_half = 0.5F*sin_signed*t4/one_minus_cos;
+                k_half = 0.5F*sin_signed*t5/one_minus_cos;
             }
             w0 = f*u0;
             w1 = f*u1;
@@ -4244,12 +4164,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             /* (1 - (theta/2) cot(theta/2)) / theta^2 */
             e = (1.0F - cot_half)/theta2;
         }
-        const float t5 = 0.5F*M11;
-        const float t6 = 0.5F*w2;
-        const float t7 = e*(M11*w2 + M3*w0 + M7*w1);
-        xi0 = M3*cot_half + M7*t6 - t5*w1 + t7*w0;
-        xi1 = M7*cot_half - M3*t6 + t5*w0 + t7*w1;
-        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t7*w2;
+        const float t6 = 0.5F*M11;
+        const float t7 = 0.5F*w2;
+        const float t8 = e*(M11*w2 + M3*w0 + M7*w1);
+        xi0 = M3*cot_half + M7*t7 - t6*w1 + t8*w0;
+        xi1 = M7*cot_half - M3*t7 + t6*w0 + t8*w1;
+        xi2 = M11*cot_half + 0.5F*M3*w1 - 0.5F*M7*w0 + t8*w2;
         xi3 = w0;
         xi4 = w1;
         xi5 = w2;
@@ -4283,9 +4203,9 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
     } else {
         /* closed form */
-        const float t8 = 1.0F/theta2;
-        b1 = q*t8*(cos_half - q);
-        c1 = t8*(b - 3.0F*c);
+        const float t9 = 1.0F/theta2;
+        b1 = q*t9*(cos_half - q);
+        c1 = t9*(b - 3.0F*c);
     }
     const float cot_half = cos_half/q;
     float e;
@@ -4398,32 +4318,32 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float Pl6 = Jl6*Ql0 + Jl7*Ql3 + Jl8*Ql6;
     const float Pl7 = Jl6*Ql1 + Jl7*Ql4 + Jl8*Ql7;
     const float Pl8 = Jl6*Ql2 + Jl7*Ql5 + Jl8*Ql8;
-    const float t9 = -Jl0;
-    const float t10 = -Jl1;
-    const float t11 = -Jl2;
-    const float t12 = -Jl3;
-    const float t13 = -Jl4;
-    const float t14 = -Jl5;
-    const float t15 = -Jl6;
-    const float t16 = -Jl7;
-    const float t17 = -Jl8;
-    const float t18 = -Jr0;
+    const float t10 = -Jl0;
+    const float t11 = -Jl1;
+    const float t12 = -Jl2;
+    const float t13 = -Jl3;
+    const float t14 = -Jl4;
+    const float t15 = -Jl5;
+    const float t16 = -Jl6;
+    const float t17 = -Jl7;
+    const float t18 = -Jl8;
+    const float t19 = -Jr0;
     J_T2[0] = Jr0;
     J_T2[1] = Jr1;
     J_T2[2] = Jr2;
-    J_T2[3] = Pr0*t18 - Jr3*Pr1 - Jr6*Pr2;
+    J_T2[3] = Pr0*t19 - Jr3*Pr1 - Jr6*Pr2;
     J_T2[4] = -Jr1*Pr0 - Jr4*Pr1 - Jr7*Pr2;
     J_T2[5] = -Jr2*Pr0 - Jr5*Pr1 - Jr8*Pr2;
     J_T2[6] = Jr3;
     J_T2[7] = Jr4;
     J_T2[8] = Jr5;
-    J_T2[9] = Pr3*t18 - Jr3*Pr4 - Jr6*Pr5;
+    J_T2[9] = Pr3*t19 - Jr3*Pr4 - Jr6*Pr5;
     J_T2[10] = -Jr1*Pr3 - Jr4*Pr4 - Jr7*Pr5;
     J_T2[11] = -Jr2*Pr3 - Jr5*Pr4 - Jr8*Pr5;
     J_T2[12] = Jr6;
     J_T2[13] = Jr7;
     J_T2[14] = Jr8;
-    J_T2[15] = Pr6*t18 - Jr3*Pr7 - Jr6*Pr8;
+    J_T2[15] = Pr6*t19 - Jr3*Pr7 - Jr6*Pr8;
     J_T2[16] = -Jr1*Pr6 - Jr4*Pr7 - Jr7*Pr8;
     J_T2[17] = -Jr2*Pr6 - Jr5*Pr7 - Jr8*Pr8;
     J_T2[18] = 0.0F;
@@ -4444,42 +4364,42 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     J_T2[33] = Jr6;
     J_T2[34] = Jr7;
     J_T2[35] = Jr8;
-    J_T1[0] = t9;
-    J_T1[1] = t10;
-    J_T1[2] = t11;
+    J_T1[0] = t10;
+    J_T1[1] = t11;
+    J_T1[2] = t12;
     J_T1[3] = Jl0*Pl0 + Jl3*Pl1 + Jl6*Pl2;
     J_T1[4] = Jl1*Pl0 + Jl4*Pl1 + Jl7*Pl2;
     J_T1[5] = Jl2*Pl0 + Jl5*Pl1 + Jl8*Pl2;
-    J_T1[6] = t12;
-    J_T1[7] = t13;
-    J_T1[8] = t14;
+    J_T1[6] = t13;
+    J_T1[7] = t14;
+    J_T1[8] = t15;
     J_T1[9] = Jl0*Pl3 + Jl3*Pl4 + Jl6*Pl5;
     J_T1[10] = Jl1*Pl3 + Jl4*Pl4 + Jl7*Pl5;
     J_T1[11] = Jl2*Pl3 + Jl5*Pl4 + Jl8*Pl5;
-    J_T1[12] = t15;
-    J_T1[13] = t16;
-    J_T1[14] = t17;
+    J_T1[12] = t16;
+    J_T1[13] = t17;
+    J_T1[14] = t18;
     J_T1[15] = Jl0*Pl6 + Jl3*Pl7 + Jl6*Pl8;
     J_T1[16] = Jl1*Pl6 + Jl4*Pl7 + Jl7*Pl8;
     J_T1[17] = Jl2*Pl6 + Jl5*Pl7 + Jl8*Pl8;
     J_T1[18] = 0.0F;
     J_T1[19] = 0.0F;
     J_T1[20] = 0.0F;
-    J_T1[21] = t9;
-    J_T1[22] = t10;
-    J_T1[23] = t11;
+    J_T1[21] = t10;
+    J_T1[22] = t11;
+    J_T1[23] = t12;
     J_T1[24] = 0.0F;
     J_T1[25] = 0.0F;
     J_T1[26] = 0.0F;
-    J_T1[27] = t12;
-    J_T1[28] = t13;
-    J_T1[29] = t14;
+    J_T1[27] = t13;
+    J_T1[28] = t14;
+    J_T1[29] = t15;
     J_T1[30] = 0.0F;
     J_T1[31] = 0.0F;
     J_T1[32] = 0.0F;
-    J_T1[33] = t15;
-    J_T1[34] = t16;
-    J_T1[35] = t17;
+    J_T1[33] = t16;
+    J_T1[34] = t17;
+    J_T1[35] = t18;
 }
 
 #ifndef RBM_FLOAT_ONLY

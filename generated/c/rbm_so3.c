@@ -177,11 +177,12 @@ void rbm_so3_log(const double R[9], double w[3])
     const double v2 = 0.5*(R_3 - R_1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
-    if (cos_theta >= 0.0) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= -0.95: u = v */
+        const double cos_abs = fabs(cos_theta);
         double g;
         {
-            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos2_half = 0.5*(cos_abs + 1.0);
             const double cos_half_theta = sqrt(cos2_half);
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -190,25 +191,15 @@ void rbm_so3_log(const double R[9], double w[3])
             const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const double sin_theta = sqrt(s2);
-        double g_mid;
-        {
-            const double cos2_half = 0.5*(1.0 - cos_theta);
-            const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
         }
-        f = 3.141592653589793/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -282,11 +273,12 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float v2 = 0.5F*(R_3 - R_1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
-    if (cos_theta >= 0.0F) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= -0.95: u = v */
+        const float cos_abs = fabsf(cos_theta);
         float g;
         {
-            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
             const float cos_half_theta = sqrtf(cos2_half);
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -295,25 +287,15 @@ void rbm_so3_log_f(const float R[9], float w[3])
             const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const float sin_theta = sqrtf(s2);
-        float g_mid;
-        {
-            const float cos2_half = 0.5F*(1.0F - cos_theta);
-            const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
         }
-        f = 3.1415927F/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -681,11 +663,12 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
-    if (cos_theta >= 0.0) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= -0.95: u = v */
+        const double cos_abs = fabs(cos_theta);
         double g;
         {
-            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos2_half = 0.5*(cos_abs + 1.0);
             const double cos_half_theta = sqrt(cos2_half);
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -694,25 +677,15 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
             const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const double sin_theta = sqrt(s2);
-        double g_mid;
-        {
-            const double cos2_half = 0.5*(1.0 - cos_theta);
-            const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
         }
-        f = 3.141592653589793/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -804,11 +777,12 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
-    if (cos_theta >= 0.0F) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= -0.95: u = v */
+        const float cos_abs = fabsf(cos_theta);
         float g;
         {
-            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
             const float cos_half_theta = sqrtf(cos2_half);
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -817,25 +791,15 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
             const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const float sin_theta = sqrtf(s2);
-        float g_mid;
-        {
-            const float cos2_half = 0.5F*(1.0F - cos_theta);
-            const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
         }
-        f = 3.1415927F/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -927,11 +891,12 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double v2 = 0.5*(M3 - M1);
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
-    if (cos_theta >= 0.0) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= -0.95: u = v */
+        const double cos_abs = fabs(cos_theta);
         double g;
         {
-            const double cos2_half = 0.5*(cos_theta + 1.0);
+            const double cos2_half = 0.5*(cos_abs + 1.0);
             const double cos_half_theta = sqrt(cos2_half);
             const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
             const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -940,25 +905,15 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
             const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
             g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const double sin_theta = sqrt(s2);
-        double g_mid;
-        {
-            const double cos2_half = 0.5*(1.0 - cos_theta);
-            const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-            g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
         }
-        f = 3.141592653589793/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -1049,11 +1004,12 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float v2 = 0.5F*(M3 - M1);
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
-    if (cos_theta >= 0.0F) {
-        /* cos theta >= 0: u = v */
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= -0.95: u = v */
+        const float cos_abs = fabsf(cos_theta);
         float g;
         {
-            const float cos2_half = 0.5F*(cos_theta + 1.0F);
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
             const float cos_half_theta = sqrtf(cos2_half);
             const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
             const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -1062,25 +1018,15 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
             const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
             g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
         }
-        f = g + (cos_theta - cos_theta);
-        u0 = v0;
-        u1 = v1;
-        u2 = v2;
-    } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-        /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-        const float sin_theta = sqrtf(s2);
-        float g_mid;
-        {
-            const float cos2_half = 0.5F*(1.0F - cos_theta);
-            const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-            g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
         }
-        f = 3.1415927F/sin_theta - g_mid;
+        f = f_v;
         u0 = v0;
         u1 = v1;
         u2 = v2;
@@ -1174,11 +1120,12 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2;
-        if (cos_theta >= 0.0) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= -0.95: u = v */
+            const double cos_abs = fabs(cos_theta);
             double g;
             {
-                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos2_half = 0.5*(cos_abs + 1.0);
                 const double cos_half_theta = sqrt(cos2_half);
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -1187,25 +1134,15 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
                 const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const double sin_theta = sqrt(s2);
-            double g_mid;
-            {
-                const double cos2_half = 0.5*(1.0 - cos_theta);
-                const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            double f_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                f_v = 3.141592653589793/sqrt(s2) - g;
             }
-            f = 3.141592653589793/sin_theta - g_mid;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
@@ -1344,11 +1281,12 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2;
-        if (cos_theta >= 0.0F) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= -0.95: u = v */
+            const float cos_abs = fabsf(cos_theta);
             float g;
             {
-                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
                 const float cos_half_theta = sqrtf(cos2_half);
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -1357,25 +1295,15 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
                 const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const float sin_theta = sqrtf(s2);
-            float g_mid;
-            {
-                const float cos2_half = 0.5F*(1.0F - cos_theta);
-                const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            float f_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                f_v = 3.1415927F/sqrtf(s2) - g;
             }
-            f = 3.1415927F/sin_theta - g_mid;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
@@ -2073,11 +2001,12 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         const double v2 = 0.5*(M3 - M1);
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= -0.95: u = v */
+            const double cos_abs = fabs(cos_theta);
             double g;
             {
-                const double cos2_half = 0.5*(cos_theta + 1.0);
+                const double cos2_half = 0.5*(cos_abs + 1.0);
                 const double cos_half_theta = sqrt(cos2_half);
                 const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
                 const double cos_quarter_theta = sqrt(cos2_quarter);
@@ -2086,57 +2015,48 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
                 g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5*(g*(cos_theta + 1.0));
-        } else if (cos_theta >= -0.95 && s2 >= 0.05) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const double sin_theta = sqrt(s2);
-            const double one_minus_cos = 1.0 - cos_theta;
-            double g_mid;
-            {
-                const double cos2_half = 0.5*(1.0 - cos_theta);
-                const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
-                g_mid = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            double f_v, k_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const double t0 = 3.141592653589793/sqrt(s2) - g;
+                const double t1 = 1.0 - cos_theta;
+                f_v = t0;
+                k_v = 0.5*s2*t0/t1;
             }
-            const double t0 = 3.141592653589793/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const double one_minus_cos = 1.0 - cos_theta;
             double r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const double t1 = 2.0*(M0 - cos_theta);
-                r0 = t1;
+                const double t2 = 2.0*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t1;
+                r_k = t2;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const double t2 = 2.0*(M4 - cos_theta);
+                const double t3 = 2.0*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t2;
+                r1 = t3;
                 r2 = M5 + M7;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const double t3 = 2.0*(M8 - cos_theta);
+                const double t4 = 2.0*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const double m = 2.0*one_minus_cos*r_k;
             const double rho = 1.0/sqrt(m);
@@ -2153,12 +2073,12 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
                 const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
                 g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
             }
-            const double t4 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5*sin_signed*t4/one_minus_cos;
+            k_half = 0.5*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2180,40 +2100,40 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
     const double ww11 = (w1*w1);
     const double ww12 = w1*w2;
     const double ww22 = (w2*w2);
-    const double t5 = 1.0 - e*theta2;
-    const double t6 = e*ww00 + t5;
-    const double t7 = 0.5*w2;
-    const double t8 = e*ww01;
-    const double t9 = t8 - t7;
-    const double t10 = 0.5*w1;
-    const double t11 = e*ww02;
-    const double t12 = t10 + t11;
-    const double t13 = t7 + t8;
-    const double t14 = e*ww11 + t5;
-    const double t15 = 0.5*w0;
-    const double t16 = e*ww12;
-    const double t17 = t16 - t15;
-    const double t18 = t11 - t10;
-    const double t19 = t15 + t16;
-    const double t20 = e*ww22 + t5;
-    J_R2[0] = t6;
-    J_R2[1] = t9;
-    J_R2[2] = t12;
-    J_R2[3] = t13;
-    J_R2[4] = t14;
-    J_R2[5] = t17;
-    J_R2[6] = t18;
-    J_R2[7] = t19;
-    J_R2[8] = t20;
-    J_R1[0] = -t6;
-    J_R1[1] = -t13;
-    J_R1[2] = -t18;
-    J_R1[3] = -t9;
-    J_R1[4] = -t14;
-    J_R1[5] = -t19;
-    J_R1[6] = -t12;
-    J_R1[7] = -t17;
-    J_R1[8] = -t20;
+    const double t6 = 1.0 - e*theta2;
+    const double t7 = e*ww00 + t6;
+    const double t8 = 0.5*w2;
+    const double t9 = e*ww01;
+    const double t10 = t9 - t8;
+    const double t11 = 0.5*w1;
+    const double t12 = e*ww02;
+    const double t13 = t11 + t12;
+    const double t14 = t8 + t9;
+    const double t15 = e*ww11 + t6;
+    const double t16 = 0.5*w0;
+    const double t17 = e*ww12;
+    const double t18 = t17 - t16;
+    const double t19 = t12 - t11;
+    const double t20 = t16 + t17;
+    const double t21 = e*ww22 + t6;
+    J_R2[0] = t7;
+    J_R2[1] = t10;
+    J_R2[2] = t13;
+    J_R2[3] = t14;
+    J_R2[4] = t15;
+    J_R2[5] = t18;
+    J_R2[6] = t19;
+    J_R2[7] = t20;
+    J_R2[8] = t21;
+    J_R1[0] = -t7;
+    J_R1[1] = -t14;
+    J_R1[2] = -t19;
+    J_R1[3] = -t10;
+    J_R1[4] = -t15;
+    J_R1[5] = -t20;
+    J_R1[6] = -t13;
+    J_R1[7] = -t18;
+    J_R1[8] = -t21;
 }
 #endif
 
@@ -2255,11 +2175,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         const float v2 = 0.5F*(M3 - M1);
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
-        if (cos_theta >= 0.0F) {
-            /* cos theta >= 0: u = v */
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= -0.95: u = v */
+            const float cos_abs = fabsf(cos_theta);
             float g;
             {
-                const float cos2_half = 0.5F*(cos_theta + 1.0F);
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
                 const float cos_half_theta = sqrtf(cos2_half);
                 const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
                 const float cos_quarter_theta = sqrtf(cos2_quarter);
@@ -2268,57 +2189,48 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
                 g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
             }
-            f = g + (cos_theta - cos_theta);
-            u0 = v0;
-            u1 = v1;
-            u2 = v2;
-            k_half = 0.5F*(g*(cos_theta + 1.0F));
-        } else if (cos_theta >= -0.95F && s2 >= 0.05F) {
-            /* cos theta >= -0.95: u = v, theta = pi - (pi - theta) */
-            const float sin_theta = sqrtf(s2);
-            const float one_minus_cos = 1.0F - cos_theta;
-            float g_mid;
-            {
-                const float cos2_half = 0.5F*(1.0F - cos_theta);
-                const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
-                g_mid = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            float f_v, k_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const float t0 = 3.1415927F/sqrtf(s2) - g;
+                const float t1 = 1.0F - cos_theta;
+                f_v = t0;
+                k_v = 0.5F*s2*t0/t1;
             }
-            const float t0 = 3.1415927F/sin_theta - g_mid;
-            f = t0;
+            f = f_v;
             u0 = v0;
             u1 = v1;
             u2 = v2;
-            k_half = 0.5F*s2*t0/one_minus_cos;
+            k_half = k_v;
         } else {
             /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
             const float one_minus_cos = 1.0F - cos_theta;
             float r0, r1, r2, r_k;
             if (M0 >= M4 && M0 >= M8) {
                 /* R00 largest */
-                const float t1 = 2.0F*(M0 - cos_theta);
-                r0 = t1;
+                const float t2 = 2.0F*(M0 - cos_theta);
+                r0 = t2;
                 r1 = M1 + M3;
                 r2 = M2 + M6;
-                r_k = t1;
+                r_k = t2;
             } else if (M4 >= M8) {
                 /* R11 largest */
-                const float t2 = 2.0F*(M4 - cos_theta);
+                const float t3 = 2.0F*(M4 - cos_theta);
                 r0 = M1 + M3;
-                r1 = t2;
+                r1 = t3;
                 r2 = M5 + M7;
-                r_k = t2;
+                r_k = t3;
             } else {
                 /* R22 largest */
-                const float t3 = 2.0F*(M8 - cos_theta);
+                const float t4 = 2.0F*(M8 - cos_theta);
                 r0 = M2 + M6;
                 r1 = M5 + M7;
-                r2 = t3;
-                r_k = t3;
+                r2 = t4;
+                r_k = t4;
             }
             const float m = 2.0F*one_minus_cos*r_k;
             const float rho = 1.0F/sqrtf(m);
@@ -2335,12 +2247,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
                 const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
                 g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
             }
-            const float t4 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
-            f = rho*t4;
+            const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
             u0 = r0;
             u1 = r1;
             u2 = r2;
-            k_half = 0.5F*sin_signed*t4/one_minus_cos;
+            k_half = 0.5F*sin_signed*t5/one_minus_cos;
         }
         w0 = f*u0;
         w1 = f*u1;
@@ -2362,40 +2274,40 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
     const float ww11 = (w1*w1);
     const float ww12 = w1*w2;
     const float ww22 = (w2*w2);
-    const float t5 = 1.0F - e*theta2;
-    const float t6 = e*ww00 + t5;
-    const float t7 = 0.5F*w2;
-    const float t8 = e*ww01;
-    const float t9 = t8 - t7;
-    const float t10 = 0.5F*w1;
-    const float t11 = e*ww02;
-    const float t12 = t10 + t11;
-    const float t13 = t7 + t8;
-    const float t14 = e*ww11 + t5;
-    const float t15 = 0.5F*w0;
-    const float t16 = e*ww12;
-    const float t17 = t16 - t15;
-    const float t18 = t11 - t10;
-    const float t19 = t15 + t16;
-    const float t20 = e*ww22 + t5;
-    J_R2[0] = t6;
-    J_R2[1] = t9;
-    J_R2[2] = t12;
-    J_R2[3] = t13;
-    J_R2[4] = t14;
-    J_R2[5] = t17;
-    J_R2[6] = t18;
-    J_R2[7] = t19;
-    J_R2[8] = t20;
-    J_R1[0] = -t6;
-    J_R1[1] = -t13;
-    J_R1[2] = -t18;
-    J_R1[3] = -t9;
-    J_R1[4] = -t14;
-    J_R1[5] = -t19;
-    J_R1[6] = -t12;
-    J_R1[7] = -t17;
-    J_R1[8] = -t20;
+    const float t6 = 1.0F - e*theta2;
+    const float t7 = e*ww00 + t6;
+    const float t8 = 0.5F*w2;
+    const float t9 = e*ww01;
+    const float t10 = t9 - t8;
+    const float t11 = 0.5F*w1;
+    const float t12 = e*ww02;
+    const float t13 = t11 + t12;
+    const float t14 = t8 + t9;
+    const float t15 = e*ww11 + t6;
+    const float t16 = 0.5F*w0;
+    const float t17 = e*ww12;
+    const float t18 = t17 - t16;
+    const float t19 = t12 - t11;
+    const float t20 = t16 + t17;
+    const float t21 = e*ww22 + t6;
+    J_R2[0] = t7;
+    J_R2[1] = t10;
+    J_R2[2] = t13;
+    J_R2[3] = t14;
+    J_R2[4] = t15;
+    J_R2[5] = t18;
+    J_R2[6] = t19;
+    J_R2[7] = t20;
+    J_R2[8] = t21;
+    J_R1[0] = -t7;
+    J_R1[1] = -t14;
+    J_R1[2] = -t19;
+    J_R1[3] = -t10;
+    J_R1[4] = -t15;
+    J_R1[5] = -t20;
+    J_R1[6] = -t13;
+    J_R1[7] = -t18;
+    J_R1[8] = -t21;
 }
 
 #ifndef RBM_FLOAT_ONLY

@@ -115,18 +115,18 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * entries are ordinary input.
  *
  * rbm_so3_log (double):
- *   51 operations after CSE: cos theta >= 0: u = v
- *   56 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   57 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   58 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   71 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   71 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
- *   43 operations after CSE: cos theta >= 0: u = v
- *   48 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   65 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   49 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   50 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   67 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   67 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -242,18 +242,18 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * subnormal entries are ordinary input.
  *
  * rbm_so3_minus (double):
- *   96 operations after CSE: cos theta >= 0: u = v
- *   101 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   114 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   102 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   103 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   116 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   116 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
- *   88 operations after CSE: cos theta >= 0: u = v
- *   93 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   110 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   94 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   95 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -277,18 +277,18 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_dist (double):
- *   105 operations after CSE: cos theta >= 0: u = v
- *   110 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   123 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   111 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   112 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   125 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   125 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
- *   97 operations after CSE: cos theta >= 0: u = v
- *   102 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta)
- *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   103 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta
+ *   104 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   121 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   121 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -312,28 +312,28 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   232 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 10 terms
- *   203 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   237 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
- *   208 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   250 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   238 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 10 terms
+ *   209 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
+ *   239 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   210 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   210 operations after CSE: cos theta >= 0: u = v / theta < 3.2: polynomials in theta^2, 6 terms
- *   195 operations after CSE: cos theta >= 0: u = v / sin and cos of theta/2
- *   215 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
- *   200 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / sin and cos of theta/2
- *   232 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   217 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   216 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 6 terms
+ *   201 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
+ *   217 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   202 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
+ *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -515,28 +515,28 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  * entries are ordinary input.
  *
  * rbm_so3_minus_jac (double):
- *   135 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0004: Taylor series, 3 terms
- *   133 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   140 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
- *   138 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   141 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta^2 < 0.0004: Taylor series, 3 terms
+ *   139 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   143 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
+ *   141 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   155 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   155 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
- *   125 operations after CSE: cos theta >= 0: u = v / theta^2 < 0.0289: Taylor series, 2 terms
- *   125 operations after CSE: cos theta >= 0: u = v / (1 - (theta/2) cot(theta/2)) / theta^2
- *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
- *   130 operations after CSE: cos theta >= -0.95: u = v, theta = pi - (pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   147 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   131 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta^2 < 0.0289: Taylor series, 2 terms
+ *   131 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   133 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
+ *   133 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
