@@ -95,21 +95,26 @@ def from_rot(R, precision: Precision) -> Block:
     is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
     (4q_0² − 4q_j² = 2(tr R − R_jj), 4q_i² − 4q_j² = 2(R_ii − R_jj), verified).
     Then t = 4 q_k², q_k = t s and q_j = 4 q_k q_j · s with s = ±1/(2√t),
-    the sign that of 4 q_k w, so that w ≥ 0.  In C, s reads max(t, 1), which
-    changes nothing for a rotation (t ≥ 1 up to rounding) and keeps every
-    output finite for any finite matrix.
+    the sign that of 4 q_k w, so that w ≥ 0.
+
+    No clamp is needed: for any matrix, the rounded t of the branch taken is
+    at least 1, so s ≤ 1/2.  For w, tr R ≥ R_jj for each j makes the
+    largest R_jj ≥ 0 (a rounded sum of three negative numbers is below each),
+    so tr R ≥ 0.  For x (y, z alike), R00 is the largest diagonal entry and
+    tr R < R00: if R00 < 0 the other two are negative too and t − 1 = (R00 −
+    R11) − R22 adds non-negative terms; if R00 ≥ 0, R00 − R11 ≥ 0, and where
+    R22 > 0, tr R < R00 gives R11 < −R22 (up to a rounding of R00 ≤ R00 −
+    R22 + R00), so R00 − R11 − R22 ≥ R00(1 − O(u)) ≥ 0.
     """
     P, Rsym = products()
     P = [[e.xreplace(dict(zip(Rsym, R))) for e in row] for row in P]
-    tr, t, tc, s = sp.symbols("trace t t_clamped s", real=True)
+    tr, t, s = sp.symbols("trace t s", real=True)
 
     def branch(k):
         # 4w² = 1 + tr R, with the trace the conditions computed
         lets = [Let(t, P[0][0].subs(R[0, 0], tr - R[1, 1] - R[2, 2]) if k == 0 else P[k][k],
                     safe=sp.Integer(1))]
-        if not precision.derivatives:
-            lets.append(Let(tc, sp.Max(t, 1)))
-        scale = 1 / (2 * sp.sqrt(t if precision.derivatives else tc))
+        scale = 1 / (2 * sp.sqrt(t))
         lets.append(Let(s, scale if k == 0 else copysign(scale, P[k][0])))
         q = [t * s if j == k else P[k][j] * s for j in range(4)]
         return leaf(q, lets=lets)

@@ -2476,8 +2476,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
         /* w^2 largest */
         const double t = trace + 1.0;
-        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = 0.5/sqrt(t_clamped);
+        const double s = 0.5/sqrt(t);
         q[0] = s*t;
         q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
@@ -2485,8 +2484,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const double t = R_0 - R_4 - R_8 + 1.0;
-        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), R_7 - R_5);
+        const double s = copysign(0.5/sqrt(t), R_7 - R_5);
         q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
@@ -2494,8 +2492,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const double t = R_4 - R_0 - R_8 + 1.0;
-        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), R_2 - R_6);
+        const double s = copysign(0.5/sqrt(t), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
         q[2] = s*t;
@@ -2503,8 +2500,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else {
         /* z^2 largest */
         const double t = R_8 - R_0 - R_4 + 1.0;
-        const double t_clamped = (1.0 > (t) ? 1.0 : (t));
-        const double s = copysign(0.5/sqrt(t_clamped), R_3 - R_1);
+        const double s = copysign(0.5/sqrt(t), R_3 - R_1);
         q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
@@ -2529,8 +2525,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
         /* w^2 largest */
         const float t = trace + 1.0F;
-        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = 0.5F/sqrtf(t_clamped);
+        const float s = 0.5F/sqrtf(t);
         q[0] = s*t;
         q[1] = s*(R_7 - R_5);
         q[2] = s*(R_2 - R_6);
@@ -2538,8 +2533,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const float t = R_0 - R_4 - R_8 + 1.0F;
-        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), R_7 - R_5);
+        const float s = copysignf(0.5F/sqrtf(t), R_7 - R_5);
         q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
@@ -2547,8 +2541,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const float t = R_4 - R_0 - R_8 + 1.0F;
-        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), R_2 - R_6);
+        const float s = copysignf(0.5F/sqrtf(t), R_2 - R_6);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
         q[2] = s*t;
@@ -2556,8 +2549,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else {
         /* z^2 largest */
         const float t = R_8 - R_0 - R_4 + 1.0F;
-        const float t_clamped = (1.0F > (t) ? 1.0F : (t));
-        const float s = copysignf(0.5F/sqrtf(t_clamped), R_3 - R_1);
+        const float s = copysignf(0.5F/sqrtf(t), R_3 - R_1);
         q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);

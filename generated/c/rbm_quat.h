@@ -62,9 +62,16 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  * is the largest when tr R >= R_jj for each j, 4x^2 when R00 >= R11, R22, ...
  * (4q_0^2 - 4q_j^2 = 2(tr R - R_jj), 4q_i^2 - 4q_j^2 = 2(R_ii - R_jj), verified).
  * Then t = 4 q_k^2, q_k = t s and q_j = 4 q_k q_j . s with s = +/-1/(2sqrt t),
- * the sign that of 4 q_k w, so that w >= 0.  In C, s reads max(t, 1), which
- * changes nothing for a rotation (t >= 1 up to rounding) and keeps every
- * output finite for any finite matrix.
+ * the sign that of 4 q_k w, so that w >= 0.
+ *
+ * No clamp is needed: for any matrix, the rounded t of the branch taken is
+ * at least 1, so s <= 1/2.  For w, tr R >= R_jj for each j makes the
+ * largest R_jj >= 0 (a rounded sum of three negative numbers is below each),
+ * so tr R >= 0.  For x (y, z alike), R00 is the largest diagonal entry and
+ * tr R < R00: if R00 < 0 the other two are negative too and t - 1 = (R00 -
+ * R11) - R22 adds non-negative terms; if R00 >= 0, R00 - R11 >= 0, and where
+ * R22 > 0, tr R < R00 gives R11 < -R22 (up to a rounding of R00 <= R00 -
+ * R22 + R00), so R00 - R11 - R22 >= R00(1 - O(u)) >= 0.
  *
  * Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
  *
