@@ -16,7 +16,7 @@ import re
 import sys
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_EXCEPTION, ProcessPoolExecutor, wait
 from pathlib import Path
 
 import jinja2
@@ -25,7 +25,8 @@ from . import catalogue
 from .catalogue import CatalogueError
 from .codegen import c, casadi_, report, view
 from .geometry.series import TARGETS
-from .verify import VerificationError, identities, run_all
+from . import verify
+from .verify import VerificationError, check
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = ROOT / "templates"
@@ -55,11 +56,11 @@ def version() -> tuple[int, int, int]:
     return tuple(int(x) for x in found.groups())
 
 
-def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
+def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
     """{relative path: text} of every generated file: per module a header and
     a source, the version's, the amalgamation of them all (one header, one
     source), the CMake project with its package and pkg-config file, and the
-    CasADi module."""
+    CasADi module.  `views`: the functions' views (_views_of), if computed."""
     env = _env()
     library = prefix.rstrip("_") or "rbm"
     major, minor, patch = version()
@@ -76,7 +77,7 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
         files[f"c/{stem}.c"] = env.get_template("c_source.c.j2").render(
             file=f"{stem}.c", **parts)
 
-    views = _function_views(prefix)
+    views = views or _function_views(prefix)
     for module, declared in catalogue.MODULES.items():
         module_views = []
         for f in declared.FUNCTIONS:
@@ -105,7 +106,7 @@ def render(prefix: str = "rbm_", log=print) -> dict[str, str]:
     measured = report.accuracy(ROOT / "generated" / "report" / "accuracy.json")
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
     data = report.view(catalogue.functions(), [views[f.name][2] for f in catalogue.functions()],
-                       identities(), measured, prefix, plots)
+                       verify.identities(), measured, prefix, plots)
     for name in ("REPORT.md", "REPORT.html"):
         files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
             file=name, **data)
@@ -123,16 +124,30 @@ def _views_of(name: str, prefix: str):
 
 def _function_views(prefix: str) -> dict:
     """{name: _views_of(name)} for the whole catalogue, shared between two
-    processes (the costliest functions first, so that they balance)."""
-    names = [f.name for f in catalogue.functions()]
+    processes."""
+    names = _costliest_first()
     warm()
-    order = sorted(names, key=lambda n: -_COST.get(n.split("_")[0], 0) - ("jac" in n))
-    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
-        done = dict(zip(order, pool.map(_views_of, order, [prefix] * len(order))))
-    return {n: done[n] for n in names}
+    with _pool() as pool:
+        done = dict(zip(names, pool.map(_views_of, names, [prefix] * len(names))))
+    return {f.name: done[f.name] for f in catalogue.functions()}
 
 
 _COST = {"se3": 2, "so3": 1}
+
+
+def _costliest_first() -> list[str]:
+    names = [f.name for f in catalogue.functions()]
+    return sorted(names, key=lambda n: -_COST.get(n.split("_")[0], 0) - ("jac" in n))
+
+
+def _pool() -> ProcessPoolExecutor:
+    """Two worker processes (CI has 2 cores), forked: they inherit the blocks
+    that warm() built."""
+    return ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork"))
+
+
+def _check_one(i: int) -> str:
+    return check(verify.identities()[i])
 
 
 def warm() -> None:
@@ -239,27 +254,36 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0
-    # Verify in two more processes while this one renders.
+    # One queue of work for two processes: every identity and every
+    # function's views, taken in turn (the costliest functions first).
     try:
         warm()
     except CatalogueError as e:
         print(f"\nthe catalogue failed; {args.out} left untouched.\n{e}", file=sys.stderr)
         return 1
-    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
-        jobs = [] if args.skip_verify else [
-            pool.submit(run_all, None, part, 2) for part in range(2)]
+    names = _costliest_first()
+    order = [] if args.skip_verify else list(range(len(verify.identities())))
+    with _pool() as pool:
+        checks, pending = [], {}
+        for k in range(max(len(order), len(names))):
+            if k < len(order):
+                checks.append(pool.submit(_check_one, order[k]))
+            if k < len(names):
+                pending[names[k]] = pool.submit(_views_of, names[k], args.prefix)
         lines = []
         try:
-            files = render(args.prefix, log=lines.append)
+            wait(checks, return_when=FIRST_EXCEPTION)    # a failure stops the build at once
+            checked = [job.result() for job in checks]
+            views = {n: job.result() for n, job in pending.items()}
+            files = render(args.prefix, log=lines.append, views=views)
             new_readme = readme(README.read_text()) if with_readme else None
-            checked = [line for job in jobs for line in job.result()]
         except (VerificationError, CatalogueError) as e:
             kind = "verification" if isinstance(e, VerificationError) else "the catalogue"
             print(f"\n{kind} failed; {args.out} left untouched.\n{e}", file=sys.stderr)
-            for job in jobs:
+            for job in checks + list(pending.values()):
                 job.cancel()
             return 1
-    if jobs:
+    if checks:
         print("\n".join(checked) + f"\n  {len(checked)} identities verified")
     print("\n".join(lines))
     changed = write(files, args.out)

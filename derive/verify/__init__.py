@@ -153,14 +153,3 @@ def check(ident: Identity) -> str:
         raise VerificationError(ident._fail(f"the check raised {type(e).__name__}: {e}")) from e
     return (f"  verify {ident.name:<31} {ident.method:<7} ok  ({time.perf_counter() - t:.2f} s)"
             f"  [{ident.source}]")
-
-
-def run_all(log=print, part: int = 0, parts: int = 1) -> list[str]:
-    """Check every identity (or every `parts`-th from `part`, to share the
-    work between processes); raise VerificationError at the first failure."""
-    lines = []
-    for ident in identities()[part::parts]:
-        lines.append(check(ident))
-        if log:
-            log(lines[-1])
-    return lines
