@@ -105,7 +105,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const double t = R_0 - R_4 - R_8 + 1.0;
-        const double s = copysign(0.5/sqrt(t), R_7 - R_5);
+        const double s = copysign(0.5, R_7 - R_5)/sqrt(t);
         q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
@@ -113,7 +113,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const double t = R_4 - R_0 - R_8 + 1.0;
-        const double s = copysign(0.5/sqrt(t), R_2 - R_6);
+        const double s = copysign(0.5, R_2 - R_6)/sqrt(t);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
         q[2] = s*t;
@@ -121,7 +121,7 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     } else {
         /* z^2 largest */
         const double t = R_8 - R_0 - R_4 + 1.0;
-        const double s = copysign(0.5/sqrt(t), R_3 - R_1);
+        const double s = copysign(0.5, R_3 - R_1)/sqrt(t);
         q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);
@@ -154,7 +154,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_0 >= R_4 && R_0 >= R_8) {
         /* x^2 largest */
         const float t = R_0 - R_4 - R_8 + 1.0F;
-        const float s = copysignf(0.5F/sqrtf(t), R_7 - R_5);
+        const float s = copysignf(0.5F, R_7 - R_5)/sqrtf(t);
         q[0] = s*(R_7 - R_5);
         q[1] = s*t;
         q[2] = s*(R_1 + R_3);
@@ -162,7 +162,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else if (R_4 >= R_8) {
         /* y^2 largest */
         const float t = R_4 - R_0 - R_8 + 1.0F;
-        const float s = copysignf(0.5F/sqrtf(t), R_2 - R_6);
+        const float s = copysignf(0.5F, R_2 - R_6)/sqrtf(t);
         q[0] = s*(R_2 - R_6);
         q[1] = s*(R_1 + R_3);
         q[2] = s*t;
@@ -170,7 +170,7 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     } else {
         /* z^2 largest */
         const float t = R_8 - R_0 - R_4 + 1.0F;
-        const float s = copysignf(0.5F/sqrtf(t), R_3 - R_1);
+        const float s = copysignf(0.5F, R_3 - R_1)/sqrtf(t);
         q[0] = s*(R_3 - R_1);
         q[1] = s*(R_2 + R_6);
         q[2] = s*(R_5 + R_7);

@@ -89,15 +89,15 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *
  * rbm_rot_to_quat (double):
  *   18 operations after CSE: w^2 largest
- *   25 operations after CSE: x^2 largest
- *   26 operations after CSE: y^2 largest
- *   26 operations after CSE: z^2 largest
+ *   24 operations after CSE: x^2 largest
+ *   25 operations after CSE: y^2 largest
+ *   25 operations after CSE: z^2 largest
  *
  * rbm_rot_to_quat_f (float):
  *   18 operations after CSE: w^2 largest
- *   25 operations after CSE: x^2 largest
- *   26 operations after CSE: y^2 largest
- *   26 operations after CSE: z^2 largest
+ *   24 operations after CSE: x^2 largest
+ *   25 operations after CSE: y^2 largest
+ *   25 operations after CSE: z^2 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);

@@ -1216,9 +1216,9 @@ def _rot_to_quat():
     q: 4-vector
 
     24 operations after CSE: w^2 largest
-    35 operations after CSE: x^2 largest
-    38 operations after CSE: y^2 largest
-    38 operations after CSE: z^2 largest
+    34 operations after CSE: x^2 largest
+    37 operations after CSE: y^2 largest
+    37 operations after CSE: z^2 largest
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1237,15 +1237,15 @@ def _rot_to_quat():
     _branch1 = [s*t, s*(-R_5 + R_7), s*(R_2 - R_6), s*(-R_1 + R_3)]
     # x^2 largest
     t = ca.if_else(ca.logic_and(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), R_0 - R_4 - R_8 + 1, 1)
-    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_5 + R_7)
+    s = ca.copysign(0.5, -R_5 + R_7)/ca.sqrt(t)
     _branch2 = [s*(-R_5 + R_7), s*t, s*(R_1 + R_3), s*(R_2 + R_6)]
     # y^2 largest
     t = ca.if_else(ca.logic_and(ca.logic_and((R_4 >= R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 + R_4 - R_8 + 1, 1)
-    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), R_2 - R_6)
+    s = ca.copysign(0.5, R_2 - R_6)/ca.sqrt(t)
     _branch3 = [s*(R_2 - R_6), s*(R_1 + R_3), s*t, s*(R_5 + R_7)]
     # z^2 largest
     t = ca.if_else(ca.logic_and(ca.logic_and((R_4 < R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 - R_4 + R_8 + 1, 1)
-    s = ca.copysign(0.5*(1.0/ca.sqrt(t)), -R_1 + R_3)
+    s = ca.copysign(0.5, -R_1 + R_3)/ca.sqrt(t)
     _branch4 = [s*(-R_1 + R_3), s*(R_2 + R_6), s*(R_5 + R_7), s*t]
     _out = _select([(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), _branch1), (ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch2), ((R_4 >= R_8), _branch3)], _branch4)
     q = _matrix(_out[0:4], 4, 1)
