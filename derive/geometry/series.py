@@ -161,6 +161,21 @@ def _switch_point(cN: sp.Rational, N: int, u: sp.Rational, derivatives: int) -> 
     return min(roots, key=lambda r: sp.N(r, 30))
 
 
+def taylor_branch(closed: tuple[sp.Expr, ...], y: sp.Symbol, terms: int,
+                  precision: Precision) -> SmallSeries:
+    """Taylor polynomials of `terms` terms for the closed forms (even in y),
+    below the switch where twice the first omitted term is u: the cheap
+    first branch of C code near 0."""
+    u = precision.unit_roundoff
+    coeffs = _coefficients(closed, y)
+    y_star = min((_switch_point(c[terms], terms, u, 0) for c in coeffs),
+                 key=lambda r: sp.N(r, 30))
+    y_switch = round_to_digits(y_star, up=False)
+    if not all(_tail_ok(c, terms, y_switch) for c in coeffs):
+        raise ValueError(f"series of {closed} shrinks too slowly at y = {y_switch}")
+    return SmallSeries(tuple(closed), y, tuple(c[:terms] for c in coeffs), y_switch)
+
+
 def small_series(closed: tuple[sp.Expr, ...], y: sp.Symbol, precision: Precision) -> SmallSeries:
     """The Taylor branch for the closed forms `closed` (even in y), per the rules above."""
     u = precision.unit_roundoff

@@ -12,7 +12,8 @@ import sympy as sp
 
 from .functions import copysign, zero_if_finite
 from .piecewise import Block, Choose, Let, flat, leaf, select
-from .series import Precision, domain_series, minimax_even, round_to_digits, small_series
+from .series import (Precision, domain_series, minimax_even, round_to_digits, small_series,
+                     taylor_branch)
 
 theta = sp.Symbol("theta", positive=True)     # rotation angle
 y = sp.Symbol("y", positive=True)             # small quantity of a Taylor branch
@@ -71,19 +72,44 @@ def exp_series(precision: Precision):
     return small_series(closed, y, precision)
 
 
+SMALL_TERMS = 3      # the C branch near θ = 0: three Taylor terms (θ < 0.0116 in double)
+
+
+@lru_cache(maxsize=None)
+def exp_small_series(precision: Precision):
+    """sin h / h and cos h near 0, SMALL_TERMS Taylor terms (C)."""
+    return taylor_branch((sp.sin(y) / y, sp.cos(y)), y, SMALL_TERMS, precision)
+
+
+def near_zero(precision: Precision) -> sp.Rational:
+    """θ² below which exp's and the Jacobians' coefficients all take their
+    SMALL_TERMS Taylor terms: one threshold, so that the compiler tests it once."""
+    return min([4 * exp_small_series(precision).x_switch]
+               + [jacobian_small_series(s, precision).x_switch for s in ((C,), (B1, C1))])
+
+
 def half_angle(x, precision: Precision) -> Block:
     """(sin h / h, cos h) for h = θ/2, from x = θ² (the coefficients of exp
     and of the quaternion of a rotation vector).
 
     In C, for θ < 3.2 (all of the range of log) polynomials in h² whose
     error is below the unit roundoff: smooth at θ = 0 and cheaper
-    than sin and cos; beyond, sin and cos.  In CasADi, where sin is one node,
-    the polynomials serve near 0 only.
+    than sin and cos, and near 0 shorter ones (exp_small_series); beyond,
+    sin and cos.  In CasADi, where sin is one node, the polynomials serve
+    near 0 only.
     """
     xp, h = sp.symbols("theta2_pos half_theta", real=True)
     series = exp_series(precision)
     x_max = 4 * series.x_switch                       # θ² = 4 h²
+    small = []
+    if precision.polynomial_trig:
+        near = exp_small_series(precision)
+        small = [(x < near_zero(precision), leaf((near.polynomial(0, x, sp.Rational(1, 4)),
+                                                   near.polynomial(1, x, sp.Rational(1, 4)))),
+                  f"theta < {float(sp.sqrt(near_zero(precision))):.6g}: Taylor polynomials "
+                  f"in theta^2, {near.terms} terms")]
     return select(
+        *small,
         (x < x_max, leaf((series.polynomial(0, x, sp.Rational(1, 4)),
                             series.polynomial(1, x, sp.Rational(1, 4)))),
          f"theta < {float(2 * series.y_switch):.6g}: polynomials in theta^2, "
@@ -402,12 +428,28 @@ def jacobian_series(symbols: tuple, precision: Precision):
     return domain_series(tuple(forms[s] for s in symbols), theta, JACOBIAN_RANGE, precision)
 
 
+@lru_cache(maxsize=None)
+def jacobian_small_series(symbols: tuple, precision: Precision):
+    """The functions `symbols` (c, b1, c1) near 0, SMALL_TERMS Taylor terms (C)."""
+    forms = jacobian_closed_forms()
+    return taylor_branch(tuple(forms[s] for s in symbols), theta, SMALL_TERMS, precision)
+
+
 def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
-    """The functions `symbols` of θ² = x: polynomials for θ < 3.2, the closed
-    branch beyond (which reads a, b, q, cos h and c)."""
+    """The functions `symbols` of θ² = x: polynomials for θ < 3.2 (in C
+    shorter ones near 0), the closed branch beyond (which reads a, b, q,
+    cos h and c)."""
     series = jacobian_series(symbols, precision)
     closed = jacobian_closed_branch()
+    small = []
+    if precision.polynomial_trig:
+        near = jacobian_small_series(symbols, precision)
+        small = [(x < near_zero(precision),
+                  leaf([near.polynomial(i, x) for i in range(len(symbols))]),
+                  f"theta < {float(sp.sqrt(near_zero(precision))):.6g}: Taylor polynomials "
+                  f"in theta^2, {near.terms} terms")]
     return select(
+        *small,
         (x < series.x_switch, leaf([series.polynomial(i, x) for i in range(len(symbols))]),
          f"theta < {float(series.y_switch):.6g}: Taylor polynomials in theta^2, "
          f"{series.terms} terms"),

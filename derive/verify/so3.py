@@ -49,6 +49,10 @@ def _all_series():
     for precision in TARGETS:
         if not precision.polynomial_trig:
             yield precision, so3.exp_series(precision)
+        else:
+            yield precision, so3.exp_small_series(precision)
+            for symbols in ((so3.C,), (so3.B1, so3.C1)):
+                yield precision, so3.jacobian_small_series(symbols, precision)
         yield precision, so3.log_series(precision)
         yield precision, so3.inverse_series(precision)
 

@@ -82,7 +82,11 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -127,7 +131,11 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -529,7 +537,11 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -589,7 +601,11 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1203,7 +1219,11 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     }
     const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1364,7 +1384,11 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     }
     const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1416,7 +1440,11 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1429,7 +1457,10 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1469,7 +1500,11 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1482,7 +1517,10 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -1522,7 +1560,11 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1535,7 +1577,10 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1575,7 +1620,11 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1588,7 +1637,10 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -1628,7 +1680,11 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1680,7 +1736,11 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1732,7 +1792,11 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1784,7 +1848,11 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1837,7 +1905,11 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1850,7 +1922,10 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1907,7 +1982,11 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1920,7 +1999,10 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2750,7 +2832,11 @@ void rbm_quat_exp(const double w[3], double q[4])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double sinc_half, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -2776,7 +2862,11 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float sinc_half, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -2940,7 +3030,11 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double sw2 = om2*s_0;
     const double theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     double sinc_half, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -3021,7 +3115,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float sw2 = om2*s_0;
     const float theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     float sinc_half, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -3284,7 +3382,11 @@ int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
         const double w2 = axis_2*k;
         const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         double q, cos_half;
-        if (theta2 < 10.24) {
+        if (theta2 < 0.00013456) {
+            /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+            q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+            cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+        } else if (theta2 < 10.24) {
             /* theta < 3.2: polynomials in theta^2, 10 terms */
             q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
             cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -3353,7 +3455,11 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9])
         const float w2 = axis_2*k;
         const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
         float q, cos_half;
-        if (theta2 < 10.24F) {
+        if (theta2 < 0.1024F) {
+            /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+            q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+            cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+        } else if (theta2 < 10.24F) {
             /* theta < 3.2: polynomials in theta^2, 6 terms */
             q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
             cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -8171,7 +8277,11 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -8184,7 +8294,10 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -8235,7 +8348,11 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -8248,7 +8365,10 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -8567,7 +8687,11 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -8580,7 +8704,10 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -8652,7 +8779,11 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -8665,7 +8796,10 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -9463,7 +9597,11 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     }
     const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -9476,7 +9614,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -9685,7 +9826,11 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     }
     const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -9698,7 +9843,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -9763,7 +9911,11 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -9776,7 +9928,10 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -9784,7 +9939,11 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -9877,7 +10036,11 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -9890,7 +10053,10 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -9898,7 +10064,11 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -9991,7 +10161,11 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -10004,7 +10178,10 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -10012,7 +10189,11 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -10105,7 +10286,11 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -10118,7 +10303,10 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -10126,7 +10314,11 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -10219,7 +10411,11 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -10232,7 +10428,10 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -10240,7 +10439,11 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -10361,7 +10564,11 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -10374,7 +10581,10 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -10382,7 +10592,11 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -10503,7 +10717,11 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -10516,7 +10734,10 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -10524,7 +10745,11 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -10645,7 +10870,11 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -10658,7 +10887,10 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -10666,7 +10898,11 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -10788,7 +11024,11 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -10801,7 +11041,10 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -10809,7 +11052,11 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -10951,7 +11198,11 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -10964,7 +11215,10 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -10972,7 +11226,11 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -11256,7 +11514,11 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     }
     const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -11269,7 +11531,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -11277,7 +11542,11 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -11637,7 +11906,11 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     }
     const float theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -11650,7 +11923,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -11658,7 +11934,11 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;

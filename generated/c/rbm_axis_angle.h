@@ -47,13 +47,15 @@ extern "C" {
  *
  * rbm_axis_angle_to_rot (double):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   80 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
- *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   54 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   81 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   52 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  *
  * rbm_axis_angle_to_rot_f (float):
  *   8 operations after CSE: zero axis: R = I, status 1
- *   66 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
- *   51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+ *   54 operations after CSE: exp(angle axis/|axis|) / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   67 operations after CSE: exp(angle axis/|axis|) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   52 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9]);

@@ -371,7 +371,11 @@ void rbm_quat_exp(const double w[3], double q[4])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double sinc_half, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -397,7 +401,11 @@ void rbm_quat_exp_f(const float w[3], float q[4])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float sinc_half, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -561,7 +569,11 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     const double sw2 = om2*s_0;
     const double theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     double sinc_half, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -642,7 +654,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     const float sw2 = om2*s_0;
     const float theta2 = (sw0*sw0) + (sw1*sw1) + (sw2*sw2);
     float sinc_half, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        sinc_half = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         sinc_half = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;

@@ -224,12 +224,14 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_exp (double):
- *   44 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   15 operations after CSE: sin and cos of theta/2
+ *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   16 operations after CSE: sin and cos of theta/2
  *
  * rbm_quat_exp_f (float):
- *   30 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   15 operations after CSE: sin and cos of theta/2
+ *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   16 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -300,24 +302,32 @@ void rbm_quat_log_f(const float q[4], float w[3]);
  * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_quat_slerp (double):
- *   114 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
- *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   125 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
- *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
- *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
- *   129 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
- *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
+ *   88 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   115 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   86 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
+ *   99 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   126 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 10 terms
+ *   97 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
+ *   104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   131 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms
+ *   102 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / sin and cos of theta/2
+ *   103 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   130 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 10 terms
+ *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  *
  * rbm_quat_slerp_f (float):
- *   100 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
- *   85 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
- *   111 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
- *   96 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
- *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
- *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
- *   115 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
- *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
+ *   88 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   101 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   86 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / sin and cos of theta/2
+ *   99 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   112 operations after CSE: w^2 < |u|^2: theta > pi/2 / theta < 3.2: polynomials in theta^2, 6 terms
+ *   97 operations after CSE: w^2 < |u|^2: theta > pi/2 / sin and cos of theta/2
+ *   104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   117 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 6 terms
+ *   102 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / sin and cos of theta/2
+ *   103 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   116 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / theta < 3.2: polynomials in theta^2, 6 terms
+ *   101 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4]);

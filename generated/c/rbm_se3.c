@@ -710,7 +710,11 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -723,7 +727,10 @@ void rbm_se3_exp(const double xi[6], double T[16])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -774,7 +781,11 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -787,7 +798,10 @@ void rbm_se3_exp_f(const float xi[6], float T[16])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -1106,7 +1120,11 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1119,7 +1137,10 @@ void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1191,7 +1212,11 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1204,7 +1229,10 @@ void rbm_se3_plus_f(const float T[16], const float xi[6], float Tn[16])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2002,7 +2030,11 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     }
     const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -2015,7 +2047,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -2224,7 +2259,11 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     }
     const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -2237,7 +2276,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2302,7 +2344,11 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -2315,7 +2361,10 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -2323,7 +2372,11 @@ void rbm_se3_jac_left(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -2416,7 +2469,11 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -2429,7 +2486,10 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2437,7 +2497,11 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -2530,7 +2594,11 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -2543,7 +2611,10 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -2551,7 +2622,11 @@ void rbm_se3_jac_right(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -2644,7 +2719,11 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -2657,7 +2736,10 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2665,7 +2747,11 @@ void rbm_se3_jac_right_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -2758,7 +2844,11 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -2771,7 +2861,10 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -2779,7 +2872,11 @@ void rbm_se3_jac_left_inv(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -2900,7 +2997,11 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -2913,7 +3014,10 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -2921,7 +3025,11 @@ void rbm_se3_jac_left_inv_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -3042,7 +3150,11 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -3055,7 +3167,10 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -3063,7 +3178,11 @@ void rbm_se3_jac_right_inv(const double xi[6], double J[36])
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -3184,7 +3303,11 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -3197,7 +3320,10 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -3205,7 +3331,11 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36])
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -3327,7 +3457,11 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double xi_5 = xi[5];
     const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -3340,7 +3474,10 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -3348,7 +3485,11 @@ void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], do
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -3490,7 +3631,11 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float xi_5 = xi[5];
     const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -3503,7 +3648,10 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -3511,7 +3659,11 @@ void rbm_se3_plus_jac_f(const float T[16], const float xi[6], float J_T[36], flo
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;
@@ -3795,7 +3947,11 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     }
     const double theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -3808,7 +3964,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -3816,7 +3975,11 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
         c = (1.0 - a)/theta2;
     }
     double b1, c1;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.005555555555555556 - 0.00014880952380952382*theta2) - 0.08333333333333333;
+        c1 = theta2*(0.0007936507936507937 - 1.6534391534391536e-05*theta2) - 0.016666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(5.951031031739514e-26 - 8.527712016381578e-29*theta2) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(2.204085567310931e-27 - 2.9405903504764064e-30*theta2) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666;
@@ -4176,7 +4339,11 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     }
     const float theta2 = (xi3*xi3) + (xi4*xi4) + (xi5*xi5);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -4189,7 +4356,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -4197,7 +4367,11 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
         c = (1.0F - a)/theta2;
     }
     float b1, c1;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        b1 = theta2*(0.0055555557F - 0.00014880953F*theta2) - 0.083333336F;
+        c1 = theta2*(0.0007936508F - 1.6534392e-05F*theta2) - 0.016666668F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 7 terms */
         b1 = theta2*(theta2*(theta2*(theta2*(theta2*(1.3764895e-10F - 6.691268e-13F*theta2) - 2.0876756e-08F) + 2.2045856e-06F) - 0.00014880953F) + 0.0055555557F) - 0.083333336F;
         c1 = theta2*(theta2*(theta2*(theta2*(theta2*(9.176596e-12F - 3.93604e-14F*theta2) - 1.6059044e-09F) + 2.0041686e-07F) - 1.6534392e-05F) + 0.0007936508F) - 0.016666668F;

@@ -77,7 +77,11 @@ void rbm_so3_exp(const double w[3], double R[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -122,7 +126,11 @@ void rbm_so3_exp_f(const float w[3], float R[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -524,7 +532,11 @@ void rbm_so3_plus(const double R[9], const double w[3], double Rn[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -584,7 +596,11 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1198,7 +1214,11 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
     }
     const double theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1359,7 +1379,11 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
     }
     const float theta2 = (s_0*s_0)*(w0*w0) + (s_0*s_0)*(w1*w1) + (s_0*s_0)*(w2*w2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1411,7 +1435,11 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1424,7 +1452,10 @@ void rbm_so3_jac_left(const double w[3], double J[9])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1464,7 +1495,11 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1477,7 +1512,10 @@ void rbm_so3_jac_left_f(const float w[3], float J[9])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -1517,7 +1555,11 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1530,7 +1572,10 @@ void rbm_so3_jac_right(const double w[3], double J[9])
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1570,7 +1615,11 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1583,7 +1632,10 @@ void rbm_so3_jac_right_f(const float w[3], float J[9])
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {
@@ -1623,7 +1675,11 @@ void rbm_so3_jac_left_inv(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1675,7 +1731,11 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1727,7 +1787,11 @@ void rbm_so3_jac_right_inv(const double w[3], double J[9])
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1779,7 +1843,11 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9])
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1832,7 +1900,11 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double w_2 = w[2];
     const double theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     double q, cos_half;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: polynomials in theta^2, 10 terms */
         q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
         cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
@@ -1845,7 +1917,10 @@ void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], doubl
     const double a = cos_half*q;
     const double b = 0.5*(q*q);
     double c;
-    if (theta2 < 10.24) {
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
         /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
     } else {
@@ -1902,7 +1977,11 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float w_2 = w[2];
     const float theta2 = (w_0*w_0) + (w_1*w_1) + (w_2*w_2);
     float q, cos_half;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: polynomials in theta^2, 6 terms */
         q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
         cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
@@ -1915,7 +1994,10 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
     const float a = cos_half*q;
     const float b = 0.5F*(q*q);
     float c;
-    if (theta2 < 10.24F) {
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
         /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
         c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
     } else {

@@ -86,12 +86,14 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  * ordinary input.
  *
  * rbm_so3_exp (double):
- *   69 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   40 operations after CSE: sin and cos of theta/2
+ *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   41 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_exp_f (float):
- *   55 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   40 operations after CSE: sin and cos of theta/2
+ *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   41 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -213,12 +215,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  * ordinary input.
  *
  * rbm_so3_plus (double):
- *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
- *   88 operations after CSE: sin and cos of theta/2
+ *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
+ *   89 operations after CSE: sin and cos of theta/2
  *
  * rbm_so3_plus_f (float):
- *   103 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
- *   88 operations after CSE: sin and cos of theta/2
+ *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
+ *   89 operations after CSE: sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
@@ -312,28 +316,38 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  * entries are ordinary input.
  *
  * rbm_so3_interp (double):
- *   238 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 10 terms
- *   209 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
- *   239 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
- *   210 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
- *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   212 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   239 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 10 terms
+ *   210 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
+ *   213 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   240 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
+ *   211 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
+ *   225 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   226 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   253 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   226 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   253 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
- *   216 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 6 terms
- *   201 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
- *   217 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
- *   202 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
- *   233 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   204 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   217 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / theta < 3.2: polynomials in theta^2, 6 terms
+ *   202 operations after CSE: cos theta >= -0.95: u = v / cos theta >= 0: theta/sin theta / sin and cos of theta/2
+ *   205 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   218 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
+ *   203 operations after CSE: cos theta >= -0.95: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
+ *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   235 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   235 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   220 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -354,16 +368,26 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left (double):
- *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   43 operations after CSE: sin and cos of theta/2 / closed form
+ *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   69 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   46 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   45 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   43 operations after CSE: sin and cos of theta/2 / closed form
+ *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   59 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
+ *   61 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   46 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   57 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   45 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -383,16 +407,26 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right (double):
- *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   65 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   43 operations after CSE: sin and cos of theta/2 / closed form
+ *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   69 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
+ *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   46 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   45 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
- *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   58 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   55 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   43 operations after CSE: sin and cos of theta/2 / closed form
+ *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   59 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
+ *   61 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   46 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   57 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   45 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -415,16 +449,20 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -446,16 +484,20 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   46 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
- *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   59 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   44 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
- *   44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -480,16 +522,26 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  * R[8] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_plus_jac (double):
- *   114 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   85 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   63 operations after CSE: sin and cos of theta/2 / closed form
+ *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   89 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   67 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
+ *   95 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
+ *   66 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   65 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
- *   90 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   78 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   75 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   63 operations after CSE: sin and cos of theta/2 / closed form
+ *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   79 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   67 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
+ *   81 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   80 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
+ *   66 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   77 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   65 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9]);
