@@ -26,7 +26,6 @@ from .catalogue import CatalogueError
 from .codegen import c, casadi_, report, view
 from .geometry.series import TARGETS
 from . import verify
-from .verify import VerificationError, check
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = ROOT / "templates"
@@ -136,6 +135,7 @@ _COST = {"se3": 2, "so3": 1}
 
 
 def _costliest_first() -> list[str]:
+    """The catalogue's names, the slowest to emit (SE(3), Jacobians) first."""
     names = [f.name for f in catalogue.functions()]
     return sorted(names, key=lambda n: -_COST.get(n.split("_")[0], 0) - ("jac" in n))
 
@@ -147,7 +147,8 @@ def _pool() -> ProcessPoolExecutor:
 
 
 def _check_one(i: int) -> str:
-    return check(verify.identities()[i])
+    """The progress line of identity i (VerificationError if it fails)."""
+    return verify.check(verify.identities()[i])
 
 
 def warm() -> None:
@@ -263,7 +264,8 @@ def main(argv=None) -> int:
         return 1
     names = _costliest_first()
     order = [] if args.skip_verify else list(range(len(verify.identities())))
-    with _pool() as pool:
+    pool = _pool()
+    try:
         checks, pending = [], {}
         for k in range(max(len(order), len(names))):
             if k < len(order):
@@ -273,16 +275,19 @@ def main(argv=None) -> int:
         lines = []
         try:
             wait(checks, return_when=FIRST_EXCEPTION)    # a failure stops the build at once
+            failed = [job for job in checks if job.done() and job.exception()]
+            if failed:
+                raise failed[0].exception()
             checked = [job.result() for job in checks]
             views = {n: job.result() for n, job in pending.items()}
             files = render(args.prefix, log=lines.append, views=views)
             new_readme = readme(README.read_text()) if with_readme else None
-        except (VerificationError, CatalogueError) as e:
-            kind = "verification" if isinstance(e, VerificationError) else "the catalogue"
+        except (verify.VerificationError, CatalogueError) as e:
+            kind = "verification" if isinstance(e, verify.VerificationError) else "the catalogue"
             print(f"\n{kind} failed; {args.out} left untouched.\n{e}", file=sys.stderr)
-            for job in checks + list(pending.values()):
-                job.cancel()
             return 1
+    finally:                          # on failure, drop the work not yet started
+        pool.shutdown(wait=True, cancel_futures=True)
     if checks:
         print("\n".join(checked) + f"\n  {len(checked)} identities verified")
     print("\n".join(lines))

@@ -1,4 +1,3 @@
-import json
 import sys
 from pathlib import Path
 
@@ -18,22 +17,13 @@ def clib(tmp_path_factory):
 # results; the controller merges them for the report below.
 def pytest_sessionfinish(session):
     if hasattr(session.config, "workeroutput"):              # an xdist worker
-        session.config.workeroutput["rbm"] = json.dumps({
-            "worst": [[list(k), v] for k, v in harness.WORST.items()],
-            "derivatives": [[list(k), list(v)] for k, v in harness.DERIVATIVES.items()],
-            "summary": dict(harness.SUMMARY)})
+        session.config.workeroutput["rbm"] = harness.state()
 
 
 @pytest.hookimpl(optionalhook=True)
 def pytest_testnodedown(node, error):                         # the xdist controller
-    data = json.loads(node.workeroutput.get("rbm", "{}") or "{}")
-    for k, v in data.get("worst", ()):
-        harness.WORST[tuple(k)] = max(harness.WORST[tuple(k)], v)
-    for k, v in data.get("derivatives", ()):
-        before = harness.DERIVATIVES.get(tuple(k), v)
-        harness.DERIVATIVES[tuple(k)] = tuple(max(a, b) for a, b in zip(before, v))
-    for section, lines in data.get("summary", {}).items():
-        harness.SUMMARY[section] += lines
+    if error is None and "rbm" in getattr(node, "workeroutput", {}):  # not a crashed worker
+        harness.merge(node.workeroutput.pop("rbm"))             # once, even if called twice
 
 
 def pytest_terminal_summary(terminalreporter):

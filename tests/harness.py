@@ -10,6 +10,7 @@ nearest π) and 'large' (angle uniform in [π, 20], beyond the range of log).
 from __future__ import annotations
 
 import ctypes
+import json
 import math
 import os
 import subprocess
@@ -119,6 +120,30 @@ def rotation(w, dtype) -> np.ndarray:
 def record(name: str, precision: str, band: str, err: float) -> None:
     key = (name, precision, band)
     WORST[key] = max(WORST[key], err)
+
+
+def record_derivatives(key, errs) -> None:
+    """The worst (value, Jacobian, Hessian) errors of a CasADi check."""
+    before = DERIVATIVES.get(key, (0.0, 0.0, 0.0))
+    DERIVATIVES[key] = tuple(max(a, b) for a, b in zip(before, errs))
+
+
+def state() -> str:
+    """What this process recorded, as JSON (an xdist worker's, for the controller)."""
+    return json.dumps({"worst": [[list(k), v] for k, v in WORST.items()],
+                       "derivatives": [[list(k), list(v)] for k, v in DERIVATIVES.items()],
+                       "summary": dict(SUMMARY)})
+
+
+def merge(text: str) -> None:
+    """Add another process's state() to this one's."""
+    data = json.loads(text)
+    for k, v in data["worst"]:
+        record(*k, v)
+    for k, v in data["derivatives"]:
+        record_derivatives(tuple(k), v)
+    for section, lines in data["summary"].items():
+        SUMMARY[section] += lines
 
 
 def report() -> list[str]:

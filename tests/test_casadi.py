@@ -9,11 +9,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import harness
 import oracle
 import oracle_se3
 import rbm_casadi
 from cases import CASES, error, samples
-from harness import BOUND, DERIVATIVES, ROOT, functions, record
+from harness import BOUND, ROOT, functions, record
 
 SPECS = {f.name: f for f in functions()}
 # 0, tiny, around the Taylor switch points (θ ≈ 8.5e-3 for log, 1.16e-2 for
@@ -76,8 +77,7 @@ def _compare(what, theta, fun, oracle_f, x0, tol):
               for H in oracle.hessian(oracle_f, x_mp)]
     errs = (np.max(np.abs(value - want_v)), np.max(np.abs(jac - want_j)),
             max(np.max(np.abs(h - w)) for h, w in zip(hess, want_h)))
-    before = DERIVATIVES.get((what, theta), (0.0, 0.0, 0.0))
-    DERIVATIVES[(what, theta)] = tuple(max(a, b) for a, b in zip(before, errs))
+    harness.record_derivatives((what, theta), errs)
     assert max(errs) <= tol, f"value / Jacobian / Hessian errors {errs}"
 
 

@@ -58,9 +58,9 @@ def _paired(targets, outputs, printer: CPrinter) -> list[str]:
     are one SSE2/NEON register: where one of the two is the other's sum of
     products plus a lone symbol (the translation in A B), the other gets
     `+ 0.0` in that place, so both have one form and compilers evaluate the
-    pair in vector operations (rbm_se3_compose: 147 instructions become 79)."""
+    pair in vector operations (rbm_se3_compose: 159 instructions a call become 90)."""
     printed = [printer.doprint(e) for e in outputs]
-    if printer.precision.bits != 53:
+    if printer.precision.ctype != "double":
         return printed
     index = [re.fullmatch(r"(\w+)\[(\d+)\]", t) for t in targets]
     for k in range(len(targets) - 1):
@@ -72,13 +72,13 @@ def _paired(targets, outputs, printer: CPrinter) -> list[str]:
                 continue
             s = printer.terms(outputs[short])
             t = printer.terms(outputs[long])
-            lone = [i for i, x in enumerate(t) if x.is_Symbol]
-            if len(t) != len(s) + 1 or not lone:
+            if len(t) != len(s) + 1:
                 continue
-            i = lone[0]
-            if [_shape(x) for x in t[:i] + t[i + 1:]] == [_shape(x) for x in s]:
-                zero = float_literal(sp.Integer(0), printer.precision)
-                printed[short] = printer.sum(s[:i] + [zero] + s[i:])
+            for i in (i for i, x in enumerate(t) if x.is_Symbol):
+                if [_shape(x) for x in t[:i] + t[i + 1:]] == [_shape(x) for x in s]:
+                    zero = float_literal(sp.Integer(0), printer.precision)
+                    printed[short] = printer.sum(s[:i] + [zero] + s[i:])
+                    break
     return printed
 
 

@@ -61,7 +61,9 @@ class CPrinter(C99CodePrinter):
 
     def terms(self, e) -> list:
         """The terms of a sum in printing order: SymPy's, but led by a positive
-        term where there is one (b - a, not -a + b: no sign flip to add)."""
+        term where there is one (b - a, not -a + b: no sign flip to add).
+        With three or more terms this regroups the sum (-a - b + c is
+        evaluated as (c - a) - b), which may change its rounding."""
         terms = self._as_ordered_terms(e, order=None)
         first = next((t for t in terms if not t.could_extract_minus_sign()), None)
         if first is not None and terms[0].could_extract_minus_sign():

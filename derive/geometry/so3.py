@@ -50,8 +50,8 @@ def rodrigues(w, a, b, theta2, name="ww") -> Block:
     b ω ωᵀ is formed as b (ω_i ω_j) on and above the diagonal and mirrored:
     the products (lets named name00 … name22) are those of θ² on the
     diagonal, and this form lets compilers keep float code scalar where
-    (b ω_i) ω_j tempted them into slow SIMD shuffles (so3_exp_f: 106 → 89
-    instructions with GCC 12 on x86-64).
+    (b ω_i) ω_j tempted them into slow SIMD shuffles (so3_exp_f: 120 → 104
+    instructions a call with GCC 12 on x86-64, make bench).
     """
     w = sp.Matrix(w)
     ww = {(i, j): sp.Symbol(f"{name}{i}{j}", real=True) for i in range(3) for j in range(i, 3)}
@@ -166,7 +166,7 @@ def log_series(precision: Precision):
 # Near π the axis comes from the symmetric part of R (below π − δ0 from v):
 # cos θ < −NEAR_PI_COS, i.e. π − θ < δ0 = acos(NEAR_PI_COS) ≈ 0.318.
 NEAR_PI_COS = sp.Rational(95, 100)
-MIDDLE_SIN2 = sp.Rational(1, 20)        # sin²θ ≥ 1 − 0.95² > 0.0975 there, for a rotation
+MIDDLE_SIN2 = sp.Rational(1, 20)        # sin²θ ≥ 1 − 0.95² = 0.0975 there, for a rotation
 
 
 def eighth_tangent(theta_max) -> sp.Rational:
@@ -279,7 +279,7 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
                      leaf((fv,) + flat(v) + ((kv,) if cot else ()), lets=[
                          Let(ca, sp.Abs(c)), Choose((g,), angle_over_sine(ca, x, precision)),
                          Choose((fv,) + ((kv,) if cot else ()), sides)]),
-                     "cos theta >= -0.95: u = v")]
+                     "cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v")]
     else:
         branches = [(c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
                                   lets=[Choose((g,), theta_over_sin)]),

@@ -8,7 +8,7 @@ import sympy as sp
 
 from ..geometry import so3
 from ..geometry.series import PRECISIONS, TARGETS
-from . import h, identity, max_error, resolve, unit_vector
+from . import h, identity, max_error, resolve, taken, unit_vector, unreached
 
 p, q, t = sp.symbols("p q t", real=True)
 n = unit_vector(p, q)                         # rotation axis
@@ -115,13 +115,18 @@ def rotation_vectors(rng):
 # polynomials, so it is measured in units of roundoff u of each precision.
 
 def _log_exp_error():
+    """log(exp ω) = ω in units of u, every branch of log reached."""
     rng = random.Random(1)
     worst = 0
     for precision in TARGETS:
-        pairs = []
+        pairs, reached, block = [], [], so3.log(R_SYM, precision)
         for w in rotation_vectors(rng):
             R = so3.exp(W_SYM, precision).evaluate(dict(zip(W_SYM, w)))
-            pairs.append((so3.log(R_SYM, precision).evaluate(dict(zip(R_SYM, R))), list(w)))
+            got, labels = taken(block, dict(zip(R_SYM, R)))
+            reached.append(labels)
+            pairs.append((got, list(w)))
+        if unreached(block, reached):
+            raise AssertionError(f"branches not reached: {unreached(block, reached)}")
         worst = max(worst, max_error(pairs) / precision.unit_roundoff)
     return worst
 
@@ -149,6 +154,7 @@ def _series_error():
     jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
                  for symbols in ((so3.C,), (so3.B1, so3.C1))]
     jacobians += [(p, f(p)) for p in PRECISIONS for f in (so3.atan_series, so3.exp_series)]
+    jacobians += [(p, so3.atan_series(p, sp.acos(so3.NEAR_PI_COS))) for p in PRECISIONS]
     for precision, series in list(_all_series()) + jacobians:
         for k in range(1, 33):
             y = series.y_switch * sp.Rational(k, 32)

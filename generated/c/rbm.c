@@ -191,7 +191,7 @@ void rbm_so3_log(const double R[9], double w[3])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -287,7 +287,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -685,7 +685,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -799,7 +799,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -913,7 +913,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -1026,7 +1026,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -1142,7 +1142,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -1307,7 +1307,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -2089,7 +2089,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -2263,7 +2263,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -3517,7 +3517,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -3627,7 +3627,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -8432,7 +8432,7 @@ void rbm_se3_log(const double T[16], double xi[6])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -8560,7 +8560,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -8896,7 +8896,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -9048,7 +9048,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -9200,7 +9200,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -9345,7 +9345,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -9493,7 +9493,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const double cos_abs = fabs(cos_theta);
                 double g;
                 {
@@ -9722,7 +9722,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const float cos_abs = fabsf(cos_theta);
                 float g;
                 {
@@ -11410,7 +11410,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const double cos_abs = fabs(cos_theta);
                 double g;
                 {
@@ -11802,7 +11802,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const float cos_abs = fabsf(cos_theta);
                 float g;
                 {

@@ -174,7 +174,7 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -284,7 +284,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {

@@ -64,14 +64,15 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  * Then t = 4 q_k^2, q_k = t s and q_j = 4 q_k q_j . s with s = +/-1/(2sqrt t),
  * the sign that of 4 q_k w, so that w >= 0.
  *
- * No clamp is needed: for any matrix, the rounded t of the branch taken is
- * at least 1, so s <= 1/2.  For w, tr R >= R_jj for each j makes the
- * largest R_jj >= 0 (a rounded sum of three negative numbers is below each),
- * so tr R >= 0.  For x (y, z alike), R00 is the largest diagonal entry and
- * tr R < R00: if R00 < 0 the other two are negative too and t - 1 = (R00 -
- * R11) - R22 adds non-negative terms; if R00 >= 0, R00 - R11 >= 0, and where
- * R22 > 0, tr R < R00 gives R11 < -R22 (up to a rounding of R00 <= R00 -
- * R22 + R00), so R00 - R11 - R22 >= R00(1 - O(u)) >= 0.
+ * No clamp is needed: for any finite matrix within the finite bound, the
+ * rounded t of the branch taken is at least 1, so |s| <= 1/2, in the
+ * printed order t = ((R_kk - R_ii) - R_jj) + 1 (t = tr R + 1 for w).  For
+ * w, tr R >= R_jj for each j: were all three negative, their rounded sum
+ * would be below the largest of them, so tr R >= 0.  For k = x, y or z,
+ * R_kk is the largest diagonal entry and a = fl(R_kk - R_ii) >= 0: if R_ii <= 0,
+ * a >= R_kk >= R_jj and fl(a - R_jj) >= 0; if R_jj <= 0, fl(a - R_jj) >= a >= 0;
+ * otherwise all three are positive, the rounded trace is at least each of
+ * them, and the branch of w would have been taken.
  *
  * Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
  *

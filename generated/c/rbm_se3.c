@@ -865,7 +865,7 @@ void rbm_se3_log(const double T[16], double xi[6])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -993,7 +993,7 @@ void rbm_se3_log_f(const float T[16], float xi[6])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -1329,7 +1329,7 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -1481,7 +1481,7 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -1633,7 +1633,7 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -1778,7 +1778,7 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -1926,7 +1926,7 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const double cos_abs = fabs(cos_theta);
                 double g;
                 {
@@ -2155,7 +2155,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const float cos_abs = fabsf(cos_theta);
                 float g;
                 {
@@ -3843,7 +3843,7 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
             const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
             double f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const double cos_abs = fabs(cos_theta);
                 double g;
                 {
@@ -4235,7 +4235,7 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
             const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
             float f, u0, u1, u2, k_half;
             if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-                /* cos theta >= -0.95: u = v */
+                /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
                 const float cos_abs = fabsf(cos_theta);
                 float g;
                 {

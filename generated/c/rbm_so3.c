@@ -186,7 +186,7 @@ void rbm_so3_log(const double R[9], double w[3])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -282,7 +282,7 @@ void rbm_so3_log_f(const float R[9], float w[3])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -680,7 +680,7 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -794,7 +794,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -908,7 +908,7 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
     const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
     double f, u0, u1, u2;
     if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const double cos_abs = fabs(cos_theta);
         double g;
         {
@@ -1021,7 +1021,7 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
     const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
     float f, u0, u1, u2;
     if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-        /* cos theta >= -0.95: u = v */
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
         const float cos_abs = fabsf(cos_theta);
         float g;
         {
@@ -1137,7 +1137,7 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -1302,7 +1302,7 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
@@ -2084,7 +2084,7 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
         const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
         double f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const double cos_abs = fabs(cos_theta);
             double g;
             {
@@ -2258,7 +2258,7 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
         const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
         float f, u0, u1, u2, k_half;
         if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
-            /* cos theta >= -0.95: u = v */
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
             const float cos_abs = fabsf(cos_theta);
             float g;
             {
