@@ -236,62 +236,75 @@ def log_parts(R: sp.Matrix, precision: Precision, cot: bool = False) -> Block:
     f = θ/sin θ = π/sin θ − (π − θ)/sin(π − θ), whose error is a few units
     of roundoff times θ/sin θ ≤ 10 (the axis of a rounded R is as accurate).
     """
-    c, cp, x, xp, f, g, gp, omc = sp.symbols(
-        "cos_theta cos_theta_pos s2 s2_pos f g g_pi one_minus_cos", real=True)
+    c, x, f, omc = sp.symbols("cos_theta s2 f one_minus_cos", real=True)
     v = sp.Matrix(sp.symbols("v0:3", real=True))
     u = sp.Matrix(sp.symbols("u0:3", real=True))
-
-    n_lets, r, rho = symmetric_axis(R, c, omc)
-    sin_signed = sp.Symbol("sin_signed", real=True)             # v·n = ± sin θ
-    lets_pi = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets + [
-        Let(sin_signed, sp.Mul(rho, (v.T * r)[0], evaluate=False))]
-    if precision.polynomial_trig:     # φ = π − θ ≤ δ0: 2 atan(v·n/(1 − cos θ)) = ±φ
-        sc = sp.Symbol("sin_clamped", real=True)   # |v·n| ≤ 1 but for rounding; bounds
-        lets_pi += [Let(sc, sp.Max(sp.Min(sin_signed, 1), -1)),       # f for any matrix
-                    Choose((gp,), angle_over_sine(-c, sc**2, precision,
-                                                  sp.acos(NEAR_PI_COS)))]
-        angle = copysign(sp.pi, sin_signed) - gp * sc
-    else:
-        angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
-        series = log_series(precision)
-        s = sp.sqrt(xp)
-        theta_over_sin = select(
-            (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
-            (sp.true, leaf((2 * sp.atan(s / (1 + cp)) / s,),
-                           lets=[Let(xp, x, safe=series.x_switch),
-                                 Let(cp, c, safe=sp.Integer(1))]),
-             "2 atan(sin theta / (1 + cos theta)) / sin theta"))
-    f_pi = angle + zero_if_finite(sin_signed)
-    near_pi = leaf((f_pi * rho,) + flat(r) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
-                   lets=lets_pi)       # f u = (f ρ) r
     k = sp.Symbol("k_half", real=True)
-    cot_half = (half(g * (1 + c)),) if cot else ()
-    if precision.polynomial_trig:
-        # u = v for cos θ ≥ 0, and for cos θ ≥ −0.95 as well: one θ/sin θ of
-        # |cos θ| serves θ and π − θ, θ/sin θ = π/sin θ − (π − θ)/sin(π − θ)
-        ca, fv, kv = sp.symbols("cos_abs f_v k_v", real=True)
-        f_mid = sp.pi / sp.sqrt(x) - g
-        sides = select(
-            (c >= 0, leaf((g + zero_if_finite(c),) + cot_half), "cos theta >= 0: theta/sin theta"),
-            (sp.true, leaf((f_mid,) + ((half(f_mid * x / (1 - c)),) if cot else ())),
-             "cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)"))
-        branches = [(sp.Or(c >= 0, sp.And(c >= -NEAR_PI_COS, x >= MIDDLE_SIN2)),
-                     leaf((fv,) + flat(v) + ((kv,) if cot else ()), lets=[
-                         Let(ca, sp.Abs(c)), Choose((g,), angle_over_sine(ca, x, precision)),
-                         Choose((fv,) + ((kv,) if cot else ()), sides)]),
-                     "cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v")]
-    else:
-        branches = [(c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + cot_half,
-                                  lets=[Choose((g,), theta_over_sin)]),
-                     "cos theta >= 0: u = v")]
+    along_v = (_along_v_c if precision.polynomial_trig else _along_v_casadi)(c, x, v, precision,
+                                                                              cot)
     factor_and_direction = select(
-        *branches, (sp.true, near_pi, ("cos theta < -0.95 (or not a rotation)"
-                                       if precision.polynomial_trig else "cos theta < 0")
-                    + ": axis from the symmetric part"))
+        along_v, (sp.true, _near_pi(R, c, v, omc, precision, cot),
+                  ("cos theta < -0.95 (or not a rotation)" if precision.polynomial_trig
+                   else "cos theta < 0") + ": axis from the symmetric part"))
     chosen = (f,) + tuple(u) + ((k,) if cot else ())
     return leaf(flat(f * u) + ((k,) if cot else ()), lets=[Let(c, half(R.trace() - 1))]
                 + [Let(v[i], half(vee(R - R.T)[i])) for i in range(3)]
                 + [Let(x, (v.T * v)[0]), Choose(chosen, factor_and_direction)])
+
+
+def _along_v_c(c, x, v, precision: Precision, cot: bool):
+    """(condition, block, label) of log's branch u = v in C: cos θ ≥ 0, and
+    cos θ ≥ −0.95 as well, where one θ/sin θ of |cos θ| (angle_over_sine)
+    serves θ and π − θ: θ/sin θ = π/sin θ − (π − θ)/sin(π − θ).  The block
+    gives (f, u, [k])."""
+    g, ca, fv, kv = sp.symbols("g cos_abs f_v k_v", real=True)
+    f_mid = sp.pi / sp.sqrt(x) - g
+    sides = select(
+        (c >= 0, leaf((g + zero_if_finite(c),) + ((half(g * (1 + c)),) if cot else ())),
+         "cos theta >= 0: theta/sin theta"),
+        (sp.true, leaf((f_mid,) + ((half(f_mid * x / (1 - c)),) if cot else ())),
+         "cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)"))
+    return (sp.Or(c >= 0, sp.And(c >= -NEAR_PI_COS, x >= MIDDLE_SIN2)),
+            leaf((fv,) + flat(v) + ((kv,) if cot else ()), lets=[
+                Let(ca, sp.Abs(c)), Choose((g,), angle_over_sine(ca, x, precision)),
+                Choose((fv,) + ((kv,) if cot else ()), sides)]),
+            "cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v")
+
+
+def _along_v_casadi(c, x, v, precision: Precision, cot: bool):
+    """(condition, block, label) of log's branch u = v in CasADi, cos θ ≥ 0:
+    θ/sin θ = 2 atan(sin θ/(1 + cos θ))/sin θ, its Taylor series near 0."""
+    g, cp, xp = sp.symbols("g cos_theta_pos s2_pos", real=True)
+    series = log_series(precision)
+    s = sp.sqrt(xp)
+    theta_over_sin = select(
+        (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("sin^2 theta")),
+        (sp.true, leaf((2 * sp.atan(s / (1 + cp)) / s,),
+                       lets=[Let(xp, x, safe=series.x_switch), Let(cp, c, safe=sp.Integer(1))]),
+         "2 atan(sin theta / (1 + cos theta)) / sin theta"))
+    return (c >= 0, leaf((g + zero_if_finite(c),) + flat(v) + ((half(g * (1 + c)),) if cot else ()),
+                         lets=[Choose((g,), theta_over_sin)]),
+            "cos theta >= 0: u = v")
+
+
+def _near_pi(R, c, v, omc, precision: Precision, cot: bool) -> Block:
+    """log's branch near π, (f, u, [k]): u = n from the symmetric part
+    (symmetric_axis), f the signed angle of v·n = ±sin θ and cos θ, ±π −
+    2 atan(v·n/(1 − cos θ)); in C through angle_over_sine of π − θ ≤ δ0."""
+    gp, sin_signed = sp.symbols("g_pi sin_signed", real=True)    # v·n = ± sin θ
+    n_lets, r, rho = symmetric_axis(R, c, omc)
+    lets = [Let(omc, 1 - c, safe=sp.Integer(2))] + n_lets + [
+        Let(sin_signed, sp.Mul(rho, (v.T * r)[0], evaluate=False))]
+    if precision.polynomial_trig:
+        sc = sp.Symbol("sin_clamped", real=True)   # |v·n| ≤ 1 but for rounding; bounds
+        lets += [Let(sc, sp.Max(sp.Min(sin_signed, 1), -1)),          # f for any matrix
+                 Choose((gp,), angle_over_sine(-c, sc**2, precision, sp.acos(NEAR_PI_COS)))]
+        angle = copysign(sp.pi, sin_signed) - gp * sc
+    else:
+        angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)
+    f_pi = angle + zero_if_finite(sin_signed)
+    return leaf((f_pi * rho,) + flat(r) + ((f_pi * sin_signed / twice(omc),) if cot else ()),
+                lets=lets)       # f u = (f ρ) r
 
 
 def symmetric_axis(R, c, omc) -> tuple[list, sp.Matrix, sp.Symbol]:
