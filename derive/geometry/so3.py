@@ -169,20 +169,21 @@ NEAR_PI_COS = sp.Rational(95, 100)
 MIDDLE_SIN2 = sp.Rational(1, 20)        # sin²θ ≥ 1 − 0.95² = 0.0975 there, for a rotation
 
 
-def eighth_tangent(theta_max) -> sp.Rational:
-    """tan(θ/8) for θ ≤ theta_max, rounded up: the domain of atan_series."""
-    return round_to_digits(sp.tan(theta_max / 8), up=True)
+def half_tangent(theta_max, halvings: int) -> sp.Rational:
+    """tan(θ/2^(halvings+1)) for θ ≤ theta_max, rounded up: the domain of
+    atan_series after `halvings` half-angle steps."""
+    return round_to_digits(sp.tan(theta_max / 2**(halvings + 1)), up=True)
 
 
 @lru_cache(maxsize=None)
-def atan_series(precision: Precision, theta_max=sp.pi / 2):
-    """atan(y)/y as a polynomial in y² on |y| ≤ tan(theta_max/8) (rounded up),
-    within u/8 (series.minimax_even; for θ ≤ π/2: 9 terms in double, 5 in
-    float, where Taylor needs 11 and 5)."""
-    return minimax_even(sp.atan(y) / y, y, eighth_tangent(theta_max), precision)
+def atan_series(precision: Precision, theta_max=sp.pi / 2, halvings: int = 2):
+    """atan(y)/y as a polynomial in y² on |y| ≤ half_tangent(theta_max,
+    halvings), within u/8 (series.minimax_even; for θ ≤ π/2 and two halvings:
+    9 terms in double, 5 in float, where Taylor needs 11 and 5)."""
+    return minimax_even(sp.atan(y) / y, y, half_tangent(theta_max, halvings), precision)
 
 
-def angle_over_sine(c, x, precision: Precision, theta_max=sp.pi / 2) -> Block:
+def angle_over_sine(c, x, precision: Precision, theta_max=sp.pi / 2, halvings: int = 2) -> Block:
     """θ/sin θ for θ ∈ [0, theta_max] (theta_max ≤ π/2), from c = cos θ ≥ 0
     and x = sin²θ, without atan and without a branch at θ = 0 (for C).
 
@@ -191,18 +192,25 @@ def angle_over_sine(c, x, precision: Precision, theta_max=sp.pi / 2) -> Block:
     tan(α/2) = sin α/(1 + cos α) and sin α = 2 sin(α/2) cos(α/2)); then
     θ = 8 atan(tan(θ/8)), with atan(z)/z a polynomial in z² ≤ tan²(theta_max/8)
     (atan_series),
-    gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.  The argument
-    is clamped to the polynomial's domain, so that a matrix far from SO(3)
-    gives a finite result (a NaN passes the clamp).
+    gives θ/sin θ = 2 A(x/(16 p²)) / p, A(z²) = atan(z)/z.  Halving once
+    (for a small theta_max): tan(θ/4) = sin θ / (2 p), p = cos(θ/2) (1 +
+    cos(θ/2)), and θ/sin θ = 2 A(x/(4 p²)) / p, one square root fewer.  The
+    argument is clamped to the polynomial's domain, so that a matrix far from
+    SO(3) gives a finite result (a NaN passes the clamp).
     """
     m2, c2, m4, c4, p, t2, z2 = sp.symbols(
-        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth",
-        real=True)
-    series = atan_series(precision, theta_max)
-    return leaf((2 * series.polynomial(0, z2) / p,), lets=[
-        Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2)), Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)),
-        Let(p, c2 * c4 * (1 + c4)), Let(t2, x / (16 * p**2)),
-        Let(z2, sp.Min(t2, eighth_tangent(theta_max)**2))])
+        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth"
+        if halvings == 2 else
+        "cos2_half cos_half_theta _ _ p_quarter t2_quarter tan2_quarter", real=True)
+    series = atan_series(precision, theta_max, halvings)
+    lets = [Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2))]
+    if halvings == 2:
+        lets += [Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)), Let(p, c2 * c4 * (1 + c4)),
+                 Let(t2, x / (16 * p**2))]
+    else:
+        lets += [Let(p, c2 * (1 + c2)), Let(t2, x / (4 * p**2))]
+    return leaf((2 * series.polynomial(0, z2) / p,),
+                lets=lets + [Let(z2, sp.Min(t2, half_tangent(theta_max, halvings)**2))])
 
 
 def log(R: sp.Matrix, precision: Precision) -> Block:
@@ -298,7 +306,8 @@ def _near_pi(R, c, v, omc, precision: Precision, cot: bool) -> Block:
     if precision.polynomial_trig:
         sc = sp.Symbol("sin_clamped", real=True)   # |v·n| ≤ 1 but for rounding; bounds
         lets += [Let(sc, sp.Max(sp.Min(sin_signed, 1), -1)),          # f for any matrix
-                 Choose((gp,), angle_over_sine(-c, sc**2, precision, sp.acos(NEAR_PI_COS)))]
+                 Choose((gp,), angle_over_sine(-c, sc**2, precision, sp.acos(NEAR_PI_COS),
+                                               halvings=1))]
         angle = copysign(sp.pi, sin_signed) - gp * sc
     else:
         angle = copysign(sp.pi, sin_signed) - 2 * sp.atan(sin_signed / omc)

@@ -154,7 +154,7 @@ def _series_error():
     jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
                  for symbols in ((so3.C,), (so3.B1, so3.C1))]
     jacobians += [(p, f(p)) for p in PRECISIONS for f in (so3.atan_series, so3.exp_series)]
-    jacobians += [(p, so3.atan_series(p, sp.acos(so3.NEAR_PI_COS))) for p in PRECISIONS]
+    jacobians += [(p, so3.atan_series(p, sp.acos(so3.NEAR_PI_COS), 1)) for p in PRECISIONS]
     for precision, series in list(_all_series()) + jacobians:
         for k in range(1, 33):
             y = series.y_switch * sp.Rational(k, 32)

@@ -250,12 +250,10 @@ void rbm_so3_log(const double R[9], double w[3])
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
             const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
         }
         f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -346,12 +344,10 @@ void rbm_so3_log_f(const float R[9], float w[3])
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
             const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
         }
         f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -744,12 +740,10 @@ void rbm_so3_minus(const double R2[9], const double R1[9], double w[3])
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
             const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
         }
         f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -858,12 +852,10 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3])
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
             const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
         }
         f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -972,12 +964,10 @@ double rbm_so3_dist(const double R1[9], const double R2[9])
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
             const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
         }
         f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -1085,12 +1075,10 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9])
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
             const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
         }
         f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -1201,12 +1189,10 @@ void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
                 const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
             }
             f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
             u0 = r0;
@@ -1366,12 +1352,10 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
                 const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
             }
             f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
             u0 = r0;
@@ -2153,12 +2137,10 @@ void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], d
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
                 const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
             }
             const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -2327,12 +2309,10 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
                 const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
             }
             const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -3576,12 +3556,10 @@ void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle)
         {
             const double cos2_half = 0.5*(1.0 - cos_theta);
             const double cos_half_theta = sqrt(cos2_half);
-            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-            const double cos_quarter_theta = sqrt(cos2_quarter);
-            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-            const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-            g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
         }
         f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -3686,12 +3664,10 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle)
         {
             const float cos2_half = 0.5F*(1.0F - cos_theta);
             const float cos_half_theta = sqrtf(cos2_half);
-            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-            const float cos_quarter_theta = sqrtf(cos2_quarter);
-            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-            const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-            const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-            g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
         }
         f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
         u0 = r0;
@@ -8496,12 +8472,10 @@ void rbm_se3_log(const double T[16], double xi[6])
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
                 const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
             }
             const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -8624,12 +8598,10 @@ void rbm_se3_log_f(const float T[16], float xi[6])
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
                 const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
             }
             const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -8960,12 +8932,10 @@ void rbm_se3_minus(const double T2[16], const double T1[16], double xi[6])
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
                 const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
             }
             const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -9112,12 +9082,10 @@ void rbm_se3_minus_f(const float T2[16], const float T1[16], float xi[6])
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
                 const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
             }
             const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -9264,12 +9232,10 @@ double rbm_se3_dist(const double T1[16], const double T2[16])
             {
                 const double cos2_half = 0.5*(1.0 - cos_theta);
                 const double cos_half_theta = sqrt(cos2_half);
-                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                const double cos_quarter_theta = sqrt(cos2_quarter);
-                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
             }
             const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -9409,12 +9375,10 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
             {
                 const float cos2_half = 0.5F*(1.0F - cos_theta);
                 const float cos_half_theta = sqrtf(cos2_half);
-                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                const float cos_quarter_theta = sqrtf(cos2_quarter);
-                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
             }
             const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
             f = rho*t5;
@@ -9557,12 +9521,10 @@ void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
                     const double cos_half_theta = sqrt(cos2_half);
-                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                    const double cos_quarter_theta = sqrt(cos2_quarter);
-                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                    const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                    const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                    const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                    g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
                 }
                 const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
                 f = rho*t5;
@@ -9786,12 +9748,10 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
                     const float cos_half_theta = sqrtf(cos2_half);
-                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                    const float cos_quarter_theta = sqrtf(cos2_quarter);
-                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                    g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                    const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                    const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                    const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                    g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
                 }
                 const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
                 f = rho*t5;
@@ -11474,12 +11434,10 @@ void rbm_se3_minus_jac(const double T2[16], const double T1[16], double J_T2[36]
                 {
                     const double cos2_half = 0.5*(1.0 - cos_theta);
                     const double cos_half_theta = sqrt(cos2_half);
-                    const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
-                    const double cos_quarter_theta = sqrt(cos2_quarter);
-                    const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
-                    const double t2_eighth = 0.0625*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const double tan2_eighth = ((t2_eighth) > 0.0016 ? 0.0016 : (t2_eighth));
-                    g_pi = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1108207426725652*tan2_eighth - 0.1428568526556903) + 0.19999999990715675) - 0.3333333333333287) + 2.0)/p_eighth;
+                    const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                    const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                    const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                    g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
                 }
                 const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
                 f = rho*t5;
@@ -11866,12 +11824,10 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
                 {
                     const float cos2_half = 0.5F*(1.0F - cos_theta);
                     const float cos_half_theta = sqrtf(cos2_half);
-                    const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
-                    const float cos_quarter_theta = sqrtf(cos2_quarter);
-                    const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
-                    const float t2_eighth = 0.0625F*(sin_clamped*sin_clamped)/(p_eighth*p_eighth);
-                    const float tan2_eighth = ((t2_eighth) > 0.0016F ? 0.0016F : (t2_eighth));
-                    g_pi = (2.0F*tan2_eighth*(0.19977167F*tan2_eighth - 0.33333328F) + 2.0F)/p_eighth;
+                    const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                    const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                    const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                    g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
                 }
                 const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
                 f = rho*t5;

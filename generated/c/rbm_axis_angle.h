@@ -87,24 +87,24 @@ int rbm_axis_angle_to_rot_f(const float axis[3], float angle, float R[9]);
  *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / axis w/|w|, angle |w|
  *   65 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / identity: axis (1, 0, 0), angle 0
  *   70 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / axis w/|w|, angle |w|
- *   77 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   78 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   78 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   75 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   80 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   76 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   81 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   76 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   81 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  *
  * rbm_rot_to_axis_angle_f (float):
  *   56 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / identity: axis (1, 0, 0), angle 0
  *   61 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / axis w/|w|, angle |w|
  *   57 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / identity: axis (1, 0, 0), angle 0
  *   62 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / axis w/|w|, angle |w|
- *   73 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
- *   78 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
- *   74 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
- *   79 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
- *   74 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
- *   79 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+ *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
+ *   74 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+ *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
+ *   75 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+ *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
+ *   75 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_axis_angle(const double R[9], double axis[3], double *angle);

@@ -119,16 +119,16 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  * rbm_so3_log (double):
  *   57 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   58 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   70 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   71 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   71 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_log_f (float):
  *   49 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   50 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   66 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   67 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   67 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -248,16 +248,16 @@ void rbm_so3_plus_f(const float R[9], const float w[3], float Rn[9]);
  * rbm_so3_minus (double):
  *   102 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   103 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   115 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   116 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   116 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   114 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   114 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_minus_f (float):
  *   94 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   95 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   111 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   107 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   108 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   108 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus(const double R2[9], const double R1[9], double w[3]);
@@ -283,16 +283,16 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
  * rbm_so3_dist (double):
  *   111 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   112 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   124 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   125 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   125 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   122 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   123 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   123 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  *
  * rbm_so3_dist_f (float):
  *   103 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
  *   104 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
- *   120 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
- *   121 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
- *   121 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   116 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   117 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   117 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_so3_dist(const double R1[9], const double R2[9]);
@@ -322,15 +322,15 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  *   213 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   240 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 10 terms
  *   211 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
- *   225 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   252 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   226 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   253 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   226 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   253 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
- *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   223 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   250 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   224 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   251 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 10 terms
+ *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  *
  * rbm_so3_interp_f (float):
  *   204 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / theta < 0.32: Taylor polynomials in theta^2, 3 terms
@@ -339,15 +339,15 @@ float rbm_so3_dist_f(const float R1[9], const float R2[9]);
  *   205 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   218 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta < 3.2: polynomials in theta^2, 6 terms
  *   203 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / sin and cos of theta/2
- *   221 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   234 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   219 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
- *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   235 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   220 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
- *   222 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   235 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
- *   220 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
+ *   217 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   230 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   215 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / sin and cos of theta/2
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   231 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / sin and cos of theta/2
+ *   218 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   231 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta < 3.2: polynomials in theta^2, 6 terms
+ *   216 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / sin and cos of theta/2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_interp(const double R1[9], const double R2[9], double s, double R[9]);
@@ -571,24 +571,24 @@ void rbm_so3_plus_jac_f(const float R[9], const float w[3], float J_R[9], float 
  *   139 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
  *   143 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta^2 < 0.0004: Taylor series, 3 terms
  *   141 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   154 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   155 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   155 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
- *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   152 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   150 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   153 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0004: Taylor series, 3 terms
+ *   151 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_minus_jac_f (float):
  *   131 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / theta^2 < 0.0289: Taylor series, 2 terms
  *   131 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / (1 - (theta/2) cot(theta/2)) / theta^2
  *   133 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / theta^2 < 0.0289: Taylor series, 2 terms
  *   133 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / (1 - (theta/2) cot(theta/2)) / theta^2
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   148 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
- *   149 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   144 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / theta^2 < 0.0289: Taylor series, 2 terms
+ *   145 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_minus_jac(const double R2[9], const double R1[9], double J_R2[9], double J_R1[9]);
