@@ -40,8 +40,11 @@ class Arg:
         return self.rows * self.cols
 
     def symbols(self) -> sp.Matrix:
-        """The input as a matrix of real symbols named name_0 … name_{size-1}."""
-        names = [f"{self.name}_{i}" for i in range(self.size)]
+        """The input as a matrix of real symbols named name_0 … name_{size-1},
+        the indices zero-padded to one width (T_00 … T_15), so that sums are
+        printed in the order of the entries."""
+        width = len(str(self.size - 1))
+        names = [f"{self.name}_{i:0{width}d}" for i in range(self.size)]
         return sp.Matrix(self.rows, self.cols, sp.symbols(names, real=True))
 
 
