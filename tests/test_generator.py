@@ -152,3 +152,28 @@ def test_reads_includes_branch_conditions():
                                                  (sp.true, leaf((-x[0],)), "else")),
                  (vector("x", 3),), (vector("y", 1),), bad_input="any")
     assert f.reads(DOUBLE) == ((True, True, False),)
+
+
+def test_simd_pairs_and_one_sign_flip():
+    """The C emitter's rewrites for the compiler (derive/codegen): in double,
+    A B pads the entry beside each translation with + 0.0 (not in float);
+    −Rᵀt negates one shared factor instead of three sums; both keep values."""
+    from itertools import count
+    from derive.codegen import c, lower
+    compose, inverse = (next(f for f in functions() if f.name == n)
+                        for n in ("se3_compose", "se3_inverse"))
+    double, single = (c.variant(compose, "rbm_", p).body for p in (DOUBLE, FLOAT))
+    assert [line for line in double if "+ 0.0;" in line] == [
+        "    C[2] = A_00*B_02 + A_01*B_06 + A_02*B_10 + 0.0;",
+        "    C[6] = A_04*B_02 + A_05*B_06 + A_06*B_10 + 0.0;",
+        "    C[10] = A_08*B_02 + A_09*B_06 + A_10*B_10 + 0.0;"]
+    assert not any("0.0F;" in line and "+" in line for line in single if "C[" in line)
+    body = c.variant(inverse, "rbm_", DOUBLE).body
+    assert sum(" = -" in line for line in body) == 1          # n = −t_x, once
+    assert not any("= -" in line for line in body if "Ti[" in line)
+    T = sp.symbols("T0:12", real=True)
+    sums = [-T[0] * T[3] - T[4] * T[7] - T[8] * T[11], -T[1] * T[3] - T[5] * T[7] - T[9] * T[11]]
+    (flip,), out = lower._shared_negation(sums, count())
+    at = {s: sp.Rational(k + 2, 7) for k, s in enumerate(T)}
+    at[flip.name] = flip.expr.xreplace(at)
+    assert [e.xreplace(at) for e in out] == [e.xreplace(at) for e in sums]
