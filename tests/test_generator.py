@@ -163,11 +163,12 @@ def test_simd_pairs_and_one_sign_flip():
     compose, inverse = (next(f for f in functions() if f.name == n)
                         for n in ("se3_compose", "se3_inverse"))
     double, single = (c.variant(compose, "rbm_", p).body for p in (DOUBLE, FLOAT))
-    assert [line for line in double if "+ 0.0;" in line] == [
-        "    C[2] = A_00*B_02 + A_01*B_06 + A_02*B_10 + 0.0;",
-        "    C[6] = A_04*B_02 + A_05*B_06 + A_06*B_10 + 0.0;",
-        "    C[10] = A_08*B_02 + A_09*B_06 + A_10*B_10 + 0.0;"]
-    assert not any("0.0F;" in line and "+" in line for line in single if "C[" in line)
+    padded = {int(line.split("[")[1].split("]")[0]) for line in double
+              if line.strip().startswith("C[") and "0.0" in line.split("=")[1]
+              and "+" in line}
+    translation = {4 * i + 3 for i in range(3)}             # C[3], C[7], C[11]: R_A t_B + t_A
+    assert padded == {k - 1 for k in translation}           # their pair partners, 2m
+    assert not any("+ 0.0F" in line for line in single)
     body = c.variant(inverse, "rbm_", DOUBLE).body
     assert sum(" = -" in line for line in body) == 1          # n = −t_x, once
     assert not any("= -" in line for line in body if "Ti[" in line)

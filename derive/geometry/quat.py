@@ -115,8 +115,8 @@ def from_rot(R, precision: Precision) -> Block:
         # 4w² = 1 + tr R, with the trace the conditions computed
         lets = [Let(t, P[0][0].subs(R[0, 0], tr - R[1, 1] - R[2, 2]) if k == 0 else P[k][k],
                     safe=sp.Integer(1))]
-        half = sp.Rational(1, 2) if k == 0 else copysign(sp.Rational(1, 2), P[k][0])
-        lets.append(Let(s, half / sp.sqrt(t)))       # the sign of a constant: 2 operations
+        signed_half = sp.Rational(1, 2) if k == 0 else copysign(sp.Rational(1, 2), P[k][0])
+        lets.append(Let(s, signed_half / sp.sqrt(t)))   # the sign of a constant: 2 operations
         q = [t * s if j == k else P[k][j] * s for j in range(4)]
         return leaf(q, lets=lets)
 

@@ -205,13 +205,14 @@ def _jacobian_blocks(v, w, right: bool, inverse_: bool, tag: str = "") -> tuple[
     must be in scope; `tag` keeps the names of two such blocks apart."""
     sign = -1 if right else 1
     Js, Qs, Ps = (sp.Matrix(3, 3, list(named(p + tag, 9))) for p in ("J", "Q", "P"))
+    products = "ww" + tag           # ω_i ω_j, shared by the Rodrigues forms below
     if inverse_:
-        Jb = so3.rodrigues(sign * w, -sp.Rational(1, 2), E, THETA2, name="ww" + tag)
+        Jb = so3.rodrigues(sign * w, -sp.Rational(1, 2), E, THETA2, name=products)
     else:
-        Jb = so3.rodrigues(sign * w, B, C, THETA2, name="ww" + tag)
+        Jb = so3.rodrigues(sign * w, B, C, THETA2, name=products)
     lets = list(Jb.lets) + [Let(Js[i], e) for i, e in enumerate(Jb.result)]
     if inverse_:          # Q needs Jl(±ω) itself: its entries from b and c
-        Jl = so3.rodrigues(sign * w, B, C, THETA2, name="ww" + tag)
+        Jl = so3.rodrigues(sign * w, B, C, THETA2, name=products)
         Jf = sp.Matrix(3, 3, list(named("F" + tag, 9)))
         lets += list(Jl.lets) + [Let(Jf[i], e) for i, e in enumerate(Jl.result)]
     else:

@@ -88,6 +88,16 @@ def near_zero(precision: Precision) -> sp.Rational:
                + [jacobian_small_series(s, precision).x_switch for s in ((C,), (B1, C1))])
 
 
+def _near_zero_branch(x, precision: Precision, polynomials, terms: int) -> list:
+    """[(condition, block, label)] of the C branch below near_zero (none in
+    CasADi): `polynomials`, the SMALL_TERMS Taylor polynomials in θ² = x."""
+    if not precision.polynomial_trig:
+        return []
+    return [(x < near_zero(precision), leaf(polynomials),
+             f"theta < {float(sp.sqrt(near_zero(precision))):.6g}: Taylor polynomials in "
+             f"theta^2, {terms} terms")]
+
+
 def half_angle(x, precision: Precision) -> Block:
     """(sin h / h, cos h) for h = θ/2, from x = θ² (the coefficients of exp
     and of the quaternion of a rotation vector).
@@ -101,15 +111,10 @@ def half_angle(x, precision: Precision) -> Block:
     xp, h = sp.symbols("theta2_pos half_theta", real=True)
     series = exp_series(precision)
     x_max = 4 * series.x_switch                       # θ² = 4 h²
-    small = []
-    if precision.polynomial_trig:
-        near = exp_small_series(precision)
-        small = [(x < near_zero(precision), leaf((near.polynomial(0, x, sp.Rational(1, 4)),
-                                                   near.polynomial(1, x, sp.Rational(1, 4)))),
-                  f"theta < {float(sp.sqrt(near_zero(precision))):.6g}: Taylor polynomials "
-                  f"in theta^2, {near.terms} terms")]
+    near = exp_small_series(precision)
     return select(
-        *small,
+        *_near_zero_branch(x, precision, [near.polynomial(i, x, sp.Rational(1, 4))
+                                          for i in range(2)], near.terms),
         (x < x_max, leaf((series.polynomial(0, x, sp.Rational(1, 4)),
                             series.polynomial(1, x, sp.Rational(1, 4)))),
          f"theta < {float(2 * series.y_switch):.6g}: polynomials in theta^2, "
@@ -198,17 +203,17 @@ def angle_over_sine(c, x, precision: Precision, theta_max=sp.pi / 2, halvings: i
     argument is clamped to the polynomial's domain, so that a matrix far from
     SO(3) gives a finite result (a NaN passes the clamp).
     """
-    m2, c2, m4, c4, p, t2, z2 = sp.symbols(
-        "cos2_half cos_half_theta cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth"
-        if halvings == 2 else
-        "cos2_half cos_half_theta _ _ p_quarter t2_quarter tan2_quarter", real=True)
-    series = atan_series(precision, theta_max, halvings)
+    m2, c2 = sp.symbols("cos2_half cos_half_theta", real=True)
     lets = [Let(m2, half(1 + c)), Let(c2, sp.sqrt(m2))]
     if halvings == 2:
+        m4, c4, p, t2, z2 = sp.symbols(
+            "cos2_quarter cos_quarter_theta p_eighth t2_eighth tan2_eighth", real=True)
         lets += [Let(m4, half(1 + c2)), Let(c4, sp.sqrt(m4)), Let(p, c2 * c4 * (1 + c4)),
                  Let(t2, x / (16 * p**2))]
     else:
+        p, t2, z2 = sp.symbols("p_quarter t2_quarter tan2_quarter", real=True)
         lets += [Let(p, c2 * (1 + c2)), Let(t2, x / (4 * p**2))]
+    series = atan_series(precision, theta_max, halvings)
     return leaf((2 * series.polynomial(0, z2) / p,),
                 lets=lets + [Let(z2, sp.Min(t2, half_tangent(theta_max, halvings)**2))])
 
@@ -463,15 +468,10 @@ def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
     cos h and c)."""
     series = jacobian_series(symbols, precision)
     closed = jacobian_closed_branch()
-    small = []
-    if precision.polynomial_trig:
-        near = jacobian_small_series(symbols, precision)
-        small = [(x < near_zero(precision),
-                  leaf([near.polynomial(i, x) for i in range(len(symbols))]),
-                  f"theta < {float(sp.sqrt(near_zero(precision))):.6g}: Taylor polynomials "
-                  f"in theta^2, {near.terms} terms")]
+    near = jacobian_small_series(symbols, precision)
     return select(
-        *small,
+        *_near_zero_branch(x, precision, [near.polynomial(i, x) for i in range(len(symbols))],
+                           near.terms),
         (x < series.x_switch, leaf([series.polynomial(i, x) for i in range(len(symbols))]),
          f"theta < {float(series.y_switch):.6g}: Taylor polynomials in theta^2, "
          f"{series.terms} terms"),
