@@ -23,11 +23,12 @@ from typing import Callable
 import numpy as np
 
 import oracle
+import oracle_lines as lines
 import oracle_se3 as se3
-from harness import BANDS, BOUND, DTYPE, rotation, rotation_vector
+from harness import BANDS, BOUND, DTYPE, angle, rotation, rotation_vector
 
 COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
-         "non_unit": 24, "gimbal": 24, "lock": 8}
+         "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
 QUAT_BANDS = BANDS + ("non_unit",)
@@ -518,6 +519,194 @@ SE3_CASES = {
                         _se3_act_jac, rotations=frozenset({0}), relative=True),
 }
 CASES.update(SE3_CASES)
+
+
+# ----------------------------------------------------- lines and screws
+PARALLEL = {"double": 2.0 ** -26, "float": 2.0 ** -11.5}   # sin α of the switch: √ε
+
+
+def _unit(rng):
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def line(rng, dtype=np.float64):
+    """The line through a point (as `translation`) along a random unit direction."""
+    s, c = _unit(rng), translation(rng)
+    return np.concatenate([s, np.cross(c, s)]).astype(dtype)
+
+
+def dual_vector(rng, dtype=np.float64):
+    """A screw: a line times a magnitude in [0.1, 10], with a pitch in [−2, 2]."""
+    L = line(rng)
+    m, k = 10 ** rng.uniform(-1, 1), rng.uniform(-2, 2)
+    return np.concatenate([m * L[:3], m * (L[3:] + k * L[:3])]).astype(dtype)
+
+
+def _line_pair(rng, band, dtype):
+    """Two lines: independent ('random'), or at an angle log-uniform in
+    [1e-12, 1e-2], either way round, away from the precision's parallel
+    switch by a factor of 10 ('parallel')."""
+    L1 = line(rng, dtype)
+    if band == "random":
+        return L1, line(rng, dtype)
+    switch = PARALLEL["double" if dtype == np.float64 else "float"]
+    while True:
+        alpha = 10 ** rng.uniform(-12, -2)
+        if not switch / 10 < alpha < switch * 10:
+            break
+    s1 = L1[:3].astype(np.float64)
+    across = np.cross(s1, _unit(rng))
+    s2 = np.cos(alpha) * s1 + np.sin(alpha) * across / np.linalg.norm(across)
+    s2 *= 1 if rng.random() < 0.5 else -1
+    c2 = translation(rng)
+    return L1, np.concatenate([s2, np.cross(c2, s2)]).astype(dtype)
+
+
+def _pair_angle(inputs):
+    s1, s2 = (oracle.to_mp(x)[:3] for x in inputs)
+    x = [s1[1] * s2[2] - s1[2] * s2[1], s1[2] * s2[0] - s1[0] * s2[2],
+         s1[0] * s2[1] - s1[1] * s2[0]]
+    return oracle.mp.sqrt(sum(e * e for e in x)) / oracle.mp.sqrt(
+        sum(e * e for e in s1) * sum(e * e for e in s2))
+
+
+def _thresholds(precision):
+    return {"eps": EPS[precision], "tiny": {"double": 2.2250738585072014e-308,
+                                             "float": 1.1754943508222875e-38}[precision]}
+
+
+def _distance_error(precision, inputs, got):
+    """|d − oracle| with the precision's parallel switch, relative to max(1, d)
+    and divided by the condition number max(1, |c1| + |c2|)/(max(1, d) sin α)
+    of the distance along the common normal (1 for parallel lines)."""
+    want = lines.line_distance(*[oracle.to_mp(x) for x in inputs], **_thresholds(precision))
+    sin_a = _pair_angle(inputs)
+    c = [lines.line_closest_point(oracle.to_mp(x))[:3] for x in inputs]
+    far = max(1, sum(oracle.mp.sqrt(sum(e * e for e in ci)) for ci in c))
+    growth = 1 if sin_a ** 2 <= EPS[precision] else far / max(1, abs(want[0])) / sin_a
+    return float(abs(got[0] - want[0]) / max(1, abs(want[0])) / max(1, growth))
+
+
+def _on_line(p, L):
+    """The distance from p to the line L (unit direction)."""
+    return lines.line_point_distance(L, p)[0]
+
+
+def _common_normal_error(precision, inputs, got):
+    """Against the oracle (with the precision's switch), and the geometry: p1 on
+    L1, p2 on L2, p2 − p1 along n, N = (n, p1 × n); relative to max(1, |p1|,
+    |p2|).  For lines that are not parallel the error is divided by the
+    condition number 1/sin α: rounding the directions by u turns n by u/sin α
+    and moves the feet by that times their distance from the origin."""
+    L1, L2 = (oracle.to_mp(x) for x in inputs)
+    want = lines.line_common_normal(L1, L2, **_thresholds(precision))
+    if want[-1] != got[-1]:
+        return math.inf
+    scale = max(1, max(abs(x) for x in got[6:12]))
+    n, p1, p2 = got[:3], got[6:9], got[9:12]
+
+    def cross(a, b):
+        return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    errs = [max(abs(g - w) for g, w in zip(got, want)) / scale,
+            _on_line(p1, L1) / scale, _on_line(p2, L2) / scale]
+    if got[-1] != 2:
+        errs += [max(abs(a - b) for a, b in zip(cross(p1, n), got[3:6])) / scale,
+                 max(abs(e) for e in cross([b - a for a, b in zip(p1, p2)], n)) / scale]
+    growth = 1 / _pair_angle(inputs) if got[-1] == 0 else 1
+    return float(max(errs) / max(1, growth))
+
+
+def _screw_others(precision, inputs, want):
+    """At φ = π, the axis −s with the slide −t as well."""
+    if not near_pi(want[6], precision):
+        return []
+    return [[-x for x in want[:3]] + list(want[3:7]) + [-want[7], want[8]]]
+
+
+def _zero_dir(make):
+    """`make`, with the direction (the first three entries of the first input) zero in 'zero'."""
+    def sample(rng, band, dtype):
+        x = make(rng, dtype)
+        if band == "zero":
+            x = x.copy()
+            x[:3] = 0
+        return (x,)
+    return sample
+
+
+def _screw_motion(rng, band, dtype):
+    """(s, c, φ, t): a unit s, c a point, φ an angle of the band, t in [−10, 10]."""
+    return (_unit(rng).astype(dtype), translation(rng).astype(dtype),
+            np.array([angle(rng, band)], dtype), np.array([rng.uniform(-10, 10)], dtype))
+
+
+def _displacement(rng, band, dtype):
+    """T of a rotation of the band ('zero': R = I, a pure translation)."""
+    return (transform(rng, band, dtype),)
+
+
+def _scalar_ref(f):
+    return lambda *args: f(*[a[0] if len(a) == 1 else a for a in args])
+
+
+LINE_CASES = {
+    "line_from_points": Case(
+        lambda rng, b, t: (translation(rng).astype(t),) * 2 if b == "zero" else
+        (translation(rng).astype(t), translation(rng).astype(t)),
+        lines.line_from_points, ("random", "zero"), relative=True),
+    "line_from_point_dir": Case(
+        lambda rng, b, t: (translation(rng).astype(t),
+                           (0 if b == "zero" else 1) * translation(rng).astype(t)),
+        lines.line_from_point_dir, ("random", "zero"), relative=True),
+    "line_closest_point": Case(_zero_dir(dual_vector), lines.line_closest_point,
+                               ("random", "zero"), relative=True),
+    "line_normalize": Case(_zero_dir(dual_vector), lines.line_normalize, ("random", "zero"),
+                           relative=True),
+    "line_point_distance": Case(lambda rng, b, t: (dual_vector(rng, t), translation(rng).astype(t)),
+                                lines.line_point_distance, ("random",), relative=True),
+    "line_distance": Case(_line_pair, lines.line_distance, ("random", "parallel"),
+                          error=_distance_error, ill_conditioned=("parallel",)),
+    "line_angle": Case(_line_pair, lines.line_angle, ("random", "parallel")),
+    "line_common_normal": Case(_line_pair, lines.line_common_normal, ("random", "parallel"),
+                               error=_common_normal_error, ill_conditioned=("parallel",)),
+    "line_transform": Case(lambda rng, b, t: (transform(rng, b, t), line(rng, t)),
+                           lines.line_transform, ("random", "small", "near_pi"),
+                           rotations=frozenset({0}), relative=True),
+    "dual_dot": Case(lambda rng, b, t: (dual_vector(rng, t), dual_vector(rng, t)),
+                     lines.dual_dot, ("random",), relative=True),
+    "dual_cross": Case(lambda rng, b, t: (dual_vector(rng, t), dual_vector(rng, t)),
+                       lines.dual_cross, ("random",), relative=True),
+    # k = v·w/v·v: rounding w by u |w| moves k by u |w|/|v|
+    "screw_pitch": Case(_zero_dir(dual_vector), lines.screw_pitch, ("random", "zero"),
+                        growth=lambda inputs: max(1.0, float(np.linalg.norm(inputs[0][3:]) /
+                                                             max(np.linalg.norm(inputs[0][:3]), 1e-300)))),
+    "screw_from_line": Case(lambda rng, b, t: (line(rng, t), np.array([10 ** rng.uniform(-1, 1)], t),
+                                               np.array([rng.uniform(-2, 2)], t)),
+                            _scalar_ref(lines.screw_from_line), ("random",), relative=True),
+    "screw_to_line": Case(_zero_dir(dual_vector), lines.screw_to_line, ("random", "zero"),
+                          relative=True),
+    # c grows like |d|/φ as φ → 0: the error is relative to it ('relative')
+    "se3_to_screw": Case(_displacement, lines.se3_to_screw, ("random", "small", "near_pi", "pi",
+                                                             "zero"),
+                         rotations=frozenset({0}), others=_screw_others, relative=True,
+                         ill_conditioned=("small", "zero")),
+    "screw_to_se3": Case(_screw_motion, _scalar_ref(lines.screw_to_se3),
+                         ("random", "small", "near_pi", "large"), relative=True,
+                         growth=lambda inputs: max(1.0, abs(float(inputs[2][0])) / math.pi)),
+    **{f"screw_{a}": Case(lambda rng, b, t: (np.array([angle(rng, b)], t),
+                                             np.array([rng.uniform(-10, 10)], t)),
+                          _scalar_ref(getattr(lines, f"screw_{a}")), ("random", "large"),
+                          relative=True,
+                          growth=lambda inputs: max(1.0, abs(float(inputs[0][0])) / math.pi))
+       for a in "xyz"},
+    "screw_to_twist": Case(_screw_motion, _scalar_ref(lines.screw_to_twist), ("random",),
+                           relative=True),
+    "twist_to_screw": Case(lambda rng, b, t: (twist(rng, b, t),), lines.twist_to_screw,
+                           ("random", "small", "zero", "large"), relative=True,
+                           ill_conditioned=("small", "zero")),
+}
+CASES.update(LINE_CASES)
 
 
 def bound(name, precision):

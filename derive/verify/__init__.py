@@ -138,8 +138,9 @@ def max_error(pairs) -> sp.Float:
 
 
 def identities():
-    from . import axis_angle, cayley, euler, quat, se3, so3
-    return [i for m in (so3, quat, cayley, axis_angle, euler, se3) for i in m.IDENTITIES]
+    from . import axis_angle, cayley, euler, lines, quat, screw, se3, so3
+    return [i for m in (so3, quat, cayley, axis_angle, euler, se3, lines, screw)
+            for i in m.IDENTITIES]
 
 
 def check(ident: Identity) -> str:

@@ -27,7 +27,9 @@ add_library(rbm STATIC
   rbm_axis_angle.c
   rbm_cayley.c
   rbm_euler.c
+  rbm_line.c
   rbm_quat.c
+  rbm_screw.c
   rbm_se3.c
   rbm_so3.c
   rbm_version.c
@@ -69,7 +71,9 @@ install(FILES
   rbm_axis_angle.h
   rbm_cayley.h
   rbm_euler.h
+  rbm_line.h
   rbm_quat.h
+  rbm_screw.h
   rbm_se3.h
   rbm_so3.h
   rbm_version.h

@@ -12188,3 +12188,1669 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
     J_p[7] = T_09;
     J_p[8] = T_10;
 }
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+int rbm_line_from_points(const double p[3], const double q[3], double L[6])
+{
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    const double q_0 = q[0];
+    const double q_1 = q[1];
+    const double q_2 = q[2];
+    const double e0 = q_0 - p_0;
+    const double e1 = q_1 - p_1;
+    const double e2 = q_2 - p_2;
+    const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+        L[1] = 0.0;
+        L[2] = 0.0;
+        L[3] = 0.0;
+        L[4] = 0.0;
+        L[5] = 0.0;
+        return 1;
+    } else {
+        /* regular */
+        const double inv_n2 = 1.0/sqrt(n2);
+        L[0] = e0*inv_n2;
+        L[1] = e1*inv_n2;
+        L[2] = e2*inv_n2;
+        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
+        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
+        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
+        return 0;
+    }
+}
+#endif
+
+/* rbm_line_from_points_f: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+int rbm_line_from_points_f(const float p[3], const float q[3], float L[6])
+{
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    const float q_0 = q[0];
+    const float q_1 = q[1];
+    const float q_2 = q[2];
+    const float e0 = q_0 - p_0;
+    const float e1 = q_1 - p_1;
+    const float e2 = q_2 - p_2;
+    const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+        L[1] = 0.0F;
+        L[2] = 0.0F;
+        L[3] = 0.0F;
+        L[4] = 0.0F;
+        L[5] = 0.0F;
+        return 1;
+    } else {
+        /* regular */
+        const float inv_n2 = 1.0F/sqrtf(n2);
+        L[0] = e0*inv_n2;
+        L[1] = e1*inv_n2;
+        L[2] = e2*inv_n2;
+        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
+        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
+        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_from_point_dir: The line through p along d (001 eq. 1.25): s = d/|d|, s0 = p x s. */
+int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6])
+{
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    const double d_0 = d[0];
+    const double d_1 = d[1];
+    const double d_2 = d[2];
+    const double n2 = (d_0*d_0) + (d_1*d_1) + (d_2*d_2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        L[0] = (d_0 - d_0) + (d_1 - d_1) + (d_2 - d_2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+        L[1] = 0.0;
+        L[2] = 0.0;
+        L[3] = 0.0;
+        L[4] = 0.0;
+        L[5] = 0.0;
+        return 1;
+    } else {
+        /* regular */
+        const double inv_n2 = 1.0/sqrt(n2);
+        L[0] = d_0*inv_n2;
+        L[1] = d_1*inv_n2;
+        L[2] = d_2*inv_n2;
+        L[3] = inv_n2*(d_2*p_1 - d_1*p_2);
+        L[4] = inv_n2*(d_0*p_2 - d_2*p_0);
+        L[5] = inv_n2*(d_1*p_0 - d_0*p_1);
+        return 0;
+    }
+}
+#endif
+
+/* rbm_line_from_point_dir_f: The line through p along d (001 eq. 1.25): s = d/|d|, s0 = p x s. */
+int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6])
+{
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    const float d_0 = d[0];
+    const float d_1 = d[1];
+    const float d_2 = d[2];
+    const float n2 = (d_0*d_0) + (d_1*d_1) + (d_2*d_2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        L[0] = (d_0 - d_0) + (d_1 - d_1) + (d_2 - d_2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+        L[1] = 0.0F;
+        L[2] = 0.0F;
+        L[3] = 0.0F;
+        L[4] = 0.0F;
+        L[5] = 0.0F;
+        return 1;
+    } else {
+        /* regular */
+        const float inv_n2 = 1.0F/sqrtf(n2);
+        L[0] = d_0*inv_n2;
+        L[1] = d_1*inv_n2;
+        L[2] = d_2*inv_n2;
+        L[3] = inv_n2*(d_2*p_1 - d_1*p_2);
+        L[4] = inv_n2*(d_0*p_2 - d_2*p_0);
+        L[5] = inv_n2*(d_1*p_0 - d_0*p_1);
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+int rbm_line_closest_point(const double L[6], double c[3])
+{
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double n2 = (L_0*L_0) + (L_1*L_1) + (L_2*L_2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        c[0] = (L_3 - L_3) + (L_4 - L_4) + (L_5 - L_5);
+        c[1] = 0.0;
+        c[2] = 0.0;
+        return 1;
+    } else {
+        /* regular */
+        const double t0 = 1.0/n2;
+        c[0] = t0*(L_1*L_5 - L_2*L_4);
+        c[1] = t0*(L_2*L_3 - L_0*L_5);
+        c[2] = t0*(L_0*L_4 - L_1*L_3);
+        return 0;
+    }
+}
+#endif
+
+/* rbm_line_closest_point_f: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+int rbm_line_closest_point_f(const float L[6], float c[3])
+{
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float n2 = (L_0*L_0) + (L_1*L_1) + (L_2*L_2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        c[0] = (L_3 - L_3) + (L_4 - L_4) + (L_5 - L_5);
+        c[1] = 0.0F;
+        c[2] = 0.0F;
+        return 1;
+    } else {
+        /* regular */
+        const float t0 = 1.0F/n2;
+        c[0] = t0*(L_1*L_5 - L_2*L_4);
+        c[1] = t0*(L_2*L_3 - L_0*L_5);
+        c[2] = t0*(L_0*L_4 - L_1*L_3);
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+int rbm_line_normalize(const double L[6], double Ln[6])
+{
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double n2 = (L_0*L_0) + (L_1*L_1) + (L_2*L_2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        Ln[0] = (L_3 - L_3) + (L_4 - L_4) + (L_5 - L_5);
+        Ln[1] = 0.0;
+        Ln[2] = 0.0;
+        Ln[3] = 0.0;
+        Ln[4] = 0.0;
+        Ln[5] = 0.0;
+        return 1;
+    } else {
+        /* regular */
+        const double inv_n2 = 1.0/sqrt(n2);
+        const double pitch = (L_0*L_3 + L_1*L_4 + L_2*L_5)/n2;
+        Ln[0] = L_0*inv_n2;
+        Ln[1] = L_1*inv_n2;
+        Ln[2] = L_2*inv_n2;
+        Ln[3] = inv_n2*(L_3 - L_0*pitch);
+        Ln[4] = inv_n2*(L_4 - L_1*pitch);
+        Ln[5] = inv_n2*(L_5 - L_2*pitch);
+        return 0;
+    }
+}
+#endif
+
+/* rbm_line_normalize_f: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+int rbm_line_normalize_f(const float L[6], float Ln[6])
+{
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float n2 = (L_0*L_0) + (L_1*L_1) + (L_2*L_2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        Ln[0] = (L_3 - L_3) + (L_4 - L_4) + (L_5 - L_5);
+        Ln[1] = 0.0F;
+        Ln[2] = 0.0F;
+        Ln[3] = 0.0F;
+        Ln[4] = 0.0F;
+        Ln[5] = 0.0F;
+        return 1;
+    } else {
+        /* regular */
+        const float inv_n2 = 1.0F/sqrtf(n2);
+        const float pitch = (L_0*L_3 + L_1*L_4 + L_2*L_5)/n2;
+        Ln[0] = L_0*inv_n2;
+        Ln[1] = L_1*inv_n2;
+        Ln[2] = L_2*inv_n2;
+        Ln[3] = inv_n2*(L_3 - L_0*pitch);
+        Ln[4] = inv_n2*(L_4 - L_1*pitch);
+        Ln[5] = inv_n2*(L_5 - L_2*pitch);
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+double rbm_line_point_distance(const double L[6], const double p[3])
+{
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    const double vv = (2.2250738585072014e-308 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 2.2250738585072014e-308 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)));
+    const double x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(L_2*p_0 - L_0*p_2 + L_4))/vv;
+    const double x1 = (L_2*(L_1*p_2 - L_2*p_1 + L_3) - L_0*(L_0*p_1 - L_1*p_0 + L_5))/vv;
+    const double x2 = (L_0*(L_2*p_0 - L_0*p_2 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv;
+    const double d2 = (x0*x0) + (x1*x1) + (x2*x2);
+    return sqrt(d2);
+}
+#endif
+
+/* rbm_line_point_distance_f: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+float rbm_line_point_distance_f(const float L[6], const float p[3])
+{
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    const float vv = (1.1754944e-38F > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1.1754944e-38F : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)));
+    const float x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(L_2*p_0 - L_0*p_2 + L_4))/vv;
+    const float x1 = (L_2*(L_1*p_2 - L_2*p_1 + L_3) - L_0*(L_0*p_1 - L_1*p_0 + L_5))/vv;
+    const float x2 = (L_0*(L_2*p_0 - L_0*p_2 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv;
+    const float d2 = (x0*x0) + (x1*x1) + (x2*x2);
+    return sqrtf(d2);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+double rbm_line_distance(const double L1[6], const double L2[6])
+{
+    const double L1_0 = L1[0];
+    const double L1_1 = L1[1];
+    const double L1_2 = L1[2];
+    const double L1_3 = L1[3];
+    const double L1_4 = L1[4];
+    const double L1_5 = L1[5];
+    const double L2_0 = L2[0];
+    const double L2_1 = L2[1];
+    const double L2_2 = L2[2];
+    const double L2_3 = L2[3];
+    const double L2_4 = L2[4];
+    const double L2_5 = L2[5];
+    const double a1 = (2.2250738585072014e-308 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 2.2250738585072014e-308 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
+    const double a2 = (2.2250738585072014e-308 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 2.2250738585072014e-308 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
+    const double x0 = L1_1*L2_2 - L1_2*L2_1;
+    const double x1 = L1_2*L2_0 - L1_0*L2_2;
+    const double x2 = L1_0*L2_1 - L1_1*L2_0;
+    const double n2 = (x0*x0) + (x1*x1) + (x2*x2);
+    const double c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
+    const double c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
+    const double c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
+    const double c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
+    const double c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
+    const double c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const double r0 = c2_0 - c1_0;
+    const double r1 = c2_1 - c1_1;
+    const double r2 = c2_2 - c1_2;
+    if (n2 > 2.220446049250313e-16*a1*a2) {
+        /* not parallel */
+        return fabs(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/sqrt(n2);
+    } else {
+        /* parallel */
+        const double y0 = (L1_1*r2 - L1_2*r1)/sqrt(a1);
+        const double y1 = (L1_2*r0 - L1_0*r2)/sqrt(a1);
+        const double y2 = (L1_0*r1 - L1_1*r0)/sqrt(a1);
+        const double d2 = (y0*y0) + (y1*y1) + (y2*y2);
+        return sqrt(d2);
+    }
+}
+#endif
+
+/* rbm_line_distance_f: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+float rbm_line_distance_f(const float L1[6], const float L2[6])
+{
+    const float L1_0 = L1[0];
+    const float L1_1 = L1[1];
+    const float L1_2 = L1[2];
+    const float L1_3 = L1[3];
+    const float L1_4 = L1[4];
+    const float L1_5 = L1[5];
+    const float L2_0 = L2[0];
+    const float L2_1 = L2[1];
+    const float L2_2 = L2[2];
+    const float L2_3 = L2[3];
+    const float L2_4 = L2[4];
+    const float L2_5 = L2[5];
+    const float a1 = (1.1754944e-38F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.1754944e-38F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
+    const float a2 = (1.1754944e-38F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.1754944e-38F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
+    const float x0 = L1_1*L2_2 - L1_2*L2_1;
+    const float x1 = L1_2*L2_0 - L1_0*L2_2;
+    const float x2 = L1_0*L2_1 - L1_1*L2_0;
+    const float n2 = (x0*x0) + (x1*x1) + (x2*x2);
+    const float c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
+    const float c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
+    const float c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
+    const float c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
+    const float c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
+    const float c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const float r0 = c2_0 - c1_0;
+    const float r1 = c2_1 - c1_1;
+    const float r2 = c2_2 - c1_2;
+    if (n2 > 1.1920929e-07F*a1*a2) {
+        /* not parallel */
+        return fabsf(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/sqrtf(n2);
+    } else {
+        /* parallel */
+        const float y0 = (L1_1*r2 - L1_2*r1)/sqrtf(a1);
+        const float y1 = (L1_2*r0 - L1_0*r2)/sqrtf(a1);
+        const float y2 = (L1_0*r1 - L1_1*r0)/sqrtf(a1);
+        const float d2 = (y0*y0) + (y1*y1) + (y2*y2);
+        return sqrtf(d2);
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+double rbm_line_angle(const double L1[6], const double L2[6])
+{
+    const double L1_0 = L1[0];
+    const double L1_1 = L1[1];
+    const double L1_2 = L1[2];
+    const double L2_0 = L2[0];
+    const double L2_1 = L2[1];
+    const double L2_2 = L2[2];
+    const double d2 = ((L1_0*L2_1 - L1_1*L2_0)*(L1_0*L2_1 - L1_1*L2_0)) + ((L1_2*L2_0 - L1_0*L2_2)*(L1_2*L2_0 - L1_0*L2_2)) + ((L1_1*L2_2 - L1_2*L2_1)*(L1_1*L2_2 - L1_2*L2_1));
+    const double sin_alpha = sqrt(d2);
+    const double cos_alpha = L1_0*L2_0 + L1_1*L2_1 + L1_2*L2_2;
+    return atan2(sin_alpha, cos_alpha) + (cos_alpha - cos_alpha) + (sin_alpha - sin_alpha);
+}
+#endif
+
+/* rbm_line_angle_f: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+float rbm_line_angle_f(const float L1[6], const float L2[6])
+{
+    const float L1_0 = L1[0];
+    const float L1_1 = L1[1];
+    const float L1_2 = L1[2];
+    const float L2_0 = L2[0];
+    const float L2_1 = L2[1];
+    const float L2_2 = L2[2];
+    const float d2 = ((L1_0*L2_1 - L1_1*L2_0)*(L1_0*L2_1 - L1_1*L2_0)) + ((L1_2*L2_0 - L1_0*L2_2)*(L1_2*L2_0 - L1_0*L2_2)) + ((L1_1*L2_2 - L1_2*L2_1)*(L1_1*L2_2 - L1_2*L2_1));
+    const float sin_alpha = sqrtf(d2);
+    const float cos_alpha = L1_0*L2_0 + L1_1*L2_1 + L1_2*L2_2;
+    return atan2f(sin_alpha, cos_alpha) + (cos_alpha - cos_alpha) + (sin_alpha - sin_alpha);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], double p1[3], double p2[3])
+{
+    const double L1_0 = L1[0];
+    const double L1_1 = L1[1];
+    const double L1_2 = L1[2];
+    const double L1_3 = L1[3];
+    const double L1_4 = L1[4];
+    const double L1_5 = L1[5];
+    const double L2_0 = L2[0];
+    const double L2_1 = L2[1];
+    const double L2_2 = L2[2];
+    const double L2_3 = L2[3];
+    const double L2_4 = L2[4];
+    const double L2_5 = L2[5];
+    const double a1 = (2.2250738585072014e-308 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 2.2250738585072014e-308 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
+    const double a2 = (2.2250738585072014e-308 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 2.2250738585072014e-308 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
+    const double x0 = L1_1*L2_2 - L1_2*L2_1;
+    const double x1 = L1_2*L2_0 - L1_0*L2_2;
+    const double x2 = L1_0*L2_1 - L1_1*L2_0;
+    const double n2 = (x0*x0) + (x1*x1) + (x2*x2);
+    const double c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
+    const double c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
+    const double c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
+    const double c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
+    const double c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
+    const double c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const double r0 = c2_0 - c1_0;
+    const double r1 = c2_1 - c1_1;
+    const double r2 = c2_2 - c1_2;
+    if (n2 > 2.220446049250313e-16*a1*a2) {
+        /* not parallel */
+        const double u1 = (x0*(L2_2*r1 - L2_1*r2) + x1*(L2_0*r2 - L2_2*r0) + x2*(L2_1*r0 - L2_0*r1))/n2;
+        const double u2 = (x0*(L1_2*r1 - L1_1*r2) + x1*(L1_0*r2 - L1_2*r0) + x2*(L1_1*r0 - L1_0*r1))/n2;
+        const double p1_0 = L1_0*u1 + c1_0;
+        const double p1_1 = L1_1*u1 + c1_1;
+        const double p1_2 = L1_2*u1 + c1_2;
+        const double p2_0 = L2_0*u2 + c2_0;
+        const double p2_1 = L2_1*u2 + c2_1;
+        const double p2_2 = L2_2*u2 + c2_2;
+        const double inv_n = 1.0/sqrt(n2);
+        const double m0 = inv_n*x0;
+        const double m1 = inv_n*x1;
+        const double m2 = inv_n*x2;
+        N[0] = m0;
+        N[1] = m1;
+        N[2] = m2;
+        N[3] = m2*p1_1 - m1*p1_2;
+        N[4] = m0*p1_2 - m2*p1_0;
+        N[5] = m1*p1_0 - m0*p1_1;
+        p1[0] = p1_0;
+        p1[1] = p1_1;
+        p1[2] = p1_2;
+        p2[0] = p2_0;
+        p2[1] = p2_1;
+        p2[2] = p2_2;
+        return 0;
+    } else {
+        /* parallel */
+        const double f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2;
+        const double p2_0 = L2_0*f2 + c2_0;
+        const double p2_1 = L2_1*f2 + c2_1;
+        const double p2_2 = L2_2*f2 + c2_2;
+        const double e0 = p2_0 - c1_0;
+        const double e1 = p2_1 - c1_1;
+        const double e2 = p2_2 - c1_2;
+        const double ee = (e0*e0) + (e1*e1) + (e2*e2);
+        const double cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
+        if (ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308) {
+            /* coincident: N = 0, status 2 */
+            N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
+            N[1] = 0.0;
+            N[2] = 0.0;
+            N[3] = 0.0;
+            N[4] = 0.0;
+            N[5] = 0.0;
+            p1[0] = c1_0;
+            p1[1] = c1_1;
+            p1[2] = c1_2;
+            p2[0] = p2_0;
+            p2[1] = p2_1;
+            p2[2] = p2_2;
+            return 2;
+        } else {
+            /* parallel: status 1 */
+            const double inv_n = 1.0/sqrt(ee);
+            const double m0 = e0*inv_n;
+            const double m1 = e1*inv_n;
+            const double m2 = e2*inv_n;
+            N[0] = m0;
+            N[1] = m1;
+            N[2] = m2;
+            N[3] = c1_1*m2 - c1_2*m1;
+            N[4] = c1_2*m0 - c1_0*m2;
+            N[5] = c1_0*m1 - c1_1*m0;
+            p1[0] = c1_0;
+            p1[1] = c1_1;
+            p1[2] = c1_2;
+            p2[0] = p2_0;
+            p2[1] = p2_1;
+            p2[2] = p2_2;
+            return 1;
+        }
+    }
+}
+#endif
+
+/* rbm_line_common_normal_f: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3])
+{
+    const float L1_0 = L1[0];
+    const float L1_1 = L1[1];
+    const float L1_2 = L1[2];
+    const float L1_3 = L1[3];
+    const float L1_4 = L1[4];
+    const float L1_5 = L1[5];
+    const float L2_0 = L2[0];
+    const float L2_1 = L2[1];
+    const float L2_2 = L2[2];
+    const float L2_3 = L2[3];
+    const float L2_4 = L2[4];
+    const float L2_5 = L2[5];
+    const float a1 = (1.1754944e-38F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.1754944e-38F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
+    const float a2 = (1.1754944e-38F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.1754944e-38F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
+    const float x0 = L1_1*L2_2 - L1_2*L2_1;
+    const float x1 = L1_2*L2_0 - L1_0*L2_2;
+    const float x2 = L1_0*L2_1 - L1_1*L2_0;
+    const float n2 = (x0*x0) + (x1*x1) + (x2*x2);
+    const float c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
+    const float c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
+    const float c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
+    const float c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
+    const float c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
+    const float c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const float r0 = c2_0 - c1_0;
+    const float r1 = c2_1 - c1_1;
+    const float r2 = c2_2 - c1_2;
+    if (n2 > 1.1920929e-07F*a1*a2) {
+        /* not parallel */
+        const float u1 = (x0*(L2_2*r1 - L2_1*r2) + x1*(L2_0*r2 - L2_2*r0) + x2*(L2_1*r0 - L2_0*r1))/n2;
+        const float u2 = (x0*(L1_2*r1 - L1_1*r2) + x1*(L1_0*r2 - L1_2*r0) + x2*(L1_1*r0 - L1_0*r1))/n2;
+        const float p1_0 = L1_0*u1 + c1_0;
+        const float p1_1 = L1_1*u1 + c1_1;
+        const float p1_2 = L1_2*u1 + c1_2;
+        const float p2_0 = L2_0*u2 + c2_0;
+        const float p2_1 = L2_1*u2 + c2_1;
+        const float p2_2 = L2_2*u2 + c2_2;
+        const float inv_n = 1.0F/sqrtf(n2);
+        const float m0 = inv_n*x0;
+        const float m1 = inv_n*x1;
+        const float m2 = inv_n*x2;
+        N[0] = m0;
+        N[1] = m1;
+        N[2] = m2;
+        N[3] = m2*p1_1 - m1*p1_2;
+        N[4] = m0*p1_2 - m2*p1_0;
+        N[5] = m1*p1_0 - m0*p1_1;
+        p1[0] = p1_0;
+        p1[1] = p1_1;
+        p1[2] = p1_2;
+        p2[0] = p2_0;
+        p2[1] = p2_1;
+        p2[2] = p2_2;
+        return 0;
+    } else {
+        /* parallel */
+        const float f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2;
+        const float p2_0 = L2_0*f2 + c2_0;
+        const float p2_1 = L2_1*f2 + c2_1;
+        const float p2_2 = L2_2*f2 + c2_2;
+        const float e0 = p2_0 - c1_0;
+        const float e1 = p2_1 - c1_1;
+        const float e2 = p2_2 - c1_2;
+        const float ee = (e0*e0) + (e1*e1) + (e2*e2);
+        const float cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
+        if (ee <= 1.4210855e-14F*cc + 1.1754944e-38F) {
+            /* coincident: N = 0, status 2 */
+            N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
+            N[1] = 0.0F;
+            N[2] = 0.0F;
+            N[3] = 0.0F;
+            N[4] = 0.0F;
+            N[5] = 0.0F;
+            p1[0] = c1_0;
+            p1[1] = c1_1;
+            p1[2] = c1_2;
+            p2[0] = p2_0;
+            p2[1] = p2_1;
+            p2[2] = p2_2;
+            return 2;
+        } else {
+            /* parallel: status 1 */
+            const float inv_n = 1.0F/sqrtf(ee);
+            const float m0 = e0*inv_n;
+            const float m1 = e1*inv_n;
+            const float m2 = e2*inv_n;
+            N[0] = m0;
+            N[1] = m1;
+            N[2] = m2;
+            N[3] = c1_1*m2 - c1_2*m1;
+            N[4] = c1_2*m0 - c1_0*m2;
+            N[5] = c1_0*m1 - c1_1*m0;
+            p1[0] = c1_0;
+            p1[1] = c1_1;
+            p1[2] = c1_2;
+            p2[0] = p2_0;
+            p2[1] = p2_1;
+            p2[2] = p2_2;
+            return 1;
+        }
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+void rbm_line_transform(const double T[16], const double L[6], double Lt[6])
+{
+    const double T_00 = T[0];
+    const double T_01 = T[1];
+    const double T_02 = T[2];
+    const double T_03 = T[3];
+    const double T_04 = T[4];
+    const double T_05 = T[5];
+    const double T_06 = T[6];
+    const double T_07 = T[7];
+    const double T_08 = T[8];
+    const double T_09 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double Rs0 = L_0*T_00 + L_1*T_01 + L_2*T_02;
+    const double Rs1 = L_0*T_04 + L_1*T_05 + L_2*T_06;
+    const double Rs2 = L_0*T_08 + L_1*T_09 + L_2*T_10;
+    Lt[0] = Rs0;
+    Lt[1] = Rs1;
+    Lt[2] = Rs2;
+    Lt[3] = L_3*T_00 + L_4*T_01 + L_5*T_02 - Rs1*T_11 + Rs2*T_07;
+    Lt[4] = L_3*T_04 + L_4*T_05 + L_5*T_06 + Rs0*T_11 - Rs2*T_03;
+    Lt[5] = L_3*T_08 + L_4*T_09 + L_5*T_10 - Rs0*T_07 + Rs1*T_03;
+}
+#endif
+
+/* rbm_line_transform_f: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6])
+{
+    const float T_00 = T[0];
+    const float T_01 = T[1];
+    const float T_02 = T[2];
+    const float T_03 = T[3];
+    const float T_04 = T[4];
+    const float T_05 = T[5];
+    const float T_06 = T[6];
+    const float T_07 = T[7];
+    const float T_08 = T[8];
+    const float T_09 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float Rs0 = L_0*T_00 + L_1*T_01 + L_2*T_02;
+    const float Rs1 = L_0*T_04 + L_1*T_05 + L_2*T_06;
+    const float Rs2 = L_0*T_08 + L_1*T_09 + L_2*T_10;
+    Lt[0] = Rs0;
+    Lt[1] = Rs1;
+    Lt[2] = Rs2;
+    Lt[3] = L_3*T_00 + L_4*T_01 + L_5*T_02 - Rs1*T_11 + Rs2*T_07;
+    Lt[4] = L_3*T_04 + L_4*T_05 + L_5*T_06 + Rs0*T_11 - Rs2*T_03;
+    Lt[5] = L_3*T_08 + L_4*T_09 + L_5*T_10 - Rs0*T_07 + Rs1*T_03;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dual_dot: A.B = a.b + e (a.b0 + a0.b) (001 eq. 1.27). */
+void rbm_dual_dot(const double A[6], const double B[6], double d[2])
+{
+    const double A_0 = A[0];
+    const double A_1 = A[1];
+    const double A_2 = A[2];
+    const double A_3 = A[3];
+    const double A_4 = A[4];
+    const double A_5 = A[5];
+    const double B_0 = B[0];
+    const double B_1 = B[1];
+    const double B_2 = B[2];
+    const double B_3 = B[3];
+    const double B_4 = B[4];
+    const double B_5 = B[5];
+    d[0] = A_0*B_0 + A_1*B_1 + A_2*B_2;
+    d[1] = A_0*B_3 + A_1*B_4 + A_2*B_5 + A_3*B_0 + A_4*B_1 + A_5*B_2;
+}
+#endif
+
+/* rbm_dual_dot_f: A.B = a.b + e (a.b0 + a0.b) (001 eq. 1.27). */
+void rbm_dual_dot_f(const float A[6], const float B[6], float d[2])
+{
+    const float A_0 = A[0];
+    const float A_1 = A[1];
+    const float A_2 = A[2];
+    const float A_3 = A[3];
+    const float A_4 = A[4];
+    const float A_5 = A[5];
+    const float B_0 = B[0];
+    const float B_1 = B[1];
+    const float B_2 = B[2];
+    const float B_3 = B[3];
+    const float B_4 = B[4];
+    const float B_5 = B[5];
+    d[0] = A_0*B_0 + A_1*B_1 + A_2*B_2;
+    d[1] = A_0*B_3 + A_1*B_4 + A_2*B_5 + A_3*B_0 + A_4*B_1 + A_5*B_2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dual_cross: A x B = a x b + e (a x b0 + a0 x b) (001 eq. 1.28). */
+void rbm_dual_cross(const double A[6], const double B[6], double C[6])
+{
+    const double A_0 = A[0];
+    const double A_1 = A[1];
+    const double A_2 = A[2];
+    const double A_3 = A[3];
+    const double A_4 = A[4];
+    const double A_5 = A[5];
+    const double B_0 = B[0];
+    const double B_1 = B[1];
+    const double B_2 = B[2];
+    const double B_3 = B[3];
+    const double B_4 = B[4];
+    const double B_5 = B[5];
+    C[0] = A_1*B_2 - A_2*B_1;
+    C[1] = A_2*B_0 - A_0*B_2;
+    C[2] = A_0*B_1 - A_1*B_0;
+    C[3] = A_1*B_5 - A_2*B_4 + A_4*B_2 - A_5*B_1;
+    C[4] = A_2*B_3 - A_0*B_5 - A_3*B_2 + A_5*B_0;
+    C[5] = A_0*B_4 - A_1*B_3 + A_3*B_1 - A_4*B_0;
+}
+#endif
+
+/* rbm_dual_cross_f: A x B = a x b + e (a x b0 + a0 x b) (001 eq. 1.28). */
+void rbm_dual_cross_f(const float A[6], const float B[6], float C[6])
+{
+    const float A_0 = A[0];
+    const float A_1 = A[1];
+    const float A_2 = A[2];
+    const float A_3 = A[3];
+    const float A_4 = A[4];
+    const float A_5 = A[5];
+    const float B_0 = B[0];
+    const float B_1 = B[1];
+    const float B_2 = B[2];
+    const float B_3 = B[3];
+    const float B_4 = B[4];
+    const float B_5 = B[5];
+    C[0] = A_1*B_2 - A_2*B_1;
+    C[1] = A_2*B_0 - A_0*B_2;
+    C[2] = A_0*B_1 - A_1*B_0;
+    C[3] = A_1*B_5 - A_2*B_4 + A_4*B_2 - A_5*B_1;
+    C[4] = A_2*B_3 - A_0*B_5 - A_3*B_2 + A_5*B_0;
+    C[5] = A_0*B_4 - A_1*B_3 + A_3*B_1 - A_4*B_0;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+int rbm_screw_pitch(const double S[6], double *k)
+{
+    const double S_0 = S[0];
+    const double S_1 = S[1];
+    const double S_2 = S[2];
+    const double S_3 = S[3];
+    const double S_4 = S[4];
+    const double S_5 = S[5];
+    const double n2 = (S_0*S_0) + (S_1*S_1) + (S_2*S_2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        *k = (S_3 - S_3) + (S_4 - S_4) + (S_5 - S_5);
+        return 1;
+    } else {
+        /* regular */
+        *k = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2;
+        return 0;
+    }
+}
+#endif
+
+/* rbm_screw_pitch_f: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+int rbm_screw_pitch_f(const float S[6], float *k)
+{
+    const float S_0 = S[0];
+    const float S_1 = S[1];
+    const float S_2 = S[2];
+    const float S_3 = S[3];
+    const float S_4 = S[4];
+    const float S_5 = S[5];
+    const float n2 = (S_0*S_0) + (S_1*S_1) + (S_2*S_2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        *k = (S_3 - S_3) + (S_4 - S_4) + (S_5 - S_5);
+        return 1;
+    } else {
+        /* regular */
+        *k = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2;
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+void rbm_screw_from_line(const double L[6], double m, double k, double S[6])
+{
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double m_0 = m;
+    const double k_0 = k;
+    S[0] = L_0*m_0;
+    S[1] = L_1*m_0;
+    S[2] = L_2*m_0;
+    S[3] = m_0*(L_0*k_0 + L_3);
+    S[4] = m_0*(L_1*k_0 + L_4);
+    S[5] = m_0*(L_2*k_0 + L_5);
+}
+#endif
+
+/* rbm_screw_from_line_f: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6])
+{
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float m_0 = m;
+    const float k_0 = k;
+    S[0] = L_0*m_0;
+    S[1] = L_1*m_0;
+    S[2] = L_2*m_0;
+    S[3] = m_0*(L_0*k_0 + L_3);
+    S[4] = m_0*(L_1*k_0 + L_4);
+    S[5] = m_0*(L_2*k_0 + L_5);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k)
+{
+    const double S_0 = S[0];
+    const double S_1 = S[1];
+    const double S_2 = S[2];
+    const double S_3 = S[3];
+    const double S_4 = S[4];
+    const double S_5 = S[5];
+    const double n2 = (S_0*S_0) + (S_1*S_1) + (S_2*S_2);
+    if (n2 < 2.2250738585072014e-308) {
+        /* zero direction: status 1 */
+        L[0] = (S_3 - S_3) + (S_4 - S_4) + (S_5 - S_5);
+        L[1] = 0.0;
+        L[2] = 0.0;
+        L[3] = 0.0;
+        L[4] = 0.0;
+        L[5] = 0.0;
+        *m = 0.0;
+        *k = 0.0;
+        return 1;
+    } else {
+        /* regular */
+        const double inv_n2 = 1.0/sqrt(n2);
+        const double pitch = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2;
+        L[0] = S_0*inv_n2;
+        L[1] = S_1*inv_n2;
+        L[2] = S_2*inv_n2;
+        L[3] = inv_n2*(S_3 - S_0*pitch);
+        L[4] = inv_n2*(S_4 - S_1*pitch);
+        L[5] = inv_n2*(S_5 - S_2*pitch);
+        *m = inv_n2*n2;
+        *k = pitch;
+        return 0;
+    }
+}
+#endif
+
+/* rbm_screw_to_line_f: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k)
+{
+    const float S_0 = S[0];
+    const float S_1 = S[1];
+    const float S_2 = S[2];
+    const float S_3 = S[3];
+    const float S_4 = S[4];
+    const float S_5 = S[5];
+    const float n2 = (S_0*S_0) + (S_1*S_1) + (S_2*S_2);
+    if (n2 < 1.1754944e-38F) {
+        /* zero direction: status 1 */
+        L[0] = (S_3 - S_3) + (S_4 - S_4) + (S_5 - S_5);
+        L[1] = 0.0F;
+        L[2] = 0.0F;
+        L[3] = 0.0F;
+        L[4] = 0.0F;
+        L[5] = 0.0F;
+        *m = 0.0F;
+        *k = 0.0F;
+        return 1;
+    } else {
+        /* regular */
+        const float inv_n2 = 1.0F/sqrtf(n2);
+        const float pitch = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2;
+        L[0] = S_0*inv_n2;
+        L[1] = S_1*inv_n2;
+        L[2] = S_2*inv_n2;
+        L[3] = inv_n2*(S_3 - S_0*pitch);
+        L[4] = inv_n2*(S_4 - S_1*pitch);
+        L[5] = inv_n2*(S_5 - S_2*pitch);
+        *m = inv_n2*n2;
+        *k = pitch;
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, double *t)
+{
+    const double T_00 = T[0];
+    const double T_01 = T[1];
+    const double T_02 = T[2];
+    const double T_03 = T[3];
+    const double T_04 = T[4];
+    const double T_05 = T[5];
+    const double T_06 = T[6];
+    const double T_07 = T[7];
+    const double T_08 = T[8];
+    const double T_09 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    double w0, w1, w2, half_cot;
+    {
+        const double cos_theta = 0.5*(T_00 + T_05 + T_10 - 1.0);
+        const double v0 = 0.5*(T_09 - T_06);
+        const double v1 = 0.5*(T_02 - T_08);
+        const double v2 = 0.5*(T_04 - T_01);
+        const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        double f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+            const double cos_abs = fabs(cos_theta);
+            double g;
+            {
+                const double cos2_half = 0.5*(cos_abs + 1.0);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+                const double cos_quarter_theta = sqrt(cos2_quarter);
+                const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+                const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+                const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+                g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+            }
+            double f_v, k_v;
+            if (cos_theta >= 0.0) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5*(g*(cos_theta + 1.0));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const double t0 = 3.141592653589793/sqrt(s2) - g;
+                const double t1 = 1.0 - cos_theta;
+                f_v = t0;
+                k_v = 0.5*s2*t0/t1;
+            }
+            f = f_v;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = k_v;
+        } else {
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+            const double one_minus_cos = 1.0 - cos_theta;
+            double r0, r1, r2, r_k;
+            if (T_00 >= T_05 && T_00 >= T_10) {
+                /* R00 largest */
+                const double t2 = 2.0*(T_00 - cos_theta);
+                r0 = t2;
+                r1 = T_01 + T_04;
+                r2 = T_02 + T_08;
+                r_k = t2;
+            } else if (T_05 >= T_10) {
+                /* R11 largest */
+                const double t3 = 2.0*(T_05 - cos_theta);
+                r0 = T_01 + T_04;
+                r1 = t3;
+                r2 = T_06 + T_09;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const double t4 = 2.0*(T_10 - cos_theta);
+                r0 = T_02 + T_08;
+                r1 = T_06 + T_09;
+                r2 = t4;
+                r_k = t4;
+            }
+            const double m = 2.0*one_minus_cos*r_k;
+            const double rho = 1.0/sqrt(m);
+            const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+            const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
+            double g_pi;
+            {
+                const double cos2_half = 0.5*(1.0 - cos_theta);
+                const double cos_half_theta = sqrt(cos2_half);
+                const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+                const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+                g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
+            }
+            const double t5 = copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5*sin_signed*t5/one_minus_cos;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        half_cot = k_half;
+    }
+    const double wd = T_03*w0 + T_07*w1 + T_11*w2;
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    if (theta2 < 2.2250738585072014e-308) {
+        /* no rotation: status 1 or 2 */
+        const double d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
+        if (d2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            s[0] = 0.0;
+            s[1] = 0.0;
+            s[2] = 1.0;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = 0.0;
+            return 2;
+        } else {
+            /* regular */
+            const double inv_d2 = 1.0/sqrt(d2);
+            s[0] = T_03*inv_d2;
+            s[1] = T_07*inv_d2;
+            s[2] = T_11*inv_d2;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const double theta = sqrt(theta2);
+        const double inv_theta = 1.0/theta;
+        const double t6 = 1.0/theta2;
+        const double t7 = 0.5*theta2;
+        const double t8 = 0.5*wd;
+        s[0] = inv_theta*w0;
+        s[1] = inv_theta*w1;
+        s[2] = inv_theta*w2;
+        c[0] = t6*(T_03*t7 + half_cot*(T_11*w1 - T_07*w2) - t8*w0);
+        c[1] = t6*(T_07*t7 + half_cot*(T_03*w2 - T_11*w0) - t8*w1);
+        c[2] = t6*(T_11*t7 + half_cot*(T_07*w0 - T_03*w1) - t8*w2);
+        *phi = theta;
+        *t = inv_theta*wd;
+        return 0;
+    }
+}
+#endif
+
+/* rbm_se3_to_screw_f: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t)
+{
+    const float T_00 = T[0];
+    const float T_01 = T[1];
+    const float T_02 = T[2];
+    const float T_03 = T[3];
+    const float T_04 = T[4];
+    const float T_05 = T[5];
+    const float T_06 = T[6];
+    const float T_07 = T[7];
+    const float T_08 = T[8];
+    const float T_09 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    float w0, w1, w2, half_cot;
+    {
+        const float cos_theta = 0.5F*(T_00 + T_05 + T_10 - 1.0F);
+        const float v0 = 0.5F*(T_09 - T_06);
+        const float v1 = 0.5F*(T_02 - T_08);
+        const float v2 = 0.5F*(T_04 - T_01);
+        const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+        float f, u0, u1, u2, k_half;
+        if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+            /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+            const float cos_abs = fabsf(cos_theta);
+            float g;
+            {
+                const float cos2_half = 0.5F*(cos_abs + 1.0F);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+                const float cos_quarter_theta = sqrtf(cos2_quarter);
+                const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+                const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+                const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+                g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+            }
+            float f_v, k_v;
+            if (cos_theta >= 0.0F) {
+                /* cos theta >= 0: theta/sin theta */
+                f_v = g + (cos_theta - cos_theta);
+                k_v = 0.5F*(g*(cos_theta + 1.0F));
+            } else {
+                /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+                const float t0 = 3.1415927F/sqrtf(s2) - g;
+                const float t1 = 1.0F - cos_theta;
+                f_v = t0;
+                k_v = 0.5F*s2*t0/t1;
+            }
+            f = f_v;
+            u0 = v0;
+            u1 = v1;
+            u2 = v2;
+            k_half = k_v;
+        } else {
+            /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+            const float one_minus_cos = 1.0F - cos_theta;
+            float r0, r1, r2, r_k;
+            if (T_00 >= T_05 && T_00 >= T_10) {
+                /* R00 largest */
+                const float t2 = 2.0F*(T_00 - cos_theta);
+                r0 = t2;
+                r1 = T_01 + T_04;
+                r2 = T_02 + T_08;
+                r_k = t2;
+            } else if (T_05 >= T_10) {
+                /* R11 largest */
+                const float t3 = 2.0F*(T_05 - cos_theta);
+                r0 = T_01 + T_04;
+                r1 = t3;
+                r2 = T_06 + T_09;
+                r_k = t3;
+            } else {
+                /* R22 largest */
+                const float t4 = 2.0F*(T_10 - cos_theta);
+                r0 = T_02 + T_08;
+                r1 = T_06 + T_09;
+                r2 = t4;
+                r_k = t4;
+            }
+            const float m = 2.0F*one_minus_cos*r_k;
+            const float rho = 1.0F/sqrtf(m);
+            const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+            const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
+            float g_pi;
+            {
+                const float cos2_half = 0.5F*(1.0F - cos_theta);
+                const float cos_half_theta = sqrtf(cos2_half);
+                const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+                const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+                const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+                g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
+            }
+            const float t5 = copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed);
+            f = rho*t5;
+            u0 = r0;
+            u1 = r1;
+            u2 = r2;
+            k_half = 0.5F*sin_signed*t5/one_minus_cos;
+        }
+        w0 = f*u0;
+        w1 = f*u1;
+        w2 = f*u2;
+        half_cot = k_half;
+    }
+    const float wd = T_03*w0 + T_07*w1 + T_11*w2;
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    if (theta2 < 1.1754944e-38F) {
+        /* no rotation: status 1 or 2 */
+        const float d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
+        if (d2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            s[0] = 0.0F;
+            s[1] = 0.0F;
+            s[2] = 1.0F;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = 0.0F;
+            return 2;
+        } else {
+            /* regular */
+            const float inv_d2 = 1.0F/sqrtf(d2);
+            s[0] = T_03*inv_d2;
+            s[1] = T_07*inv_d2;
+            s[2] = T_11*inv_d2;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const float theta = sqrtf(theta2);
+        const float inv_theta = 1.0F/theta;
+        const float t6 = 1.0F/theta2;
+        const float t7 = 0.5F*theta2;
+        const float t8 = 0.5F*wd;
+        s[0] = inv_theta*w0;
+        s[1] = inv_theta*w1;
+        s[2] = inv_theta*w2;
+        c[0] = t6*(T_03*t7 + half_cot*(T_11*w1 - T_07*w2) - t8*w0);
+        c[1] = t6*(T_07*t7 + half_cot*(T_03*w2 - T_11*w0) - t8*w1);
+        c[2] = t6*(T_11*t7 + half_cot*(T_07*w0 - T_03*w1) - t8*w2);
+        *phi = theta;
+        *t = inv_theta*wd;
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16])
+{
+    const double s_0 = s[0];
+    const double s_1 = s[1];
+    const double s_2 = s[2];
+    const double c_0 = c[0];
+    const double c_1 = c[1];
+    const double c_2 = c[2];
+    const double phi_0 = phi;
+    const double t_0 = t;
+    const double sin_half = sin(0.5*phi_0);
+    const double sin_phi = 2.0*sin_half*cos(0.5*phi_0);
+    const double one_minus_cos = 2.0*(sin_half*sin_half);
+    const double ss = (s_0*s_0) + (s_1*s_1) + (s_2*s_2);
+    const double u0 = c_2*s_1 - c_1*s_2;
+    const double u1 = c_0*s_2 - c_2*s_0;
+    const double u2 = c_1*s_0 - c_0*s_1;
+    const double s_s00 = (s_0*s_0);
+    const double s_s01 = s_0*s_1;
+    const double s_s02 = s_0*s_2;
+    const double s_s11 = (s_1*s_1);
+    const double s_s12 = s_1*s_2;
+    const double s_s22 = (s_2*s_2);
+    const double t0 = 1.0 - one_minus_cos*ss;
+    const double t1 = one_minus_cos*s_s01;
+    const double t2 = s_2*sin_phi;
+    const double t3 = one_minus_cos*s_s02;
+    const double t4 = s_1*sin_phi;
+    const double t5 = one_minus_cos*s_s12;
+    const double t6 = s_0*sin_phi;
+    T[0] = one_minus_cos*s_s00 + t0;
+    T[1] = t1 - t2;
+    T[2] = t3 + t4;
+    T[3] = s_0*t_0 - one_minus_cos*(s_1*u2 - s_2*u1) - sin_phi*u0;
+    T[4] = t1 + t2;
+    T[5] = one_minus_cos*s_s11 + t0;
+    T[6] = t5 - t6;
+    T[7] = s_1*t_0 - one_minus_cos*(s_2*u0 - s_0*u2) - sin_phi*u1;
+    T[8] = t3 - t4;
+    T[9] = t5 + t6;
+    T[10] = one_minus_cos*s_s22 + t0;
+    T[11] = s_2*t_0 - one_minus_cos*(s_0*u1 - s_1*u0) - sin_phi*u2;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_screw_to_se3_f: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, float T[16])
+{
+    const float s_0 = s[0];
+    const float s_1 = s[1];
+    const float s_2 = s[2];
+    const float c_0 = c[0];
+    const float c_1 = c[1];
+    const float c_2 = c[2];
+    const float phi_0 = phi;
+    const float t_0 = t;
+    const float sin_half = sinf(0.5F*phi_0);
+    const float sin_phi = 2.0F*sin_half*cosf(0.5F*phi_0);
+    const float one_minus_cos = 2.0F*(sin_half*sin_half);
+    const float ss = (s_0*s_0) + (s_1*s_1) + (s_2*s_2);
+    const float u0 = c_2*s_1 - c_1*s_2;
+    const float u1 = c_0*s_2 - c_2*s_0;
+    const float u2 = c_1*s_0 - c_0*s_1;
+    const float s_s00 = (s_0*s_0);
+    const float s_s01 = s_0*s_1;
+    const float s_s02 = s_0*s_2;
+    const float s_s11 = (s_1*s_1);
+    const float s_s12 = s_1*s_2;
+    const float s_s22 = (s_2*s_2);
+    const float t0 = 1.0F - one_minus_cos*ss;
+    const float t1 = one_minus_cos*s_s01;
+    const float t2 = s_2*sin_phi;
+    const float t3 = one_minus_cos*s_s02;
+    const float t4 = s_1*sin_phi;
+    const float t5 = one_minus_cos*s_s12;
+    const float t6 = s_0*sin_phi;
+    T[0] = one_minus_cos*s_s00 + t0;
+    T[1] = t1 - t2;
+    T[2] = t3 + t4;
+    T[3] = s_0*t_0 - one_minus_cos*(s_1*u2 - s_2*u1) - sin_phi*u0;
+    T[4] = t1 + t2;
+    T[5] = one_minus_cos*s_s11 + t0;
+    T[6] = t5 - t6;
+    T[7] = s_1*t_0 - one_minus_cos*(s_2*u0 - s_0*u2) - sin_phi*u1;
+    T[8] = t3 - t4;
+    T[9] = t5 + t6;
+    T[10] = one_minus_cos*s_s22 + t0;
+    T[11] = s_2*t_0 - one_minus_cos*(s_0*u1 - s_1*u0) - sin_phi*u2;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_x: [X(phi, t)], the rotation by phi about the x axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_x(double phi, double t, double T[16])
+{
+    const double phi_0 = phi;
+    const double t_0 = t;
+    const double t0 = cos(phi_0);
+    const double t1 = sin(phi_0);
+    T[0] = 1.0;
+    T[1] = 0.0;
+    T[2] = 0.0;
+    T[3] = t_0;
+    T[4] = 0.0;
+    T[5] = t0;
+    T[6] = -t1;
+    T[7] = 0.0;
+    T[8] = 0.0;
+    T[9] = t1;
+    T[10] = t0;
+    T[11] = 0.0;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_screw_x_f: [X(phi, t)], the rotation by phi about the x axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_x_f(float phi, float t, float T[16])
+{
+    const float phi_0 = phi;
+    const float t_0 = t;
+    const float t0 = cosf(phi_0);
+    const float t1 = sinf(phi_0);
+    T[0] = 1.0F;
+    T[1] = 0.0F;
+    T[2] = 0.0F;
+    T[3] = t_0;
+    T[4] = 0.0F;
+    T[5] = t0;
+    T[6] = -t1;
+    T[7] = 0.0F;
+    T[8] = 0.0F;
+    T[9] = t1;
+    T[10] = t0;
+    T[11] = 0.0F;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_y: [Y(phi, t)], the rotation by phi about the y axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_y(double phi, double t, double T[16])
+{
+    const double phi_0 = phi;
+    const double t_0 = t;
+    const double t0 = cos(phi_0);
+    const double t1 = sin(phi_0);
+    T[0] = t0;
+    T[1] = 0.0;
+    T[2] = t1;
+    T[3] = 0.0;
+    T[4] = 0.0;
+    T[5] = 1.0;
+    T[6] = 0.0;
+    T[7] = t_0;
+    T[8] = -t1;
+    T[9] = 0.0;
+    T[10] = t0;
+    T[11] = 0.0;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_screw_y_f: [Y(phi, t)], the rotation by phi about the y axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_y_f(float phi, float t, float T[16])
+{
+    const float phi_0 = phi;
+    const float t_0 = t;
+    const float t0 = cosf(phi_0);
+    const float t1 = sinf(phi_0);
+    T[0] = t0;
+    T[1] = 0.0F;
+    T[2] = t1;
+    T[3] = 0.0F;
+    T[4] = 0.0F;
+    T[5] = 1.0F;
+    T[6] = 0.0F;
+    T[7] = t_0;
+    T[8] = -t1;
+    T[9] = 0.0F;
+    T[10] = t0;
+    T[11] = 0.0F;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_z: [Z(phi, t)], the rotation by phi about the z axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_z(double phi, double t, double T[16])
+{
+    const double phi_0 = phi;
+    const double t_0 = t;
+    const double t0 = cos(phi_0);
+    const double t1 = sin(phi_0);
+    T[0] = t0;
+    T[1] = -t1;
+    T[2] = 0.0;
+    T[3] = 0.0;
+    T[4] = t1;
+    T[5] = t0;
+    T[6] = 0.0;
+    T[7] = 0.0;
+    T[8] = 0.0;
+    T[9] = 0.0;
+    T[10] = 1.0;
+    T[11] = t_0;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_screw_z_f: [Z(phi, t)], the rotation by phi about the z axis and the slide t along it (001 eq. 1.58-1.59). */
+void rbm_screw_z_f(float phi, float t, float T[16])
+{
+    const float phi_0 = phi;
+    const float t_0 = t;
+    const float t0 = cosf(phi_0);
+    const float t1 = sinf(phi_0);
+    T[0] = t0;
+    T[1] = -t1;
+    T[2] = 0.0F;
+    T[3] = 0.0F;
+    T[4] = t1;
+    T[5] = t0;
+    T[6] = 0.0F;
+    T[7] = 0.0F;
+    T[8] = 0.0F;
+    T[9] = 0.0F;
+    T[10] = 1.0F;
+    T[11] = t_0;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6])
+{
+    const double s_0 = s[0];
+    const double s_1 = s[1];
+    const double s_2 = s[2];
+    const double c_0 = c[0];
+    const double c_1 = c[1];
+    const double c_2 = c[2];
+    const double phi_0 = phi;
+    const double t_0 = t;
+    xi[0] = phi_0*(c_1*s_2 - c_2*s_1) + s_0*t_0;
+    xi[1] = phi_0*(c_2*s_0 - c_0*s_2) + s_1*t_0;
+    xi[2] = phi_0*(c_0*s_1 - c_1*s_0) + s_2*t_0;
+    xi[3] = phi_0*s_0;
+    xi[4] = phi_0*s_1;
+    xi[5] = phi_0*s_2;
+}
+#endif
+
+/* rbm_screw_to_twist_f: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6])
+{
+    const float s_0 = s[0];
+    const float s_1 = s[1];
+    const float s_2 = s[2];
+    const float c_0 = c[0];
+    const float c_1 = c[1];
+    const float c_2 = c[2];
+    const float phi_0 = phi;
+    const float t_0 = t;
+    xi[0] = phi_0*(c_1*s_2 - c_2*s_1) + s_0*t_0;
+    xi[1] = phi_0*(c_2*s_0 - c_0*s_2) + s_1*t_0;
+    xi[2] = phi_0*(c_0*s_1 - c_1*s_0) + s_2*t_0;
+    xi[3] = phi_0*s_0;
+    xi[4] = phi_0*s_1;
+    xi[5] = phi_0*s_2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi, double *t)
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double wv = xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5;
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    if (theta2 < 2.2250738585072014e-308) {
+        /* no rotation: status 1 or 2 */
+        const double d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
+        if (d2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            s[0] = 0.0;
+            s[1] = 0.0;
+            s[2] = 1.0;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = 0.0;
+            return 2;
+        } else {
+            /* regular */
+            const double inv_d2 = 1.0/sqrt(d2);
+            s[0] = inv_d2*xi_0;
+            s[1] = inv_d2*xi_1;
+            s[2] = inv_d2*xi_2;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const double theta = sqrt(theta2);
+        const double inv_theta = 1.0/theta;
+        const double t0 = 1.0/theta2;
+        s[0] = inv_theta*xi_3;
+        s[1] = inv_theta*xi_4;
+        s[2] = inv_theta*xi_5;
+        c[0] = t0*(xi_2*xi_4 - xi_1*xi_5);
+        c[1] = t0*(xi_0*xi_5 - xi_2*xi_3);
+        c[2] = t0*(xi_1*xi_3 - xi_0*xi_4);
+        *phi = theta;
+        *t = inv_theta*wv;
+        return 0;
+    }
+}
+#endif
+
+/* rbm_twist_to_screw_f: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, float *t)
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float wv = xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5;
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    if (theta2 < 1.1754944e-38F) {
+        /* no rotation: status 1 or 2 */
+        const float d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
+        if (d2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            s[0] = 0.0F;
+            s[1] = 0.0F;
+            s[2] = 1.0F;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = 0.0F;
+            return 2;
+        } else {
+            /* regular */
+            const float inv_d2 = 1.0F/sqrtf(d2);
+            s[0] = inv_d2*xi_0;
+            s[1] = inv_d2*xi_1;
+            s[2] = inv_d2*xi_2;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const float theta = sqrtf(theta2);
+        const float inv_theta = 1.0F/theta;
+        const float t0 = 1.0F/theta2;
+        s[0] = inv_theta*xi_3;
+        s[1] = inv_theta*xi_4;
+        s[2] = inv_theta*xi_5;
+        c[0] = t0*(xi_2*xi_4 - xi_1*xi_5);
+        c[1] = t0*(xi_0*xi_5 - xi_2*xi_3);
+        c[2] = t0*(xi_1*xi_3 - xi_0*xi_4);
+        *phi = theta;
+        *t = inv_theta*wv;
+        return 0;
+    }
+}

@@ -4807,6 +4807,640 @@ void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], doub
 #endif
 void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float J_p[9]);
 
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|,
+ * s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
+ * q - p in the moment, whose error is then u |p| |q|/|q - p| at most).
+ *
+ * p: 3-vector
+ * q: 3-vector
+ * L: 6-vector
+ * status: scalar, returned
+ *
+ * Bad input: Any points are valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when the points coincide (|q - p|^2 below the smallest
+ * normal number): L = 0; the outputs are finite either way for finite input
+ * within the bound.
+ *
+ * rbm_line_from_points (double):
+ *   20 operations after CSE: zero direction: status 1
+ *   26 operations after CSE: regular
+ *
+ * rbm_line_from_points_f (float):
+ *   20 operations after CSE: zero direction: status 1
+ *   26 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_line_from_points(const double p[3], const double q[3], double L[6]);
+#endif
+int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
+
+/* rbm_line_from_point_dir: The line through p along d (001 eq. 1.25): s = d/|d|, s0 = p x s.
+ *
+ * p: 3-vector
+ * d: 3-vector
+ * L: 6-vector
+ * status: scalar, returned
+ *
+ * Bad input: Any point and direction are valid; d need not be unit. Finite
+ * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input. Returns 0 for a regular result, 1 when the direction is zero
+ * (|d|^2 below the smallest normal number): L = 0; the outputs are finite
+ * either way for finite input within the bound.
+ *
+ * rbm_line_from_point_dir (double):
+ *   17 operations after CSE: zero direction: status 1
+ *   23 operations after CSE: regular
+ *
+ * rbm_line_from_point_dir_f (float):
+ *   17 operations after CSE: zero direction: status 1
+ *   23 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
+#endif
+int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
+
+/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the
+ * origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
+ * origin).
+ *
+ * L: 6-vector
+ * c: 3-vector
+ * status: scalar, returned
+ *
+ * Bad input: L need not be a line: any dual vector (v, w) is read through its
+ * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when the direction is zero: c = 0; the outputs are
+ * finite either way for finite input within the bound.
+ *
+ * rbm_line_closest_point (double):
+ *   11 operations after CSE: zero direction: status 1
+ *   21 operations after CSE: regular
+ *
+ * rbm_line_closest_point_f (float):
+ *   11 operations after CSE: zero direction: status 1
+ *   21 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_line_closest_point(const double L[6], double c[3]);
+#endif
+int rbm_line_closest_point_f(const float L[6], float c[3]);
+
+/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|,
+ * s0 = c x s with c = v x w/|v|^2, i.e. (w - (w.s) s)/|v|: the moment's
+ * part along v (the pitch) is dropped.
+ *
+ * L: 6-vector
+ * Ln: 6-vector
+ * status: scalar, returned
+ *
+ * Bad input: L need not be a line: any dual vector (v, w) is read through its
+ * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when the direction is zero: Ln = 0; the outputs are
+ * finite either way for finite input within the bound.
+ *
+ * rbm_line_normalize (double):
+ *   11 operations after CSE: zero direction: status 1
+ *   26 operations after CSE: regular
+ *
+ * rbm_line_normalize_f (float):
+ *   11 operations after CSE: zero direction: status 1
+ *   26 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_line_normalize(const double L[6], double Ln[6]);
+#endif
+int rbm_line_normalize_f(const float L[6], float Ln[6]);
+
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2
+ * (v x (w - p x v) = |v|^2 (c - p) across v, eq. 1.32); 0 where v = 0.
+ *
+ * L: 6-vector
+ * p: 3-vector
+ * d: scalar, returned
+ *
+ * Bad input: L need not be a line: any dual vector (v, w) is read through its
+ * axis, the line through v x w / |v|^2 along v. A zero direction gives 0.
+ * Finite entries up to 1e101 in magnitude (float: 1e11) give finite outputs;
+ * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
+ * reads makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
+ *
+ * rbm_line_point_distance (double):
+ *   47 operations after CSE
+ *
+ * rbm_line_point_distance_f (float):
+ *   47 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_line_point_distance(const double L[6], const double p[3]);
+#endif
+float rbm_line_point_distance_f(const float L[6], const float p[3]);
+
+/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the
+ * dual part of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|/|s1|.
+ *
+ * Ill-conditioned for nearly parallel lines: the distance jumps from the
+ * distance along the common normal to that of the parallel lines.
+ *
+ * L1: 6-vector
+ * L2: 6-vector
+ * d: scalar, returned
+ *
+ * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
+ * a line gives the same result); a zero direction gives a finite result of no
+ * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
+ * machine epsilon. Finite entries up to 1e76 in magnitude (float: 1e8) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_line_distance (double):
+ *   68 operations after CSE: not parallel
+ *   75 operations after CSE: parallel
+ *
+ * rbm_line_distance_f (float):
+ *   68 operations after CSE: not parallel
+ *   75 operations after CSE: parallel
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_line_distance(const double L1[6], const double L2[6]);
+#endif
+float rbm_line_distance_f(const float L1[6], const float L2[6]);
+
+/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions
+ * (001 eq. 1.29: L1.L2 = cos alpha - e a sin alpha).
+ *
+ * alpha in [0, pi].
+ *
+ * L1: 6-vector
+ * L2: 6-vector
+ * alpha: scalar, returned
+ *
+ * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
+ * a line gives the same result); a zero direction gives a finite result of no
+ * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
+ * machine epsilon. Finite entries up to 1e152 in magnitude (float: 1e17) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite (L1[3], L1[4],
+ * L1[5], L2[3], L2[4], L2[5] are not read). Zero and subnormal entries are
+ * ordinary input.
+ *
+ * rbm_line_angle (double):
+ *   25 operations after CSE
+ *
+ * rbm_line_angle_f (float):
+ *   25 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_line_angle(const double L1[6], const double L2[6]);
+#endif
+float rbm_line_angle_f(const float L1[6], const float L2[6]);
+
+/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1
+ * and p2 on L2 (001 eq. 1.30, sec. 1.4.2).
+ *
+ * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
+ * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
+ * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
+ * distance of eq. 1.29-1.30.  Parallel (status 1): the normal through p1 = c1,
+ * L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
+ * parallel and |p2 - p1|^2 <= e^2 (|c1|^2 + |c2|^2)): N = 0, p1 = c1, p2 its foot.
+ *
+ * N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
+ * feet, and a = (p2 - p1).n is the signed distance of L1.L2 = cos(alpha) - eps
+ * a sin(alpha).
+ *
+ * L1: 6-vector
+ * L2: 6-vector
+ * N: 6-vector
+ * p1: 3-vector
+ * p2: 3-vector
+ * status: scalar, returned
+ *
+ * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
+ * a line gives the same result); a zero direction gives a finite result of no
+ * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
+ * machine epsilon. Finite entries up to 1e76 in magnitude (float: 1e8) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input. Returns 0 for a regular result, 1 when
+ * the lines are parallel: N is the normal through p1 = L1's point closest to
+ * the origin, 2 when the lines coincide: N = 0, p1 = L1's point closest to the
+ * origin, p2 = p1's foot on L2; the outputs are finite either way for finite
+ * input within the bound.
+ *
+ * rbm_line_common_normal (double):
+ *   110 operations after CSE: not parallel
+ *   93 operations after CSE: parallel / coincident: N = 0, status 2
+ *   102 operations after CSE: parallel / parallel: status 1
+ *
+ * rbm_line_common_normal_f (float):
+ *   110 operations after CSE: not parallel
+ *   93 operations after CSE: parallel / coincident: N = 0, status 2
+ *   102 operations after CSE: parallel / parallel: status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], double p1[3], double p2[3]);
+#endif
+int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3]);
+
+/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
+ * matrix [R] + e [D][R] applied to L (001 eq. 1.36-1.38), (R s, R s0 + d x R s).
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * L: 6-vector
+ * Lt: 6-vector
+ *
+ * Bad input: T need not be rigid and L need not be a line: Lt = (R s, R s0 + d
+ * x R s), the plain products. Finite entries up to 1e152 in magnitude (float:
+ * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (T[12], T[13], T[14], T[15] are not read). Zero and subnormal entries are
+ * ordinary input.
+ *
+ * rbm_line_transform (double):
+ *   42 operations after CSE
+ *
+ * rbm_line_transform_f (float):
+ *   42 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_line_transform(const double T[16], const double L[6], double Lt[6]);
+#endif
+void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
+
+/* rbm_dual_dot: A.B = a.b + e (a.b0 + a0.b) (001 eq. 1.27).
+ *
+ * d = (real, dual).
+ *
+ * A: 6-vector
+ * B: 6-vector
+ * d: 2-vector
+ *
+ * Bad input: Any dual vectors are valid. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dual_dot (double):
+ *   16 operations after CSE
+ *
+ * rbm_dual_dot_f (float):
+ *   16 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
+#endif
+void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
+
+/* rbm_dual_cross: A x B = a x b + e (a x b0 + a0 x b) (001 eq. 1.28).
+ *
+ * A: 6-vector
+ * B: 6-vector
+ * C: 6-vector
+ *
+ * Bad input: Any dual vectors are valid. Finite entries up to 1e152 in
+ * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dual_cross (double):
+ *   30 operations after CSE
+ *
+ * rbm_dual_cross_f (float):
+ *   30 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
+#endif
+void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
+
+/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0.
+ *
+ * S: 6-vector
+ * k: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when the direction is zero (infinite pitch): k = 0; the
+ * outputs are finite either way for finite input within the bound.
+ *
+ * rbm_screw_pitch (double):
+ *   11 operations after CSE: zero direction: status 1
+ *   14 operations after CSE: regular
+ *
+ * rbm_screw_pitch_f (float):
+ *   11 operations after CSE: zero direction: status 1
+ *   14 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_screw_pitch(const double S[6], double *k);
+#endif
+int rbm_screw_pitch_f(const float S[6], float *k);
+
+/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given.
+ *
+ * L: 6-vector
+ * m: scalar
+ * k: scalar
+ * S: 6-vector
+ *
+ * Bad input: L need not be a line: S = (m s, m (s0 + k s)), the plain
+ * products. Finite entries up to 1e101 in magnitude (float: 1e11) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input.
+ *
+ * rbm_screw_from_line (double):
+ *   12 operations after CSE
+ *
+ * rbm_screw_from_line_f (float):
+ *   12 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_from_line(const double L[6], double m, double k, double S[6]);
+#endif
+void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
+
+/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
+ * L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0.
+ *
+ * S = screw_from_line(L, m, k); L is line_normalize(S).
+ *
+ * S: 6-vector
+ * L: 6-vector
+ * m: scalar, written through the pointer
+ * k: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when the direction is zero: L = 0, m = 0, k = 0; the
+ * outputs are finite either way for finite input within the bound.
+ *
+ * rbm_screw_to_line (double):
+ *   11 operations after CSE: zero direction: status 1
+ *   27 operations after CSE: regular
+ *
+ * rbm_screw_to_line_f (float):
+ *   11 operations after CSE: zero direction: status 1
+ *   27 operations after CSE: regular
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k);
+#endif
+int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
+
+/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis
+ * closest to the origin, phi in [0, pi] and the slide t (_screw).
+ *
+ * (phi, s) from w = log(R) (so3.log_with_cot, with k = (phi/2) cot(phi/2)),
+ * t = s.d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
+ * corrected eq. 1.47 with b = tan(phi/2) s:
+ *     c = 1/2  (cot(phi/2) s x d + d - (s.d) s) = (k w x d + 1/2  (theta^2 d - (w.d) w))/theta^2,
+ * finite up to phi = pi (k = 0 there: c = 1/2  d across s).  At phi = pi exactly,
+ * (s, t) or (-s, -t), as the log's w or -w.
+ *
+ * T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line
+ * through c along the unit s, and the slide t along it; c is the axis' point
+ * closest to the origin. At phi = pi, (s, t) or (-s, -t). Ill-conditioned as
+ * phi -> 0: c grows like |d|/phi.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar, written through the pointer
+ * t: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: T need not be rigid: the rotation block is read as by so3_log: if
+ * it is within e of a rotation Q (each entry; rounding, drift), exp of the
+ * result is within about 2 e of Q; any other matrix gives a finite result of
+ * no meaning. No division by zero can occur. The last row of T is not read.
+ * Finite entries up to 1e76 in magnitude (float: 1e8) give finite outputs;
+ * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
+ * reads makes at least one output non-finite (T[12], T[13], T[14], T[15] are
+ * not read). Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
+ * a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2 when the identity:
+ * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
+ * finite input within the bound.
+ *
+ * rbm_se3_to_screw (double):
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
+ *   83 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   107 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
+ *   79 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
+ *   85 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   109 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   94 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   118 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
+ *
+ * rbm_se3_to_screw_f (float):
+ *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
+ *   75 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   99 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
+ *   71 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   101 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
+ *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, double *t);
+#endif
+int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t);
+
+/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c
+ * along the unit s and the slide t (Chasles, 001 sec. 1.5):
+ * R = I + sin phi [s]x + (1 - cos phi) [s]x^2 (s taken as unit), and
+ * d = (I - R) c + t s = t s - sin phi u - (1 - cos phi) s x u with u = s x c
+ * (no cancellation for small phi); 1 - cos phi = 2 sin^2(phi/2).
+ *
+ * c is any point of the axis.
+ *
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar
+ * t: scalar
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: s is taken as unit: T = [[I + sin(phi) S + (1 - cos(phi)) S^2, t
+ * s - sin(phi) s x c - (1 - cos(phi)) s x (s x c)], [0, 1]], S = [s]x; any phi
+ * and t are valid. Finite entries up to 1e101 in magnitude (float: 1e11) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_screw_to_se3 (double):
+ *   72 operations after CSE
+ *
+ * rbm_screw_to_se3_f (float):
+ *   72 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16]);
+#endif
+void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, float T[16]);
+
+/* rbm_screw_x: [X(phi, t)], the rotation by phi about the x axis and the slide t along it (001 eq. 1.58-1.59).
+ *
+ * phi: scalar
+ * t: scalar
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Any angle and slide are valid. Any finite input gives finite
+ * outputs. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_screw_x (double):
+ *   2 operations after CSE
+ *
+ * rbm_screw_x_f (float):
+ *   2 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_x(double phi, double t, double T[16]);
+#endif
+void rbm_screw_x_f(float phi, float t, float T[16]);
+
+/* rbm_screw_y: [Y(phi, t)], the rotation by phi about the y axis and the slide t along it (001 eq. 1.58-1.59).
+ *
+ * phi: scalar
+ * t: scalar
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Any angle and slide are valid. Any finite input gives finite
+ * outputs. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_screw_y (double):
+ *   2 operations after CSE
+ *
+ * rbm_screw_y_f (float):
+ *   2 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_y(double phi, double t, double T[16]);
+#endif
+void rbm_screw_y_f(float phi, float t, float T[16]);
+
+/* rbm_screw_z: [Z(phi, t)], the rotation by phi about the z axis and the slide t along it (001 eq. 1.58-1.59).
+ *
+ * phi: scalar
+ * t: scalar
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Any angle and slide are valid. Any finite input gives finite
+ * outputs. A NaN or +/-Inf in any entry it reads makes at least one output
+ * non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_screw_z (double):
+ *   2 operations after CSE
+ *
+ * rbm_screw_z_f (float):
+ *   2 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_z(double phi, double t, double T[16]);
+#endif
+void rbm_screw_z_f(float phi, float t, float T[16]);
+
+/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) =
+ * to_se3(s, c, phi, t) (verified); its pitch is t/phi.
+ *
+ * se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
+ *
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar
+ * t: scalar
+ * xi: 6-vector
+ *
+ * Bad input: s is taken as unit; any c, phi and t are valid. Finite entries up
+ * to 1e101 in magnitude (float: 1e11) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_screw_to_twist (double):
+ *   21 operations after CSE
+ *
+ * rbm_screw_to_twist_f (float):
+ *   21 operations after CSE
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6]);
+#endif
+void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6]);
+
+/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and
+ * c = w x v/|w|^2 (001 eq. 1.32 for the screw w + e v); phi may exceed pi.  With
+ * xi = log(T) it is the screw axis of T (from_se3).
+ *
+ * phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
+ *
+ * xi: 6-vector
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar, written through the pointer
+ * t: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: Any twist is valid. Finite entries up to 1e101 in magnitude
+ * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
+ * a pure translation: s = v/|v|, c = 0, phi = 0, t = |v|, 2 when the identity:
+ * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
+ * finite input within the bound.
+ *
+ * rbm_twist_to_screw (double):
+ *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
+ *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   30 operations after CSE: rotation
+ *
+ * rbm_twist_to_screw_f (float):
+ *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
+ *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   30 operations after CSE: rotation
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi, double *t);
+#endif
+int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, float *t);
+
 #ifdef __cplusplus
 }
 #endif

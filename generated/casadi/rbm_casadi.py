@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw"]
 
 
 def _select(cases, otherwise):
@@ -5389,3 +5389,965 @@ def _se3_act_jac():
 
 
 se3_act_jac = _se3_act_jac()
+
+
+def _line_from_points():
+    """rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q − p)/|q − p|,
+    s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
+    q − p in the moment, whose error is then u |p| |q|/|q − p| at most).
+
+    p: 3-vector
+    q: 3-vector
+    L: 6-vector
+    status: scalar, returned
+
+    20 operations after CSE: zero direction: status 1
+    26 operations after CSE: regular
+    """
+    p = ca.SX.sym("p", 3, 1)
+    q = ca.SX.sym("q", 3, 1)
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    e0 = -p_0 + q_0
+    e1 = -p_1 + q_1
+    e2 = -p_2 + q_2
+    n2 = e0**2 + e1**2 + e2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    _branch2 = [e0*inv_n2, e1*inv_n2, e2*inv_n2, inv_n2*(p_1*q_2 - p_2*q_1), inv_n2*(-p_0*q_2 + p_2*q_0), inv_n2*(p_0*q_1 - p_1*q_0), 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    L = _matrix(_out[0:6], 6, 1)
+    status = _matrix(_out[6:7], 1, 1)
+    return ca.Function("rbm_line_from_points", [p, q], [L, status],
+                       ["p", "q"], ["L", "status"])
+
+
+line_from_points = _line_from_points()
+
+
+def _line_from_point_dir():
+    """rbm_line_from_point_dir: The line through p along d (001 eq. 1.25): s = d/|d|, s0 = p × s.
+
+    p: 3-vector
+    d: 3-vector
+    L: 6-vector
+    status: scalar, returned
+
+    17 operations after CSE: zero direction: status 1
+    23 operations after CSE: regular
+    """
+    p = ca.SX.sym("p", 3, 1)
+    d = ca.SX.sym("d", 3, 1)
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    d_0 = d[0, 0]
+    d_1 = d[1, 0]
+    d_2 = d[2, 0]
+    n2 = d_0**2 + d_1**2 + d_2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    _branch2 = [d_0*inv_n2, d_1*inv_n2, d_2*inv_n2, inv_n2*(-d_1*p_2 + d_2*p_1), inv_n2*(d_0*p_2 - d_2*p_0), inv_n2*(-d_0*p_1 + d_1*p_0), 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    L = _matrix(_out[0:6], 6, 1)
+    status = _matrix(_out[6:7], 1, 1)
+    return ca.Function("rbm_line_from_point_dir", [p, d], [L, status],
+                       ["p", "d"], ["L", "status"])
+
+
+line_from_point_dir = _line_from_point_dir()
+
+
+def _line_closest_point():
+    """rbm_line_closest_point: c = v × w / (v·v), the point of the axis of L = v + ε w closest to the
+    origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
+    origin).
+
+    L: 6-vector
+    c: 3-vector
+    status: scalar, returned
+
+    11 operations after CSE: zero direction: status 1
+    21 operations after CSE: regular
+    """
+    L = ca.SX.sym("L", 6, 1)
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    n2 = L_0**2 + L_1**2 + L_2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    t0 = 1/n2_pos
+    _branch2 = [t0*(L_1*L_5 - L_2*L_4), t0*(-L_0*L_5 + L_2*L_3), t0*(L_0*L_4 - L_1*L_3), 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    c = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_line_closest_point", [L], [c, status],
+                       ["L"], ["c", "status"])
+
+
+line_closest_point = _line_closest_point()
+
+
+def _line_normalize():
+    """rbm_line_normalize: The line of the axis of L = v + ε w (001 eq. 1.31–1.32): s = v/|v|,
+    s0 = c × s with c = v × w/|v|², i.e. (w − (w·s) s)/|v|: the moment's
+    part along v (the pitch) is dropped.
+
+    L: 6-vector
+    Ln: 6-vector
+    status: scalar, returned
+
+    11 operations after CSE: zero direction: status 1
+    26 operations after CSE: regular
+    """
+    L = ca.SX.sym("L", 6, 1)
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    n2 = L_0**2 + L_1**2 + L_2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    pitch = (L_0*L_3 + L_1*L_4 + L_2*L_5)/n2_pos
+    _branch2 = [L_0*inv_n2, L_1*inv_n2, L_2*inv_n2, inv_n2*(-L_0*pitch + L_3), inv_n2*(-L_1*pitch + L_4), inv_n2*(-L_2*pitch + L_5), 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    Ln = _matrix(_out[0:6], 6, 1)
+    status = _matrix(_out[6:7], 1, 1)
+    return ca.Function("rbm_line_normalize", [L], [Ln, status],
+                       ["L"], ["Ln", "status"])
+
+
+line_normalize = _line_normalize()
+
+
+def _line_point_distance():
+    """rbm_line_point_distance: The distance from p to the axis of L = v + ε w: |v × (w − p × v)|/|v|²
+    (v × (w − p × v) = |v|² (c − p) across v, eq. 1.32); 0 where v = 0.
+
+    L: 6-vector
+    p: 3-vector
+    d: scalar, returned
+
+    47 operations after CSE: d = 0
+    50 operations after CSE: norm
+    """
+    L = ca.SX.sym("L", 6, 1)
+    p = ca.SX.sym("p", 3, 1)
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    vv = ca.fmax(2.2250738585072014e-308, L_0**2 + L_1**2 + L_2**2)
+    x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(-L_0*p_2 + L_2*p_0 + L_4))/vv
+    x1 = (-L_0*(L_0*p_1 - L_1*p_0 + L_5) + L_2*(L_1*p_2 - L_2*p_1 + L_3))/vv
+    x2 = (L_0*(-L_0*p_2 + L_2*p_0 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv
+    d2 = x0**2 + x1**2 + x2**2
+    # d = 0
+    _branch1 = [0]
+    # norm
+    d2_pos = ca.if_else((d2 > 0), d2, 1)
+    _branch2 = [ca.sqrt(d2_pos)]
+    _out = _select([((d2 <= 0), _branch1)], _branch2)
+    d = _matrix(_out[0:1], 1, 1)
+    return ca.Function("rbm_line_point_distance", [L, p], [d],
+                       ["L", "p"], ["d"])
+
+
+line_point_distance = _line_point_distance()
+
+
+def _line_distance():
+    """rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1·w2 + w1·s2|/|s1 × s2|, the
+    dual part of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|/|s1|.
+
+    Ill-conditioned for nearly parallel lines: the distance jumps from the
+    distance along the common normal to that of the parallel lines.
+
+    L1: 6-vector
+    L2: 6-vector
+    d: scalar, returned
+
+    72 operations after CSE: not parallel
+    75 operations after CSE: parallel / d = 0
+    82 operations after CSE: parallel / norm
+    """
+    L1 = ca.SX.sym("L1", 6, 1)
+    L2 = ca.SX.sym("L2", 6, 1)
+    L1_0 = L1[0, 0]
+    L1_1 = L1[1, 0]
+    L1_2 = L1[2, 0]
+    L1_3 = L1[3, 0]
+    L1_4 = L1[4, 0]
+    L1_5 = L1[5, 0]
+    L2_0 = L2[0, 0]
+    L2_1 = L2[1, 0]
+    L2_2 = L2[2, 0]
+    L2_3 = L2[3, 0]
+    L2_4 = L2[4, 0]
+    L2_5 = L2[5, 0]
+    a1 = ca.fmax(2.2250738585072014e-308, L1_0**2 + L1_1**2 + L1_2**2)
+    a2 = ca.fmax(2.2250738585072014e-308, L2_0**2 + L2_1**2 + L2_2**2)
+    x0 = L1_1*L2_2 - L1_2*L2_1
+    x1 = -L1_0*L2_2 + L1_2*L2_0
+    x2 = L1_0*L2_1 - L1_1*L2_0
+    n2 = x0**2 + x1**2 + x2**2
+    c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1
+    c1_1 = (-L1_0*L1_5 + L1_2*L1_3)/a1
+    c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1
+    c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2
+    c2_1 = (-L2_0*L2_5 + L2_2*L2_3)/a2
+    c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2
+    r0 = -c1_0 + c2_0
+    r1 = -c1_1 + c2_1
+    r2 = -c1_2 + c2_2
+    # not parallel
+    n2_pos = ca.if_else((n2 > 2.220446049250313e-16*(a1*a2)), n2, 1)
+    _branch1 = [ca.fabs(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/ca.sqrt(n2_pos)]
+    # parallel
+    y0 = (L1_1*r2 - L1_2*r1)/ca.sqrt(a1)
+    y1 = (-L1_0*r2 + L1_2*r0)/ca.sqrt(a1)
+    y2 = (L1_0*r1 - L1_1*r0)/ca.sqrt(a1)
+    d2 = y0**2 + y1**2 + y2**2
+    # d = 0
+    _branch3 = [0]
+    # norm
+    d2_pos = ca.if_else(ca.logic_and((d2 > 0), (n2 <= 2.220446049250313e-16*(a1*a2))), d2, 1)
+    _branch4 = [ca.sqrt(d2_pos)]
+    _branch2 = _select([((d2 <= 0), _branch3)], _branch4)
+    _out = _select([((n2 > 2.220446049250313e-16*(a1*a2)), _branch1)], _branch2)
+    d = _matrix(_out[0:1], 1, 1)
+    return ca.Function("rbm_line_distance", [L1, L2], [d],
+                       ["L1", "L2"], ["d"])
+
+
+line_distance = _line_distance()
+
+
+def _line_angle():
+    """rbm_line_angle: α = atan2(|s1 × s2|, s1·s2) ∈ [0, π], the angle between the directions
+    (001 eq. 1.29: L1·L2 = cos α − ε a sin α).
+
+    alpha in [0, pi].
+
+    L1: 6-vector
+    L2: 6-vector
+    alpha: scalar, returned
+
+    25 operations after CSE: d = 0
+    28 operations after CSE: norm
+    """
+    L1 = ca.SX.sym("L1", 6, 1)
+    L2 = ca.SX.sym("L2", 6, 1)
+    L1_0 = L1[0, 0]
+    L1_1 = L1[1, 0]
+    L1_2 = L1[2, 0]
+    L2_0 = L2[0, 0]
+    L2_1 = L2[1, 0]
+    L2_2 = L2[2, 0]
+    t0 = L1_0*L2_1 - L1_1*L2_0
+    t1 = -L1_0*L2_2 + L1_2*L2_0
+    t2 = L1_1*L2_2 - L1_2*L2_1
+    d2 = t0**2 + t1**2 + t2**2
+    # d = 0
+    sin_alpha = 0
+    cos_alpha = L1_0*L2_0 + L1_1*L2_1 + L1_2*L2_2
+    _branch1 = [ca.atan2(sin_alpha, cos_alpha) + 0.0 + 0.0]
+    # norm
+    d2_pos = ca.if_else((d2 > 0), d2, 1)
+    sin_alpha = ca.sqrt(d2_pos)
+    cos_alpha = L1_0*L2_0 + L1_1*L2_1 + L1_2*L2_2
+    _branch2 = [ca.atan2(sin_alpha, cos_alpha) + 0.0 + 0.0]
+    _out = _select([((d2 <= 0), _branch1)], _branch2)
+    alpha = _matrix(_out[0:1], 1, 1)
+    return ca.Function("rbm_line_angle", [L1, L2], [alpha],
+                       ["L1", "L2"], ["alpha"])
+
+
+line_angle = _line_angle()
+
+
+def _line_common_normal():
+    """rbm_line_common_normal: N = n + ε p1 × n, the common normal of two lines, and its feet p1 on L1
+    and p2 on L2 (001 eq. 1.30, §1.4.2).
+
+    Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
+    t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
+    normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
+    distance of eq. 1.29–1.30.  Parallel (status 1): the normal through p1 = c1,
+    L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
+    parallel and |p2 − p1|² ≤ ε² (|c1|² + |c2|²)): N = 0, p1 = c1, p2 its foot.
+
+    N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
+    feet, and a = (p2 - p1).n is the signed distance of L1.L2 = cos(alpha) - eps
+    a sin(alpha).
+
+    L1: 6-vector
+    L2: 6-vector
+    N: 6-vector
+    p1: 3-vector
+    p2: 3-vector
+    status: scalar, returned
+
+    114 operations after CSE: not parallel
+    93 operations after CSE: parallel / coincident: N = 0, status 2
+    110 operations after CSE: parallel / parallel: status 1
+    """
+    L1 = ca.SX.sym("L1", 6, 1)
+    L2 = ca.SX.sym("L2", 6, 1)
+    L1_0 = L1[0, 0]
+    L1_1 = L1[1, 0]
+    L1_2 = L1[2, 0]
+    L1_3 = L1[3, 0]
+    L1_4 = L1[4, 0]
+    L1_5 = L1[5, 0]
+    L2_0 = L2[0, 0]
+    L2_1 = L2[1, 0]
+    L2_2 = L2[2, 0]
+    L2_3 = L2[3, 0]
+    L2_4 = L2[4, 0]
+    L2_5 = L2[5, 0]
+    a1 = ca.fmax(2.2250738585072014e-308, L1_0**2 + L1_1**2 + L1_2**2)
+    a2 = ca.fmax(2.2250738585072014e-308, L2_0**2 + L2_1**2 + L2_2**2)
+    x0 = L1_1*L2_2 - L1_2*L2_1
+    x1 = -L1_0*L2_2 + L1_2*L2_0
+    x2 = L1_0*L2_1 - L1_1*L2_0
+    n2 = x0**2 + x1**2 + x2**2
+    c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1
+    c1_1 = (-L1_0*L1_5 + L1_2*L1_3)/a1
+    c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1
+    c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2
+    c2_1 = (-L2_0*L2_5 + L2_2*L2_3)/a2
+    c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2
+    r0 = -c1_0 + c2_0
+    r1 = -c1_1 + c2_1
+    r2 = -c1_2 + c2_2
+    # not parallel
+    n2_pos = ca.if_else((n2 > 2.220446049250313e-16*(a1*a2)), n2, 1)
+    u1 = (x0*(-L2_1*r2 + L2_2*r1) + x1*(L2_0*r2 - L2_2*r0) + x2*(-L2_0*r1 + L2_1*r0))/n2_pos
+    u2 = (x0*(-L1_1*r2 + L1_2*r1) + x1*(L1_0*r2 - L1_2*r0) + x2*(-L1_0*r1 + L1_1*r0))/n2_pos
+    p1_0 = L1_0*u1 + c1_0
+    p1_1 = L1_1*u1 + c1_1
+    p1_2 = L1_2*u1 + c1_2
+    p2_0 = L2_0*u2 + c2_0
+    p2_1 = L2_1*u2 + c2_1
+    p2_2 = L2_2*u2 + c2_2
+    inv_n = (1.0/ca.sqrt(n2_pos))
+    m0 = inv_n*x0
+    m1 = inv_n*x1
+    m2 = inv_n*x2
+    _branch1 = [m0, m1, m2, -m1*p1_2 + m2*p1_1, m0*p1_2 - m2*p1_0, -m0*p1_1 + m1*p1_0, p1_0, p1_1, p1_2, p2_0, p2_1, p2_2, 0]
+    # parallel
+    f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2
+    p2_0 = L2_0*f2 + c2_0
+    p2_1 = L2_1*f2 + c2_1
+    p2_2 = L2_2*f2 + c2_2
+    e0 = -c1_0 + p2_0
+    e1 = -c1_1 + p2_1
+    e2 = -c1_2 + p2_2
+    ee = e0**2 + e1**2 + e2**2
+    cc = c1_0**2 + c1_1**2 + c1_2**2 + c2_0**2 + c2_1**2 + c2_2**2
+    # coincident: N = 0, status 2
+    _branch3 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 2]
+    # parallel: status 1
+    ee_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16*(a1*a2)), (ee > 4.930380657631324e-32*cc + 2.2250738585072014e-308)), ee, 1)
+    inv_n = (1.0/ca.sqrt(ee_pos))
+    m0 = e0*inv_n
+    m1 = e1*inv_n
+    m2 = e2*inv_n
+    _branch4 = [m0, m1, m2, c1_1*m2 - c1_2*m1, -c1_0*m2 + c1_2*m0, c1_0*m1 - c1_1*m0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 1]
+    _branch2 = _select([((ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308), _branch3)], _branch4)
+    _out = _select([((n2 > 2.220446049250313e-16*(a1*a2)), _branch1)], _branch2)
+    N = _matrix(_out[0:6], 6, 1)
+    p1 = _matrix(_out[6:9], 3, 1)
+    p2 = _matrix(_out[9:12], 3, 1)
+    status = _matrix(_out[12:13], 1, 1)
+    return ca.Function("rbm_line_common_normal", [L1, L2], [N, p1, p2, status],
+                       ["L1", "L2"], ["N", "p1", "p2", "status"])
+
+
+line_common_normal = _line_common_normal()
+
+
+def _line_transform():
+    """rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
+    matrix [R] + ε [D][R] applied to L (001 eq. 1.36–1.38), (R s, R s0 + d × R s).
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    L: 6-vector
+    Lt: 6-vector
+
+    42 operations after CSE
+    """
+    T = ca.SX.sym("T", 4, 4)
+    L = ca.SX.sym("L", 6, 1)
+    T_00 = T[0, 0]
+    T_01 = T[0, 1]
+    T_02 = T[0, 2]
+    T_03 = T[0, 3]
+    T_04 = T[1, 0]
+    T_05 = T[1, 1]
+    T_06 = T[1, 2]
+    T_07 = T[1, 3]
+    T_08 = T[2, 0]
+    T_09 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    Rs0 = L_0*T_00 + L_1*T_01 + L_2*T_02
+    Rs1 = L_0*T_04 + L_1*T_05 + L_2*T_06
+    Rs2 = L_0*T_08 + L_1*T_09 + L_2*T_10
+    _out = [Rs0, Rs1, Rs2, L_3*T_00 + L_4*T_01 + L_5*T_02 - Rs1*T_11 + Rs2*T_07, L_3*T_04 + L_4*T_05 + L_5*T_06 + Rs0*T_11 - Rs2*T_03, L_3*T_08 + L_4*T_09 + L_5*T_10 - Rs0*T_07 + Rs1*T_03]
+    Lt = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_line_transform", [T, L], [Lt],
+                       ["T", "L"], ["Lt"])
+
+
+line_transform = _line_transform()
+
+
+def _dual_dot():
+    """rbm_dual_dot: A·B = a·b + ε (a·b0 + a0·b) (001 eq. 1.27).
+
+    d = (real, dual).
+
+    A: 6-vector
+    B: 6-vector
+    d: 2-vector
+
+    16 operations after CSE
+    """
+    A = ca.SX.sym("A", 6, 1)
+    B = ca.SX.sym("B", 6, 1)
+    A_0 = A[0, 0]
+    A_1 = A[1, 0]
+    A_2 = A[2, 0]
+    A_3 = A[3, 0]
+    A_4 = A[4, 0]
+    A_5 = A[5, 0]
+    B_0 = B[0, 0]
+    B_1 = B[1, 0]
+    B_2 = B[2, 0]
+    B_3 = B[3, 0]
+    B_4 = B[4, 0]
+    B_5 = B[5, 0]
+    _out = [A_0*B_0 + A_1*B_1 + A_2*B_2, A_0*B_3 + A_1*B_4 + A_2*B_5 + A_3*B_0 + A_4*B_1 + A_5*B_2]
+    d = _matrix(_out[0:2], 2, 1)
+    return ca.Function("rbm_dual_dot", [A, B], [d],
+                       ["A", "B"], ["d"])
+
+
+dual_dot = _dual_dot()
+
+
+def _dual_cross():
+    """rbm_dual_cross: A × B = a × b + ε (a × b0 + a0 × b) (001 eq. 1.28).
+
+    A: 6-vector
+    B: 6-vector
+    C: 6-vector
+
+    30 operations after CSE
+    """
+    A = ca.SX.sym("A", 6, 1)
+    B = ca.SX.sym("B", 6, 1)
+    A_0 = A[0, 0]
+    A_1 = A[1, 0]
+    A_2 = A[2, 0]
+    A_3 = A[3, 0]
+    A_4 = A[4, 0]
+    A_5 = A[5, 0]
+    B_0 = B[0, 0]
+    B_1 = B[1, 0]
+    B_2 = B[2, 0]
+    B_3 = B[3, 0]
+    B_4 = B[4, 0]
+    B_5 = B[5, 0]
+    _out = [A_1*B_2 - A_2*B_1, -A_0*B_2 + A_2*B_0, A_0*B_1 - A_1*B_0, A_1*B_5 - A_2*B_4 + A_4*B_2 - A_5*B_1, -A_0*B_5 + A_2*B_3 - A_3*B_2 + A_5*B_0, A_0*B_4 - A_1*B_3 + A_3*B_1 - A_4*B_0]
+    C = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_dual_cross", [A, B], [C],
+                       ["A", "B"], ["C"])
+
+
+dual_cross = _dual_cross()
+
+
+def _screw_pitch():
+    """rbm_screw_pitch: k = v·w/(v·v), the pitch of S = v + ε w (001 eq. 1.31); 0 and status 1 where v = 0.
+
+    S: 6-vector
+    k: scalar, written through the pointer
+    status: scalar, returned
+
+    11 operations after CSE: zero direction: status 1
+    14 operations after CSE: regular
+    """
+    S = ca.SX.sym("S", 6, 1)
+    S_0 = S[0, 0]
+    S_1 = S[1, 0]
+    S_2 = S[2, 0]
+    S_3 = S[3, 0]
+    S_4 = S[4, 0]
+    S_5 = S[5, 0]
+    n2 = S_0**2 + S_1**2 + S_2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    _branch2 = [(S_0*S_3 + S_1*S_4 + S_2*S_5)/n2_pos, 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    k = _matrix(_out[0:1], 1, 1)
+    status = _matrix(_out[1:2], 1, 1)
+    return ca.Function("rbm_screw_pitch", [S], [k, status],
+                       ["S"], ["k", "status"])
+
+
+screw_pitch = _screw_pitch()
+
+
+def _screw_from_line():
+    """rbm_screw_from_line: S = m s + ε (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given.
+
+    L: 6-vector
+    m: scalar
+    k: scalar
+    S: 6-vector
+
+    12 operations after CSE
+    """
+    L = ca.SX.sym("L", 6, 1)
+    m = ca.SX.sym("m", 1, 1)
+    k = ca.SX.sym("k", 1, 1)
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    m_0 = m[0, 0]
+    k_0 = k[0, 0]
+    _out = [L_0*m_0, L_1*m_0, L_2*m_0, m_0*(L_0*k_0 + L_3), m_0*(L_1*k_0 + L_4), m_0*(L_2*k_0 + L_5)]
+    S = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_screw_from_line", [L, m, k], [S],
+                       ["L", "m", "k"], ["S"])
+
+
+screw_from_line = _screw_from_line()
+
+
+def _screw_to_line():
+    """rbm_screw_to_line: (L, m, k) with S = m s + ε (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
+    L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0.
+
+    S = screw_from_line(L, m, k); L is line_normalize(S).
+
+    S: 6-vector
+    L: 6-vector
+    m: scalar, written through the pointer
+    k: scalar, written through the pointer
+    status: scalar, returned
+
+    11 operations after CSE: zero direction: status 1
+    27 operations after CSE: regular
+    """
+    S = ca.SX.sym("S", 6, 1)
+    S_0 = S[0, 0]
+    S_1 = S[1, 0]
+    S_2 = S[2, 0]
+    S_3 = S[3, 0]
+    S_4 = S[4, 0]
+    S_5 = S[5, 0]
+    n2 = S_0**2 + S_1**2 + S_2**2
+    # zero direction: status 1
+    _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 0, 0, 1]
+    # regular
+    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    pitch = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2_pos
+    _branch2 = [S_0*inv_n2, S_1*inv_n2, S_2*inv_n2, inv_n2*(-S_0*pitch + S_3), inv_n2*(-S_1*pitch + S_4), inv_n2*(-S_2*pitch + S_5), inv_n2*n2_pos, pitch, 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    L = _matrix(_out[0:6], 6, 1)
+    m = _matrix(_out[6:7], 1, 1)
+    k = _matrix(_out[7:8], 1, 1)
+    status = _matrix(_out[8:9], 1, 1)
+    return ca.Function("rbm_screw_to_line", [S], [L, m, k, status],
+                       ["S"], ["L", "m", "k", "status"])
+
+
+screw_to_line = _screw_to_line()
+
+
+def _se3_to_screw():
+    """rbm_se3_to_screw: The screw axis of T (Chasles, 001 §1.5): unit s, the point c of the axis
+    closest to the origin, φ ∈ [0, π] and the slide t (_screw).
+
+    (φ, s) from ω = log(R) (so3.log_with_cot, with k = (φ/2) cot(φ/2)),
+    t = s·d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
+    corrected eq. 1.47 with b = tan(φ/2) s:
+        c = ½ (cot(φ/2) s × d + d − (s·d) s) = (k ω × d + ½ (θ² d − (ω·d) ω))/θ²,
+    finite up to φ = π (k = 0 there: c = ½ d across s).  At φ = π exactly,
+    (s, t) or (−s, −t), as the log's ω or −ω.
+
+    T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line
+    through c along the unit s, and the slide t along it; c is the axis' point
+    closest to the origin. At phi = pi, (s, t) or (-s, -t). Ill-conditioned as
+    phi -> 0: c grows like |d|/phi.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    s: 3-vector
+    c: 3-vector
+    phi: scalar, written through the pointer
+    t: scalar, written through the pointer
+    status: scalar, returned
+
+    50 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / zero direction: status 1
+    56 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / regular
+    80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / rotation
+    52 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / zero direction: status 1
+    58 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / regular
+    82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / rotation
+    68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
+    74 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / rotation
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
+    75 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+    99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / rotation
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
+    75 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+    99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / rotation
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_00 = T[0, 0]
+    T_01 = T[0, 1]
+    T_02 = T[0, 2]
+    T_03 = T[0, 3]
+    T_04 = T[1, 0]
+    T_05 = T[1, 1]
+    T_06 = T[1, 2]
+    T_07 = T[1, 3]
+    T_08 = T[2, 0]
+    T_09 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    cos_theta = 0.5*(T_00 + T_05 + T_10 - 1)
+    v0 = 0.5*(-T_06 + T_09)
+    v1 = 0.5*(T_02 - T_08)
+    v2 = 0.5*(-T_01 + T_04)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch5 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch6 = [2*ca.atan(t0/t1)/t0]
+    _chosen4 = _select([((s2 < 7.225e-05), _branch5)], _branch6)
+    g, = _chosen4
+    _branch3 = [g + 0.0, v0, v1, v2, 0.5*(g*(cos_theta + 1))]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(T_00 - cos_theta)
+    _branch9 = [t2, T_01 + T_04, T_02 + T_08, t2]
+    # R11 largest
+    t3 = 2*(T_05 - cos_theta)
+    _branch10 = [T_01 + T_04, t3, T_06 + T_09, t3]
+    # R22 largest
+    t4 = 2*(T_10 - cos_theta)
+    _branch11 = [T_02 + T_08, T_06 + T_09, t4, t4]
+    _chosen8 = _select([(ca.logic_and((T_00 >= T_05), (T_00 >= T_10)), _branch9), ((T_05 >= T_10), _branch10)], _branch11)
+    r0, r1, r2, r_k, = _chosen8
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    t5 = sin_signed/one_minus_cos
+    t6 = -2*ca.atan(t5) + ca.copysign(ca.pi, sin_signed) + 0.0
+    _branch7 = [rho*t6, r0, r1, r2, 0.5*(t5*t6)]
+    _chosen2 = _select([((cos_theta >= 0), _branch3)], _branch7)
+    f, u0, u1, u2, k_half, = _chosen2
+    _chosen1 = [f*u0, f*u1, f*u2, k_half]
+    w0, w1, w2, half_cot, = _chosen1
+    wd = T_03*w0 + T_07*w1 + T_11*w2
+    theta2 = w0**2 + w1**2 + w2**2
+    # no rotation: status 1 or 2
+    d2 = T_03**2 + T_07**2 + T_11**2
+    # zero direction: status 1
+    _branch13 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
+    # regular
+    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    inv_d2 = (1.0/ca.sqrt(d2_pos))
+    _branch14 = [T_03*inv_d2, T_07*inv_d2, T_11*inv_d2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
+    _branch12 = _select([((d2 < 2.2250738585072014e-308), _branch13)], _branch14)
+    # rotation
+    theta2_pos = ca.fmax(1.1125369292536007e-308, theta2)
+    theta = ca.sqrt(theta2_pos)
+    inv_theta = 1/theta
+    t7 = 1/theta2_pos
+    t8 = 0.5*theta2_pos
+    t9 = 0.5*wd
+    _branch15 = [inv_theta*w0, inv_theta*w1, inv_theta*w2, t7*(T_03*t8 + half_cot*(-T_07*w2 + T_11*w1) - t9*w0), t7*(T_07*t8 + half_cot*(T_03*w2 - T_11*w0) - t9*w1), t7*(T_11*t8 + half_cot*(-T_03*w1 + T_07*w0) - t9*w2), theta, inv_theta*wd, 0]
+    _out = _select([((theta2 < 2.2250738585072014e-308), _branch12)], _branch15)
+    s = _matrix(_out[0:3], 3, 1)
+    c = _matrix(_out[3:6], 3, 1)
+    phi = _matrix(_out[6:7], 1, 1)
+    t = _matrix(_out[7:8], 1, 1)
+    status = _matrix(_out[8:9], 1, 1)
+    return ca.Function("rbm_se3_to_screw", [T], [s, c, phi, t, status],
+                       ["T"], ["s", "c", "phi", "t", "status"])
+
+
+se3_to_screw = _se3_to_screw()
+
+
+def _screw_to_se3():
+    """rbm_screw_to_se3: T x = R (x − c) + c + t s, the rotation by φ about the line through c
+    along the unit s and the slide t (Chasles, 001 §1.5):
+    R = I + sin φ [s]× + (1 − cos φ) [s]×² (s taken as unit), and
+    d = (I − R) c + t s = t s − sin φ u − (1 − cos φ) s × u with u = s × c
+    (no cancellation for small φ); 1 − cos φ = 2 sin²(φ/2).
+
+    c is any point of the axis.
+
+    s: 3-vector
+    c: 3-vector
+    phi: scalar
+    t: scalar
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    72 operations after CSE
+    """
+    s = ca.SX.sym("s", 3, 1)
+    c = ca.SX.sym("c", 3, 1)
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    s_0 = s[0, 0]
+    s_1 = s[1, 0]
+    s_2 = s[2, 0]
+    c_0 = c[0, 0]
+    c_1 = c[1, 0]
+    c_2 = c[2, 0]
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    sin_half = ca.sin(0.5*phi_0)
+    sin_phi = 2*sin_half*ca.cos(0.5*phi_0)
+    one_minus_cos = 2*sin_half**2
+    ss = s_0**2 + s_1**2 + s_2**2
+    u0 = -c_1*s_2 + c_2*s_1
+    u1 = c_0*s_2 - c_2*s_0
+    u2 = -c_0*s_1 + c_1*s_0
+    s_s00 = s_0**2
+    s_s01 = s_0*s_1
+    s_s02 = s_0*s_2
+    s_s11 = s_1**2
+    s_s12 = s_1*s_2
+    s_s22 = s_2**2
+    t0 = -one_minus_cos*ss + 1
+    t1 = one_minus_cos*s_s01
+    t2 = s_2*sin_phi
+    t3 = one_minus_cos*s_s02
+    t4 = s_1*sin_phi
+    t5 = one_minus_cos*s_s12
+    t6 = s_0*sin_phi
+    _out = [one_minus_cos*s_s00 + t0, t1 - t2, t3 + t4, -one_minus_cos*(s_1*u2 - s_2*u1) + s_0*t_0 - sin_phi*u0, t1 + t2, one_minus_cos*s_s11 + t0, t5 - t6, -one_minus_cos*(-s_0*u2 + s_2*u0) + s_1*t_0 - sin_phi*u1, t3 - t4, t5 + t6, one_minus_cos*s_s22 + t0, -one_minus_cos*(s_0*u1 - s_1*u0) + s_2*t_0 - sin_phi*u2, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_screw_to_se3", [s, c, phi, t], [T],
+                       ["s", "c", "phi", "t"], ["T"])
+
+
+screw_to_se3 = _screw_to_se3()
+
+
+def _screw_x():
+    """rbm_screw_x: [X(φ, t)], the rotation by φ about the x axis and the slide t along it (001 eq. 1.58–1.59).
+
+    phi: scalar
+    t: scalar
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    2 operations after CSE
+    """
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    t0 = ca.cos(phi_0)
+    t1 = ca.sin(phi_0)
+    _out = [1, 0, 0, t_0, 0, t0, -t1, 0, 0, t1, t0, 0, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_screw_x", [phi, t], [T],
+                       ["phi", "t"], ["T"])
+
+
+screw_x = _screw_x()
+
+
+def _screw_y():
+    """rbm_screw_y: [Y(φ, t)], the rotation by φ about the y axis and the slide t along it (001 eq. 1.58–1.59).
+
+    phi: scalar
+    t: scalar
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    2 operations after CSE
+    """
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    t0 = ca.cos(phi_0)
+    t1 = ca.sin(phi_0)
+    _out = [t0, 0, t1, 0, 0, 1, 0, t_0, -t1, 0, t0, 0, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_screw_y", [phi, t], [T],
+                       ["phi", "t"], ["T"])
+
+
+screw_y = _screw_y()
+
+
+def _screw_z():
+    """rbm_screw_z: [Z(φ, t)], the rotation by φ about the z axis and the slide t along it (001 eq. 1.58–1.59).
+
+    phi: scalar
+    t: scalar
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    2 operations after CSE
+    """
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    t0 = ca.cos(phi_0)
+    t1 = ca.sin(phi_0)
+    _out = [t0, -t1, 0, 0, t1, t0, 0, 0, 0, 0, 1, t_0, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_screw_z", [phi, t], [T],
+                       ["phi", "t"], ["T"])
+
+
+screw_z = _screw_z()
+
+
+def _screw_to_twist():
+    """rbm_screw_to_twist: ξ = (φ c × s + t s, φ s), the twist of the screw motion: exp(ξ) =
+    to_se3(s, c, φ, t) (verified); its pitch is t/φ.
+
+    se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
+
+    s: 3-vector
+    c: 3-vector
+    phi: scalar
+    t: scalar
+    xi: 6-vector
+
+    21 operations after CSE
+    """
+    s = ca.SX.sym("s", 3, 1)
+    c = ca.SX.sym("c", 3, 1)
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    s_0 = s[0, 0]
+    s_1 = s[1, 0]
+    s_2 = s[2, 0]
+    c_0 = c[0, 0]
+    c_1 = c[1, 0]
+    c_2 = c[2, 0]
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    _out = [phi_0*(c_1*s_2 - c_2*s_1) + s_0*t_0, phi_0*(-c_0*s_2 + c_2*s_0) + s_1*t_0, phi_0*(c_0*s_1 - c_1*s_0) + s_2*t_0, phi_0*s_0, phi_0*s_1, phi_0*s_2]
+    xi = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_screw_to_twist", [s, c, phi, t], [xi],
+                       ["s", "c", "phi", "t"], ["xi"])
+
+
+screw_to_twist = _screw_to_twist()
+
+
+def _twist_to_screw():
+    """rbm_twist_to_screw: (s, c, φ, t) of the twist ξ = (v, ω): φ = |ω|, s = ω/φ, t = v·s and
+    c = ω × v/|ω|² (001 eq. 1.32 for the screw ω + ε v); φ may exceed π.  With
+    ξ = log(T) it is the screw axis of T (from_se3).
+
+    phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
+
+    xi: 6-vector
+    s: 3-vector
+    c: 3-vector
+    phi: scalar, written through the pointer
+    t: scalar, written through the pointer
+    status: scalar, returned
+
+    17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
+    23 operations after CSE: no rotation: status 1 or 2 / regular
+    30 operations after CSE: rotation
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    wv = xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # no rotation: status 1 or 2
+    d2 = xi_0**2 + xi_1**2 + xi_2**2
+    # zero direction: status 1
+    _branch2 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
+    # regular
+    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    inv_d2 = (1.0/ca.sqrt(d2_pos))
+    _branch3 = [inv_d2*xi_0, inv_d2*xi_1, inv_d2*xi_2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
+    _branch1 = _select([((d2 < 2.2250738585072014e-308), _branch2)], _branch3)
+    # rotation
+    theta2_pos = ca.fmax(1.1125369292536007e-308, theta2)
+    theta = ca.sqrt(theta2_pos)
+    inv_theta = 1/theta
+    t0 = 1/theta2_pos
+    _branch4 = [inv_theta*xi_3, inv_theta*xi_4, inv_theta*xi_5, t0*(-xi_1*xi_5 + xi_2*xi_4), t0*(xi_0*xi_5 - xi_2*xi_3), t0*(-xi_0*xi_4 + xi_1*xi_3), theta, inv_theta*wv, 0]
+    _out = _select([((theta2 < 2.2250738585072014e-308), _branch1)], _branch4)
+    s = _matrix(_out[0:3], 3, 1)
+    c = _matrix(_out[3:6], 3, 1)
+    phi = _matrix(_out[6:7], 1, 1)
+    t = _matrix(_out[7:8], 1, 1)
+    status = _matrix(_out[8:9], 1, 1)
+    return ca.Function("rbm_twist_to_screw", [xi], [s, c, phi, t, status],
+                       ["xi"], ["s", "c", "phi", "t", "status"])
+
+
+twist_to_screw = _twist_to_screw()
