@@ -33,9 +33,16 @@ from derive.geometry.series import DOUBLE, FLOAT  # noqa: E402
 
 K = 64
 CFLAGS = peers.CFLAGS
+# The route a user would take without se3_to_screw: the twist, then its screw.
+ROUTE = {"se3_to_screw": (
+    "int route_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, "
+    "double *t)",
+    "{\n    double xi[6];\n    rbm_se3_log(T, xi);\n"
+    "    return rbm_twist_to_screw(xi, s, c, phi, t);\n}\n")}
 BANDS = {name: ("random", "small", "near_pi") for name in ("so3_exp", "so3_log", "se3_exp",
                                                            "se3_log")}
 BANDS["rot_to_quat"] = ("random", "near_pi")
+BANDS["se3_to_screw"] = ("random", "small", "near_pi")
 
 
 def case(spec, precision, band, impl="rbm", data=None):
@@ -52,7 +59,7 @@ def case(spec, precision, band, impl="rbm", data=None):
                 for d in data])
               for i, a in enumerate(spec.inputs)]
     outputs = [(a.name, precision.ctype, a.size) for a in spec.outputs if a.passing != "return"]
-    args = ", ".join([f"{cid}_{a.name}[k]" + ("[0]" if a.passing == "value" else "")
+    args = ", ".join([f"{cid}_{a.name}[_k]" + ("[0]" if a.passing == "value" else "")
                       for a in spec.inputs] + [o[0] for o in outputs])
     if spec.returns is not None:
         call, sink = f"const {precision.ctype} ret = {fname}({args})", "ret"
@@ -65,7 +72,8 @@ def case(spec, precision, band, impl="rbm", data=None):
 def build(cases, work: Path, peer_objects) -> Path:
     """The harness of templates/bench.c.j2 for the cases, linked with the
     generated C (if a case needs it) and the peers' objects."""
-    prototypes = sorted({peers.prototype(c["impl"], c["name"])
+    prototypes = sorted({ROUTE[c["name"]][0] if c["impl"] == "route" else
+                         peers.prototype(c["impl"], c["name"])
                          for c in cases if c["impl"] != "rbm"})
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(ROOT / "templates"),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
@@ -83,6 +91,13 @@ def build(cases, work: Path, peer_objects) -> Path:
                         "-c", str(src), "-o", str(obj)], check=True)
         objs.append(str(obj))
     objs += [str(o) for o in peer_objects]
+    routes = [ROUTE[name] for name in sorted({c["name"] for c in cases if c["impl"] == "route"})]
+    if routes:
+        (work / "route.c").write_text('#include "rbm.h"\n\n' + "\n".join(
+            f"{head};\n{head}\n{body}" for head, body in routes))
+        subprocess.run(["gcc", "-std=c99", *CFLAGS, "-I", str(ROOT / "generated" / "c"), "-c",
+                        str(work / "route.c"), "-o", str(work / "route.o")], check=True)
+        objs.append(str(work / "route.o"))
     exe = work / "bench"
     subprocess.run(["g++" if peer_objects else "gcc", *objs, "-lm", "-o", str(exe)], check=True)
     return exe
@@ -211,6 +226,8 @@ def main():
                 cases.append(case(spec, precision, band))
             cases += [case(spec, DOUBLE, band, p.name)
                       for p in found if (p.name, spec.name) in right]
+            if spec.name in ROUTE:
+                cases.append(case(spec, DOUBLE, band, "route"))
     used = {c["impl"] for c in cases}
     ops = {(f.name, p.name): [n for _, n in lower(f.block(p)).paths()]
            for f in specs for p in (DOUBLE, FLOAT)}

@@ -646,23 +646,30 @@ def _displacement(rng, band, dtype):
     return (transform(rng, band, dtype),)
 
 
+def _pitch_growth(inputs):
+    v, w = inputs[0][:3], inputs[0][3:]
+    return max(1.0, float(np.linalg.norm(w) / max(np.linalg.norm(v), 1e-300)))
+
+
 def _scalar_ref(f):
     return lambda *args: f(*[a[0] if len(a) == 1 else a for a in args])
 
 
+# In 'zero' the status branch is taken: the outputs jump there (a zero direction
+# has no line), so the tests of derivatives leave it out ('ill_conditioned').
 LINE_CASES = {
     "line_from_points": Case(
         lambda rng, b, t: (translation(rng).astype(t),) * 2 if b == "zero" else
         (translation(rng).astype(t), translation(rng).astype(t)),
-        lines.line_from_points, ("random", "zero"), relative=True),
+        lines.line_from_points, ("random", "zero"), relative=True, ill_conditioned=("zero",)),
     "line_from_point_dir": Case(
         lambda rng, b, t: (translation(rng).astype(t),
                            (0 if b == "zero" else 1) * translation(rng).astype(t)),
-        lines.line_from_point_dir, ("random", "zero"), relative=True),
+        lines.line_from_point_dir, ("random", "zero"), relative=True, ill_conditioned=("zero",)),
     "line_closest_point": Case(_zero_dir(dual_vector), lines.line_closest_point,
-                               ("random", "zero"), relative=True),
+                               ("random", "zero"), relative=True, ill_conditioned=("zero",)),
     "line_normalize": Case(_zero_dir(dual_vector), lines.line_normalize, ("random", "zero"),
-                           relative=True),
+                           relative=True, ill_conditioned=("zero",)),
     "line_point_distance": Case(lambda rng, b, t: (dual_vector(rng, t), translation(rng).astype(t)),
                                 lines.line_point_distance, ("random",), relative=True),
     "line_distance": Case(_line_pair, lines.line_distance, ("random", "parallel"),
@@ -679,13 +686,12 @@ LINE_CASES = {
                        lines.dual_cross, ("random",), relative=True),
     # k = v·w/v·v: rounding w by u |w| moves k by u |w|/|v|
     "screw_pitch": Case(_zero_dir(dual_vector), lines.screw_pitch, ("random", "zero"),
-                        growth=lambda inputs: max(1.0, float(np.linalg.norm(inputs[0][3:]) /
-                                                             max(np.linalg.norm(inputs[0][:3]), 1e-300)))),
+                        growth=_pitch_growth, ill_conditioned=("zero",)),
     "screw_from_line": Case(lambda rng, b, t: (line(rng, t), np.array([10 ** rng.uniform(-1, 1)], t),
                                                np.array([rng.uniform(-2, 2)], t)),
                             _scalar_ref(lines.screw_from_line), ("random",), relative=True),
     "screw_to_line": Case(_zero_dir(dual_vector), lines.screw_to_line, ("random", "zero"),
-                          relative=True),
+                          relative=True, ill_conditioned=("zero",)),
     # c grows like |d|/φ as φ → 0: the error is relative to it ('relative')
     "se3_to_screw": Case(_displacement, lines.se3_to_screw, ("random", "small", "near_pi", "pi",
                                                              "zero"),

@@ -68,17 +68,18 @@ def from_point_dir(p, d, precision: Precision) -> Block:
 
 
 def from_points(p, q, precision: Precision) -> Block:
-    """The line through p and q, directed from p to q (001 eq. 1.25): s = (q − p)/|q − p|,
-    s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
+    """The line through p and q, directed from p to q (001 eq. 1.25).
+
+    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
     q − p in the moment, whose error is then u |p| |q|/|q − p| at most)."""
     p, q, e = sp.Matrix(p), sp.Matrix(q), named("e")
     return through(p, e, p.cross(q), precision).after(Let(e[i], q[i] - p[i]) for i in range(3))
 
 
 def closest_point(L, precision: Precision) -> Block:
-    """c = v × w / (v·v), the point of the axis of L = v + ε w closest to the
-    origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
-    origin)."""
+    """The point of the axis of L = v + ε w closest to the origin (001 eq. 1.32).
+
+    c = v × w/(v·v); for a line, the foot of the perpendicular from the origin."""
     v, w = parts(L)
     return unit_or_status(v, lambda r, n2: leaf(flat(v.cross(w) / n2)), zeros(3, w), precision)
 
@@ -94,8 +95,9 @@ def axis(v, w, body) -> Callable:
 
 
 def normalize(L, precision: Precision) -> Block:
-    """The line of the axis of L = v + ε w (001 eq. 1.31–1.32): s = v/|v|,
-    s0 = c × s with c = v × w/|v|², i.e. (w − (w·s) s)/|v|: the moment's
+    """The line of the axis of L = v + ε w, the pitch dropped (001 eq. 1.31–1.32).
+
+    s = v/|v|, s0 = c × s with c = v × w/|v|², i.e. (w − (w·s) s)/|v|: the moment's
     part along v (the pitch) is dropped."""
     v, w = parts(L)
     return unit_or_status(v, axis(v, w, lambda s, s0, m, k: flat(s) + flat(s0)),
@@ -103,8 +105,10 @@ def normalize(L, precision: Precision) -> Block:
 
 
 def point_distance(L, p, precision: Precision) -> Block:
-    """The distance from p to the axis of L = v + ε w: |v × (w − p × v)|/|v|²
-    (v × (w − p × v) = |v|² (c − p) across v, eq. 1.32); 0 where v = 0."""
+    """The distance from p to the axis of L = v + ε w (001 eq. 1.32).
+
+    |v × (w − p × v)|/|v|², as v × (w − p × v) = |v|² (c − p) across v; 0
+    where v = 0."""
     v, w = parts(L)
     p = sp.Matrix(p)
     x, n2 = named("x"), sp.Symbol("vv", real=True)
@@ -133,8 +137,10 @@ def pair(L1, L2, precision: Precision, parallel: Block, skew: Block) -> Block:
 
 
 def distance(L1, L2, precision: Precision) -> Block:
-    """The distance between two lines (001 eq. 1.29): |s1·w2 + w1·s2|/|s1 × s2|, the
-    dual part of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|/|s1|."""
+    """The distance between two lines, along their common normal (001 eq. 1.29).
+
+    |s1·w2 + w1·s2|/|s1 × s2|, the dual part of L1·L2 over sin α; for parallel
+    lines |s1 × (c2 − c1)|/|s1|."""
     s1, w1 = parts(L1)
     s2, w2 = parts(L2)
     x, r, y = named("x"), named("r"), named("y")
@@ -147,8 +153,9 @@ def distance(L1, L2, precision: Precision) -> Block:
 
 
 def angle(L1, L2, precision: Precision) -> Block:
-    """α = atan2(|s1 × s2|, s1·s2) ∈ [0, π], the angle between the directions
-    (001 eq. 1.29: L1·L2 = cos α − ε a sin α)."""
+    """The angle α ∈ [0, π] between the directions of two lines (001 eq. 1.29).
+
+    α = atan2(|s1 × s2|, s1·s2), as L1·L2 = cos α − ε a sin α."""
     s1, _ = parts(L1)
     s2, _ = parts(L2)
     sin_a = sp.Symbol("sin_alpha", real=True)
@@ -159,9 +166,9 @@ def angle(L1, L2, precision: Precision) -> Block:
 
 
 def common_normal(L1, L2, precision: Precision) -> Block:
-    """N = n + ε p1 × n, the common normal of two lines, and its feet p1 on L1
-    and p2 on L2 (001 eq. 1.30, §1.4.2).
+    """The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
+    N = n + ε p1 × n (001 §1.4.2).
     Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
@@ -199,8 +206,9 @@ def common_normal(L1, L2, precision: Precision) -> Block:
 
 
 def transform(T, L) -> tuple:
-    """The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
-    matrix [R] + ε [D][R] applied to L (001 eq. 1.36–1.38), (R s, R s0 + d × R s)."""
+    """The line L moved by T, by the dual orthogonal matrix [R] + ε [D][R] (001 eq. 1.36–1.38).
+
+    (R s, R s0 + d × R s) for T = [[R, d], [0, 1]] and L = (s, s0)."""
     s, s0 = parts(L)
     R, d = se3.rotation(T), se3.translation(T)
     Rs = named("Rs")

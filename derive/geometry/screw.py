@@ -22,20 +22,26 @@ HALF = sp.Rational(1, 2)
 
 
 def pitch(S, precision: Precision) -> Block:
-    """k = v·w/(v·v), the pitch of S = v + ε w (001 eq. 1.31); 0 and status 1 where v = 0."""
+    """The pitch k = v·w/(v·v) of the screw S = v + ε w (001 eq. 1.31).
+
+    0 and status 1 where v = 0 (an infinite pitch)."""
     v, w = sp.Matrix(S[:3]), sp.Matrix(S[3:])
     return unit_or_status(v, lambda r, n2: leaf((v.dot(w) / n2,)), zeros(1, w), precision)
 
 
 def from_line(L, m, k) -> tuple:
-    """S = m s + ε (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given."""
+    """The screw S = m s + ε (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31).
+
+    L is used as given."""
     s, s0 = sp.Matrix(L[:3]), sp.Matrix(L[3:])
     return flat(m * s) + flat(m * (s0 + k * s))
 
 
 def to_line(S, precision: Precision) -> Block:
-    """(L, m, k) with S = m s + ε (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
-    L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0."""
+    """The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
+
+    S = m s + ε (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
+    the axis (lines.normalize); 0 and status 1 where v = 0."""
     v, w = sp.Matrix(S[:3]), sp.Matrix(S[3:])
     return unit_or_status(v, axis(v, w, lambda s, s0, m, k: flat(s) + flat(s0) + (m, k)),
                           zeros(8, w), precision)
@@ -62,9 +68,9 @@ def _screw(w, d, theta2, point, slide, precision: Precision) -> Block:
 
 
 def from_se3(T, precision: Precision) -> Block:
-    """The screw axis of T (Chasles, 001 §1.5): unit s, the point c of the axis
-    closest to the origin, φ ∈ [0, π] and the slide t (_screw).
+    """The screw axis (s, c), angle φ and slide t of T, by Chasles' theorem (001 §1.5).
 
+    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π] (_screw).
     (φ, s) from ω = log(R) (so3.log_with_cot, with k = (φ/2) cot(φ/2)),
     t = s·d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
     corrected eq. 1.47 with b = tan(φ/2) s:
@@ -82,8 +88,10 @@ def from_se3(T, precision: Precision) -> Block:
 
 
 def from_twist(xi, precision: Precision) -> Block:
-    """(s, c, φ, t) of the twist ξ = (v, ω): φ = |ω|, s = ω/φ, t = v·s and
-    c = ω × v/|ω|² (001 eq. 1.32 for the screw ω + ε v); φ may exceed π.  With
+    """The screw motion (s, c, φ, t) of the twist ξ = (v, ω) (001 eq. 1.32).
+
+    φ = |ω|, s = ω/φ, t = v·s and c = ω × v/|ω|² (eq. 1.32 for the screw
+    ω + ε v); φ may exceed π.  With
     ξ = log(T) it is the screw axis of T (from_se3)."""
     v, w = se3.twist(xi)
     theta2, wv = sp.symbols("theta2 wv", real=True)
@@ -92,15 +100,17 @@ def from_twist(xi, precision: Precision) -> Block:
 
 
 def to_twist(s, c, phi, t) -> tuple:
-    """ξ = (φ c × s + t s, φ s), the twist of the screw motion: exp(ξ) =
-    to_se3(s, c, φ, t) (verified); its pitch is t/φ."""
+    """The twist ξ = (φ c × s + t s, φ s) of the screw motion (000 §3).
+
+    exp(ξ) = to_se3(s, c, φ, t) (verified); its pitch is t/φ."""
     s, c = sp.Matrix(s), sp.Matrix(c)
     return flat(phi * c.cross(s) + t * s) + flat(phi * s)
 
 
 def to_se3(s, c, phi, t) -> Block:
-    """T x = R (x − c) + c + t s, the rotation by φ about the line through c
-    along the unit s and the slide t (Chasles, 001 §1.5):
+    """The screw motion by φ about the axis through c along s, and the slide t (001 §1.5).
+
+    T x = R (x − c) + c + t s:
     R = I + sin φ [s]× + (1 − cos φ) [s]×² (s taken as unit), and
     d = (I − R) c + t s = t s − sin φ u − (1 − cos φ) s × u with u = s × c
     (no cancellation for small φ); 1 − cos φ = 2 sin²(φ/2)."""

@@ -12190,7 +12190,7 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25). */
 int rbm_line_from_points(const double p[3], const double q[3], double L[6])
 {
     const double p_0 = p[0];
@@ -12226,7 +12226,7 @@ int rbm_line_from_points(const double p[3], const double q[3], double L[6])
 }
 #endif
 
-/* rbm_line_from_points_f: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+/* rbm_line_from_points_f: The line through p and q, directed from p to q (001 eq. 1.25). */
 int rbm_line_from_points_f(const float p[3], const float q[3], float L[6])
 {
     const float p_0 = p[0];
@@ -12328,7 +12328,7 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+/* rbm_line_closest_point: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32). */
 int rbm_line_closest_point(const double L[6], double c[3])
 {
     const double L_0 = L[0];
@@ -12355,7 +12355,7 @@ int rbm_line_closest_point(const double L[6], double c[3])
 }
 #endif
 
-/* rbm_line_closest_point_f: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+/* rbm_line_closest_point_f: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32). */
 int rbm_line_closest_point_f(const float L[6], float c[3])
 {
     const float L_0 = L[0];
@@ -12382,7 +12382,7 @@ int rbm_line_closest_point_f(const float L[6], float c[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+/* rbm_line_normalize: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32). */
 int rbm_line_normalize(const double L[6], double Ln[6])
 {
     const double L_0 = L[0];
@@ -12416,7 +12416,7 @@ int rbm_line_normalize(const double L[6], double Ln[6])
 }
 #endif
 
-/* rbm_line_normalize_f: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+/* rbm_line_normalize_f: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32). */
 int rbm_line_normalize_f(const float L[6], float Ln[6])
 {
     const float L_0 = L[0];
@@ -12450,7 +12450,7 @@ int rbm_line_normalize_f(const float L[6], float Ln[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w (001 eq. 1.32). */
 double rbm_line_point_distance(const double L[6], const double p[3])
 {
     const double L_0 = L[0];
@@ -12471,7 +12471,7 @@ double rbm_line_point_distance(const double L[6], const double p[3])
 }
 #endif
 
-/* rbm_line_point_distance_f: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+/* rbm_line_point_distance_f: The distance from p to the axis of L = v + e w (001 eq. 1.32). */
 float rbm_line_point_distance_f(const float L[6], const float p[3])
 {
     const float L_0 = L[0];
@@ -12492,7 +12492,7 @@ float rbm_line_point_distance_f(const float L[6], const float p[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+/* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29). */
 double rbm_line_distance(const double L1[6], const double L2[6])
 {
     const double L1_0 = L1[0];
@@ -12536,7 +12536,7 @@ double rbm_line_distance(const double L1[6], const double L2[6])
 }
 #endif
 
-/* rbm_line_distance_f: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+/* rbm_line_distance_f: The distance between two lines, along their common normal (001 eq. 1.29). */
 float rbm_line_distance_f(const float L1[6], const float L2[6])
 {
     const float L1_0 = L1[0];
@@ -12580,7 +12580,7 @@ float rbm_line_distance_f(const float L1[6], const float L2[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+/* rbm_line_angle: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29). */
 double rbm_line_angle(const double L1[6], const double L2[6])
 {
     const double L1_0 = L1[0];
@@ -12596,7 +12596,7 @@ double rbm_line_angle(const double L1[6], const double L2[6])
 }
 #endif
 
-/* rbm_line_angle_f: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+/* rbm_line_angle_f: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29). */
 float rbm_line_angle_f(const float L1[6], const float L2[6])
 {
     const float L1_0 = L1[0];
@@ -12612,7 +12612,7 @@ float rbm_line_angle_f(const float L1[6], const float L2[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+/* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30). */
 int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], double p1[3], double p2[3])
 {
     const double L1_0 = L1[0];
@@ -12719,7 +12719,7 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
 }
 #endif
 
-/* rbm_line_common_normal_f: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+/* rbm_line_common_normal_f: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30). */
 int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3])
 {
     const float L1_0 = L1[0];
@@ -12826,7 +12826,7 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+/* rbm_line_transform: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38). */
 void rbm_line_transform(const double T[16], const double L[6], double Lt[6])
 {
     const double T_00 = T[0];
@@ -12859,7 +12859,7 @@ void rbm_line_transform(const double T[16], const double L[6], double Lt[6])
 }
 #endif
 
-/* rbm_line_transform_f: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+/* rbm_line_transform_f: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38). */
 void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6])
 {
     const float T_00 = T[0];
@@ -12980,7 +12980,7 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+/* rbm_screw_pitch: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31). */
 int rbm_screw_pitch(const double S[6], double *k)
 {
     const double S_0 = S[0];
@@ -13002,7 +13002,7 @@ int rbm_screw_pitch(const double S[6], double *k)
 }
 #endif
 
-/* rbm_screw_pitch_f: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+/* rbm_screw_pitch_f: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31). */
 int rbm_screw_pitch_f(const float S[6], float *k)
 {
     const float S_0 = S[0];
@@ -13024,7 +13024,7 @@ int rbm_screw_pitch_f(const float S[6], float *k)
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+/* rbm_screw_from_line: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31). */
 void rbm_screw_from_line(const double L[6], double m, double k, double S[6])
 {
     const double L_0 = L[0];
@@ -13044,7 +13044,7 @@ void rbm_screw_from_line(const double L[6], double m, double k, double S[6])
 }
 #endif
 
-/* rbm_screw_from_line_f: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+/* rbm_screw_from_line_f: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31). */
 void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6])
 {
     const float L_0 = L[0];
@@ -13064,7 +13064,7 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+/* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31). */
 int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k)
 {
     const double S_0 = S[0];
@@ -13102,7 +13102,7 @@ int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k)
 }
 #endif
 
-/* rbm_screw_to_line_f: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+/* rbm_screw_to_line_f: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31). */
 int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k)
 {
     const float S_0 = S[0];
@@ -13140,7 +13140,7 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k)
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+/* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5). */
 int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, double *t)
 {
     const double T_00 = T[0];
@@ -13294,7 +13294,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
 }
 #endif
 
-/* rbm_se3_to_screw_f: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+/* rbm_se3_to_screw_f: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5). */
 int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t)
 {
     const float T_00 = T[0];
@@ -13448,7 +13448,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+/* rbm_screw_to_se3: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5). */
 void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16])
 {
     const double s_0 = s[0];
@@ -13498,7 +13498,7 @@ void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t
 }
 #endif
 
-/* rbm_screw_to_se3_f: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+/* rbm_screw_to_se3_f: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5). */
 void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, float T[16])
 {
     const float s_0 = s[0];
@@ -13704,7 +13704,7 @@ void rbm_screw_z_f(float phi, float t, float T[16])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+/* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3). */
 void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6])
 {
     const double s_0 = s[0];
@@ -13724,7 +13724,7 @@ void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double
 }
 #endif
 
-/* rbm_screw_to_twist_f: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+/* rbm_screw_to_twist_f: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3). */
 void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6])
 {
     const float s_0 = s[0];
@@ -13744,7 +13744,7 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+/* rbm_twist_to_screw: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32). */
 int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi, double *t)
 {
     const double xi_0 = xi[0];
@@ -13800,7 +13800,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
 }
 #endif
 
-/* rbm_twist_to_screw_f: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+/* rbm_twist_to_screw_f: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32). */
 int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, float *t)
 {
     const float xi_0 = xi[0];

@@ -4807,8 +4807,9 @@ void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], doub
 #endif
 void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float J_p[9]);
 
-/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|,
- * s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
+ *
+ * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
  * q - p in the moment, whose error is then u |p| |q|/|q - p| at most).
  *
  * p: 3-vector
@@ -4865,9 +4866,9 @@ int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
 #endif
 int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
 
-/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the
- * origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
- * origin).
+/* rbm_line_closest_point: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32).
+ *
+ * c = v x w/(v.v); for a line, the foot of the perpendicular from the origin.
  *
  * L: 6-vector
  * c: 3-vector
@@ -4894,8 +4895,9 @@ int rbm_line_closest_point(const double L[6], double c[3]);
 #endif
 int rbm_line_closest_point_f(const float L[6], float c[3]);
 
-/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|,
- * s0 = c x s with c = v x w/|v|^2, i.e. (w - (w.s) s)/|v|: the moment's
+/* rbm_line_normalize: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32).
+ *
+ * s = v/|v|, s0 = c x s with c = v x w/|v|^2, i.e. (w - (w.s) s)/|v|: the moment's
  * part along v (the pitch) is dropped.
  *
  * L: 6-vector
@@ -4923,8 +4925,10 @@ int rbm_line_normalize(const double L[6], double Ln[6]);
 #endif
 int rbm_line_normalize_f(const float L[6], float Ln[6]);
 
-/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2
- * (v x (w - p x v) = |v|^2 (c - p) across v, eq. 1.32); 0 where v = 0.
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w (001 eq. 1.32).
+ *
+ * |v x (w - p x v)|/|v|^2, as v x (w - p x v) = |v|^2 (c - p) across v; 0
+ * where v = 0.
  *
  * L: 6-vector
  * p: 3-vector
@@ -4948,8 +4952,10 @@ double rbm_line_point_distance(const double L[6], const double p[3]);
 #endif
 float rbm_line_point_distance_f(const float L[6], const float p[3]);
 
-/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the
- * dual part of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|/|s1|.
+/* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
+ *
+ * |s1.w2 + w1.s2|/|s1 x s2|, the dual part of L1.L2 over sin alpha; for parallel
+ * lines |s1 x (c2 - c1)|/|s1|.
  *
  * Ill-conditioned for nearly parallel lines: the distance jumps from the
  * distance along the common normal to that of the parallel lines.
@@ -4979,8 +4985,9 @@ double rbm_line_distance(const double L1[6], const double L2[6]);
 #endif
 float rbm_line_distance_f(const float L1[6], const float L2[6]);
 
-/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions
- * (001 eq. 1.29: L1.L2 = cos alpha - e a sin alpha).
+/* rbm_line_angle: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29).
+ *
+ * alpha = atan2(|s1 x s2|, s1.s2), as L1.L2 = cos alpha - e a sin alpha.
  *
  * alpha in [0, pi].
  *
@@ -5008,9 +5015,9 @@ double rbm_line_angle(const double L1[6], const double L2[6]);
 #endif
 float rbm_line_angle_f(const float L1[6], const float L2[6]);
 
-/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1
- * and p2 on L2 (001 eq. 1.30, sec. 1.4.2).
+/* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
  *
+ * N = n + e p1 x n (001 sec. 1.4.2).
  * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
  * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
@@ -5056,8 +5063,9 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
 #endif
 int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3]);
 
-/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
- * matrix [R] + e [D][R] applied to L (001 eq. 1.36-1.38), (R s, R s0 + d x R s).
+/* rbm_line_transform: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38).
+ *
+ * (R s, R s0 + d x R s) for T = [[R, d], [0, 1]] and L = (s, s0).
  *
  * T: 4x4 matrix, row-major T[4*i + j]
  * L: 6-vector
@@ -5127,7 +5135,9 @@ void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
 #endif
 void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
 
-/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0.
+/* rbm_screw_pitch: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31).
+ *
+ * 0 and status 1 where v = 0 (an infinite pitch).
  *
  * S: 6-vector
  * k: scalar, written through the pointer
@@ -5153,7 +5163,9 @@ int rbm_screw_pitch(const double S[6], double *k);
 #endif
 int rbm_screw_pitch_f(const float S[6], float *k);
 
-/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given.
+/* rbm_screw_from_line: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31).
+ *
+ * L is used as given.
  *
  * L: 6-vector
  * m: scalar
@@ -5177,8 +5189,10 @@ void rbm_screw_from_line(const double L[6], double m, double k, double S[6]);
 #endif
 void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
 
-/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
- * L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0.
+/* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
+ *
+ * S = m s + e (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
+ * the axis (lines.normalize); 0 and status 1 where v = 0.
  *
  * S = screw_from_line(L, m, k); L is line_normalize(S).
  *
@@ -5208,9 +5222,9 @@ int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k);
 #endif
 int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
 
-/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis
- * closest to the origin, phi in [0, pi] and the slide t (_screw).
+/* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5).
  *
+ * s is unit, c the point of the axis closest to the origin, phi in [0, pi] (_screw).
  * (phi, s) from w = log(R) (so3.log_with_cot, with k = (phi/2) cot(phi/2)),
  * t = s.d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
  * corrected eq. 1.47 with b = tan(phi/2) s:
@@ -5282,8 +5296,9 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
 #endif
 int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t);
 
-/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c
- * along the unit s and the slide t (Chasles, 001 sec. 1.5):
+/* rbm_screw_to_se3: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5).
+ *
+ * T x = R (x - c) + c + t s:
  * R = I + sin phi [s]x + (1 - cos phi) [s]x^2 (s taken as unit), and
  * d = (I - R) c + t s = t s - sin phi u - (1 - cos phi) s x u with u = s x c
  * (no cancellation for small phi); 1 - cos phi = 2 sin^2(phi/2).
@@ -5377,8 +5392,9 @@ void rbm_screw_z(double phi, double t, double T[16]);
 #endif
 void rbm_screw_z_f(float phi, float t, float T[16]);
 
-/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) =
- * to_se3(s, c, phi, t) (verified); its pitch is t/phi.
+/* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3).
+ *
+ * exp(xi) = to_se3(s, c, phi, t) (verified); its pitch is t/phi.
  *
  * se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
  *
@@ -5404,8 +5420,10 @@ void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double
 #endif
 void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6]);
 
-/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and
- * c = w x v/|w|^2 (001 eq. 1.32 for the screw w + e v); phi may exceed pi.  With
+/* rbm_twist_to_screw: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32).
+ *
+ * phi = |w|, s = w/phi, t = v.s and c = w x v/|w|^2 (eq. 1.32 for the screw
+ * w + e v); phi may exceed pi.  With
  * xi = log(T) it is the screw axis of T (from_se3).
  *
  * phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).

@@ -9,7 +9,7 @@
 #include "rbm_line.h"
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25). */
 int rbm_line_from_points(const double p[3], const double q[3], double L[6])
 {
     const double p_0 = p[0];
@@ -45,7 +45,7 @@ int rbm_line_from_points(const double p[3], const double q[3], double L[6])
 }
 #endif
 
-/* rbm_line_from_points_f: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|, */
+/* rbm_line_from_points_f: The line through p and q, directed from p to q (001 eq. 1.25). */
 int rbm_line_from_points_f(const float p[3], const float q[3], float L[6])
 {
     const float p_0 = p[0];
@@ -147,7 +147,7 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+/* rbm_line_closest_point: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32). */
 int rbm_line_closest_point(const double L[6], double c[3])
 {
     const double L_0 = L[0];
@@ -174,7 +174,7 @@ int rbm_line_closest_point(const double L[6], double c[3])
 }
 #endif
 
-/* rbm_line_closest_point_f: c = v x w / (v.v), the point of the axis of L = v + e w closest to the */
+/* rbm_line_closest_point_f: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32). */
 int rbm_line_closest_point_f(const float L[6], float c[3])
 {
     const float L_0 = L[0];
@@ -201,7 +201,7 @@ int rbm_line_closest_point_f(const float L[6], float c[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+/* rbm_line_normalize: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32). */
 int rbm_line_normalize(const double L[6], double Ln[6])
 {
     const double L_0 = L[0];
@@ -235,7 +235,7 @@ int rbm_line_normalize(const double L[6], double Ln[6])
 }
 #endif
 
-/* rbm_line_normalize_f: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|, */
+/* rbm_line_normalize_f: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32). */
 int rbm_line_normalize_f(const float L[6], float Ln[6])
 {
     const float L_0 = L[0];
@@ -269,7 +269,7 @@ int rbm_line_normalize_f(const float L[6], float Ln[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w (001 eq. 1.32). */
 double rbm_line_point_distance(const double L[6], const double p[3])
 {
     const double L_0 = L[0];
@@ -290,7 +290,7 @@ double rbm_line_point_distance(const double L[6], const double p[3])
 }
 #endif
 
-/* rbm_line_point_distance_f: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2 */
+/* rbm_line_point_distance_f: The distance from p to the axis of L = v + e w (001 eq. 1.32). */
 float rbm_line_point_distance_f(const float L[6], const float p[3])
 {
     const float L_0 = L[0];
@@ -311,7 +311,7 @@ float rbm_line_point_distance_f(const float L[6], const float p[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+/* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29). */
 double rbm_line_distance(const double L1[6], const double L2[6])
 {
     const double L1_0 = L1[0];
@@ -355,7 +355,7 @@ double rbm_line_distance(const double L1[6], const double L2[6])
 }
 #endif
 
-/* rbm_line_distance_f: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the */
+/* rbm_line_distance_f: The distance between two lines, along their common normal (001 eq. 1.29). */
 float rbm_line_distance_f(const float L1[6], const float L2[6])
 {
     const float L1_0 = L1[0];
@@ -399,7 +399,7 @@ float rbm_line_distance_f(const float L1[6], const float L2[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+/* rbm_line_angle: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29). */
 double rbm_line_angle(const double L1[6], const double L2[6])
 {
     const double L1_0 = L1[0];
@@ -415,7 +415,7 @@ double rbm_line_angle(const double L1[6], const double L2[6])
 }
 #endif
 
-/* rbm_line_angle_f: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions */
+/* rbm_line_angle_f: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29). */
 float rbm_line_angle_f(const float L1[6], const float L2[6])
 {
     const float L1_0 = L1[0];
@@ -431,7 +431,7 @@ float rbm_line_angle_f(const float L1[6], const float L2[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+/* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30). */
 int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], double p1[3], double p2[3])
 {
     const double L1_0 = L1[0];
@@ -538,7 +538,7 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
 }
 #endif
 
-/* rbm_line_common_normal_f: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1 */
+/* rbm_line_common_normal_f: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30). */
 int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3])
 {
     const float L1_0 = L1[0];
@@ -645,7 +645,7 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+/* rbm_line_transform: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38). */
 void rbm_line_transform(const double T[16], const double L[6], double Lt[6])
 {
     const double T_00 = T[0];
@@ -678,7 +678,7 @@ void rbm_line_transform(const double T[16], const double L[6], double Lt[6])
 }
 #endif
 
-/* rbm_line_transform_f: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal */
+/* rbm_line_transform_f: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38). */
 void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6])
 {
     const float T_00 = T[0];

@@ -24,8 +24,9 @@
 extern "C" {
 #endif
 
-/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q - p)/|q - p|,
- * s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
+/* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
+ *
+ * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
  * q - p in the moment, whose error is then u |p| |q|/|q - p| at most).
  *
  * p: 3-vector
@@ -82,9 +83,9 @@ int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
 #endif
 int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
 
-/* rbm_line_closest_point: c = v x w / (v.v), the point of the axis of L = v + e w closest to the
- * origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
- * origin).
+/* rbm_line_closest_point: The point of the axis of L = v + e w closest to the origin (001 eq. 1.32).
+ *
+ * c = v x w/(v.v); for a line, the foot of the perpendicular from the origin.
  *
  * L: 6-vector
  * c: 3-vector
@@ -111,8 +112,9 @@ int rbm_line_closest_point(const double L[6], double c[3]);
 #endif
 int rbm_line_closest_point_f(const float L[6], float c[3]);
 
-/* rbm_line_normalize: The line of the axis of L = v + e w (001 eq. 1.31-1.32): s = v/|v|,
- * s0 = c x s with c = v x w/|v|^2, i.e. (w - (w.s) s)/|v|: the moment's
+/* rbm_line_normalize: The line of the axis of L = v + e w, the pitch dropped (001 eq. 1.31-1.32).
+ *
+ * s = v/|v|, s0 = c x s with c = v x w/|v|^2, i.e. (w - (w.s) s)/|v|: the moment's
  * part along v (the pitch) is dropped.
  *
  * L: 6-vector
@@ -140,8 +142,10 @@ int rbm_line_normalize(const double L[6], double Ln[6]);
 #endif
 int rbm_line_normalize_f(const float L[6], float Ln[6]);
 
-/* rbm_line_point_distance: The distance from p to the axis of L = v + e w: |v x (w - p x v)|/|v|^2
- * (v x (w - p x v) = |v|^2 (c - p) across v, eq. 1.32); 0 where v = 0.
+/* rbm_line_point_distance: The distance from p to the axis of L = v + e w (001 eq. 1.32).
+ *
+ * |v x (w - p x v)|/|v|^2, as v x (w - p x v) = |v|^2 (c - p) across v; 0
+ * where v = 0.
  *
  * L: 6-vector
  * p: 3-vector
@@ -165,8 +169,10 @@ double rbm_line_point_distance(const double L[6], const double p[3]);
 #endif
 float rbm_line_point_distance_f(const float L[6], const float p[3]);
 
-/* rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1.w2 + w1.s2|/|s1 x s2|, the
- * dual part of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|/|s1|.
+/* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
+ *
+ * |s1.w2 + w1.s2|/|s1 x s2|, the dual part of L1.L2 over sin alpha; for parallel
+ * lines |s1 x (c2 - c1)|/|s1|.
  *
  * Ill-conditioned for nearly parallel lines: the distance jumps from the
  * distance along the common normal to that of the parallel lines.
@@ -196,8 +202,9 @@ double rbm_line_distance(const double L1[6], const double L2[6]);
 #endif
 float rbm_line_distance_f(const float L1[6], const float L2[6]);
 
-/* rbm_line_angle: alpha = atan2(|s1 x s2|, s1.s2) in [0, pi], the angle between the directions
- * (001 eq. 1.29: L1.L2 = cos alpha - e a sin alpha).
+/* rbm_line_angle: The angle alpha in [0, pi] between the directions of two lines (001 eq. 1.29).
+ *
+ * alpha = atan2(|s1 x s2|, s1.s2), as L1.L2 = cos alpha - e a sin alpha.
  *
  * alpha in [0, pi].
  *
@@ -225,9 +232,9 @@ double rbm_line_angle(const double L1[6], const double L2[6]);
 #endif
 float rbm_line_angle_f(const float L1[6], const float L2[6]);
 
-/* rbm_line_common_normal: N = n + e p1 x n, the common normal of two lines, and its feet p1 on L1
- * and p2 on L2 (001 eq. 1.30, sec. 1.4.2).
+/* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
  *
+ * N = n + e p1 x n (001 sec. 1.4.2).
  * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
  * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
@@ -273,8 +280,9 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
 #endif
 int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], float p1[3], float p2[3]);
 
-/* rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
- * matrix [R] + e [D][R] applied to L (001 eq. 1.36-1.38), (R s, R s0 + d x R s).
+/* rbm_line_transform: The line L moved by T, by the dual orthogonal matrix [R] + e [D][R] (001 eq. 1.36-1.38).
+ *
+ * (R s, R s0 + d x R s) for T = [[R, d], [0, 1]] and L = (s, s0).
  *
  * T: 4x4 matrix, row-major T[4*i + j]
  * L: 6-vector

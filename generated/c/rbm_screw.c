@@ -9,7 +9,7 @@
 #include "rbm_screw.h"
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+/* rbm_screw_pitch: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31). */
 int rbm_screw_pitch(const double S[6], double *k)
 {
     const double S_0 = S[0];
@@ -31,7 +31,7 @@ int rbm_screw_pitch(const double S[6], double *k)
 }
 #endif
 
-/* rbm_screw_pitch_f: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0. */
+/* rbm_screw_pitch_f: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31). */
 int rbm_screw_pitch_f(const float S[6], float *k)
 {
     const float S_0 = S[0];
@@ -53,7 +53,7 @@ int rbm_screw_pitch_f(const float S[6], float *k)
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+/* rbm_screw_from_line: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31). */
 void rbm_screw_from_line(const double L[6], double m, double k, double S[6])
 {
     const double L_0 = L[0];
@@ -73,7 +73,7 @@ void rbm_screw_from_line(const double L[6], double m, double k, double S[6])
 }
 #endif
 
-/* rbm_screw_from_line_f: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given. */
+/* rbm_screw_from_line_f: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31). */
 void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6])
 {
     const float L_0 = L[0];
@@ -93,7 +93,7 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+/* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31). */
 int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k)
 {
     const double S_0 = S[0];
@@ -131,7 +131,7 @@ int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k)
 }
 #endif
 
-/* rbm_screw_to_line_f: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch, */
+/* rbm_screw_to_line_f: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31). */
 int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k)
 {
     const float S_0 = S[0];
@@ -169,7 +169,7 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k)
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+/* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5). */
 int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, double *t)
 {
     const double T_00 = T[0];
@@ -323,7 +323,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
 }
 #endif
 
-/* rbm_se3_to_screw_f: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis */
+/* rbm_se3_to_screw_f: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5). */
 int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t)
 {
     const float T_00 = T[0];
@@ -477,7 +477,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+/* rbm_screw_to_se3: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5). */
 void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16])
 {
     const double s_0 = s[0];
@@ -527,7 +527,7 @@ void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t
 }
 #endif
 
-/* rbm_screw_to_se3_f: T x = R (x - c) + c + t s, the rotation by phi about the line through c */
+/* rbm_screw_to_se3_f: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5). */
 void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, float T[16])
 {
     const float s_0 = s[0];
@@ -733,7 +733,7 @@ void rbm_screw_z_f(float phi, float t, float T[16])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+/* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3). */
 void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6])
 {
     const double s_0 = s[0];
@@ -753,7 +753,7 @@ void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double
 }
 #endif
 
-/* rbm_screw_to_twist_f: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) = */
+/* rbm_screw_to_twist_f: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3). */
 void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6])
 {
     const float s_0 = s[0];
@@ -773,7 +773,7 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+/* rbm_twist_to_screw: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32). */
 int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi, double *t)
 {
     const double xi_0 = xi[0];
@@ -829,7 +829,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
 }
 #endif
 
-/* rbm_twist_to_screw_f: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and */
+/* rbm_twist_to_screw_f: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32). */
 int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, float *t)
 {
     const float xi_0 = xi[0];

@@ -24,7 +24,9 @@
 extern "C" {
 #endif
 
-/* rbm_screw_pitch: k = v.w/(v.v), the pitch of S = v + e w (001 eq. 1.31); 0 and status 1 where v = 0.
+/* rbm_screw_pitch: The pitch k = v.w/(v.v) of the screw S = v + e w (001 eq. 1.31).
+ *
+ * 0 and status 1 where v = 0 (an infinite pitch).
  *
  * S: 6-vector
  * k: scalar, written through the pointer
@@ -50,7 +52,9 @@ int rbm_screw_pitch(const double S[6], double *k);
 #endif
 int rbm_screw_pitch_f(const float S[6], float *k);
 
-/* rbm_screw_from_line: S = m s + e (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given.
+/* rbm_screw_from_line: The screw S = m s + e (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31).
+ *
+ * L is used as given.
  *
  * L: 6-vector
  * m: scalar
@@ -74,8 +78,10 @@ void rbm_screw_from_line(const double L[6], double m, double k, double S[6]);
 #endif
 void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
 
-/* rbm_screw_to_line: (L, m, k) with S = m s + e (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
- * L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0.
+/* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
+ *
+ * S = m s + e (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
+ * the axis (lines.normalize); 0 and status 1 where v = 0.
  *
  * S = screw_from_line(L, m, k); L is line_normalize(S).
  *
@@ -105,9 +111,9 @@ int rbm_screw_to_line(const double S[6], double L[6], double *m, double *k);
 #endif
 int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
 
-/* rbm_se3_to_screw: The screw axis of T (Chasles, 001 sec. 1.5): unit s, the point c of the axis
- * closest to the origin, phi in [0, pi] and the slide t (_screw).
+/* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5).
  *
+ * s is unit, c the point of the axis closest to the origin, phi in [0, pi] (_screw).
  * (phi, s) from w = log(R) (so3.log_with_cot, with k = (phi/2) cot(phi/2)),
  * t = s.d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
  * corrected eq. 1.47 with b = tan(phi/2) s:
@@ -179,8 +185,9 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
 #endif
 int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, float *t);
 
-/* rbm_screw_to_se3: T x = R (x - c) + c + t s, the rotation by phi about the line through c
- * along the unit s and the slide t (Chasles, 001 sec. 1.5):
+/* rbm_screw_to_se3: The screw motion by phi about the axis through c along s, and the slide t (001 sec. 1.5).
+ *
+ * T x = R (x - c) + c + t s:
  * R = I + sin phi [s]x + (1 - cos phi) [s]x^2 (s taken as unit), and
  * d = (I - R) c + t s = t s - sin phi u - (1 - cos phi) s x u with u = s x c
  * (no cancellation for small phi); 1 - cos phi = 2 sin^2(phi/2).
@@ -274,8 +281,9 @@ void rbm_screw_z(double phi, double t, double T[16]);
 #endif
 void rbm_screw_z_f(float phi, float t, float T[16]);
 
-/* rbm_screw_to_twist: xi = (phi c x s + t s, phi s), the twist of the screw motion: exp(xi) =
- * to_se3(s, c, phi, t) (verified); its pitch is t/phi.
+/* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3).
+ *
+ * exp(xi) = to_se3(s, c, phi, t) (verified); its pitch is t/phi.
  *
  * se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
  *
@@ -301,8 +309,10 @@ void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double
 #endif
 void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t, float xi[6]);
 
-/* rbm_twist_to_screw: (s, c, phi, t) of the twist xi = (v, w): phi = |w|, s = w/phi, t = v.s and
- * c = w x v/|w|^2 (001 eq. 1.32 for the screw w + e v); phi may exceed pi.  With
+/* rbm_twist_to_screw: The screw motion (s, c, phi, t) of the twist xi = (v, w) (001 eq. 1.32).
+ *
+ * phi = |w|, s = w/phi, t = v.s and c = w x v/|w|^2 (eq. 1.32 for the screw
+ * w + e v); phi may exceed pi.  With
  * xi = log(T) it is the screw axis of T (from_se3).
  *
  * phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).

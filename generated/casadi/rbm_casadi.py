@@ -5392,8 +5392,9 @@ se3_act_jac = _se3_act_jac()
 
 
 def _line_from_points():
-    """rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25): s = (q − p)/|q − p|,
-    s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
+    """rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
+
+    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
     q − p in the moment, whose error is then u |p| |q|/|q − p| at most).
 
     p: 3-vector
@@ -5469,9 +5470,9 @@ line_from_point_dir = _line_from_point_dir()
 
 
 def _line_closest_point():
-    """rbm_line_closest_point: c = v × w / (v·v), the point of the axis of L = v + ε w closest to the
-    origin (001 eq. 1.32; for a line, the foot of the perpendicular from the
-    origin).
+    """rbm_line_closest_point: The point of the axis of L = v + ε w closest to the origin (001 eq. 1.32).
+
+    c = v × w/(v·v); for a line, the foot of the perpendicular from the origin.
 
     L: 6-vector
     c: 3-vector
@@ -5506,8 +5507,9 @@ line_closest_point = _line_closest_point()
 
 
 def _line_normalize():
-    """rbm_line_normalize: The line of the axis of L = v + ε w (001 eq. 1.31–1.32): s = v/|v|,
-    s0 = c × s with c = v × w/|v|², i.e. (w − (w·s) s)/|v|: the moment's
+    """rbm_line_normalize: The line of the axis of L = v + ε w, the pitch dropped (001 eq. 1.31–1.32).
+
+    s = v/|v|, s0 = c × s with c = v × w/|v|², i.e. (w − (w·s) s)/|v|: the moment's
     part along v (the pitch) is dropped.
 
     L: 6-vector
@@ -5543,8 +5545,10 @@ line_normalize = _line_normalize()
 
 
 def _line_point_distance():
-    """rbm_line_point_distance: The distance from p to the axis of L = v + ε w: |v × (w − p × v)|/|v|²
-    (v × (w − p × v) = |v|² (c − p) across v, eq. 1.32); 0 where v = 0.
+    """rbm_line_point_distance: The distance from p to the axis of L = v + ε w (001 eq. 1.32).
+
+    |v × (w − p × v)|/|v|², as v × (w − p × v) = |v|² (c − p) across v; 0
+    where v = 0.
 
     L: 6-vector
     p: 3-vector
@@ -5584,8 +5588,10 @@ line_point_distance = _line_point_distance()
 
 
 def _line_distance():
-    """rbm_line_distance: The distance between two lines (001 eq. 1.29): |s1·w2 + w1·s2|/|s1 × s2|, the
-    dual part of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|/|s1|.
+    """rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
+
+    |s1·w2 + w1·s2|/|s1 × s2|, the dual part of L1·L2 over sin α; for parallel
+    lines |s1 × (c2 − c1)|/|s1|.
 
     Ill-conditioned for nearly parallel lines: the distance jumps from the
     distance along the common normal to that of the parallel lines.
@@ -5651,8 +5657,9 @@ line_distance = _line_distance()
 
 
 def _line_angle():
-    """rbm_line_angle: α = atan2(|s1 × s2|, s1·s2) ∈ [0, π], the angle between the directions
-    (001 eq. 1.29: L1·L2 = cos α − ε a sin α).
+    """rbm_line_angle: The angle α ∈ [0, π] between the directions of two lines (001 eq. 1.29).
+
+    α = atan2(|s1 × s2|, s1·s2), as L1·L2 = cos α − ε a sin α.
 
     alpha in [0, pi].
 
@@ -5694,9 +5701,9 @@ line_angle = _line_angle()
 
 
 def _line_common_normal():
-    """rbm_line_common_normal: N = n + ε p1 × n, the common normal of two lines, and its feet p1 on L1
-    and p2 on L2 (001 eq. 1.30, §1.4.2).
+    """rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
+    N = n + ε p1 × n (001 §1.4.2).
     Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
@@ -5796,8 +5803,9 @@ line_common_normal = _line_common_normal()
 
 
 def _line_transform():
-    """rbm_line_transform: The line L = (s, s0) moved by T = [[R, d], [0, 1]]: the dual orthogonal
-    matrix [R] + ε [D][R] applied to L (001 eq. 1.36–1.38), (R s, R s0 + d × R s).
+    """rbm_line_transform: The line L moved by T, by the dual orthogonal matrix [R] + ε [D][R] (001 eq. 1.36–1.38).
+
+    (R s, R s0 + d × R s) for T = [[R, d], [0, 1]] and L = (s, s0).
 
     T: 4x4 matrix, row-major T[4*i + j]
     L: 6-vector
@@ -5904,7 +5912,9 @@ dual_cross = _dual_cross()
 
 
 def _screw_pitch():
-    """rbm_screw_pitch: k = v·w/(v·v), the pitch of S = v + ε w (001 eq. 1.31); 0 and status 1 where v = 0.
+    """rbm_screw_pitch: The pitch k = v·w/(v·v) of the screw S = v + ε w (001 eq. 1.31).
+
+    0 and status 1 where v = 0 (an infinite pitch).
 
     S: 6-vector
     k: scalar, written through the pointer
@@ -5938,7 +5948,9 @@ screw_pitch = _screw_pitch()
 
 
 def _screw_from_line():
-    """rbm_screw_from_line: S = m s + ε (m s0 + m k s) (001 eq. 1.31), the line L = (s, s0) used as given.
+    """rbm_screw_from_line: The screw S = m s + ε (m s0 + m k s) on the line L = (s, s0) (001 eq. 1.31).
+
+    L is used as given.
 
     L: 6-vector
     m: scalar
@@ -5968,8 +5980,10 @@ screw_from_line = _screw_from_line()
 
 
 def _screw_to_line():
-    """rbm_screw_to_line: (L, m, k) with S = m s + ε (m s0 + m k s) (001 eq. 1.31): m = |v|, k the pitch,
-    L = (s, s0) the line of the axis (lines.normalize); 0 and status 1 where v = 0.
+    """rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
+
+    S = m s + ε (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
+    the axis (lines.normalize); 0 and status 1 where v = 0.
 
     S = screw_from_line(L, m, k); L is line_normalize(S).
 
@@ -6010,9 +6024,9 @@ screw_to_line = _screw_to_line()
 
 
 def _se3_to_screw():
-    """rbm_se3_to_screw: The screw axis of T (Chasles, 001 §1.5): unit s, the point c of the axis
-    closest to the origin, φ ∈ [0, π] and the slide t (_screw).
+    """rbm_se3_to_screw: The screw axis (s, c), angle φ and slide t of T, by Chasles' theorem (001 §1.5).
 
+    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π] (_screw).
     (φ, s) from ω = log(R) (so3.log_with_cot, with k = (φ/2) cot(φ/2)),
     t = s·d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
     corrected eq. 1.47 with b = tan(φ/2) s:
@@ -6134,8 +6148,9 @@ se3_to_screw = _se3_to_screw()
 
 
 def _screw_to_se3():
-    """rbm_screw_to_se3: T x = R (x − c) + c + t s, the rotation by φ about the line through c
-    along the unit s and the slide t (Chasles, 001 §1.5):
+    """rbm_screw_to_se3: The screw motion by φ about the axis through c along s, and the slide t (001 §1.5).
+
+    T x = R (x − c) + c + t s:
     R = I + sin φ [s]× + (1 − cos φ) [s]×² (s taken as unit), and
     d = (I − R) c + t s = t s − sin φ u − (1 − cos φ) s × u with u = s × c
     (no cancellation for small φ); 1 − cos φ = 2 sin²(φ/2).
@@ -6264,8 +6279,9 @@ screw_z = _screw_z()
 
 
 def _screw_to_twist():
-    """rbm_screw_to_twist: ξ = (φ c × s + t s, φ s), the twist of the screw motion: exp(ξ) =
-    to_se3(s, c, φ, t) (verified); its pitch is t/φ.
+    """rbm_screw_to_twist: The twist ξ = (φ c × s + t s, φ s) of the screw motion (000 §3).
+
+    exp(ξ) = to_se3(s, c, φ, t) (verified); its pitch is t/φ.
 
     se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
 
@@ -6299,8 +6315,10 @@ screw_to_twist = _screw_to_twist()
 
 
 def _twist_to_screw():
-    """rbm_twist_to_screw: (s, c, φ, t) of the twist ξ = (v, ω): φ = |ω|, s = ω/φ, t = v·s and
-    c = ω × v/|ω|² (001 eq. 1.32 for the screw ω + ε v); φ may exceed π.  With
+    """rbm_twist_to_screw: The screw motion (s, c, φ, t) of the twist ξ = (v, ω) (001 eq. 1.32).
+
+    φ = |ω|, s = ω/φ, t = v·s and c = ω × v/|ω|² (eq. 1.32 for the screw
+    ω + ε v); φ may exceed π.  With
     ξ = log(T) it is the screw axis of T (from_se3).
 
     phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
