@@ -5,12 +5,13 @@ from .se3 import transform
 from .spec import Arg, Function, returned, vector
 
 MODULE = "line"
-TITLE = "Plücker lines and dual vectors: construction, distances, angles, the common normal"
+TITLE = "Pluecker lines and dual vectors: construction, distances, angles, the common normal"
 ZERO = "the direction is zero (|d|^2 below the smallest normal number): L = 0"
 AXIS = ("L need not be a line: any dual vector (v, w) is read through its axis, the line "
         "through v x w / |v|^2 along v.")
-LINES = ("L1 and L2 need not have unit directions (any non-zero multiple of a line gives "
-         "the same result); a zero direction gives a finite result of no meaning. "
+LINES = ("L1 and L2 need not be lines: dual vectors are read through their axes (any "
+         "non-zero multiple of a line gives the same result); a zero direction gives a "
+         "finite result of no meaning, as does a direction shorter than 1e-60 (float: 1e-6). "
          "Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the machine epsilon.")
 
 
@@ -20,7 +21,7 @@ def line(name):
 
 FUNCTIONS = (
     Function("line_from_points", MODULE, lines.from_points, (vector("p", 3), vector("q", 3)),
-             (line("L"), returned("status", "int")), degree=2,
+             (line("L"), returned("status", "int")), degree=4,
              codes=((1, "the points coincide (|q - p|^2 below the smallest normal number): "
                         "L = 0"),),
              bad_input="Any points are valid."),
@@ -29,23 +30,25 @@ FUNCTIONS = (
              degree=2, codes=((1, ZERO),),
              bad_input="Any point and direction are valid; d need not be unit."),
     Function("line_closest_point", MODULE, lines.closest_point, (line("L"),),
-             (vector("c", 3), returned("status", "int")), degree=2,
+             (vector("c", 3), returned("status", "int")), degree=3,
              codes=((1, "the direction is zero: c = 0"),), bad_input=AXIS),
     Function("line_normalize", MODULE, lines.normalize, (line("L"),),
-             (line("Ln"), returned("status", "int")), degree=2,
+             (line("Ln"), returned("status", "int")), degree=3,
              codes=((1, "the direction is zero: Ln = 0"),), bad_input=AXIS),
     Function("line_point_distance", MODULE, lines.point_distance, (line("L"), vector("p", 3)),
-             (returned("d"),), degree=3, bad_input=AXIS + " A zero direction gives 0."),
+             (returned("d"),), degree=lines.PAIR_DEGREE,
+             bad_input=AXIS + " A zero direction gives 0, one shorter than 1e-60 (float: 1e-6) a "
+                              "finite result of no meaning."),
     Function("line_distance", MODULE, lines.distance, (line("L1"), line("L2")),
-             (returned("d"),), degree=4,
+             (returned("d"),), degree=lines.PAIR_DEGREE,
              note="Ill-conditioned for nearly parallel lines: the distance jumps from the "
                   "distance along the common normal to that of the parallel lines.",
              bad_input=LINES),
     Function("line_angle", MODULE, lines.angle, (line("L1"), line("L2")),
-             (returned("alpha"),), degree=2, note="alpha in [0, pi].", bad_input=LINES),
+             (returned("alpha"),), degree=4, note="alpha in [0, pi].", bad_input=LINES),
     Function("line_common_normal", MODULE, lines.common_normal, (line("L1"), line("L2")),
              (line("N"), vector("p1", 3), vector("p2", 3), returned("status", "int")),
-             degree=4,
+             degree=lines.PAIR_DEGREE,
              note="N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are "
                   "its feet, and a = (p2 - p1).n is the signed distance of L1.L2 = "
                   "cos(alpha) - eps a sin(alpha).",
@@ -55,7 +58,7 @@ FUNCTIONS = (
                         "p2 = p1's foot on L2")),
              bad_input=LINES),
     Function("line_transform", MODULE, lines.transform, (transform("T"), line("L")),
-             (line("Lt"),), degree=2,
+             (line("Lt"),), degree=3,
              bad_input="T need not be rigid and L need not be a line: Lt = (R s, R s0 + "
                        "d x R s), the plain products."),
     Function("dual_dot", MODULE, lines.dual_dot, (line("A"), line("B")), (vector("d", 2),),

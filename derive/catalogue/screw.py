@@ -22,7 +22,7 @@ def elementary(i):
 
 FUNCTIONS = (
     Function("screw_pitch", MODULE, screw.pitch, (line("S"),),
-             (Arg("k", 1, 1, "pointer"), returned("status", "int")), degree=2,
+             (Arg("k", 1, 1, "pointer"), returned("status", "int")), degree=3,
              codes=((1, "the direction is zero (infinite pitch): k = 0"),),
              bad_input="Any dual vector is valid."),
     Function("screw_from_line", MODULE, screw.from_line, (line("L"), scalar("m"), scalar("k")),
@@ -30,7 +30,7 @@ FUNCTIONS = (
              bad_input="L need not be a line: S = (m s, m (s0 + k s)), the plain products."),
     Function("screw_to_line", MODULE, screw.to_line, (line("S"),),
              (line("L"), Arg("m", 1, 1, "pointer"), Arg("k", 1, 1, "pointer"),
-              returned("status", "int")), degree=2,
+              returned("status", "int")), degree=3,
              note="S = screw_from_line(L, m, k); L is line_normalize(S).",
              codes=((1, "the direction is zero: L = 0, m = 0, k = 0"),),
              bad_input="Any dual vector is valid."),

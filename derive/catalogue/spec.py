@@ -106,7 +106,7 @@ class Function:
         fuzz tests check it."""
         if self.degree == 1:
             return math.inf
-        return 10.0 ** math.floor((math.log10(precision.largest) - 4) / self.degree)
+        return precision.entry_bound(self.degree)
 
     def block(self, precision: Precision) -> Block:
         """The math at `precision`, as a Block over the input symbols."""

@@ -180,12 +180,14 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
 
 def _guard(taken, value, safe):
     """`value` where the block is taken, else a finite stand-in: max(v, k/2) when
-    taking the block implies v ≥ k > 0 (one operation, and never a tie, where
-    max would share its derivative between both arguments), else
-    if_else(taken, v, safe)."""
+    taking the block implies v ≥ k ≥ 2^-64 (one operation, and never a tie, where
+    max would share its derivative between both arguments; a smaller k, such
+    as the smallest normal number, would make 1/√v's second derivative
+    overflow at k/2), else if_else(taken, v, safe)."""
     conjuncts = taken.args if isinstance(taken, sp.And) else (taken,)
     for c in conjuncts:
-        if isinstance(c, sp.GreaterThan) and c.lhs == value and c.rhs.is_positive:
+        if (isinstance(c, sp.GreaterThan) and c.lhs == value and c.rhs.is_positive
+                and c.rhs >= sp.Rational(1, 2**64)):
             return sp.Max(value, c.rhs / 2)
     return IfElse(taken, value, safe)
 

@@ -3,7 +3,7 @@ direction s and the moment s0 = c × s of any of its points c (001 eq. 1.25), si
 numbers (s, s0); a dual vector or screw S = v + ε w is any six numbers (v, w).
 
 Two lines are parallel, for the functions of two lines, when |s1 × s2|² ≤
-ε |s1|² |s2|² (ε the machine epsilon: sin α below 1.5e-8 in double, 3.5e-4 in
+ε for their unit directions (ε the machine epsilon: sin α below 1.5e-8 in double, 3.5e-4 in
 float): the common normal's feet would be more than |c2 − c1|/√ε away and the
 distance along it would have lost half its digits, so the functions switch to
 the parallel case there.
@@ -104,51 +104,66 @@ def normalize(L, precision: Precision) -> Block:
                           zeros(6, w), precision)
 
 
+PAIR_DEGREE = 5      # the catalogue degree of the functions of two lines, and of point_distance
+
+
+def unit(L, name: str, precision: Precision) -> tuple[list, sp.Matrix, sp.Matrix]:
+    """(lets, s, w): L scaled to a unit direction, s = v/|v| and w = w/|v|,
+    with |v| taken as at least 1/B, B the entry bound of PAIR_DEGREE (1e-60 in
+    double, 1e-6 in float): then every entry the functions of lines form stays
+    below B^4, finite."""
+    v, w = parts(L)
+    s, m = named(f"s{name}_"), named(f"w{name}_")
+    r = sp.Symbol(f"inv_{name}", real=True)
+    floor = sp.Rational(1, int(precision.entry_bound(PAIR_DEGREE)) ** 2)
+    return ([Let(r, 1 / sp.sqrt(sp.Max(v.dot(v), floor)))]
+            + [Let(s[i], r * v[i]) for i in range(3)] + [Let(m[i], r * w[i]) for i in range(3)],
+            s, m)
+
+
 def point_distance(L, p, precision: Precision) -> Block:
     """The distance from p to the axis of L = v + ε w (001 eq. 1.32).
 
-    |v × (w − p × v)|/|v|², as v × (w − p × v) = |v|² (c − p) across v; 0
-    where v = 0."""
-    v, w = parts(L)
+    |s × (w − p × s)| for L scaled to a unit direction s (unit), as
+    v × (w − p × v) = |v|² (c − p) across v."""
+    lets, s, w = unit(L, "", precision)
     p = sp.Matrix(p)
-    x, n2 = named("x"), sp.Symbol("vv", real=True)
+    x = named("x")
     return norm(precision)(flat(x)).after(
-        [Let(n2, sp.Max(v.dot(v), precision.tiny))]
-        + [Let(x[i], e / n2) for i, e in enumerate(v.cross(w - p.cross(v)))])
+        lets + [Let(x[i], e) for i, e in enumerate(s.cross(w - p.cross(s)))])
 
 
 # ------------------------------------------------------------- two lines
 def pair(L1, L2, precision: Precision, parallel: Block, skew: Block) -> Block:
-    """`skew` where the lines are not parallel, else `parallel`, with x = s1 × s2,
-    n2 = |x|², c1, c2 (001 eq. 1.32) and r = c2 − c1 in scope."""
-    s1, w1 = parts(L1)
-    s2, w2 = parts(L2)
+    """`skew` where the lines are not parallel, else `parallel`, with the lines
+    scaled to unit directions s1, s2 (unit) and x = s1 × s2, n2 = |x|², c1, c2
+    (001 eq. 1.32) and r = c2 − c1 in scope."""
+    lets1, s1, w1 = unit(L1, "1", precision)
+    lets2, s2, w2 = unit(L2, "2", precision)
     x, c1, c2, r = named("x"), named("c1_"), named("c2_"), named("r")
-    a1, a2, n2 = sp.symbols("a1 a2 n2", real=True)
+    n2 = sp.Symbol("n2", real=True)
     return select(
-        (n2 > epsilon(precision) * a1 * a2, skew, "not parallel"),
+        (n2 > epsilon(precision), skew, "not parallel"),
         (sp.true, parallel, "parallel"),
-        lets=[Let(a1, sp.Max(s1.dot(s1), precision.tiny)),
-              Let(a2, sp.Max(s2.dot(s2), precision.tiny))]
+        lets=lets1 + lets2
         + [Let(x[i], e) for i, e in enumerate(s1.cross(s2))] + [Let(n2, x.dot(x))]
-        + [Let(c1[i], e / a1) for i, e in enumerate(s1.cross(w1))]
-        + [Let(c2[i], e / a2) for i, e in enumerate(s2.cross(w2))]
+        + [Let(c1[i], e) for i, e in enumerate(s1.cross(w1))]
+        + [Let(c2[i], e) for i, e in enumerate(s2.cross(w2))]
         + [Let(r[i], c2[i] - c1[i]) for i in range(3)])
 
 
 def distance(L1, L2, precision: Precision) -> Block:
     """The distance between two lines, along their common normal (001 eq. 1.29).
 
-    |s1·w2 + w1·s2|/|s1 × s2|, the dual part of L1·L2 over sin α; for parallel
-    lines |s1 × (c2 − c1)|/|s1|."""
-    s1, w1 = parts(L1)
-    s2, w2 = parts(L2)
+    |(c2 − c1)·(s1 × s2)|/|s1 × s2| with c1, c2 of eq. 1.32: for lines, the dual
+    part −a sin α of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|.
+    Dual vectors that are not lines are read through their axes."""
+    s1 = named("s1_")
     x, r, y = named("x"), named("r"), named("y")
-    a1, n2, n2p = sp.symbols("a1 n2 n2_pos", real=True)
-    skew = leaf((sp.Abs(s1.dot(w2) + w1.dot(s2)) / sp.sqrt(n2p),),
-                lets=[Let(n2p, n2, safe=ONE)])
+    n2, n2p = sp.symbols("n2 n2_pos", real=True)
+    skew = leaf((sp.Abs(r.dot(x)) / sp.sqrt(n2p),), lets=[Let(n2p, n2, safe=ONE)])
     parallel = norm(precision)(flat(y)).after(
-        [Let(y[i], e / sp.sqrt(a1)) for i, e in enumerate(s1.cross(r))])
+        [Let(y[i], e) for i, e in enumerate(s1.cross(r))])
     return pair(L1, L2, precision, parallel, skew)
 
 
@@ -168,7 +183,7 @@ def angle(L1, L2, precision: Precision) -> Block:
 def common_normal(L1, L2, precision: Precision) -> Block:
     """The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
-    N = n + ε p1 × n (001 §1.4.2).
+    N = n + ε p1 × n (001 §1.4.2), with the lines scaled to unit directions.
     Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
@@ -176,12 +191,11 @@ def common_normal(L1, L2, precision: Precision) -> Block:
     L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
     parallel and |p2 − p1|² ≤ ε² (|c1|² + |c2|²)): N = 0, p1 = c1, p2 its foot.
     """
-    s1, _ = parts(L1)
-    s2, _ = parts(L2)
+    s1, s2 = named("s1_"), named("s2_")
     x, c1, c2, r = named("x"), named("c1_"), named("c2_"), named("r")
     p1, p2, e, n = named("p1_"), named("p2_"), named("e"), named("m")
-    a2, n2, n2p, t1, t2, ee, eep, cc, inv, k = sp.symbols(
-        "a2 n2 n2_pos u1 u2 ee ee_pos cc inv_n f2", real=True)
+    n2, n2p, t1, t2, ee, eep, cc, inv, k = sp.symbols(
+        "n2 n2_pos u1 u2 ee ee_pos cc inv_n f2", real=True)
 
     def normal(m, m2):
         """(n, p1 × n) + feet with n = m/|m|, |m|² = m2 (safe 1)."""
@@ -198,7 +212,7 @@ def common_normal(L1, L2, precision: Precision) -> Block:
          leaf(zeros(6, list(p2)) + flat(p1) + flat(p2) + (2,)), "coincident: N = 0, status 2"),
         (sp.true, normal(e, eep).after([Let(eep, ee, safe=ONE)]).map(lambda res: res + (1,)),
          "parallel: status 1"),
-        lets=[Let(k, -r.dot(s2) / a2)] + [Let(p1[i], c1[i]) for i in range(3)]
+        lets=[Let(k, -r.dot(s2))] + [Let(p1[i], c1[i]) for i in range(3)]
         + [Let(p2[i], c2[i] + k * s2[i]) for i in range(3)]
         + [Let(e[i], p2[i] - p1[i]) for i in range(3)]
         + [Let(ee, e.dot(e)), Let(cc, c1.dot(c1) + c2.dot(c2))])

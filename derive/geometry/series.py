@@ -31,6 +31,8 @@ smallest count that meets the remainder bound at y = Y.
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -64,6 +66,11 @@ class Precision:
     @property
     def unit_roundoff(self) -> sp.Rational:
         return sp.Rational(1, 2 ** self.bits)
+
+    def entry_bound(self, degree: int) -> float:
+        """(largest finite / 1e4) ** (1 / degree), rounded down to a power of
+        ten: entries up to it keep products of `degree` of them finite."""
+        return 10.0 ** math.floor((math.log10(self.largest) - 4) / degree)
 
 
 DBL_MAX, FLT_MAX = 1.7976931348623157e308, 3.4028234663852886e38

@@ -12462,10 +12462,16 @@ double rbm_line_point_distance(const double L[6], const double p[3])
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    const double vv = (2.2250738585072014e-308 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 2.2250738585072014e-308 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)));
-    const double x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(L_2*p_0 - L_0*p_2 + L_4))/vv;
-    const double x1 = (L_2*(L_1*p_2 - L_2*p_1 + L_3) - L_0*(L_0*p_1 - L_1*p_0 + L_5))/vv;
-    const double x2 = (L_0*(L_2*p_0 - L_0*p_2 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv;
+    const double inv_ = 1.0/sqrt((1.0000000000000002e-120 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1.0000000000000002e-120 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
+    const double s_0 = L_0*inv_;
+    const double s_1 = L_1*inv_;
+    const double s_2 = L_2*inv_;
+    const double w_0 = L_3*inv_;
+    const double w_1 = L_4*inv_;
+    const double w_2 = L_5*inv_;
+    const double x0 = s_1*(p_1*s_0 - p_0*s_1 + w_2) - s_2*(p_0*s_2 - p_2*s_0 + w_1);
+    const double x1 = s_2*(p_2*s_1 - p_1*s_2 + w_0) - s_0*(p_1*s_0 - p_0*s_1 + w_2);
+    const double x2 = s_0*(p_0*s_2 - p_2*s_0 + w_1) - s_1*(p_2*s_1 - p_1*s_2 + w_0);
     const double d2 = (x0*x0) + (x1*x1) + (x2*x2);
     return sqrt(d2);
 }
@@ -12483,10 +12489,16 @@ float rbm_line_point_distance_f(const float L[6], const float p[3])
     const float p_0 = p[0];
     const float p_1 = p[1];
     const float p_2 = p[2];
-    const float vv = (1.1754944e-38F > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1.1754944e-38F : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)));
-    const float x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(L_2*p_0 - L_0*p_2 + L_4))/vv;
-    const float x1 = (L_2*(L_1*p_2 - L_2*p_1 + L_3) - L_0*(L_0*p_1 - L_1*p_0 + L_5))/vv;
-    const float x2 = (L_0*(L_2*p_0 - L_0*p_2 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv;
+    const float inv_ = 1.0F/sqrtf((1e-12F > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1e-12F : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
+    const float s_0 = L_0*inv_;
+    const float s_1 = L_1*inv_;
+    const float s_2 = L_2*inv_;
+    const float w_0 = L_3*inv_;
+    const float w_1 = L_4*inv_;
+    const float w_2 = L_5*inv_;
+    const float x0 = s_1*(p_1*s_0 - p_0*s_1 + w_2) - s_2*(p_0*s_2 - p_2*s_0 + w_1);
+    const float x1 = s_2*(p_2*s_1 - p_1*s_2 + w_0) - s_0*(p_1*s_0 - p_0*s_1 + w_2);
+    const float x2 = s_0*(p_0*s_2 - p_2*s_0 + w_1) - s_1*(p_2*s_1 - p_1*s_2 + w_0);
     const float d2 = (x0*x0) + (x1*x1) + (x2*x2);
     return sqrtf(d2);
 }
@@ -12507,29 +12519,41 @@ double rbm_line_distance(const double L1[6], const double L2[6])
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double a1 = (2.2250738585072014e-308 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 2.2250738585072014e-308 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
-    const double a2 = (2.2250738585072014e-308 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 2.2250738585072014e-308 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
-    const double x0 = L1_1*L2_2 - L1_2*L2_1;
-    const double x1 = L1_2*L2_0 - L1_0*L2_2;
-    const double x2 = L1_0*L2_1 - L1_1*L2_0;
+    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double s1_0 = L1_0*inv_1;
+    const double s1_1 = L1_1*inv_1;
+    const double s1_2 = L1_2*inv_1;
+    const double w1_0 = L1_3*inv_1;
+    const double w1_1 = L1_4*inv_1;
+    const double w1_2 = L1_5*inv_1;
+    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double s2_0 = L2_0*inv_2;
+    const double s2_1 = L2_1*inv_2;
+    const double s2_2 = L2_2*inv_2;
+    const double w2_0 = L2_3*inv_2;
+    const double w2_1 = L2_4*inv_2;
+    const double w2_2 = L2_5*inv_2;
+    const double x0 = s1_1*s2_2 - s1_2*s2_1;
+    const double x1 = s1_2*s2_0 - s1_0*s2_2;
+    const double x2 = s1_0*s2_1 - s1_1*s2_0;
     const double n2 = (x0*x0) + (x1*x1) + (x2*x2);
-    const double c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
-    const double c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
-    const double c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
-    const double c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
-    const double c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
-    const double c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const double c1_0 = s1_1*w1_2 - s1_2*w1_1;
+    const double c1_1 = s1_2*w1_0 - s1_0*w1_2;
+    const double c1_2 = s1_0*w1_1 - s1_1*w1_0;
+    const double c2_0 = s2_1*w2_2 - s2_2*w2_1;
+    const double c2_1 = s2_2*w2_0 - s2_0*w2_2;
+    const double c2_2 = s2_0*w2_1 - s2_1*w2_0;
     const double r0 = c2_0 - c1_0;
     const double r1 = c2_1 - c1_1;
     const double r2 = c2_2 - c1_2;
-    if (n2 > 2.220446049250313e-16*a1*a2) {
+    if (n2 > 2.220446049250313e-16) {
         /* not parallel */
-        return fabs(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/sqrt(n2);
+        return fabs(r0*x0 + r1*x1 + r2*x2)/sqrt(n2);
     } else {
         /* parallel */
-        const double y0 = (L1_1*r2 - L1_2*r1)/sqrt(a1);
-        const double y1 = (L1_2*r0 - L1_0*r2)/sqrt(a1);
-        const double y2 = (L1_0*r1 - L1_1*r0)/sqrt(a1);
+        const double y0 = r2*s1_1 - r1*s1_2;
+        const double y1 = r0*s1_2 - r2*s1_0;
+        const double y2 = r1*s1_0 - r0*s1_1;
         const double d2 = (y0*y0) + (y1*y1) + (y2*y2);
         return sqrt(d2);
     }
@@ -12551,29 +12575,41 @@ float rbm_line_distance_f(const float L1[6], const float L2[6])
     const float L2_3 = L2[3];
     const float L2_4 = L2[4];
     const float L2_5 = L2[5];
-    const float a1 = (1.1754944e-38F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.1754944e-38F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
-    const float a2 = (1.1754944e-38F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.1754944e-38F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
-    const float x0 = L1_1*L2_2 - L1_2*L2_1;
-    const float x1 = L1_2*L2_0 - L1_0*L2_2;
-    const float x2 = L1_0*L2_1 - L1_1*L2_0;
+    const float inv_1 = 1.0F/sqrtf((1e-12F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-12F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const float s1_0 = L1_0*inv_1;
+    const float s1_1 = L1_1*inv_1;
+    const float s1_2 = L1_2*inv_1;
+    const float w1_0 = L1_3*inv_1;
+    const float w1_1 = L1_4*inv_1;
+    const float w1_2 = L1_5*inv_1;
+    const float inv_2 = 1.0F/sqrtf((1e-12F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-12F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const float s2_0 = L2_0*inv_2;
+    const float s2_1 = L2_1*inv_2;
+    const float s2_2 = L2_2*inv_2;
+    const float w2_0 = L2_3*inv_2;
+    const float w2_1 = L2_4*inv_2;
+    const float w2_2 = L2_5*inv_2;
+    const float x0 = s1_1*s2_2 - s1_2*s2_1;
+    const float x1 = s1_2*s2_0 - s1_0*s2_2;
+    const float x2 = s1_0*s2_1 - s1_1*s2_0;
     const float n2 = (x0*x0) + (x1*x1) + (x2*x2);
-    const float c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
-    const float c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
-    const float c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
-    const float c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
-    const float c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
-    const float c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const float c1_0 = s1_1*w1_2 - s1_2*w1_1;
+    const float c1_1 = s1_2*w1_0 - s1_0*w1_2;
+    const float c1_2 = s1_0*w1_1 - s1_1*w1_0;
+    const float c2_0 = s2_1*w2_2 - s2_2*w2_1;
+    const float c2_1 = s2_2*w2_0 - s2_0*w2_2;
+    const float c2_2 = s2_0*w2_1 - s2_1*w2_0;
     const float r0 = c2_0 - c1_0;
     const float r1 = c2_1 - c1_1;
     const float r2 = c2_2 - c1_2;
-    if (n2 > 1.1920929e-07F*a1*a2) {
+    if (n2 > 1.1920929e-07F) {
         /* not parallel */
-        return fabsf(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/sqrtf(n2);
+        return fabsf(r0*x0 + r1*x1 + r2*x2)/sqrtf(n2);
     } else {
         /* parallel */
-        const float y0 = (L1_1*r2 - L1_2*r1)/sqrtf(a1);
-        const float y1 = (L1_2*r0 - L1_0*r2)/sqrtf(a1);
-        const float y2 = (L1_0*r1 - L1_1*r0)/sqrtf(a1);
+        const float y0 = r2*s1_1 - r1*s1_2;
+        const float y1 = r0*s1_2 - r2*s1_0;
+        const float y2 = r1*s1_0 - r0*s1_1;
         const float d2 = (y0*y0) + (y1*y1) + (y2*y2);
         return sqrtf(d2);
     }
@@ -12627,31 +12663,43 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double a1 = (2.2250738585072014e-308 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 2.2250738585072014e-308 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
-    const double a2 = (2.2250738585072014e-308 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 2.2250738585072014e-308 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
-    const double x0 = L1_1*L2_2 - L1_2*L2_1;
-    const double x1 = L1_2*L2_0 - L1_0*L2_2;
-    const double x2 = L1_0*L2_1 - L1_1*L2_0;
+    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double s1_0 = L1_0*inv_1;
+    const double s1_1 = L1_1*inv_1;
+    const double s1_2 = L1_2*inv_1;
+    const double w1_0 = L1_3*inv_1;
+    const double w1_1 = L1_4*inv_1;
+    const double w1_2 = L1_5*inv_1;
+    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double s2_0 = L2_0*inv_2;
+    const double s2_1 = L2_1*inv_2;
+    const double s2_2 = L2_2*inv_2;
+    const double w2_0 = L2_3*inv_2;
+    const double w2_1 = L2_4*inv_2;
+    const double w2_2 = L2_5*inv_2;
+    const double x0 = s1_1*s2_2 - s1_2*s2_1;
+    const double x1 = s1_2*s2_0 - s1_0*s2_2;
+    const double x2 = s1_0*s2_1 - s1_1*s2_0;
     const double n2 = (x0*x0) + (x1*x1) + (x2*x2);
-    const double c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
-    const double c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
-    const double c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
-    const double c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
-    const double c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
-    const double c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const double c1_0 = s1_1*w1_2 - s1_2*w1_1;
+    const double c1_1 = s1_2*w1_0 - s1_0*w1_2;
+    const double c1_2 = s1_0*w1_1 - s1_1*w1_0;
+    const double c2_0 = s2_1*w2_2 - s2_2*w2_1;
+    const double c2_1 = s2_2*w2_0 - s2_0*w2_2;
+    const double c2_2 = s2_0*w2_1 - s2_1*w2_0;
     const double r0 = c2_0 - c1_0;
     const double r1 = c2_1 - c1_1;
     const double r2 = c2_2 - c1_2;
-    if (n2 > 2.220446049250313e-16*a1*a2) {
+    if (n2 > 2.220446049250313e-16) {
         /* not parallel */
-        const double u1 = (x0*(L2_2*r1 - L2_1*r2) + x1*(L2_0*r2 - L2_2*r0) + x2*(L2_1*r0 - L2_0*r1))/n2;
-        const double u2 = (x0*(L1_2*r1 - L1_1*r2) + x1*(L1_0*r2 - L1_2*r0) + x2*(L1_1*r0 - L1_0*r1))/n2;
-        const double p1_0 = L1_0*u1 + c1_0;
-        const double p1_1 = L1_1*u1 + c1_1;
-        const double p1_2 = L1_2*u1 + c1_2;
-        const double p2_0 = L2_0*u2 + c2_0;
-        const double p2_1 = L2_1*u2 + c2_1;
-        const double p2_2 = L2_2*u2 + c2_2;
+        const double u1 = (x0*(r1*s2_2 - r2*s2_1) + x1*(r2*s2_0 - r0*s2_2) + x2*(r0*s2_1 - r1*s2_0))/n2;
+        const double u2 = (x0*(r1*s1_2 - r2*s1_1) + x1*(r2*s1_0 - r0*s1_2) + x2*(r0*s1_1 - r1*s1_0))/n2;
+        const double p1_0 = c1_0 + s1_0*u1;
+        const double p1_1 = c1_1 + s1_1*u1;
+        const double p1_2 = c1_2 + s1_2*u1;
+        const double p2_0 = c2_0 + s2_0*u2;
+        const double p2_1 = c2_1 + s2_1*u2;
+        const double p2_2 = c2_2 + s2_2*u2;
         const double inv_n = 1.0/sqrt(n2);
         const double m0 = inv_n*x0;
         const double m1 = inv_n*x1;
@@ -12671,10 +12719,10 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
         return 0;
     } else {
         /* parallel */
-        const double f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2;
-        const double p2_0 = L2_0*f2 + c2_0;
-        const double p2_1 = L2_1*f2 + c2_1;
-        const double p2_2 = L2_2*f2 + c2_2;
+        const double f2 = -r0*s2_0 - r1*s2_1 - r2*s2_2;
+        const double p2_0 = c2_0 + f2*s2_0;
+        const double p2_1 = c2_1 + f2*s2_1;
+        const double p2_2 = c2_2 + f2*s2_2;
         const double e0 = p2_0 - c1_0;
         const double e1 = p2_1 - c1_1;
         const double e2 = p2_2 - c1_2;
@@ -12734,31 +12782,43 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
     const float L2_3 = L2[3];
     const float L2_4 = L2[4];
     const float L2_5 = L2[5];
-    const float a1 = (1.1754944e-38F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.1754944e-38F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)));
-    const float a2 = (1.1754944e-38F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.1754944e-38F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)));
-    const float x0 = L1_1*L2_2 - L1_2*L2_1;
-    const float x1 = L1_2*L2_0 - L1_0*L2_2;
-    const float x2 = L1_0*L2_1 - L1_1*L2_0;
+    const float inv_1 = 1.0F/sqrtf((1e-12F > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-12F : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const float s1_0 = L1_0*inv_1;
+    const float s1_1 = L1_1*inv_1;
+    const float s1_2 = L1_2*inv_1;
+    const float w1_0 = L1_3*inv_1;
+    const float w1_1 = L1_4*inv_1;
+    const float w1_2 = L1_5*inv_1;
+    const float inv_2 = 1.0F/sqrtf((1e-12F > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-12F : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const float s2_0 = L2_0*inv_2;
+    const float s2_1 = L2_1*inv_2;
+    const float s2_2 = L2_2*inv_2;
+    const float w2_0 = L2_3*inv_2;
+    const float w2_1 = L2_4*inv_2;
+    const float w2_2 = L2_5*inv_2;
+    const float x0 = s1_1*s2_2 - s1_2*s2_1;
+    const float x1 = s1_2*s2_0 - s1_0*s2_2;
+    const float x2 = s1_0*s2_1 - s1_1*s2_0;
     const float n2 = (x0*x0) + (x1*x1) + (x2*x2);
-    const float c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1;
-    const float c1_1 = (L1_2*L1_3 - L1_0*L1_5)/a1;
-    const float c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1;
-    const float c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2;
-    const float c2_1 = (L2_2*L2_3 - L2_0*L2_5)/a2;
-    const float c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2;
+    const float c1_0 = s1_1*w1_2 - s1_2*w1_1;
+    const float c1_1 = s1_2*w1_0 - s1_0*w1_2;
+    const float c1_2 = s1_0*w1_1 - s1_1*w1_0;
+    const float c2_0 = s2_1*w2_2 - s2_2*w2_1;
+    const float c2_1 = s2_2*w2_0 - s2_0*w2_2;
+    const float c2_2 = s2_0*w2_1 - s2_1*w2_0;
     const float r0 = c2_0 - c1_0;
     const float r1 = c2_1 - c1_1;
     const float r2 = c2_2 - c1_2;
-    if (n2 > 1.1920929e-07F*a1*a2) {
+    if (n2 > 1.1920929e-07F) {
         /* not parallel */
-        const float u1 = (x0*(L2_2*r1 - L2_1*r2) + x1*(L2_0*r2 - L2_2*r0) + x2*(L2_1*r0 - L2_0*r1))/n2;
-        const float u2 = (x0*(L1_2*r1 - L1_1*r2) + x1*(L1_0*r2 - L1_2*r0) + x2*(L1_1*r0 - L1_0*r1))/n2;
-        const float p1_0 = L1_0*u1 + c1_0;
-        const float p1_1 = L1_1*u1 + c1_1;
-        const float p1_2 = L1_2*u1 + c1_2;
-        const float p2_0 = L2_0*u2 + c2_0;
-        const float p2_1 = L2_1*u2 + c2_1;
-        const float p2_2 = L2_2*u2 + c2_2;
+        const float u1 = (x0*(r1*s2_2 - r2*s2_1) + x1*(r2*s2_0 - r0*s2_2) + x2*(r0*s2_1 - r1*s2_0))/n2;
+        const float u2 = (x0*(r1*s1_2 - r2*s1_1) + x1*(r2*s1_0 - r0*s1_2) + x2*(r0*s1_1 - r1*s1_0))/n2;
+        const float p1_0 = c1_0 + s1_0*u1;
+        const float p1_1 = c1_1 + s1_1*u1;
+        const float p1_2 = c1_2 + s1_2*u1;
+        const float p2_0 = c2_0 + s2_0*u2;
+        const float p2_1 = c2_1 + s2_1*u2;
+        const float p2_2 = c2_2 + s2_2*u2;
         const float inv_n = 1.0F/sqrtf(n2);
         const float m0 = inv_n*x0;
         const float m1 = inv_n*x1;
@@ -12778,10 +12838,10 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
         return 0;
     } else {
         /* parallel */
-        const float f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2;
-        const float p2_0 = L2_0*f2 + c2_0;
-        const float p2_1 = L2_1*f2 + c2_1;
-        const float p2_2 = L2_2*f2 + c2_2;
+        const float f2 = -r0*s2_0 - r1*s2_1 - r2*s2_2;
+        const float p2_0 = c2_0 + f2*s2_0;
+        const float p2_1 = c2_1 + f2*s2_1;
+        const float p2_2 = c2_2 + f2*s2_2;
         const float e0 = p2_0 - c1_0;
         const float e1 = p2_1 - c1_1;
         const float e2 = p2_2 - c1_2;

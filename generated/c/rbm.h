@@ -4817,8 +4817,8 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
  * L: 6-vector
  * status: scalar, returned
  *
- * Bad input: Any points are valid. Finite entries up to 1e152 in magnitude
- * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * Bad input: Any points are valid. Finite entries up to 1e76 in magnitude
+ * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
  * regular result, 1 when the points coincide (|q - p|^2 below the smallest
@@ -4875,8 +4875,8 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * status: scalar, returned
  *
  * Bad input: L need not be a line: any dual vector (v, w) is read through its
- * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e152 in
- * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e101 in
+ * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
  * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
  * output non-finite. Zero and subnormal entries are ordinary input. Returns 0
  * for a regular result, 1 when the direction is zero: c = 0; the outputs are
@@ -4905,8 +4905,8 @@ int rbm_line_closest_point_f(const float L[6], float c[3]);
  * status: scalar, returned
  *
  * Bad input: L need not be a line: any dual vector (v, w) is read through its
- * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e152 in
- * magnitude (float: 1e17) give finite outputs; beyond, products may overflow
+ * axis, the line through v x w / |v|^2 along v. Finite entries up to 1e101 in
+ * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
  * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
  * output non-finite. Zero and subnormal entries are ordinary input. Returns 0
  * for a regular result, 1 when the direction is zero: Ln = 0; the outputs are
@@ -4927,25 +4927,26 @@ int rbm_line_normalize_f(const float L[6], float Ln[6]);
 
 /* rbm_line_point_distance: The distance from p to the axis of L = v + e w (001 eq. 1.32).
  *
- * |v x (w - p x v)|/|v|^2, as v x (w - p x v) = |v|^2 (c - p) across v; 0
- * where v = 0.
+ * |s x (w - p x s)| for L scaled to a unit direction s (unit), as
+ * v x (w - p x v) = |v|^2 (c - p) across v.
  *
  * L: 6-vector
  * p: 3-vector
  * d: scalar, returned
  *
  * Bad input: L need not be a line: any dual vector (v, w) is read through its
- * axis, the line through v x w / |v|^2 along v. A zero direction gives 0.
- * Finite entries up to 1e101 in magnitude (float: 1e11) give finite outputs;
- * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
- * reads makes at least one output non-finite. Zero and subnormal entries are
+ * axis, the line through v x w / |v|^2 along v. A zero direction gives 0, one
+ * shorter than 1e-60 (float: 1e-6) a finite result of no meaning. Finite
+ * entries up to 1e60 in magnitude (float: 1e6) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input.
  *
  * rbm_line_point_distance (double):
- *   47 operations after CSE
+ *   52 operations after CSE
  *
  * rbm_line_point_distance_f (float):
- *   47 operations after CSE
+ *   52 operations after CSE
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_line_point_distance(const double L[6], const double p[3]);
@@ -4954,8 +4955,9 @@ float rbm_line_point_distance_f(const float L[6], const float p[3]);
 
 /* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
  *
- * |s1.w2 + w1.s2|/|s1 x s2|, the dual part of L1.L2 over sin alpha; for parallel
- * lines |s1 x (c2 - c1)|/|s1|.
+ * |(c2 - c1).(s1 x s2)|/|s1 x s2| with c1, c2 of eq. 1.32: for lines, the dual
+ * part -a sin alpha of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|.
+ * Dual vectors that are not lines are read through their axes.
  *
  * Ill-conditioned for nearly parallel lines: the distance jumps from the
  * distance along the common normal to that of the parallel lines.
@@ -4964,21 +4966,22 @@ float rbm_line_point_distance_f(const float L[6], const float p[3]);
  * L2: 6-vector
  * d: scalar, returned
  *
- * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
- * a line gives the same result); a zero direction gives a finite result of no
- * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
- * machine epsilon. Finite entries up to 1e76 in magnitude (float: 1e8) give
- * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
- * in any entry it reads makes at least one output non-finite. Zero and
- * subnormal entries are ordinary input.
+ * Bad input: L1 and L2 need not be lines: dual vectors are read through their
+ * axes (any non-zero multiple of a line gives the same result); a zero
+ * direction gives a finite result of no meaning, as does a direction shorter
+ * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
+ * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
+ * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_line_distance (double):
- *   68 operations after CSE: not parallel
- *   75 operations after CSE: parallel
+ *   70 operations after CSE: not parallel
+ *   77 operations after CSE: parallel
  *
  * rbm_line_distance_f (float):
- *   68 operations after CSE: not parallel
- *   75 operations after CSE: parallel
+ *   70 operations after CSE: not parallel
+ *   77 operations after CSE: parallel
  */
 #ifndef RBM_FLOAT_ONLY
 double rbm_line_distance(const double L1[6], const double L2[6]);
@@ -4995,14 +4998,15 @@ float rbm_line_distance_f(const float L1[6], const float L2[6]);
  * L2: 6-vector
  * alpha: scalar, returned
  *
- * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
- * a line gives the same result); a zero direction gives a finite result of no
- * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
- * machine epsilon. Finite entries up to 1e152 in magnitude (float: 1e17) give
- * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
- * in any entry it reads makes at least one output non-finite (L1[3], L1[4],
- * L1[5], L2[3], L2[4], L2[5] are not read). Zero and subnormal entries are
- * ordinary input.
+ * Bad input: L1 and L2 need not be lines: dual vectors are read through their
+ * axes (any non-zero multiple of a line gives the same result); a zero
+ * direction gives a finite result of no meaning, as does a direction shorter
+ * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
+ * |s2|^2, eps the machine epsilon. Finite entries up to 1e76 in magnitude
+ * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite (L1[3], L1[4], L1[5], L2[3], L2[4], L2[5] are not read). Zero and
+ * subnormal entries are ordinary input.
  *
  * rbm_line_angle (double):
  *   25 operations after CSE
@@ -5017,7 +5021,7 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
 
 /* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
  *
- * N = n + e p1 x n (001 sec. 1.4.2).
+ * N = n + e p1 x n (001 sec. 1.4.2), with the lines scaled to unit directions.
  * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
  * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
@@ -5036,27 +5040,28 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * p2: 3-vector
  * status: scalar, returned
  *
- * Bad input: L1 and L2 need not have unit directions (any non-zero multiple of
- * a line gives the same result); a zero direction gives a finite result of no
- * meaning. Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the
- * machine epsilon. Finite entries up to 1e76 in magnitude (float: 1e8) give
- * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
- * in any entry it reads makes at least one output non-finite. Zero and
- * subnormal entries are ordinary input. Returns 0 for a regular result, 1 when
- * the lines are parallel: N is the normal through p1 = L1's point closest to
- * the origin, 2 when the lines coincide: N = 0, p1 = L1's point closest to the
- * origin, p2 = p1's foot on L2; the outputs are finite either way for finite
- * input within the bound.
+ * Bad input: L1 and L2 need not be lines: dual vectors are read through their
+ * axes (any non-zero multiple of a line gives the same result); a zero
+ * direction gives a finite result of no meaning, as does a direction shorter
+ * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
+ * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
+ * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
+ * regular result, 1 when the lines are parallel: N is the normal through p1 =
+ * L1's point closest to the origin, 2 when the lines coincide: N = 0, p1 =
+ * L1's point closest to the origin, p2 = p1's foot on L2; the outputs are
+ * finite either way for finite input within the bound.
  *
  * rbm_line_common_normal (double):
- *   110 operations after CSE: not parallel
- *   93 operations after CSE: parallel / coincident: N = 0, status 2
- *   102 operations after CSE: parallel / parallel: status 1
+ *   118 operations after CSE: not parallel
+ *   100 operations after CSE: parallel / coincident: N = 0, status 2
+ *   109 operations after CSE: parallel / parallel: status 1
  *
  * rbm_line_common_normal_f (float):
- *   110 operations after CSE: not parallel
- *   93 operations after CSE: parallel / coincident: N = 0, status 2
- *   102 operations after CSE: parallel / parallel: status 1
+ *   118 operations after CSE: not parallel
+ *   100 operations after CSE: parallel / coincident: N = 0, status 2
+ *   109 operations after CSE: parallel / parallel: status 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], double p1[3], double p2[3]);
@@ -5072,8 +5077,8 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  * Lt: 6-vector
  *
  * Bad input: T need not be rigid and L need not be a line: Lt = (R s, R s0 + d
- * x R s), the plain products. Finite entries up to 1e152 in magnitude (float:
- * 1e17) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * x R s), the plain products. Finite entries up to 1e101 in magnitude (float:
+ * 1e11) give finite outputs; beyond, products may overflow to Inf or NaN. A
  * NaN or +/-Inf in any entry it reads makes at least one output non-finite
  * (T[12], T[13], T[14], T[15] are not read). Zero and subnormal entries are
  * ordinary input.
@@ -5143,8 +5148,8 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
  * k: scalar, written through the pointer
  * status: scalar, returned
  *
- * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
- * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * Bad input: Any dual vector is valid. Finite entries up to 1e101 in magnitude
+ * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
  * regular result, 1 when the direction is zero (infinite pitch): k = 0; the
@@ -5202,8 +5207,8 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
  * k: scalar, written through the pointer
  * status: scalar, returned
  *
- * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
- * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * Bad input: Any dual vector is valid. Finite entries up to 1e101 in magnitude
+ * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
  * regular result, 1 when the direction is zero: L = 0, m = 0, k = 0; the

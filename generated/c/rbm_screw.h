@@ -32,8 +32,8 @@ extern "C" {
  * k: scalar, written through the pointer
  * status: scalar, returned
  *
- * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
- * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * Bad input: Any dual vector is valid. Finite entries up to 1e101 in magnitude
+ * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
  * regular result, 1 when the direction is zero (infinite pitch): k = 0; the
@@ -91,8 +91,8 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
  * k: scalar, written through the pointer
  * status: scalar, returned
  *
- * Bad input: Any dual vector is valid. Finite entries up to 1e152 in magnitude
- * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * Bad input: Any dual vector is valid. Finite entries up to 1e101 in magnitude
+ * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
  * regular result, 1 when the direction is zero: L = 0, m = 0, k = 0; the

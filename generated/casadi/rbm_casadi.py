@@ -1366,7 +1366,7 @@ def _quat_normalize():
     status: scalar, returned
 
     8 operations after CSE: q = 0: the identity, status 1
-    14 operations after CSE: q/|q|
+    16 operations after CSE: q/|q|
     """
     q = ca.SX.sym("q", 4, 1)
     q_0 = q[0, 0]
@@ -1377,7 +1377,7 @@ def _quat_normalize():
     # q = 0: the identity, status 1
     _branch1 = [1, 0, 0, 0, 1]
     # q/|q|
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     t0 = (1.0/ca.sqrt(n2_pos))
     _branch2 = [q_0*t0, q_1*t0, q_2*t0, q_3*t0, 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
@@ -1725,8 +1725,8 @@ def _axis_angle_to_rot():
     status: scalar, returned
 
     8 operations after CSE: zero axis: R = I, status 1
-    58 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: polynomials in theta^2, 4 terms
-    51 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
+    60 operations after CSE: exp(angle axis/|axis|) / theta < 0.0116: polynomials in theta^2, 4 terms
+    53 operations after CSE: exp(angle axis/|axis|) / sin and cos of theta/2
     """
     axis = ca.SX.sym("axis", 3, 1)
     angle = ca.SX.sym("angle", 1, 1)
@@ -1740,7 +1740,7 @@ def _axis_angle_to_rot():
     t1 = t0 + 1
     _branch1 = [t1, t0, t0, t0, t1, t0, t0, t0, t1, 1]
     # exp(angle axis/|axis|)
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     k = angle_0/ca.sqrt(n2_pos)
     w0 = axis_0*k
     w1 = axis_1*k
@@ -1794,15 +1794,15 @@ def _rot_to_axis_angle():
     angle: scalar, written through the pointer
 
     37 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / identity: axis (1, 0, 0), angle 0
-    42 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / axis w/|w|, angle |w|
+    44 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / axis w/|w|, angle |w|
     39 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / identity: axis (1, 0, 0), angle 0
-    44 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
+    46 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / axis w/|w|, angle |w|
     56 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / identity: axis (1, 0, 0), angle 0
-    61 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
+    63 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / axis w/|w|, angle |w|
     57 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / identity: axis (1, 0, 0), angle 0
-    62 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
+    64 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / axis w/|w|, angle |w|
     57 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / identity: axis (1, 0, 0), angle 0
-    62 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
+    64 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / axis w/|w|, angle |w|
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1855,7 +1855,7 @@ def _rot_to_axis_angle():
     # identity: axis (1, 0, 0), angle 0
     _branch11 = [1, 0, 0, 0]
     # axis w/|w|, angle |w|
-    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    d2_pos = ca.if_else((d2 >= 2.2250738585072014e-308), d2, 1)
     t6 = ca.sqrt(d2_pos)
     t7 = f/t6
     _branch12 = [t7*u0, t7*u1, t7*u2, t6]
@@ -5403,7 +5403,7 @@ def _line_from_points():
     status: scalar, returned
 
     20 operations after CSE: zero direction: status 1
-    26 operations after CSE: regular
+    28 operations after CSE: regular
     """
     p = ca.SX.sym("p", 3, 1)
     q = ca.SX.sym("q", 3, 1)
@@ -5420,7 +5420,7 @@ def _line_from_points():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     _branch2 = [e0*inv_n2, e1*inv_n2, e2*inv_n2, inv_n2*(p_1*q_2 - p_2*q_1), inv_n2*(-p_0*q_2 + p_2*q_0), inv_n2*(p_0*q_1 - p_1*q_0), 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
@@ -5442,7 +5442,7 @@ def _line_from_point_dir():
     status: scalar, returned
 
     17 operations after CSE: zero direction: status 1
-    23 operations after CSE: regular
+    25 operations after CSE: regular
     """
     p = ca.SX.sym("p", 3, 1)
     d = ca.SX.sym("d", 3, 1)
@@ -5456,7 +5456,7 @@ def _line_from_point_dir():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     _branch2 = [d_0*inv_n2, d_1*inv_n2, d_2*inv_n2, inv_n2*(-d_1*p_2 + d_2*p_1), inv_n2*(d_0*p_2 - d_2*p_0), inv_n2*(-d_0*p_1 + d_1*p_0), 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
@@ -5479,7 +5479,7 @@ def _line_closest_point():
     status: scalar, returned
 
     11 operations after CSE: zero direction: status 1
-    21 operations after CSE: regular
+    23 operations after CSE: regular
     """
     L = ca.SX.sym("L", 6, 1)
     L_0 = L[0, 0]
@@ -5492,7 +5492,7 @@ def _line_closest_point():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     t0 = 1/n2_pos
     _branch2 = [t0*(L_1*L_5 - L_2*L_4), t0*(-L_0*L_5 + L_2*L_3), t0*(L_0*L_4 - L_1*L_3), 0]
@@ -5517,7 +5517,7 @@ def _line_normalize():
     status: scalar, returned
 
     11 operations after CSE: zero direction: status 1
-    26 operations after CSE: regular
+    28 operations after CSE: regular
     """
     L = ca.SX.sym("L", 6, 1)
     L_0 = L[0, 0]
@@ -5530,7 +5530,7 @@ def _line_normalize():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     pitch = (L_0*L_3 + L_1*L_4 + L_2*L_5)/n2_pos
     _branch2 = [L_0*inv_n2, L_1*inv_n2, L_2*inv_n2, inv_n2*(-L_0*pitch + L_3), inv_n2*(-L_1*pitch + L_4), inv_n2*(-L_2*pitch + L_5), 0]
@@ -5547,15 +5547,15 @@ line_normalize = _line_normalize()
 def _line_point_distance():
     """rbm_line_point_distance: The distance from p to the axis of L = v + ε w (001 eq. 1.32).
 
-    |v × (w − p × v)|/|v|², as v × (w − p × v) = |v|² (c − p) across v; 0
-    where v = 0.
+    |s × (w − p × s)| for L scaled to a unit direction s (unit), as
+    v × (w − p × v) = |v|² (c − p) across v.
 
     L: 6-vector
     p: 3-vector
     d: scalar, returned
 
-    47 operations after CSE: d = 0
-    50 operations after CSE: norm
+    52 operations after CSE: d = 0
+    55 operations after CSE: norm
     """
     L = ca.SX.sym("L", 6, 1)
     p = ca.SX.sym("p", 3, 1)
@@ -5568,10 +5568,16 @@ def _line_point_distance():
     p_0 = p[0, 0]
     p_1 = p[1, 0]
     p_2 = p[2, 0]
-    vv = ca.fmax(2.2250738585072014e-308, L_0**2 + L_1**2 + L_2**2)
-    x0 = (L_1*(L_0*p_1 - L_1*p_0 + L_5) - L_2*(-L_0*p_2 + L_2*p_0 + L_4))/vv
-    x1 = (-L_0*(L_0*p_1 - L_1*p_0 + L_5) + L_2*(L_1*p_2 - L_2*p_1 + L_3))/vv
-    x2 = (L_0*(-L_0*p_2 + L_2*p_0 + L_4) - L_1*(L_1*p_2 - L_2*p_1 + L_3))/vv
+    inv_ = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L_0**2 + L_1**2 + L_2**2)))
+    s_0 = L_0*inv_
+    s_1 = L_1*inv_
+    s_2 = L_2*inv_
+    w_0 = L_3*inv_
+    w_1 = L_4*inv_
+    w_2 = L_5*inv_
+    x0 = s_1*(-p_0*s_1 + p_1*s_0 + w_2) - s_2*(p_0*s_2 - p_2*s_0 + w_1)
+    x1 = -s_0*(-p_0*s_1 + p_1*s_0 + w_2) + s_2*(-p_1*s_2 + p_2*s_1 + w_0)
+    x2 = s_0*(p_0*s_2 - p_2*s_0 + w_1) - s_1*(-p_1*s_2 + p_2*s_1 + w_0)
     d2 = x0**2 + x1**2 + x2**2
     # d = 0
     _branch1 = [0]
@@ -5590,8 +5596,9 @@ line_point_distance = _line_point_distance()
 def _line_distance():
     """rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
 
-    |s1·w2 + w1·s2|/|s1 × s2|, the dual part of L1·L2 over sin α; for parallel
-    lines |s1 × (c2 − c1)|/|s1|.
+    |(c2 − c1)·(s1 × s2)|/|s1 × s2| with c1, c2 of eq. 1.32: for lines, the dual
+    part −a sin α of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|.
+    Dual vectors that are not lines are read through their axes.
 
     Ill-conditioned for nearly parallel lines: the distance jumps from the
     distance along the common normal to that of the parallel lines.
@@ -5601,7 +5608,7 @@ def _line_distance():
     d: scalar, returned
 
     72 operations after CSE: not parallel
-    75 operations after CSE: parallel / d = 0
+    77 operations after CSE: parallel / d = 0
     82 operations after CSE: parallel / norm
     """
     L1 = ca.SX.sym("L1", 6, 1)
@@ -5618,36 +5625,48 @@ def _line_distance():
     L2_3 = L2[3, 0]
     L2_4 = L2[4, 0]
     L2_5 = L2[5, 0]
-    a1 = ca.fmax(2.2250738585072014e-308, L1_0**2 + L1_1**2 + L1_2**2)
-    a2 = ca.fmax(2.2250738585072014e-308, L2_0**2 + L2_1**2 + L2_2**2)
-    x0 = L1_1*L2_2 - L1_2*L2_1
-    x1 = -L1_0*L2_2 + L1_2*L2_0
-    x2 = L1_0*L2_1 - L1_1*L2_0
+    inv_1 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L1_0**2 + L1_1**2 + L1_2**2)))
+    s1_0 = L1_0*inv_1
+    s1_1 = L1_1*inv_1
+    s1_2 = L1_2*inv_1
+    w1_0 = L1_3*inv_1
+    w1_1 = L1_4*inv_1
+    w1_2 = L1_5*inv_1
+    inv_2 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L2_0**2 + L2_1**2 + L2_2**2)))
+    s2_0 = L2_0*inv_2
+    s2_1 = L2_1*inv_2
+    s2_2 = L2_2*inv_2
+    w2_0 = L2_3*inv_2
+    w2_1 = L2_4*inv_2
+    w2_2 = L2_5*inv_2
+    x0 = s1_1*s2_2 - s1_2*s2_1
+    x1 = -s1_0*s2_2 + s1_2*s2_0
+    x2 = s1_0*s2_1 - s1_1*s2_0
     n2 = x0**2 + x1**2 + x2**2
-    c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1
-    c1_1 = (-L1_0*L1_5 + L1_2*L1_3)/a1
-    c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1
-    c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2
-    c2_1 = (-L2_0*L2_5 + L2_2*L2_3)/a2
-    c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2
+    c1_0 = s1_1*w1_2 - s1_2*w1_1
+    c1_1 = -s1_0*w1_2 + s1_2*w1_0
+    c1_2 = s1_0*w1_1 - s1_1*w1_0
+    c2_0 = s2_1*w2_2 - s2_2*w2_1
+    c2_1 = -s2_0*w2_2 + s2_2*w2_0
+    c2_2 = s2_0*w2_1 - s2_1*w2_0
     r0 = -c1_0 + c2_0
     r1 = -c1_1 + c2_1
     r2 = -c1_2 + c2_2
     # not parallel
-    n2_pos = ca.if_else((n2 > 2.220446049250313e-16*(a1*a2)), n2, 1)
-    _branch1 = [ca.fabs(L1_0*L2_3 + L1_1*L2_4 + L1_2*L2_5 + L1_3*L2_0 + L1_4*L2_1 + L1_5*L2_2)/ca.sqrt(n2_pos)]
+    n2_pos = ca.if_else((n2 > 2.220446049250313e-16), n2, 1)
+    _branch1 = [ca.fabs(r0*x0 + r1*x1 + r2*x2)/ca.sqrt(n2_pos)]
     # parallel
-    y0 = (L1_1*r2 - L1_2*r1)/ca.sqrt(a1)
-    y1 = (-L1_0*r2 + L1_2*r0)/ca.sqrt(a1)
-    y2 = (L1_0*r1 - L1_1*r0)/ca.sqrt(a1)
+    y0 = -r1*s1_2 + r2*s1_1
+    y1 = r0*s1_2 - r2*s1_0
+    y2 = -r0*s1_1 + r1*s1_0
     d2 = y0**2 + y1**2 + y2**2
     # d = 0
     _branch3 = [0]
     # norm
-    d2_pos = ca.if_else(ca.logic_and((d2 > 0), (n2 <= 2.220446049250313e-16*(a1*a2))), d2, 1)
+    d2_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16), (d2 > 0)), d2, 1)
     _branch4 = [ca.sqrt(d2_pos)]
     _branch2 = _select([((d2 <= 0), _branch3)], _branch4)
-    _out = _select([((n2 > 2.220446049250313e-16*(a1*a2)), _branch1)], _branch2)
+    _out = _select([((n2 > 2.220446049250313e-16), _branch1)], _branch2)
     d = _matrix(_out[0:1], 1, 1)
     return ca.Function("rbm_line_distance", [L1, L2], [d],
                        ["L1", "L2"], ["d"])
@@ -5703,7 +5722,7 @@ line_angle = _line_angle()
 def _line_common_normal():
     """rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
-    N = n + ε p1 × n (001 §1.4.2).
+    N = n + ε p1 × n (001 §1.4.2), with the lines scaled to unit directions.
     Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
@@ -5722,9 +5741,9 @@ def _line_common_normal():
     p2: 3-vector
     status: scalar, returned
 
-    114 operations after CSE: not parallel
-    93 operations after CSE: parallel / coincident: N = 0, status 2
-    110 operations after CSE: parallel / parallel: status 1
+    120 operations after CSE: not parallel
+    100 operations after CSE: parallel / coincident: N = 0, status 2
+    115 operations after CSE: parallel / parallel: status 1
     """
     L1 = ca.SX.sym("L1", 6, 1)
     L2 = ca.SX.sym("L2", 6, 1)
@@ -5740,41 +5759,53 @@ def _line_common_normal():
     L2_3 = L2[3, 0]
     L2_4 = L2[4, 0]
     L2_5 = L2[5, 0]
-    a1 = ca.fmax(2.2250738585072014e-308, L1_0**2 + L1_1**2 + L1_2**2)
-    a2 = ca.fmax(2.2250738585072014e-308, L2_0**2 + L2_1**2 + L2_2**2)
-    x0 = L1_1*L2_2 - L1_2*L2_1
-    x1 = -L1_0*L2_2 + L1_2*L2_0
-    x2 = L1_0*L2_1 - L1_1*L2_0
+    inv_1 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L1_0**2 + L1_1**2 + L1_2**2)))
+    s1_0 = L1_0*inv_1
+    s1_1 = L1_1*inv_1
+    s1_2 = L1_2*inv_1
+    w1_0 = L1_3*inv_1
+    w1_1 = L1_4*inv_1
+    w1_2 = L1_5*inv_1
+    inv_2 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L2_0**2 + L2_1**2 + L2_2**2)))
+    s2_0 = L2_0*inv_2
+    s2_1 = L2_1*inv_2
+    s2_2 = L2_2*inv_2
+    w2_0 = L2_3*inv_2
+    w2_1 = L2_4*inv_2
+    w2_2 = L2_5*inv_2
+    x0 = s1_1*s2_2 - s1_2*s2_1
+    x1 = -s1_0*s2_2 + s1_2*s2_0
+    x2 = s1_0*s2_1 - s1_1*s2_0
     n2 = x0**2 + x1**2 + x2**2
-    c1_0 = (L1_1*L1_5 - L1_2*L1_4)/a1
-    c1_1 = (-L1_0*L1_5 + L1_2*L1_3)/a1
-    c1_2 = (L1_0*L1_4 - L1_1*L1_3)/a1
-    c2_0 = (L2_1*L2_5 - L2_2*L2_4)/a2
-    c2_1 = (-L2_0*L2_5 + L2_2*L2_3)/a2
-    c2_2 = (L2_0*L2_4 - L2_1*L2_3)/a2
+    c1_0 = s1_1*w1_2 - s1_2*w1_1
+    c1_1 = -s1_0*w1_2 + s1_2*w1_0
+    c1_2 = s1_0*w1_1 - s1_1*w1_0
+    c2_0 = s2_1*w2_2 - s2_2*w2_1
+    c2_1 = -s2_0*w2_2 + s2_2*w2_0
+    c2_2 = s2_0*w2_1 - s2_1*w2_0
     r0 = -c1_0 + c2_0
     r1 = -c1_1 + c2_1
     r2 = -c1_2 + c2_2
     # not parallel
-    n2_pos = ca.if_else((n2 > 2.220446049250313e-16*(a1*a2)), n2, 1)
-    u1 = (x0*(-L2_1*r2 + L2_2*r1) + x1*(L2_0*r2 - L2_2*r0) + x2*(-L2_0*r1 + L2_1*r0))/n2_pos
-    u2 = (x0*(-L1_1*r2 + L1_2*r1) + x1*(L1_0*r2 - L1_2*r0) + x2*(-L1_0*r1 + L1_1*r0))/n2_pos
-    p1_0 = L1_0*u1 + c1_0
-    p1_1 = L1_1*u1 + c1_1
-    p1_2 = L1_2*u1 + c1_2
-    p2_0 = L2_0*u2 + c2_0
-    p2_1 = L2_1*u2 + c2_1
-    p2_2 = L2_2*u2 + c2_2
+    n2_pos = ca.if_else((n2 > 2.220446049250313e-16), n2, 1)
+    u1 = (x0*(r1*s2_2 - r2*s2_1) + x1*(-r0*s2_2 + r2*s2_0) + x2*(r0*s2_1 - r1*s2_0))/n2_pos
+    u2 = (x0*(r1*s1_2 - r2*s1_1) + x1*(-r0*s1_2 + r2*s1_0) + x2*(r0*s1_1 - r1*s1_0))/n2_pos
+    p1_0 = c1_0 + s1_0*u1
+    p1_1 = c1_1 + s1_1*u1
+    p1_2 = c1_2 + s1_2*u1
+    p2_0 = c2_0 + s2_0*u2
+    p2_1 = c2_1 + s2_1*u2
+    p2_2 = c2_2 + s2_2*u2
     inv_n = (1.0/ca.sqrt(n2_pos))
     m0 = inv_n*x0
     m1 = inv_n*x1
     m2 = inv_n*x2
     _branch1 = [m0, m1, m2, -m1*p1_2 + m2*p1_1, m0*p1_2 - m2*p1_0, -m0*p1_1 + m1*p1_0, p1_0, p1_1, p1_2, p2_0, p2_1, p2_2, 0]
     # parallel
-    f2 = (-L2_0*r0 - L2_1*r1 - L2_2*r2)/a2
-    p2_0 = L2_0*f2 + c2_0
-    p2_1 = L2_1*f2 + c2_1
-    p2_2 = L2_2*f2 + c2_2
+    f2 = -r0*s2_0 - r1*s2_1 - r2*s2_2
+    p2_0 = c2_0 + f2*s2_0
+    p2_1 = c2_1 + f2*s2_1
+    p2_2 = c2_2 + f2*s2_2
     e0 = -c1_0 + p2_0
     e1 = -c1_1 + p2_1
     e2 = -c1_2 + p2_2
@@ -5783,14 +5814,14 @@ def _line_common_normal():
     # coincident: N = 0, status 2
     _branch3 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 2]
     # parallel: status 1
-    ee_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16*(a1*a2)), (ee > 4.930380657631324e-32*cc + 2.2250738585072014e-308)), ee, 1)
+    ee_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16), (ee > 4.930380657631324e-32*cc + 2.2250738585072014e-308)), ee, 1)
     inv_n = (1.0/ca.sqrt(ee_pos))
     m0 = e0*inv_n
     m1 = e1*inv_n
     m2 = e2*inv_n
     _branch4 = [m0, m1, m2, c1_1*m2 - c1_2*m1, -c1_0*m2 + c1_2*m0, c1_0*m1 - c1_1*m0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 1]
     _branch2 = _select([((ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308), _branch3)], _branch4)
-    _out = _select([((n2 > 2.220446049250313e-16*(a1*a2)), _branch1)], _branch2)
+    _out = _select([((n2 > 2.220446049250313e-16), _branch1)], _branch2)
     N = _matrix(_out[0:6], 6, 1)
     p1 = _matrix(_out[6:9], 3, 1)
     p2 = _matrix(_out[9:12], 3, 1)
@@ -5921,7 +5952,7 @@ def _screw_pitch():
     status: scalar, returned
 
     11 operations after CSE: zero direction: status 1
-    14 operations after CSE: regular
+    16 operations after CSE: regular
     """
     S = ca.SX.sym("S", 6, 1)
     S_0 = S[0, 0]
@@ -5934,7 +5965,7 @@ def _screw_pitch():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     _branch2 = [(S_0*S_3 + S_1*S_4 + S_2*S_5)/n2_pos, 0]
     _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
@@ -5994,7 +6025,7 @@ def _screw_to_line():
     status: scalar, returned
 
     11 operations after CSE: zero direction: status 1
-    27 operations after CSE: regular
+    29 operations after CSE: regular
     """
     S = ca.SX.sym("S", 6, 1)
     S_0 = S[0, 0]
@@ -6007,7 +6038,7 @@ def _screw_to_line():
     # zero direction: status 1
     _branch1 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 0, 0, 1]
     # regular
-    n2_pos = ca.fmax(1.1125369292536007e-308, n2)
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
     pitch = (S_0*S_3 + S_1*S_4 + S_2*S_5)/n2_pos
     _branch2 = [S_0*inv_n2, S_1*inv_n2, S_2*inv_n2, inv_n2*(-S_0*pitch + S_3), inv_n2*(-S_1*pitch + S_4), inv_n2*(-S_2*pitch + S_5), inv_n2*n2_pos, pitch, 0]
@@ -6047,20 +6078,20 @@ def _se3_to_screw():
     status: scalar, returned
 
     50 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / zero direction: status 1
-    56 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / regular
-    80 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / rotation
+    60 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / regular
+    82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / rotation
     52 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / zero direction: status 1
-    58 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / regular
-    82 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / rotation
+    62 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / regular
+    84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / rotation
     68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
-    74 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
-    98 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / rotation
+    78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+    100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / rotation
     69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
-    75 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
-    99 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / rotation
+    79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+    101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / rotation
     69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
-    75 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
-    99 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / rotation
+    79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+    101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / rotation
     """
     T = ca.SX.sym("T", 4, 4)
     T_00 = T[0, 0]
@@ -6122,12 +6153,12 @@ def _se3_to_screw():
     # zero direction: status 1
     _branch13 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
     # regular
-    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    d2_pos = ca.if_else(ca.logic_and((d2 >= 2.2250738585072014e-308), (theta2 < 2.2250738585072014e-308)), d2, 1)
     inv_d2 = (1.0/ca.sqrt(d2_pos))
     _branch14 = [T_03*inv_d2, T_07*inv_d2, T_11*inv_d2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
     _branch12 = _select([((d2 < 2.2250738585072014e-308), _branch13)], _branch14)
     # rotation
-    theta2_pos = ca.fmax(1.1125369292536007e-308, theta2)
+    theta2_pos = ca.if_else((theta2 >= 2.2250738585072014e-308), theta2, 1)
     theta = ca.sqrt(theta2_pos)
     inv_theta = 1/theta
     t7 = 1/theta2_pos
@@ -6331,8 +6362,8 @@ def _twist_to_screw():
     status: scalar, returned
 
     17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
-    23 operations after CSE: no rotation: status 1 or 2 / regular
-    30 operations after CSE: rotation
+    27 operations after CSE: no rotation: status 1 or 2 / regular
+    32 operations after CSE: rotation
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -6348,12 +6379,12 @@ def _twist_to_screw():
     # zero direction: status 1
     _branch2 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
     # regular
-    d2_pos = ca.fmax(1.1125369292536007e-308, d2)
+    d2_pos = ca.if_else(ca.logic_and((d2 >= 2.2250738585072014e-308), (theta2 < 2.2250738585072014e-308)), d2, 1)
     inv_d2 = (1.0/ca.sqrt(d2_pos))
     _branch3 = [inv_d2*xi_0, inv_d2*xi_1, inv_d2*xi_2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
     _branch1 = _select([((d2 < 2.2250738585072014e-308), _branch2)], _branch3)
     # rotation
-    theta2_pos = ca.fmax(1.1125369292536007e-308, theta2)
+    theta2_pos = ca.if_else((theta2 >= 2.2250738585072014e-308), theta2, 1)
     theta = ca.sqrt(theta2_pos)
     inv_theta = 1/theta
     t0 = 1/theta2_pos
