@@ -3,7 +3,9 @@
 # make test   the whole test suite, one process per core (pytest-xdist)
 # make check  fail if generated/ is stale (quick: run it before every commit)
 # make bench  speed, instruction counts and operation counts of the generated C, beside
-#             the peers that are installed (libeigen3-dev; pip install -e '.[bench]')
+#             the peers that are installed (libeigen3-dev; pip install -e '.[bench]'); then
+#             the Opti problems beside hand-written formulations and GTSAM (QUICK=1: the
+#             fast formulations only)
 # make report the accuracy of every function for generated/REPORT.md (plots)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
@@ -30,6 +32,7 @@ $(INSTALLED): pyproject.toml
 	    echo "creating .venv"; python3 -m venv .venv; fi
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[test]'
+	@$(PY) -m pip install -q -e '.[opti]' || echo "GTSAM not installed: tests/test_opti.py skips its comparisons"
 	@touch $@
 
 generate: $(INSTALLED) $(GENERATED)
@@ -46,6 +49,7 @@ check: $(INSTALLED)
 
 bench: $(INSTALLED)
 	$(PY) bench/run.py
+	$(PY) bench/opti.py $(if $(QUICK),--quick)
 
 size: $(INSTALLED)
 	$(PY) tests/firmware.py size
