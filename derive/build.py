@@ -58,8 +58,8 @@ def version() -> tuple[int, int, int]:
 def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
     """{relative path: text} of every generated file: per module a header and
     a source, the version's, the amalgamation of them all (one header, one
-    source), the CMake project with its package and pkg-config file, and the
-    CasADi module.  `views`: the functions' views (_views_of), if computed."""
+    source), the CMake project with its package and pkg-config file, the
+    CasADi module and its functions saved one per file (Function.save).  `views`: the functions' views (_views_of), if computed."""
     env = _env()
     library = prefix.rstrip("_") or "rbm"
     major, minor, patch = version()
@@ -102,6 +102,8 @@ def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
         file=f"{library}.pc.in", **cmake)
     files[f"casadi/{prefix}casadi.py"] = env.get_template("casadi.py.j2").render(
         file=f"{prefix}casadi.py", functions=casadi_views)
+    for name, text in casadi_.saved(files[f"casadi/{prefix}casadi.py"]).items():
+        files[f"casadi/functions/{prefix}{name}.casadi"] = text
     measured = report.accuracy(ROOT / "generated" / "report" / "accuracy.json")
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
     data = report.view(catalogue.functions(), [views[f.name][2] for f in catalogue.functions()],
@@ -194,7 +196,7 @@ def _generated_on_disk(out: Path) -> set[str]:
         return set()
     return {str(p.relative_to(out)) for p in out.rglob("*")
             if p.is_file() and not p.relative_to(out).parts[0].startswith(".")
-            and MARK in p.read_text(errors="replace")[:400]}
+            and (p.suffix == ".casadi" or MARK in p.read_text(errors="replace")[:400])}
 
 
 def write(files: dict[str, str], out: Path) -> list[str]:

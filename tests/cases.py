@@ -28,7 +28,7 @@ import oracle_se3 as se3
 from harness import BANDS, BOUND, DTYPE, angle, rotation, rotation_vector
 
 COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
-         "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24}
+         "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24, "tiny": 24}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
 QUAT_BANDS = BANDS + ("non_unit",)
@@ -636,14 +636,36 @@ def _zero_dir(make):
 
 
 def _screw_motion(rng, band, dtype):
-    """(s, c, φ, t): a unit s, c a point, φ an angle of the band, t in [−10, 10]."""
-    return (_unit(rng).astype(dtype), translation(rng).astype(dtype),
-            np.array([angle(rng, band)], dtype), np.array([rng.uniform(-10, 10)], dtype))
+    """(s, c, φ, t): a unit s, c a point, φ an angle of the band, t in [−10, 10]
+    ('tiny': a random angle, c and t scaled as by _tiny)."""
+    c, t = translation(rng), rng.uniform(-10, 10)
+    if band == "tiny":
+        c, t = _tiny(c, rng), _tiny(t, rng)
+    return (_unit(rng).astype(dtype), c.astype(dtype),
+            np.array([angle(rng, "random" if band == "tiny" else band)], dtype),
+            np.array([t], dtype))
+
+
+def _twist_band(rng, band, dtype):
+    """A twist of the band ('tiny': a random rotation, v scaled as by _tiny)."""
+    xi = twist(rng, "random" if band == "tiny" else band)
+    if band == "tiny":
+        xi[:3] = _tiny(xi[:3], rng)
+    return (xi.astype(dtype),)
+
+
+def _tiny(x, rng):
+    """x scaled by a factor log-uniform in [1e-12, 1e-6] (the 'tiny' band)."""
+    return x * 10 ** rng.uniform(-12, -6)
 
 
 def _displacement(rng, band, dtype):
-    """T of a rotation of the band ('zero': R = I, a pure translation)."""
-    return (transform(rng, band, dtype),)
+    """T of a rotation of the band ('zero': R = I, a pure translation; 'tiny': a
+    random rotation and a translation of length 1e-15..1e-3)."""
+    T = transform(rng, "random" if band == "tiny" else band)
+    if band == "tiny":
+        T[3:12:4] = _tiny(T[3:12:4], rng)
+    return (T.astype(dtype),)
 
 
 def _pitch_growth(inputs):
@@ -694,11 +716,11 @@ LINE_CASES = {
                           relative=True, ill_conditioned=("zero",)),
     # c grows like |d|/φ as φ → 0: the error is relative to it ('relative')
     "se3_to_screw": Case(_displacement, lines.se3_to_screw, ("random", "small", "near_pi", "pi",
-                                                             "zero"),
+                                                             "zero", "tiny"),
                          rotations=frozenset({0}), others=_screw_others, relative=True,
                          ill_conditioned=("small", "zero")),
     "screw_to_se3": Case(_screw_motion, _scalar_ref(lines.screw_to_se3),
-                         ("random", "small", "near_pi", "large"), relative=True,
+                         ("random", "small", "near_pi", "large", "tiny"), relative=True,
                          growth=lambda inputs: max(1.0, abs(float(inputs[2][0])) / math.pi)),
     **{f"screw_{a}": Case(lambda rng, b, t: (np.array([angle(rng, b)], t),
                                              np.array([rng.uniform(-10, 10)], t)),
@@ -708,8 +730,8 @@ LINE_CASES = {
        for a in "xyz"},
     "screw_to_twist": Case(_screw_motion, _scalar_ref(lines.screw_to_twist), ("random",),
                            relative=True),
-    "twist_to_screw": Case(lambda rng, b, t: (twist(rng, b, t),), lines.twist_to_screw,
-                           ("random", "small", "zero", "large"), relative=True,
+    "twist_to_screw": Case(_twist_band, lines.twist_to_screw,
+                           ("random", "small", "zero", "large", "tiny"), relative=True,
                            ill_conditioned=("small", "zero")),
 }
 CASES.update(LINE_CASES)

@@ -291,3 +291,20 @@ def test_se3_jacobian_derivatives(theta):
     for name in ("se3_jac_right_inv",):
         fun = _derivatives(lambda xi: getattr(rbm_casadi, name)(xi), 6)
         _compare(name, theta, fun, CASES[name].reference, xi0, 1e-8)
+
+
+def test_saved_functions_load_and_agree():
+    """generated/casadi/functions/rbm_NAME.casadi (Function.save, for C++ and
+    MATLAB) loads as the same function: names, and values on a sample input."""
+    folder = ROOT / "generated" / "casadi" / "functions"
+    assert sorted(p.stem for p in folder.glob("*.casadi")) == sorted(f"rbm_{n}" for n in SPECS)
+    for name, spec in SPECS.items():
+        loaded = ca.Function.load(str(folder / f"rbm_{name}.casadi"))
+        f = getattr(rbm_casadi, name)
+        assert (loaded.name(), loaded.name_in(), loaded.name_out()) == \
+            (f.name(), f.name_in(), f.name_out())
+        band = CASES[name].bands[0]
+        inputs = dm(spec.inputs, next(iter(samples(name, band, "double"))))
+        for a, b in zip(*(g(*inputs) if isinstance(g(*inputs), tuple) else (g(*inputs),)
+                          for g in (loaded, f))):
+            assert np.array_equal(np.array(a), np.array(b)), name

@@ -4,6 +4,7 @@ double, with every branch guarded; see geometry/piecewise.py)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from ..catalogue.spec import Function
 from ..geometry.series import CASADI
@@ -60,3 +61,22 @@ def view(f: Function, prefix: str) -> CasadiView:
     return CasadiView(f.name, prefix + f.name, doc,
                       tuple((a.name, a.rows, a.cols) for a in f.inputs),
                       tuple((a.name, a.rows, a.cols) for a in f.outputs), tuple(body))
+
+
+def saved(module_text: str) -> dict[str, str]:
+    """{name: the text of Function.save} for every function of the generated
+    module, for users of CasADi from C++ (casadi::Function::load) or MATLAB
+    (casadi.Function.load): the same functions, without Python."""
+    import tempfile
+
+    import casadi as ca
+    namespace = {}
+    exec(compile(module_text, "rbm_casadi.py", "exec"), namespace)
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in namespace["__all__"]:
+            f: ca.Function = namespace[name]
+            path = Path(tmp) / f"{name}.casadi"
+            f.save(str(path))
+            out[name] = path.read_text()
+    return out

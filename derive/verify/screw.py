@@ -68,8 +68,8 @@ def _motions():
 
 
 def _roundtrip_error():
-    """se3_to_screw(screw_to_se3(s, c, φ, t)) = (s, c, φ, t) and so does
-    twist_to_screw(screw_to_twist(...)), every branch (a pure translation and
+    """se3_to_screw(screw_to_se3(s, c, φ, t)) = (s, c, φ, t), screw_to_se3 of
+    it gives T back, and twist_to_screw(screw_to_twist(...)) = (s, c, φ, t), every branch (a pure translation and
     the identity too); in units of u times max(1, |c|, |t|)."""
     worst = 0
     for precision in TARGETS:
@@ -90,6 +90,9 @@ def _roundtrip_error():
                 if abs(angle - sp.pi) < sp.Rational(1, 10**6) and got[0] * s[0] < 0:
                     want = [-x for x in s] + list(c) + [angle, -slide, status]
                 pairs.append(([x / scale for x in got], [x / scale for x in want]))
+                if j == 0:                   # and back: screw_to_se3(se3_to_screw(T)) = T
+                    back = _to_se3(got[:3], got[3:6], got[6], got[7]).evalf(60)
+                    pairs.append(([x / scale for x in back], [x / scale for x in T]))
         for j, block in enumerate(blocks):
             if unreached(block, reached[j]):
                 raise AssertionError(f"branches not reached: {unreached(block, reached[j])}")
@@ -103,7 +106,7 @@ IDENTITIES = (
     identity("screw_axis_invariant", "[T̂] S = S, T c = c + t s, exp(screw_to_twist) = "
              "screw_to_se3, screw_x/y/z", "001 eq. 1.39, 1.43, 1.58-1.59", "exact",
              _invariant_axis_residual),
-    identity("screw_of_displacement", "se3_to_screw inverts screw_to_se3, twist_to_screw "
-             "inverts screw_to_twist, every branch, within 64u", "001 eq. 1.43-1.48",
+    identity("screw_of_displacement", "se3_to_screw and screw_to_se3 are inverses, "
+             "twist_to_screw inverts screw_to_twist, every branch, within 64u", "001 eq. 1.43-1.48",
              "numeric", _roundtrip_error, tol=64),
 )
