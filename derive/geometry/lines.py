@@ -2,11 +2,11 @@
 direction s and the moment s0 = c × s of any of its points c (001 eq. 1.25), six
 numbers (s, s0); a dual vector or screw S = v + ε w is any six numbers (v, w).
 
-Two lines are parallel, for the functions of two lines, when |s1 × s2|² ≤
-ε for their unit directions (ε the machine epsilon: sin α below 1.5e-8 in double, 3.5e-4 in
-float): the common normal's feet would be more than |c2 − c1|/√ε away and the
-distance along it would have lost half its digits, so the functions switch to
-the parallel case there.
+Two lines are parallel, for the functions of two lines, when |s1 × s2|² ≤ ε
+for their unit directions (ε the machine epsilon: sin α below 1.5e-8 in
+double, 3.5e-4 in float): the common normal's feet would be more than
+|c2 − c1|/√ε away and the distance along it would have lost half its digits,
+so the functions switch to the parallel case there.
 """
 from __future__ import annotations
 
@@ -70,8 +70,9 @@ def from_point_dir(p, d, precision: Precision) -> Block:
 def from_points(p, q, precision: Precision) -> Block:
     """The line through p and q, directed from p to q (001 eq. 1.25).
 
-    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
-    q − p in the moment, whose error is then u |p| |q|/|q − p| at most)."""
+    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) =
+    p × q): no rounding of q − p in the moment, whose error is then
+    u |p| |q|/|q − p| at most, as small as the problem allows."""
     p, q, e = sp.Matrix(p), sp.Matrix(q), named("e")
     return through(p, e, p.cross(q), precision).after(Let(e[i], q[i] - p[i]) for i in range(3))
 
