@@ -5,7 +5,7 @@
 # make bench  speed, instruction counts and operation counts of the generated C, beside
 #             the peers that are installed (libeigen3-dev; pip install -e '.[bench]'); then
 #             the Opti problems beside hand-written formulations and GTSAM (QUICK=1: the
-#             fast formulations only)
+#             fast formulations only), and rbm_casadi beside cyecca and liecasadi
 # make report the accuracy of every function for generated/REPORT.md (plots)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
@@ -50,6 +50,7 @@ check: $(INSTALLED)
 bench: $(INSTALLED)
 	$(PY) bench/run.py
 	$(PY) bench/opti.py $(if $(QUICK),--quick)
+	$(PY) bench/casadi_peers.py
 
 size: $(INSTALLED)
 	$(PY) tests/firmware.py size

@@ -129,48 +129,54 @@ def test_minus_plus_derivatives(theta, axis):
 SMOOTH = ("random", "small", "near_pi", "zero", "large", "non_unit")
 
 
+def _probe(name, inputs):
+    """(x, y, reference): the outputs y of the function as an SX expression of x
+    at x = 0, and the oracle's outputs as a function of x; x perturbs each
+    input: a rotation (3×3) by exp(u), u ∈ R³, a transform (4×4) by exp(ξ),
+    ξ ∈ R⁶ (on the group), other inputs additively."""
+    f, spec = getattr(rbm_casadi, name), SPECS[name]
+    rotations = CASES[name].rotations
+    sizes = [(6 if a.size == 16 else 3) if i in rotations else a.size
+             for i, a in enumerate(spec.inputs)]
+    x = ca.SX.sym("x", sum(sizes))
+    parts = ca.vertsplit(x, list(np.cumsum([0] + sizes)))
+    args = []
+    for i, (a, value, part) in enumerate(zip(spec.inputs, inputs, parts)):
+        base = ca.DM(np.reshape(value, (a.rows, a.cols)))
+        if i in rotations:
+            args.append(base @ (rbm_casadi.se3_exp(part) if a.size == 16
+                                else rbm_casadi.so3_exp(part)))
+        else:
+            args.append(base + ca.reshape(part, a.cols, a.rows).T)
+    out = f(*args)
+    y = ca.vertcat(*[ca.vec(o.T) for o in (out if isinstance(out, tuple) else (out,))])
+
+    def reference(z):
+        pieces, k = [], 0
+        for i, (a, value) in enumerate(zip(spec.inputs, inputs)):
+            n = sizes[i]
+            dz = z[k:k + n]
+            k += n
+            v = oracle.to_mp(value)
+            if i in rotations:
+                pieces.append(oracle_se3.se3_plus(v, dz) if a.size == 16
+                              else oracle.so3_plus(v, dz))
+            else:
+                pieces.append([p + q for p, q in zip(v, dz)])
+        r = CASES[name].reference(*pieces)
+        return r if isinstance(r, list) else [r]
+    return x, y, reference
+
+
 @pytest.mark.parametrize("name, band", [(n, b) for n in sorted(CASES) for b in CASES[n].bands
                                         if b in SMOOTH and b not in CASES[n].ill_conditioned])
 def test_jacobians_on_the_band_inputs(name, band):
     """The Jacobian of every function at the inputs of the C tests, against
     central differences of the oracle; rotations are perturbed on the group."""
-    f, spec = getattr(rbm_casadi, name), SPECS[name]
-    rotations = CASES[name].rotations
     count = 1 if CASES[name].count else 2        # the Jacobians' oracle is slow
     for inputs in list(samples(name, band, "double"))[:count]:
-        # a rotation (3×3) is perturbed by exp(u), u ∈ R³, a transform (4×4) by
-        # exp(ξ), ξ ∈ R⁶; other inputs additively
-        sizes = [(6 if a.size == 16 else 3) if i in rotations else a.size
-                 for i, a in enumerate(spec.inputs)]
-        x = ca.SX.sym("x", sum(sizes))
-        parts = ca.vertsplit(x, list(np.cumsum([0] + sizes)))
-        args = []
-        for i, (a, value, part) in enumerate(zip(spec.inputs, inputs, parts)):
-            base = ca.DM(np.reshape(value, (a.rows, a.cols)))
-            if i in rotations:
-                args.append(base @ (rbm_casadi.se3_exp(part) if a.size == 16
-                                    else rbm_casadi.so3_exp(part)))
-            else:
-                args.append(base + ca.reshape(part, a.cols, a.rows).T)
-        out = f(*args)
-        y = ca.vertcat(*[ca.vec(o.T) for o in (out if isinstance(out, tuple) else (out,))])
+        x, y, reference = _probe(name, inputs)
         got = np.array(ca.Function("J", [x], [ca.jacobian(y, x)])(np.zeros(x.shape[0])))
-
-        def reference(z):
-            pieces, k = [], 0
-            for i, (a, value) in enumerate(zip(spec.inputs, inputs)):
-                n = sizes[i]
-                dz = z[k:k + n]
-                k += n
-                v = oracle.to_mp(value)
-                if i in rotations:
-                    pieces.append(oracle_se3.se3_plus(v, dz) if a.size == 16
-                                  else oracle.so3_plus(v, dz))
-                else:
-                    pieces.append([p + q for p, q in zip(v, dz)])
-            r = CASES[name].reference(*pieces)
-            return r if isinstance(r, list) else [r]
-
         want = np.array([[float(v) for v in row] for row in
                          oracle.jacobian(reference, [0.0] * x.shape[0])])
         tol = 1e-12 * max(1.0, np.max(np.abs(want)))

@@ -74,11 +74,15 @@ def test_same_results_as_the_host(outputs, platform):
         i = 0
         while (name, i) in host:
             assert len(host[(name, i)]) == len(got[(name, i)]) == len(ctypes), (name, i)
+            # outputs that scale with the inputs: ulps of their largest entry, as
+            # their accuracy is measured (tests/cases.py, `relative`)
+            largest = max([abs(programs.from_bits(a, c)) for a, c in zip(host[(name, i)], ctypes)
+                           if c != "int"] + [1.0]) if CASES[f.name].relative else 1.0
             for a, b, ctype in zip(host[(name, i)], got[(name, i)], ctypes):
                 assert ctype != "int" or a == b, (name, i, "status differs")
                 x, y = programs.from_bits(a, ctype), programs.from_bits(b, ctype)
                 unit = 1.0 if ctype == "int" else float(np.spacing(np.array(
-                    max(abs(x), abs(y), 1.0), dtype=harness.DTYPE[ctype])))
+                    max(abs(x), abs(y), largest), dtype=harness.DTYPE[ctype])))
                 ulps = 0.0 if a == b else abs(x - y) / unit
                 identical += a == b
                 total += 1

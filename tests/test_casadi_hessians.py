@@ -1,0 +1,46 @@
+"""Second derivatives of every CasADi function at the singular points — θ = 0
+exactly, tiny θ, θ near π — against central differences of the oracle, with
+the inputs perturbed as in test_casadi.py (rotations on the group)."""
+import casadi as ca
+import numpy as np
+import pytest
+
+import harness
+import oracle
+from cases import CASES, samples
+from test_casadi import _probe
+
+# θ = 0 exactly, tiny θ and θ near π: where the textbook formulas give NaN or
+# lose their digits.  The distances are not differentiable at 0.
+SINGULAR = ("zero", "small", "near_pi")
+# The Jacobians of exp, log, ⊕ and ⊖ (their Case has a `count`) are left out
+# beyond θ = 0: their oracles (summed series, numerical Jacobians) take up to a
+# minute per Hessian; their first derivatives are tested on every band
+# (test_casadi.py) and the Hessians of the exp and log they are built from here.
+HESSIAN_BANDS = [(n, b) for n in sorted(CASES) for b in CASES[n].bands
+                 if b in SINGULAR and b not in CASES[n].ill_conditioned
+                 and not (b == "zero" and n.endswith("_dist"))
+                 and not (CASES[n].count and b != "zero")]
+
+
+@pytest.mark.parametrize("name, band", HESSIAN_BANDS)
+def test_hessians_at_the_singular_points(name, band):
+    """The Hessian of every output entry of every function at θ = 0, tiny θ and
+    θ near π (one sample of its band), against central differences of the
+    oracle, within 1e-8 relative to the largest second derivative (the
+    rounding of the input rotations, 1e-16 off SO(3), moves Hessians near π by
+    far more than the 1e-12 of the Jacobians)."""
+    inputs = next(iter(samples(name, band, "double")))
+    x, y, reference = _probe(name, inputs)
+    n = x.shape[0]
+    hessians = ca.Function("H", [x], [ca.hessian(y[k], x)[0] for k in range(y.shape[0])])
+    out = hessians(np.zeros(n))
+    got = [np.array(H) for H in (out if isinstance(out, (list, tuple)) else [out])]
+    want = [np.array([[float(v) for v in row] for row in H])
+            for H in oracle.hessian(reference, [0.0] * n)]
+    scale = max(1.0, max(np.max(np.abs(w)) for w in want))
+    err = max(np.max(np.abs(g - w)) for g, w in zip(got, want)) / scale
+    harness.SUMMARY["CasADi Hessians at the singular points (relative error, against "
+                    "the oracle)"].append(f"{name:<26} {band:<8} {err:.1e}")
+    assert all(np.all(np.isfinite(g)) for g in got)
+    assert err <= 1e-8, (band, err)
