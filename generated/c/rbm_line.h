@@ -26,8 +26,9 @@ extern "C" {
 
 /* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
  *
- * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) = p x q: no rounding of
- * q - p in the moment, whose error is then u |p| |q|/|q - p| at most).
+ * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) =
+ * p x q): no rounding of q - p in the moment, whose error is then
+ * u |p| |q|/|q - p| at most, as small as the problem allows.
  *
  * p: 3-vector
  * q: 3-vector

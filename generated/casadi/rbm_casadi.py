@@ -5394,8 +5394,9 @@ se3_act_jac = _se3_act_jac()
 def _line_from_points():
     """rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
 
-    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) = p × q: no rounding of
-    q − p in the moment, whose error is then u |p| |q|/|q − p| at most).
+    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) =
+    p × q): no rounding of q − p in the moment, whose error is then
+    u |p| |q|/|q − p| at most, as small as the problem allows.
 
     p: 3-vector
     q: 3-vector
