@@ -56,12 +56,12 @@ class Lowered:
                 for sub_labels, sub_ops in a.body.paths(labels, ops):
                     yield from rest.paths(sub_labels, sub_ops)
                 return
-            ops += count_ops(a.expr)
+            ops += _ops_of(a.expr)
         if self.outputs is not None:
-            yield labels, ops + sum(count_ops(e) for e in self.outputs)
+            yield labels, ops + sum(_ops_of(e) for e in self.outputs)
             return
         for cond, body, label in self.branches:       # a branch also pays for the
-            ops += count_ops(cond)                      # conditions that failed before it
+            ops += _ops_of(cond)                        # conditions that failed before it
             yield from body.paths(labels + (label,), ops)
 
     def free_symbols(self) -> set:
@@ -197,6 +197,19 @@ def _subs_block(block: Block, subs: dict) -> Block:
     if not subs:
         return block
     return block.after(Let(s, v) for s, v in subs.items())
+
+
+_COUNTED: dict[int, tuple[sp.Basic, int]] = {}
+
+
+def _ops_of(e) -> int:
+    """count_ops(e), remembered by the object itself: paths() meets the same
+    expressions once per way through, and comparing them as lru_cache keys
+    (SymPy's structural ==) cost more than counting."""
+    hit = _COUNTED.get(id(e))
+    if hit is None or hit[0] is not e:
+        hit = _COUNTED[id(e)] = (e, count_ops(e))
+    return hit[1]
 
 
 @lru_cache(maxsize=None)

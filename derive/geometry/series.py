@@ -116,12 +116,31 @@ class SmallSeries:
 @lru_cache(maxsize=None)
 def _even_coefficients(f: sp.Expr, y: sp.Symbol, count: int) -> tuple[sp.Rational, ...]:
     """c_0 … c_{count-1} with f(y) = Σ c_k y^(2k); the odd terms must vanish."""
-    s = sp.series(f, y, 0, 2 * count).removeO()
-    poly = sp.Poly(s, y)
+    poly = sp.Poly(_maclaurin(f, y, 2 * count), y)
     for (power,), coeff in poly.terms():
         if power % 2:
             raise ValueError(f"{f} is not even in {y}: term {coeff}*{y}**{power}")
     return tuple(sp.Rational(poly.coeff_monomial(y ** (2 * k))) for k in range(count))
+
+
+def _maclaurin(f: sp.Expr, y: sp.Symbol, order: int) -> sp.Expr:
+    """The Maclaurin polynomial of f below y^order.  For f = g(y)/y^k (the
+    closed forms of the Jacobians' coefficients) the series of g in SymPy's
+    ring arithmetic (ring_series), shifted: ten times faster than sp.series,
+    which does the rest."""
+    from sympy.polys.ring_series import rs_series
+    num, den = sp.fraction(sp.together(f))
+    k = sp.degree(den, y) if den.is_polynomial(y) and den.free_symbols == {y} else None
+    if k is not None and den == y**k:
+        try:
+            s = sp.expand(rs_series(num, y, order + k).as_expr() / den)
+        except (ValueError, TypeError, KeyError, NotImplementedError):   # not in ring_series
+            pass
+        else:
+            if all(p.as_base_exp()[0] != y or p.as_base_exp()[1] >= 0
+                   for p in s.atoms(sp.Pow)):
+                return sum(s.coeff(y, j) * y**j for j in range(order))
+    return sp.series(f, y, 0, order).removeO()
 
 
 def round_to_digits(value: sp.Expr, up: bool, digits: int = 2) -> sp.Rational:
