@@ -32,7 +32,7 @@ $(INSTALLED): pyproject.toml
 	    echo "creating .venv"; python3 -m venv .venv; fi
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[test]'
-	@$(PY) -m pip install -q -e '.[opti]' || echo "GTSAM not installed: tests/test_opti.py skips its comparisons"
+	@$(PY) -m pip install -q -e '.[opti]' || echo "GTSAM or liecasadi not installed: tests/test_opti.py and tests/test_casadi_peers.py skip their comparisons"
 	@touch $@
 
 generate: $(INSTALLED) $(GENERATED)

@@ -13,17 +13,17 @@ from test_casadi import _probe
 # θ = 0 exactly, tiny θ and θ near π: where the textbook formulas give NaN or
 # lose their digits.  The distances are not differentiable at 0.
 SINGULAR = ("zero", "small", "near_pi")
-# The Jacobians of exp, log, ⊕ and ⊖ (their Case has a `count`) are left out
-# beyond θ = 0: their oracles (summed series, numerical Jacobians) take up to a
-# minute per Hessian; their first derivatives are tested on every band
-# (test_casadi.py) and the Hessians of the exp and log they are built from here.
 HESSIAN_BANDS = [(n, b) for n in sorted(CASES) for b in CASES[n].bands
                  if b in SINGULAR and b not in CASES[n].ill_conditioned
-                 and not (b == "zero" and n.endswith("_dist"))
-                 and not (CASES[n].count and b != "zero")]
+                 and not (b == "zero" and n.endswith("_dist"))]
+# The Jacobians of exp, log, ⊕ and ⊖ (their Case has a `count`) beyond θ = 0:
+# their oracles (summed series) take up to a minute per Hessian, so they are a
+# file of their own (tests/test_casadi_hessians_of_jacobians.py) that
+# pytest-xdist can give to another worker.
+SLOW = [(n, b) for n, b in HESSIAN_BANDS if CASES[n].count and b != "zero"]
 
 
-@pytest.mark.parametrize("name, band", HESSIAN_BANDS)
+@pytest.mark.parametrize("name, band", [nb for nb in HESSIAN_BANDS if nb not in SLOW])
 def test_hessians_at_the_singular_points(name, band):
     """The Hessian of every output entry of every function at θ = 0, tiny θ and
     θ near π (one sample of its band), against central differences of the
