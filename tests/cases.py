@@ -522,7 +522,8 @@ CASES.update(SE3_CASES)
 
 
 # ----------------------------------------------------- lines and screws
-PARALLEL = {"double": 2.0 ** -26, "float": 2.0 ** -11.5}   # sin α of the switch: √ε
+# sin α of the switches: line_common_normal's √ε, line_distance's 4u
+PARALLEL = {"double": (2.0 ** -26, 2.0 ** -51), "float": (2.0 ** -11.5, 2.0 ** -22)}
 
 
 def _unit(rng):
@@ -546,14 +547,14 @@ def dual_vector(rng, dtype=np.float64):
 def _line_pair(rng, band, dtype):
     """Two lines: independent ('random'), or at an angle log-uniform in
     [1e-12, 1e-2], either way round, away from the precision's parallel
-    switch by a factor of 10 ('parallel')."""
+    switches by a factor of 10 ('parallel')."""
     L1 = line(rng, dtype)
     if band == "random":
         return L1, line(rng, dtype)
-    switch = PARALLEL["double" if dtype == np.float64 else "float"]
+    switches = PARALLEL["double" if dtype == np.float64 else "float"]
     while True:
         alpha = 10 ** rng.uniform(-12, -2)
-        if not switch / 10 < alpha < switch * 10:
+        if not any(k / 10 < alpha < k * 10 for k in switches):
             break
     s1 = L1[:3].astype(np.float64)
     across = np.cross(s1, _unit(rng))
@@ -577,14 +578,16 @@ def _thresholds(precision):
 
 
 def _distance_error(precision, inputs, got):
-    """|d − oracle| with the precision's parallel switch, relative to max(1, d)
+    """|d − oracle| with the precision's parallel switch (sin α ≤ 4u), relative to max(1, d)
     and divided by the condition number max(1, |c1| + |c2|)/(max(1, d) sin α)
     of the distance along the common normal (1 for parallel lines)."""
-    want = lines.line_distance(*[oracle.to_mp(x) for x in inputs], **_thresholds(precision))
+    switch = 4 * EPS[precision] ** 2                    # sin²α ≤ (4u)²: parallel
+    want = lines.line_distance(*[oracle.to_mp(x) for x in inputs],
+                               **dict(_thresholds(precision), eps=switch))
     sin_a = _pair_angle(inputs)
     c = [lines.line_closest_point(oracle.to_mp(x))[:3] for x in inputs]
     far = max(1, sum(oracle.mp.sqrt(sum(e * e for e in ci)) for ci in c))
-    growth = 1 if sin_a ** 2 <= EPS[precision] else far / max(1, abs(want[0])) / sin_a
+    growth = 1 if sin_a ** 2 <= switch else far / max(1, abs(want[0])) / sin_a
     return float(abs(got[0] - want[0]) / max(1, abs(want[0])) / max(1, growth))
 
 
@@ -596,9 +599,10 @@ def _on_line(p, L):
 def _common_normal_error(precision, inputs, got):
     """Against the oracle (with the precision's switch), and the geometry: p1 on
     L1, p2 on L2, p2 − p1 along n, N = (n, p1 × n); relative to max(1, |p1|,
-    |p2|).  For lines that are not parallel the error is divided by the
-    condition number 1/sin α: rounding the directions by u turns n by u/sin α
-    and moves the feet by that times their distance from the origin."""
+    |p2|).  For lines that are not parallel the error but that of the feet'
+    being on their lines is divided by the condition number 1/sin α: rounding
+    the directions by u turns n by u/sin α and moves the feet by that times
+    their distance from the origin."""
     L1, L2 = (oracle.to_mp(x) for x in inputs)
     want = lines.line_common_normal(L1, L2, **_thresholds(precision))
     if want[-1] != got[-1]:
@@ -608,13 +612,13 @@ def _common_normal_error(precision, inputs, got):
 
     def cross(a, b):
         return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    errs = [max(abs(g - w) for g, w in zip(got, want)) / scale,
-            _on_line(p1, L1) / scale, _on_line(p2, L2) / scale]
+    errs = [max(abs(g - w) for g, w in zip(got, want)) / scale]
     if got[-1] != 2:
         errs += [max(abs(a - b) for a, b in zip(cross(p1, n), got[3:6])) / scale,
                  max(abs(e) for e in cross([b - a for a, b in zip(p1, p2)], n)) / scale]
     growth = 1 / _pair_angle(inputs) if got[-1] == 0 else 1
-    return float(max(errs) / max(1, growth))
+    on_lines = max(_on_line(p1, L1), _on_line(p2, L2)) / scale    # well-conditioned
+    return float(max(max(errs) / max(1, growth), on_lines))
 
 
 def _screw_others(precision, inputs, want):

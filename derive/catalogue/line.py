@@ -9,10 +9,10 @@ TITLE = "Pluecker lines and dual vectors: construction, distances, angles, the c
 ZERO = "the direction is zero (|d|^2 below the smallest normal number): L = 0"
 AXIS = ("L need not be a line: any dual vector (v, w) is read through its axis, the line "
         "through v x w / |v|^2 along v.")
-LINES = ("L1 and L2 need not be lines: dual vectors are read through their axes (any "
-         "non-zero multiple of a line gives the same result); a zero direction gives a "
-         "finite result of no meaning, as does a direction shorter than 1e-60 (float: 1e-6). "
-         "Lines are parallel when |s1 x s2|^2 <= eps |s1|^2 |s2|^2, eps the machine epsilon.")
+LINES = ("L1 and L2 need not be lines: dual vectors are read through their axes, and "
+         "any positive multiple of a line gives the same result (a negative one reverses "
+         "its direction); a zero direction gives a finite result of no meaning, as does a "
+         "direction shorter than 1e-60 (float: 1e-6).")
 
 
 def line(name):
@@ -41,8 +41,10 @@ FUNCTIONS = (
                               "finite result of no meaning."),
     Function("line_distance", MODULE, lines.distance, (line("L1"), line("L2")),
              (returned("d"),), degree=lines.PAIR_DEGREE,
-             note="Ill-conditioned for nearly parallel lines: the distance jumps from the "
-                  "distance along the common normal to that of the parallel lines.",
+             note="Along the common normal; for lines parallel to working precision ("
+                  + lines.PARALLEL_SIN + ", u the unit roundoff), the distance of parallel "
+                  "lines. Ill-conditioned for nearly parallel lines: the error grows like "
+                  "u |c2 - c1| / sin(alpha), never beyond |c2 - c1|.",
              bad_input=LINES),
     Function("line_angle", MODULE, lines.angle, (line("L1"), line("L2")),
              (returned("alpha"),), degree=4, note="alpha in [0, pi].", bad_input=LINES),
@@ -50,8 +52,9 @@ FUNCTIONS = (
              (line("N"), vector("p1", 3), vector("p2", 3), returned("status", "int")),
              degree=lines.PAIR_DEGREE,
              note="N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are "
-                  "its feet, and a = (p2 - p1).n is the signed distance of L1.L2 = "
-                  "cos(alpha) - eps a sin(alpha).",
+                  "its feet, and a = (p2 - p1).n is the signed distance: the dual part of "
+                  "L1.L2 is -a sin(alpha). The lines are parallel when |s1 x s2|^2 <= "
+                  "DBL_EPSILON |s1|^2 |s2|^2 (float: FLT_EPSILON).",
              codes=((1, "the lines are parallel: N is the normal through p1 = L1's point "
                         "closest to the origin"),
                     (2, "the lines coincide: N = 0, p1 = L1's point closest to the origin, "

@@ -7,8 +7,9 @@ from .spec import Arg, Function, returned, scalar, vector
 
 MODULE = "screw"
 TITLE = "Screws, and the screw axis of a displacement (Chasles' theorem)"
-NO_ROTATION = ((1, "no rotation (|w|^2 below the smallest normal number), a pure "
-                   "translation: s = d/|d|, c = 0, phi = 0, t = |d|"),
+NO_ROTATION = ((1, "no rotation (phi below 1.5e-154, float: 1.1e-19: phi^2 below the "
+                   "smallest normal number), a pure translation: s = d/|d|, c = 0, phi = 0, "
+                   "t = |d|"),
                (2, "the identity: s = (0, 0, 1), c = 0, phi = 0, t = 0"))
 MOTION = (vector("s", 3), vector("c", 3), Arg("phi", 1, 1, "pointer"),
           Arg("t", 1, 1, "pointer"), returned("status", "int"))
@@ -38,7 +39,8 @@ FUNCTIONS = (
              note="T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line "
                   "through c along the unit s, and the slide t along it; c is the axis' "
                   "point closest to the origin. At phi = pi, (s, t) or (-s, -t). "
-                  "Ill-conditioned as phi -> 0: c grows like |d|/phi.",
+                  "Ill-conditioned as phi -> 0: c grows like |d|/phi (an R within rounding "
+                  "of I, phi ~ 1e-16, gives status 0 and such a c).",
              codes=NO_ROTATION, bad_input="T need not be rigid: " + OFF_SE3),
     Function("screw_to_se3", MODULE, screw.to_se3, MOTION_IN, (transform("T"),), degree=3,
              note="c is any point of the axis.",
@@ -51,7 +53,8 @@ FUNCTIONS = (
              bad_input="s is taken as unit; any c, phi and t are valid."),
     Function("twist_to_screw", MODULE, screw.from_twist, (vector("xi", 6),), MOTION, degree=3,
              note="phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).",
-             codes=tuple((code, when.replace("d/|d|", "v/|v|").replace("|d|", "|v|"))
+             codes=tuple((code, when.replace("d/|d|", "v/|v|").replace("|d|", "|v|")
+                          .replace("phi below", "|w| below").replace("phi^2", "|w|^2"))
                          for code, when in NO_ROTATION),
              bad_input="Any twist is valid."),
 )

@@ -10,6 +10,7 @@ so the functions switch to the parallel case there.
 """
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 import sympy as sp
@@ -43,15 +44,16 @@ def zeros(n: int, nan_of=()) -> tuple:
     return (sum((zero_if_finite(x) for x in nan_of), sp.Integer(0)),) + (0,) * (n - 1)
 
 
-def unit_or_status(d, body, zero_result, precision: Precision, name: str = "n2") -> Block:
+def unit_or_status(d, body, zero_result, precision: Precision, name: str = "n2",
+                   labels=("zero direction: status 1", "regular")) -> Block:
     """`body(r, n2)` with r = 1/|d| and n2 = |d|², then status 0; or, where
     |d|² is below the smallest normal number (d = 0 or underflowing),
     `zero_result` and status 1."""
     n2, n2p, r = sp.symbols(f"{name} {name}_pos inv_{name}", real=True)
     regular = body(r, n2p).after([Let(n2p, n2, safe=ONE), Let(r, 1 / sp.sqrt(n2p))])
     return select(
-        (n2 < precision.tiny, leaf(tuple(zero_result) + (1,)), "zero direction: status 1"),
-        (sp.true, regular.map(lambda res: tuple(res) + (0,)), "regular"),
+        (n2 < precision.tiny, leaf(tuple(zero_result) + (1,)), labels[0]),
+        (sp.true, regular.map(lambda res: tuple(res) + (0,)), labels[1]),
         lets=[Let(n2, (d.T * d)[0])])
 
 
@@ -110,13 +112,13 @@ PAIR_DEGREE = 5      # the catalogue degree of the functions of two lines, and o
 
 def unit(L, name: str, precision: Precision) -> tuple[list, sp.Matrix, sp.Matrix]:
     """(lets, s, w): L scaled to a unit direction, s = v/|v| and w = w/|v|,
-    with |v| taken as at least 1/B, B the entry bound of PAIR_DEGREE (1e-60 in
-    double, 1e-6 in float): then every entry the functions of lines form stays
+    with |v| taken as at least 1/B, B the entry bound of PAIR_DEGREE (1e60 in
+    double, 1e6 in float): then every entry the functions of lines form stays
     below B^4, finite."""
     v, w = parts(L)
     s, m = named(f"s{name}_"), named(f"w{name}_")
     r = sp.Symbol(f"inv_{name}", real=True)
-    floor = sp.Rational(1, int(precision.entry_bound(PAIR_DEGREE)) ** 2)
+    floor = sp.Integer(10) ** (-2 * round(math.log10(precision.entry_bound(PAIR_DEGREE))))
     return ([Let(r, 1 / sp.sqrt(sp.Max(v.dot(v), floor)))]
             + [Let(s[i], r * v[i]) for i in range(3)] + [Let(m[i], r * w[i]) for i in range(3)],
             s, m)
@@ -135,8 +137,8 @@ def point_distance(L, p, precision: Precision) -> Block:
 
 
 # ------------------------------------------------------------- two lines
-def pair(L1, L2, precision: Precision, parallel: Block, skew: Block) -> Block:
-    """`skew` where the lines are not parallel, else `parallel`, with the lines
+def pair(L1, L2, precision: Precision, parallel: Block, skew: Block, switch) -> Block:
+    """`skew` where |s1 × s2|² > switch, else `parallel`, with the lines
     scaled to unit directions s1, s2 (unit) and x = s1 × s2, n2 = |x|², c1, c2
     (001 eq. 1.32) and r = c2 − c1 in scope."""
     lets1, s1, w1 = unit(L1, "1", precision)
@@ -144,7 +146,7 @@ def pair(L1, L2, precision: Precision, parallel: Block, skew: Block) -> Block:
     x, c1, c2, r = named("x"), named("c1_"), named("c2_"), named("r")
     n2 = sp.Symbol("n2", real=True)
     return select(
-        (n2 > epsilon(precision), skew, "not parallel"),
+        (n2 > switch, skew, "not parallel"),
         (sp.true, parallel, "parallel"),
         lets=lets1 + lets2
         + [Let(x[i], e) for i, e in enumerate(s1.cross(s2))] + [Let(n2, x.dot(x))]
@@ -157,15 +159,20 @@ def distance(L1, L2, precision: Precision) -> Block:
     """The distance between two lines, along their common normal (001 eq. 1.29).
 
     |(c2 − c1)·(s1 × s2)|/|s1 × s2| with c1, c2 of eq. 1.32: for lines, the dual
-    part −a sin α of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|.
-    Dual vectors that are not lines are read through their axes."""
+    part −a sin α of L1·L2 over sin α.  Its error grows like u |c2 − c1|/sin α
+    but never beyond |c2 − c1|, so it serves down to sin α = 4u; below, the
+    lines are parallel to working precision: |s1 × (c2 − c1)|.  Dual vectors
+    that are not lines are read through their axes."""
     s1 = named("s1_")
     x, r, y = named("x"), named("r"), named("y")
     n2, n2p = sp.symbols("n2 n2_pos", real=True)
     skew = leaf((sp.Abs(r.dot(x)) / sp.sqrt(n2p),), lets=[Let(n2p, n2, safe=ONE)])
     parallel = norm(precision)(flat(y)).after(
         [Let(y[i], e) for i, e in enumerate(s1.cross(r))])
-    return pair(L1, L2, precision, parallel, skew)
+    return pair(L1, L2, precision, parallel, skew, (4 * precision.unit_roundoff) ** 2)
+
+
+PARALLEL_SIN = "sin(alpha) <= 4 u"     # line_distance's parallel case, u the unit roundoff
 
 
 def angle(L1, L2, precision: Precision) -> Block:
@@ -185,12 +192,13 @@ def common_normal(L1, L2, precision: Precision) -> Block:
     """The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
     N = n + ε p1 × n (001 §1.4.2), with the lines scaled to unit directions.
-    Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
+    Not parallel (|s1 × s2|² > DBL_EPSILON, FLT_EPSILON in float): n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
     distance of eq. 1.29–1.30.  Parallel (status 1): the normal through p1 = c1,
     L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
-    parallel and |p2 − p1|² ≤ ε² (|c1|² + |c2|²)): N = 0, p1 = c1, p2 its foot.
+    parallel and |p2 − p1|² ≤ DBL_EPSILON² (|c1|² + |c2|²) + DBL_MIN): N = 0,
+    p1 = c1, p2 its foot.
     """
     s1, s2 = named("s1_"), named("s2_")
     x, c1, c2, r = named("x"), named("c1_"), named("c2_"), named("r")
@@ -217,7 +225,7 @@ def common_normal(L1, L2, precision: Precision) -> Block:
         + [Let(p2[i], c2[i] + k * s2[i]) for i in range(3)]
         + [Let(e[i], p2[i] - p1[i]) for i in range(3)]
         + [Let(ee, e.dot(e)), Let(cc, c1.dot(c1) + c2.dot(c2))])
-    return pair(L1, L2, precision, parallel, skew)
+    return pair(L1, L2, precision, parallel, skew, epsilon(precision))
 
 
 def transform(T, L) -> tuple:

@@ -41,7 +41,7 @@ def to_line(S, precision: Precision) -> Block:
     """The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
 
     S = m s + ε (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
-    the axis (lines.normalize); 0 and status 1 where v = 0."""
+    the axis (as line_normalize); 0 and status 1 where v = 0."""
     v, w = sp.Matrix(S[:3]), sp.Matrix(S[3:])
     return unit_or_status(v, axis(v, w, lambda s, s0, m, k: flat(s) + flat(s0) + (m, k)),
                           zeros(8, w), precision)
@@ -59,7 +59,9 @@ def _screw(w, d, theta2, point, slide, precision: Precision) -> Block:
         Let(inv, 1 / theta)])
     translation = unit_or_status(
         d, lambda r, n2: leaf(flat(r * d) + (0, 0, 0, 0, n2 * r)),
-        (0, 0, 1, 0, 0, 0, 0, 0), precision, name="d2").map(
+        (0, 0, 1, 0, 0, 0, 0, 0), precision, name="d2",
+        labels=("no translation either: the identity, status 2",
+                "a pure translation, status 1")).map(
         lambda res: tuple(res[:-1]) + (res[-1] + 1,))
     return select(
         (theta2 < precision.tiny, translation, "no rotation: status 1 or 2"),
@@ -70,8 +72,8 @@ def _screw(w, d, theta2, point, slide, precision: Precision) -> Block:
 def from_se3(T, precision: Precision) -> Block:
     """The screw axis (s, c), angle φ and slide t of T, by Chasles' theorem (001 §1.5).
 
-    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π] (_screw).
-    (φ, s) from ω = log(R) (so3.log_with_cot, with k = (φ/2) cot(φ/2)),
+    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π].
+    (φ, s) from ω = log(R) (as so3_log, with k = (φ/2) cot(φ/2)),
     t = s·d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
     corrected eq. 1.47 with b = tan(φ/2) s:
         c = ½ (cot(φ/2) s × d + d − (s·d) s) = (k ω × d + ½ (θ² d − (ω·d) ω))/θ²,
@@ -92,7 +94,7 @@ def from_twist(xi, precision: Precision) -> Block:
 
     φ = |ω|, s = ω/φ, t = v·s and c = ω × v/|ω|² (eq. 1.32 for the screw
     ω + ε v); φ may exceed π.  With
-    ξ = log(T) it is the screw axis of T (from_se3)."""
+    ξ = se3_log(T) it is the screw axis of T (se3_to_screw)."""
     v, w = se3.twist(xi)
     theta2, wv = sp.symbols("theta2 wv", real=True)
     return _screw(w, v, theta2, lambda th2: w.cross(v) / th2, lambda inv: wv * inv,
@@ -102,7 +104,7 @@ def from_twist(xi, precision: Precision) -> Block:
 def to_twist(s, c, phi, t) -> tuple:
     """The twist ξ = (φ c × s + t s, φ s) of the screw motion (000 §3).
 
-    exp(ξ) = to_se3(s, c, φ, t) (verified); its pitch is t/φ."""
+    se3_exp(ξ) = screw_to_se3(s, c, φ, t) (verified); its pitch is t/φ."""
     s, c = sp.Matrix(s), sp.Matrix(c)
     return flat(phi * c.cross(s) + t * s) + flat(phi * s)
 

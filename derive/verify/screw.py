@@ -87,8 +87,6 @@ def _roundtrip_error():
             for j, env in enumerate((dict(zip(T_SYM, T)), dict(zip(XI, xi)))):
                 got, labels = taken(blocks[j], env)
                 reached[j].append(labels)
-                if abs(angle - sp.pi) < sp.Rational(1, 10**6) and got[0] * s[0] < 0:
-                    want = [-x for x in s] + list(c) + [angle, -slide, status]
                 pairs.append(([x / scale for x in got], [x / scale for x in want]))
                 if j == 0:                   # and back: screw_to_se3(se3_to_screw(T)) = T
                     back = _to_se3(got[:3], got[3:6], got[6], got[7]).evalf(60)

@@ -12462,7 +12462,7 @@ double rbm_line_point_distance(const double L[6], const double p[3])
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    const double inv_ = 1.0/sqrt((1.0000000000000002e-120 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1.0000000000000002e-120 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
+    const double inv_ = 1.0/sqrt((1e-120 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1e-120 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
     const double s_0 = L_0*inv_;
     const double s_1 = L_1*inv_;
     const double s_2 = L_2*inv_;
@@ -12519,14 +12519,14 @@ double rbm_line_distance(const double L1[6], const double L2[6])
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double inv_1 = 1.0/sqrt((1e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
     const double s1_0 = L1_0*inv_1;
     const double s1_1 = L1_1*inv_1;
     const double s1_2 = L1_2*inv_1;
     const double w1_0 = L1_3*inv_1;
     const double w1_1 = L1_4*inv_1;
     const double w1_2 = L1_5*inv_1;
-    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double inv_2 = 1.0/sqrt((1e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
     const double s2_0 = L2_0*inv_2;
     const double s2_1 = L2_1*inv_2;
     const double s2_2 = L2_2*inv_2;
@@ -12546,7 +12546,7 @@ double rbm_line_distance(const double L1[6], const double L2[6])
     const double r0 = c2_0 - c1_0;
     const double r1 = c2_1 - c1_1;
     const double r2 = c2_2 - c1_2;
-    if (n2 > 2.220446049250313e-16) {
+    if (n2 > 1.9721522630525295e-31) {
         /* not parallel */
         return fabs(r0*x0 + r1*x1 + r2*x2)/sqrt(n2);
     } else {
@@ -12602,7 +12602,7 @@ float rbm_line_distance_f(const float L1[6], const float L2[6])
     const float r0 = c2_0 - c1_0;
     const float r1 = c2_1 - c1_1;
     const float r2 = c2_2 - c1_2;
-    if (n2 > 1.1920929e-07F) {
+    if (n2 > 5.684342e-14F) {
         /* not parallel */
         return fabsf(r0*x0 + r1*x1 + r2*x2)/sqrtf(n2);
     } else {
@@ -12663,14 +12663,14 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double inv_1 = 1.0/sqrt((1e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
     const double s1_0 = L1_0*inv_1;
     const double s1_1 = L1_1*inv_1;
     const double s1_2 = L1_2*inv_1;
     const double w1_0 = L1_3*inv_1;
     const double w1_1 = L1_4*inv_1;
     const double w1_2 = L1_5*inv_1;
-    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double inv_2 = 1.0/sqrt((1e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
     const double s2_0 = L2_0*inv_2;
     const double s2_1 = L2_1*inv_2;
     const double s2_2 = L2_2*inv_2;
@@ -13311,7 +13311,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
         /* no rotation: status 1 or 2 */
         const double d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
         if (d2 < 2.2250738585072014e-308) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0;
             s[1] = 0.0;
             s[2] = 1.0;
@@ -13322,7 +13322,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
             *t = 0.0;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const double inv_d2 = 1.0/sqrt(d2);
             s[0] = T_03*inv_d2;
             s[1] = T_07*inv_d2;
@@ -13465,7 +13465,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
         /* no rotation: status 1 or 2 */
         const float d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
         if (d2 < 1.1754944e-38F) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0F;
             s[1] = 0.0F;
             s[2] = 1.0F;
@@ -13476,7 +13476,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
             *t = 0.0F;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const float inv_d2 = 1.0F/sqrtf(d2);
             s[0] = T_03*inv_d2;
             s[1] = T_07*inv_d2;
@@ -13819,7 +13819,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
         /* no rotation: status 1 or 2 */
         const double d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
         if (d2 < 2.2250738585072014e-308) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0;
             s[1] = 0.0;
             s[2] = 1.0;
@@ -13830,7 +13830,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
             *t = 0.0;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const double inv_d2 = 1.0/sqrt(d2);
             s[0] = inv_d2*xi_0;
             s[1] = inv_d2*xi_1;
@@ -13875,7 +13875,7 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
         /* no rotation: status 1 or 2 */
         const float d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
         if (d2 < 1.1754944e-38F) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0F;
             s[1] = 0.0F;
             s[2] = 1.0F;
@@ -13886,7 +13886,7 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
             *t = 0.0F;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const float inv_d2 = 1.0F/sqrtf(d2);
             s[0] = inv_d2*xi_0;
             s[1] = inv_d2*xi_1;

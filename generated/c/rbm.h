@@ -4957,24 +4957,28 @@ float rbm_line_point_distance_f(const float L[6], const float p[3]);
 /* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
  *
  * |(c2 - c1).(s1 x s2)|/|s1 x s2| with c1, c2 of eq. 1.32: for lines, the dual
- * part -a sin alpha of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|.
- * Dual vectors that are not lines are read through their axes.
+ * part -a sin alpha of L1.L2 over sin alpha.  Its error grows like u |c2 - c1|/sin alpha
+ * but never beyond |c2 - c1|, so it serves down to sin alpha = 4u; below, the
+ * lines are parallel to working precision: |s1 x (c2 - c1)|.  Dual vectors
+ * that are not lines are read through their axes.
  *
- * Ill-conditioned for nearly parallel lines: the distance jumps from the
- * distance along the common normal to that of the parallel lines.
+ * Along the common normal; for lines parallel to working precision (sin(alpha)
+ * <= 4 u, u the unit roundoff), the distance of parallel lines. Ill-
+ * conditioned for nearly parallel lines: the error grows like u |c2 - c1| /
+ * sin(alpha), never beyond |c2 - c1|.
  *
  * L1: 6-vector
  * L2: 6-vector
  * d: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
- * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite. Zero and subnormal entries are ordinary input.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e60 in magnitude (float: 1e6) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_line_distance (double):
  *   70 operations after CSE: not parallel
@@ -5000,14 +5004,13 @@ float rbm_line_distance_f(const float L1[6], const float L2[6]);
  * alpha: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e76 in magnitude
- * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite (L1[3], L1[4], L1[5], L2[3], L2[4], L2[5] are not read). Zero and
- * subnormal entries are ordinary input.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite (L1[3], L1[4], L1[5], L2[3], L2[4],
+ * L2[5] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_line_angle (double):
  *   25 operations after CSE
@@ -5023,16 +5026,18 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
 /* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
  *
  * N = n + e p1 x n (001 sec. 1.4.2), with the lines scaled to unit directions.
- * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
+ * Not parallel (|s1 x s2|^2 > DBL_EPSILON, FLT_EPSILON in float): n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
  * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
  * distance of eq. 1.29-1.30.  Parallel (status 1): the normal through p1 = c1,
  * L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
- * parallel and |p2 - p1|^2 <= e^2 (|c1|^2 + |c2|^2)): N = 0, p1 = c1, p2 its foot.
+ * parallel and |p2 - p1|^2 <= DBL_EPSILON^2 (|c1|^2 + |c2|^2) + DBL_MIN): N = 0,
+ * p1 = c1, p2 its foot.
  *
  * N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
- * feet, and a = (p2 - p1).n is the signed distance of L1.L2 = cos(alpha) - eps
- * a sin(alpha).
+ * feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
+ * -a sin(alpha). The lines are parallel when |s1 x s2|^2 <= DBL_EPSILON |s1|^2
+ * |s2|^2 (float: FLT_EPSILON).
  *
  * L1: 6-vector
  * L2: 6-vector
@@ -5042,17 +5047,17 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * status: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
- * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when the lines are parallel: N is the normal through p1 =
- * L1's point closest to the origin, 2 when the lines coincide: N = 0, p1 =
- * L1's point closest to the origin, p2 = p1's foot on L2; the outputs are
- * finite either way for finite input within the bound.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e60 in magnitude (float: 1e6) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input. Returns 0 for a regular result, 1 when the lines are
+ * parallel: N is the normal through p1 = L1's point closest to the origin, 2
+ * when the lines coincide: N = 0, p1 = L1's point closest to the origin, p2 =
+ * p1's foot on L2; the outputs are finite either way for finite input within
+ * the bound.
  *
  * rbm_line_common_normal (double):
  *   118 operations after CSE: not parallel
@@ -5198,7 +5203,7 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
 /* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
  *
  * S = m s + e (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
- * the axis (lines.normalize); 0 and status 1 where v = 0.
+ * the axis (as line_normalize); 0 and status 1 where v = 0.
  *
  * S = screw_from_line(L, m, k); L is line_normalize(S).
  *
@@ -5230,8 +5235,8 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
 
 /* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5).
  *
- * s is unit, c the point of the axis closest to the origin, phi in [0, pi] (_screw).
- * (phi, s) from w = log(R) (so3.log_with_cot, with k = (phi/2) cot(phi/2)),
+ * s is unit, c the point of the axis closest to the origin, phi in [0, pi].
+ * (phi, s) from w = log(R) (as so3_log, with k = (phi/2) cot(phi/2)),
  * t = s.d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
  * corrected eq. 1.47 with b = tan(phi/2) s:
  *     c = 1/2  (cot(phi/2) s x d + d - (s.d) s) = (k w x d + 1/2  (theta^2 d - (w.d) w))/theta^2,
@@ -5241,7 +5246,8 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
  * T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line
  * through c along the unit s, and the slide t along it; c is the axis' point
  * closest to the origin. At phi = pi, (s, t) or (-s, -t). Ill-conditioned as
- * phi -> 0: c grows like |d|/phi.
+ * phi -> 0: c grows like |d|/phi (an R within rounding of I, phi ~ 1e-16,
+ * gives status 0 and such a c).
  *
  * T: 4x4 matrix, row-major T[4*i + j]
  * s: 3-vector
@@ -5258,43 +5264,43 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
  * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
  * reads makes at least one output non-finite (T[12], T[13], T[14], T[15] are
  * not read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
- * a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2 when the identity:
- * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
- * finite input within the bound.
+ * regular result, 1 when no rotation (phi below 1.5e-154, float: 1.1e-19:
+ * phi^2 below the smallest normal number), a pure translation: s = d/|d|, c =
+ * 0, phi = 0, t = |d|, 2 when the identity: s = (0, 0, 1), c = 0, phi = 0, t =
+ * 0; the outputs are finite either way for finite input within the bound.
  *
  * rbm_se3_to_screw (double):
- *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
- *   83 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   83 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / a pure translation, status 1
  *   107 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
- *   79 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
- *   85 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   79 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   85 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / a pure translation, status 1
  *   109 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
- *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   94 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   94 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   118 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
  *
  * rbm_se3_to_screw_f (float):
- *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
- *   75 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   75 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / a pure translation, status 1
  *   99 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
- *   71 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
- *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   71 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / a pure translation, status 1
  *   101 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
- *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5400,7 +5406,7 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
 
 /* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3).
  *
- * exp(xi) = to_se3(s, c, phi, t) (verified); its pitch is t/phi.
+ * se3_exp(xi) = screw_to_se3(s, c, phi, t) (verified); its pitch is t/phi.
  *
  * se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
  *
@@ -5430,7 +5436,7 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
  *
  * phi = |w|, s = w/phi, t = v.s and c = w x v/|w|^2 (eq. 1.32 for the screw
  * w + e v); phi may exceed pi.  With
- * xi = log(T) it is the screw axis of T (from_se3).
+ * xi = se3_log(T) it is the screw axis of T (se3_to_screw).
  *
  * phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
  *
@@ -5445,19 +5451,19 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
  * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
- * a pure translation: s = v/|v|, c = 0, phi = 0, t = |v|, 2 when the identity:
- * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
- * finite input within the bound.
+ * regular result, 1 when no rotation (|w| below 1.5e-154, float: 1.1e-19:
+ * |w|^2 below the smallest normal number), a pure translation: s = v/|v|, c =
+ * 0, phi = 0, t = |v|, 2 when the identity: s = (0, 0, 1), c = 0, phi = 0, t =
+ * 0; the outputs are finite either way for finite input within the bound.
  *
  * rbm_twist_to_screw (double):
- *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
- *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   17 operations after CSE: no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   23 operations after CSE: no rotation: status 1 or 2 / a pure translation, status 1
  *   30 operations after CSE: rotation
  *
  * rbm_twist_to_screw_f (float):
- *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
- *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   17 operations after CSE: no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   23 operations after CSE: no rotation: status 1 or 2 / a pure translation, status 1
  *   30 operations after CSE: rotation
  */
 #ifndef RBM_FLOAT_ONLY

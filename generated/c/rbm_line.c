@@ -281,7 +281,7 @@ double rbm_line_point_distance(const double L[6], const double p[3])
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    const double inv_ = 1.0/sqrt((1.0000000000000002e-120 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1.0000000000000002e-120 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
+    const double inv_ = 1.0/sqrt((1e-120 > ((L_0*L_0) + (L_1*L_1) + (L_2*L_2)) ? 1e-120 : ((L_0*L_0) + (L_1*L_1) + (L_2*L_2))));
     const double s_0 = L_0*inv_;
     const double s_1 = L_1*inv_;
     const double s_2 = L_2*inv_;
@@ -338,14 +338,14 @@ double rbm_line_distance(const double L1[6], const double L2[6])
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double inv_1 = 1.0/sqrt((1e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
     const double s1_0 = L1_0*inv_1;
     const double s1_1 = L1_1*inv_1;
     const double s1_2 = L1_2*inv_1;
     const double w1_0 = L1_3*inv_1;
     const double w1_1 = L1_4*inv_1;
     const double w1_2 = L1_5*inv_1;
-    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double inv_2 = 1.0/sqrt((1e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
     const double s2_0 = L2_0*inv_2;
     const double s2_1 = L2_1*inv_2;
     const double s2_2 = L2_2*inv_2;
@@ -365,7 +365,7 @@ double rbm_line_distance(const double L1[6], const double L2[6])
     const double r0 = c2_0 - c1_0;
     const double r1 = c2_1 - c1_1;
     const double r2 = c2_2 - c1_2;
-    if (n2 > 2.220446049250313e-16) {
+    if (n2 > 1.9721522630525295e-31) {
         /* not parallel */
         return fabs(r0*x0 + r1*x1 + r2*x2)/sqrt(n2);
     } else {
@@ -421,7 +421,7 @@ float rbm_line_distance_f(const float L1[6], const float L2[6])
     const float r0 = c2_0 - c1_0;
     const float r1 = c2_1 - c1_1;
     const float r2 = c2_2 - c1_2;
-    if (n2 > 1.1920929e-07F) {
+    if (n2 > 5.684342e-14F) {
         /* not parallel */
         return fabsf(r0*x0 + r1*x1 + r2*x2)/sqrtf(n2);
     } else {
@@ -482,14 +482,14 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
     const double L2_3 = L2[3];
     const double L2_4 = L2[4];
     const double L2_5 = L2[5];
-    const double inv_1 = 1.0/sqrt((1.0000000000000002e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1.0000000000000002e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
+    const double inv_1 = 1.0/sqrt((1e-120 > ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2)) ? 1e-120 : ((L1_0*L1_0) + (L1_1*L1_1) + (L1_2*L1_2))));
     const double s1_0 = L1_0*inv_1;
     const double s1_1 = L1_1*inv_1;
     const double s1_2 = L1_2*inv_1;
     const double w1_0 = L1_3*inv_1;
     const double w1_1 = L1_4*inv_1;
     const double w1_2 = L1_5*inv_1;
-    const double inv_2 = 1.0/sqrt((1.0000000000000002e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1.0000000000000002e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
+    const double inv_2 = 1.0/sqrt((1e-120 > ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2)) ? 1e-120 : ((L2_0*L2_0) + (L2_1*L2_1) + (L2_2*L2_2))));
     const double s2_0 = L2_0*inv_2;
     const double s2_1 = L2_1*inv_2;
     const double s2_2 = L2_2*inv_2;

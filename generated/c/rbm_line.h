@@ -174,24 +174,28 @@ float rbm_line_point_distance_f(const float L[6], const float p[3]);
 /* rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
  *
  * |(c2 - c1).(s1 x s2)|/|s1 x s2| with c1, c2 of eq. 1.32: for lines, the dual
- * part -a sin alpha of L1.L2 over sin alpha; for parallel lines |s1 x (c2 - c1)|.
- * Dual vectors that are not lines are read through their axes.
+ * part -a sin alpha of L1.L2 over sin alpha.  Its error grows like u |c2 - c1|/sin alpha
+ * but never beyond |c2 - c1|, so it serves down to sin alpha = 4u; below, the
+ * lines are parallel to working precision: |s1 x (c2 - c1)|.  Dual vectors
+ * that are not lines are read through their axes.
  *
- * Ill-conditioned for nearly parallel lines: the distance jumps from the
- * distance along the common normal to that of the parallel lines.
+ * Along the common normal; for lines parallel to working precision (sin(alpha)
+ * <= 4 u, u the unit roundoff), the distance of parallel lines. Ill-
+ * conditioned for nearly parallel lines: the error grows like u |c2 - c1| /
+ * sin(alpha), never beyond |c2 - c1|.
  *
  * L1: 6-vector
  * L2: 6-vector
  * d: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
- * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite. Zero and subnormal entries are ordinary input.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e60 in magnitude (float: 1e6) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input.
  *
  * rbm_line_distance (double):
  *   70 operations after CSE: not parallel
@@ -217,14 +221,13 @@ float rbm_line_distance_f(const float L1[6], const float L2[6]);
  * alpha: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e76 in magnitude
- * (float: 1e8) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite (L1[3], L1[4], L1[5], L2[3], L2[4], L2[5] are not read). Zero and
- * subnormal entries are ordinary input.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e76 in magnitude (float: 1e8) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite (L1[3], L1[4], L1[5], L2[3], L2[4],
+ * L2[5] are not read). Zero and subnormal entries are ordinary input.
  *
  * rbm_line_angle (double):
  *   25 operations after CSE
@@ -240,16 +243,18 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
 /* rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
  *
  * N = n + e p1 x n (001 sec. 1.4.2), with the lines scaled to unit directions.
- * Not parallel: n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
+ * Not parallel (|s1 x s2|^2 > DBL_EPSILON, FLT_EPSILON in float): n = (s1 x s2)/|s1 x s2|; p_i = c_i + t_i s_i with
  * t1 = ((r x s2).x)/|x|^2, t2 = ((r x s1).x)/|x|^2, x = s1 x s2, r = c2 - c1 (the
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
  * distance of eq. 1.29-1.30.  Parallel (status 1): the normal through p1 = c1,
  * L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
- * parallel and |p2 - p1|^2 <= e^2 (|c1|^2 + |c2|^2)): N = 0, p1 = c1, p2 its foot.
+ * parallel and |p2 - p1|^2 <= DBL_EPSILON^2 (|c1|^2 + |c2|^2) + DBL_MIN): N = 0,
+ * p1 = c1, p2 its foot.
  *
  * N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
- * feet, and a = (p2 - p1).n is the signed distance of L1.L2 = cos(alpha) - eps
- * a sin(alpha).
+ * feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
+ * -a sin(alpha). The lines are parallel when |s1 x s2|^2 <= DBL_EPSILON |s1|^2
+ * |s2|^2 (float: FLT_EPSILON).
  *
  * L1: 6-vector
  * L2: 6-vector
@@ -259,17 +264,17 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * status: scalar, returned
  *
  * Bad input: L1 and L2 need not be lines: dual vectors are read through their
- * axes (any non-zero multiple of a line gives the same result); a zero
- * direction gives a finite result of no meaning, as does a direction shorter
- * than 1e-60 (float: 1e-6). Lines are parallel when |s1 x s2|^2 <= eps |s1|^2
- * |s2|^2, eps the machine epsilon. Finite entries up to 1e60 in magnitude
- * (float: 1e6) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
- * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when the lines are parallel: N is the normal through p1 =
- * L1's point closest to the origin, 2 when the lines coincide: N = 0, p1 =
- * L1's point closest to the origin, p2 = p1's foot on L2; the outputs are
- * finite either way for finite input within the bound.
+ * axes, and any positive multiple of a line gives the same result (a negative
+ * one reverses its direction); a zero direction gives a finite result of no
+ * meaning, as does a direction shorter than 1e-60 (float: 1e-6). Finite
+ * entries up to 1e60 in magnitude (float: 1e6) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input. Returns 0 for a regular result, 1 when the lines are
+ * parallel: N is the normal through p1 = L1's point closest to the origin, 2
+ * when the lines coincide: N = 0, p1 = L1's point closest to the origin, p2 =
+ * p1's foot on L2; the outputs are finite either way for finite input within
+ * the bound.
  *
  * rbm_line_common_normal (double):
  *   118 operations after CSE: not parallel

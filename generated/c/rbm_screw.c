@@ -280,7 +280,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
         /* no rotation: status 1 or 2 */
         const double d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
         if (d2 < 2.2250738585072014e-308) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0;
             s[1] = 0.0;
             s[2] = 1.0;
@@ -291,7 +291,7 @@ int rbm_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, 
             *t = 0.0;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const double inv_d2 = 1.0/sqrt(d2);
             s[0] = T_03*inv_d2;
             s[1] = T_07*inv_d2;
@@ -434,7 +434,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
         /* no rotation: status 1 or 2 */
         const float d2 = (T_03*T_03) + (T_07*T_07) + (T_11*T_11);
         if (d2 < 1.1754944e-38F) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0F;
             s[1] = 0.0F;
             s[2] = 1.0F;
@@ -445,7 +445,7 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
             *t = 0.0F;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const float inv_d2 = 1.0F/sqrtf(d2);
             s[0] = T_03*inv_d2;
             s[1] = T_07*inv_d2;
@@ -788,7 +788,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
         /* no rotation: status 1 or 2 */
         const double d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
         if (d2 < 2.2250738585072014e-308) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0;
             s[1] = 0.0;
             s[2] = 1.0;
@@ -799,7 +799,7 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
             *t = 0.0;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const double inv_d2 = 1.0/sqrt(d2);
             s[0] = inv_d2*xi_0;
             s[1] = inv_d2*xi_1;
@@ -844,7 +844,7 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
         /* no rotation: status 1 or 2 */
         const float d2 = (xi_0*xi_0) + (xi_1*xi_1) + (xi_2*xi_2);
         if (d2 < 1.1754944e-38F) {
-            /* zero direction: status 1 */
+            /* no translation either: the identity, status 2 */
             s[0] = 0.0F;
             s[1] = 0.0F;
             s[2] = 1.0F;
@@ -855,7 +855,7 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
             *t = 0.0F;
             return 2;
         } else {
-            /* regular */
+            /* a pure translation, status 1 */
             const float inv_d2 = 1.0F/sqrtf(d2);
             s[0] = inv_d2*xi_0;
             s[1] = inv_d2*xi_1;

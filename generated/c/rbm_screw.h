@@ -81,7 +81,7 @@ void rbm_screw_from_line_f(const float L[6], float m, float k, float S[6]);
 /* rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
  *
  * S = m s + e (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
- * the axis (lines.normalize); 0 and status 1 where v = 0.
+ * the axis (as line_normalize); 0 and status 1 where v = 0.
  *
  * S = screw_from_line(L, m, k); L is line_normalize(S).
  *
@@ -113,8 +113,8 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
 
 /* rbm_se3_to_screw: The screw axis (s, c), angle phi and slide t of T, by Chasles' theorem (001 sec. 1.5).
  *
- * s is unit, c the point of the axis closest to the origin, phi in [0, pi] (_screw).
- * (phi, s) from w = log(R) (so3.log_with_cot, with k = (phi/2) cot(phi/2)),
+ * s is unit, c the point of the axis closest to the origin, phi in [0, pi].
+ * (phi, s) from w = log(R) (as so3_log, with k = (phi/2) cot(phi/2)),
  * t = s.d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
  * corrected eq. 1.47 with b = tan(phi/2) s:
  *     c = 1/2  (cot(phi/2) s x d + d - (s.d) s) = (k w x d + 1/2  (theta^2 d - (w.d) w))/theta^2,
@@ -124,7 +124,8 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
  * T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line
  * through c along the unit s, and the slide t along it; c is the axis' point
  * closest to the origin. At phi = pi, (s, t) or (-s, -t). Ill-conditioned as
- * phi -> 0: c grows like |d|/phi.
+ * phi -> 0: c grows like |d|/phi (an R within rounding of I, phi ~ 1e-16,
+ * gives status 0 and such a c).
  *
  * T: 4x4 matrix, row-major T[4*i + j]
  * s: 3-vector
@@ -141,43 +142,43 @@ int rbm_screw_to_line_f(const float S[6], float L[6], float *m, float *k);
  * beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it
  * reads makes at least one output non-finite (T[12], T[13], T[14], T[15] are
  * not read). Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
- * a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2 when the identity:
- * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
- * finite input within the bound.
+ * regular result, 1 when no rotation (phi below 1.5e-154, float: 1.1e-19:
+ * phi^2 below the smallest normal number), a pure translation: s = d/|d|, c =
+ * 0, phi = 0, t = |d|, 2 when the identity: s = (0, 0, 1), c = 0, phi = 0, t =
+ * 0; the outputs are finite either way for finite input within the bound.
  *
  * rbm_se3_to_screw (double):
- *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
- *   83 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   83 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / a pure translation, status 1
  *   107 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
- *   79 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
- *   85 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   79 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   85 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / a pure translation, status 1
  *   109 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
- *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   94 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   94 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   118 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   95 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   119 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
  *
  * rbm_se3_to_screw_f (float):
- *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / zero direction: status 1
- *   75 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / regular
+ *   69 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   75 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / no rotation: status 1 or 2 / a pure translation, status 1
  *   99 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta / rotation
- *   71 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / zero direction: status 1
- *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / regular
+ *   71 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   77 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / no rotation: status 1 or 2 / a pure translation, status 1
  *   101 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) / rotation
- *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+ *   82 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   88 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   112 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest / rotation
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest / rotation
- *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
- *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+ *   83 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   89 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / a pure translation, status 1
  *   113 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest / rotation
  */
 #ifndef RBM_FLOAT_ONLY
@@ -283,7 +284,7 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
 
 /* rbm_screw_to_twist: The twist xi = (phi c x s + t s, phi s) of the screw motion (000 sec. 3).
  *
- * exp(xi) = to_se3(s, c, phi, t) (verified); its pitch is t/phi.
+ * se3_exp(xi) = screw_to_se3(s, c, phi, t) (verified); its pitch is t/phi.
  *
  * se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
  *
@@ -313,7 +314,7 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
  *
  * phi = |w|, s = w/phi, t = v.s and c = w x v/|w|^2 (eq. 1.32 for the screw
  * w + e v); phi may exceed pi.  With
- * xi = log(T) it is the screw axis of T (from_se3).
+ * xi = se3_log(T) it is the screw axis of T (se3_to_screw).
  *
  * phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
  *
@@ -328,19 +329,19 @@ void rbm_screw_to_twist_f(const float s[3], const float c[3], float phi, float t
  * (float: 1e11) give finite outputs; beyond, products may overflow to Inf or
  * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input. Returns 0 for a
- * regular result, 1 when no rotation (|w|^2 below the smallest normal number),
- * a pure translation: s = v/|v|, c = 0, phi = 0, t = |v|, 2 when the identity:
- * s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are finite either way for
- * finite input within the bound.
+ * regular result, 1 when no rotation (|w| below 1.5e-154, float: 1.1e-19:
+ * |w|^2 below the smallest normal number), a pure translation: s = v/|v|, c =
+ * 0, phi = 0, t = |v|, 2 when the identity: s = (0, 0, 1), c = 0, phi = 0, t =
+ * 0; the outputs are finite either way for finite input within the bound.
  *
  * rbm_twist_to_screw (double):
- *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
- *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   17 operations after CSE: no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   23 operations after CSE: no rotation: status 1 or 2 / a pure translation, status 1
  *   30 operations after CSE: rotation
  *
  * rbm_twist_to_screw_f (float):
- *   17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
- *   23 operations after CSE: no rotation: status 1 or 2 / regular
+ *   17 operations after CSE: no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   23 operations after CSE: no rotation: status 1 or 2 / a pure translation, status 1
  *   30 operations after CSE: rotation
  */
 #ifndef RBM_FLOAT_ONLY

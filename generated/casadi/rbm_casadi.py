@@ -5569,7 +5569,7 @@ def _line_point_distance():
     p_0 = p[0, 0]
     p_1 = p[1, 0]
     p_2 = p[2, 0]
-    inv_ = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L_0**2 + L_1**2 + L_2**2)))
+    inv_ = (1.0/ca.sqrt(ca.fmax(1e-120, L_0**2 + L_1**2 + L_2**2)))
     s_0 = L_0*inv_
     s_1 = L_1*inv_
     s_2 = L_2*inv_
@@ -5598,11 +5598,15 @@ def _line_distance():
     """rbm_line_distance: The distance between two lines, along their common normal (001 eq. 1.29).
 
     |(c2 − c1)·(s1 × s2)|/|s1 × s2| with c1, c2 of eq. 1.32: for lines, the dual
-    part −a sin α of L1·L2 over sin α; for parallel lines |s1 × (c2 − c1)|.
-    Dual vectors that are not lines are read through their axes.
+    part −a sin α of L1·L2 over sin α.  Its error grows like u |c2 − c1|/sin α
+    but never beyond |c2 − c1|, so it serves down to sin α = 4u; below, the
+    lines are parallel to working precision: |s1 × (c2 − c1)|.  Dual vectors
+    that are not lines are read through their axes.
 
-    Ill-conditioned for nearly parallel lines: the distance jumps from the
-    distance along the common normal to that of the parallel lines.
+    Along the common normal; for lines parallel to working precision (sin(alpha)
+    <= 4 u, u the unit roundoff), the distance of parallel lines. Ill-
+    conditioned for nearly parallel lines: the error grows like u |c2 - c1| /
+    sin(alpha), never beyond |c2 - c1|.
 
     L1: 6-vector
     L2: 6-vector
@@ -5626,14 +5630,14 @@ def _line_distance():
     L2_3 = L2[3, 0]
     L2_4 = L2[4, 0]
     L2_5 = L2[5, 0]
-    inv_1 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L1_0**2 + L1_1**2 + L1_2**2)))
+    inv_1 = (1.0/ca.sqrt(ca.fmax(1e-120, L1_0**2 + L1_1**2 + L1_2**2)))
     s1_0 = L1_0*inv_1
     s1_1 = L1_1*inv_1
     s1_2 = L1_2*inv_1
     w1_0 = L1_3*inv_1
     w1_1 = L1_4*inv_1
     w1_2 = L1_5*inv_1
-    inv_2 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L2_0**2 + L2_1**2 + L2_2**2)))
+    inv_2 = (1.0/ca.sqrt(ca.fmax(1e-120, L2_0**2 + L2_1**2 + L2_2**2)))
     s2_0 = L2_0*inv_2
     s2_1 = L2_1*inv_2
     s2_2 = L2_2*inv_2
@@ -5654,7 +5658,7 @@ def _line_distance():
     r1 = -c1_1 + c2_1
     r2 = -c1_2 + c2_2
     # not parallel
-    n2_pos = ca.if_else((n2 > 2.220446049250313e-16), n2, 1)
+    n2_pos = ca.if_else((n2 > 1.9721522630525295e-31), n2, 1)
     _branch1 = [ca.fabs(r0*x0 + r1*x1 + r2*x2)/ca.sqrt(n2_pos)]
     # parallel
     y0 = -r1*s1_2 + r2*s1_1
@@ -5664,10 +5668,10 @@ def _line_distance():
     # d = 0
     _branch3 = [0]
     # norm
-    d2_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16), (d2 > 0)), d2, 1)
+    d2_pos = ca.if_else(ca.logic_and((n2 <= 1.9721522630525295e-31), (d2 > 0)), d2, 1)
     _branch4 = [ca.sqrt(d2_pos)]
     _branch2 = _select([((d2 <= 0), _branch3)], _branch4)
-    _out = _select([((n2 > 2.220446049250313e-16), _branch1)], _branch2)
+    _out = _select([((n2 > 1.9721522630525295e-31), _branch1)], _branch2)
     d = _matrix(_out[0:1], 1, 1)
     return ca.Function("rbm_line_distance", [L1, L2], [d],
                        ["L1", "L2"], ["d"])
@@ -5724,16 +5728,18 @@ def _line_common_normal():
     """rbm_line_common_normal: The common normal N of two lines, and its feet p1 on L1, p2 on L2 (001 eq. 1.30).
 
     N = n + ε p1 × n (001 §1.4.2), with the lines scaled to unit directions.
-    Not parallel: n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
+    Not parallel (|s1 × s2|² > DBL_EPSILON, FLT_EPSILON in float): n = (s1 × s2)/|s1 × s2|; p_i = c_i + t_i s_i with
     t1 = ((r × s2)·x)/|x|², t2 = ((r × s1)·x)/|x|², x = s1 × s2, r = c2 − c1 (the
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
     distance of eq. 1.29–1.30.  Parallel (status 1): the normal through p1 = c1,
     L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
-    parallel and |p2 − p1|² ≤ ε² (|c1|² + |c2|²)): N = 0, p1 = c1, p2 its foot.
+    parallel and |p2 − p1|² ≤ DBL_EPSILON² (|c1|² + |c2|²) + DBL_MIN): N = 0,
+    p1 = c1, p2 its foot.
 
     N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
-    feet, and a = (p2 - p1).n is the signed distance of L1.L2 = cos(alpha) - eps
-    a sin(alpha).
+    feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
+    -a sin(alpha). The lines are parallel when |s1 x s2|^2 <= DBL_EPSILON |s1|^2
+    |s2|^2 (float: FLT_EPSILON).
 
     L1: 6-vector
     L2: 6-vector
@@ -5760,14 +5766,14 @@ def _line_common_normal():
     L2_3 = L2[3, 0]
     L2_4 = L2[4, 0]
     L2_5 = L2[5, 0]
-    inv_1 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L1_0**2 + L1_1**2 + L1_2**2)))
+    inv_1 = (1.0/ca.sqrt(ca.fmax(1e-120, L1_0**2 + L1_1**2 + L1_2**2)))
     s1_0 = L1_0*inv_1
     s1_1 = L1_1*inv_1
     s1_2 = L1_2*inv_1
     w1_0 = L1_3*inv_1
     w1_1 = L1_4*inv_1
     w1_2 = L1_5*inv_1
-    inv_2 = (1.0/ca.sqrt(ca.fmax(1.0000000000000002e-120, L2_0**2 + L2_1**2 + L2_2**2)))
+    inv_2 = (1.0/ca.sqrt(ca.fmax(1e-120, L2_0**2 + L2_1**2 + L2_2**2)))
     s2_0 = L2_0*inv_2
     s2_1 = L2_1*inv_2
     s2_2 = L2_2*inv_2
@@ -6015,7 +6021,7 @@ def _screw_to_line():
     """rbm_screw_to_line: The line L, magnitude m and pitch k of the screw S (001 eq. 1.31).
 
     S = m s + ε (m s0 + m k s): m = |v|, k the pitch, L = (s, s0) the line of
-    the axis (lines.normalize); 0 and status 1 where v = 0.
+    the axis (as line_normalize); 0 and status 1 where v = 0.
 
     S = screw_from_line(L, m, k); L is line_normalize(S).
 
@@ -6058,8 +6064,8 @@ screw_to_line = _screw_to_line()
 def _se3_to_screw():
     """rbm_se3_to_screw: The screw axis (s, c), angle φ and slide t of T, by Chasles' theorem (001 §1.5).
 
-    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π] (_screw).
-    (φ, s) from ω = log(R) (so3.log_with_cot, with k = (φ/2) cot(φ/2)),
+    s is unit, c the point of the axis closest to the origin, φ ∈ [0, π].
+    (φ, s) from ω = log(R) (as so3_log, with k = (φ/2) cot(φ/2)),
     t = s·d, and c from [R] c + d = c + t s (the corrected eq. 1.43), the
     corrected eq. 1.47 with b = tan(φ/2) s:
         c = ½ (cot(φ/2) s × d + d − (s·d) s) = (k ω × d + ½ (θ² d − (ω·d) ω))/θ²,
@@ -6069,7 +6075,8 @@ def _se3_to_screw():
     T x = R (x - c) + c + t s: the rotation by phi in [0, pi] about the line
     through c along the unit s, and the slide t along it; c is the axis' point
     closest to the origin. At phi = pi, (s, t) or (-s, -t). Ill-conditioned as
-    phi -> 0: c grows like |d|/phi.
+    phi -> 0: c grows like |d|/phi (an R within rounding of I, phi ~ 1e-16,
+    gives status 0 and such a c).
 
     T: 4x4 matrix, row-major T[4*i + j]
     s: 3-vector
@@ -6078,20 +6085,20 @@ def _se3_to_screw():
     t: scalar, written through the pointer
     status: scalar, returned
 
-    50 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / zero direction: status 1
-    60 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / regular
+    50 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    60 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / a pure translation, status 1
     82 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / rotation
-    52 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / zero direction: status 1
-    62 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / regular
+    52 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    62 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / no rotation: status 1 or 2 / a pure translation, status 1
     84 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / rotation
-    68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / zero direction: status 1
-    78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / regular
+    68 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    78 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / no rotation: status 1 or 2 / a pure translation, status 1
     100 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / rotation
-    69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / zero direction: status 1
-    79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / regular
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    79 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / no rotation: status 1 or 2 / a pure translation, status 1
     101 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / rotation
-    69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / zero direction: status 1
-    79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / regular
+    69 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    79 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / no rotation: status 1 or 2 / a pure translation, status 1
     101 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / rotation
     """
     T = ca.SX.sym("T", 4, 4)
@@ -6151,9 +6158,9 @@ def _se3_to_screw():
     theta2 = w0**2 + w1**2 + w2**2
     # no rotation: status 1 or 2
     d2 = T_03**2 + T_07**2 + T_11**2
-    # zero direction: status 1
+    # no translation either: the identity, status 2
     _branch13 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
-    # regular
+    # a pure translation, status 1
     d2_pos = ca.if_else(ca.logic_and((d2 >= 2.2250738585072014e-308), (theta2 < 2.2250738585072014e-308)), d2, 1)
     inv_d2 = (1.0/ca.sqrt(d2_pos))
     _branch14 = [T_03*inv_d2, T_07*inv_d2, T_11*inv_d2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
@@ -6313,7 +6320,7 @@ screw_z = _screw_z()
 def _screw_to_twist():
     """rbm_screw_to_twist: The twist ξ = (φ c × s + t s, φ s) of the screw motion (000 §3).
 
-    exp(ξ) = to_se3(s, c, φ, t) (verified); its pitch is t/φ.
+    se3_exp(ξ) = screw_to_se3(s, c, φ, t) (verified); its pitch is t/φ.
 
     se3_exp(xi) = screw_to_se3(s, c, phi, t); the pitch is t/phi.
 
@@ -6351,7 +6358,7 @@ def _twist_to_screw():
 
     φ = |ω|, s = ω/φ, t = v·s and c = ω × v/|ω|² (eq. 1.32 for the screw
     ω + ε v); φ may exceed π.  With
-    ξ = log(T) it is the screw axis of T (from_se3).
+    ξ = se3_log(T) it is the screw axis of T (se3_to_screw).
 
     phi = |w| may exceed pi; twist_to_screw(se3_log(T)) = se3_to_screw(T).
 
@@ -6362,8 +6369,8 @@ def _twist_to_screw():
     t: scalar, written through the pointer
     status: scalar, returned
 
-    17 operations after CSE: no rotation: status 1 or 2 / zero direction: status 1
-    27 operations after CSE: no rotation: status 1 or 2 / regular
+    17 operations after CSE: no rotation: status 1 or 2 / no translation either: the identity, status 2
+    27 operations after CSE: no rotation: status 1 or 2 / a pure translation, status 1
     32 operations after CSE: rotation
     """
     xi = ca.SX.sym("xi", 6, 1)
@@ -6377,9 +6384,9 @@ def _twist_to_screw():
     theta2 = xi_3**2 + xi_4**2 + xi_5**2
     # no rotation: status 1 or 2
     d2 = xi_0**2 + xi_1**2 + xi_2**2
-    # zero direction: status 1
+    # no translation either: the identity, status 2
     _branch2 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
-    # regular
+    # a pure translation, status 1
     d2_pos = ca.if_else(ca.logic_and((d2 >= 2.2250738585072014e-308), (theta2 < 2.2250738585072014e-308)), d2, 1)
     inv_d2 = (1.0/ca.sqrt(d2_pos))
     _branch3 = [inv_d2*xi_0, inv_d2*xi_1, inv_d2*xi_2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
