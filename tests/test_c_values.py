@@ -250,3 +250,18 @@ def test_documented_results_of_degenerate_input(clib, name, inputs, want, precis
     got = _flat(got).astype(float)
     tol = 8 * EPS[precision]
     assert np.allclose(got, want, rtol=0, atol=tol), (got, want)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_screw_of_the_identity(clib, precision):
+    """se3_to_screw(I) and twist_to_screw(0): status 2 and the documented
+    outputs of the oracle (the band samples meet status 0 and 1 only)."""
+    import oracle_lines
+    import rbm_casadi
+    inputs = {"se3_to_screw": np.eye(4).ravel(), "twist_to_screw": np.zeros(6)}
+    for name, x in inputs.items():
+        want = [float(v) for v in getattr(oracle_lines, name)(oracle.to_mp(x))]
+        got = np.concatenate([np.ravel(g) for g in clib[(name, precision)](x)])
+        assert list(got) == want, (name, precision)
+        out = getattr(rbm_casadi, name)(x.reshape(4, 4) if x.size == 16 else x)
+        assert [float(v) for o in out for v in np.ravel(np.array(o))] == want, name
