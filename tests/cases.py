@@ -25,7 +25,7 @@ import numpy as np
 import oracle
 import oracle_lines as lines
 import oracle_se3 as se3
-from harness import BANDS, BOUND, DTYPE, angle, rotation, rotation_vector
+from harness import BANDS, BOUND, DTYPE, _unit, angle, rotation, rotation_vector
 
 COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
          "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24, "tiny": 24}
@@ -524,11 +524,6 @@ CASES.update(SE3_CASES)
 # ----------------------------------------------------- lines and screws
 # sin α of the switches: line_common_normal's √ε, line_distance's 4u
 PARALLEL = {"double": (2.0 ** -26, 2.0 ** -51), "float": (2.0 ** -11.5, 2.0 ** -22)}
-
-
-def _unit(rng):
-    v = rng.normal(size=3)
-    return v / np.linalg.norm(v)
 
 
 def line(rng, dtype=np.float64):

@@ -16,6 +16,7 @@ from typing import Callable
 import sympy as sp
 
 from . import se3
+from .se3 import named
 from .functions import zero_if_finite
 from .piecewise import Block, Let, flat, leaf, select
 from .series import Precision
@@ -27,10 +28,6 @@ ONE = sp.Integer(1)
 def parts(L) -> tuple[sp.Matrix, sp.Matrix]:
     """(v, w): the real part (direction) and the dual part (moment) of L."""
     return sp.Matrix(L[:3]), sp.Matrix(L[3:])
-
-
-def named(prefix: str, n: int = 3) -> sp.Matrix:
-    return sp.Matrix(sp.symbols(f"{prefix}0:{n}", real=True))
 
 
 def epsilon(precision: Precision) -> sp.Rational:

@@ -14,7 +14,8 @@ from __future__ import annotations
 import sympy as sp
 
 from . import se3, so3
-from .lines import axis, named, unit_or_status, zeros
+from .lines import axis, unit_or_status, zeros
+from .se3 import named
 from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision
 

@@ -136,7 +136,8 @@ def log(T, precision: Precision) -> Block:
         Let(THETA2, (w.T * w)[0]), Choose((E,), so3.inverse_coefficient(THETA2, K, precision))])
 
 
-def named(prefix: str, n: int) -> sp.Matrix:
+def named(prefix: str, n: int = 3) -> sp.Matrix:
+    """Real symbols prefix0 … prefix{n-1}, as a column."""
     return sp.Matrix(sp.symbols(f"{prefix}0:{n}", real=True))
 
 
