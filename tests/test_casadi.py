@@ -230,10 +230,12 @@ def _on_the_group(name, R0_mp):
     return fun, lambda u: reference(oracle.so3_plus(R0_mp, u))
 
 
-# Rotations on the switch between two branches of rot_to_quat: two of w², x²,
-# y², z² equal and largest (the comparisons tr R = R_jj and R_ii = R_jj).
-SWITCHES = {"w = x": [1.0, 1.0, 0.3, -0.2], "x = y": [0.2, 1.0, -1.0, 0.4],
-            "y = z": [-0.3, 0.1, 1.0, 1.0], "w = z": [1.0, 0.25, -0.5, -1.0]}
+# Rotations on the switches between the branches of rot_to_quat, where R22 = 0
+# (w² + z² = x² + y²), R00 = R11 with R22 < 0 (x² = y²) or R00 + R11 = 0 with
+# R22 > 0 (w² = z²), and the pivots on either side.
+SWITCHES = {"R22 = 0, x or w": [1.0, 1.0, 0.3, 0.3], "R22 = 0, y or z": [0.3, 0.3, 1.0, 1.0],
+            "R00 = R11, x or y": [0.2, 1.0, -1.0, 0.4],
+            "R00 + R11 = 0, z or w": [1.0, 0.25, -0.5, -1.0]}
 
 
 @pytest.mark.parametrize("where", sorted(SWITCHES))

@@ -90,43 +90,41 @@ def from_rot(R, precision: Precision) -> Block:
     """q(R), the unit quaternion of a rotation matrix, w ≥ 0 (001 eq. 1.52–1.53).
 
     Shepperd's method, derived: products() gives 4 q_i q_j as linear forms
-    in R.  The branch k is the
-    largest of 4w², 4x², 4y², 4z² (they sum to 4, so it is at least 1): 4w²
-    is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
-    (4q_0² − 4q_j² = 2(tr R − R_jj), 4q_i² − 4q_j² = 2(R_ii − R_jj), verified).
-    Then t = 4 q_k², q_k = t s and q_j = 4 q_k q_j · s with s = ±1/(2√t),
-    the sign that of 4 q_k w, so that w ≥ 0.
+    in R.  The pivot k needs 4q_k² ≥ 1, that is |q_k| ≥ ½; the largest of
+    4w², 4x², 4y², 4z² is one (they sum to 4), and two comparisons of the
+    diagonal find one (Day's branching):
+    4x² − 1 = (R00 − R11) − R22 when R22 < 0 and R00 > R11,
+    4y² − 1 = (R11 − R00) − R22 when R22 < 0 otherwise,
+    4z² − 1 = R22 − a when R22 ≥ 0 and a = R00 + R11 < 0,
+    4w² − 1 = a + R22 otherwise, each a sum of terms the conditions make
+    non-negative (verified).  Then t = 4 q_k², q_k = t s and
+    q_j = 4 q_k q_j · s with s = ±1/(2√t), the sign that of 4 q_k w, so that
+    w ≥ 0.
 
     No clamp is needed: for any finite matrix within the finite bound, the
-    rounded t of the branch taken is at least 1, so |s| ≤ 1/2, in the
-    printed order t = ((R_kk − R_ii) − R_jj) + 1 (t = tr R + 1 for w).  For
-    w, tr R ≥ R_jj for each j: were all three negative, their rounded sum
-    would be below the largest of them, so tr R ≥ 0.  For k = x, y or z,
-    R_kk is the largest diagonal entry and a = fl(R_kk − R_ii) ≥ 0: if R_ii ≤ 0,
-    a ≥ R_kk ≥ R_jj and fl(a − R_jj) ≥ 0; if R_jj ≤ 0, fl(a − R_jj) ≥ a ≥ 0;
-    otherwise all three are positive, the rounded trace is at least each of
-    them, and the branch of w would have been taken.
+    rounded t of the branch taken is at least 1, so |s| ≤ 1/2.  Rounding is
+    monotonic, and each partial sum of t's terms, in any order, is at least
+    one of its terms that the conditions make non-negative (fl(R00 − R11) > 0
+    when R00 > R11, and so on), plus the others, which are non-negative.
     """
     P, Rsym = products()
     P = [[e.xreplace(dict(zip(Rsym, R))) for e in row] for row in P]
-    tr, t, s = sp.symbols("trace t s", real=True)
+    a, t, s = sp.symbols("a t s", real=True)
 
     def branch(k):
-        # 4w² = 1 + tr R, with the trace the conditions computed
-        lets = [Let(t, P[0][0].subs(R[0, 0], tr - R[1, 1] - R[2, 2]) if k == 0 else P[k][k],
-                    safe=sp.Integer(1))]
+        # 4z², 4w² read R00 + R11 as a, the sum the condition compared
+        pivot = P[k][k] if k in (1, 2) else P[k][k].subs(R[0, 0], a - R[1, 1])
         signed_half = sp.Rational(1, 2) if k == 0 else copysign(sp.Rational(1, 2), P[k][0])
-        lets.append(Let(s, signed_half / sp.sqrt(t)))   # the sign of a constant: 2 operations
-        q = [t * s if j == k else P[k][j] * s for j in range(4)]
-        return leaf(q, lets=lets)
+        lets = [Let(t, sp.expand(pivot), safe=sp.Integer(1)),
+                Let(s, signed_half / sp.sqrt(t))]   # the sign of a constant: 2 operations
+        return leaf([t * s if j == k else P[k][j] * s for j in range(4)], lets=lets)
 
-    d = [R[i, i] for i in range(3)]
     return select(
-        (sp.And(*[tr >= x for x in d]), branch(0), "w^2 largest"),
-        (sp.And(d[0] >= d[1], d[0] >= d[2]), branch(1), "x^2 largest"),
-        (d[1] >= d[2], branch(2), "y^2 largest"),
-        (sp.true, branch(3), "z^2 largest"),
-        lets=[Let(tr, R.trace())])
+        (R[2, 2] < 0, select((R[0, 0] > R[1, 1], branch(1), "x: R00 > R11"),
+                             (sp.true, branch(2), "y: R11 >= R00")), "R22 < 0"),
+        (sp.true, select((a < 0, branch(3), "z: R00 + R11 < 0"),
+                         (sp.true, branch(0), "w: R00 + R11 >= 0"),
+                         lets=[Let(a, R[0, 0] + R[1, 1])]), "R22 >= 0"))
 
 
 def normalize(q, precision: Precision) -> Block:

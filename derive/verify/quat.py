@@ -95,31 +95,50 @@ def _products_residual():
     return [P4[i][j].xreplace(env) - 4 * C[i] * C[j] / n2(C) for i in range(4) for j in range(4)]
 
 
-def _branch_conditions_residual():
-    """(4 c0² − 4 c_j²)/|q|² = 2 (tr R − R_jj) and (4 c_i² − 4 c_j²)/|q|² =
-    2 (R_ii − R_jj) at R = R(q); and each relation `a ≥ b` of the emitted
-    condition of branch k (k = 0 … 2: w, x, y) is a − b = 2 (c_k² − c_j²)/|q|²,
-    one for each j > k (the earlier branches, not taken, give c_k² > c_j² for
-    j < k): the branch taken is that of the largest |c_k|."""
+def _margin(relation, holds: bool):
+    """m with m ≥ 0 wherever `relation` holds (or, holds=False, fails)."""
+    if isinstance(relation, (sp.GreaterThan, sp.StrictGreaterThan)):
+        m = relation.lhs - relation.rhs
+    elif isinstance(relation, (sp.LessThan, sp.StrictLessThan)):
+        m = relation.rhs - relation.lhs
+    else:
+        raise AssertionError(f"a branch condition other than a comparison: {relation}")
+    return m if holds else -m
+
+
+def _paths(block, margins=(), lets=()):
+    """(margins, lets, result) on every way through the block: the margins of
+    the conditions that hold there, those of the earlier branches negated."""
+    lets = lets + block.lets
+    if block.result is not None:
+        yield margins, lets, block.result
+        return
+    failed = ()
+    for b in block.branches:
+        here = () if b.condition is sp.true else (_margin(b.condition, True),)
+        yield from _paths(b.body, margins + failed + here, lets)
+        failed += () if b.condition is sp.true else (_margin(b.condition, False),)
+
+
+def _pivot_residual():
+    """On the way to each branch of rot_to_quat, at R = R(q): t = 4 q_k²/|q|²
+    for its pivot k, and t − 1 is the sum of the margins of the conditions on
+    the way (each ≥ 0 there), so that |q_k| ≥ |q|/2."""
     R = rot(C)
-    out = []
-    for j in range(3):
-        out.append((4 * C[0]**2 - 4 * C[j + 1]**2) / n2(C) - 2 * (R.trace() - R[j, j]))
-        for i in range(3):
-            out.append((4 * C[i + 1]**2 - 4 * C[j + 1]**2) / n2(C) - 2 * (R[i, i] - R[j, j]))
+    out, pivots = [], set()
     block = quat.from_rot(R_SYM, PRECISIONS[0])
-    env = {let.symbol: let.value for let in block.lets} | dict(zip(R_SYM, R))   # the trace
-    for kk, branch in enumerate(block.branches[:3]):
-        cond = branch.condition
-        relations = list(cond.args) if isinstance(cond, sp.And) else [cond]
-        if not all(isinstance(r, (sp.GreaterThan, sp.LessThan)) for r in relations):
-            return [sp.Symbol(f"branch_{kk}_has_a_relation_other_than_ge")]
-        got = [sp.cancel((r.gts - r.lts).xreplace(env).xreplace(env)) for r in relations]
-        want = [sp.cancel(2 * (C[kk]**2 - C[j]**2) / n2(C)) for j in range(kk + 1, 4)]
-        if len(got) != len(want):
-            return [sp.Symbol(f"branch_{kk}_has_{len(got)}_relations_not_{len(want)}")]
-        for w in want:              # each wanted difference is one of the relations
-            out.append(min((g - w for g in got), key=lambda d: sp.cancel(d) != 0))
+    for margins, lets, result in _paths(block):
+        env = dict(zip(R_SYM, R))
+        for let in lets:
+            env[let.symbol] = sp.sympify(let.value).xreplace(env)
+        t = next(let.symbol for let in lets if let.symbol.name == "t")
+        k = next(j for j, e in enumerate(result) if sp.simplify(e / t).free_symbols <= {
+            let.symbol for let in lets if let.symbol.name == "s"})
+        pivots.add(k)
+        out.append(sp.cancel(env[t] - 4 * C[k]**2 / n2(C)))
+        out.append(sp.cancel(env[t] - 1 - sum(m.xreplace(env) for m in margins)))
+    if pivots != {0, 1, 2, 3}:
+        return [sp.Symbol(f"pivots_{sorted(pivots)}_not_all_four")]
     return out
 
 
@@ -251,9 +270,9 @@ IDENTITIES = (
              lambda: [rot(exp_closed_quat(s)) - exp_closed(s) for s in AXES_AT]),
     identity("rot_to_quat_products", "products() at R(q) = 4 q_i q_j / |q|²", "001 eq. 1.53",
              "exact", _products_residual),
-    identity("rot_to_quat_branch_conditions", "4w² − 4q_j² = 2 (tr R − R_jj), "
-             "4q_i² − 4q_j² = 2 (R_ii − R_jj): the branch taken is the largest",
-             "001 eq. 1.53", "exact", _branch_conditions_residual),
+    identity("rot_to_quat_pivot", "t = 4 q_k² and t − 1 = the sum of the margins of the "
+             "conditions on the way to branch k: |q_k| ≥ ½ wherever it is taken",
+             "001 eq. 1.53", "exact", _pivot_residual),
     identity("rot_to_quat_inverts_to_rot", "rot_to_quat(R(q)) = ±q/|q|, w ≥ 0, every branch, "
              "within 4u", "001 eq. 1.53", "numeric", _rot_to_quat_error, tol=4),
     identity("quat_log_inverts_quat_exp", "log(k exp ω) = ω, |ω| < π, every branch, within 4u",

@@ -657,22 +657,22 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
 /* rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w >= 0 (001 eq. 1.52-1.53).
  *
  * Shepperd's method, derived: products() gives 4 q_i q_j as linear forms
- * in R.  The branch k is the
- * largest of 4w^2, 4x^2, 4y^2, 4z^2 (they sum to 4, so it is at least 1): 4w^2
- * is the largest when tr R >= R_jj for each j, 4x^2 when R00 >= R11, R22, ...
- * (4q_0^2 - 4q_j^2 = 2(tr R - R_jj), 4q_i^2 - 4q_j^2 = 2(R_ii - R_jj), verified).
- * Then t = 4 q_k^2, q_k = t s and q_j = 4 q_k q_j . s with s = +/-1/(2sqrt t),
- * the sign that of 4 q_k w, so that w >= 0.
+ * in R.  The pivot k needs 4q_k^2 >= 1, that is |q_k| >= 1/2 ; the largest of
+ * 4w^2, 4x^2, 4y^2, 4z^2 is one (they sum to 4), and two comparisons of the
+ * diagonal find one (Day's branching):
+ * 4x^2 - 1 = (R00 - R11) - R22 when R22 < 0 and R00 > R11,
+ * 4y^2 - 1 = (R11 - R00) - R22 when R22 < 0 otherwise,
+ * 4z^2 - 1 = R22 - a when R22 >= 0 and a = R00 + R11 < 0,
+ * 4w^2 - 1 = a + R22 otherwise, each a sum of terms the conditions make
+ * non-negative (verified).  Then t = 4 q_k^2, q_k = t s and
+ * q_j = 4 q_k q_j . s with s = +/-1/(2sqrt t), the sign that of 4 q_k w, so that
+ * w >= 0.
  *
  * No clamp is needed: for any finite matrix within the finite bound, the
- * rounded t of the branch taken is at least 1, so |s| <= 1/2, in the
- * printed order t = ((R_kk - R_ii) - R_jj) + 1 (t = tr R + 1 for w).  For
- * w, tr R >= R_jj for each j: were all three negative, their rounded sum
- * would be below the largest of them, so tr R >= 0.  For k = x, y or z,
- * R_kk is the largest diagonal entry and a = fl(R_kk - R_ii) >= 0: if R_ii <= 0,
- * a >= R_kk >= R_jj and fl(a - R_jj) >= 0; if R_jj <= 0, fl(a - R_jj) >= a >= 0;
- * otherwise all three are positive, the rounded trace is at least each of
- * them, and the branch of w would have been taken.
+ * rounded t of the branch taken is at least 1, so |s| <= 1/2.  Rounding is
+ * monotonic, and each partial sum of t's terms, in any order, is at least
+ * one of its terms that the conditions make non-negative (fl(R00 - R11) > 0
+ * when R00 > R11, and so on), plus the others, which are non-negative.
  *
  * Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
  *
@@ -689,16 +689,16 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  * ordinary input.
  *
  * rbm_rot_to_quat (double):
- *   18 operations after CSE: w^2 largest
- *   24 operations after CSE: x^2 largest
- *   25 operations after CSE: y^2 largest
- *   25 operations after CSE: z^2 largest
+ *   16 operations after CSE: R22 < 0 / x: R00 > R11
+ *   16 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
  *
  * rbm_rot_to_quat_f (float):
- *   18 operations after CSE: w^2 largest
- *   24 operations after CSE: x^2 largest
- *   25 operations after CSE: y^2 largest
- *   25 operations after CSE: z^2 largest
+ *   16 operations after CSE: R22 < 0 / x: R00 > R11
+ *   16 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);

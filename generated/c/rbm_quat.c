@@ -93,39 +93,45 @@ void rbm_rot_to_quat(const double R[9], double q[4])
     const double R_6 = R[6];
     const double R_7 = R[7];
     const double R_8 = R[8];
-    const double trace = R_0 + R_4 + R_8;
-    if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
-        /* w^2 largest */
-        const double t = trace + 1.0;
-        const double s = 0.5/sqrt(t);
-        q[0] = s*t;
-        q[1] = s*(R_7 - R_5);
-        q[2] = s*(R_2 - R_6);
-        q[3] = s*(R_3 - R_1);
-    } else if (R_0 >= R_4 && R_0 >= R_8) {
-        /* x^2 largest */
-        const double t = R_0 - R_4 - R_8 + 1.0;
-        const double s = copysign(0.5, R_7 - R_5)/sqrt(t);
-        q[0] = s*(R_7 - R_5);
-        q[1] = s*t;
-        q[2] = s*(R_1 + R_3);
-        q[3] = s*(R_2 + R_6);
-    } else if (R_4 >= R_8) {
-        /* y^2 largest */
-        const double t = R_4 - R_0 - R_8 + 1.0;
-        const double s = copysign(0.5, R_2 - R_6)/sqrt(t);
-        q[0] = s*(R_2 - R_6);
-        q[1] = s*(R_1 + R_3);
-        q[2] = s*t;
-        q[3] = s*(R_5 + R_7);
+    if (R_8 < 0.0) {
+        /* R22 < 0 */
+        if (R_0 > R_4) {
+            /* x: R00 > R11 */
+            const double t = R_0 - R_4 - R_8 + 1.0;
+            const double s = copysign(0.5, R_7 - R_5)/sqrt(t);
+            q[0] = s*(R_7 - R_5);
+            q[1] = s*t;
+            q[2] = s*(R_1 + R_3);
+            q[3] = s*(R_2 + R_6);
+        } else {
+            /* y: R11 >= R00 */
+            const double t = R_4 - R_0 - R_8 + 1.0;
+            const double s = copysign(0.5, R_2 - R_6)/sqrt(t);
+            q[0] = s*(R_2 - R_6);
+            q[1] = s*(R_1 + R_3);
+            q[2] = s*t;
+            q[3] = s*(R_5 + R_7);
+        }
     } else {
-        /* z^2 largest */
-        const double t = R_8 - R_0 - R_4 + 1.0;
-        const double s = copysign(0.5, R_3 - R_1)/sqrt(t);
-        q[0] = s*(R_3 - R_1);
-        q[1] = s*(R_2 + R_6);
-        q[2] = s*(R_5 + R_7);
-        q[3] = s*t;
+        /* R22 >= 0 */
+        const double a = R_0 + R_4;
+        if (a < 0.0) {
+            /* z: R00 + R11 < 0 */
+            const double t = R_8 - a + 1.0;
+            const double s = copysign(0.5, R_3 - R_1)/sqrt(t);
+            q[0] = s*(R_3 - R_1);
+            q[1] = s*(R_2 + R_6);
+            q[2] = s*(R_5 + R_7);
+            q[3] = s*t;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const double t = R_8 + a + 1.0;
+            const double s = 0.5/sqrt(t);
+            q[0] = s*t;
+            q[1] = s*(R_7 - R_5);
+            q[2] = s*(R_2 - R_6);
+            q[3] = s*(R_3 - R_1);
+        }
     }
 }
 #endif
@@ -142,39 +148,45 @@ void rbm_rot_to_quat_f(const float R[9], float q[4])
     const float R_6 = R[6];
     const float R_7 = R[7];
     const float R_8 = R[8];
-    const float trace = R_0 + R_4 + R_8;
-    if (trace >= R_0 && trace >= R_4 && trace >= R_8) {
-        /* w^2 largest */
-        const float t = trace + 1.0F;
-        const float s = 0.5F/sqrtf(t);
-        q[0] = s*t;
-        q[1] = s*(R_7 - R_5);
-        q[2] = s*(R_2 - R_6);
-        q[3] = s*(R_3 - R_1);
-    } else if (R_0 >= R_4 && R_0 >= R_8) {
-        /* x^2 largest */
-        const float t = R_0 - R_4 - R_8 + 1.0F;
-        const float s = copysignf(0.5F, R_7 - R_5)/sqrtf(t);
-        q[0] = s*(R_7 - R_5);
-        q[1] = s*t;
-        q[2] = s*(R_1 + R_3);
-        q[3] = s*(R_2 + R_6);
-    } else if (R_4 >= R_8) {
-        /* y^2 largest */
-        const float t = R_4 - R_0 - R_8 + 1.0F;
-        const float s = copysignf(0.5F, R_2 - R_6)/sqrtf(t);
-        q[0] = s*(R_2 - R_6);
-        q[1] = s*(R_1 + R_3);
-        q[2] = s*t;
-        q[3] = s*(R_5 + R_7);
+    if (R_8 < 0.0F) {
+        /* R22 < 0 */
+        if (R_0 > R_4) {
+            /* x: R00 > R11 */
+            const float t = R_0 - R_4 - R_8 + 1.0F;
+            const float s = copysignf(0.5F, R_7 - R_5)/sqrtf(t);
+            q[0] = s*(R_7 - R_5);
+            q[1] = s*t;
+            q[2] = s*(R_1 + R_3);
+            q[3] = s*(R_2 + R_6);
+        } else {
+            /* y: R11 >= R00 */
+            const float t = R_4 - R_0 - R_8 + 1.0F;
+            const float s = copysignf(0.5F, R_2 - R_6)/sqrtf(t);
+            q[0] = s*(R_2 - R_6);
+            q[1] = s*(R_1 + R_3);
+            q[2] = s*t;
+            q[3] = s*(R_5 + R_7);
+        }
     } else {
-        /* z^2 largest */
-        const float t = R_8 - R_0 - R_4 + 1.0F;
-        const float s = copysignf(0.5F, R_3 - R_1)/sqrtf(t);
-        q[0] = s*(R_3 - R_1);
-        q[1] = s*(R_2 + R_6);
-        q[2] = s*(R_5 + R_7);
-        q[3] = s*t;
+        /* R22 >= 0 */
+        const float a = R_0 + R_4;
+        if (a < 0.0F) {
+            /* z: R00 + R11 < 0 */
+            const float t = R_8 - a + 1.0F;
+            const float s = copysignf(0.5F, R_3 - R_1)/sqrtf(t);
+            q[0] = s*(R_3 - R_1);
+            q[1] = s*(R_2 + R_6);
+            q[2] = s*(R_5 + R_7);
+            q[3] = s*t;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const float t = R_8 + a + 1.0F;
+            const float s = 0.5F/sqrtf(t);
+            q[0] = s*t;
+            q[1] = s*(R_7 - R_5);
+            q[2] = s*(R_2 - R_6);
+            q[3] = s*(R_3 - R_1);
+        }
     }
 }
 

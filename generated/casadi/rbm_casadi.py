@@ -1194,32 +1194,32 @@ def _rot_to_quat():
     """rbm_rot_to_quat: q(R), the unit quaternion of a rotation matrix, w ≥ 0 (001 eq. 1.52–1.53).
 
     Shepperd's method, derived: products() gives 4 q_i q_j as linear forms
-    in R.  The branch k is the
-    largest of 4w², 4x², 4y², 4z² (they sum to 4, so it is at least 1): 4w²
-    is the largest when tr R ≥ R_jj for each j, 4x² when R00 ≥ R11, R22, …
-    (4q_0² − 4q_j² = 2(tr R − R_jj), 4q_i² − 4q_j² = 2(R_ii − R_jj), verified).
-    Then t = 4 q_k², q_k = t s and q_j = 4 q_k q_j · s with s = ±1/(2√t),
-    the sign that of 4 q_k w, so that w ≥ 0.
+    in R.  The pivot k needs 4q_k² ≥ 1, that is |q_k| ≥ ½; the largest of
+    4w², 4x², 4y², 4z² is one (they sum to 4), and two comparisons of the
+    diagonal find one (Day's branching):
+    4x² − 1 = (R00 − R11) − R22 when R22 < 0 and R00 > R11,
+    4y² − 1 = (R11 − R00) − R22 when R22 < 0 otherwise,
+    4z² − 1 = R22 − a when R22 ≥ 0 and a = R00 + R11 < 0,
+    4w² − 1 = a + R22 otherwise, each a sum of terms the conditions make
+    non-negative (verified).  Then t = 4 q_k², q_k = t s and
+    q_j = 4 q_k q_j · s with s = ±1/(2√t), the sign that of 4 q_k w, so that
+    w ≥ 0.
 
     No clamp is needed: for any finite matrix within the finite bound, the
-    rounded t of the branch taken is at least 1, so |s| ≤ 1/2, in the
-    printed order t = ((R_kk − R_ii) − R_jj) + 1 (t = tr R + 1 for w).  For
-    w, tr R ≥ R_jj for each j: were all three negative, their rounded sum
-    would be below the largest of them, so tr R ≥ 0.  For k = x, y or z,
-    R_kk is the largest diagonal entry and a = fl(R_kk − R_ii) ≥ 0: if R_ii ≤ 0,
-    a ≥ R_kk ≥ R_jj and fl(a − R_jj) ≥ 0; if R_jj ≤ 0, fl(a − R_jj) ≥ a ≥ 0;
-    otherwise all three are positive, the rounded trace is at least each of
-    them, and the branch of w would have been taken.
+    rounded t of the branch taken is at least 1, so |s| ≤ 1/2.  Rounding is
+    monotonic, and each partial sum of t's terms, in any order, is at least
+    one of its terms that the conditions make non-negative (fl(R00 − R11) > 0
+    when R00 > R11, and so on), plus the others, which are non-negative.
 
     Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
 
     R: 3x3 matrix, row-major R[3*i + j]
     q: 4-vector
 
-    24 operations after CSE: w^2 largest
-    34 operations after CSE: x^2 largest
-    37 operations after CSE: y^2 largest
-    37 operations after CSE: z^2 largest
+    20 operations after CSE: R22 < 0 / x: R00 > R11
+    20 operations after CSE: R22 < 0 / y: R11 >= R00
+    20 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+    19 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
     """
     R = ca.SX.sym("R", 3, 3)
     R_0 = R[0, 0]
@@ -1231,24 +1231,28 @@ def _rot_to_quat():
     R_6 = R[2, 0]
     R_7 = R[2, 1]
     R_8 = R[2, 2]
-    trace = R_0 + R_4 + R_8
-    # w^2 largest
-    t = ca.if_else(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), trace + 1, 1)
-    s = 0.5*(1.0/ca.sqrt(t))
-    _branch1 = [s*t, s*(-R_5 + R_7), s*(R_2 - R_6), s*(-R_1 + R_3)]
-    # x^2 largest
-    t = ca.if_else(ca.logic_and(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), R_0 - R_4 - R_8 + 1, 1)
+    # R22 < 0
+    # x: R00 > R11
+    t = ca.if_else(ca.logic_and((R_0 > R_4), (R_8 < 0)), R_0 - R_4 - R_8 + 1, 1)
     s = ca.copysign(0.5, -R_5 + R_7)/ca.sqrt(t)
     _branch2 = [s*(-R_5 + R_7), s*t, s*(R_1 + R_3), s*(R_2 + R_6)]
-    # y^2 largest
-    t = ca.if_else(ca.logic_and(ca.logic_and((R_4 >= R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 + R_4 - R_8 + 1, 1)
+    # y: R11 >= R00
+    t = ca.if_else(ca.logic_and((R_0 <= R_4), (R_8 < 0)), -R_0 + R_4 - R_8 + 1, 1)
     s = ca.copysign(0.5, R_2 - R_6)/ca.sqrt(t)
     _branch3 = [s*(R_2 - R_6), s*(R_1 + R_3), s*t, s*(R_5 + R_7)]
-    # z^2 largest
-    t = ca.if_else(ca.logic_and(ca.logic_and((R_4 < R_8), ca.logic_not(ca.logic_and((R_0 >= R_4), (R_0 >= R_8)))), ca.logic_not(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)))), -R_0 - R_4 + R_8 + 1, 1)
+    _branch1 = _select([((R_0 > R_4), _branch2)], _branch3)
+    # R22 >= 0
+    a = R_0 + R_4
+    # z: R00 + R11 < 0
+    t = ca.if_else(ca.logic_and((R_8 >= 0), (a < 0)), R_8 - a + 1, 1)
     s = ca.copysign(0.5, -R_1 + R_3)/ca.sqrt(t)
-    _branch4 = [s*(-R_1 + R_3), s*(R_2 + R_6), s*(R_5 + R_7), s*t]
-    _out = _select([(ca.logic_and(ca.logic_and((trace >= R_0), (trace >= R_4)), (trace >= R_8)), _branch1), (ca.logic_and((R_0 >= R_4), (R_0 >= R_8)), _branch2), ((R_4 >= R_8), _branch3)], _branch4)
+    _branch5 = [s*(-R_1 + R_3), s*(R_2 + R_6), s*(R_5 + R_7), s*t]
+    # w: R00 + R11 >= 0
+    t = ca.if_else(ca.logic_and((R_8 >= 0), (a >= 0)), R_8 + a + 1, 1)
+    s = 0.5*(1.0/ca.sqrt(t))
+    _branch6 = [s*t, s*(-R_5 + R_7), s*(R_2 - R_6), s*(-R_1 + R_3)]
+    _branch4 = _select([((a < 0), _branch5)], _branch6)
+    _out = _select([((R_8 < 0), _branch1)], _branch4)
     q = _matrix(_out[0:4], 4, 1)
     return ca.Function("rbm_rot_to_quat", [R], [q],
                        ["R"], ["q"])
