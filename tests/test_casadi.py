@@ -18,8 +18,9 @@ from harness import BOUND, ROOT, functions, record
 
 SPECS = {f.name: f for f in functions()}
 # 0, tiny, around the Taylor switch points (θ ≈ 8.5e-3 for log, 1.16e-2 for
-# exp), regular, near π; near π each axis makes another diagonal entry the largest.
-ANGLES = [0.0, 1e-8, 1e-6, 1e-4, 8.4e-3, 8.6e-3, 1.15e-2, 1.17e-2, 1.0]
+# exp, 1.8e-2 for c, the left Jacobian's W² coefficient), regular, near π;
+# near π each axis makes another diagonal entry the largest.
+ANGLES = [0.0, 1e-8, 1e-6, 1e-4, 8.4e-3, 8.6e-3, 1.15e-2, 1.17e-2, 1.79e-2, 1.81e-2, 1.0]
 NEAR_PI = [math.pi - 1e-4, math.pi - 1e-6]
 AXES = [np.array([6.0, -3.0, 2.0]) / 7.0, np.array([2.0, 6.0, -3.0]) / 7.0,
         np.array([2.0, -3.0, 6.0]) / 7.0]

@@ -462,12 +462,22 @@ def jacobian_small_series(symbols: tuple, precision: Precision):
     return taylor_branch(tuple(forms[s] for s in symbols), theta, SMALL_TERMS, precision)
 
 
+@lru_cache(maxsize=None)
+def left_series(precision: Precision):
+    """The Taylor branch of c(θ) near 0 (series.py), for CasADi."""
+    return small_series((jacobian_closed_forms()[C],), theta, precision)
+
+
 def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
     """The functions `symbols` of θ² = x: polynomials for θ < 3.2 (in C
     shorter ones near 0), the closed branch beyond (which reads a, b, q,
-    cos h and c)."""
-    series = jacobian_series(symbols, precision)
-    closed = jacobian_closed_branch()
+    cos h and c); c alone in CasADi: its series near 0 only."""
+    if precision.derivatives and symbols == (C,):
+        # c alone in CasADi: as e, a short series near 0, then the closed form;
+        # its cancellation, about u/θ² in c, every use multiplies by W² (size θ²)
+        return _series_or_over_theta2(x, left_series(precision), 1 - A,
+                                      "(1 - a) / theta^2")
+    series, closed = jacobian_series(symbols, precision), jacobian_closed_branch()
     near = jacobian_small_series(symbols, precision)
     return select(
         *_near_zero_branch(x, precision, [near.polynomial(i, x) for i in range(len(symbols))],
@@ -488,12 +498,16 @@ def inverse_coefficient(x, k, precision: Precision) -> Block:
     """e = (1 − k)/θ² from θ² = x and k = (θ/2) cot(θ/2); for small θ its
     series.  The cancellation in 1 − k costs an absolute error of about u/θ²
     in e, which the Jacobians multiply by W² (size θ²): u in every entry."""
-    series = inverse_series(precision)
+    return _series_or_over_theta2(x, inverse_series(precision), 1 - k,
+                                  "(1 - (theta/2) cot(theta/2)) / theta^2")
+
+
+def _series_or_over_theta2(x, series, numerator, label: str) -> Block:
+    """series near 0, numerator/θ² beyond, θ² = x (safe where not taken)."""
     xp = sp.Symbol("theta2_inv", real=True)
     return select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("theta^2")),
-        (sp.true, leaf(((1 - k) / xp,), lets=[Let(xp, x, safe=series.x_switch)]),
-         "(1 - (theta/2) cot(theta/2)) / theta^2"))
+        (sp.true, leaf((numerator / xp,), lets=[Let(xp, x, safe=series.x_switch)]), label))
 
 
 def jac_left(w, precision: Precision) -> Block:

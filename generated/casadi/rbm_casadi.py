@@ -685,10 +685,10 @@ def _so3_jac_left():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    43 operations after CSE: sin and cos of theta/2 / closed form
+    54 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    43 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -705,11 +705,12 @@ def _so3_jac_left():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     ww00 = w_0**2
     ww01 = w_0*w_1
@@ -741,10 +742,10 @@ def _so3_jac_right():
     w: 3-vector
     J: 3x3 matrix, row-major J[3*i + j]
 
-    74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    43 operations after CSE: sin and cos of theta/2 / closed form
+    54 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    43 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
     w = ca.SX.sym("w", 3, 1)
     w_0 = w[0, 0]
@@ -761,11 +762,12 @@ def _so3_jac_right():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     ww00 = w_0**2
     ww01 = w_0*w_1
@@ -918,10 +920,10 @@ def _so3_plus_jac():
     J_R: 3x3 matrix, row-major J_R[3*i + j]
     J_w: 3x3 matrix, row-major J_w[3*i + j]
 
-    94 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    70 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    63 operations after CSE: sin and cos of theta/2 / closed form
+    74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    70 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    67 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    63 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
     R = ca.SX.sym("R", 3, 3)
     w = ca.SX.sym("w", 3, 1)
@@ -939,11 +941,12 @@ def _so3_plus_jac():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     ww00 = w_0**2
     ww01 = w_0*w_1
@@ -3713,10 +3716,10 @@ def _se3_exp():
     xi: 6-vector
     T: 4x4 matrix, row-major T[4*i + j]
 
-    104 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    80 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    97 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    73 operations after CSE: sin and cos of theta/2 / closed form
+    84 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    80 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    77 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    73 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -3736,11 +3739,12 @@ def _se3_exp():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     ww00 = xi_3**2
     ww01 = xi_3*xi_4
@@ -3869,10 +3873,10 @@ def _se3_plus():
     xi: 6-vector
     Tn: 4x4 matrix, row-major Tn[4*i + j]
 
-    170 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    146 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    163 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    139 operations after CSE: sin and cos of theta/2 / closed form
+    150 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    146 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    143 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    139 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
     T = ca.SX.sym("T", 4, 4)
     xi = ca.SX.sym("xi", 6, 1)
@@ -3905,11 +3909,12 @@ def _se3_plus():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     ww00 = xi_3**2
     ww01 = xi_3*xi_4
@@ -4213,46 +4218,46 @@ def _se3_interp():
     s: scalar
     T: 4x4 matrix, row-major T[4*i + j]
 
-    341 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    334 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    337 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    313 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    330 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    343 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    336 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    339 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    315 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    332 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    359 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    352 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    355 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    331 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    348 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    324 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    360 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    353 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    356 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    332 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    349 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    325 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
-    360 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    353 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form
-    356 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    332 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form
-    349 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    325 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+    321 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    314 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    313 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    323 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    316 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    315 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    339 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    331 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    324 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    340 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    333 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    325 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    340 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    333 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    332 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
+    329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    325 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     """
     T1 = ca.SX.sym("T1", 4, 4)
     T2 = ca.SX.sym("T2", 4, 4)
@@ -4358,11 +4363,12 @@ def _se3_interp():
     q, cos_half, = _chosen16
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch20 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch21 = [(1 - a)/theta2]
-    _chosen19 = _select([((theta2 < 10.24), _branch20)], _branch21)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch20 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch21 = [(1 - a)/theta2_inv]
+    _chosen19 = _select([((theta2 < 0.000324), _branch20)], _branch21)
     c, = _chosen19
     ww00 = s_0**2*xi3**2
     ww01 = s_0**2*xi3*xi4
@@ -4410,14 +4416,14 @@ def _se3_jac_left():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
-    295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    226 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    282 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    237 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form
+    275 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    230 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    271 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    226 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4437,11 +4443,12 @@ def _se3_jac_left():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
@@ -4500,14 +4507,14 @@ def _se3_jac_right():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
-    295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    226 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    282 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    237 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form
+    275 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    230 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    271 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    226 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4527,11 +4534,12 @@ def _se3_jac_right():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
@@ -4590,22 +4598,22 @@ def _se3_jac_left_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    410 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    365 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    403 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    399 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    358 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    354 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    399 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    395 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    354 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    350 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4625,11 +4633,12 @@ def _se3_jac_left_inv():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
@@ -4715,22 +4724,22 @@ def _se3_jac_right_inv():
     xi: 6-vector
     J: 6x6 matrix, row-major J[6*i + j]
 
-    430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    410 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    365 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    403 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    399 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    358 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    354 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    399 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    395 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    354 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    350 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     xi = ca.SX.sym("xi", 6, 1)
     xi_0 = xi[0, 0]
@@ -4750,11 +4759,12 @@ def _se3_jac_right_inv():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
@@ -4844,14 +4854,14 @@ def _se3_plus_jac():
     J_T: 6x6 matrix, row-major J_T[6*i + j]
     J_xi: 6x6 matrix, row-major J_xi[6*i + j]
 
-    401 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    356 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    377 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    332 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
-    394 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    349 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    370 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    325 operations after CSE: sin and cos of theta/2 / closed form / closed form
+    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    336 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    377 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    332 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form
+    374 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    329 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form
+    370 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms
+    325 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2 / closed form
     """
     T = ca.SX.sym("T", 4, 4)
     xi = ca.SX.sym("xi", 6, 1)
@@ -4872,11 +4882,12 @@ def _se3_plus_jac():
     q, cos_half, = _chosen1
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch5 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch6 = [(1 - a)/theta2]
-    _chosen4 = _select([((theta2 < 10.24), _branch5)], _branch6)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
     c, = _chosen4
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch8 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
@@ -4952,166 +4963,166 @@ def _se3_minus_jac():
     J_T2: 6x6 matrix, row-major J_T2[6*i + j]
     J_T1: 6x6 matrix, row-major J_T1[6*i + j]
 
-    896 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    851 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    844 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    840 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    888 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    843 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    864 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    819 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    881 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    840 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    836 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    857 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    898 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    853 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    890 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    845 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    821 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    854 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    830 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    855 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    831 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    855 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    831 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    876 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    831 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    869 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    824 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    864 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    819 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    857 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    878 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    833 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    871 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    826 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    866 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    821 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    859 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    894 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    849 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    830 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    831 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    895 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    850 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    888 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    843 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
+    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
+    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / theta^2 < 0.000361: Taylor series, 4 terms
+    831 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2 / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
     T1 = ca.SX.sym("T1", 4, 4)
@@ -5215,11 +5226,12 @@ def _se3_minus_jac():
     q, cos_half, = _chosen16
     a = cos_half*q
     b = 0.5*q**2
-    # theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    _branch20 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29 - 1.1309962886447716e-31*theta2) - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666]
-    # closed form
-    _branch21 = [(1 - a)/theta2]
-    _chosen19 = _select([((theta2 < 10.24), _branch20)], _branch21)
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch20 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch21 = [(1 - a)/theta2_inv]
+    _chosen19 = _select([((theta2 < 0.000324), _branch20)], _branch21)
     c, = _chosen19
     # theta < 3.2: Taylor polynomials in theta^2, 14 terms
     _branch23 = [theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(1.0555965360684537e-31*theta2 - 8.527712016381578e-29) + 5.951031031739514e-26) - 3.54582265641146e-23) + 1.7793582784901146e-20) - 7.398571721961897e-18) + 2.499073114973796e-15) - 6.691268265342339e-13) + 1.376489471727567e-10) - 2.08767569878681e-08) + 2.204585537918871e-06) - 0.00014880952380952382) + 0.005555555555555556) - 0.08333333333333333, theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(3.4051501163498504e-33*theta2 - 2.9405903504764064e-30) + 2.204085567310931e-27) - 1.4183290625645841e-24) + 7.736340341261368e-22) - 3.523129391410427e-19) + 1.3153016394598927e-16) - 3.936040156083729e-14) + 9.17659647818378e-12) - 1.6059043836821615e-09) + 2.0041686708353376e-07) - 1.6534391534391536e-05) + 0.0007936507936507937) - 0.016666666666666666]
