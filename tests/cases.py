@@ -668,8 +668,10 @@ def _displacement(rng, band, dtype):
 
 
 def _pitch_growth(inputs):
-    v, w = inputs[0][:3], inputs[0][3:]
-    return max(1.0, float(np.linalg.norm(w) / max(np.linalg.norm(v), 1e-300)))
+    """|w|/|v| (at least 1); 1 for v = 0, where k = 0 exactly (status 1)."""
+    v, w = (np.asarray(x, float) for x in (inputs[0][:3], inputs[0][3:]))
+    nv = float(np.linalg.norm(v))
+    return 1.0 if nv == 0 else max(1.0, float(np.linalg.norm(w)) / nv)
 
 
 def _scalar_ref(f):
