@@ -302,6 +302,19 @@ def test_se3_jacobian_derivatives(theta):
         _compare(name, theta, fun, CASES[name].reference, xi0, 1e-8)
 
 
+@pytest.mark.parametrize("theta", [1.79e-2, 1.81e-2])
+def test_se3_jacobians_next_to_the_switch_of_c(theta):
+    """se3_exp's c in CasADi is (1 − a)/θ² above θ = 0.018, with an error of
+    about u/θ² that W² makes u; Q, in the SE(3) Jacobians, multiplies c by
+    ∂(W² v)/∂ω, of size θ, and keeps the polynomial: value, Jacobian and
+    Hessian within 1e-11 on both sides of the switch (the closed form there
+    misses by 3e-10)."""
+    xi0 = np.concatenate([XI_V, theta * AXES[0]])
+    for name in ("se3_jac_left", "se3_jac_right_inv"):
+        fun = _derivatives(lambda xi: getattr(rbm_casadi, name)(xi), 6)
+        _compare(name, theta, fun, CASES[name].reference, xi0, 1e-11)
+
+
 def test_saved_functions_load_and_agree():
     """generated/casadi/functions/rbm_NAME.casadi (Function.save, for C++ and
     MATLAB) loads as the same function: names, and values on a sample input."""

@@ -19,8 +19,8 @@ FUNCTIONS = (
              bad_input=f"Any q is valid: R(q) = R(q/|q|); {TINY}."),
     Function("rot_to_quat", MODULE, quat.from_rot, (matrix("R", 3),), (vector("q", 4),),
              degree=2, note="Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).",
-             bad_input="R need not be orthogonal: q is formed from the trace, the diagonal and "
-                       "the sums and differences of opposite entries; if R is within e of a "
+             bad_input="R need not be orthogonal: q is formed from sums of diagonal entries and "
+                       "from sums and differences of opposite entries; if R is within e of a "
                        "rotation Q, q is within about e of the quaternion of Q (and not "
                        "normalised); any other matrix gives a finite result of no meaning."),
     Function("quat_mul", MODULE, quat.mul, (vector("p", 4), vector("q", 4)),

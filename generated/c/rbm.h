@@ -679,8 +679,8 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  * R: 3x3 matrix, row-major R[3*i + j]
  * q: 4-vector
  *
- * Bad input: R need not be orthogonal: q is formed from the trace, the
- * diagonal and the sums and differences of opposite entries; if R is within e
+ * Bad input: R need not be orthogonal: q is formed from sums of diagonal
+ * entries and from sums and differences of opposite entries; if R is within e
  * of a rotation Q, q is within about e of the quaternion of Q (and not
  * normalised); any other matrix gives a finite result of no meaning. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
@@ -2751,7 +2751,7 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *
  * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as
  * 1 - c theta^2 = a; a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up
- * to theta = 3.2.
+ * to theta = 3.2 (in CasADi up to 0.018, then (1 - a)/theta^2).
  *
  * xi: 6-vector
  * T: 4x4 matrix, row-major T[4*i + j]

@@ -79,8 +79,8 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  * R: 3x3 matrix, row-major R[3*i + j]
  * q: 4-vector
  *
- * Bad input: R need not be orthogonal: q is formed from the trace, the
- * diagonal and the sums and differences of opposite entries; if R is within e
+ * Bad input: R need not be orthogonal: q is formed from sums of diagonal
+ * entries and from sums and differences of opposite entries; if R is within e
  * of a rotation Q, q is within about e of the quaternion of Q (and not
  * normalised); any other matrix gives a finite result of no meaning. Finite
  * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
