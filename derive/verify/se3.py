@@ -104,18 +104,20 @@ def _log_exp_error():
     rng = random.Random(7)
     worst = 0
     for precision in TARGETS:
-        log_block = se3.log(T_SYM, precision)
+        log_block, exp_block = se3.log(T_SYM, precision), se3.exp(XI, precision)
+        plus, minus = se3.plus(T_SYM, XI, precision), se3.minus(T2_SYM, T_SYM, precision)
+        dists = [se3.dist(*pair, precision)
+                 for pair in ((T_SYM, T2_SYM), (T2_SYM, T_SYM), (T_SYM, T_SYM))]
         reached, pairs = [], []
         for xi in _points(rng):
-            T = se3.exp(XI, precision).evaluate(dict(zip(XI, xi)))
+            T = exp_block.evaluate(dict(zip(XI, xi)))
             env = dict(zip(T_SYM, T))
             got, labels = taken(log_block, env)
             reached.append(labels)
-            Tn = se3.plus(T_SYM, XI, precision).evaluate(dict(zip(T_SYM, T_AT)) | dict(zip(XI, xi)))
+            Tn = plus.evaluate(dict(zip(T_SYM, T_AT)) | dict(zip(XI, xi)))
             ends = dict(zip(T2_SYM, Tn)) | dict(zip(T_SYM, T_AT))
-            back = se3.minus(T2_SYM, T_SYM, precision).evaluate(ends)
-            d = [se3.dist(*pair, precision).evaluate(ends)[0]
-                 for pair in ((T_SYM, T2_SYM), (T2_SYM, T_SYM), (T_SYM, T_SYM))]
+            back = minus.evaluate(ends)
+            d = [dist.evaluate(ends)[0] for dist in dists]
             scale = max(1, max(abs(x) for x in xi))
             norm = sp.sqrt((xi.T * xi)[0])
             pairs += [([x / scale for x in got], [x / scale for x in xi]),
@@ -173,6 +175,9 @@ def _jacobian_error():
     of the emitted exp; Jl⁻¹, Jr⁻¹ as their inverses (J J⁻¹ = I, 000 §5:
     d log(exp(ξ) exp(ε))/dε = Jr⁻¹); in units of u times max(1, |v|)."""
     worst = 0
+    blocks = {(n, right, p): (JACOBIANS[n, right](W3 if n == 3 else XI, p),
+                              INVERSES[n, right](W3 if n == 3 else XI, p))
+              for n in (3, 6) for right in (False, True) for p in TARGETS}
     for v, w in _jacobian_points():
         for n in (3, 6):
             x0 = w if n == 3 else sp.Matrix.vstack(v, w)
@@ -183,8 +188,8 @@ def _jacobian_error():
                 want = _exp_jacobian(x0, n, right)
                 for precision in TARGETS:
                     u = precision.unit_roundoff
-                    J = sp.Matrix(n, n, JACOBIANS[n, right](sym, precision).evaluate(env))
-                    Ji = sp.Matrix(n, n, INVERSES[n, right](sym, precision).evaluate(env))
+                    jac, inv = blocks[n, right, precision]
+                    J, Ji = sp.Matrix(n, n, jac.evaluate(env)), sp.Matrix(n, n, inv.evaluate(env))
                     worst = max(worst, max_error([(J, want)]) / (u * scale),
                                 max_error([(J * Ji, sp.eye(n))]) / (u * scale**2))
     return worst
@@ -195,35 +200,35 @@ def _operation_jacobian_error():
     derivatives of (R exp(ε)) exp(ω) and R exp(ω + ε) (by SymPy, through the
     emitted exp); for ⊖ that J_2 Jr = I and J_1 = −J_2ᵀ... as Jl⁻¹; for act
     the derivative of R exp(ε) p; in units of u times max(1, |v|)²."""
-    worst, numeric = 0, {}
+    worst = 0
     R0 = rational_rotation((3, -1, 2, 5))
     T0 = se3.homogeneous(R0, sp.Matrix([1, sp.Rational(-5, 2), 4]))
+    blocks = {p: (so3.plus_jac(T_SYM[:3, :3], W3, p), so3.exp(W3, p), se3.plus_jac(T_SYM, XI, p),
+                  se3.minus_jac(T2_SYM, T_SYM, p)) for p in TARGETS}
+    minus = se3.minus(T2_SYM, T_SYM, CASADI)
     for v, w in [p for p in _jacobian_points() if (p[1].T * p[1])[0] < sp.pi**2]:   # log: |ω| < π
+        xi = sp.Matrix.vstack(v, w)
+        scale = max(1, max(abs(x) for x in xi)) ** 2
+        Ex = exp_at(list(xi)).evalf(50)
+        Jr3, Jr6 = list(_exp_jacobian(w, 3, True)), list(_exp_jacobian(xi, 6, True))
+        # minus: J_T2, J_T1 against central differences of the emitted minus
+        # at T2 exp(±hε) and T1 exp(±hε), T2 = T0 exp(xi)
+        T2 = (T0 * Ex).evalf(50)
+        numeric = [_minus_derivative(minus, T2_SYM, T2, T_SYM, T0),
+                   _minus_derivative(minus, T_SYM, T0, T2_SYM, T2)]
         for precision in TARGETS:
+            so3_plus_jac, so3_exp, se3_plus_jac, se3_minus_jac = blocks[precision]
             u = precision.unit_roundoff
-            xi = sp.Matrix.vstack(v, w)
-            scale = max(1, max(abs(x) for x in xi)) ** 2
             # so3: J_R = exp(w)^T, J_w = Jr(w)
-            got = so3.plus_jac(T_SYM[:3, :3], W3, precision).evaluate(dict(zip(W3, w)))
-            E = sp.Matrix(3, 3, list(so3.exp(W3, precision).evaluate(dict(zip(W3, w)))))
-            want = list(E.T) + list(_exp_jacobian(w, 3, True))
-            worst = max(worst, max_error([(got, want)]) / (u * scale))
+            got = so3_plus_jac.evaluate(dict(zip(W3, w)))
+            E = sp.Matrix(3, 3, list(so3_exp.evaluate(dict(zip(W3, w)))))
+            worst = max(worst, max_error([(got, list(E.T) + Jr3)]) / (u * scale))
             # se3: J_T = Ad(exp(xi))^-1, J_xi = Jr(xi)
-            got = se3.plus_jac(T_SYM, XI, precision).evaluate(dict(zip(XI, xi)))
-            Ex = exp_at(list(xi)).evalf(50)
-            want = list(se3.adjoint(se3.inverse(Ex))) + list(_exp_jacobian(xi, 6, True))
+            got = se3_plus_jac.evaluate(dict(zip(XI, xi)))
+            want = list(se3.adjoint(se3.inverse(Ex))) + Jr6
             worst = max(worst, max_error([(got, want)]) / (u * scale))
-            # minus: J_T2, J_T1 against central differences of the emitted minus
-            # at T2 exp(±hε) and T1 exp(±hε), T2 = T0 exp(xi)
-            T2 = (T0 * Ex).evalf(50)
-            env = dict(zip(T2_SYM, T2)) | dict(zip(T_SYM, T0))
-            got = se3.minus_jac(T2_SYM, T_SYM, precision).evaluate(env)
-            key = tuple(xi)
-            if key not in numeric:           # the same for every target
-                minus = se3.minus(T2_SYM, T_SYM, CASADI)
-                numeric[key] = [_minus_derivative(minus, T2_SYM, T2, T_SYM, T0),
-                                _minus_derivative(minus, T_SYM, T0, T2_SYM, T2)]
-            for k, J in enumerate(numeric[key]):
+            got = se3_minus_jac.evaluate(dict(zip(T2_SYM, T2)) | dict(zip(T_SYM, T0)))
+            for k, J in enumerate(numeric):
                 worst = max(worst, max_error([(got[36 * k:36 * k + 36], list(J))]) / (u * scale))
     return worst
 
