@@ -20,7 +20,7 @@ PY := .venv/bin/python
 ENV_DIR := .venv
 endif
 INSTALLED := $(ENV_DIR)/.rbm-installed
-SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyproject.toml README.md
+SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyproject.toml README.md $(wildcard generated/report/accuracy.json)
 # A stamp: generated/ is up to date with SOURCES.
 GENERATED := $(ENV_DIR)/.rbm-generated
 

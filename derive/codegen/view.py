@@ -124,6 +124,48 @@ REFERENCE = re.compile(r"\s*\((00[01] [^()]*)\)")
 SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
 
 
+# The README's accuracy table: these functions (a SEQ row stands for the 12
+# Euler sequences), and these bands of tests/cases.py, with their headings.
+ACCURACY_FUNCTIONS = (
+    "so3_exp", "so3_log", "quat_to_rot", "rot_to_quat", "quat_log", "quat_slerp",
+    "rot_to_cayley", "rot_to_axis_angle", "euler_SEQ_to_rot", "euler_SEQ_to_quat",
+    "rot_to_euler_SEQ", "so3_interp", "so3_jac_right", "so3_jac_right_inv", "so3_minus_jac",
+    "se3_exp", "se3_log", "se3_compose", "se3_inverse", "se3_plus", "se3_minus", "se3_dist",
+    "se3_interp", "se3_jac_left", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac",
+    "line_distance", "line_common_normal", "se3_to_screw", "screw_to_se3")
+ACCURACY_BANDS = {"random": "random", "small": "small", "near_pi": "near π", "zero": "0",
+                  "pi": "π", "large": "large", "non_unit": "non-unit", "gimbal": "gimbal",
+                  "lock": "lock", "parallel": "parallel", "tiny": "tiny"}
+
+
+def _error(e: float) -> str:
+    """4.8e-16, 2.1e-7, 0 (below 1e-30): two digits, as accuracy.json keeps them."""
+    return "0" if e < 1e-30 else re.sub(r"e([+-])0*(\d)", r"e\1\2", f"{e:.1e}")
+
+
+def accuracy_table(functions, measured: dict) -> list[str]:
+    """The README's table of the worst error per band, from
+    generated/report/accuracy.json (`make report`): ACCURACY_FUNCTIONS, the
+    bands any of them has."""
+    rows = []
+    for key in ACCURACY_FUNCTIONS:
+        names = [f.name for f in functions if SEQUENCE.sub("SEQ", f.name) == key]
+        for precision in ("double", "float"):
+            cells = {}
+            for name in names:
+                for band, e in measured.get(name, {}).get(precision, {}).items():
+                    cells[band] = max(cells.get(band, 0.0), e)
+            if cells:
+                rows.append((key, precision, cells))
+    bands = [b for b in ACCURACY_BANDS if any(b in cells for _, _, cells in rows)]
+    lines = ["| function | prec | " + " | ".join(ACCURACY_BANDS[b] for b in bands) + " |",
+             "| --- | --- | " + " | ".join("---" for _ in bands) + " |"]
+    lines += [f"| {key} | {precision} | " + " | ".join(
+        _error(cells[b]) if b in cells else "" for b in bands) + " |"
+        for key, precision, cells in rows]
+    return lines
+
+
 def function_table(functions, prefix: str = "rbm_") -> list[str]:
     """The README's table of every function: name, what it computes, the
     equation it comes from, its status codes.  Functions that differ only by
