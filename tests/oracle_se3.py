@@ -433,14 +433,14 @@ def _phi1(A, rho):
                          lambda n: 1 / mp.factorial(n + 1), rho)
 
 
-def _bernoulli_series(A, rho):
-    """sum_n B_n A^n / n! (B_1 = -1/2): the inverse of sum_n A^n/(n+1)!, i.e. of
-    (e^A - 1)/A, for spectral radius rho < 2 pi.  |B_n|/n! <= 4 / (2 pi)^n."""
+def _phi1_inverse(A, rho):
+    """(sum_n A^n/(n+1)!)^-1 = (A/(e^A - 1)) = sum_n B_n A^n / n! (B_1 = -1/2), for
+    spectral radius rho < 2 pi, as the inverse (at 10 extra digits) of the
+    factorially converging sum: near rho = pi the Bernoulli series' terms shrink
+    only like (rho / 2 pi)^n, four times as many of them."""
     if not rho < 2 * mp.pi:
-        raise ValueError("Bernoulli series: theta >= 2 pi")
-    q = 1 - rho / (2 * mp.pi)
-    return _power_series(A, lambda n: mp.bernoulli(n) / mp.factorial(n),
-                         lambda n: 4 / (q * (2 * mp.pi) ** n), rho)
+        raise ValueError("inverse of (e^A - 1)/A: theta >= 2 pi")
+    return _inv_flat(_phi1(A, rho), A.rows)
 
 
 def so3_jac_left_series(w):
@@ -457,7 +457,7 @@ def so3_jac_right_series(w):
 def so3_jac_left_inv_series(w):
     """Jl(w)^-1 = sum_n B_n [w]x^n / n! (Bernoulli numbers, B_1 = -1/2; |w| < 2 pi), flat 9."""
     w = to_mp(w)
-    return _bernoulli_series(_M(so3_hat(w)), _norm(w))
+    return _phi1_inverse(_M(so3_hat(w)), _norm(w))
 
 
 def so3_jac_right_inv_series(w):
@@ -479,7 +479,7 @@ def se3_jac_right_series(xi):
 def se3_jac_left_inv_series(xi):
     """Jl(xi)^-1 = sum_n B_n ad_xi^n / n! (|w| < 2 pi), flat 36."""
     xi = to_mp(xi)
-    return _bernoulli_series(_mat(se3_ad(xi), 6), _norm(xi[3:6]))
+    return _phi1_inverse(_mat(se3_ad(xi), 6), _norm(xi[3:6]))
 
 
 def se3_jac_right_inv_series(xi):
