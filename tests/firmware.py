@@ -106,13 +106,29 @@ def cross_object(target: Target, source: Path, out: Path) -> Path:
     return out
 
 
-def elf(target: Target, programs, out: Path) -> Path:
+def elf(target: Target, programs, out: Path, library=None) -> Path:
     """A semihosting test program for `target`: the example's startup code and
-    linker script, `programs` (C sources) and the generated C."""
+    linker script, `programs` (C sources) and the generated C (its sources, or
+    `library`, their objects from library_objects)."""
     run([ARM_GCC, *target.flags, *STRICT, *CROSS, f"-I{GENERATED_C}",
          "--specs=rdimon.specs", "-T", EXAMPLE / "link.ld", "-Wl,--gc-sections",
-         EXAMPLE / "startup.c", *programs, *sources(), "-lm", "-o", out])
+         EXAMPLE / "startup.c", *programs, *(library or sources()), "-lm", "-o", out])
     return out
+
+
+def library_objects(target: Target | None, work: Path) -> list[Path]:
+    """The generated C compiled once for `target` (None: the host, -O2), with
+    the flags elf() and run_vectors() compile it with, for several programs."""
+    objects = []
+    for src in sources():
+        obj = work / f"{src.stem}-{target.name if target else 'host'}.o"
+        if target is None:
+            run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", "-c", src, "-o", obj])
+        else:
+            run([ARM_GCC, *target.flags, *STRICT, *CROSS, f"-I{GENERATED_C}", "-c", src,
+                 "-o", obj])
+        objects.append(obj)
+    return objects
 
 
 def qemu(target: Target, program: Path, timeout=120) -> str:
@@ -184,19 +200,18 @@ def run_vectors(target: Target | None, work: Path) -> str:
     under QEMU, or on the host (None)."""
     import programs
     from derive import catalogue
-    out = []
+    out, library = [], library_objects(target, work)
     for module in catalogue.MODULES:
         source = work / f"vectors_{module}.c"
         if not source.exists():
             source.write_text(programs.vectors_source(module=module))
         if target is None:
             host = work / f"vectors_{module}"
-            run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", source, *sources(), "-lm", "-o",
-                 host])
+            run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", source, *library, "-lm", "-o", host])
             out.append(run([host]).stdout)
         else:
             out.append(qemu(target, elf(target, [source],
-                                        work / f"vectors_{module}-{target.name}.elf")))
+                                        work / f"vectors_{module}-{target.name}.elf", library)))
     return "".join(out)
 
 
