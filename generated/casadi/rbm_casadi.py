@@ -1209,10 +1209,11 @@ def _rot_to_quat():
     w ≥ 0.
 
     No clamp is needed: for any finite matrix within the finite bound, the
-    rounded t of the branch taken is at least 1, so |s| ≤ 1/2.  Rounding is
-    monotonic, and each partial sum of t's terms, in any order, is at least
-    one of its terms that the conditions make non-negative (fl(R00 − R11) > 0
-    when R00 > R11, and so on), plus the others, which are non-negative.
+    rounded t of the branch taken is at least 1, so |s| ≤ 1/2: in the printed
+    order t = ((R00 − R11) − R22) + 1, ((R11 − R00) − R22) + 1, (R22 − a) + 1
+    and (R22 + a) + 1, each rounded partial sum is non-negative, as rounding
+    is monotonic and the conditions make fl(R00 − R11) > 0, fl(R11 − R00) ≥ 0,
+    −R22 > 0, −a > 0, R22 ≥ 0 and a ≥ 0.
 
     Unit q with w >= 0 (at a rotation by pi, w = 0 and either sign).
 
