@@ -20,6 +20,7 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Callable
 
+import mpmath
 import numpy as np
 
 import oracle
@@ -73,6 +74,10 @@ class Case:
     # inputs -> the factor by which rounding errors grow with them (the error
     # is divided by it): e.g. |angle|/π for an angle that multiplies the axis
     growth: Callable | None = None
+    # reference -> a scale per entry, in place of `relative`'s one for all,
+    # where the entries differ in size (a screw's point c grows like |d|/φ,
+    # its axis, angle and slide do not)
+    scales: Callable | None = None
 
 
 # ------------------------------------------------------------------ sampling
@@ -616,6 +621,13 @@ def _common_normal_error(precision, inputs, got):
     return float(max(max(errs) / max(1, growth), on_lines))
 
 
+def _screw_scales(want):
+    """(s, c, φ, t, status): c relative to max(1, |c|), t to max(1, |t|), the
+    unit axis s and the angle φ absolute."""
+    c, t = max(1, max(abs(x) for x in want[3:6])), max(1, abs(want[7]))
+    return [1, 1, 1, c, c, c, 1, t, 1]
+
+
 def _screw_others(precision, inputs, want):
     """At φ = π, the axis −s with the slide −t as well."""
     if not near_pi(want[6], precision):
@@ -715,10 +727,10 @@ LINE_CASES = {
                             _scalar_ref(lines.screw_from_line), ("random",), relative=True),
     "screw_to_line": Case(_zero_dir(dual_vector), lines.screw_to_line, ("random", "zero"),
                           relative=True, ill_conditioned=("zero",)),
-    # c grows like |d|/φ as φ → 0: the error is relative to it ('relative')
+    # c grows like |d|/φ as φ → 0: its error is relative to it (_screw_scales)
     "se3_to_screw": Case(_displacement, lines.se3_to_screw, ("random", "small", "near_pi", "pi",
                                                              "zero", "tiny"),
-                         rotations=frozenset({0}), others=_screw_others, relative=True,
+                         rotations=frozenset({0}), others=_screw_others, scales=_screw_scales,
                          ill_conditioned=("small", "zero")),
     "screw_to_se3": Case(_screw_motion, _scalar_ref(lines.screw_to_se3),
                          ("random", "small", "near_pi", "large", "tiny"), relative=True,
@@ -732,7 +744,7 @@ LINE_CASES = {
     "screw_to_twist": Case(_screw_motion, _scalar_ref(lines.screw_to_twist), ("random",),
                            relative=True),
     "twist_to_screw": Case(_twist_band, lines.twist_to_screw,
-                           ("random", "small", "zero", "large", "tiny"), relative=True,
+                           ("random", "small", "zero", "large", "tiny"), scales=_screw_scales,
                            ill_conditioned=("small", "zero")),
 }
 CASES.update(LINE_CASES)
@@ -782,6 +794,8 @@ def error(name, precision, inputs, got):
     over the right answers."""
     case = CASES[name]
     got = oracle.to_mp(got)
+    if not all(mpmath.isfinite(g) for g in got):     # no reference is NaN or Inf
+        return math.inf
     if case.error is not None:
         return case.error(precision, inputs, got)
     want = reference(name, inputs)
@@ -789,5 +803,9 @@ def error(name, precision, inputs, got):
     scale = max(1, max(abs(w) for w in want)) if case.relative else 1
     if case.growth is not None:
         scale *= case.growth(inputs)
-    return min(float(max(abs(g - w) for g, w in zip(got, answer)) / scale)
+
+    def deviation(answer):
+        scales = case.scales(answer) if case.scales else [1] * len(answer)
+        return max(abs(g - w) / s for g, w, s in zip(got, answer, scales))
+    return min(float(deviation(answer) / scale)
                for answer in [want] + case.others(precision, inputs, want))

@@ -197,6 +197,7 @@ def test_euler_angles_rebuild_the_rotation(clib, name, precision):
     for band in CASES[name].bands:
         for (R,) in samples(name, band, precision):
             a, status = f(R)
+            assert np.all(np.isfinite(a)), (band, a)
             back = getattr(oracle, f"euler_{seq}_to_rot")(oracle.to_mp(a))
             worst = max(worst, float(max(abs(x - y) for x, y in zip(back, oracle.to_mp(R)))))
     record(name + " rebuilt", precision, "all", worst)
@@ -211,6 +212,7 @@ def test_cayley_vector_rebuilds_the_rotation(clib, precision):
     for band in CASES["rot_to_cayley"].bands:
         for (R,) in samples("rot_to_cayley", band, precision):
             b, status = f(R)
+            assert np.all(np.isfinite(b)), (band, b)
             if status[0] == 0:
                 back = oracle.cayley_to_rot(oracle.to_mp(b))
             else:

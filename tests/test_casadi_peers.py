@@ -2,8 +2,10 @@
 (wrapped in bench/casadi_peers.py): where a peer's derivatives are NaN, rbm's
 are finite and match the oracle; where a peer's log is off near π, rbm's is
 exact; rbm's SX graphs against the textbook formulas of bench/run.py.
-A peer that is not installed is skipped, with the reason."""
+A peer that is not installed is skipped, with the reason (liecasadi, which
+`make` installs, is required where RBM_REQUIRE_TOOLCHAINS is set, as in CI)."""
 import math
+import os
 import sys
 
 import numpy as np
@@ -28,6 +30,8 @@ def rbm():
 @pytest.fixture(scope="module", params=PEERS)
 def peer(request):
     module = "cyecca" if request.param.startswith("cyecca") else request.param
+    if module == "liecasadi" and os.environ.get("RBM_REQUIRE_TOOLCHAINS"):
+        __import__(module)          # `make` installs it (the opti extra): CI fails, not skips
     pytest.importorskip(module, reason=cp.missing_reason(request.param))
     return cp.load(request.param)
 
