@@ -20,7 +20,6 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Callable
 
-import mpmath
 import numpy as np
 
 import oracle
@@ -794,7 +793,7 @@ def error(name, precision, inputs, got):
     over the right answers."""
     case = CASES[name]
     got = oracle.to_mp(got)
-    if not all(mpmath.isfinite(g) for g in got):     # no reference is NaN or Inf
+    if not all(math.isfinite(g) for g in got):       # no reference is NaN or Inf
         return math.inf
     if case.error is not None:
         return case.error(precision, inputs, got)
@@ -805,7 +804,8 @@ def error(name, precision, inputs, got):
         scale *= case.growth(inputs)
 
     def deviation(answer):
-        scales = case.scales(answer) if case.scales else [1] * len(answer)
-        return max(abs(g - w) / s for g, w, s in zip(got, answer, scales))
+        if case.scales is None:
+            return max(abs(g - w) for g, w in zip(got, answer))
+        return max(abs(g - w) / s for g, w, s in zip(got, answer, case.scales(answer)))
     return min(float(deviation(answer) / scale)
                for answer in [want] + case.others(precision, inputs, want))
