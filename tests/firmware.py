@@ -117,17 +117,14 @@ def elf(target: Target, programs, out: Path, library=None) -> Path:
 
 
 def library_objects(target: Target | None, work: Path) -> list[Path]:
-    """The generated C compiled once for `target` (None: the host, -O2), with
-    the flags elf() and run_vectors() compile it with, for several programs."""
-    objects = []
-    for src in sources():
-        obj = work / f"{src.stem}-{target.name if target else 'host'}.o"
-        if target is None:
-            run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", "-c", src, "-o", obj])
-        else:
-            run([ARM_GCC, *target.flags, *STRICT, *CROSS, f"-I{GENERATED_C}", "-c", src,
-                 "-o", obj])
-        objects.append(obj)
+    """The generated C compiled once for `target` (cross_object; None: the
+    host, -O2), for the several programs of run_vectors()."""
+    if target is not None:
+        return [cross_object(target, src, work / f"{src.stem}-{target.name}.o")
+                for src in sources()]
+    objects = [work / f"{src.stem}-host.o" for src in sources()]
+    for src, obj in zip(sources(), objects):
+        run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", "-c", src, "-o", obj])
     return objects
 
 

@@ -154,8 +154,8 @@ def coefficients(w, precision: Precision, jacobian=False, derivatives=False,
             Choose((Q, COS_HALF), half_angle(THETA2, precision)),
             Let(A, Q * COS_HALF), Let(B, Q**2 / 2)]
     if jacobian or derivatives:
-        lets.append(Choose((C,), jacobian_coefficients(THETA2, precision, (C,),
-                                                       times_w2=not derivatives)))
+        lets.append(Choose((C,), left_coefficient(THETA2, precision) if not derivatives
+                           else jacobian_coefficients(THETA2, precision, (C,))))
     if derivatives:
         lets.append(Choose((B1, C1), jacobian_coefficients(THETA2, precision, (B1, C1))))
     if inverse:
@@ -450,7 +450,7 @@ def jacobian_closed_branch() -> dict:
 def jacobian_series(symbols: tuple, precision: Precision):
     """Taylor polynomials in θ² of the entire functions `symbols` (c, b1, c1)
     on all of |θ| ≤ 3.2, in C and in CasADi (but not for a c that only
-    multiplies W² in CasADi: jacobian_coefficients).  Their closed forms
+    multiplies W² in CasADi: left_coefficient).  Their closed forms
     cancel to O(θ²) or O(θ⁴) relative to their size, so the polynomials
     serve well beyond the neighbourhood of 0."""
     forms = jacobian_closed_forms()
@@ -470,17 +470,22 @@ def left_series(precision: Precision):
     return small_series((jacobian_closed_forms()[C],), theta, precision)
 
 
-def jacobian_coefficients(x, precision: Precision, symbols: tuple, times_w2=False) -> Block:
+def left_coefficient(x, precision: Precision) -> Block:
+    """c of Jl = I + b W + c W² where it only multiplies W² (the SO(3)
+    Jacobians, and se3_exp's c (ω·v) ω), from θ² = x.  In CasADi, as e, a
+    short series near 0 and (1 − a)/θ² beyond: its cancellation, about u/θ²
+    in c, is multiplied by θ², and the graph is 28 nodes smaller than with
+    the polynomial up to 3.2, which C keeps (jacobian_coefficients) and se3's
+    Q too, where c multiplies ∂(W² v)/∂ω, of size θ."""
+    if not precision.derivatives:
+        return jacobian_coefficients(x, precision, (C,))
+    return _series_or_over_theta2(x, left_series(precision), 1 - A, "(1 - a) / theta^2")
+
+
+def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
     """The functions `symbols` of θ² = x: polynomials for θ < 3.2 (in C
     shorter ones near 0), the closed branch beyond (which reads a, b, q,
-    cos h and c).  In CasADi, a c that only ever multiplies W² (times_w2:
-    Jl = I + b W + c W², and se3_exp's c (ω·v) ω) is, as e, a short series
-    near 0 and (1 − a)/θ² beyond: its cancellation, about u/θ² in c, is
-    multiplied by θ², and the graph is 28 nodes smaller.  Not so in se3's
-    Q, where c multiplies ∂(W² v)/∂ω, of size θ."""
-    if precision.derivatives and times_w2 and symbols == (C,):
-        return _series_or_over_theta2(x, left_series(precision), 1 - A,
-                                      "(1 - a) / theta^2")
+    cos h and c)."""
     series, closed = jacobian_series(symbols, precision), jacobian_closed_branch()
     near = jacobian_small_series(symbols, precision)
     return select(

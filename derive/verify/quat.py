@@ -125,15 +125,14 @@ def _pivot_residual():
     for its pivot k, and t − 1 is the sum of the margins of the conditions on
     the way (each ≥ 0 there), so that |q_k| ≥ |q|/2."""
     R = rot(C)
+    t, s = sp.symbols("t s", real=True)           # from_rot's: q_k = t s
     out, pivots = [], set()
     block = quat.from_rot(R_SYM, PRECISIONS[0])
     for margins, lets, result in _paths(block):
         env = dict(zip(R_SYM, R))
         for let in lets:
             env[let.symbol] = sp.sympify(let.value).xreplace(env)
-        t = next(let.symbol for let in lets if let.symbol.name == "t")
-        k = next(j for j, e in enumerate(result) if sp.simplify(e / t).free_symbols <= {
-            let.symbol for let in lets if let.symbol.name == "s"})
+        k = list(result).index(t * s)
         pivots.add(k)
         out.append(sp.cancel(env[t] - 4 * C[k]**2 / n2(C)))
         out.append(sp.cancel(env[t] - 1 - sum(m.xreplace(env) for m in margins)))
