@@ -28,7 +28,9 @@ from .geometry.series import TARGETS
 from . import verify
 
 ROOT = Path(__file__).resolve().parent.parent
-TEMPLATES = ROOT / "templates"
+# templates/ of the checkout, or the copy that `pip install` puts in the package
+TEMPLATES = next(p for p in (Path(__file__).resolve().parent / "templates", ROOT / "templates")
+                 if p.is_dir())
 
 CONVENTIONS = (
     "Conventions: active rotations (X = R x); matrices are row-major arrays",
@@ -48,6 +50,9 @@ def _env() -> jinja2.Environment:
 
 def version() -> tuple[int, int, int]:
     """The project's version, from pyproject.toml: (major, minor, patch)."""
+    if not (ROOT / "pyproject.toml").is_file():          # installed: its metadata
+        from importlib.metadata import version as installed
+        return tuple(int(x) for x in installed("rbm").split(".")[:3])
     text = (ROOT / "pyproject.toml").read_text()
     found = re.search(r'^version\s*=\s*"(\d+)\.(\d+)\.(\d+)"', text, re.M)
     if not found:
@@ -63,7 +68,7 @@ def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
     env = _env()
     library = prefix.rstrip("_") or "rbm"
     major, minor, patch = version()
-    common = dict(prefix=prefix, conventions=CONVENTIONS, macro=prefix.upper(),
+    common = dict(prefix=prefix, conventions=CONVENTIONS, macro=prefix.upper(), user=False,
                   version=dict(major=major, minor=minor, patch=patch,
                                text=f"{major}.{minor}.{patch}"))
     files, casadi_views, every = {}, [], []
@@ -101,7 +106,7 @@ def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
     files[f"c/{library}.pc.in"] = env.get_template("pkgconfig.pc.j2").render(
         file=f"{library}.pc.in", **cmake)
     files[f"casadi/{prefix}casadi.py"] = env.get_template("casadi.py.j2").render(
-        file=f"{prefix}casadi.py", functions=casadi_views)
+        file=f"{prefix}casadi.py", functions=casadi_views, user=False)
     for name, text in casadi_.saved(files[f"casadi/{prefix}casadi.py"]).items():
         files[f"casadi/functions/{prefix}{name}.casadi"] = text
     measured = report.accuracy(ACCURACY)

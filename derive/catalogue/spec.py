@@ -34,10 +34,18 @@ class Arg:
     cols: int = 1
     passing: str = "array"
     ctype: str = "real"          # 'real' (double/float) or 'int' (a status code)
+    manifold: str = ""           # 'so3', 'se3', 'quat': an element of the group, whose
+                                 # Jacobians take the right perturbation (tangent.py)
 
     @property
     def size(self) -> int:
         return self.rows * self.cols
+
+    @property
+    def tangent_size(self) -> int:
+        """Columns of a Jacobian with respect to this input: the dimension of
+        the group's tangent space, or the number of entries."""
+        return {"so3": 3, "se3": 6, "quat": 3}.get(self.manifold, self.size)
 
     def symbols(self) -> sp.Matrix:
         """The input as a matrix of real symbols named name_0 … name_{size-1},
@@ -66,6 +74,21 @@ def returned(name: str, ctype: str = "real") -> Arg:
     return Arg(name, 1, 1, "return", ctype)
 
 
+def rotation(name: str) -> Arg:
+    """A rotation matrix, 3×3 on SO(3): Jacobians by R exp([δ]×)."""
+    return Arg(name, 3, 3, manifold="so3")
+
+
+def transform(name: str) -> Arg:
+    """A homogeneous transform, 4×4 on SE(3): Jacobians by T exp(δ), δ = (v, ω)."""
+    return Arg(name, 4, 4, manifold="se3")
+
+
+def quaternion(name: str) -> Arg:
+    """A quaternion (w, x, y, z) as its rotation: Jacobians by q ⊗ (1, δ/2), 3 columns."""
+    return Arg(name, 4, 1, manifold="quat")
+
+
 @dataclass(frozen=True)
 class Function:
     """One emitted function.  `math(*inputs[, precision])` returns a sympy Matrix,
@@ -83,10 +106,31 @@ class Function:
                                  # where entries are just moved or negated
     codes: tuple[tuple[int, str], ...] = ()   # a returned status: (code, when), 0 not
                                               # listed: e.g. ((1, "the axis is zero"),)
+    jacobians: tuple[str, ...] = ()   # inputs to differentiate by: adds d<out>_d<in>
+                                      # for every real output (jacobians.py)
 
     @property
     def doc(self) -> str:
         return inspect.getdoc(self.math) or ""
+
+    @property
+    def jacobian_outputs(self) -> tuple[Arg, ...]:
+        """d<out>_d<in> for every real output and each input named in
+        `jacobians`: rows the output's entries, columns the input's tangent
+        coordinates, row-major; after the outputs, in their order."""
+        return tuple(j for j, _, _ in self.jacobian_pairs)
+
+    @property
+    def jacobian_pairs(self) -> tuple[tuple[Arg, Arg, Arg], ...]:
+        """(Jacobian, output, input) for each of jacobian_outputs."""
+        inputs = {a.name: a for a in self.inputs}
+        return tuple((Arg(f"d{o.name}_d{i}", o.size, inputs[i].tangent_size), o, inputs[i])
+                     for o in self.outputs if o.ctype == "real" for i in self.jacobians)
+
+    @property
+    def results(self) -> tuple[Arg, ...]:
+        """What the C function writes: the outputs, then the Jacobians."""
+        return self.outputs + self.jacobian_outputs
 
     @property
     def returns(self) -> Arg | None:
@@ -116,17 +160,45 @@ class Function:
 @lru_cache(maxsize=None)
 def _block(f: Function, precision: Precision) -> Block:
     """Function.block, built and validated once per precision."""
+    from .calls import Recorder
     args = [a.symbols()[0] if a.passing == "value" else a.symbols() for a in f.inputs]
-    if "precision" in inspect.signature(f.math).parameters:
-        out = f.math(*args, precision=precision)
-    else:
-        out = f.math(*args)
-    if isinstance(out, sp.MatrixBase):
-        out = leaf(tuple(out[i, j] for i in range(out.rows) for j in range(out.cols)))
-    elif not isinstance(out, Block):
-        out = leaf(tuple(out))
-    _validate(f, out)
+    with Recorder(precision) as calls:
+        if "precision" in inspect.signature(f.math).parameters:
+            out = f.math(*args, precision=precision)
+        else:
+            out = f.math(*args)
+    if not isinstance(out, Block):
+        out = leaf(_entries(f, out))
+    out = out.after(calls.lets)
+    _validate(f, out, sum(a.size for a in f.outputs))
+    if f.jacobians:
+        from ..geometry.jacobians import with_jacobians
+        out = with_jacobians(out, f)
+        _validate(f, out, sum(a.size for a in f.results))
     return out
+
+
+def _entries(f: Function, out) -> tuple:
+    """The row-major entries of what `math` returned: a Matrix, a scalar, or a
+    tuple of them (one per output) or of entries."""
+    parts = out if isinstance(out, (tuple, list)) else (out,)
+    entries = []
+    for part in parts:
+        if isinstance(part, sp.MatrixBase):
+            entries += [part[i, j] for i in range(part.rows) for j in range(part.cols)]
+        else:
+            entries.append(part)
+    if all(isinstance(p, sp.MatrixBase) for p in parts) and len(parts) == len(f.outputs):
+        for p, a in zip(parts, f.outputs):       # one matrix per output: of its shape
+            if p.shape != (a.rows, a.cols):
+                raise CatalogueError(f"function {f.name!r}: output {a.name!r} is "
+                                     f"{a.rows}x{a.cols}, math returned a {p.rows}x{p.cols} "
+                                     f"matrix for it")
+    for e in entries:
+        if not isinstance(sp.sympify(e), (sp.Expr, sp.logic.boolalg.BooleanAtom)):
+            raise CatalogueError(f"function {f.name!r}: math returned {e!r}, which is not a "
+                                 f"SymPy expression")
+    return tuple(entries)
 
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -134,9 +206,10 @@ _RESERVED = re.compile(r"^(t\d+|_.*|ca)$")    # CSE temporaries, emitter names, 
 _PASSING = {"input": ("array", "value"), "output": ("array", "pointer", "return")}
 
 
-def _validate(f: Function, block: Block) -> None:
-    where = f"catalogue function {f.name!r} ({f.module})"
-    names = [a.name for a in f.inputs + f.outputs]
+def _validate(f: Function, block: Block, size: int) -> None:
+    where = (f"function {f.name!r} ({f.module})" if f.module.endswith(".py")
+             else f"catalogue function {f.name!r} ({f.module})")
+    names = [a.name for a in f.inputs + f.results]
     for n in [f.name] + names:
         if not _IDENT.match(n) or keyword.iskeyword(n):
             raise CatalogueError(f"{where}: {n!r} is not a valid C and Python identifier")
@@ -161,7 +234,30 @@ def _validate(f: Function, block: Block) -> None:
                                      f"{a.passing!r}; use one of {_PASSING[role]} (scalars only "
                                      f"for all but 'array')")
     inputs = set().union(*(a.symbols().free_symbols for a in f.inputs))
-    _validate_block(block, inputs, set(inputs), sum(a.size for a in f.outputs), names, where, ())
+    _validate_jacobians(f, where)
+    _validate_block(block, inputs, set(inputs), size, names, where, ())
+
+
+def _validate_jacobians(f: Function, where: str) -> None:
+    inputs = {a.name: a for a in f.inputs}
+    outputs = {a.name: a for a in f.outputs}
+    if isinstance(f.jacobians, str):
+        raise CatalogueError(f"{where}: jacobians={f.jacobians!r} is a string; give a tuple of "
+                             f"input names, e.g. jacobians=({f.jacobians!r},)")
+    for n in f.jacobians:
+        if n in outputs:
+            kind = "a status" if outputs[n].ctype == "int" else "an output"
+            raise CatalogueError(f"{where}: jacobians names inputs to differentiate by; {n!r} is "
+                                 f"{kind}{' and has no Jacobian' if kind == 'a status' else ''}"
+                                 f" (the inputs: {sorted(inputs)})")
+        if n not in inputs:
+            raise CatalogueError(f"{where}: jacobians names {n!r}, which is not an input; "
+                                 f"use one of {sorted(inputs)}")
+    if len(set(f.jacobians)) != len(f.jacobians):
+        raise CatalogueError(f"{where}: jacobians {f.jacobians} repeats an input; name each once")
+    if f.jacobians and not f.jacobian_outputs:
+        raise CatalogueError(f"{where}: jacobians asked for, but every output is a status; "
+                             f"a status has no Jacobian")
 
 
 def _validate_block(block, inputs, known, size, names, where, labels):

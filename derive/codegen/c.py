@@ -20,7 +20,7 @@ def signature(f: Function, prefix: str, p: Precision) -> str:
     params = []
     for a in f.inputs:
         params.append(f"{t} {a.name}" if a.passing == "value" else f"const {t} {a.name}[{a.size}]")
-    for a in f.outputs:
+    for a in f.results:
         if a.passing == "array":
             params.append(f"{t} {a.name}[{a.size}]")
         elif a.passing == "pointer":
@@ -33,7 +33,7 @@ def signature(f: Function, prefix: str, p: Precision) -> str:
 def _targets(f: Function) -> list[str]:
     """Where each output entry goes: R[0] …, *angle, or the return value."""
     out = []
-    for a in f.outputs:
+    for a in f.results:
         if a.passing == "array":
             out += [f"{a.name}[{i}]" for i in range(a.size)]
         elif a.passing == "pointer":
@@ -82,38 +82,121 @@ def _paired(targets, outputs, printer: CPrinter) -> list[str]:
     return printed
 
 
-def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int) -> list[str]:
+VALUE = ""          # the need of what the outputs read (Jacobians are needed by their names)
+
+
+def needs(lowered: Lowered, groups) -> dict:
+    """{symbol: the set of groups that read it}: VALUE for the outputs and the
+    branch conditions, a Jacobian's name for its entries (`groups`, one per
+    target); through Selects to the bodies that choose the symbols."""
+    need: dict = {}
+
+    def read(expr, n):
+        for s in expr.free_symbols:
+            need.setdefault(s, set()).update(n)
+
+    def walk(low: Lowered, target_needs):
+        if low.outputs is not None:
+            for e, n in zip(low.outputs, target_needs):
+                read(e, n)
+        for cond, body, _ in low.branches or ():
+            read(cond, {VALUE})
+            walk(body, target_needs)
+        for a in reversed(low.assigns):
+            if isinstance(a, Select):
+                walk(a.body, [need.get(t, set()) for t in a.targets])
+            elif need.get(a.name):
+                read(a.expr, need[a.name])
+    walk(lowered, groups)
+    return need
+
+
+def _guard(groups) -> str:
+    return " || ".join(sorted(groups))
+
+
+def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int,
+          need: dict, groups) -> list[str]:
+    """Lines of C for `lowered`, assigning `targets` (whose needs are
+    `groups`).  What only Jacobians read is computed after the values, under
+    `if (J)` for the Jacobians that read it, so that a NULL Jacobian costs
+    nothing: first what several read (under any of them), then each one's."""
     ind = INDENT * depth
     lines = []
+
+    def guarded(x):
+        n = need.get(x) if isinstance(x, sp.Symbol) else x
+        return bool(n) and VALUE not in n
+
+    def assign(a, ind):
+        return f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};"
+    later = [a for a in lowered.assigns if isinstance(a, Assign) and guarded(a.name)]
+    deferred = {id(a) for a in later}
     for i, a in enumerate(lowered.assigns):
         rest = Lowered(lowered.assigns[i + 1:], lowered.outputs, lowered.branches)
         if isinstance(a, Select):                     # values chosen by branch
-            lines.append(f"{ind}{ctype} {', '.join(map(str, a.targets))};")
+            plain = [t for t in a.targets if not guarded(t)]
+            zeroed = [t for t in a.targets if guarded(t)]
+            lines.append(f"{ind}{ctype} {', '.join(map(str, plain))};")
+            zero = float_literal(sp.Integer(0), printer.precision)
+            if zeroed:
+                lines.append(f"{ind}{ctype} {', '.join(f'{t} = {zero}' for t in zeroed)};")
             scoped = any(isinstance(b, Assign) for b in a.body.assigns)
-            body = _body(a.body, [str(t) for t in a.targets], printer, ctype, depth + scoped)
+            body = _body(a.body, [str(t) for t in a.targets], printer, ctype, depth + scoped,
+                         need, [need.get(t, set()) for t in a.targets])
             lines += [f"{ind}{{"] + body + [f"{ind}}}"] if scoped else body
+        elif id(a) in deferred:
+            continue
         elif a.name in rest.free_symbols():           # drop what no one reads
-            lines.append(f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};")
-    if lowered.outputs is not None:
-        ret = None
-        for target, e, text in zip(targets, lowered.outputs,
-                                   _paired(targets, lowered.outputs, printer)):
-            if target == "return":
-                ret = printer.doprint(e)
-            elif target == "return status":          # an int: 0, 1, ...
-                ret = str(int(e)) if e.is_Integer else f"(int)({printer.doprint(e)})"
-            else:
-                lines.append(f"{ind}{target} = {text};")
-        if ret is not None:
-            lines.append(f"{ind}return {ret};")
+            lines.append(assign(a, ind))
+    if lowered.outputs is None:
+        assert not later, "derivatives are bound in the leaves"
+        last = len(lowered.branches) - 1
+        for i, (cond, body, label) in enumerate(lowered.branches):
+            head = "if" if i == 0 else "} else if"
+            lines.append(f"{ind}}} else {{" if i == last else
+                         f"{ind}{head} ({printer.doprint(cond)}) {{")
+            lines.append(f"{ind}{INDENT}/* {label} */")
+            lines += _body(body, targets, printer, ctype, depth + 1, need, groups)
+        lines.append(f"{ind}}}")
         return lines
-    last = len(lowered.branches) - 1
-    for i, (cond, body, label) in enumerate(lowered.branches):
-        head = "if" if i == 0 else "} else if"
-        lines.append(f"{ind}}} else {{" if i == last else f"{ind}{head} ({printer.doprint(cond)}) {{")
-        lines.append(f"{ind}{INDENT}/* {label} */")
-        lines += _body(body, targets, printer, ctype, depth + 1)
-    lines.append(f"{ind}}}")
+    ret = None
+    printed = _paired(targets, lowered.outputs, printer)
+    late = []
+    for target, e, text, n in zip(targets, lowered.outputs, printed, groups):
+        if guarded(n):
+            late.append((target, text, n))
+        elif target == "return":
+            ret = printer.doprint(e)
+        elif target == "return status":          # an int: 0, 1, ...
+            ret = str(int(e)) if e.is_Integer else f"(int)({printer.doprint(e)})"
+        else:
+            lines.append(f"{ind}{target} = {text};")
+    if later or late:
+        lines += _guarded_lines(later, late, need, assign, ind)
+    if ret is not None:
+        lines.append(f"{ind}return {ret};")
+    return lines
+
+
+def _guarded_lines(assigns, outputs, need, assign, ind) -> list[str]:
+    """The derivatives of a leaf: under `if (any)`, what several Jacobians
+    read; then under `if (J)` what J alone reads, and J's entries."""
+    every = set().union(*(need[a.name] for a in assigns), *(n for _, _, n in outputs))
+    inner = ind + INDENT if len(every) > 1 else ind
+    lines = []
+    shared = [a for a in assigns if len(need[a.name]) > 1]
+    for a in shared:
+        lines.append(assign(a, inner))
+    for g in sorted(every):
+        own = [assign(a, inner + INDENT) for a in assigns if need[a.name] == {g}]
+        own += [f"{inner + INDENT}{t} = {text};" for t, text, n in outputs if n == {g}]
+        if own:
+            lines += [f"{inner}if ({g}) {{"] + own + [f"{inner}}}"]
+    multi = [f"{inner}{t} = {text};" for t, text, n in outputs if len(n) > 1]
+    lines += multi
+    if len(every) > 1:
+        return [f"{ind}if ({_guard(every)}) {{"] + lines + [f"{ind}}}"]
     return lines
 
 
@@ -132,7 +215,11 @@ def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
 
 def variant(f: Function, prefix: str, p: Precision) -> Variant:
     lowered = lower(f.block(p))
-    body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1)
+    groups = [{VALUE}] * sum(a.size for a in f.outputs)
+    groups += [{a.name} for a in f.jacobian_outputs for _ in range(a.size)]
+    need = needs(lowered, groups)
+    body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1,
+                                               need, groups)
     guard = f"{prefix.upper()}FLOAT_ONLY" if p.ctype == "double" else None
     return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
                    ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))

@@ -60,7 +60,7 @@ def view(f: Function, prefix: str) -> CasadiView:
     doc = doc_lines(f) + ("",) + ops_lines(lowered)
     return CasadiView(f.name, prefix + f.name, doc,
                       tuple((a.name, a.rows, a.cols) for a in f.inputs),
-                      tuple((a.name, a.rows, a.cols) for a in f.outputs), tuple(body))
+                      tuple((a.name, a.rows, a.cols) for a in f.results), tuple(body))
 
 
 def saved(module_text: str) -> dict[str, str]:

@@ -245,6 +245,8 @@ def _count_term(e) -> int:
             return int(n) - 1 + count_ops(b)
         if n.is_Integer and n < 0:
             return int(-n) + count_ops(b)
+        if n.is_Rational and n.q == 2:           # (k - 1)/2 products and a sqrt (÷)
+            return (abs(n.p) - 1) // 2 + 1 + int(bool(n < 0)) + count_ops(b)
         raise ValueError(f"cannot count the power {e}")
     if isinstance(e, Relational):                  # one comparison
         return 1 + sum(count_ops(a) for a in e.args)

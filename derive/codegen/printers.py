@@ -54,6 +54,10 @@ class CPrinter(C99CodePrinter):
             return f"{one}/{base}"
         if n.is_Integer and n < 0:
             return f"{one}/({'*'.join([base] * int(-n))})"
+        if n.is_Rational and n.q == 2:           # x^(k/2) = x^((k-1)/2) sqrt(x) (derivatives)
+            root = f"{self._print_Function_name('sqrt')}({self._print(b)})"
+            text = "*".join([base] * ((abs(n.p) - 1) // 2) + [root])
+            return f"({text})" if n > 0 else f"{one}/({text})"
         raise ValueError(f"no C form for the power {e}")
 
     def _print_Add(self, e, order=None):
@@ -115,6 +119,13 @@ class CPrinter(C99CodePrinter):
     def _print_Function_name(self, name: str) -> str:
         return name + ("f" if self.precision.bits == 24 else "")
 
+    def _print_Piecewise(self, e):           # (c ? a : b): the derivative of a min or max
+        *cases, (otherwise, _) = e.args
+        text = self._print(otherwise)
+        for value, cond in reversed(cases):
+            text = f"({self._print(cond)} ? {self._print(value)} : {text})"
+        return text
+
 
 class CasadiPrinter(StrPrinter):
     """Python expressions over casadi.SX/MX: ca.sin, ca.if_else, float literals."""
@@ -153,12 +164,26 @@ class CasadiPrinter(StrPrinter):
     def _print_Max(self, e):
         return f"ca.fmax({', '.join(self._print(a) for a in e.args)})"
 
+    def _print_Min(self, e):
+        return f"ca.fmin({', '.join(self._print(a) for a in e.args)})"
+
+    def _print_Piecewise(self, e):
+        *cases, (otherwise, _) = e.args
+        text = self._print(otherwise)
+        for value, cond in reversed(cases):
+            text = f"ca.if_else({self._print(cond)}, {self._print(value)}, {text})"
+        return text
+
     def _print_Pow(self, e):
         b, n = e.args
         if n == sp.Rational(1, 2):
             return f"ca.sqrt({self._print(b)})"
         if n == -sp.Rational(1, 2):
             return f"(1.0/ca.sqrt({self._print(b)}))"
+        if n.is_Rational and n.q == 2:
+            base = self.parenthesize(b, precedence(e))
+            text = "*".join([base] * ((abs(n.p) - 1) // 2) + [f"ca.sqrt({self._print(b)})"])
+            return f"({text})" if n > 0 else f"(1.0/({text}))"
         return super()._print_Pow(e)
 
     def _print_And(self, e):

@@ -65,6 +65,7 @@ def doc_lines(f: Function, bad_input: bool = False) -> tuple[str, ...]:
     if f.note:
         lines += [""] + textwrap.wrap(f.note, 76)
     lines += [""] + [f"{a.name}: {shape(a)}" for a in f.inputs + f.outputs]
+    lines += [f"{j.name}: {jacobian_shape(j, o, i)}" for j, o, i in f.jacobian_pairs]
     if bad_input:
         lines += [""] + textwrap.wrap("Bad input: " + " ".join(contract(f)), 76)
     return tuple(lines)
@@ -111,6 +112,18 @@ def shape(a: Arg) -> str:
     else:
         kind = f"{a.rows}x{a.cols} matrix, row-major {a.name}[{a.cols}*i + j]"
     return ", ".join(x for x in (kind, role) if x)
+
+
+PERTURBATION = {"so3": "R exp([d]x)", "se3": "T exp(d), d = (v, w)",
+                "quat": "q * (1, d/2), as its rotation R exp([d]x)"}
+
+
+def jacobian_shape(a: Arg, out: Arg, by: Arg) -> str:
+    """`dxi_dT`: what it differentiates, by which perturbation, its shape."""
+    along = (f"the tangent coordinates d of {PERTURBATION[by.manifold]}" if by.manifold
+             else f"the entries of {by.name}")
+    return (f"d {out.name} / d {by.name}, {a.rows}x{a.cols} row-major: rows the entries of "
+            f"{out.name}, columns {along}; NULL: not computed")
 
 
 def ops_lines(lowered: Lowered) -> tuple[str, ...]:

@@ -13,6 +13,10 @@ class copysign(sp.Function):
             return sp.Abs(x) if y >= 0 else -sp.Abs(x)
         return None
 
+    def fdiff(self, argindex=1):             # d/dx = sign(x) sign(y); d/dy = 0 (y != 0)
+        x, y = self.args
+        return copysign(1, x) * copysign(1, y) if argindex == 1 else sp.Integer(0)
+
 
 class plus_zero(sp.Function):
     """x + 0: −0 becomes +0 (so that atan2(−0, −1) gives π, not −π).  C
@@ -26,6 +30,9 @@ class plus_zero(sp.Function):
             return x
         return None
 
+    def fdiff(self, argindex=1):
+        return sp.Integer(1)
+
 
 class zero_if_finite(sp.Function):
     """0 for finite x, NaN for ±Inf or NaN: added to a result that would
@@ -38,3 +45,6 @@ class zero_if_finite(sp.Function):
         if x.is_number and x.is_finite:
             return sp.Integer(0)
         return None
+
+    def fdiff(self, argindex=1):
+        return sp.Integer(0)

@@ -78,6 +78,36 @@ class Block:
         """This block preceded by `lets` (e.g. the definition of its inputs)."""
         return Block(tuple(lets) + self.lets, self.result, self.branches)
 
+    def xreplace(self, mapping: dict) -> "Block":
+        """The block with symbols replaced by `mapping` everywhere (values,
+        safe values, results and conditions; not the names it binds)."""
+        if not mapping:
+            return self
+
+        def let_(let):
+            if isinstance(let, Choose):
+                return Choose(let.symbols, let.block.xreplace(mapping))
+            safe = None if let.safe is None else sp.sympify(let.safe).xreplace(mapping)
+            return Let(let.symbol, let.value.xreplace(mapping), safe)
+        lets = tuple(let_(let) for let in self.lets)
+        if self.result is not None:
+            return Block(lets, tuple(sp.sympify(r).xreplace(mapping) for r in self.result))
+        return Block(lets, branches=tuple(
+            Branch(sp.sympify(b.condition).xreplace(mapping), b.body.xreplace(mapping), b.label)
+            for b in self.branches))
+
+    def bound(self) -> set:
+        """Every symbol the block binds, on every path (lets and chosen symbols)."""
+        found = set()
+        for let in self.lets:
+            if isinstance(let, Choose):
+                found |= set(let.symbols) | let.block.bound()
+            else:
+                found.add(let.symbol)
+        for b in self.branches or ():
+            found |= b.body.bound()
+        return found
+
     def free_symbols(self) -> set:
         """Every symbol the block refers to: in lets, results and branch
         conditions, on every path (its inputs and its own lets)."""

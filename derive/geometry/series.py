@@ -80,6 +80,11 @@ FLOAT = Precision("float", "float", 24, "_f", polynomial_trig=True, derivatives=
                   largest=FLT_MAX, min_exponent=-126)
 CASADI = Precision("casadi", "double", 53, "", polynomial_trig=False, derivatives=2,
                    largest=DBL_MAX, min_exponent=-1022)
+# The reference of `rbm-derive --check`: evaluated at 50 digits (Block.evaluate),
+# closed forms wherever they can be evaluated, Taylor series (to 2^-180) only
+# within about 1e-7 of their 0/0 points.
+REFERENCE = Precision("reference", "double", 180, "", polynomial_trig=False, derivatives=0,
+                      largest=DBL_MAX, min_exponent=-1022)
 PRECISIONS = (DOUBLE, FLOAT)             # the C variants
 TARGETS = PRECISIONS + (CASADI,)
 

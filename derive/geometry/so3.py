@@ -454,6 +454,8 @@ def jacobian_series(symbols: tuple, precision: Precision):
     cancel to O(θ²) or O(θ⁴) relative to their size, so the polynomials
     serve well beyond the neighbourhood of 0."""
     forms = jacobian_closed_forms()
+    if precision.name == "reference":         # the closed forms, but near 0
+        return small_series(tuple(forms[s] for s in symbols), theta, precision)
     return domain_series(tuple(forms[s] for s in symbols), theta, JACOBIAN_RANGE, precision)
 
 
