@@ -137,20 +137,36 @@ def _params(a, rng, angle=None, small=False):
 
 
 def candidates(f: Function, rng, n_random: int = 12) -> list[dict]:
-    """Parameter sets (input name -> parameters): random ones, every input at
-    every band of angles, and products of near-identity factors with one of
-    every band (identity, tiny, switch points, near π)."""
-    out = [{a.name: _params(a, rng) for a in f.inputs} for _ in range(n_random)]
+    """Parameter sets (input name -> parameters) in f's domain: random ones,
+    every input at every band of angles, and products of near-identity
+    factors with one of every band (identity, tiny, switch points, near π).
+    Each is drawn again, up to 200 times, until it is in the domain."""
     manifold = [a for a in f.inputs if a.manifold]
+
+    def every(angle):
+        return lambda: {a.name: _params(a, rng, angle) for a in f.inputs}
+
+    def one(b, angle):                 # b at `angle`, the other rotations near the identity
+        return lambda: {a.name: _params(a, rng, angle if a is b else 0.0, small=a is not b)
+                        if a.manifold else _params(a, rng) for a in f.inputs}
+
+    def tiny(angle):
+        return lambda: {a.name: _params(a, rng, angle if a is manifold[0] else
+                                        float(rng.choice([0.0, 1e-8])), small=True)
+                        if a.manifold else _params(a, rng) for a in f.inputs}
+    makers = [every(None)] * n_random
     for angle in ANGLES:
-        out.append({a.name: _params(a, rng, angle) for a in f.inputs})
-        for b in manifold:              # b at `angle`, the others near the identity
-            out.append({a.name: _params(a, rng, angle if a is b else 0.0, small=a is not b)
-                        for a in f.inputs})
-        out.append({a.name: _params(a, rng, angle if a is manifold[0] else
-                                    rng.choice([0.0, 1e-8]), small=True) if a.manifold
-                    else _params(a, rng) for a in f.inputs} if manifold else
-                   {a.name: _params(a, rng) for a in f.inputs})
+        makers.append(every(angle))
+        makers += [one(b, angle) for b in manifold]
+        if manifold:
+            makers.append(tiny(angle))
+    out = []
+    for make in makers:
+        for _ in range(200):
+            p = make()
+            if _inside(f, _entries(f, p, np.float64)):
+                out.append(p)
+                break
     return out
 
 
@@ -188,9 +204,20 @@ def samples(f: Function, dtype, rng) -> list[list[np.ndarray]]:
             else:
                 hi = mid
         for s in (lo, hi):
-            out.append(_entries(f, {k: [x + s * (y - x) for x, y in zip(pa[k], pb[k])]
-                                    for k in pa}, dtype))
+            x = _entries(f, {k: [x + s * (y - x) for x, y in zip(pa[k], pb[k])] for k in pa},
+                         dtype)
+            if _inside(f, x):
+                out.append(x)
     return out
+
+
+def _inside(f: Function, inputs) -> bool:
+    """Are the inputs in f's declared domain (anywhere, if it declares none)?"""
+    if f.domain is None:
+        return True
+    shaped = [float(x[0]) if a.passing == "value" else np.asarray(x, np.float64).reshape(
+        (a.rows, a.cols) if a.cols > 1 else (a.rows,)) for a, x in zip(f.inputs, inputs)]
+    return bool(f.domain(*shaped))
 
 
 # ------------------------------------------------------------------ reference

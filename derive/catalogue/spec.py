@@ -108,6 +108,8 @@ class Function:
                                               # listed: e.g. ((1, "the axis is zero"),)
     jacobians: tuple[str, ...] = ()   # inputs to differentiate by: adds d<out>_d<in>
                                       # for every real output (jacobians.py)
+    domain: Callable | None = None    # where it is well-conditioned, for the checks:
+                                      # domain(*inputs as numpy arrays) -> bool
 
     @property
     def doc(self) -> str:
