@@ -5,9 +5,9 @@ evaluated at 50 digits.
 - The reference is the function's block at the REFERENCE target (closed
   forms, Taylor series only within about 1e-7 of their 0/0 points), evaluated
   with mpmath at 60 digits on the very inputs the C receives (rounded to
-  double or float); its Jacobians are central differences of 1e-20 along the
+  double or float); its Jacobians are differences of h = 1e-30 along the
   perturbations of conventions.md (R exp(h e_k), T exp(h e_k), q ⊗ (1, h e_k/2),
-  x + h e_k).
+  x + h e_k), on both sides where a column is large (a branch cut).
 - The samples reach every branch that the inputs can: rotations of every band
   of angles (0, tiny, the switch points of the Taylor branches, π/2, near π)
   drawn independently and as products of near-identity or near-π factors (so
@@ -44,7 +44,7 @@ BUDGET = {"double": (1e-14, 1e-12), "float": (2e-6, 1e-5)}     # (values, Jacobi
 DTYPE = {"double": np.float64, "float": np.float32}
 ANGLES = (0.0, 1e-9, 1e-6, 1e-4, 0.01, 0.0116, 0.1, 0.17, 0.5, 1.0, 1.5, 2.0, 2.5, 2.8, 3.0,
           math.pi - 1e-3, math.pi - 1e-6, math.pi - 1e-9)
-STEP = mpmath.mpf("1e-20")
+STEP = mpmath.mpf("1e-30")       # one-sided differences at 60 digits: error about 1e-30
 
 
 def compiler() -> str:
@@ -253,17 +253,18 @@ def _perturbed(a, x: list, k: int, h) -> list:
 
 def reference(f: Function, inputs) -> tuple[list, dict]:
     """(values, {Jacobian name: (entries, entries)}) of f at the rounded
-    `inputs`, exact to about 1e-40: the REFERENCE block at 60 digits, central
+    `inputs`, exact to about 1e-30: the REFERENCE block at 60 digits, one-sided
     differences; where a function is not continuous (a branch cut) the right
-    and the left differences, either of which the code may take."""
+    and the left ones, either of which the code may take."""
     block = dataclasses.replace(f, jacobians=()).block(REFERENCE)
     with mpmath.workdps(60):
         xs = [[mpmath.mpf(float(v)) for v in x] for x in inputs]
 
+        symbols = [a.symbols() for a in f.inputs]
+
         def at(values):
-            env = {s: sp.Float(v, 60) for a, x in zip(f.inputs, values)
-                   for s, v in zip(a.symbols(), x)}
-            return [mpmath.mpf(v) for v in block.evaluate(env, 50)]
+            env = {s: v for syms, x in zip(symbols, values) for s, v in zip(syms, x)}
+            return block.evaluate_mp(env)
         values = at(xs)
         jac = {}
         by = {a.name: i for i, a in enumerate(f.inputs)}
@@ -274,13 +275,14 @@ def reference(f: Function, inputs) -> tuple[list, dict]:
             sides = ([], [])              # right and left differences, where they differ
             for k in range(a.tangent_size):
                 fp = at([x if j != i else _perturbed(a, x, k, STEP) for j, x in enumerate(xs)])
-                fm = at([x if j != i else _perturbed(a, x, k, -STEP) for j, x in enumerate(xs)])
                 right = [(p - v) / STEP for p, v in zip(fp, values)]
-                left = [(v - m) / STEP for v, m in zip(values, fm)]
-                cut = any(abs(r - l) > 1e-8 * (1 + abs(r)) for r, l in zip(right, left))
-                central = [(p - m) / (2 * STEP) for p, m in zip(fp, fm)]
-                sides[0].append(right if cut else central)     # at a branch cut (log at a
-                sides[1].append(left if cut else central)      # half turn): either side
+                left = right
+                if max(abs(r) for r in right) > 1e6:      # a branch cut (log at a half turn)?
+                    fm = at([x if j != i else _perturbed(a, x, k, -STEP)
+                             for j, x in enumerate(xs)])
+                    left = [(v - m) / STEP for v, m in zip(values, fm)]
+                sides[0].append(right)                   # either side, where they differ
+                sides[1].append(left)
             columns[name] = sides
         start = 0
         for o in f.outputs:

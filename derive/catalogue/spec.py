@@ -51,9 +51,13 @@ class Arg:
         """The input as a matrix of real symbols named name_0 … name_{size-1},
         the indices zero-padded to one width (T_00 … T_15), so that sums are
         printed in the order of the entries."""
-        width = len(str(self.size - 1))
-        names = [f"{self.name}_{i:0{width}d}" for i in range(self.size)]
-        return sp.Matrix(self.rows, self.cols, sp.symbols(names, real=True))
+        return sp.Matrix(self.rows, self.cols, _symbols(self.name, self.size))
+
+
+@lru_cache(maxsize=None)
+def _symbols(name: str, size: int) -> tuple:
+    width = len(str(size - 1))
+    return tuple(sp.Symbol(f"{name}_{i:0{width}d}", real=True) for i in range(size))
 
 
 def vector(name: str, n: int) -> Arg:
@@ -211,6 +215,7 @@ _PASSING = {"input": ("array", "value"), "output": ("array", "pointer", "return"
 def _validate(f: Function, block: Block, size: int) -> None:
     where = (f"function {f.name!r} ({f.module})" if f.module.endswith(".py")
              else f"catalogue function {f.name!r} ({f.module})")
+    _validate_jacobians(f, where)
     names = [a.name for a in f.inputs + f.results]
     for n in [f.name] + names:
         if not _IDENT.match(n) or keyword.iskeyword(n):
@@ -236,7 +241,6 @@ def _validate(f: Function, block: Block, size: int) -> None:
                                      f"{a.passing!r}; use one of {_PASSING[role]} (scalars only "
                                      f"for all but 'array')")
     inputs = set().union(*(a.symbols().free_symbols for a in f.inputs))
-    _validate_jacobians(f, where)
     _validate_block(block, inputs, set(inputs), size, names, where, ())
 
 

@@ -213,18 +213,20 @@ def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
     return lines
 
 
-def variant(f: Function, prefix: str, p: Precision) -> Variant:
+def variant(f: Function, prefix: str, p: Precision, macro: str | None = None) -> Variant:
     lowered = lower(f.block(p))
     groups = [{VALUE}] * sum(a.size for a in f.outputs)
     groups += [{a.name} for a in f.jacobian_outputs for _ in range(a.size)]
     need = needs(lowered, groups)
     body = _loads(f, lowered, p.ctype) + _body(lowered, _targets(f), CPrinter(p), p.ctype, 1,
                                                need, groups)
-    guard = f"{prefix.upper()}FLOAT_ONLY" if p.ctype == "double" else None
+    guard = f"{prefix.upper() if macro is None else macro}FLOAT_ONLY" if p.ctype == "double" \
+        else None
     return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
                    ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))
 
 
-def view(f: Function, prefix: str) -> FunctionView:
+def view(f: Function, prefix: str, macro: str | None = None) -> FunctionView:
+    """`macro`: the prefix of the FLOAT_ONLY macro (by default the function prefix's)."""
     return FunctionView(f.name, ascii_lines(doc_lines(f, bad_input=True)),
-                        tuple(variant(f, prefix, p) for p in PRECISIONS))
+                        tuple(variant(f, prefix, p, macro) for p in PRECISIONS))

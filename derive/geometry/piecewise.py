@@ -147,6 +147,11 @@ class Block:
             values, labels = self._trace(start)
         return tuple(sp.Float(v, n) for v in values), labels
 
+    def evaluate_mp(self, env: dict) -> list:
+        """The result at `env` (symbol -> mpmath number) as mpmath numbers, at
+        mpmath's working precision (trace without the SymPy conversions)."""
+        return list(self._trace(env)[0])
+
     def _trace(self, env: dict) -> tuple[tuple, tuple[str, ...]]:
         from .numeric import value
         env, labels, memo = dict(env), (), {}
