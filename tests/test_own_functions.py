@@ -95,8 +95,9 @@ def test_strict_builds(generated, compiler, tmp_path):
         obj = tmp_path / f"{name}_f.o"          # NAME_FLOAT_ONLY leaves out the doubles
         subprocess.run([compiler, *STRICT, "-O2", f"-D{name.upper()}_FLOAT_ONLY", "-c", str(src),
                         "-o", str(obj)], check=True, capture_output=True, text=True)
-        symbols = subprocess.run(["nm", "--defined-only", str(obj)], capture_output=True,
-                                 text=True, check=True).stdout.split()[2::3]
+        symbols = [line.split()[2] for line in subprocess.run(
+            ["nm", "--defined-only", str(obj)], capture_output=True, text=True,
+            check=True).stdout.splitlines() if line.split()[1] == "T"]
         assert symbols and all(s.endswith("_f") for s in symbols), symbols
 
 
