@@ -113,7 +113,9 @@ def call(f, *args):
             k += 1
         outputs.append(entries)
     body = body.map(lambda r: tuple(r[i] for i in kept))
-    chosen = Choose(tuple(chosen_symbols), body)
+    arguments_entries = tuple(tuple(mapping.get(s, s) for s in a.symbols()) for a in f.inputs)
+    chosen = Choose(tuple(chosen_symbols), body,
+                    call=(f, arguments_entries, tuple(tuple(o) for o in outputs)))
     rec.lets += arguments + [chosen]
     rec.called.append((chosen, f))
     shaped = [o[0] if a.size == 1 else sp.Matrix(a.rows, a.cols, o)

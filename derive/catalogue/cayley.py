@@ -1,13 +1,13 @@
 """The Rodrigues (Cayley) vector functions emitted to generated/c/rbm_cayley.[ch]."""
 from ..geometry import cayley
-from .spec import Function, matrix, returned, vector
+from .spec import Function, returned, rotation, vector
 
 MODULE = "cayley"
 TITLE = "The Rodrigues (Cayley) vector b = tan(phi/2) s: Cayley's formula and back"
 FUNCTIONS = (
-    Function("cayley_to_rot", MODULE, cayley.to_rot, (vector("b", 3),), (matrix("R", 3),),
+    Function("cayley_to_rot", MODULE, cayley.to_rot, (vector("b", 3),), (rotation("R"),),
              degree=2, bad_input="Any vector is valid."),
-    Function("rot_to_cayley", MODULE, cayley.from_rot, (matrix("R", 3),),
+    Function("rot_to_cayley", MODULE, cayley.from_rot, (rotation("R"),),
              (vector("b", 3), returned("status", "int")), degree=2,
              codes=((1, "|b| would exceed 1/u, u the unit roundoff (a rotation by pi to "
                         "working precision): b is the unit axis"),),

@@ -3,7 +3,7 @@ generated/c/rbm_euler.[ch]: euler_SEQ_to_rot, euler_SEQ_to_quat, rot_to_euler_SE
 import inspect
 
 from ..geometry import euler
-from .spec import Function, matrix, returned, vector
+from .spec import Function, returned, rotation, vector
 
 MODULE = "euler"
 TITLE = "Euler angles, the 12 intrinsic sequences: to and from rotation matrices"
@@ -33,10 +33,10 @@ def _functions(seq: str):
     middle = "[0, pi]" if proper else "[-pi/2, pi/2]"
     return (
         Function(f"euler_{seq}_to_rot", MODULE, _for(seq, euler.to_rot), (vector("a", 3),),
-                 (matrix("R", 3),), bad_input="Any angles are valid."),
+                 (rotation("R"),), bad_input="Any angles are valid."),
         Function(f"euler_{seq}_to_quat", MODULE, _for(seq, euler.to_quat), (vector("a", 3),),
                  (vector("q", 4),), bad_input="Any angles are valid."),
-        Function(f"rot_to_euler_{seq}", MODULE, _for(seq, euler.from_rot), (matrix("R", 3),),
+        Function(f"rot_to_euler_{seq}", MODULE, _for(seq, euler.from_rot), (rotation("R"),),
                  (vector("a", 3), returned("status", "int")), degree=2,
                  note=f"a0, a2 in (-pi, pi], a1 in {middle}.",
                  codes=((1, "gimbal lock, |cos a1| (|sin a1| where the first axis is "

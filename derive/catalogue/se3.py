@@ -2,6 +2,7 @@
 homogeneous transforms T (4x4, row-major), twists xi = (v, w)."""
 from ..geometry import se3
 from .so3 import INVERSE_POLES, OFF_SO3
+from . import spec
 from .spec import Arg, Function, matrix, returned, scalar, vector
 
 MODULE = "se3"
@@ -13,7 +14,7 @@ INVERSE_DOMAIN = "Any twist is valid. " + INVERSE_POLES
 
 
 def transform(name):
-    return matrix(name, 4)
+    return spec.transform(name)
 
 
 def tangent_matrix(name):
@@ -38,10 +39,10 @@ FUNCTIONS = (
     Function("se3_act_dir", MODULE, se3.act_dir, (transform("T"), vector("d", 3)),
              (vector("e", 3),), degree=2, note="e = R d: a direction is not translated.",
              bad_input=PLAIN),
-    Function("se3_from_rt", MODULE, se3.from_rt, (matrix("R", 3), vector("t", 3)),
+    Function("se3_from_rt", MODULE, se3.from_rt, (spec.rotation("R"), vector("t", 3)),
              (transform("T"),), bad_input="Any R and t: they are copied."),
     Function("se3_to_rt", MODULE, se3.to_rt, (transform("T"),),
-             (matrix("R", 3), vector("t", 3)), bad_input="Any T: the blocks are copied."),
+             (spec.rotation("R"), vector("t", 3)), bad_input="Any T: the blocks are copied."),
     Function("se3_hat", MODULE, se3.se3_hat, (vector("xi", 6),), (matrix("X", 4),),
              note="X = [[ [w]x, v ], [0, 0]] for xi = (v, w).",
              bad_input="Any twist is valid."),

@@ -183,9 +183,11 @@ def _guarded_lines(assigns, outputs, need, assign, ind) -> list[str]:
     """The derivatives of a leaf: under `if (any)`, what several Jacobians
     read; then under `if (J)` what J alone reads, and J's entries."""
     every = set().union(*(need[a.name] for a in assigns), *(n for _, _, n in outputs))
-    inner = ind + INDENT if len(every) > 1 else ind
-    lines = []
     shared = [a for a in assigns if len(need[a.name]) > 1]
+    multi = [(t, text) for t, text, n in outputs if len(n) > 1]
+    together = len(every) > 1 and (shared or multi)      # under one `if (any)`
+    inner = ind + INDENT if together else ind
+    lines = []
     for a in shared:
         lines.append(assign(a, inner))
     for g in sorted(every):
@@ -193,9 +195,8 @@ def _guarded_lines(assigns, outputs, need, assign, ind) -> list[str]:
         own += [f"{inner + INDENT}{t} = {text};" for t, text, n in outputs if n == {g}]
         if own:
             lines += [f"{inner}if ({g}) {{"] + own + [f"{inner}}}"]
-    multi = [f"{inner}{t} = {text};" for t, text, n in outputs if len(n) > 1]
-    lines += multi
-    if len(every) > 1:
+    lines += [f"{inner}{t} = {text};" for t, text in multi]
+    if together:
         return [f"{ind}if ({_guard(every)}) {{"] + lines + [f"{ind}}}"]
     return lines
 

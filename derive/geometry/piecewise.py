@@ -19,7 +19,7 @@ derivative, where it is not used ("safe where").
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import product
 from typing import Callable, Iterator, Union
 
@@ -36,9 +36,13 @@ class Let:
 
 @dataclass(frozen=True)
 class Choose:
-    """`symbols = block`: values from a branched block, for a shared formula."""
+    """`symbols = block`: values from a branched block, for a shared formula.
+    `call`: where the block is a catalogue function called from other math,
+    (function, its arguments' entries, its outputs' entries), which the
+    Jacobians read (jacobians.py)."""
     symbols: tuple[sp.Symbol, ...]
     block: "Block"
+    call: tuple | None = field(default=None, compare=False, repr=False)
 
 
 Binding = Union[Let, Choose]
@@ -84,9 +88,13 @@ class Block:
         if not mapping:
             return self
 
+        def entries(groups):
+            return tuple(tuple(sp.sympify(e).xreplace(mapping) for e in g) for g in groups)
+
         def let_(let):
             if isinstance(let, Choose):
-                return Choose(let.symbols, let.block.xreplace(mapping))
+                call = let.call and (let.call[0], entries(let.call[1]), entries(let.call[2]))
+                return Choose(let.symbols, let.block.xreplace(mapping), call)
             safe = None if let.safe is None else sp.sympify(let.safe).xreplace(mapping)
             return Let(let.symbol, let.value.xreplace(mapping), safe)
         lets = tuple(let_(let) for let in self.lets)
