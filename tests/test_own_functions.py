@@ -320,3 +320,53 @@ def test_automatic_jacobians_match_the_catalogue(name, jacobians, hand, relation
         assert len(expected) == len(derivs), (name, len(expected), len(derivs))
         err = np.max(np.abs(np.array(derivs) - np.array(expected)))
         assert err < 1e-12, f"{name} vs {hand} at angle {angle}: {err:.2e}"
+
+
+# ------------------------------------------------------------ the tangent rules
+RULED = [  # (catalogue function, its inputs: their kinds)
+    ("se3_compose", ("se3", "se3")), ("se3_inverse", ("se3",)), ("se3_relative", ("se3", "se3")),
+    ("se3_from_rt", ("so3", "vector")), ("so3_compose", ("so3", "so3")),
+    ("so3_inverse", ("so3",)), ("quat_to_rot", ("quat",)), ("rot_to_quat", ("so3",)),
+    ("quat_mul", ("quat", "quat")), ("quat_conj", ("quat",)),
+]
+
+
+@pytest.mark.parametrize("name,kinds", RULED)
+def test_tangent_rules(name, kinds, monkeypatch):
+    """Each rule of geometry/jacobians.py (the tangent derivative of a group
+    operation's output from its inputs') gives the derivatives of the entries
+    that the chain rule through the entries gives (rules off), at rigid
+    inputs: the called operation's output as the function's output."""
+    import dataclasses
+
+    from derive import Function, quaternion, rotation, transform, vector
+    from derive.catalogue.calls import call
+    from derive.geometry import jacobians
+    by_name = {f.name: f for f in functions()}
+    g = by_name[name]
+    make = {"se3": transform, "so3": rotation, "quat": quaternion,
+            "vector": lambda n: vector(n, 3)}
+    inputs = tuple(make[k](a.name) for k, a in zip(kinds, g.inputs))
+    f = Function(name=f"own_{name}", math=lambda *xs: call(g, *xs), inputs=inputs,
+                 outputs=g.outputs, jacobians=tuple(a.name for a in inputs))
+    f = dataclasses.replace(f, module="rules.py", bad_input="-")
+    used = []
+    monkeypatch.setattr(jacobians, "_prefer_rule", lambda rule, other: used.append(1) or True)
+    ruled = f.block(DOUBLE)
+    assert used, "the rule was not used"
+    monkeypatch.setattr(jacobians, "RULES", {})
+    plain = dataclasses.replace(f, note=" ").block(DOUBLE)
+    rng = np.random.default_rng(7)
+    for angle in (0.0, 1e-6, 1.0, 3.0):
+        env = {}
+        for a, kind in zip(inputs, kinds):
+            T = _pose(angle, rng.normal(size=3), rng.normal(size=3))
+            x = {"se3": T.ravel(), "so3": T[:3, :3].ravel(), "vector": rng.normal(size=3)}.get(kind)
+            if kind == "quat":
+                n = rng.normal(size=3)
+                n /= np.linalg.norm(n)
+                x = np.r_[np.cos(angle / 2), np.sin(angle / 2) * n] * rng.choice([-1, 1])
+            env.update({s: sp.Float(float(v), 30) for s, v in zip(a.symbols(), x)})
+        a = np.array([float(v) for v in ruled.evaluate(env, 30)])
+        b = np.array([float(v) for v in plain.evaluate(env, 30)])
+        assert np.abs(a - b).max() < 1e-12, (name, angle, np.abs(a - b).max())

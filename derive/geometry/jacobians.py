@@ -6,21 +6,35 @@ block's bindings:
 - a Let s = v(y…) has ds = Σ ∂v/∂y dy, kept as an expression (no binding),
   so that the CSE of each leaf sees the whole derivative;
 - a Choose (values chosen by a branched block, such as a catalogue function
-  that another one calls) gets its *local* Jacobian: the chosen block is
-  extended, in every branch, by the partial derivatives of its values with
-  respect to the symbols it reads from outside (only those that vary), and
-  the enclosing block chains them, dt = Σ_w ∂t/∂w dw, in Lets placed after
-  all its values.  So every derivative is computed after the values it needs,
-  branch by branch, and the C emitter can skip it where no Jacobian is asked
-  for (codegen/c.py).
+  that another one calls) is extended, in every branch, by derivatives of
+  its values, chosen with them, in one of three ways, whichever costs fewer
+  operations (_cost):
+  - its local Jacobian by the symbols it reads from outside (those that
+    vary), chained by the enclosing block, dt = Σ_w ∂t/∂w dw, in Lets placed
+    after all its values;
+  - its local Jacobian by the tangent coordinates of a group-element input
+    whose tangent derivative is known (below): 6 columns for a transform
+    instead of its 12 entries;
+  - the derivatives along the directions themselves, where there are fewer
+    directions than symbols read and their derivatives are known before it.
+  Either way every derivative is computed after the values it needs, branch
+  by branch, and the C emitter can skip it where no Jacobian is asked for
+  (codegen/c.py).
+- A group operation called on group elements (compose, inverse, … : RULES)
+  also gives its output's tangent derivative, a_out = Σ J_in a_in for right
+  perturbations X exp(a) (a Jacobian input's own is the unit vector), from
+  which its entries' derivatives X [a]^ may be taken where that is cheaper.
+  The rules hold for rigid arguments (rotations to rounding); the entries'
+  path holds for any.
 - Branch conditions are not differentiated: each branch is differentiated as
   it is taken, its Taylor polynomials as polynomials (their derivatives are
   accurate where the polynomials are: the switch rules of series.py bound the
-  first omitted term).
+  first omitted term), a clamp min(x, k) as x.
 
 The directions of a function's Jacobians are the tangent coordinates of its
 inputs (`seeds`): the right perturbations of conventions.md for rotations,
 transforms and quaternions, the entries for plain vectors and matrices.
+Derivatives that nothing reads are pruned (_prune).
 """
 from __future__ import annotations
 
@@ -131,7 +145,7 @@ def _differentiate(block: Block, D: dict, T: dict, directions: list, pending: tu
                 cost = sum(sp.count_ops(e) for d in derivs.values() for e in d.values()) + \
                     sum(sp.count_ops(x.value) for x in rule_lets)
                 chain += rule_lets
-                if cost < _cost(best, known):     # its entries' derivatives from it too
+                if _prefer_rule(cost, _cost(best, known)):   # its entries' derivatives too
                     lets.append(let)
                     D.update(derivs)
                     continue
@@ -170,6 +184,11 @@ def _tangent_input(a, entries, T):
     argument has `entries`, if they are a group element of a's group."""
     known = T.get(tuple(entries))
     return known[1] if a.manifold and known and known[0] == a.manifold else None
+
+
+def _prefer_rule(rule_cost: int, other_cost: int) -> bool:
+    """Take a group operation's entries' derivatives from its tangent rule?"""
+    return rule_cost < other_cost
 
 
 def _directional(let: Choose, D: dict, directions: list, later: set) -> bool:
