@@ -20,7 +20,7 @@ PY := .venv/bin/python
 ENV_DIR := .venv
 endif
 INSTALLED := $(ENV_DIR)/.rbm-installed
-SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyproject.toml README.md $(wildcard generated/report/accuracy.json)
+SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyproject.toml README.md $(wildcard docs/*.md) $(wildcard generated/report/accuracy.json)
 # A stamp: generated/ is up to date with SOURCES.
 GENERATED := $(ENV_DIR)/.rbm-generated
 
@@ -49,6 +49,7 @@ check: $(INSTALLED)
 
 bench: $(INSTALLED)
 	$(PY) bench/run.py
+	$(PY) bench/own.py
 	$(PY) bench/opti.py $(if $(QUICK),--quick)
 	$(PY) bench/casadi_peers.py
 

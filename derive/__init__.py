@@ -28,7 +28,7 @@ __all__ = ["Function", "Arg", "CatalogueError", "CallError", "vector", "matrix",
 
 
 def Function(name, math, inputs, outputs, jacobians=(), note="", bad_input="",
-             domain=None) -> _Function:
+             domain=None, codes=()) -> _Function:
     """A function of your own: `math(*inputs)` returns its outputs (a SymPy
     expression for one scalar, a Matrix of the output's shape, or a tuple of
     them), calling catalogue functions as rbm.MODULE.OP(...); `jacobians`
@@ -36,11 +36,12 @@ def Function(name, math, inputs, outputs, jacobians=(), note="", bad_input="",
     `bad_input` says what input outside the domain gives (by default, what
     the functions called say).  `domain(*inputs)`, given numpy arrays of the
     inputs' shapes (floats for scalars), says where the function is
-    well-conditioned: rbm-derive --check measures it there only."""
+    well-conditioned: rbm-derive --check measures it there only.  A returned
+    int status lists its non-zero codes: codes=((1, "when ..."),)."""
     return _Function(name=name, module="", math=math, inputs=tuple(inputs),
                      outputs=tuple(outputs), note=note, bad_input=bad_input,
                      jacobians=tuple(jacobians) if not isinstance(jacobians, str) else jacobians,
-                     domain=domain)
+                     domain=domain, codes=tuple(codes))
 
 
 for _name, _module in _MODULES.items():

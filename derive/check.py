@@ -368,5 +368,62 @@ def run(out: Path, stem: str, functions: list[Function]) -> int:
     return status
 
 
+FUZZ_FLAGS = ["-std=c99", "-g", "-O1", "-Wall", "-Wextra", "-Werror",
+              "-fsanitize=fuzzer,address,undefined,float-divide-by-zero",
+              "-fno-sanitize-recover=all"]
+
+
 def fuzz(out: Path, stem: str, functions: list[Function], seconds: float) -> int:
-    raise SystemExit("rbm-derive --fuzz is not available yet")
+    """libFuzzer on out/c/STEM.c for `seconds` (derive/codegen/fuzz.py): no
+    crash, hang or sanitizer report (a float division by zero included,
+    unless a function's own math divides, which its header documents), and
+    the header's bad-input contract; started from the --check samples.  1 on
+    a finding."""
+    import re
+    import struct
+
+    from . import build
+    from .codegen import fuzz as target_source
+    clang = shutil.which("clang-14") or shutil.which("clang")
+    if clang is None:
+        print(f"fuzz {stem}: needs clang with libFuzzer (e.g. apt-get install clang-14 "
+              f"libclang-rt-14-dev)")
+        return 1
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        program = work / f"fuzz_{stem}.c"
+        program.write_text(target_source.source(build._env(), functions, f"{stem}.h", ""))
+        target = work / f"fuzz_{stem}"
+        flags = FUZZ_FLAGS
+        if any(f.divides for f in functions):      # IEEE division by zero: documented
+            flags = [x.replace(",float-divide-by-zero", "") for x in flags]
+        r = subprocess.run([clang, *flags, f"-I{out / 'c'}", str(program),
+                            str(out / "c" / f"{stem}.c"), "-lm", "-o", str(target)],
+                           capture_output=True, text=True)
+        if r.returncode:
+            print(f"fuzz {stem}: the target does not build:\n{r.stderr[-3000:]}")
+            return 1
+        corpus = work / "corpus"
+        corpus.mkdir()
+        rng = np.random.default_rng(0)
+        index = 0
+        for f in functions:
+            for precision, fmt in (("double", "<d"), ("float", "<f")):
+                for n, p in enumerate(candidates(f, rng, n_random=4)[::4]):
+                    data = bytes([index % 256])
+                    for x in np.concatenate([np.ravel(v) for v in
+                                             _entries(f, p, DTYPE[precision])]):
+                        data += b"\x00" + struct.pack(fmt, float(x))[::-1]
+                    (corpus / f"{f.name}-{precision}-{n}").write_bytes(data)
+                index += 1
+        run = subprocess.run([str(target), f"-max_total_time={max(1, int(seconds))}",
+                              "-timeout=10", "-rss_limit_mb=2048", "-print_final_stats=1",
+                              f"-artifact_prefix={work}/", str(corpus)],
+                             capture_output=True, text=True, timeout=seconds + 120)
+        stats = dict(re.findall(r"stat::(\w+):\s+(\d+)", run.stderr))
+        if run.returncode:
+            print(f"fuzz {stem}: FINDING\n{run.stderr[-4000:]}")
+            return 1
+        print(f"fuzz {stem}: {int(stats.get('number_of_executed_units', 0)):,} executions in "
+              f"{seconds:g} s, no finding")
+    return 0

@@ -123,7 +123,8 @@ def prepare(functions: list[Function]) -> list[Function]:
                 "Input outside the domains of the catalogue functions it calls ("
                 + ", ".join(called) + ") gives what they document for their arguments."
                 if called else "Any input is valid: the plain arithmetic of its math.")
-            g = dataclasses.replace(f, degree=max(f.degree, degree), bad_input=bad)
+            g = dataclasses.replace(f, degree=max(f.degree, degree), bad_input=bad,
+                                    divides=_divides(calls, out))
             for p in TARGETS:
                 g.block(p)
         except (CatalogueError, CallError) as e:
@@ -136,6 +137,23 @@ def prepare(functions: list[Function]) -> list[Function]:
                                    + "".join(traceback.format_tb(e.__traceback__)[-2:])) from e
         ready.append(g)
     return ready
+
+
+def _divides(calls: Recorder, out) -> bool:
+    """Can the function's own math (not the catalogue functions it calls)
+    give Inf or NaN for finite input: a division, a root or a function
+    other than sin, cos, atan, |x|, min and max?"""
+    exprs = [let.value for let in calls.lets if not isinstance(let, Choose)]
+    for e in out if isinstance(out, (tuple, list)) else (out,):
+        exprs += list(e) if isinstance(e, sp.MatrixBase) else [sp.sympify(e)]
+    safe = (sp.sin, sp.cos, sp.atan, sp.Abs, sp.Min, sp.Max)
+    for e in exprs:
+        for p in sp.sympify(e).atoms(sp.Pow):
+            if p.base.free_symbols and not (p.exp.is_Integer and p.exp > 0):
+                return True
+        if any(not isinstance(g, safe) for g in sp.sympify(e).atoms(sp.Function)):
+            return True
+    return False
 
 
 def _degree(calls: Recorder, out, f: Function) -> int:
@@ -230,7 +248,7 @@ def main(argv=None) -> int:
     except DeclarationError as e:
         print(f"rbm-derive: {e}\nnothing written to {args.out}", file=sys.stderr)
         return 2
-    changed = build.write(files, args.out)
+    changed = build.write(files, args.out, prune=False)     # other files in DIR stay
     for stem, functions, _ in loaded:
         print(f"{stem}: {', '.join(f.name for f in functions)} -> {args.out}/c/{stem}.[ch], "
               f"{args.out}/casadi/{stem}.py")

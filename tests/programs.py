@@ -19,7 +19,7 @@ from harness import ROOT, functions
 from cases import CASES, samples
 
 from derive import catalogue  # noqa: E402  (harness puts the checkout on sys.path)
-from derive.codegen.view import power_of_ten  # noqa: E402
+from derive.codegen import fuzz  # noqa: E402
 from derive.geometry.series import PRECISIONS  # noqa: E402
 
 PER_BAND = 3                                  # vectors per band and function
@@ -120,25 +120,9 @@ def entry_types(f, precision) -> list[str]:
 
 
 def fuzz_source(module: str, prefix: str = "rbm_", claims=None, read_all=()) -> str:
-    """The fuzz target of `module`.  To test the target itself, false claims:
-    `claims` (function name -> bound) replaces the bound of finite results,
-    and the functions in `read_all` are taken to read every entry."""
-    variants = []
-    for f in catalogue.MODULES[module].FUNCTIONS:
-        for p in PRECISIONS:
-            bound = (claims or {}).get(f.name, f.finite_bound(p))
-            text = "any magnitude" if np.isinf(bound) else power_of_ten(bound)
-            c_bound = ("HUGE_VAL" if p.ctype == "double" else "HUGE_VALF") if np.isinf(bound) \
-                else text + ("f" if p.ctype == "float" else "")
-            ins = [Param(a.name, a.size, read=[int(r or f.name in read_all) for r in read])
-                   for a, read in zip(f.inputs, f.reads(p))]
-            variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
-                                 ctype=p.ctype, inputs=ins, bound=c_bound, bound_text=text,
-                                 outputs=outputs(f, p), call=call(f, prefix, p),
-                                 status=f.returns.name if f.codes else None,
-                                 codes=[0] + [code for code, _ in f.codes]))
-    return _env().get_template("fuzz.c.j2").render(header=f"{prefix}{module}.h",
-                                                   variants=variants)
+    """The fuzz target of `module` (derive/codegen/fuzz.py)."""
+    return fuzz.source(_env(), catalogue.MODULES[module].FUNCTIONS, f"{prefix}{module}.h", prefix,
+                       claims, read_all)
 
 
 def seed_corpus(module: str, folder: Path) -> int:

@@ -76,8 +76,12 @@ def test_bad_declaration_is_explained():
         f.block(DOUBLE)
     g = Function("bad", "so3", lambda w: w, (vector("w", 3),), (matrix("R", 3),),
                  bad_input="any")
-    with pytest.raises(CatalogueError, match="3 values for outputs of total size 9"):
+    with pytest.raises(CatalogueError, match="output 'R' is 3x3, math returned a 3x1 matrix"):
         g.block(DOUBLE)
+    g2 = Function("bad", "so3", lambda w: tuple(w), (vector("w", 3),), (matrix("R", 3),),
+                  bad_input="any")
+    with pytest.raises(CatalogueError, match="3 values for outputs of total size 9"):
+        g2.block(DOUBLE)
     h = Function("bad", "so3", lambda w: w, (vector("w", 3),), (vector("v", 3),))
     with pytest.raises(CatalogueError, match="say what bad input gives"):
         h.block(DOUBLE)

@@ -17,6 +17,7 @@ import pytest
 import sympy as sp
 
 from harness import ROOT
+import firmware
 from firmware import STRICT
 
 sys.path.insert(0, str(ROOT))
@@ -73,10 +74,10 @@ def generated(tmp_path_factory):
 def test_strict_builds(generated, compiler, tmp_path):
     """Clean under the strict warnings with gcc and clang at -O2 and -O3, and
     the headers in C++; only <math.h>."""
+    if compiler == "clang":
+        compiler = firmware.clang() or "clang"
     if shutil.which(compiler) is None:
-        if os.environ.get("RBM_REQUIRE_TOOLCHAINS"):
-            pytest.fail(f"{compiler} is required")
-        pytest.skip(f"no {compiler}")
+        firmware.unavailable(f"no {compiler}: {firmware.INSTALL}")
     for name in EXAMPLES:
         src = generated / "c" / f"{name}.c"
         assert "#include" not in src.read_text().replace('#include "', "").replace(
@@ -226,6 +227,21 @@ def test_bad_declarations(case, tmp_path, capsys):
     err = _run(tmp_path, text, capsys)
     for needle in needles:
         assert needle in err, f"{case}: {needle!r} not in\n{err}"
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_fuzz_examples(generated, name, capsys):
+    """rbm-derive --fuzz: libFuzzer with the sanitizers on each example's C,
+    the header's bad-input contract checked, no finding."""
+    clang = firmware.clang()
+    reason = "no clang" if clang is None else firmware.fuzzer_missing(clang)
+    if reason:
+        firmware.unavailable(reason)
+    from derive import check
+    stem, declared = generate.load(ROOT / "examples" / f"{name}.py")
+    status = check.fuzz(generated, stem, generate.prepare(declared), 5)
+    out = capsys.readouterr().out
+    assert status == 0 and "no finding" in out, out
 
 
 def test_one_bad_file_writes_nothing_of_the_good_ones(tmp_path, capsys):

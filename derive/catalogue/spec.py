@@ -114,6 +114,8 @@ class Function:
                                       # for every real output (jacobians.py)
     domain: Callable | None = None    # where it is well-conditioned, for the checks:
                                       # domain(*inputs as numpy arrays) -> bool
+    divides: bool = False             # finite input may give Inf or NaN (a division by
+                                      # zero of its own math): no finite_bound claimed
 
     @property
     def doc(self) -> str:
@@ -152,8 +154,10 @@ class Function:
     def finite_bound(self, precision: Precision) -> float:
         """Every output is finite when every input entry is finite and at most
         this in magnitude: (largest finite / 1e4) ** (1 / degree), rounded
-        down to a power of ten (any finite input when degree is 1).  The
-        fuzz tests check it."""
+        down to a power of ten (any finite input when degree is 1; 0, no
+        claim, where the function divides).  The fuzz tests check it."""
+        if self.divides:
+            return 0.0
         if self.degree == 1:
             return math.inf
         return precision.entry_bound(self.degree)

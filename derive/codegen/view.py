@@ -83,7 +83,11 @@ def contract(f: Function) -> tuple[str, ...]:
     the finite and non-finite claims and the codes; tests/test_c_*.py the
     entries not read."""
     double, single = (f.finite_bound(p) for p in PRECISIONS)
-    if math.isinf(double):
+    if f.divides:
+        finite = ("Finite input can give Inf or NaN where its own math divides by zero; "
+                  "the functions it calls give finite outputs for finite arguments within "
+                  "their bounds.")
+    elif math.isinf(double):
         finite = "Any finite input gives finite outputs."
     else:
         finite = (f"Finite entries up to {power_of_ten(double)} in magnitude (float: "
@@ -137,7 +141,8 @@ REFERENCE = re.compile(r"\s*\((00[01] [^()]*)\)")
 SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
 
 
-# The README's accuracy table: these functions (a SEQ row stands for the 12
+# The accuracy table of docs/accuracy-and-speed.md: these functions (a SEQ row
+# stands for the 12
 # Euler sequences), and these bands of tests/cases.py, with their headings.
 ACCURACY_FUNCTIONS = (
     "so3_exp", "so3_log", "quat_to_rot", "rot_to_quat", "quat_log", "quat_slerp",
@@ -157,7 +162,7 @@ def _error(e: float) -> str:
 
 
 def accuracy_table(functions, measured: dict) -> list[str]:
-    """The README's table of the worst error per band, from
+    """The table of the worst error per band (docs/accuracy-and-speed.md), from
     generated/report/accuracy.json (`make report`): ACCURACY_FUNCTIONS, the
     bands any of them has."""
     rows = []
@@ -180,7 +185,7 @@ def accuracy_table(functions, measured: dict) -> list[str]:
 
 
 def function_table(functions, prefix: str = "rbm_") -> list[str]:
-    """The README's table of every function: name, what it computes, the
+    """The table of every function (docs/functions.md): name, what it computes, the
     equation it comes from, its status codes.  Functions that differ only by
     their Euler sequence share a row (euler_SEQ_to_rot), with the docstring of
     their common math."""
