@@ -182,3 +182,16 @@ def test_simd_pairs_and_one_sign_flip():
     at = {s: sp.Rational(k + 2, 7) for k, s in enumerate(T)}
     at[flip.name] = flip.expr.xreplace(at)
     assert [e.xreplace(at) for e in out] == [e.xreplace(at) for e in sums]
+
+
+def test_failing_identity_message_is_short():
+    """A residual that does not vanish is printed shortened, with its value at
+    a point where it does not vanish."""
+    x, y = sp.symbols("x y")
+    broken = verify.identity("long_residual", "sum = 0", "test", "exact",
+                             lambda: sum(x**k * y for k in range(1, 200)))
+    with pytest.raises(verify.VerificationError) as failed:
+        broken.check()
+    message = str(failed.value)
+    assert len(message) < 500 and "characters)" in message, message
+    assert "at x = 1/3, y = 2/5: 0.2" in message, message

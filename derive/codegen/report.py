@@ -18,6 +18,7 @@ from pathlib import Path
 import latex2mathml.converter
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
+from sympy.printing.precedence import PRECEDENCE
 
 from ..catalogue.spec import Function
 from ..geometry.piecewise import Block, Choose
@@ -34,6 +35,19 @@ class Latex(LatexPrinter):
         if m and len(m.group(1)) <= 2:                   # R_0, w1, bw0: R_{0}
             return f"{m.group(1)}_{{{m.group(2)}}}"
         return r"\mathrm{" + s.name.replace("_", r"\_") + "}"
+
+    def _print_Rational(self, e):             # a fitted coefficient as a decimal
+        if abs(e.q) < 10**6:
+            return super()._print_Rational(e)
+        return self._print_Float(sp.Float(e, 17))
+
+    def _print_Mul(self, e):                  # ... also where it multiplies
+        c, rest = e.as_coeff_Mul()
+        if c.is_Rational and abs(c.q) >= 10**6 and rest != 1:
+            sign = "- " if c < 0 else ""
+            return sign + self._print_Float(sp.Float(abs(c), 17)) + r" \cdot " + \
+                self.parenthesize(rest, PRECEDENCE["Mul"])
+        return super()._print_Mul(e)
 
     def _print_atan2(self, e):
         return r"\operatorname{atan2}\left(%s, %s\right)" % tuple(map(self._print, e.args))

@@ -60,8 +60,9 @@ def ascii_lines(lines) -> tuple[str, ...]:
 
 def doc_lines(f: Function, bad_input: bool = False) -> tuple[str, ...]:
     """The docstring, the note, the parameter shapes and (for C) the
-    bad-input contract, one list of lines."""
-    lines = f.doc.splitlines()
+    bad-input contract, one list of lines; for C without the sentences
+    about CasADi ("In CasADi, ...")."""
+    lines = f.doc.splitlines() if not bad_input else without_casadi(f.doc).splitlines()
     if f.note:
         lines += [""] + textwrap.wrap(f.note, 76)
     lines += [""] + [f"{a.name}: {shape(a)}" for a in f.inputs + f.outputs]
@@ -69,6 +70,19 @@ def doc_lines(f: Function, bad_input: bool = False) -> tuple[str, ...]:
     if bad_input:
         lines += [""] + textwrap.wrap("Bad input: " + " ".join(contract(f)), 76)
     return tuple(lines)
+
+
+def without_casadi(doc: str) -> str:
+    """`doc` without its sentences that begin "In CasADi", each paragraph that
+    had one wrapped again to its width."""
+    paragraphs = doc.split("\n\n")
+    for i, p in enumerate(paragraphs):
+        if "In CasADi" not in p:
+            continue
+        width = max(len(line) for line in p.splitlines())
+        text = re.sub(r"\s*In CasADi\b.*?\.(?=\s|$)", "", " ".join(p.split()), flags=re.S)
+        paragraphs[i] = "\n".join(textwrap.wrap(text.strip(), width))
+    return "\n\n".join(p for p in paragraphs if p)
 
 
 def power_of_ten(x: float) -> str:

@@ -106,7 +106,7 @@ def exp(xi, precision: Precision) -> Block:
 
     V v = v + b ω × v + c ω × (ω × v) = a v + c (ω·v) ω + b ω × v, as
     1 − c θ² = a; a, b are exp's, c = (θ − sin θ)/θ³ a polynomial in θ² up
-    to θ = 3.2 (in CasADi up to 0.018, then (1 − a)/θ²).
+    to θ = 3.2.  In CasADi, c is a polynomial up to θ = 0.018 only, then (1 − a)/θ².
     """
     v, w = twist(xi)
     R = so3.rodrigues(w, A, B, THETA2)

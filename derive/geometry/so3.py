@@ -387,9 +387,9 @@ def minus(R2, R1, precision: Precision) -> Block:
 def dist(R1, R2, precision: Precision) -> Block:
     """d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
 
-    At R1 = R2 the norm is not differentiable; where the code is
-    differentiated (CasADi) a branch returns 0 there, so that automatic
-    differentiation gives 0 (a subgradient), not NaN.
+    At R1 = R2 the norm is not differentiable.  In CasADi, where the code is
+    differentiated, a branch returns 0 there, so that automatic differentiation
+    gives 0 (a subgradient), not NaN.
     """
     return minus(R2, R1, precision).map(norm(precision))
 

@@ -46,7 +46,8 @@ class Identity:
         if self.method == "exact":
             bad = [e for e in _flatten(self.residual()) if not is_zero(e)]
             if bad:
-                raise VerificationError(self._fail(f"residual does not vanish: {bad[0]}"))
+                raise VerificationError(self._fail("residual does not vanish: "
+                                                   + _shortened(bad[0])))
         else:
             err = self.residual()
             if not err <= self.tol:
@@ -55,6 +56,24 @@ class Identity:
     def _fail(self, why: str) -> str:
         return (f"identity {self.name!r} failed ({self.where}):\n  {self.equation}  "
                 f"[{self.source}, {self.method}]\n  {why}")
+
+
+def _shortened(e, width: int = 160) -> str:
+    """A residual for a message: its start, and its value at a point where it
+    does not vanish (its symbols at 1/2, 1/3, 2/7, ...)."""
+    text = str(e)
+    text = text if len(text) <= width else text[:width] + f" ... ({len(text)} characters)"
+    symbols = sorted(sp.sympify(e).free_symbols, key=str)
+    if not symbols:
+        return text
+    point = {s: sp.Rational(k + 1, 2 * k + 3) for k, s in enumerate(symbols)}
+    try:
+        value = sp.N(sp.sympify(e).xreplace(point), 6)
+    except (TypeError, ValueError):
+        return text
+    where = ", ".join(f"{s} = {v}" for s, v in list(point.items())[:8])
+    more = ", ..." if len(point) > 8 else ""
+    return f"{text}\n  at {where}{more}: {value}"
 
 
 def identity(name, equation, source, method, residual, tol=1e-40) -> Identity:

@@ -73,11 +73,10 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *
  * R = I + a [w]x + b [w]x^2 with a = sin theta/theta and b = (1 - cos theta)/theta^2, written
  * with the half angle h = theta/2: a = q cos h and b = q^2/2 with q = sin h / h,
- * which has no cancellation for small theta.  In C, for |theta| < 3.2 (all of the
+ * which has no cancellation for small theta. In C, for |theta| < 3.2 (all of the
  * range of log), q and cos h are polynomials in h^2 (exp_series) within the
- * unit roundoff: smooth at theta = 0 and cheaper than sin and cos;
- * beyond, sin and cos.  In CasADi, where sin is one node, the polynomials
- * serve near 0 only.
+ * unit roundoff: smooth at theta = 0 and cheaper than sin and cos; beyond, sin
+ * and cos.
  *
  * w: 3-vector
  * R: 3x3 matrix, row-major R[3*i + j]
@@ -270,9 +269,7 @@ void rbm_so3_minus_f(const float R2[9], const float R1[9], float w[3]);
 
 /* rbm_so3_dist: d(R1, R2) = |log(R1^T R2)| (000 sec. 4).
  *
- * At R1 = R2 the norm is not differentiable; where the code is
- * differentiated (CasADi) a branch returns 0 there, so that automatic
- * differentiation gives 0 (a subgradient), not NaN.
+ * At R1 = R2 the norm is not differentiable.
  *
  * R1: 3x3 matrix, row-major R1[3*i + j]
  * R2: 3x3 matrix, row-major R2[3*i + j]
@@ -2750,9 +2747,8 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  * twist matrix, whose blocks are exp([w]x) and V = sum  [w]x^n/(n+1)! = Jl(w),
  * the left Jacobian of SO(3) (so3.left_jacobian_coefficients).
  *
- * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as
- * 1 - c theta^2 = a; a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up
- * to theta = 3.2 (in CasADi up to 0.018, then (1 - a)/theta^2).
+ * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as 1 - c theta^2 = a;
+ * a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up to theta = 3.2.
  *
  * xi: 6-vector
  * T: 4x4 matrix, row-major T[4*i + j]

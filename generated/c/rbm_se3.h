@@ -267,9 +267,8 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  * twist matrix, whose blocks are exp([w]x) and V = sum  [w]x^n/(n+1)! = Jl(w),
  * the left Jacobian of SO(3) (so3.left_jacobian_coefficients).
  *
- * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as
- * 1 - c theta^2 = a; a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up
- * to theta = 3.2 (in CasADi up to 0.018, then (1 - a)/theta^2).
+ * V v = v + b w x v + c w x (w x v) = a v + c (w.v) w + b w x v, as 1 - c theta^2 = a;
+ * a, b are exp's, c = (theta - sin theta)/theta^3 a polynomial in theta^2 up to theta = 3.2.
  *
  * xi: 6-vector
  * T: 4x4 matrix, row-major T[4*i + j]

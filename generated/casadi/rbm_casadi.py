@@ -445,9 +445,9 @@ so3_minus = _so3_minus()
 def _so3_dist():
     """rbm_so3_dist: d(R1, R2) = |log(R1ᵀ R2)| (000 §4).
 
-    At R1 = R2 the norm is not differentiable; where the code is
-    differentiated (CasADi) a branch returns 0 there, so that automatic
-    differentiation gives 0 (a subgradient), not NaN.
+    At R1 = R2 the norm is not differentiable.  In CasADi, where the code is
+    differentiated, a branch returns 0 there, so that automatic differentiation
+    gives 0 (a subgradient), not NaN.
 
     R1: 3x3 matrix, row-major R1[3*i + j]
     R2: 3x3 matrix, row-major R2[3*i + j]
@@ -3712,7 +3712,7 @@ def _se3_exp():
 
     V v = v + b ω × v + c ω × (ω × v) = a v + c (ω·v) ω + b ω × v, as
     1 − c θ² = a; a, b are exp's, c = (θ − sin θ)/θ³ a polynomial in θ² up
-    to θ = 3.2 (in CasADi up to 0.018, then (1 − a)/θ²).
+    to θ = 3.2.  In CasADi, c is a polynomial up to θ = 0.018 only, then (1 − a)/θ².
 
     xi: 6-vector
     T: 4x4 matrix, row-major T[4*i + j]
