@@ -49,20 +49,32 @@ class Lowered:
     branches: tuple[tuple[sp.Basic, "Lowered", str], ...] | None = None
 
     def paths(self, labels=(), ops=0):
-        """(labels, operation count) for every way through, prelude included."""
+        """(labels, operation count) for every way through that can occur,
+        prelude included: a way whose conditions on one symbol contradict
+        each other (θ² < 1e-4 in one choice, θ² ≥ 10 in another) is left out."""
+        for labels, ops, _ in self._paths(labels, ops, {}):
+            yield labels, ops
+
+    def _paths(self, labels, ops, bounds):
         for i, a in enumerate(self.assigns):
             if isinstance(a, Select):
                 rest = Lowered(self.assigns[i + 1:], self.outputs, self.branches)
-                for sub_labels, sub_ops in a.body.paths(labels, ops):
-                    yield from rest.paths(sub_labels, sub_ops)
+                for sub_labels, sub_ops, sub_bounds in a.body._paths(labels, ops, bounds):
+                    yield from rest._paths(sub_labels, sub_ops, sub_bounds)
                 return
             ops += _ops_of(a.expr)
         if self.outputs is not None:
-            yield labels, ops + sum(_ops_of(e) for e in self.outputs)
+            yield labels, ops + sum(_ops_of(e) for e in self.outputs), bounds
             return
+        failed = bounds
         for cond, body, label in self.branches:       # a branch also pays for the
             ops += _ops_of(cond)                        # conditions that failed before it
-            yield from body.paths(labels + (label,), ops)
+            taken = _bounded(failed, cond, True)
+            if taken is not None:
+                yield from body._paths(labels + (label,), ops, taken)
+            failed = _bounded(failed, cond, False)
+            if failed is None:
+                return
 
     def free_symbols(self) -> set:
         """Symbols read anywhere in this tree."""
@@ -74,6 +86,31 @@ class Lowered:
         for cond, body, _ in self.branches or ():
             syms |= cond.free_symbols | body.free_symbols()
         return syms
+
+
+def _bounded(bounds: dict, cond, holds: bool):
+    """`bounds` (symbol -> (low, high), each (value, strict) or None) with
+    `cond` holding (or failing) where it compares a symbol with a number;
+    None where that is impossible."""
+    if cond is sp.true:
+        return bounds if holds else None
+    if not (isinstance(cond, Relational) and cond.lhs.is_Symbol and cond.rhs.is_number):
+        return bounds
+    op = type(cond) if holds else type(sp.Not(cond))
+    if op not in (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan, sp.GreaterThan):
+        return bounds
+    x, k = cond.lhs, sp.Rational(cond.rhs)
+    low, high = bounds.get(x, (None, None))
+    strict = op in (sp.StrictLessThan, sp.StrictGreaterThan)
+    if op in (sp.StrictLessThan, sp.LessThan):
+        if high is None or k < high[0] or (k == high[0] and strict):
+            high = (k, strict)
+    elif low is None or k > low[0] or (k == low[0] and strict):
+        low = (k, strict)
+    if low is not None and high is not None and (
+            low[0] > high[0] or (low[0] == high[0] and (low[1] or high[1]))):
+        return None
+    return {**bounds, x: (low, high)}
 
 
 def lower(block: Block, guarded: bool = False) -> Lowered:

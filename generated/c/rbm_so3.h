@@ -366,24 +366,12 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *
  * rbm_so3_jac_left (double):
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   69 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
- *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   46 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   59 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
- *   61 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   46 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   57 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
@@ -405,24 +393,12 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *
  * rbm_so3_jac_right (double):
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   69 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
- *   75 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   46 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   67 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   59 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
- *   61 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   46 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   57 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY
@@ -447,18 +423,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *
  * rbm_so3_jac_left_inv (double):
  *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
  *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -482,18 +454,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *
  * rbm_so3_jac_right_inv (double):
  *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   47 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0004: Taylor series, 3 terms
  *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
  *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / theta^2 < 0.0289: Taylor series, 2 terms
  *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
@@ -520,24 +488,12 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *
  * rbm_so3_plus_jac (double):
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   89 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   67 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / closed form
- *   95 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
- *   94 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / closed form
- *   66 operations after CSE: sin and cos of theta/2 / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
- *   87 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   79 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   67 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / closed form
- *   81 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
- *   80 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / closed form
- *   66 operations after CSE: sin and cos of theta/2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms
- *   77 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
  */
 #ifndef RBM_FLOAT_ONLY

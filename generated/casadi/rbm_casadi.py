@@ -686,7 +686,6 @@ def _so3_jac_left():
     J: 3x3 matrix, row-major J[3*i + j]
 
     54 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     43 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
@@ -743,7 +742,6 @@ def _so3_jac_right():
     J: 3x3 matrix, row-major J[3*i + j]
 
     54 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    50 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     47 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     43 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
@@ -801,7 +799,6 @@ def _so3_jac_left_inv():
     J: 3x3 matrix, row-major J[3*i + j]
 
     55 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    51 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     48 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
     44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
@@ -859,7 +856,6 @@ def _so3_jac_right_inv():
     J: 3x3 matrix, row-major J[3*i + j]
 
     55 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    51 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - (theta/2) cot(theta/2)) / theta^2
     48 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000361: Taylor series, 4 terms
     44 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
     """
@@ -921,7 +917,6 @@ def _so3_plus_jac():
     J_w: 3x3 matrix, row-major J_w[3*i + j]
 
     74 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    70 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     67 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     63 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
@@ -3718,7 +3713,6 @@ def _se3_exp():
     T: 4x4 matrix, row-major T[4*i + j]
 
     84 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    80 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     77 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     73 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
@@ -3875,7 +3869,6 @@ def _se3_plus():
     Tn: 4x4 matrix, row-major Tn[4*i + j]
 
     150 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    146 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     143 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     139 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
     """
@@ -4220,44 +4213,24 @@ def _se3_interp():
     T: 4x4 matrix, row-major T[4*i + j]
 
     321 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     314 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
-    317 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    313 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
-    310 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     306 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     323 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     316 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
-    319 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    315 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
-    312 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     308 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     339 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     332 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
-    335 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    331 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
-    328 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     324 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     340 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     333 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    332 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     325 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     340 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
     333 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
-    336 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
-    332 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / (1 - a) / theta^2
-    329 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
     325 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
     """
     T1 = ca.SX.sym("T1", 4, 4)
@@ -4418,12 +4391,7 @@ def _se3_jac_left():
     J: 6x6 matrix, row-major J[6*i + j]
 
     302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     226 operations after CSE: sin and cos of theta/2 / closed form / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
@@ -4508,12 +4476,7 @@ def _se3_jac_right():
     J: 6x6 matrix, row-major J[6*i + j]
 
     302 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    257 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    278 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    233 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     295 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    250 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    271 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     226 operations after CSE: sin and cos of theta/2 / closed form / closed form
     """
     xi = ca.SX.sym("xi", 6, 1)
@@ -4598,20 +4561,8 @@ def _se3_jac_left_inv():
     J: 6x6 matrix, row-major J[6*i + j]
 
     430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     xi = ca.SX.sym("xi", 6, 1)
@@ -4723,20 +4674,8 @@ def _se3_jac_right_inv():
     J: 6x6 matrix, row-major J[6*i + j]
 
     430 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    426 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    385 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    381 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    406 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    402 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    361 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    357 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     423 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     419 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    378 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    374 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    399 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    395 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    354 operations after CSE: sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     350 operations after CSE: sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     xi = ca.SX.sym("xi", 6, 1)
@@ -4852,12 +4791,7 @@ def _se3_plus_jac():
     J_xi: 6x6 matrix, row-major J_xi[6*i + j]
 
     401 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    356 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    377 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    332 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form
     394 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms
-    349 operations after CSE: sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form
-    370 operations after CSE: sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms
     325 operations after CSE: sin and cos of theta/2 / closed form / closed form
     """
     T = ca.SX.sym("T", 4, 4)
@@ -4960,164 +4894,24 @@ def _se3_minus_jac():
     J_T1: 6x6 matrix, row-major J_T1[6*i + j]
 
     896 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    851 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    872 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    827 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     889 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    844 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    840 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    820 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    892 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    888 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    847 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    843 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    868 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    864 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    823 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    819 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    885 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     881 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    840 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    836 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    861 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    857 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    816 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     812 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     898 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    853 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    874 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    829 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     891 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    867 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    822 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    894 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    890 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    849 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    845 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    825 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    821 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     883 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    818 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     814 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     914 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    869 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    890 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    845 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     907 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    910 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    906 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    865 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    861 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    886 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    882 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    841 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    837 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    903 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     899 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    858 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    854 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    879 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    875 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    834 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     830 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     915 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     908 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     900 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    855 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    876 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     831 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     915 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    870 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    891 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    846 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     908 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    863 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    884 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    839 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    911 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    907 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    866 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    862 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    887 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    883 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    842 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    838 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.0116: polynomials in theta^2, 4 terms / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    904 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
     900 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    859 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / theta^2 < 0.000361: Taylor series, 4 terms
-    855 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / theta < 3.2: Taylor polynomials in theta^2, 14 terms / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
-    880 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / theta^2 < 0.000361: Taylor series, 4 terms
-    876 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / theta < 3.2: Taylor polynomials in theta^2, 14 terms / (1 - (theta/2) cot(theta/2)) / theta^2
-    835 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / theta^2 < 0.000361: Taylor series, 4 terms
     831 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form / closed form / (1 - (theta/2) cot(theta/2)) / theta^2
     """
     T2 = ca.SX.sym("T2", 4, 4)
