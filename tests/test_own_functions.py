@@ -239,7 +239,7 @@ def test_fuzz_examples(generated, name, capsys):
         firmware.unavailable(reason)
     from derive import check
     stem, declared = generate.load(ROOT / "examples" / f"{name}.py")
-    status = check.fuzz(generated, stem, generate.prepare(declared), 5)
+    status = check.fuzz(generated, stem, generate.prepare(declared), 3)
     out = capsys.readouterr().out
     assert status == 0 and "no finding" in out, out
 

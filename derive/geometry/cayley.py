@@ -4,12 +4,12 @@ B = (R − I)(R + I)⁻¹, B = [b]× (001 eq. 1.14–1.16, 1.51).
 """
 from __future__ import annotations
 
-from functools import lru_cache
 
 import sympy as sp
 
 from . import so3
 from .functions import copysign, zero_if_finite
+from .cache import derived
 from .piecewise import Block, Let, leaf, select
 from .series import Precision
 
@@ -23,7 +23,7 @@ def cayley(b) -> sp.Matrix:
     return ((I3 - B).inv() * (I3 + B)).applyfunc(sp.factor)
 
 
-@lru_cache(maxsize=None)
+@derived
 def coefficients() -> tuple[sp.Expr, sp.Expr]:
     """α, β with (I − B)⁻¹(I + B) = I + α B + β B², read off the antisymmetric
     and the symmetric part of cayley(b) (both are 2/(1 + b·b); an identity

@@ -142,8 +142,9 @@ def _differentiate(block: Block, D: dict, T: dict, directions: list, pending: tu
             if ruled is not None:         # a group operation: its output's tangent
                 rule_lets, tangents, derivs = ruled
                 T[tuple(let.call[2][0])] = (let.call[0].outputs[0].manifold, tangents)
-                cost = sum(sp.count_ops(e) for d in derivs.values() for e in d.values()) + \
-                    sum(sp.count_ops(x.value) for x in rule_lets)
+                from ..codegen.lower import count_ops
+                cost = sum(count_ops(e) for d in derivs.values() for e in d.values()) + \
+                    sum(count_ops(x.value) for x in rule_lets)
                 chain += rule_lets
                 if _prefer_rule(cost, _cost(best, known)):   # its entries' derivatives too
                     lets.append(let)
@@ -280,12 +281,13 @@ def _cost(option, known: dict) -> int:
     """Operations of a way to differentiate a Choose: its local Jacobian (the
     costliest branch), its chain rule, and the Lets of derivatives that the
     chain reads and that nothing needed before (tangent derivatives)."""
+    from ..codegen.lower import count_ops        # the emitted code's count (cached)
     choose, chain, _, n = option
-    local = max((sum(sp.count_ops(e) for e in r[n:]) for r in _results(choose.block)),
+    local = max((sum(count_ops(e) for e in r[n:]) for r in _results(choose.block)),
                 default=0)
     reads = set().union(*(x.value.free_symbols for x in chain)) if chain else set()
-    extra = sum(sp.count_ops(known[s].value) for s in reads if s in known)
-    return local + sum(sp.count_ops(x.value) for x in chain) + extra
+    extra = sum(count_ops(known[s].value) for s in reads if s in known)
+    return local + sum(count_ops(x.value) for x in chain) + extra
 
 
 def _columns(X: sp.Matrix, group: str) -> list[list]:

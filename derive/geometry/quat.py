@@ -14,6 +14,7 @@ import sympy as sp
 
 from . import so3
 from .functions import copysign, zero_if_finite
+from .cache import derived
 from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision, small_series
 
@@ -155,7 +156,7 @@ def exp(w, precision: Precision) -> Block:
         Let(x, (w.T * w)[0]), Choose((qh, ch), so3.half_angle(x, precision))])
 
 
-@lru_cache(maxsize=None)
+@derived
 def log_series(precision: Precision):
     """Taylor branch of atan(y)/y as a series in y², y = |u|/|w|."""
     return small_series((sp.atan(so3.y) / so3.y,), so3.y, precision)

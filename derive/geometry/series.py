@@ -34,9 +34,10 @@ from __future__ import annotations
 import math
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
+
+from .cache import derived
 
 MAX_TERMS = 16
 TAIL_TERMS = 4           # ratios checked beyond the last kept term
@@ -118,7 +119,7 @@ class SmallSeries:
         return p
 
 
-@lru_cache(maxsize=None)
+@derived
 def _even_coefficients(f: sp.Expr, y: sp.Symbol, count: int) -> tuple[sp.Rational, ...]:
     """c_0 … c_{count-1} with f(y) = Σ c_k y^(2k); the odd terms must vanish."""
     poly = sp.Poly(_maclaurin(f, y, 2 * count), y)

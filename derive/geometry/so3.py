@@ -6,11 +6,11 @@ References: 000 = 000_1a595a0a984e1869.txt, 001 = 001_691713b1cb1197fb.txt.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 
 import sympy as sp
 
 from .functions import copysign, zero_if_finite
+from .cache import derived
 from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import (Precision, domain_series, minimax_even, round_to_digits, small_series,
                      taylor_branch)
@@ -30,7 +30,7 @@ def vee(W) -> sp.Matrix:
     return sp.Matrix([W[2, 1], W[0, 2], W[1, 0]])
 
 
-@lru_cache(maxsize=None)
+@derived
 def rodrigues_coefficients() -> tuple[sp.Expr, sp.Expr]:
     """a(θ), b(θ) with exp([ω]×) = I + a [ω]× + b [ω]×², θ = |ω| (000 §1.2).
 
@@ -60,7 +60,7 @@ def rodrigues(w, a, b, theta2, name="ww") -> Block:
                 lets=[Let(ww[i, j], w[i] * w[j]) for (i, j) in ww])
 
 
-@lru_cache(maxsize=None)
+@derived
 def exp_series(precision: Precision):
     """q(h) = sin h / h and cos h as polynomials in h² (series.py): in C on
     all of |h| ≤ π/2 (rounded up), i.e. |θ| ≤ π, the range of log, without
@@ -75,7 +75,7 @@ def exp_series(precision: Precision):
 SMALL_TERMS = 3      # the C branch near θ = 0: three Taylor terms (θ < 0.0116 in double)
 
 
-@lru_cache(maxsize=None)
+@derived
 def exp_small_series(precision: Precision):
     """sin h / h and cos h near 0, SMALL_TERMS Taylor terms (C)."""
     return taylor_branch((sp.sin(y) / y, sp.cos(y)), y, SMALL_TERMS, precision)
@@ -163,7 +163,7 @@ def coefficients(w, precision: Precision, jacobian=False, derivatives=False,
     return lets
 
 
-@lru_cache(maxsize=None)
+@derived
 def log_series(precision: Precision):
     """Taylor branch of θ/sin θ = asin(s)/s as a series in s² = sin²θ."""
     return small_series((sp.asin(y) / y,), y, precision)
@@ -181,7 +181,7 @@ def half_tangent(theta_max, halvings: int) -> sp.Rational:
     return round_to_digits(sp.tan(theta_max / 2**(halvings + 1)), up=True)
 
 
-@lru_cache(maxsize=None)
+@derived
 def atan_series(precision: Precision, theta_max=sp.pi / 2, halvings: int = 2):
     """atan(y)/y as a polynomial in y² on |y| ≤ half_tangent(theta_max,
     halvings), within u/8 (series.minimax_even; for θ ≤ π/2 and two halvings:
@@ -410,7 +410,7 @@ def norm(precision: Precision):
 
 
 # ------------------------------------------------------------------ Jacobians
-@lru_cache(maxsize=None)
+@derived
 def left_jacobian_coefficients() -> tuple[sp.Expr, sp.Expr]:
     """b(θ), c(θ) with Jl(ω) = Σ Wⁿ/(n+1)! = I + b W + c W², W = [ω]×.
 
@@ -425,7 +425,7 @@ def left_jacobian_coefficients() -> tuple[sp.Expr, sp.Expr]:
     return sp.simplify(b), sp.simplify(c)
 
 
-@lru_cache(maxsize=None)
+@derived
 def jacobian_closed_forms() -> dict:
     """The even functions of θ the Jacobians use, by symbol: c, and b1 = b′(θ)/θ,
     c1 = c′(θ)/θ (derivatives of b and c along ω: ∂b/∂ω = b1 ωᵀ), and
@@ -446,7 +446,7 @@ def jacobian_closed_branch() -> dict:
             C1: (B - 3 * C) / THETA2, E: (1 - K) / THETA2}
 
 
-@lru_cache(maxsize=None)
+@derived
 def jacobian_series(symbols: tuple, precision: Precision):
     """Taylor polynomials in θ² of the entire functions `symbols` (c, b1, c1)
     on all of |θ| ≤ 3.2, in C and in CasADi (but not for a c that only
@@ -459,14 +459,14 @@ def jacobian_series(symbols: tuple, precision: Precision):
     return domain_series(tuple(forms[s] for s in symbols), theta, JACOBIAN_RANGE, precision)
 
 
-@lru_cache(maxsize=None)
+@derived
 def jacobian_small_series(symbols: tuple, precision: Precision):
     """The functions `symbols` (c, b1, c1) near 0, SMALL_TERMS Taylor terms (C)."""
     forms = jacobian_closed_forms()
     return taylor_branch(tuple(forms[s] for s in symbols), theta, SMALL_TERMS, precision)
 
 
-@lru_cache(maxsize=None)
+@derived
 def left_series(precision: Precision):
     """The Taylor branch of c(θ) near 0 (series.py), for CasADi."""
     return small_series((jacobian_closed_forms()[C],), theta, precision)
@@ -499,7 +499,7 @@ def jacobian_coefficients(x, precision: Precision, symbols: tuple) -> Block:
         (sp.true, leaf([closed[s] for s in symbols]), "closed form"))
 
 
-@lru_cache(maxsize=None)
+@derived
 def inverse_series(precision: Precision):
     """The Taylor branch of e(θ) near 0 (series.py): its closed form is 0/0 at 0."""
     return small_series((jacobian_closed_forms()[E],), theta, precision)
