@@ -159,6 +159,28 @@ def test_casadi_derivatives_at_singular_points(generated):
         assert np.abs(fd - H).max() < 1e-6 * max(1.0, np.abs(H).max()), angle
 
 
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_casadi_matches_the_c(generated, name, tmp_path):
+    """Each example's CasADi function gives the C's values and Jacobians
+    (double, within 1e-12 of the largest entry) on the --check samples,
+    near 0 and near pi among them."""
+    import ctypes
+
+    from derive import check
+    stem, declared = generate.load(ROOT / "examples" / f"{name}.py")
+    module = _casadi(generated, stem)
+    lib = ctypes.CDLL(str(check.compile_library(generated / "c" / f"{stem}.c", tmp_path)))
+    for f in generate.prepare(declared):
+        c, cas = check.CFunction(lib, f, "double"), getattr(module, f.name)
+        for inputs in check.samples(f, np.float64, np.random.default_rng(1))[::3]:
+            got = c(inputs)
+            args = [x.reshape(a.rows, a.cols) for a, x in zip(f.inputs, inputs)]
+            for a, value in zip(f.results, cas(*args)):
+                want = got[a.name]
+                err = np.abs(np.array(value).ravel() - want).max() / max(1, np.abs(want).max())
+                assert err < 1e-12, (f.name, a.name, err)
+
+
 def _run(tmp_path, text, capsys, name="bad"):
     path = tmp_path / f"{name}.py"
     path.write_text("import rbm_derive as rbm\nimport sympy as sp\n" + text)
