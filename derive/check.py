@@ -198,16 +198,25 @@ def samples(f: Function, dtype, rng) -> list[list[np.ndarray]]:
         lo, hi = 0.0, 1.0                       # bisect between the two on the
         for _ in range(36):                     # straight line of the parameters
             mid = (lo + hi) / 2
-            pm = {k: [x + mid * (y - x) for x, y in zip(pa[k], pb[k])] for k in pa}
+            pm = _between(f, pa, pb, mid)
             if _labels(block, f, _entries(f, pm, dtype)) == la:
                 lo = mid
             else:
                 hi = mid
         for s in (lo, hi):
-            x = _entries(f, {k: [x + s * (y - x) for x, y in zip(pa[k], pb[k])] for k in pa},
-                         dtype)
+            x = _entries(f, _between(f, pa, pb, s), dtype)
             if _inside(f, x):
                 out.append(x)
+    return out
+
+
+def _between(f: Function, pa: dict, pb: dict, s: float) -> dict:
+    """The parameters a fraction s of the way from pa to pb (a quaternion's
+    sign kept: the way does not pass through q = 0)."""
+    out = {k: [x + s * (y - x) for x, y in zip(pa[k], pb[k])] for k in pa}
+    for a in f.inputs:
+        if a.manifold == "quat":
+            out[a.name][3] = pa[a.name][3]
     return out
 
 
@@ -355,6 +364,16 @@ def run(out: Path, stem: str, functions: list[Function]) -> int:
             lib = compile_library(out / "c" / f"{stem}.c", Path(tmp))
         except RuntimeError as e:
             print(f"check {stem}: {e}")
+            return 1
+        try:                        # the CasADi module imports, with each function
+            namespace = {}
+            path = out / "casadi" / f"{stem}.py"
+            exec(compile(path.read_text(), str(path), "exec"), namespace)
+            missing = [f.name for f in functions if f.name not in namespace]
+            if missing:
+                raise RuntimeError(f"no function {missing}")
+        except Exception as e:
+            print(f"check {stem}: the CasADi module {path} does not import: {e}")
             return 1
         for f in functions:
             m = measure(lib, f)

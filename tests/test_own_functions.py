@@ -234,6 +234,15 @@ BAD = {
         "FUNCTIONS = [rbm.Function(name='f', math=lambda R: rbm.so3.logarithm(R), "
         "inputs=(rbm.rotation('R'),), outputs=(rbm.vector('w', 3),))]",
         ["'f'", "logarithm", "log"]),
+    "a name that is taken": (
+        "FUNCTIONS = [rbm.Function(name='f', math=lambda ca: ca, inputs=(rbm.vector('ca', 3),), "
+        "outputs=(rbm.vector('t0', 3),))]", ["'f'", "'ca'", "taken"]),
+    "a C keyword": (
+        "FUNCTIONS = [rbm.Function(name='f', math=lambda x: x, inputs=(rbm.vector('double', 3),), "
+        "outputs=(rbm.vector('y', 3),))]", ["'f'", "'double'", "taken"]),
+    "a name of an entry of another input": (
+        "FUNCTIONS = [rbm.Function(name='f', math=lambda x, y: y * x[0], inputs=(rbm.vector('x', 3), "
+        "rbm.scalar('x_0')), outputs=(rbm.scalar('z'),))]", ["'f'", "'x_0'", "entry"]),
     "a file without FUNCTIONS": ("x = 1", ["FUNCTIONS"]),
     "FUNCTIONS of something else": ("FUNCTIONS = [1]", ["FUNCTIONS[0]", "rbm_derive.Function"]),
     "math that fails": (
@@ -408,3 +417,49 @@ def test_tangent_rules(name, kinds, monkeypatch):
         a = np.array([float(v) for v in ruled.evaluate(env, 30)])
         b = np.array([float(v) for v in plain.evaluate(env, 30)])
         assert np.abs(a - b).max() < 1e-12, (name, angle, np.abs(a - b).max())
+
+
+AWKWARD = '''
+import rbm_derive as rbm
+
+
+def two_logs(R1, R2):
+    """The same function twice, each Jacobian by another input."""
+    return rbm.so3.log(R1), rbm.so3.log(R2)
+
+
+def screw_angle(T, s):
+    """One output of a call (the others not read), and names the catalogue uses inside."""
+    return rbm.screw.se3_to_screw(T)[2] * s
+
+
+def unit(q):
+    """A status not read."""
+    qn, status = rbm.quat.normalize(q)
+    return qn
+
+
+FUNCTIONS = [
+    rbm.Function(name="two_logs", math=two_logs, inputs=(rbm.rotation("R1"), rbm.rotation("R2")),
+                 outputs=(rbm.vector("a", 3), rbm.vector("b", 3)), jacobians=("R1", "R2")),
+    rbm.Function(name="screw_angle", math=screw_angle,
+                 inputs=(rbm.transform("T"), rbm.scalar("s")),
+                 outputs=(rbm.returned("phi"),), jacobians=("T", "s")),
+    rbm.Function(name="unit", math=unit, inputs=(rbm.quaternion("q"),),
+                 outputs=(rbm.vector("theta2", 4),), jacobians=("q",)),
+]
+'''
+
+
+def test_awkward_but_valid_declarations(tmp_path):
+    """Declarations that once broke the C (a review found them): a function
+    called twice with Jacobians by different inputs, outputs of a call that
+    are not read, a status not read, names the catalogue uses inside."""
+    (tmp_path / "awkward.py").write_text(AWKWARD)
+    assert generate.main([str(tmp_path / "awkward.py"), "--out", str(tmp_path / "out")]) == 0
+    src = tmp_path / "out" / "c" / "awkward.c"
+    r = subprocess.run(["gcc", *STRICT, "-O2", "-c", str(src), "-o", str(tmp_path / "a.o")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-3000:]
+    module = _casadi(tmp_path / "out", "awkward")
+    assert module.two_logs.name_out() == ["a", "b", "da_dR1", "da_dR2", "db_dR1", "db_dR2"]

@@ -95,7 +95,9 @@ def call(f, *args):
                 fresh = sp.Symbol(f"{tag}_{s}", real=True)
                 arguments.append(Let(fresh, e))
                 mapping[s] = fresh
-    body = f.block(rec.precision).xreplace(mapping)
+    block = f.block(rec.precision)
+    own = {s: sp.Symbol(f"{tag}_{s}", real=True) for s in block.bound()}   # one call's names
+    body = block.xreplace({**mapping, **own}, binders=True)
     results, bound = list(_results(body)), body.bound()
     outputs, kept, chosen_symbols, k = [], [], [], 0
     for o in f.outputs:

@@ -212,6 +212,17 @@ def _entries(f: Function, out) -> tuple:
 
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# Names a function or parameter cannot have: C and C++ keywords, the <math.h>
+# names the code calls, `ca` (the casadi module), CSE temporaries and names
+# with a leading underscore (the emitters' own).
+_TAKEN = set("""auto break case char const continue default do double else enum extern float
+for goto if inline int long register restrict return short signed sizeof static struct switch
+typedef union unsigned void volatile while bool true false class new delete this template
+typename namespace operator private public protected virtual friend explicit mutable using try
+catch throw NULL INFINITY NAN HUGE_VAL HUGE_VALF ca""".split()) | {
+    n + s for n in ("sin", "cos", "tan", "atan", "atan2", "sqrt", "fabs", "copysign", "fmax",
+                    "fmin", "exp", "log", "asin", "acos", "pow", "hypot", "floor", "ceil")
+    for s in ("", "f")}
 _RESERVED = re.compile(r"^(t\d+|_.*|ca)$")    # CSE temporaries, emitter names, the casadi module
 _PASSING = {"input": ("array", "value"), "output": ("array", "pointer", "return")}
 
@@ -224,6 +235,16 @@ def _validate(f: Function, block: Block, size: int) -> None:
     for n in [f.name] + names:
         if not _IDENT.match(n) or keyword.iskeyword(n):
             raise CatalogueError(f"{where}: {n!r} is not a valid C and Python identifier")
+        if n in _TAKEN or _RESERVED.match(n):
+            raise CatalogueError(f"{where}: the name {n!r} is taken (a C or C++ keyword, a "
+                                 f"<math.h> function, `ca`, t<digits> or a leading _); "
+                                 f"rename it")
+    entry_names = {s.name: a.name for a in f.inputs for s in a.symbols()}
+    for n in names:
+        if n in entry_names and entry_names[n] != n:
+            raise CatalogueError(f"{where}: the name {n!r} is that of an entry of "
+                                 f"{entry_names[n]!r} in the code ({entry_names[n]}_0, ...); "
+                                 f"rename one")
     if len(set(names)) != len(names):
         raise CatalogueError(f"{where}: parameter names {names} repeat; give each its own")
     if not f.bad_input:

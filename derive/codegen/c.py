@@ -8,7 +8,7 @@ import sympy as sp
 
 from ..catalogue.spec import Function
 from ..geometry.series import PRECISIONS, Precision
-from .lower import Assign, Lowered, Select, lower
+from .lower import Assign, Lowered, Select, live, lower
 from .printers import CPrinter, float_literal
 from .view import FunctionView, Variant, ascii_lines, doc_lines, ops_lines
 
@@ -90,10 +90,14 @@ def needs(lowered: Lowered, groups) -> dict:
     branch conditions, a Jacobian's name for its entries (`groups`, one per
     target); through Selects to the bodies that choose the symbols."""
     need: dict = {}
+    changed = [True]
 
     def read(expr, n):
         for s in expr.free_symbols:
-            need.setdefault(s, set()).update(n)
+            have = need.setdefault(s, set())
+            if not n <= have:
+                have.update(n)
+                changed[0] = True
 
     def walk(low: Lowered, target_needs):
         if low.outputs is not None:
@@ -104,10 +108,12 @@ def needs(lowered: Lowered, groups) -> dict:
             walk(body, target_needs)
         for a in reversed(low.assigns):
             if isinstance(a, Select):
-                walk(a.body, [need.get(t, set()) for t in a.targets])
+                walk(a.body, [set(need.get(t, set())) for t in a.targets])
             elif need.get(a.name):
                 read(a.expr, need[a.name])
-    walk(lowered, groups)
+    while changed[0]:             # again until nothing changes: a name bound in two
+        changed[0] = False        # branches gathers its needs from both
+        walk(lowered, groups)
     return need
 
 
@@ -221,7 +227,7 @@ def _loads(f: Function, lowered: Lowered, ctype: str) -> list[str]:
 
 
 def variant(f: Function, prefix: str, p: Precision, macro: str | None = None) -> Variant:
-    lowered = lower(f.block(p))
+    lowered = live(lower(f.block(p)))
     groups = [{VALUE}] * sum(a.size for a in f.outputs)
     groups += [{a.name} for a in f.jacobian_outputs for _ in range(a.size)]
     need = needs(lowered, groups)

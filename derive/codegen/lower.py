@@ -88,6 +88,40 @@ class Lowered:
         return syms
 
 
+def live(lowered: Lowered, keep=None) -> Lowered:
+    """`lowered` without the assignments and chosen values that no output
+    reads, directly or through others (`keep`: which outputs to keep; all if
+    None)."""
+    return _live(lowered, keep)[0]
+
+
+def _live(low: Lowered, keep):
+    if low.outputs is not None:
+        outputs = tuple(e for i, e in enumerate(low.outputs) if keep is None or keep[i])
+        used = set().union(*(e.free_symbols for e in outputs))
+        branches = None
+    else:
+        outputs, used, branches = None, set(), []
+        for cond, body, label in low.branches:
+            body, u = _live(body, keep)
+            branches.append((cond, body, label))
+            used |= u | cond.free_symbols
+        branches = tuple(branches)
+    kept = []
+    for a in reversed(low.assigns):
+        if isinstance(a, Select):
+            wanted = [t in used for t in a.targets]
+            if not any(wanted):
+                continue
+            body, u = _live(a.body, wanted)
+            kept.append(Select(tuple(t for t, w in zip(a.targets, wanted) if w), body))
+            used |= u
+        elif a.name in used:
+            kept.append(a)
+            used |= a.expr.free_symbols
+    return Lowered(tuple(reversed(kept)), outputs, branches), used
+
+
 def _bounded(bounds: dict, cond, holds: bool):
     """`bounds` (symbol -> (low, high), each (value, strict) or None) with
     `cond` holding (or failing) where it compares a symbol with a number;

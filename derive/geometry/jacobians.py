@@ -108,11 +108,11 @@ def _arranged(result, sizes, real, f, n_dir):
 
 
 def _name(direction) -> str:
-    """A direction in a symbol's name: Ti3 (a function's input), t1x4 (the
+    """A direction in a symbol's name: Ti_3 (a function's input), t1x4 (the
     tangent coordinate 4 of a called function's input 1), or the symbol read."""
     if isinstance(direction, tuple):
         return f"t{direction[1]}x{direction[2]}" if direction[0] == TANGENT else \
-            f"{direction[0]}{direction[1]}"
+            f"{direction[0]}_{direction[1]}"
     return str(direction)
 
 

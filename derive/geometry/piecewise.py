@@ -82,11 +82,15 @@ class Block:
         """This block preceded by `lets` (e.g. the definition of its inputs)."""
         return Block(tuple(lets) + self.lets, self.result, self.branches)
 
-    def xreplace(self, mapping: dict) -> "Block":
+    def xreplace(self, mapping: dict, binders: bool = False) -> "Block":
         """The block with symbols replaced by `mapping` everywhere (values,
-        safe values, results and conditions; not the names it binds)."""
+        safe values, results and conditions; with `binders`, the names it
+        binds too)."""
         if not mapping:
             return self
+
+        def bind(s):
+            return mapping.get(s, s) if binders else s
 
         def entries(groups):
             return tuple(tuple(sp.sympify(e).xreplace(mapping) for e in g) for g in groups)
@@ -94,15 +98,16 @@ class Block:
         def let_(let):
             if isinstance(let, Choose):
                 call = let.call and (let.call[0], entries(let.call[1]), entries(let.call[2]))
-                return Choose(let.symbols, let.block.xreplace(mapping), call)
+                return Choose(tuple(bind(x) for x in let.symbols),
+                              let.block.xreplace(mapping, binders), call)
             safe = None if let.safe is None else sp.sympify(let.safe).xreplace(mapping)
-            return Let(let.symbol, let.value.xreplace(mapping), safe)
+            return Let(bind(let.symbol), let.value.xreplace(mapping), safe)
         lets = tuple(let_(let) for let in self.lets)
         if self.result is not None:
             return Block(lets, tuple(sp.sympify(r).xreplace(mapping) for r in self.result))
         return Block(lets, branches=tuple(
-            Branch(sp.sympify(b.condition).xreplace(mapping), b.body.xreplace(mapping), b.label)
-            for b in self.branches))
+            Branch(sp.sympify(b.condition).xreplace(mapping), b.body.xreplace(mapping, binders),
+                   b.label) for b in self.branches))
 
     def bound(self) -> set:
         """Every symbol the block binds, on every path (lets and chosen symbols)."""

@@ -426,16 +426,16 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_left_inv (double):
- *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_left_inv_f (float):
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -457,16 +457,16 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  * Zero and subnormal entries are ordinary input.
  *
  * rbm_so3_jac_right_inv (double):
- *   49 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   76 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
- *   74 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   46 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
+ *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  *
  * rbm_so3_jac_right_inv_f (float):
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
- *   47 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   60 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
- *   45 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
+ *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -3290,11 +3290,11 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  *
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
- *   21 operations after CSE: regular
+ *   19 operations after CSE: regular
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
- *   21 operations after CSE: regular
+ *   19 operations after CSE: regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_closest_point(const double L[6], double c[3]);
@@ -3568,11 +3568,11 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
  *
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
- *   14 operations after CSE: regular
+ *   12 operations after CSE: regular
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
- *   14 operations after CSE: regular
+ *   12 operations after CSE: regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_screw_pitch(const double S[6], double *k);

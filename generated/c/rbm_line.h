@@ -102,11 +102,11 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  *
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
- *   21 operations after CSE: regular
+ *   19 operations after CSE: regular
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
- *   21 operations after CSE: regular
+ *   19 operations after CSE: regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_closest_point(const double L[6], double c[3]);

@@ -41,11 +41,11 @@ extern "C" {
  *
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
- *   14 operations after CSE: regular
+ *   12 operations after CSE: regular
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
- *   14 operations after CSE: regular
+ *   12 operations after CSE: regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_screw_pitch(const double S[6], double *k);
