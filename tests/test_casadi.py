@@ -181,7 +181,7 @@ def test_jacobians_on_the_band_inputs(name, band):
         want = np.array([[float(v) for v in row] for row in
                          oracle.jacobian(reference, [0.0] * x.shape[0])])
         tol = 1e-12 * max(1.0, np.max(np.abs(want)))
-        if name in ("so3_dist", "se3_dist"):      # d dist = ω/|ω|·dω: the rounding of the inputs (off
+        if SPECS[name].kink:                   # d dist = ω/|ω|·dω: the rounding of the inputs (off
             # SO(3) by ~1e-16, which the oracle projects away) turns ω/|ω| by 1e-16/|ω|
             tol += 4e-16 / float(CASES[name].reference(*[oracle.to_mp(v) for v in inputs]))
         assert np.max(np.abs(got - want)) <= tol, band

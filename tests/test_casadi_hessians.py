@@ -8,14 +8,15 @@ import pytest
 import harness
 import oracle
 from cases import CASES, samples
-from test_casadi import _probe
+from test_casadi import SPECS, _probe
 
 # θ = 0 exactly, tiny θ and θ near π: where the textbook formulas give NaN or
-# lose their digits.  The distances are not differentiable at 0.
+# lose their digits.  A function with a kink (the distances at 0: its
+# declaration says where) is not differentiable there.
 SINGULAR = ("zero", "small", "near_pi")
 HESSIAN_BANDS = [(n, b) for n in sorted(CASES) for b in CASES[n].bands
                  if b in SINGULAR and b not in CASES[n].ill_conditioned
-                 and not (b == "zero" and n.endswith("_dist"))]
+                 and not (b == "zero" and SPECS[n].kink)]
 # The Jacobians of exp, log, ⊕ and ⊖ (their Case has a `count`) beyond θ = 0:
 # their oracles (summed series) take up to a minute per Hessian, so they are a
 # file of their own (tests/test_casadi_hessians_of_jacobians.py) that

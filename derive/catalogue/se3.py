@@ -65,7 +65,7 @@ FUNCTIONS = (
              bad_input="T1 and T2 need not be rigid: T1^-1 T2 is formed as for rigid ones "
                        "(se3_inverse), then " + OFF_SE3),
     Function("se3_dist", MODULE, se3.dist, (transform("T1"), transform("T2")),
-             (returned("d"),), degree=12,
+             (returned("d"),), degree=12, kink="T1 = T2 (d = 0, a cone point of the norm)",
              note="|log(T1^-1 T2)|, the Euclidean norm of the twist (v and w alike).",
              bad_input="As se3_minus."),
     Function("se3_interp", MODULE, se3.interp, (transform("T1"), transform("T2"), scalar("s")),

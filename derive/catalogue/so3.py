@@ -38,7 +38,7 @@ FUNCTIONS = (
              (vector("w", 3),), note="log(R1^T R2), |w| <= pi.", degree=4,
              bad_input="R1 and R2 need not be orthogonal: if M = R1^T R2 " + OFF_SO3),
     Function("so3_dist", MODULE, so3.dist, (rotation("R1"), rotation("R2")),
-             (returned("d"),), degree=4,
+             (returned("d"),), degree=4, kink="R1 = R2 (d = 0, a cone point of the norm)",
              bad_input="As so3_minus. d underflows to 0 when the angle is below about "
                        "1e-162 (double) or 1e-22 (float)."),
 )

@@ -116,6 +116,8 @@ class Function:
                                       # domain(*inputs as numpy arrays) -> bool
     divides: bool = False             # finite input may give Inf or NaN (a division by
                                       # zero of its own math): no finite_bound claimed
+    kink: str = ""                    # where an output is not differentiable, e.g.
+                                      # "R1 = R2 (d = 0)": the tests of derivatives read it
 
     @property
     def doc(self) -> str:

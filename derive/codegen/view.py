@@ -156,8 +156,8 @@ SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
 
 
 # The accuracy table of docs/accuracy-and-speed.md: these functions (a SEQ row
-# stands for the 12
-# Euler sequences), and these bands of tests/cases.py, with their headings.
+# stands for the 12 Euler sequences), and these bands of tests/cases.py, with
+# their headings.
 ACCURACY_FUNCTIONS = (
     "so3_exp", "so3_log", "quat_to_rot", "rot_to_quat", "quat_log", "quat_slerp",
     "rot_to_cayley", "rot_to_axis_angle", "euler_SEQ_to_rot", "euler_SEQ_to_quat",
