@@ -6,7 +6,8 @@
 #             the peers that are installed (libeigen3-dev; pip install -e '.[bench]'); then
 #             the Opti problems beside hand-written formulations and GTSAM (QUICK=1: the
 #             fast formulations only), and rbm_casadi beside cyecca and liecasadi
-# make report the accuracy of every function for generated/REPORT.md (plots)
+# make report the accuracy of every function for generated/REPORT.md (plots); only
+#             the modules whose C changed are measured again (tests/report.py --all: all)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
 SHELL := /bin/bash

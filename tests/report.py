@@ -8,8 +8,13 @@ sample against the distance of its input from the nearest singular point
 (the angle from 0 or π, the distance from gimbal lock), log-scaled, beside
 the bound.  Then `python -m derive` renders the report with them.
 
-    python tests/report.py        (make report; needs matplotlib: the
+    python tests/report.py [--all] (make report; needs matplotlib: the
                                    'report' extra of pyproject.toml)
+
+Only the modules with a function whose generated C (or whose test Case, or
+the oracle) changed since the last run are measured again, and plotted
+again: generated/report/fingerprints.json keeps a hash of each function's
+C and of the test modules it was measured with.  --all measures every one.
 
 The plots are not compared byte for byte (they depend on the version of
 matplotlib and its fonts); the tests check that they exist, and that the
@@ -90,9 +95,14 @@ def distance(name: str, inputs) -> float:
     return min(theta, abs(math.pi - theta))
 
 
+_CLIB = {}
+
+
 def measure(name: str) -> dict:
     """{precision: {band: [(distance, error), ...]}} for one function."""
-    clib = harness.load(harness.build_library(Path(tempfile.mkdtemp())))
+    if not _CLIB:                    # built once per process (before the fork, in main)
+        _CLIB.update(harness.load(harness.build_library(Path(tempfile.mkdtemp()))))
+    clib = _CLIB
     out = {}
     for precision in ("double", "float"):
         f = clib[(name, precision)]
@@ -143,22 +153,54 @@ def plot(module: str, names: list[str], points: dict, path: Path) -> None:
     plt.close(fig)
 
 
-def main() -> int:
+def fingerprints() -> dict[str, str]:
+    """{function: a hash of its generated C (both versions, in the
+    amalgamation) and of the test modules that measure it}."""
+    import hashlib
     from derive import catalogue
-    names = [f.name for f in catalogue.functions()]
+    tests = Path(__file__).resolve().parent
+    common = b"".join((tests / name).read_bytes() for name in
+                      ("cases.py", "harness.py", "oracle.py", "oracle_se3.py", "oracle_lines.py",
+                       "report.py"))
+    source = (ROOT / "generated" / "c" / "rbm.c").read_text()
+    out = {}
+    for f in catalogue.functions():
+        code = re.findall(rf"/\* rbm_{f.name}(?:_f)?: [^\n]*\*/\n.*?\n}}\n", source, re.S)
+        out[f.name] = hashlib.sha256(common + "".join(code).encode()).hexdigest()[:16]
+    return out
+
+
+def main(argv=None) -> int:
+    from derive import catalogue
+    every = "--all" in (sys.argv[1:] if argv is None else argv)
+    prints = fingerprints()
+    known = {} if every or not (OUT / "fingerprints.json").is_file() else \
+        json.loads((OUT / "fingerprints.json").read_text())
+    old = json.loads((OUT / "accuracy.json").read_text()) if (OUT / "accuracy.json").is_file() \
+        else {}
+    modules = [m for m, declared in catalogue.MODULES.items()
+               if any(known.get(f.name) != prints[f.name] or f.name not in old
+                      for f in declared.FUNCTIONS)]
+    names = [f.name for m in modules for f in catalogue.MODULES[m].FUNCTIONS]
+    if names:
+        measure(names[0])                 # the library, built before the workers fork
     with multiprocessing.get_context("fork").Pool(2) as pool:
         points = dict(zip(names, pool.map(measure, names)))
     OUT.mkdir(parents=True, exist_ok=True)
     worst = {n: {p: {b: float(f"{max(e for _, e in pts):.2g}") for b, pts in bands.items()}
                  for p, bands in points[n].items()} for n in names}
     bounds = {n: {p: bound(n, p) for p in ("double", "float")} for n in names}
-    (OUT / "accuracy.json").write_text(json.dumps(
-        {n: dict(worst[n], bound=bounds[n]) for n in names}, indent=1, sort_keys=True) + "\n")
-    for module, declared in catalogue.MODULES.items():
-        plot(module, [f.name for f in declared.FUNCTIONS], points, OUT / f"accuracy_{module}.png")
+    kept = {f.name: old[f.name] for f in catalogue.functions() if f.name in old}
+    kept.update({n: dict(worst[n], bound=bounds[n]) for n in names})
+    (OUT / "accuracy.json").write_text(json.dumps(kept, indent=1, sort_keys=True) + "\n")
+    (OUT / "fingerprints.json").write_text(json.dumps(prints, indent=1, sort_keys=True) + "\n")
+    for module in modules:
+        plot(module, [f.name for f in catalogue.MODULES[module].FUNCTIONS], points,
+             OUT / f"accuracy_{module}.png")
     over = [(n, p, b, e) for n, ps in worst.items() for p, bs in ps.items()
             for b, e in bs.items() if e > bound(n, p)]
-    print(f"measured {len(names)} functions; written {OUT}")
+    print(f"measured {len(names)} functions (modules {', '.join(modules) or 'none'}: the "
+          f"others are unchanged); written {OUT}")
     subprocess.run([sys.executable, "-m", "derive", "--skip-verify"], cwd=ROOT, check=True)
     if over:
         print("over the bound:", over, file=sys.stderr)
