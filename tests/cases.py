@@ -2,8 +2,9 @@
 shared by the C and the CasADi tests.
 
 Every catalogue function has a Case: how to make one sample of its inputs in
-a band, its reference in tests/oracle.py, its bands, and which inputs are
-rotations (their derivatives are compared along the group).  Outputs are
+a band, its reference in tests/oracle.py and its bands (which inputs are
+rotations or transforms, whose derivatives are compared along the group, the
+declaration says: derive/catalogue/).  Outputs are
 compared entry by entry, the returned status included (it is the last
 entry); where they scale with the inputs (products of quaternions of norm up
 to 1e3) relative to max(1, the largest entry).  Where the answer is not unique (ω or −ω at θ = π, q or −q, an
@@ -54,7 +55,6 @@ class Case:
     make: Callable                       # (rng, band, dtype) -> tuple of inputs
     reference: Callable                  # the oracle: mp inputs -> flat list of outputs
     bands: tuple = BANDS
-    rotations: frozenset = frozenset()   # indices of inputs that are rotation matrices
     # (precision, inputs, reference) -> other right answers (sign choices at π)
     others: Callable = field(default=lambda precision, inputs, want: [])
     # a whole error function, where the plain comparison would be ill-conditioned
@@ -240,8 +240,7 @@ def _euler_cases():
                                              EULER_BANDS)
         cases[f"rot_to_euler_{seq}"] = Case(
             _rot_to_euler_inputs(seq),
-            _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS,
-            rotations=frozenset({0}), error=euler_error(seq),
+            _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS, error=euler_error(seq),
             # the identity is at gimbal lock where the first axis is repeated
             ill_conditioned=("gimbal", "lock") + (("zero",) if seq[0] == seq[2] else ()))
     return cases
@@ -270,23 +269,21 @@ CASES = {
     "so3_vee": Case(lambda rng, b, t: (floats(oracle.so3_hat(rotation_vector(rng, b))),),
                     oracle.so3_vee),
     "so3_exp": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.so3_exp),
-    "so3_log": Case(_rot, oracle.so3_log, rotations=frozenset({0}), others=_log_others),
+    "so3_log": Case(_rot, oracle.so3_log, others=_log_others),
     "so3_compose": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
                                            rotation(rotation_vector(rng, b), t)),
-                        oracle.so3_compose, rotations=frozenset({0, 1})),
-    "so3_inverse": Case(_rot, oracle.so3_inverse, rotations=frozenset({0})),
+                        oracle.so3_compose),
+    "so3_inverse": Case(_rot, oracle.so3_inverse),
     "so3_act": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t), rng.normal(size=3)),
-                    oracle.so3_act, rotations=frozenset({0})),
+                    oracle.so3_act),
     "so3_plus": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
-                                        rotation_vector(rng, b)), oracle.so3_plus,
-                     rotations=frozenset({0})),
-    "so3_minus": Case(_minus_inputs, oracle.so3_minus, rotations=frozenset({0, 1}),
+                                        rotation_vector(rng, b)), oracle.so3_plus),
+    "so3_minus": Case(_minus_inputs, oracle.so3_minus,
                       others=_log_others),
-    "so3_dist": Case(lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist,
-                     rotations=frozenset({0, 1}), ill_conditioned=("zero",)),   # |w| at 0
+    "so3_dist": Case(lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist, ill_conditioned=("zero",)),   # |w| at 0
     "quat_to_rot": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_to_rot,
                         QUAT_BANDS),
-    "rot_to_quat": Case(_rot, oracle.rot_to_quat, rotations=frozenset({0}), others=_quat_others),
+    "rot_to_quat": Case(_rot, oracle.rot_to_quat, others=_quat_others),
     "quat_mul": Case(lambda rng, b, t: (quaternion(rng, "non_unit", t), quaternion(rng, b, t)),
                      oracle.quat_mul, QUAT_BANDS, relative=True),
     "quat_conj": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_conj, QUAT_BANDS,
@@ -304,14 +301,14 @@ CASES = {
                        others=_slerp_others, relative=True, ill_conditioned=("pi",)),
     "cayley_to_rot": Case(_cayley_vector, oracle.cayley_to_rot,
                           ("random", "small", "near_pi", "zero")),
-    "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley), rotations=frozenset({0}),
+    "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley),
                           error=cayley_error, ill_conditioned=("near_pi", "pi")),
     # the angle multiplies the (normalised) axis: a relative rounding error u of
     # the rotation vector is an error |angle| u of the rotation ('large': |angle| ≤ 20)
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0])),
         growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi)),
-    "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle, rotations=frozenset({0}),
+    "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle,
                               others=_axis_angle_others,
                               ill_conditioned=("zero",)),    # the axis of the identity
     **_euler_cases(),
@@ -475,19 +472,14 @@ SE3_CASES = {
     "se3_adjoint": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_adjoint,
                         relative=True),
     "se3_exp": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_exp, relative=True),
-    "se3_log": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_log,
-                    rotations=frozenset({0}), others=_se3_log_others, relative=True),
-    "se3_plus": Case(_random_then(transform, twist), se3.se3_plus,
-                     rotations=frozenset({0}), relative=True),
-    "se3_minus": Case(_se3_minus_inputs, se3.se3_minus, rotations=frozenset({0, 1}),
+    "se3_log": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_log, others=_se3_log_others, relative=True),
+    "se3_plus": Case(_random_then(transform, twist), se3.se3_plus, relative=True),
+    "se3_minus": Case(_se3_minus_inputs, se3.se3_minus,
                       others=_se3_log_others, relative=True),
-    "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist,
-                     rotations=frozenset({0, 1}), relative=True, ill_conditioned=("zero",)),
-    "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]),
-                       rotations=frozenset({0, 1}), others=_interp_others("se3"),
+    "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist, relative=True, ill_conditioned=("zero",)),
+    "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]), others=_interp_others("se3"),
                        relative=True, ill_conditioned=("pi",)),     # two paths, as slerp
-    "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]),
-                       rotations=frozenset({0, 1}), others=_interp_others("so3"),
+    "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]), others=_interp_others("so3"),
                        ill_conditioned=("pi",)),
     "so3_jac_left": Case(lambda rng, b, t: (rotation_vector(rng, b),),
                          se3.so3_jac_left_series, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
@@ -510,17 +502,15 @@ SE3_CASES = {
     "so3_plus_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
                                             rotation_vector(rng, b)), _so3_plus_jac,
                          bound=JACOBIAN, count=JACOBIAN_SAMPLES),
-    "so3_minus_jac": Case(_minus_inputs, _so3_minus_jac, rotations=frozenset({0, 1}),
+    "so3_minus_jac": Case(_minus_inputs, _so3_minus_jac,
                           others=_minus_jac_others("so3"), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "so3_act_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
-                                           rng.normal(size=3)), _so3_act_jac,
-                        rotations=frozenset({0})),      # plain products: the plain bound
-    "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac,
-                         rotations=frozenset({0}), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
-    "se3_minus_jac": Case(_se3_minus_inputs, _se3_minus_jac, rotations=frozenset({0, 1}),
+                                           rng.normal(size=3)), _so3_act_jac),      # plain products: the plain bound
+    "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac, relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_minus_jac": Case(_se3_minus_inputs, _se3_minus_jac,
                           others=_minus_jac_others("se3"), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "se3_act_jac": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
-                        _se3_act_jac, rotations=frozenset({0}), relative=True),
+                        _se3_act_jac, relative=True),
 }
 CASES.update(SE3_CASES)
 
@@ -712,8 +702,7 @@ LINE_CASES = {
     "line_common_normal": Case(_line_pair, lines.line_common_normal, ("random", "parallel"),
                                error=_common_normal_error, ill_conditioned=("parallel",)),
     "line_transform": Case(lambda rng, b, t: (transform(rng, b, t), line(rng, t)),
-                           lines.line_transform, ("random", "small", "near_pi"),
-                           rotations=frozenset({0}), relative=True),
+                           lines.line_transform, ("random", "small", "near_pi"), relative=True),
     "dual_dot": Case(lambda rng, b, t: (dual_vector(rng, t), dual_vector(rng, t)),
                      lines.dual_dot, ("random",), relative=True),
     "dual_cross": Case(lambda rng, b, t: (dual_vector(rng, t), dual_vector(rng, t)),
@@ -728,8 +717,7 @@ LINE_CASES = {
                           relative=True, ill_conditioned=("zero",)),
     # c grows like |d|/φ as φ → 0: its error is relative to it (_screw_scales)
     "se3_to_screw": Case(_displacement, lines.se3_to_screw, ("random", "small", "near_pi", "pi",
-                                                             "zero", "tiny"),
-                         rotations=frozenset({0}), others=_screw_others, scales=_screw_scales,
+                                                             "zero", "tiny"), others=_screw_others, scales=_screw_scales,
                          ill_conditioned=("small", "zero")),
     "screw_to_se3": Case(_screw_motion, _scalar_ref(lines.screw_to_se3),
                          ("random", "small", "near_pi", "large", "tiny"), relative=True,

@@ -134,9 +134,10 @@ def _probe(name, inputs):
     """(x, y, reference): the outputs y of the function as an SX expression of x
     at x = 0, and the oracle's outputs as a function of x; x perturbs each
     input: a rotation (3×3) by exp(u), u ∈ R³, a transform (4×4) by exp(ξ),
-    ξ ∈ R⁶ (on the group), other inputs additively."""
+    ξ ∈ R⁶ (on the group: the inputs the declaration types so), other inputs
+    additively."""
     f, spec = getattr(rbm_casadi, name), SPECS[name]
-    rotations = CASES[name].rotations
+    rotations = {i for i, a in enumerate(spec.inputs) if a.manifold in ("so3", "se3")}
     sizes = [(6 if a.size == 16 else 3) if i in rotations else a.size
              for i, a in enumerate(spec.inputs)]
     x = ca.SX.sym("x", sum(sizes))
