@@ -26,7 +26,7 @@ import sympy as sp
 from . import build
 from .catalogue import CatalogueError
 from .catalogue.calls import CallError, Recorder
-from .catalogue.spec import Arg, Function, _IDENT, _validate_jacobians
+from .catalogue.spec import Arg, Function, _IDENT
 from .codegen import c, casadi_
 from .geometry.piecewise import Choose
 from .geometry.series import DOUBLE, TARGETS
@@ -99,10 +99,6 @@ def _check_declaration(f: Function) -> None:
                 raise DeclarationError(f"{where}: {role} holds {a!r}; use rbm_derive.vector, "
                                        f"matrix, scalar, returned, rotation, transform or "
                                        f"quaternion")
-    try:
-        _validate_jacobians(f, where)
-    except CatalogueError as e:
-        raise DeclarationError(str(e)) from e
 
 
 def prepare(functions: list[Function]) -> list[Function]:

@@ -21,9 +21,8 @@ ROOT = Path(__file__).resolve().parent.parent
 GENERATED_C = ROOT / "generated" / "c"
 EXAMPLE = ROOT / "examples" / "firmware"
 
-WARNINGS = ["-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion", "-Wdouble-promotion",
-            "-Wshadow", "-Wcast-qual", "-Wstrict-prototypes"]
-STRICT = ["-std=c99", *WARNINGS, "-ffp-contract=off"]
+sys.path.insert(0, str(ROOT))
+from derive.check import STRICT, WARNINGS  # noqa: E402  (the flags rbm-derive --check uses)
 CXX_WARNINGS = [w for w in WARNINGS if w != "-Wstrict-prototypes"]    # C only
 
 

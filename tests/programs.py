@@ -50,16 +50,6 @@ def literal(x: float, ctype: str) -> str:
     return float(x).hex() + ("f" if ctype == "float" else "")
 
 
-def call(f, prefix: str, precision, source: str = "{}") -> str:
-    """The C call: rbm_so3_exp(w, R), or d[0] = rbm_so3_dist(R1, R2); input
-    `x` is read from source.format(x)."""
-    args = [source.format(a.name) + ("[0]" if a.passing == "value" else "") for a in f.inputs]
-    args += [a.name for a in f.outputs if a.passing != "return"]
-    c = f"{prefix}{f.name}{precision.suffix}({', '.join(args)})"
-    ret = f.returns
-    return f"{ret.name}[0] = {c}" if ret is not None else c
-
-
 def inputs_of(name: str, precision: str) -> list[list[np.ndarray]]:
     """The fixed vectors: the first PER_BAND samples of each band."""
     return [s for band in CASES[name].bands for s in list(samples(name, band, precision))[:PER_BAND]]
@@ -80,7 +70,7 @@ def vectors_source(prefix: str = "rbm_", headers=None, module=None) -> str:
             variants.append(dict(id=f.name + p.suffix, name=prefix + f.name + p.suffix,
                                  ctype=p.ctype, count=len(data), inputs=ins,
                                  outputs=outputs(f, p),
-                                 call=call(f, prefix, p, f.name + p.suffix + "_{}[i]")))
+                                 call=fuzz.call(f, prefix, p, f.name + p.suffix + "_{}[i]")))
     headers = headers or [f"{prefix}{m}.h" for m in catalogue.MODULES]
     statuses = any(o.ctype == "int" for v in variants for o in v["outputs"])
     return _env().get_template("vectors.c.j2").render(headers=headers, variants=variants,

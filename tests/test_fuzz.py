@@ -15,12 +15,10 @@ import pytest
 import firmware
 import harness
 import programs
-from derive import catalogue
+from derive import catalogue, check
 
 SECONDS = float(os.environ.get("RBM_FUZZ_SECONDS", "60"))
-FLAGS = ["-std=c99", "-g", "-O1", "-Wall", "-Wextra", "-Werror",
-         "-fsanitize=fuzzer,address,undefined,float-divide-by-zero",
-         "-fno-sanitize-recover=all"]
+FLAGS = check.FUZZ_FLAGS                       # those of rbm-derive --fuzz
 
 
 def _build(work, module, source, include=firmware.GENERATED_C, sources=None):

@@ -98,7 +98,7 @@ def call(f, *args):
     block = f.block(rec.precision)
     own = {s: sp.Symbol(f"{tag}_{s}", real=True) for s in block.bound()}   # one call's names
     body = block.xreplace({**mapping, **own}, binders=True)
-    results, bound = list(_results(body)), body.bound()
+    results, bound = list(body.results()), body.bound()
     outputs, kept, chosen_symbols, k = [], [], [], 0
     for o in f.outputs:
         entries = []
@@ -123,14 +123,6 @@ def call(f, *args):
     shaped = [o[0] if a.size == 1 else sp.Matrix(a.rows, a.cols, o)
               for a, o in zip(f.outputs, outputs)]
     return shaped[0] if len(shaped) == 1 else tuple(shaped)
-
-
-def _results(block):
-    """The result of every branch of `block` (its Chooses not expanded)."""
-    if block.result is not None:
-        yield block.result
-    for b in block.branches or ():
-        yield from _results(b.body)
 
 
 class Module:

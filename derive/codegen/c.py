@@ -129,10 +129,6 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int,
     nothing: first what several read (under any of them), then each one's."""
     ind = INDENT * depth
     lines = []
-    if lowered.outputs is not None and None in targets:     # chosen values no one reads
-        live = [i for i, t in enumerate(targets) if t is not None]
-        lowered = Lowered(lowered.assigns, tuple(lowered.outputs[i] for i in live))
-        targets, groups = [targets[i] for i in live], [groups[i] for i in live]
 
     def guarded(x):
         n = need.get(x) if isinstance(x, sp.Symbol) else x
@@ -142,24 +138,20 @@ def _body(lowered: Lowered, targets, printer: CPrinter, ctype: str, depth: int,
         return f"{ind}const {ctype} {a.name} = {printer.doprint(a.expr)};"
     later = [a for a in lowered.assigns if isinstance(a, Assign) and guarded(a.name)]
     deferred = {id(a) for a in later}
-    for i, a in enumerate(lowered.assigns):
-        rest = Lowered(lowered.assigns[i + 1:], lowered.outputs, lowered.branches)
+    for a in lowered.assigns:                         # all read (lower.live)
         if isinstance(a, Select):                     # values chosen by branch
-            read = rest.free_symbols()
-            plain = [t for t in a.targets if not guarded(t) and t in read]
-            zeroed = [t for t in a.targets if guarded(t) and t in read]
+            plain = [t for t in a.targets if not guarded(t)]
+            zeroed = [t for t in a.targets if guarded(t)]
             if plain:
                 lines.append(f"{ind}{ctype} {', '.join(map(str, plain))};")
             zero = float_literal(sp.Integer(0), printer.precision)
             if zeroed:
                 lines.append(f"{ind}{ctype} {', '.join(f'{t} = {zero}' for t in zeroed)};")
             scoped = any(isinstance(b, Assign) for b in a.body.assigns)
-            body = _body(a.body, [str(t) if t in read else None for t in a.targets], printer,
-                         ctype, depth + scoped, need, [need.get(t, set()) for t in a.targets])
+            body = _body(a.body, [str(t) for t in a.targets], printer, ctype, depth + scoped,
+                         need, [need.get(t, set()) for t in a.targets])
             lines += [f"{ind}{{"] + body + [f"{ind}}}"] if scoped else body
-        elif id(a) in deferred:
-            continue
-        elif a.name in rest.free_symbols():           # drop what no one reads
+        elif id(a) not in deferred:
             lines.append(assign(a, ind))
     if lowered.outputs is None:
         assert not later, "derivatives are bound in the leaves"

@@ -42,6 +42,7 @@ from collections import Counter
 
 import sympy as sp
 
+from ..codegen.lower import count_ops          # the emitted code's count (cached)
 from .functions import copysign
 from .piecewise import Block, Branch, Choose, Let
 from . import quat, se3, so3
@@ -49,20 +50,24 @@ from . import quat, se3, so3
 
 def seeds(arg) -> list[list[sp.Expr]]:
     """d(entry i)/d(tangent coordinate k) at δ = 0, as [i][k], in the input's
-    own symbols: R exp([δ]×) gives R [e_k]×; T exp(δ) gives T ξ^(e_k) with
-    ξ = (v, ω); q ⊗ (1, δ/2) gives ½ q ⊗ (0, e_k); plain entries the identity."""
-    X = arg.symbols()
-    n = arg.tangent_size
-    if arg.manifold == "so3":
-        columns = [X * so3.hat(sp.eye(3)[:, k]) for k in range(3)]
-    elif arg.manifold == "se3":
-        columns = [X * se3.se3_hat(sp.eye(6)[:, k]) for k in range(6)]
-    elif arg.manifold == "quat":
-        columns = [quat.mul(X, sp.Matrix([0] + list(sp.eye(3)[:, k]))) / 2 for k in range(3)]
+    own symbols (_columns); plain entries the identity."""
+    if not arg.manifold:
+        return [[sp.Integer(int(i == k)) for k in range(arg.size)] for i in range(arg.size)]
+    columns = _columns(arg.symbols(), arg.manifold)
+    return [list(row) for row in zip(*columns)]
+
+
+def _columns(X: sp.Matrix, group: str) -> list[list]:
+    """d X / d a_m at a = 0, entries row-major, for each tangent coordinate m:
+    R exp([a]×) gives R [e_m]×; T exp(a) gives T ξ^(e_m) with ξ = (v, ω);
+    q ⊗ (1, a/2) gives ½ q ⊗ (0, e_m)."""
+    if group == "so3":
+        columns = [X * so3.hat(sp.eye(3)[:, m]) for m in range(3)]
+    elif group == "se3":
+        columns = [X * se3.se3_hat(sp.eye(6)[:, m]) for m in range(6)]
     else:
-        return [[sp.Integer(int(i == k)) for k in range(n)] for i in range(arg.size)]
-    flat = [[c[i, j] for i in range(c.rows) for j in range(c.cols)] for c in columns]
-    return [[flat[k][i] for k in range(n)] for i in range(arg.size)]
+        columns = [quat.mul(X, sp.Matrix([0] + list(sp.eye(3)[:, m]))) / 2 for m in range(3)]
+    return [[c[i, j] for i in range(c.rows) for j in range(c.cols)] for c in columns]
 
 
 def with_jacobians(block: Block, f) -> Block:
@@ -142,7 +147,6 @@ def _differentiate(block: Block, D: dict, T: dict, directions: list, pending: tu
             if ruled is not None:         # a group operation: its output's tangent
                 rule_lets, tangents, derivs = ruled
                 T[tuple(let.call[2][0])] = (let.call[0].outputs[0].manifold, tangents)
-                from ..codegen.lower import count_ops
                 cost = sum(count_ops(e) for d in derivs.values() for e in d.values()) + \
                     sum(count_ops(x.value) for x in rule_lets)
                 chain += rule_lets
@@ -192,13 +196,17 @@ def _prefer_rule(rule_cost: int, other_cost: int) -> bool:
     return rule_cost < other_cost
 
 
+def _reads(let: Choose, D: dict) -> list:
+    """The symbols that `let` reads from outside and that vary, in order."""
+    return sorted((s for s in let.block.free_symbols() - let.block.bound() if D.get(s)),
+                  key=sp.default_sort_key)
+
+
 def _directional(let: Choose, D: dict, directions: list, later: set) -> bool:
     """Should `let` carry the derivatives along the directions themselves
     (fewer directions than symbols it reads, and their derivatives known
     before it: no chain Let of this leaf among them)?"""
-    if let.call is not None:
-        return False
-    reads = [s for s in let.block.free_symbols() - let.block.bound() if D.get(s)]
+    reads = _reads(let, D)
     if len(directions) >= len(reads):
         return False
     return not any(e.free_symbols & later for s in reads for e in D[s].values())
@@ -207,7 +215,7 @@ def _directional(let: Choose, D: dict, directions: list, later: set) -> bool:
 def _carried(let: Choose, D: dict, directions: list) -> Choose:
     """`let` with the derivatives of its values along `directions` chosen with
     them (the block differentiated with the enclosing derivatives)."""
-    reads = [s for s in let.block.free_symbols() - let.block.bound() if D.get(s)]
+    reads = _reads(let, D)
     inner = _differentiate(let.block, {s: D[s] for s in reads}, {}, directions, ())
     local, kept = _local_jacobian(let, inner, directions)
     n, m = len(let.symbols), len(directions)
@@ -238,8 +246,7 @@ def _chained(let: Choose, D: dict, T: dict, directions: list, tangents: bool):
     by the symbols the block reads; with `tangents`, by the tangent
     coordinates of the group-element inputs whose tangent derivative is
     known (6 columns for a transform instead of 12 entries)."""
-    reads = sorted((s for s in let.block.free_symbols() - let.block.bound() if D.get(s)),
-                   key=sp.default_sort_key)
+    reads = _reads(let, D)
     inner_D, inner_dirs, via, covered = {}, [], [], set()
     for idx, a, entries, tangent in (_tangent_inputs(let, T) if tangents else ()):
         X = sp.Matrix(a.rows, a.cols, entries)
@@ -281,28 +288,12 @@ def _cost(option, known: dict) -> int:
     """Operations of a way to differentiate a Choose: its local Jacobian (the
     costliest branch), its chain rule, and the Lets of derivatives that the
     chain reads and that nothing needed before (tangent derivatives)."""
-    from ..codegen.lower import count_ops        # the emitted code's count (cached)
     choose, chain, _, n = option
-    local = max((sum(count_ops(e) for e in r[n:]) for r in _results(choose.block)),
+    local = max((sum(count_ops(e) for e in r[n:]) for r in choose.block.results()),
                 default=0)
     reads = set().union(*(x.value.free_symbols for x in chain)) if chain else set()
     extra = sum(count_ops(known[s].value) for s in reads if s in known)
     return local + sum(count_ops(x.value) for x in chain) + extra
-
-
-def _columns(X: sp.Matrix, group: str) -> list[list]:
-    """d X / d a_m for X exp(a) (X q ⊗ (1, a/2) for a quaternion) at a = 0,
-    entries row-major, for each tangent coordinate m."""
-    class Seed:                  # seeds() reads only these two of an Arg
-        manifold = group
-        tangent_size = {"so3": 3, "se3": 6, "quat": 3}[group]
-
-        @staticmethod
-        def symbols():
-            return X
-    Seed.size = X.rows * X.cols
-    rows = seeds(Seed)
-    return [[rows[i][m] for i in range(len(rows))] for m in range(Seed.tangent_size)]
 
 
 def _by_rule(let: Choose, D: dict, T: dict, directions: list):
@@ -396,21 +387,9 @@ def _prune_lets(lets, needed: set) -> tuple:
     return tuple(reversed(out))
 
 
-def _adjoint(T: sp.Matrix) -> sp.Matrix:
-    """Ad_T = [[R, [t]× R], [0, R]] (se3.adjoint): T exp(a) = exp(Ad_T a) T."""
-    return se3.adjoint(T)
-
-
-def _adjoint_inverse(T: sp.Matrix) -> sp.Matrix:
-    """Ad_T⁻¹ = [[Rᵀ, −Rᵀ [t]×], [0, Rᵀ]] for a rigid T."""
-    Rt, t = T[:3, :3].T, T[:3, 3]
-    return sp.Matrix(sp.BlockMatrix([[Rt, -Rt * so3.hat(t)], [sp.zeros(3), Rt]]))
-
-
 def _quat_rotation(q: sp.Matrix) -> sp.Matrix:
-    """R(q/|q|): (w² − v·v) I + 2 v vᵀ + 2 w [v]×, over |q|² (001 eq. 1.53)."""
-    w, v = q[0], sp.Matrix(q[1:])
-    return ((w**2 - v.dot(v)) * sp.eye(3) + 2 * v * v.T + 2 * w * so3.hat(v)) / q.dot(q)
+    """R(q/|q|), column by column the rotation of e_k by q (quat.sandwich)."""
+    return sp.Matrix.hstack(*[quat.sandwich(q, sp.eye(3)[:, k]) for k in range(3)])
 
 
 # The tangent Jacobians of the group operations, J_in with a_out = Σ J_in a_in
@@ -419,9 +398,9 @@ def _quat_rotation(q: sp.Matrix) -> sp.Matrix:
 # exact for rigid arguments (rotations to rounding), and checked against the
 # derivatives of the entries (tests/test_own_functions.py).
 RULES = {
-    "se3_compose": lambda A, B: (_adjoint_inverse(B), sp.eye(6)),
-    "se3_inverse": lambda T: (-_adjoint(T),),
-    "se3_relative": lambda T2, T1: (_adjoint(T1), -_adjoint(T1)),
+    "se3_compose": lambda A, B: (se3.adjoint_inverse(B), sp.eye(6)),
+    "se3_inverse": lambda T: (-se3.adjoint(T),),
+    "se3_relative": lambda T2, T1: (se3.adjoint(T1), -se3.adjoint(T1)),
     "se3_from_rt": lambda R, t: (sp.Matrix.vstack(sp.zeros(3), sp.eye(3)),
                                  sp.Matrix.vstack(R.T, sp.zeros(3))),
     "so3_compose": lambda A, B: (B.T, sp.eye(3)),
@@ -439,7 +418,7 @@ def _local_jacobian(let: Choose, inner: Block, reads: list) -> tuple[dict, list]
     (0, ±1, an entry of the other factor of a product) is used as it is;
     the others become symbols d<t>_d<w> chosen with the values."""
     n, bound = len(let.symbols), inner.bound()
-    results = list(_results(inner))
+    results = list(inner.results())
     local, kept = {}, []
     for i in range(n * len(reads)):
         t, w = let.symbols[i // len(reads)], reads[i % len(reads)]
@@ -451,14 +430,6 @@ def _local_jacobian(let: Choose, inner: Block, reads: list) -> tuple[dict, list]
         local[t, w] = _made(sp.Symbol(f"d{t}_d{_name(w)}", real=True))
         kept.append(i)
     return local, kept
-
-
-def _results(block: Block):
-    """The result of every branch (not expanding the Chooses)."""
-    if block.result is not None:
-        yield block.result
-    for b in block.branches or ():
-        yield from _results(b.body)
 
 
 def total(e: sp.Expr, D: dict) -> dict:

@@ -109,6 +109,13 @@ class Block:
             Branch(sp.sympify(b.condition).xreplace(mapping), b.body.xreplace(mapping, binders),
                    b.label) for b in self.branches))
 
+    def results(self):
+        """The result of every branch (its Chooses not expanded)."""
+        if self.result is not None:
+            yield self.result
+        for b in self.branches or ():
+            yield from b.body.results()
+
     def bound(self) -> set:
         """Every symbol the block binds, on every path (lets and chosen symbols)."""
         found = set()

@@ -99,6 +99,12 @@ def adjoint(T) -> sp.Matrix:
     return sp.Matrix(sp.BlockMatrix([[R, hat(t) * R], [sp.zeros(3), R]]))
 
 
+def adjoint_inverse(T) -> sp.Matrix:
+    """Ad_T⁻¹ = Ad(T⁻¹) = [[Rᵀ, −Rᵀ [t]×], [0, Rᵀ]] for a rotation R."""
+    Rt, t = rotation(T).T, translation(T)
+    return sp.Matrix(sp.BlockMatrix([[Rt, -Rt * hat(t)], [sp.zeros(3), Rt]]))
+
+
 def exp(xi, precision: Precision) -> Block:
     """exp(ξ) = [[exp([ω]×), V v], [0, 1]] (000 §3): the power series of the 4×4
     twist matrix, whose blocks are exp([ω]×) and V = Σ [ω]×ⁿ/(n+1)! = Jl(ω),
@@ -263,7 +269,7 @@ def plus_jac(T, xi, precision: Precision) -> Block:
     lets, jr = _jacobian_blocks(v, w, right=True, inverse_=False)
     lets += list(R.lets) + [Let(Rs[i], e) for i, e in enumerate(R.result)]
     lets += [Let(ts[i], e) for i, e in enumerate(exp_translation(v, w))]
-    return leaf(_blocks(Rs.T, -Rs.T * hat(ts), Rs.T) + jr,
+    return leaf(flat(adjoint_inverse(homogeneous(Rs, ts))) + jr,
                 so3.coefficients(w, precision, derivatives=True) + lets)
 
 
