@@ -2,9 +2,10 @@
 shared by the C and the CasADi tests.
 
 Every catalogue function has a Case: how to make one sample of its inputs in
-a band, its reference in tests/oracle.py and its bands (which inputs are
-rotations or transforms, whose derivatives are compared along the group, the
-declaration says: derive/catalogue/).  Outputs are
+a band (`declared`: as the declaration types them), its reference in
+tests/oracle.py, its bands and which angle the report plots its error against
+(`near`).  Which inputs are rotations or transforms, whose derivatives are
+compared along the group, the declaration says (derive/catalogue/).  Outputs are
 compared entry by entry, the returned status included (it is the last
 entry); where they scale with the inputs (products of quaternions of norm up
 to 1e3) relative to max(1, the largest entry).  Where the answer is not unique (ω or −ω at θ = π, q or −q, an
@@ -26,10 +27,11 @@ import numpy as np
 import oracle
 import oracle_lines as lines
 import oracle_se3 as se3
-from harness import BANDS, BOUND, DTYPE, _unit, angle, rotation, rotation_vector
+from harness import BANDS, BOUND, DTYPE, _unit, angle, functions, rotation, rotation_vector
 
 COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
          "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24, "tiny": 24}
+DECLARATIONS = {f.name: f for f in functions()}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
 QUAT_BANDS = BANDS + ("non_unit",)
@@ -52,7 +54,9 @@ def near_pi(theta, precision) -> bool:
 
 @dataclass(frozen=True)
 class Case:
-    make: Callable                       # (rng, band, dtype) -> tuple of inputs
+    # (rng, band, dtype) -> tuple of inputs; `declared`: each input of the band,
+    # sampled as its declaration types it (a rotation, transform or quaternion)
+    make: Callable
     reference: Callable                  # the oracle: mp inputs -> flat list of outputs
     bands: tuple = BANDS
     # (precision, inputs, reference) -> other right answers (sign choices at π)
@@ -77,6 +81,81 @@ class Case:
     # where the entries differ in size (a screw's point c grows like |d|/φ,
     # its axis, angle and slide do not)
     scales: Callable | None = None
+    # inputs -> the angle of the rotation the band is about (the report plots the
+    # error against its distance from 0 or π); None: that of the first input
+    near: Callable | None = None
+
+
+# ------------------------------------------------- distance from the singular point
+def rotation_angle(x) -> float:
+    """The angle of a rotation given as a matrix (9), a transform (16), a
+    rotation vector (3), a twist (6) or a quaternion (4)."""
+    x = np.asarray(x, dtype=float).ravel()
+    if x.size == 16:                              # a transform: its rotation
+        x = x.reshape(4, 4)[:3, :3].ravel()
+    elif x.size == 6:                             # a twist: its rotation vector
+        x = x[3:]
+    if x.size == 9:
+        return float(oracle.mp.sqrt(sum(w * w for w in oracle.so3_log(x))))
+    if x.size == 4:
+        return 2 * math.atan2(float(np.linalg.norm(x[1:])), abs(float(x[0])))
+    return float(np.linalg.norm(x))
+
+
+def from_0_or_pi(theta: float) -> float:
+    return min(theta, abs(math.pi - theta))
+
+
+def near_first(inputs) -> float:
+    """The default Case.near: the first input's angle from 0 or π."""
+    return from_0_or_pi(rotation_angle(inputs[0]))
+
+
+def near_second(inputs) -> float:
+    """The second input's (a product's factor, an increment of plus)."""
+    return from_0_or_pi(rotation_angle(inputs[1]))
+
+
+def near_between(later: int):
+    """The angle of R1ᵀ R2 (of transforms: of their rotations), R2 the input
+    at index `later` of the first two: minus (R2, R1), dist and interp (R1, R2)."""
+    def near(inputs):
+        A, B = (np.asarray(x, dtype=float).ravel() for x in inputs[:2])
+        if A.size == 16:
+            A, B = A.reshape(4, 4)[:3, :3].ravel(), B.reshape(4, 4)[:3, :3].ravel()
+        R2, R1 = (A, B) if later == 0 else (B, A)
+        return from_0_or_pi(rotation_angle(oracle.to_float(
+            oracle.so3_compose(oracle.so3_inverse(R1), R2))))
+    return near
+
+
+def near_skew(inputs) -> float:
+    """A skew matrix (or a twist's 4x4 matrix): the angle of its vector."""
+    W = np.asarray(inputs[0], dtype=float).reshape(-1)
+    W = W.reshape(4, 4)[:3, :3].ravel() if W.size == 16 else W
+    return from_0_or_pi(float(np.linalg.norm([W[7], W[2], W[3]])))
+
+
+def near_lock(seq: str, angles=None):
+    """Euler angles (or the angles of a rotation matrix): |sin a1| for a
+    proper sequence, |cos a1| for a Tait-Bryan one: the distance from gimbal lock."""
+    def near(inputs):
+        a1 = float(inputs[0][1] if angles is None else angles(inputs[0])[1])
+        return abs(math.sin(a1)) if seq[0] == seq[2] else abs(math.cos(a1))
+    return near
+
+
+def _slerp_near(inputs) -> float:
+    return from_0_or_pi(rotation_angle(oracle.to_float(
+        oracle.quat_mul(oracle.quat_conj(inputs[0]), inputs[1]))))
+
+
+def _cayley_near(inputs) -> float:
+    return from_0_or_pi(2 * math.atan(float(np.linalg.norm(inputs[0]))))
+
+
+def _axis_angle_near(inputs) -> float:
+    return from_0_or_pi(abs(float(inputs[1][0])))
 
 
 # ------------------------------------------------------------------ sampling
@@ -88,6 +167,19 @@ def quaternion(rng, band, dtype=np.float64):
     if band == "non_unit":
         q = [x * 10 ** rng.uniform(-3, 3) for x in q]
     return floats(q, dtype)
+
+
+def declared(name):
+    """The make of a function whose inputs are all typed in its declaration:
+    each a rotation, transform or quaternion of the band."""
+    sample = {"so3": lambda rng, b, t: rotation(rotation_vector(rng, b), t),
+              "se3": transform, "quat": quaternion}
+    inputs = DECLARATIONS[name].inputs
+    untyped = [a.name for a in inputs if a.manifold not in sample]
+    if untyped:
+        raise ValueError(f"{name}: inputs {untyped} are not typed rotation, transform or "
+                         f"quaternion in the declaration; give the Case its own make")
+    return lambda rng, band, dtype: tuple(sample[a.manifold](rng, band, dtype) for a in inputs)
 
 
 def euler_angles(rng, band, seq):
@@ -115,10 +207,6 @@ def _minus_inputs(rng, band, dtype):
     w = rotation_vector(rng, band)
     R2 = np.array([float(x) for x in oracle.so3_plus(oracle.to_mp(R1), w)], dtype=dtype)
     return R2, R1
-
-
-def _rot(rng, band, dtype):
-    return (rotation(rotation_vector(rng, band), dtype),)
 
 
 def _slerp_inputs(rng, band, dtype):
@@ -225,7 +313,7 @@ def _rot_to_euler_inputs(seq):
         if band in EULER_BANDS:
             a = euler_angles(rng, band, seq)
             return (floats(getattr(oracle, f"euler_{seq}_to_rot")(a), dtype),)
-        return _rot(rng, band, dtype)
+        return (rotation(rotation_vector(rng, band), dtype),)
     return make
 
 
@@ -235,14 +323,15 @@ def _euler_cases():
         def angles(rng, band, dtype, seq=seq):
             return (euler_angles(rng, band, seq).astype(dtype),)
         cases[f"euler_{seq}_to_rot"] = Case(angles, getattr(oracle, f"euler_{seq}_to_rot"),
-                                            EULER_BANDS)
+                                            EULER_BANDS, near=near_lock(seq))
         cases[f"euler_{seq}_to_quat"] = Case(angles, getattr(oracle, f"euler_{seq}_to_quat"),
-                                             EULER_BANDS)
+                                             EULER_BANDS, near=near_lock(seq))
         cases[f"rot_to_euler_{seq}"] = Case(
             _rot_to_euler_inputs(seq),
             _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS, error=euler_error(seq),
             # the identity is at gimbal lock where the first axis is repeated
-            ill_conditioned=("gimbal", "lock") + (("zero",) if seq[0] == seq[2] else ()))
+            ill_conditioned=("gimbal", "lock") + (("zero",) if seq[0] == seq[2] else ()),
+            near=near_lock(seq, getattr(oracle, f"rot_to_euler_{seq}")))
     return cases
 
 
@@ -267,48 +356,52 @@ def _cayley_vector(rng, band, dtype):
 CASES = {
     "so3_hat": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.so3_hat),
     "so3_vee": Case(lambda rng, b, t: (floats(oracle.so3_hat(rotation_vector(rng, b))),),
-                    oracle.so3_vee),
+                    oracle.so3_vee, near=near_skew),
     "so3_exp": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.so3_exp),
-    "so3_log": Case(_rot, oracle.so3_log, others=_log_others),
+    "so3_log": Case(declared, oracle.so3_log, others=_log_others),
     "so3_compose": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
                                            rotation(rotation_vector(rng, b), t)),
-                        oracle.so3_compose),
-    "so3_inverse": Case(_rot, oracle.so3_inverse),
+                        oracle.so3_compose, near=near_second),
+    "so3_inverse": Case(declared, oracle.so3_inverse),
     "so3_act": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t), rng.normal(size=3)),
                     oracle.so3_act),
     "so3_plus": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
-                                        rotation_vector(rng, b)), oracle.so3_plus),
+                                        rotation_vector(rng, b)), oracle.so3_plus,
+                     near=near_second),
     "so3_minus": Case(_minus_inputs, oracle.so3_minus,
-                      others=_log_others),
-    "so3_dist": Case(lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist, ill_conditioned=("zero",)),   # |w| at 0
-    "quat_to_rot": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_to_rot,
+                      others=_log_others, near=near_between(0)),
+    "so3_dist": Case(lambda rng, b, t: _minus_inputs(rng, b, t)[::-1], oracle.so3_dist, ill_conditioned=("zero",),
+                     near=near_between(1)),   # |w| at 0
+    "quat_to_rot": Case(declared, oracle.quat_to_rot,
                         QUAT_BANDS),
-    "rot_to_quat": Case(_rot, oracle.rot_to_quat, others=_quat_others),
+    "rot_to_quat": Case(declared, oracle.rot_to_quat, others=_quat_others),
     "quat_mul": Case(lambda rng, b, t: (quaternion(rng, "non_unit", t), quaternion(rng, b, t)),
-                     oracle.quat_mul, QUAT_BANDS, relative=True),
-    "quat_conj": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_conj, QUAT_BANDS,
+                     oracle.quat_mul, QUAT_BANDS, relative=True, near=near_second),
+    "quat_conj": Case(declared, oracle.quat_conj, QUAT_BANDS,
                       relative=True),
     "quat_act": Case(lambda rng, b, t: (quaternion(rng, b, t), rng.normal(size=3)),
                      oracle.quat_act, QUAT_BANDS),
-    "quat_normalize": Case(lambda rng, b, t: (quaternion(rng, b, t),),
+    "quat_normalize": Case(declared,
                            _with_status(oracle.quat_normalize), QUAT_BANDS),
     "quat_exp": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.quat_exp),
-    "quat_log": Case(lambda rng, b, t: (quaternion(rng, b, t),), oracle.quat_log, QUAT_BANDS,
+    "quat_log": Case(declared, oracle.quat_log, QUAT_BANDS,
                      others=_log_others),
     # 'pi': a half turn between the ends, two paths (either is right; the
     # rounding of the inputs picks one): no derivative, no printing comparison
     "quat_slerp": Case(_slerp_inputs, lambda p, q, s: oracle.quat_slerp(p, q, s[0]), QUAT_BANDS,
-                       others=_slerp_others, relative=True, ill_conditioned=("pi",)),
+                       others=_slerp_others, relative=True, ill_conditioned=("pi",),
+                       near=_slerp_near),
     "cayley_to_rot": Case(_cayley_vector, oracle.cayley_to_rot,
-                          ("random", "small", "near_pi", "zero")),
-    "rot_to_cayley": Case(_rot, _with_status(oracle.rot_to_cayley),
+                          ("random", "small", "near_pi", "zero"), near=_cayley_near),
+    "rot_to_cayley": Case(declared, _with_status(oracle.rot_to_cayley),
                           error=cayley_error, ill_conditioned=("near_pi", "pi")),
     # the angle multiplies the (normalised) axis: a relative rounding error u of
     # the rotation vector is an error |angle| u of the rotation ('large': |angle| ≤ 20)
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0])),
-        growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi)),
-    "rot_to_axis_angle": Case(_rot, oracle.rot_to_axis_angle,
+        growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi),
+        near=_axis_angle_near),
+    "rot_to_axis_angle": Case(declared, oracle.rot_to_axis_angle,
                               others=_axis_angle_others,
                               ill_conditioned=("zero",)),    # the axis of the identity
     **_euler_cases(),
@@ -453,8 +546,9 @@ def _random_then(first, second):
 
 
 SE3_CASES = {
-    "se3_compose": Case(_random_then(transform, transform), se3.se3_compose, relative=True),
-    "se3_inverse": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_inverse,
+    "se3_compose": Case(_random_then(transform, transform), se3.se3_compose, relative=True,
+                        near=near_second),
+    "se3_inverse": Case(declared, se3.se3_inverse,
                         relative=True),
     "se3_relative": Case(_random_then(transform, transform), se3.se3_relative,
                          relative=True),
@@ -465,22 +559,24 @@ SE3_CASES = {
     "se3_from_rt": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
                                            translation(rng).astype(t)),
                         se3.se3_from_rt, relative=True),
-    "se3_to_rt": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_to_rt, relative=True),
+    "se3_to_rt": Case(declared, se3.se3_to_rt, relative=True),
     "se3_hat": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_hat, relative=True),
     "se3_vee": Case(lambda rng, b, t: (floats(se3.se3_hat(twist(rng, b)), t),), se3.se3_vee,
-                    relative=True),
-    "se3_adjoint": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_adjoint,
+                    relative=True, near=near_skew),
+    "se3_adjoint": Case(declared, se3.se3_adjoint,
                         relative=True),
     "se3_exp": Case(lambda rng, b, t: (twist(rng, b, t),), se3.se3_exp, relative=True),
-    "se3_log": Case(lambda rng, b, t: (transform(rng, b, t),), se3.se3_log, others=_se3_log_others, relative=True),
-    "se3_plus": Case(_random_then(transform, twist), se3.se3_plus, relative=True),
+    "se3_log": Case(declared, se3.se3_log, others=_se3_log_others, relative=True),
+    "se3_plus": Case(_random_then(transform, twist), se3.se3_plus, relative=True,
+                     near=near_second),
     "se3_minus": Case(_se3_minus_inputs, se3.se3_minus,
-                      others=_se3_log_others, relative=True),
-    "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist, relative=True, ill_conditioned=("zero",)),
+                      others=_se3_log_others, relative=True, near=near_between(0)),
+    "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist, relative=True, ill_conditioned=("zero",),
+                     near=near_between(1)),
     "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]), others=_interp_others("se3"),
-                       relative=True, ill_conditioned=("pi",)),     # two paths, as slerp
+                       relative=True, ill_conditioned=("pi",), near=near_between(1)),   # two paths, as slerp
     "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]), others=_interp_others("so3"),
-                       ill_conditioned=("pi",)),
+                       ill_conditioned=("pi",), near=near_between(1)),
     "so3_jac_left": Case(lambda rng, b, t: (rotation_vector(rng, b),),
                          se3.so3_jac_left_series, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "so3_jac_right": Case(lambda rng, b, t: (rotation_vector(rng, b),),
@@ -501,14 +597,17 @@ SE3_CASES = {
                               bound=JACOBIAN, count=JACOBIAN_SAMPLES),
     "so3_plus_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, "random"), t),
                                             rotation_vector(rng, b)), _so3_plus_jac,
-                         bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+                         bound=JACOBIAN, count=JACOBIAN_SAMPLES, near=near_second),
     "so3_minus_jac": Case(_minus_inputs, _so3_minus_jac,
-                          others=_minus_jac_others("so3"), bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+                          others=_minus_jac_others("so3"), bound=JACOBIAN, count=JACOBIAN_SAMPLES,
+                          near=near_between(0)),
     "so3_act_jac": Case(lambda rng, b, t: (rotation(rotation_vector(rng, b), t),
                                            rng.normal(size=3)), _so3_act_jac),      # plain products: the plain bound
-    "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac, relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+    "se3_plus_jac": Case(_random_then(transform, twist), _se3_plus_jac, relative=True,
+                         bound=JACOBIAN, count=JACOBIAN_SAMPLES, near=near_second),
     "se3_minus_jac": Case(_se3_minus_inputs, _se3_minus_jac,
-                          others=_minus_jac_others("se3"), relative=True, bound=JACOBIAN, count=JACOBIAN_SAMPLES),
+                          others=_minus_jac_others("se3"), relative=True, bound=JACOBIAN,
+                          count=JACOBIAN_SAMPLES, near=near_between(0)),
     "se3_act_jac": Case(lambda rng, b, t: (transform(rng, b, t), translation(rng).astype(t)),
                         _se3_act_jac, relative=True),
 }
@@ -751,6 +850,7 @@ def samples(name, band, precision):
 @functools.lru_cache(maxsize=None)
 def _samples(name, band, precision):
     make = CASES[name].make
+    make = declared(name) if make is declared else make
     rng = np.random.default_rng([zlib.crc32(name.encode()), BANDS.index(band)
                                  if band in BANDS else len(BANDS) + sorted(COUNT).index(band),
                                  len(precision)])

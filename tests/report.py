@@ -36,63 +36,17 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import harness  # noqa: E402
 import oracle  # noqa: E402
-from cases import CASES, bound, error, samples  # noqa: E402
+from cases import CASES, bound, error, near_first, samples  # noqa: E402
 from harness import ROOT  # noqa: E402
 
 OUT = ROOT / "generated" / "report"
 SEQUENCE = re.compile(r"(?<=euler_)[xyz]{3}")
 
 
-def _rotation_angle(x) -> float:
-    """The angle of a rotation given as a matrix (9), a rotation vector (3)
-    or a quaternion (4)."""
-    x = np.asarray(x, dtype=float).ravel()
-    if x.size == 16:                              # a transform: its rotation
-        x = x.reshape(4, 4)[:3, :3].ravel()
-    elif x.size == 6:                             # a twist: its rotation vector
-        x = x[3:]
-    if x.size == 9:
-        return float(oracle.mp.sqrt(sum(w * w for w in oracle.so3_log(x))))
-    if x.size == 4:
-        return 2 * math.atan2(float(np.linalg.norm(x[1:])), abs(float(x[0])))
-    return float(np.linalg.norm(x))
-
-
-def _lock(seq: str, a1: float) -> float:
-    return abs(math.sin(a1)) if seq[0] == seq[2] else abs(math.cos(a1))
-
-
 def distance(name: str, inputs) -> float:
-    """How far the input is from the nearest singular point of the function."""
-    if name.startswith("euler_"):
-        return _lock(name.split("_")[1], float(inputs[0][1]))
-    if name.startswith("rot_to_euler_"):
-        seq = name.split("_")[-1]
-        return _lock(seq, float(getattr(oracle, f"rot_to_euler_{seq}")(inputs[0])[1]))
-    if name == "quat_slerp":
-        theta = _rotation_angle(oracle.to_float(oracle.quat_mul(oracle.quat_conj(inputs[0]),
-                                                                inputs[1])))
-    elif name in ("so3_minus", "so3_dist", "so3_interp", "so3_minus_jac", "se3_minus",
-                  "se3_dist", "se3_interp", "se3_minus_jac"):
-        A, B = (np.asarray(x, dtype=float).ravel() for x in inputs[:2])
-        if A.size == 16:
-            A, B = A.reshape(4, 4)[:3, :3].ravel(), B.reshape(4, 4)[:3, :3].ravel()
-        R2, R1 = (A, B) if name.endswith(("minus", "minus_jac")) else (B, A)
-        theta = _rotation_angle(oracle.to_float(oracle.so3_compose(oracle.so3_inverse(R1), R2)))
-    elif name in ("quat_mul", "so3_compose", "so3_plus", "se3_compose", "se3_plus",
-                  "so3_plus_jac", "se3_plus_jac"):
-        theta = _rotation_angle(inputs[1])
-    elif name in ("so3_vee", "se3_vee"):
-        W = np.asarray(inputs[0], dtype=float).reshape(-1)
-        W = W.reshape(4, 4)[:3, :3].ravel() if W.size == 16 else W
-        theta = float(np.linalg.norm([W[7], W[2], W[3]]))
-    elif name == "cayley_to_rot":
-        theta = 2 * math.atan(float(np.linalg.norm(inputs[0])))
-    elif name == "axis_angle_to_rot":
-        theta = abs(float(inputs[1][0]))
-    else:
-        theta = _rotation_angle(inputs[0])
-    return min(theta, abs(math.pi - theta))
+    """How far the input is from the nearest singular point of the function
+    (its Case says which angle: tests/cases.py)."""
+    return (CASES[name].near or near_first)(inputs)
 
 
 _CLIB = {}

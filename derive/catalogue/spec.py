@@ -107,7 +107,11 @@ class Function:
     bad_input: str = ""          # what inputs outside the domain give (required)
     degree: int = 1              # outputs stay finite while entries are below
                                  # HUGE ** (1 / degree) (see finite_bound); 1 only
-                                 # where entries are just moved or negated
+                                 # where entries are just moved or negated.  Said
+                                 # by hand in the catalogue (a count of products
+                                 # cannot see that a Taylor branch runs only near 0),
+                                 # checked by the fuzz tests; derived from the calls
+                                 # for functions of your own (generate._degree)
     codes: tuple[tuple[int, str], ...] = ()   # a returned status: (code, when), 0 not
                                               # listed: e.g. ((1, "the axis is zero"),)
     jacobians: tuple[str, ...] = ()   # inputs to differentiate by: adds d<out>_d<in>
