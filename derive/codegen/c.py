@@ -227,8 +227,10 @@ def variant(f: Function, prefix: str, p: Precision, macro: str | None = None) ->
                                                need, groups)
     guard = f"{prefix.upper() if macro is None else macro}FLOAT_ONLY" if p.ctype == "double" \
         else None
-    return Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
-                   ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))
+    v = Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
+                ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))
+    v.program                  # its operation tree prints back to the body (or raises)
+    return v
 
 
 def view(f: Function, prefix: str, macro: str | None = None) -> FunctionView:

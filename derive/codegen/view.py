@@ -24,6 +24,19 @@ class Variant:
     guard: str | None = None      # left out where this macro is defined (RBM_FLOAT_ONLY)
     paths: tuple[tuple[tuple[str, ...], int], ...] = ()   # (branch labels, operations)
 
+    @property
+    def program(self):
+        """The body as statements whose expressions are operation trees in
+        C's order of evaluation (program.py): what the rounding-error analysis
+        reads.  Each prints back to its line of the body, byte for byte."""
+        from .program import parse
+        statements = parse(self.body)
+        for st, line in zip(statements, self.body):
+            if str(st) != line:
+                raise AssertionError(f"{self.name}: the operation tree of {line!r} prints "
+                                     f"as {str(st)!r}")
+        return statements
+
 
 @dataclass(frozen=True)
 class FunctionView:
