@@ -8,6 +8,8 @@
 #             fast formulations only), and rbm_casadi beside cyecca and liecasadi
 # make report the accuracy of every function for generated/REPORT.md (plots); only
 #             the modules whose C changed are measured again (tests/report.py --all: all)
+# make bounds proved rounding-error bounds of the generated C, for the functions the
+#             analysis covers so far (generated/report/bounds.json, derive/bounds.py)
 # make size   code size and stack per function on Cortex-M4F and Cortex-M0
 # make fuzz   fuzz every module for 10 minutes (make test fuzzes for one)
 SHELL := /bin/bash
@@ -25,7 +27,7 @@ SOURCES := $(shell find derive -name '*.py') $(wildcard templates/*.j2) pyprojec
 # A stamp: generated/ is up to date with SOURCES.
 GENERATED := $(ENV_DIR)/.rbm-generated
 
-.PHONY: all generate test check bench size fuzz report clean
+.PHONY: all generate test check bench size fuzz report bounds clean
 all: generate
 
 $(INSTALLED): pyproject.toml
@@ -56,6 +58,9 @@ bench: $(INSTALLED)
 
 size: $(INSTALLED)
 	$(PY) tests/firmware.py size
+
+bounds: $(INSTALLED)
+	$(PY) -m derive.bounds
 
 report: $(INSTALLED)
 	@$(PY) -c 'import matplotlib' 2>/dev/null || $(PY) -m pip install -q -e '.[test,report]'

@@ -2,7 +2,7 @@
 
 The analysis reads a function's emitted body as an operation tree
 (codegen/program.py: the C the compiler sees, in its order of evaluation)
-and runs it in ball arithmetic (python-flint's arb) over a box of inputs:
+and runs it in interval arithmetic (intervals.py) over boxes of inputs:
 each value is a pair (X, E), X an enclosure of its exact real value, E an
 upper bound of |computed − exact|.  For an operation z = f(x, y) computed as
 ẑ = fl(f(x̂, ŷ)), with x̂ ∈ X + [−Ex, Ex] (the enlarged enclosure Xc):
@@ -15,8 +15,15 @@ correctly rounded + − × / and sqrt (IEEE 754, round to nearest, no
 contraction: the documented builds), by 2k u |w| for a libm function within k
 ulps (LIBM), plus η, half the smallest subnormal, for an underflow.  Every
 step is an enclosure, so E bounds the error for every input in the box: not
-a first-order estimate.  The box is split (branch and bound on the largest
-bound) until the bound of the worst box stops falling.
+a first-order estimate.  The domain is cut into boxes, and the boxes with
+the largest bounds are split again (branch and bound), thousands at a time,
+until the largest bound stops falling.
+
+A branch is followed in the boxes where its condition, on the computed
+values, may hold: where two may, the value is either one's (the union of
+their enclosures, the larger of their errors), which bounds the error when
+both branches are exact forms of the function.  A max or min whose side is
+not decided takes the larger of the two errors.
 
 "Exact" is the real value of the same operation tree on the same
 floating-point input, the literals at their binary values: for the
@@ -24,412 +31,545 @@ closed-form code of this module, the closed form itself.  Inputs off the
 manifold (a matrix orthogonal only to rounding, a quaternion of norm 1 to
 rounding) are in the domain: the box encloses them.
 
-So far the analysis follows code without branches on the input (a max or
-min, and a branch whose side is certain over the box, are followed); where
-it cannot, it raises Unproved, saying what it could not follow.  Each box's
-bound is tight (within a factor 2 to 4 of the worst error measured in small
-boxes: tests/test_bounds.py); over a whole domain the boxes must be small
-for that, which is the work still to do (issue #20).  Needs python-flint
-(the `test` extra).
+Not yet bounded: the truncation of the polynomial branches (their
+difference from the closed form), so a bound is claimed only for functions
+without them.  Where an operation cannot be bounded in a box (a division by
+an enclosure of 0), that box's bound is infinite and it is split; what is
+left unbounded at the end is reported (Unproved).
 """
 from __future__ import annotations
 
-import heapq
+import hashlib
+import json
 import math
+import re
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
-from flint import arb, ctx
+import sympy as sp
 
 from .codegen.program import Node, Stmt
+from .intervals import D, I, down, parameters, up, up_sum
 
-ctx.prec = 80
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
 ETA = {"double": 2.0 ** -1075, "float": 2.0 ** -150}         # half the smallest subnormal
 # libm accuracy in ulps, the largest of glibc's documented maxima (x86_64, aarch64)
-# and newlib's: sqrt is correctly rounded (IEEE 754)
-LIBM = {"sin": 1, "cos": 1, "atan": 1, "atan2": 2, "acos": 1, "asin": 1}
-LIBM_TEXT = ("sqrt correctly rounded; sin, cos, atan within 1 ulp, atan2 within 2 ulps "
+# and newlib's; sqrt is correctly rounded (IEEE 754)
+LIBM = {"sin": 1, "cos": 1, "atan2": 2}
+LIBM_TEXT = ("sqrt correctly rounded; sin and cos within 1 ulp, atan2 within 2 ulps "
              "(glibc's documented maxima)")
 
 
 class Unproved(Exception):
-    """The analysis cannot bound this function on this box (a branch it
-    cannot follow, a division by an enclosure of 0)."""
+    """The analysis cannot bound the function on its domain."""
 
 
-class D:
-    """A quantity over the box of parameters being analysed: `x` encloses its
-    values, `c` its value at the box's centre (a narrow ball), `g` its
-    gradient in the parameters over the box (None: not known).  x is
-    intersected with the centred form c + g (p - centre), which follows the
-    dependencies that plain interval arithmetic loses (|q|^2 of a unit
-    quaternion stays within O(h^2) of 1 on a box of width h)."""
-    __slots__ = ("x", "c", "g")
-    H: tuple = ()                       # the half-widths of the box, set by `bound`
-
-    def __init__(self, x: arb, c: arb, g):
-        if g is not None:
-            centred = c + sum((gi * arb(0, h) for gi, h in zip(g, D.H)), arb(0))
-            if x.overlaps(centred):
-                x = x.intersection(centred)
-        self.x, self.c, self.g = x, c, g
-
-    @staticmethod
-    def const(v) -> "D":
-        v = arb(v)
-        return D(v, v, tuple(arb(0) for _ in D.H))
-
-    @staticmethod
-    def of(v) -> "D":
-        return v if isinstance(v, D) else D.const(v)
-
-    def _grad(self, other, f):
-        return None if self.g is None or other.g is None else \
-            tuple(f(a, b) for a, b in zip(self.g, other.g))
-
-    def __add__(self, o):
-        o = D.of(o)
-        return D(self.x + o.x, self.c + o.c, self._grad(o, lambda a, b: a + b))
-
-    __radd__ = __add__
-
-    def __neg__(self):
-        return D(-self.x, -self.c, None if self.g is None else tuple(-a for a in self.g))
-
-    def __sub__(self, o):
-        return self + (-D.of(o))
-
-    def __rsub__(self, o):
-        return D.of(o) + (-self)
-
-    def __mul__(self, o):
-        o = D.of(o)
-        return D(self.x * o.x, self.c * o.c,
-                 self._grad(o, lambda a, b: self.x * b + o.x * a))
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, o):
-        o = D.of(o)
-        q = self.x / o.x
-        return D(q, self.c / o.c, self._grad(o, lambda a, b: (a - q * b) / o.x))
-
-    def chain(self, x: arb, c: arb, d: arb | None) -> "D":
-        """f(self), with f's values x over the box, c at the centre and its
-        derivative d over the box."""
-        g = None if self.g is None or d is None else tuple(d * a for a in self.g)
-        return D(x, c, g)
-
-    def sin(self):
-        return self.chain(self.x.sin(), self.c.sin(), self.x.cos())
-
-    def cos(self):
-        return self.chain(self.x.cos(), self.c.cos(), -self.x.sin())
-
-    def widen(self, r) -> "D":
-        """Plus an independent error of at most r (the rounding of an input)."""
-        r = arb(0, float(arb(r).upper()))
-        return D(self.x + r, self.c + r, self.g)
-
-
-def _mag(a) -> arb:
-    a = a.x if isinstance(a, D) else a
-    return arb(abs(a).upper())
-
-
-def _low(a) -> arb:
-    """The least |value| in a (0 if it holds 0)."""
-    a = a.x if isinstance(a, D) else a
-    lo, hi = a.lower(), a.upper()
-    return arb(0) if lo <= 0 <= hi else arb(min(abs(lo), abs(hi)).lower())
-
-
-@dataclass(frozen=True)
 class Value:
-    x: D            # the exact value over the box
-    e: arb          # bounds |computed - exact| (a non-negative ball)
+    """A value over the boxes: exact x; computed x + Σ_k L[k] δ_k + ρ, where δ_k
+    is the relative rounding of operation k (|δ_k| <= size[k]), the
+    coefficient L[k] an enclosure over the box, and |ρ| <= r (what is of
+    second order in the δ's, and underflow)."""
+    __slots__ = ("x", "L", "r", "size")
+
+    def __init__(self, x: D, L: dict, r, size: dict):
+        self.x, self.L, self.r, self.size = x, L, r, size
+
+    @property
+    def linear(self) -> np.ndarray:
+        """Bound of |Σ L[k] δ_k|."""
+        return up_sum(0.0, *(up(c.mag() * self.size[k]) for k, c in self.L.items()))
+
+    @property
+    def e(self) -> np.ndarray:
+        """Bound of |computed - exact|."""
+        return up_sum(self.linear, self.r)
 
     @property
     def wide(self) -> D:
         """Encloses the computed value."""
         return self.x.widen(self.e)
 
+    def scaled(self, factor: I, x: D, r) -> "Value":
+        """The linear part times `factor`, with exact value x and remainder r."""
+        return Value(x, {k: c * factor for k, c in self.L.items()}, r, self.size)
 
-class Analysis:
-    def __init__(self, precision: str):
-        self.u, self.eta = arb(UNIT[precision]), arb(ETA[precision])
-        self.single = precision == "float"
+    def where(self, mask, o: "Value") -> "Value":
+        zero = I.point(0.0, len(mask))
+        keys = set(self.L) | set(o.L)
+        L = {k: _select(mask, self.L.get(k, zero), o.L.get(k, zero)) for k in keys}
+        return Value(self.x.where(mask, o.x), L, np.where(mask, self.r, o.r), self.size)
 
-    def rounded(self, x: D, prop: arb, w: D, ulps: float | None = None) -> Value:
-        """The value x (exact), its error propagated from the arguments
-        `prop`, the operation's result on the computed arguments lying in w,
-        rounded correctly (or by a libm function within `ulps`)."""
-        k = self.u if ulps is None else 2 * ulps * self.u
-        return Value(x, prop + k * _mag(w) + self.eta)
+    def loose(self, x: D, r) -> "Value":
+        """x with no linear part, its whole error bound r."""
+        return Value(x, {}, r, self.size)
 
-    def node(self, n: Node, env: dict) -> Value:
-        op, a = n.op, n.args
-        if op == "num":
-            v = np.float32(n.text[:-1]) if n.text.endswith("F") else float(n.text)
-            return Value(D.const(float(v)), arb(0))
-        if op == "var":
-            return env[n.text]
-        if op == "neg":
-            v = self.node(a[0], env)
-            return Value(-v.x, v.e)
-        if op in ("+", "-", "*", "/"):
-            return self.binary(n, self.node(a[0], env), self.node(a[1], env))
-        if op == "call":
-            return self.call(n.text[:-1] if self.single else n.text,
-                             [self.node(x, env) for x in a], n)
-        if op == "?:":
-            return self.select(n, env)
-        raise Unproved(f"an operation the analysis does not follow: {n}")
 
-    def binary(self, n: Node, p: Value, q: Value) -> Value:
-        op, (left, right) = n.op, n.args
-        if op in ("+", "-"):
-            x, w = (p.x + q.x, p.wide + q.wide) if op == "+" else (p.x - q.x, p.wide - q.wide)
-            if _zero(left) or _zero(right):                  # x + 0.0 is x
-                return Value(x, p.e + q.e)
-            return self.rounded(x, p.e + q.e, w)
-        if op == "*":
-            prop = _mag(p.wide) * q.e + _mag(q.x) * p.e
-            if _power_of_two(left) or _power_of_two(right):  # exact, but for underflow
-                return Value(p.x * q.x, prop + self.eta)
-            return self.rounded(p.x * q.x, prop, p.wide * q.wide)
-        if _low(q.wide) <= 0:
-            raise Unproved(f"a division by an enclosure of 0: {n}")
-        prop = p.e / _low(q.wide) + _mag(p.x) * q.e / (_low(q.wide) * _low(q.x))
-        if _power_of_two(right):
-            return Value(p.x / q.x, prop + self.eta)
-        return self.rounded(p.x / q.x, prop, p.wide / q.wide)
+def _select(mask, a: I, b: I) -> I:
+    return I(np.where(mask, a.lo, b.lo), np.where(mask, a.hi, b.hi))
 
-    def call(self, name: str, args: list[Value], n: Node) -> Value:
-        v = args[0]
-        if name == "sqrt":
-            x, w = _sqrt(v.x), _sqrt(v.wide)
-            low = _low(w) + _low(x)          # |sqrt a - sqrt b| = |a - b| / (sqrt a + sqrt b)
-            prop = v.e.sqrt() if low <= 0 else min(v.e.sqrt(), v.e / low,
-                                                   key=lambda b: b.upper())
-            return self.rounded(x, arb(prop.upper()), w)
-        if name in ("sin", "cos"):
-            slope = (v.wide.cos() if name == "sin" else v.wide.sin())
-            f = getattr(D, name)
-            return self.rounded(f(v.x), _mag(slope) * v.e, f(v.wide), LIBM[name])
-        if name == "atan2":
-            y, x = args
-            r2 = _low(y.wide) ** 2 + _low(x.wide) ** 2
-            if r2 <= 0:
-                raise Unproved(f"atan2 of an enclosure of (0, 0): {n}")
-            prop = (_mag(x.wide) * y.e + _mag(y.wide) * x.e) / r2
-            return self.rounded(_atan2(y.x, x.x), prop, _atan2(y.wide, x.wide), LIBM[name])
-        if name == "fabs":
-            return Value(_abs(v.x), v.e)
-        raise Unproved(f"a call the analysis does not follow: {n}")
 
-    def select(self, n: Node, env: dict) -> Value:
-        """c ? a : b: the side c takes where it is certain over the enlarged
-        enclosures; else, for (a > b ? a : b) and the like, max or min, whose
-        error is at most the larger of a's and b's."""
-        cond, then, other = n.args
-        try:
-            return self.node(then if self.certain(cond, env) else other, env)
-        except Unproved:
-            sides = {str(_bare(x)) for x in cond.args} if cond.op in ("<", ">", "<=", ">=") \
-                else set()
-            if sides != {str(_bare(then)), str(_bare(other))}:
-                raise
-        p, q = self.node(then, env), self.node(other, env)
-        larger = (str(_bare(then)) == str(_bare(cond.args[0]))) == (cond.op in (">", ">="))
-        return Value(_pick(p.x, q.x, max if larger else min), arb(max(p.e.upper(), q.e.upper())))
+def _combine(p: Value, q: Value, sign: float) -> dict:
+    L = dict(p.L)
+    for k, c in q.L.items():
+        c = c if sign > 0 else -c
+        L[k] = L[k] + c if k in L else c
+    return L
 
-    def certain(self, cond: Node, env: dict) -> bool:
-        if cond.op in (">", "<", ">=", "<="):
-            p, q = (self.node(x, env).wide.x for x in cond.args)
-            d = p - q if cond.op in (">", ">=") else q - p
-            if d.lower() > 0:
-                return True
-            if d.upper() < 0 or (d.upper() <= 0 and cond.op in (">", "<")):
-                return False
-        if cond.op == "var" and cond.text not in env:      # a Jacobian's pointer
-            return True
-        if cond.op == "||" and all(x.op == "var" and x.text not in env for x in cond.args):
-            return True
-        raise Unproved(f"a condition whose side the box does not decide: {cond}")
+
+def _literal(text: str) -> float:
+    return float(np.float32(text[:-1])) if text.endswith("F") else float(text)
 
 
 def _zero(node: Node) -> bool:
-    return node.op == "num" and float(node.text.rstrip("F")) == 0
+    return node.op == "num" and _literal(node.text) == 0
 
 
 def _power_of_two(node: Node) -> bool:
     """2 x, 0.5 x: exact but for underflow."""
-    if node.op != "num":
-        return False
-    v = float(node.text.rstrip("F"))
-    return v > 0 and math.frexp(v)[0] == 0.5
+    return node.op == "num" and _literal(node.text) > 0 and \
+        math.frexp(_literal(node.text))[0] == 0.5
 
 
-def _between(lo: arb, hi: arb) -> arb:
-    """A ball that holds [lo, hi] (arb's lower and upper are exact balls)."""
-    return arb(0) if hi < lo else arb((lo + hi) / 2, arb((hi - lo) / 2).upper())
+def _bare(n: Node) -> str:
+    return str(Node(n.op, n.args, n.text))
 
 
-def _nonneg(a: arb) -> arb:
-    """a ∩ [0, ∞): the argument of a square root, exactly non-negative."""
-    return arb(0) if a.upper() <= 0 else _between(max(a.lower(), arb(0)), a.upper())
+def _div(a, b):
+    """a / b rounded up, a >= 0, b >= 0 (inf where b is 0)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(b > 0, up(a / np.where(b > 0, b, 1.0) * (1 + 2.0 ** -50)), np.inf)
 
 
-def _sqrt(v: D) -> D:
-    x = _nonneg(v.x).sqrt()
-    d = None if _low(x) <= 0 else 1 / (2 * x)
-    return v.chain(x, _nonneg(v.c).sqrt(), d)
+class Analysis:
+    """One run of a program over N boxes; `bad` marks the boxes where some
+    operation could not be bounded (with the reasons)."""
 
+    def __init__(self, precision: str, template: D):
+        self.u, self.eta = UNIT[precision], ETA[precision]
+        self.single = precision == "float"
+        self.template = template
+        n = len(template.x.lo)
+        self.none = np.zeros(n)
+        self.bad = np.zeros(n, bool)
+        self.reasons: list[str] = []
+        self.size: dict = {}                 # operation number -> its |δ| bound
+        self.facts: dict = {}                # let name -> (lo, hi) its exact value is in
 
-def _atan2(y: D, x: D) -> D:
-    r2 = y.x * y.x + x.x * x.x
-    g = None if y.g is None or x.g is None or _low(r2) <= 0 else \
-        tuple((x.x * gy - y.x * gx) / r2 for gy, gx in zip(y.g, x.g))
-    return D(arb.atan2(y.x, x.x), arb.atan2(y.c, x.c), g)
+    def fail(self, mask, why: str, live):
+        hit = mask & live
+        if hit.any():
+            self.bad |= hit
+            self.reasons.append(why)
 
+    def exact(self, x: D) -> Value:
+        return Value(x, {}, self.none, self.size)
 
-def _abs(v: D) -> D:
-    if v.x.lower() >= 0:
-        return v
-    if v.x.upper() <= 0:
-        return -v
-    g = None if v.g is None else tuple(arb(0, _mag(a).upper()) for a in v.g)
-    return D(abs(v.x), abs(v.c), g)
+    def rounded(self, v: Value, ulps: float | None = None) -> Value:
+        """v (the operation on the computed arguments) rounded: correctly, or
+        by a libm function within `ulps`: a new δ_k with coefficient v.x."""
+        k = len(self.size)
+        self.size[k] = self.u if ulps is None else 2 * ulps * self.u
+        L = dict(v.L)
+        L[k] = v.x.x
+        return Value(v.x, L, up_sum(v.r, up(v.e * self.size[k]), self.eta), self.size)
 
+    def node(self, n: Node, env: dict, live) -> Value:
+        op, a = n.op, n.args
+        if op == "num":
+            return self.exact(self.template.const(_literal(n.text)))
+        if op == "var":
+            return env[n.text]
+        if op == "neg":
+            v = self.node(a[0], env, live)
+            return Value(-v.x, {k: -c for k, c in v.L.items()}, v.r, self.size)
+        if op in ("+", "-", "*", "/"):
+            return self.binary(n, self.node(a[0], env, live), self.node(a[1], env, live), live)
+        if op == "call":
+            return self.call(n.text[:-1] if self.single else n.text,
+                             [self.node(x, env, live) for x in a], n, live)
+        if op == "?:":
+            return self.select(n, env, live)
+        raise Unproved(f"an operation the analysis does not follow: {n}")
 
-def _pick(p: D, q: D, pick) -> D:
-    """max or min of p and q: its gradient is one of theirs (their union)."""
-    x = _between(pick(p.x.lower(), q.x.lower()), pick(p.x.upper(), q.x.upper()))
-    c = _between(pick(p.c.lower(), q.c.lower()), pick(p.c.upper(), q.c.upper()))
-    g = None if p.g is None or q.g is None else tuple(a.union(b) for a, b in zip(p.g, q.g))
-    return D(x, c, g)
+    def binary(self, n: Node, p: Value, q: Value, live) -> Value:
+        op, (left, right) = n.op, n.args
+        if op in ("+", "-"):
+            sign = 1.0 if op == "+" else -1.0
+            v = Value(p.x + q.x if op == "+" else p.x - q.x, _combine(p, q, sign),
+                      up_sum(p.r, q.r), self.size)
+            return v if _zero(left) or _zero(right) else self.rounded(v)   # x + 0.0 is x
+        if op == "*":
+            # x̂ŷ - xy = x b + y a + a b, a = x̂ - x, b = ŷ - y
+            L = {k: c * q.x.x for k, c in p.L.items()}
+            for k, c in q.L.items():
+                L[k] = L[k] + c * p.x.x if k in L else c * p.x.x
+            r = up_sum(up(q.x.x.mag() * p.r), up(p.x.x.mag() * q.r), up(p.e * q.e))
+            v = Value(p.x * q.x, L, r, self.size)
+            if _power_of_two(left) or _power_of_two(right):  # exact, but for underflow
+                return Value(v.x, v.L, up_sum(v.r, self.eta), self.size)
+            return self.rounded(v)
+        # x̂/ŷ - x/y = (a/y - x b/y²)(1 - b/ŷ)
+        qw = q.wide
+        self.fail(qw.x.holds_zero() | q.x.x.holds_zero(), f"a division by an enclosure of 0: {n}",
+                  live)
+        x = p.x / q.x
+        inv = I.point(1.0, len(live)) / q.x.x
+        L = {k: c * inv for k, c in p.L.items()}
+        slope = -(x.x * inv)
+        for k, c in q.L.items():
+            L[k] = L[k] + c * slope if k in L else c * slope
+        ylow, wlow = q.x.x.low(), qw.x.low()
+        first = up_sum(_div(p.e, ylow), _div(up(x.x.mag() * q.e), ylow))
+        r = up_sum(_div(p.r, ylow), _div(up(x.x.mag() * q.r), ylow), up(first * _div(q.e, wlow)))
+        v = Value(x, L, r, self.size)
+        if _power_of_two(right):
+            return Value(v.x, v.L, up_sum(v.r, self.eta), self.size)
+        return self.rounded(v)
 
+    def call(self, name: str, args: list[Value], n: Node, live) -> Value:
+        v = args[0]
+        if name == "sqrt":
+            x = v.x.sqrt()
+            root_low = x.x.low()
+            if np.all(root_low[live] > 0) if live.any() else True:
+                # sqrt(x̂) - sqrt(x) = a/(2 sqrt x) - a²/(2 sqrt x (sqrt x̂ + sqrt x)²)
+                half = I.point(0.5, len(live)) / x.x
+                wide_low = v.wide.sqrt().x.low()
+                r = up_sum(_div(v.r, up(2 * root_low) * (1 - 2.0 ** -50)),
+                           _div(up(v.e * v.e), 2 * root_low * (wide_low + root_low) ** 2
+                                * (1 - 2.0 ** -49)))
+                return self.rounded(v.scaled(half, x, r))
+            with np.errstate(divide="ignore", invalid="ignore"):   # near 0: |Δ| <= sqrt|a|
+                low = v.wide.sqrt().x.low() + root_low
+                r = np.minimum(up(np.sqrt(v.e)), _div(v.e, low))
+            return self.rounded(v.loose(x, r))
+        if name in ("sin", "cos"):
+            # f(x̂) - f(x) = f'(x) a + f''(ξ) a²/2, |f''| <= 1
+            slope = v.x.x.cos() if name == "sin" else -v.x.x.sin()
+            x = v.x.sin() if name == "sin" else v.x.cos()
+            r = up_sum(up(slope.mag() * v.r), up(v.e * v.e * 0.5))
+            return self.rounded(v.scaled(slope, x, r), LIBM[name])
+        if name == "atan2":
+            y, x = args
+            yw, xw = y.wide, x.wide
+            r2 = y.x.x * y.x.x + x.x.x * x.x.x
+            r2w = yw.x.low() ** 2 + xw.x.low() ** 2
+            self.fail((r2w <= 0) | (r2.lo <= 0), f"atan2 of an enclosure of (0, 0): {n}", live)
+            # dθ = (x dy - y dx) / (x² + y²); the second derivatives are at most 1/(x² + y²)
+            fy, fx = x.x.x / r2, -(y.x.x / r2)
+            L = {k: c * fy for k, c in y.L.items()}
+            for k, c in x.L.items():
+                L[k] = L[k] + c * fx if k in L else c * fx
+            low = np.minimum(r2.lo, r2w) * (1 - 2.0 ** -50)
+            r = up_sum(up(fy.mag() * y.r), up(fx.mag() * x.r), _div(up((y.e + x.e) ** 2), low))
+            return self.rounded(Value(D.atan2(y.x, x.x), L, r, self.size), LIBM[name])
+        if name == "copysign":
+            # |a| with b's sign: where b's sign is not certain, either sign
+            a_, b_ = args
+            bw = b_.wide.x
+            sign = np.where(bw.lo > 0, 1.0, np.where(bw.hi < 0, -1.0, 0.0))
+            aw = a_.wide.x
+            asign = np.where(aw.lo >= 0, 1.0, np.where(aw.hi <= 0, -1.0, 0.0))
+            fixed = (sign != 0) & (asign != 0)
+            x = a_.x.abs()
+            x = D(I(np.where(sign < 0, -x.x.hi, x.x.lo), np.where(sign < 0, -x.x.lo, x.x.hi)),
+                  I(np.where(sign < 0, -x.c.hi, x.c.lo), np.where(sign < 0, -x.c.lo, x.c.hi)),
+                  None, x.h)
+            x = D(I(np.where(sign == 0, -a_.x.x.mag(), x.x.lo),
+                    np.where(sign == 0, a_.x.x.mag(), x.x.hi)), x.c, None, x.h)
+            self.fail(~fixed, f"a sign the boxes do not decide: {n}", live)
+            s_ = sign * asign
+            return a_.scaled(I(s_, s_), x, a_.r)
+        if name == "fabs":
+            w = v.wide.x
+            sign = np.where(w.lo > 0, 1.0, np.where(w.hi < 0, -1.0, 0.0))
+            if np.all(sign[live] != 0):
+                return v.scaled(I(sign, sign), v.x.abs(), v.r)
+            return v.loose(v.x.abs(), v.e)
+        raise Unproved(f"a call the analysis does not follow: {n}")
 
-def _bare(n: Node) -> Node:
-    return Node(n.op, n.args, n.text)
+    def select(self, n: Node, env: dict, live) -> Value:
+        """c ? a : b: a where c holds for certain, b where it fails for
+        certain; elsewhere, for (a > b ? a : b) and the like, max or min
+        (whose error is at most the larger of a's and b's)."""
+        cond, then, other = n.args
+        t, f = self.certain(cond, env, live)
+        p, q = self.node(then, env, live & ~f), self.node(other, env, live & ~t)
+        out = p.where(t, q)
+        open_ = ~t & ~f
+        if open_.any():
+            minmax = cond.op in ("<", ">", "<=", ">=") and \
+                {_bare(x) for x in cond.args} == {_bare(then), _bare(other)}
+            if not minmax:
+                self.fail(open_, f"a choice the boxes do not decide: {n}", live)
+                return out
+            larger = (_bare(then) == _bare(cond.args[0])) == (cond.op in (">", ">="))
+            m = p.loose(p.x.pick(q.x, larger), np.maximum(p.e, q.e))
+            out = m.where(open_, out)
+        return out
 
+    def certain(self, cond: Node, env: dict, live):
+        """(holds for certain, fails for certain) per box, on the computed values."""
+        if cond.op in (">", "<", ">=", "<="):
+            p, q = (self.node(x, env, live).wide.x for x in cond.args)
+            if cond.op in ("<", "<="):
+                p, q = q, p                               # p > q or p >= q
+            strict = cond.op in (">", "<")
+            holds = (p.lo > q.hi) if strict else (p.lo >= q.hi)
+            fails = (p.hi <= q.lo) if strict else (p.hi < q.lo)
+            return holds, fails
+        if cond.op == "&&":
+            (t1, f1), (t2, f2) = (self.certain(x, env, live) for x in cond.args)
+            return t1 & t2, f1 | f2
+        if cond.op == "||":
+            (t1, f1), (t2, f2) = (self.certain(x, env, live) for x in cond.args)
+            return t1 | t2, f1 & f2
+        if cond.op == "not":
+            t, f = self.certain(cond.args[0], env, live)
+            return f, t
+        if cond.op == "var" and cond.text not in env:      # a Jacobian's pointer: set
+            return np.ones_like(self.bad), np.zeros_like(self.bad)
+        raise Unproved(f"a condition the analysis does not follow: {cond}")
 
-def run(program: tuple[Stmt, ...], inputs: dict, precision: str) -> dict:
-    """{output target: Value} of the body over the input enclosures
-    (`inputs`: {array name: [arb entries]})."""
-    a = Analysis(precision)
-    env: dict = {}
-    out: dict = {}
-    skip: list[bool] = []                 # per open `if`: are we in a branch not taken
-    taken: list[bool] = []
-    for st in program:
-        if st.kind in ("if", "elif", "else"):
-            if st.kind == "if":
-                skip.append(False)
-                taken.append(False)
-                live = not any(skip[:-1])
-            else:
-                live = not any(skip[:-1])
-            if not live or taken[-1]:
-                skip[-1] = True
+    # ---------------------------------------------------------------- statements
+    def block(self, items, env: dict, live):
+        for item in items:
+            if isinstance(item, list):
+                self.chain(item, env, live)
                 continue
-            ok = True if st.kind == "else" else a.certain(st.expr, env)
-            skip[-1], taken[-1] = not ok, taken[-1] or ok
-            continue
-        if st.kind == "close":
-            if skip:
-                skip.pop()
-                taken.pop()
-            continue
-        if any(skip) or st.kind in ("declare", "comment", "void", "open"):
-            continue
+            st = item
+            if st.kind == "let":
+                v = self.node(st.expr, env, live)
+                if st.target in self.facts:           # an invariant of the domain
+                    lo, hi = self.facts[st.target]
+                    fact = I.point(lo, len(live)).union(I.point(hi, len(live)))
+                    v = Value(D(v.x.x.intersect(fact), v.x.c.intersect(fact), v.x.g, v.x.h),
+                              v.L, v.r, v.size)
+                env[st.target] = v
+            elif st.kind == "set":
+                env[st.target] = self.node(st.expr, env, live)
+            elif st.kind == "return" and st.expr.op != "cast":
+                env["return"] = self.node(st.expr, env, live)
+
+    def chain(self, branches, env: dict, live):
+        """if / else if / else: each body in the boxes where it may be taken;
+        what they set, merged (joined where several may be)."""
+        reach, merged, have = live.copy(), {}, {}
+        for cond, body in branches:
+            if cond is None:
+                t, f = reach.copy(), np.zeros_like(reach)
+            else:
+                t, f = self.certain(cond, env, reach)
+            maybe = reach & ~f
+            inner = dict(env)
+            self.block(body, inner, maybe)
+            for k, v in inner.items():
+                if env.get(k) is v:
+                    continue
+                if k not in merged:
+                    merged[k], have[k] = v, maybe.copy()
+                    continue
+                both = have[k] & maybe
+                joined = v.loose(v.x.join(merged[k].x), np.maximum(v.e, merged[k].e))
+                merged[k] = v.where(maybe & ~have[k], joined.where(both, merged[k]))
+                have[k] |= maybe
+            reach = reach & ~t
+        for k, v in merged.items():
+            env[k] = v if k not in env else v.where(have[k], env[k])
+
+
+def _nest(program: tuple[Stmt, ...]):
+    """The flat statements as nested lists: a statement, or an if-chain
+    (a list of (condition or None, body))."""
+    def items(i):
+        out = []
+        while i < len(program):
+            st = program[i]
+            if st.kind == "if":
+                chain = []
+                cond = st.expr
+                while True:
+                    body, i = items(i + 1)
+                    chain.append((cond, body))
+                    st = program[i]
+                    if st.kind == "elif":
+                        cond = st.expr
+                    elif st.kind == "else":
+                        cond = None
+                    else:                                   # close
+                        break
+                out.append(chain)
+                i += 1
+                continue
+            if st.kind in ("elif", "else", "close"):
+                return out, i
+            if st.kind == "open":                            # a scope: its lines are ours
+                inner, i = items(i + 1)
+                out += inner
+                i += 1                                      # its close
+                continue
+            out.append(st)
+            i += 1
+        return out, i
+    return items(0)[0]
+
+
+def _polynomial(node: Node, known: dict):
+    """The tree as a SymPy polynomial in the loaded entries, or None (not a
+    polynomial of degree <= 2 in them)."""
+    if node.op == "var":
+        return known.get(node.text)
+    if node.op == "num":
+        return sp.Rational(_literal(node.text))
+    if node.op == "neg":
+        x = _polynomial(node.args[0], known)
+        return None if x is None else -x
+    if node.op in ("+", "-", "*"):
+        p, q = (_polynomial(x, known) for x in node.args)
+        if p is None or q is None:
+            return None
+        out = sp.expand(p + q if node.op == "+" else p - q if node.op == "-" else p * q)
+        return out if sp.Poly(out).total_degree() <= 2 else None
+    return None
+
+
+def facts(program: tuple[Stmt, ...], invariants: dict) -> dict:
+    """{let name: (lo, hi)} for the lets whose value is, as a polynomial of
+    the loaded entries, one of the domain's invariants (|q|² of a unit
+    quaternion input), so that its enclosure can be narrowed to them."""
+    if not invariants:
+        return {}
+    known, out = {}, {}
+    for st in program:
         if st.kind == "load":
-            name, index = st.source[:-1].split("[")
-            env[st.target] = Value(D.of(inputs[name][int(index)]), arb(0))
+            known[st.target] = sp.Symbol(st.target)
         elif st.kind == "let":
-            env[st.target] = a.node(st.expr, env)
-        elif st.kind == "set":
-            value = a.node(st.expr, env)
-            (out if ("[" in st.target or st.target.startswith("*")) else env)[st.target] = value
-        elif st.kind == "return" and st.expr.op != "cast":
-            out["return"] = a.node(st.expr, env)
+            poly = _polynomial(st.expr, known)
+            if poly is not None:
+                known[st.target] = poly
+                if poly in invariants:
+                    out[st.target] = invariants[poly]
     return out
 
 
+def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None):
+    """({output target: Value}, bad boxes, reasons) of the body over the
+    input enclosures ({array name: [D entries]}, over the same boxes);
+    `known`: facts() of the program."""
+    template = next(iter(inputs.values()))[0]
+    a = Analysis(precision, template)
+    a.facts = known or {}
+    env: dict = {}
+    for st in program:
+        if st.kind == "load":
+            name, index = st.source[:-1].split("[")
+            env[st.target] = a.exact(inputs[name][int(index)])
+    for name, entries in inputs.items():               # scalars passed by value
+        if len(entries) == 1:
+            env.setdefault(name, a.exact(entries[0]))
+    live = np.ones(len(template.x.lo), bool)
+    a.block(_nest(program), env, live)
+    out = {k: v for k, v in env.items() if "[" in k or k.startswith("*") or k == "return"}
+    return out, a.bad, a.reasons
+
+
 # ------------------------------------------------------------- input domains
-def ball(lo: float, hi: float) -> arb:
-    return arb((lo + hi) / 2, (hi - lo) / 2)
-
-
 @dataclass(frozen=True)
 class Domain:
     """The inputs as functions of a box of parameters: `make(params)` gives
-    {array name: [arb entries]}, `box` the parameters' ranges, `keep(params)`
-    False where a box holds no input of the domain; `text` says it in words."""
+    {array name: [D entries]}; `text` says it in words."""
     text: str
     box: tuple[tuple[float, float], ...]
     make: object
-    keep: object = None
+    invariants: dict = None     # {polynomial of the entries: (lo, hi) of its exact value}
 
 
-def _grid(box, width: float):
-    """The box cut into boxes of at most `width` along each parameter."""
-    cuts = [max(1, math.ceil((hi - lo) / width)) for lo, hi in box]
-    for index in np.ndindex(*cuts):
-        yield tuple((lo + (hi - lo) * i / n, lo + (hi - lo) * (i + 1) / n)
-                    for (lo, hi), i, n in zip(box, index, cuts))
-
-
-def bound(program, domain: Domain, precision: str, splits: int = 400,
-          grid: float = math.inf) -> dict:
-    """{output name: the largest |error| of its entries} over the domain:
-    the domain's box cut into boxes of at most `grid`, then branch and bound:
-    `splits` times, the box whose bound is largest split in two along its
-    widest parameter.  Every box's bound holds for every input in it, so the
-    largest over the boxes holds for the domain."""
-    def evaluate(box):
-        D.H = tuple((hi - lo) / 2 for lo, hi in box)
-        params = [D(ball(lo, hi), arb((lo + hi) / 2),
-                    tuple(arb(int(i == k)) for i in range(len(box))))
-                  for k, (lo, hi) in enumerate(box)]
-        if domain.keep is not None and not domain.keep(params):
-            return None
-        try:
-            out = run(program, domain.make(params), precision)
-        except Unproved as e:
-            reasons.append(str(e))
-            return {"": math.inf}
-        return {t: float(v.e.upper()) for t, v in out.items()}
-
-    heap, reasons = [], []
-    counter = 0
-
-    def push(box):
-        nonlocal counter
-        got = evaluate(box)
-        if got is not None:
-            counter += 1
-            heapq.heappush(heap, (-max(got.values()), counter, box, got))
-    for box in _grid(domain.box, grid):
-        push(box)
-    for _ in range(splits):
-        if not heap:
+def _grid(box, count: int):
+    """The box cut into at most `count` boxes, the widest parameter halved
+    first: (lo, hi), each (N, P)."""
+    cuts = [1] * len(box)
+    width = [hi - lo for lo, hi in box]
+    while True:
+        k = max(range(len(box)), key=lambda i: width[i] / cuts[i])
+        if math.prod(cuts) * (cuts[k] + 1) // cuts[k] > count:
             break
-        box = heapq.heappop(heap)[2]
-        i = max(range(len(box)), key=lambda k: box[k][1] - box[k][0])
-        lo, hi = box[i]
-        mid = (lo + hi) / 2
-        for half in ((lo, mid), (mid, hi)):
-            push(box[:i] + (half,) + box[i + 1:])
+        cuts[k] += 1
+    index = np.stack(np.meshgrid(*[np.arange(n) for n in cuts], indexing="ij"), -1)
+    index = index.reshape(-1, len(box))
+    lo0 = np.array([b[0] for b in box])
+    step = np.array([(hi - lo) / n for (lo, hi), n in zip(box, cuts)])
+    lo = lo0 + index * step
+    hi = np.where(index + 1 == np.array(cuts), np.array([b[1] for b in box]), lo + step)
+    return lo, hi
+
+
+def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048):
+    """{output name: per box, the largest bound of its entries}, inf in the
+    boxes left unbounded; and the reasons.  In batches of boxes (memory)."""
     result: dict = {}
-    for _, _, _, got in heap:
-        if "" in got:
-            raise Unproved(reasons[-1])
-        for t, e in got.items():
-            name = t.lstrip("*").split("[")[0]
-            result[name] = max(result.get(name, 0.0), e)
+    reasons: list[str] = []
+    known = facts(program, domain.invariants)
+    for start in range(0, len(lo), batch):
+        params = parameters(lo[start:start + batch], hi[start:start + batch])
+        out, bad, why = run(program, domain.make(params), precision, known)
+        reasons += why
+        part: dict = {}
+        for target, v in out.items():
+            name = target.lstrip("*").split("[")[0]
+            e = np.where(bad | np.isnan(v.e), np.inf, v.e)
+            part[name] = np.maximum(part.get(name, 0.0), e)
+        for k, v in part.items():
+            result.setdefault(k, []).append(v)
+    return {k: np.concatenate(v) for k, v in result.items()}, reasons
+
+
+def bound(program, domain: Domain, precision: str, start: int = 2048,
+          budget: int = 50_000, rounds: int = 400) -> dict:
+    """{output name: the largest |error| of its entries} over the domain.
+    The domain's box is cut into `start` boxes; then, round after
+    round, the boxes whose bound is within 10% of the largest (for some
+    output) are halved along their widest parameter, until the largest
+    bounds have not fallen by 1% in twice as many rounds as there are
+    parameters (each halved once), or `budget` boxes have been evaluated.  Every box's bound holds for every input in it."""
+    lo, hi = _grid(domain.box, start)
+    got, reasons = evaluate(program, domain, precision, lo, hi)
+    spent, best, stale = len(lo), None, 0
+    for _ in range(rounds):
+        worst = {k: float(v.max()) for k, v in got.items()}
+        if best is not None and all(worst[k] >= 0.99 * best[k] and math.isfinite(worst[k])
+                                    for k in worst):
+            stale += 1
+            if stale == 2 * len(domain.box):
+                break
+        else:
+            best, stale = worst, 0
+        split = np.zeros(len(lo), bool)
+        for k, v in got.items():
+            split |= v >= 0.9 * worst[k]
+        room = (budget - spent) // 2
+        if room <= 0:
+            break
+        if split.sum() > room:                 # the worst `room` of them
+            score = np.max(np.stack([v / worst[k] if worst[k] > 0 else 0 * v
+                                     for k, v in got.items()]), axis=0)
+            split = np.zeros(len(lo), bool)
+            split[np.argsort(-score, kind="stable")[:room]] = True
+        slo, shi = lo[split], hi[split]
+        axis = np.argmax(shi - slo, axis=1)
+        mid = (slo[np.arange(len(slo)), axis] + shi[np.arange(len(slo)), axis]) / 2
+        left_hi, right_lo = shi.copy(), slo.copy()
+        left_hi[np.arange(len(slo)), axis] = mid
+        right_lo[np.arange(len(slo)), axis] = mid
+        nlo, nhi = np.concatenate([slo, right_lo]), np.concatenate([left_hi, shi])
+        new, why = evaluate(program, domain, precision, nlo, nhi)
+        reasons += why
+        spent += len(nlo)
+        lo, hi = np.concatenate([lo[~split], nlo]), np.concatenate([hi[~split], nhi])
+        got = {k: np.concatenate([v[~split], new[k]]) for k, v in got.items()}
+    result = {k: float(v.max()) for k, v in got.items()}
+    if not all(math.isfinite(e) for e in result.values()):
+        raise Unproved("; ".join(sorted(set(reasons)))[:2000])
     return result
 
 
@@ -442,7 +582,7 @@ def _on_sphere(a: D, b: D, c: D) -> list[D]:
 def _rounded(entries, slack: float) -> list[D]:
     """The entries, each widened by `slack` relative: the float input that
     rounds them (and any drift of that size)."""
-    return [x.widen(_mag(x) * slack) for x in entries]
+    return [x.widen(up(x.x.mag() * slack)) for x in entries]
 
 
 def _rotation(q: list[D]) -> list[D]:
@@ -464,14 +604,12 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     slack = 4 * UNIT[precision]
     box, parts = [], []
     for a in f.inputs:
+        parts.append((a, len(box)))
         if a.manifold in ("quat", "so3", "se3"):
-            start = len(box)
             box += SPHERE
-            parts.append((a, start))
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
         else:
-            parts.append((a, len(box)))
             box += [(-scale, scale)] * a.size
 
     def make(p):
@@ -484,9 +622,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
                 if a.manifold == "so3":
                     out[a.name] = R
                 else:
-                    t = p[k + 3:k + 6]
+                    t, zero = p[k + 3:k + 6], p[0].const(0.0)
                     out[a.name] = R[0:3] + [t[0]] + R[3:6] + [t[1]] + R[6:9] + [t[2]] + \
-                        [D.const(0), D.const(0), D.const(0), D.const(1)]
+                        [zero, zero, zero, p[0].const(1.0)]
             else:
                 out[a.name] = list(p[k:k + a.size])
         return out
@@ -495,4 +633,99 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
         f"{a.name} a rotation (to {slack:.1g} relative)" if a.manifold == "so3" else
         f"{a.name} a rigid transform (rotation to {slack:.1g} relative, |t_i| <= {scale:g})"
         if a.manifold == "se3" else f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
-    return Domain(words, tuple(box), make)
+    invariants = {}
+    for a in f.inputs:                                   # |q|² of a unit quaternion
+        if a.manifold == "quat":
+            norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols())
+            invariants[sp.expand(norm2)] = (float(down((1 - slack) ** 2)),
+                                            float(up((1 + slack) ** 2)))
+    return Domain(words, tuple(box), make, invariants)
+
+
+# ------------------------------------------------------------- the catalogue
+OUT = "generated/report/bounds.json"
+CODE = "generated/report/bounds-code.json"
+SERIES = re.compile(r"olynomial|Taylor|series")
+
+
+def fingerprint(variant) -> str:
+    return hashlib.sha256("\n".join(variant.body).encode()).hexdigest()[:16]
+
+
+def stale(views) -> list[str]:
+    """The C functions (of the functions' C views) whose code differs from
+    the code their bounds were computed for (bounds-code.json)."""
+    path = Path(__file__).resolve().parent.parent / CODE
+    known = json.loads(path.read_text()) if path.exists() else {}
+    return [v.name for view in views for v in view.variants
+            if known.get(v.name) != fingerprint(v)]
+
+
+def approximations(program) -> bool:
+    """Does the code hold a polynomial approximation (whose truncation this
+    analysis does not bound yet)?  Two or more distinct literals of 10
+    significant digits or more, besides π and the smallest normal number,
+    are the coefficients of one."""
+    known = {repr(math.pi), str(np.float32(math.pi)) + "F", "2.2250738585072014e-308",
+             "1.1754944e-38F"}
+    long = set()
+    for st in program:
+        for n in (st.expr.nodes() if st.expr is not None else ()):
+            digits = re.sub(r"[eE].*|F$|[.\-]", "", n.text).lstrip("0")
+            if n.op == "num" and len(digits) >= 10 and n.text not in known:
+                long.add(n.text)
+    return len(long) >= 2 or any(st.kind == "comment" and SERIES.search(st.text)
+                                 for st in program)
+
+
+def of_function(f, precision: str, variant) -> dict:
+    """bounds.json's entry of one function in one precision: {output:
+    {"bound", "domain", "libm"}}, or {"unproved": why}."""
+    program = variant.program
+    if approximations(program):
+        return {"unproved": "a polynomial approximation: its truncation is not bounded yet"}
+    d = domain(f, precision)
+    try:
+        got = bound(program, d, precision, start=1024, budget=12_000)
+    except Unproved as e:
+        return {"unproved": str(e)[:300]}
+    return {k: {"bound": float(f"{e:.3g}") if e > 0 else 0.0, "domain": d.text, "libm": LIBM_TEXT}
+            for k, e in got.items()}
+
+
+def _one(name: str):
+    from .catalogue import functions
+    from .codegen import c
+    f = next(g for g in functions() if g.name == name)
+    out, code = {}, {}
+    with np.errstate(all="ignore"):
+        for v in c.view(f, "rbm_").variants:
+            precision = "double" if v.ctype == "double" else "float"
+            out[precision] = of_function(f, precision, v)
+            code[v.name] = fingerprint(v)
+    return name, out, code
+
+
+def main() -> None:
+    """make bounds: generated/report/bounds.json for the whole catalogue."""
+    import multiprocessing
+    import time
+    from .catalogue import functions
+    start = time.time()
+    names = [f.name for f in functions()]
+    with multiprocessing.Pool(2) as pool:
+        results = pool.map(_one, names, chunksize=1)
+    bounds_, code = {}, {}
+    for name, out, fingerprints in results:
+        bounds_[name] = out
+        code.update(fingerprints)
+    root = Path(__file__).resolve().parent.parent
+    (root / OUT).write_text(json.dumps(bounds_, indent=1, sort_keys=True) + "\n")
+    (root / CODE).write_text(json.dumps(code, indent=1, sort_keys=True) + "\n")
+    proved = sum(1 for v in bounds_.values() for p in v.values() if "unproved" not in p)
+    print(f"bounds of {proved} of {2 * len(names)} functions and precisions proved, "
+          f"written {OUT} ({time.time() - start:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import jinja2
 
-from . import catalogue
+from . import bounds, catalogue
 from .catalogue import CatalogueError
 from .codegen import c, casadi_, report, view
 from .geometry.series import TARGETS
@@ -315,10 +315,17 @@ def main(argv=None) -> int:
     with_readme = (args.out.resolve() == (ROOT / "generated").resolve()
                    and args.prefix == "rbm_")
     if args.check:
-        files = render(args.prefix, log=lambda *a: None)
+        views = _function_views(args.prefix)
+        files = render(args.prefix, log=lambda *a: None, views=views)
         diff = stale(files, args.out)
         names = [str(args.out)] if diff else []
         if with_readme:
+            changed = bounds.stale(views[f.name][0] for f in catalogue.functions())
+            if changed:
+                names.append(bounds.OUT)
+                diff += (f"{bounds.OUT}: computed for other code of {len(changed)} "
+                         f"functions ({', '.join(changed[:4])}{', ...' if len(changed) > 4 else ''}); "
+                         f"run `make bounds`\n")
             try:
                 docs = documents(args.prefix)
             except CatalogueError as e:
@@ -332,7 +339,9 @@ def main(argv=None) -> int:
                         f"{path} (on disk)", f"{path} (regenerated)"))
         if diff:
             sys.stdout.write(diff)
-            print(f"\n{', '.join(names)}: stale; run `make` to regenerate.", file=sys.stderr)
+            hint = "`make bounds`" if names == [bounds.OUT] else "`make` (and `make bounds`)" \
+                if bounds.OUT in names else "`make`"
+            print(f"\n{', '.join(names)}: stale; run {hint} to regenerate.", file=sys.stderr)
             return 1
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0

@@ -9,13 +9,15 @@ same input).
 """
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 import oracle
 from cases import DTYPE, reference
-from harness import functions
-from derive import bounds
+from harness import ROOT, functions
+from derive import bounds, intervals
 from derive.codegen import c
 from derive.codegen.program import parse_expression
 
@@ -53,34 +55,81 @@ def test_the_tree_is_c_evaluation_order(text, tree):
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-@pytest.mark.parametrize("name", ["quat_to_rot", "so3_compose", "so3_act"])
+@pytest.mark.parametrize("name", ["quat_to_rot", "so3_compose", "so3_act", "quat_mul"])
 def test_bound_holds_on_small_boxes(name, precision, clib):
-    """Boxes of width 0.05 in the domain's parameters (angles on the unit
-    sphere of quaternions, entries of vectors): 40 float inputs in each stay
-    within the box's bound."""
+    """Boxes of width 0.02 in the domain's parameters (angles on the unit
+    sphere of quaternions, entries of vectors): 20 float inputs in each of
+    16 boxes stay within the box's bound."""
     f = SPECS[name]
     variant = next(v for v in c.view(f, "rbm_").variants
                    if v.ctype == ("double" if precision == "double" else "float"))
-    program = variant.program
     domain = bounds.domain(f, precision)
     rng = np.random.default_rng(7)
+    box = np.array(domain.box)
+    lo = rng.uniform(box[:, 0], box[:, 1] - 0.02, size=(16, len(box)))
+    hi = lo + 0.02
+    got, _ = bounds.evaluate(variant.program, domain, precision, lo, hi)
+    limit = np.max(np.stack(list(got.values())), axis=0)       # per box
     fn = clib[(name, precision)]
     worst_ratio = 0.0
-    for _ in range(4):
-        centre = [rng.uniform(lo, hi - 0.05) for lo, hi in domain.box]
-        box = tuple((x, x + 0.05) for x in centre)
-        got = bounds.bound(program, bounds.Domain(domain.text, box, domain.make), precision,
-                           splits=0)
-        limit = max(got.values())
-        for _ in range(40):
-            params = [rng.uniform(lo, hi) for lo, hi in box]
-            exact = domain.make([bounds.D.const(p) for p in params])
-            inputs = [np.array([float(x.x.mid()) for x in exact[a.name]], DTYPE[precision])
+    for b in range(len(lo)):
+        points = rng.uniform(lo[b], hi[b], size=(20, len(box)))
+        params = intervals.parameters(points, points)
+        exact = domain.make(params)
+        for j in range(len(points)):
+            inputs = [np.array([x.c.lo[j] for x in exact[a.name]], DTYPE[precision])
                       for a in f.inputs]
             out = np.asarray(fn(*inputs), dtype=float).ravel()
             want = reference(name, inputs)
             err = max(float(abs(oracle.mp.mpf(float(o)) - w)) for o, w in zip(out, want))
-            assert err <= limit, (name, precision, params, err, limit)
-            worst_ratio = max(worst_ratio, err / limit)
+            assert err <= limit[b], (name, precision, points[j], err, limit[b])
+            worst_ratio = max(worst_ratio, err / limit[b])
     print(name, precision, f"worst error / bound {worst_ratio:.3f}")
     assert worst_ratio > 0          # the comparison measured something
+
+
+PROVED = json.loads((ROOT / bounds.OUT).read_text())
+CLAIMED = sorted((name, p) for name, entry in PROVED.items() for p in ("double", "float")
+                 if "unproved" not in entry[p])
+
+
+def _split(f, flat):
+    """{output name (or "return"): its entries} of a flat list in the C wrapper's order."""
+    parts = [(a.name, a.size) for a in f.outputs if a.passing != "return"]
+    parts += [("return", 1)] if f.returns is not None else []
+    out, k = {}, 0
+    for name, size in parts:
+        out[name], k = flat[k:k + size], k + size
+    return out
+
+
+def test_some_bounds_are_claimed():
+    assert len(CLAIMED) >= 60, CLAIMED
+
+
+@pytest.mark.parametrize("name, precision", CLAIMED)
+def test_bound_holds_on_the_domain(name, precision, clib):
+    """60 inputs drawn at random in the bound's domain: every output of the
+    C is within its bound of the oracle."""
+    f = SPECS[name]
+    domain = bounds.domain(f, precision)
+    claimed = PROVED[name][precision]
+    assert {k: v["domain"] for k, v in claimed.items()} == {k: domain.text for k in claimed}
+    rng = np.random.default_rng(11)
+    box = np.array(domain.box)
+    points = rng.uniform(box[:, 0], box[:, 1], size=(60, len(box)))
+    exact = domain.make(intervals.parameters(points, points))
+    fn = clib[(name, precision)]
+    worst = {k: 0.0 for k in claimed}
+    for j in range(len(points)):
+        inputs = [np.array([(x.c.lo[j] + x.c.hi[j]) / 2 for x in exact[a.name]],
+                           DTYPE[precision]) for a in f.inputs]
+        out = fn(*inputs)
+        out = np.concatenate([np.asarray(x, dtype=float).ravel() for x in
+                              (out if isinstance(out, list) else [out])])
+        got, want = _split(f, list(out)), _split(f, reference(name, inputs))
+        for k, v in claimed.items():
+            err = max(float(abs(oracle.mp.mpf(float(o)) - w)) for o, w in zip(got[k], want[k]))
+            assert err <= v["bound"], (name, precision, k, inputs, err, v["bound"])
+            worst[k] = max(worst[k], err)
+    print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
