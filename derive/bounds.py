@@ -20,10 +20,11 @@ the largest bounds are split again (branch and bound), thousands at a time,
 until the largest bound stops falling.
 
 A branch is followed in the boxes where its condition, on the computed
-values, may hold: where two may, the value is either one's (the union of
-their enclosures, the larger of their errors), which bounds the error when
-both branches are exact forms of the function.  A max or min whose side is
-not decided takes the larger of the two errors.
+values, holds for certain; a box where two branches may be taken (a switch
+point inside it) is left unbounded and split, so that only the boxes at the
+switch point itself stay so (bounding them needs the difference of the two
+branches there: not yet).  A max or min whose side is not decided takes
+the larger of the two errors.
 
 "Exact" is the real value of the same operation tree on the same
 floating-point input, the literals at their binary values: for the
@@ -354,7 +355,7 @@ class Analysis:
 
     def chain(self, branches, env: dict, live):
         """if / else if / else: each body in the boxes where it may be taken;
-        what they set, merged (joined where several may be)."""
+        what they set, merged."""
         reach, merged, have = live.copy(), {}, {}
         for cond, body in branches:
             if cond is None:
@@ -371,8 +372,11 @@ class Analysis:
                     merged[k], have[k] = v, maybe.copy()
                     continue
                 both = have[k] & maybe
-                joined = v.loose(v.x.join(merged[k].x), np.maximum(v.e, merged[k].e))
-                merged[k] = v.where(maybe & ~have[k], joined.where(both, merged[k]))
+                # at a switch point the computed path may differ from the exact
+                # one: bounding that needs the two branches' difference there
+                # (not yet), so such boxes stay unbounded and are split
+                self.fail(both, f"a switch point between branches: {branches[0][0]}", maybe)
+                merged[k] = v.where(maybe & ~have[k], merged[k])
                 have[k] |= maybe
             reach = reach & ~t
         for k, v in merged.items():
