@@ -61,6 +61,7 @@ size: $(INSTALLED)
 
 bounds: $(INSTALLED)
 	$(PY) -m derive.bounds
+	$(PY) -m derive --skip-verify
 
 report: $(INSTALLED)
 	@$(PY) -c 'import matplotlib' 2>/dev/null || $(PY) -m pip install -q -e '.[test,report]'

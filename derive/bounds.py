@@ -40,10 +40,12 @@ left unbounded at the end is reported (Unproved).
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
 import re
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -653,7 +655,35 @@ SERIES = re.compile(r"olynomial|Taylor|series")
 
 
 def fingerprint(variant) -> str:
+    """A hash of the variant's code (its body: the same whatever the prefix)."""
     return hashlib.sha256("\n".join(variant.body).encode()).hexdigest()[:16]
+
+
+def _key(name: str, variant) -> str:
+    return name + ("_f" if variant.ctype == "float" else "")
+
+
+@functools.lru_cache(maxsize=None)
+def _committed() -> tuple[dict, dict]:
+    root = Path(__file__).resolve().parent.parent
+    return tuple(json.loads((root / p).read_text()) if (root / p).exists() else {}
+                 for p in (OUT, CODE))
+
+
+def stated(name: str, variant) -> tuple[str, ...]:
+    """The header's lines of the proved bound of this code, if bounds.json
+    holds one for it (computed for this very body)."""
+    proved, code = _committed()
+    precision = "float" if variant.ctype == "float" else "double"
+    entry = proved.get(name, {}).get(precision)
+    if not entry or "unproved" in entry or code.get(_key(name, variant)) != fingerprint(variant):
+        return ()
+    parts = [f"{'the result' if k == 'return' else k} "
+             + (f"{v['bound']:.2g} ({v['bound'] / UNIT[precision]:.1f} u)" if v["bound"]
+                else "exact") for k, v in entry.items()]
+    domain = next(iter(entry.values()))["domain"]
+    text = f"proved error bound (make bounds): {', '.join(parts)}; for {domain}"
+    return tuple(textwrap.wrap(text, 86, subsequent_indent="  "))
 
 
 def stale(views) -> list[str]:
@@ -661,8 +691,8 @@ def stale(views) -> list[str]:
     the code their bounds were computed for (bounds-code.json)."""
     path = Path(__file__).resolve().parent.parent / CODE
     known = json.loads(path.read_text()) if path.exists() else {}
-    return [v.name for view in views for v in view.variants
-            if known.get(v.name) != fingerprint(v)]
+    return [_key(view.name, v) for view in views for v in view.variants
+            if known.get(_key(view.name, v)) != fingerprint(v)]
 
 
 def approximations(program) -> bool:
@@ -706,7 +736,7 @@ def _one(name: str):
         for v in c.view(f, "rbm_").variants:
             precision = "double" if v.ctype == "double" else "float"
             out[precision] = of_function(f, precision, v)
-            code[v.name] = fingerprint(v)
+            code[_key(name, v)] = fingerprint(v)
     return name, out, code
 
 

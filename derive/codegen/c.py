@@ -2,6 +2,7 @@
 and templates/c_header.h.j2, templates/c_source.c.j2."""
 from __future__ import annotations
 
+import dataclasses
 import re
 
 import sympy as sp
@@ -230,6 +231,9 @@ def variant(f: Function, prefix: str, p: Precision, macro: str | None = None) ->
     v = Variant(prefix + f.name + p.suffix, p.ctype, signature(f, prefix, p),
                 ops_lines(lowered), tuple(body), guard, tuple(lowered.paths()))
     v.program                  # its operation tree prints back to the body (or raises)
+    if not f.module.endswith(".py"):          # a catalogue function: its proved bound
+        from .. import bounds
+        v = dataclasses.replace(v, bound=bounds.stated(f.name, v))
     return v
 
 

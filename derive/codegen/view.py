@@ -23,6 +23,7 @@ class Variant:
     body: tuple[str, ...]
     guard: str | None = None      # left out where this macro is defined (RBM_FLOAT_ONLY)
     paths: tuple[tuple[tuple[str, ...], int], ...] = ()   # (branch labels, operations)
+    bound: tuple[str, ...] = ()   # the proved error bound, as comment lines (bounds.py)
 
     @property
     def program(self):

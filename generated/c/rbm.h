@@ -39,9 +39,11 @@ const char *rbm_version(void);
  *
  * rbm_so3_hat (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): W exact; for |w_i| <= 1
  *
  * rbm_so3_hat_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): W exact; for |w_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_hat(const double w[3], double W[9]);
@@ -60,9 +62,11 @@ void rbm_so3_hat_f(const float w[3], float W[9]);
  *
  * rbm_so3_vee (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): w exact; for |W_i| <= 1
  *
  * rbm_so3_vee_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): w exact; for |W_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_vee(const double W[9], double w[3]);
@@ -152,9 +156,13 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
+ *   proved error bound (make bounds): C 3.6e-15 (32.0 u); for A a rotation (to 4e-16
+ *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
+ *   proved error bound (make bounds): C 1.9e-06 (32.0 u); for A a rotation (to 2e-07
+ *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_compose(const double A[9], const double B[9], double C[9]);
@@ -173,9 +181,11 @@ void rbm_so3_compose_f(const float A[9], const float B[9], float C[9]);
  *
  * rbm_so3_inverse (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): Ri exact; for R a rotation (to 4e-16 relative)
  *
  * rbm_so3_inverse_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): Ri exact; for R a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_inverse(const double R[9], double Ri[9]);
@@ -196,9 +206,13 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
+ *   proved error bound (make bounds): q 1.3e-15 (12.0 u); for R a rotation (to 4e-16
+ *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
+ *   proved error bound (make bounds): q 7.1e-07 (12.0 u); for R a rotation (to 2e-07
+ *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_act(const double R[9], const double p[3], double q[3]);
@@ -568,9 +582,13 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_R 1.1e-15 (10.4 u), J_p exact; for R a rotation
+ *     (to 4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_R 6.2e-07 (10.4 u), J_p exact; for R a rotation
+ *     (to 2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9]);
@@ -598,9 +616,13 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
+ *   proved error bound (make bounds): R 2.1e-15 (18.6 u); for q a unit quaternion (to
+ *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
+ *   proved error bound (make bounds): R 1.1e-06 (18.6 u); for q a unit quaternion (to
+ *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_to_rot(const double q[4], double R[9]);
@@ -675,9 +697,13 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
+ *   proved error bound (make bounds): pq 9e-16 (8.2 u); for p a unit quaternion (to 4e-16
+ *     relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
+ *   proved error bound (make bounds): pq 4.9e-07 (8.2 u); for p a unit quaternion (to
+ *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_mul(const double p[4], const double q[4], double pq[4]);
@@ -695,9 +721,13 @@ void rbm_quat_mul_f(const float p[4], const float q[4], float pq[4]);
  *
  * rbm_quat_conj (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): qc exact; for q a unit quaternion (to 4e-16
+ *     relative)
  *
  * rbm_quat_conj_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): qc exact; for q a unit quaternion (to 2e-07
+ *     relative)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_conj(const double q[4], double qc[4]);
@@ -720,9 +750,13 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
+ *   proved error bound (make bounds): v 1e-14 (90.1 u); for q a unit quaternion (to 4e-16
+ *     relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
+ *   proved error bound (make bounds): v 5.4e-06 (90.3 u); for q a unit quaternion (to
+ *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_act(const double q[4], const double p[3], double v[3]);
@@ -750,10 +784,14 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
+ *   proved error bound (make bounds): qn 5.7e-16 (5.1 u), the result exact; for q a unit
+ *     quaternion (to 4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
+ *   proved error bound (make bounds): qn 3.1e-07 (5.1 u), the result exact; for q a unit
+ *     quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_quat_normalize(const double q[4], double qn[4]);
@@ -907,9 +945,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
+ *   proved error bound (make bounds): R 1.2e-15 (10.9 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
+ *   proved error bound (make bounds): R 6.5e-07 (10.9 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -2476,9 +2516,15 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
+ *   proved error bound (make bounds): C 9.2e-15 (83.0 u); for A a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
+ *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
+ *   proved error bound (make bounds): C 5e-06 (83.0 u); for A a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07 relative,
+ *     |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_compose(const double A[16], const double B[16], double C[16]);
@@ -2499,9 +2545,13 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
+ *   proved error bound (make bounds): Ti 1.3e-15 (12.0 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
+ *   proved error bound (make bounds): Ti 7.1e-07 (12.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_inverse(const double T[16], double Ti[16]);
@@ -2526,9 +2576,15 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
+ *   proved error bound (make bounds): T12 5.3e-14 (473.8 u); for T2 a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
+ *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
+ *   proved error bound (make bounds): T12 2.8e-05 (474.8 u); for T2 a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
+ *     relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_relative(const double T2[16], const double T1[16], double T12[16]);
@@ -2549,9 +2605,13 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
+ *   proved error bound (make bounds): q 2.5e-15 (22.9 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
+ *   proved error bound (make bounds): q 1.4e-06 (22.8 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act(const double T[16], const double p[3], double q[3]);
@@ -2576,9 +2636,13 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
+ *   proved error bound (make bounds): e 1.8e-15 (16.0 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
+ *   proved error bound (make bounds): e 9.6e-07 (16.1 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_dir(const double T[16], const double d[3], double e[3]);
@@ -2597,9 +2661,13 @@ void rbm_se3_act_dir_f(const float T[16], const float d[3], float e[3]);
  *
  * rbm_se3_from_rt (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): T exact; for R a rotation (to 4e-16 relative), |t_i|
+ *     <= 1
  *
  * rbm_se3_from_rt_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): T exact; for R a rotation (to 2e-07 relative), |t_i|
+ *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_from_rt(const double R[9], const double t[3], double T[16]);
@@ -2619,9 +2687,13 @@ void rbm_se3_from_rt_f(const float R[9], const float t[3], float T[16]);
  *
  * rbm_se3_to_rt (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): R exact, t exact; for T a rigid transform (rotation
+ *     to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_to_rt_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): R exact, t exact; for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_to_rt(const double T[16], double R[9], double t[3]);
@@ -2641,9 +2713,11 @@ void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3]);
  *
  * rbm_se3_hat (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): X exact; for |xi_i| <= 1
  *
  * rbm_se3_hat_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): X exact; for |xi_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_hat(const double xi[6], double X[16]);
@@ -2665,9 +2739,11 @@ void rbm_se3_hat_f(const float xi[6], float X[16]);
  *
  * rbm_se3_vee (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): xi exact; for |X_i| <= 1
  *
  * rbm_se3_vee_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): xi exact; for |X_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_vee(const double X[16], double xi[6]);
@@ -2690,9 +2766,13 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
+ *   proved error bound (make bounds): Ad 8.2e-16 (7.4 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
+ *   proved error bound (make bounds): Ad 4.4e-07 (7.4 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_adjoint(const double T[16], double Ad[36]);
@@ -3203,9 +3283,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_T 9.8e-16 (8.8 u), J_p exact; for T a rigid
+ *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_T 5.3e-07 (8.8 u), J_p exact; for T a rigid
+ *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], double J_p[9]);
@@ -3496,9 +3580,13 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
+ *   proved error bound (make bounds): Lt 1.5e-14 (135.1 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
+ *   proved error bound (make bounds): Lt 8e-06 (135.1 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_line_transform(const double T[16], const double L[6], double Lt[6]);
@@ -3520,9 +3608,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
+ *   proved error bound (make bounds): d 2.9e-15 (26.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
+ *   proved error bound (make bounds): d 1.5e-06 (26.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -3542,9 +3632,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
+ *   proved error bound (make bounds): C 1.4e-15 (13.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
+ *   proved error bound (make bounds): C 7.7e-07 (13.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
@@ -3596,9 +3688,13 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
+ *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
+ *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_from_line(const double L[6], double m, double k, double S[6]);
@@ -3737,9 +3833,13 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
+ *   proved error bound (make bounds): T 3.8e-15 (34.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
+ *   proved error bound (make bounds): T 2e-06 (33.9 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16]);
@@ -3758,9 +3858,11 @@ void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, 
  *
  * rbm_screw_x (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_x_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_x(double phi, double t, double T[16]);
@@ -3779,9 +3881,11 @@ void rbm_screw_x_f(float phi, float t, float T[16]);
  *
  * rbm_screw_y (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_y_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_y(double phi, double t, double T[16]);
@@ -3800,9 +3904,11 @@ void rbm_screw_y_f(float phi, float t, float T[16]);
  *
  * rbm_screw_z (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_z_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_z(double phi, double t, double T[16]);
@@ -3828,9 +3934,13 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
+ *   proved error bound (make bounds): xi 1.1e-15 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
+ *   proved error bound (make bounds): xi 6e-07 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6]);

@@ -69,9 +69,13 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
+ *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
+ *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_from_line(const double L[6], double m, double k, double S[6]);
@@ -210,9 +214,13 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
+ *   proved error bound (make bounds): T 3.8e-15 (34.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
+ *   proved error bound (make bounds): T 2e-06 (33.9 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_to_se3(const double s[3], const double c[3], double phi, double t, double T[16]);
@@ -231,9 +239,11 @@ void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, 
  *
  * rbm_screw_x (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_x_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_x(double phi, double t, double T[16]);
@@ -252,9 +262,11 @@ void rbm_screw_x_f(float phi, float t, float T[16]);
  *
  * rbm_screw_y (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_y_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_y(double phi, double t, double T[16]);
@@ -273,9 +285,11 @@ void rbm_screw_y_f(float phi, float t, float T[16]);
  *
  * rbm_screw_z (double):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_z_f (float):
  *   2 operations after CSE
+ *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_z(double phi, double t, double T[16]);
@@ -301,9 +315,13 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
+ *   proved error bound (make bounds): xi 1.1e-15 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
+ *   proved error bound (make bounds): xi 6e-07 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_to_twist(const double s[3], const double c[3], double phi, double t, double xi[6]);

@@ -40,9 +40,15 @@ extern "C" {
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
+ *   proved error bound (make bounds): C 9.2e-15 (83.0 u); for A a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
+ *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
+ *   proved error bound (make bounds): C 5e-06 (83.0 u); for A a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07 relative,
+ *     |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_compose(const double A[16], const double B[16], double C[16]);
@@ -63,9 +69,13 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
+ *   proved error bound (make bounds): Ti 1.3e-15 (12.0 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
+ *   proved error bound (make bounds): Ti 7.1e-07 (12.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_inverse(const double T[16], double Ti[16]);
@@ -90,9 +100,15 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
+ *   proved error bound (make bounds): T12 5.3e-14 (473.8 u); for T2 a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
+ *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
+ *   proved error bound (make bounds): T12 2.8e-05 (474.8 u); for T2 a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
+ *     relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_relative(const double T2[16], const double T1[16], double T12[16]);
@@ -113,9 +129,13 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
+ *   proved error bound (make bounds): q 2.5e-15 (22.9 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
+ *   proved error bound (make bounds): q 1.4e-06 (22.8 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act(const double T[16], const double p[3], double q[3]);
@@ -140,9 +160,13 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
+ *   proved error bound (make bounds): e 1.8e-15 (16.0 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
+ *   proved error bound (make bounds): e 9.6e-07 (16.1 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_dir(const double T[16], const double d[3], double e[3]);
@@ -161,9 +185,13 @@ void rbm_se3_act_dir_f(const float T[16], const float d[3], float e[3]);
  *
  * rbm_se3_from_rt (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): T exact; for R a rotation (to 4e-16 relative), |t_i|
+ *     <= 1
  *
  * rbm_se3_from_rt_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): T exact; for R a rotation (to 2e-07 relative), |t_i|
+ *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_from_rt(const double R[9], const double t[3], double T[16]);
@@ -183,9 +211,13 @@ void rbm_se3_from_rt_f(const float R[9], const float t[3], float T[16]);
  *
  * rbm_se3_to_rt (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): R exact, t exact; for T a rigid transform (rotation
+ *     to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_to_rt_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): R exact, t exact; for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_to_rt(const double T[16], double R[9], double t[3]);
@@ -205,9 +237,11 @@ void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3]);
  *
  * rbm_se3_hat (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): X exact; for |xi_i| <= 1
  *
  * rbm_se3_hat_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): X exact; for |xi_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_hat(const double xi[6], double X[16]);
@@ -229,9 +263,11 @@ void rbm_se3_hat_f(const float xi[6], float X[16]);
  *
  * rbm_se3_vee (double):
  *   0 operations after CSE
+ *   proved error bound (make bounds): xi exact; for |X_i| <= 1
  *
  * rbm_se3_vee_f (float):
  *   0 operations after CSE
+ *   proved error bound (make bounds): xi exact; for |X_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_vee(const double X[16], double xi[6]);
@@ -254,9 +290,13 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
+ *   proved error bound (make bounds): Ad 8.2e-16 (7.4 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
+ *   proved error bound (make bounds): Ad 4.4e-07 (7.4 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_adjoint(const double T[16], double Ad[36]);
@@ -767,9 +807,13 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_T 9.8e-16 (8.8 u), J_p exact; for T a rigid
+ *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
+ *   proved error bound (make bounds): J_T 5.3e-07 (8.8 u), J_p exact; for T a rigid
+ *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_jac(const double T[16], const double p[3], double J_T[18], double J_p[9]);
