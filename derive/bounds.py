@@ -158,6 +158,7 @@ class Analysis:
         self.reasons: list[str] = []
         self.size: dict = {}                 # operation number -> its |δ| bound
         self.facts: dict = {}                # let name -> (lo, hi) its exact value is in
+        self.signs = False                   # a sign choice (copysign) left open somewhere
 
     def fail(self, mask, why: str, live):
         hit = mask & live
@@ -281,9 +282,14 @@ class Analysis:
                   None, x.h)
             x = D(I(np.where(sign == 0, -a_.x.x.mag(), x.x.lo),
                     np.where(sign == 0, a_.x.x.mag(), x.x.hi)), x.c, None, x.h)
-            self.fail(~fixed, f"a sign the boxes do not decide: {n}", live)
+            # where b's sign is not decided, either sign: the result is bounded
+            # up to that sign (a rotation by π: q or -q), with the same sign
+            # taken for the exact value
+            if (~fixed & live).any():
+                self.signs = True
             s_ = sign * asign
-            return a_.scaled(I(s_, s_), x, a_.r)
+            lo_, hi_ = np.where(fixed, s_, -1.0), np.where(fixed, s_, 1.0)
+            return a_.scaled(I(lo_, hi_), x, a_.r)
         if name == "fabs":
             w = v.wide.x
             sign = np.where(w.lo > 0, 1.0, np.where(w.hi < 0, -1.0, 0.0))
@@ -375,10 +381,15 @@ class Analysis:
                     continue
                 both = have[k] & maybe
                 # at a switch point the computed path may differ from the exact
-                # one: bounding that needs the two branches' difference there
-                # (not yet), so such boxes stay unbounded and are split
-                self.fail(both, f"a switch point between branches: {branches[0][0]}", maybe)
-                merged[k] = v.where(maybe & ~have[k], merged[k])
+                # one: |ŷ_i - y_j| <= e_i + |y_i - y_j|, the difference of the two
+                # branches' exact values in the centred form (small where both
+                # are forms of one function)
+                apart = (v.x - merged[k].x).x.mag()
+                if self.signs:                    # up to the sign left open
+                    apart = np.minimum(apart, (v.x + merged[k].x).x.mag())
+                e = up_sum(np.maximum(v.e, merged[k].e), apart)
+                joined = v.loose(v.x.join(merged[k].x), e)
+                merged[k] = v.where(maybe & ~have[k], joined.where(both, merged[k]))
                 have[k] |= maybe
             reach = reach & ~t
         for k, v in merged.items():
@@ -436,7 +447,7 @@ def _polynomial(node: Node, known: dict):
         if p is None or q is None:
             return None
         out = sp.expand(p + q if node.op == "+" else p - q if node.op == "-" else p * q)
-        return out if sp.Poly(out).total_degree() <= 2 else None
+        return out if not out.free_symbols or sp.Poly(out).total_degree() <= 2 else None
     return None
 
 
@@ -477,7 +488,7 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     live = np.ones(len(template.x.lo), bool)
     a.block(_nest(program), env, live)
     out = {k: v for k, v in env.items() if "[" in k or k.startswith("*") or k == "return"}
-    return out, a.bad, a.reasons
+    return out, a.bad, a.reasons + (["(a sign left open)"] if a.signs else [])
 
 
 # ------------------------------------------------------------- input domains
@@ -531,7 +542,7 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048)
 
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
-          budget: int = 50_000, rounds: int = 400) -> dict:
+          budget: int = 50_000, rounds: int = 400, notes: list | None = None) -> dict:
     """{output name: the largest |error| of its entries} over the domain.
     The domain's box is cut into `start` boxes; then, round after
     round, the boxes whose bound is within 10% of the largest (for some
@@ -574,8 +585,13 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         lo, hi = np.concatenate([lo[~split], nlo]), np.concatenate([hi[~split], nhi])
         got = {k: np.concatenate([v[~split], new[k]]) for k, v in got.items()}
     result = {k: float(v.max()) for k, v in got.items()}
+    reasons = [r for r in reasons if r != "(a sign left open)"] + \
+        (["(a sign left open)"] if "(a sign left open)" in reasons else [])
     if not all(math.isfinite(e) for e in result.values()):
-        raise Unproved("; ".join(sorted(set(reasons)))[:2000])
+        raise Unproved("; ".join(sorted(set(r for r in reasons if not r.startswith("("))))[:2000])
+    if notes is not None and "(a sign left open)" in reasons:
+        notes.append("up to the sign of the result where it is a choice (q or -q at a "
+                     "rotation by pi)")
     return result
 
 
@@ -719,11 +735,18 @@ def of_function(f, precision: str, variant) -> dict:
     if approximations(program):
         return {"unproved": "a polynomial approximation: its truncation is not bounded yet"}
     d = domain(f, precision)
+    notes: list = []
     try:
-        got = bound(program, d, precision, start=1024, budget=12_000)
+        got = bound(program, d, precision, start=1024, budget=12_000, notes=notes)
     except Unproved as e:
         return {"unproved": str(e)[:300]}
-    return {k: {"bound": float(f"{e:.3g}") if e > 0 else 0.0, "domain": d.text, "libm": LIBM_TEXT}
+    if max(got.values()) > 1e4 * UNIT[precision]:
+        worst = max(got.values())
+        return {"unproved": f"the bound found, {worst:.2g} ({worst / UNIT[precision]:.2g} u), "
+                            f"is too loose to state: switch points or sign choices the "
+                            f"analysis does not follow closely yet"}
+    text = "; ".join([d.text] + notes)
+    return {k: {"bound": float(f"{e:.3g}") if e > 0 else 0.0, "domain": text, "libm": LIBM_TEXT}
             for k, e in got.items()}
 
 

@@ -114,8 +114,11 @@ def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
         files[f"casadi/functions/{prefix}{name}.casadi"] = text
     measured = report.accuracy(ACCURACY)
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
+    proved = [dict(name=v.name, text=" ".join(line.strip() for line in v.bound)
+                   .removeprefix("proved error bound (make bounds): "))
+              for f in catalogue.functions() for v in views[f.name][0].variants if v.bound]
     data = report.view(catalogue.functions(), [views[f.name][2] for f in catalogue.functions()],
-                       verify.identities(), measured, prefix, plots)
+                       verify.identities(), measured, prefix, plots, proved)
     for name in ("REPORT.md", "REPORT.html"):
         files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
             file=name, **data)

@@ -129,7 +129,9 @@ def test_bound_holds_on_the_domain(name, precision, clib):
                               (out if isinstance(out, list) else [out])])
         got, want = _split(f, list(out)), _split(f, reference(name, inputs))
         for k, v in claimed.items():
-            err = max(float(abs(oracle.mp.mpf(float(o)) - w)) for o, w in zip(got[k], want[k]))
+            signs = (1, -1) if "up to the sign" in v["domain"] else (1,)
+            err = min(max(float(abs(oracle.mp.mpf(float(o)) - s * w))
+                          for o, w in zip(got[k], want[k])) for s in signs)
             assert err <= v["bound"], (name, precision, k, inputs, err, v["bound"])
             worst[k] = max(worst[k], err)
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
