@@ -53,7 +53,7 @@ import numpy as np
 import sympy as sp
 
 from .codegen.program import Node, Stmt
-from .intervals import D, I, down, parameters, up, up_sum
+from .intervals import D, I, down, parameters, up, up_sum, upm
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
 ETA = {"double": 2.0 ** -1075, "float": 2.0 ** -150}         # half the smallest subnormal
@@ -69,19 +69,20 @@ class Unproved(Exception):
 
 
 class Value:
-    """A value over the boxes: exact x; computed x + Σ_k L[k] δ_k + ρ, where δ_k
-    is the relative rounding of operation k (|δ_k| <= size[k]), the
+    """A value over the boxes: exact x; computed x + Σ_k L[k] ε_k + ρ, where ε_k
+    is the rounding error of operation k (|ε_k| <= size[k], per box), the
     coefficient L[k] an enclosure over the box, and |ρ| <= r (what is of
-    second order in the δ's, and underflow)."""
-    __slots__ = ("x", "L", "r", "size")
+    second order in the ε's, and underflow)."""
+    __slots__ = ("x", "L", "r", "size", "hat")
 
-    def __init__(self, x: D, L: dict, r, size: dict):
+    def __init__(self, x: D, L: dict, r, size: dict, hat: I | None = None):
         self.x, self.L, self.r, self.size = x, L, r, size
+        self.hat = hat          # where known: encloses the computed value itself
 
     @property
     def linear(self) -> np.ndarray:
-        """Bound of |Σ L[k] δ_k|."""
-        return up_sum(0.0, *(up(c.mag() * self.size[k]) for k, c in self.L.items()))
+        """Bound of |Σ L[k] ε_k|."""
+        return up_sum(0.0, *(upm(c.mag(), self.size[k]) for k, c in self.L.items()))
 
     @property
     def e(self) -> np.ndarray:
@@ -90,8 +91,10 @@ class Value:
 
     @property
     def wide(self) -> D:
-        """Encloses the computed value."""
-        return self.x.widen(self.e)
+        """Encloses the computed value: the exact one's enclosure widened by
+        the error, and, where known, within `hat`."""
+        w = self.x.widen(self.e)
+        return w if self.hat is None else D(w.x.intersect(self.hat), w.c, w.g, w.h)
 
     def scaled(self, factor: I, x: D, r) -> "Value":
         """The linear part times `factor`, with exact value x and remainder r."""
@@ -141,7 +144,8 @@ def _bare(n: Node) -> str:
 def _div(a, b):
     """a / b rounded up, a >= 0, b >= 0 (inf where b is 0)."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(b > 0, up(a / np.where(b > 0, b, 1.0) * (1 + 2.0 ** -50)), np.inf)
+        q = up(a / np.where(b > 0, b, 1.0) * (1 + 2.0 ** -50))
+        return np.where(a == 0, 0.0, np.where(b > 0, q, np.inf))
 
 
 class Analysis:
@@ -167,16 +171,32 @@ class Analysis:
             self.reasons.append(why)
 
     def exact(self, x: D) -> Value:
-        return Value(x, {}, self.none, self.size)
+        return Value(x, {}, self.none, self.size, x.x)
 
-    def rounded(self, v: Value, ulps: float | None = None) -> Value:
+    def rounded(self, v: Value, ulps: float | None = None, pre: D | None = None) -> Value:
         """v (the operation on the computed arguments) rounded: correctly, or
-        by a libm function within `ulps`: a new δ_k with coefficient v.x."""
+        by a libm function within `ulps`.  A result of magnitude at most M
+        lies in a binade [2^e, 2^(e+1)) with 2^e < M (or is M, a power of
+        two, exactly), where rounding to nearest errs by at most 2^e u: a new
+        error ε_k, |ε_k| <= u 2^(ceil(log2 M) - 1), with coefficient 1 (k ulps
+        of a libm result: k 2u 2^floor(log2 M)), and η for underflow."""
         k = len(self.size)
-        self.size[k] = self.u if ulps is None else 2 * ulps * self.u
+        w = v.wide.x if pre is None else v.wide.x.intersect(pre.x)   # what is rounded
+        M = w.mag()
+        m, x = np.frexp(M)                       # M = m 2^x, m in [0.5, 1): exact
+        if ulps is None:                         # 2^(ceil(log2 M) - 1)
+            scale = np.ldexp(1.0, np.where(m == 0.5, x - 2, x - 1))
+            self.size[k] = np.where(M > 0, self.u * scale, 0.0)
+        else:                                    # 2^floor(log2 M)
+            self.size[k] = np.where(M > 0, 2 * ulps * self.u * np.ldexp(1.0, x - 1), 0.0)
+        self.size[k] = np.where(np.isfinite(M), self.size[k], np.inf)
         L = dict(v.L)
-        L[k] = v.x.x
-        return Value(v.x, L, up_sum(v.r, up(v.e * self.size[k]), self.eta), self.size)
+        L[k] = I.point(1.0, len(M))
+        # rounding is monotone: the computed value lies between the roundings
+        # of the ends of what it rounds (floats already, in double)
+        hat = I(w.lo, w.hi) if not self.single else \
+            I(w.lo.astype(np.float32).astype(float), w.hi.astype(np.float32).astype(float))
+        return Value(v.x, L, up_sum(v.r, self.eta), self.size, hat)
 
     def node(self, n: Node, env: dict, live) -> Value:
         op, a = n.op, n.args
@@ -202,17 +222,19 @@ class Analysis:
             sign = 1.0 if op == "+" else -1.0
             v = Value(p.x + q.x if op == "+" else p.x - q.x, _combine(p, q, sign),
                       up_sum(p.r, q.r), self.size)
-            return v if _zero(left) or _zero(right) else self.rounded(v)   # x + 0.0 is x
+            if _zero(left) or _zero(right):                  # x + 0.0 is x
+                return v
+            return self.rounded(v, pre=p.wide + q.wide if op == "+" else p.wide - q.wide)
         if op == "*":
             # x̂ŷ - xy = x b + y a + a b, a = x̂ - x, b = ŷ - y
             L = {k: c * q.x.x for k, c in p.L.items()}
             for k, c in q.L.items():
                 L[k] = L[k] + c * p.x.x if k in L else c * p.x.x
-            r = up_sum(up(q.x.x.mag() * p.r), up(p.x.x.mag() * q.r), up(p.e * q.e))
+            r = up_sum(upm(q.x.x.mag(), p.r), upm(p.x.x.mag(), q.r), upm(p.e, q.e))
             v = Value(p.x * q.x, L, r, self.size)
             if _power_of_two(left) or _power_of_two(right):  # exact, but for underflow
                 return Value(v.x, v.L, up_sum(v.r, self.eta), self.size)
-            return self.rounded(v)
+            return self.rounded(v, pre=p.wide * q.wide)
         # x̂/ŷ - x/y = (a/y - x b/y²)(1 - b/ŷ)
         qw = q.wide
         self.fail(qw.x.holds_zero() | q.x.x.holds_zero(), f"a division by an enclosure of 0: {n}",
@@ -224,12 +246,12 @@ class Analysis:
         for k, c in q.L.items():
             L[k] = L[k] + c * slope if k in L else c * slope
         ylow, wlow = q.x.x.low(), qw.x.low()
-        first = up_sum(_div(p.e, ylow), _div(up(x.x.mag() * q.e), ylow))
-        r = up_sum(_div(p.r, ylow), _div(up(x.x.mag() * q.r), ylow), up(first * _div(q.e, wlow)))
+        first = up_sum(_div(p.e, ylow), _div(upm(x.x.mag(), q.e), ylow))
+        r = up_sum(_div(p.r, ylow), _div(upm(x.x.mag(), q.r), ylow), upm(first, _div(q.e, wlow)))
         v = Value(x, L, r, self.size)
         if _power_of_two(right):
             return Value(v.x, v.L, up_sum(v.r, self.eta), self.size)
-        return self.rounded(v)
+        return self.rounded(v, pre=p.wide / qw)
 
     def call(self, name: str, args: list[Value], n: Node, live) -> Value:
         v = args[0]
@@ -241,19 +263,20 @@ class Analysis:
                 half = I.point(0.5, len(live)) / x.x
                 wide_low = v.wide.sqrt().x.low()
                 r = up_sum(_div(v.r, up(2 * root_low) * (1 - 2.0 ** -50)),
-                           _div(up(v.e * v.e), 2 * root_low * (wide_low + root_low) ** 2
+                           _div(upm(v.e, v.e), 2 * root_low * (wide_low + root_low) ** 2
                                 * (1 - 2.0 ** -49)))
-                return self.rounded(v.scaled(half, x, r))
+                return self.rounded(v.scaled(half, x, r), pre=v.wide.sqrt())
             with np.errstate(divide="ignore", invalid="ignore"):   # near 0: |Δ| <= sqrt|a|
                 low = v.wide.sqrt().x.low() + root_low
                 r = np.minimum(up(np.sqrt(v.e)), _div(v.e, low))
-            return self.rounded(v.loose(x, r))
+            return self.rounded(v.loose(x, r), pre=v.wide.sqrt())
         if name in ("sin", "cos"):
             # f(x̂) - f(x) = f'(x) a + f''(ξ) a²/2, |f''| <= 1
             slope = v.x.x.cos() if name == "sin" else -v.x.x.sin()
             x = v.x.sin() if name == "sin" else v.x.cos()
-            r = up_sum(up(slope.mag() * v.r), up(v.e * v.e * 0.5))
-            return self.rounded(v.scaled(slope, x, r), LIBM[name])
+            r = up_sum(upm(slope.mag(), v.r), upm(v.e, 0.5 * v.e))
+            pre = v.wide.sin() if name == "sin" else v.wide.cos()
+            return self.rounded(v.scaled(slope, x, r), LIBM[name], pre)
         if name == "atan2":
             y, x = args
             yw, xw = y.wide, x.wide
@@ -266,8 +289,9 @@ class Analysis:
             for k, c in x.L.items():
                 L[k] = L[k] + c * fx if k in L else c * fx
             low = np.minimum(r2.lo, r2w) * (1 - 2.0 ** -50)
-            r = up_sum(up(fy.mag() * y.r), up(fx.mag() * x.r), _div(up((y.e + x.e) ** 2), low))
-            return self.rounded(Value(D.atan2(y.x, x.x), L, r, self.size), LIBM[name])
+            r = up_sum(upm(fy.mag(), y.r), upm(fx.mag(), x.r), _div(upm(y.e + x.e, y.e + x.e), low))
+            return self.rounded(Value(D.atan2(y.x, x.x), L, r, self.size), LIBM[name],
+                                D.atan2(yw, xw))
         if name == "copysign":
             # |a| with b's sign: where b's sign is not certain, either sign
             a_, b_ = args

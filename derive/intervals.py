@@ -27,6 +27,36 @@ def up(x):
     return np.nextafter(x, INF)
 
 
+def _two_sum_error(a, b, s):
+    """a + b - s exactly (Knuth's TwoSum), s = fl(a + b)."""
+    bb = s - a
+    return (a - (s - bb)) + (b - bb)
+
+
+_SPLIT = 134217729.0                     # 2^27 + 1: Veltkamp's splitting
+
+
+def _two_product_error(a, b, p):
+    """a b - p exactly (Dekker's TwoProduct), p = fl(a b), barring overflow."""
+    def split(x):
+        c = _SPLIT * x
+        hi = c - (c - x)
+        return hi, x - hi
+    ah, al = split(a)
+    bh, bl = split(b)
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _directed(s, err):
+    """(down, up) of the exact value s + err: s itself on the side where it
+    is exact or beyond (a rounded result's error known exactly), else the
+    next float; where err is not finite (overflow), one ulp either way."""
+    bad = ~np.isfinite(err)
+    lo = np.where(bad | (err < 0), down(s), s)
+    hi = np.where(bad | (err > 0), up(s), s)
+    return lo, hi
+
+
 def _widen(lo, hi, ulps: int):
     for _ in range(ulps):
         lo, hi = down(lo), up(hi)
@@ -46,18 +76,28 @@ class I:
         return I(v, v)
 
     def __add__(self, o: "I") -> "I":
-        return I(down(self.lo + o.lo), up(self.hi + o.hi))
+        with np.errstate(invalid="ignore", over="ignore"):
+            lo, hi = self.lo + o.lo, self.hi + o.hi
+            return I(_directed(lo, _two_sum_error(self.lo, o.lo, lo))[0],
+                     _directed(hi, _two_sum_error(self.hi, o.hi, hi))[1])
 
     def __neg__(self) -> "I":
         return I(-self.hi, -self.lo)
 
     def __sub__(self, o: "I") -> "I":
-        return I(down(self.lo - o.hi), up(self.hi - o.lo))
+        return self + (-o)
 
     def __mul__(self, o: "I") -> "I":
-        p = np.stack([self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi])
-        p = np.where(np.isnan(p), 0.0, p)           # 0 * inf: the factor 0 is exact
-        return I(down(p.min(0)), up(p.max(0)))
+        lows, highs = [], []
+        with np.errstate(invalid="ignore", over="ignore"):
+            for a in (self.lo, self.hi):
+                for b in (o.lo, o.hi):
+                    p = a * b
+                    lo, hi = _directed(p, _two_product_error(a, b, p))
+                    zero = (a == 0) | (b == 0)       # 0 * inf: the factor 0 is exact
+                    lows.append(np.where(zero, 0.0, lo))
+                    highs.append(np.where(zero, 0.0, hi))
+        return I(np.min(lows, axis=0), np.max(highs, axis=0))
 
     def holds_zero(self) -> np.ndarray:
         return (self.lo <= 0) & (self.hi >= 0)
@@ -85,8 +125,9 @@ class I:
         return I(down(np.sqrt(s.lo)), up(np.sqrt(s.hi)))
 
     def widen(self, r) -> "I":
-        """Plus [-r, r]."""
-        return I(down(self.lo - r), up(self.hi + r))
+        """Plus [-r, r] (r >= 0)."""
+        return I(np.where(r == 0, self.lo, down(self.lo - r)),
+                 np.where(r == 0, self.hi, up(self.hi + r)))
 
     def intersect(self, o: "I") -> "I":
         lo, hi = np.maximum(self.lo, o.lo), np.minimum(self.hi, o.hi)
@@ -239,6 +280,12 @@ class D:
         """Either one (a value from one of two branches that may both be taken)."""
         return D(self.x.union(o.x), self.c.union(o.c),
                  self._grad(o, lambda a, b: a.union(b)), self.h)
+
+
+def upm(a, b):
+    """a b rounded up, a, b >= 0; exactly 0 where a factor is 0."""
+    with np.errstate(invalid="ignore"):
+        return np.where((a == 0) | (b == 0), 0.0, up(a * b))
 
 
 def up_sum(*terms):

@@ -10,10 +10,14 @@ same input).
 from __future__ import annotations
 
 import json
+import re
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
 
+import firmware
 import oracle
 from cases import DTYPE, reference
 from harness import ROOT, functions
@@ -135,3 +139,86 @@ def test_bound_holds_on_the_domain(name, precision, clib):
             assert err <= v["bound"], (name, precision, k, inputs, err, v["bound"])
             worst[k] = max(worst[k], err)
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
+
+
+# --------------------------------------------------- cross-check with Gappa
+def _gappa_expr(n, prefix: str) -> str:
+    """The tree in Gappa's syntax; names prefixed (M for the exact values)."""
+    if n.op == "num":
+        return repr(bounds._literal(n.text))
+    if n.op == "var":
+        return prefix + n.text
+    if n.op == "neg":
+        return f"-({_gappa_expr(n.args[0], prefix)})"
+    if n.op in ("+", "-", "*", "/"):
+        return f"({_gappa_expr(n.args[0], prefix)} {n.op} {_gappa_expr(n.args[1], prefix)})"
+    if n.op == "call" and n.text.rstrip("f") == "sqrt":
+        return f"sqrt({_gappa_expr(n.args[0], prefix)})"
+    raise ValueError(f"no Gappa form for {n}")
+
+
+def gappa_bounds(program, ranges: dict, precision: str) -> dict:
+    """{output entry: Gappa's bound of |computed - exact|}, for straight-line
+    code whose loaded entries lie in `ranges` ({entry: (lo, hi)})."""
+    fmt = "ieee_64" if precision == "double" else "ieee_32"
+    lines = [f"@rnd = float<{fmt}, ne>;"]
+    outputs = []
+    for st in program:
+        if st.kind == "load":
+            lines.append(f"M{st.target} = {st.target};")
+        elif st.kind in ("let", "set"):
+            name = st.target.replace("[", "_").replace("]", "").lstrip("*")
+            lines.append(f"{name} rnd= {_gappa_expr(st.expr, '')};")
+            lines.append(f"M{name} = {_gappa_expr(st.expr, 'M')};")
+            if st.kind == "set":
+                outputs.append(name)
+        elif st.kind not in ("declare", "comment"):
+            raise ValueError(f"not straight-line: {st}")
+    hyp = " /\\ ".join(f"{k} in [{lo!r}, {hi!r}]" for k, (lo, hi) in ranges.items())
+    goal = " /\\ ".join(f"|{o} - M{o}| in ?" for o in outputs)
+    script = "\n".join(lines) + f"\n{{ {hyp} -> {goal} }}\n"
+    r = subprocess.run(["gappa"], input=script, capture_output=True, text=True, timeout=120)
+    found = dict(re.findall(r"\|(\w+) - M\w+\| in \[[^,]+, ([^ \]{]+)", r.stderr + r.stdout))
+    assert set(found) == set(outputs), (r.stdout, r.stderr[-2000:])
+    return {k: _gappa_number(v) for k, v in found.items()}
+
+
+def _gappa_number(text: str) -> float:
+    """Gappa's numbers: 9b-54 is 9 * 2^-54; decimals as they are."""
+    m = re.fullmatch(r"(-?\d+)b(-?\d+)", text)
+    return int(m[1]) * 2.0 ** int(m[2]) if m else float(text)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("name", ["so3_act", "quat_mul", "so3_compose", "dual_dot"])
+def test_gappa_agrees(name, precision):
+    """Gappa (an independent prover) and derive/bounds.py, on the same
+    straight-line code with its entries in [-1, 1]: within a factor of 2."""
+    if shutil.which("gappa") is None:
+        firmware.unavailable("gappa not installed: apt-get install gappa (.ci/run does)")
+    f = SPECS[name]
+    variant = next(v for v in c.view(f, "rbm_").variants
+                   if v.ctype == ("double" if precision == "double" else "float"))
+    program = variant.program
+    loads = [st for st in program if st.kind == "load"]
+    ranges = {st.target: (-1.0, 1.0) for st in loads}
+    theirs = gappa_bounds(program, ranges, precision)
+    index = {st.target: k for k, st in enumerate(loads)}
+
+    def make(params):
+        out = {a.name: [] for a in f.inputs}
+        for st in loads:
+            array = st.source.split("[")[0]
+            out[array].append(params[index[st.target]])
+        return out
+    domain = bounds.Domain("entries in [-1, 1]", ((-1.0, 1.0),) * len(loads), make)
+    lo, hi = np.array([[-1.0] * len(loads)]), np.array([[1.0] * len(loads)])
+    ours, _ = bounds.evaluate(program, domain, precision, lo, hi)
+    per_output = {}
+    for k, e in theirs.items():
+        out = k.rsplit("_", 1)[0]
+        per_output[out] = max(per_output.get(out, 0.0), e)
+    for out, e in per_output.items():
+        mine = float(ours[out][0])
+        print(name, precision, out, f"ours {mine:.3g}, Gappa {e:.3g}")
+        assert e / 2 <= mine <= 2 * e, (name, precision, out, mine, e)

@@ -156,12 +156,12 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 3.6e-15 (32.0 u); for A a rotation (to 4e-16
+ *   proved error bound (make bounds): C 2.9e-15 (26.0 u); for A a rotation (to 4e-16
  *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 1.9e-06 (32.0 u); for A a rotation (to 2e-07
+ *   proved error bound (make bounds): C 1.5e-06 (26.0 u); for A a rotation (to 2e-07
  *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -206,12 +206,12 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 1.3e-15 (12.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 1.1e-15 (10.0 u); for R a rotation (to 4e-16
  *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 7.1e-07 (12.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 6e-07 (10.0 u); for R a rotation (to 2e-07
  *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -582,13 +582,13 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 1.1e-15 (10.4 u), J_p exact; for R a rotation
- *     (to 4e-16 relative), |p_i| <= 1
+ *   proved error bound (make bounds): J_R 8.9e-16 (8.0 u), J_p exact; for R a rotation (to
+ *     4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 6.2e-07 (10.4 u), J_p exact; for R a rotation
- *     (to 2e-07 relative), |p_i| <= 1
+ *   proved error bound (make bounds): J_R 4.8e-07 (8.0 u), J_p exact; for R a rotation (to
+ *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double J_p[9]);
@@ -616,12 +616,12 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 2.1e-15 (18.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 1.6e-15 (14.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 1.1e-06 (18.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -697,12 +697,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 9e-16 (8.2 u); for p a unit quaternion (to 4e-16
- *     relative), q a unit quaternion (to 4e-16 relative)
+ *   proved error bound (make bounds): pq 6.9e-16 (6.3 u); for p a unit quaternion (to
+ *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 4.9e-07 (8.2 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.7e-07 (6.3 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -750,12 +750,12 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 1e-14 (90.1 u); for q a unit quaternion (to 4e-16
- *     relative), |p_i| <= 1
+ *   proved error bound (make bounds): v 7.6e-15 (68.5 u); for q a unit quaternion (to
+ *     4e-16 relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 5.4e-06 (90.3 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 4.1e-06 (68.6 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -784,13 +784,13 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 5.7e-16 (5.1 u), the result exact; for q a unit
+ *   proved error bound (make bounds): qn 5.6e-16 (5.0 u), the result exact; for q a unit
  *     quaternion (to 4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 3.1e-07 (5.1 u), the result exact; for q a unit
+ *   proved error bound (make bounds): qn 3e-07 (5.0 u), the result exact; for q a unit
  *     quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -945,11 +945,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 1.2e-15 (10.9 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 8.1e-16 (7.3 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 6.5e-07 (10.9 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.3e-07 (7.2 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -2516,15 +2516,15 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 9.2e-15 (83.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 6.7e-15 (60.0 u); for A a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 5e-06 (83.0 u); for A a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07 relative,
- *     |t_i| <= 1)
+ *   proved error bound (make bounds): C 3.6e-06 (60.1 u); for A a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07
+ *     relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_compose(const double A[16], const double B[16], double C[16]);
@@ -2545,13 +2545,13 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 1.3e-15 (12.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 1.1e-15 (10.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 7.1e-07 (12.0 u); for T a rigid transform
- *     (rotation to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ti 6e-07 (10.0 u); for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_inverse(const double T[16], double Ti[16]);
@@ -2576,13 +2576,13 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 5.3e-14 (473.8 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 3.6e-14 (324.3 u); for T2 a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 2.8e-05 (474.8 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 1.9e-05 (323.8 u); for T2 a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -2605,13 +2605,13 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 2.5e-15 (22.9 u); for T a rigid transform
+ *   proved error bound (make bounds): q 1.9e-15 (17.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1.4e-06 (22.8 u); for T a rigid transform
- *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
+ *   proved error bound (make bounds): q 1e-06 (16.9 u); for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act(const double T[16], const double p[3], double q[3]);
@@ -2636,12 +2636,12 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 1.8e-15 (16.0 u); for T a rigid transform
+ *   proved error bound (make bounds): e 1.4e-15 (13.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 9.6e-07 (16.1 u); for T a rigid transform
+ *   proved error bound (make bounds): e 7.7e-07 (13.0 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2766,13 +2766,13 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 8.2e-16 (7.4 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 5.6e-16 (5.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 4.4e-07 (7.4 u); for T a rigid transform
- *     (rotation to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ad 3e-07 (5.0 u); for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_adjoint(const double T[16], double Ad[36]);
@@ -3283,12 +3283,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 9.8e-16 (8.8 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 8.9e-16 (8.0 u), J_p exact; for T a rigid
  *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 5.3e-07 (8.8 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 4.8e-07 (8.0 u), J_p exact; for T a rigid
  *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3580,12 +3580,12 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 1.5e-14 (135.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 1.2e-14 (108.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 8e-06 (135.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 6.4e-06 (108.0 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3608,11 +3608,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 2.9e-15 (26.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 1.8e-15 (16.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 1.5e-06 (26.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 9.5e-07 (16.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -3632,11 +3632,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 1.4e-15 (13.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 7.7e-07 (13.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
@@ -3688,12 +3688,12 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 2.8e-16 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 1.5e-07 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3833,12 +3833,12 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 3.8e-15 (34.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 2.1e-15 (19.3 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 2e-06 (33.9 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 1.1e-06 (19.0 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3934,12 +3934,12 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 1.1e-15 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 6.1e-16 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 6e-07 (10.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 3.3e-07 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

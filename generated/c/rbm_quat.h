@@ -45,12 +45,12 @@ extern "C" {
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 2.1e-15 (18.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 1.6e-15 (14.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 1.1e-06 (18.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -126,12 +126,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 9e-16 (8.2 u); for p a unit quaternion (to 4e-16
- *     relative), q a unit quaternion (to 4e-16 relative)
+ *   proved error bound (make bounds): pq 6.9e-16 (6.3 u); for p a unit quaternion (to
+ *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 4.9e-07 (8.2 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.7e-07 (6.3 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -179,12 +179,12 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 1e-14 (90.1 u); for q a unit quaternion (to 4e-16
- *     relative), |p_i| <= 1
+ *   proved error bound (make bounds): v 7.6e-15 (68.5 u); for q a unit quaternion (to
+ *     4e-16 relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 5.4e-06 (90.3 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 4.1e-06 (68.6 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -213,13 +213,13 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 5.7e-16 (5.1 u), the result exact; for q a unit
+ *   proved error bound (make bounds): qn 5.6e-16 (5.0 u), the result exact; for q a unit
  *     quaternion (to 4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 3.1e-07 (5.1 u), the result exact; for q a unit
+ *   proved error bound (make bounds): qn 3e-07 (5.0 u), the result exact; for q a unit
  *     quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
