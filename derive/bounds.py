@@ -626,9 +626,15 @@ def _on_sphere(a: D, b: D, c: D) -> list[D]:
 
 
 def _rounded(entries, slack: float) -> list[D]:
-    """The entries, each widened by `slack` relative: the float input that
-    rounds them (and any drift of that size)."""
-    return [x.widen(up(x.x.mag() * slack)) for x in entries]
+    """The entries of a unit quaternion or a rotation matrix, each widened by
+    `slack` relative (the float input that rounds them, and any drift of that
+    size), and within [-1 - slack, 1 + slack], where such entries are."""
+    out = []
+    for x in entries:
+        x = x.widen(up(x.x.mag() * slack))
+        limit = I.point(up(1 + slack), len(x.x.lo))
+        out.append(D(x.x.intersect(I(-limit.hi, limit.hi)), x.c, x.g, x.h))
+    return out
 
 
 def _rotation(q: list[D]) -> list[D]:

@@ -156,12 +156,12 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 2.9e-15 (26.0 u); for A a rotation (to 4e-16
+ *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for A a rotation (to 4e-16
  *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 1.5e-06 (26.0 u); for A a rotation (to 2e-07
+ *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for A a rotation (to 2e-07
  *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -206,12 +206,12 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 1.1e-15 (10.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 7.8e-16 (7.0 u); for R a rotation (to 4e-16
  *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 6e-07 (10.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 4.2e-07 (7.0 u); for R a rotation (to 2e-07
  *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -582,12 +582,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 8.9e-16 (8.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 4.4e-16 (4.0 u), J_p exact; for R a rotation (to
  *     4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 4.8e-07 (8.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 2.4e-07 (4.0 u), J_p exact; for R a rotation (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -2516,13 +2516,13 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 6.7e-15 (60.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 1.2e-15 (11.0 u); for A a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 3.6e-06 (60.1 u); for A a rigid transform
+ *   proved error bound (make bounds): C 6.6e-07 (11.0 u); for A a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -2545,13 +2545,13 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 1.1e-15 (10.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 7.8e-16 (7.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 6e-07 (10.0 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ti 4.2e-07 (7.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_inverse(const double T[16], double Ti[16]);
@@ -2576,13 +2576,13 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 3.6e-14 (324.3 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 4.8e-15 (43.0 u); for T2 a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 1.9e-05 (323.8 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 2.6e-06 (42.9 u); for T2 a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -2605,13 +2605,13 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1.9e-15 (17.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 1.2e-15 (11.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1e-06 (16.9 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
+ *   proved error bound (make bounds): q 6.6e-07 (11.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act(const double T[16], const double p[3], double q[3]);
@@ -2636,13 +2636,13 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 1.4e-15 (13.0 u); for T a rigid transform
- *     (rotation to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
+ *   proved error bound (make bounds): e 7.8e-16 (7.0 u); for T a rigid transform (rotation
+ *     to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 7.7e-07 (13.0 u); for T a rigid transform
- *     (rotation to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
+ *   proved error bound (make bounds): e 4.2e-07 (7.0 u); for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_dir(const double T[16], const double d[3], double e[3]);
@@ -2766,13 +2766,13 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 5.6e-16 (5.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 4.4e-16 (4.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 3e-07 (5.0 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ad 2.4e-07 (4.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_adjoint(const double T[16], double Ad[36]);
@@ -3283,12 +3283,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 8.9e-16 (8.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 4.4e-16 (4.0 u), J_p exact; for T a rigid
  *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 4.8e-07 (8.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 2.4e-07 (4.0 u), J_p exact; for T a rigid
  *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3580,12 +3580,12 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 1.2e-14 (108.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 4.1e-15 (37.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 6.4e-06 (108.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 2.2e-06 (37.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

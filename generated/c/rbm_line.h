@@ -308,12 +308,12 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 1.2e-14 (108.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 4.1e-15 (37.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 6.4e-06 (108.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 2.2e-06 (37.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

@@ -40,13 +40,13 @@ extern "C" {
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 6.7e-15 (60.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 1.2e-15 (11.0 u); for A a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 3.6e-06 (60.1 u); for A a rigid transform
+ *   proved error bound (make bounds): C 6.6e-07 (11.0 u); for A a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -69,13 +69,13 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 1.1e-15 (10.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 7.8e-16 (7.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 6e-07 (10.0 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ti 4.2e-07 (7.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_inverse(const double T[16], double Ti[16]);
@@ -100,13 +100,13 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 3.6e-14 (324.3 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 4.8e-15 (43.0 u); for T2 a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 1.9e-05 (323.8 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 2.6e-06 (42.9 u); for T2 a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -129,13 +129,13 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1.9e-15 (17.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 1.2e-15 (11.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1e-06 (16.9 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
+ *   proved error bound (make bounds): q 6.6e-07 (11.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act(const double T[16], const double p[3], double q[3]);
@@ -160,13 +160,13 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 1.4e-15 (13.0 u); for T a rigid transform
- *     (rotation to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
+ *   proved error bound (make bounds): e 7.8e-16 (7.0 u); for T a rigid transform (rotation
+ *     to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 7.7e-07 (13.0 u); for T a rigid transform
- *     (rotation to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
+ *   proved error bound (make bounds): e 4.2e-07 (7.0 u); for T a rigid transform (rotation
+ *     to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_act_dir(const double T[16], const double d[3], double e[3]);
@@ -290,13 +290,13 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 5.6e-16 (5.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 4.4e-16 (4.0 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 3e-07 (5.0 u); for T a rigid transform (rotation
- *     to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): Ad 2.4e-07 (4.0 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_adjoint(const double T[16], double Ad[36]);
@@ -807,12 +807,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 8.9e-16 (8.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 4.4e-16 (4.0 u), J_p exact; for T a rigid
  *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 4.8e-07 (8.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 2.4e-07 (4.0 u), J_p exact; for T a rigid
  *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

@@ -152,12 +152,12 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 2.9e-15 (26.0 u); for A a rotation (to 4e-16
+ *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for A a rotation (to 4e-16
  *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 1.5e-06 (26.0 u); for A a rotation (to 2e-07
+ *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for A a rotation (to 2e-07
  *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -202,12 +202,12 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 1.1e-15 (10.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 7.8e-16 (7.0 u); for R a rotation (to 4e-16
  *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 6e-07 (10.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 4.2e-07 (7.0 u); for R a rotation (to 2e-07
  *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -578,12 +578,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 8.9e-16 (8.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 4.4e-16 (4.0 u), J_p exact; for R a rotation (to
  *     4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 4.8e-07 (8.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 2.4e-07 (4.0 u), J_p exact; for R a rotation (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
