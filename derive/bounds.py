@@ -9,26 +9,29 @@ upper bound of |computed − exact|.  For an operation z = f(x, y) computed as
 
     |ẑ − z| ≤ |f(x̂, ŷ) − f(x, y)| + |fl(w) − w|,  w = f(x̂, ŷ),
 
-the first term bounded by the mean value theorem (sup |∂f/∂x| over Xc times
-Ex, and so on: for a product |x̂| Ey + |y| Ex), the second by u |w| for the
+the first term carried as a linear form in the earlier rounding errors
+(their coefficients enclosed over the box, so that correlated errors cancel
+as in the code) plus a rigorous second-order remainder; the second, for the
 correctly rounded + − × / and sqrt (IEEE 754, round to nearest, no
-contraction: the documented builds), by 2k u |w| for a libm function within k
-ulps (LIBM), plus η, half the smallest subnormal, for an underflow.  Every
-step is an enclosure, so E bounds the error for every input in the box: not
-a first-order estimate.  The domain is cut into boxes, and the boxes with
+contraction: the documented builds), at most u 2^(ceil(log2 M) − 1) for a
+result of magnitude at most M, k ulps for a libm function within k ulps
+(LIBM), plus η, half the smallest subnormal, for an underflow.  Every step
+is an enclosure, so E bounds the error for every input in the box.  The domain is cut into boxes, and the boxes with
 the largest bounds are split again (branch and bound), thousands at a time,
 until the largest bound stops falling.
 
 A branch is followed in the boxes where its condition, on the computed
-values, holds for certain; a box where two branches may be taken (a switch
-point inside it) is left unbounded and split, so that only the boxes at the
-switch point itself stay so (bounding them needs the difference of the two
-branches there: not yet).  A max or min whose side is not decided takes
-the larger of the two errors.
+values, may hold; where two may (a switch point inside the box), the error
+is the larger of theirs plus the difference of the two branches' exact
+values there (in the centred form), and a sign choice left open (copysign
+near 0) is bounded up to that sign.  A max or min whose side is not decided
+takes the larger of the two errors.  (No claimed bound needs these yet: the
+comparison with the math below is done for unbranched math only.)
 
-"Exact" is the real value of the same operation tree on the same
-floating-point input, the literals at their binary values: for the
-closed-form code of this module, the closed form itself.  Inputs off the
+"Exact" is the declaration's math on the same floating-point input: the
+tree's real value (its literals at their binary values) is compared with the
+math symbolically, and what differs (a literal that is not the math's
+constant) is bounded over the box and added.  Inputs off the
 manifold (a matrix orthogonal only to rounding, a quaternion of norm 1 to
 rounding) are in the domain: the box encloses them.
 
@@ -515,6 +518,132 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     return out, a.bad, a.reasons + (["(a sign left open)"] if a.signs else [])
 
 
+# ------------------------------------------------- the code against the math
+def _rational(v, template: D) -> D:
+    """A SymPy number as a D: its float's ends, outward where it is not one."""
+    f = float(v)
+    exact = sp.Rational(f) == v
+    lo, hi = (f, f) if exact else (float(down(f)), float(up(f)))
+    n = len(template.x.lo)
+    x = I.point(lo, n).union(I.point(hi, n))
+    return D(x, x, [I.point(0.0, n) for _ in template.h], template.h)
+
+
+def _math(e, env: dict, template: D) -> D:
+    """A SymPy expression of the declaration's math, exactly, over the boxes."""
+    if e.is_Symbol:
+        return env[e.name]
+    if e.is_Number:
+        return _rational(e, template)
+    args = [_math(a, env, template) for a in e.args]
+    if isinstance(e, sp.Add):
+        out = args[0]
+        for a in args[1:]:
+            out = out + a
+        return out
+    if isinstance(e, sp.Mul):
+        out = args[0]
+        for a in args[1:]:
+            out = out * a
+        return out
+    if isinstance(e, sp.Pow):
+        base, n = args[0], e.exp
+        if n == sp.Rational(1, 2):
+            return base.sqrt()
+        if n == -sp.Rational(1, 2):
+            return base.const(1.0) / base.sqrt()
+        if n.is_Integer:
+            out = base
+            for _ in range(abs(int(n)) - 1):
+                out = out * base
+            return out if n > 0 else base.const(1.0) / out
+    if isinstance(e, sp.sin):
+        return args[0].sin()
+    if isinstance(e, sp.cos):
+        return args[0].cos()
+    if isinstance(e, (sp.Max, sp.Min)) and len(args) == 2:
+        return args[0].pick(args[1], isinstance(e, sp.Max))
+    raise Unproved(f"the math holds what the comparison with it does not follow: {e.func}")
+
+
+def _sympy(node: Node, known: dict):
+    """The tree as a SymPy expression of the loaded entries, its literals at
+    their binary values (exact rationals)."""
+    op, a = node.op, node.args
+    if op == "num":
+        return sp.Rational(_literal(node.text))
+    if op == "var":
+        return known[node.text]
+    if op == "neg":
+        return -_sympy(a[0], known)
+    if op in ("+", "-", "*", "/"):
+        x, y = _sympy(a[0], known), _sympy(a[1], known)
+        return {"+": x + y, "-": x - y, "*": x * y, "/": x / y}[op]
+    if op == "call":
+        name = node.text[:-1] if node.text.endswith("f") and node.text[:-1] in (
+            "sqrt", "sin", "cos", "atan2", "fabs") else node.text
+        args = [_sympy(x, known) for x in a]
+        return {"sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos, "atan2": sp.atan2,
+                "fabs": sp.Abs}[name](*args)
+    if op == "?:":
+        cond, then, other = a
+        if cond.op in ("<", ">", "<=", ">=") and \
+                {_bare(x) for x in cond.args} == {_bare(then), _bare(other)}:
+            larger = (_bare(then) == _bare(cond.args[0])) == (cond.op in (">", ">="))
+            x, y = _sympy(then, known), _sympy(other, known)
+            return sp.Max(x, y) if larger else sp.Min(x, y)
+    raise Unproved(f"no SymPy form for {node}")
+
+
+@functools.lru_cache(maxsize=None)
+def _differences(f, precision: str, program: tuple) -> tuple:
+    """Per output target, the code's exact value minus the declaration's
+    math, simplified (0 where the code computes the math exactly: its
+    literals are the math's constants): (target, difference)."""
+    from .codegen.c import _targets
+    from .geometry.piecewise import Choose
+    from .geometry.series import PRECISIONS
+    block = f.block(next(p for p in PRECISIONS if p.ctype == precision))
+    if block.branches is not None or any(isinstance(x, Choose) for x in block.lets):
+        raise Unproved("the math has branches: its comparison with the code is not done yet")
+    plain = {s: sp.Symbol(s.name) for a in f.inputs for s in a.symbols()}
+    math = {}
+    for let in block.lets:
+        math[let.symbol] = let.value.xreplace(math)
+    known = {a.name: sp.Symbol(a.symbols()[0].name) for a in f.inputs if a.passing == "value"}
+    code = {}
+    for st in program:
+        if st.kind == "load":
+            known[st.target] = sp.Symbol(st.target)
+        elif st.kind in ("let", "set"):
+            known[st.target] = _sympy(st.expr, known)
+            if st.kind == "set":
+                code[st.target] = known[st.target]
+        elif st.kind == "return" and st.expr.op != "cast":
+            code["return"] = _sympy(st.expr, known)
+        elif st.kind in ("if", "elif", "else"):
+            raise Unproved("the code has branches: its comparison with the math is not done yet")
+    out = []
+    for target, e in zip(_targets(f), block.result):
+        key = "return" if target == "return" else target
+        if key in code:
+            want = sp.sympify(e).xreplace(math).xreplace(plain)
+            out.append((key, sp.simplify(sp.expand(code[key] - want))))
+    return tuple(out)
+
+
+def method_error(f, precision: str, program, inputs: dict) -> dict:
+    """{output target: per box, a bound of |the code's exact value - the
+    declaration's math|}: exactly 0 where the difference simplifies to 0 (the
+    literals are the math's constants), else the difference in interval
+    arithmetic over the boxes (a literal off the math's constant)."""
+    template = next(iter(inputs.values()))[0]
+    env = {s.name: d for a in f.inputs for s, d in zip(a.symbols(), inputs[a.name])}
+    n = len(template.x.lo)
+    return {key: np.zeros(n) if diff == 0 else _math(diff, env, template).x.mag()
+            for key, diff in _differences(f, precision, program)}
+
+
 # ------------------------------------------------------------- input domains
 @dataclass(frozen=True)
 class Domain:
@@ -545,20 +674,25 @@ def _grid(box, count: int):
     return lo, hi
 
 
-def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048):
+def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048, f=None):
     """{output name: per box, the largest bound of its entries}, inf in the
-    boxes left unbounded; and the reasons.  In batches of boxes (memory)."""
+    boxes left unbounded; and the reasons.  In batches of boxes (memory).
+    With `f`, the bound is of the error against f's declared math: the
+    rounding error plus the difference of the code's exact value from it."""
     result: dict = {}
     reasons: list[str] = []
     known = facts(program, domain.invariants)
     for start in range(0, len(lo), batch):
         params = parameters(lo[start:start + batch], hi[start:start + batch])
-        out, bad, why = run(program, domain.make(params), precision, known)
+        inputs = domain.make(params)
+        out, bad, why = run(program, inputs, precision, known)
         reasons += why
+        apart = {} if f is None else method_error(f, precision, program, inputs)
         part: dict = {}
         for target, v in out.items():
             name = target.lstrip("*").split("[")[0]
-            e = np.where(bad | np.isnan(v.e), np.inf, v.e)
+            e = v.e if f is None else up_sum(v.e, apart[target])
+            e = np.where(bad | np.isnan(e), np.inf, e)
             part[name] = np.maximum(part.get(name, 0.0), e)
         for k, v in part.items():
             result.setdefault(k, []).append(v)
@@ -566,7 +700,8 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048)
 
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
-          budget: int = 50_000, rounds: int = 400, notes: list | None = None) -> dict:
+          budget: int = 50_000, rounds: int = 400, notes: list | None = None,
+          f=None) -> dict:
     """{output name: the largest |error| of its entries} over the domain.
     The domain's box is cut into `start` boxes; then, round after
     round, the boxes whose bound is within 10% of the largest (for some
@@ -574,7 +709,7 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     bounds have not fallen by 1% in twice as many rounds as there are
     parameters (each halved once), or `budget` boxes have been evaluated.  Every box's bound holds for every input in it."""
     lo, hi = _grid(domain.box, start)
-    got, reasons = evaluate(program, domain, precision, lo, hi)
+    got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
     spent, best, stale = len(lo), None, 0
     for _ in range(rounds):
         worst = {k: float(v.max()) for k, v in got.items()}
@@ -603,7 +738,7 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         left_hi[np.arange(len(slo)), axis] = mid
         right_lo[np.arange(len(slo)), axis] = mid
         nlo, nhi = np.concatenate([slo, right_lo]), np.concatenate([left_hi, shi])
-        new, why = evaluate(program, domain, precision, nlo, nhi)
+        new, why = evaluate(program, domain, precision, nlo, nhi, f=f)
         reasons += why
         spent += len(nlo)
         lo, hi = np.concatenate([lo[~split], nlo]), np.concatenate([hi[~split], nhi])
@@ -767,7 +902,7 @@ def of_function(f, precision: str, variant) -> dict:
     d = domain(f, precision)
     notes: list = []
     try:
-        got = bound(program, d, precision, start=1024, budget=12_000, notes=notes)
+        got = bound(program, d, precision, start=1024, budget=12_000, notes=notes, f=f)
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     if max(got.values()) > 1e4 * UNIT[precision]:

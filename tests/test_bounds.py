@@ -222,3 +222,35 @@ def test_gappa_agrees(name, precision):
         mine = float(ours[out][0])
         print(name, precision, out, f"ours {mine:.3g}, Gappa {e:.3g}")
         assert e / 2 <= mine <= 2 * e, (name, precision, out, mine, e)
+
+
+# ------------------------------------------------------------- mutations
+def _mutated(program, old: str, new: str):
+    """The program with the one line `old` (stripped) replaced by `new`."""
+    from derive.codegen.program import parse
+    hits = [i for i, st in enumerate(program) if st.text.strip() == old]
+    assert len(hits) == 1, (old, [st.text for st in program])
+    i = hits[0]
+    line = program[i].text[:len(program[i].text) - len(program[i].text.lstrip())] + new
+    return program[:i] + parse([line]) + program[i + 1:]
+
+
+@pytest.mark.parametrize("old, new", [
+    # a constant's last digit: the code no longer computes the math
+    ("const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));",
+     "const double s = 2.0000000000000004/(2.2250738585072014e-308 > (n2) ? "
+     "2.2250738585072014e-308 : (n2));"),
+    # a sum's order: the same exact value, other roundings
+    ("R[0] = s*ww00 + t0;", "R[0] = s*ww00 + 1.0 - s*uu;"),
+])
+def test_a_changed_operation_changes_the_bound(old, new):
+    """quat_to_rot in double, with one operation of its code changed: the
+    bound against the declared math is another one."""
+    f = SPECS["quat_to_rot"]
+    program = next(v for v in c.view(f, "rbm_").variants if v.ctype == "double").program
+    domain = bounds.domain(f, "double")
+    before = bounds.bound(program, domain, "double", start=256, budget=2000, f=f)["R"]
+    after = bounds.bound(_mutated(program, old, new), domain, "double", start=256,
+                         budget=2000, f=f)["R"]
+    print(old, "->", new, before, after)
+    assert after != before and after > 0

@@ -213,14 +213,10 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 5.6e-16 (5.0 u), the result exact; for q a unit
- *     quaternion (to 4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 3e-07 (5.0 u), the result exact; for q a unit
- *     quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_quat_normalize(const double q[4], double qn[4]);
