@@ -31,11 +31,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import harness  # noqa: E402
-import oracle  # noqa: E402
 from cases import CASES, bound, error, near_first, samples  # noqa: E402
 from harness import ROOT  # noqa: E402
 
