@@ -67,6 +67,9 @@ LIBM_TEXT = ("sqrt correctly rounded; sin and cos within 1 ulp, atan2 within 2 u
              "(glibc's documented maxima)")
 
 
+SIGN_OPEN = "a sign left open"          # a reason that is not a failure: see Analysis.signs
+
+
 class Unproved(Exception):
     """The analysis cannot bound the function on its domain."""
 
@@ -126,18 +129,13 @@ def _combine(p: Value, q: Value, sign: float) -> dict:
     return L
 
 
-def _literal(text: str) -> float:
-    return float(np.float32(text[:-1])) if text.endswith("F") else float(text)
-
-
 def _zero(node: Node) -> bool:
-    return node.op == "num" and _literal(node.text) == 0
+    return node.op == "num" and node.value == 0
 
 
 def _power_of_two(node: Node) -> bool:
     """2 x, 0.5 x: exact but for underflow."""
-    return node.op == "num" and _literal(node.text) > 0 and \
-        math.frexp(_literal(node.text))[0] == 0.5
+    return node.op == "num" and node.value > 0 and math.frexp(node.value)[0] == 0.5
 
 
 def _bare(n: Node) -> str:
@@ -204,7 +202,7 @@ class Analysis:
     def node(self, n: Node, env: dict, live) -> Value:
         op, a = n.op, n.args
         if op == "num":
-            return self.exact(self.template.const(_literal(n.text)))
+            return self.exact(self.template.const(n.value))
         if op == "var":
             return env[n.text]
         if op == "neg":
@@ -459,41 +457,28 @@ def _nest(program: tuple[Stmt, ...]):
     return items(0)[0]
 
 
-def _polynomial(node: Node, known: dict):
-    """The tree as a SymPy polynomial in the loaded entries, or None (not a
-    polynomial of degree <= 2 in them)."""
-    if node.op == "var":
-        return known.get(node.text)
-    if node.op == "num":
-        return sp.Rational(_literal(node.text))
-    if node.op == "neg":
-        x = _polynomial(node.args[0], known)
-        return None if x is None else -x
-    if node.op in ("+", "-", "*"):
-        p, q = (_polynomial(x, known) for x in node.args)
-        if p is None or q is None:
-            return None
-        out = sp.expand(p + q if node.op == "+" else p - q if node.op == "-" else p * q)
-        return out if not out.free_symbols or sp.Poly(out).total_degree() <= 2 else None
-    return None
-
-
-def facts(program: tuple[Stmt, ...], invariants: dict) -> dict:
+@functools.lru_cache(maxsize=None)
+def facts(program: tuple[Stmt, ...], invariants: tuple) -> dict:
     """{let name: (lo, hi)} for the lets whose value is, as a polynomial of
-    the loaded entries, one of the domain's invariants (|q|² of a unit
-    quaternion input), so that its enclosure can be narrowed to them."""
-    if not invariants:
+    degree <= 2 in the loaded entries, one of the domain's invariants
+    ((polynomial, (lo, hi)) pairs: |q|² of a unit quaternion input), so that
+    its enclosure can be narrowed to them.  Once per program and domain."""
+    wanted = dict(invariants)
+    if not wanted:
         return {}
-    known, out = {}, {}
+    known, loaded, out = {}, [], {}
     for st in program:
         if st.kind == "load":
             known[st.target] = sp.Symbol(st.target)
-        elif st.kind == "let":
-            poly = _polynomial(st.expr, known)
-            if poly is not None:
-                known[st.target] = poly
-                if poly in invariants:
-                    out[st.target] = invariants[poly]
+            loaded.append(known[st.target])
+        elif st.kind == "let" and all(
+                n.op in ("+", "-", "*", "neg", "num") or n.op == "var" and n.text in known
+                for n in st.expr.nodes()):                 # a polynomial of polynomials
+            e = sp.expand(_sympy(st.expr, known))
+            if not e.free_symbols or sp.Poly(e, *loaded).total_degree() <= 2:
+                known[st.target] = e
+                if e in wanted:
+                    out[st.target] = wanted[e]
     return out
 
 
@@ -515,7 +500,7 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     live = np.ones(len(template.x.lo), bool)
     a.block(_nest(program), env, live)
     out = {k: v for k, v in env.items() if "[" in k or k.startswith("*") or k == "return"}
-    return out, a.bad, a.reasons + (["(a sign left open)"] if a.signs else [])
+    return out, a.bad, a.reasons + ([SIGN_OPEN] if a.signs else [])
 
 
 # ------------------------------------------------- the code against the math
@@ -571,7 +556,7 @@ def _sympy(node: Node, known: dict):
     their binary values (exact rationals)."""
     op, a = node.op, node.args
     if op == "num":
-        return sp.Rational(_literal(node.text))
+        return sp.Rational(node.value)
     if op == "var":
         return known[node.text]
     if op == "neg":
@@ -681,7 +666,7 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
     rounding error plus the difference of the code's exact value from it."""
     result: dict = {}
     reasons: list[str] = []
-    known = facts(program, domain.invariants)
+    known = facts(program, tuple(domain.invariants.items()))
     for start in range(0, len(lo), batch):
         params = parameters(lo[start:start + batch], hi[start:start + batch])
         inputs = domain.make(params)
@@ -707,7 +692,8 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     round, the boxes whose bound is within 10% of the largest (for some
     output) are halved along their widest parameter, until the largest
     bounds have not fallen by 1% in twice as many rounds as there are
-    parameters (each halved once), or `budget` boxes have been evaluated.  Every box's bound holds for every input in it."""
+    parameters (each halved once), or `budget` boxes have been evaluated.
+    Every box's bound holds for every input in it."""
     lo, hi = _grid(domain.box, start)
     got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
     spent, best, stale = len(lo), None, 0
@@ -744,11 +730,9 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         lo, hi = np.concatenate([lo[~split], nlo]), np.concatenate([hi[~split], nhi])
         got = {k: np.concatenate([v[~split], new[k]]) for k, v in got.items()}
     result = {k: float(v.max()) for k, v in got.items()}
-    reasons = [r for r in reasons if r != "(a sign left open)"] + \
-        (["(a sign left open)"] if "(a sign left open)" in reasons else [])
     if not all(math.isfinite(e) for e in result.values()):
-        raise Unproved("; ".join(sorted(set(r for r in reasons if not r.startswith("("))))[:2000])
-    if notes is not None and "(a sign left open)" in reasons:
+        raise Unproved("; ".join(sorted(set(reasons) - {SIGN_OPEN}))[:2000])
+    if notes is not None and SIGN_OPEN in reasons:
         notes.append("up to the sign of the result where it is a choice (q or -q at a "
                      "rotation by pi)")
     return result
@@ -830,6 +814,7 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
 
 
 # ------------------------------------------------------------- the catalogue
+ROOT = Path(__file__).resolve().parent.parent
 OUT = "generated/report/bounds.json"
 CODE = "generated/report/bounds-code.json"
 SERIES = re.compile(r"olynomial|Taylor|series")
@@ -846,32 +831,36 @@ def _key(name: str, variant) -> str:
 
 @functools.lru_cache(maxsize=None)
 def _committed() -> tuple[dict, dict]:
-    root = Path(__file__).resolve().parent.parent
-    return tuple(json.loads((root / p).read_text()) if (root / p).exists() else {}
+    return tuple(json.loads((ROOT / p).read_text()) if (ROOT / p).exists() else {}
                  for p in (OUT, CODE))
 
 
-def stated(name: str, variant) -> tuple[str, ...]:
-    """The header's lines of the proved bound of this code, if bounds.json
-    holds one for it (computed for this very body)."""
+def summary(name: str, variant) -> str:
+    """The proved bound of this code per output, with its domain, if
+    bounds.json holds one for it (computed for this very body); "" if not."""
     proved, code = _committed()
     precision = "float" if variant.ctype == "float" else "double"
     entry = proved.get(name, {}).get(precision)
     if not entry or "unproved" in entry or code.get(_key(name, variant)) != fingerprint(variant):
-        return ()
+        return ""
     parts = [f"{'the result' if k == 'return' else k} "
              + (f"{v['bound']:.2g} ({v['bound'] / UNIT[precision]:.1f} u)" if v["bound"]
                 else "exact") for k, v in entry.items()]
     domain = next(iter(entry.values()))["domain"]
-    text = f"proved error bound (make bounds): {', '.join(parts)}; for {domain}"
-    return tuple(textwrap.wrap(text, 86, subsequent_indent="  "))
+    return f"{', '.join(parts)}; for {domain}"
+
+
+def stated(name: str, variant) -> tuple[str, ...]:
+    """summary() as the header's comment lines."""
+    text = summary(name, variant)
+    return tuple(textwrap.wrap(f"proved error bound (make bounds): {text}", 86,
+                               subsequent_indent="  ")) if text else ()
 
 
 def stale(views) -> list[str]:
     """The C functions (of the functions' C views) whose code differs from
     the code their bounds were computed for (bounds-code.json)."""
-    path = Path(__file__).resolve().parent.parent / CODE
-    known = json.loads(path.read_text()) if path.exists() else {}
+    known = _committed()[1]
     return [_key(view.name, v) for view in views for v in view.variants
             if known.get(_key(view.name, v)) != fingerprint(v)]
 
@@ -941,9 +930,8 @@ def main() -> None:
     for name, out, fingerprints in results:
         bounds_[name] = out
         code.update(fingerprints)
-    root = Path(__file__).resolve().parent.parent
-    (root / OUT).write_text(json.dumps(bounds_, indent=1, sort_keys=True) + "\n")
-    (root / CODE).write_text(json.dumps(code, indent=1, sort_keys=True) + "\n")
+    (ROOT / OUT).write_text(json.dumps(bounds_, indent=1, sort_keys=True) + "\n")
+    (ROOT / CODE).write_text(json.dumps(code, indent=1, sort_keys=True) + "\n")
     proved = sum(1 for v in bounds_.values() for p in v.values() if "unproved" not in p)
     print(f"bounds of {proved} of {2 * len(names)} functions and precisions proved, "
           f"written {OUT} ({time.time() - start:.0f} s)")

@@ -114,11 +114,10 @@ def render(prefix: str = "rbm_", log=print, views=None) -> dict[str, str]:
         files[f"casadi/functions/{prefix}{name}.casadi"] = text
     measured = report.accuracy(ACCURACY)
     plots = sorted(p.name for p in (ROOT / "generated" / "report").glob("*.png"))
-    proved = [dict(name=v.name, text=" ".join(line.strip() for line in v.bound)
-                   .removeprefix("proved error bound (make bounds): "))
+    proved = [dict(name=v.name, text=bounds.summary(f.name, v))
               for f in catalogue.functions() for v in views[f.name][0].variants if v.bound]
     data = report.view(catalogue.functions(), [views[f.name][2] for f in catalogue.functions()],
-                       verify.identities(), measured, prefix, plots, proved)
+                       verify.identities(), measured, prefix, plots, proved, bounds.LIBM_TEXT)
     for name in ("REPORT.md", "REPORT.html"):
         files[name] = env.get_template(f"report.{name.split('.')[1]}.j2").render(
             file=name, **data)
@@ -342,9 +341,10 @@ def main(argv=None) -> int:
                         f"{path} (on disk)", f"{path} (regenerated)"))
         if diff:
             sys.stdout.write(diff)
-            hint = "`make bounds`" if names == [bounds.OUT] else "`make` (and `make bounds`)" \
-                if bounds.OUT in names else "`make`"
-            print(f"\n{', '.join(names)}: stale; run {hint} to regenerate.", file=sys.stderr)
+            run = [cmd for cmd, needed in (("`make`", names != [bounds.OUT]),
+                                           ("`make bounds`", bounds.OUT in names)) if needed]
+            print(f"\n{', '.join(names)}: stale; run {' and '.join(run)} to regenerate.",
+                  file=sys.stderr)
             return 1
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0

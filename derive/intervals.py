@@ -16,7 +16,7 @@ import numpy as np
 
 INF = np.inf
 TINY = np.nextafter(0.0, 1.0)
-PI_LO, PI_HI = np.nextafter(np.pi, 0), np.nextafter(np.pi, 4)   # pi is between
+PI_HI = np.nextafter(np.pi, 4)                 # above pi
 
 
 def down(x):

@@ -58,6 +58,36 @@ def test_the_tree_is_c_evaluation_order(text, tree):
     assert str(node) == text                  # and it prints back
 
 
+def _split(f, flat):
+    """{output name (or "return"): its entries} of a flat list in the C wrapper's order."""
+    parts = [(a.name, a.size) for a in f.outputs if a.passing != "return"]
+    parts += [("return", 1)] if f.returns is not None else []
+    out, k = {}, 0
+    for name, size in parts:
+        out[name], k = flat[k:k + size], k + size
+    return out
+
+
+def _errors(f, precision, clib, domain, points, up_to_sign=()):
+    """Per point of the domain's parameters: {output: the largest |C - oracle|
+    of its entries} (for the outputs in up_to_sign, the smaller over ±)."""
+    exact = domain.make(intervals.parameters(points, points))
+    fn = clib[(f.name, precision)]
+    found = []
+    for j in range(len(points)):
+        inputs = [np.array([(x.c.lo[j] + x.c.hi[j]) / 2 for x in exact[a.name]],
+                           DTYPE[precision]) for a in f.inputs]
+        out = fn(*inputs)
+        out = np.concatenate([np.asarray(x, dtype=float).ravel() for x in
+                              (out if isinstance(out, list) else [out])])
+        got, want = _split(f, list(out)), _split(f, reference(f.name, inputs))
+        found.append({k: min(max(float(abs(oracle.mp.mpf(float(o)) - s * w))
+                                 for o, w in zip(got[k], want[k]))
+                             for s in ((1, -1) if k in up_to_sign else (1,)))
+                      for k in got})
+    return found
+
+
 @pytest.mark.parametrize("precision", ["double", "float"])
 @pytest.mark.parametrize("name", ["quat_to_rot", "so3_compose", "so3_act", "quat_mul"])
 def test_bound_holds_on_small_boxes(name, precision, clib):
@@ -73,21 +103,13 @@ def test_bound_holds_on_small_boxes(name, precision, clib):
     lo = rng.uniform(box[:, 0], box[:, 1] - 0.02, size=(16, len(box)))
     hi = lo + 0.02
     got, _ = bounds.evaluate(variant.program, domain, precision, lo, hi)
-    limit = np.max(np.stack(list(got.values())), axis=0)       # per box
-    fn = clib[(name, precision)]
     worst_ratio = 0.0
     for b in range(len(lo)):
         points = rng.uniform(lo[b], hi[b], size=(20, len(box)))
-        params = intervals.parameters(points, points)
-        exact = domain.make(params)
-        for j in range(len(points)):
-            inputs = [np.array([x.c.lo[j] for x in exact[a.name]], DTYPE[precision])
-                      for a in f.inputs]
-            out = np.asarray(fn(*inputs), dtype=float).ravel()
-            want = reference(name, inputs)
-            err = max(float(abs(oracle.mp.mpf(float(o)) - w)) for o, w in zip(out, want))
-            assert err <= limit[b], (name, precision, points[j], err, limit[b])
-            worst_ratio = max(worst_ratio, err / limit[b])
+        for point, errors in zip(points, _errors(f, precision, clib, domain, points)):
+            for k, err in errors.items():
+                assert err <= got[k][b], (name, precision, point, k, err, got[k][b])
+                worst_ratio = max(worst_ratio, err / got[k][b])
     print(name, precision, f"worst error / bound {worst_ratio:.3f}")
     assert worst_ratio > 0          # the comparison measured something
 
@@ -95,16 +117,6 @@ def test_bound_holds_on_small_boxes(name, precision, clib):
 PROVED = json.loads((ROOT / bounds.OUT).read_text())
 CLAIMED = sorted((name, p) for name, entry in PROVED.items() for p in ("double", "float")
                  if "unproved" not in entry[p])
-
-
-def _split(f, flat):
-    """{output name (or "return"): its entries} of a flat list in the C wrapper's order."""
-    parts = [(a.name, a.size) for a in f.outputs if a.passing != "return"]
-    parts += [("return", 1)] if f.returns is not None else []
-    out, k = {}, 0
-    for name, size in parts:
-        out[name], k = flat[k:k + size], k + size
-    return out
 
 
 def test_some_bounds_are_claimed():
@@ -122,22 +134,12 @@ def test_bound_holds_on_the_domain(name, precision, clib):
     rng = np.random.default_rng(11)
     box = np.array(domain.box)
     points = rng.uniform(box[:, 0], box[:, 1], size=(60, len(box)))
-    exact = domain.make(intervals.parameters(points, points))
-    fn = clib[(name, precision)]
+    signs = {k for k, v in claimed.items() if "up to the sign" in v["domain"]}
     worst = {k: 0.0 for k in claimed}
-    for j in range(len(points)):
-        inputs = [np.array([(x.c.lo[j] + x.c.hi[j]) / 2 for x in exact[a.name]],
-                           DTYPE[precision]) for a in f.inputs]
-        out = fn(*inputs)
-        out = np.concatenate([np.asarray(x, dtype=float).ravel() for x in
-                              (out if isinstance(out, list) else [out])])
-        got, want = _split(f, list(out)), _split(f, reference(name, inputs))
+    for point, errors in zip(points, _errors(f, precision, clib, domain, points, signs)):
         for k, v in claimed.items():
-            signs = (1, -1) if "up to the sign" in v["domain"] else (1,)
-            err = min(max(float(abs(oracle.mp.mpf(float(o)) - s * w))
-                          for o, w in zip(got[k], want[k])) for s in signs)
-            assert err <= v["bound"], (name, precision, k, inputs, err, v["bound"])
-            worst[k] = max(worst[k], err)
+            assert errors[k] <= v["bound"], (name, precision, k, point, errors[k], v["bound"])
+            worst[k] = max(worst[k], errors[k])
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
 
 
@@ -145,7 +147,7 @@ def test_bound_holds_on_the_domain(name, precision, clib):
 def _gappa_expr(n, prefix: str) -> str:
     """The tree in Gappa's syntax; names prefixed (M for the exact values)."""
     if n.op == "num":
-        return repr(bounds._literal(n.text))
+        return repr(n.value)
     if n.op == "var":
         return prefix + n.text
     if n.op == "neg":

@@ -52,6 +52,12 @@ class Node:
             s = f"{self.args[0]}{BINARY[self.op][1]}{self.args[1]}"
         return "(" * self.parens + s + ")" * self.parens
 
+    @property
+    def value(self) -> float:
+        """A literal's binary value (F: the float's)."""
+        import numpy as np
+        return float(np.float32(self.text[:-1])) if self.text.endswith("F") else float(self.text)
+
     def nodes(self):
         """Every node of the tree, children first."""
         for a in self.args:

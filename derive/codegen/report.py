@@ -178,12 +178,13 @@ def accuracy_rows(measured: dict, functions) -> tuple[list[dict], list[str]]:
 
 
 def view(functions, function_views, identities, measured: dict, prefix: str,
-         plots: list[str], proved: list[dict] = ()) -> dict:
+         plots: list[str], proved: list[dict] = (), libm: str = "") -> dict:
     """Everything the report templates show; function_views: function_view of
-    each; proved: {name, text} of each C function with a proved bound."""
+    each; proved: {name, text} of each C function with a proved bound, libm
+    what the bounds assume of the math library."""
     rows, bands = accuracy_rows(measured, functions)
     missing = [f.name for f in functions if f.name not in measured]
     return dict(functions=list(function_views),
                 identities=[identity_view(i) for i in identities],
                 accuracy=rows, bands=bands, missing=missing, plots=plots, prefix=prefix,
-                proved=list(proved))
+                proved=list(proved), libm=libm)
