@@ -637,7 +637,7 @@ class Domain:
     text: str
     box: tuple[tuple[float, float], ...]
     make: object
-    invariants: dict = None     # {polynomial of the entries: (lo, hi) of its exact value}
+    invariants: tuple = ()      # (polynomial of the entries, (lo, hi) of its exact value)
 
 
 def _grid(box, count: int):
@@ -666,7 +666,7 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
     rounding error plus the difference of the code's exact value from it."""
     result: dict = {}
     reasons: list[str] = []
-    known = facts(program, tuple(domain.invariants.items()))
+    known = facts(program, domain.invariants)
     for start in range(0, len(lo), batch):
         params = parameters(lo[start:start + batch], hi[start:start + batch])
         inputs = domain.make(params)
@@ -810,7 +810,7 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols())
             invariants[sp.expand(norm2)] = (float(down((1 - slack) ** 2)),
                                             float(up((1 + slack) ** 2)))
-    return Domain(words, tuple(box), make, invariants)
+    return Domain(words, tuple(box), make, tuple(invariants.items()))
 
 
 # ------------------------------------------------------------- the catalogue
