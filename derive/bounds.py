@@ -21,25 +21,36 @@ the largest bounds are split again (branch and bound), thousands at a time,
 until the largest bound stops falling.
 
 A branch is followed in the boxes where its condition, on the computed
-values, may hold; where two may (a switch point inside the box), the error
-is the larger of theirs plus the difference of the two branches' exact
-values there (in the centred form), and a sign choice left open (copysign
-near 0) is bounded up to that sign.  A max or min whose side is not decided
-takes the larger of the two errors.  (No claimed bound needs these yet: the
-comparison with the math below is done for unbranched math only.)
+values, may hold, and there a variable compared with a literal is narrowed to
+its side (to within its error, for the exact value).  Where two branches may
+be taken (a switch point inside the box), the error is the larger of theirs;
+after a chain whose branches are different formulas (not a polynomial and
+the closed form it stands for), the statements that follow run in each
+branch, merged at the end.  A sign choice left open
+(copysign near 0) is bounded up to that sign; a max or min whose side is not
+decided takes the larger of the two errors.
 
-"Exact" is the declaration's math on the same floating-point input: the
-tree's real value (its literals at their binary values) is compared with the
-math symbolically, and what differs (a literal that is not the math's
-constant) is bounded over the box and added.  Inputs off the
-manifold (a matrix orthogonal only to rounding, a quaternion of norm 1 to
-rounding) are in the domain: the box encloses them.
+"Exact" is the declaration's math on the same floating-point input, on the
+way through its branches that the code takes: each way through the code is
+matched with the math's by the branches' labels and compared symbolically,
+the code's tree (its literals at their binary values) against the math, and
+must agree (a literal that is a constant's rounding, π, or a short decimal,
+0.04, stands for it, its distance from it one more error).  Where the
+branches of a branched function are different formulas (so3_log near π and
+below it, rot_to_quat's four), they agree on the manifold; for an input off
+it (a matrix orthogonal only to rounding: the domain holds such inputs) the
+exact value is that of the formula the code takes.  (Where they are a
+polynomial and the closed form it stands for, they are one function.)
 
-Not yet bounded: the truncation of the polynomial branches (their
-difference from the closed form), so a bound is claimed only for functions
-without them.  Where an operation cannot be bounded in a box (a division by
-an enclosure of 0), that box's bound is infinite and it is split; what is
-left unbounded at the end is reported (Unproved).
+A polynomial that the derivation made for a closed form g (series.py records
+them) is bounded against g rigorously (truncation.py: a Lagrange remainder in
+ball arithmetic, and the polynomial's difference from g's Taylor series on
+short pieces of its range): its exact value is g's, and |p - g| at the exact
+argument is one more error.
+
+Where an operation cannot be bounded in a box (a division by an enclosure of
+0), that box's bound is infinite and it is split; what is left unbounded at
+the end is reported (Unproved).
 """
 from __future__ import annotations
 
@@ -56,6 +67,7 @@ import numpy as np
 import sympy as sp
 
 from .codegen.program import Node, Stmt
+from .geometry.functions import copysign
 from .intervals import D, I, down, parameters, up, up_sum, upm
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
@@ -164,6 +176,9 @@ class Analysis:
         self.size: dict = {}                 # operation number -> its |δ| bound
         self.facts: dict = {}                # let name -> (lo, hi) its exact value is in
         self.signs = False                   # a sign choice (copysign) left open somewhere
+        self.approx: dict = {}               # id(node) -> (Approximation, variable, squared)
+        self.series = frozenset()            # chains of one function (approximating)
+        self.literal = False                 # inside a polynomial: literals as written
 
     def fail(self, mask, why: str, live):
         hit = mask & live
@@ -200,9 +215,22 @@ class Analysis:
         return Value(v.x, L, up_sum(v.r, self.eta), self.size, hat)
 
     def node(self, n: Node, env: dict, live) -> Value:
+        if id(n) in self.approx:
+            return self.approximation(n, env, live)
         op, a = n.op, n.args
         if op == "num":
-            return self.exact(self.template.const(n.value))
+            meant = None if self.literal else _intended(n, self.single)
+            if meant is None:
+                return self.exact(self.template.const(n.value))
+            # a literal that is a constant's rounding (pi): the constant is
+            # the exact value, the literal's distance from it an error
+            lo, hi, apart = _enclosure(meant, n.value)
+            x = self.template.const(lo)
+            x = D(x.x.union(I.point(hi, len(live))), x.c.union(I.point(hi, len(live))), x.g, x.h)
+            k = len(self.size)
+            self.size[k] = np.full(len(live), apart)
+            return Value(x, {k: I.point(1.0, len(live))}, self.none, self.size,
+                         I.point(n.value, len(live)))
         if op == "var":
             return env[n.text]
         if op == "neg":
@@ -216,6 +244,26 @@ class Analysis:
         if op == "?:":
             return self.select(n, env, live)
         raise Unproved(f"an operation the analysis does not follow: {n}")
+
+    def approximation(self, n: Node, env: dict, live) -> Value:
+        """A polynomial that stands for λ g(y) (truncation.py): computed as
+        the code does, but its exact value is g's, and |p - λ g| at the exact
+        X (its variable, or the variable's square) is one more error."""
+        ap, var, even = self.approx[id(n)]
+        del self.approx[id(n)]                        # the polynomial itself, once,
+        self.literal = True                           # its literals as their binary values
+        try:
+            v = self.node(n, env, live)
+        finally:
+            self.approx[id(n)] = (ap, var, even)
+            self.literal = False
+        X = env[var].x.x
+        top = upm(X.mag(), X.mag()) if even else np.maximum(X.hi, 0.0)
+        k = len(self.size)
+        self.size[k] = ap.error(top)
+        L = dict(v.L)
+        L[k] = I.point(1.0, len(live))
+        return Value(v.x.widen(self.size[k]), L, v.r, self.size, v.hat)
 
     def binary(self, n: Node, p: Value, q: Value, live) -> Value:
         op, (left, right) = n.op, n.args
@@ -368,10 +416,18 @@ class Analysis:
 
     # ---------------------------------------------------------------- statements
     def block(self, items, env: dict, live):
-        for item in items:
+        """The statements in order.  After an if-chain whose branches compute
+        different functions, what follows is run in each branch (merged at
+        the end): values that differ between the branches (an axis up to
+        sign) may agree again in the results."""
+        for i, item in enumerate(items):
             if isinstance(item, list):
-                self.chain(item, env, live)
-                continue
+                rest = items[i + 1:]
+                if not rest or id(item[0][0]) in self.series:
+                    self.chain(item, env, live)
+                    continue
+                self.chain([(cond, list(body) + rest) for cond, body in item], env, live)
+                return
             st = item
             if st.kind == "let":
                 v = self.node(st.expr, env, live)
@@ -386,10 +442,48 @@ class Analysis:
             elif st.kind == "return" and st.expr.op != "cast":
                 env["return"] = self.node(st.expr, env, live)
 
+    def narrow(self, cond: Node, env: dict, holds: bool):
+        """Where the branch is taken: a variable compared with a literal (v < c)
+        lies on its side, the computed value by the condition itself and the
+        exact one to within the computed one's error (v <= c + e)."""
+        if cond.op in ("&&", "||"):
+            if (cond.op == "&&") == holds:                 # both hold, or both fail
+                for x in cond.args:
+                    self.narrow(x, env, holds)
+            elif holds:                                    # a || b: b, once a fails
+                env["#or"] = env.get("#or", ()) + (cond,)
+            return
+        if cond.op not in ("<", "<=", ">", ">="):
+            return
+        left, right = cond.args
+        below = cond.op in ("<", "<=")                     # left below right
+        if left.op == "num" and right.op == "var":
+            left, right, below = right, left, not below
+        if left.op != "var" or right.op != "num" or left.text not in env:
+            return
+        v, c = env[left.text], right.value
+        if below != holds:                                 # v >= c, exactly v >= c - e
+            hat = I(np.full(len(v.e), c), np.full(len(v.e), np.inf))
+            side = I(down(c - v.e), np.full(len(v.e), np.inf))
+        else:                                              # v <= c, exactly v <= c + e
+            hat = I(np.full(len(v.e), -np.inf), np.full(len(v.e), c))
+            side = I(np.full(len(v.e), -np.inf), up(c + v.e))
+        x = D(v.x.x.intersect(side), v.x.c, v.x.g, v.x.h)
+        computed = hat if v.hat is None else v.hat.intersect(hat)
+        env[left.text] = Value(x, v.L, v.r, v.size, computed)
+        if not holds:
+            for either in env.get("#or", ()):
+                a, b = either.args
+                if _bare(a) == _bare(cond):
+                    self.narrow(b, env, True)
+                elif _bare(b) == _bare(cond):
+                    self.narrow(a, env, True)
+
     def chain(self, branches, env: dict, live):
         """if / else if / else: each body in the boxes where it may be taken;
         what they set, merged."""
         reach, merged, have = live.copy(), {}, {}
+        failed = []                               # the conditions of the branches before
         for cond, body in branches:
             if cond is None:
                 t, f = reach.copy(), np.zeros_like(reach)
@@ -397,22 +491,30 @@ class Analysis:
                 t, f = self.certain(cond, env, reach)
             maybe = reach & ~f
             inner = dict(env)
+            for c in failed:
+                self.narrow(c, inner, False)
+            if cond is not None:
+                self.narrow(cond, inner, True)
+                failed.append(cond)
+            narrowed = {k: v for k, v in inner.items() if env.get(k) is not v}
             self.block(body, inner, maybe)
+            for k, v in narrowed.items():                 # not set by the branch: as before
+                if inner[k] is v:
+                    if k in env:
+                        inner[k] = env[k]
+                    else:
+                        del inner[k]
             for k, v in inner.items():
-                if env.get(k) is v:
+                if env.get(k) is v or k.startswith("#"):
                     continue
                 if k not in merged:
                     merged[k], have[k] = v, maybe.copy()
                     continue
                 both = have[k] & maybe
-                # at a switch point the computed path may differ from the exact
-                # one: |ŷ_i - y_j| <= e_i + |y_i - y_j|, the difference of the two
-                # branches' exact values in the centred form (small where both
-                # are forms of one function)
-                apart = (v.x - merged[k].x).x.mag()
-                if self.signs:                    # up to the sign left open
-                    apart = np.minimum(apart, (v.x + merged[k].x).x.mag())
-                e = up_sum(np.maximum(v.e, merged[k].e), apart)
+                # where either branch may be taken, the error of the one the
+                # code takes, against its own closed form (the exact value of
+                # a branched function: the module's docstring)
+                e = np.maximum(v.e, merged[k].e)
                 joined = v.loose(v.x.join(merged[k].x), e)
                 merged[k] = v.where(maybe & ~have[k], joined.where(both, merged[k]))
                 have[k] |= maybe
@@ -482,6 +584,204 @@ def facts(program: tuple[Stmt, ...], invariants: tuple) -> dict:
     return out
 
 
+# ------------------------------------- constants and polynomial approximations
+def _per_program(fn):
+    """Cached per program object (results that hold ids of its nodes)."""
+    cache: dict = {}
+
+    @functools.wraps(fn)
+    def cached(program, *args):
+        key = (id(program),) + args
+        if key not in cache or cache[key][0] is not program:
+            cache[key] = (program, fn(program, *args))
+        return cache[key][1]
+    return cached
+
+
+_CONSTANTS = (sp.pi, sp.pi / 2, 2 * sp.pi, sp.pi / 4)
+
+
+def _intended(n: Node, single: bool):
+    """The constant a literal is the rounding of, or None: π, π/2, ..., or
+    the decimal it is written as, where that is short (0.04: 1/25) and not
+    its binary value."""
+    for c in _CONSTANTS:
+        near = float(np.float32(float(c))) if single else float(c)
+        if n.value == near and sp.Rational(n.value) != c:
+            return c
+    text = n.text.rstrip("F")
+    digits = re.sub(r"[eE].*|[.\-]", "", text).strip("0")
+    if len(digits) <= 6 and sp.Rational(text) != sp.Rational(n.value):
+        return sp.Rational(text)
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _enclosure(c, literal: float) -> tuple[float, float, float]:
+    """(lo, hi, d): floats around the constant c, and d >= |literal - c|."""
+    import mpmath
+    with mpmath.workdps(60):
+        apart = abs(mpmath.mpf(literal) - mpmath.mpmathify(sp.N(c, 60)))
+        return (float(np.nextafter(float(c), -np.inf)), float(np.nextafter(float(c), np.inf)),
+                float(up(float(apart) * (1 + 2.0 ** -40) + 2.0 ** -1074)))
+
+
+def _polynomial(node: Node):
+    """(coefficients d_k, variable, squared) where the tree is a polynomial of
+    three or more terms in one variable (Σ d_k v^k, or Σ d_k v^(2k): squared),
+    its literals' binary values; else None."""
+    names, literals = set(), 0
+    for x in node.nodes():
+        if x.op == "var":
+            names.add(x.text)
+        elif x.op == "num":
+            literals += 1
+        elif x.op not in ("+", "-", "*", "neg"):
+            return None
+    if len(names) != 1 or literals < 3:
+        return None
+    var = names.pop()
+    v = sp.Symbol(var)
+    d = sp.Poly(_sympy(node, {var: v}), v).all_coeffs()[::-1]
+    squared = len(d) > 2 and all(c == 0 for c in d[1::2])
+    d = tuple(d[0::2] if squared else d)
+    return (d, var, squared) if len(d) >= 3 else None
+
+
+def _meant(d: tuple, exact: bool):
+    """(g, y, scale, λ, top) of the recorded polynomial (series.APPROXIMATIONS)
+    whose coefficients times λ (a simple fraction) are d (exactly, or to the
+    rounding of a literal), or None."""
+    from .geometry.series import APPROXIMATIONS
+    for key, (g, y, scale, top) in APPROXIMATIONS.items():
+        if len(key) != len(d) or key[0] == 0:
+            continue
+        lam = d[0] / key[0]
+        if not exact:                       # a factor of the code (2 A(z)), not a literal's rounding
+            lam = lam.limit_denominator(1000)
+        if all(c == lam * k if exact else abs(c - lam * k) <= abs(lam * k) * sp.Rational(1, 2**20)
+               for c, k in zip(d, key)):
+            return g, y, scale, lam, top
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _approximation(d: tuple, meant: tuple):
+    from .truncation import Approximation
+    g, y, scale, lam, top = meant
+    return Approximation(d, g, y, scale, lam, float(top) * 1.25)
+
+
+@_per_program
+def approximations(program: tuple[Stmt, ...]) -> dict:
+    """{id(node): (Approximation, variable, squared)} for the polynomials of
+    the code that stand for a closed form (series.py made them), the
+    outermost only.  Once per program."""
+    out = {}
+
+    def visit(n: Node):
+        if n.op in ("+", "-"):
+            found = _polynomial(n)
+            meant = found and _meant(found[0], exact=False)
+            if meant:
+                out[id(n)] = (_approximation(found[0], meant), found[1], found[2])
+                return
+        for a in n.args:
+            visit(a)
+    for st in program:
+        if st.expr is not None:
+            visit(st.expr)
+    return out
+
+
+def _roots(e):
+    """Square roots with their bases' rational content taken out,
+    sqrt(a/2 + b/2) = sqrt(a + b)/sqrt(2), so that equal roots print alike."""
+    def split(x):
+        base = sp.expand(x.base)
+        c, rest = base.primitive() if isinstance(base, (sp.Add, sp.Mul)) else (1, base)
+        return c ** x.exp * rest ** x.exp if c > 0 and c != 1 else x.func(base, x.exp)
+    return e.replace(lambda x: x.is_Pow and x.exp.is_Rational and x.exp.q == 2, split)
+
+
+def _rational_zero(d) -> bool:
+    """Is d 0 as a rational function of its functions' values (closed forms,
+    Max, copysign, ...) and square roots, each taken as an independent
+    symbol?  (Then it is 0.)"""
+    atoms = {x for x in d.atoms(sp.Function, sp.Max, sp.Min)}
+    roots: dict = {}
+    for x in d.atoms(sp.Pow):
+        if x.exp.is_Rational and x.exp.q == 2:
+            roots.setdefault(x.base, sp.Dummy())
+    names = {x: sp.Dummy() for x in atoms}
+    names.update({x: roots[x.base] ** x.exp.p for x in d.atoms(sp.Pow) if x.base in roots
+                  and x.exp.is_Rational and x.exp.q == 2})
+    return sp.expand(sp.numer(sp.together(d.xreplace(names)))) == 0
+
+
+def _reduced(d):
+    """d expanded (its square roots alike), and simplified where it vanishes
+    at a point (so probably everywhere: a rational normal form, or simplify,
+    then proves it 0, or leaves what is not)."""
+    d = sp.expand(_roots(sp.expand(d)))
+    if d == 0 or _rational_zero(d):
+        return sp.Integer(0)
+    point = {x: sp.Rational(3 + 2 * i, 7 + 3 * i) for i, x in
+             enumerate(sorted(d.free_symbols, key=sp.default_sort_key))}
+    value = complex(d.xreplace(point).evalf(30))
+    return sp.simplify(d) if abs(value) < 1e-20 else d
+
+
+@_per_program
+def approximating(program: tuple[Stmt, ...]) -> frozenset:
+    """The ids of the first conditions of the if-chains with a polynomial for
+    a closed form in a branch: chains of one function (Taylor, near-minimax,
+    closed form), merged where they end (Analysis.block)."""
+    approx = approximations(program)
+    out = set()
+
+    def visit(items):
+        for item in items:
+            if isinstance(item, list):
+                for _, body in item:
+                    visit(body)
+                if any(id(n) in approx for _, body in item for st in body
+                       if not isinstance(st, list) and st.expr is not None
+                       for n in st.expr.nodes()):
+                    out.add(id(item[0][0]))
+    visit(_nest(program))
+    return frozenset(out)
+
+
+def _standing(g, y, scale, x, opaque: bool):
+    """g(y), y = sqrt(scale x): the closed form, or (opaque) an undefined
+    function of x named for it (so that comparisons need not see into it)."""
+    if opaque:
+        name = hashlib.sha256(sp.srepr((g, y, scale)).encode()).hexdigest()[:8]
+        return sp.Function(f"closed_{name}")(x)
+    return g.subs(y, sp.sqrt(scale * x))
+
+
+def _closed(e, opaque: bool = False):
+    """The math with its recorded polynomials replaced by the closed forms
+    they stand for (opaque: _standing)."""
+    if not isinstance(e, sp.Basic) or e.is_Atom:
+        return e
+    if e.is_Add and len(e.free_symbols) == 1:
+        v = next(iter(e.free_symbols))
+        try:
+            d = sp.Poly(e, v).all_coeffs()[::-1]
+        except sp.PolynomialError:
+            d = None
+        if d is not None and len(d) >= 3:
+            squared = len(d) > 2 and all(c == 0 for c in d[1::2])
+            found = _meant(tuple(d[0::2] if squared else d), exact=True)
+            if found:
+                g, y, scale, lam, _ = found
+                return lam * _standing(g, y, scale, v**2 if squared else v, opaque)
+    return e.func(*[_closed(a, opaque) for a in e.args])
+
+
 def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None):
     """({output target: Value}, bad boxes, reasons) of the body over the
     input enclosures ({array name: [D entries]}, over the same boxes);
@@ -489,6 +789,8 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     template = next(iter(inputs.values()))[0]
     a = Analysis(precision, template)
     a.facts = known or {}
+    a.approx = dict(approximations(program))
+    a.series = approximating(program)
     env: dict = {}
     for st in program:
         if st.kind == "load":
@@ -551,82 +853,168 @@ def _math(e, env: dict, template: D) -> D:
     raise Unproved(f"the math holds what the comparison with it does not follow: {e.func}")
 
 
-def _sympy(node: Node, known: dict):
+def _sympy(node: Node, known: dict, approx: dict | None = None, single: bool = False,
+           opaque: bool = False):
     """The tree as a SymPy expression of the loaded entries, its literals at
-    their binary values (exact rationals)."""
+    their binary values (exact rationals); with `approx` (approximations()),
+    the exact value the analysis takes: a polynomial as the closed form it
+    stands for (`opaque`: as a function named for it, _standing), a
+    constant's rounding as the constant."""
     op, a = node.op, node.args
+    if approx is not None and id(node) in approx:
+        ap, var, squared = approx[id(node)]
+        x = known[var] ** 2 if squared else known[var]
+        return ap.lam * _standing(ap.g, ap.y, ap.scale, x, opaque)
+
+    def go(x):
+        return _sympy(x, known, approx, single, opaque)
     if op == "num":
-        return sp.Rational(node.value)
+        meant = _intended(node, single) if approx is not None else None
+        return sp.Rational(node.value) if meant is None else meant
     if op == "var":
         return known[node.text]
     if op == "neg":
-        return -_sympy(a[0], known)
+        return -go(a[0])
     if op in ("+", "-", "*", "/"):
-        x, y = _sympy(a[0], known), _sympy(a[1], known)
+        x, y = go(a[0]), go(a[1])
         return {"+": x + y, "-": x - y, "*": x * y, "/": x / y}[op]
     if op == "call":
         name = node.text[:-1] if node.text.endswith("f") and node.text[:-1] in (
-            "sqrt", "sin", "cos", "atan2", "fabs") else node.text
-        args = [_sympy(x, known) for x in a]
+            "sqrt", "sin", "cos", "atan2", "fabs", "copysign") else node.text
+        args = [go(x) for x in a]
         return {"sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos, "atan2": sp.atan2,
-                "fabs": sp.Abs}[name](*args)
+                "fabs": sp.Abs, "copysign": copysign}[name](*args)
     if op == "?:":
         cond, then, other = a
         if cond.op in ("<", ">", "<=", ">=") and \
                 {_bare(x) for x in cond.args} == {_bare(then), _bare(other)}:
             larger = (_bare(then) == _bare(cond.args[0])) == (cond.op in (">", ">="))
-            x, y = _sympy(then, known), _sympy(other, known)
+            x, y = go(then), go(other)
             return sp.Max(x, y) if larger else sp.Min(x, y)
     raise Unproved(f"no SymPy form for {node}")
+
+
+MAX_PATHS = 400          # ways through the code compared with the math, at most
+
+
+def _label(body) -> tuple:
+    """The branch's label (its comment's text), as a 1-tuple, or ()."""
+    if body and not isinstance(body[0], list) and body[0].kind == "comment":
+        return (body[0].text.strip()[2:-2].strip(),)
+    return ()
+
+
+def _code_paths(items, known: dict, labels: tuple, approx: dict, single: bool,
+                opaque: bool = False, keep=frozenset(), defs: tuple = ()):
+    """(labels of the branches taken, {name: SymPy value}, definitions) for
+    every way through the nested statements, the values as the analysis takes
+    them exact (approximations and constants as what they stand for).  A name
+    in `keep` stays a symbol, its value one of the definitions ((name, value),
+    in order).  A chain on a pointer (a Jacobian asked for) is taken."""
+    known = dict(known)
+    for i, item in enumerate(items):
+        if isinstance(item, list):
+            for cond, body in item:
+                for inner, values, made in _code_paths(body, known, labels + _label(body), approx,
+                                                       single, opaque, keep, defs):
+                    yield from _code_paths(items[i + 1:], values, inner, approx, single, opaque,
+                                           keep, made)
+                if cond is not None and cond.op == "var" and cond.text not in known:
+                    break
+            return
+        st = item
+        if st.kind == "load":
+            known[st.target] = sp.Symbol(st.target)
+        elif st.kind in ("let", "set"):
+            value = _sympy(st.expr, known, approx, single, opaque)
+            if st.target in keep:
+                defs += ((st.target, value),)
+                value = sp.Symbol(st.target)
+            known[st.target] = value
+        elif st.kind == "return" and st.expr.op != "cast":
+            known["return"] = _sympy(st.expr, known, approx, single, opaque)
+    yield labels, known, defs
+
+
+def _plain(e):
+    """The math for finite inputs: zero_if_finite(x) is 0, plus_zero(x) is x."""
+    from .geometry.functions import plus_zero, zero_if_finite
+    return e.replace(zero_if_finite, lambda x: sp.Integer(0)).replace(plus_zero, lambda x: x)
 
 
 @functools.lru_cache(maxsize=None)
 def _differences(f, precision: str, program: tuple) -> tuple:
     """Per output target, the code's exact value minus the declaration's
-    math, simplified (0 where the code computes the math exactly: its
-    literals are the math's constants): (target, difference)."""
+    math on each way through them (matched by the branches' labels), both
+    with their polynomials as the closed forms they stand for, simplified:
+    0 where the code computes the math exactly.  ((target, differences), ...)"""
     from .codegen.c import _targets
-    from .geometry.piecewise import Choose
     from .geometry.series import PRECISIONS
     block = f.block(next(p for p in PRECISIONS if p.ctype == precision))
-    if block.branches is not None or any(isinstance(x, Choose) for x in block.lets):
-        raise Unproved("the math has branches: its comparison with the code is not done yet")
+    approx = approximations(program)
     plain = {s: sp.Symbol(s.name) for a in f.inputs for s in a.symbols()}
-    math = {}
-    for let in block.lets:
-        math[let.symbol] = let.value.xreplace(math)
+    # the names both bind stay symbols: each definition is compared on its own
+    keep = frozenset(st.target for st in program if st.kind in ("let", "set")) & \
+        frozenset(s.name for s in block.bound())
+    leaves = {}
+    for labels, lets, result in block.leaves():
+        math, defs = {}, ()
+        for let in lets:
+            value = _plain(_closed(let.value, True)).xreplace(math).xreplace(plain)
+            if let.symbol.name in keep:
+                defs += ((let.symbol.name, value),)
+                value = sp.Symbol(let.symbol.name)
+            math[let.symbol] = value
+        leaves[labels] = ([_plain(_closed(sp.sympify(e), True)).xreplace(math).xreplace(plain)
+                           for e in result], defs)
     known = {a.name: sp.Symbol(a.symbols()[0].name) for a in f.inputs if a.passing == "value"}
-    code = {}
-    for st in program:
-        if st.kind == "load":
-            known[st.target] = sp.Symbol(st.target)
-        elif st.kind in ("let", "set"):
-            known[st.target] = _sympy(st.expr, known)
-            if st.kind == "set":
-                code[st.target] = known[st.target]
-        elif st.kind == "return" and st.expr.op != "cast":
-            code["return"] = _sympy(st.expr, known)
-        elif st.kind in ("if", "elif", "else"):
-            raise Unproved("the code has branches: its comparison with the math is not done yet")
-    out = []
-    for target, e in zip(_targets(f), block.result):
-        key = "return" if target == "return" else target
-        if key in code:
-            want = sp.sympify(e).xreplace(math).xreplace(plain)
-            out.append((key, sp.simplify(sp.expand(code[key] - want))))
-    return tuple(out)
+    out: dict = {}
+    paths = _code_paths(_nest(program), known, (), approx, precision == "float", True, keep)
+    for count, (labels, code, made) in enumerate(paths):
+        if count == MAX_PATHS:
+            raise Unproved(f"more than {MAX_PATHS} ways through the code")
+        if labels not in leaves:
+            raise Unproved(f"a way through the code that the math does not have: {labels}")
+        want, defs = leaves[labels]
+        mine, theirs = dict(made), dict(defs)
+        if len(mine) != len(made) or len(theirs) != len(defs) or mine.keys() != theirs.keys():
+            raise Unproved(f"the code and the math name other values on {labels}")
+        # a value that differs (a literal off the math's constant), and what
+        # reads it, is inlined on each side
+        apart: set = set()
+        for k, v in made:
+            if v.free_symbols & apart or _reduced(v - theirs[k]) != 0:
+                apart.add(sp.Symbol(k))
+        ours, math = {}, {}
+        for (k, v), (_, w) in zip(made, sorted(defs, key=lambda d: list(mine).index(d[0]))):
+            if sp.Symbol(k) in apart:
+                ours[sp.Symbol(k)], math[sp.Symbol(k)] = v.xreplace(ours), w.xreplace(math)
+        full: dict = {}                         # the rest, alike on both sides
+        for k, v in made:
+            full[sp.Symbol(k)] = v.xreplace(full)
+        for target, e in zip(_targets(f), want):
+            key = "return" if target == "return" else target
+            if key in code:
+                diff = _reduced(code[key].xreplace(ours) - e.xreplace(math))
+                out.setdefault(key, set()).add(diff.xreplace(full) if diff != 0 else diff)
+    return tuple((k, tuple(sorted(v, key=sp.default_sort_key))) for k, v in out.items())
 
 
 def method_error(f, precision: str, program, inputs: dict) -> dict:
     """{output target: per box, a bound of |the code's exact value - the
-    declaration's math|}: exactly 0 where the difference simplifies to 0 (the
-    literals are the math's constants), else the difference in interval
-    arithmetic over the boxes (a literal off the math's constant)."""
+    declaration's math|}: exactly 0 where the differences simplify to 0,
+    else the largest of them in interval arithmetic over the boxes."""
     template = next(iter(inputs.values()))[0]
     env = {s.name: d for a in f.inputs for s, d in zip(a.symbols(), inputs[a.name])}
     n = len(template.x.lo)
-    return {key: np.zeros(n) if diff == 0 else _math(diff, env, template).x.mag()
-            for key, diff in _differences(f, precision, program)}
+    out = {}
+    for key, diffs in _differences(f, precision, program):
+        e = np.zeros(n)
+        for diff in diffs:
+            if diff != 0:
+                e = np.maximum(e, _math(diff, env, template).x.mag())
+        out[key] = e
+    return out
 
 
 # ------------------------------------------------------------- input domains
@@ -764,6 +1152,23 @@ def _rotation(q: list[D]) -> list[D]:
 
 
 SPHERE = ((0.0, math.pi), (0.0, math.pi), (0.0, 2 * math.pi))
+# The rotation vectors of the accuracy tests' bands (tests/harness.py): angles
+# up to 20 (the 'large' band), up to π where the inverse Jacobians' poles at
+# 2π keep the tests below it.  w is a rotation vector, and so is the ω of xi.
+ANGLE = 20.0
+ANGLE_OF = {"so3_jac_left_inv": math.pi, "so3_jac_right_inv": math.pi,
+            "se3_jac_left_inv": math.pi, "se3_jac_right_inv": math.pi}
+
+
+def _rotation_vector(theta: D, a: D, b: D) -> list[D]:
+    """θ n, n = (cos a, sin a cos b, sin a sin b)."""
+    sa = a.sin()
+    return [theta * a.cos(), theta * sa * b.cos(), theta * sa * b.sin()]
+
+
+def _tangent(a) -> bool:
+    """A rotation vector w, or a twist xi = (v, w)."""
+    return (a.name, a.size) in (("w", 3), ("xi", 6)) and not a.manifold
 
 
 def domain(f, precision: str, scale: float = 1.0) -> Domain:
@@ -773,6 +1178,7 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     translation of entries up to `scale`; other vectors and matrices with
     entries up to `scale`."""
     slack = 4 * UNIT[precision]
+    angle = ANGLE_OF.get(f.name, ANGLE)
     box, parts = [], []
     for a in f.inputs:
         parts.append((a, len(box)))
@@ -780,6 +1186,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             box += SPHERE
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
+        elif _tangent(a):
+            box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, math.pi),
+                                                     (0.0, 2 * math.pi)]
         else:
             box += [(-scale, scale)] * a.size
 
@@ -796,6 +1205,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
                     t, zero = p[k + 3:k + 6], p[0].const(0.0)
                     out[a.name] = R[0:3] + [t[0]] + R[3:6] + [t[1]] + R[6:9] + [t[2]] + \
                         [zero, zero, zero, p[0].const(1.0)]
+            elif _tangent(a):
+                out[a.name] = list(p[k:k + a.size - 3]) + \
+                    _rotation_vector(*p[k + a.size - 3:k + a.size])
             else:
                 out[a.name] = list(p[k:k + a.size])
         return out
@@ -803,7 +1215,10 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
         f"{a.name} a unit quaternion (to {slack:.1g} relative)" if a.manifold == "quat" else
         f"{a.name} a rotation (to {slack:.1g} relative)" if a.manifold == "so3" else
         f"{a.name} a rigid transform (rotation to {slack:.1g} relative, |t_i| <= {scale:g})"
-        if a.manifold == "se3" else f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
+        if a.manifold == "se3" else
+        f"|w| <= {angle:.4g}" if _tangent(a) and a.size == 3 else
+        f"|v_i| <= {scale:g} and |w| <= {angle:.4g}" if _tangent(a) else
+        f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
     invariants = {}
     for a in f.inputs:                                   # |q|² of a unit quaternion
         if a.manifold == "quat":
@@ -817,7 +1232,6 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
 ROOT = Path(__file__).resolve().parent.parent
 OUT = "generated/report/bounds.json"
 CODE = "generated/report/bounds-code.json"
-SERIES = re.compile(r"olynomial|Taylor|series")
 
 
 def fingerprint(variant) -> str:
@@ -865,35 +1279,29 @@ def stale(views) -> list[str]:
             if known.get(_key(view.name, v)) != fingerprint(v)]
 
 
-def approximations(program) -> bool:
-    """Does the code hold a polynomial approximation (whose truncation this
-    analysis does not bound yet)?  Two or more distinct literals of 10
-    significant digits or more, besides π and the smallest normal number,
-    are the coefficients of one."""
-    known = {repr(math.pi), str(np.float32(math.pi)) + "F", "2.2250738585072014e-308",
-             "1.1754944e-38F"}
-    long = set()
-    for st in program:
-        for n in (st.expr.nodes() if st.expr is not None else ()):
-            digits = re.sub(r"[eE].*|F$|[.\-]", "", n.text).lstrip("0")
-            if n.op == "num" and len(digits) >= 10 and n.text not in known:
-                long.add(n.text)
-    return len(long) >= 2 or any(st.kind == "comment" and SERIES.search(st.text)
-                                 for st in program)
+WORK = 1_600_000     # boxes times operations, per function and precision (make bounds' time)
+
+
+def _budget(program) -> int:
+    """Boxes to evaluate: WORK over the program's operations, 1000 to 24000."""
+    size = sum(len(list(st.expr.nodes())) for st in program if st.expr is not None)
+    return int(min(24_000, max(1_000, WORK // max(size, 1))))
 
 
 def of_function(f, precision: str, variant) -> dict:
     """bounds.json's entry of one function in one precision: {output:
     {"bound", "domain", "libm"}}, or {"unproved": why}."""
     program = variant.program
-    if approximations(program):
-        return {"unproved": "a polynomial approximation: its truncation is not bounded yet"}
     d = domain(f, precision)
     notes: list = []
     try:
-        got = bound(program, d, precision, start=1024, budget=12_000, notes=notes, f=f)
+        budget = _budget(program)
+        got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
+                    notes=notes, f=f)
     except Unproved as e:
         return {"unproved": str(e)[:300]}
+    except ValueError as e:                       # truncation.py: a closed form it cannot expand
+        return {"unproved": f"a polynomial's truncation not bounded: {e}"[:300]}
     if max(got.values()) > 1e4 * UNIT[precision]:
         worst = max(got.values())
         return {"unproved": f"the bound found, {worst:.2g} ({worst / UNIT[precision]:.2g} u), "

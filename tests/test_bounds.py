@@ -9,6 +9,7 @@ same input).
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import shutil
@@ -130,7 +131,7 @@ def test_bound_holds_on_the_domain(name, precision, clib):
     f = SPECS[name]
     domain = bounds.domain(f, precision)
     claimed = PROVED[name][precision]
-    assert {k: v["domain"] for k, v in claimed.items()} == {k: domain.text for k in claimed}
+    assert all(v["domain"].startswith(domain.text) for v in claimed.values()), claimed
     rng = np.random.default_rng(11)
     box = np.array(domain.box)
     points = rng.uniform(box[:, 0], box[:, 1], size=(60, len(box)))
@@ -256,3 +257,76 @@ def test_a_changed_operation_changes_the_bound(old, new):
                          budget=2000, f=f)["R"]
     print(old, "->", new, before, after)
     assert after != before and after > 0
+
+
+# ------------------------------------------- polynomials against closed forms
+def _polynomials(name: str, precision: str):
+    """The code's polynomials that stand for closed forms: [(Approximation, its literals)]."""
+    f = SPECS[name]
+    program = next(v for v in c.view(f, "rbm_").variants
+                   if v.ctype == ("double" if precision == "double" else "float")).program
+    return list(bounds.approximations(program).values())
+
+
+CLOSED = {  # the closed forms, written here from the math: x -> g
+    "sin(y)/y": lambda y: oracle.mp.sin(y) / y if y else oracle.mp.mpf(1),
+    "cos(y)": oracle.mp.cos,
+    "atan(y)/y": lambda y: oracle.mp.atan(y) / y if y else oracle.mp.mpf(1),
+    "(theta - sin(theta))/theta**3":
+        lambda y: (y - oracle.mp.sin(y)) / y**3 if y else oracle.mp.mpf(1) / 6,
+}
+
+
+@pytest.mark.parametrize("name, precision, count", [
+    ("so3_exp", "double", 4), ("so3_exp", "float", 4), ("so3_log", "double", 2),
+    ("se3_exp", "double", 6)])
+def test_a_polynomial_is_within_its_proved_truncation(name, precision, count):
+    """|p(X) - λ g(y)|, y² = scale X, sampled at 400 points of the
+    polynomial's range at 50 digits, stays below the proved bound, which is
+    at most 3 times the sampled worst (the literals' binary values as
+    printed; the most, 2.8, for atan's near-minimax polynomial, whose error
+    is steepest at the end of its range, where a piece's mean-value form
+    is loosest)."""
+    found = _polynomials(name, precision)
+    assert len(found) == count
+    with oracle.mp.workdps(50):
+        for ap, _, _ in found:
+            g = CLOSED[str(ap.g)]
+            top = ap.top / 1.25                         # the range it is meant for
+            worst = 0.0
+            for X in np.linspace(0.0, top, 400):
+                X = oracle.mp.mpf(float(X))
+                p = sum(oracle.mp.mpf(d.p) / d.q * X**k for k, d in enumerate(ap.d))
+                y = oracle.mp.sqrt(oracle.mp.mpf(ap.scale.p) / ap.scale.q * X)
+                worst = max(worst, float(abs(p - oracle.mp.mpf(ap.lam.p) / ap.lam.q * g(y))))
+            proved = float(ap.error(np.array([top]))[0])
+            print(name, precision, ap.g, f"sampled {worst:.3g}, proved {proved:.3g}")
+            assert worst <= proved <= 3 * worst + 1e-30, (ap.g, worst, proved)
+
+
+def test_a_changed_coefficient_changes_the_truncation():
+    """so3_exp's polynomial of sin h / h with the float of its coefficient of
+    θ² moved by two units in the last place: the proved truncation bound grows."""
+    from derive.truncation import Approximation
+    import sympy as sp
+    ap = next(a for a, _, _ in _polynomials("so3_exp", "double")
+              if str(a.g) == "sin(y)/y" and len(a.d) > 3)
+    d = list(ap.d)
+    d[1] = sp.Rational(float(np.nextafter(np.nextafter(float(d[1]), 1.0), 1.0)))
+    changed = Approximation(tuple(d), ap.g, ap.y, ap.scale, ap.lam, ap.top)
+    top = np.array([ap.top / 1.25])
+    assert changed.error(top)[0] > 1.5 * ap.error(top)[0]
+
+
+def test_a_moved_switch_point_changes_the_bound():
+    """so3_exp in double, |w| <= 0.1, with its Taylor branch taken ten times
+    as far (θ² < 0.0013456): the truncation there, and the bound, grow."""
+    f = SPECS["so3_exp"]
+    program = next(v for v in c.view(f, "rbm_").variants if v.ctype == "double").program
+    domain = bounds.domain(f, "double")
+    domain = dataclasses.replace(domain, box=((0.0, 0.1),) + domain.box[1:])   # |w| <= 0.1
+    moved = _mutated(program, "if (theta2 < 0.00013456) {", "if (theta2 < 0.0013456) {")
+    before, after = (bounds.bound(p, domain, "double", start=256, budget=2000, f=f)["R"]
+                     for p in (program, moved))
+    print(before, after)
+    assert after > 2 * before

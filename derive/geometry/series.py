@@ -112,11 +112,21 @@ class SmallSeries:
 
     def polynomial(self, i: int, x: sp.Expr, scale=sp.Integer(1)) -> sp.Expr:
         """Horner form of the i-th truncated series, in y² = scale·x; the
-        scale goes into the coefficients, c_k scaleᵏ (exact for a power of 2)."""
+        scale goes into the coefficients, c_k scaleᵏ (exact for a power of 2).
+        Recorded in APPROXIMATIONS, for the error bounds (bounds.py)."""
         p = sp.Integer(0)
         for k, c in reversed(list(enumerate(self.coefficients[i]))):
             p = c * scale**k + x * p if p != 0 else c * scale**k
+        key = tuple(c * scale**k for k, c in enumerate(self.coefficients[i]))
+        top = max(self.x_switch / scale, APPROXIMATIONS.get(key, (0, 0, 0, 0))[3])
+        APPROXIMATIONS[key] = (self.closed[i], self.y, scale, top)
         return p
+
+
+# The polynomials made (SmallSeries.polynomial), by their coefficients in x:
+# (the closed form g(y) they stand for, y, the scale of y² = scale·x, the
+# largest x any of them is meant for).
+APPROXIMATIONS: dict[tuple, tuple] = {}
 
 
 @derived

@@ -39,11 +39,11 @@ const char *rbm_version(void);
  *
  * rbm_so3_hat (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): W exact; for |w_i| <= 1
+ *   proved error bound (make bounds): W exact; for |w| <= 20
  *
  * rbm_so3_hat_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): W exact; for |w_i| <= 1
+ *   proved error bound (make bounds): W exact; for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_hat(const double w[3], double W[9]);
@@ -96,11 +96,13 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): R 4.2e-14 (381.0 u); for |w| <= 20
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): R 2e-05 (340.6 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -386,11 +388,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -413,11 +417,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -444,12 +450,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -475,12 +483,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -621,7 +631,7 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.0 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -669,12 +679,18 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): q 8.8e-16 (8.0 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
+ *     by pi)
  *
  * rbm_rot_to_quat_f (float):
  *   16 operations after CSE: R22 < 0 / x: R00 > R11
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): q 4.7e-07 (8.0 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
+ *     by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);
@@ -697,12 +713,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 6.9e-16 (6.3 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 6.7e-16 (6.0 u); for p a unit quaternion (to
  *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 3.7e-07 (6.3 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.6e-07 (6.0 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -750,12 +766,12 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 7.6e-15 (68.5 u); for q a unit quaternion (to
- *     4e-16 relative), |p_i| <= 1
+ *   proved error bound (make bounds): v 7e-15 (63.1 u); for q a unit quaternion (to 4e-16
+ *     relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 4.1e-06 (68.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 3.8e-06 (63.1 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -816,11 +832,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): q 3e-15 (26.8 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): q 1.5e-06 (26.0 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -941,11 +959,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 8.1e-16 (7.3 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 7.8e-16 (7.0 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.3e-07 (7.2 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.2e-07 (7.0 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -1112,6 +1130,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1122,6 +1141,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -1150,6 +1170,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1160,6 +1181,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -1229,6 +1251,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1239,6 +1262,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -1267,6 +1291,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1277,6 +1302,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -1346,6 +1372,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1356,6 +1383,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -1384,6 +1412,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1394,6 +1423,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -1463,6 +1493,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1473,6 +1504,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -1501,6 +1533,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1511,6 +1544,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -1580,6 +1614,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1590,6 +1625,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -1618,6 +1654,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1628,6 +1665,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -1697,6 +1735,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1707,6 +1746,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -1735,6 +1775,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1745,6 +1786,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -1814,6 +1856,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1824,6 +1867,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -1852,6 +1896,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1862,6 +1907,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -1931,6 +1977,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1941,6 +1988,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -1969,6 +2017,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1979,6 +2028,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -2048,6 +2098,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2058,6 +2109,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -2086,6 +2138,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2096,6 +2149,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -2165,6 +2219,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2175,6 +2230,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -2203,6 +2259,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2213,6 +2270,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -2282,6 +2340,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2292,6 +2351,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -2320,6 +2380,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2330,6 +2391,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -2399,6 +2461,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2409,6 +2472,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -2437,6 +2501,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2447,6 +2512,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
@@ -2709,11 +2775,11 @@ void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3]);
  *
  * rbm_se3_hat (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): X exact; for |xi_i| <= 1
+ *   proved error bound (make bounds): X exact; for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_hat_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): X exact; for |xi_i| <= 1
+ *   proved error bound (make bounds): X exact; for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_hat(const double xi[6], double X[16]);
@@ -2795,11 +2861,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): T 4e-13 (3584.9 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): T 0.00021 (3590.3 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);

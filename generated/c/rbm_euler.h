@@ -44,6 +44,7 @@ extern "C" {
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -54,6 +55,7 @@ extern "C" {
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -82,6 +84,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -92,6 +95,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -161,6 +165,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -171,6 +176,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -199,6 +205,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -209,6 +216,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -278,6 +286,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -288,6 +297,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -316,6 +326,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -326,6 +337,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -395,6 +407,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -405,6 +418,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -433,6 +447,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -443,6 +458,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -512,6 +528,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -522,6 +539,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -550,6 +568,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -560,6 +579,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -629,6 +649,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -639,6 +660,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -667,6 +689,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -677,6 +700,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -746,6 +770,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -756,6 +781,7 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -784,6 +810,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -794,6 +821,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -863,6 +891,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -873,6 +902,7 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -901,6 +931,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -911,6 +942,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -980,6 +1012,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -990,6 +1023,7 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -1018,6 +1052,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1028,6 +1063,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -1097,6 +1133,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1107,6 +1144,7 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -1135,6 +1173,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1145,6 +1184,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -1214,6 +1254,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1224,6 +1265,7 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -1252,6 +1294,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1262,6 +1305,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -1331,6 +1375,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1341,6 +1386,7 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -1369,6 +1415,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1379,6 +1426,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);

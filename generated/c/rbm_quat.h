@@ -50,7 +50,7 @@ extern "C" {
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.0 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -98,12 +98,18 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): q 8.8e-16 (8.0 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
+ *     by pi)
  *
  * rbm_rot_to_quat_f (float):
  *   16 operations after CSE: R22 < 0 / x: R00 > R11
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): q 4.7e-07 (8.0 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
+ *     by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);
@@ -126,12 +132,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 6.9e-16 (6.3 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 6.7e-16 (6.0 u); for p a unit quaternion (to
  *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 3.7e-07 (6.3 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.6e-07 (6.0 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -179,12 +185,12 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 7.6e-15 (68.5 u); for q a unit quaternion (to
- *     4e-16 relative), |p_i| <= 1
+ *   proved error bound (make bounds): v 7e-15 (63.1 u); for q a unit quaternion (to 4e-16
+ *     relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 4.1e-06 (68.6 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 3.8e-06 (63.1 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -245,11 +251,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): q 3e-15 (26.8 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): q 1.5e-06 (26.0 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);

@@ -237,11 +237,11 @@ void rbm_se3_to_rt_f(const float T[16], float R[9], float t[3]);
  *
  * rbm_se3_hat (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): X exact; for |xi_i| <= 1
+ *   proved error bound (make bounds): X exact; for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_hat_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): X exact; for |xi_i| <= 1
+ *   proved error bound (make bounds): X exact; for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_hat(const double xi[6], double X[16]);
@@ -323,11 +323,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): T 4e-13 (3584.9 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): T 0.00021 (3590.3 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
