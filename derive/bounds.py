@@ -217,6 +217,9 @@ class Analysis:
     def node(self, n: Node, env: dict, live) -> Value:
         if id(n) in self.approx:
             return self.approximation(n, env, live)
+        return self._node(n, env, live)
+
+    def _node(self, n: Node, env: dict, live) -> Value:
         op, a = n.op, n.args
         if op == "num":
             meant = None if self.literal else _intended(n, self.single)
@@ -250,12 +253,10 @@ class Analysis:
         the code does, but its exact value is g's, and |p - λ g| at the exact
         X (its variable, or the variable's square) is one more error."""
         ap, var, even = self.approx[id(n)]
-        del self.approx[id(n)]                        # the polynomial itself, once,
         self.literal = True                           # its literals as their binary values
         try:
-            v = self.node(n, env, live)
+            v = self._node(n, env, live)
         finally:
-            self.approx[id(n)] = (ap, var, even)
             self.literal = False
         X = env[var].x.x
         top = upm(X.mag(), X.mag()) if even else np.maximum(X.hi, 0.0)
@@ -641,11 +642,17 @@ def _polynomial(node: Node):
     if len(names) != 1 or literals < 3:
         return None
     var = names.pop()
-    v = sp.Symbol(var)
-    d = sp.Poly(_sympy(node, {var: v}), v).all_coeffs()[::-1]
+    found = _coefficients(_sympy(node, {var: sp.Symbol(var)}), sp.Symbol(var))
+    return found and (found[0], var, found[1])
+
+
+def _coefficients(e, v):
+    """(d_k, squared) of e = Σ d_k v^k, or Σ d_k v^(2k) (squared), three or
+    more terms; else None."""
+    d = sp.Poly(e, v).all_coeffs()[::-1]
     squared = len(d) > 2 and all(c == 0 for c in d[1::2])
     d = tuple(d[0::2] if squared else d)
-    return (d, var, squared) if len(d) >= 3 else None
+    return (d, squared) if len(d) >= 3 else None
 
 
 def _meant(d: tuple, exact: bool):
@@ -669,7 +676,7 @@ def _meant(d: tuple, exact: bool):
 def _approximation(d: tuple, meant: tuple):
     from .truncation import Approximation
     g, y, scale, lam, top = meant
-    return Approximation(d, g, y, scale, lam, float(top) * 1.25)
+    return Approximation(d, g, y, scale, lam, float(top))
 
 
 @_per_program
@@ -753,33 +760,29 @@ def approximating(program: tuple[Stmt, ...]) -> frozenset:
     return frozenset(out)
 
 
-def _standing(g, y, scale, x, opaque: bool):
-    """g(y), y = sqrt(scale x): the closed form, or (opaque) an undefined
-    function of x named for it (so that comparisons need not see into it)."""
-    if opaque:
-        name = hashlib.sha256(sp.srepr((g, y, scale)).encode()).hexdigest()[:8]
-        return sp.Function(f"closed_{name}")(x)
-    return g.subs(y, sp.sqrt(scale * x))
+def _standing(g, y, scale, x):
+    """g(y), y = sqrt(scale x), as an undefined function of x named for the
+    closed form (so that comparisons need not see into it)."""
+    name = hashlib.sha256(sp.srepr((g, y, scale)).encode()).hexdigest()[:8]
+    return sp.Function(f"closed_{name}")(x)
 
 
-def _closed(e, opaque: bool = False):
+def _closed(e):
     """The math with its recorded polynomials replaced by the closed forms
-    they stand for (opaque: _standing)."""
+    they stand for (_standing)."""
     if not isinstance(e, sp.Basic) or e.is_Atom:
         return e
     if e.is_Add and len(e.free_symbols) == 1:
         v = next(iter(e.free_symbols))
         try:
-            d = sp.Poly(e, v).all_coeffs()[::-1]
+            found = _coefficients(e, v)
         except sp.PolynomialError:
-            d = None
-        if d is not None and len(d) >= 3:
-            squared = len(d) > 2 and all(c == 0 for c in d[1::2])
-            found = _meant(tuple(d[0::2] if squared else d), exact=True)
-            if found:
-                g, y, scale, lam, _ = found
-                return lam * _standing(g, y, scale, v**2 if squared else v, opaque)
-    return e.func(*[_closed(a, opaque) for a in e.args])
+            found = None
+        meant = found and _meant(found[0], exact=True)
+        if meant:
+            g, y, scale, lam, _ = meant
+            return lam * _standing(g, y, scale, v**2 if found[1] else v)
+    return e.func(*[_closed(a) for a in e.args])
 
 
 def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None):
@@ -853,21 +856,19 @@ def _math(e, env: dict, template: D) -> D:
     raise Unproved(f"the math holds what the comparison with it does not follow: {e.func}")
 
 
-def _sympy(node: Node, known: dict, approx: dict | None = None, single: bool = False,
-           opaque: bool = False):
+def _sympy(node: Node, known: dict, approx: dict | None = None, single: bool = False):
     """The tree as a SymPy expression of the loaded entries, its literals at
     their binary values (exact rationals); with `approx` (approximations()),
     the exact value the analysis takes: a polynomial as the closed form it
-    stands for (`opaque`: as a function named for it, _standing), a
-    constant's rounding as the constant."""
+    stands for (_standing), a constant's rounding as the constant."""
     op, a = node.op, node.args
     if approx is not None and id(node) in approx:
         ap, var, squared = approx[id(node)]
         x = known[var] ** 2 if squared else known[var]
-        return ap.lam * _standing(ap.g, ap.y, ap.scale, x, opaque)
+        return ap.lam * _standing(ap.g, ap.y, ap.scale, x)
 
     def go(x):
-        return _sympy(x, known, approx, single, opaque)
+        return _sympy(x, known, approx, single)
     if op == "num":
         meant = _intended(node, single) if approx is not None else None
         return sp.Rational(node.value) if meant is None else meant
@@ -905,7 +906,7 @@ def _label(body) -> tuple:
 
 
 def _code_paths(items, known: dict, labels: tuple, approx: dict, single: bool,
-                opaque: bool = False, keep=frozenset(), defs: tuple = ()):
+                keep=frozenset(), defs: tuple = ()):
     """(labels of the branches taken, {name: SymPy value}, definitions) for
     every way through the nested statements, the values as the analysis takes
     them exact (approximations and constants as what they stand for).  A name
@@ -916,9 +917,9 @@ def _code_paths(items, known: dict, labels: tuple, approx: dict, single: bool,
         if isinstance(item, list):
             for cond, body in item:
                 for inner, values, made in _code_paths(body, known, labels + _label(body), approx,
-                                                       single, opaque, keep, defs):
-                    yield from _code_paths(items[i + 1:], values, inner, approx, single, opaque,
-                                           keep, made)
+                                                       single, keep, defs):
+                    yield from _code_paths(items[i + 1:], values, inner, approx, single, keep,
+                                           made)
                 if cond is not None and cond.op == "var" and cond.text not in known:
                     break
             return
@@ -926,13 +927,13 @@ def _code_paths(items, known: dict, labels: tuple, approx: dict, single: bool,
         if st.kind == "load":
             known[st.target] = sp.Symbol(st.target)
         elif st.kind in ("let", "set"):
-            value = _sympy(st.expr, known, approx, single, opaque)
+            value = _sympy(st.expr, known, approx, single)
             if st.target in keep:
                 defs += ((st.target, value),)
                 value = sp.Symbol(st.target)
             known[st.target] = value
         elif st.kind == "return" and st.expr.op != "cast":
-            known["return"] = _sympy(st.expr, known, approx, single, opaque)
+            known["return"] = _sympy(st.expr, known, approx, single)
     yield labels, known, defs
 
 
@@ -960,16 +961,16 @@ def _differences(f, precision: str, program: tuple) -> tuple:
     for labels, lets, result in block.leaves():
         math, defs = {}, ()
         for let in lets:
-            value = _plain(_closed(let.value, True)).xreplace(math).xreplace(plain)
+            value = _plain(_closed(let.value)).xreplace(math).xreplace(plain)
             if let.symbol.name in keep:
                 defs += ((let.symbol.name, value),)
                 value = sp.Symbol(let.symbol.name)
             math[let.symbol] = value
-        leaves[labels] = ([_plain(_closed(sp.sympify(e), True)).xreplace(math).xreplace(plain)
+        leaves[labels] = ([_plain(_closed(sp.sympify(e))).xreplace(math).xreplace(plain)
                            for e in result], defs)
     known = {a.name: sp.Symbol(a.symbols()[0].name) for a in f.inputs if a.passing == "value"}
     out: dict = {}
-    paths = _code_paths(_nest(program), known, (), approx, precision == "float", True, keep)
+    paths = _code_paths(_nest(program), known, (), approx, precision == "float", keep)
     for count, (labels, code, made) in enumerate(paths):
         if count == MAX_PATHS:
             raise Unproved(f"more than {MAX_PATHS} ways through the code")
@@ -986,9 +987,9 @@ def _differences(f, precision: str, program: tuple) -> tuple:
             if v.free_symbols & apart or _reduced(v - theirs[k]) != 0:
                 apart.add(sp.Symbol(k))
         ours, math = {}, {}
-        for (k, v), (_, w) in zip(made, sorted(defs, key=lambda d: list(mine).index(d[0]))):
+        for k, v in made:
             if sp.Symbol(k) in apart:
-                ours[sp.Symbol(k)], math[sp.Symbol(k)] = v.xreplace(ours), w.xreplace(math)
+                ours[sp.Symbol(k)], math[sp.Symbol(k)] = v.xreplace(ours), theirs[k].xreplace(math)
         full: dict = {}                         # the rest, alike on both sides
         for k, v in made:
             full[sp.Symbol(k)] = v.xreplace(full)

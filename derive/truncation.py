@@ -35,6 +35,7 @@ import sympy as sp
 PREC = 200           # bits of the ball arithmetic
 TERMS = 100          # Taylor terms of g kept in y (its remainder after them is bounded)
 PIECES = 1024        # pieces of the range of X
+REACH = 1.25         # the range covered: [0, REACH top] (a box across a switch point reaches past it)
 
 
 def _arb():
@@ -132,7 +133,7 @@ def taylor(g: sp.Expr, y: sp.Symbol, Y: float):
 
 class Approximation:
     """A polynomial of the code, Σ d_k X^k (its literals' binary values), that
-    stands for λ g(y), y² = scale X, on X in [0, top]."""
+    stands for λ g(y), y² = scale X, on X in [0, top] (bounded on REACH times that)."""
 
     def __init__(self, d: tuple, g: sp.Expr, y: sp.Symbol, scale, lam, top: float):
         self.d, self.g, self.y, self.scale, self.lam, self.top = d, g, y, scale, lam, top
@@ -141,7 +142,8 @@ class Approximation:
     def _pieces(self):
         """(ends of the pieces of [0, top], the error bound on each, as a running maximum)."""
         fl = _arb()
-        G, remainder = taylor(self.g, self.y, float(np.sqrt(float(self.scale) * self.top) * 1.01))
+        end = REACH * self.top
+        G, remainder = taylor(self.g, self.y, float(np.sqrt(float(self.scale) * end) * 1.01))
         lam = fl.arb(sp.Rational(self.lam).p) / sp.Rational(self.lam).q
         scale = fl.arb(sp.Rational(self.scale).p) / sp.Rational(self.scale).q
         g = G.coeffs()
@@ -169,7 +171,7 @@ class Approximation:
         """The pieces: PIECES/2 even ones, and below the first, PIECES/2
         shrinking by 2^(1/8) toward 0 (where a Taylor polynomial's error is
         small)."""
-        even = np.linspace(0.0, self.top, PIECES // 2 + 1)[1:]
+        even = np.linspace(0.0, REACH * self.top, PIECES // 2 + 1)[1:]
         small = even[0] * 2.0 ** (-np.arange(PIECES // 2, 0, -1) / 8)
         return np.concatenate([[0.0], small, even])
 
@@ -179,4 +181,4 @@ class Approximation:
             self._table = self._pieces()
         ends, bound = self._table
         i = np.clip(np.searchsorted(ends, hi, side="left") - 1, 0, len(bound) - 1)
-        return np.where(hi <= self.top, bound[i], np.inf)
+        return np.where(hi <= ends[-1], bound[i], np.inf)

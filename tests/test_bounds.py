@@ -261,7 +261,7 @@ def test_a_changed_operation_changes_the_bound(old, new):
 
 # ------------------------------------------- polynomials against closed forms
 def _polynomials(name: str, precision: str):
-    """The code's polynomials that stand for closed forms: [(Approximation, its literals)]."""
+    """The code's polynomials that stand for closed forms: [(Approximation, variable, squared)]."""
     f = SPECS[name]
     program = next(v for v in c.view(f, "rbm_").variants
                    if v.ctype == ("double" if precision == "double" else "float")).program
@@ -292,7 +292,7 @@ def test_a_polynomial_is_within_its_proved_truncation(name, precision, count):
     with oracle.mp.workdps(50):
         for ap, _, _ in found:
             g = CLOSED[str(ap.g)]
-            top = ap.top / 1.25                         # the range it is meant for
+            top = ap.top                                # the range it is meant for
             worst = 0.0
             for X in np.linspace(0.0, top, 400):
                 X = oracle.mp.mpf(float(X))
@@ -314,7 +314,7 @@ def test_a_changed_coefficient_changes_the_truncation():
     d = list(ap.d)
     d[1] = sp.Rational(float(np.nextafter(np.nextafter(float(d[1]), 1.0), 1.0)))
     changed = Approximation(tuple(d), ap.g, ap.y, ap.scale, ap.lam, ap.top)
-    top = np.array([ap.top / 1.25])
+    top = np.array([ap.top])
     assert changed.error(top)[0] > 1.5 * ap.error(top)[0]
 
 
