@@ -68,14 +68,14 @@ import sympy as sp
 
 from .codegen.program import Node, Stmt
 from .geometry.functions import copysign
-from .intervals import D, I, down, parameters, up, up_sum, upm
+from .intervals import TINY, D, I, down, parameters, up, up_sum, upm
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
 ETA = {"double": 2.0 ** -1075, "float": 2.0 ** -150}         # half the smallest subnormal
 # libm accuracy in ulps, the largest of glibc's documented maxima (x86_64, aarch64)
 # and newlib's; sqrt is correctly rounded (IEEE 754)
-LIBM = {"sin": 1, "cos": 1, "atan2": 2}
-LIBM_TEXT = ("sqrt correctly rounded; sin and cos within 1 ulp, atan2 within 2 ulps "
+LIBM = {"sin": 1, "cos": 1, "atan": 2, "atan2": 2}
+LIBM_TEXT = ("sqrt correctly rounded; sin and cos within 1 ulp, atan and atan2 within 2 ulps "
              "(glibc's documented maxima)")
 
 
@@ -91,21 +91,34 @@ class Value:
     is the rounding error of operation k (|ε_k| <= size[k], per box), the
     coefficient L[k] an enclosure over the box, and |ρ| <= r (what is of
     second order in the ε's, and underflow)."""
-    __slots__ = ("x", "L", "r", "size", "hat")
+    __slots__ = ("x", "L", "r", "size", "hat", "_e")
 
     def __init__(self, x: D, L: dict, r, size: dict, hat: I | None = None):
         self.x, self.L, self.r, self.size = x, L, r, size
         self.hat = hat          # where known: encloses the computed value itself
+        self._e = None
 
     @property
     def linear(self) -> np.ndarray:
-        """Bound of |Σ L[k] ε_k|."""
-        return up_sum(0.0, *(upm(c.mag(), self.size[k]) for k, c in self.L.items()))
+        """Bound of |Σ L[k] ε_k|: the products and their sum in floats, a
+        margin of (n + 2) 2^-52 relative and n subnormals covering their
+        roundings; exactly 0 where every term is."""
+        if not self.L:
+            return np.zeros_like(self.r)
+        lo = np.stack([c.lo for c in self.L.values()])
+        hi = np.stack([c.hi for c in self.L.values()])
+        size = np.stack([self.size[k] for k in self.L])
+        mag = np.maximum(np.abs(lo), np.abs(hi))
+        total = np.where(mag == 0, 0.0, mag * size).sum(0)
+        n = len(self.L)
+        return np.where(total == 0, 0.0, up(total * (1 + (n + 2) * 2.0 ** -52) + n * TINY))
 
     @property
     def e(self) -> np.ndarray:
         """Bound of |computed - exact|."""
-        return up_sum(self.linear, self.r)
+        if self._e is None:
+            self._e = up_sum(self.linear, self.r)
+        return self._e
 
     @property
     def wide(self) -> D:
@@ -327,6 +340,12 @@ class Analysis:
             r = up_sum(upm(slope.mag(), v.r), upm(v.e, 0.5 * v.e))
             pre = v.wide.sin() if name == "sin" else v.wide.cos()
             return self.rounded(v.scaled(slope, x, r), LIBM[name], pre)
+        if name == "atan":
+            # atan(x̂) - atan(x) = a/(1 + x²) + f''(ξ) a²/2, |f''| <= 3√3/8 < 1
+            one = I.point(1.0, len(live))
+            slope = one / (one + v.x.x * v.x.x)
+            r = up_sum(upm(slope.mag(), v.r), upm(v.e, 0.5 * v.e))
+            return self.rounded(v.scaled(slope, v.x.atan(), r), LIBM[name], v.wide.atan())
         if name == "atan2":
             y, x = args
             yw, xw = y.wide, x.wide
@@ -810,8 +829,9 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
 
 # ------------------------------------------------- the code against the math
 def _rational(v, template: D) -> D:
-    """A SymPy number as a D: its float's ends, outward where it is not one."""
-    f = float(v)
+    """A SymPy number (a rational, or a constant such as pi/2) as a D: its
+    float's ends, outward where it is not one."""
+    f = float(v) if v.is_Rational else float(v.evalf(40))
     exact = sp.Rational(f) == v
     lo, hi = (f, f) if exact else (float(down(f)), float(up(f)))
     n = len(template.x.lo)
@@ -823,7 +843,7 @@ def _math(e, env: dict, template: D) -> D:
     """A SymPy expression of the declaration's math, exactly, over the boxes."""
     if e.is_Symbol:
         return env[e.name]
-    if e.is_Number:
+    if e.is_number:
         return _rational(e, template)
     args = [_math(a, env, template) for a in e.args]
     if isinstance(e, sp.Add):
@@ -851,6 +871,8 @@ def _math(e, env: dict, template: D) -> D:
         return args[0].sin()
     if isinstance(e, sp.cos):
         return args[0].cos()
+    if isinstance(e, sp.atan):
+        return args[0].atan()
     if isinstance(e, (sp.Max, sp.Min)) and len(args) == 2:
         return args[0].pick(args[1], isinstance(e, sp.Max))
     raise Unproved(f"the math holds what the comparison with it does not follow: {e.func}")
@@ -881,9 +903,9 @@ def _sympy(node: Node, known: dict, approx: dict | None = None, single: bool = F
         return {"+": x + y, "-": x - y, "*": x * y, "/": x / y}[op]
     if op == "call":
         name = node.text[:-1] if node.text.endswith("f") and node.text[:-1] in (
-            "sqrt", "sin", "cos", "atan2", "fabs", "copysign") else node.text
+            "sqrt", "sin", "cos", "atan", "atan2", "fabs", "copysign") else node.text
         args = [go(x) for x in a]
-        return {"sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos, "atan2": sp.atan2,
+        return {"sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos, "atan": sp.atan, "atan2": sp.atan2,
                 "fabs": sp.Abs, "copysign": copysign}[name](*args)
     if op == "?:":
         cond, then, other = a
@@ -1027,13 +1049,32 @@ class Domain:
     box: tuple[tuple[float, float], ...]
     make: object
     invariants: tuple = ()      # (polynomial of the entries, (lo, hi) of its exact value)
+    polar: tuple = ()           # hyperspherical coordinates: (index of the length or -1,
+                                # index of the first angle, number of angles)
+
+    def widths(self, lo, hi):
+        """The boxes' extents in the inputs' units: an angle's width times the
+        largest length it turns, r sin φ_1 ... sin φ_(k-1) for the k-th angle
+        (at |w| = 20 a rotation vector's direction moves w twenty times as
+        far as its length does)."""
+        w = hi - lo
+        for r, first, count in self.polar:
+            arm = np.maximum(np.abs(hi[:, r]), 1.0) if r >= 0 else np.ones(len(lo))
+            for i in range(first, first + count):
+                w[:, i] = w[:, i] * arm
+                a, b = lo[:, i], hi[:, i]
+                peak = np.where((a <= math.pi / 2) & (b >= math.pi / 2), 1.0,
+                                np.maximum(np.abs(np.sin(a)), np.abs(np.sin(b))))
+                arm = arm * peak
+        return w
 
 
-def _grid(box, count: int):
-    """The box cut into at most `count` boxes, the widest parameter halved
-    first: (lo, hi), each (N, P)."""
+def _grid(domain: Domain, count: int):
+    """The domain's box cut into at most `count` boxes, the widest parameter
+    (Domain.widths) cut first: (lo, hi), each (N, P)."""
+    box = domain.box
     cuts = [1] * len(box)
-    width = [hi - lo for lo, hi in box]
+    width = domain.widths(np.array([[b[0] for b in box]]), np.array([[b[1] for b in box]]))[0]
     while True:
         k = max(range(len(box)), key=lambda i: width[i] / cuts[i])
         if math.prod(cuts) * (cuts[k] + 1) // cuts[k] > count:
@@ -1053,9 +1094,15 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
     boxes left unbounded; and the reasons.  In batches of boxes (memory).
     With `f`, the bound is of the error against f's declared math: the
     rounding error plus the difference of the code's exact value from it."""
+    known = facts(program, domain.invariants)
+    with np.errstate(all="ignore"):                 # inf and NaN are checked for
+        return _evaluate(program, domain, precision, lo, hi, batch, f, known)
+
+
+def _evaluate(program, domain, precision, lo, hi, batch, f, known):
     result: dict = {}
     reasons: list[str] = []
-    known = facts(program, domain.invariants)
+    status = f is not None and f.returns is not None and f.returns.ctype == "int"
     for start in range(0, len(lo), batch):
         params = parameters(lo[start:start + batch], hi[start:start + batch])
         inputs = domain.make(params)
@@ -1064,6 +1111,8 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
         apart = {} if f is None else method_error(f, precision, program, inputs)
         part: dict = {}
         for target, v in out.items():
+            if target == "return" and status:          # a status: an int, no rounding
+                continue
             name = target.lstrip("*").split("[")[0]
             e = v.e if f is None else up_sum(v.e, apart[target])
             e = np.where(bad | np.isnan(e), np.inf, e)
@@ -1075,19 +1124,23 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
           budget: int = 50_000, rounds: int = 400, notes: list | None = None,
-          f=None) -> dict:
+          f=None, target: float = 0.0, more: int = 0) -> dict:
     """{output name: the largest |error| of its entries} over the domain.
     The domain's box is cut into `start` boxes; then, round after
     round, the boxes whose bound is within 10% of the largest (for some
-    output) are halved along their widest parameter, until the largest
-    bounds have not fallen by 1% in twice as many rounds as there are
-    parameters (each halved once), or `budget` boxes have been evaluated.
-    Every box's bound holds for every input in it."""
-    lo, hi = _grid(domain.box, start)
+    output) are halved along their widest parameter (Domain.widths), until
+    the largest bounds have not fallen by 1% in twice as many rounds as
+    there are parameters (each halved once), or `budget` boxes have been
+    evaluated; past `budget`, up to `more` boxes while a bound is above
+    `target` but within 100 times it, up to 3 `budget` while one is
+    unbounded.  Every box's bound holds for every input in it."""
+    lo, hi = _grid(domain, start)
     got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
     spent, best, stale = len(lo), None, 0
     for _ in range(rounds):
         worst = {k: float(v.max()) for k, v in got.items()}
+        if all(e == 0 for e in worst.values()):          # exact everywhere
+            break
         if best is not None and all(worst[k] >= 0.99 * best[k] and math.isfinite(worst[k])
                                     for k in worst):
             stale += 1
@@ -1098,7 +1151,10 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         split = np.zeros(len(lo), bool)
         for k, v in got.items():
             split |= v >= 0.9 * worst[k]
-        room = (budget - spent) // 2
+        top = max(worst.values())
+        limit = budget if top <= target else more if top <= 100 * target else \
+            min(more, 3 * budget) if top == math.inf else budget
+        room = (limit - spent) // 2
         if room <= 0:
             break
         if split.sum() > room:                 # the worst `room` of them
@@ -1107,11 +1163,12 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
             split = np.zeros(len(lo), bool)
             split[np.argsort(-score, kind="stable")[:room]] = True
         slo, shi = lo[split], hi[split]
-        axis = np.argmax(shi - slo, axis=1)
-        mid = (slo[np.arange(len(slo)), axis] + shi[np.arange(len(slo)), axis]) / 2
+        rows = np.arange(len(slo))
+        axis = np.argmax(domain.widths(slo, shi), axis=1)
+        mid = (slo[rows, axis] + shi[rows, axis]) / 2
         left_hi, right_lo = shi.copy(), slo.copy()
-        left_hi[np.arange(len(slo)), axis] = mid
-        right_lo[np.arange(len(slo)), axis] = mid
+        left_hi[rows, axis] = mid
+        right_lo[rows, axis] = mid
         nlo, nhi = np.concatenate([slo, right_lo]), np.concatenate([left_hi, shi])
         new, why = evaluate(program, domain, precision, nlo, nhi, f=f)
         reasons += why
@@ -1122,8 +1179,8 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     if not all(math.isfinite(e) for e in result.values()):
         raise Unproved("; ".join(sorted(set(reasons) - {SIGN_OPEN}))[:2000])
     if notes is not None and SIGN_OPEN in reasons:
-        notes.append("up to the sign of the result where it is a choice (q or -q at a "
-                     "rotation by pi)")
+        notes.append("up to the sign of the result where it is a choice (q or -q, w or -w, "
+                     "at a rotation by pi)")
     return result
 
 
@@ -1180,16 +1237,18 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     entries up to `scale`."""
     slack = 4 * UNIT[precision]
     angle = ANGLE_OF.get(f.name, ANGLE)
-    box, parts = [], []
+    box, parts, polar = [], [], []
     for a in f.inputs:
         parts.append((a, len(box)))
         if a.manifold in ("quat", "so3", "se3"):
+            polar.append((-1, len(box), 3))
             box += SPHERE
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
         elif _tangent(a):
             box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, math.pi),
                                                      (0.0, 2 * math.pi)]
+            polar.append((len(box) - 3, len(box) - 2, 2))
         else:
             box += [(-scale, scale)] * a.size
 
@@ -1226,7 +1285,7 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols())
             invariants[sp.expand(norm2)] = (float(down((1 - slack) ** 2)),
                                             float(up((1 + slack) ** 2)))
-    return Domain(words, tuple(box), make, tuple(invariants.items()))
+    return Domain(words, tuple(box), make, tuple(invariants.items()), tuple(polar))
 
 
 # ------------------------------------------------------------- the catalogue
@@ -1280,13 +1339,42 @@ def stale(views) -> list[str]:
             if known.get(_key(view.name, v)) != fingerprint(v)]
 
 
-WORK = 1_600_000     # boxes times operations, per function and precision (make bounds' time)
+# Boxes times their cost (_cost), per function and precision (make bounds'
+# time): WORK, and up to MORE while a bound is above the accuracy budget (TARGET).
+WORK, MORE, BOXES = 16_000_000, 120_000_000, 20_000
+TARGET = {"double": 1e-14, "float": 2e-6}
+LOOSE = 1e5          # a bound above this many u is not stated (the analysis has lost the thread)
 
 
-def _budget(program) -> int:
-    """Boxes to evaluate: WORK over the program's operations, 1000 to 24000."""
-    size = sum(len(list(st.expr.nodes())) for st in program if st.expr is not None)
-    return int(min(24_000, max(1_000, WORK // max(size, 1))))
+def _cost(program) -> int:
+    """The work of one box: every operation carries the rounding errors of
+    the operations below it (its cone), and each costs about the same."""
+    cones: dict = {}
+    total = count = 0
+
+    def visit(n: Node) -> int:
+        nonlocal total, count
+        if n.op in ("var", "num"):
+            return cones.get(n.text, 0) if n.op == "var" else 0
+        cone = 0
+        for a in n.args:
+            cone |= visit(a)
+        total += 1 + bin(cone).count("1")
+        if n.op in ("+", "-", "*", "/", "call"):
+            cone |= 1 << count
+            count += 1
+        return cone
+    for st in program:
+        if st.expr is not None:
+            cone = visit(st.expr)
+            if st.target:
+                cones[st.target] = cones.get(st.target, 0) | cone
+    return max(total, 1)
+
+
+def _budget(program, work: int = WORK) -> int:
+    """Boxes to evaluate: `work` over the cost of a box, 1000 to BOXES."""
+    return int(min(BOXES * work // WORK, max(1_000, work // _cost(program))))
 
 
 def of_function(f, precision: str, variant) -> dict:
@@ -1296,14 +1384,15 @@ def of_function(f, precision: str, variant) -> dict:
     d = domain(f, precision)
     notes: list = []
     try:
+        _differences(f, precision, program)       # the symbolic part first: it may fail
         budget = _budget(program)
         got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
-                    notes=notes, f=f)
+                    notes=notes, f=f, target=TARGET[precision], more=_budget(program, MORE))
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     except ValueError as e:                       # truncation.py: a closed form it cannot expand
         return {"unproved": f"a polynomial's truncation not bounded: {e}"[:300]}
-    if max(got.values()) > 1e4 * UNIT[precision]:
+    if max(got.values()) > LOOSE * UNIT[precision]:
         worst = max(got.values())
         return {"unproved": f"the bound found, {worst:.2g} ({worst / UNIT[precision]:.2g} u), "
                             f"is too loose to state: switch points or sign choices the "
@@ -1332,7 +1421,10 @@ def main() -> None:
     import time
     from .catalogue import functions
     start = time.time()
-    names = [f.name for f in functions()]
+    from .codegen import c
+    # the costliest first, so that the two workers finish together
+    cost = {f.name: _cost(c.view(f, "rbm_").variants[0].program) for f in functions()}
+    names = sorted(cost, key=lambda n: -cost[n])
     with multiprocessing.Pool(2) as pool:
         results = pool.map(_one, names, chunksize=1)
     bounds_, code = {}, {}

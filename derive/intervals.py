@@ -2,9 +2,10 @@
 analysis (bounds.py).
 
 An `I` holds one interval per box, [lo, hi], as two float64 arrays.  Every
-result is rounded outward by one ulp (numpy's + − × / and sqrt are correctly
-rounded, so the true result is inside); sin, cos and atan2 by four ulps plus
-the smallest subnormal, beyond the error of any libm numpy uses.  So every
+result is rounded outward by one or two ulps (numpy's + − × / and sqrt are
+correctly rounded, so the true result is inside); sin, cos, atan and atan2
+by four ulps plus the smallest subnormal, beyond the error of any libm
+numpy uses.  So every
 enclosure is rigorous.  A `D` adds what plain intervals lose, the
 dependencies: the value at the box's centre and the gradient in the box's
 parameters, from which the centred form c + g (p − centre) encloses the
@@ -19,18 +20,30 @@ TINY = np.nextafter(0.0, 1.0)
 PI_HI = np.nextafter(np.pi, 4)                 # above pi
 
 
-def down(x):
-    return np.nextafter(x, -INF)
+_EPS = 2.0 ** -52
 
 
 def up(x):
-    return np.nextafter(x, INF)
+    """A float above x: x + |x| 2^-52 is at least one ulp above, and the
+    smallest subnormal covers 0 (a quarter of numpy's nextafter's time).
+    Callers ignore numpy's floating-point warnings (bounds.evaluate)."""
+    return np.fmax(x, x + (np.abs(x) * _EPS + TINY))     # fmax: -inf stays
 
 
-def _two_sum_error(a, b, s):
-    """a + b - s exactly (Knuth's TwoSum), s = fl(a + b)."""
-    bb = s - a
-    return (a - (s - bb)) + (b - bb)
+def down(x):
+    return -up(-np.asarray(x, float))
+
+
+def _above(x):
+    """As up, but 0 stays 0: for the ends of a sum or product of floats,
+    which is 0 only where it is exactly 0 (a factor is 0; underflow to 0 is
+    left aside, as everywhere here)."""
+    a = np.abs(x)
+    return np.fmax(x, x + (a * _EPS + np.minimum(a, TINY)))
+
+
+def _below(x):
+    return -_above(-x)
 
 
 _SPLIT = 134217729.0                     # 2^27 + 1: Veltkamp's splitting
@@ -76,10 +89,7 @@ class I:
         return I(v, v)
 
     def __add__(self, o: "I") -> "I":
-        with np.errstate(invalid="ignore", over="ignore"):
-            lo, hi = self.lo + o.lo, self.hi + o.hi
-            return I(_directed(lo, _two_sum_error(self.lo, o.lo, lo))[0],
-                     _directed(hi, _two_sum_error(self.hi, o.hi, hi))[1])
+        return I(_below(self.lo + o.lo), _above(self.hi + o.hi))
 
     def __neg__(self) -> "I":
         return I(-self.hi, -self.lo)
@@ -88,6 +98,17 @@ class I:
         return self + (-o)
 
     def __mul__(self, o: "I") -> "I":
+        """The corners' products, one ulp out; where one is 0 × inf, the
+        careful way (_product)."""
+        a, b = self.lo * o.lo, self.lo * o.hi
+        c, d = self.hi * o.lo, self.hi * o.hi
+        lo = np.minimum(np.minimum(a, b), np.minimum(c, d))
+        hi = np.maximum(np.maximum(a, b), np.maximum(c, d))
+        if np.isnan(lo).any() or np.isnan(hi).any():
+            return self._product(o)
+        return I(_below(lo), _above(hi))
+
+    def _product(self, o: "I") -> "I":
         lows, highs = [], []
         with np.errstate(invalid="ignore", over="ignore"):
             for a in (self.lo, self.hi):
@@ -163,6 +184,10 @@ class I:
                 lo = np.where(holds, -1.0, lo)
         return I(np.maximum(lo, -1.0), np.minimum(hi, 1.0))
 
+    def atan(self) -> "I":
+        """Increasing: the ends' values, four ulps out."""
+        return I(*_widen(np.arctan(self.lo), np.arctan(self.hi), 4))
+
     @staticmethod
     def atan2(y: "I", x: "I") -> "I":
         """The angles of the box y × x: at its corners where the box misses
@@ -180,8 +205,9 @@ class D:
     __slots__ = ("x", "c", "g", "h")
 
     def __init__(self, x: I, c: I, g, h):
-        if g is not None:
-            spread = up_sum(*(up(gi.mag() * hi) for gi, hi in zip(g, h)))
+        if g is not None:                    # the centred form: c + [-1, 1] Σ |g_i| h_i
+            spread = sum(gi.mag() * hi for gi, hi in zip(g, h))
+            spread = up(spread * (1 + (len(h) + 2) * _EPS) + len(h) * TINY)
             x = x.intersect(I(down(c.lo - spread), up(c.hi + spread)))
         self.x, self.c, self.g, self.h = x, c, g, h
 
@@ -251,6 +277,10 @@ class D:
                  for a in self.g]
         return D(x.abs(), self.c.abs(), g, self.h)
 
+    def atan(self) -> "D":
+        one = I.point(1.0, len(self.x.lo))
+        return self.chain(self.x.atan(), self.c.atan(), one / (one + self.x * self.x))
+
     @staticmethod
     def atan2(y: "D", x: "D") -> "D":
         r2 = y.x * y.x + x.x * x.x
@@ -284,8 +314,7 @@ class D:
 
 def upm(a, b):
     """a b rounded up, a, b >= 0; exactly 0 where a factor is 0."""
-    with np.errstate(invalid="ignore"):
-        return np.where((a == 0) | (b == 0), 0.0, up(a * b))
+    return np.where((a == 0) | (b == 0), 0.0, up(a * b))
 
 
 def up_sum(*terms):

@@ -59,6 +59,53 @@ def test_the_tree_is_c_evaluation_order(text, tree):
     assert str(node) == text                  # and it prints back
 
 
+def _floats(n: int, rng) -> np.ndarray:
+    """Floats of every size and sign: normal, subnormal, 0, ±inf, powers of 2."""
+    x = rng.standard_normal(n) * 2.0 ** rng.integers(-1074, 1000, n)
+    edges = [0.0, -0.0, np.inf, -np.inf, 5e-324, -5e-324, 2.0 ** -1022, -(2.0 ** -1022),
+             1.0, -1.0, 2.0, 0.75, np.finfo(float).max, -np.finfo(float).max]
+    return np.concatenate([x, edges])
+
+
+def test_outward_rounding_is_outward():
+    """intervals.up and down (x + |x| 2^-52 + a subnormal, not nextafter):
+    never below (above) the next float, and at most two floats away (three
+    near the subnormals, where the added subnormal is an ulp)."""
+    x = _floats(200_000, np.random.default_rng(3))
+    with np.errstate(all="ignore"):
+        u, d = intervals.up(x), intervals.down(x)
+        nxt, prv = np.nextafter(x, np.inf), np.nextafter(x, -np.inf)
+    finite = np.isfinite(x)
+    assert np.all((u >= nxt)[finite]) and np.all((d <= prv)[finite])
+    two = np.nextafter(nxt, np.inf)
+    assert np.all((u <= np.where(np.abs(x) < 2.0 ** -1000, np.nextafter(two, np.inf), two))[finite])
+    assert u[x == np.inf].tolist() == [np.inf] and d[x == -np.inf].tolist() == [-np.inf]
+
+
+def test_interval_products_and_sums_enclose_the_exact_ones():
+    """I's * and + against exact rational arithmetic, on intervals with ends
+    of every size (the fast corners-and-one-ulp way and the careful one)."""
+    from fractions import Fraction
+    rng = np.random.default_rng(5)
+    ends = _floats(3000, rng)
+    ends = ends[np.isfinite(ends) & (np.abs(ends) < 1e150) & (np.abs(ends) > 1e-150)]
+    ends = np.concatenate([ends, [0.0, 0.0, 1.0, -1.0]])
+    a, b = rng.choice(ends, (2, 4000))
+    c, d = rng.choice(ends, (2, 4000))
+    x = intervals.I(np.minimum(a, b), np.maximum(a, b))
+    y = intervals.I(np.minimum(c, d), np.maximum(c, d))
+    with np.errstate(all="ignore"):
+        p, s = x * y, x + y
+    for i in range(len(a)):
+        corners = [Fraction(float(u)) * Fraction(float(v)) for u in (a[i], b[i])
+                   for v in (c[i], d[i])]
+        assert Fraction(float(p.lo[i])) <= min(corners) and max(corners) <= Fraction(float(p.hi[i]))
+        assert Fraction(float(s.lo[i])) <= Fraction(float(x.lo[i])) + Fraction(float(y.lo[i]))
+        assert Fraction(float(x.hi[i])) + Fraction(float(y.hi[i])) <= Fraction(float(s.hi[i]))
+        if min(corners) == max(corners) == 0:
+            assert p.lo[i] == p.hi[i] == 0            # an exact 0 stays 0
+
+
 def _split(f, flat):
     """{output name (or "return"): its entries} of a flat list in the C wrapper's order."""
     parts = [(a.name, a.size) for a in f.outputs if a.passing != "return"]

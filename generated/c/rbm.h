@@ -96,13 +96,13 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 4.2e-14 (381.0 u); for |w| <= 20
+ *   proved error bound (make bounds): R 9.9e-15 (89.0 u); for |w| <= 20
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 2e-05 (340.6 u); for |w| <= 20
+ *   proved error bound (make bounds): R 4.4e-06 (73.5 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -131,6 +131,9 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   proved error bound (make bounds): w 4.9e-14 (436.8 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  *
  * rbm_so3_log_f (float):
  *   49 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
@@ -138,6 +141,9 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   proved error bound (make bounds): w 0.00052 (8740.9 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -237,11 +243,15 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): Rn 9.2e-14 (831.4 u); for R a rotation (to 4e-16
+ *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): Rn 4.4e-05 (746.6 u); for R a rotation (to 2e-07
+ *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
@@ -388,13 +398,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -417,13 +427,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -450,14 +460,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -483,14 +493,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -518,11 +528,15 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J_R 6.5e-14 (589.1 u), J_w 2.2e-14 (194.6 u); for R
+ *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J_R 3.2e-05 (538.5 u), J_w 1.1e-05 (182.9 u); for R
+ *     a rotation (to 2e-07 relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9]);
@@ -626,7 +640,7 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 1.6e-15 (14.1 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 1.5e-15 (14.0 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
@@ -679,18 +693,18 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 8.8e-16 (8.0 u); for R a rotation (to 4e-16
- *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
- *     by pi)
+ *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  *
  * rbm_rot_to_quat_f (float):
  *   16 operations after CSE: R22 < 0 / x: R00 > R11
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 4.7e-07 (8.0 u); for R a rotation (to 2e-07
- *     relative); up to the sign of the result where it is a choice (q or -q at a rotation
- *     by pi)
+ *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_rot_to_quat(const double R[9], double q[4]);
@@ -766,12 +780,12 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act (double):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 7e-15 (63.1 u); for q a unit quaternion (to 4e-16
- *     relative), |p_i| <= 1
+ *   proved error bound (make bounds): v 6.2e-15 (55.4 u); for q a unit quaternion (to
+ *     4e-16 relative), |p_i| <= 1
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 3.8e-06 (63.1 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.2e-06 (37.4 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -800,10 +814,14 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
+ *   proved error bound (make bounds): qn 5.6e-16 (5.0 u); for q a unit quaternion (to
+ *     4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
+ *   proved error bound (make bounds): qn 3e-07 (5.0 u); for q a unit quaternion (to 2e-07
+ *     relative)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_quat_normalize(const double q[4], double qn[4]);
@@ -832,13 +850,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 3e-15 (26.8 u); for |w| <= 20
+ *   proved error bound (make bounds): q 2.7e-15 (24.3 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 1.5e-06 (26.0 u); for |w| <= 20
+ *   proved error bound (make bounds): q 1.5e-06 (24.3 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -876,12 +894,18 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
+ *   proved error bound (make bounds): w 2.3e-15 (20.9 u); for q a unit quaternion (to
+ *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
+ *     -w, at a rotation by pi)
  *
  * rbm_quat_log_f (float):
  *   9 operations after CSE: q = 0 or NaN: w = 0 (or NaN)
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
+ *   proved error bound (make bounds): w 1.3e-06 (21.0 u); for q a unit quaternion (to
+ *     2e-07 relative); up to the sign of the result where it is a choice (q or -q, w or
+ *     -w, at a rotation by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_log(const double q[4], double w[3]);
@@ -959,11 +983,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 7.8e-16 (7.0 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 8.5e-16 (7.6 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.2e-07 (7.0 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.5e-07 (7.6 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -1130,7 +1154,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1251,7 +1275,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1372,7 +1396,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1493,7 +1517,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1614,7 +1638,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1735,7 +1759,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2861,13 +2885,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 4e-13 (3584.9 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.8e-14 (161.2 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 0.00021 (3590.3 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 8.5e-06 (142.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -2940,11 +2964,15 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Tn 1e-13 (927.7 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Tn 5.2e-05 (872.4 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16]);
@@ -3128,11 +3156,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 1.4e-12 (12970.4 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -3155,11 +3185,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 1.4e-12 (12970.4 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -3250,11 +3282,17 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 5.8e-12 (52151.7 u), J_xi 3.5e-12 (31525.2 u);
+ *     for T a rigid transform (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w|
+ *     <= 20
  *
  * rbm_se3_plus_jac_f (float):
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 0.0031 (52177.1 u), J_xi 0.0019 (31541.2 u); for
+ *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
+ *     20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], double J_xi[36]);
@@ -3672,11 +3710,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 1.8e-15 (16.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 2.4e-15 (22.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 9.5e-07 (16.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 1.3e-06 (22.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -3696,11 +3734,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 1.3e-15 (12.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 7.2e-07 (12.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
@@ -3752,12 +3790,12 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 2.8e-16 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 1.5e-07 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3897,12 +3935,12 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 2.1e-15 (19.3 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 2.5e-15 (22.7 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 1.1e-06 (19.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 1.3e-06 (22.6 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3998,12 +4036,12 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 6.1e-16 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 1e-15 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 3.3e-07 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 5.4e-07 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

@@ -44,7 +44,7 @@ extern "C" {
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -165,7 +165,7 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -286,7 +286,7 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -407,7 +407,7 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -528,7 +528,7 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -649,7 +649,7 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.4 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms

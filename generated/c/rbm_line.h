@@ -336,11 +336,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 1.8e-15 (16.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 2.4e-15 (22.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 9.5e-07 (16.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 1.3e-06 (22.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -360,11 +360,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 1.3e-15 (12.0 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 7.2e-07 (12.0 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);

@@ -69,12 +69,12 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 2.8e-16 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 1.5e-07 (2.5 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -214,12 +214,12 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 2.1e-15 (19.3 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 2.5e-15 (22.7 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 1.1e-06 (19.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 1.3e-06 (22.6 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -315,12 +315,12 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 6.1e-16 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 1e-15 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 3.3e-07 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 5.4e-07 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

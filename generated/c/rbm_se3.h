@@ -323,13 +323,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 4e-13 (3584.9 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.8e-14 (161.2 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 0.00021 (3590.3 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 8.5e-06 (142.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -402,11 +402,15 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Tn 1e-13 (927.7 u); for T a rigid transform
+ *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Tn 5.2e-05 (872.4 u); for T a rigid transform
+ *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_plus(const double T[16], const double xi[6], double Tn[16]);
@@ -590,11 +594,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 1.4e-12 (12970.4 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -617,11 +623,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 1.4e-12 (12970.4 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -712,11 +720,17 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 5.8e-12 (52151.7 u), J_xi 3.5e-12 (31525.2 u);
+ *     for T a rigid transform (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w|
+ *     <= 20
  *
  * rbm_se3_plus_jac_f (float):
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 0.0031 (52177.1 u), J_xi 0.0019 (31541.2 u); for
+ *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
+ *     20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_plus_jac(const double T[16], const double xi[6], double J_T[36], double J_xi[36]);

@@ -92,13 +92,13 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 4.2e-14 (381.0 u); for |w| <= 20
+ *   proved error bound (make bounds): R 9.9e-15 (89.0 u); for |w| <= 20
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 2e-05 (340.6 u); for |w| <= 20
+ *   proved error bound (make bounds): R 4.4e-06 (73.5 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -127,6 +127,9 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   proved error bound (make bounds): w 4.9e-14 (436.8 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  *
  * rbm_so3_log_f (float):
  *   49 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
@@ -134,6 +137,9 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *   proved error bound (make bounds): w 0.00052 (8740.9 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_log(const double R[9], double w[3]);
@@ -233,11 +239,15 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): Rn 9.2e-14 (831.4 u); for R a rotation (to 4e-16
+ *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
+ *   proved error bound (make bounds): Rn 4.4e-05 (746.6 u); for R a rotation (to 2e-07
+ *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus(const double R[9], const double w[3], double Rn[9]);
@@ -384,13 +394,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -413,13 +423,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 9.1e-15 (81.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 4.1e-06 (68.6 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -446,14 +456,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -479,14 +489,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.5e-14 (132.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.5 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -514,11 +524,15 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J_R 6.5e-14 (589.1 u), J_w 2.2e-14 (194.6 u); for R
+ *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): J_R 3.2e-05 (538.5 u), J_w 1.1e-05 (182.9 u); for R
+ *     a rotation (to 2e-07 relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_plus_jac(const double R[9], const double w[3], double J_R[9], double J_w[9]);
