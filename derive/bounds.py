@@ -80,6 +80,10 @@ LIBM_TEXT = ("sqrt correctly rounded; sin and cos within 1 ulp, atan and atan2 w
 
 
 SIGN_OPEN = "a sign left open"          # a reason that is not a failure: see Analysis.signs
+TURN_OPEN = "an angle left open by 2 pi"  # nor this: see Analysis.turns
+NOTES = {SIGN_OPEN: "up to the sign of the result where it is a choice (q or -q, w or -w, "
+                    "at a rotation by pi)",
+         TURN_OPEN: "angles modulo 2 pi (at +-pi either may be returned)"}
 
 
 class Unproved(Exception):
@@ -189,6 +193,7 @@ class Analysis:
         self.size: dict = {}                 # operation number -> its |δ| bound
         self.facts: dict = {}                # let name -> (lo, hi) its exact value is in
         self.signs = False                   # a sign choice (copysign) left open somewhere
+        self.turns = False                   # an atan2 that may return π for -π, or -π for π
         self.approx: dict = {}               # id(node) -> (Approximation, variable, squared)
         self.series = frozenset()            # chains of one function (approximating)
         self.literal = False                 # inside a polynomial: literals as written
@@ -352,6 +357,10 @@ class Analysis:
             r2 = y.x.x * y.x.x + x.x.x * x.x.x
             r2w = yw.x.low() ** 2 + xw.x.low() ** 2
             self.fail((r2w <= 0) | (r2.lo <= 0), f"atan2 of an enclosure of (0, 0): {n}", live)
+            # across its cut (y = 0, x < 0) atan2 jumps by 2π: where y's sign is
+            # not certain there, the bound is of the angle modulo 2π
+            if ((xw.x.lo < 0) & (yw.x.lo < 0) & (yw.x.hi > 0) & (y.e > 0) & live).any():
+                self.turns = True
             # dθ = (x dy - y dx) / (x² + y²); the second derivatives are at most 1/(x² + y²)
             fy, fx = x.x.x / r2, -(y.x.x / r2)
             L = {k: c * fy for k, c in y.L.items()}
@@ -824,7 +833,7 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     live = np.ones(len(template.x.lo), bool)
     a.block(_nest(program), env, live)
     out = {k: v for k, v in env.items() if "[" in k or k.startswith("*") or k == "return"}
-    return out, a.bad, a.reasons + ([SIGN_OPEN] if a.signs else [])
+    return out, a.bad, a.reasons + [SIGN_OPEN] * a.signs + [TURN_OPEN] * a.turns
 
 
 # ------------------------------------------------- the code against the math
@@ -1177,10 +1186,9 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         got = {k: np.concatenate([v[~split], new[k]]) for k, v in got.items()}
     result = {k: float(v.max()) for k, v in got.items()}
     if not all(math.isfinite(e) for e in result.values()):
-        raise Unproved("; ".join(sorted(set(reasons) - {SIGN_OPEN}))[:2000])
-    if notes is not None and SIGN_OPEN in reasons:
-        notes.append("up to the sign of the result where it is a choice (q or -q, w or -w, "
-                     "at a rotation by pi)")
+        raise Unproved("; ".join(sorted(set(reasons) - set(NOTES)))[:2000])
+    if notes is not None:
+        notes += [text for reason, text in NOTES.items() if reason in reasons]
     return result
 
 
@@ -1224,6 +1232,57 @@ def _rotation_vector(theta: D, a: D, b: D) -> list[D]:
     return [theta * a.cos(), theta * sa * b.cos(), theta * sa * b.sin()]
 
 
+def _axis_rotation(axis: str, angle: D) -> list[D]:
+    c, s, zero, one = angle.cos(), angle.sin(), angle.const(0.0), angle.const(1.0)
+    return {"x": [one, zero, zero, zero, c, -s, zero, s, c],
+            "y": [c, zero, s, zero, one, zero, -s, zero, c],
+            "z": [c, -s, zero, s, c, zero, zero, zero, one]}[axis]
+
+
+def _euler(seq: str, angles: list[D]) -> list[D]:
+    """R = R_seq[0](a0) R_seq[1](a1) R_seq[2](a2), row-major."""
+    R = _axis_rotation(seq[0], angles[0])
+    for axis, a in zip(seq[1:], angles[1:]):
+        B = _axis_rotation(axis, a)
+        R = [R[3 * i] * B[j] + R[3 * i + 1] * B[3 + j] + R[3 * i + 2] * B[6 + j]
+             for i in range(3) for j in range(3)]
+    return R
+
+
+# The conversions to Euler angles: rotations this far from gimbal lock (the
+# middle angle), where the angles are continuous in R (at the lock they are not).
+LOCK = 0.1
+
+
+def _euler_domain(f, seq: str, slack: float) -> Domain:
+    proper = seq[0] == seq[2]
+    middle = (LOCK, math.pi - LOCK) if proper else (-math.pi / 2 + LOCK, math.pi / 2 - LOCK)
+
+    def make(p):
+        return {f.inputs[0].name: _rounded(_euler(seq, p), slack)}
+    words = (f"R = R_{seq[0]}(a0) R_{seq[1]}(a1) R_{seq[2]}(a2) (to {slack:.1g} relative), "
+             f"|a0|, |a2| <= pi, {middle[0]:.4g} <= a1 <= {middle[1]:.4g} "
+             f"({LOCK:g} from gimbal lock)")
+    return Domain(words, ((-math.pi, math.pi), middle, (-math.pi, math.pi)), make)
+
+
+# A line's direction (and a screw's axis) this long at least: lines of
+# direction 0 are degenerate, with a documented result (and no bound).
+NONZERO = 0.1
+
+
+DIRECTED = ("line_from_point_dir", "line_closest_point", "line_normalize",
+            "line_point_distance", "line_distance", "line_angle", "line_common_normal",
+            "screw_pitch", "screw_to_line")
+
+
+def _directed(f, a) -> bool:
+    """A line or screw (d, m), or a line's direction d, of the functions
+    that divide by |d|."""
+    return f.name in DIRECTED and (a.size, a.name) in (
+        (6, "L"), (6, "L1"), (6, "L2"), (6, "S"), (3, "d"))
+
+
 def _tangent(a) -> bool:
     """A rotation vector w, or a twist xi = (v, w)."""
     return (a.name, a.size) in (("w", 3), ("xi", 6)) and not a.manifold
@@ -1236,6 +1295,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     translation of entries up to `scale`; other vectors and matrices with
     entries up to `scale`."""
     slack = 4 * UNIT[precision]
+    euler = re.fullmatch(r"rot_to_euler_([xyz]{3})", f.name)
+    if euler:
+        return _euler_domain(f, euler[1], slack)
     angle = ANGLE_OF.get(f.name, ANGLE)
     box, parts, polar = [], [], []
     for a in f.inputs:
@@ -1249,6 +1311,10 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, math.pi),
                                                      (0.0, 2 * math.pi)]
             polar.append((len(box) - 3, len(box) - 2, 2))
+        elif _directed(f, a):
+            polar.append((len(box), len(box) + 1, 2))
+            box += [(NONZERO * scale, scale), (0.0, math.pi), (0.0, 2 * math.pi)]
+            box += [(-scale, scale)] * (a.size - 3)
         else:
             box += [(-scale, scale)] * a.size
 
@@ -1268,6 +1334,8 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             elif _tangent(a):
                 out[a.name] = list(p[k:k + a.size - 3]) + \
                     _rotation_vector(*p[k + a.size - 3:k + a.size])
+            elif _directed(f, a):
+                out[a.name] = _rotation_vector(*p[k:k + 3]) + list(p[k + 3:k + a.size])
             else:
                 out[a.name] = list(p[k:k + a.size])
         return out
@@ -1278,6 +1346,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
         if a.manifold == "se3" else
         f"|w| <= {angle:.4g}" if _tangent(a) and a.size == 3 else
         f"|v_i| <= {scale:g} and |w| <= {angle:.4g}" if _tangent(a) else
+        (f"{a.name} = (d, m), {NONZERO * scale:g} <= |d| <= {scale:g}, |m_i| <= {scale:g}"
+         if a.size > 3 else f"{NONZERO * scale:g} <= |{a.name}| <= {scale:g}")
+        if _directed(f, a) else
         f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
     invariants = {}
     for a in f.inputs:                                   # |q|² of a unit quaternion

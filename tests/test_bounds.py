@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import re
 import shutil
 import subprocess
@@ -116,9 +117,10 @@ def _split(f, flat):
     return out
 
 
-def _errors(f, precision, clib, domain, points, up_to_sign=()):
+def _errors(f, precision, clib, domain, points, up_to_sign=(), turns=()):
     """Per point of the domain's parameters: {output: the largest |C - oracle|
-    of its entries} (for the outputs in up_to_sign, the smaller over ±)."""
+    of its entries} (for the outputs in up_to_sign, the smaller over ±; for
+    those in turns, angles, modulo 2π)."""
     exact = domain.make(intervals.parameters(points, points))
     fn = clib[(f.name, precision)]
     found = []
@@ -129,7 +131,9 @@ def _errors(f, precision, clib, domain, points, up_to_sign=()):
         out = np.concatenate([np.asarray(x, dtype=float).ravel() for x in
                               (out if isinstance(out, list) else [out])])
         got, want = _split(f, list(out)), _split(f, reference(f.name, inputs))
-        found.append({k: min(max(float(abs(oracle.mp.mpf(float(o)) - s * w))
+        turn = 2 * oracle.mp.pi
+        found.append({k: min(max(min(float(abs(oracle.mp.mpf(float(o)) - s * w + t * turn))
+                                     for t in ((-1, 0, 1) if k in turns else (0,)))
                                  for o, w in zip(got[k], want[k]))
                              for s in ((1, -1) if k in up_to_sign else (1,)))
                       for k in got})
@@ -183,12 +187,30 @@ def test_bound_holds_on_the_domain(name, precision, clib):
     box = np.array(domain.box)
     points = rng.uniform(box[:, 0], box[:, 1], size=(60, len(box)))
     signs = {k for k, v in claimed.items() if "up to the sign" in v["domain"]}
+    turns = {k for k, v in claimed.items() if "modulo 2 pi" in v["domain"]}
     worst = {k: 0.0 for k in claimed}
-    for point, errors in zip(points, _errors(f, precision, clib, domain, points, signs)):
+    for point, errors in zip(points, _errors(f, precision, clib, domain, points, signs, turns)):
         for k, v in claimed.items():
             assert errors[k] <= v["bound"], (name, precision, k, point, errors[k], v["bound"])
             worst[k] = max(worst[k], errors[k])
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_euler_angles_at_their_cut(precision, clib):
+    """rot_to_euler_zyx at angles next to ±π, where atan2 may return π for
+    -π: within its bound modulo 2π (the bound's domain says so), and the
+    gimbal-lock margin's edge."""
+    f = SPECS["rot_to_euler_zyx"]
+    claimed = PROVED[f.name][precision]["a"]
+    assert "modulo 2 pi" in claimed["domain"]
+    domain = bounds.domain(f, precision)
+    near = math.pi - 1e-7
+    middle = domain.box[1][1]
+    points = np.array([[near, 0.3, -near], [-near, -0.3, near], [near, middle, near],
+                       [-near, -middle, -near], [math.pi, 0.0, -math.pi]])
+    for errors in _errors(f, precision, clib, domain, points, turns={"a"}):
+        assert errors["a"] <= claimed["bound"], (precision, errors, claimed["bound"])
 
 
 # --------------------------------------------------- cross-check with Gappa

@@ -1245,10 +1245,16 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
@@ -1366,10 +1372,16 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
@@ -1487,10 +1499,16 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
@@ -1608,10 +1626,16 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
@@ -1729,10 +1753,16 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
@@ -1850,10 +1880,16 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
@@ -1971,10 +2007,16 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
@@ -2092,10 +2134,16 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
@@ -2213,10 +2261,16 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
@@ -2334,10 +2388,16 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
@@ -2455,10 +2515,16 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
@@ -2576,10 +2642,16 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
+ *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
+ *     angles modulo 2 pi (at +-pi either may be returned)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);
@@ -3448,10 +3520,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
+ *   proved error bound (make bounds): L 1.7e-14 (154.0 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
+ *   proved error bound (make bounds): L 9.2e-06 (153.8 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
@@ -3477,10 +3551,14 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
+ *   proved error bound (make bounds): c 9.7e-12 (87459.9 u); for L = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
+ *   proved error bound (make bounds): c 0.0052 (87409.3 u); for L = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_closest_point(const double L[6], double c[3]);
@@ -3763,10 +3841,14 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
+ *   proved error bound (make bounds): k 1e-11 (93674.9 u); for S = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
+ *   proved error bound (make bounds): k 0.0056 (94120.2 u); for S = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_screw_pitch(const double S[6], double *k);

@@ -74,10 +74,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
+ *   proved error bound (make bounds): L 1.7e-14 (154.0 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
+ *   proved error bound (make bounds): L 9.2e-06 (153.8 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
@@ -103,10 +105,14 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
+ *   proved error bound (make bounds): c 9.7e-12 (87459.9 u); for L = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
+ *   proved error bound (make bounds): c 0.0052 (87409.3 u); for L = (d, m), 0.1 <= |d| <=
+ *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_closest_point(const double L[6], double c[3]);
