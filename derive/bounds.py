@@ -1133,7 +1133,7 @@ def _evaluate(program, domain, precision, lo, hi, batch, f, known):
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
           budget: int = 50_000, rounds: int = 400, notes: list | None = None,
-          f=None, target: float = 0.0, more: int = 0) -> dict:
+          f=None, target: float = 0.0, reach: float = 0.0, more: int = 0) -> dict:
     """{output name: the largest |error| of its entries} over the domain.
     The domain's box is cut into `start` boxes; then, round after
     round, the boxes whose bound is within 10% of the largest (for some
@@ -1141,8 +1141,8 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     the largest bounds have not fallen by 1% in twice as many rounds as
     there are parameters (each halved once), or `budget` boxes have been
     evaluated; past `budget`, up to `more` boxes while a bound is above
-    `target` but within 100 times it, up to 3 `budget` while one is
-    unbounded.  Every box's bound holds for every input in it."""
+    `target` but within `reach`, up to 3 `budget` while one is unbounded.
+    Every box's bound holds for every input in it."""
     lo, hi = _grid(domain, start)
     got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
     spent, best, stale = len(lo), None, 0
@@ -1161,7 +1161,7 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
         for k, v in got.items():
             split |= v >= 0.9 * worst[k]
         top = max(worst.values())
-        limit = budget if top <= target else more if top <= 100 * target else \
+        limit = budget if top <= target else more if top <= reach else \
             min(more, 3 * budget) if top == math.inf else budget
         room = (limit - spent) // 2
         if room <= 0:
@@ -1414,6 +1414,7 @@ def stale(views) -> list[str]:
 # time): WORK, and up to MORE while a bound is above the accuracy budget (TARGET).
 WORK, MORE, BOXES = 16_000_000, 120_000_000, 20_000
 TARGET = {"double": 1e-14, "float": 2e-6}
+WITHIN = 1e4         # boxes past the budget for a bound above TARGET, up to this many u
 LOOSE = 1e5          # a bound above this many u is not stated (the analysis has lost the thread)
 
 
@@ -1458,7 +1459,8 @@ def of_function(f, precision: str, variant) -> dict:
         _differences(f, precision, program)       # the symbolic part first: it may fail
         budget = _budget(program)
         got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
-                    notes=notes, f=f, target=TARGET[precision], more=_budget(program, MORE))
+                    notes=notes, f=f, target=TARGET[precision], reach=WITHIN * UNIT[precision],
+                    more=_budget(program, MORE))
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     except ValueError as e:                       # truncation.py: a closed form it cannot expand

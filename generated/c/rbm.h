@@ -141,7 +141,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 0.00052 (8740.9 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): w 2.6e-05 (429.5 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
