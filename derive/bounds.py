@@ -68,7 +68,7 @@ import sympy as sp
 
 from .codegen.program import Node, Stmt
 from .geometry.functions import copysign
-from .intervals import TINY, D, I, down, parameters, up, up_sum, upm
+from .intervals import PI_HI, TINY, D, I, down, parameters, up, up_sum, upm
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
 ETA = {"double": 2.0 ** -1075, "float": 2.0 ** -150}         # half the smallest subnormal
@@ -357,9 +357,11 @@ class Analysis:
             r2 = y.x.x * y.x.x + x.x.x * x.x.x
             r2w = yw.x.low() ** 2 + xw.x.low() ** 2
             self.fail((r2w <= 0) | (r2.lo <= 0), f"atan2 of an enclosure of (0, 0): {n}", live)
-            # across its cut (y = 0, x < 0) atan2 jumps by 2π: where y's sign is
-            # not certain there, the bound is of the angle modulo 2π
-            if ((xw.x.lo < 0) & (yw.x.lo < 0) & (yw.x.hi > 0) & (y.e > 0) & live).any():
+            # across its cut (y = 0, x < 0) atan2 jumps by 2π: where y's sign
+            # (or a zero's sign) is open there, the bound is of the angle modulo
+            # 2π, which holds for an output (every atan2 of the catalogue is
+            # one), not for a value computed further
+            if ((xw.x.lo < 0) & (yw.x.lo <= 0) & (yw.x.hi >= 0) & live).any():
                 self.turns = True
             # dθ = (x dy - y dx) / (x² + y²); the second derivatives are at most 1/(x² + y²)
             fy, fx = x.x.x / r2, -(y.x.x / r2)
@@ -1091,10 +1093,15 @@ def _grid(domain: Domain, count: int):
         cuts[k] += 1
     index = np.stack(np.meshgrid(*[np.arange(n) for n in cuts], indexing="ij"), -1)
     index = index.reshape(-1, len(box))
-    lo0 = np.array([b[0] for b in box])
-    step = np.array([(hi - lo) / n for (lo, hi), n in zip(box, cuts)])
-    lo = lo0 + index * step
-    hi = np.where(index + 1 == np.array(cuts), np.array([b[1] for b in box]), lo + step)
+    # each cut's edges computed once, so that neighbouring boxes share them
+    # (no float between two boxes is left out)
+    edges = []
+    for (a, b), n in zip(box, cuts):
+        e = a + np.arange(n + 1) * ((b - a) / n)
+        e[-1] = b
+        edges.append(e)
+    lo = np.stack([edges[k][index[:, k]] for k in range(len(box))], -1)
+    hi = np.stack([edges[k][index[:, k] + 1] for k in range(len(box))], -1)
     return lo, hi
 
 
@@ -1217,7 +1224,10 @@ def _rotation(q: list[D]) -> list[D]:
             2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]
 
 
-SPHERE = ((0.0, math.pi), (0.0, math.pi), (0.0, 2 * math.pi))
+# Angles run to just above π and 2π (the floats math.pi and 2 math.pi are
+# below them: a box ending there would leave the last sliver out).
+PI_UP, TWO_PI_UP = float(PI_HI), float(up(2 * PI_HI))
+SPHERE = ((0.0, PI_UP), (0.0, PI_UP), (0.0, TWO_PI_UP))
 # The rotation vectors of the accuracy tests' bands (tests/harness.py): angles
 # up to 20 (the 'large' band), up to π where the inverse Jacobians' poles at
 # 2π keep the tests below it.  w is a rotation vector, and so is the ω of xi.
@@ -1263,7 +1273,7 @@ def _euler_domain(f, seq: str, slack: float) -> Domain:
     words = (f"R = R_{seq[0]}(a0) R_{seq[1]}(a1) R_{seq[2]}(a2) (to {slack:.1g} relative), "
              f"|a0|, |a2| <= pi, {middle[0]:.4g} <= a1 <= {middle[1]:.4g} "
              f"({LOCK:g} from gimbal lock)")
-    return Domain(words, ((-math.pi, math.pi), middle, (-math.pi, math.pi)), make)
+    return Domain(words, ((-PI_UP, PI_UP), middle, (-PI_UP, PI_UP)), make)
 
 
 # A line's direction (and a screw's axis) this long at least: lines of
@@ -1308,12 +1318,12 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
         elif _tangent(a):
-            box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, math.pi),
-                                                     (0.0, 2 * math.pi)]
+            box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, PI_UP),
+                                                     (0.0, TWO_PI_UP)]
             polar.append((len(box) - 3, len(box) - 2, 2))
         elif _directed(f, a):
             polar.append((len(box), len(box) + 1, 2))
-            box += [(NONZERO * scale, scale), (0.0, math.pi), (0.0, 2 * math.pi)]
+            box += [(NONZERO * scale, scale), (0.0, PI_UP), (0.0, TWO_PI_UP)]
             box += [(-scale, scale)] * (a.size - 3)
         else:
             box += [(-scale, scale)] * a.size

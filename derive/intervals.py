@@ -23,11 +23,15 @@ PI_HI = np.nextafter(np.pi, 4)                 # above pi
 _EPS = 2.0 ** -52
 
 
+MAX = np.finfo(float).max
+
+
 def up(x):
     """A float above x: x + |x| 2^-52 is at least one ulp above, and the
-    smallest subnormal covers 0 (a quarter of numpy's nextafter's time).
-    Callers ignore numpy's floating-point warnings (bounds.evaluate)."""
-    return np.fmax(x, x + (np.abs(x) * _EPS + TINY))     # fmax: -inf stays
+    smallest subnormal covers 0 (a quarter of numpy's nextafter's time);
+    -inf (an end that overflowed) goes to -MAX.  Callers ignore numpy's
+    floating-point warnings (bounds.evaluate)."""
+    return np.maximum(np.fmax(x, x + (np.abs(x) * _EPS + TINY)), -MAX)
 
 
 def down(x):
@@ -36,10 +40,11 @@ def down(x):
 
 def _above(x):
     """As up, but 0 stays 0: for the ends of a sum or product of floats,
-    which is 0 only where it is exactly 0 (a factor is 0; underflow to 0 is
-    left aside, as everywhere here)."""
+    which is 0 only where it is exactly 0 (a factor is 0; a product that
+    underflows to 0 is left aside, as by the exact products before, and as
+    the analysis's values, far from 1e-300, allow)."""
     a = np.abs(x)
-    return np.fmax(x, x + (a * _EPS + np.minimum(a, TINY)))
+    return np.maximum(np.fmax(x, x + (a * _EPS + np.minimum(a, TINY))), -MAX)
 
 
 def _below(x):

@@ -81,28 +81,36 @@ def test_outward_rounding_is_outward():
     two = np.nextafter(nxt, np.inf)
     assert np.all((u <= np.where(np.abs(x) < 2.0 ** -1000, np.nextafter(two, np.inf), two))[finite])
     assert u[x == np.inf].tolist() == [np.inf] and d[x == -np.inf].tolist() == [-np.inf]
+    biggest = np.finfo(float).max               # an end that overflowed stays finite inwards
+    assert u[x == -np.inf].tolist() == [-biggest] and d[x == np.inf].tolist() == [biggest]
 
 
 def test_interval_products_and_sums_enclose_the_exact_ones():
     """I's * and + against exact rational arithmetic, on intervals with ends
-    of every size (the fast corners-and-one-ulp way and the careful one)."""
+    from 1e-150 up, products that overflow among them (the fast
+    corners-and-one-ulp way and the careful one; an exact 0 stays 0)."""
     from fractions import Fraction
     rng = np.random.default_rng(5)
     ends = _floats(3000, rng)
-    ends = ends[np.isfinite(ends) & (np.abs(ends) < 1e150) & (np.abs(ends) > 1e-150)]
-    ends = np.concatenate([ends, [0.0, 0.0, 1.0, -1.0]])
+    ends = ends[np.isfinite(ends) & (np.abs(ends) > 1e-150)]     # no product underflows
+    ends = np.concatenate([ends, [0.0, 0.0, 1.0, -1.0, 1e200, -1e200]])
     a, b = rng.choice(ends, (2, 4000))
     c, d = rng.choice(ends, (2, 4000))
     x = intervals.I(np.minimum(a, b), np.maximum(a, b))
     y = intervals.I(np.minimum(c, d), np.maximum(c, d))
     with np.errstate(all="ignore"):
         p, s = x * y, x + y
+    def below(end, exact):                        # end <= exact (ends may be infinite)
+        return end == -np.inf or (end != np.inf and Fraction(float(end)) <= exact)
+
+    def above(end, exact):
+        return end == np.inf or (end != -np.inf and exact <= Fraction(float(end)))
     for i in range(len(a)):
         corners = [Fraction(float(u)) * Fraction(float(v)) for u in (a[i], b[i])
                    for v in (c[i], d[i])]
-        assert Fraction(float(p.lo[i])) <= min(corners) and max(corners) <= Fraction(float(p.hi[i]))
-        assert Fraction(float(s.lo[i])) <= Fraction(float(x.lo[i])) + Fraction(float(y.lo[i]))
-        assert Fraction(float(x.hi[i])) + Fraction(float(y.hi[i])) <= Fraction(float(s.hi[i]))
+        assert below(p.lo[i], min(corners)) and above(p.hi[i], max(corners)), i
+        assert below(s.lo[i], Fraction(float(x.lo[i])) + Fraction(float(y.lo[i]))), i
+        assert above(s.hi[i], Fraction(float(x.hi[i])) + Fraction(float(y.hi[i]))), i
         if min(corners) == max(corners) == 0:
             assert p.lo[i] == p.hi[i] == 0            # an exact 0 stays 0
 

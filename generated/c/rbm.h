@@ -96,7 +96,7 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 9.9e-15 (89.0 u); for |w| <= 20
+ *   proved error bound (make bounds): R 9.7e-15 (87.7 u); for |w| <= 20
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
@@ -243,14 +243,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 9.2e-14 (831.4 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): Rn 9e-14 (809.7 u); for R a rotation (to 4e-16
  *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 4.4e-05 (746.6 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): Rn 4.4e-05 (736.5 u); for R a rotation (to 2e-07
  *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -398,13 +398,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -427,13 +427,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -460,14 +460,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -493,14 +493,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -528,7 +528,7 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 6.5e-14 (589.1 u), J_w 2.2e-14 (194.6 u); for R
+ *   proved error bound (make bounds): J_R 6.6e-14 (596.3 u), J_w 2.2e-14 (198.2 u); for R
  *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
@@ -894,7 +894,7 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   proved error bound (make bounds): w 2.3e-15 (20.9 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): w 2.3e-15 (20.7 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *
@@ -983,11 +983,11 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 8.5e-16 (7.6 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 8.3e-16 (7.5 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.5e-07 (7.6 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.4e-07 (7.5 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -1245,14 +1245,14 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1372,14 +1372,14 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1499,14 +1499,14 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1626,14 +1626,14 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1753,14 +1753,14 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1880,14 +1880,14 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2007,14 +2007,14 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2134,14 +2134,14 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2261,14 +2261,14 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2388,14 +2388,14 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2515,14 +2515,14 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2642,14 +2642,14 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2957,13 +2957,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.8e-14 (161.2 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.9e-14 (171.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 8.5e-06 (142.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 8.2e-06 (137.9 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -3234,7 +3234,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -3263,7 +3263,7 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);

@@ -42,11 +42,11 @@ extern "C" {
  *
  * rbm_cayley_to_rot (double):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 8.5e-16 (7.6 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 8.3e-16 (7.5 u); for |b_i| <= 1
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.5e-07 (7.6 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.4e-07 (7.5 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);

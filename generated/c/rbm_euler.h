@@ -135,14 +135,14 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -262,14 +262,14 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -389,14 +389,14 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxz (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -516,14 +516,14 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -643,14 +643,14 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxy (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -770,14 +770,14 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyx (double):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -897,14 +897,14 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xyx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1024,14 +1024,14 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzx (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_xzx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1151,14 +1151,14 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yxy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1278,14 +1278,14 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzy (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_yzy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1405,14 +1405,14 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zxz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1532,14 +1532,14 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyz (double):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 5.8e-15 (52.4 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 6.2e-15 (55.6 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 4e-16 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  *
  * rbm_rot_to_euler_zyz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 1.8e-06 (30.5 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */

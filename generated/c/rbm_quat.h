@@ -299,7 +299,7 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   proved error bound (make bounds): w 2.3e-15 (20.9 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): w 2.3e-15 (20.7 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *

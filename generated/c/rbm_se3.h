@@ -323,13 +323,13 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.8e-14 (161.2 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.9e-14 (171.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 8.5e-06 (142.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 8.2e-06 (137.9 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -600,7 +600,7 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -629,7 +629,7 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);

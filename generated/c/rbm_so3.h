@@ -92,7 +92,7 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 9.9e-15 (89.0 u); for |w| <= 20
+ *   proved error bound (make bounds): R 9.7e-15 (87.7 u); for |w| <= 20
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
@@ -239,14 +239,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 9.2e-14 (831.4 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): Rn 9e-14 (809.7 u); for R a rotation (to 4e-16
  *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 4.4e-05 (746.6 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): Rn 4.4e-05 (736.5 u); for R a rotation (to 2e-07
  *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -394,13 +394,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -423,13 +423,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.0 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -456,14 +456,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -489,14 +489,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (88.8 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.9 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -524,7 +524,7 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 6.5e-14 (589.1 u), J_w 2.2e-14 (194.6 u); for R
+ *   proved error bound (make bounds): J_R 6.6e-14 (596.3 u), J_w 2.2e-14 (198.2 u); for R
  *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
