@@ -221,6 +221,31 @@ def test_cayley_vector_rebuilds_the_rotation(clib, precision):
             assert err <= 4 * BOUND[precision], (band, err, status)
 
 
+def test_se3_dist_breaks_the_triangle_inequality(clib):
+    """000 §4 calls d(M1, M2) = |log(M1⁻¹ M2)| a distance. On SO(3) it is one;
+    on SE(3) the triangle inequality fails (docs/functions.md, "Where the seed
+    text is wrong"): with X a translation by 10 along x and Y a rotation by
+    3 rad about z, d(I, X) = 10 and d(X, XY) = 3, but d(I, XY) = 15.33."""
+    dist = clib[("se3_dist", "double")]
+    mp = oracle.mp
+    theta = mp.mpf(3)
+    c, s = float(mp.cos(theta)), float(mp.sin(theta))
+    identity = np.eye(4).ravel()
+    X = np.array([1, 0, 0, 10, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], float)
+    XY = np.array([c, -s, 0, 10, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], float)
+    # log(XY) = (v, ω): ω = (0, 0, 3), v = V⁻¹ t, V = I + (1 - cos θ)/θ² W + (θ - sin θ)/θ³ W²
+    W = mp.matrix([[0, -theta, 0], [theta, 0, 0], [0, 0, 0]])
+    V = mp.eye(3) + (1 - mp.cos(theta)) / theta ** 2 * W + (theta - mp.sin(theta)) / theta ** 3 * W * W
+    v = mp.lu_solve(V, mp.matrix([10, 0, 0]))
+    exact = float(mp.sqrt(theta ** 2 + sum(x ** 2 for x in v)))
+
+    def d(a, b):
+        return float(np.asarray(dist(a, b), float).ravel()[0])
+    assert abs(d(identity, X) - 10) <= 1e-13 and abs(d(X, XY) - 3) <= 1e-13
+    assert abs(d(identity, XY) - exact) <= 1e-13 and abs(exact - 15.33) < 0.005
+    assert d(identity, XY) > d(identity, X) + d(X, XY)               # not a metric
+
+
 def _degenerate():
     """Inputs with no regular result and what the header documents for them."""
     I = [1.0, 0, 0, 0, 1, 0, 0, 0, 1]
