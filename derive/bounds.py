@@ -68,7 +68,8 @@ import sympy as sp
 
 from .codegen.program import Node, Stmt
 from .geometry.functions import copysign
-from .intervals import PI_HI, TINY, D, I, down, parameters, up, up_sum, upm
+from .intervals import PI_HI, D, I, down, parameters, up, up_sum, up_total, upm
+from .truncation import Approximation, NotExpanded
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
 ETA = {"double": 2.0 ** -1075, "float": 2.0 ** -150}         # half the smallest subnormal
@@ -104,18 +105,15 @@ class Value:
 
     @property
     def linear(self) -> np.ndarray:
-        """Bound of |Σ L[k] ε_k|: the products and their sum in floats, a
-        margin of (n + 2) 2^-52 relative and n subnormals covering their
-        roundings; exactly 0 where every term is."""
+        """Bound of |Σ L[k] ε_k|: the products and their sum in floats,
+        rounded up past their roundings (up_total); 0 where every term is."""
         if not self.L:
             return np.zeros_like(self.r)
         lo = np.stack([c.lo for c in self.L.values()])
         hi = np.stack([c.hi for c in self.L.values()])
         size = np.stack([self.size[k] for k in self.L])
         mag = np.maximum(np.abs(lo), np.abs(hi))
-        total = np.where(mag == 0, 0.0, mag * size).sum(0)
-        n = len(self.L)
-        return np.where(total == 0, 0.0, up(total * (1 + (n + 2) * 2.0 ** -52) + n * TINY))
+        return up_total(np.where(mag == 0, 0.0, mag * size).sum(0), len(self.L))
 
     @property
     def e(self) -> np.ndarray:
@@ -245,13 +243,10 @@ class Analysis:
                 return self.exact(self.template.const(n.value))
             # a literal that is a constant's rounding (pi): the constant is
             # the exact value, the literal's distance from it an error
-            lo, hi, apart = _enclosure(meant, n.value)
-            x = self.template.const(lo)
-            x = D(x.x.union(I.point(hi, len(live))), x.c.union(I.point(hi, len(live))), x.g, x.h)
             k = len(self.size)
-            self.size[k] = np.full(len(live), apart)
-            return Value(x, {k: I.point(1.0, len(live))}, self.none, self.size,
-                         I.point(n.value, len(live)))
+            self.size[k] = np.full(len(live), _apart(meant, n.value))
+            return Value(_rational(meant, self.template), {k: I.point(1.0, len(live))},
+                         self.none, self.size, I.point(n.value, len(live)))
         if op == "var":
             return env[n.text]
         if op == "neg":
@@ -648,13 +643,12 @@ def _intended(n: Node, single: bool):
 
 
 @functools.lru_cache(maxsize=None)
-def _enclosure(c, literal: float) -> tuple[float, float, float]:
-    """(lo, hi, d): floats around the constant c, and d >= |literal - c|."""
+def _apart(c, literal: float) -> float:
+    """A float >= |literal - c|, c a constant."""
     import mpmath
     with mpmath.workdps(60):
         apart = abs(mpmath.mpf(literal) - mpmath.mpmathify(sp.N(c, 60)))
-        return (float(np.nextafter(float(c), -np.inf)), float(np.nextafter(float(c), np.inf)),
-                float(up(float(apart) * (1 + 2.0 ** -40) + 2.0 ** -1074)))
+        return float(up(float(apart) * (1 + 2.0 ** -40) + 2.0 ** -1074))
 
 
 def _polynomial(node: Node):
@@ -704,7 +698,6 @@ def _meant(d: tuple, exact: bool):
 
 @functools.lru_cache(maxsize=None)
 def _approximation(d: tuple, meant: tuple):
-    from .truncation import Approximation
     g, y, scale, lam, top = meant
     return Approximation(d, g, y, scale, lam, float(top))
 
@@ -822,7 +815,7 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     template = next(iter(inputs.values()))[0]
     a = Analysis(precision, template)
     a.facts = known or {}
-    a.approx = dict(approximations(program))
+    a.approx = approximations(program)
     a.series = approximating(program)
     env: dict = {}
     for st in program:
@@ -1111,30 +1104,26 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
     With `f`, the bound is of the error against f's declared math: the
     rounding error plus the difference of the code's exact value from it."""
     known = facts(program, domain.invariants)
-    with np.errstate(all="ignore"):                 # inf and NaN are checked for
-        return _evaluate(program, domain, precision, lo, hi, batch, f, known)
-
-
-def _evaluate(program, domain, precision, lo, hi, batch, f, known):
     result: dict = {}
     reasons: list[str] = []
     status = f is not None and f.returns is not None and f.returns.ctype == "int"
-    for start in range(0, len(lo), batch):
-        params = parameters(lo[start:start + batch], hi[start:start + batch])
-        inputs = domain.make(params)
-        out, bad, why = run(program, inputs, precision, known)
-        reasons += why
-        apart = {} if f is None else method_error(f, precision, program, inputs)
-        part: dict = {}
-        for target, v in out.items():
-            if target == "return" and status:          # a status: an int, no rounding
-                continue
-            name = target.lstrip("*").split("[")[0]
-            e = v.e if f is None else up_sum(v.e, apart[target])
-            e = np.where(bad | np.isnan(e), np.inf, e)
-            part[name] = np.maximum(part.get(name, 0.0), e)
-        for k, v in part.items():
-            result.setdefault(k, []).append(v)
+    with np.errstate(all="ignore"):                  # inf and NaN are checked for
+        for start in range(0, len(lo), batch):
+            params = parameters(lo[start:start + batch], hi[start:start + batch])
+            inputs = domain.make(params)
+            out, bad, why = run(program, inputs, precision, known)
+            reasons += why
+            apart = {} if f is None else method_error(f, precision, program, inputs)
+            part: dict = {}
+            for target, v in out.items():
+                if target == "return" and status:          # a status: an int, no rounding
+                    continue
+                name = target.lstrip("*").split("[")[0]
+                e = v.e if f is None else up_sum(v.e, apart[target])
+                e = np.where(bad | np.isnan(e), np.inf, e)
+                part[name] = np.maximum(part.get(name, 0.0), e)
+            for k, v in part.items():
+                result.setdefault(k, []).append(v)
     return {k: np.concatenate(v) for k, v in result.items()}, reasons
 
 
@@ -1473,7 +1462,7 @@ def of_function(f, precision: str, variant) -> dict:
                     more=_budget(program, MORE))
     except Unproved as e:
         return {"unproved": str(e)[:300]}
-    except ValueError as e:                       # truncation.py: a closed form it cannot expand
+    except NotExpanded as e:
         return {"unproved": f"a polynomial's truncation not bounded: {e}"[:300]}
     if max(got.values()) > LOOSE * UNIT[precision]:
         worst = max(got.values())

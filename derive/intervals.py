@@ -5,8 +5,7 @@ An `I` holds one interval per box, [lo, hi], as two float64 arrays.  Every
 result is rounded outward by one or two ulps (numpy's + − × / and sqrt are
 correctly rounded, so the true result is inside); sin, cos, atan and atan2
 by four ulps plus the smallest subnormal, beyond the error of any libm
-numpy uses.  So every
-enclosure is rigorous.  A `D` adds what plain intervals lose, the
+numpy uses.  So every enclosure is rigorous.  A `D` adds what plain intervals lose, the
 dependencies: the value at the box's centre and the gradient in the box's
 parameters, from which the centred form c + g (p − centre) encloses the
 value too, and the intersection of both is kept.
@@ -21,17 +20,19 @@ PI_HI = np.nextafter(np.pi, 4)                 # above pi
 
 
 _EPS = 2.0 ** -52
-
-
 MAX = np.finfo(float).max
 
 
+def _outward(x, floor):
+    """x + |x| 2^-52 + floor: at least one ulp above x (a quarter of numpy's
+    nextafter's time); -inf (an end that overflowed) goes to -MAX.  Callers
+    ignore numpy's floating-point warnings (bounds.evaluate)."""
+    return np.maximum(np.fmax(x, x + (np.abs(x) * _EPS + floor)), -MAX)
+
+
 def up(x):
-    """A float above x: x + |x| 2^-52 is at least one ulp above, and the
-    smallest subnormal covers 0 (a quarter of numpy's nextafter's time);
-    -inf (an end that overflowed) goes to -MAX.  Callers ignore numpy's
-    floating-point warnings (bounds.evaluate)."""
-    return np.maximum(np.fmax(x, x + (np.abs(x) * _EPS + TINY)), -MAX)
+    """A float above x (the smallest subnormal above 0)."""
+    return _outward(x, TINY)
 
 
 def down(x):
@@ -41,38 +42,20 @@ def down(x):
 def _above(x):
     """As up, but 0 stays 0: for the ends of a sum or product of floats,
     which is 0 only where it is exactly 0 (a factor is 0; a product that
-    underflows to 0 is left aside, as by the exact products before, and as
-    the analysis's values, far from 1e-300, allow)."""
-    a = np.abs(x)
-    return np.maximum(np.fmax(x, x + (a * _EPS + np.minimum(a, TINY))), -MAX)
+    underflows to 0 is left aside, as the analysis's values, far from
+    1e-300, allow)."""
+    return _outward(x, np.minimum(np.abs(x), TINY))
 
 
 def _below(x):
     return -_above(-x)
 
 
-_SPLIT = 134217729.0                     # 2^27 + 1: Veltkamp's splitting
-
-
-def _two_product_error(a, b, p):
-    """a b - p exactly (Dekker's TwoProduct), p = fl(a b), barring overflow."""
-    def split(x):
-        c = _SPLIT * x
-        hi = c - (c - x)
-        return hi, x - hi
-    ah, al = split(a)
-    bh, bl = split(b)
-    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def _directed(s, err):
-    """(down, up) of the exact value s + err: s itself on the side where it
-    is exact or beyond (a rounded result's error known exactly), else the
-    next float; where err is not finite (overflow), one ulp either way."""
-    bad = ~np.isfinite(err)
-    lo = np.where(bad | (err < 0), down(s), s)
-    hi = np.where(bad | (err > 0), up(s), s)
-    return lo, hi
+def up_total(total, n: int):
+    """Above the exact sum of n products of non-negative floats, `total`
+    being their float sum: the products and additions err by 2n u relative
+    at most, n subnormals cover underflow; exactly 0 where `total` is."""
+    return np.where(total == 0, 0.0, up(total * (1 + (n + 2) * _EPS) + n * TINY))
 
 
 def _widen(lo, hi, ulps: int):
@@ -103,27 +86,14 @@ class I:
         return self + (-o)
 
     def __mul__(self, o: "I") -> "I":
-        """The corners' products, one ulp out; where one is 0 × inf, the
-        careful way (_product)."""
-        a, b = self.lo * o.lo, self.lo * o.hi
-        c, d = self.hi * o.lo, self.hi * o.hi
-        lo = np.minimum(np.minimum(a, b), np.minimum(c, d))
-        hi = np.maximum(np.maximum(a, b), np.maximum(c, d))
-        if np.isnan(lo).any() or np.isnan(hi).any():
-            return self._product(o)
+        """The corners' products, one ulp out (0 × inf is 0: the factor 0 is exact)."""
+        ends = [(a, b) for a in (self.lo, self.hi) for b in (o.lo, o.hi)]
+        p = [a * b for a, b in ends]
+        if any(np.isnan(x).any() for x in p):
+            p = [np.where((a == 0) | (b == 0), 0.0, x) for (a, b), x in zip(ends, p)]
+        lo = np.minimum(np.minimum(p[0], p[1]), np.minimum(p[2], p[3]))
+        hi = np.maximum(np.maximum(p[0], p[1]), np.maximum(p[2], p[3]))
         return I(_below(lo), _above(hi))
-
-    def _product(self, o: "I") -> "I":
-        lows, highs = [], []
-        with np.errstate(invalid="ignore", over="ignore"):
-            for a in (self.lo, self.hi):
-                for b in (o.lo, o.hi):
-                    p = a * b
-                    lo, hi = _directed(p, _two_product_error(a, b, p))
-                    zero = (a == 0) | (b == 0)       # 0 * inf: the factor 0 is exact
-                    lows.append(np.where(zero, 0.0, lo))
-                    highs.append(np.where(zero, 0.0, hi))
-        return I(np.min(lows, axis=0), np.max(highs, axis=0))
 
     def holds_zero(self) -> np.ndarray:
         return (self.lo <= 0) & (self.hi >= 0)
@@ -211,8 +181,7 @@ class D:
 
     def __init__(self, x: I, c: I, g, h):
         if g is not None:                    # the centred form: c + [-1, 1] Σ |g_i| h_i
-            spread = sum(gi.mag() * hi for gi, hi in zip(g, h))
-            spread = up(spread * (1 + (len(h) + 2) * _EPS) + len(h) * TINY)
+            spread = up_total(sum(gi.mag() * hi for gi, hi in zip(g, h)), len(h))
             x = x.intersect(I(down(c.lo - spread), up(c.hi + spread)))
         self.x, self.c, self.g, self.h = x, c, g, h
 

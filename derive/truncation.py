@@ -32,6 +32,10 @@ import functools
 import numpy as np
 import sympy as sp
 
+
+class NotExpanded(ValueError):
+    """A closed form that this module cannot expand in ball arithmetic."""
+
 PREC = 200           # bits of the ball arithmetic
 TERMS = 100          # Taylor terms of g kept in y (its remainder after them is bounded)
 PIECES = 1024        # pieces of the range of X
@@ -88,7 +92,7 @@ def _series(e: sp.Expr, y: sp.Symbol, at, length: int):
                            (sp.log, "log")):
             if isinstance(e, kind):
                 return getattr(args[0], name)()
-        raise ValueError(f"no ball series for {e.func} in {e}")
+        raise NotExpanded(f"no ball series for {e.func} in {e}")
     return go(e)
 
 
@@ -98,7 +102,7 @@ def _order(e: sp.Expr, y: sp.Symbol) -> int:
         s = sp.series(e, y, 0, n).removeO()
         if s != 0:
             return min(sp.Poly(s, y).monoms())[0]
-    raise ValueError(f"{e} vanishes to order 15 or more at 0")
+    raise NotExpanded(f"{e} vanishes to order 15 or more at 0")
 
 
 @functools.lru_cache(maxsize=None)

@@ -87,8 +87,8 @@ def test_outward_rounding_is_outward():
 
 def test_interval_products_and_sums_enclose_the_exact_ones():
     """I's * and + against exact rational arithmetic, on intervals with ends
-    from 1e-150 up, products that overflow among them (the fast
-    corners-and-one-ulp way and the careful one; an exact 0 stays 0)."""
+    from 1e-150 up, products that overflow among them (an exact 0 stays 0);
+    and 0 × inf, where the factor 0 is exact."""
     from fractions import Fraction
     rng = np.random.default_rng(5)
     ends = _floats(3000, rng)
@@ -100,6 +100,7 @@ def test_interval_products_and_sums_enclose_the_exact_ones():
     y = intervals.I(np.minimum(c, d), np.maximum(c, d))
     with np.errstate(all="ignore"):
         p, s = x * y, x + y
+
     def below(end, exact):                        # end <= exact (ends may be infinite)
         return end == -np.inf or (end != np.inf and Fraction(float(end)) <= exact)
 
@@ -113,6 +114,11 @@ def test_interval_products_and_sums_enclose_the_exact_ones():
         assert above(s.hi[i], Fraction(float(x.hi[i])) + Fraction(float(y.hi[i]))), i
         if min(corners) == max(corners) == 0:
             assert p.lo[i] == p.hi[i] == 0            # an exact 0 stays 0
+    inf = np.inf
+    with np.errstate(all="ignore"):
+        q = intervals.I([0.0, 0.0, -1.0], [0.0, 2.0, 0.0]) * intervals.I([1.0, 1.0, 1.0],
+                                                                        [inf, inf, inf])
+    assert q.lo.tolist() == [0.0, 0.0, -inf] and q.hi.tolist() == [0.0, inf, 0.0]
 
 
 def _split(f, flat):
