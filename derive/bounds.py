@@ -1487,27 +1487,49 @@ def _one(name: str):
     return name, out, code
 
 
+ANALYSIS = ("derive/bounds.py", "derive/intervals.py", "derive/truncation.py")
+
+
+def analysis_fingerprint() -> str:
+    """A hash of the analysis itself (its sources): bounds computed by another
+    analysis are computed again."""
+    return hashlib.sha256(b"".join((ROOT / p).read_bytes() for p in ANALYSIS)).hexdigest()[:16]
+
+
 def main() -> None:
-    """make bounds: generated/report/bounds.json for the whole catalogue."""
+    """make bounds: generated/report/bounds.json for the whole catalogue.
+
+    A function whose code (both precisions) and the analysis are those its
+    committed bounds were computed for keeps them; the others are computed
+    (`--all`: every function)."""
     import multiprocessing
+    import sys
     import time
     from .catalogue import functions
     start = time.time()
     from .codegen import c
+    old, old_code = _committed()
+    analysis = analysis_fingerprint()
+    views = {f.name: c.view(f, "rbm_") for f in functions()}
+    same = old_code.get("(analysis)") == analysis and "--all" not in sys.argv[1:]
+    kept = {n for n, view in views.items() if same and n in old
+            and all(old_code.get(_key(n, v)) == fingerprint(v) for v in view.variants)}
     # the costliest first, so that the two workers finish together
-    cost = {f.name: _cost(c.view(f, "rbm_").variants[0].program) for f in functions()}
+    cost = {n: _cost(view.variants[0].program) for n, view in views.items() if n not in kept}
     names = sorted(cost, key=lambda n: -cost[n])
     with multiprocessing.Pool(2) as pool:
         results = pool.map(_one, names, chunksize=1)
-    bounds_, code = {}, {}
+    bounds_, code = {n: old[n] for n in kept}, {"(analysis)": analysis}
+    code.update((_key(n, v), fingerprint(v)) for n in kept for v in views[n].variants)
     for name, out, fingerprints in results:
         bounds_[name] = out
         code.update(fingerprints)
     (ROOT / OUT).write_text(json.dumps(bounds_, indent=1, sort_keys=True) + "\n")
     (ROOT / CODE).write_text(json.dumps(code, indent=1, sort_keys=True) + "\n")
     proved = sum(1 for v in bounds_.values() for p in v.values() if "unproved" not in p)
-    print(f"bounds of {proved} of {2 * len(names)} functions and precisions proved, "
-          f"written {OUT} ({time.time() - start:.0f} s)")
+    print(f"bounds of {proved} of {2 * len(views)} functions and precisions proved "
+          f"({len(names)} functions analysed, {len(kept)} unchanged), written {OUT} "
+          f"({time.time() - start:.0f} s)")
 
 
 if __name__ == "__main__":

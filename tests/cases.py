@@ -26,14 +26,17 @@ import numpy as np
 
 import oracle
 import oracle_lines as lines
+import oracle_params as params
 import oracle_se3 as se3
 from harness import BANDS, BOUND, DTYPE, _unit, angle, functions, rotation, rotation_vector
 
 COUNT = {"random": 24, "small": 24, "near_pi": 24, "zero": 1, "pi": 8, "large": 40,
-         "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24, "tiny": 24}
+         "non_unit": 24, "gimbal": 24, "lock": 8, "parallel": 24, "tiny": 24,
+         "close": 24}
 DECLARATIONS = {f.name: f for f in functions()}
 EPS = {"double": 2.0 ** -52, "float": 2.0 ** -23}
 U = {p: e / 2 for p, e in EPS.items()}               # unit roundoff
+TINY = {"double": 2.0 ** -1022, "float": 2.0 ** -126}  # the smallest normal numbers
 QUAT_BANDS = BANDS + ("non_unit",)
 EULER_BANDS = ("random", "gimbal", "lock", "large")
 # inverse Jacobians exist for |w| < 2 pi: the 'large' band (up to 20) would meet its poles
@@ -353,6 +356,50 @@ def _cayley_vector(rng, band, dtype):
     return (floats(b, dtype),)
 
 
+def _mrp_vector(rng, band, dtype):
+    """σ = tan(φ/4) s for φ of the band up to π (|σ| ≤ 1), or, half the time,
+    its shadow −σ/|σ|² (|σ| ≥ 1, up to 4e12 for the smallest angles)."""
+    w = rotation_vector(rng, "random" if band == "large" else band)
+    theta = np.linalg.norm(w)
+    s = [x * oracle.mp.tan(oracle.mpf(theta) / 4) / theta if theta else 0 * x
+         for x in oracle.to_mp(w)]
+    ss = sum(x * x for x in s)
+    if band == "large" or (ss and rng.random() < 0.5):
+        s = [-x / ss for x in s]
+    return (floats(s, dtype),)
+
+
+def _mrp_near(inputs) -> float:
+    n = float(np.linalg.norm(inputs[0]))
+    return from_0_or_pi(4 * math.atan(min(n, 1 / n) if n else 0.0))
+
+
+def _mrp_others(precision, inputs, want):
+    """σ and −σ at a rotation by π to rounding (|σ| = 1, w = 0)."""
+    return [[-x for x in want]] if abs(1 - sum(x * x for x in want)) < 8 * EPS[precision] else []
+
+
+def quat_cayley_error(precision, inputs, got):
+    """quat_to_cayley.  Status 1 exactly where |w| ≤ u (|x| + |y| + |z|) (up to
+    a factor 2 of rounding) or |w| is below the smallest normal number, then
+    b is the unit axis with the sign of w; otherwise b = v/w relative to
+    max(1, |b|): each entry is a quotient of two inputs."""
+    q = oracle.to_mp(inputs[0])
+    w, v = q[0], q[1:]
+    u = U[precision]
+    status = int(got[-1])
+    got = oracle.to_mp(got[:3])
+    one = sum(abs(x) for x in v)
+    if status == 1:
+        assert abs(w) <= max(2 * u * one, TINY[precision]), ("status 1 for a finite b", q)
+        n = oracle.mp.sqrt(sum(x * x for x in v))
+        sign = -1 if w < 0 else 1
+        return float(max(abs(g - sign * x / n) for g, x in zip(got, v)))
+    assert status == 0 and abs(w) >= u * one / 2, ("status 0 for a half turn", q)
+    b = params.quat_to_cayley(q)
+    return float(max(abs(g - x) for g, x in zip(got, b)) / max(1, max(abs(x) for x in b)))
+
+
 CASES = {
     "so3_hat": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.so3_hat),
     "so3_vee": Case(lambda rng, b, t: (floats(oracle.so3_hat(rotation_vector(rng, b))),),
@@ -395,6 +442,14 @@ CASES = {
                           ("random", "small", "near_pi", "zero"), near=_cayley_near),
     "rot_to_cayley": Case(declared, _with_status(oracle.rot_to_cayley),
                           error=cayley_error, ill_conditioned=("near_pi", "pi")),
+    "cayley_to_quat": Case(_cayley_vector, params.cayley_to_quat,
+                           ("random", "small", "near_pi", "zero"), near=_cayley_near),
+    "quat_to_cayley": Case(declared, _with_status(params.quat_to_cayley), QUAT_BANDS,
+                           error=quat_cayley_error, ill_conditioned=("near_pi", "pi")),
+    "mrp_to_quat": Case(_mrp_vector, params.mrp_to_quat, near=_mrp_near),
+    "mrp_to_rot": Case(_mrp_vector, params.mrp_to_rot, near=_mrp_near),
+    "quat_to_mrp": Case(declared, params.quat_to_mrp, QUAT_BANDS, others=_mrp_others),
+    "rot_to_mrp": Case(declared, params.rot_to_mrp, others=_mrp_others),
     # the angle multiplies the (normalised) axis: a relative rounding error u of
     # the rotation vector is an error |angle| u of the rotation ('large': |angle| ≤ 20)
     "axis_angle_to_rot": Case(_unit_axis, _with_status(
@@ -433,6 +488,12 @@ def _se3_minus_inputs(rng, band, dtype):
     T1 = transform(rng, "random", dtype)
     T2 = floats(se3.se3_compose(oracle.to_mp(T1), se3.se3_exp_closed(twist(rng, band))), dtype)
     return T2, T1
+
+
+def _product_dist_inputs(rng, band, dtype):
+    """(T1, T2) as for se3_dist, and a length log-uniform in [1e-2, 1e2]."""
+    T2, T1 = _se3_minus_inputs(rng, band, dtype)
+    return T1, T2, np.array([10 ** rng.uniform(-2, 2)], dtype)
 
 
 def _twist_of(w, t):
@@ -573,6 +634,9 @@ SE3_CASES = {
                       others=_se3_log_others, relative=True, near=near_between(0)),
     "se3_dist": Case(lambda rng, b, t: _se3_minus_inputs(rng, b, t)[::-1], se3.se3_dist, relative=True, ill_conditioned=("zero",),
                      near=near_between(1)),
+    "se3_product_dist": Case(_product_dist_inputs,
+                             lambda A, B, length: params.se3_product_dist(A, B, length[0]),
+                             relative=True, ill_conditioned=("zero",), near=near_between(1)),
     "se3_interp": Case(_interp_inputs("se3"), lambda A, B, s: se3.se3_interp(A, B, s[0]), others=_interp_others("se3"),
                        relative=True, ill_conditioned=("pi",), near=near_between(1)),   # two paths, as slerp
     "so3_interp": Case(_interp_inputs("so3"), lambda A, B, s: se3.so3_interp(A, B, s[0]), others=_interp_others("so3"),
@@ -778,13 +842,25 @@ def _scalar_ref(f):
     return lambda *args: f(*[a[0] if len(a) == 1 else a for a in args])
 
 
+def _two_points(rng, band, dtype):
+    """Two points as `translation` ('random'), one twice ('zero'), or 'close':
+    p up to 5e3 from the origin and q = p + |p| 10^U(-6, -2) in a random
+    direction (the moment of such a line cancels if formed as p x q)."""
+    p = translation(rng)
+    if band == "zero":
+        return (p.astype(dtype),) * 2
+    if band == "close":
+        p = p / np.linalg.norm(p) * 10 ** rng.uniform(0, math.log10(5e3))
+        q = p + np.linalg.norm(p) * 10 ** rng.uniform(-6, -2) * _unit(rng)
+        return p.astype(dtype), q.astype(dtype)
+    return p.astype(dtype), translation(rng).astype(dtype)
+
+
 # In 'zero' the status branch is taken: the outputs jump there (a zero direction
 # has no line), so the tests of derivatives leave it out ('ill_conditioned').
 LINE_CASES = {
-    "line_from_points": Case(
-        lambda rng, b, t: (translation(rng).astype(t),) * 2 if b == "zero" else
-        (translation(rng).astype(t), translation(rng).astype(t)),
-        lines.line_from_points, ("random", "zero"), relative=True, ill_conditioned=("zero",)),
+    "line_from_points": Case(_two_points, lines.line_from_points, ("random", "zero", "close"),
+                             relative=True, ill_conditioned=("zero",)),
     "line_from_point_dir": Case(
         lambda rng, b, t: (translation(rng).astype(t),
                            (0 if b == "zero" else 1) * translation(rng).astype(t)),

@@ -31,7 +31,7 @@ GENERATED_C = ROOT / "generated" / "c"
 CFLAGS = [*STRICT, "-O2"]               # firmware.STRICT: the warnings the README promises
 BANDS = ("random", "small", "near_pi", "zero", "pi", "large")
 # and the bands of some functions (tests/cases.py); 'all': a check over every band
-ALL_BANDS = BANDS + ("non_unit", "gimbal", "lock", "parallel", "tiny", "all")
+ALL_BANDS = BANDS + ("non_unit", "gimbal", "lock", "parallel", "tiny", "close", "all")
 BOUND = {"double": 1e-14, "float": 2e-6}
 DTYPE = {"double": np.float64, "float": np.float32}
 WORST = defaultdict(float)               # (function, precision, band) -> worst error

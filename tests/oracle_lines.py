@@ -276,7 +276,7 @@ def line_common_normal(L1, L2, eps=EPS, tiny=TINY):
     lines, eq. 1.29-1.30 then hold with alpha = line_angle and a = (p2 - p1) . n.
     Parallel, status 1: p1 = c1 (line_closest_point of L1), p2 = the point of the axis
     of L2 closest to p1, n = (p2 - p1)/|p2 - p1|, N = (n, p1 x n).
-    Coincident, status 2 (parallel and |p2 - p1|^2 <= eps^2 (|c1|^2 + |c2|^2) + tiny):
+    Coincident, status 2 (parallel and |p2 - p1|^2 <= eps (|c1|^2 + |c2|^2) + tiny):
     N = 0, p1 and p2 as in the parallel case.
     (Not in the spec: a direction with v . v < tiny has c = 0, and p2 = c2 if it is
     L2's; zero directions count as parallel.)"""
@@ -293,7 +293,7 @@ def line_common_normal(L1, L2, eps=EPS, tiny=TINY):
             p1 = c1
             p2 = _closest_on_axis(p1, v2, c2, tiny)
             r = _sub(p2, p1)
-            if _dot(r, r) <= mpf(eps) ** 2 * (_dot(c1, c1) + _dot(c2, c2)) + tiny:
+            if _dot(r, r) <= mpf(eps) * (_dot(c1, c1) + _dot(c2, c2)) + tiny:
                 out = _zeros(6) + p1 + p2 + [_st(2)]
             else:
                 n = _mul(1 / _norm(r), r)

@@ -20,6 +20,7 @@ import pytest
 import firmware
 import harness
 import oracle
+import cases
 from cases import CASES, EPS, bound, error, floats, samples
 from harness import BOUND, record
 from derive.geometry.series import DOUBLE, FLOAT
@@ -246,6 +247,38 @@ def test_se3_dist_breaks_the_triangle_inequality(clib):
     assert d(identity, XY) > d(identity, X) + d(X, XY)               # not a metric
 
 
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_se3_product_dist_is_a_metric(clib, precision):
+    """se3_product_dist keeps the triangle inequality where se3_dist breaks
+    it (000 §4's example above: sqrt(9 l^2 + 100) <= 10 + 3 l) and on random
+    triples of transforms with lengths from 1e-2 to 1e2, within rounding; it
+    is symmetric and left-invariant, and 0 at T1 = T2."""
+    f = clib[("se3_product_dist", precision)]
+    dtype, slack = f.dtype, 4 * cases.EPS[precision]
+    rng = np.random.default_rng(5)
+
+    def d(a, b, length):
+        return float(np.asarray(f(a, b, np.array([length])), float).ravel()[0])
+    c, s = math.cos(3.0), math.sin(3.0)
+    X = np.array([1, 0, 0, 10, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], dtype)
+    XY = np.array([c, -s, 0, 10, s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], dtype)
+    identity = np.eye(4, dtype=dtype).ravel()
+    for length in (0.1, 1.0, 2.0, 10.0):
+        assert abs(d(identity, XY, length) - math.hypot(3 * length, 10)) <= 1e3 * slack
+        assert d(identity, XY, length) <= d(identity, X, length) + d(X, XY, length)
+    for _ in range(200):
+        A, B, C, T = (cases.transform(rng, "random", dtype) for _ in range(4))
+        length = 10 ** rng.uniform(-2, 2)
+        ab, bc, ac = d(A, B, length), d(B, C, length), d(A, C, length)
+        assert ac <= (ab + bc) * (1 + slack)
+        assert abs(ab - d(B, A, length)) <= slack * ab
+        TA, TB = (np.asarray(cases.floats(cases.se3.se3_compose(cases.oracle.to_mp(T),
+                                                                 cases.oracle.to_mp(M)), dtype))
+                  for M in (A, B))
+        assert abs(d(TA, TB, length) - ab) <= 64 * slack * max(1, ab)
+        assert d(A, A, length) == 0
+
+
 def _degenerate():
     """Inputs with no regular result and what the header documents for them."""
     I = [1.0, 0, 0, 0, 1, 0, 0, 0, 1]
@@ -292,3 +325,28 @@ def test_screw_of_the_identity(clib, precision):
         assert list(got) == want, (name, precision)
         out = getattr(rbm_casadi, name)(x.reshape(4, 4) if x.size == 16 else x)
         assert [float(v) for o in out for v in np.ravel(np.array(o))] == want, name
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_lines_through_points_of_one_line_coincide(clib, precision):
+    """Two lines built by line_from_points from points of one line on either
+    side of its point c closest to the origin, up to 100 |c| from it (|c|
+    from 1e-3 to 1e3), are coincident for line_common_normal (status 2), not
+    parallel: their rounding (about u times the points' distance) is inside
+    its tolerance."""
+    rng = np.random.default_rng(11)
+    through, normal = clib[("line_from_points", precision)], clib[("line_common_normal", precision)]
+    dtype = through.dtype
+    for _ in range(300):
+        s = rng.normal(size=3)
+        s /= np.linalg.norm(s)
+        c = rng.normal(size=3)
+        c -= c.dot(s) * s
+        c *= 10 ** rng.uniform(-3, 3) / np.linalg.norm(c)
+        spread = 10 ** rng.uniform(0, 2) * np.linalg.norm(c)
+        points = [(c + side * spread * rng.uniform(0.5, 1) * s).astype(dtype)
+                  for side in [*rng.permutation([-1, 1]), *rng.permutation([-1, 1])]]
+        L1, status1 = through(*points[:2])
+        L2, status2 = through(*points[2:])
+        assert status1[0] == status2[0] == 0
+        assert normal(L1, L2)[-1][0] == 2, (c, s, points)

@@ -310,13 +310,14 @@ def test_parallel_and_coincident():
             else:
                 check_normal(L1, L2, out, TIGHT / ang ** 2)
                 assert abs(d - abs(dot(sub(out[9:12], out[6:9]), out[0:3]))) < TIGHT / ang ** 2
-    # coincidence threshold |p2 - p1|^2 <= eps^2 (|c1|^2 + |c2|^2) + tiny
+    # coincidence threshold |p2 - p1|^2 <= eps (|c1|^2 + |c2|^2) + tiny: |p2 - p1| <= 4.2e-8
+    # in double, 9.8e-4 in float
     s, u = [mpf(0), mpf(0), mpf(1)], [mpf(1), mpf(0), mpf(0)]
     p = [mpf(0), mpf(2), mpf(0)]                        # |c1|^2 + |c2|^2 ~ 8
     L1 = line_pd(p, s)
-    for r, eps, tiny, expect in [("1e-12", 2.0 ** -52, 2.0 ** -1022, 1),
-                                 ("1e-17", 2.0 ** -52, 2.0 ** -1022, 2),
-                                 ("1e-6", F_EPS, F_TINY, 1), ("1e-8", F_EPS, F_TINY, 2)]:
+    for r, eps, tiny, expect in [("1e-7", 2.0 ** -52, 2.0 ** -1022, 1),
+                                 ("1e-9", 2.0 ** -52, 2.0 ** -1022, 2),
+                                 ("1e-2", F_EPS, F_TINY, 1), ("1e-4", F_EPS, F_TINY, 2)]:
         r = mpf(r)
         L2 = line_pd(add(p, mul(r, u)), s)
         out = L.line_common_normal(L1, L2, eps=eps, tiny=tiny)

@@ -13,7 +13,6 @@ positive definite.
 import math
 import re
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 

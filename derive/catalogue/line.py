@@ -2,7 +2,7 @@
 a dual vector is L[6] = (s, s0), direction first, moment second."""
 from ..geometry import lines
 from .se3 import transform
-from .spec import Arg, Function, returned, vector
+from .spec import Function, returned, vector
 
 MODULE = "line"
 TITLE = "Pluecker lines and dual vectors: construction, distances, angles, the common normal"
@@ -57,8 +57,9 @@ FUNCTIONS = (
                   "DBL_EPSILON |s1|^2 |s2|^2 (float: FLT_EPSILON).",
              codes=((1, "the lines are parallel: N is the normal through p1 = L1's point "
                         "closest to the origin"),
-                    (2, "the lines coincide: N = 0, p1 = L1's point closest to the origin, "
-                        "p2 = p1's foot on L2")),
+                    (2, "the lines coincide (parallel, and |p2 - p1|^2 <= DBL_EPSILON "
+                        "(|c1|^2 + |c2|^2), c1, c2 their points closest to the origin; "
+                        "float: FLT_EPSILON): N = 0, p1 = c1, p2 = p1's foot on L2")),
              bad_input=LINES),
     Function("line_transform", MODULE, lines.transform, (transform("T"), line("L")),
              (line("Lt"),), degree=3,

@@ -1,7 +1,7 @@
 """Screws and the screw axis of a displacement (Chasles), emitted to
 generated/c/rbm_screw.[ch]: a screw S[6] = (v, w); a screw motion (s, c, phi, t)."""
 from ..geometry import screw
-from .line import AXIS, line
+from .line import line
 from .se3 import OFF_SE3, transform
 from .spec import Arg, Function, returned, scalar, vector
 

@@ -68,6 +68,13 @@ FUNCTIONS = (
              (returned("d"),), degree=12, kink="T1 = T2 (d = 0, a cone point of the norm)",
              note="|log(T1^-1 T2)|, the Euclidean norm of the twist (v and w alike).",
              bad_input="As se3_minus."),
+    Function("se3_product_dist", MODULE, se3.product_dist,
+             (transform("T1"), transform("T2"), scalar("length")), (returned("d"),), degree=4,
+             kink="T1 = T2 (d = 0, a cone point of the norm)",
+             note="sqrt((length theta)^2 + |t2 - t1|^2), theta = so3_dist(R1, R2): a metric on "
+                  "SE(3) (the triangle inequality holds; not for se3_dist), left-invariant.",
+             bad_input="As so3_minus for R1, R2; a negative length acts as its magnitude, "
+                       "length = 0 gives |t2 - t1|."),
     Function("se3_interp", MODULE, se3.interp, (transform("T1"), transform("T2"), scalar("s")),
              (transform("T"),), degree=20,
              note="T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw "

@@ -242,10 +242,11 @@ def _lower(block: Block, guarded: bool, taken: sp.Basic, counter) -> Lowered:
         assigns += temps + [Assign(a.name, value)]
     branches, not_before = [], sp.true
     for b in block.branches:
-        here = sp.And(taken, not_before, b.condition)
-        branches.append((b.condition, _lower(_subs_block(b.body, subs), guarded, here, counter),
+        condition = sp.sympify(b.condition).xreplace(subs)
+        here = sp.And(taken, not_before, condition)
+        branches.append((condition, _lower(_subs_block(b.body, subs), guarded, here, counter),
                          b.label))
-        not_before = sp.And(not_before, sp.Not(b.condition))
+        not_before = sp.And(not_before, sp.Not(condition))
     return Lowered(tuple(assigns), branches=tuple(branches))
 
 

@@ -55,7 +55,7 @@ ASCII = {"θ": "theta", "ω": "w", "π": "pi", "§": "sec. ", "×": "x", "ᵀ": 
          "≈": "~", "∈": "in", "→": "->", "≠": "!=", "φ": "phi", "⁻": "^-", "–": "-",
          "₀": "0", "⇔": "<=>", "ₖ": "_k", "α": "alpha", "β": "beta", "⊗": "*",
          "δ": "d", "ε": "e", "ξ": "xi", "∂": "d", "⁴": "^4", "⁵": "^5", "ⁿ": "^n",
-         "½": "1/2 ", "ü": "ue"}
+         "½": "1/2 ", "ü": "ue", "σ": "sigma", "₁": "_1", "ℓ": "l"}
 
 
 def ascii_lines(lines) -> tuple[str, ...]:
@@ -181,7 +181,7 @@ ACCURACY_FUNCTIONS = (
     "line_distance", "line_common_normal", "se3_to_screw", "screw_to_se3")
 ACCURACY_BANDS = {"random": "random", "small": "small", "near_pi": "near π", "zero": "0",
                   "pi": "π", "large": "large", "non_unit": "non-unit", "gimbal": "gimbal",
-                  "lock": "lock", "parallel": "parallel", "tiny": "tiny"}
+                  "lock": "lock", "parallel": "parallel", "tiny": "tiny", "close": "close"}
 
 
 def _error(e: float) -> str:

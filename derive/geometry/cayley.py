@@ -88,3 +88,36 @@ def from_rot(R, precision: Precision) -> Block:
         (c1 >= 1, regular, "phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)"),
         (sp.true, beyond, "phi > 2pi/3: the axis from the symmetric part"),
         lets=[Let(c1, 1 + R.trace())])
+
+
+def to_quat(b) -> Block:
+    """q = (1, b)/√(1 + b·b), the unit quaternion of b, w > 0 (001 eq. 1.52).
+
+    b = v/w and |q| = 1 (verified)."""
+    bb, r = sp.symbols("bb r", real=True)
+    b = sp.Matrix(b)
+    return leaf((r,) + tuple(r * e for e in b),
+                lets=[Let(bb, (b.T * b)[0]), Let(r, 1 / sp.sqrt(1 + bb))])
+
+
+def from_quat(q, precision: Precision) -> Block:
+    """b = v/w, the Cayley vector of any q = (w, v) with w ≠ 0 (001 eq. 1.52).
+
+    Taken where |w| > u (|x| + |y| + |z|), u the unit roundoff, which keeps
+    |b| < 1/u, and |w| is a normal number (1/w finite); otherwise (a half
+    turn to working precision, or a q below normal size) status 1 and b
+    the unit axis v/|v| with the sign of w, |v| read as √max(v·v, smallest
+    normal number): q = 0 gives b = 0.
+    """
+    w, vv, wp = sp.symbols("w vv w_pos", real=True)
+    v = sp.Matrix(q[1:])
+    regular = leaf(tuple(e / wp + zero_if_finite(w) for e in v) + (0,),
+                   lets=[Let(wp, w, safe=sp.Integer(1))])
+    axis = leaf(tuple(copysign(1, w) * e / sp.sqrt(sp.Max(vv, precision.tiny))
+                      + zero_if_finite(w) for e in v) + (1,),
+                lets=[Let(vv, (v.T * v)[0])])
+    return select(
+        (sp.Abs(w) > sp.Max(precision.unit_roundoff * sum(sp.Abs(e) for e in v), precision.tiny),
+         regular, "b = v/w"),
+        (sp.true, axis, "|b| >= 1/u: the unit axis, status 1"),
+        lets=[Let(w, q[0])])

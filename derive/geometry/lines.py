@@ -69,11 +69,20 @@ def from_point_dir(p, d, precision: Precision) -> Block:
 def from_points(p, q, precision: Precision) -> Block:
     """The line through p and q, directed from p to q (001 eq. 1.25).
 
-    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) =
-    p × q): no rounding of q − p in the moment, whose error is then
-    u |p| |q|/|q − p| at most, as small as the problem allows."""
+    s = (q − p)/|q − p|, s0 = a × s with a the one of p, q nearer the origin
+    (p × s = q × s): the moment's error is then about u min(|p|, |q|).
+    Formed as p × q/|q − p| it would be u |p| |q|/|q − p|, which for close
+    points far out loses all digits (points 5e3 out and 1e-4 apart: 9e-9
+    relative); q − p is exact for such points."""
     p, q, e = sp.Matrix(p), sp.Matrix(q), named("e")
-    return through(p, e, p.cross(q), precision).after(Let(e[i], q[i] - p[i]) for i in range(3))
+    pp, qq = sp.symbols("pp qq", real=True)
+
+    def base(a):
+        return through(a, e, a.cross(e), precision)
+    return select((pp <= qq, base(p), "|p| <= |q|: s0 = p x s"),
+                  (sp.true, base(q), "|q| < |p|: s0 = q x s"),
+                  lets=[Let(e[i], q[i] - p[i]) for i in range(3)]
+                  + [Let(pp, p.dot(p)), Let(qq, q.dot(q))])
 
 
 def closest_point(L, precision: Precision) -> Block:
@@ -194,8 +203,11 @@ def common_normal(L1, L2, precision: Precision) -> Block:
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
     distance of eq. 1.29–1.30.  Parallel (status 1): the normal through p1 = c1,
     L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
-    parallel and |p2 − p1|² ≤ DBL_EPSILON² (|c1|² + |c2|²) + DBL_MIN): N = 0,
-    p1 = c1, p2 its foot.
+    parallel and |p2 − p1|² ≤ DBL_EPSILON (|c1|² + |c2|²) + DBL_MIN, the
+    parallel test's relative tolerance √ε for the distance too): N = 0,
+    p1 = c1, p2 its foot.  Two lines built from different points of one line
+    (up to 1e6 times |c| from c) are coincident: rounding moves them apart by
+    about u times the points' distance from the origin.
     """
     s1, s2 = named("s1_"), named("s2_")
     x, c1, c2, r = named("x"), named("c1_"), named("c2_"), named("r")
@@ -214,7 +226,7 @@ def common_normal(L1, L2, precision: Precision) -> Block:
         + [Let(p2[i], c2[i] + t2 * s2[i]) for i in range(3)]).map(lambda res: res + (0,))
     eps = epsilon(precision)
     parallel = select(
-        (ee <= eps**2 * cc + precision.tiny,
+        (ee <= eps * cc + precision.tiny,
          leaf(zeros(6, list(p2)) + flat(p1) + flat(p2) + (2,)), "coincident: N = 0, status 2"),
         (sp.true, normal(e, eep).after([Let(eep, ee, safe=ONE)]).map(lambda res: res + (1,)),
          "parallel: status 1"),

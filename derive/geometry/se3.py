@@ -9,12 +9,11 @@ References: 000 = 000_1a595a0a984e1869.txt, 001 = 001_691713b1cb1197fb.txt.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 
 import sympy as sp
 
 from . import so3
-from .piecewise import Block, Choose, Let, flat, leaf, select
+from .piecewise import Block, Choose, Let, flat, leaf
 from .series import Precision
 from .so3 import A, B, B1, C, C1, E, K, THETA2, hat
 
@@ -166,6 +165,22 @@ def dist(T1, T2, precision: Precision) -> Block:
     """d(T1, T2) = |log(T1⁻¹ T2)|, the Euclidean norm of the twist (000 §4);
     0 (a subgradient) at T1 = T2 where the code is differentiated (so3.dist)."""
     return minus(T2, T1, precision).map(so3.norm(precision))
+
+
+def product_dist(T1, T2, length, precision: Precision) -> Block:
+    """d(T1, T2) = √((ℓ θ)² + |t2 − t1|²), θ = |log(R1ᵀ R2)|, a metric on SE(3).
+
+    The product metric of SO(3) × R³, ℓ = length (a point ℓ from the axis
+    moves ℓ θ).
+
+    A metric, unlike se3_dist (000 §4 claims one; the triangle inequality
+    fails there: README): the Euclidean norm of (ℓ log(R1ᵀ R2), t2 − t1), a
+    norm of the product of two metric spaces.  Left-invariant, d(T T1, T T2)
+    = d(T1, T2); 0 (a subgradient) at T1 = T2 where the code is
+    differentiated (so3.dist)."""
+    dt = translation(T2) - translation(T1)
+    return so3.minus(rotation(T2), rotation(T1), precision).map(
+        lambda w: so3.norm(precision)(tuple(length * e for e in w) + tuple(dt)))
 
 
 def interp(T1, T2, s, precision: Precision) -> Block:

@@ -12,7 +12,6 @@ Two ways to check:
 """
 from __future__ import annotations
 
-import inspect
 import sys
 import time
 from dataclasses import dataclass, field
@@ -157,8 +156,8 @@ def max_error(pairs) -> sp.Float:
 
 
 def identities():
-    from . import axis_angle, cayley, euler, lines, quat, screw, se3, so3
-    return [i for m in (so3, quat, cayley, axis_angle, euler, se3, lines, screw)
+    from . import axis_angle, cayley, euler, lines, mrp, quat, screw, se3, so3
+    return [i for m in (so3, quat, cayley, mrp, axis_angle, euler, se3, lines, screw)
             for i in m.IDENTITIES]
 
 

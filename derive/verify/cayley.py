@@ -14,6 +14,7 @@ from . import h, identity, max_error, resolve, taken, unit_vector, unreached
 from .quat import eq_1_53
 from .so3 import R_SYM, exp_closed
 
+Q = sp.Matrix(sp.symbols("q0:4", real=True))  # a quaternion (w, x, y, z)
 B = cayley.B_SYM                  # b = (b1, b2, b3) of eq. 1.15, named b0, b1, b2 here
 I3 = sp.eye(3)
 AXES_AT = [unit_vector(sp.Rational(3, 7), sp.Rational(-2, 5)),
@@ -139,6 +140,39 @@ def _round_trip_error():
     return worst
 
 
+def _to_quat_residual():
+    """cayley_to_quat(b) is a unit q = (w, v) with v/w = b (eq. 1.52) and
+    R(q) = eq. 1.51."""
+    q = resolve(cayley.to_quat(B), {})
+    return [(q.T * q)[0] - 1, q[1:, 0] / q[0] - B, eq_1_53(q) - eq_1_51(B)]
+
+
+def _from_quat_error():
+    """quat_to_cayley(q) = v/w, status 0, at rational q of every sign; where
+    |w| ≤ u (|x| + |y| + |z|) the unit axis with the sign of w, status 1; q = 0
+    gives 0, status 1.  Both precisions, every branch, within u."""
+    worst = 0
+    for precision in TARGETS:
+        u = precision.unit_roundoff
+        block, reached, pairs = cayley.from_quat(Q, precision), [], []
+        for c in ([sp.Rational(1, 2), 3, -1, 2], [-7, 1, 0, sp.Rational(1, 3)], [3 * u, 1, 1, 1],
+                  [-u, 1, -1, -1], [u / 2, 2, 0, 0], [0, 0, -3, 4], [0, 0, 0, 0],
+                  [precision.tiny / 2, 0, 0, 0]):
+            q = sp.Matrix(c)
+            got, labels = taken(block, dict(zip(Q, q)))
+            reached.append(labels)
+            w, v = q[0], q[1:, 0]
+            if abs(w) > max(u * sum(abs(e) for e in v), precision.tiny):
+                want = [*(v / w), 0]
+            else:
+                want = [*(v / (v.norm() or 1) * (-1 if w < 0 else 1)), 1]
+            pairs.append((got, want))
+        if unreached(block, reached):
+            raise AssertionError(f"branches not reached: {unreached(block, reached)}")
+        worst = max(worst, max_error(pairs) / u)
+    return worst
+
+
 IDENTITIES = (
     identity("cayley_is_eq_1_51", "(I − B)⁻¹(I + B) = I + α B + β B² = cayley_to_rot(b) "
              "= eq. 1.51", "001 eq. 1.16, 1.51", "exact", _eq_1_51_residual),
@@ -158,4 +192,9 @@ IDENTITIES = (
              "is R(q); status 1 and b = s where |b| ≥ 1/u; every branch, within u",
              "001 eq. 1.14, 1.16, 1.52", "numeric",
              _round_trip_error, tol=1),
+    identity("cayley_to_quat_is_eq_1_52", "q(b) = (1, b)/√(1 + b·b): |q| = 1, v/w = b, "
+             "R(q) = eq. 1.51", "001 eq. 1.51-1.53", "exact", _to_quat_residual),
+    identity("quat_to_cayley_is_v_over_w", "quat_to_cayley(q) = v/w, status 0; the unit "
+             "axis, status 1, where |w| ≤ u |v|₁; every branch, within u", "001 eq. 1.52",
+             "numeric", _from_quat_error, tol=1),
 )

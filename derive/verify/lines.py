@@ -35,12 +35,18 @@ def line_of(c, s) -> sp.Matrix:
 def _points_residual():
     """The line through p and q contains p, q and every point p + λ(q − p): its
     moment is x × s for each (001 eq. 1.35); closest_point gives the foot of the
-    origin on it (eq. 1.32): on the line, across s."""
-    L = at(lines.from_points(P, Q, DOUBLE), {})[:6, 0]
-    s, s0 = L[:3, 0], L[3:, 0]
-    c = at(lines.closest_point(L1_SYM, DOUBLE), dict(zip(L1_SYM, L)))[:3, 0]
-    return [s0 - X.cross(s) for X in (P, Q, P + lam * (Q - P))] + [
-        (c - P).cross(Q - P), c.dot(Q - P), (s.T * s)[0] - 1]
+    origin on it (eq. 1.32): on the line, across s.  Both branches: the moment
+    formed from p and from q."""
+    out = []
+    for base in ("|p|", "|q|"):
+        L = at(lines.from_points(P, Q, DOUBLE), {},
+               lambda label: regular(label) and not label.startswith(("|p|", "|q|"))
+               or label.startswith(base))[:6, 0]
+        s, s0 = L[:3, 0], L[3:, 0]
+        c = at(lines.closest_point(L1_SYM, DOUBLE), dict(zip(L1_SYM, L)))[:3, 0]
+        out += [s0 - X.cross(s) for X in (P, Q, P + lam * (Q - P))] + [
+            (c - P).cross(Q - P), c.dot(Q - P), (s.T * s)[0] - 1]
+    return out
 
 
 def _normalize_residual():

@@ -8,6 +8,7 @@ import random
 import sympy as sp
 
 from ..geometry import quat
+from ..geometry.so3 import hat as so3_hat
 from ..geometry.series import PRECISIONS, TARGETS
 from . import h, identity, max_error, resolve, taken, unit_vector, unreached
 from .so3 import R_SYM, W_SYM, closed_form, exp_closed, rotation_vectors
@@ -141,7 +142,7 @@ def _pivot_residual():
     return out
 
 
-def _unit(v):
+def unit_quaternion(v):
     """A rational unit quaternion, the inverse stereographic image of v ∈ Q³."""
     d = 1 + sum(e**2 for e in v)
     return sp.Matrix([1 - sum(e**2 for e in v)] + [2 * e for e in v]) / d
@@ -203,12 +204,12 @@ def _slerp_error():
     """slerp(p, q, 0) = p, slerp(p, q, 1) = q (−q if p·q < 0), slerp(p, p, s) = p,
     slerp(p, q, s) = (sin((1 − s)Ω) p + sin(sΩ) q)/sin Ω, cos Ω = p·q > 0, and
     slerp(kp, k'q, 1) = k q (k, k' > 0: the norm of p)."""
-    pts = [(_unit([sp.Rational(1, 3), sp.Rational(-1, 2), sp.Rational(1, 5)]),
-            _unit([sp.Rational(2, 7), sp.Rational(1, 9), sp.Rational(-3, 4)])),
-           (_unit([sp.Rational(3, 2), sp.Rational(1, 2), 1]),       # p·q < 0
-            _unit([sp.Rational(-1, 5), 0, sp.Rational(1, 3)])),
-           (_unit([sp.Rational(1, 4), 0, 0]),                      # nearly equal
-            _unit([sp.Rational(1, 4) + sp.Rational(1, 10**6), 0, sp.Rational(1, 10**6)]))]
+    pts = [(unit_quaternion([sp.Rational(1, 3), sp.Rational(-1, 2), sp.Rational(1, 5)]),
+            unit_quaternion([sp.Rational(2, 7), sp.Rational(1, 9), sp.Rational(-3, 4)])),
+           (unit_quaternion([sp.Rational(3, 2), sp.Rational(1, 2), 1]),       # p·q < 0
+            unit_quaternion([sp.Rational(-1, 5), 0, sp.Rational(1, 3)])),
+           (unit_quaternion([sp.Rational(1, 4), 0, 0]),                      # nearly equal
+            unit_quaternion([sp.Rational(1, 4) + sp.Rational(1, 10**6), 0, sp.Rational(1, 10**6)]))]
     worst = 0
     for precision in TARGETS:
         pairs = []
@@ -242,7 +243,24 @@ def _normalize_error():
     return max_error(pairs)
 
 
+def _path_residual():
+    """000 eq. 2–3: along any differentiable path of rotations R(t), Ṙ Rᵀ is
+    skew-symmetric, Ṙ Rᵀ = [ω]×, with ω = 2 vec(q̇ q*)/|q|² for the path
+    R(t) = R(q(t)) (every smooth path of rotations lifts to one of
+    quaternions; q(t) any functions, not unit)."""
+    dq = sp.Matrix(sp.symbols("dq0:4", real=True))      # q̇; Ṙ by the chain rule
+    n = n2(C)
+    M = (rot(C) * n).applyfunc(sp.cancel)                # R = M/n, M polynomial
+    dM = sum((sp.diff(M, c) * d for c, d in zip(C, dq)), sp.zeros(3, 3))
+    dn = sum(sp.diff(n, c) * d for c, d in zip(C, dq))
+    S = ((dM * n - M * dn) * M.T).applyfunc(sp.expand)   # Ṙ Rᵀ times n³
+    omega = 2 * quat.vector_part(quat.mul(dq, quat.conj(C)))   # ω times n
+    return [S + S.T, (S - so3_hat(omega) * n**2).applyfunc(sp.expand)]
+
+
 IDENTITIES = (
+    identity("rotation_path_velocity_is_skew", "Ṙ Rᵀ + (Ṙ Rᵀ)ᵀ = 0, Ṙ Rᵀ = [ω]×, ω = "
+             "2 vec(q̇ q*)/|q|² for R(t) = R(q(t))", "000 eq. 2-3", "exact", _path_residual),
     identity("quat_to_rot_is_eq_1_53", "R(q) = eq. 1.53 (any q ≠ 0)", "001 eq. 1.53", "exact",
              lambda: rot(C) - eq_1_53(C)),
     identity("quat_to_rot_is_the_sandwich", "R(q) e_j = vec(q (0, e_j) q*)/|q|²",

@@ -11,6 +11,8 @@ from .lines import C, L1_SYM, at, k, line_of, m
 from .se3 import T_SYM, XI, exp_at
 
 S_SYM = sp.Matrix(sp.symbols("s0:3", real=True))
+X = sp.Matrix(sp.symbols("x0:3", real=True))      # points
+Y = sp.Matrix(sp.symbols("y0:3", real=True))
 phi, t = sp.symbols("phi t", real=True)
 AXES = [unit_vector(sp.Rational(2, 5), sp.Rational(-1, 3)),
         unit_vector(sp.Rational(-4, 9), sp.Rational(5, 7))]
@@ -98,6 +100,38 @@ def _roundtrip_error():
     return worst
 
 
+def _translation_residual():
+    """A translation g(x) = x + t (001 eq. 1.1, se3_act of [[I, t], [0, 1]]) is
+    not linear: g(x + y) = g(x) + g(y) − t (eq. 1.2); it keeps distances (eq.
+    1.3); and g(x) − x = t, so it fixes no point unless t = 0."""
+    d = sp.Matrix(sp.symbols("d0:3", real=True))
+    T = se3.homogeneous(E, d)
+    gx, gy = se3.act(T, X), se3.act(T, Y)
+    return [se3.act(T, X + Y) - (gx + gy - d), _square(gx - gy) - _square(X - Y), gx - X - d]
+
+
+def _fixed_point_residual():
+    """Every displacement is a screw motion T = screw_to_se3(s, c, φ, t)
+    (Chasles; se3_to_screw inverts it): for φ = 2h, s·(T x − x) = t for every
+    x, so where the translation has a component t along the axis no point is
+    fixed ([R − I] x = −d has no solution, 001 eq. 1.23), and with t = 0 each
+    point c + λ s of the axis is fixed: a fixed line.  Every displacement is
+    an isometry, |T x − T y| = |x − y| (001 §1.2)."""
+    lam = sp.Symbol("lambda", real=True)
+    out = []
+    for s in AXES:
+        T = _to_se3(s, C, 2 * h, t)
+        Tx = se3.act(T, X)
+        out += [s.dot(Tx - X) - t, _square(Tx - se3.act(T, Y)) - _square(X - Y)]
+        on_axis = C + lam * s
+        out.append(se3.act(_to_se3(s, C, 2 * h, 0), on_axis) - on_axis)
+    return out
+
+
+def _square(v) -> sp.Expr:
+    return (v.T * v)[0]
+
+
 IDENTITIES = (
     identity("screw_line_pitch", "screw_from_line(screw_to_line(S)) = S; the pitch of "
              "m s + ε(m c × s + m k s) is k", "001 eq. 1.31", "exact", _screw_line_residual),
@@ -107,4 +141,10 @@ IDENTITIES = (
     identity("screw_of_displacement", "se3_to_screw and screw_to_se3 are inverses, "
              "twist_to_screw inverts screw_to_twist, every branch, within 64u", "001 eq. 1.43-1.48",
              "numeric", _roundtrip_error, tol=64),
+    identity("translations_eq_1_1_to_1_3", "g(x) = x + t: g(x + y) ≠ g(x) + g(y), "
+             "|g(x) − g(y)| = |x − y|, g(x) = x only for t = 0", "001 eq. 1.1-1.3", "exact",
+             _translation_residual),
+    identity("displacement_fixed_points", "s·(T x − x) = t: no fixed point where the "
+             "translation has a part along the axis, a fixed line where not; |T x − T y| = "
+             "|x − y|", "001 eq. 1.23, §1.2", "exact", _fixed_point_residual),
 )

@@ -129,6 +129,75 @@ def _log_exp_error():
     return worst
 
 
+def _least_norm_error():
+    """000 §3: log T is the twist of least norm with exp ξ = T.  For ξ = log T
+    (the emitted log, |ω| = θ ≤ π, ω = θ n) every other solution with ω ≠ 0
+    is ξ_k = (v_k, (θ + 2πk) n), k ≠ 0, with v_k from t = V(ω_k) v_k (V read
+    off exp: its columns are the translations of exp(e_i, ω_k)).  |ξ| ≤ |ξ_k|
+    for k = ±1, ±2 at the branches of log, near π and at π (a tie there),
+    in units of u (the emitted log is exact to u); exp(ξ_k) = T within 64 u
+    |ξ_k| is checked."""
+    import mpmath
+    rng = random.Random(11)
+    log_block, exp_block = se3.log(T_SYM, DOUBLE), se3.exp(XI, CASADI)
+
+    def exp(xi):
+        T = exp_block.evaluate_mp(dict(zip(XI, xi)))
+        return mpmath.matrix([T[4 * i:4 * i + 4] for i in range(4)])
+    worst = 0
+    u = float(DOUBLE.unit_roundoff)
+    with mpmath.workdps(50):
+        # generic, small, tiny, 2.5 and near π (one axis: the others are alike), π
+        points = [exp([mpmath.mpf(str(sp.N(e, 60))) for e in xi]) for xi in _points(rng)[2:7]]
+        points.append(mpmath.matrix([[1, 0, 0, 1], [0, -1, 0, 2], [0, 0, -1, -3], [0, 0, 0, 1]]))
+        for T in points:
+            xi = log_block.evaluate_mp(dict(zip(T_SYM, T)))    # T row-major
+            t, w = T[:3, 3], mpmath.matrix(xi[3:])
+            theta = mpmath.norm(w)
+            for k in (-2, -1, 1, 2):
+                wk = w * (theta + 2 * mpmath.pi * k) / theta
+                columns = [exp([int(i == j) for j in range(3)] + list(wk)) for i in range(3)]
+                V = mpmath.matrix([[c[r, 3] for c in columns] for r in range(3)])
+                xk = list(mpmath.lu_solve(V, t)) + list(wk)
+                off = mpmath.mnorm(exp(xk) - T, 1)
+                if off > 64 * u * max(1, *(abs(e) for e in xk)):
+                    raise AssertionError(f"exp(xi_k) != T at k = {k}: {float(off):.3g}")
+                worst = max(worst, mpmath.norm(mpmath.matrix(xi)) - mpmath.norm(mpmath.matrix(xk)))
+    return sp.Float(worst / u, 30)
+
+
+def _product_metric_error():
+    """se3_product_dist (ℓ = 2) is a metric and left-invariant: d(A, B) =
+    d(B, A), d(A, A) = 0, d(T A, T B) = d(A, B), d(A, C) ≤ d(A, B) + d(B, C)
+    at triples of transforms that include 000 §4's counterexample (X a
+    translation by 10 along x, Y a rotation by 3 rad about z), where se3_dist
+    breaks the triangle inequality: d(I, XY) = 15.33 > d(I, X) + d(X, XY) = 13
+    (checked too).  In units of u."""
+    import mpmath
+    pd, d6 = se3.product_dist(T_SYM, T2_SYM, 2, DOUBLE), se3.dist(T_SYM, T2_SYM, DOUBLE)
+    exp_block = se3.exp(XI, CASADI)
+
+    def exp(*xi):
+        T = exp_block.evaluate_mp(dict(zip(XI, map(mpmath.mpf, xi))))
+        return mpmath.matrix([T[4 * i:4 * i + 4] for i in range(4)])
+
+    def d(block, A, B):
+        return block.evaluate_mp(dict(zip(T_SYM, A)) | dict(zip(T2_SYM, B)))[0]
+    worst = 0
+    with mpmath.workdps(50):
+        I, X, Y = mpmath.eye(4), exp(10, 0, 0, 0, 0, 0), exp(0, 0, 0, 0, 0, 3)
+        if not d(d6, I, X * Y) > d(d6, I, X) + d(d6, X, X * Y) + 2:
+            raise AssertionError("se3_dist no longer breaks the triangle inequality at "
+                                 "000 §4's example")
+        A, B = exp(1, -2, 3, 0.5, -1, 2), exp(-3, 1, 0, 3, 0, -0.1)
+        C = mpmath.matrix([[mpmath.mpf(e.p) / e.q for e in T_AT.row(i)] for i in range(4)])
+        for P, Q, S in ((I, X, X * Y), (A, B, C), (B, C, A), (C, A, B), (A, I, Y)):
+            worst = max(worst, d(pd, P, S) - d(pd, P, Q) - d(pd, Q, S),
+                        abs(d(pd, P, Q) - d(pd, Q, P)), abs(d(pd, P, P)),
+                        abs(d(pd, C * P, C * Q) - d(pd, P, Q)))
+    return sp.Float(worst / float(DOUBLE.unit_roundoff), 30)
+
+
 # ------------------------------------------------------------------ Jacobians
 def _tangent_columns(F0, dF, right: bool, n: int) -> sp.Matrix:
     """The Jacobian of a map into the group from F0 and its derivatives dF[i]
@@ -274,6 +343,12 @@ IDENTITIES = (
     identity("se3_log_inverts_exp", "log(exp ξ) = (T ⊕ ξ) ⊖ T = ξ, d(T, T ⊕ ξ) = d(T ⊕ ξ, T) "
              "= |ξ|, d(T, T) = 0, |ω| < π, within 16u", "000 §3-5", "numeric",
              _log_exp_error, tol=16),
+    identity("se3_log_is_least_norm", "|log T| ≤ |ξ| for every ξ with exp ξ = T: ω + 2πk n "
+             "with its v, k = ±1, ±2, at the branches, near π and at π", "000 §3", "numeric",
+             _least_norm_error, tol=4),
+    identity("se3_product_dist_is_a_metric", "d = √((ℓθ)² + |Δt|²): symmetric, d(T, T) = 0, "
+             "left-invariant, triangle inequality where se3_dist's fails, within 16u",
+             "000 §4 (erratum)", "numeric", _product_metric_error, tol=16),
     identity("jacobians_are_derivatives", "Jl, Jr = derivatives of exp; J J⁻¹ = I (SO(3), "
              "SE(3)), within 16u", "000 §5", "numeric", _jacobian_error, tol=16),
     identity("operation_jacobians", "Jacobians of ⊕ and ⊖ from their definitions, within "

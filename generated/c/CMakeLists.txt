@@ -28,6 +28,7 @@ add_library(rbm STATIC
   rbm_cayley.c
   rbm_euler.c
   rbm_line.c
+  rbm_mrp.c
   rbm_quat.c
   rbm_screw.c
   rbm_se3.c
@@ -72,6 +73,7 @@ install(FILES
   rbm_cayley.h
   rbm_euler.h
   rbm_line.h
+  rbm_mrp.h
   rbm_quat.h
   rbm_screw.h
   rbm_se3.h

@@ -3344,6 +3344,354 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_cayley_to_quat: q = (1, b)/sqrt (1 + b.b), the unit quaternion of b, w > 0 (001 eq. 1.52). */
+void rbm_cayley_to_quat(const double b[3], double q[4])
+{
+    const double b_0 = b[0];
+    const double b_1 = b[1];
+    const double b_2 = b[2];
+    const double bb = (b_0*b_0) + (b_1*b_1) + (b_2*b_2);
+    const double r = 1.0/sqrt(bb + 1.0);
+    q[0] = r;
+    q[1] = b_0*r;
+    q[2] = b_1*r;
+    q[3] = b_2*r;
+}
+#endif
+
+/* rbm_cayley_to_quat_f: q = (1, b)/sqrt (1 + b.b), the unit quaternion of b, w > 0 (001 eq. 1.52). */
+void rbm_cayley_to_quat_f(const float b[3], float q[4])
+{
+    const float b_0 = b[0];
+    const float b_1 = b[1];
+    const float b_2 = b[2];
+    const float bb = (b_0*b_0) + (b_1*b_1) + (b_2*b_2);
+    const float r = 1.0F/sqrtf(bb + 1.0F);
+    q[0] = r;
+    q[1] = b_0*r;
+    q[2] = b_1*r;
+    q[3] = b_2*r;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_quat_to_cayley: b = v/w, the Cayley vector of any q = (w, v) with w != 0 (001 eq. 1.52). */
+int rbm_quat_to_cayley(const double q[4], double b[3])
+{
+    const double q_0 = q[0];
+    const double q_1 = q[1];
+    const double q_2 = q[2];
+    const double q_3 = q[3];
+    if (fabs(q_0) > (2.2250738585072014e-308 > (1.1102230246251565e-16*fabs(q_1) + 1.1102230246251565e-16*fabs(q_2) + 1.1102230246251565e-16*fabs(q_3)) ? 2.2250738585072014e-308 : (1.1102230246251565e-16*fabs(q_1) + 1.1102230246251565e-16*fabs(q_2) + 1.1102230246251565e-16*fabs(q_3)))) {
+        /* b = v/w */
+        const double t0 = (q_0 - q_0);
+        const double t1 = 1.0/q_0;
+        b[0] = q_1*t1 + t0;
+        b[1] = q_2*t1 + t0;
+        b[2] = q_3*t1 + t0;
+        return 0;
+    } else {
+        /* |b| >= 1/u: the unit axis, status 1 */
+        const double vv = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
+        const double t2 = (q_0 - q_0);
+        const double t3 = copysign(1.0, q_0)/sqrt((2.2250738585072014e-308 > (vv) ? 2.2250738585072014e-308 : (vv)));
+        b[0] = q_1*t3 + t2;
+        b[1] = q_2*t3 + t2;
+        b[2] = q_3*t3 + t2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_quat_to_cayley_f: b = v/w, the Cayley vector of any q = (w, v) with w != 0 (001 eq. 1.52). */
+int rbm_quat_to_cayley_f(const float q[4], float b[3])
+{
+    const float q_0 = q[0];
+    const float q_1 = q[1];
+    const float q_2 = q[2];
+    const float q_3 = q[3];
+    if (fabsf(q_0) > (1.1754944e-38F > (5.9604645e-08F*fabsf(q_1) + 5.9604645e-08F*fabsf(q_2) + 5.9604645e-08F*fabsf(q_3)) ? 1.1754944e-38F : (5.9604645e-08F*fabsf(q_1) + 5.9604645e-08F*fabsf(q_2) + 5.9604645e-08F*fabsf(q_3)))) {
+        /* b = v/w */
+        const float t0 = (q_0 - q_0);
+        const float t1 = 1.0F/q_0;
+        b[0] = q_1*t1 + t0;
+        b[1] = q_2*t1 + t0;
+        b[2] = q_3*t1 + t0;
+        return 0;
+    } else {
+        /* |b| >= 1/u: the unit axis, status 1 */
+        const float vv = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
+        const float t2 = (q_0 - q_0);
+        const float t3 = copysignf(1.0F, q_0)/sqrtf((1.1754944e-38F > (vv) ? 1.1754944e-38F : (vv)));
+        b[0] = q_1*t3 + t2;
+        b[1] = q_2*t3 + t2;
+        b[2] = q_3*t3 + t2;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_mrp_to_quat: q(sigma) = (1 - |sigma|^2, 2sigma)/(1 + |sigma|^2), the unit quaternion of sigma. */
+void rbm_mrp_to_quat(const double sigma[3], double q[4])
+{
+    const double sigma_0 = sigma[0];
+    const double sigma_1 = sigma[1];
+    const double sigma_2 = sigma[2];
+    const double ss = (sigma_0*sigma_0) + (sigma_1*sigma_1) + (sigma_2*sigma_2);
+    const double k = 2.0/(ss + 1.0);
+    q[0] = k - 1.0;
+    q[1] = k*sigma_0;
+    q[2] = k*sigma_1;
+    q[3] = k*sigma_2;
+}
+#endif
+
+/* rbm_mrp_to_quat_f: q(sigma) = (1 - |sigma|^2, 2sigma)/(1 + |sigma|^2), the unit quaternion of sigma. */
+void rbm_mrp_to_quat_f(const float sigma[3], float q[4])
+{
+    const float sigma_0 = sigma[0];
+    const float sigma_1 = sigma[1];
+    const float sigma_2 = sigma[2];
+    const float ss = (sigma_0*sigma_0) + (sigma_1*sigma_1) + (sigma_2*sigma_2);
+    const float k = 2.0F/(ss + 1.0F);
+    q[0] = k - 1.0F;
+    q[1] = k*sigma_0;
+    q[2] = k*sigma_1;
+    q[3] = k*sigma_2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_quat_to_mrp: sigma(q) = v/(|q| + w) for any q = (w, v) != 0, in the set |sigma| <= 1. */
+void rbm_quat_to_mrp(const double q[4], double sigma[3])
+{
+    const double q_0 = q[0];
+    const double q_1 = q[1];
+    const double q_2 = q[2];
+    const double q_3 = q[3];
+    const double n2 = (q_0*q_0) + (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
+    const double d = fabs(q_0) + sqrt((2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2)));
+    const double k = copysign(1.0, q_0)/d;
+    const double t0 = (d - d);
+    sigma[0] = k*q_1 + t0;
+    sigma[1] = k*q_2 + t0;
+    sigma[2] = k*q_3 + t0;
+}
+#endif
+
+/* rbm_quat_to_mrp_f: sigma(q) = v/(|q| + w) for any q = (w, v) != 0, in the set |sigma| <= 1. */
+void rbm_quat_to_mrp_f(const float q[4], float sigma[3])
+{
+    const float q_0 = q[0];
+    const float q_1 = q[1];
+    const float q_2 = q[2];
+    const float q_3 = q[3];
+    const float n2 = (q_0*q_0) + (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
+    const float d = fabsf(q_0) + sqrtf((1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2)));
+    const float k = copysignf(1.0F, q_0)/d;
+    const float t0 = (d - d);
+    sigma[0] = k*q_1 + t0;
+    sigma[1] = k*q_2 + t0;
+    sigma[2] = k*q_3 + t0;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_mrp_to_rot: R(sigma) = I + 4 (1 - |sigma|^2)/(1 + |sigma|^2)^2 [sigma]x + 8/(1 + |sigma|^2)^2 [sigma]x^2. */
+void rbm_mrp_to_rot(const double sigma[3], double R[9])
+{
+    const double sigma_0 = sigma[0];
+    const double sigma_1 = sigma[1];
+    const double sigma_2 = sigma[2];
+    const double ss = (sigma_0*sigma_0) + (sigma_1*sigma_1) + (sigma_2*sigma_2);
+    const double k = 2.0/(ss + 1.0);
+    const double w = k - 1.0;
+    const double u0 = k*sigma_0;
+    const double u1 = k*sigma_1;
+    const double u2 = k*sigma_2;
+    const double uu = (u0*u0) + (u1*u1) + (u2*u2);
+    const double ww00 = (u0*u0);
+    const double ww01 = u0*u1;
+    const double ww02 = u0*u2;
+    const double ww11 = (u1*u1);
+    const double ww12 = u1*u2;
+    const double ww22 = (u2*u2);
+    const double t0 = 1.0 - 2.0*uu;
+    const double t1 = 2.0*w;
+    const double t2 = t1*u2;
+    const double t3 = t1*u1;
+    const double t4 = t1*u0;
+    R[0] = t0 + 2.0*ww00;
+    R[1] = 2.0*ww01 - t2;
+    R[2] = t3 + 2.0*ww02;
+    R[3] = t2 + 2.0*ww01;
+    R[4] = t0 + 2.0*ww11;
+    R[5] = 2.0*ww12 - t4;
+    R[6] = 2.0*ww02 - t3;
+    R[7] = t4 + 2.0*ww12;
+    R[8] = t0 + 2.0*ww22;
+}
+#endif
+
+/* rbm_mrp_to_rot_f: R(sigma) = I + 4 (1 - |sigma|^2)/(1 + |sigma|^2)^2 [sigma]x + 8/(1 + |sigma|^2)^2 [sigma]x^2. */
+void rbm_mrp_to_rot_f(const float sigma[3], float R[9])
+{
+    const float sigma_0 = sigma[0];
+    const float sigma_1 = sigma[1];
+    const float sigma_2 = sigma[2];
+    const float ss = (sigma_0*sigma_0) + (sigma_1*sigma_1) + (sigma_2*sigma_2);
+    const float k = 2.0F/(ss + 1.0F);
+    const float w = k - 1.0F;
+    const float u0 = k*sigma_0;
+    const float u1 = k*sigma_1;
+    const float u2 = k*sigma_2;
+    const float uu = (u0*u0) + (u1*u1) + (u2*u2);
+    const float ww00 = (u0*u0);
+    const float ww01 = u0*u1;
+    const float ww02 = u0*u2;
+    const float ww11 = (u1*u1);
+    const float ww12 = u1*u2;
+    const float ww22 = (u2*u2);
+    const float t0 = 1.0F - 2.0F*uu;
+    const float t1 = 2.0F*w;
+    const float t2 = t1*u2;
+    const float t3 = t1*u1;
+    const float t4 = t1*u0;
+    R[0] = t0 + 2.0F*ww00;
+    R[1] = 2.0F*ww01 - t2;
+    R[2] = t3 + 2.0F*ww02;
+    R[3] = t2 + 2.0F*ww01;
+    R[4] = t0 + 2.0F*ww11;
+    R[5] = 2.0F*ww12 - t4;
+    R[6] = 2.0F*ww02 - t3;
+    R[7] = t4 + 2.0F*ww12;
+    R[8] = t0 + 2.0F*ww22;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_rot_to_mrp: sigma(R) = tan(phi/4) s, |sigma| <= 1: sigma = v/(1 + w) of q = rot_to_quat(R), w >= 0. */
+void rbm_rot_to_mrp(const double R[9], double sigma[3])
+{
+    const double R_0 = R[0];
+    const double R_1 = R[1];
+    const double R_2 = R[2];
+    const double R_3 = R[3];
+    const double R_4 = R[4];
+    const double R_5 = R[5];
+    const double R_6 = R[6];
+    const double R_7 = R[7];
+    const double R_8 = R[8];
+    if (R_8 < 0.0) {
+        /* R22 < 0 */
+        if (R_0 > R_4) {
+            /* x: R00 > R11 */
+            const double t = R_0 - R_4 - R_8 + 1.0;
+            const double s = copysign(0.5, R_7 - R_5)/sqrt(t);
+            const double d = s*(R_7 - R_5) + 1.0;
+            const double t0 = (d - d);
+            const double t1 = s/d;
+            sigma[0] = t*t1 + t0;
+            sigma[1] = t0 + t1*(R_1 + R_3);
+            sigma[2] = t0 + t1*(R_2 + R_6);
+        } else {
+            /* y: R11 >= R00 */
+            const double t = R_4 - R_0 - R_8 + 1.0;
+            const double s = copysign(0.5, R_2 - R_6)/sqrt(t);
+            const double d = s*(R_2 - R_6) + 1.0;
+            const double t2 = (d - d);
+            const double t3 = s/d;
+            sigma[0] = t2 + t3*(R_1 + R_3);
+            sigma[1] = t*t3 + t2;
+            sigma[2] = t2 + t3*(R_5 + R_7);
+        }
+    } else {
+        /* R22 >= 0 */
+        const double a = R_0 + R_4;
+        if (a < 0.0) {
+            /* z: R00 + R11 < 0 */
+            const double t = R_8 - a + 1.0;
+            const double s = copysign(0.5, R_3 - R_1)/sqrt(t);
+            const double d = s*(R_3 - R_1) + 1.0;
+            const double t4 = (d - d);
+            const double t5 = s/d;
+            sigma[0] = t4 + t5*(R_2 + R_6);
+            sigma[1] = t4 + t5*(R_5 + R_7);
+            sigma[2] = t*t5 + t4;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const double t = R_8 + a + 1.0;
+            const double s = 0.5/sqrt(t);
+            const double d = s*t + 1.0;
+            const double t6 = (d - d);
+            const double t7 = s/d;
+            sigma[0] = t6 + t7*(R_7 - R_5);
+            sigma[1] = t6 + t7*(R_2 - R_6);
+            sigma[2] = t6 + t7*(R_3 - R_1);
+        }
+    }
+}
+#endif
+
+/* rbm_rot_to_mrp_f: sigma(R) = tan(phi/4) s, |sigma| <= 1: sigma = v/(1 + w) of q = rot_to_quat(R), w >= 0. */
+void rbm_rot_to_mrp_f(const float R[9], float sigma[3])
+{
+    const float R_0 = R[0];
+    const float R_1 = R[1];
+    const float R_2 = R[2];
+    const float R_3 = R[3];
+    const float R_4 = R[4];
+    const float R_5 = R[5];
+    const float R_6 = R[6];
+    const float R_7 = R[7];
+    const float R_8 = R[8];
+    if (R_8 < 0.0F) {
+        /* R22 < 0 */
+        if (R_0 > R_4) {
+            /* x: R00 > R11 */
+            const float t = R_0 - R_4 - R_8 + 1.0F;
+            const float s = copysignf(0.5F, R_7 - R_5)/sqrtf(t);
+            const float d = s*(R_7 - R_5) + 1.0F;
+            const float t0 = (d - d);
+            const float t1 = s/d;
+            sigma[0] = t*t1 + t0;
+            sigma[1] = t0 + t1*(R_1 + R_3);
+            sigma[2] = t0 + t1*(R_2 + R_6);
+        } else {
+            /* y: R11 >= R00 */
+            const float t = R_4 - R_0 - R_8 + 1.0F;
+            const float s = copysignf(0.5F, R_2 - R_6)/sqrtf(t);
+            const float d = s*(R_2 - R_6) + 1.0F;
+            const float t2 = (d - d);
+            const float t3 = s/d;
+            sigma[0] = t2 + t3*(R_1 + R_3);
+            sigma[1] = t*t3 + t2;
+            sigma[2] = t2 + t3*(R_5 + R_7);
+        }
+    } else {
+        /* R22 >= 0 */
+        const float a = R_0 + R_4;
+        if (a < 0.0F) {
+            /* z: R00 + R11 < 0 */
+            const float t = R_8 - a + 1.0F;
+            const float s = copysignf(0.5F, R_3 - R_1)/sqrtf(t);
+            const float d = s*(R_3 - R_1) + 1.0F;
+            const float t4 = (d - d);
+            const float t5 = s/d;
+            sigma[0] = t4 + t5*(R_2 + R_6);
+            sigma[1] = t4 + t5*(R_5 + R_7);
+            sigma[2] = t*t5 + t4;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const float t = R_8 + a + 1.0F;
+            const float s = 0.5F/sqrtf(t);
+            const float d = s*t + 1.0F;
+            const float t6 = (d - d);
+            const float t7 = s/d;
+            sigma[0] = t6 + t7*(R_7 - R_5);
+            sigma[1] = t6 + t7*(R_2 - R_6);
+            sigma[2] = t6 + t7*(R_3 - R_1);
+        }
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2). */
 int rbm_axis_angle_to_rot(const double axis[3], double angle, double R[9])
 {
@@ -9418,6 +9766,242 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_se3_product_dist: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3). */
+double rbm_se3_product_dist(const double T1[16], const double T2[16], double length)
+{
+    const double T1_00 = T1[0];
+    const double T1_01 = T1[1];
+    const double T1_02 = T1[2];
+    const double T1_03 = T1[3];
+    const double T1_04 = T1[4];
+    const double T1_05 = T1[5];
+    const double T1_06 = T1[6];
+    const double T1_07 = T1[7];
+    const double T1_08 = T1[8];
+    const double T1_09 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double T2_00 = T2[0];
+    const double T2_01 = T2[1];
+    const double T2_02 = T2[2];
+    const double T2_03 = T2[3];
+    const double T2_04 = T2[4];
+    const double T2_05 = T2[5];
+    const double T2_06 = T2[6];
+    const double T2_07 = T2[7];
+    const double T2_08 = T2[8];
+    const double T2_09 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double length_0 = length;
+    const double M0 = T1_00*T2_00 + T1_04*T2_04 + T1_08*T2_08;
+    const double M1 = T1_00*T2_01 + T1_04*T2_05 + T1_08*T2_09;
+    const double M2 = T1_00*T2_02 + T1_04*T2_06 + T1_08*T2_10;
+    const double M3 = T1_01*T2_00 + T1_05*T2_04 + T1_09*T2_08;
+    const double M4 = T1_01*T2_01 + T1_05*T2_05 + T1_09*T2_09;
+    const double M5 = T1_01*T2_02 + T1_05*T2_06 + T1_09*T2_10;
+    const double M6 = T1_02*T2_00 + T1_06*T2_04 + T1_10*T2_08;
+    const double M7 = T1_02*T2_01 + T1_06*T2_05 + T1_10*T2_09;
+    const double M8 = T1_02*T2_02 + T1_06*T2_06 + T1_10*T2_10;
+    const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+    const double v0 = 0.5*(M7 - M5);
+    const double v1 = 0.5*(M2 - M6);
+    const double v2 = 0.5*(M3 - M1);
+    const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+    double f, u0, u1, u2;
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+        const double cos_abs = fabs(cos_theta);
+        double g;
+        {
+            const double cos2_half = 0.5*(cos_abs + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
+        }
+        f = f_v;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+        const double one_minus_cos = 1.0 - cos_theta;
+        double r0, r1, r2, r_k;
+        if (M0 >= M4 && M0 >= M8) {
+            /* R00 largest */
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
+        } else if (M4 >= M8) {
+            /* R11 largest */
+            const double t1 = 2.0*(M4 - cos_theta);
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
+        } else {
+            /* R22 largest */
+            const double t2 = 2.0*(M8 - cos_theta);
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
+        }
+        const double m = 2.0*one_minus_cos*r_k;
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
+        }
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
+    }
+    const double d2 = (f*f)*(length_0*length_0)*(u0*u0) + (f*f)*(length_0*length_0)*(u1*u1) + (f*f)*(length_0*length_0)*(u2*u2) + ((T2_03 - T1_03)*(T2_03 - T1_03)) + ((T2_07 - T1_07)*(T2_07 - T1_07)) + ((T2_11 - T1_11)*(T2_11 - T1_11));
+    return sqrt(d2);
+}
+#endif
+
+/* rbm_se3_product_dist_f: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3). */
+float rbm_se3_product_dist_f(const float T1[16], const float T2[16], float length)
+{
+    const float T1_00 = T1[0];
+    const float T1_01 = T1[1];
+    const float T1_02 = T1[2];
+    const float T1_03 = T1[3];
+    const float T1_04 = T1[4];
+    const float T1_05 = T1[5];
+    const float T1_06 = T1[6];
+    const float T1_07 = T1[7];
+    const float T1_08 = T1[8];
+    const float T1_09 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float T2_00 = T2[0];
+    const float T2_01 = T2[1];
+    const float T2_02 = T2[2];
+    const float T2_03 = T2[3];
+    const float T2_04 = T2[4];
+    const float T2_05 = T2[5];
+    const float T2_06 = T2[6];
+    const float T2_07 = T2[7];
+    const float T2_08 = T2[8];
+    const float T2_09 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float length_0 = length;
+    const float M0 = T1_00*T2_00 + T1_04*T2_04 + T1_08*T2_08;
+    const float M1 = T1_00*T2_01 + T1_04*T2_05 + T1_08*T2_09;
+    const float M2 = T1_00*T2_02 + T1_04*T2_06 + T1_08*T2_10;
+    const float M3 = T1_01*T2_00 + T1_05*T2_04 + T1_09*T2_08;
+    const float M4 = T1_01*T2_01 + T1_05*T2_05 + T1_09*T2_09;
+    const float M5 = T1_01*T2_02 + T1_05*T2_06 + T1_09*T2_10;
+    const float M6 = T1_02*T2_00 + T1_06*T2_04 + T1_10*T2_08;
+    const float M7 = T1_02*T2_01 + T1_06*T2_05 + T1_10*T2_09;
+    const float M8 = T1_02*T2_02 + T1_06*T2_06 + T1_10*T2_10;
+    const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+    const float v0 = 0.5F*(M7 - M5);
+    const float v1 = 0.5F*(M2 - M6);
+    const float v2 = 0.5F*(M3 - M1);
+    const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+    float f, u0, u1, u2;
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+        const float cos_abs = fabsf(cos_theta);
+        float g;
+        {
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
+        }
+        f = f_v;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+        const float one_minus_cos = 1.0F - cos_theta;
+        float r0, r1, r2, r_k;
+        if (M0 >= M4 && M0 >= M8) {
+            /* R00 largest */
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
+        } else if (M4 >= M8) {
+            /* R11 largest */
+            const float t1 = 2.0F*(M4 - cos_theta);
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
+        } else {
+            /* R22 largest */
+            const float t2 = 2.0F*(M8 - cos_theta);
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
+        }
+        const float m = 2.0F*one_minus_cos*r_k;
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
+        }
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
+    }
+    const float d2 = (f*f)*(length_0*length_0)*(u0*u0) + (f*f)*(length_0*length_0)*(u1*u1) + (f*f)*(length_0*length_0)*(u2*u2) + ((T2_03 - T1_03)*(T2_03 - T1_03)) + ((T2_07 - T1_07)*(T2_07 - T1_07)) + ((T2_11 - T1_11)*(T2_11 - T1_11));
+    return sqrtf(d2);
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw */
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16])
 {
@@ -12214,26 +12798,54 @@ int rbm_line_from_points(const double p[3], const double q[3], double L[6])
     const double e0 = q_0 - p_0;
     const double e1 = q_1 - p_1;
     const double e2 = q_2 - p_2;
-    const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
-    if (n2 < 2.2250738585072014e-308) {
-        /* zero direction: status 1 */
-        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
-        L[1] = 0.0;
-        L[2] = 0.0;
-        L[3] = 0.0;
-        L[4] = 0.0;
-        L[5] = 0.0;
-        return 1;
+    const double pp = (p_0*p_0) + (p_1*p_1) + (p_2*p_2);
+    const double qq = (q_0*q_0) + (q_1*q_1) + (q_2*q_2);
+    if (pp <= qq) {
+        /* |p| <= |q|: s0 = p x s */
+        const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+            L[1] = 0.0;
+            L[2] = 0.0;
+            L[3] = 0.0;
+            L[4] = 0.0;
+            L[5] = 0.0;
+            return 1;
+        } else {
+            /* regular */
+            const double inv_n2 = 1.0/sqrt(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*p_1 - e1*p_2);
+            L[4] = inv_n2*(e0*p_2 - e2*p_0);
+            L[5] = inv_n2*(e1*p_0 - e0*p_1);
+            return 0;
+        }
     } else {
-        /* regular */
-        const double inv_n2 = 1.0/sqrt(n2);
-        L[0] = e0*inv_n2;
-        L[1] = e1*inv_n2;
-        L[2] = e2*inv_n2;
-        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
-        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
-        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
-        return 0;
+        /* |q| < |p|: s0 = q x s */
+        const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (q_0 - q_0) + (q_1 - q_1) + (q_2 - q_2);
+            L[1] = 0.0;
+            L[2] = 0.0;
+            L[3] = 0.0;
+            L[4] = 0.0;
+            L[5] = 0.0;
+            return 1;
+        } else {
+            /* regular */
+            const double inv_n2 = 1.0/sqrt(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*q_1 - e1*q_2);
+            L[4] = inv_n2*(e0*q_2 - e2*q_0);
+            L[5] = inv_n2*(e1*q_0 - e0*q_1);
+            return 0;
+        }
     }
 }
 #endif
@@ -12250,26 +12862,54 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6])
     const float e0 = q_0 - p_0;
     const float e1 = q_1 - p_1;
     const float e2 = q_2 - p_2;
-    const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
-    if (n2 < 1.1754944e-38F) {
-        /* zero direction: status 1 */
-        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
-        L[1] = 0.0F;
-        L[2] = 0.0F;
-        L[3] = 0.0F;
-        L[4] = 0.0F;
-        L[5] = 0.0F;
-        return 1;
+    const float pp = (p_0*p_0) + (p_1*p_1) + (p_2*p_2);
+    const float qq = (q_0*q_0) + (q_1*q_1) + (q_2*q_2);
+    if (pp <= qq) {
+        /* |p| <= |q|: s0 = p x s */
+        const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+            L[1] = 0.0F;
+            L[2] = 0.0F;
+            L[3] = 0.0F;
+            L[4] = 0.0F;
+            L[5] = 0.0F;
+            return 1;
+        } else {
+            /* regular */
+            const float inv_n2 = 1.0F/sqrtf(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*p_1 - e1*p_2);
+            L[4] = inv_n2*(e0*p_2 - e2*p_0);
+            L[5] = inv_n2*(e1*p_0 - e0*p_1);
+            return 0;
+        }
     } else {
-        /* regular */
-        const float inv_n2 = 1.0F/sqrtf(n2);
-        L[0] = e0*inv_n2;
-        L[1] = e1*inv_n2;
-        L[2] = e2*inv_n2;
-        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
-        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
-        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
-        return 0;
+        /* |q| < |p|: s0 = q x s */
+        const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (q_0 - q_0) + (q_1 - q_1) + (q_2 - q_2);
+            L[1] = 0.0F;
+            L[2] = 0.0F;
+            L[3] = 0.0F;
+            L[4] = 0.0F;
+            L[5] = 0.0F;
+            return 1;
+        } else {
+            /* regular */
+            const float inv_n2 = 1.0F/sqrtf(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*q_1 - e1*q_2);
+            L[4] = inv_n2*(e0*q_2 - e2*q_0);
+            L[5] = inv_n2*(e1*q_0 - e0*q_1);
+            return 0;
+        }
     }
 }
 
@@ -12740,7 +13380,7 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
         const double e2 = p2_2 - c1_2;
         const double ee = (e0*e0) + (e1*e1) + (e2*e2);
         const double cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
-        if (ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308) {
+        if (ee <= 2.220446049250313e-16*cc + 2.2250738585072014e-308) {
             /* coincident: N = 0, status 2 */
             N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
             N[1] = 0.0;
@@ -12859,7 +13499,7 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
         const float e2 = p2_2 - c1_2;
         const float ee = (e0*e0) + (e1*e1) + (e2*e2);
         const float cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
-        if (ee <= 1.4210855e-14F*cc + 1.1754944e-38F) {
+        if (ee <= 1.1920929e-07F*cc + 1.1754944e-38F) {
             /* coincident: N = 0, status 2 */
             N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
             N[1] = 0.0F;

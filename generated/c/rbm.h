@@ -1047,6 +1047,206 @@ int rbm_rot_to_cayley(const double R[9], double b[3]);
 #endif
 int rbm_rot_to_cayley_f(const float R[9], float b[3]);
 
+/* rbm_cayley_to_quat: q = (1, b)/sqrt (1 + b.b), the unit quaternion of b, w > 0 (001 eq. 1.52).
+ *
+ * b = v/w and |q| = 1 (verified).
+ *
+ * Unit q with w > 0.
+ *
+ * b: 3-vector
+ * q: 4-vector
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_cayley_to_quat (double):
+ *   11 operations after CSE
+ *   proved error bound (make bounds): q 2.8e-16 (2.5 u); for |b_i| <= 1
+ *
+ * rbm_cayley_to_quat_f (float):
+ *   11 operations after CSE
+ *   proved error bound (make bounds): q 1.5e-07 (2.5 u); for |b_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_cayley_to_quat(const double b[3], double q[4]);
+#endif
+void rbm_cayley_to_quat_f(const float b[3], float q[4]);
+
+/* rbm_quat_to_cayley: b = v/w, the Cayley vector of any q = (w, v) with w != 0 (001 eq. 1.52).
+ *
+ * Taken where |w| > u (|x| + |y| + |z|), u the unit roundoff, which keeps
+ * |b| < 1/u, and |w| is a normal number (1/w finite); otherwise (a half
+ * turn to working precision, or a q below normal size) status 1 and b
+ * the unit axis v/|v| with the sign of w, |v| read as sqrt max(v.v, smallest
+ * normal number): q = 0 gives b = 0.
+ *
+ * q: 4-vector
+ * b: 3-vector
+ * status: scalar, returned
+ *
+ * Bad input: q need not be unit: b = v/w is the same for every multiple of q;
+ * a half turn with |(x, y, z)| < 1.5e-154 (float: 1.1e-19), whose square is
+ * below the smallest normal number, gives a b shorter than 1. Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ * Returns 0 for a regular result, 1 when |w| <= u (|x| + |y| + |z|), u the
+ * unit roundoff (a half turn to working precision): b is the unit axis (x, y,
+ * z)/|(x, y, z)| with the sign of w; also where |w| is below the smallest
+ * normal number; q = 0 gives b = 0; the outputs are finite either way for
+ * finite input within the bound.
+ *
+ * rbm_quat_to_cayley (double):
+ *   18 operations after CSE: b = v/w
+ *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
+ *
+ * rbm_quat_to_cayley_f (float):
+ *   18 operations after CSE: b = v/w
+ *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_quat_to_cayley(const double q[4], double b[3]);
+#endif
+int rbm_quat_to_cayley_f(const float q[4], float b[3]);
+
+/* rbm_mrp_to_quat: q(sigma) = (1 - |sigma|^2, 2sigma)/(1 + |sigma|^2), the unit quaternion of sigma.
+ *
+ * Written w = k - 1, v = k sigma with k = 2/(1 + |sigma|^2) (one division): w >= 0
+ * exactly where |sigma| <= 1; a shadow sigma gives the w < 0 quaternion of the
+ * same rotation, as the formula does.
+ *
+ * Unit q; w < 0 exactly where |sigma| > 1 (the shadow set).
+ *
+ * sigma: 3-vector
+ * q: 4-vector
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_mrp_to_quat (double):
+ *   12 operations after CSE
+ *   proved error bound (make bounds): q 5.6e-16 (5.0 u); for |sigma_i| <= 1
+ *
+ * rbm_mrp_to_quat_f (float):
+ *   12 operations after CSE
+ *   proved error bound (make bounds): q 3e-07 (5.0 u); for |sigma_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_mrp_to_quat(const double sigma[3], double q[4]);
+#endif
+void rbm_mrp_to_quat_f(const float sigma[3], float q[4]);
+
+/* rbm_quat_to_mrp: sigma(q) = v/(|q| + w) for any q = (w, v) != 0, in the set |sigma| <= 1.
+ *
+ * For w < 0 the sigma of -q (the same rotation): sigma = k v, k = sign(w)/(|q| + |w|),
+ * a sum of non-negative terms below the line; the sign that of w (+0 or -0)
+ * at a half turn, where |sigma| = 1.  |q| reads max(|q|^2, smallest normal
+ * number), as quat_to_rot: q = 0 gives sigma = 0.  An infinite entry makes
+ * d infinite and sigma NaN (zero_if_finite), not 0.
+ *
+ * Any q != 0, |sigma| <= 1: of q and -q the one with w >= 0; at w = 0 (a half
+ * turn) |sigma| = 1 with the sign of w (+0 or -0).
+ *
+ * q: 4-vector
+ * sigma: 3-vector
+ *
+ * Bad input: Any q is valid: sigma(q) = sigma(q/|q|); q = 0 gives sigma = 0, a
+ * q with |q| < 1.5e-154 (float: 1.1e-19), whose |q|^2 is below the smallest
+ * normal number, a vector with |sigma| <= 1 of no meaning. Finite entries up
+ * to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_quat_to_mrp (double):
+ *   19 operations after CSE
+ *   proved error bound (make bounds): sigma 7.8e-16 (7.0 u); for q a unit quaternion (to
+ *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
+ *     -w, at a rotation by pi)
+ *
+ * rbm_quat_to_mrp_f (float):
+ *   19 operations after CSE
+ *   proved error bound (make bounds): sigma 4.2e-07 (7.0 u); for q a unit quaternion (to
+ *     2e-07 relative); up to the sign of the result where it is a choice (q or -q, w or
+ *     -w, at a rotation by pi)
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_quat_to_mrp(const double q[4], double sigma[3]);
+#endif
+void rbm_quat_to_mrp_f(const float q[4], float sigma[3]);
+
+/* rbm_mrp_to_rot: R(sigma) = I + 4 (1 - |sigma|^2)/(1 + |sigma|^2)^2 [sigma]x + 8/(1 + |sigma|^2)^2 [sigma]x^2.
+ *
+ * R(q) = I + 2w [u]x + 2 [u]x^2 of the unit q = (w, u) = to_quat(sigma)
+ * (so3.rodrigues, a = 2w, b = 2): u = k sigma stays below 1 however large sigma
+ * is, and w = k - 1.
+ *
+ * sigma and its shadow -sigma/|sigma|^2 give the same R.
+ *
+ * sigma: 3-vector
+ * R: 3x3 matrix, row-major R[3*i + j]
+ *
+ * Bad input: Any vector is valid. Finite entries up to 1e152 in magnitude
+ * (float: 1e17) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_mrp_to_rot (double):
+ *   47 operations after CSE
+ *   proved error bound (make bounds): R 3e-15 (26.8 u); for |sigma_i| <= 1
+ *
+ * rbm_mrp_to_rot_f (float):
+ *   47 operations after CSE
+ *   proved error bound (make bounds): R 1.6e-06 (26.8 u); for |sigma_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_mrp_to_rot(const double sigma[3], double R[9]);
+#endif
+void rbm_mrp_to_rot_f(const float sigma[3], float R[9]);
+
+/* rbm_rot_to_mrp: sigma(R) = tan(phi/4) s, |sigma| <= 1: sigma = v/(1 + w) of q = rot_to_quat(R), w >= 0.
+ *
+ * 1 + w >= 1: no cancellation, no branch beyond rot_to_quat's.  At a
+ * rotation by pi, |sigma| = 1 and either sign, as rot_to_quat's.
+ *
+ * |sigma| <= 1: of q and -q the one with w >= 0; at a rotation by pi, |sigma|
+ * = 1 and either sign.
+ *
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * sigma: 3-vector
+ *
+ * Bad input: R need not be orthogonal: sigma = v/(1 + w) of rot_to_quat(R),
+ * whose contract it shares; any matrix gives a finite result. Finite entries
+ * up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_rot_to_mrp (double):
+ *   22 operations after CSE: R22 < 0 / x: R00 > R11
+ *   22 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   22 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   21 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): sigma 1.7e-15 (15.0 u); for R a rotation (to 4e-16
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
+ *
+ * rbm_rot_to_mrp_f (float):
+ *   22 operations after CSE: R22 < 0 / x: R00 > R11
+ *   22 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   22 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   21 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *   proved error bound (make bounds): sigma 8.9e-07 (14.9 u); for R a rotation (to 2e-07
+ *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
+ *     rotation by pi)
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_rot_to_mrp(const double R[9], double sigma[3]);
+#endif
+void rbm_rot_to_mrp_f(const float R[9], float sigma[3]);
+
 /* rbm_axis_angle_to_rot: R = exp(angle . axis/|axis|), the rotation about any axis != 0 (000 sec. 1.2).
  *
  * so3_exp of the rotation vector; the axis need not be unit.
@@ -3144,6 +3344,51 @@ double rbm_se3_dist(const double T1[16], const double T2[16]);
 #endif
 float rbm_se3_dist_f(const float T1[16], const float T2[16]);
 
+/* rbm_se3_product_dist: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3).
+ *
+ * The product metric of SO(3) x R^3, l = length (a point l from the axis
+ * moves l theta).
+ *
+ * A metric, unlike se3_dist (000 sec. 4 claims one; the triangle inequality
+ * fails there: README): the Euclidean norm of (l log(R1^T R2), t2 - t1), a
+ * norm of the product of two metric spaces.  Left-invariant, d(T T1, T T2)
+ * = d(T1, T2); 0 (a subgradient) at T1 = T2 where the code is
+ * differentiated (so3.dist).
+ *
+ * sqrt((length theta)^2 + |t2 - t1|^2), theta = so3_dist(R1, R2): a metric on
+ * SE(3) (the triangle inequality holds; not for se3_dist), left-invariant.
+ *
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * length: scalar
+ * d: scalar, returned
+ *
+ * Bad input: As so3_minus for R1, R2; a negative length acts as its magnitude,
+ * length = 0 gives |t2 - t1|. Finite entries up to 1e76 in magnitude (float:
+ * 1e8) give finite outputs; beyond, products may overflow to Inf or NaN. A NaN
+ * or +/-Inf in any entry it reads makes at least one output non-finite
+ * (T1[12], T1[13], T1[14], T1[15], T2[12], T2[13], T2[14], T2[15] are not
+ * read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_product_dist (double):
+ *   126 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
+ *   127 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   137 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   138 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   138 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *
+ * rbm_se3_product_dist_f (float):
+ *   118 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
+ *   119 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   131 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   132 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   132 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_se3_product_dist(const double T1[16], const double T2[16], double length);
+#endif
+float rbm_se3_product_dist_f(const float T1[16], const float T2[16], float length);
+
 /* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw
  * motion between them.
  *
@@ -3472,9 +3717,11 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
 
 /* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
  *
- * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) =
- * p x q): no rounding of q - p in the moment, whose error is then
- * u |p| |q|/|q - p| at most, as small as the problem allows.
+ * s = (q - p)/|q - p|, s0 = a x s with a the one of p, q nearer the origin
+ * (p x s = q x s): the moment's error is then about u min(|p|, |q|).
+ * Formed as p x q/|q - p| it would be u |p| |q|/|q - p|, which for close
+ * points far out loses all digits (points 5e3 out and 1e-4 apart: 9e-9
+ * relative); q - p is exact for such points.
  *
  * p: 3-vector
  * q: 3-vector
@@ -3490,12 +3737,16 @@ void rbm_se3_act_jac_f(const float T[16], const float p[3], float J_T[18], float
  * within the bound.
  *
  * rbm_line_from_points (double):
- *   20 operations after CSE: zero direction: status 1
- *   26 operations after CSE: regular
+ *   31 operations after CSE: |p| <= |q|: s0 = p x s / zero direction: status 1
+ *   37 operations after CSE: |p| <= |q|: s0 = p x s / regular
+ *   31 operations after CSE: |q| < |p|: s0 = q x s / zero direction: status 1
+ *   37 operations after CSE: |q| < |p|: s0 = q x s / regular
  *
  * rbm_line_from_points_f (float):
- *   20 operations after CSE: zero direction: status 1
- *   26 operations after CSE: regular
+ *   31 operations after CSE: |p| <= |q|: s0 = p x s / zero direction: status 1
+ *   37 operations after CSE: |p| <= |q|: s0 = p x s / regular
+ *   31 operations after CSE: |q| < |p|: s0 = q x s / zero direction: status 1
+ *   37 operations after CSE: |q| < |p|: s0 = q x s / regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_points(const double p[3], const double q[3], double L[6]);
@@ -3700,8 +3951,11 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
  * distance of eq. 1.29-1.30.  Parallel (status 1): the normal through p1 = c1,
  * L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
- * parallel and |p2 - p1|^2 <= DBL_EPSILON^2 (|c1|^2 + |c2|^2) + DBL_MIN): N = 0,
- * p1 = c1, p2 its foot.
+ * parallel and |p2 - p1|^2 <= DBL_EPSILON (|c1|^2 + |c2|^2) + DBL_MIN, the
+ * parallel test's relative tolerance sqrt e for the distance too): N = 0,
+ * p1 = c1, p2 its foot.  Two lines built from different points of one line
+ * (up to 1e6 times |c| from c) are coincident: rounding moves them apart by
+ * about u times the points' distance from the origin.
  *
  * N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
  * feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
@@ -3724,9 +3978,10 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input. Returns 0 for a regular result, 1 when the lines are
  * parallel: N is the normal through p1 = L1's point closest to the origin, 2
- * when the lines coincide: N = 0, p1 = L1's point closest to the origin, p2 =
- * p1's foot on L2; the outputs are finite either way for finite input within
- * the bound.
+ * when the lines coincide (parallel, and |p2 - p1|^2 <= DBL_EPSILON (|c1|^2 +
+ * |c2|^2), c1, c2 their points closest to the origin; float: FLT_EPSILON): N =
+ * 0, p1 = c1, p2 = p1's foot on L2; the outputs are finite either way for
+ * finite input within the bound.
  *
  * rbm_line_common_normal (double):
  *   118 operations after CSE: not parallel

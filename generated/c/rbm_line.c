@@ -21,26 +21,54 @@ int rbm_line_from_points(const double p[3], const double q[3], double L[6])
     const double e0 = q_0 - p_0;
     const double e1 = q_1 - p_1;
     const double e2 = q_2 - p_2;
-    const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
-    if (n2 < 2.2250738585072014e-308) {
-        /* zero direction: status 1 */
-        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
-        L[1] = 0.0;
-        L[2] = 0.0;
-        L[3] = 0.0;
-        L[4] = 0.0;
-        L[5] = 0.0;
-        return 1;
+    const double pp = (p_0*p_0) + (p_1*p_1) + (p_2*p_2);
+    const double qq = (q_0*q_0) + (q_1*q_1) + (q_2*q_2);
+    if (pp <= qq) {
+        /* |p| <= |q|: s0 = p x s */
+        const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+            L[1] = 0.0;
+            L[2] = 0.0;
+            L[3] = 0.0;
+            L[4] = 0.0;
+            L[5] = 0.0;
+            return 1;
+        } else {
+            /* regular */
+            const double inv_n2 = 1.0/sqrt(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*p_1 - e1*p_2);
+            L[4] = inv_n2*(e0*p_2 - e2*p_0);
+            L[5] = inv_n2*(e1*p_0 - e0*p_1);
+            return 0;
+        }
     } else {
-        /* regular */
-        const double inv_n2 = 1.0/sqrt(n2);
-        L[0] = e0*inv_n2;
-        L[1] = e1*inv_n2;
-        L[2] = e2*inv_n2;
-        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
-        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
-        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
-        return 0;
+        /* |q| < |p|: s0 = q x s */
+        const double n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 2.2250738585072014e-308) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (q_0 - q_0) + (q_1 - q_1) + (q_2 - q_2);
+            L[1] = 0.0;
+            L[2] = 0.0;
+            L[3] = 0.0;
+            L[4] = 0.0;
+            L[5] = 0.0;
+            return 1;
+        } else {
+            /* regular */
+            const double inv_n2 = 1.0/sqrt(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*q_1 - e1*q_2);
+            L[4] = inv_n2*(e0*q_2 - e2*q_0);
+            L[5] = inv_n2*(e1*q_0 - e0*q_1);
+            return 0;
+        }
     }
 }
 #endif
@@ -57,26 +85,54 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6])
     const float e0 = q_0 - p_0;
     const float e1 = q_1 - p_1;
     const float e2 = q_2 - p_2;
-    const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
-    if (n2 < 1.1754944e-38F) {
-        /* zero direction: status 1 */
-        L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
-        L[1] = 0.0F;
-        L[2] = 0.0F;
-        L[3] = 0.0F;
-        L[4] = 0.0F;
-        L[5] = 0.0F;
-        return 1;
+    const float pp = (p_0*p_0) + (p_1*p_1) + (p_2*p_2);
+    const float qq = (q_0*q_0) + (q_1*q_1) + (q_2*q_2);
+    if (pp <= qq) {
+        /* |p| <= |q|: s0 = p x s */
+        const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (p_0 - p_0) + (p_1 - p_1) + (p_2 - p_2);
+            L[1] = 0.0F;
+            L[2] = 0.0F;
+            L[3] = 0.0F;
+            L[4] = 0.0F;
+            L[5] = 0.0F;
+            return 1;
+        } else {
+            /* regular */
+            const float inv_n2 = 1.0F/sqrtf(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*p_1 - e1*p_2);
+            L[4] = inv_n2*(e0*p_2 - e2*p_0);
+            L[5] = inv_n2*(e1*p_0 - e0*p_1);
+            return 0;
+        }
     } else {
-        /* regular */
-        const float inv_n2 = 1.0F/sqrtf(n2);
-        L[0] = e0*inv_n2;
-        L[1] = e1*inv_n2;
-        L[2] = e2*inv_n2;
-        L[3] = inv_n2*(p_1*q_2 - p_2*q_1);
-        L[4] = inv_n2*(p_2*q_0 - p_0*q_2);
-        L[5] = inv_n2*(p_0*q_1 - p_1*q_0);
-        return 0;
+        /* |q| < |p|: s0 = q x s */
+        const float n2 = (e0*e0) + (e1*e1) + (e2*e2);
+        if (n2 < 1.1754944e-38F) {
+            /* zero direction: status 1 */
+            L[0] = (e0 - e0) + (e1 - e1) + (e2 - e2) + (q_0 - q_0) + (q_1 - q_1) + (q_2 - q_2);
+            L[1] = 0.0F;
+            L[2] = 0.0F;
+            L[3] = 0.0F;
+            L[4] = 0.0F;
+            L[5] = 0.0F;
+            return 1;
+        } else {
+            /* regular */
+            const float inv_n2 = 1.0F/sqrtf(n2);
+            L[0] = e0*inv_n2;
+            L[1] = e1*inv_n2;
+            L[2] = e2*inv_n2;
+            L[3] = inv_n2*(e2*q_1 - e1*q_2);
+            L[4] = inv_n2*(e0*q_2 - e2*q_0);
+            L[5] = inv_n2*(e1*q_0 - e0*q_1);
+            return 0;
+        }
     }
 }
 
@@ -547,7 +603,7 @@ int rbm_line_common_normal(const double L1[6], const double L2[6], double N[6], 
         const double e2 = p2_2 - c1_2;
         const double ee = (e0*e0) + (e1*e1) + (e2*e2);
         const double cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
-        if (ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308) {
+        if (ee <= 2.220446049250313e-16*cc + 2.2250738585072014e-308) {
             /* coincident: N = 0, status 2 */
             N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
             N[1] = 0.0;
@@ -666,7 +722,7 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
         const float e2 = p2_2 - c1_2;
         const float ee = (e0*e0) + (e1*e1) + (e2*e2);
         const float cc = (c1_0*c1_0) + (c1_1*c1_1) + (c1_2*c1_2) + (c2_0*c2_0) + (c2_1*c2_1) + (c2_2*c2_2);
-        if (ee <= 1.4210855e-14F*cc + 1.1754944e-38F) {
+        if (ee <= 1.1920929e-07F*cc + 1.1754944e-38F) {
             /* coincident: N = 0, status 2 */
             N[0] = (p2_0 - p2_0) + (p2_1 - p2_1) + (p2_2 - p2_2);
             N[1] = 0.0F;

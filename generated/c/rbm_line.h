@@ -26,9 +26,11 @@ extern "C" {
 
 /* rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
  *
- * s = (q - p)/|q - p|, s0 = p x s, formed as p x q/|q - p| (as p x (q - p) =
- * p x q): no rounding of q - p in the moment, whose error is then
- * u |p| |q|/|q - p| at most, as small as the problem allows.
+ * s = (q - p)/|q - p|, s0 = a x s with a the one of p, q nearer the origin
+ * (p x s = q x s): the moment's error is then about u min(|p|, |q|).
+ * Formed as p x q/|q - p| it would be u |p| |q|/|q - p|, which for close
+ * points far out loses all digits (points 5e3 out and 1e-4 apart: 9e-9
+ * relative); q - p is exact for such points.
  *
  * p: 3-vector
  * q: 3-vector
@@ -44,12 +46,16 @@ extern "C" {
  * within the bound.
  *
  * rbm_line_from_points (double):
- *   20 operations after CSE: zero direction: status 1
- *   26 operations after CSE: regular
+ *   31 operations after CSE: |p| <= |q|: s0 = p x s / zero direction: status 1
+ *   37 operations after CSE: |p| <= |q|: s0 = p x s / regular
+ *   31 operations after CSE: |q| < |p|: s0 = q x s / zero direction: status 1
+ *   37 operations after CSE: |q| < |p|: s0 = q x s / regular
  *
  * rbm_line_from_points_f (float):
- *   20 operations after CSE: zero direction: status 1
- *   26 operations after CSE: regular
+ *   31 operations after CSE: |p| <= |q|: s0 = p x s / zero direction: status 1
+ *   37 operations after CSE: |p| <= |q|: s0 = p x s / regular
+ *   31 operations after CSE: |q| < |p|: s0 = q x s / zero direction: status 1
+ *   37 operations after CSE: |q| < |p|: s0 = q x s / regular
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_points(const double p[3], const double q[3], double L[6]);
@@ -254,8 +260,11 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * normal equations of min |p2 - p1|).  Then a = (p2 - p1).n is the signed
  * distance of eq. 1.29-1.30.  Parallel (status 1): the normal through p1 = c1,
  * L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
- * parallel and |p2 - p1|^2 <= DBL_EPSILON^2 (|c1|^2 + |c2|^2) + DBL_MIN): N = 0,
- * p1 = c1, p2 its foot.
+ * parallel and |p2 - p1|^2 <= DBL_EPSILON (|c1|^2 + |c2|^2) + DBL_MIN, the
+ * parallel test's relative tolerance sqrt e for the distance too): N = 0,
+ * p1 = c1, p2 its foot.  Two lines built from different points of one line
+ * (up to 1e6 times |c| from c) are coincident: rounding moves them apart by
+ * about u times the points' distance from the origin.
  *
  * N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
  * feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
@@ -278,9 +287,10 @@ float rbm_line_angle_f(const float L1[6], const float L2[6]);
  * makes at least one output non-finite. Zero and subnormal entries are
  * ordinary input. Returns 0 for a regular result, 1 when the lines are
  * parallel: N is the normal through p1 = L1's point closest to the origin, 2
- * when the lines coincide: N = 0, p1 = L1's point closest to the origin, p2 =
- * p1's foot on L2; the outputs are finite either way for finite input within
- * the bound.
+ * when the lines coincide (parallel, and |p2 - p1|^2 <= DBL_EPSILON (|c1|^2 +
+ * |c2|^2), c1, c2 their points closest to the origin; float: FLT_EPSILON): N =
+ * 0, p1 = c1, p2 = p1's foot on L2; the outputs are finite either way for
+ * finite input within the bound.
  *
  * rbm_line_common_normal (double):
  *   118 operations after CSE: not parallel

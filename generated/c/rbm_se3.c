@@ -1863,6 +1863,242 @@ float rbm_se3_dist_f(const float T1[16], const float T2[16])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_se3_product_dist: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3). */
+double rbm_se3_product_dist(const double T1[16], const double T2[16], double length)
+{
+    const double T1_00 = T1[0];
+    const double T1_01 = T1[1];
+    const double T1_02 = T1[2];
+    const double T1_03 = T1[3];
+    const double T1_04 = T1[4];
+    const double T1_05 = T1[5];
+    const double T1_06 = T1[6];
+    const double T1_07 = T1[7];
+    const double T1_08 = T1[8];
+    const double T1_09 = T1[9];
+    const double T1_10 = T1[10];
+    const double T1_11 = T1[11];
+    const double T2_00 = T2[0];
+    const double T2_01 = T2[1];
+    const double T2_02 = T2[2];
+    const double T2_03 = T2[3];
+    const double T2_04 = T2[4];
+    const double T2_05 = T2[5];
+    const double T2_06 = T2[6];
+    const double T2_07 = T2[7];
+    const double T2_08 = T2[8];
+    const double T2_09 = T2[9];
+    const double T2_10 = T2[10];
+    const double T2_11 = T2[11];
+    const double length_0 = length;
+    const double M0 = T1_00*T2_00 + T1_04*T2_04 + T1_08*T2_08;
+    const double M1 = T1_00*T2_01 + T1_04*T2_05 + T1_08*T2_09;
+    const double M2 = T1_00*T2_02 + T1_04*T2_06 + T1_08*T2_10;
+    const double M3 = T1_01*T2_00 + T1_05*T2_04 + T1_09*T2_08;
+    const double M4 = T1_01*T2_01 + T1_05*T2_05 + T1_09*T2_09;
+    const double M5 = T1_01*T2_02 + T1_05*T2_06 + T1_09*T2_10;
+    const double M6 = T1_02*T2_00 + T1_06*T2_04 + T1_10*T2_08;
+    const double M7 = T1_02*T2_01 + T1_06*T2_05 + T1_10*T2_09;
+    const double M8 = T1_02*T2_02 + T1_06*T2_06 + T1_10*T2_10;
+    const double cos_theta = 0.5*(M0 + M4 + M8 - 1.0);
+    const double v0 = 0.5*(M7 - M5);
+    const double v1 = 0.5*(M2 - M6);
+    const double v2 = 0.5*(M3 - M1);
+    const double s2 = (v0*v0) + (v1*v1) + (v2*v2);
+    double f, u0, u1, u2;
+    if (cos_theta >= 0.0 || (cos_theta >= -0.95 && s2 >= 0.05)) {
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+        const double cos_abs = fabs(cos_theta);
+        double g;
+        {
+            const double cos2_half = 0.5*(cos_abs + 1.0);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double cos2_quarter = 0.5*(cos_half_theta + 1.0);
+            const double cos_quarter_theta = sqrt(cos2_quarter);
+            const double p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0);
+            const double t2_eighth = 0.0625*s2/(p_eighth*p_eighth);
+            const double tan2_eighth = ((t2_eighth) > 0.04 ? 0.04 : (t2_eighth));
+            g = (2.0*tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(tan2_eighth*(0.051080281414359434*tan2_eighth - 0.06617733934892982) + 0.07690674011315016) - 0.09090878696048117) + 0.11111110803082394) - 0.1428571428417844) + 0.19999999999997078) - 0.3333333333333333) + 2.0)/p_eighth;
+        }
+        double f_v;
+        if (cos_theta >= 0.0) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.141592653589793/sqrt(s2) - g;
+        }
+        f = f_v;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+        const double one_minus_cos = 1.0 - cos_theta;
+        double r0, r1, r2, r_k;
+        if (M0 >= M4 && M0 >= M8) {
+            /* R00 largest */
+            const double t0 = 2.0*(M0 - cos_theta);
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
+        } else if (M4 >= M8) {
+            /* R11 largest */
+            const double t1 = 2.0*(M4 - cos_theta);
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
+        } else {
+            /* R22 largest */
+            const double t2 = 2.0*(M8 - cos_theta);
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
+        }
+        const double m = 2.0*one_minus_cos*r_k;
+        const double rho = 1.0/sqrt(m);
+        const double sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+        const double sin_clamped = ((-1.0) > (((sin_signed) > 1.0 ? 1.0 : (sin_signed))) ? (-1.0) : (((sin_signed) > 1.0 ? 1.0 : (sin_signed))));
+        double g_pi;
+        {
+            const double cos2_half = 0.5*(1.0 - cos_theta);
+            const double cos_half_theta = sqrt(cos2_half);
+            const double p_quarter = cos_half_theta*(cos_half_theta + 1.0);
+            const double t2_quarter = 0.25*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const double tan2_quarter = ((t2_quarter) > 0.0064 ? 0.0064 : (t2_quarter));
+            g_pi = (2.0*tan2_quarter*(tan2_quarter*(tan2_quarter*(tan2_quarter*(0.11110430003457741 - 0.08968933126477183*tan2_quarter) - 0.14285712730898964) + 0.1999999999875687) - 0.33333333333333176) + 2.0)/p_quarter;
+        }
+        f = rho*(copysign(3.141592653589793, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
+    }
+    const double d2 = (f*f)*(length_0*length_0)*(u0*u0) + (f*f)*(length_0*length_0)*(u1*u1) + (f*f)*(length_0*length_0)*(u2*u2) + ((T2_03 - T1_03)*(T2_03 - T1_03)) + ((T2_07 - T1_07)*(T2_07 - T1_07)) + ((T2_11 - T1_11)*(T2_11 - T1_11));
+    return sqrt(d2);
+}
+#endif
+
+/* rbm_se3_product_dist_f: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3). */
+float rbm_se3_product_dist_f(const float T1[16], const float T2[16], float length)
+{
+    const float T1_00 = T1[0];
+    const float T1_01 = T1[1];
+    const float T1_02 = T1[2];
+    const float T1_03 = T1[3];
+    const float T1_04 = T1[4];
+    const float T1_05 = T1[5];
+    const float T1_06 = T1[6];
+    const float T1_07 = T1[7];
+    const float T1_08 = T1[8];
+    const float T1_09 = T1[9];
+    const float T1_10 = T1[10];
+    const float T1_11 = T1[11];
+    const float T2_00 = T2[0];
+    const float T2_01 = T2[1];
+    const float T2_02 = T2[2];
+    const float T2_03 = T2[3];
+    const float T2_04 = T2[4];
+    const float T2_05 = T2[5];
+    const float T2_06 = T2[6];
+    const float T2_07 = T2[7];
+    const float T2_08 = T2[8];
+    const float T2_09 = T2[9];
+    const float T2_10 = T2[10];
+    const float T2_11 = T2[11];
+    const float length_0 = length;
+    const float M0 = T1_00*T2_00 + T1_04*T2_04 + T1_08*T2_08;
+    const float M1 = T1_00*T2_01 + T1_04*T2_05 + T1_08*T2_09;
+    const float M2 = T1_00*T2_02 + T1_04*T2_06 + T1_08*T2_10;
+    const float M3 = T1_01*T2_00 + T1_05*T2_04 + T1_09*T2_08;
+    const float M4 = T1_01*T2_01 + T1_05*T2_05 + T1_09*T2_09;
+    const float M5 = T1_01*T2_02 + T1_05*T2_06 + T1_09*T2_10;
+    const float M6 = T1_02*T2_00 + T1_06*T2_04 + T1_10*T2_08;
+    const float M7 = T1_02*T2_01 + T1_06*T2_05 + T1_10*T2_09;
+    const float M8 = T1_02*T2_02 + T1_06*T2_06 + T1_10*T2_10;
+    const float cos_theta = 0.5F*(M0 + M4 + M8 - 1.0F);
+    const float v0 = 0.5F*(M7 - M5);
+    const float v1 = 0.5F*(M2 - M6);
+    const float v2 = 0.5F*(M3 - M1);
+    const float s2 = (v0*v0) + (v1*v1) + (v2*v2);
+    float f, u0, u1, u2;
+    if (cos_theta >= 0.0F || (cos_theta >= -0.95F && s2 >= 0.05F)) {
+        /* cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v */
+        const float cos_abs = fabsf(cos_theta);
+        float g;
+        {
+            const float cos2_half = 0.5F*(cos_abs + 1.0F);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float cos2_quarter = 0.5F*(cos_half_theta + 1.0F);
+            const float cos_quarter_theta = sqrtf(cos2_quarter);
+            const float p_eighth = cos_half_theta*cos_quarter_theta*(cos_quarter_theta + 1.0F);
+            const float t2_eighth = 0.0625F*s2/(p_eighth*p_eighth);
+            const float tan2_eighth = ((t2_eighth) > 0.04F ? 0.04F : (t2_eighth));
+            g = (2.0F*tan2_eighth*(tan2_eighth*(tan2_eighth*(0.1041635F*tan2_eighth - 0.14268592F) + 0.19999863F) - 0.33333334F) + 2.0F)/p_eighth;
+        }
+        float f_v;
+        if (cos_theta >= 0.0F) {
+            /* cos theta >= 0: theta/sin theta */
+            f_v = g + (cos_theta - cos_theta);
+        } else {
+            /* cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta) */
+            f_v = 3.1415927F/sqrtf(s2) - g;
+        }
+        f = f_v;
+        u0 = v0;
+        u1 = v1;
+        u2 = v2;
+    } else {
+        /* cos theta < -0.95 (or not a rotation): axis from the symmetric part */
+        const float one_minus_cos = 1.0F - cos_theta;
+        float r0, r1, r2, r_k;
+        if (M0 >= M4 && M0 >= M8) {
+            /* R00 largest */
+            const float t0 = 2.0F*(M0 - cos_theta);
+            r0 = t0;
+            r1 = M1 + M3;
+            r2 = M2 + M6;
+            r_k = t0;
+        } else if (M4 >= M8) {
+            /* R11 largest */
+            const float t1 = 2.0F*(M4 - cos_theta);
+            r0 = M1 + M3;
+            r1 = t1;
+            r2 = M5 + M7;
+            r_k = t1;
+        } else {
+            /* R22 largest */
+            const float t2 = 2.0F*(M8 - cos_theta);
+            r0 = M2 + M6;
+            r1 = M5 + M7;
+            r2 = t2;
+            r_k = t2;
+        }
+        const float m = 2.0F*one_minus_cos*r_k;
+        const float rho = 1.0F/sqrtf(m);
+        const float sin_signed = rho*(r0*v0 + r1*v1 + r2*v2);
+        const float sin_clamped = ((-1.0F) > (((sin_signed) > 1.0F ? 1.0F : (sin_signed))) ? (-1.0F) : (((sin_signed) > 1.0F ? 1.0F : (sin_signed))));
+        float g_pi;
+        {
+            const float cos2_half = 0.5F*(1.0F - cos_theta);
+            const float cos_half_theta = sqrtf(cos2_half);
+            const float p_quarter = cos_half_theta*(cos_half_theta + 1.0F);
+            const float t2_quarter = 0.25F*(sin_clamped*sin_clamped)/(p_quarter*p_quarter);
+            const float tan2_quarter = ((t2_quarter) > 0.0064F ? 0.0064F : (t2_quarter));
+            g_pi = (2.0F*tan2_quarter*(0.19908968F*tan2_quarter - 0.3333326F) + 2.0F)/p_quarter;
+        }
+        f = rho*(copysignf(3.1415927F, sin_signed) - g_pi*sin_clamped + (sin_signed - sin_signed));
+        u0 = r0;
+        u1 = r1;
+        u2 = r2;
+    }
+    const float d2 = (f*f)*(length_0*length_0)*(u0*u0) + (f*f)*(length_0*length_0)*(u1*u1) + (f*f)*(length_0*length_0)*(u2*u2) + ((T2_03 - T1_03)*(T2_03 - T1_03)) + ((T2_07 - T1_07)*(T2_07 - T1_07)) + ((T2_11 - T1_11)*(T2_11 - T1_11));
+    return sqrtf(d2);
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw */
 void rbm_se3_interp(const double T1[16], const double T2[16], double s, double T[16])
 {

@@ -510,6 +510,51 @@ double rbm_se3_dist(const double T1[16], const double T2[16]);
 #endif
 float rbm_se3_dist_f(const float T1[16], const float T2[16]);
 
+/* rbm_se3_product_dist: d(T1, T2) = sqrt ((l theta)^2 + |t2 - t1|^2), theta = |log(R1^T R2)|, a metric on SE(3).
+ *
+ * The product metric of SO(3) x R^3, l = length (a point l from the axis
+ * moves l theta).
+ *
+ * A metric, unlike se3_dist (000 sec. 4 claims one; the triangle inequality
+ * fails there: README): the Euclidean norm of (l log(R1^T R2), t2 - t1), a
+ * norm of the product of two metric spaces.  Left-invariant, d(T T1, T T2)
+ * = d(T1, T2); 0 (a subgradient) at T1 = T2 where the code is
+ * differentiated (so3.dist).
+ *
+ * sqrt((length theta)^2 + |t2 - t1|^2), theta = so3_dist(R1, R2): a metric on
+ * SE(3) (the triangle inequality holds; not for se3_dist), left-invariant.
+ *
+ * T1: 4x4 matrix, row-major T1[4*i + j]
+ * T2: 4x4 matrix, row-major T2[4*i + j]
+ * length: scalar
+ * d: scalar, returned
+ *
+ * Bad input: As so3_minus for R1, R2; a negative length acts as its magnitude,
+ * length = 0 gives |t2 - t1|. Finite entries up to 1e76 in magnitude (float:
+ * 1e8) give finite outputs; beyond, products may overflow to Inf or NaN. A NaN
+ * or +/-Inf in any entry it reads makes at least one output non-finite
+ * (T1[12], T1[13], T1[14], T1[15], T2[12], T2[13], T2[14], T2[15] are not
+ * read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_se3_product_dist (double):
+ *   126 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
+ *   127 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   137 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   138 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   138 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ *
+ * rbm_se3_product_dist_f (float):
+ *   118 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta >= 0: theta/sin theta
+ *   119 operations after CSE: cos theta >= 0, or >= -0.95 with sin^2 theta >= 0.05: u = v / cos theta < 0: pi/sin theta - (pi - theta)/sin(pi - theta)
+ *   131 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
+ *   132 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
+ *   132 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
+ */
+#ifndef RBM_FLOAT_ONLY
+double rbm_se3_product_dist(const double T1[16], const double T2[16], double length);
+#endif
+float rbm_se3_product_dist_f(const float T1[16], const float T2[16], float length);
+
 /* rbm_se3_interp: T1 exp(s log(T1^-1 T2)): s = 0 gives T1, s = 1 gives T2, along the screw
  * motion between them.
  *

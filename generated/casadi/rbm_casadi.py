@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw"]
 
 
 def _select(cases, otherwise):
@@ -1712,6 +1712,252 @@ def _rot_to_cayley():
 
 
 rot_to_cayley = _rot_to_cayley()
+
+
+def _cayley_to_quat():
+    """rbm_cayley_to_quat: q = (1, b)/√(1 + b·b), the unit quaternion of b, w > 0 (001 eq. 1.52).
+
+    b = v/w and |q| = 1 (verified).
+
+    Unit q with w > 0.
+
+    b: 3-vector
+    q: 4-vector
+
+    11 operations after CSE
+    """
+    b = ca.SX.sym("b", 3, 1)
+    b_0 = b[0, 0]
+    b_1 = b[1, 0]
+    b_2 = b[2, 0]
+    bb = b_0**2 + b_1**2 + b_2**2
+    r = (1.0/ca.sqrt(bb + 1))
+    _out = [r, b_0*r, b_1*r, b_2*r]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_cayley_to_quat", [b], [q],
+                       ["b"], ["q"])
+
+
+cayley_to_quat = _cayley_to_quat()
+
+
+def _quat_to_cayley():
+    """rbm_quat_to_cayley: b = v/w, the Cayley vector of any q = (w, v) with w ≠ 0 (001 eq. 1.52).
+
+    Taken where |w| > u (|x| + |y| + |z|), u the unit roundoff, which keeps
+    |b| < 1/u, and |w| is a normal number (1/w finite); otherwise (a half
+    turn to working precision, or a q below normal size) status 1 and b
+    the unit axis v/|v| with the sign of w, |v| read as √max(v·v, smallest
+    normal number): q = 0 gives b = 0.
+
+    q: 4-vector
+    b: 3-vector
+    status: scalar, returned
+
+    29 operations after CSE: b = v/w
+    25 operations after CSE: |b| >= 1/u: the unit axis, status 1
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    # b = v/w
+    w_pos = ca.if_else((ca.fabs(q_0) > ca.fmax(2.2250738585072014e-308, 1.1102230246251565e-16*ca.fabs(q_1) + 1.1102230246251565e-16*ca.fabs(q_2) + 1.1102230246251565e-16*ca.fabs(q_3))), q_0, 1)
+    t0 = 0.0
+    t1 = 1/w_pos
+    _branch1 = [q_1*t1 + t0, q_2*t1 + t0, q_3*t1 + t0, 0]
+    # |b| >= 1/u: the unit axis, status 1
+    vv = q_1**2 + q_2**2 + q_3**2
+    t2 = 0.0
+    t3 = ca.copysign(1, q_0)/ca.sqrt(ca.fmax(2.2250738585072014e-308, vv))
+    _branch2 = [q_1*t3 + t2, q_2*t3 + t2, q_3*t3 + t2, 1]
+    _out = _select([((ca.fabs(q_0) > ca.fmax(2.2250738585072014e-308, 1.1102230246251565e-16*ca.fabs(q_1) + 1.1102230246251565e-16*ca.fabs(q_2) + 1.1102230246251565e-16*ca.fabs(q_3))), _branch1)], _branch2)
+    b = _matrix(_out[0:3], 3, 1)
+    status = _matrix(_out[3:4], 1, 1)
+    return ca.Function("rbm_quat_to_cayley", [q], [b, status],
+                       ["q"], ["b", "status"])
+
+
+quat_to_cayley = _quat_to_cayley()
+
+
+def _mrp_to_quat():
+    """rbm_mrp_to_quat: q(σ) = (1 − |σ|², 2σ)/(1 + |σ|²), the unit quaternion of σ.
+
+    Written w = k − 1, v = k σ with k = 2/(1 + |σ|²) (one division): w ≥ 0
+    exactly where |σ| ≤ 1; a shadow σ gives the w < 0 quaternion of the
+    same rotation, as the formula does.
+
+    Unit q; w < 0 exactly where |sigma| > 1 (the shadow set).
+
+    sigma: 3-vector
+    q: 4-vector
+
+    12 operations after CSE
+    """
+    sigma = ca.SX.sym("sigma", 3, 1)
+    sigma_0 = sigma[0, 0]
+    sigma_1 = sigma[1, 0]
+    sigma_2 = sigma[2, 0]
+    ss = sigma_0**2 + sigma_1**2 + sigma_2**2
+    k = 2/(ss + 1)
+    _out = [k - 1, k*sigma_0, k*sigma_1, k*sigma_2]
+    q = _matrix(_out[0:4], 4, 1)
+    return ca.Function("rbm_mrp_to_quat", [sigma], [q],
+                       ["sigma"], ["q"])
+
+
+mrp_to_quat = _mrp_to_quat()
+
+
+def _quat_to_mrp():
+    """rbm_quat_to_mrp: σ(q) = v/(|q| + w) for any q = (w, v) ≠ 0, in the set |σ| ≤ 1.
+
+    For w < 0 the σ of −q (the same rotation): σ = k v, k = sign(w)/(|q| + |w|),
+    a sum of non-negative terms below the line; the sign that of w (+0 or −0)
+    at a half turn, where |σ| = 1.  |q| reads max(|q|², smallest normal
+    number), as quat_to_rot: q = 0 gives σ = 0.  An infinite entry makes
+    d infinite and σ NaN (zero_if_finite), not 0.
+
+    Any q != 0, |sigma| <= 1: of q and -q the one with w >= 0; at w = 0 (a half
+    turn) |sigma| = 1 with the sign of w (+0 or -0).
+
+    q: 4-vector
+    sigma: 3-vector
+
+    19 operations after CSE
+    """
+    q = ca.SX.sym("q", 4, 1)
+    q_0 = q[0, 0]
+    q_1 = q[1, 0]
+    q_2 = q[2, 0]
+    q_3 = q[3, 0]
+    n2 = q_0**2 + q_1**2 + q_2**2 + q_3**2
+    d = ca.fabs(q_0) + ca.sqrt(ca.fmax(2.2250738585072014e-308, n2))
+    k = ca.copysign(1, q_0)/d
+    t0 = 0.0
+    _out = [k*q_1 + t0, k*q_2 + t0, k*q_3 + t0]
+    sigma = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_quat_to_mrp", [q], [sigma],
+                       ["q"], ["sigma"])
+
+
+quat_to_mrp = _quat_to_mrp()
+
+
+def _mrp_to_rot():
+    """rbm_mrp_to_rot: R(σ) = I + 4 (1 − |σ|²)/(1 + |σ|²)² [σ]× + 8/(1 + |σ|²)² [σ]×².
+
+    R(q) = I + 2w [u]× + 2 [u]×² of the unit q = (w, u) = to_quat(σ)
+    (so3.rodrigues, a = 2w, b = 2): u = k σ stays below 1 however large σ
+    is, and w = k − 1.
+
+    sigma and its shadow -sigma/|sigma|^2 give the same R.
+
+    sigma: 3-vector
+    R: 3x3 matrix, row-major R[3*i + j]
+
+    47 operations after CSE
+    """
+    sigma = ca.SX.sym("sigma", 3, 1)
+    sigma_0 = sigma[0, 0]
+    sigma_1 = sigma[1, 0]
+    sigma_2 = sigma[2, 0]
+    ss = sigma_0**2 + sigma_1**2 + sigma_2**2
+    k = 2/(ss + 1)
+    w = k - 1
+    u0 = k*sigma_0
+    u1 = k*sigma_1
+    u2 = k*sigma_2
+    uu = u0**2 + u1**2 + u2**2
+    ww00 = u0**2
+    ww01 = u0*u1
+    ww02 = u0*u2
+    ww11 = u1**2
+    ww12 = u1*u2
+    ww22 = u2**2
+    t0 = 1 - 2*uu
+    t1 = 2*w
+    t2 = t1*u2
+    t3 = t1*u1
+    t4 = t1*u0
+    _out = [t0 + 2*ww00, -t2 + 2*ww01, t3 + 2*ww02, t2 + 2*ww01, t0 + 2*ww11, -t4 + 2*ww12, -t3 + 2*ww02, t4 + 2*ww12, t0 + 2*ww22]
+    R = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_mrp_to_rot", [sigma], [R],
+                       ["sigma"], ["R"])
+
+
+mrp_to_rot = _mrp_to_rot()
+
+
+def _rot_to_mrp():
+    """rbm_rot_to_mrp: σ(R) = tan(φ/4) s, |σ| ≤ 1: σ = v/(1 + w) of q = rot_to_quat(R), w ≥ 0.
+
+    1 + w ≥ 1: no cancellation, no branch beyond rot_to_quat's.  At a
+    rotation by π, |σ| = 1 and either sign, as rot_to_quat's.
+
+    |sigma| <= 1: of q and -q the one with w >= 0; at a rotation by pi, |sigma|
+    = 1 and either sign.
+
+    R: 3x3 matrix, row-major R[3*i + j]
+    sigma: 3-vector
+
+    26 operations after CSE: R22 < 0 / x: R00 > R11
+    26 operations after CSE: R22 < 0 / y: R11 >= R00
+    26 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+    25 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+    """
+    R = ca.SX.sym("R", 3, 3)
+    R_0 = R[0, 0]
+    R_1 = R[0, 1]
+    R_2 = R[0, 2]
+    R_3 = R[1, 0]
+    R_4 = R[1, 1]
+    R_5 = R[1, 2]
+    R_6 = R[2, 0]
+    R_7 = R[2, 1]
+    R_8 = R[2, 2]
+    # R22 < 0
+    # x: R00 > R11
+    t = ca.if_else(ca.logic_and((R_0 > R_4), (R_8 < 0)), R_0 - R_4 - R_8 + 1, 1)
+    s = ca.copysign(0.5, -R_5 + R_7)/ca.sqrt(t)
+    d = s*(-R_5 + R_7) + 1
+    t0 = 0.0
+    t1 = s/d
+    _branch2 = [t*t1 + t0, t0 + t1*(R_1 + R_3), t0 + t1*(R_2 + R_6)]
+    # y: R11 >= R00
+    t = ca.if_else(ca.logic_and((R_0 <= R_4), (R_8 < 0)), -R_0 + R_4 - R_8 + 1, 1)
+    s = ca.copysign(0.5, R_2 - R_6)/ca.sqrt(t)
+    d = s*(R_2 - R_6) + 1
+    t2 = 0.0
+    t3 = s/d
+    _branch3 = [t2 + t3*(R_1 + R_3), t*t3 + t2, t2 + t3*(R_5 + R_7)]
+    _branch1 = _select([((R_0 > R_4), _branch2)], _branch3)
+    # R22 >= 0
+    a = R_0 + R_4
+    # z: R00 + R11 < 0
+    t = ca.if_else(ca.logic_and((R_8 >= 0), (a < 0)), R_8 - a + 1, 1)
+    s = ca.copysign(0.5, -R_1 + R_3)/ca.sqrt(t)
+    d = s*(-R_1 + R_3) + 1
+    t4 = 0.0
+    t5 = s/d
+    _branch5 = [t4 + t5*(R_2 + R_6), t4 + t5*(R_5 + R_7), t*t5 + t4]
+    # w: R00 + R11 >= 0
+    t = ca.if_else(ca.logic_and((R_8 >= 0), (a >= 0)), R_8 + a + 1, 1)
+    s = 0.5*(1.0/ca.sqrt(t))
+    d = s*t + 1
+    t6 = 0.0
+    t7 = s/d
+    _branch6 = [t6 + t7*(-R_5 + R_7), t6 + t7*(R_2 - R_6), t6 + t7*(-R_1 + R_3)]
+    _branch4 = _select([((a < 0), _branch5)], _branch6)
+    _out = _select([((R_8 < 0), _branch1)], _branch4)
+    sigma = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_rot_to_mrp", [R], [sigma],
+                       ["R"], ["sigma"])
+
+
+rot_to_mrp = _rot_to_mrp()
 
 
 def _axis_angle_to_rot():
@@ -4200,6 +4446,129 @@ def _se3_dist():
 se3_dist = _se3_dist()
 
 
+def _se3_product_dist():
+    """rbm_se3_product_dist: d(T1, T2) = √((ℓ θ)² + |t2 − t1|²), θ = |log(R1ᵀ R2)|, a metric on SE(3).
+
+    The product metric of SO(3) × R³, ℓ = length (a point ℓ from the axis
+    moves ℓ θ).
+
+    A metric, unlike se3_dist (000 §4 claims one; the triangle inequality
+    fails there: README): the Euclidean norm of (ℓ log(R1ᵀ R2), t2 − t1), a
+    norm of the product of two metric spaces.  Left-invariant, d(T T1, T T2)
+    = d(T1, T2); 0 (a subgradient) at T1 = T2 where the code is
+    differentiated (so3.dist).
+
+    sqrt((length theta)^2 + |t2 - t1|^2), theta = so3_dist(R1, R2): a metric on
+    SE(3) (the triangle inequality holds; not for se3_dist), left-invariant.
+
+    T1: 4x4 matrix, row-major T1[4*i + j]
+    T2: 4x4 matrix, row-major T2[4*i + j]
+    length: scalar
+    d: scalar, returned
+
+    93 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / d = 0
+    96 operations after CSE: cos theta >= 0: u = v / sin^2 theta < 7.225e-05: Taylor series, 5 terms / norm
+    95 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / d = 0
+    98 operations after CSE: cos theta >= 0: u = v / 2 atan(sin theta / (1 + cos theta)) / sin theta / norm
+    112 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / d = 0
+    115 operations after CSE: cos theta < 0: axis from the symmetric part / R00 largest / norm
+    113 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / d = 0
+    116 operations after CSE: cos theta < 0: axis from the symmetric part / R11 largest / norm
+    113 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / d = 0
+    116 operations after CSE: cos theta < 0: axis from the symmetric part / R22 largest / norm
+    """
+    T1 = ca.SX.sym("T1", 4, 4)
+    T2 = ca.SX.sym("T2", 4, 4)
+    length = ca.SX.sym("length", 1, 1)
+    T1_00 = T1[0, 0]
+    T1_01 = T1[0, 1]
+    T1_02 = T1[0, 2]
+    T1_03 = T1[0, 3]
+    T1_04 = T1[1, 0]
+    T1_05 = T1[1, 1]
+    T1_06 = T1[1, 2]
+    T1_07 = T1[1, 3]
+    T1_08 = T1[2, 0]
+    T1_09 = T1[2, 1]
+    T1_10 = T1[2, 2]
+    T1_11 = T1[2, 3]
+    T2_00 = T2[0, 0]
+    T2_01 = T2[0, 1]
+    T2_02 = T2[0, 2]
+    T2_03 = T2[0, 3]
+    T2_04 = T2[1, 0]
+    T2_05 = T2[1, 1]
+    T2_06 = T2[1, 2]
+    T2_07 = T2[1, 3]
+    T2_08 = T2[2, 0]
+    T2_09 = T2[2, 1]
+    T2_10 = T2[2, 2]
+    T2_11 = T2[2, 3]
+    length_0 = length[0, 0]
+    M0 = T1_00*T2_00 + T1_04*T2_04 + T1_08*T2_08
+    M1 = T1_00*T2_01 + T1_04*T2_05 + T1_08*T2_09
+    M2 = T1_00*T2_02 + T1_04*T2_06 + T1_08*T2_10
+    M3 = T1_01*T2_00 + T1_05*T2_04 + T1_09*T2_08
+    M4 = T1_01*T2_01 + T1_05*T2_05 + T1_09*T2_09
+    M5 = T1_01*T2_02 + T1_05*T2_06 + T1_09*T2_10
+    M6 = T1_02*T2_00 + T1_06*T2_04 + T1_10*T2_08
+    M7 = T1_02*T2_01 + T1_06*T2_05 + T1_10*T2_09
+    M8 = T1_02*T2_02 + T1_06*T2_06 + T1_10*T2_10
+    cos_theta = 0.5*(M0 + M4 + M8 - 1)
+    v0 = 0.5*(-M5 + M7)
+    v1 = 0.5*(M2 - M6)
+    v2 = 0.5*(-M1 + M3)
+    s2 = v0**2 + v1**2 + v2**2
+    # cos theta >= 0: u = v
+    # sin^2 theta < 7.225e-05: Taylor series, 5 terms
+    _branch4 = [s2*(s2*(s2*(0.030381944444444444*s2 + 0.044642857142857144) + 0.075) + 0.16666666666666666) + 1]
+    # 2 atan(sin theta / (1 + cos theta)) / sin theta
+    s2_pos = ca.fmax(3.6125e-05, s2)
+    cos_theta_pos = ca.if_else(ca.logic_and((cos_theta >= 0), (s2 >= 7.225e-05)), cos_theta, 1)
+    t0 = ca.sqrt(s2_pos)
+    t1 = cos_theta_pos + 1
+    _branch5 = [2*ca.atan(t0/t1)/t0]
+    _chosen3 = _select([((s2 < 7.225e-05), _branch4)], _branch5)
+    g, = _chosen3
+    _branch2 = [g + 0.0, v0, v1, v2]
+    # cos theta < 0: axis from the symmetric part
+    one_minus_cos = ca.if_else((cos_theta < 0), 1 - cos_theta, 2)
+    # R00 largest
+    t2 = 2*(M0 - cos_theta)
+    _branch8 = [t2, M1 + M3, M2 + M6, t2]
+    # R11 largest
+    t3 = 2*(M4 - cos_theta)
+    _branch9 = [M1 + M3, t3, M5 + M7, t3]
+    # R22 largest
+    t4 = 2*(M8 - cos_theta)
+    _branch10 = [M2 + M6, M5 + M7, t4, t4]
+    _chosen7 = _select([(ca.logic_and((M0 >= M4), (M0 >= M8)), _branch8), ((M4 >= M8), _branch9)], _branch10)
+    r0, r1, r2, r_k, = _chosen7
+    m = ca.if_else((cos_theta < 0), 2*one_minus_cos*r_k, 1)
+    rho = (1.0/ca.sqrt(m))
+    sin_signed = rho*(r0*v0 + r1*v1 + r2*v2)
+    _branch6 = [rho*(-2*ca.atan(sin_signed/one_minus_cos) + ca.copysign(ca.pi, sin_signed) + 0.0), r0, r1, r2]
+    _chosen1 = _select([((cos_theta >= 0), _branch2)], _branch6)
+    f, u0, u1, u2, = _chosen1
+    t5 = f**2*length_0**2
+    t6 = -T1_03 + T2_03
+    t7 = -T1_07 + T2_07
+    t8 = -T1_11 + T2_11
+    d2 = t5*u0**2 + t5*u1**2 + t5*u2**2 + t6**2 + t7**2 + t8**2
+    # d = 0
+    _branch11 = [0]
+    # norm
+    d2_pos = ca.if_else((d2 > 0), d2, 1)
+    _branch12 = [ca.sqrt(d2_pos)]
+    _out = _select([((d2 <= 0), _branch11)], _branch12)
+    d = _matrix(_out[0:1], 1, 1)
+    return ca.Function("rbm_se3_product_dist", [T1, T2, length], [d],
+                       ["T1", "T2", "length"], ["d"])
+
+
+se3_product_dist = _se3_product_dist()
+
+
 def _se3_interp():
     """rbm_se3_interp: T1 exp(s log(T1⁻¹ T2)): s = 0 gives T1, s = 1 gives T2, along the screw
     motion between them.
@@ -5199,17 +5568,21 @@ se3_act_jac = _se3_act_jac()
 def _line_from_points():
     """rbm_line_from_points: The line through p and q, directed from p to q (001 eq. 1.25).
 
-    s = (q − p)/|q − p|, s0 = p × s, formed as p × q/|q − p| (as p × (q − p) =
-    p × q): no rounding of q − p in the moment, whose error is then
-    u |p| |q|/|q − p| at most, as small as the problem allows.
+    s = (q − p)/|q − p|, s0 = a × s with a the one of p, q nearer the origin
+    (p × s = q × s): the moment's error is then about u min(|p|, |q|).
+    Formed as p × q/|q − p| it would be u |p| |q|/|q − p|, which for close
+    points far out loses all digits (points 5e3 out and 1e-4 apart: 9e-9
+    relative); q − p is exact for such points.
 
     p: 3-vector
     q: 3-vector
     L: 6-vector
     status: scalar, returned
 
-    20 operations after CSE: zero direction: status 1
-    28 operations after CSE: regular
+    31 operations after CSE: |p| <= |q|: s0 = p x s / zero direction: status 1
+    41 operations after CSE: |p| <= |q|: s0 = p x s / regular
+    31 operations after CSE: |q| < |p|: s0 = q x s / zero direction: status 1
+    41 operations after CSE: |q| < |p|: s0 = q x s / regular
     """
     p = ca.SX.sym("p", 3, 1)
     q = ca.SX.sym("q", 3, 1)
@@ -5222,14 +5595,27 @@ def _line_from_points():
     e0 = -p_0 + q_0
     e1 = -p_1 + q_1
     e2 = -p_2 + q_2
+    pp = p_0**2 + p_1**2 + p_2**2
+    qq = q_0**2 + q_1**2 + q_2**2
+    # |p| <= |q|: s0 = p x s
     n2 = e0**2 + e1**2 + e2**2
     # zero direction: status 1
-    _branch1 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
+    _branch2 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
     # regular
-    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
+    n2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (pp <= qq)), n2, 1)
     inv_n2 = (1.0/ca.sqrt(n2_pos))
-    _branch2 = [e0*inv_n2, e1*inv_n2, e2*inv_n2, inv_n2*(p_1*q_2 - p_2*q_1), inv_n2*(-p_0*q_2 + p_2*q_0), inv_n2*(p_0*q_1 - p_1*q_0), 0]
-    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    _branch3 = [e0*inv_n2, e1*inv_n2, e2*inv_n2, inv_n2*(-e1*p_2 + e2*p_1), inv_n2*(e0*p_2 - e2*p_0), inv_n2*(-e0*p_1 + e1*p_0), 0]
+    _branch1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
+    # |q| < |p|: s0 = q x s
+    n2 = e0**2 + e1**2 + e2**2
+    # zero direction: status 1
+    _branch5 = [0.0 + 0.0 + 0.0 + 0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, 1]
+    # regular
+    n2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (pp > qq)), n2, 1)
+    inv_n2 = (1.0/ca.sqrt(n2_pos))
+    _branch6 = [e0*inv_n2, e1*inv_n2, e2*inv_n2, inv_n2*(-e1*q_2 + e2*q_1), inv_n2*(e0*q_2 - e2*q_0), inv_n2*(-e0*q_1 + e1*q_0), 0]
+    _branch4 = _select([((n2 < 2.2250738585072014e-308), _branch5)], _branch6)
+    _out = _select([((pp <= qq), _branch1)], _branch4)
     L = _matrix(_out[0:6], 6, 1)
     status = _matrix(_out[6:7], 1, 1)
     return ca.Function("rbm_line_from_points", [p, q], [L, status],
@@ -5538,8 +5924,11 @@ def _line_common_normal():
     normal equations of min |p2 − p1|).  Then a = (p2 − p1)·n is the signed
     distance of eq. 1.29–1.30.  Parallel (status 1): the normal through p1 = c1,
     L1's point closest to the origin; p2 its foot on L2.  Coincident (status 2:
-    parallel and |p2 − p1|² ≤ DBL_EPSILON² (|c1|² + |c2|²) + DBL_MIN): N = 0,
-    p1 = c1, p2 its foot.
+    parallel and |p2 − p1|² ≤ DBL_EPSILON (|c1|² + |c2|²) + DBL_MIN, the
+    parallel test's relative tolerance √ε for the distance too): N = 0,
+    p1 = c1, p2 its foot.  Two lines built from different points of one line
+    (up to 1e6 times |c| from c) are coincident: rounding moves them apart by
+    about u times the points' distance from the origin.
 
     N = (n, p1 x n) with n = s1 x s2 / |s1 x s2|; p1 on L1 and p2 on L2 are its
     feet, and a = (p2 - p1).n is the signed distance: the dual part of L1.L2 is
@@ -5626,13 +6015,13 @@ def _line_common_normal():
     # coincident: N = 0, status 2
     _branch3 = [0.0 + 0.0 + 0.0, 0, 0, 0, 0, 0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 2]
     # parallel: status 1
-    ee_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16), (ee > 4.930380657631324e-32*cc + 2.2250738585072014e-308)), ee, 1)
+    ee_pos = ca.if_else(ca.logic_and((n2 <= 2.220446049250313e-16), (ee > 2.220446049250313e-16*cc + 2.2250738585072014e-308)), ee, 1)
     inv_n = (1.0/ca.sqrt(ee_pos))
     m0 = e0*inv_n
     m1 = e1*inv_n
     m2 = e2*inv_n
     _branch4 = [m0, m1, m2, c1_1*m2 - c1_2*m1, -c1_0*m2 + c1_2*m0, c1_0*m1 - c1_1*m0, c1_0, c1_1, c1_2, p2_0, p2_1, p2_2, 1]
-    _branch2 = _select([((ee <= 4.930380657631324e-32*cc + 2.2250738585072014e-308), _branch3)], _branch4)
+    _branch2 = _select([((ee <= 2.220446049250313e-16*cc + 2.2250738585072014e-308), _branch3)], _branch4)
     _out = _select([((n2 > 2.220446049250313e-16), _branch1)], _branch2)
     N = _matrix(_out[0:6], 6, 1)
     p1 = _matrix(_out[6:9], 3, 1)
