@@ -26,6 +26,7 @@ import numpy as np
 
 import oracle
 import oracle_lines as lines
+import oracle_dq as dqo
 import oracle_params as params
 import oracle_se3 as se3
 from harness import BANDS, BOUND, DTYPE, _unit, angle, functions, rotation, rotation_vector
@@ -910,6 +911,90 @@ LINE_CASES = {
                            ill_conditioned=("small", "zero")),
 }
 CASES.update(LINE_CASES)
+
+
+# ----------------------------------------------------------- dual quaternions
+def dual_quaternion(rng, band, dtype=np.float64):
+    """σ of a transform of the band (as `transform`), either sign, rounded."""
+    Q = dqo.se3_to_dq(transform(rng, band))
+    return floats([x * (1 if rng.random() < 0.5 else -1) for x in Q], dtype)
+
+
+def _dq_from(make):
+    """`make`'s inputs with each transform (16 entries) as its dual quaternion."""
+    def sample(rng, band, dtype):
+        return tuple(floats(dqo.se3_to_dq(x), dtype) if np.size(x) == 16 else x
+                     for x in make(rng, band, dtype))
+    return sample
+
+
+def _dq_sign_others(precision, inputs, want):
+    """σ and −σ are one motion: where the oracle's sign is a choice (w = 0 to
+    rounding), the other sign too."""
+    return [[-x for x in want]] if abs(want[0]) < 2 * EPS[precision] else []
+
+
+def _dq_log_others(precision, inputs, want):
+    return _se3_log_others(precision, inputs, want)
+
+
+def _dq_sclerp(A, B, s):
+    """A (A* B)^s with A's scale (the contract for A not unit, which the
+    derivative tests meet): A dq_exp(s dq_log(A* B)); dqo.dq_sclerp(A, B, s)
+    for a unit A."""
+    return dqo.dq_mul(A, dqo.dq_exp([s[0] * x for x in dqo.dq_log(dqo.dq_mul(dqo.dq_conj(A), B))]))
+
+
+def _dq_sclerp_others(precision, inputs, want):
+    """At a half turn between the ends, the path of the other twist of A* B too
+    (as se3_interp's)."""
+    A, B, s = (oracle.to_mp(x) for x in inputs)
+    xi = dqo.dq_log(dqo.dq_mul(dqo.dq_conj(A), B))
+    return [dqo.dq_mul(A, dqo.dq_exp([s[0] * x for x in other]))
+            for other in _se3_log_others(precision, None, xi)]
+
+
+def _dq_normalize_inputs(rng, band, dtype):
+    """σ of the band times k, |k| log-uniform in [1e-3, 1e3], plus a drift of
+    1e-6 relative in each entry (not unit)."""
+    Q = np.asarray(dual_quaternion(rng, band), float)
+    Q = Q * (1 + 1e-6 * rng.normal(size=8)) * 10 ** rng.uniform(-3, 3)
+    return (Q.astype(dtype),)
+
+
+DQ_BANDS = ("random", "small", "near_pi", "zero", "pi")
+DQ_CASES = {
+    "dq_mul": Case(lambda rng, b, t: (dual_quaternion(rng, "random", t), dual_quaternion(rng, b, t)),
+                   dqo.dq_mul, DQ_BANDS, relative=True, near=near_second),
+    "dq_conj": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_conj, DQ_BANDS,
+                    relative=True),
+    "dq_conj_dual": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_conj_dual,
+                         DQ_BANDS, relative=True),
+    "dq_conj_both": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_conj_both,
+                         DQ_BANDS, relative=True),
+    "se3_to_dq": Case(declared, dqo.se3_to_dq, DQ_BANDS, others=_dq_sign_others, relative=True),
+    "dq_to_se3": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_to_se3, DQ_BANDS,
+                      relative=True),
+    "dq_normalize": Case(_dq_normalize_inputs, _with_status(dqo.dq_normalize), DQ_BANDS,
+                         relative=True),
+    "dq_act": Case(lambda rng, b, t: (dual_quaternion(rng, b, t), translation(rng).astype(t)),
+                   dqo.dq_act, DQ_BANDS, relative=True),
+    "dq_act_line": Case(lambda rng, b, t: (dual_quaternion(rng, b, t), line(rng, t)),
+                        dqo.dq_act_line, DQ_BANDS, relative=True),
+    "dq_exp": Case(lambda rng, b, t: (twist(rng, b, t),), dqo.dq_exp, relative=True),
+    "dq_log": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_log, DQ_BANDS,
+                   others=_dq_log_others, relative=True),
+    "dq_sclerp": Case(_dq_from(_interp_inputs("se3")), _dq_sclerp, DQ_BANDS,
+                      others=_dq_sclerp_others, relative=True, ill_conditioned=("pi",),
+                      near=near_between(1)),
+    "screw_to_dq": Case(_screw_motion, _scalar_ref(dqo.screw_to_dq),
+                        ("random", "small", "near_pi", "large", "tiny"), relative=True,
+                        growth=lambda inputs: max(1.0, abs(float(inputs[2][0])) / math.pi)),
+    "dq_to_screw": Case(_dq_from(_displacement), dqo.dq_to_screw,
+                        ("random", "small", "near_pi", "pi", "zero", "tiny"), others=_screw_others,
+                        scales=_screw_scales, ill_conditioned=("small", "zero")),
+}
+CASES.update(DQ_CASES)
 
 
 def bound(name, precision):

@@ -4,12 +4,12 @@ To add a module, write derive/geometry/<name>.py (the math), declare its
 functions in derive/catalogue/<name>.py (MODULE, TITLE, FUNCTIONS) and list
 it in MODULES below; `make` then emits its C and CasADi code.
 """
-from . import axis_angle, cayley, euler, line, mrp, quat, screw, se3, so3
+from . import axis_angle, cayley, dq, euler, line, mrp, quat, screw, se3, so3
 from .spec import Arg, CatalogueError, Function
 
 __all__ = ["Arg", "CatalogueError", "Function", "MODULES", "functions"]
 
-MODULES = {m.MODULE: m for m in (so3, quat, cayley, mrp, axis_angle, euler, se3, line, screw)}
+MODULES = {m.MODULE: m for m in (so3, quat, cayley, mrp, axis_angle, euler, se3, line, screw, dq)}
 
 
 def functions():

@@ -19,6 +19,8 @@ from .piecewise import Block, Choose, Let, flat, leaf, select
 from .series import Precision, small_series
 
 I3 = sp.eye(3)
+SCALE = sp.Symbol("s", real=True)      # 2/|q|² in to_rot (rounded up from 0)
+NORM2 = sp.Symbol("n2", real=True)     # |q|² in to_rot
 
 
 def vector_part(q) -> sp.Matrix:
@@ -57,7 +59,7 @@ def to_rot(q, precision: Precision) -> Block:
     is divided by |q|² (verified).  No square root, one division, no branch:
     s reads max(|q|², smallest normal number), so that q = 0 gives R = I.
     """
-    uu, n2, s = sp.symbols("uu n2 s", real=True)
+    uu, n2, s = sp.Symbol("uu", real=True), NORM2, SCALE
     u = vector_part(q)
     return so3.rodrigues(u, s * q[0], s, uu).after(
         [Let(uu, (u.T * u)[0]), Let(n2, q[0]**2 + uu), Let(s, 2 / sp.Max(n2, precision.tiny))])
@@ -176,25 +178,35 @@ def log(q, precision: Precision) -> Block:
       atan2(r, |w|) = π/2 − atan(|w|/r); at w = ±0 it gives ±π u/r, both right.
     A q with |q|² below the smallest normal number is taken as zero: ω = 0.
     """
+    return log_with_cot(q, precision).map(lambda result: result[:3])
+
+
+def log_with_cot(q, precision: Precision) -> Block:
+    """(ω, k): ω = log(q) (see log) and k = (θ/2) cot(θ/2), θ = |ω|, for the
+    inverse Jacobian of the SE(3) log (dq.log).
+
+    With ω = m u in either branch of log, k = (θ/2)|w|/r = m w/2 (m has the
+    sign of w): g in the first, and k = 1 for q = 0 (θ = 0).
+    """
     uu, n2, w2, x, xp, wp, g, rr, rp = sp.symbols(
-        "uu n2 w2 y2 y2_pos w_pos g r2 r2_pos", real=True)
+        "uu n2 w_sq y2 y2_pos w_pos g r2 r2_pos", real=True)
     w, u = q[0], vector_part(q)
     series = log_series(precision)
     g_block = select(
         (x < series.x_switch, leaf((series.polynomial(0, x),)), series.label("y^2")),
         (sp.true, leaf((sp.atan(sp.sqrt(xp)) / sp.sqrt(xp),),
                        lets=[Let(xp, x, safe=series.x_switch)]), "atan(y)/y"))
-    small = leaf(tuple(2 * g / wp * e + zero_if_finite(w) for e in u),
+    small = leaf(tuple(2 * g / wp * e + zero_if_finite(w) for e in u) + (g,),
                  lets=[Let(wp, w, safe=sp.Integer(1)), Let(x, uu / wp**2),
                        Choose((g,), g_block)])
     r = sp.sqrt(rp)
-    large = leaf(tuple((copysign(sp.pi, w) - 2 * sp.atan(w / r)) / r * e for e in u),
-                 lets=[Let(rp, uu, safe=sp.Integer(1))])
+    m = (copysign(sp.pi, w) - 2 * sp.atan(w / r)) / r
+    large = leaf(tuple(m * e for e in u) + (m * w / 2,), lets=[Let(rp, uu, safe=sp.Integer(1))])
     # A NaN |q|² takes the first branch, which passes it on: the others divide
     # by w² or |u|², either of which may then be 0.
     return select(
         (sp.Not(n2 >= precision.tiny, evaluate=False),
-         leaf((zero_if_finite(n2),) * 3), "q = 0 or NaN: w = 0 (or NaN)"),
+         leaf((zero_if_finite(n2),) * 3 + (1,)), "q = 0 or NaN: w = 0 (or NaN)"),
         (w2 < uu, large, "w^2 < |u|^2: theta > pi/2"),
         (sp.true, small, "w^2 >= |u|^2: theta <= pi/2"),
         lets=[Let(uu, (u.T * u)[0]), Let(w2, w**2), Let(n2, w2 + uu)])

@@ -81,13 +81,17 @@ def from_se3(T, precision: Precision) -> Block:
     finite up to φ = π (k = 0 there: c = ½ d across s).  At φ = π exactly,
     (s, t) or (−s, −t), as the log's ω or −ω.
     """
-    d = se3.translation(T)
+    return from_log(so3.log_with_cot(se3.rotation(T), precision), se3.translation(T), precision)
+
+
+def from_log(log_with_cot: Block, d, precision: Precision) -> Block:
+    """(s, c, φ, t, status) of the motion with translation d whose rotation's
+    (ω, k = (φ/2) cot(φ/2)) the block log_with_cot gives (from_se3)."""
     w, k = named("w"), sp.Symbol("half_cot", real=True)
     theta2, wd = sp.symbols("theta2 wd", real=True)
     return _screw(w, d, theta2, lambda th2: (k * w.cross(d) + HALF * (th2 * d - wd * w)) / th2,
                   lambda inv: wd * inv, precision).after(
-        [Choose(tuple(w) + (k,), so3.log_with_cot(se3.rotation(T), precision)),
-         Let(wd, w.dot(d))])
+        [Choose(tuple(w) + (k,), log_with_cot), Let(wd, w.dot(d))])
 
 
 def from_twist(xi, precision: Precision) -> Block:

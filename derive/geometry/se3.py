@@ -134,11 +134,14 @@ def log(T, precision: Precision) -> Block:
     accurate up to θ = π (0 there), and e = (1 − k)/θ², near 0 a Taylor series.
     """
     w = sp.Matrix(sp.symbols("w0:3", real=True))
-    t = translation(T)
-    v = K * t + E * w.dot(t) * w - w.cross(t) / 2
-    return leaf(flat(v) + flat(w), lets=[
+    return leaf(flat(log_translation(translation(T), w)) + flat(w), lets=[
         Choose(tuple(w) + (K,), so3.log_with_cot(rotation(T), precision)),
         Let(THETA2, (w.T * w)[0]), Choose((E,), so3.inverse_coefficient(THETA2, K, precision))])
+
+
+def log_translation(t, w) -> sp.Matrix:
+    """Jl(ω)⁻¹ t = k t + e (ω·t) ω − ω × t / 2, with the log's k and e in scope."""
+    return K * t + E * w.dot(t) * w - w.cross(t) / 2
 
 
 def named(prefix: str, n: int = 3) -> sp.Matrix:

@@ -26,6 +26,7 @@ option(RBM_FLOAT_ONLY "Build only the float (_f) functions" OFF)
 add_library(rbm STATIC
   rbm_axis_angle.c
   rbm_cayley.c
+  rbm_dq.c
   rbm_euler.c
   rbm_line.c
   rbm_mrp.c
@@ -71,6 +72,7 @@ install(FILES
   rbm.h
   rbm_axis_angle.h
   rbm_cayley.h
+  rbm_dq.h
   rbm_euler.h
   rbm_line.h
   rbm_mrp.h

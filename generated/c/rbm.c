@@ -2884,15 +2884,15 @@ void rbm_quat_log(const double q[4], double w[3])
     const double q_2 = q[2];
     const double q_3 = q[3];
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
-    const double w2 = (q_0*q_0);
-    const double n2 = uu + w2;
+    const double w_sq = (q_0*q_0);
+    const double n2 = uu + w_sq;
     if (!(n2 >= 2.2250738585072014e-308)) {
         /* q = 0 or NaN: w = 0 (or NaN) */
         const double t0 = (n2 - n2);
         w[0] = t0;
         w[1] = t0;
         w[2] = t0;
-    } else if (w2 < uu) {
+    } else if (w_sq < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const double t1 = 1.0/sqrt(uu);
         const double t2 = t1*(copysign(3.141592653589793, q_0) - 2.0*atan(q_0*t1));
@@ -2928,15 +2928,15 @@ void rbm_quat_log_f(const float q[4], float w[3])
     const float q_2 = q[2];
     const float q_3 = q[3];
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
-    const float w2 = (q_0*q_0);
-    const float n2 = uu + w2;
+    const float w_sq = (q_0*q_0);
+    const float n2 = uu + w_sq;
     if (!(n2 >= 1.1754944e-38F)) {
         /* q = 0 or NaN: w = 0 (or NaN) */
         const float t0 = (n2 - n2);
         w[0] = t0;
         w[1] = t0;
         w[2] = t0;
-    } else if (w2 < uu) {
+    } else if (w_sq < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const float t1 = 1.0F/sqrtf(uu);
         const float t2 = t1*(copysignf(3.1415927F, q_0) - 2.0F*atanf(q_0*t1));
@@ -2983,15 +2983,15 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     double om0, om1, om2;
     {
         const double uu = (d1*d1) + (d2*d2) + (d3*d3);
-        const double w2 = (d0*d0);
-        const double n2 = uu + w2;
+        const double w_sq = (d0*d0);
+        const double n2 = uu + w_sq;
         if (!(n2 >= 2.2250738585072014e-308)) {
             /* q = 0 or NaN: w = 0 (or NaN) */
             const double t0 = (n2 - n2);
             om0 = t0;
             om1 = t0;
             om2 = t0;
-        } else if (w2 < uu) {
+        } else if (w_sq < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const double t1 = 1.0/sqrt(uu);
             const double t2 = t1*(copysign(3.141592653589793, d0) - 2.0*atan(d0*t1));
@@ -3068,15 +3068,15 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     float om0, om1, om2;
     {
         const float uu = (d1*d1) + (d2*d2) + (d3*d3);
-        const float w2 = (d0*d0);
-        const float n2 = uu + w2;
+        const float w_sq = (d0*d0);
+        const float n2 = uu + w_sq;
         if (!(n2 >= 1.1754944e-38F)) {
             /* q = 0 or NaN: w = 0 (or NaN) */
             const float t0 = (n2 - n2);
             om0 = t0;
             om1 = t0;
             om2 = t0;
-        } else if (w2 < uu) {
+        } else if (w_sq < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const float t1 = 1.0F/sqrtf(uu);
             const float t2 = t1*(copysignf(3.1415927F, d0) - 2.0F*atanf(d0*t1));
@@ -14563,6 +14563,1726 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
         c[2] = t0*(xi_1*xi_3 - xi_0*xi_4);
         *phi = theta;
         *t = inv_theta*wv;
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_mul: A B = a_r b_r + e (a_r b_d + a_d b_r), Hamilton products of the parts. */
+void rbm_dq_mul(const double A[8], const double B[8], double AB[8])
+{
+    const double A_0 = A[0];
+    const double A_1 = A[1];
+    const double A_2 = A[2];
+    const double A_3 = A[3];
+    const double A_4 = A[4];
+    const double A_5 = A[5];
+    const double A_6 = A[6];
+    const double A_7 = A[7];
+    const double B_0 = B[0];
+    const double B_1 = B[1];
+    const double B_2 = B[2];
+    const double B_3 = B[3];
+    const double B_4 = B[4];
+    const double B_5 = B[5];
+    const double B_6 = B[6];
+    const double B_7 = B[7];
+    AB[0] = A_0*B_0 - A_1*B_1 - A_2*B_2 - A_3*B_3;
+    AB[1] = A_0*B_1 + A_1*B_0 + A_2*B_3 - A_3*B_2;
+    AB[2] = A_0*B_2 - A_1*B_3 + A_2*B_0 + A_3*B_1;
+    AB[3] = A_0*B_3 + A_1*B_2 - A_2*B_1 + A_3*B_0;
+    AB[4] = A_0*B_4 - A_1*B_5 - A_2*B_6 - A_3*B_7 + A_4*B_0 - A_5*B_1 - A_6*B_2 - A_7*B_3;
+    AB[5] = A_0*B_5 + A_1*B_4 + A_2*B_7 - A_3*B_6 + A_4*B_1 + A_5*B_0 + A_6*B_3 - A_7*B_2;
+    AB[6] = A_0*B_6 - A_1*B_7 + A_2*B_4 + A_3*B_5 + A_4*B_2 - A_5*B_3 + A_6*B_0 + A_7*B_1;
+    AB[7] = A_0*B_7 + A_1*B_6 - A_2*B_5 + A_3*B_4 + A_4*B_3 + A_5*B_2 - A_6*B_1 + A_7*B_0;
+}
+#endif
+
+/* rbm_dq_mul_f: A B = a_r b_r + e (a_r b_d + a_d b_r), Hamilton products of the parts. */
+void rbm_dq_mul_f(const float A[8], const float B[8], float AB[8])
+{
+    const float A_0 = A[0];
+    const float A_1 = A[1];
+    const float A_2 = A[2];
+    const float A_3 = A[3];
+    const float A_4 = A[4];
+    const float A_5 = A[5];
+    const float A_6 = A[6];
+    const float A_7 = A[7];
+    const float B_0 = B[0];
+    const float B_1 = B[1];
+    const float B_2 = B[2];
+    const float B_3 = B[3];
+    const float B_4 = B[4];
+    const float B_5 = B[5];
+    const float B_6 = B[6];
+    const float B_7 = B[7];
+    AB[0] = A_0*B_0 - A_1*B_1 - A_2*B_2 - A_3*B_3;
+    AB[1] = A_0*B_1 + A_1*B_0 + A_2*B_3 - A_3*B_2;
+    AB[2] = A_0*B_2 - A_1*B_3 + A_2*B_0 + A_3*B_1;
+    AB[3] = A_0*B_3 + A_1*B_2 - A_2*B_1 + A_3*B_0;
+    AB[4] = A_0*B_4 - A_1*B_5 - A_2*B_6 - A_3*B_7 + A_4*B_0 - A_5*B_1 - A_6*B_2 - A_7*B_3;
+    AB[5] = A_0*B_5 + A_1*B_4 + A_2*B_7 - A_3*B_6 + A_4*B_1 + A_5*B_0 + A_6*B_3 - A_7*B_2;
+    AB[6] = A_0*B_6 - A_1*B_7 + A_2*B_4 + A_3*B_5 + A_4*B_2 - A_5*B_3 + A_6*B_0 + A_7*B_1;
+    AB[7] = A_0*B_7 + A_1*B_6 - A_2*B_5 + A_3*B_4 + A_4*B_3 + A_5*B_2 - A_6*B_1 + A_7*B_0;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_conj: sigma* = q_r* + e q_d*, the quaternion conjugate: the inverse of a unit sigma. */
+void rbm_dq_conj(const double Q[8], double Qc[8])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = -Q_1;
+    Qc[2] = -Q_2;
+    Qc[3] = -Q_3;
+    Qc[4] = Q_4;
+    Qc[5] = -Q_5;
+    Qc[6] = -Q_6;
+    Qc[7] = -Q_7;
+}
+#endif
+
+/* rbm_dq_conj_f: sigma* = q_r* + e q_d*, the quaternion conjugate: the inverse of a unit sigma. */
+void rbm_dq_conj_f(const float Q[8], float Qc[8])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = -Q_1;
+    Qc[2] = -Q_2;
+    Qc[3] = -Q_3;
+    Qc[4] = Q_4;
+    Qc[5] = -Q_5;
+    Qc[6] = -Q_6;
+    Qc[7] = -Q_7;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_conj_dual: q_r - e q_d, the dual-number conjugate (keeps the order of products). */
+void rbm_dq_conj_dual(const double Q[8], double Qc[8])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = Q_1;
+    Qc[2] = Q_2;
+    Qc[3] = Q_3;
+    Qc[4] = -Q_4;
+    Qc[5] = -Q_5;
+    Qc[6] = -Q_6;
+    Qc[7] = -Q_7;
+}
+#endif
+
+/* rbm_dq_conj_dual_f: q_r - e q_d, the dual-number conjugate (keeps the order of products). */
+void rbm_dq_conj_dual_f(const float Q[8], float Qc[8])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = Q_1;
+    Qc[2] = Q_2;
+    Qc[3] = Q_3;
+    Qc[4] = -Q_4;
+    Qc[5] = -Q_5;
+    Qc[6] = -Q_6;
+    Qc[7] = -Q_7;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_conj_both: q_r* - e q_d*, both conjugates: sigma (1 + e p) conj_both(sigma) moves the point p. */
+void rbm_dq_conj_both(const double Q[8], double Qc[8])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = -Q_1;
+    Qc[2] = -Q_2;
+    Qc[3] = -Q_3;
+    Qc[4] = -Q_4;
+    Qc[5] = Q_5;
+    Qc[6] = Q_6;
+    Qc[7] = Q_7;
+}
+#endif
+
+/* rbm_dq_conj_both_f: q_r* - e q_d*, both conjugates: sigma (1 + e p) conj_both(sigma) moves the point p. */
+void rbm_dq_conj_both_f(const float Q[8], float Qc[8])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    Qc[0] = Q_0;
+    Qc[1] = -Q_1;
+    Qc[2] = -Q_2;
+    Qc[3] = -Q_3;
+    Qc[4] = -Q_4;
+    Qc[5] = Q_5;
+    Qc[6] = Q_6;
+    Qc[7] = Q_7;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_se3_to_dq: sigma(T): q_r = rot_to_quat(R) (w >= 0), q_d = 1/2  (0, t) q_r. */
+void rbm_se3_to_dq(const double T[16], double Q[8])
+{
+    const double T_00 = T[0];
+    const double T_01 = T[1];
+    const double T_02 = T[2];
+    const double T_03 = T[3];
+    const double T_04 = T[4];
+    const double T_05 = T[5];
+    const double T_06 = T[6];
+    const double T_07 = T[7];
+    const double T_08 = T[8];
+    const double T_09 = T[9];
+    const double T_10 = T[10];
+    const double T_11 = T[11];
+    if (T_10 < 0.0) {
+        /* R22 < 0 */
+        if (T_00 > T_05) {
+            /* x: R00 > R11 */
+            const double t = T_00 - T_05 - T_10 + 1.0;
+            const double s = copysign(0.5, T_09 - T_06)/sqrt(t);
+            const double t0 = s*(T_09 - T_06);
+            const double t1 = s*t;
+            const double t2 = s*(T_01 + T_04);
+            const double t3 = s*(T_02 + T_08);
+            const double t4 = 0.5*T_03;
+            const double t5 = 0.5*T_07;
+            const double t6 = 0.5*T_11;
+            Q[0] = t0;
+            Q[1] = t1;
+            Q[2] = t2;
+            Q[3] = t3;
+            Q[4] = -t1*t4 - t2*t5 - t3*t6;
+            Q[5] = t0*t4 - t2*t6 + t3*t5;
+            Q[6] = t0*t5 + t1*t6 - t3*t4;
+            Q[7] = t0*t6 - t1*t5 + t2*t4;
+        } else {
+            /* y: R11 >= R00 */
+            const double t = T_05 - T_00 - T_10 + 1.0;
+            const double s = copysign(0.5, T_02 - T_08)/sqrt(t);
+            const double t7 = s*(T_02 - T_08);
+            const double t8 = s*(T_01 + T_04);
+            const double t9 = s*t;
+            const double t10 = s*(T_06 + T_09);
+            const double t11 = 0.5*T_07;
+            const double t12 = 0.5*T_03;
+            const double t13 = 0.5*T_11;
+            Q[0] = t7;
+            Q[1] = t8;
+            Q[2] = t9;
+            Q[3] = t10;
+            Q[4] = -t10*t13 - t11*t9 - t12*t8;
+            Q[5] = t10*t11 + t12*t7 - t13*t9;
+            Q[6] = t11*t7 - t10*t12 + t13*t8;
+            Q[7] = t12*t9 - t11*t8 + t13*t7;
+        }
+    } else {
+        /* R22 >= 0 */
+        const double a = T_00 + T_05;
+        if (a < 0.0) {
+            /* z: R00 + R11 < 0 */
+            const double t = T_10 - a + 1.0;
+            const double s = copysign(0.5, T_04 - T_01)/sqrt(t);
+            const double t14 = s*(T_04 - T_01);
+            const double t15 = s*(T_02 + T_08);
+            const double t16 = s*(T_06 + T_09);
+            const double t17 = s*t;
+            const double t18 = 0.5*T_11;
+            const double t19 = 0.5*T_03;
+            const double t20 = 0.5*T_07;
+            Q[0] = t14;
+            Q[1] = t15;
+            Q[2] = t16;
+            Q[3] = t17;
+            Q[4] = -t15*t19 - t16*t20 - t17*t18;
+            Q[5] = t14*t19 - t16*t18 + t17*t20;
+            Q[6] = t14*t20 + t15*t18 - t17*t19;
+            Q[7] = t14*t18 - t15*t20 + t16*t19;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const double t = T_10 + a + 1.0;
+            const double s = 0.5/sqrt(t);
+            const double t21 = s*t;
+            const double t22 = s*(T_09 - T_06);
+            const double t23 = s*(T_02 - T_08);
+            const double t24 = s*(T_04 - T_01);
+            const double t25 = 0.5*T_03;
+            const double t26 = 0.5*T_07;
+            const double t27 = 0.5*T_11;
+            Q[0] = t21;
+            Q[1] = t22;
+            Q[2] = t23;
+            Q[3] = t24;
+            Q[4] = -t22*t25 - t23*t26 - t24*t27;
+            Q[5] = t21*t25 - t23*t27 + t24*t26;
+            Q[6] = t21*t26 + t22*t27 - t24*t25;
+            Q[7] = t21*t27 - t22*t26 + t23*t25;
+        }
+    }
+}
+#endif
+
+/* rbm_se3_to_dq_f: sigma(T): q_r = rot_to_quat(R) (w >= 0), q_d = 1/2  (0, t) q_r. */
+void rbm_se3_to_dq_f(const float T[16], float Q[8])
+{
+    const float T_00 = T[0];
+    const float T_01 = T[1];
+    const float T_02 = T[2];
+    const float T_03 = T[3];
+    const float T_04 = T[4];
+    const float T_05 = T[5];
+    const float T_06 = T[6];
+    const float T_07 = T[7];
+    const float T_08 = T[8];
+    const float T_09 = T[9];
+    const float T_10 = T[10];
+    const float T_11 = T[11];
+    if (T_10 < 0.0F) {
+        /* R22 < 0 */
+        if (T_00 > T_05) {
+            /* x: R00 > R11 */
+            const float t = T_00 - T_05 - T_10 + 1.0F;
+            const float s = copysignf(0.5F, T_09 - T_06)/sqrtf(t);
+            const float t0 = s*(T_09 - T_06);
+            const float t1 = s*t;
+            const float t2 = s*(T_01 + T_04);
+            const float t3 = s*(T_02 + T_08);
+            const float t4 = 0.5F*T_03;
+            const float t5 = 0.5F*T_07;
+            const float t6 = 0.5F*T_11;
+            Q[0] = t0;
+            Q[1] = t1;
+            Q[2] = t2;
+            Q[3] = t3;
+            Q[4] = -t1*t4 - t2*t5 - t3*t6;
+            Q[5] = t0*t4 - t2*t6 + t3*t5;
+            Q[6] = t0*t5 + t1*t6 - t3*t4;
+            Q[7] = t0*t6 - t1*t5 + t2*t4;
+        } else {
+            /* y: R11 >= R00 */
+            const float t = T_05 - T_00 - T_10 + 1.0F;
+            const float s = copysignf(0.5F, T_02 - T_08)/sqrtf(t);
+            const float t7 = s*(T_02 - T_08);
+            const float t8 = s*(T_01 + T_04);
+            const float t9 = s*t;
+            const float t10 = s*(T_06 + T_09);
+            const float t11 = 0.5F*T_07;
+            const float t12 = 0.5F*T_03;
+            const float t13 = 0.5F*T_11;
+            Q[0] = t7;
+            Q[1] = t8;
+            Q[2] = t9;
+            Q[3] = t10;
+            Q[4] = -t10*t13 - t11*t9 - t12*t8;
+            Q[5] = t10*t11 + t12*t7 - t13*t9;
+            Q[6] = t11*t7 - t10*t12 + t13*t8;
+            Q[7] = t12*t9 - t11*t8 + t13*t7;
+        }
+    } else {
+        /* R22 >= 0 */
+        const float a = T_00 + T_05;
+        if (a < 0.0F) {
+            /* z: R00 + R11 < 0 */
+            const float t = T_10 - a + 1.0F;
+            const float s = copysignf(0.5F, T_04 - T_01)/sqrtf(t);
+            const float t14 = s*(T_04 - T_01);
+            const float t15 = s*(T_02 + T_08);
+            const float t16 = s*(T_06 + T_09);
+            const float t17 = s*t;
+            const float t18 = 0.5F*T_11;
+            const float t19 = 0.5F*T_03;
+            const float t20 = 0.5F*T_07;
+            Q[0] = t14;
+            Q[1] = t15;
+            Q[2] = t16;
+            Q[3] = t17;
+            Q[4] = -t15*t19 - t16*t20 - t17*t18;
+            Q[5] = t14*t19 - t16*t18 + t17*t20;
+            Q[6] = t14*t20 + t15*t18 - t17*t19;
+            Q[7] = t14*t18 - t15*t20 + t16*t19;
+        } else {
+            /* w: R00 + R11 >= 0 */
+            const float t = T_10 + a + 1.0F;
+            const float s = 0.5F/sqrtf(t);
+            const float t21 = s*t;
+            const float t22 = s*(T_09 - T_06);
+            const float t23 = s*(T_02 - T_08);
+            const float t24 = s*(T_04 - T_01);
+            const float t25 = 0.5F*T_03;
+            const float t26 = 0.5F*T_07;
+            const float t27 = 0.5F*T_11;
+            Q[0] = t21;
+            Q[1] = t22;
+            Q[2] = t23;
+            Q[3] = t24;
+            Q[4] = -t22*t25 - t23*t26 - t24*t27;
+            Q[5] = t21*t25 - t23*t27 + t24*t26;
+            Q[6] = t21*t26 + t22*t27 - t24*t25;
+            Q[7] = t21*t27 - t22*t26 + t23*t25;
+        }
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_to_se3: T(sigma) = [[R(q_r), t], [0, 1]], t = 2 vec(q_d q_r*)/|q_r|^2, the motion of sigma/|sigma|. */
+void rbm_dq_to_se3(const double Q[8], double T[16])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const double n2 = (Q_0*Q_0) + uu;
+    const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+    const double ww00 = (Q_1*Q_1);
+    const double ww01 = Q_1*Q_2;
+    const double ww02 = Q_1*Q_3;
+    const double ww11 = (Q_2*Q_2);
+    const double ww12 = Q_2*Q_3;
+    const double ww22 = (Q_3*Q_3);
+    double two_over_n2;
+    if (n2 < 2.2250738585072014e-308) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0/n2;
+    }
+    const double tq0 = qdqr0*two_over_n2;
+    const double tq1 = qdqr1*two_over_n2;
+    const double tq2 = qdqr2*two_over_n2;
+    const double t0 = 1.0 - s*uu;
+    const double t1 = Q_0*s;
+    const double t2 = Q_3*t1;
+    const double t3 = Q_2*t1;
+    const double t4 = Q_1*t1;
+    const double t5 = s*ww01;
+    const double t6 = s*ww02;
+    const double t7 = s*ww12;
+    T[0] = s*ww00 + t0;
+    T[1] = t5 - t2;
+    T[2] = t3 + t6;
+    T[3] = tq0;
+    T[4] = t2 + t5;
+    T[5] = s*ww11 + t0;
+    T[6] = t7 - t4;
+    T[7] = tq1;
+    T[8] = t6 - t3;
+    T[9] = t4 + t7;
+    T[10] = s*ww22 + t0;
+    T[11] = tq2;
+    T[12] = 0.0;
+    T[13] = 0.0;
+    T[14] = 0.0;
+    T[15] = 1.0;
+}
+#endif
+
+/* rbm_dq_to_se3_f: T(sigma) = [[R(q_r), t], [0, 1]], t = 2 vec(q_d q_r*)/|q_r|^2, the motion of sigma/|sigma|. */
+void rbm_dq_to_se3_f(const float Q[8], float T[16])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const float n2 = (Q_0*Q_0) + uu;
+    const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+    const float ww00 = (Q_1*Q_1);
+    const float ww01 = Q_1*Q_2;
+    const float ww02 = Q_1*Q_3;
+    const float ww11 = (Q_2*Q_2);
+    const float ww12 = Q_2*Q_3;
+    const float ww22 = (Q_3*Q_3);
+    float two_over_n2;
+    if (n2 < 1.1754944e-38F) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0F;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0F/n2;
+    }
+    const float tq0 = qdqr0*two_over_n2;
+    const float tq1 = qdqr1*two_over_n2;
+    const float tq2 = qdqr2*two_over_n2;
+    const float t0 = 1.0F - s*uu;
+    const float t1 = Q_0*s;
+    const float t2 = Q_3*t1;
+    const float t3 = Q_2*t1;
+    const float t4 = Q_1*t1;
+    const float t5 = s*ww01;
+    const float t6 = s*ww02;
+    const float t7 = s*ww12;
+    T[0] = s*ww00 + t0;
+    T[1] = t5 - t2;
+    T[2] = t3 + t6;
+    T[3] = tq0;
+    T[4] = t2 + t5;
+    T[5] = s*ww11 + t0;
+    T[6] = t7 - t4;
+    T[7] = tq1;
+    T[8] = t6 - t3;
+    T[9] = t4 + t7;
+    T[10] = s*ww22 + t0;
+    T[11] = tq2;
+    T[12] = 0.0F;
+    T[13] = 0.0F;
+    T[14] = 0.0F;
+    T[15] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_normalize: sigma/|sigma| with the dual-number norm |sigma| = |q_r| + e (q_r.q_d)/|q_r|: the unit */
+int rbm_dq_normalize(const double Q[8], double Qn[8])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    const double n2 = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    if (n2 < 2.2250738585072014e-308) {
+        /* q_r = 0: the identity, status 1 */
+        const double t0 = ((Q_4 + Q_5 + Q_6 + Q_7) - (Q_4 + Q_5 + Q_6 + Q_7));
+        Qn[0] = t0 + 1.0;
+        Qn[1] = t0;
+        Qn[2] = t0;
+        Qn[3] = t0;
+        Qn[4] = t0;
+        Qn[5] = t0;
+        Qn[6] = t0;
+        Qn[7] = t0;
+        return 1;
+    } else {
+        /* sigma/|sigma| */
+        const double r = 1.0/sqrt(n2);
+        const double k = (Q_0*Q_4 + Q_1*Q_5 + Q_2*Q_6 + Q_3*Q_7)/n2;
+        Qn[0] = Q_0*r;
+        Qn[1] = Q_1*r;
+        Qn[2] = Q_2*r;
+        Qn[3] = Q_3*r;
+        Qn[4] = r*(Q_4 - Q_0*k);
+        Qn[5] = r*(Q_5 - Q_1*k);
+        Qn[6] = r*(Q_6 - Q_2*k);
+        Qn[7] = r*(Q_7 - Q_3*k);
+        return 0;
+    }
+}
+#endif
+
+/* rbm_dq_normalize_f: sigma/|sigma| with the dual-number norm |sigma| = |q_r| + e (q_r.q_d)/|q_r|: the unit */
+int rbm_dq_normalize_f(const float Q[8], float Qn[8])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    const float n2 = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    if (n2 < 1.1754944e-38F) {
+        /* q_r = 0: the identity, status 1 */
+        const float t0 = ((Q_4 + Q_5 + Q_6 + Q_7) - (Q_4 + Q_5 + Q_6 + Q_7));
+        Qn[0] = t0 + 1.0F;
+        Qn[1] = t0;
+        Qn[2] = t0;
+        Qn[3] = t0;
+        Qn[4] = t0;
+        Qn[5] = t0;
+        Qn[6] = t0;
+        Qn[7] = t0;
+        return 1;
+    } else {
+        /* sigma/|sigma| */
+        const float r = 1.0F/sqrtf(n2);
+        const float k = (Q_0*Q_4 + Q_1*Q_5 + Q_2*Q_6 + Q_3*Q_7)/n2;
+        Qn[0] = Q_0*r;
+        Qn[1] = Q_1*r;
+        Qn[2] = Q_2*r;
+        Qn[3] = Q_3*r;
+        Qn[4] = r*(Q_4 - Q_0*k);
+        Qn[5] = r*(Q_5 - Q_1*k);
+        Qn[6] = r*(Q_6 - Q_2*k);
+        Qn[7] = r*(Q_7 - Q_3*k);
+        return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_act: The point p moved by sigma: sigma (1 + e p) conj_both(sigma) = 1 + e (R p + t). */
+void rbm_dq_act(const double Q[8], const double p[3], double v[3])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    const double p_0 = p[0];
+    const double p_1 = p[1];
+    const double p_2 = p[2];
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const double n2 = (Q_0*Q_0) + uu;
+    const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+    const double ww00 = (Q_1*Q_1);
+    const double ww01 = Q_1*Q_2;
+    const double ww02 = Q_1*Q_3;
+    const double ww11 = (Q_2*Q_2);
+    const double ww12 = Q_2*Q_3;
+    const double ww22 = (Q_3*Q_3);
+    double two_over_n2;
+    if (n2 < 2.2250738585072014e-308) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0/n2;
+    }
+    const double tq0 = qdqr0*two_over_n2;
+    const double tq1 = qdqr1*two_over_n2;
+    const double tq2 = qdqr2*two_over_n2;
+    const double t0 = Q_0*s;
+    const double t1 = Q_2*t0;
+    const double t2 = 1.0 - s*uu;
+    const double t3 = Q_3*t0;
+    const double t4 = Q_1*t0;
+    const double t5 = s*ww02;
+    const double t6 = s*ww01;
+    const double t7 = s*ww12;
+    v[0] = p_0*(s*ww00 + t2) + p_1*(t6 - t3) + p_2*(t1 + t5) + tq0;
+    v[1] = p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(t7 - t4) + tq1;
+    v[2] = p_0*(t5 - t1) + p_1*(t4 + t7) + p_2*(s*ww22 + t2) + tq2;
+}
+#endif
+
+/* rbm_dq_act_f: The point p moved by sigma: sigma (1 + e p) conj_both(sigma) = 1 + e (R p + t). */
+void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    const float p_0 = p[0];
+    const float p_1 = p[1];
+    const float p_2 = p[2];
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const float n2 = (Q_0*Q_0) + uu;
+    const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+    const float ww00 = (Q_1*Q_1);
+    const float ww01 = Q_1*Q_2;
+    const float ww02 = Q_1*Q_3;
+    const float ww11 = (Q_2*Q_2);
+    const float ww12 = Q_2*Q_3;
+    const float ww22 = (Q_3*Q_3);
+    float two_over_n2;
+    if (n2 < 1.1754944e-38F) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0F;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0F/n2;
+    }
+    const float tq0 = qdqr0*two_over_n2;
+    const float tq1 = qdqr1*two_over_n2;
+    const float tq2 = qdqr2*two_over_n2;
+    const float t0 = Q_0*s;
+    const float t1 = Q_2*t0;
+    const float t2 = 1.0F - s*uu;
+    const float t3 = Q_3*t0;
+    const float t4 = Q_1*t0;
+    const float t5 = s*ww02;
+    const float t6 = s*ww01;
+    const float t7 = s*ww12;
+    v[0] = p_0*(s*ww00 + t2) + p_1*(t6 - t3) + p_2*(t1 + t5) + tq0;
+    v[1] = p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(t7 - t4) + tq1;
+    v[2] = p_0*(t5 - t1) + p_1*(t4 + t7) + p_2*(s*ww22 + t2) + tq2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    const double L_0 = L[0];
+    const double L_1 = L[1];
+    const double L_2 = L[2];
+    const double L_3 = L[3];
+    const double L_4 = L[4];
+    const double L_5 = L[5];
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const double n2 = (Q_0*Q_0) + uu;
+    const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+    const double ww00 = (Q_1*Q_1);
+    const double ww01 = Q_1*Q_2;
+    const double ww02 = Q_1*Q_3;
+    const double ww11 = (Q_2*Q_2);
+    const double ww12 = Q_2*Q_3;
+    const double ww22 = (Q_3*Q_3);
+    double two_over_n2;
+    if (n2 < 2.2250738585072014e-308) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0/n2;
+    }
+    const double tq0 = qdqr0*two_over_n2;
+    const double tq1 = qdqr1*two_over_n2;
+    const double tq2 = qdqr2*two_over_n2;
+    const double Rs0 = L_0*(s*ww00 - s*uu + 1.0) + L_1*(s*ww01 - Q_0*Q_3*s) + L_2*(Q_0*Q_2*s + s*ww02);
+    const double Rs1 = L_0*(Q_0*Q_3*s + s*ww01) + L_1*(s*ww11 - s*uu + 1.0) + L_2*(s*ww12 - Q_0*Q_1*s);
+    const double Rs2 = L_0*(s*ww02 - Q_0*Q_2*s) + L_1*(Q_0*Q_1*s + s*ww12) + L_2*(s*ww22 - s*uu + 1.0);
+    const double t0 = Q_0*s;
+    const double t1 = Q_2*t0;
+    const double t2 = 1.0 - s*uu;
+    const double t3 = Q_3*t0;
+    const double t4 = Q_1*t0;
+    const double t5 = s*ww02;
+    const double t6 = s*ww01;
+    const double t7 = s*ww12;
+    Ln[0] = Rs0;
+    Ln[1] = Rs1;
+    Ln[2] = Rs2;
+    Ln[3] = L_3*(s*ww00 + t2) + L_4*(t6 - t3) + L_5*(t1 + t5) - Rs1*tq2 + Rs2*tq1;
+    Ln[4] = L_3*(t3 + t6) + L_4*(s*ww11 + t2) + L_5*(t7 - t4) + Rs0*tq2 - Rs2*tq0;
+    Ln[5] = L_3*(t5 - t1) + L_4*(t4 + t7) + L_5*(s*ww22 + t2) - Rs0*tq1 + Rs1*tq0;
+}
+#endif
+
+/* rbm_dq_act_line_f: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    const float L_0 = L[0];
+    const float L_1 = L[1];
+    const float L_2 = L[2];
+    const float L_3 = L[3];
+    const float L_4 = L[4];
+    const float L_5 = L[5];
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    const float n2 = (Q_0*Q_0) + uu;
+    const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+    const float ww00 = (Q_1*Q_1);
+    const float ww01 = Q_1*Q_2;
+    const float ww02 = Q_1*Q_3;
+    const float ww11 = (Q_2*Q_2);
+    const float ww12 = Q_2*Q_3;
+    const float ww22 = (Q_3*Q_3);
+    float two_over_n2;
+    if (n2 < 1.1754944e-38F) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0F;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0F/n2;
+    }
+    const float tq0 = qdqr0*two_over_n2;
+    const float tq1 = qdqr1*two_over_n2;
+    const float tq2 = qdqr2*two_over_n2;
+    const float Rs0 = L_0*(s*ww00 - s*uu + 1.0F) + L_1*(s*ww01 - Q_0*Q_3*s) + L_2*(Q_0*Q_2*s + s*ww02);
+    const float Rs1 = L_0*(Q_0*Q_3*s + s*ww01) + L_1*(s*ww11 - s*uu + 1.0F) + L_2*(s*ww12 - Q_0*Q_1*s);
+    const float Rs2 = L_0*(s*ww02 - Q_0*Q_2*s) + L_1*(Q_0*Q_1*s + s*ww12) + L_2*(s*ww22 - s*uu + 1.0F);
+    const float t0 = Q_0*s;
+    const float t1 = Q_2*t0;
+    const float t2 = 1.0F - s*uu;
+    const float t3 = Q_3*t0;
+    const float t4 = Q_1*t0;
+    const float t5 = s*ww02;
+    const float t6 = s*ww01;
+    const float t7 = s*ww12;
+    Ln[0] = Rs0;
+    Ln[1] = Rs1;
+    Ln[2] = Rs2;
+    Ln[3] = L_3*(s*ww00 + t2) + L_4*(t6 - t3) + L_5*(t1 + t5) - Rs1*tq2 + Rs2*tq1;
+    Ln[4] = L_3*(t3 + t6) + L_4*(s*ww11 + t2) + L_5*(t7 - t4) + Rs0*tq2 - Rs2*tq0;
+    Ln[5] = L_3*(t5 - t1) + L_4*(t4 + t7) + L_5*(s*ww22 + t2) - Rs0*tq1 + Rs1*tq0;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_exp: sigma = exp(1/2  (w + e v)), the dual quaternion of se3_exp(xi), xi = (v, w). */
+void rbm_dq_exp(const double xi[6], double Q[8])
+{
+    const double xi_0 = xi[0];
+    const double xi_1 = xi[1];
+    const double xi_2 = xi[2];
+    const double xi_3 = xi[3];
+    const double xi_4 = xi[4];
+    const double xi_5 = xi[5];
+    const double theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    double q, cos_half;
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double qr1 = 0.5*q*xi_3;
+    const double qr2 = 0.5*q*xi_4;
+    const double qr3 = 0.5*q*xi_5;
+    const double tr0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double tr1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double tr2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const double t0 = 0.5*tr0;
+    const double t1 = 0.5*tr1;
+    const double t2 = 0.5*tr2;
+    Q[0] = cos_half;
+    Q[1] = qr1;
+    Q[2] = qr2;
+    Q[3] = qr3;
+    Q[4] = -qr1*t0 - qr2*t1 - qr3*t2;
+    Q[5] = cos_half*t0 - qr2*t2 + qr3*t1;
+    Q[6] = cos_half*t1 + qr1*t2 - qr3*t0;
+    Q[7] = cos_half*t2 - qr1*t1 + qr2*t0;
+}
+#endif
+
+/* rbm_dq_exp_f: sigma = exp(1/2  (w + e v)), the dual quaternion of se3_exp(xi), xi = (v, w). */
+void rbm_dq_exp_f(const float xi[6], float Q[8])
+{
+    const float xi_0 = xi[0];
+    const float xi_1 = xi[1];
+    const float xi_2 = xi[2];
+    const float xi_3 = xi[3];
+    const float xi_4 = xi[4];
+    const float xi_5 = xi[5];
+    const float theta2 = (xi_3*xi_3) + (xi_4*xi_4) + (xi_5*xi_5);
+    float q, cos_half;
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float qr1 = 0.5F*q*xi_3;
+    const float qr2 = 0.5F*q*xi_4;
+    const float qr3 = 0.5F*q*xi_5;
+    const float tr0 = a*xi_0 + b*(xi_2*xi_4 - xi_1*xi_5) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float tr1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float tr2 = a*xi_2 + b*(xi_1*xi_3 - xi_0*xi_4) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5);
+    const float t0 = 0.5F*tr0;
+    const float t1 = 0.5F*tr1;
+    const float t2 = 0.5F*tr2;
+    Q[0] = cos_half;
+    Q[1] = qr1;
+    Q[2] = qr2;
+    Q[3] = qr3;
+    Q[4] = -qr1*t0 - qr2*t1 - qr3*t2;
+    Q[5] = cos_half*t0 - qr2*t2 + qr3*t1;
+    Q[6] = cos_half*t1 + qr1*t2 - qr3*t0;
+    Q[7] = cos_half*t2 - qr1*t1 + qr2*t0;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_log: xi = (v, w), |w| <= pi, the twist of sigma (and of -sigma): se3_log(to_se3(sigma)). */
+void rbm_dq_log(const double Q[8], double xi[6])
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    double om0, om1, om2, cot_half;
+    {
+        const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+        const double w_sq = (Q_0*Q_0);
+        const double n2 = uu + w_sq;
+        if (!(n2 >= 2.2250738585072014e-308)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const double t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+            cot_half = 1.0;
+        } else if (w_sq < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const double t1 = 1.0/sqrt(uu);
+            const double t2 = Q_0*t1;
+            const double t3 = copysign(3.141592653589793, Q_0) - 2.0*atan(t2);
+            const double t4 = t1*t3;
+            om0 = Q_1*t4;
+            om1 = Q_2*t4;
+            om2 = Q_3*t4;
+            cot_half = 0.5*t2*t3;
+        } else {
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const double y2 = uu/(Q_0*Q_0);
+            double g;
+            if (y2 < 7.29e-06) {
+                /* y^2 < 7.29e-06: Taylor series, 3 terms */
+                g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+            } else {
+                /* atan(y)/y */
+                const double t5 = sqrt(y2);
+                g = atan(t5)/t5;
+            }
+            const double t6 = (Q_0 - Q_0);
+            const double t7 = 2.0*g/Q_0;
+            om0 = Q_1*t7 + t6;
+            om1 = Q_2*t7 + t6;
+            om2 = Q_3*t7 + t6;
+            cot_half = g;
+        }
+    }
+    const double n2_r = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    double two_over_n2;
+    if (n2_r < 2.2250738585072014e-308) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0/n2_r;
+    }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const double tr0 = qdqr0*two_over_n2;
+    const double tr1 = qdqr1*two_over_n2;
+    const double tr2 = qdqr2*two_over_n2;
+    const double theta2 = (om0*om0) + (om1*om1) + (om2*om2);
+    double e;
+    if (theta2 < 0.0004) {
+        /* theta^2 < 0.0004: Taylor series, 3 terms */
+        e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0 - cot_half)/theta2;
+    }
+    const double t8 = 0.5*tr2;
+    const double t9 = 0.5*om2;
+    const double t10 = e*(om0*tr0 + om1*tr1 + om2*tr2);
+    xi[0] = cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1;
+    xi[1] = cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0;
+    xi[2] = cot_half*tr2 - 0.5*om0*tr1 + 0.5*om1*tr0 + om2*t10;
+    xi[3] = om0;
+    xi[4] = om1;
+    xi[5] = om2;
+}
+#endif
+
+/* rbm_dq_log_f: xi = (v, w), |w| <= pi, the twist of sigma (and of -sigma): se3_log(to_se3(sigma)). */
+void rbm_dq_log_f(const float Q[8], float xi[6])
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    float om0, om1, om2, cot_half;
+    {
+        const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+        const float w_sq = (Q_0*Q_0);
+        const float n2 = uu + w_sq;
+        if (!(n2 >= 1.1754944e-38F)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const float t0 = (n2 - n2);
+            om0 = t0;
+            om1 = t0;
+            om2 = t0;
+            cot_half = 1.0F;
+        } else if (w_sq < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const float t1 = 1.0F/sqrtf(uu);
+            const float t2 = Q_0*t1;
+            const float t3 = copysignf(3.1415927F, Q_0) - 2.0F*atanf(t2);
+            const float t4 = t1*t3;
+            om0 = Q_1*t4;
+            om1 = Q_2*t4;
+            om2 = Q_3*t4;
+            cot_half = 0.5F*t2*t3;
+        } else {
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const float y2 = uu/(Q_0*Q_0);
+            float g;
+            if (y2 < 0.005929F) {
+                /* y^2 < 0.005929: Taylor series, 3 terms */
+                g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+            } else {
+                /* atan(y)/y */
+                const float t5 = sqrtf(y2);
+                g = atanf(t5)/t5;
+            }
+            const float t6 = (Q_0 - Q_0);
+            const float t7 = 2.0F*g/Q_0;
+            om0 = Q_1*t7 + t6;
+            om1 = Q_2*t7 + t6;
+            om2 = Q_3*t7 + t6;
+            cot_half = g;
+        }
+    }
+    const float n2_r = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    float two_over_n2;
+    if (n2_r < 1.1754944e-38F) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0F;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0F/n2_r;
+    }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const float tr0 = qdqr0*two_over_n2;
+    const float tr1 = qdqr1*two_over_n2;
+    const float tr2 = qdqr2*two_over_n2;
+    const float theta2 = (om0*om0) + (om1*om1) + (om2*om2);
+    float e;
+    if (theta2 < 0.0289F) {
+        /* theta^2 < 0.0289: Taylor series, 2 terms */
+        e = 0.0013888889F*theta2 + 0.083333336F;
+    } else {
+        /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+        e = (1.0F - cot_half)/theta2;
+    }
+    const float t8 = 0.5F*tr2;
+    const float t9 = 0.5F*om2;
+    const float t10 = e*(om0*tr0 + om1*tr1 + om2*tr2);
+    xi[0] = cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1;
+    xi[1] = cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0;
+    xi[2] = cot_half*tr2 - 0.5F*om0*tr1 + 0.5F*om1*tr0 + om2*t10;
+    xi[3] = om0;
+    xi[4] = om1;
+    xi[5] = om2;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_sclerp: Screw linear interpolation A (A* B)^s = A exp(s log(A* B)): s = 0 gives A, */
+void rbm_dq_sclerp(const double A[8], const double B[8], double s, double Q[8])
+{
+    const double A_0 = A[0];
+    const double A_1 = A[1];
+    const double A_2 = A[2];
+    const double A_3 = A[3];
+    const double A_4 = A[4];
+    const double A_5 = A[5];
+    const double A_6 = A[6];
+    const double A_7 = A[7];
+    const double B_0 = B[0];
+    const double B_1 = B[1];
+    const double B_2 = B[2];
+    const double B_3 = B[3];
+    const double B_4 = B[4];
+    const double B_5 = B[5];
+    const double B_6 = B[6];
+    const double B_7 = B[7];
+    const double s_0 = s;
+    const double d0 = A_0*B_0 + A_1*B_1 + A_2*B_2 + A_3*B_3;
+    const double d1 = A_0*B_1 - A_1*B_0 - A_2*B_3 + A_3*B_2;
+    const double d2 = A_0*B_2 + A_1*B_3 - A_2*B_0 - A_3*B_1;
+    const double d3 = A_0*B_3 - A_1*B_2 + A_2*B_1 - A_3*B_0;
+    const double d4 = A_0*B_4 + A_1*B_5 + A_2*B_6 + A_3*B_7 + A_4*B_0 + A_5*B_1 + A_6*B_2 + A_7*B_3;
+    const double d5 = A_0*B_5 - A_1*B_4 - A_2*B_7 + A_3*B_6 + A_4*B_1 - A_5*B_0 - A_6*B_3 + A_7*B_2;
+    const double d6 = A_0*B_6 + A_1*B_7 - A_2*B_4 - A_3*B_5 + A_4*B_2 + A_5*B_3 - A_6*B_0 - A_7*B_1;
+    const double d7 = A_0*B_7 - A_1*B_6 + A_2*B_5 - A_3*B_4 + A_4*B_3 - A_5*B_2 + A_6*B_1 - A_7*B_0;
+    double xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        double om0, om1, om2, cot_half;
+        {
+            const double uu = (d1*d1) + (d2*d2) + (d3*d3);
+            const double w_sq = (d0*d0);
+            const double n2 = uu + w_sq;
+            if (!(n2 >= 2.2250738585072014e-308)) {
+                /* q = 0 or NaN: w = 0 (or NaN) */
+                const double t0 = (n2 - n2);
+                om0 = t0;
+                om1 = t0;
+                om2 = t0;
+                cot_half = 1.0;
+            } else if (w_sq < uu) {
+                /* w^2 < |u|^2: theta > pi/2 */
+                const double t1 = 1.0/sqrt(uu);
+                const double t2 = d0*t1;
+                const double t3 = copysign(3.141592653589793, d0) - 2.0*atan(t2);
+                const double t4 = t1*t3;
+                om0 = d1*t4;
+                om1 = d2*t4;
+                om2 = d3*t4;
+                cot_half = 0.5*t2*t3;
+            } else {
+                /* w^2 >= |u|^2: theta <= pi/2 */
+                const double y2 = uu/(d0*d0);
+                double g;
+                if (y2 < 7.29e-06) {
+                    /* y^2 < 7.29e-06: Taylor series, 3 terms */
+                    g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+                } else {
+                    /* atan(y)/y */
+                    const double t5 = sqrt(y2);
+                    g = atan(t5)/t5;
+                }
+                const double t6 = (d0 - d0);
+                const double t7 = 2.0*g/d0;
+                om0 = d1*t7 + t6;
+                om1 = d2*t7 + t6;
+                om2 = d3*t7 + t6;
+                cot_half = g;
+            }
+        }
+        const double n2_r = (d0*d0) + (d1*d1) + (d2*d2) + (d3*d3);
+        double two_over_n2;
+        if (n2_r < 2.2250738585072014e-308) {
+            /* q_r = 0: t = 0 */
+            two_over_n2 = 0.0;
+        } else {
+            /* 2/|q_r|^2 */
+            two_over_n2 = 2.0/n2_r;
+        }
+        const double qdqr0 = d0*d5 - d1*d4 + d2*d7 - d3*d6;
+        const double qdqr1 = d0*d6 - d1*d7 - d2*d4 + d3*d5;
+        const double qdqr2 = d0*d7 + d1*d6 - d2*d5 - d3*d4;
+        const double tr0 = qdqr0*two_over_n2;
+        const double tr1 = qdqr1*two_over_n2;
+        const double tr2 = qdqr2*two_over_n2;
+        const double theta2 = (om0*om0) + (om1*om1) + (om2*om2);
+        double e;
+        if (theta2 < 0.0004) {
+            /* theta^2 < 0.0004: Taylor series, 3 terms */
+            e = theta2*(3.306878306878307e-05*theta2 + 0.001388888888888889) + 0.08333333333333333;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0 - cot_half)/theta2;
+        }
+        const double t8 = 0.5*tr2;
+        const double t9 = 0.5*om2;
+        const double t10 = e*(om0*tr0 + om1*tr1 + om2*tr2);
+        xi0 = cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1;
+        xi1 = cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0;
+        xi2 = cot_half*tr2 - 0.5*om0*tr1 + 0.5*om1*tr0 + om2*t10;
+        xi3 = om0;
+        xi4 = om1;
+        xi5 = om2;
+    }
+    const double theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
+    double q, cos_half;
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.0005208333333333333*theta2 - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(0.0026041666666666665*theta2 - 0.125) + 1.0;
+    } else if (theta2 < 10.24) {
+        /* theta < 3.2: polynomials in theta^2, 10 terms */
+        q = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(4.163338110808685e-20*theta2 - 4.665361628610649e-17) + 3.920646873995991e-14) - 2.4464948726286707e-11) + 1.0764577819606532e-08) - 3.1001984126955175e-06) + 0.0005208333333333319) - 0.041666666666666664) + 1.0;
+        cos_half = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.289501914734868e-19 - 5.780228449933904e-22*theta2) - 7.001152360413939e-16) + 5.096864287243926e-13) - 2.6911444547174427e-10) + 9.688120039667616e-08) - 2.170138888888874e-05) + 0.0026041666666666665) - 0.125) + 1.0;
+    } else {
+        /* sin and cos of theta/2 */
+        const double half_theta = 0.5*sqrt(theta2);
+        q = sin(half_theta)/half_theta;
+        cos_half = cos(half_theta);
+    }
+    const double a = cos_half*q;
+    const double b = 0.5*(q*q);
+    double c;
+    if (theta2 < 0.00013456) {
+        /* theta < 0.0116: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984126984126984*theta2 - 0.008333333333333333) + 0.16666666666666666;
+    } else if (theta2 < 10.24) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 13 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(9.183689863795546e-29*theta2 - 6.446950284384474e-26) + 3.868170170630684e-23) - 1.9572941063391263e-20) + 8.22063524662433e-18) - 2.8114572543455206e-15) + 7.647163731819816e-13) - 1.6059043836821613e-10) + 2.505210838544172e-08) - 2.7557319223985893e-06) + 0.0001984126984126984) - 0.008333333333333333) + 0.16666666666666666;
+    } else {
+        /* closed form */
+        c = (1.0 - a)/theta2;
+    }
+    const double qr1 = 0.5*q*s_0*xi3;
+    const double qr2 = 0.5*q*s_0*xi4;
+    const double qr3 = 0.5*q*s_0*xi5;
+    const double tr0 = a*s_0*xi0 + b*((s_0*s_0)*xi2*xi4 - (s_0*s_0)*xi1*xi5) + c*s_0*xi3*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const double tr1 = a*s_0*xi1 + b*((s_0*s_0)*xi0*xi5 - (s_0*s_0)*xi2*xi3) + c*s_0*xi4*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const double tr2 = a*s_0*xi2 + b*((s_0*s_0)*xi1*xi3 - (s_0*s_0)*xi0*xi4) + c*s_0*xi5*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const double t11 = 0.5*tr0;
+    const double t12 = 0.5*tr2;
+    const double t13 = 0.5*tr1;
+    const double t14 = cos_half*t11 - qr2*t12 + qr3*t13;
+    const double t15 = cos_half*t13 + qr1*t12 - qr3*t11;
+    const double t16 = cos_half*t12 - qr1*t13 + qr2*t11;
+    const double t17 = -qr1*t11 - qr2*t13 - qr3*t12;
+    Q[0] = A_0*cos_half - A_1*qr1 - A_2*qr2 - A_3*qr3;
+    Q[1] = A_0*qr1 + A_1*cos_half + A_2*qr3 - A_3*qr2;
+    Q[2] = A_0*qr2 - A_1*qr3 + A_2*cos_half + A_3*qr1;
+    Q[3] = A_0*qr3 + A_1*qr2 - A_2*qr1 + A_3*cos_half;
+    Q[4] = A_0*t17 - A_1*t14 - A_2*t15 - A_3*t16 + A_4*cos_half - A_5*qr1 - A_6*qr2 - A_7*qr3;
+    Q[5] = A_0*t14 + A_1*t17 + A_2*t16 - A_3*t15 + A_4*qr1 + A_5*cos_half + A_6*qr3 - A_7*qr2;
+    Q[6] = A_0*t15 - A_1*t16 + A_2*t17 + A_3*t14 + A_4*qr2 - A_5*qr3 + A_6*cos_half + A_7*qr1;
+    Q[7] = A_0*t16 + A_1*t15 - A_2*t14 + A_3*t17 + A_4*qr3 + A_5*qr2 - A_6*qr1 + A_7*cos_half;
+}
+#endif
+
+/* rbm_dq_sclerp_f: Screw linear interpolation A (A* B)^s = A exp(s log(A* B)): s = 0 gives A, */
+void rbm_dq_sclerp_f(const float A[8], const float B[8], float s, float Q[8])
+{
+    const float A_0 = A[0];
+    const float A_1 = A[1];
+    const float A_2 = A[2];
+    const float A_3 = A[3];
+    const float A_4 = A[4];
+    const float A_5 = A[5];
+    const float A_6 = A[6];
+    const float A_7 = A[7];
+    const float B_0 = B[0];
+    const float B_1 = B[1];
+    const float B_2 = B[2];
+    const float B_3 = B[3];
+    const float B_4 = B[4];
+    const float B_5 = B[5];
+    const float B_6 = B[6];
+    const float B_7 = B[7];
+    const float s_0 = s;
+    const float d0 = A_0*B_0 + A_1*B_1 + A_2*B_2 + A_3*B_3;
+    const float d1 = A_0*B_1 - A_1*B_0 - A_2*B_3 + A_3*B_2;
+    const float d2 = A_0*B_2 + A_1*B_3 - A_2*B_0 - A_3*B_1;
+    const float d3 = A_0*B_3 - A_1*B_2 + A_2*B_1 - A_3*B_0;
+    const float d4 = A_0*B_4 + A_1*B_5 + A_2*B_6 + A_3*B_7 + A_4*B_0 + A_5*B_1 + A_6*B_2 + A_7*B_3;
+    const float d5 = A_0*B_5 - A_1*B_4 - A_2*B_7 + A_3*B_6 + A_4*B_1 - A_5*B_0 - A_6*B_3 + A_7*B_2;
+    const float d6 = A_0*B_6 + A_1*B_7 - A_2*B_4 - A_3*B_5 + A_4*B_2 + A_5*B_3 - A_6*B_0 - A_7*B_1;
+    const float d7 = A_0*B_7 - A_1*B_6 + A_2*B_5 - A_3*B_4 + A_4*B_3 - A_5*B_2 + A_6*B_1 - A_7*B_0;
+    float xi0, xi1, xi2, xi3, xi4, xi5;
+    {
+        float om0, om1, om2, cot_half;
+        {
+            const float uu = (d1*d1) + (d2*d2) + (d3*d3);
+            const float w_sq = (d0*d0);
+            const float n2 = uu + w_sq;
+            if (!(n2 >= 1.1754944e-38F)) {
+                /* q = 0 or NaN: w = 0 (or NaN) */
+                const float t0 = (n2 - n2);
+                om0 = t0;
+                om1 = t0;
+                om2 = t0;
+                cot_half = 1.0F;
+            } else if (w_sq < uu) {
+                /* w^2 < |u|^2: theta > pi/2 */
+                const float t1 = 1.0F/sqrtf(uu);
+                const float t2 = d0*t1;
+                const float t3 = copysignf(3.1415927F, d0) - 2.0F*atanf(t2);
+                const float t4 = t1*t3;
+                om0 = d1*t4;
+                om1 = d2*t4;
+                om2 = d3*t4;
+                cot_half = 0.5F*t2*t3;
+            } else {
+                /* w^2 >= |u|^2: theta <= pi/2 */
+                const float y2 = uu/(d0*d0);
+                float g;
+                if (y2 < 0.005929F) {
+                    /* y^2 < 0.005929: Taylor series, 3 terms */
+                    g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+                } else {
+                    /* atan(y)/y */
+                    const float t5 = sqrtf(y2);
+                    g = atanf(t5)/t5;
+                }
+                const float t6 = (d0 - d0);
+                const float t7 = 2.0F*g/d0;
+                om0 = d1*t7 + t6;
+                om1 = d2*t7 + t6;
+                om2 = d3*t7 + t6;
+                cot_half = g;
+            }
+        }
+        const float n2_r = (d0*d0) + (d1*d1) + (d2*d2) + (d3*d3);
+        float two_over_n2;
+        if (n2_r < 1.1754944e-38F) {
+            /* q_r = 0: t = 0 */
+            two_over_n2 = 0.0F;
+        } else {
+            /* 2/|q_r|^2 */
+            two_over_n2 = 2.0F/n2_r;
+        }
+        const float qdqr0 = d0*d5 - d1*d4 + d2*d7 - d3*d6;
+        const float qdqr1 = d0*d6 - d1*d7 - d2*d4 + d3*d5;
+        const float qdqr2 = d0*d7 + d1*d6 - d2*d5 - d3*d4;
+        const float tr0 = qdqr0*two_over_n2;
+        const float tr1 = qdqr1*two_over_n2;
+        const float tr2 = qdqr2*two_over_n2;
+        const float theta2 = (om0*om0) + (om1*om1) + (om2*om2);
+        float e;
+        if (theta2 < 0.0289F) {
+            /* theta^2 < 0.0289: Taylor series, 2 terms */
+            e = 0.0013888889F*theta2 + 0.083333336F;
+        } else {
+            /* (1 - (theta/2) cot(theta/2)) / theta^2 */
+            e = (1.0F - cot_half)/theta2;
+        }
+        const float t8 = 0.5F*tr2;
+        const float t9 = 0.5F*om2;
+        const float t10 = e*(om0*tr0 + om1*tr1 + om2*tr2);
+        xi0 = cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1;
+        xi1 = cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0;
+        xi2 = cot_half*tr2 - 0.5F*om0*tr1 + 0.5F*om1*tr0 + om2*t10;
+        xi3 = om0;
+        xi4 = om1;
+        xi5 = om2;
+    }
+    const float theta2 = (s_0*s_0)*(xi3*xi3) + (s_0*s_0)*(xi4*xi4) + (s_0*s_0)*(xi5*xi5);
+    float q, cos_half;
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        q = theta2*(0.00052083336F*theta2 - 0.041666668F) + 1.0F;
+        cos_half = theta2*(0.0026041667F*theta2 - 0.125F) + 1.0F;
+    } else if (theta2 < 10.24F) {
+        /* theta < 3.2: polynomials in theta^2, 6 terms */
+        q = theta2*(theta2*(theta2*(theta2*(1.0755817e-08F - 2.3480893e-11F*theta2) - 3.1001664e-06F) + 0.0005208333F) - 0.041666668F) + 1.0F;
+        cos_half = theta2*(theta2*(theta2*(theta2*(9.676776e-08F - 2.5636046e-10F*theta2) - 2.1700975e-05F) + 0.002604166F) - 0.125F) + 1.0F;
+    } else {
+        /* sin and cos of theta/2 */
+        const float half_theta = 0.5F*sqrtf(theta2);
+        q = sinf(half_theta)/half_theta;
+        cos_half = cosf(half_theta);
+    }
+    const float a = cos_half*q;
+    const float b = 0.5F*(q*q);
+    float c;
+    if (theta2 < 0.1024F) {
+        /* theta < 0.32: Taylor polynomials in theta^2, 3 terms */
+        c = theta2*(0.0001984127F*theta2 - 0.008333334F) + 0.16666667F;
+    } else if (theta2 < 10.24F) {
+        /* theta < 3.2: Taylor polynomials in theta^2, 8 terms */
+        c = theta2*(theta2*(theta2*(theta2*(theta2*(theta2*(7.6471636e-13F - 2.8114574e-15F*theta2) - 1.6059044e-10F) + 2.5052108e-08F) - 2.7557319e-06F) + 0.0001984127F) - 0.008333334F) + 0.16666667F;
+    } else {
+        /* closed form */
+        c = (1.0F - a)/theta2;
+    }
+    const float qr1 = 0.5F*q*s_0*xi3;
+    const float qr2 = 0.5F*q*s_0*xi4;
+    const float qr3 = 0.5F*q*s_0*xi5;
+    const float tr0 = a*s_0*xi0 + b*((s_0*s_0)*xi2*xi4 - (s_0*s_0)*xi1*xi5) + c*s_0*xi3*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const float tr1 = a*s_0*xi1 + b*((s_0*s_0)*xi0*xi5 - (s_0*s_0)*xi2*xi3) + c*s_0*xi4*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const float tr2 = a*s_0*xi2 + b*((s_0*s_0)*xi1*xi3 - (s_0*s_0)*xi0*xi4) + c*s_0*xi5*((s_0*s_0)*xi0*xi3 + (s_0*s_0)*xi1*xi4 + (s_0*s_0)*xi2*xi5);
+    const float t11 = 0.5F*tr0;
+    const float t12 = 0.5F*tr2;
+    const float t13 = 0.5F*tr1;
+    const float t14 = cos_half*t11 - qr2*t12 + qr3*t13;
+    const float t15 = cos_half*t13 + qr1*t12 - qr3*t11;
+    const float t16 = cos_half*t12 - qr1*t13 + qr2*t11;
+    const float t17 = -qr1*t11 - qr2*t13 - qr3*t12;
+    Q[0] = A_0*cos_half - A_1*qr1 - A_2*qr2 - A_3*qr3;
+    Q[1] = A_0*qr1 + A_1*cos_half + A_2*qr3 - A_3*qr2;
+    Q[2] = A_0*qr2 - A_1*qr3 + A_2*cos_half + A_3*qr1;
+    Q[3] = A_0*qr3 + A_1*qr2 - A_2*qr1 + A_3*cos_half;
+    Q[4] = A_0*t17 - A_1*t14 - A_2*t15 - A_3*t16 + A_4*cos_half - A_5*qr1 - A_6*qr2 - A_7*qr3;
+    Q[5] = A_0*t14 + A_1*t17 + A_2*t16 - A_3*t15 + A_4*qr1 + A_5*cos_half + A_6*qr3 - A_7*qr2;
+    Q[6] = A_0*t15 - A_1*t16 + A_2*t17 + A_3*t14 + A_4*qr2 - A_5*qr3 + A_6*cos_half + A_7*qr1;
+    Q[7] = A_0*t16 + A_1*t15 - A_2*t14 + A_3*t17 + A_4*qr3 + A_5*qr2 - A_6*qr1 + A_7*cos_half;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_screw_to_dq: sigma of the screw motion (s, c, phi, t): cos(Phi/2) + sin(Phi/2) S with the dual */
+void rbm_screw_to_dq(const double s[3], const double c[3], double phi, double t, double Q[8])
+{
+    const double s_0 = s[0];
+    const double s_1 = s[1];
+    const double s_2 = s[2];
+    const double c_0 = c[0];
+    const double c_1 = c[1];
+    const double c_2 = c[2];
+    const double phi_0 = phi;
+    const double t_0 = t;
+    const double sin_half = sin(0.5*phi_0);
+    const double cos_half = cos(0.5*phi_0);
+    const double t0 = 0.5*t_0;
+    const double t1 = cos_half*t0;
+    Q[0] = cos_half;
+    Q[1] = s_0*sin_half;
+    Q[2] = s_1*sin_half;
+    Q[3] = s_2*sin_half;
+    Q[4] = -sin_half*t0;
+    Q[5] = s_0*t1 + sin_half*(c_1*s_2 - c_2*s_1);
+    Q[6] = s_1*t1 + sin_half*(c_2*s_0 - c_0*s_2);
+    Q[7] = s_2*t1 + sin_half*(c_0*s_1 - c_1*s_0);
+}
+#endif
+
+/* rbm_screw_to_dq_f: sigma of the screw motion (s, c, phi, t): cos(Phi/2) + sin(Phi/2) S with the dual */
+void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, float Q[8])
+{
+    const float s_0 = s[0];
+    const float s_1 = s[1];
+    const float s_2 = s[2];
+    const float c_0 = c[0];
+    const float c_1 = c[1];
+    const float c_2 = c[2];
+    const float phi_0 = phi;
+    const float t_0 = t;
+    const float sin_half = sinf(0.5F*phi_0);
+    const float cos_half = cosf(0.5F*phi_0);
+    const float t0 = 0.5F*t_0;
+    const float t1 = cos_half*t0;
+    Q[0] = cos_half;
+    Q[1] = s_0*sin_half;
+    Q[2] = s_1*sin_half;
+    Q[3] = s_2*sin_half;
+    Q[4] = -sin_half*t0;
+    Q[5] = s_0*t1 + sin_half*(c_1*s_2 - c_2*s_1);
+    Q[6] = s_1*t1 + sin_half*(c_2*s_0 - c_0*s_2);
+    Q[7] = s_2*t1 + sin_half*(c_0*s_1 - c_1*s_0);
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, double *t)
+{
+    const double Q_0 = Q[0];
+    const double Q_1 = Q[1];
+    const double Q_2 = Q[2];
+    const double Q_3 = Q[3];
+    const double Q_4 = Q[4];
+    const double Q_5 = Q[5];
+    const double Q_6 = Q[6];
+    const double Q_7 = Q[7];
+    const double n2_r = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    double two_over_n2;
+    if (n2_r < 2.2250738585072014e-308) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0/n2_r;
+    }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const double tr0 = qdqr0*two_over_n2;
+    const double tr1 = qdqr1*two_over_n2;
+    const double tr2 = qdqr2*two_over_n2;
+    double w0, w1, w2, half_cot;
+    {
+        const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+        const double w_sq = (Q_0*Q_0);
+        const double n2 = uu + w_sq;
+        if (!(n2 >= 2.2250738585072014e-308)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const double t0 = (n2 - n2);
+            w0 = t0;
+            w1 = t0;
+            w2 = t0;
+            half_cot = 1.0;
+        } else if (w_sq < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const double t1 = 1.0/sqrt(uu);
+            const double t2 = Q_0*t1;
+            const double t3 = copysign(3.141592653589793, Q_0) - 2.0*atan(t2);
+            const double t4 = t1*t3;
+            w0 = Q_1*t4;
+            w1 = Q_2*t4;
+            w2 = Q_3*t4;
+            half_cot = 0.5*t2*t3;
+        } else {
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const double y2 = uu/(Q_0*Q_0);
+            double g;
+            if (y2 < 7.29e-06) {
+                /* y^2 < 7.29e-06: Taylor series, 3 terms */
+                g = y2*(0.2*y2 - 0.3333333333333333) + 1.0;
+            } else {
+                /* atan(y)/y */
+                const double t5 = sqrt(y2);
+                g = atan(t5)/t5;
+            }
+            const double t6 = (Q_0 - Q_0);
+            const double t7 = 2.0*g/Q_0;
+            w0 = Q_1*t7 + t6;
+            w1 = Q_2*t7 + t6;
+            w2 = Q_3*t7 + t6;
+            half_cot = g;
+        }
+    }
+    const double wd = tr0*w0 + tr1*w1 + tr2*w2;
+    const double theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    if (theta2 < 2.2250738585072014e-308) {
+        /* no rotation: status 1 or 2 */
+        const double d2 = (tr0*tr0) + (tr1*tr1) + (tr2*tr2);
+        if (d2 < 2.2250738585072014e-308) {
+            /* no translation either: the identity, status 2 */
+            s[0] = 0.0;
+            s[1] = 0.0;
+            s[2] = 1.0;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = 0.0;
+            return 2;
+        } else {
+            /* a pure translation, status 1 */
+            const double inv_d2 = 1.0/sqrt(d2);
+            s[0] = inv_d2*tr0;
+            s[1] = inv_d2*tr1;
+            s[2] = inv_d2*tr2;
+            c[0] = 0.0;
+            c[1] = 0.0;
+            c[2] = 0.0;
+            *phi = 0.0;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const double theta = sqrt(theta2);
+        const double inv_theta = 1.0/theta;
+        const double t8 = 1.0/theta2;
+        const double t9 = 0.5*theta2;
+        const double t10 = 0.5*wd;
+        s[0] = inv_theta*w0;
+        s[1] = inv_theta*w1;
+        s[2] = inv_theta*w2;
+        c[0] = t8*(half_cot*(tr2*w1 - tr1*w2) - t10*w0 + t9*tr0);
+        c[1] = t8*(half_cot*(tr0*w2 - tr2*w0) - t10*w1 + t9*tr1);
+        c[2] = t8*(half_cot*(tr1*w0 - tr0*w1) - t10*w2 + t9*tr2);
+        *phi = theta;
+        *t = inv_theta*wd;
+        return 0;
+    }
+}
+#endif
+
+/* rbm_dq_to_screw_f: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+int rbm_dq_to_screw_f(const float Q[8], float s[3], float c[3], float *phi, float *t)
+{
+    const float Q_0 = Q[0];
+    const float Q_1 = Q[1];
+    const float Q_2 = Q[2];
+    const float Q_3 = Q[3];
+    const float Q_4 = Q[4];
+    const float Q_5 = Q[5];
+    const float Q_6 = Q[6];
+    const float Q_7 = Q[7];
+    const float n2_r = (Q_0*Q_0) + (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+    float two_over_n2;
+    if (n2_r < 1.1754944e-38F) {
+        /* q_r = 0: t = 0 */
+        two_over_n2 = 0.0F;
+    } else {
+        /* 2/|q_r|^2 */
+        two_over_n2 = 2.0F/n2_r;
+    }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
+    const float tr0 = qdqr0*two_over_n2;
+    const float tr1 = qdqr1*two_over_n2;
+    const float tr2 = qdqr2*two_over_n2;
+    float w0, w1, w2, half_cot;
+    {
+        const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
+        const float w_sq = (Q_0*Q_0);
+        const float n2 = uu + w_sq;
+        if (!(n2 >= 1.1754944e-38F)) {
+            /* q = 0 or NaN: w = 0 (or NaN) */
+            const float t0 = (n2 - n2);
+            w0 = t0;
+            w1 = t0;
+            w2 = t0;
+            half_cot = 1.0F;
+        } else if (w_sq < uu) {
+            /* w^2 < |u|^2: theta > pi/2 */
+            const float t1 = 1.0F/sqrtf(uu);
+            const float t2 = Q_0*t1;
+            const float t3 = copysignf(3.1415927F, Q_0) - 2.0F*atanf(t2);
+            const float t4 = t1*t3;
+            w0 = Q_1*t4;
+            w1 = Q_2*t4;
+            w2 = Q_3*t4;
+            half_cot = 0.5F*t2*t3;
+        } else {
+            /* w^2 >= |u|^2: theta <= pi/2 */
+            const float y2 = uu/(Q_0*Q_0);
+            float g;
+            if (y2 < 0.005929F) {
+                /* y^2 < 0.005929: Taylor series, 3 terms */
+                g = y2*(0.2F*y2 - 0.33333334F) + 1.0F;
+            } else {
+                /* atan(y)/y */
+                const float t5 = sqrtf(y2);
+                g = atanf(t5)/t5;
+            }
+            const float t6 = (Q_0 - Q_0);
+            const float t7 = 2.0F*g/Q_0;
+            w0 = Q_1*t7 + t6;
+            w1 = Q_2*t7 + t6;
+            w2 = Q_3*t7 + t6;
+            half_cot = g;
+        }
+    }
+    const float wd = tr0*w0 + tr1*w1 + tr2*w2;
+    const float theta2 = (w0*w0) + (w1*w1) + (w2*w2);
+    if (theta2 < 1.1754944e-38F) {
+        /* no rotation: status 1 or 2 */
+        const float d2 = (tr0*tr0) + (tr1*tr1) + (tr2*tr2);
+        if (d2 < 1.1754944e-38F) {
+            /* no translation either: the identity, status 2 */
+            s[0] = 0.0F;
+            s[1] = 0.0F;
+            s[2] = 1.0F;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = 0.0F;
+            return 2;
+        } else {
+            /* a pure translation, status 1 */
+            const float inv_d2 = 1.0F/sqrtf(d2);
+            s[0] = inv_d2*tr0;
+            s[1] = inv_d2*tr1;
+            s[2] = inv_d2*tr2;
+            c[0] = 0.0F;
+            c[1] = 0.0F;
+            c[2] = 0.0F;
+            *phi = 0.0F;
+            *t = d2*inv_d2;
+            return 1;
+        }
+    } else {
+        /* rotation */
+        const float theta = sqrtf(theta2);
+        const float inv_theta = 1.0F/theta;
+        const float t8 = 1.0F/theta2;
+        const float t9 = 0.5F*theta2;
+        const float t10 = 0.5F*wd;
+        s[0] = inv_theta*w0;
+        s[1] = inv_theta*w1;
+        s[2] = inv_theta*w2;
+        c[0] = t8*(half_cot*(tr2*w1 - tr1*w2) - t10*w0 + t9*tr0);
+        c[1] = t8*(half_cot*(tr0*w2 - tr2*w0) - t10*w1 + t9*tr1);
+        c[2] = t8*(half_cot*(tr1*w0 - tr0*w1) - t10*w2 + t9*tr2);
+        *phi = theta;
+        *t = inv_theta*wd;
         return 0;
     }
 }

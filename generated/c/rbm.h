@@ -4425,6 +4425,554 @@ int rbm_twist_to_screw(const double xi[6], double s[3], double c[3], double *phi
 #endif
 int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, float *t);
 
+/* rbm_dq_mul: A B = a_r b_r + e (a_r b_d + a_d b_r), Hamilton products of the parts.
+ *
+ * The motion of AB is that of A after B: se3_compose(T(A), T(B)).
+ *
+ * A: 8-vector
+ * B: 8-vector
+ * AB: 8-vector
+ *
+ * Bad input: A and B need not be unit: the plain product. Finite entries up to
+ * 1e152 in magnitude (float: 1e17) give finite outputs; beyond, products may
+ * overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_mul (double):
+ *   88 operations after CSE
+ *   proved error bound (make bounds): AB 4e-15 (36.0 u); for |A_i| <= 1, |B_i| <= 1
+ *
+ * rbm_dq_mul_f (float):
+ *   88 operations after CSE
+ *   proved error bound (make bounds): AB 2.2e-06 (36.1 u); for |A_i| <= 1, |B_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_mul(const double A[8], const double B[8], double AB[8]);
+#endif
+void rbm_dq_mul_f(const float A[8], const float B[8], float AB[8]);
+
+/* rbm_dq_conj: sigma* = q_r* + e q_d*, the quaternion conjugate: the inverse of a unit sigma.
+ *
+ * The inverse of a unit Q: the inverse motion.
+ *
+ * Q: 8-vector
+ * Qc: 8-vector
+ *
+ * Bad input: Any Q is valid. Any finite input gives finite outputs. A NaN or
+ * +/-Inf in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_dq_conj (double):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *
+ * rbm_dq_conj_f (float):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_conj(const double Q[8], double Qc[8]);
+#endif
+void rbm_dq_conj_f(const float Q[8], float Qc[8]);
+
+/* rbm_dq_conj_dual: q_r - e q_d, the dual-number conjugate (keeps the order of products).
+ *
+ * Q: 8-vector
+ * Qc: 8-vector
+ *
+ * Bad input: Any Q is valid. Any finite input gives finite outputs. A NaN or
+ * +/-Inf in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_dq_conj_dual (double):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *
+ * rbm_dq_conj_dual_f (float):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_conj_dual(const double Q[8], double Qc[8]);
+#endif
+void rbm_dq_conj_dual_f(const float Q[8], float Qc[8]);
+
+/* rbm_dq_conj_both: q_r* - e q_d*, both conjugates: sigma (1 + e p) conj_both(sigma) moves the point p.
+ *
+ * Q: 8-vector
+ * Qc: 8-vector
+ *
+ * Bad input: Any Q is valid. Any finite input gives finite outputs. A NaN or
+ * +/-Inf in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_dq_conj_both (double):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *
+ * rbm_dq_conj_both_f (float):
+ *   0 operations after CSE
+ *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_conj_both(const double Q[8], double Qc[8]);
+#endif
+void rbm_dq_conj_both_f(const float Q[8], float Qc[8]);
+
+/* rbm_se3_to_dq: sigma(T): q_r = rot_to_quat(R) (w >= 0), q_d = 1/2  (0, t) q_r.
+ *
+ * q_r = rot_to_quat(R) (w >= 0), q_d = 1/2 (0, t) q_r.
+ *
+ * T: 4x4 matrix, row-major T[4*i + j]
+ * Q: 8-vector
+ *
+ * Bad input: As rot_to_quat for R; any t is valid. Finite entries up to 1e152
+ * in magnitude (float: 1e17) give finite outputs; beyond, products may
+ * overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite (T[12], T[13], T[14], T[15] are not read). Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_se3_to_dq (double):
+ *   39 operations after CSE: R22 < 0 / x: R00 > R11
+ *   39 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   39 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   38 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ *
+ * rbm_se3_to_dq_f (float):
+ *   39 operations after CSE: R22 < 0 / x: R00 > R11
+ *   39 operations after CSE: R22 < 0 / y: R11 >= R00
+ *   39 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+ *   38 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_se3_to_dq(const double T[16], double Q[8]);
+#endif
+void rbm_se3_to_dq_f(const float T[16], float Q[8]);
+
+/* rbm_dq_to_se3: T(sigma) = [[R(q_r), t], [0, 1]], t = 2 vec(q_d q_r*)/|q_r|^2, the motion of sigma/|sigma|.
+ *
+ * Q and -Q give the same T.
+ *
+ * Q: 8-vector
+ * T: 4x4 matrix, row-major T[4*i + j]
+ *
+ * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
+ * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
+ * below the smallest normal number (q_r = 0 included) gives t = 0 and
+ * quat_to_rot's R (the identity for q_r = 0). Finite entries up to 1e101 in
+ * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_to_se3 (double):
+ *   61 operations after CSE: q_r = 0: t = 0
+ *   63 operations after CSE: 2/|q_r|^2
+ *
+ * rbm_dq_to_se3_f (float):
+ *   61 operations after CSE: q_r = 0: t = 0
+ *   63 operations after CSE: 2/|q_r|^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_to_se3(const double Q[8], double T[16]);
+#endif
+void rbm_dq_to_se3_f(const float Q[8], float T[16]);
+
+/* rbm_dq_normalize: sigma/|sigma| with the dual-number norm |sigma| = |q_r| + e (q_r.q_d)/|q_r|: the unit
+ * dual quaternion of the same motion, q_r/|q_r| + e (q_d - (q_r.q_d/|q_r|^2) q_r)/|q_r|.
+ *
+ * A q_r with |q_r|^2 below the smallest normal number has no motion: the
+ * identity and status 1.
+ *
+ * Qn = Q/|Q| for the dual-number norm: |q_r| = 1, q_r . q_d = 0, the same
+ * motion.
+ *
+ * Q: 8-vector
+ * Qn: 8-vector
+ * status: scalar, returned
+ *
+ * Bad input: Any Q is valid. Finite entries up to 1e101 in magnitude (float:
+ * 1e11) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input. Returns 0 for a regular
+ * result, 1 when q_r is zero (|q_r|^2 below the smallest normal number): Qn =
+ * (1, 0, 0, 0, 0, 0, 0, 0); the outputs are finite either way for finite input
+ * within the bound.
+ *
+ * rbm_dq_normalize (double):
+ *   13 operations after CSE: q_r = 0: the identity, status 1
+ *   34 operations after CSE: sigma/|sigma|
+ *
+ * rbm_dq_normalize_f (float):
+ *   13 operations after CSE: q_r = 0: the identity, status 1
+ *   34 operations after CSE: sigma/|sigma|
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_dq_normalize(const double Q[8], double Qn[8]);
+#endif
+int rbm_dq_normalize_f(const float Q[8], float Qn[8]);
+
+/* rbm_dq_act: The point p moved by sigma: sigma (1 + e p) conj_both(sigma) = 1 + e (R p + t).
+ *
+ * v = R p + t, as se3_act(dq_to_se3(Q), p).
+ *
+ * Q: 8-vector
+ * p: 3-vector
+ * v: 3-vector
+ *
+ * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
+ * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
+ * below the smallest normal number (q_r = 0 included) gives t = 0 and
+ * quat_to_rot's R (the identity for q_r = 0). Finite entries up to 1e101 in
+ * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_act (double):
+ *   79 operations after CSE: q_r = 0: t = 0
+ *   81 operations after CSE: 2/|q_r|^2
+ *
+ * rbm_dq_act_f (float):
+ *   79 operations after CSE: q_r = 0: t = 0
+ *   81 operations after CSE: 2/|q_r|^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_act(const double Q[8], const double p[3], double v[3]);
+#endif
+void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
+
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s),
+ * line_transform's dual orthogonal matrix (001 eq. 1.36-1.38).
+ *
+ * As line_transform(dq_to_se3(Q), L).
+ *
+ * Q: 8-vector
+ * L: 6-vector
+ * Ln: 6-vector
+ *
+ * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
+ * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
+ * below the smallest normal number (q_r = 0 included) gives t = 0 and
+ * quat_to_rot's R (the identity for q_r = 0). Finite entries up to 1e101 in
+ * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
+ * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
+ * output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_act_line (double):
+ *   139 operations after CSE: q_r = 0: t = 0
+ *   141 operations after CSE: 2/|q_r|^2
+ *
+ * rbm_dq_act_line_f (float):
+ *   139 operations after CSE: q_r = 0: t = 0
+ *   141 operations after CSE: 2/|q_r|^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6]);
+#endif
+void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
+
+/* rbm_dq_exp: sigma = exp(1/2  (w + e v)), the dual quaternion of se3_exp(xi), xi = (v, w).
+ *
+ * q_r = quat_exp(w) = (cos theta/2, (q/2) w), q = sin(theta/2)/(theta/2), and
+ * q_d = 1/2  (0, t) q_r with t = Jl(w) v, se3_exp's translation (the
+ * coefficients of so3: polynomials up to theta = 3.2 in C, sin and cos
+ * beyond): equal to cos Phi + (sin Phi/Phi) X of the dual angle Phi of
+ * X = 1/2  (w + e v) (verified), and to se3_exp through to_se3.
+ *
+ * dq_to_se3(dq_exp(xi)) = se3_exp(xi); |w| > 2 pi gives w < 0 in q_r.
+ *
+ * xi: 6-vector
+ * Q: 8-vector
+ *
+ * Bad input: Any twist is valid. The error grows like |w| times the unit
+ * roundoff, as for se3_exp. Finite entries up to 1e101 in magnitude (float:
+ * 1e11) give finite outputs; beyond, products may overflow to Inf or NaN. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite.
+ * Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_exp (double):
+ *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   90 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Q 2e-14 (176.5 u); for |v_i| <= 1 and |w| <= 20
+ *
+ * rbm_dq_exp_f (float):
+ *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   90 operations after CSE: sin and cos of theta/2 / closed form
+ *   proved error bound (make bounds): Q 9e-06 (151.3 u); for |v_i| <= 1 and |w| <= 20
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_exp(const double xi[6], double Q[8]);
+#endif
+void rbm_dq_exp_f(const float xi[6], float Q[8]);
+
+/* rbm_dq_log: xi = (v, w), |w| <= pi, the twist of sigma (and of -sigma): se3_log(to_se3(sigma)).
+ *
+ * w = quat_log(q_r) and k = (theta/2) cot(theta/2) from it (quat.log_with_cot),
+ * t = 2 vec(q_d q_r*)/|q_r|^2 (the same for -sigma), and v = Jl(w)^-1 t as in
+ * se3_log: no matrix, and any sigma with q_r != 0 (that of sigma/|sigma|).
+ *
+ * se3_log(dq_to_se3(Q)), |w| <= pi; Q and -Q give the same twist; at a
+ * rotation by pi, w or -w as quat_log.
+ *
+ * Q: 8-vector
+ * xi: 6-vector
+ *
+ * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
+ * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
+ * below the smallest normal number (q_r = 0 included) gives v = 0 and
+ * quat_log's w = 0. Finite entries up to 1e101 in magnitude (float: 1e11) give
+ * finite outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf
+ * in any entry it reads makes at least one output non-finite. Zero and
+ * subnormal entries are ordinary input.
+ *
+ * rbm_dq_log (double):
+ *   82 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   80 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   84 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   82 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   95 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   93 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   97 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   95 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   98 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   96 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   100 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   98 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   97 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   95 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   99 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms
+ *   97 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *
+ * rbm_dq_log_f (float):
+ *   80 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   80 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   82 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   82 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   93 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   93 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   95 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   95 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   96 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   96 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   98 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   98 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   95 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   95 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+ *   97 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms
+ *   97 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_log(const double Q[8], double xi[6]);
+#endif
+void rbm_dq_log_f(const float Q[8], float xi[6]);
+
+/* rbm_dq_sclerp: Screw linear interpolation A (A* B)^s = A exp(s log(A* B)): s = 0 gives A,
+ * s = 1 gives B or -B, along the screw motion between them (se3_interp).
+ *
+ * A (A* B)^s: s = 0 gives A, s = 1 gives B or -B, along the screw motion
+ * between them, as se3_interp; any real s extrapolates.
+ *
+ * A: 8-vector
+ * B: 8-vector
+ * s: scalar
+ * Q: 8-vector
+ *
+ * Bad input: A and B need not be unit: the path is that of A*B/|A*B| from A,
+ * the result has the scale of A. Finite entries up to 1e50 in magnitude
+ * (float: 1e5) give finite outputs; beyond, products may overflow to Inf or
+ * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_dq_sclerp (double):
+ *   396 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   444 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   442 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   391 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   398 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   446 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   444 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   393 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   409 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   457 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   455 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   404 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   411 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   459 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   457 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   406 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   412 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   460 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   458 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   407 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   414 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   462 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   460 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   409 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   411 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   459 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   457 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   406 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   413 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
+ *   461 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.0004: Taylor series, 3 terms / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   459 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
+ *   408 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *
+ * rbm_dq_sclerp_f (float):
+ *   394 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   394 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   418 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   391 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   396 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   396 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   420 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   393 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   407 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   407 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   431 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   404 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   409 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   409 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   433 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   406 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   410 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   410 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   434 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   407 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   412 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   412 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   436 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   409 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   409 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   409 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   433 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   406 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ *   411 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.0289: Taylor series, 2 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   411 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
+ *   435 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
+ *   408 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / closed form
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_dq_sclerp(const double A[8], const double B[8], double s, double Q[8]);
+#endif
+void rbm_dq_sclerp_f(const float A[8], const float B[8], float s, float Q[8]);
+
+/* rbm_screw_to_dq: sigma of the screw motion (s, c, phi, t): cos(Phi/2) + sin(Phi/2) S with the dual
+ * angle Phi = phi + e t and the axis S = s + e c x s (001 sec. 1.4):
+ * q_r = (cos phi/2, sin phi/2 s), q_d = (-(t/2) sin phi/2, sin phi/2 c x s + (t/2) cos phi/2 s),
+ * s taken as unit (screw_to_se3's motion).
+ *
+ * As se3_to_dq(screw_to_se3(s, c, phi, t)) up to sign; c is any point of the
+ * axis.
+ *
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar
+ * t: scalar
+ * Q: 8-vector
+ *
+ * Bad input: s is taken as unit; any c, phi and t are valid. Finite entries up
+ * to 1e101 in magnitude (float: 1e11) give finite outputs; beyond, products
+ * may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at
+ * least one output non-finite. Zero and subnormal entries are ordinary input.
+ *
+ * rbm_screw_to_dq (double):
+ *   28 operations after CSE
+ *   proved error bound (make bounds): Q 6e-16 (5.4 u); for |s_i| <= 1, |c_i| <= 1, |phi_i|
+ *     <= 1, |t_i| <= 1
+ *
+ * rbm_screw_to_dq_f (float):
+ *   28 operations after CSE
+ *   proved error bound (make bounds): Q 3.2e-07 (5.4 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_screw_to_dq(const double s[3], const double c[3], double phi, double t, double Q[8]);
+#endif
+void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, float Q[8]);
+
+/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5):
+ * its formulas, with (w, k) from q_r (quat.log_with_cot) and d = t.
+ *
+ * As se3_to_screw(dq_to_se3(Q)): phi in [0, pi], c the axis' point closest to
+ * the origin; at phi = pi, (s, t) or (-s, -t).
+ *
+ * Q: 8-vector
+ * s: 3-vector
+ * c: 3-vector
+ * phi: scalar, written through the pointer
+ * t: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
+ * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
+ * below the smallest normal number (q_r = 0 included) gives the identity,
+ * status 2. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
+ * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
+ * entry it reads makes at least one output non-finite. Zero and subnormal
+ * entries are ordinary input. Returns 0 for a regular result, 1 when no
+ * rotation (phi below 1.5e-154, float: 1.1e-19: phi^2 below the smallest
+ * normal number), a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2
+ * when the identity: s = (0, 0, 1), c = 0, phi = 0, t = 0; the outputs are
+ * finite either way for finite input within the bound.
+ *
+ * rbm_dq_to_screw (double):
+ *   58 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   64 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+ *   88 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / rotation
+ *   71 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   77 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+ *   101 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / rotation
+ *   74 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   80 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / no rotation: status 1 or 2 / a pure translation, status 1
+ *   104 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / rotation
+ *   73 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   79 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+ *   103 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+ *   60 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   66 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+ *   90 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / rotation
+ *   73 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   79 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+ *   103 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / rotation
+ *   76 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   82 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / no rotation: status 1 or 2 / a pure translation, status 1
+ *   106 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms / rotation
+ *   75 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   81 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+ *   105 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+ *
+ * rbm_dq_to_screw_f (float):
+ *   58 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   64 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+ *   88 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / rotation
+ *   71 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   77 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+ *   101 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / rotation
+ *   74 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   80 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / no rotation: status 1 or 2 / a pure translation, status 1
+ *   104 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / rotation
+ *   73 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   79 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+ *   103 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+ *   60 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   66 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+ *   90 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / rotation
+ *   73 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   79 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+ *   103 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / rotation
+ *   76 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   82 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / no rotation: status 1 or 2 / a pure translation, status 1
+ *   106 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 0.005929: Taylor series, 3 terms / rotation
+ *   75 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+ *   81 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+ *   105 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, double *t);
+#endif
+int rbm_dq_to_screw_f(const float Q[8], float s[3], float c[3], float *phi, float *t);
+
 #ifdef __cplusplus
 }
 #endif

@@ -443,15 +443,15 @@ void rbm_quat_log(const double q[4], double w[3])
     const double q_2 = q[2];
     const double q_3 = q[3];
     const double uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
-    const double w2 = (q_0*q_0);
-    const double n2 = uu + w2;
+    const double w_sq = (q_0*q_0);
+    const double n2 = uu + w_sq;
     if (!(n2 >= 2.2250738585072014e-308)) {
         /* q = 0 or NaN: w = 0 (or NaN) */
         const double t0 = (n2 - n2);
         w[0] = t0;
         w[1] = t0;
         w[2] = t0;
-    } else if (w2 < uu) {
+    } else if (w_sq < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const double t1 = 1.0/sqrt(uu);
         const double t2 = t1*(copysign(3.141592653589793, q_0) - 2.0*atan(q_0*t1));
@@ -487,15 +487,15 @@ void rbm_quat_log_f(const float q[4], float w[3])
     const float q_2 = q[2];
     const float q_3 = q[3];
     const float uu = (q_1*q_1) + (q_2*q_2) + (q_3*q_3);
-    const float w2 = (q_0*q_0);
-    const float n2 = uu + w2;
+    const float w_sq = (q_0*q_0);
+    const float n2 = uu + w_sq;
     if (!(n2 >= 1.1754944e-38F)) {
         /* q = 0 or NaN: w = 0 (or NaN) */
         const float t0 = (n2 - n2);
         w[0] = t0;
         w[1] = t0;
         w[2] = t0;
-    } else if (w2 < uu) {
+    } else if (w_sq < uu) {
         /* w^2 < |u|^2: theta > pi/2 */
         const float t1 = 1.0F/sqrtf(uu);
         const float t2 = t1*(copysignf(3.1415927F, q_0) - 2.0F*atanf(q_0*t1));
@@ -542,15 +542,15 @@ void rbm_quat_slerp(const double p[4], const double q[4], double s, double r[4])
     double om0, om1, om2;
     {
         const double uu = (d1*d1) + (d2*d2) + (d3*d3);
-        const double w2 = (d0*d0);
-        const double n2 = uu + w2;
+        const double w_sq = (d0*d0);
+        const double n2 = uu + w_sq;
         if (!(n2 >= 2.2250738585072014e-308)) {
             /* q = 0 or NaN: w = 0 (or NaN) */
             const double t0 = (n2 - n2);
             om0 = t0;
             om1 = t0;
             om2 = t0;
-        } else if (w2 < uu) {
+        } else if (w_sq < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const double t1 = 1.0/sqrt(uu);
             const double t2 = t1*(copysign(3.141592653589793, d0) - 2.0*atan(d0*t1));
@@ -627,15 +627,15 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4])
     float om0, om1, om2;
     {
         const float uu = (d1*d1) + (d2*d2) + (d3*d3);
-        const float w2 = (d0*d0);
-        const float n2 = uu + w2;
+        const float w_sq = (d0*d0);
+        const float n2 = uu + w_sq;
         if (!(n2 >= 1.1754944e-38F)) {
             /* q = 0 or NaN: w = 0 (or NaN) */
             const float t0 = (n2 - n2);
             om0 = t0;
             om1 = t0;
             om2 = t0;
-        } else if (w2 < uu) {
+        } else if (w_sq < uu) {
             /* w^2 < |u|^2: theta > pi/2 */
             const float t1 = 1.0F/sqrtf(uu);
             const float t2 = t1*(copysignf(3.1415927F, d0) - 2.0F*atanf(d0*t1));

@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw", "dq_mul", "dq_conj", "dq_conj_dual", "dq_conj_both", "se3_to_dq", "dq_to_se3", "dq_normalize", "dq_act", "dq_act_line", "dq_exp", "dq_log", "dq_sclerp", "screw_to_dq", "dq_to_screw"]
 
 
 def _select(cases, otherwise):
@@ -1463,18 +1463,18 @@ def _quat_log():
     q_2 = q[2, 0]
     q_3 = q[3, 0]
     uu = q_1**2 + q_2**2 + q_3**2
-    w2 = q_0**2
-    n2 = uu + w2
+    w_sq = q_0**2
+    n2 = uu + w_sq
     # q = 0 or NaN: w = 0 (or NaN)
     t0 = 0.0
     _branch1 = [t0, t0, t0]
     # w^2 < |u|^2: theta > pi/2
-    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq < uu)), uu, 1)
     t1 = (1.0/ca.sqrt(r2_pos))
     t2 = t1*(-2*ca.atan(q_0*t1) + ca.copysign(ca.pi, q_0))
     _branch2 = [q_1*t2, q_2*t2, q_3*t2]
     # w^2 >= |u|^2: theta <= pi/2
-    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), q_0, 1)
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq >= uu)), q_0, 1)
     y2 = uu/w_pos**2
     # y^2 < 5.041e-05: Taylor series, 5 terms
     _branch5 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
@@ -1487,7 +1487,7 @@ def _quat_log():
     t4 = 0.0
     t5 = 2*g/w_pos
     _branch3 = [q_1*t5 + t4, q_2*t5 + t4, q_3*t5 + t4]
-    _out = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch1), ((w2 < uu), _branch2)], _branch3)
+    _out = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch1), ((w_sq < uu), _branch2)], _branch3)
     w = _matrix(_out[0:3], 3, 1)
     return ca.Function("rbm_quat_log", [q], [w],
                        ["q"], ["w"])
@@ -1537,18 +1537,18 @@ def _quat_slerp():
     d2 = p_0*q_2 + p_1*q_3 - p_2*q_0 - p_3*q_1
     d3 = p_0*q_3 - p_1*q_2 + p_2*q_1 - p_3*q_0
     uu = d1**2 + d2**2 + d3**2
-    w2 = d0**2
-    n2 = uu + w2
+    w_sq = d0**2
+    n2 = uu + w_sq
     # q = 0 or NaN: w = 0 (or NaN)
     t0 = 0.0
     _branch2 = [t0, t0, t0]
     # w^2 < |u|^2: theta > pi/2
-    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 < uu)), uu, 1)
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq < uu)), uu, 1)
     t1 = (1.0/ca.sqrt(r2_pos))
     t2 = t1*(-2*ca.atan(d0*t1) + ca.copysign(ca.pi, d0))
     _branch3 = [d1*t2, d2*t2, d3*t2]
     # w^2 >= |u|^2: theta <= pi/2
-    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w2 >= uu)), d0, 1)
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq >= uu)), d0, 1)
     y2 = uu/w_pos**2
     # y^2 < 5.041e-05: Taylor series, 5 terms
     _branch6 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
@@ -1561,7 +1561,7 @@ def _quat_slerp():
     t4 = 0.0
     t5 = 2*g/w_pos
     _branch4 = [d1*t5 + t4, d2*t5 + t4, d3*t5 + t4]
-    _chosen1 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch2), ((w2 < uu), _branch3)], _branch4)
+    _chosen1 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch2), ((w_sq < uu), _branch3)], _branch4)
     om0, om1, om2, = _chosen1
     sw0 = om0*s_0
     sw1 = om1*s_0
@@ -6602,3 +6602,941 @@ def _twist_to_screw():
 
 
 twist_to_screw = _twist_to_screw()
+
+
+def _dq_mul():
+    """rbm_dq_mul: A B = a_r b_r + ε (a_r b_d + a_d b_r), Hamilton products of the parts.
+
+    The motion of AB is that of A after B: se3_compose(T(A), T(B)).
+
+    A: 8-vector
+    B: 8-vector
+    AB: 8-vector
+
+    88 operations after CSE
+    """
+    A = ca.SX.sym("A", 8, 1)
+    B = ca.SX.sym("B", 8, 1)
+    A_0 = A[0, 0]
+    A_1 = A[1, 0]
+    A_2 = A[2, 0]
+    A_3 = A[3, 0]
+    A_4 = A[4, 0]
+    A_5 = A[5, 0]
+    A_6 = A[6, 0]
+    A_7 = A[7, 0]
+    B_0 = B[0, 0]
+    B_1 = B[1, 0]
+    B_2 = B[2, 0]
+    B_3 = B[3, 0]
+    B_4 = B[4, 0]
+    B_5 = B[5, 0]
+    B_6 = B[6, 0]
+    B_7 = B[7, 0]
+    _out = [A_0*B_0 - A_1*B_1 - A_2*B_2 - A_3*B_3, A_0*B_1 + A_1*B_0 + A_2*B_3 - A_3*B_2, A_0*B_2 - A_1*B_3 + A_2*B_0 + A_3*B_1, A_0*B_3 + A_1*B_2 - A_2*B_1 + A_3*B_0, A_0*B_4 - A_1*B_5 - A_2*B_6 - A_3*B_7 + A_4*B_0 - A_5*B_1 - A_6*B_2 - A_7*B_3, A_0*B_5 + A_1*B_4 + A_2*B_7 - A_3*B_6 + A_4*B_1 + A_5*B_0 + A_6*B_3 - A_7*B_2, A_0*B_6 - A_1*B_7 + A_2*B_4 + A_3*B_5 + A_4*B_2 - A_5*B_3 + A_6*B_0 + A_7*B_1, A_0*B_7 + A_1*B_6 - A_2*B_5 + A_3*B_4 + A_4*B_3 + A_5*B_2 - A_6*B_1 + A_7*B_0]
+    AB = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_mul", [A, B], [AB],
+                       ["A", "B"], ["AB"])
+
+
+dq_mul = _dq_mul()
+
+
+def _dq_conj():
+    """rbm_dq_conj: σ* = q_r* + ε q_d*, the quaternion conjugate: the inverse of a unit σ.
+
+    The inverse of a unit Q: the inverse motion.
+
+    Q: 8-vector
+    Qc: 8-vector
+
+    0 operations after CSE
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    _out = [Q_0, -Q_1, -Q_2, -Q_3, Q_4, -Q_5, -Q_6, -Q_7]
+    Qc = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_conj", [Q], [Qc],
+                       ["Q"], ["Qc"])
+
+
+dq_conj = _dq_conj()
+
+
+def _dq_conj_dual():
+    """rbm_dq_conj_dual: q_r − ε q_d, the dual-number conjugate (keeps the order of products).
+
+    Q: 8-vector
+    Qc: 8-vector
+
+    0 operations after CSE
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    _out = [Q_0, Q_1, Q_2, Q_3, -Q_4, -Q_5, -Q_6, -Q_7]
+    Qc = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_conj_dual", [Q], [Qc],
+                       ["Q"], ["Qc"])
+
+
+dq_conj_dual = _dq_conj_dual()
+
+
+def _dq_conj_both():
+    """rbm_dq_conj_both: q_r* − ε q_d*, both conjugates: σ (1 + ε p) conj_both(σ) moves the point p.
+
+    Q: 8-vector
+    Qc: 8-vector
+
+    0 operations after CSE
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    _out = [Q_0, -Q_1, -Q_2, -Q_3, -Q_4, Q_5, Q_6, Q_7]
+    Qc = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_conj_both", [Q], [Qc],
+                       ["Q"], ["Qc"])
+
+
+dq_conj_both = _dq_conj_both()
+
+
+def _se3_to_dq():
+    """rbm_se3_to_dq: σ(T): q_r = rot_to_quat(R) (w ≥ 0), q_d = ½ (0, t) q_r.
+
+    q_r = rot_to_quat(R) (w >= 0), q_d = 1/2 (0, t) q_r.
+
+    T: 4x4 matrix, row-major T[4*i + j]
+    Q: 8-vector
+
+    43 operations after CSE: R22 < 0 / x: R00 > R11
+    43 operations after CSE: R22 < 0 / y: R11 >= R00
+    43 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
+    42 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
+    """
+    T = ca.SX.sym("T", 4, 4)
+    T_00 = T[0, 0]
+    T_01 = T[0, 1]
+    T_02 = T[0, 2]
+    T_03 = T[0, 3]
+    T_04 = T[1, 0]
+    T_05 = T[1, 1]
+    T_06 = T[1, 2]
+    T_07 = T[1, 3]
+    T_08 = T[2, 0]
+    T_09 = T[2, 1]
+    T_10 = T[2, 2]
+    T_11 = T[2, 3]
+    # R22 < 0
+    # x: R00 > R11
+    t = ca.if_else(ca.logic_and((T_00 > T_05), (T_10 < 0)), T_00 - T_05 - T_10 + 1, 1)
+    s = ca.copysign(0.5, -T_06 + T_09)/ca.sqrt(t)
+    t0 = s*(-T_06 + T_09)
+    t1 = s*t
+    t2 = s*(T_01 + T_04)
+    t3 = s*(T_02 + T_08)
+    t4 = 0.5*T_03
+    t5 = 0.5*T_07
+    t6 = 0.5*T_11
+    _branch2 = [t0, t1, t2, t3, -t1*t4 - t2*t5 - t3*t6, t0*t4 - t2*t6 + t3*t5, t0*t5 + t1*t6 - t3*t4, t0*t6 - t1*t5 + t2*t4]
+    # y: R11 >= R00
+    t = ca.if_else(ca.logic_and((T_00 <= T_05), (T_10 < 0)), -T_00 + T_05 - T_10 + 1, 1)
+    s = ca.copysign(0.5, T_02 - T_08)/ca.sqrt(t)
+    t7 = s*(T_02 - T_08)
+    t8 = s*(T_01 + T_04)
+    t9 = s*t
+    t10 = s*(T_06 + T_09)
+    t11 = 0.5*T_07
+    t12 = 0.5*T_03
+    t13 = 0.5*T_11
+    _branch3 = [t7, t8, t9, t10, -t10*t13 - t11*t9 - t12*t8, t10*t11 + t12*t7 - t13*t9, -t10*t12 + t11*t7 + t13*t8, -t11*t8 + t12*t9 + t13*t7]
+    _branch1 = _select([((T_00 > T_05), _branch2)], _branch3)
+    # R22 >= 0
+    a = T_00 + T_05
+    # z: R00 + R11 < 0
+    t = ca.if_else(ca.logic_and((T_10 >= 0), (a < 0)), T_10 - a + 1, 1)
+    s = ca.copysign(0.5, -T_01 + T_04)/ca.sqrt(t)
+    t14 = s*(-T_01 + T_04)
+    t15 = s*(T_02 + T_08)
+    t16 = s*(T_06 + T_09)
+    t17 = s*t
+    t18 = 0.5*T_11
+    t19 = 0.5*T_03
+    t20 = 0.5*T_07
+    _branch5 = [t14, t15, t16, t17, -t15*t19 - t16*t20 - t17*t18, t14*t19 - t16*t18 + t17*t20, t14*t20 + t15*t18 - t17*t19, t14*t18 - t15*t20 + t16*t19]
+    # w: R00 + R11 >= 0
+    t = ca.if_else(ca.logic_and((T_10 >= 0), (a >= 0)), T_10 + a + 1, 1)
+    s = 0.5*(1.0/ca.sqrt(t))
+    t21 = s*t
+    t22 = s*(-T_06 + T_09)
+    t23 = s*(T_02 - T_08)
+    t24 = s*(-T_01 + T_04)
+    t25 = 0.5*T_03
+    t26 = 0.5*T_07
+    t27 = 0.5*T_11
+    _branch6 = [t21, t22, t23, t24, -t22*t25 - t23*t26 - t24*t27, t21*t25 - t23*t27 + t24*t26, t21*t26 + t22*t27 - t24*t25, t21*t27 - t22*t26 + t23*t25]
+    _branch4 = _select([((a < 0), _branch5)], _branch6)
+    _out = _select([((T_10 < 0), _branch1)], _branch4)
+    Q = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_se3_to_dq", [T], [Q],
+                       ["T"], ["Q"])
+
+
+se3_to_dq = _se3_to_dq()
+
+
+def _dq_to_se3():
+    """rbm_dq_to_se3: T(σ) = [[R(q_r), t], [0, 1]], t = 2 vec(q_d q_r*)/|q_r|², the motion of σ/|σ|.
+
+    Q and -Q give the same T.
+
+    Q: 8-vector
+    T: 4x4 matrix, row-major T[4*i + j]
+
+    61 operations after CSE: q_r = 0: t = 0
+    65 operations after CSE: 2/|q_r|^2
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
+    uu = Q_1**2 + Q_2**2 + Q_3**2
+    n2 = Q_0**2 + uu
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
+    ww00 = Q_1**2
+    ww01 = Q_1*Q_2
+    ww02 = Q_1*Q_3
+    ww11 = Q_2**2
+    ww12 = Q_2*Q_3
+    ww22 = Q_3**2
+    # q_r = 0: t = 0
+    _branch2 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
+    _branch3 = [2/n2_pos]
+    _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
+    two_over_n2, = _chosen1
+    tq0 = qdqr0*two_over_n2
+    tq1 = qdqr1*two_over_n2
+    tq2 = qdqr2*two_over_n2
+    t0 = -s*uu + 1
+    t1 = Q_0*s
+    t2 = Q_3*t1
+    t3 = Q_2*t1
+    t4 = Q_1*t1
+    t5 = s*ww01
+    t6 = s*ww02
+    t7 = s*ww12
+    _out = [s*ww00 + t0, -t2 + t5, t3 + t6, tq0, t2 + t5, s*ww11 + t0, -t4 + t7, tq1, -t3 + t6, t4 + t7, s*ww22 + t0, tq2, 0, 0, 0, 1]
+    T = _matrix(_out[0:16], 4, 4)
+    return ca.Function("rbm_dq_to_se3", [Q], [T],
+                       ["Q"], ["T"])
+
+
+dq_to_se3 = _dq_to_se3()
+
+
+def _dq_normalize():
+    """rbm_dq_normalize: σ/|σ| with the dual-number norm |σ| = |q_r| + ε (q_r·q_d)/|q_r|: the unit
+    dual quaternion of the same motion, q_r/|q_r| + ε (q_d − (q_r·q_d/|q_r|²) q_r)/|q_r|.
+
+    A q_r with |q_r|² below the smallest normal number has no motion: the
+    identity and status 1.
+
+    Qn = Q/|Q| for the dual-number norm: |q_r| = 1, q_r . q_d = 0, the same
+    motion.
+
+    Q: 8-vector
+    Qn: 8-vector
+    status: scalar, returned
+
+    13 operations after CSE: q_r = 0: the identity, status 1
+    36 operations after CSE: sigma/|sigma|
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    n2 = Q_0**2 + Q_1**2 + Q_2**2 + Q_3**2
+    # q_r = 0: the identity, status 1
+    t0 = 0.0
+    _branch1 = [t0 + 1, t0, t0, t0, t0, t0, t0, t0, 1]
+    # sigma/|sigma|
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
+    r = (1.0/ca.sqrt(n2_pos))
+    k = (Q_0*Q_4 + Q_1*Q_5 + Q_2*Q_6 + Q_3*Q_7)/n2_pos
+    _branch2 = [Q_0*r, Q_1*r, Q_2*r, Q_3*r, r*(-Q_0*k + Q_4), r*(-Q_1*k + Q_5), r*(-Q_2*k + Q_6), r*(-Q_3*k + Q_7), 0]
+    _out = _select([((n2 < 2.2250738585072014e-308), _branch1)], _branch2)
+    Qn = _matrix(_out[0:8], 8, 1)
+    status = _matrix(_out[8:9], 1, 1)
+    return ca.Function("rbm_dq_normalize", [Q], [Qn, status],
+                       ["Q"], ["Qn", "status"])
+
+
+dq_normalize = _dq_normalize()
+
+
+def _dq_act():
+    """rbm_dq_act: The point p moved by σ: σ (1 + ε p) conj_both(σ) = 1 + ε (R p + t).
+
+    v = R p + t, as se3_act(dq_to_se3(Q), p).
+
+    Q: 8-vector
+    p: 3-vector
+    v: 3-vector
+
+    79 operations after CSE: q_r = 0: t = 0
+    83 operations after CSE: 2/|q_r|^2
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    p = ca.SX.sym("p", 3, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    p_0 = p[0, 0]
+    p_1 = p[1, 0]
+    p_2 = p[2, 0]
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
+    uu = Q_1**2 + Q_2**2 + Q_3**2
+    n2 = Q_0**2 + uu
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
+    ww00 = Q_1**2
+    ww01 = Q_1*Q_2
+    ww02 = Q_1*Q_3
+    ww11 = Q_2**2
+    ww12 = Q_2*Q_3
+    ww22 = Q_3**2
+    # q_r = 0: t = 0
+    _branch2 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
+    _branch3 = [2/n2_pos]
+    _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
+    two_over_n2, = _chosen1
+    tq0 = qdqr0*two_over_n2
+    tq1 = qdqr1*two_over_n2
+    tq2 = qdqr2*two_over_n2
+    t0 = Q_0*s
+    t1 = Q_2*t0
+    t2 = -s*uu + 1
+    t3 = Q_3*t0
+    t4 = Q_1*t0
+    t5 = s*ww02
+    t6 = s*ww01
+    t7 = s*ww12
+    _out = [p_0*(s*ww00 + t2) + p_1*(-t3 + t6) + p_2*(t1 + t5) + tq0, p_0*(t3 + t6) + p_1*(s*ww11 + t2) + p_2*(-t4 + t7) + tq1, p_0*(-t1 + t5) + p_1*(t4 + t7) + p_2*(s*ww22 + t2) + tq2]
+    v = _matrix(_out[0:3], 3, 1)
+    return ca.Function("rbm_dq_act", [Q, p], [v],
+                       ["Q", "p"], ["v"])
+
+
+dq_act = _dq_act()
+
+
+def _dq_act_line():
+    """rbm_dq_act_line: The line L = (s, s0) moved by σ: σ (s + ε s0) σ* = R s + ε (R s0 + t × R s),
+    line_transform's dual orthogonal matrix (001 eq. 1.36–1.38).
+
+    As line_transform(dq_to_se3(Q), L).
+
+    Q: 8-vector
+    L: 6-vector
+    Ln: 6-vector
+
+    139 operations after CSE: q_r = 0: t = 0
+    143 operations after CSE: 2/|q_r|^2
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    L = ca.SX.sym("L", 6, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    L_0 = L[0, 0]
+    L_1 = L[1, 0]
+    L_2 = L[2, 0]
+    L_3 = L[3, 0]
+    L_4 = L[4, 0]
+    L_5 = L[5, 0]
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
+    uu = Q_1**2 + Q_2**2 + Q_3**2
+    n2 = Q_0**2 + uu
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
+    ww00 = Q_1**2
+    ww01 = Q_1*Q_2
+    ww02 = Q_1*Q_3
+    ww11 = Q_2**2
+    ww12 = Q_2*Q_3
+    ww22 = Q_3**2
+    # q_r = 0: t = 0
+    _branch2 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2 >= 2.2250738585072014e-308), n2, 1)
+    _branch3 = [2/n2_pos]
+    _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
+    two_over_n2, = _chosen1
+    tq0 = qdqr0*two_over_n2
+    tq1 = qdqr1*two_over_n2
+    tq2 = qdqr2*two_over_n2
+    Rs0 = L_0*(-s*uu + s*ww00 + 1) + L_1*(-Q_0*Q_3*s + s*ww01) + L_2*(Q_0*Q_2*s + s*ww02)
+    Rs1 = L_0*(Q_0*Q_3*s + s*ww01) + L_1*(-s*uu + s*ww11 + 1) + L_2*(-Q_0*Q_1*s + s*ww12)
+    Rs2 = L_0*(-Q_0*Q_2*s + s*ww02) + L_1*(Q_0*Q_1*s + s*ww12) + L_2*(-s*uu + s*ww22 + 1)
+    t0 = Q_0*s
+    t1 = Q_2*t0
+    t2 = -s*uu + 1
+    t3 = Q_3*t0
+    t4 = Q_1*t0
+    t5 = s*ww02
+    t6 = s*ww01
+    t7 = s*ww12
+    _out = [Rs0, Rs1, Rs2, L_3*(s*ww00 + t2) + L_4*(-t3 + t6) + L_5*(t1 + t5) - Rs1*tq2 + Rs2*tq1, L_3*(t3 + t6) + L_4*(s*ww11 + t2) + L_5*(-t4 + t7) + Rs0*tq2 - Rs2*tq0, L_3*(-t1 + t5) + L_4*(t4 + t7) + L_5*(s*ww22 + t2) - Rs0*tq1 + Rs1*tq0]
+    Ln = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_dq_act_line", [Q, L], [Ln],
+                       ["Q", "L"], ["Ln"])
+
+
+dq_act_line = _dq_act_line()
+
+
+def _dq_exp():
+    """rbm_dq_exp: σ = exp(½ (ω + ε v)), the dual quaternion of se3_exp(ξ), ξ = (v, ω).
+
+    q_r = quat_exp(ω) = (cos θ/2, (q/2) ω), q = sin(θ/2)/(θ/2), and
+    q_d = ½ (0, t) q_r with t = Jl(ω) v, se3_exp's translation (the
+    coefficients of so3: polynomials up to θ = 3.2 in C, sin and cos
+    beyond): equal to cos Φ + (sin Φ/Φ) X of the dual angle Φ of
+    X = ½ (ω + ε v) (verified), and to se3_exp through to_se3.
+
+    dq_to_se3(dq_exp(xi)) = se3_exp(xi); |w| > 2 pi gives w < 0 in q_r.
+
+    xi: 6-vector
+    Q: 8-vector
+
+    99 operations after CSE: theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    92 operations after CSE: sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    88 operations after CSE: sin and cos of theta/2 / (1 - a) / theta^2
+    """
+    xi = ca.SX.sym("xi", 6, 1)
+    xi_0 = xi[0, 0]
+    xi_1 = xi[1, 0]
+    xi_2 = xi[2, 0]
+    xi_3 = xi[3, 0]
+    xi_4 = xi[4, 0]
+    xi_5 = xi[5, 0]
+    theta2 = xi_3**2 + xi_4**2 + xi_5**2
+    # theta < 0.0116: polynomials in theta^2, 4 terms
+    _branch2 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch3 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen1 = _select([((theta2 < 0.00013456), _branch2)], _branch3)
+    q, cos_half, = _chosen1
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch5 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch6 = [(1 - a)/theta2_inv]
+    _chosen4 = _select([((theta2 < 0.000324), _branch5)], _branch6)
+    c, = _chosen4
+    qr1 = 0.5*(q*xi_3)
+    qr2 = 0.5*(q*xi_4)
+    qr3 = 0.5*(q*xi_5)
+    tr0 = a*xi_0 + b*(-xi_1*xi_5 + xi_2*xi_4) + c*xi_3*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    tr1 = a*xi_1 + b*(xi_0*xi_5 - xi_2*xi_3) + c*xi_4*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    tr2 = a*xi_2 + b*(-xi_0*xi_4 + xi_1*xi_3) + c*xi_5*(xi_0*xi_3 + xi_1*xi_4 + xi_2*xi_5)
+    t0 = 0.5*tr0
+    t1 = 0.5*tr1
+    t2 = 0.5*tr2
+    _out = [cos_half, qr1, qr2, qr3, -qr1*t0 - qr2*t1 - qr3*t2, cos_half*t0 - qr2*t2 + qr3*t1, cos_half*t1 + qr1*t2 - qr3*t0, cos_half*t2 - qr1*t1 + qr2*t0]
+    Q = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_exp", [xi], [Q],
+                       ["xi"], ["Q"])
+
+
+dq_exp = _dq_exp()
+
+
+def _dq_log():
+    """rbm_dq_log: ξ = (v, ω), |ω| ≤ π, the twist of σ (and of −σ): se3_log(to_se3(σ)).
+
+    ω = quat_log(q_r) and k = (θ/2) cot(θ/2) from it (quat.log_with_cot),
+    t = 2 vec(q_d q_r*)/|q_r|² (the same for −σ), and v = Jl(ω)⁻¹ t as in
+    se3_log: no matrix, and any σ with q_r ≠ 0 (that of σ/|σ|).
+
+    se3_log(dq_to_se3(Q)), |w| <= pi; Q and -Q give the same twist; at a
+    rotation by pi, w or -w as quat_log.
+
+    Q: 8-vector
+    xi: 6-vector
+
+    84 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms
+    80 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+    88 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms
+    84 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    101 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms
+    97 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+    105 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms
+    101 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    108 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms
+    104 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+    112 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms
+    108 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    103 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms
+    99 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2
+    107 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms
+    103 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    uu = Q_1**2 + Q_2**2 + Q_3**2
+    w_sq = Q_0**2
+    n2 = uu + w_sq
+    # q = 0 or NaN: w = 0 (or NaN)
+    t0 = 0.0
+    _branch2 = [t0, t0, t0, 1]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq < uu)), uu, 1)
+    t1 = (1.0/ca.sqrt(r2_pos))
+    t2 = Q_0*t1
+    t3 = -2*ca.atan(t2) + ca.copysign(ca.pi, Q_0)
+    t4 = t1*t3
+    _branch3 = [Q_1*t4, Q_2*t4, Q_3*t4, 0.5*(t2*t3)]
+    # w^2 >= |u|^2: theta <= pi/2
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq >= uu)), Q_0, 1)
+    y2 = uu/w_pos**2
+    # y^2 < 5.041e-05: Taylor series, 5 terms
+    _branch6 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    # atan(y)/y
+    y2_pos = ca.fmax(2.5205e-05, y2)
+    t5 = ca.sqrt(y2_pos)
+    _branch7 = [ca.atan(t5)/t5]
+    _chosen5 = _select([((y2 < 5.041e-05), _branch6)], _branch7)
+    g, = _chosen5
+    t6 = 0.0
+    t7 = 2*g/w_pos
+    _branch4 = [Q_1*t7 + t6, Q_2*t7 + t6, Q_3*t7 + t6, g]
+    _chosen1 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch2), ((w_sq < uu), _branch3)], _branch4)
+    om0, om1, om2, cot_half, = _chosen1
+    n2_r = Q_0**2 + Q_1**2 + Q_2**2 + Q_3**2
+    # q_r = 0: t = 0
+    _branch9 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2_r >= 2.2250738585072014e-308), n2_r, 1)
+    _branch10 = [2/n2_pos]
+    _chosen8 = _select([((n2_r < 2.2250738585072014e-308), _branch9)], _branch10)
+    two_over_n2, = _chosen8
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
+    tr0 = qdqr0*two_over_n2
+    tr1 = qdqr1*two_over_n2
+    tr2 = qdqr2*two_over_n2
+    theta2 = om0**2 + om1**2 + om2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch12 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch13 = [(1 - cot_half)/theta2_inv]
+    _chosen11 = _select([((theta2 < 0.000361), _branch12)], _branch13)
+    e, = _chosen11
+    t8 = 0.5*tr2
+    t9 = 0.5*om2
+    t10 = e*(om0*tr0 + om1*tr1 + om2*tr2)
+    _out = [cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1, cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0, cot_half*tr2 - 0.5*om0*tr1 + 0.5*(om1*tr0) + om2*t10, om0, om1, om2]
+    xi = _matrix(_out[0:6], 6, 1)
+    return ca.Function("rbm_dq_log", [Q], [xi],
+                       ["Q"], ["xi"])
+
+
+dq_log = _dq_log()
+
+
+def _dq_sclerp():
+    """rbm_dq_sclerp: Screw linear interpolation A (A* B)^s = A exp(s log(A* B)): s = 0 gives A,
+    s = 1 gives B or −B, along the screw motion between them (se3_interp).
+
+    A (A* B)^s: s = 0 gives A, s = 1 gives B or -B, along the screw motion
+    between them, as se3_interp; any real s extrapolates.
+
+    A: 8-vector
+    B: 8-vector
+    s: scalar
+    Q: 8-vector
+
+    404 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    397 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    393 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    389 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    408 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    401 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    397 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    393 operations after CSE: q = 0 or NaN: w = 0 (or NaN) / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    421 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    414 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    410 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    406 operations after CSE: w^2 < |u|^2: theta > pi/2 / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    425 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    418 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    414 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    410 operations after CSE: w^2 < |u|^2: theta > pi/2 / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    428 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    421 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    417 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    413 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    432 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    425 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    421 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    417 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    423 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    416 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    412 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    408 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / q_r = 0: t = 0 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    427 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / theta < 0.0116: polynomials in theta^2, 4 terms / theta^2 < 0.000324: Taylor series, 4 terms
+    420 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / theta^2 < 0.000324: Taylor series, 4 terms
+    416 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / theta^2 < 0.000361: Taylor series, 4 terms / sin and cos of theta/2 / (1 - a) / theta^2
+    412 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / 2/|q_r|^2 / (1 - (theta/2) cot(theta/2)) / theta^2 / sin and cos of theta/2 / (1 - a) / theta^2
+    """
+    A = ca.SX.sym("A", 8, 1)
+    B = ca.SX.sym("B", 8, 1)
+    s = ca.SX.sym("s", 1, 1)
+    A_0 = A[0, 0]
+    A_1 = A[1, 0]
+    A_2 = A[2, 0]
+    A_3 = A[3, 0]
+    A_4 = A[4, 0]
+    A_5 = A[5, 0]
+    A_6 = A[6, 0]
+    A_7 = A[7, 0]
+    B_0 = B[0, 0]
+    B_1 = B[1, 0]
+    B_2 = B[2, 0]
+    B_3 = B[3, 0]
+    B_4 = B[4, 0]
+    B_5 = B[5, 0]
+    B_6 = B[6, 0]
+    B_7 = B[7, 0]
+    s_0 = s[0, 0]
+    d0 = A_0*B_0 + A_1*B_1 + A_2*B_2 + A_3*B_3
+    d1 = A_0*B_1 - A_1*B_0 - A_2*B_3 + A_3*B_2
+    d2 = A_0*B_2 + A_1*B_3 - A_2*B_0 - A_3*B_1
+    d3 = A_0*B_3 - A_1*B_2 + A_2*B_1 - A_3*B_0
+    d4 = A_0*B_4 + A_1*B_5 + A_2*B_6 + A_3*B_7 + A_4*B_0 + A_5*B_1 + A_6*B_2 + A_7*B_3
+    d5 = A_0*B_5 - A_1*B_4 - A_2*B_7 + A_3*B_6 + A_4*B_1 - A_5*B_0 - A_6*B_3 + A_7*B_2
+    d6 = A_0*B_6 + A_1*B_7 - A_2*B_4 - A_3*B_5 + A_4*B_2 + A_5*B_3 - A_6*B_0 - A_7*B_1
+    d7 = A_0*B_7 - A_1*B_6 + A_2*B_5 - A_3*B_4 + A_4*B_3 - A_5*B_2 + A_6*B_1 - A_7*B_0
+    uu = d1**2 + d2**2 + d3**2
+    w_sq = d0**2
+    n2 = uu + w_sq
+    # q = 0 or NaN: w = 0 (or NaN)
+    t0 = 0.0
+    _branch3 = [t0, t0, t0, 1]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq < uu)), uu, 1)
+    t1 = (1.0/ca.sqrt(r2_pos))
+    t2 = d0*t1
+    t3 = -2*ca.atan(t2) + ca.copysign(ca.pi, d0)
+    t4 = t1*t3
+    _branch4 = [d1*t4, d2*t4, d3*t4, 0.5*(t2*t3)]
+    # w^2 >= |u|^2: theta <= pi/2
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq >= uu)), d0, 1)
+    y2 = uu/w_pos**2
+    # y^2 < 5.041e-05: Taylor series, 5 terms
+    _branch7 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    # atan(y)/y
+    y2_pos = ca.fmax(2.5205e-05, y2)
+    t5 = ca.sqrt(y2_pos)
+    _branch8 = [ca.atan(t5)/t5]
+    _chosen6 = _select([((y2 < 5.041e-05), _branch7)], _branch8)
+    g, = _chosen6
+    t6 = 0.0
+    t7 = 2*g/w_pos
+    _branch5 = [d1*t7 + t6, d2*t7 + t6, d3*t7 + t6, g]
+    _chosen2 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch3), ((w_sq < uu), _branch4)], _branch5)
+    om0, om1, om2, cot_half, = _chosen2
+    n2_r = d0**2 + d1**2 + d2**2 + d3**2
+    # q_r = 0: t = 0
+    _branch10 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2_r >= 2.2250738585072014e-308), n2_r, 1)
+    _branch11 = [2/n2_pos]
+    _chosen9 = _select([((n2_r < 2.2250738585072014e-308), _branch10)], _branch11)
+    two_over_n2, = _chosen9
+    qdqr0 = d0*d5 - d1*d4 + d2*d7 - d3*d6
+    qdqr1 = d0*d6 - d1*d7 - d2*d4 + d3*d5
+    qdqr2 = d0*d7 + d1*d6 - d2*d5 - d3*d4
+    tr0 = qdqr0*two_over_n2
+    tr1 = qdqr1*two_over_n2
+    tr2 = qdqr2*two_over_n2
+    theta2 = om0**2 + om1**2 + om2**2
+    # theta^2 < 0.000361: Taylor series, 4 terms
+    _branch13 = [theta2*(theta2*(8.267195767195768e-07*theta2 + 3.306878306878307e-05) + 0.001388888888888889) + 0.08333333333333333]
+    # (1 - (theta/2) cot(theta/2)) / theta^2
+    theta2_inv = ca.fmax(0.0001805, theta2)
+    _branch14 = [(1 - cot_half)/theta2_inv]
+    _chosen12 = _select([((theta2 < 0.000361), _branch13)], _branch14)
+    e, = _chosen12
+    t8 = 0.5*tr2
+    t9 = 0.5*om2
+    t10 = e*(om0*tr0 + om1*tr1 + om2*tr2)
+    _chosen1 = [cot_half*tr0 + om0*t10 - om1*t8 + t9*tr1, cot_half*tr1 + om0*t8 + om1*t10 - t9*tr0, cot_half*tr2 - 0.5*om0*tr1 + 0.5*(om1*tr0) + om2*t10, om0, om1, om2]
+    xi0, xi1, xi2, xi3, xi4, xi5, = _chosen1
+    theta2 = s_0**2*xi3**2 + s_0**2*xi4**2 + s_0**2*xi5**2
+    # theta < 0.0116: polynomials in theta^2, 4 terms
+    _branch16 = [theta2*(theta2*(0.0005208333333333333 - 3.1001984126984127e-06*theta2) - 0.041666666666666664) + 1, theta2*(theta2*(0.0026041666666666665 - 2.170138888888889e-05*theta2) - 0.125) + 1]
+    # sin and cos of theta/2
+    theta2_pos = ca.fmax(6.728e-05, theta2)
+    half_theta = 0.5*ca.sqrt(theta2_pos)
+    _branch17 = [ca.sin(half_theta)/half_theta, ca.cos(half_theta)]
+    _chosen15 = _select([((theta2 < 0.00013456), _branch16)], _branch17)
+    q, cos_half, = _chosen15
+    a = cos_half*q
+    b = 0.5*q**2
+    # theta^2 < 0.000324: Taylor series, 4 terms
+    _branch19 = [theta2*(theta2*(0.0001984126984126984 - 2.7557319223985893e-06*theta2) - 0.008333333333333333) + 0.16666666666666666]
+    # (1 - a) / theta^2
+    theta2_inv = ca.fmax(0.000162, theta2)
+    _branch20 = [(1 - a)/theta2_inv]
+    _chosen18 = _select([((theta2 < 0.000324), _branch19)], _branch20)
+    c, = _chosen18
+    qr1 = 0.5*(q*s_0*xi3)
+    qr2 = 0.5*(q*s_0*xi4)
+    qr3 = 0.5*(q*s_0*xi5)
+    tr0 = a*s_0*xi0 + b*(-s_0**2*xi1*xi5 + s_0**2*xi2*xi4) + c*s_0*xi3*(s_0**2*xi0*xi3 + s_0**2*xi1*xi4 + s_0**2*xi2*xi5)
+    tr1 = a*s_0*xi1 + b*(s_0**2*xi0*xi5 - s_0**2*xi2*xi3) + c*s_0*xi4*(s_0**2*xi0*xi3 + s_0**2*xi1*xi4 + s_0**2*xi2*xi5)
+    tr2 = a*s_0*xi2 + b*(-s_0**2*xi0*xi4 + s_0**2*xi1*xi3) + c*s_0*xi5*(s_0**2*xi0*xi3 + s_0**2*xi1*xi4 + s_0**2*xi2*xi5)
+    t11 = 0.5*tr0
+    t12 = 0.5*tr2
+    t13 = 0.5*tr1
+    t14 = cos_half*t11 - qr2*t12 + qr3*t13
+    t15 = cos_half*t13 + qr1*t12 - qr3*t11
+    t16 = cos_half*t12 - qr1*t13 + qr2*t11
+    t17 = -qr1*t11 - qr2*t13 - qr3*t12
+    _out = [A_0*cos_half - A_1*qr1 - A_2*qr2 - A_3*qr3, A_0*qr1 + A_1*cos_half + A_2*qr3 - A_3*qr2, A_0*qr2 - A_1*qr3 + A_2*cos_half + A_3*qr1, A_0*qr3 + A_1*qr2 - A_2*qr1 + A_3*cos_half, A_0*t17 - A_1*t14 - A_2*t15 - A_3*t16 + A_4*cos_half - A_5*qr1 - A_6*qr2 - A_7*qr3, A_0*t14 + A_1*t17 + A_2*t16 - A_3*t15 + A_4*qr1 + A_5*cos_half + A_6*qr3 - A_7*qr2, A_0*t15 - A_1*t16 + A_2*t17 + A_3*t14 + A_4*qr2 - A_5*qr3 + A_6*cos_half + A_7*qr1, A_0*t16 + A_1*t15 - A_2*t14 + A_3*t17 + A_4*qr3 + A_5*qr2 - A_6*qr1 + A_7*cos_half]
+    Q = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_dq_sclerp", [A, B, s], [Q],
+                       ["A", "B", "s"], ["Q"])
+
+
+dq_sclerp = _dq_sclerp()
+
+
+def _screw_to_dq():
+    """rbm_screw_to_dq: σ of the screw motion (s, c, φ, t): cos(Φ/2) + sin(Φ/2) S with the dual
+    angle Φ = φ + ε t and the axis S = s + ε c × s (001 §1.4):
+    q_r = (cos φ/2, sin φ/2 s), q_d = (−(t/2) sin φ/2, sin φ/2 c × s + (t/2) cos φ/2 s),
+    s taken as unit (screw_to_se3's motion).
+
+    As se3_to_dq(screw_to_se3(s, c, phi, t)) up to sign; c is any point of the
+    axis.
+
+    s: 3-vector
+    c: 3-vector
+    phi: scalar
+    t: scalar
+    Q: 8-vector
+
+    28 operations after CSE
+    """
+    s = ca.SX.sym("s", 3, 1)
+    c = ca.SX.sym("c", 3, 1)
+    phi = ca.SX.sym("phi", 1, 1)
+    t = ca.SX.sym("t", 1, 1)
+    s_0 = s[0, 0]
+    s_1 = s[1, 0]
+    s_2 = s[2, 0]
+    c_0 = c[0, 0]
+    c_1 = c[1, 0]
+    c_2 = c[2, 0]
+    phi_0 = phi[0, 0]
+    t_0 = t[0, 0]
+    sin_half = ca.sin(0.5*phi_0)
+    cos_half = ca.cos(0.5*phi_0)
+    t0 = 0.5*t_0
+    t1 = cos_half*t0
+    _out = [cos_half, s_0*sin_half, s_1*sin_half, s_2*sin_half, -sin_half*t0, s_0*t1 + sin_half*(c_1*s_2 - c_2*s_1), s_1*t1 + sin_half*(-c_0*s_2 + c_2*s_0), s_2*t1 + sin_half*(c_0*s_1 - c_1*s_0)]
+    Q = _matrix(_out[0:8], 8, 1)
+    return ca.Function("rbm_screw_to_dq", [s, c, phi, t], [Q],
+                       ["s", "c", "phi", "t"], ["Q"])
+
+
+screw_to_dq = _screw_to_dq()
+
+
+def _dq_to_screw():
+    """rbm_dq_to_screw: (s, c, φ, t, status) of σ, as se3_to_screw(to_se3(σ)) (Chasles, 001 §1.5):
+    its formulas, with (ω, k) from q_r (quat.log_with_cot) and d = t.
+
+    As se3_to_screw(dq_to_se3(Q)): phi in [0, pi], c the axis' point closest to
+    the origin; at phi = pi, (s, t) or (-s, -t).
+
+    Q: 8-vector
+    s: 3-vector
+    c: 3-vector
+    phi: scalar, written through the pointer
+    t: scalar, written through the pointer
+    status: scalar, returned
+
+    58 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    68 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+    90 operations after CSE: q_r = 0: t = 0 / q = 0 or NaN: w = 0 (or NaN) / rotation
+    75 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    85 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+    107 operations after CSE: q_r = 0: t = 0 / w^2 < |u|^2: theta > pi/2 / rotation
+    82 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    92 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / a pure translation, status 1
+    114 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / rotation
+    77 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    87 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+    109 operations after CSE: q_r = 0: t = 0 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+    62 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    72 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / no rotation: status 1 or 2 / a pure translation, status 1
+    94 operations after CSE: 2/|q_r|^2 / q = 0 or NaN: w = 0 (or NaN) / rotation
+    79 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    89 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / no rotation: status 1 or 2 / a pure translation, status 1
+    111 operations after CSE: 2/|q_r|^2 / w^2 < |u|^2: theta > pi/2 / rotation
+    86 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    96 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / no rotation: status 1 or 2 / a pure translation, status 1
+    118 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / y^2 < 5.041e-05: Taylor series, 5 terms / rotation
+    81 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / no translation either: the identity, status 2
+    91 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / no rotation: status 1 or 2 / a pure translation, status 1
+    113 operations after CSE: 2/|q_r|^2 / w^2 >= |u|^2: theta <= pi/2 / atan(y)/y / rotation
+    """
+    Q = ca.SX.sym("Q", 8, 1)
+    Q_0 = Q[0, 0]
+    Q_1 = Q[1, 0]
+    Q_2 = Q[2, 0]
+    Q_3 = Q[3, 0]
+    Q_4 = Q[4, 0]
+    Q_5 = Q[5, 0]
+    Q_6 = Q[6, 0]
+    Q_7 = Q[7, 0]
+    n2_r = Q_0**2 + Q_1**2 + Q_2**2 + Q_3**2
+    # q_r = 0: t = 0
+    _branch2 = [0]
+    # 2/|q_r|^2
+    n2_pos = ca.if_else((n2_r >= 2.2250738585072014e-308), n2_r, 1)
+    _branch3 = [2/n2_pos]
+    _chosen1 = _select([((n2_r < 2.2250738585072014e-308), _branch2)], _branch3)
+    two_over_n2, = _chosen1
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
+    tr0 = qdqr0*two_over_n2
+    tr1 = qdqr1*two_over_n2
+    tr2 = qdqr2*two_over_n2
+    uu = Q_1**2 + Q_2**2 + Q_3**2
+    w_sq = Q_0**2
+    n2 = uu + w_sq
+    # q = 0 or NaN: w = 0 (or NaN)
+    t0 = 0.0
+    _branch5 = [t0, t0, t0, 1]
+    # w^2 < |u|^2: theta > pi/2
+    r2_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq < uu)), uu, 1)
+    t1 = (1.0/ca.sqrt(r2_pos))
+    t2 = Q_0*t1
+    t3 = -2*ca.atan(t2) + ca.copysign(ca.pi, Q_0)
+    t4 = t1*t3
+    _branch6 = [Q_1*t4, Q_2*t4, Q_3*t4, 0.5*(t2*t3)]
+    # w^2 >= |u|^2: theta <= pi/2
+    w_pos = ca.if_else(ca.logic_and((n2 >= 2.2250738585072014e-308), (w_sq >= uu)), Q_0, 1)
+    y2 = uu/w_pos**2
+    # y^2 < 5.041e-05: Taylor series, 5 terms
+    _branch9 = [y2*(y2*(y2*(0.1111111111111111*y2 - 0.14285714285714285) + 0.2) - 0.3333333333333333) + 1]
+    # atan(y)/y
+    y2_pos = ca.fmax(2.5205e-05, y2)
+    t5 = ca.sqrt(y2_pos)
+    _branch10 = [ca.atan(t5)/t5]
+    _chosen8 = _select([((y2 < 5.041e-05), _branch9)], _branch10)
+    g, = _chosen8
+    t6 = 0.0
+    t7 = 2*g/w_pos
+    _branch7 = [Q_1*t7 + t6, Q_2*t7 + t6, Q_3*t7 + t6, g]
+    _chosen4 = _select([(ca.logic_not((n2 >= 2.2250738585072014e-308)), _branch5), ((w_sq < uu), _branch6)], _branch7)
+    w0, w1, w2, half_cot, = _chosen4
+    wd = tr0*w0 + tr1*w1 + tr2*w2
+    theta2 = w0**2 + w1**2 + w2**2
+    # no rotation: status 1 or 2
+    d2 = tr0**2 + tr1**2 + tr2**2
+    # no translation either: the identity, status 2
+    _branch12 = [0, 0, 1, 0, 0, 0, 0, 0, 2]
+    # a pure translation, status 1
+    d2_pos = ca.if_else(ca.logic_and((d2 >= 2.2250738585072014e-308), (theta2 < 2.2250738585072014e-308)), d2, 1)
+    inv_d2 = (1.0/ca.sqrt(d2_pos))
+    _branch13 = [inv_d2*tr0, inv_d2*tr1, inv_d2*tr2, 0, 0, 0, 0, d2_pos*inv_d2, 1]
+    _branch11 = _select([((d2 < 2.2250738585072014e-308), _branch12)], _branch13)
+    # rotation
+    theta2_pos = ca.if_else((theta2 >= 2.2250738585072014e-308), theta2, 1)
+    theta = ca.sqrt(theta2_pos)
+    inv_theta = 1/theta
+    t8 = 1/theta2_pos
+    t9 = 0.5*theta2_pos
+    t10 = 0.5*wd
+    _branch14 = [inv_theta*w0, inv_theta*w1, inv_theta*w2, t8*(half_cot*(-tr1*w2 + tr2*w1) - t10*w0 + t9*tr0), t8*(half_cot*(tr0*w2 - tr2*w0) - t10*w1 + t9*tr1), t8*(half_cot*(-tr0*w1 + tr1*w0) - t10*w2 + t9*tr2), theta, inv_theta*wd, 0]
+    _out = _select([((theta2 < 2.2250738585072014e-308), _branch11)], _branch14)
+    s = _matrix(_out[0:3], 3, 1)
+    c = _matrix(_out[3:6], 3, 1)
+    phi = _matrix(_out[6:7], 1, 1)
+    t = _matrix(_out[7:8], 1, 1)
+    status = _matrix(_out[8:9], 1, 1)
+    return ca.Function("rbm_dq_to_screw", [Q], [s, c, phi, t, status],
+                       ["Q"], ["s", "c", "phi", "t", "status"])
+
+
+dq_to_screw = _dq_to_screw()
