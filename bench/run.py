@@ -38,7 +38,20 @@ ROUTE = {"se3_to_screw": (
     "int route_se3_to_screw(const double T[16], double s[3], double c[3], double *phi, "
     "double *t)",
     "{\n    double xi[6];\n    rbm_se3_log(T, xi);\n"
-    "    return rbm_twist_to_screw(xi, s, c, phi, t);\n}\n")}
+    "    return rbm_twist_to_screw(xi, s, c, phi, t);\n}\n"),
+    # the dual quaternion operations by way of SE(3): to matrices, the SE(3)
+    # operation, and back
+    "dq_mul": (
+        "void route_dq_mul(const double A[8], const double B[8], double AB[8])",
+        "{\n    double TA[16], TB[16], T[16];\n    rbm_dq_to_se3(A, TA);\n"
+        "    rbm_dq_to_se3(B, TB);\n    rbm_se3_compose(TA, TB, T);\n    rbm_se3_to_dq(T, AB);\n}\n"),
+    "dq_sclerp": (
+        "void route_dq_sclerp(const double A[8], const double B[8], double s, double Q[8])",
+        "{\n    double TA[16], TB[16], T[16];\n    rbm_dq_to_se3(A, TA);\n"
+        "    rbm_dq_to_se3(B, TB);\n    rbm_se3_interp(TA, TB, s, T);\n    rbm_se3_to_dq(T, Q);\n}\n"),
+    "dq_act": (
+        "void route_dq_act(const double Q[8], const double p[3], double v[3])",
+        "{\n    double T[16];\n    rbm_dq_to_se3(Q, T);\n    rbm_se3_act(T, p, v);\n}\n")}
 BANDS = {name: ("random", "small", "near_pi") for name in ("so3_exp", "so3_log", "se3_exp",
                                                            "se3_log")}
 BANDS["rot_to_quat"] = ("random", "near_pi")

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import hashlib
+import json
 import multiprocessing
 import os
 import re
@@ -305,6 +307,50 @@ def stale(files: dict[str, str], out: Path) -> str:
     return "".join(diff)
 
 
+# What the last full run wrote, for a quick --check: a hash of its inputs
+# (the generator's sources, the measured and proved results it reads, the
+# versions of the packages it runs on) and of every file it wrote.  Kept in
+# the environment (not committed): a fresh checkout checks in full.
+RECORD = Path(sys.prefix) / ".rbm-generated.json"
+INPUTS = ("derive/**/*.py", "templates/*.j2", "pyproject.toml", "generated/report/accuracy.json",
+          "generated/report/bounds.json", "generated/report/bounds-code.json")
+
+
+def _digest(paths) -> dict[str, str]:
+    return {str(p): hashlib.sha256((ROOT / p).read_bytes()).hexdigest()
+            for p in sorted(paths) if (ROOT / p).is_file()}
+
+
+def _inputs() -> str:
+    from importlib.metadata import version
+    files = sorted(str(p.relative_to(ROOT)) for pattern in INPUTS for p in ROOT.glob(pattern))
+    stamp = json.dumps([_digest(files), sys.version_info[:2],
+                        [version(m) for m in ("sympy", "casadi", "jinja2", "numpy", "mpmath")]])
+    return hashlib.sha256(stamp.encode()).hexdigest()
+
+
+def _outputs(out: Path) -> dict[str, str]:
+    """The hash of every generated file and of the documents with generated sections."""
+    return _digest([str((out / p).relative_to(ROOT)) for p in _generated_on_disk(out)]
+                   + list(SECTIONS))
+
+
+def _record(out: Path, bounds_stale: list[str]) -> None:
+    RECORD.write_text(json.dumps({"inputs": _inputs(), "outputs": _outputs(out),
+                                  "bounds_stale": bounds_stale}))
+
+
+def _recorded_fresh(out: Path) -> bool:
+    """Whether the last full run wrote exactly what is on disk from the
+    inputs that are there now, with its bounds computed for its code."""
+    try:
+        record = json.loads(RECORD.read_text())
+    except (OSError, ValueError):
+        return False
+    return (record.get("inputs") == _inputs() and record.get("outputs") == _outputs(out)
+            and record.get("bounds_stale") == [])
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=ROOT / "generated")
@@ -316,6 +362,10 @@ def main(argv=None) -> int:
     # The generated sections of the README and docs/ go with the default output only.
     with_readme = (args.out.resolve() == (ROOT / "generated").resolve()
                    and args.prefix == "rbm_")
+    if args.check and with_readme and _recorded_fresh(args.out):
+        print(f"{args.out} is up to date: as the last `make` wrote it, from these sources "
+              f"({time.perf_counter() - start:.1f} s)")
+        return 0
     if args.check:
         views = _function_views(args.prefix)
         files = render(args.prefix, log=lambda *a: None, views=views)
@@ -346,6 +396,8 @@ def main(argv=None) -> int:
             print(f"\n{', '.join(names)}: stale; run {' and '.join(run)} to regenerate.",
                   file=sys.stderr)
             return 1
+        if with_readme:
+            _record(args.out, [])
         print(f"{args.out} is up to date ({time.perf_counter() - start:.1f} s)")
         return 0
     # One queue of work for two processes: every identity and every
@@ -386,6 +438,8 @@ def main(argv=None) -> int:
     print("\n".join(lines))
     changed = write(files, args.out)
     changed += write_documents(docs)
+    if with_readme:
+        _record(args.out, bounds.stale(views[f.name][0] for f in catalogue.functions()))
     total = len(files) + len(docs)
     print(f"{len(changed)} of {total} files changed in {args.out} "
           f"({time.perf_counter() - start:.1f} s)")

@@ -93,8 +93,10 @@ class Case:
 # ------------------------------------------------- distance from the singular point
 def rotation_angle(x) -> float:
     """The angle of a rotation given as a matrix (9), a transform (16), a
-    rotation vector (3), a twist (6) or a quaternion (4)."""
+    rotation vector (3), a twist (6), a quaternion (4) or a dual quaternion (8)."""
     x = np.asarray(x, dtype=float).ravel()
+    if x.size == 8:                               # a dual quaternion: its q_r
+        x = x[:4]
     if x.size == 16:                              # a transform: its rotation
         x = x.reshape(4, 4)[:3, :3].ravel()
     elif x.size == 6:                             # a twist: its rotation vector
@@ -125,6 +127,10 @@ def near_between(later: int):
     at index `later` of the first two: minus (R2, R1), dist and interp (R1, R2)."""
     def near(inputs):
         A, B = (np.asarray(x, dtype=float).ravel() for x in inputs[:2])
+        if A.size == 8:                           # dual quaternions: their q_r
+            first, second = (A[:4], B[:4]) if later == 1 else (B[:4], A[:4])
+            return from_0_or_pi(rotation_angle(oracle.to_float(
+                oracle.quat_mul(oracle.quat_conj(first), second))))
         if A.size == 16:
             A, B = A.reshape(4, 4)[:3, :3].ravel(), B.reshape(4, 4)[:3, :3].ravel()
         R2, R1 = (A, B) if later == 0 else (B, A)
@@ -282,6 +288,44 @@ def cayley_error(precision, inputs, got):
     return float(max(abs(g - x) for g, x in zip(oracle.to_mp(got[:3]), b)) / (1 + size**2))
 
 
+def _adjugate(M):
+    """The adjugate of a 3×3 matrix (flat, row-major): the transpose of its cofactors."""
+    def m(i, j):
+        return M[3 * (i % 3) + (j % 3)]
+    return [m(j + 1, i + 1) * m(j + 2, i + 2) - m(j + 1, i + 2) * m(j + 2, i + 1)
+            for i in range(3) for j in range(3)]
+
+
+def rates_inv_growth(seq):
+    """max(1, 1/|det E|): E⁻¹ ~ 1/det E, whose rounding of a1 alone moves it by
+    u/|det E| relative."""
+    def growth(inputs):
+        return float(max(1, 1 / max(abs(params.euler_rates_det(seq, oracle.to_mp(inputs[0]))),
+                                    oracle.mpf(2) ** -60)))
+    return growth
+
+
+def rates_inv_error(seq):
+    """euler_SEQ_rates_inv.  Status 1 exactly where |det E| ≤ u (up to a
+    factor 2 of rounding), then the adjugate of E; otherwise E⁻¹.  Relative to
+    the largest entry, and divided by max(1, 1/|det E|): E⁻¹ ~ 1/det E, whose
+    rounding of a1 alone moves it by u/|det E| relative."""
+    def error(precision, inputs, got):
+        a = oracle.to_mp(inputs[0])
+        status, got = int(got[9]), oracle.to_mp(got[:9])
+        E, F = params.euler_rates(seq, a), abs(params.euler_rates_det(seq, a))
+        u = U[precision]
+        if status == 1:
+            assert F <= 2 * u, ("status 1 off gimbal lock", F)
+            want, growth = _adjugate(E), 1
+        else:
+            assert F >= u / 2, ("status 0 at gimbal lock", F)
+            want, growth = params.euler_rates_inv(seq, a), rates_inv_growth(seq)(inputs)
+        scale = max(1, max(abs(x) for x in want))
+        return float(max(abs(g - w) for g, w in zip(got, want)) / scale / growth)
+    return error
+
+
 def euler_error(seq):
     """rot_to_euler_SEQ.  Status 1 exactly where |cos a1| (Tait–Bryan) or
     |sin a1| (proper), F, is at most u (up to rounding), with a2 = 0.  The
@@ -330,6 +374,13 @@ def _euler_cases():
                                             EULER_BANDS, near=near_lock(seq))
         cases[f"euler_{seq}_to_quat"] = Case(angles, getattr(oracle, f"euler_{seq}_to_quat"),
                                              EULER_BANDS, near=near_lock(seq))
+        cases[f"euler_{seq}_rates"] = Case(angles, lambda a, seq=seq: params.euler_rates(seq, a),
+                                           EULER_BANDS, relative=True, near=near_lock(seq))
+        cases[f"euler_{seq}_rates_inv"] = Case(angles, _with_status(
+            lambda a, seq=seq: params.euler_rates_inv(seq, a)), EULER_BANDS,
+                                               error=rates_inv_error(seq), near=near_lock(seq),
+                                               growth=rates_inv_growth(seq),
+                                               ill_conditioned=("gimbal", "lock"))
         cases[f"rot_to_euler_{seq}"] = Case(
             _rot_to_euler_inputs(seq),
             _with_status(getattr(oracle, f"rot_to_euler_{seq}")), ROT_EULER_BANDS, error=euler_error(seq),

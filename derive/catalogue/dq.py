@@ -13,6 +13,12 @@ ANY = ("Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and "
        "(the identity for q_r = 0).")
 
 
+# t = 2 vec(q_d q_r*)/|q_r|^2 is of size |q_d|/|q_r|: where an output squares it or
+# multiplies it by another input, a tiny q_r with a large q_d overflows
+RATIO = (" Where |q_d|/|q_r| is large (t beyond about 1e100 in double, 1e12 in float), "
+         "products with t may overflow to Inf or NaN.")
+
+
 def sigma(name):
     return vector(name, 8)
 
@@ -42,7 +48,8 @@ FUNCTIONS = (
     Function("dq_act", MODULE, dq.act, (sigma("Q"), vector("p", 3)), (vector("v", 3),),
              degree=3, note="v = R p + t, as se3_act(dq_to_se3(Q), p).", bad_input=ANY),
     Function("dq_act_line", MODULE, dq.act_line, (sigma("Q"), line("L")), (line("Ln"),),
-             degree=3, note="As line_transform(dq_to_se3(Q), L).", bad_input=ANY),
+             degree=3, note="As line_transform(dq_to_se3(Q), L).", bad_input=ANY + RATIO,
+             divides=True),
     Function("dq_exp", MODULE, dq.exp, (vector("xi", 6),), (sigma("Q"),), degree=3,
              note="dq_to_se3(dq_exp(xi)) = se3_exp(xi); |w| > 2 pi gives w < 0 in q_r.",
              bad_input="Any twist is valid. The error grows like |w| times the unit "
@@ -57,7 +64,7 @@ FUNCTIONS = (
              note="A (A* B)^s: s = 0 gives A, s = 1 gives B or -B, along the screw motion "
                   "between them, as se3_interp; any real s extrapolates.",
              bad_input="A and B need not be unit: the path is that of A*B/|A*B| from A, "
-                       "the result has the scale of A."),
+                       "the result has the scale of A." + RATIO, divides=True),
     Function("screw_to_dq", MODULE, dq.from_screw, MOTION_IN, (sigma("Q"),), degree=3,
              note="As se3_to_dq(screw_to_se3(s, c, phi, t)) up to sign; c is any point of "
                   "the axis.",
@@ -67,5 +74,5 @@ FUNCTIONS = (
                   "closest to the origin; at phi = pi, (s, t) or (-s, -t).",
              codes=NO_ROTATION,
              bad_input=ANY.replace("gives t = 0 and quat_to_rot's R (the identity for q_r = 0)",
-                                   "gives the identity, status 2")),
+                                   "gives the identity, status 2") + RATIO, divides=True),
 )

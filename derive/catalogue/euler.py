@@ -3,10 +3,11 @@ generated/c/rbm_euler.[ch]: euler_SEQ_to_rot, euler_SEQ_to_quat, rot_to_euler_SE
 import inspect
 
 from ..geometry import euler
-from .spec import Function, returned, rotation, vector
+from .spec import Function, matrix, returned, rotation, vector
 
 MODULE = "euler"
-TITLE = "Euler angles, the 12 intrinsic sequences: to and from rotation matrices"
+TITLE = ("Euler angles, the 12 intrinsic sequences: to and from rotation matrices, and the "
+         "angle rates of the body angular velocity")
 
 
 def _for(sequence: str, math):
@@ -45,6 +46,15 @@ def _functions(seq: str):
                  bad_input="R need not be orthogonal: the angles are atan2 of pairs of "
                            "entries; any matrix gives finite angles, of no meaning if it is "
                            "far from SO(3)."),
+        Function(f"euler_{seq}_rates", MODULE, _for(seq, euler.rates), (vector("a", 3),),
+                 (matrix("E", 3),), note="w = E a_dot, w in the moving frame (R^T R_dot = [w]x).",
+                 bad_input="Any angles are valid."),
+        Function(f"euler_{seq}_rates_inv", MODULE, _for(seq, euler.rates_inv), (vector("a", 3),),
+                 (matrix("Ei", 3), returned("status", "int")),
+                 note=f"a_dot = Ei w, w in the moving frame; det E = {'-sin a1' if proper else 'cos a1 or -cos a1'}.",
+                 codes=((1, "gimbal lock, |det E| at most u, the unit roundoff: Ei is det E "
+                            "times the inverse (the adjugate), finite"),),
+                 bad_input="Any angles are valid."),
     )
 
 

@@ -99,8 +99,9 @@ def act(Q, p, precision: Precision) -> Block:
 
 
 def act_line(Q, L, precision: Precision) -> Block:
-    """The line L = (s, s0) moved by σ: σ (s + ε s0) σ* = R s + ε (R s0 + t × R s),
-    line_transform's dual orthogonal matrix (001 eq. 1.36–1.38)."""
+    """The line L = (s, s0) moved by σ, σ (s + ε s0) σ* (001 eq. 1.36–1.38).
+
+    R s + ε (R s0 + t × R s): line_transform's dual orthogonal matrix."""
     return _motion(Q, precision, lambda R, t: lines.transform(se3.homogeneous(R, t), L))
 
 
@@ -195,8 +196,9 @@ def from_screw(s, c, phi, t) -> Block:
 
 
 def to_screw(Q, precision: Precision) -> Block:
-    """(s, c, φ, t, status) of σ, as se3_to_screw(to_se3(σ)) (Chasles, 001 §1.5):
-    its formulas, with (ω, k) from q_r (quat.log_with_cot) and d = t."""
+    """The screw motion (s, c, φ, t) of σ, as se3_to_screw(T(σ)) (001 §1.5).
+
+    Its formulas, with (ω, k) from q_r (quat.log_with_cot) and d = t."""
     t = se3.named("tr")
     return screw.from_log(quat.log_with_cot(parts(Q)[0], precision), t, precision).after(
         _translation_lets(Q, t, precision))

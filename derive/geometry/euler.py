@@ -62,19 +62,21 @@ def half_angle(t, n: int, precision: Precision) -> Choose:
         lets=[Let(h, t / 2)]))
 
 
-def _cos_sin(angles, precision: Precision, half: bool = False):
+def _cos_sin(angles, precision: Precision, half: bool = False, numbers=(0, 1, 2)):
     """Symbols c_n, s_n and the lets c_n = cos(t_n), s_n = sin(t_n) of the
-    angles t_n, or of their halves.  Where polynomials are cheaper than libm
-    (C), from the half angles: sin t = 2 sin h cos h, cos t = (cos h − sin h)
-    (cos h + sin h), both with an absolute error of a few ulp."""
+    angles t_n (n in `numbers`, the others unused), or of their halves.
+    Where polynomials are cheaper than libm (C), from the half angles:
+    sin t = 2 sin h cos h, cos t = (cos h − sin h) (cos h + sin h), both with
+    an absolute error of a few ulp."""
     cs, sn = sp.symbols("c0:3", real=True), sp.symbols("s0:3", real=True)
+    angles = {n: t for n, t in enumerate(angles) if n in numbers}
     if not precision.polynomial_trig:
-        ts = [t / 2 for t in angles] if half else list(angles)
-        return cs, sn, ([Let(cs[n], sp.cos(t)) for n, t in enumerate(ts)]
-                        + [Let(sn[n], sp.sin(t)) for n, t in enumerate(ts)])
-    chosen = [half_angle(t, n, precision) for n, t in enumerate(angles)]
-    lets = list(chosen)
-    for n, (sh, ch) in enumerate(c.symbols for c in chosen):
+        ts = {n: t / 2 if half else t for n, t in angles.items()}
+        return cs, sn, ([Let(cs[n], sp.cos(t)) for n, t in ts.items()]
+                        + [Let(sn[n], sp.sin(t)) for n, t in ts.items()])
+    chosen = {n: half_angle(t, n, precision) for n, t in angles.items()}
+    lets = list(chosen.values())
+    for n, (sh, ch) in ((n, c.symbols) for n, c in chosen.items()):
         lets += [Let(cs[n], ch), Let(sn[n], sh)] if half else \
             [Let(cs[n], (ch - sh) * (ch + sh)), Let(sn[n], 2 * sh * ch)]
     return cs, sn, lets
@@ -87,6 +89,44 @@ def to_rot(seq: str, a, precision: Precision) -> Block:
     cs, sn, lets = _cos_sin(a, precision)
     M = [rotation(ax, cs[n], sn[n]) for n, ax in enumerate(axes(seq))]
     return leaf(flat(sp.expand(M[0] * M[1] * M[2])), lets=lets)
+
+
+def _rates_parts(seq: str, cs, sn) -> tuple[sp.Matrix, sp.Matrix]:
+    """(M, C): E(a) = Cᵀ M with C = E_k(a2) and M = [E_j(a1)ᵀ e_i, e_j, e_k]
+    (C e_k = e_k), from the symbols of cos and sin of a1, a2."""
+    i, j, k = axes(seq)
+    return (sp.Matrix.hstack(rotation(j, cs[1], sn[1]).T * E[:, i], E[:, j], E[:, k]),
+            rotation(k, cs[2], sn[2]))
+
+
+def rates(seq: str, a, precision: Precision) -> Block:
+    """E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = E_i(a0) E_j(a1) E_k(a2): Rᵀ ∂R/∂a0 = [E_kᵀ E_jᵀ e_i]×,
+    Rᵀ ∂R/∂a1 = [E_kᵀ e_j]×, Rᵀ ∂R/∂a2 = [e_k]× (hat equivariance): the
+    columns of E (verified).  a0 is not read."""
+    cs, sn, lets = _cos_sin(a, precision, numbers=(1, 2))
+    M, C = _rates_parts(seq, cs, sn)
+    return leaf(flat(sp.expand(C.T * M)), lets=lets)
+
+
+def rates_inv(seq: str, a, precision: Precision) -> Block:
+    """E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) E_k(a2)/det M for E = E_k(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) E_k(a2), det E times the inverse, finite."""
+    cs, sn, lets = _cos_sin(a, precision, numbers=(1, 2))
+    M, C = _rates_parts(seq, cs, sn)
+    d, dp = sp.symbols("det_E det_E_pos", real=True)
+    adjugate = sp.expand(M.adjugate() * C)
+    return select(
+        (sp.Abs(d) > precision.unit_roundoff,
+         leaf(flat(adjugate / dp) + (0,), lets=[Let(dp, d, safe=sp.Integer(1))]),
+         "E invertible"),
+        (sp.true, leaf(flat(adjugate) + (1,)), "gimbal lock: det E times the inverse, status 1"),
+        lets=lets + [Let(d, sp.expand(M.det()))])
 
 
 def to_quat(seq: str, a, precision: Precision) -> Block:

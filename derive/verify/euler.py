@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..geometry import euler
+from ..geometry import euler, so3
 from ..geometry.series import CASADI, PRECISIONS, TARGETS
 from . import h, identity, max_error, resolve, taken, unreached
 from .quat import rot as quat_rot
@@ -155,6 +155,44 @@ def _half_angle_error():
     return worst
 
 
+def _rates_error():
+    """euler_SEQ_rates: Rᵀ ∂R/∂a_n = [column n of E(a)]× for R = E_i(a0)
+    E_j(a1) E_k(a2) of eq. 1.49, so Rᵀ Ṙ = [E ȧ]×, every sequence;
+    euler_SEQ_rates_inv: E⁻¹ E = I off the lock, and at it status 1 with
+    adj(E) E = det E I; det E = ±cos a1 (three axes: + for xyz, yzx, zxy) or
+    −sin a1 (the first repeated).  At rational angles, to 50 digits, with
+    ∂E_n(t)/∂t = [e_n]× E_n(t) (exp_solves_ode)."""
+    import mpmath
+    worst = 0
+    points = [(sp.Rational(3, 10), sp.Rational(-7, 5), sp.Rational(11, 4)),
+              (sp.Rational(-5, 2), sp.Rational(1, 9), sp.Rational(-1, 3))]
+    for seq in euler.SEQUENCES:
+        i, j, k = euler.axes(seq)
+        rates, inverse = euler.rates(seq, A, CASADI), euler.rates_inv(seq, A, CASADI)
+        sign = -1 if seq[0] == seq[2] else (1 if seq in ("xyz", "yzx", "zxy") else -1)
+        for a in points:
+            env = dict(zip(A, a))
+            E = sp.Matrix(3, 3, list(rates.evaluate(env)))
+            with mpmath.workdps(60):
+                F = [mpmath.matrix(eq_1_49(ax, mpmath.mpf(t.p) / t.q).tolist())
+                     for ax, t in zip((i, j, k), a)]
+                W = [mpmath.matrix(so3.hat(I3[:, ax]).tolist()) for ax in (i, j, k)]
+                R = F[0] * F[1] * F[2]
+                dR = [W[0] * R, F[0] * W[1] * F[1] * F[2], R * W[2]]
+                velocity = [[sp.Float(e, 50) for e in R.T * d] for d in dR]
+            regular, labels = taken(inverse, env)
+            if labels != ("E invertible",):
+                raise AssertionError(f"{seq}: {labels} off the lock")
+            lock = resolve(inverse, env, lambda label: "lock" in label)
+            det = (sp.sin(a[1]) if seq[0] == seq[2] else sp.cos(a[1])) * sign
+            pairs = [(velocity[n], list(so3.hat(E[:, n]))) for n in range(3)]
+            pairs += [(list(sp.Matrix(3, 3, regular[:9]) * E), list(sp.eye(3))),
+                      (list(sp.Matrix(3, 3, list(lock[:9])) * E), list(det * sp.eye(3))),
+                      ([E.det()], [det])]
+            worst = max(worst, max_error(pairs))
+    return worst
+
+
 IDENTITIES = (
     identity("elementary_rotations_eq_1_49", "E_x, E_y, E_z = X, Y, Z of eq. 1.49 = exp(t [e]×)",
              "001 eq. 1.49", "exact", _elementary_residual),
@@ -171,4 +209,7 @@ IDENTITIES = (
              _inverts_error, tol=4),
     identity("rot_to_euler_at_gimbal_lock", "at lock: status 1, a2 = 0, to_rot(result) = R, "
              "12 sequences, within 4u", "001 eq. 1.50", "numeric", _lock_error, tol=4),
+    identity("euler_rates_are_the_body_velocity", "Rᵀ ∂R/∂a_n = [E e_n]×, E⁻¹ E = I, "
+             "adj(E) E = det E I at the lock, det E = ±cos a1 or −sin a1",
+             "001 eq. 1.49-1.50, 000 eq. 3", "numeric", _rates_error),
 )

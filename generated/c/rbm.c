@@ -4374,6 +4374,240 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xyz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xyz_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c1*c2;
+    E[1] = s2;
+    E[2] = 0.0;
+    E[3] = -c1*s2;
+    E[4] = c2;
+    E[5] = 0.0;
+    E[6] = s1;
+    E[7] = 0.0;
+    E[8] = 1.0;
+}
+#endif
+
+/* rbm_euler_xyz_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xyz_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c1*c2;
+    E[1] = s2;
+    E[2] = 0.0F;
+    E[3] = -c1*s2;
+    E[4] = c2;
+    E[5] = 0.0F;
+    E[6] = s1;
+    E[7] = 0.0F;
+    E[8] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xyz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xyz_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    if (fabs(c1) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/c1;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0;
+        Ei[3] = s2;
+        Ei[4] = c2;
+        Ei[5] = 0.0;
+        Ei[6] = -s1*t3;
+        Ei[7] = s1*t4;
+        Ei[8] = 1.0;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = c2;
+        Ei[1] = -s2;
+        Ei[2] = 0.0;
+        Ei[3] = c1*s2;
+        Ei[4] = c1*c2;
+        Ei[5] = 0.0;
+        Ei[6] = -c2*s1;
+        Ei[7] = s1*s2;
+        Ei[8] = c1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_xyz_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    if (fabsf(c1) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/c1;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0F;
+        Ei[3] = s2;
+        Ei[4] = c2;
+        Ei[5] = 0.0F;
+        Ei[6] = -s1*t3;
+        Ei[7] = s1*t4;
+        Ei[8] = 1.0F;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = c2;
+        Ei[1] = -s2;
+        Ei[2] = 0.0F;
+        Ei[3] = c1*s2;
+        Ei[4] = c1*c2;
+        Ei[5] = 0.0F;
+        Ei[6] = -c2*s1;
+        Ei[7] = s1*s2;
+        Ei[8] = c1;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xzy_to_rot(const double a[3], double R[9])
 {
@@ -4692,6 +4926,242 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3])
         a[1] = atan2f((t1 + 0.0F), t2) + ((t1 + t2) - (t1 + t2));
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xzy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xzy_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c1*c2;
+    E[1] = -s2;
+    E[2] = 0.0;
+    E[3] = -s1;
+    E[4] = 0.0;
+    E[5] = 1.0;
+    E[6] = c1*s2;
+    E[7] = c2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_xzy_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xzy_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c1*c2;
+    E[1] = -s2;
+    E[2] = 0.0F;
+    E[3] = -s1;
+    E[4] = 0.0F;
+    E[5] = 1.0F;
+    E[6] = c1*s2;
+    E[7] = c2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xzy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xzy_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -c1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0;
+        Ei[2] = -t4;
+        Ei[3] = c1*t4;
+        Ei[4] = 0.0;
+        Ei[5] = -c1*t3;
+        Ei[6] = -s1*t3;
+        Ei[7] = -c1*t2;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -c2;
+        Ei[1] = 0.0;
+        Ei[2] = -s2;
+        Ei[3] = c1*s2;
+        Ei[4] = 0.0;
+        Ei[5] = -c1*c2;
+        Ei[6] = -c2*s1;
+        Ei[7] = -c1;
+        Ei[8] = -s1*s2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_xzy_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -c1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0F;
+        Ei[2] = -t4;
+        Ei[3] = c1*t4;
+        Ei[4] = 0.0F;
+        Ei[5] = -c1*t3;
+        Ei[6] = -s1*t3;
+        Ei[7] = -c1*t2;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -c2;
+        Ei[1] = 0.0F;
+        Ei[2] = -s2;
+        Ei[3] = c1*s2;
+        Ei[4] = 0.0F;
+        Ei[5] = -c1*c2;
+        Ei[6] = -c2*s1;
+        Ei[7] = -c1;
+        Ei[8] = -s1*s2;
+        return 1;
     }
 }
 
@@ -5020,6 +5490,242 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yxz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yxz_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c1*s2;
+    E[1] = c2;
+    E[2] = 0.0;
+    E[3] = c1*c2;
+    E[4] = -s2;
+    E[5] = 0.0;
+    E[6] = -s1;
+    E[7] = 0.0;
+    E[8] = 1.0;
+}
+#endif
+
+/* rbm_euler_yxz_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yxz_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c1*s2;
+    E[1] = c2;
+    E[2] = 0.0F;
+    E[3] = c1*c2;
+    E[4] = -s2;
+    E[5] = 0.0F;
+    E[6] = -s1;
+    E[7] = 0.0F;
+    E[8] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yxz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yxz_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -c1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0;
+        Ei[3] = -c1*t4;
+        Ei[4] = c1*t3;
+        Ei[5] = 0.0;
+        Ei[6] = -s1*t3;
+        Ei[7] = -s1*t4;
+        Ei[8] = -c1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = -c2;
+        Ei[2] = 0.0;
+        Ei[3] = -c1*c2;
+        Ei[4] = c1*s2;
+        Ei[5] = 0.0;
+        Ei[6] = -s1*s2;
+        Ei[7] = -c2*s1;
+        Ei[8] = -c1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_yxz_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -c1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0F;
+        Ei[3] = -c1*t4;
+        Ei[4] = c1*t3;
+        Ei[5] = 0.0F;
+        Ei[6] = -s1*t3;
+        Ei[7] = -s1*t4;
+        Ei[8] = -c1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = -c2;
+        Ei[2] = 0.0F;
+        Ei[3] = -c1*c2;
+        Ei[4] = c1*s2;
+        Ei[5] = 0.0F;
+        Ei[6] = -s1*s2;
+        Ei[7] = -c2*s1;
+        Ei[8] = -c1;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzx_to_rot(const double a[3], double R[9])
 {
@@ -5340,6 +6046,240 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yzx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yzx_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = s1;
+    E[1] = 0.0;
+    E[2] = 1.0;
+    E[3] = c1*c2;
+    E[4] = s2;
+    E[5] = 0.0;
+    E[6] = -c1*s2;
+    E[7] = c2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_yzx_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yzx_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = s1;
+    E[1] = 0.0F;
+    E[2] = 1.0F;
+    E[3] = c1*c2;
+    E[4] = s2;
+    E[5] = 0.0F;
+    E[6] = -c1*s2;
+    E[7] = c2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yzx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yzx_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    if (fabs(c1) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/c1;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = 0.0;
+        Ei[1] = t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0;
+        Ei[4] = s2;
+        Ei[5] = c2;
+        Ei[6] = 1.0;
+        Ei[7] = -s1*t3;
+        Ei[8] = s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0;
+        Ei[1] = c2;
+        Ei[2] = -s2;
+        Ei[3] = 0.0;
+        Ei[4] = c1*s2;
+        Ei[5] = c1*c2;
+        Ei[6] = c1;
+        Ei[7] = -c2*s1;
+        Ei[8] = s1*s2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_yzx_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    if (fabsf(c1) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/c1;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = 0.0F;
+        Ei[1] = t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0F;
+        Ei[4] = s2;
+        Ei[5] = c2;
+        Ei[6] = 1.0F;
+        Ei[7] = -s1*t3;
+        Ei[8] = s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0F;
+        Ei[1] = c2;
+        Ei[2] = -s2;
+        Ei[3] = 0.0F;
+        Ei[4] = c1*s2;
+        Ei[5] = c1*c2;
+        Ei[6] = c1;
+        Ei[7] = -c2*s1;
+        Ei[8] = s1*s2;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zxy_to_rot(const double a[3], double R[9])
 {
@@ -5656,6 +6596,240 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3])
         a[1] = atan2f((R_7 + 0.0F), t0) + ((R_7 + t0) - (R_7 + t0));
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zxy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zxy_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = -c1*s2;
+    E[1] = c2;
+    E[2] = 0.0;
+    E[3] = s1;
+    E[4] = 0.0;
+    E[5] = 1.0;
+    E[6] = c1*c2;
+    E[7] = s2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_zxy_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zxy_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = -c1*s2;
+    E[1] = c2;
+    E[2] = 0.0F;
+    E[3] = s1;
+    E[4] = 0.0F;
+    E[5] = 1.0F;
+    E[6] = c1*c2;
+    E[7] = s2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zxy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zxy_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    if (fabs(c1) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/c1;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0;
+        Ei[2] = t4;
+        Ei[3] = c2;
+        Ei[4] = 0.0;
+        Ei[5] = s2;
+        Ei[6] = s1*t3;
+        Ei[7] = 1.0;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = 0.0;
+        Ei[2] = c2;
+        Ei[3] = c1*c2;
+        Ei[4] = 0.0;
+        Ei[5] = c1*s2;
+        Ei[6] = s1*s2;
+        Ei[7] = c1;
+        Ei[8] = -c2*s1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_zxy_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    if (fabsf(c1) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/c1;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0F;
+        Ei[2] = t4;
+        Ei[3] = c2;
+        Ei[4] = 0.0F;
+        Ei[5] = s2;
+        Ei[6] = s1*t3;
+        Ei[7] = 1.0F;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = 0.0F;
+        Ei[2] = c2;
+        Ei[3] = c1*c2;
+        Ei[4] = 0.0F;
+        Ei[5] = c1*s2;
+        Ei[6] = s1*s2;
+        Ei[7] = c1;
+        Ei[8] = -c2*s1;
+        return 1;
     }
 }
 
@@ -5984,6 +7158,242 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zyx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zyx_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = -s1;
+    E[1] = 0.0;
+    E[2] = 1.0;
+    E[3] = c1*s2;
+    E[4] = c2;
+    E[5] = 0.0;
+    E[6] = c1*c2;
+    E[7] = -s2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_zyx_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zyx_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = -s1;
+    E[1] = 0.0F;
+    E[2] = 1.0F;
+    E[3] = c1*s2;
+    E[4] = c2;
+    E[5] = 0.0F;
+    E[6] = c1*c2;
+    E[7] = -s2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zyx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zyx_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -c1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = 0.0;
+        Ei[1] = -t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0;
+        Ei[4] = -c1*t4;
+        Ei[5] = c1*t3;
+        Ei[6] = -c1*t2;
+        Ei[7] = -s1*t3;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0;
+        Ei[1] = -s2;
+        Ei[2] = -c2;
+        Ei[3] = 0.0;
+        Ei[4] = -c1*c2;
+        Ei[5] = c1*s2;
+        Ei[6] = -c1;
+        Ei[7] = -s1*s2;
+        Ei[8] = -c2*s1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_zyx_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -c1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = 0.0F;
+        Ei[1] = -t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0F;
+        Ei[4] = -c1*t4;
+        Ei[5] = c1*t3;
+        Ei[6] = -c1*t2;
+        Ei[7] = -s1*t3;
+        Ei[8] = -s1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0F;
+        Ei[1] = -s2;
+        Ei[2] = -c2;
+        Ei[3] = 0.0F;
+        Ei[4] = -c1*c2;
+        Ei[5] = c1*s2;
+        Ei[6] = -c1;
+        Ei[7] = -s1*s2;
+        Ei[8] = -c2*s1;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_xyx_to_rot(const double a[3], double R[9])
 {
@@ -6300,6 +7710,242 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3])
         a[1] = atan2f((t1 + 0.0F), R_0) + ((R_0 + t1) - (R_0 + t1));
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xyx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xyx_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c1;
+    E[1] = 0.0;
+    E[2] = 1.0;
+    E[3] = s1*s2;
+    E[4] = c2;
+    E[5] = 0.0;
+    E[6] = c2*s1;
+    E[7] = -s2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_xyx_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xyx_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c1;
+    E[1] = 0.0F;
+    E[2] = 1.0F;
+    E[3] = s1*s2;
+    E[4] = c2;
+    E[5] = 0.0F;
+    E[6] = c2*s1;
+    E[7] = -s2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xyx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xyx_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = 0.0;
+        Ei[1] = -t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0;
+        Ei[4] = -s1*t4;
+        Ei[5] = s1*t3;
+        Ei[6] = -s1*t2;
+        Ei[7] = c1*t3;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0;
+        Ei[1] = -s2;
+        Ei[2] = -c2;
+        Ei[3] = 0.0;
+        Ei[4] = -c2*s1;
+        Ei[5] = s1*s2;
+        Ei[6] = -s1;
+        Ei[7] = c1*s2;
+        Ei[8] = c1*c2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_xyx_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = 0.0F;
+        Ei[1] = -t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0F;
+        Ei[4] = -s1*t4;
+        Ei[5] = s1*t3;
+        Ei[6] = -s1*t2;
+        Ei[7] = c1*t3;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0F;
+        Ei[1] = -s2;
+        Ei[2] = -c2;
+        Ei[3] = 0.0F;
+        Ei[4] = -c2*s1;
+        Ei[5] = s1*s2;
+        Ei[6] = -s1;
+        Ei[7] = c1*s2;
+        Ei[8] = c1*c2;
+        return 1;
     }
 }
 
@@ -6626,6 +8272,242 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xzx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xzx_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c1;
+    E[1] = 0.0;
+    E[2] = 1.0;
+    E[3] = -c2*s1;
+    E[4] = s2;
+    E[5] = 0.0;
+    E[6] = s1*s2;
+    E[7] = c2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_xzx_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_xzx_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c1;
+    E[1] = 0.0F;
+    E[2] = 1.0F;
+    E[3] = -c2*s1;
+    E[4] = s2;
+    E[5] = 0.0F;
+    E[6] = s1*s2;
+    E[7] = c2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_xzx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xzx_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = 0.0;
+        Ei[1] = t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0;
+        Ei[4] = -s1*t4;
+        Ei[5] = -s1*t3;
+        Ei[6] = -s1*t2;
+        Ei[7] = -c1*t3;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0;
+        Ei[1] = c2;
+        Ei[2] = -s2;
+        Ei[3] = 0.0;
+        Ei[4] = -s1*s2;
+        Ei[5] = -c2*s1;
+        Ei[6] = -s1;
+        Ei[7] = -c1*c2;
+        Ei[8] = c1*s2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_xzx_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = 0.0F;
+        Ei[1] = t3;
+        Ei[2] = -t4;
+        Ei[3] = 0.0F;
+        Ei[4] = -s1*t4;
+        Ei[5] = -s1*t3;
+        Ei[6] = -s1*t2;
+        Ei[7] = -c1*t3;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = 0.0F;
+        Ei[1] = c2;
+        Ei[2] = -s2;
+        Ei[3] = 0.0F;
+        Ei[4] = -s1*s2;
+        Ei[5] = -c2*s1;
+        Ei[6] = -s1;
+        Ei[7] = -c1*c2;
+        Ei[8] = c1*s2;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yxy_to_rot(const double a[3], double R[9])
 {
@@ -6948,6 +8830,242 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yxy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yxy_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = s1*s2;
+    E[1] = c2;
+    E[2] = 0.0;
+    E[3] = c1;
+    E[4] = 0.0;
+    E[5] = 1.0;
+    E[6] = -c2*s1;
+    E[7] = s2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_yxy_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yxy_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = s1*s2;
+    E[1] = c2;
+    E[2] = 0.0F;
+    E[3] = c1;
+    E[4] = 0.0F;
+    E[5] = 1.0F;
+    E[6] = -c2*s1;
+    E[7] = s2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yxy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yxy_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0;
+        Ei[2] = t4;
+        Ei[3] = -s1*t4;
+        Ei[4] = 0.0;
+        Ei[5] = -s1*t3;
+        Ei[6] = c1*t3;
+        Ei[7] = -s1*t2;
+        Ei[8] = -c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = 0.0;
+        Ei[2] = c2;
+        Ei[3] = -c2*s1;
+        Ei[4] = 0.0;
+        Ei[5] = -s1*s2;
+        Ei[6] = c1*s2;
+        Ei[7] = -s1;
+        Ei[8] = -c1*c2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_yxy_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0F;
+        Ei[2] = t4;
+        Ei[3] = -s1*t4;
+        Ei[4] = 0.0F;
+        Ei[5] = -s1*t3;
+        Ei[6] = c1*t3;
+        Ei[7] = -s1*t2;
+        Ei[8] = -c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = 0.0F;
+        Ei[2] = c2;
+        Ei[3] = -c2*s1;
+        Ei[4] = 0.0F;
+        Ei[5] = -s1*s2;
+        Ei[6] = c1*s2;
+        Ei[7] = -s1;
+        Ei[8] = -c1*c2;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_yzy_to_rot(const double a[3], double R[9])
 {
@@ -7264,6 +9382,242 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3])
         a[1] = atan2f((t1 + 0.0F), R_4) + ((R_4 + t1) - (R_4 + t1));
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yzy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yzy_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = c2*s1;
+    E[1] = -s2;
+    E[2] = 0.0;
+    E[3] = c1;
+    E[4] = 0.0;
+    E[5] = 1.0;
+    E[6] = s1*s2;
+    E[7] = c2;
+    E[8] = 0.0;
+}
+#endif
+
+/* rbm_euler_yzy_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_yzy_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = c2*s1;
+    E[1] = -s2;
+    E[2] = 0.0F;
+    E[3] = c1;
+    E[4] = 0.0F;
+    E[5] = 1.0F;
+    E[6] = s1*s2;
+    E[7] = c2;
+    E[8] = 0.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_yzy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yzy_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0;
+        Ei[2] = -t4;
+        Ei[3] = s1*t4;
+        Ei[4] = 0.0;
+        Ei[5] = -s1*t3;
+        Ei[6] = c1*t3;
+        Ei[7] = -s1*t2;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -c2;
+        Ei[1] = 0.0;
+        Ei[2] = -s2;
+        Ei[3] = s1*s2;
+        Ei[4] = 0.0;
+        Ei[5] = -c2*s1;
+        Ei[6] = c1*c2;
+        Ei[7] = -s1;
+        Ei[8] = c1*s2;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_yzy_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = -t3;
+        Ei[1] = 0.0F;
+        Ei[2] = -t4;
+        Ei[3] = s1*t4;
+        Ei[4] = 0.0F;
+        Ei[5] = -s1*t3;
+        Ei[6] = c1*t3;
+        Ei[7] = -s1*t2;
+        Ei[8] = c1*t4;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -c2;
+        Ei[1] = 0.0F;
+        Ei[2] = -s2;
+        Ei[3] = s1*s2;
+        Ei[4] = 0.0F;
+        Ei[5] = -c2*s1;
+        Ei[6] = c1*c2;
+        Ei[7] = -s1;
+        Ei[8] = c1*s2;
+        return 1;
     }
 }
 
@@ -7590,6 +9944,242 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zxz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zxz_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = s1*s2;
+    E[1] = c2;
+    E[2] = 0.0;
+    E[3] = c2*s1;
+    E[4] = -s2;
+    E[5] = 0.0;
+    E[6] = c1;
+    E[7] = 0.0;
+    E[8] = 1.0;
+}
+#endif
+
+/* rbm_euler_zxz_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zxz_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = s1*s2;
+    E[1] = c2;
+    E[2] = 0.0F;
+    E[3] = c2*s1;
+    E[4] = -s2;
+    E[5] = 0.0F;
+    E[6] = c1;
+    E[7] = 0.0F;
+    E[8] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zxz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zxz_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = s2*t2;
+        const double t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0;
+        Ei[3] = -s1*t4;
+        Ei[4] = s1*t3;
+        Ei[5] = 0.0;
+        Ei[6] = c1*t3;
+        Ei[7] = c1*t4;
+        Ei[8] = -s1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = -c2;
+        Ei[2] = 0.0;
+        Ei[3] = -c2*s1;
+        Ei[4] = s1*s2;
+        Ei[5] = 0.0;
+        Ei[6] = c1*s2;
+        Ei[7] = c1*c2;
+        Ei[8] = -s1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_zxz_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = s2*t2;
+        const float t4 = c2*t2;
+        Ei[0] = -t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0F;
+        Ei[3] = -s1*t4;
+        Ei[4] = s1*t3;
+        Ei[5] = 0.0F;
+        Ei[6] = c1*t3;
+        Ei[7] = c1*t4;
+        Ei[8] = -s1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = -s2;
+        Ei[1] = -c2;
+        Ei[2] = 0.0F;
+        Ei[3] = -c2*s1;
+        Ei[4] = s1*s2;
+        Ei[5] = 0.0F;
+        Ei[6] = c1*s2;
+        Ei[7] = c1*c2;
+        Ei[8] = -s1;
+        return 1;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
 /* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50). */
 void rbm_euler_zyz_to_rot(const double a[3], double R[9])
 {
@@ -7908,6 +10498,242 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3])
         a[1] = atan2f((t1 + 0.0F), R_8) + ((R_8 + t1) - (R_8 + t1));
         a[2] = atan2f((S_a2 + 0.0F), C_a2) + ((C_a2 + S_a2) - (C_a2 + S_a2));
         return 0;
+    }
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zyz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zyz_rates(const double a[3], double E[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    E[0] = -c2*s1;
+    E[1] = s2;
+    E[2] = 0.0;
+    E[3] = s1*s2;
+    E[4] = c2;
+    E[5] = 0.0;
+    E[6] = c1;
+    E[7] = 0.0;
+    E[8] = 1.0;
+}
+#endif
+
+/* rbm_euler_zyz_rates_f: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x). */
+void rbm_euler_zyz_rates_f(const float a[3], float E[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    E[0] = -c2*s1;
+    E[1] = s2;
+    E[2] = 0.0F;
+    E[3] = s1*s2;
+    E[4] = c2;
+    E[5] = 0.0F;
+    E[6] = c1;
+    E[7] = 0.0F;
+    E[8] = 1.0F;
+}
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_euler_zyz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zyz_rates_inv(const double a[3], double Ei[9])
+{
+    const double a_1 = a[1];
+    const double a_2 = a[2];
+    double s_half1, c_half1;
+    {
+        const double h1 = 0.5*a_1;
+        if ((h1*h1) < 2.56) {
+            /* |a1| < 3.2: polynomials, 9 terms */
+            const double t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(2.72848526429958e-15*t0 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half1 = t0*(t0*(t0*(t0*(t0*(t0*(t0*(t0*(4.777247974840643e-14 - 1.5152522067794733e-16*t0) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sin(h1);
+            c_half1 = cos(h1);
+        }
+    }
+    double s_half2, c_half2;
+    {
+        const double h2 = 0.5*a_2;
+        if ((h2*h2) < 2.56) {
+            /* |a2| < 3.2: polynomials, 9 terms */
+            const double t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(2.72848526429958e-15*t1 - 7.643728492315687e-13) + 1.605896959588758e-10) - 2.5052107495717588e-08) + 2.755731921819272e-06) - 0.00019841269841251312) + 0.00833333333333331) - 0.16666666666666666) + 1.0);
+            c_half2 = t1*(t1*(t1*(t1*(t1*(t1*(t1*(t1*(4.777247974840643e-14 - 1.5152522067794733e-16*t1) - 1.1470688027302198e-11) + 2.087675612055112e-09) - 2.7557319216306613e-07) + 2.4801587301549097e-05) - 0.0013888888888888794) + 0.041666666666666664) - 0.5) + 1.0;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sin(h2);
+            c_half2 = cos(h2);
+        }
+    }
+    const double c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const double s1 = 2.0*c_half1*s_half1;
+    const double c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const double s2 = 2.0*c_half2*s_half2;
+    const double det_E = -s1;
+    if (fabs(det_E) > 1.1102230246251565e-16) {
+        /* E invertible */
+        const double t2 = 1.0/det_E;
+        const double t3 = c2*t2;
+        const double t4 = s2*t2;
+        Ei[0] = t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0;
+        Ei[3] = -s1*t4;
+        Ei[4] = -s1*t3;
+        Ei[5] = 0.0;
+        Ei[6] = -c1*t3;
+        Ei[7] = c1*t4;
+        Ei[8] = -s1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = c2;
+        Ei[1] = -s2;
+        Ei[2] = 0.0;
+        Ei[3] = -s1*s2;
+        Ei[4] = -c2*s1;
+        Ei[5] = 0.0;
+        Ei[6] = -c1*c2;
+        Ei[7] = c1*s2;
+        Ei[8] = -s1;
+        return 1;
+    }
+}
+#endif
+
+/* rbm_euler_zyz_rates_inv_f: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity. */
+int rbm_euler_zyz_rates_inv_f(const float a[3], float Ei[9])
+{
+    const float a_1 = a[1];
+    const float a_2 = a[2];
+    float s_half1, c_half1;
+    {
+        const float h1 = 0.5F*a_1;
+        if ((h1*h1) < 2.56F) {
+            /* |a1| < 3.2: polynomials, 6 terms */
+            const float t0 = (h1*h1);
+            s_half1 = h1*(t0*(t0*(t0*(t0*(2.753489e-06F - 2.4044434e-08F*t0) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half1 = t0*(t0*(t0*(t0*(2.4772546e-05F - 2.625131e-07F*t0) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a1/2 */
+            s_half1 = sinf(h1);
+            c_half1 = cosf(h1);
+        }
+    }
+    float s_half2, c_half2;
+    {
+        const float h2 = 0.5F*a_2;
+        if ((h2*h2) < 2.56F) {
+            /* |a2| < 3.2: polynomials, 6 terms */
+            const float t1 = (h2*h2);
+            s_half2 = h2*(t1*(t1*(t1*(t1*(2.753489e-06F - 2.4044434e-08F*t1) - 0.00019841065F) + 0.008333333F) - 0.16666667F) + 1.0F);
+            c_half2 = t1*(t1*(t1*(t1*(2.4772546e-05F - 2.625131e-07F*t1) - 0.0013888624F) + 0.041666657F) - 0.5F) + 1.0F;
+        } else {
+            /* sin and cos of a2/2 */
+            s_half2 = sinf(h2);
+            c_half2 = cosf(h2);
+        }
+    }
+    const float c1 = (c_half1 - s_half1)*(c_half1 + s_half1);
+    const float s1 = 2.0F*c_half1*s_half1;
+    const float c2 = (c_half2 - s_half2)*(c_half2 + s_half2);
+    const float s2 = 2.0F*c_half2*s_half2;
+    const float det_E = -s1;
+    if (fabsf(det_E) > 5.9604645e-08F) {
+        /* E invertible */
+        const float t2 = 1.0F/det_E;
+        const float t3 = c2*t2;
+        const float t4 = s2*t2;
+        Ei[0] = t3;
+        Ei[1] = -t4;
+        Ei[2] = 0.0F;
+        Ei[3] = -s1*t4;
+        Ei[4] = -s1*t3;
+        Ei[5] = 0.0F;
+        Ei[6] = -c1*t3;
+        Ei[7] = c1*t4;
+        Ei[8] = -s1*t2;
+        return 0;
+    } else {
+        /* gimbal lock: det E times the inverse, status 1 */
+        Ei[0] = c2;
+        Ei[1] = -s2;
+        Ei[2] = 0.0F;
+        Ei[3] = -s1*s2;
+        Ei[4] = -c2*s1;
+        Ei[5] = 0.0F;
+        Ei[6] = -c1*c2;
+        Ei[7] = c1*s2;
+        Ei[8] = -s1;
+        return 1;
     }
 }
 
@@ -15270,7 +18096,7 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38). */
 void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
 {
     const double Q_0 = Q[0];
@@ -15330,7 +18156,7 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
 }
 #endif
 
-/* rbm_dq_act_line_f: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+/* rbm_dq_act_line_f: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38). */
 void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
 {
     const float Q_0 = Q[0];
@@ -16054,7 +18880,7 @@ void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, f
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+/* rbm_dq_to_screw: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5). */
 int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, double *t)
 {
     const double Q_0 = Q[0];
@@ -16171,7 +18997,7 @@ int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, do
 }
 #endif
 
-/* rbm_dq_to_screw_f: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+/* rbm_dq_to_screw_f: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5). */
 int rbm_dq_to_screw_f(const float Q[8], float s[3], float c[3], float *phi, float *t)
 {
     const float Q_0 = Q[0];

@@ -1461,6 +1461,87 @@ int rbm_rot_to_euler_xyz(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
 
+/* rbm_euler_xyz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = X(a0) Y(a1) Z(a2): R^T dR/da0 = [Z^T Y^T e_x]x,
+ * R^T dR/da1 = [Z^T e_y]x, R^T dR/da2 = [e_z]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_xyz_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_xyz_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_xyz_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_xyz_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_xyz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Z(a2)/det M for E = Z(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Z(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_xyz_rates_inv (double):
+ *   95 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_xyz_rates_inv_f (float):
+ *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_xyz_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -1587,6 +1668,87 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xzy(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
+
+/* rbm_euler_xzy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = X(a0) Z(a1) Y(a2): R^T dR/da0 = [Y^T Z^T e_x]x,
+ * R^T dR/da1 = [Y^T e_z]x, R^T dR/da2 = [e_y]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_xzy_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_xzy_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_xzy_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_xzy_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_xzy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Y(a2)/det M for E = Y(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Y(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_xzy_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_xzy_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_xzy_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_euler_yxz_to_rot: R = Y(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
@@ -1715,6 +1877,87 @@ int rbm_rot_to_euler_yxz(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
 
+/* rbm_euler_yxz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Y(a0) X(a1) Z(a2): R^T dR/da0 = [Z^T X^T e_y]x,
+ * R^T dR/da1 = [Z^T e_x]x, R^T dR/da2 = [e_z]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_yxz_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_yxz_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_yxz_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_yxz_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_yxz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Z(a2)/det M for E = Z(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Z(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_yxz_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_yxz_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_yxz_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -1841,6 +2084,87 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yzx(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
+
+/* rbm_euler_yzx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Y(a0) Z(a1) X(a2): R^T dR/da0 = [X^T Z^T e_y]x,
+ * R^T dR/da1 = [X^T e_z]x, R^T dR/da2 = [e_x]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_yzx_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_yzx_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_yzx_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_yzx_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_yzx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) X(a2)/det M for E = X(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) X(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_yzx_rates_inv (double):
+ *   95 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_yzx_rates_inv_f (float):
+ *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_yzx_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
@@ -1969,6 +2293,87 @@ int rbm_rot_to_euler_zxy(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
 
+/* rbm_euler_zxy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Z(a0) X(a1) Y(a2): R^T dR/da0 = [Y^T X^T e_z]x,
+ * R^T dR/da1 = [Y^T e_x]x, R^T dR/da2 = [e_y]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_zxy_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_zxy_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_zxy_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_zxy_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_zxy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Y(a2)/det M for E = Y(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Y(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_zxy_rates_inv (double):
+ *   95 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   61 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_zxy_rates_inv_f (float):
+ *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   47 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_zxy_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_zyx_to_rot: R = Z(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -2095,6 +2500,87 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zyx(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
+
+/* rbm_euler_zyx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Z(a0) Y(a1) X(a2): R^T dR/da0 = [X^T Y^T e_z]x,
+ * R^T dR/da1 = [X^T e_y]x, R^T dR/da2 = [e_x]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_zyx_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_zyx_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_zyx_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_zyx_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_zyx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) X(a2)/det M for E = X(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) X(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_zyx_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *
+ * rbm_euler_zyx_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_zyx_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
@@ -2223,6 +2709,85 @@ int rbm_rot_to_euler_xyx(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
 
+/* rbm_euler_xyx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = X(a0) Y(a1) X(a2): R^T dR/da0 = [X^T Y^T e_x]x,
+ * R^T dR/da1 = [X^T e_y]x, R^T dR/da2 = [e_x]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_xyx_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_xyx_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_xyx_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_xyx_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_xyx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) X(a2)/det M for E = X(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) X(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_xyx_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_xyx_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_xyx_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_xzx_to_rot: R = X(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -2349,6 +2914,85 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_xzx(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
+
+/* rbm_euler_xzx_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = X(a0) Z(a1) X(a2): R^T dR/da0 = [X^T Z^T e_x]x,
+ * R^T dR/da1 = [X^T e_z]x, R^T dR/da2 = [e_x]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_xzx_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_xzx_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_xzx_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_xzx_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_xzx_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) X(a2)/det M for E = X(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) X(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_xzx_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_xzx_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_xzx_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
@@ -2477,6 +3121,85 @@ int rbm_rot_to_euler_yxy(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
 
+/* rbm_euler_yxy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Y(a0) X(a1) Y(a2): R^T dR/da0 = [Y^T X^T e_y]x,
+ * R^T dR/da1 = [Y^T e_x]x, R^T dR/da2 = [e_y]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_yxy_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_yxy_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_yxy_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_yxy_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_yxy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Y(a2)/det M for E = Y(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Y(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_yxy_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_yxy_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_yxy_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -2603,6 +3326,85 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_yzy(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
+
+/* rbm_euler_yzy_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Y(a0) Z(a1) Y(a2): R^T dR/da0 = [Y^T Z^T e_y]x,
+ * R^T dR/da1 = [Y^T e_z]x, R^T dR/da2 = [e_y]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_yzy_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_yzy_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_yzy_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_yzy_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_yzy_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Y(a2)/det M for E = Y(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Y(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_yzy_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_yzy_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_yzy_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_euler_zxz_to_rot: R = Z(a0) X(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
@@ -2731,6 +3533,85 @@ int rbm_rot_to_euler_zxz(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
 
+/* rbm_euler_zxz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Z(a0) X(a1) Z(a2): R^T dR/da0 = [Z^T X^T e_z]x,
+ * R^T dR/da1 = [Z^T e_x]x, R^T dR/da2 = [e_z]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_zxz_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_zxz_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_zxz_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_zxz_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_zxz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Z(a2)/det M for E = Z(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Z(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_zxz_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_zxz_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_zxz_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9]);
+
 /* rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49-1.50).
  *
  * Their product in the order of the sequence.
@@ -2857,6 +3738,85 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
 int rbm_rot_to_euler_zyz(const double R[9], double a[3]);
 #endif
 int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
+
+/* rbm_euler_zyz_rates: E(a) with w = E(a) a_dot, w the body angular velocity (R^T R_dot = [w]x).
+ *
+ * For R = Z(a0) Y(a1) Z(a2): R^T dR/da0 = [Z^T Y^T e_z]x,
+ * R^T dR/da1 = [Z^T e_y]x, R^T dR/da2 = [e_z]x (hat equivariance): the
+ * columns of E (verified).  a0 is not read.
+ *
+ * w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+ *
+ * a: 3-vector
+ * E: 3x3 matrix, row-major E[3*i + j]
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input.
+ *
+ * rbm_euler_zyz_rates (double):
+ *   90 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms
+ *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
+ *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *
+ * rbm_euler_zyz_rates_f (float):
+ *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
+ *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
+ *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
+ *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
+ *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ */
+#ifndef RBM_FLOAT_ONLY
+void rbm_euler_zyz_rates(const double a[3], double E[9]);
+#endif
+void rbm_euler_zyz_rates_f(const float a[3], float E[9]);
+
+/* rbm_euler_zyz_rates_inv: E(a)^-1 with a_dot = E(a)^-1 w, w the body angular velocity.
+ *
+ * E^-1 = adj(M) Z(a2)/det M for E = Z(a2)^T M (rates), det E = det M =
+ * +/-cos a1 for three different axes and +/-sin a1 where the first is repeated
+ * (verified).  Gimbal lock, |det E| <= u (u the unit roundoff): status 1 and
+ * adj(M) Z(a2), det E times the inverse, finite.
+ *
+ * a_dot = Ei w, w in the moving frame; det E = -sin a1.
+ *
+ * a: 3-vector
+ * Ei: 3x3 matrix, row-major Ei[3*i + j]
+ * status: scalar, returned
+ *
+ * Bad input: Any angles are valid. Any finite input gives finite outputs. A
+ * NaN or +/-Inf in any entry it reads makes at least one output non-finite
+ * (a[0] is not read). Zero and subnormal entries are ordinary input. Returns 0
+ * for a regular result, 1 when gimbal lock, |det E| at most u, the unit
+ * roundoff: Ei is det E times the inverse (the adjugate), finite; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_euler_zyz_rates_inv (double):
+ *   98 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   94 operations after CSE: |a1| < 3.2: polynomials, 9 terms / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / E invertible
+ *   60 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   64 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / E invertible
+ *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *
+ * rbm_euler_zyz_rates_inv_f (float):
+ *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   66 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / E invertible
+ *   46 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ *   50 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / E invertible
+ *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
+ *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
+ *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_euler_zyz_rates_inv(const double a[3], double Ei[9]);
+#endif
+int rbm_euler_zyz_rates_inv_f(const float a[3], float Ei[9]);
 
 /* rbm_se3_compose: A B = [[R_A R_B, R_A t_B + t_A], [0, 1]]: first B, then A (001 eq. 1.19).
  *
@@ -4640,8 +5600,9 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3]);
 #endif
 void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
 
-/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s),
- * line_transform's dual orthogonal matrix (001 eq. 1.36-1.38).
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38).
+ *
+ * R s + e (R s0 + t x R s): line_transform's dual orthogonal matrix.
  *
  * As line_transform(dq_to_se3(Q), L).
  *
@@ -4652,10 +5613,12 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
  * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
  * below the smallest normal number (q_r = 0 included) gives t = 0 and
- * quat_to_rot's R (the identity for q_r = 0). Finite entries up to 1e101 in
- * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
- * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
- * output non-finite. Zero and subnormal entries are ordinary input.
+ * quat_to_rot's R (the identity for q_r = 0). Where |q_d|/|q_r| is large (t
+ * beyond about 1e100 in double, 1e12 in float), products with t may overflow
+ * to Inf or NaN. Finite input can give Inf or NaN where its own math divides
+ * by zero; the functions it calls give finite outputs for finite arguments
+ * within their bounds. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
@@ -4779,9 +5742,11 @@ void rbm_dq_log_f(const float Q[8], float xi[6]);
  * Q: 8-vector
  *
  * Bad input: A and B need not be unit: the path is that of A*B/|A*B| from A,
- * the result has the scale of A. Finite entries up to 1e50 in magnitude
- * (float: 1e5) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * the result has the scale of A. Where |q_d|/|q_r| is large (t beyond about
+ * 1e100 in double, 1e12 in float), products with t may overflow to Inf or NaN.
+ * Finite input can give Inf or NaN where its own math divides by zero; the
+ * functions it calls give finite outputs for finite arguments within their
+ * bounds. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_dq_sclerp (double):
@@ -4891,8 +5856,9 @@ void rbm_screw_to_dq(const double s[3], const double c[3], double phi, double t,
 #endif
 void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, float Q[8]);
 
-/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5):
- * its formulas, with (w, k) from q_r (quat.log_with_cot) and d = t.
+/* rbm_dq_to_screw: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5).
+ *
+ * Its formulas, with (w, k) from q_r (quat.log_with_cot) and d = t.
  *
  * As se3_to_screw(dq_to_se3(Q)): phi in [0, pi], c the axis' point closest to
  * the origin; at phi = pi, (s, t) or (-s, -t).
@@ -4907,9 +5873,11 @@ void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, f
  * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
  * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
  * below the smallest normal number (q_r = 0 included) gives the identity,
- * status 2. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
- * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
- * entry it reads makes at least one output non-finite. Zero and subnormal
+ * status 2. Where |q_d|/|q_r| is large (t beyond about 1e100 in double, 1e12
+ * in float), products with t may overflow to Inf or NaN. Finite input can give
+ * Inf or NaN where its own math divides by zero; the functions it calls give
+ * finite outputs for finite arguments within their bounds. A NaN or +/-Inf in
+ * any entry it reads makes at least one output non-finite. Zero and subnormal
  * entries are ordinary input. Returns 0 for a regular result, 1 when no
  * rotation (phi below 1.5e-154, float: 1.1e-19: phi^2 below the smallest
  * normal number), a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2

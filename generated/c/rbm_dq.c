@@ -711,7 +711,7 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38). */
 void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
 {
     const double Q_0 = Q[0];
@@ -771,7 +771,7 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
 }
 #endif
 
-/* rbm_dq_act_line_f: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s), */
+/* rbm_dq_act_line_f: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38). */
 void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
 {
     const float Q_0 = Q[0];
@@ -1495,7 +1495,7 @@ void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, f
 }
 
 #ifndef RBM_FLOAT_ONLY
-/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+/* rbm_dq_to_screw: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5). */
 int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, double *t)
 {
     const double Q_0 = Q[0];
@@ -1612,7 +1612,7 @@ int rbm_dq_to_screw(const double Q[8], double s[3], double c[3], double *phi, do
 }
 #endif
 
-/* rbm_dq_to_screw_f: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5): */
+/* rbm_dq_to_screw_f: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5). */
 int rbm_dq_to_screw_f(const float Q[8], float s[3], float c[3], float *phi, float *t)
 {
     const float Q_0 = Q[0];

@@ -239,8 +239,9 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3]);
 #endif
 void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
 
-/* rbm_dq_act_line: The line L = (s, s0) moved by sigma: sigma (s + e s0) sigma* = R s + e (R s0 + t x R s),
- * line_transform's dual orthogonal matrix (001 eq. 1.36-1.38).
+/* rbm_dq_act_line: The line L = (s, s0) moved by sigma, sigma (s + e s0) sigma* (001 eq. 1.36-1.38).
+ *
+ * R s + e (R s0 + t x R s): line_transform's dual orthogonal matrix.
  *
  * As line_transform(dq_to_se3(Q), L).
  *
@@ -251,10 +252,12 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
  * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
  * below the smallest normal number (q_r = 0 included) gives t = 0 and
- * quat_to_rot's R (the identity for q_r = 0). Finite entries up to 1e101 in
- * magnitude (float: 1e11) give finite outputs; beyond, products may overflow
- * to Inf or NaN. A NaN or +/-Inf in any entry it reads makes at least one
- * output non-finite. Zero and subnormal entries are ordinary input.
+ * quat_to_rot's R (the identity for q_r = 0). Where |q_d|/|q_r| is large (t
+ * beyond about 1e100 in double, 1e12 in float), products with t may overflow
+ * to Inf or NaN. Finite input can give Inf or NaN where its own math divides
+ * by zero; the functions it calls give finite outputs for finite arguments
+ * within their bounds. A NaN or +/-Inf in any entry it reads makes at least
+ * one output non-finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
@@ -378,9 +381,11 @@ void rbm_dq_log_f(const float Q[8], float xi[6]);
  * Q: 8-vector
  *
  * Bad input: A and B need not be unit: the path is that of A*B/|A*B| from A,
- * the result has the scale of A. Finite entries up to 1e50 in magnitude
- * (float: 1e5) give finite outputs; beyond, products may overflow to Inf or
- * NaN. A NaN or +/-Inf in any entry it reads makes at least one output non-
+ * the result has the scale of A. Where |q_d|/|q_r| is large (t beyond about
+ * 1e100 in double, 1e12 in float), products with t may overflow to Inf or NaN.
+ * Finite input can give Inf or NaN where its own math divides by zero; the
+ * functions it calls give finite outputs for finite arguments within their
+ * bounds. A NaN or +/-Inf in any entry it reads makes at least one output non-
  * finite. Zero and subnormal entries are ordinary input.
  *
  * rbm_dq_sclerp (double):
@@ -490,8 +495,9 @@ void rbm_screw_to_dq(const double s[3], const double c[3], double phi, double t,
 #endif
 void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, float Q[8]);
 
-/* rbm_dq_to_screw: (s, c, phi, t, status) of sigma, as se3_to_screw(to_se3(sigma)) (Chasles, 001 sec. 1.5):
- * its formulas, with (w, k) from q_r (quat.log_with_cot) and d = t.
+/* rbm_dq_to_screw: The screw motion (s, c, phi, t) of sigma, as se3_to_screw(T(sigma)) (001 sec. 1.5).
+ *
+ * Its formulas, with (w, k) from q_r (quat.log_with_cot) and d = t.
  *
  * As se3_to_screw(dq_to_se3(Q)): phi in [0, pi], c the axis' point closest to
  * the origin; at phi = pi, (s, t) or (-s, -t).
@@ -506,9 +512,11 @@ void rbm_screw_to_dq_f(const float s[3], const float c[3], float phi, float t, f
  * Bad input: Q need not be unit: it is read as the motion of Q/|Q| (R(q_r) and
  * t = 2 vec(q_d q_r*)/|q_r|^2, as quat_to_rot reads q_r); a q_r with |q_r|^2
  * below the smallest normal number (q_r = 0 included) gives the identity,
- * status 2. Finite entries up to 1e76 in magnitude (float: 1e8) give finite
- * outputs; beyond, products may overflow to Inf or NaN. A NaN or +/-Inf in any
- * entry it reads makes at least one output non-finite. Zero and subnormal
+ * status 2. Where |q_d|/|q_r| is large (t beyond about 1e100 in double, 1e12
+ * in float), products with t may overflow to Inf or NaN. Finite input can give
+ * Inf or NaN where its own math divides by zero; the functions it calls give
+ * finite outputs for finite arguments within their bounds. A NaN or +/-Inf in
+ * any entry it reads makes at least one output non-finite. Zero and subnormal
  * entries are ordinary input. Returns 0 for a regular result, 1 when no
  * rotation (phi below 1.5e-154, float: 1.1e-19: phi^2 below the smallest
  * normal number), a pure translation: s = d/|d|, c = 0, phi = 0, t = |d|, 2

@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw", "dq_mul", "dq_conj", "dq_conj_dual", "dq_conj_both", "se3_to_dq", "dq_to_se3", "dq_normalize", "dq_act", "dq_act_line", "dq_exp", "dq_log", "dq_sclerp", "screw_to_dq", "dq_to_screw"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xyz_rates", "euler_xyz_rates_inv", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_xzy_rates", "euler_xzy_rates_inv", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yxz_rates", "euler_yxz_rates_inv", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_yzx_rates", "euler_yzx_rates_inv", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zxy_rates", "euler_zxy_rates_inv", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_zyx_rates", "euler_zyx_rates_inv", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xyx_rates", "euler_xyx_rates_inv", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_xzx_rates", "euler_xzx_rates_inv", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yxy_rates", "euler_yxy_rates_inv", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_yzy_rates", "euler_yzy_rates_inv", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zxz_rates", "euler_zxz_rates_inv", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "euler_zyz_rates", "euler_zyz_rates_inv", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw", "dq_mul", "dq_conj", "dq_conj_dual", "dq_conj_both", "se3_to_dq", "dq_to_se3", "dq_normalize", "dq_act", "dq_act_line", "dq_exp", "dq_log", "dq_sclerp", "screw_to_dq", "dq_to_screw"]
 
 
 def _select(cases, otherwise):
@@ -2241,6 +2241,78 @@ def _rot_to_euler_xyz():
 rot_to_euler_xyz = _rot_to_euler_xyz()
 
 
+def _euler_xyz_rates():
+    """rbm_euler_xyz_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = X(a0) Y(a1) Z(a2): Rᵀ ∂R/∂a0 = [Zᵀ Yᵀ e_x]×,
+    Rᵀ ∂R/∂a1 = [Zᵀ e_y]×, Rᵀ ∂R/∂a2 = [e_z]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c1*c2, s2, 0, -c1*s2, c2, 0, s1, 0, 1]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xyz_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_xyz_rates = _euler_xyz_rates()
+
+
+def _euler_xyz_rates_inv():
+    """rbm_euler_xyz_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Z(a2)/det M for E = Z(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Z(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(c1) > 1.1102230246251565e-16), c1, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [t1, -t2, 0, c1*t2, c1*t1, 0, -s1*t1, s1*t2, c1*t0, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [c2, -s2, 0, c1*s2, c1*c2, 0, -c2*s1, s1*s2, c1, 1]
+    _out = _select([((ca.fabs(c1) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_xyz_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_xyz_rates_inv = _euler_xyz_rates_inv()
+
+
 def _euler_xzy_to_rot():
     """rbm_euler_xzy_to_rot: R = X(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -2362,6 +2434,79 @@ def _rot_to_euler_xzy():
 
 
 rot_to_euler_xzy = _rot_to_euler_xzy()
+
+
+def _euler_xzy_rates():
+    """rbm_euler_xzy_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = X(a0) Z(a1) Y(a2): Rᵀ ∂R/∂a0 = [Yᵀ Zᵀ e_x]×,
+    Rᵀ ∂R/∂a1 = [Yᵀ e_z]×, Rᵀ ∂R/∂a2 = [e_y]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c1*c2, -s2, 0, -s1, 0, 1, c1*s2, c2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xzy_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_xzy_rates = _euler_xzy_rates()
+
+
+def _euler_xzy_rates_inv():
+    """rbm_euler_xzy_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Y(a2)/det M for E = Y(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Y(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -c1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [-t1, 0, -t2, c1*t2, 0, -c1*t1, -s1*t1, -c1*t0, -s1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-c2, 0, -s2, c1*s2, 0, -c1*c2, -c2*s1, -c1, -s1*s2, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_xzy_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_xzy_rates_inv = _euler_xzy_rates_inv()
 
 
 def _euler_yxz_to_rot():
@@ -2488,6 +2633,79 @@ def _rot_to_euler_yxz():
 rot_to_euler_yxz = _rot_to_euler_yxz()
 
 
+def _euler_yxz_rates():
+    """rbm_euler_yxz_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Y(a0) X(a1) Z(a2): Rᵀ ∂R/∂a0 = [Zᵀ Xᵀ e_y]×,
+    Rᵀ ∂R/∂a1 = [Zᵀ e_x]×, Rᵀ ∂R/∂a2 = [e_z]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c1*s2, c2, 0, c1*c2, -s2, 0, -s1, 0, 1]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yxz_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_yxz_rates = _euler_yxz_rates()
+
+
+def _euler_yxz_rates_inv():
+    """rbm_euler_yxz_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Z(a2)/det M for E = Z(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Z(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -c1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [-t1, -t2, 0, -c1*t2, c1*t1, 0, -s1*t1, -s1*t2, -c1*t0, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-s2, -c2, 0, -c1*c2, c1*s2, 0, -s1*s2, -c2*s1, -c1, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_yxz_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_yxz_rates_inv = _euler_yxz_rates_inv()
+
+
 def _euler_yzx_to_rot():
     """rbm_euler_yzx_to_rot: R = Y(a0) Z(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -2611,6 +2829,78 @@ def _rot_to_euler_yzx():
 rot_to_euler_yzx = _rot_to_euler_yzx()
 
 
+def _euler_yzx_rates():
+    """rbm_euler_yzx_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Y(a0) Z(a1) X(a2): Rᵀ ∂R/∂a0 = [Xᵀ Zᵀ e_y]×,
+    Rᵀ ∂R/∂a1 = [Xᵀ e_z]×, Rᵀ ∂R/∂a2 = [e_x]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [s1, 0, 1, c1*c2, s2, 0, -c1*s2, c2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yzx_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_yzx_rates = _euler_yzx_rates()
+
+
+def _euler_yzx_rates_inv():
+    """rbm_euler_yzx_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) X(a2)/det M for E = X(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) X(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(c1) > 1.1102230246251565e-16), c1, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [0, t1, -t2, 0, c1*t2, c1*t1, c1*t0, -s1*t1, s1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [0, c2, -s2, 0, c1*s2, c1*c2, c1, -c2*s1, s1*s2, 1]
+    _out = _select([((ca.fabs(c1) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_yzx_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_yzx_rates_inv = _euler_yzx_rates_inv()
+
+
 def _euler_zxy_to_rot():
     """rbm_euler_zxy_to_rot: R = Z(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -2732,6 +3022,78 @@ def _rot_to_euler_zxy():
 
 
 rot_to_euler_zxy = _rot_to_euler_zxy()
+
+
+def _euler_zxy_rates():
+    """rbm_euler_zxy_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Z(a0) X(a1) Y(a2): Rᵀ ∂R/∂a0 = [Yᵀ Xᵀ e_z]×,
+    Rᵀ ∂R/∂a1 = [Yᵀ e_x]×, Rᵀ ∂R/∂a2 = [e_y]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [-c1*s2, c2, 0, s1, 0, 1, c1*c2, s2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zxy_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_zxy_rates = _euler_zxy_rates()
+
+
+def _euler_zxy_rates_inv():
+    """rbm_euler_zxy_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Y(a2)/det M for E = Y(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Y(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(c1) > 1.1102230246251565e-16), c1, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [-t1, 0, t2, c1*t2, 0, c1*t1, s1*t1, c1*t0, -s1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-s2, 0, c2, c1*c2, 0, c1*s2, s1*s2, c1, -c2*s1, 1]
+    _out = _select([((ca.fabs(c1) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_zxy_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_zxy_rates_inv = _euler_zxy_rates_inv()
 
 
 def _euler_zyx_to_rot():
@@ -2858,6 +3220,79 @@ def _rot_to_euler_zyx():
 rot_to_euler_zyx = _rot_to_euler_zyx()
 
 
+def _euler_zyx_rates():
+    """rbm_euler_zyx_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Z(a0) Y(a1) X(a2): Rᵀ ∂R/∂a0 = [Xᵀ Yᵀ e_z]×,
+    Rᵀ ∂R/∂a1 = [Xᵀ e_y]×, Rᵀ ∂R/∂a2 = [e_x]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [-s1, 0, 1, c1*s2, c2, 0, c1*c2, -s2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zyx_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_zyx_rates = _euler_zyx_rates()
+
+
+def _euler_zyx_rates_inv():
+    """rbm_euler_zyx_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) X(a2)/det M for E = X(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) X(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = cos a1 or -cos a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -c1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [0, -t1, -t2, 0, -c1*t2, c1*t1, -c1*t0, -s1*t1, -s1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [0, -s2, -c2, 0, -c1*c2, c1*s2, -c1, -s1*s2, -c2*s1, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_zyx_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_zyx_rates_inv = _euler_zyx_rates_inv()
+
+
 def _euler_xyx_to_rot():
     """rbm_euler_xyx_to_rot: R = X(a0) Y(a1) X(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -2979,6 +3414,79 @@ def _rot_to_euler_xyx():
 
 
 rot_to_euler_xyx = _rot_to_euler_xyx()
+
+
+def _euler_xyx_rates():
+    """rbm_euler_xyx_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = X(a0) Y(a1) X(a2): Rᵀ ∂R/∂a0 = [Xᵀ Yᵀ e_x]×,
+    Rᵀ ∂R/∂a1 = [Xᵀ e_y]×, Rᵀ ∂R/∂a2 = [e_x]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c1, 0, 1, s1*s2, c2, 0, c2*s1, -s2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xyx_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_xyx_rates = _euler_xyx_rates()
+
+
+def _euler_xyx_rates_inv():
+    """rbm_euler_xyx_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) X(a2)/det M for E = X(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) X(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [0, -t1, -t2, 0, -s1*t2, s1*t1, -s1*t0, c1*t1, c1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [0, -s2, -c2, 0, -c2*s1, s1*s2, -s1, c1*s2, c1*c2, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_xyx_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_xyx_rates_inv = _euler_xyx_rates_inv()
 
 
 def _euler_xzx_to_rot():
@@ -3104,6 +3612,79 @@ def _rot_to_euler_xzx():
 rot_to_euler_xzx = _rot_to_euler_xzx()
 
 
+def _euler_xzx_rates():
+    """rbm_euler_xzx_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = X(a0) Z(a1) X(a2): Rᵀ ∂R/∂a0 = [Xᵀ Zᵀ e_x]×,
+    Rᵀ ∂R/∂a1 = [Xᵀ e_z]×, Rᵀ ∂R/∂a2 = [e_x]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c1, 0, 1, -c2*s1, s2, 0, s1*s2, c2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_xzx_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_xzx_rates = _euler_xzx_rates()
+
+
+def _euler_xzx_rates_inv():
+    """rbm_euler_xzx_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) X(a2)/det M for E = X(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) X(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [0, t1, -t2, 0, -s1*t2, -s1*t1, -s1*t0, -c1*t1, c1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [0, c2, -s2, 0, -s1*s2, -c2*s1, -s1, -c1*c2, c1*s2, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_xzx_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_xzx_rates_inv = _euler_xzx_rates_inv()
+
+
 def _euler_yxy_to_rot():
     """rbm_euler_yxy_to_rot: R = Y(a0) X(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -3227,6 +3808,79 @@ def _rot_to_euler_yxy():
 rot_to_euler_yxy = _rot_to_euler_yxy()
 
 
+def _euler_yxy_rates():
+    """rbm_euler_yxy_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Y(a0) X(a1) Y(a2): Rᵀ ∂R/∂a0 = [Yᵀ Xᵀ e_y]×,
+    Rᵀ ∂R/∂a1 = [Yᵀ e_x]×, Rᵀ ∂R/∂a2 = [e_y]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [s1*s2, c2, 0, c1, 0, 1, -c2*s1, s2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yxy_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_yxy_rates = _euler_yxy_rates()
+
+
+def _euler_yxy_rates_inv():
+    """rbm_euler_yxy_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Y(a2)/det M for E = Y(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Y(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [-t1, 0, t2, -s1*t2, 0, -s1*t1, c1*t1, -s1*t0, -c1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-s2, 0, c2, -c2*s1, 0, -s1*s2, c1*s2, -s1, -c1*c2, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_yxy_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_yxy_rates_inv = _euler_yxy_rates_inv()
+
+
 def _euler_yzy_to_rot():
     """rbm_euler_yzy_to_rot: R = Y(a0) Z(a1) Y(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -3348,6 +4002,79 @@ def _rot_to_euler_yzy():
 
 
 rot_to_euler_yzy = _rot_to_euler_yzy()
+
+
+def _euler_yzy_rates():
+    """rbm_euler_yzy_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Y(a0) Z(a1) Y(a2): Rᵀ ∂R/∂a0 = [Yᵀ Zᵀ e_y]×,
+    Rᵀ ∂R/∂a1 = [Yᵀ e_z]×, Rᵀ ∂R/∂a2 = [e_y]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [c2*s1, -s2, 0, c1, 0, 1, s1*s2, c2, 0]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_yzy_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_yzy_rates = _euler_yzy_rates()
+
+
+def _euler_yzy_rates_inv():
+    """rbm_euler_yzy_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Y(a2)/det M for E = Y(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Y(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [-t1, 0, -t2, s1*t2, 0, -s1*t1, c1*t1, -s1*t0, c1*t2, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-c2, 0, -s2, s1*s2, 0, -c2*s1, c1*c2, -s1, c1*s2, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_yzy_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_yzy_rates_inv = _euler_yzy_rates_inv()
 
 
 def _euler_zxz_to_rot():
@@ -3474,6 +4201,79 @@ def _rot_to_euler_zxz():
 rot_to_euler_zxz = _rot_to_euler_zxz()
 
 
+def _euler_zxz_rates():
+    """rbm_euler_zxz_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Z(a0) X(a1) Z(a2): Rᵀ ∂R/∂a0 = [Zᵀ Xᵀ e_z]×,
+    Rᵀ ∂R/∂a1 = [Zᵀ e_x]×, Rᵀ ∂R/∂a2 = [e_z]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [s1*s2, c2, 0, c2*s1, -s2, 0, c1, 0, 1]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zxz_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_zxz_rates = _euler_zxz_rates()
+
+
+def _euler_zxz_rates_inv():
+    """rbm_euler_zxz_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Z(a2)/det M for E = Z(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Z(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = s2*t0
+    t2 = c2*t0
+    _branch1 = [-t1, -t2, 0, -s1*t2, s1*t1, 0, c1*t1, c1*t2, -s1*t0, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [-s2, -c2, 0, -c2*s1, s1*s2, 0, c1*s2, c1*c2, -s1, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_zxz_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_zxz_rates_inv = _euler_zxz_rates_inv()
+
+
 def _euler_zyz_to_rot():
     """rbm_euler_zyz_to_rot: R = Z(a0) Y(a1) Z(a2), the elementary rotations (001 eq. 1.49–1.50).
 
@@ -3595,6 +4395,79 @@ def _rot_to_euler_zyz():
 
 
 rot_to_euler_zyz = _rot_to_euler_zyz()
+
+
+def _euler_zyz_rates():
+    """rbm_euler_zyz_rates: E(a) with ω = E(a) ȧ, ω the body angular velocity (Rᵀ Ṙ = [ω]×).
+
+    For R = Z(a0) Y(a1) Z(a2): Rᵀ ∂R/∂a0 = [Zᵀ Yᵀ e_z]×,
+    Rᵀ ∂R/∂a1 = [Zᵀ e_y]×, Rᵀ ∂R/∂a2 = [e_z]× (hat equivariance): the
+    columns of E (verified).  a0 is not read.
+
+    w = E a_dot, w in the moving frame (R^T R_dot = [w]x).
+
+    a: 3-vector
+    E: 3x3 matrix, row-major E[3*i + j]
+
+    6 operations after CSE
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    _out = [-c2*s1, s2, 0, s1*s2, c2, 0, c1, 0, 1]
+    E = _matrix(_out[0:9], 3, 3)
+    return ca.Function("rbm_euler_zyz_rates", [a], [E],
+                       ["a"], ["E"])
+
+
+euler_zyz_rates = _euler_zyz_rates()
+
+
+def _euler_zyz_rates_inv():
+    """rbm_euler_zyz_rates_inv: E(a)⁻¹ with ȧ = E(a)⁻¹ ω, ω the body angular velocity.
+
+    E⁻¹ = adj(M) Z(a2)/det M for E = Z(a2)ᵀ M (rates), det E = det M =
+    ±cos a1 for three different axes and ±sin a1 where the first is repeated
+    (verified).  Gimbal lock, |det E| ≤ u (u the unit roundoff): status 1 and
+    adj(M) Z(a2), det E times the inverse, finite.
+
+    a_dot = Ei w, w in the moving frame; det E = -sin a1.
+
+    a: 3-vector
+    Ei: 3x3 matrix, row-major Ei[3*i + j]
+    status: scalar, returned
+
+    17 operations after CSE: E invertible
+    10 operations after CSE: gimbal lock: det E times the inverse, status 1
+    """
+    a = ca.SX.sym("a", 3, 1)
+    a_1 = a[1, 0]
+    a_2 = a[2, 0]
+    c1 = ca.cos(a_1)
+    c2 = ca.cos(a_2)
+    s1 = ca.sin(a_1)
+    s2 = ca.sin(a_2)
+    det_E = -s1
+    # E invertible
+    det_E_pos = ca.if_else((ca.fabs(det_E) > 1.1102230246251565e-16), det_E, 1)
+    t0 = 1/det_E_pos
+    t1 = c2*t0
+    t2 = s2*t0
+    _branch1 = [t1, -t2, 0, -s1*t2, -s1*t1, 0, -c1*t1, c1*t2, -s1*t0, 0]
+    # gimbal lock: det E times the inverse, status 1
+    _branch2 = [c2, -s2, 0, -s1*s2, -c2*s1, 0, -c1*c2, c1*s2, -s1, 1]
+    _out = _select([((ca.fabs(det_E) > 1.1102230246251565e-16), _branch1)], _branch2)
+    Ei = _matrix(_out[0:9], 3, 3)
+    status = _matrix(_out[9:10], 1, 1)
+    return ca.Function("rbm_euler_zyz_rates_inv", [a], [Ei, status],
+                       ["a"], ["Ei", "status"])
+
+
+euler_zyz_rates_inv = _euler_zyz_rates_inv()
 
 
 def _se3_compose():
@@ -6975,8 +7848,9 @@ dq_act = _dq_act()
 
 
 def _dq_act_line():
-    """rbm_dq_act_line: The line L = (s, s0) moved by σ: σ (s + ε s0) σ* = R s + ε (R s0 + t × R s),
-    line_transform's dual orthogonal matrix (001 eq. 1.36–1.38).
+    """rbm_dq_act_line: The line L = (s, s0) moved by σ, σ (s + ε s0) σ* (001 eq. 1.36–1.38).
+
+    R s + ε (R s0 + t × R s): line_transform's dual orthogonal matrix.
 
     As line_transform(dq_to_se3(Q), L).
 
@@ -7420,8 +8294,9 @@ screw_to_dq = _screw_to_dq()
 
 
 def _dq_to_screw():
-    """rbm_dq_to_screw: (s, c, φ, t, status) of σ, as se3_to_screw(to_se3(σ)) (Chasles, 001 §1.5):
-    its formulas, with (ω, k) from q_r (quat.log_with_cot) and d = t.
+    """rbm_dq_to_screw: The screw motion (s, c, φ, t) of σ, as se3_to_screw(T(σ)) (001 §1.5).
+
+    Its formulas, with (ω, k) from q_r (quat.log_with_cot) and d = t.
 
     As se3_to_screw(dq_to_se3(Q)): phi in [0, pi], c the axis' point closest to
     the origin; at phi = pi, (s, t) or (-s, -t).
