@@ -357,12 +357,14 @@ def main(argv=None) -> int:
     ap.add_argument("--prefix", default="rbm_")
     ap.add_argument("--check", action="store_true", help="fail if --out is stale")
     ap.add_argument("--skip-verify", action="store_true", help="emit without verifying")
+    ap.add_argument("--full", action="store_true",
+                    help="with --check: regenerate and compare, whatever the last run recorded")
     args = ap.parse_args(argv)
     start = time.perf_counter()
     # The generated sections of the README and docs/ go with the default output only.
     with_readme = (args.out.resolve() == (ROOT / "generated").resolve()
                    and args.prefix == "rbm_")
-    if args.check and with_readme and _recorded_fresh(args.out):
+    if args.check and with_readme and not args.full and _recorded_fresh(args.out):
         print(f"{args.out} is up to date: as the last `make` wrote it, from these sources "
               f"({time.perf_counter() - start:.1f} s)")
         return 0

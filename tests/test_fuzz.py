@@ -45,7 +45,10 @@ def _fuzz(target, corpus, seconds):
 
 @pytest.mark.parametrize("module", sorted(catalogue.MODULES))
 def test_fuzz(tmp_path, module):
-    target = _build(tmp_path, module, programs.fuzz_source(module))
+    # the module's own source: each needs no other (and the whole library, built
+    # with the fuzzer's instrumentation eleven times, took a minute of make test)
+    target = _build(tmp_path, module, programs.fuzz_source(module),
+                    sources=[firmware.GENERATED_C / f"rbm_{module}.c"])
     corpus = tmp_path / "corpus"
     seeds = programs.seed_corpus(module, corpus)
     rc, log = _fuzz(target, corpus, SECONDS / len(catalogue.MODULES))

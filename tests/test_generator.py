@@ -27,18 +27,19 @@ def run_derive(*args, seed="0"):
 
 def test_generated_is_fresh():
     """`generated/` is what the catalogue gives now (run `make` if this fails)."""
-    r = run_derive("--check", seed="random")
+    r = run_derive("--check", "--full", seed="random")
     assert r.returncode == 0, f"generated/ is stale; run make.\n{r.stdout[-4000:]}{r.stderr}"
 
 
 def test_regeneration_is_byte_identical(tmp_path):
-    """Two runs with different hash seeds write the same bytes."""
-    for i, seed in enumerate(("1", "12345")):
-        r = run_derive("--skip-verify", "--out", str(tmp_path / str(i)), seed=seed)
-        assert r.returncode == 0, r.stderr
-    a = {p.relative_to(tmp_path / "0"): p.read_bytes() for p in (tmp_path / "0").rglob("*.*")}
-    b = {p.relative_to(tmp_path / "1"): p.read_bytes() for p in (tmp_path / "1").rglob("*.*")}
-    assert a.keys() == b.keys() and a == b
+    """A run into an empty folder with another hash seed writes the bytes of
+    generated/ (written by make with PYTHONHASHSEED=0), file for file."""
+    r = run_derive("--skip-verify", "--out", str(tmp_path), seed="12345")
+    assert r.returncode == 0, r.stderr
+    new = {p.relative_to(tmp_path): p.read_bytes() for p in tmp_path.rglob("*.*")}
+    old = {p: (ROOT / "generated" / p).read_bytes() for p in new
+           if (ROOT / "generated" / p).is_file()}
+    assert len(new) > 100 and new == old
 
 
 def test_failing_identity_stops_and_writes_nothing(tmp_path, monkeypatch, capsys):
