@@ -69,14 +69,17 @@ AXES_AT = [unit_vector(sp.Rational(3, 7), sp.Rational(-2, 5)),
 
 
 def _homomorphism_residual():
-    """R(pq) − R(p) R(q) and R(qp) − R(q) R(p): symbolic p, rational q (the
-    fully symbolic product takes 2 s to cancel)."""
-    Rp = rot(P)
-    out = []
-    for q in Q_AT:
-        Rq = rot(q)
-        out += [rot(quat.mul(P, q)) - Rp * Rq, rot(quat.mul(q, P)) - Rq * Rp]
-    return out
+    """R(pq) = R(p) R(q) for symbolic p and q: with R(c) = M(c)/|c|² (M the
+    polynomial numerator of the emitted quat_to_rot) and |pq|² = |p|² |q|²,
+    it is M(pq) = M(p) M(q), a polynomial identity (the rational functions
+    took 2 s to cancel)."""
+    M = (rot(C) * n2(C)).applyfunc(sp.cancel)
+
+    def numerator(x):
+        return M.xreplace(dict(zip(C, x)))
+    Q = sp.Matrix(sp.symbols("q0:4", real=True))
+    return [sp.expand(n2(quat.mul(P, Q)) - n2(P) * n2(Q)),
+            (numerator(quat.mul(P, Q)) - numerator(P) * numerator(Q)).applyfunc(sp.expand)]
 
 
 def _euler_parameters_residual():
@@ -272,7 +275,7 @@ IDENTITIES = (
              lambda: rot(C) * rot(C).T - I3),
     identity("quat_to_rot_det_one", "det R(q) = 1", "001 Prop. 1.3.1", "exact",
              lambda: rot(C).det() - 1),
-    identity("quat_mul_is_a_homomorphism", "R(pq) = R(p) R(q), symbolic p, rational q",
+    identity("quat_mul_is_a_homomorphism", "R(pq) = R(p) R(q), |pq| = |p| |q|",
              "001 §1.6.1", "exact", _homomorphism_residual),
     identity("quat_mul_associative", "(pq)r = p(qr)", "001 §1.6.1", "exact",
              lambda: sp.expand(quat.mul(quat.mul(P, C), Q_IN) - quat.mul(P, quat.mul(C, Q_IN)))),

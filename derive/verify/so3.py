@@ -30,7 +30,9 @@ def exp_closed(axis=n, angle=2 * h, precision=PRECISIONS[0]) -> sp.Matrix:
 
 
 def _partial_sum_residual(order=7):
-    """Σ_{i≤order} (t[n]×)ⁱ/i! minus the series of the closed form in t."""
+    """Σ_{i≤order} (t[n]×)ⁱ/i! minus the series of the closed form in t: its
+    sin and cos replaced by their Taylor polynomials of degree 2·order + 3
+    (exact through t^order), the coefficients of t^0 … t^order (sp.series took 1.4 s)."""
     axis = sp.Matrix([2, 1, 2]) / 3
     W = so3.hat(axis * t)
     partial = sp.zeros(3, 3)
@@ -40,7 +42,18 @@ def _partial_sum_residual(order=7):
         power = power * W
     closed = resolve(so3.exp(W_SYM, PRECISIONS[0]), dict(zip(W_SYM, t * axis)),
                      pick=closed_form)
-    return [sp.series(c - s, t, 0, order + 1).removeO() for c, s in zip(closed, partial)]
+    K = order + 2
+
+    def taylor(e):
+        e = e.replace(sp.sin, lambda a: sum((-1)**k * a**(2 * k + 1) / sp.factorial(2 * k + 1)
+                                            for k in range(K)))
+        return e.replace(sp.cos, lambda a: sum((-1)**k * a**(2 * k) / sp.factorial(2 * k)
+                                               for k in range(K)))
+    out = []
+    for c, s in zip(closed, partial):
+        poly = sp.Poly(sp.expand(taylor(c) - s), t)      # fails unless a polynomial in t
+        out += [poly.coeff_monomial(t**k) for k in range(order + 1)]
+    return out
 
 
 def _all_series():
@@ -149,19 +162,25 @@ def _minus_plus_error():
 
 
 def _series_error():
-    """max |polynomial − closed form| on [0, y_switch], in units of u."""
+    """max |polynomial − closed form| on [0, y_switch], in units of u, at 33
+    points, to 50 digits (mpmath: SymPy's evaluation took a second)."""
+    import mpmath
     worst = 0
     jacobians = [(p, so3.jacobian_series(symbols, p)) for p in TARGETS
                  for symbols in ((so3.C,), (so3.B1, so3.C1))]
     jacobians += [(p, f(p)) for p in PRECISIONS for f in (so3.atan_series, so3.exp_series)]
     jacobians += [(p, so3.atan_series(p, sp.acos(so3.NEAR_PI_COS), 1)) for p in PRECISIONS]
-    for precision, series in list(_all_series()) + jacobians:
-        for k in range(1, 33):
-            y = series.y_switch * sp.Rational(k, 32)
+    x = sp.Symbol("x")
+    with mpmath.workdps(50):
+        for precision, series in list(_all_series()) + jacobians:
+            u = mpmath.mpf(precision.unit_roundoff.p) / precision.unit_roundoff.q
             for i, f in enumerate(series.closed):
-                err = abs(sp.N(series.polynomial(i, y**2) - f.subs(series.y, y), 50))
-                worst = max(worst, err / precision.unit_roundoff)
-    return worst
+                closed = sp.lambdify(series.y, f, "mpmath")
+                polynomial = sp.lambdify(x, series.polynomial(i, x), "mpmath")
+                for k in range(1, 33):
+                    y = mpmath.mpf(series.y_switch.p) / series.y_switch.q * k / 32
+                    worst = max(worst, abs(polynomial(y**2) - closed(y)) / u)
+    return sp.Float(worst, 30)
 
 
 def _jacobian_closed_branch_residual():
