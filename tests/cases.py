@@ -985,10 +985,6 @@ def _dq_sign_others(precision, inputs, want):
     return [[-x for x in want]] if abs(want[0]) < 2 * EPS[precision] else []
 
 
-def _dq_log_others(precision, inputs, want):
-    return _se3_log_others(precision, inputs, want)
-
-
 def _dq_sclerp(A, B, s):
     """A (A* B)^s with A's scale (the contract for A not unit, which the
     derivative tests meet): A dq_exp(s dq_log(A* B)); dqo.dq_sclerp(A, B, s)
@@ -1034,7 +1030,7 @@ DQ_CASES = {
                         dqo.dq_act_line, DQ_BANDS, relative=True),
     "dq_exp": Case(lambda rng, b, t: (twist(rng, b, t),), dqo.dq_exp, relative=True),
     "dq_log": Case(lambda rng, b, t: (dual_quaternion(rng, b, t),), dqo.dq_log, DQ_BANDS,
-                   others=_dq_log_others, relative=True),
+                   others=_se3_log_others, relative=True),
     "dq_sclerp": Case(_dq_from(_interp_inputs("se3")), _dq_sclerp, DQ_BANDS,
                       others=_dq_sclerp_others, relative=True, ill_conditioned=("pi",),
                       near=near_between(1)),

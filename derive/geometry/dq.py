@@ -55,19 +55,6 @@ def dual_part(q, t) -> sp.Matrix:
     return quat.mul(sp.Matrix([0, *t]), sp.Matrix(q)) / 2
 
 
-V = se3.named("qdqr")                 # vec(q_d q_r*), formed before it is scaled
-
-
-def translation(Q, scale) -> tuple[list, sp.Matrix]:
-    """(lets, t): t = scale vec(q_d q_r*), scale = 2/|q_r|², the translation of σ
-    (of σ/|σ| too, whose normalisation changes only the scalar part of
-    q_d q_r*).  The product is formed first: scale alone may be near the
-    largest number (|q_r| below normal size)."""
-    qr, qd = parts(Q)
-    return ([Let(V[i], e) for i, e in enumerate(quat.vector_part(quat.mul(qd, quat.conj(qr))))],
-            scale * V)
-
-
 def from_se3(T, precision: Precision) -> Block:
     """σ(T): q_r = rot_to_quat(R) (w ≥ 0), q_d = ½ (0, t) q_r."""
     t = se3.translation(T)
@@ -76,16 +63,14 @@ def from_se3(T, precision: Precision) -> Block:
 
 
 def _motion(Q, precision: Precision, of) -> Block:
-    """of(R, t) with R = R(q_r) (quat_to_rot: any q_r ≠ 0) and t = 2 vec(q_d q_r*)/|q_r|²."""
+    """of(R, t) with R = R(q_r) (quat_to_rot: any q_r ≠ 0) and t = 2 vec(q_d q_r*)/|q_r|²,
+    t from quat_to_rot's |q_r|²."""
     t = se3.named("tq")
-    lets, scaled = translation(Q, SCALE_T)
 
-    def body(R):                 # t named, so that no product is reassociated through s
-        t_lets = [Choose((SCALE_T,), scale(quat.NORM2, precision))] + [
-            Let(t[i], e) for i, e in enumerate(scaled)]
-        out = of(sp.Matrix(3, 3, R), t)
-        return out.after(t_lets) if isinstance(out, Block) else leaf(out, t_lets)
-    return quat.to_rot(parts(Q)[0], precision).after(lets).map(body)
+    def body(R):
+        out, lets = of(sp.Matrix(3, 3, R), t), _translation_lets(Q, t, precision, quat.NORM2)
+        return out.after(lets) if isinstance(out, Block) else leaf(out, lets)
+    return quat.to_rot(parts(Q)[0], precision).map(body)
 
 
 def to_se3(Q, precision: Precision) -> Block:
@@ -151,13 +136,22 @@ def scale(n2, precision: Precision) -> Block:
                    "2/|q_r|^2"))
 
 
-def _translation_lets(Q, t, precision: Precision) -> list:
-    """Lets for t = 2 vec(q_d q_r*)/|q_r|² (0 for a q_r below normal size)."""
-    n2 = sp.Symbol("n2_r", real=True)
-    qr, _ = parts(Q)
-    lets, scaled = translation(Q, SCALE_T)
-    return ([Let(n2, qr.dot(qr)), Choose((SCALE_T,), scale(n2, precision))] + lets
-            + [Let(t[i], e) for i, e in enumerate(scaled)])
+QDQR = se3.named("qdqr")              # vec(q_d q_r*), formed before it is scaled
+
+
+def _translation_lets(Q, t, precision: Precision, n2=None) -> list:
+    """Lets for t = 2 vec(q_d q_r*)/|q_r|², the translation of σ (of σ/|σ| too,
+    whose normalisation changes only the scalar part of q_d q_r*), 0 for a
+    q_r below normal size; n2 = |q_r|² where it is in scope already.  t is
+    named, and the product formed before it is scaled: 2/|q_r|² alone may be
+    near the largest number, and no product may be reassociated through it."""
+    qr, qd = parts(Q)
+    lets = [] if n2 is not None else [Let(sp.Symbol("n2_r", real=True), qr.dot(qr))]
+    n2 = lets[0].symbol if lets else n2
+    v = quat.vector_part(quat.mul(qd, quat.conj(qr)))
+    return (lets + [Choose((SCALE_T,), scale(n2, precision))]
+            + [Let(QDQR[i], e) for i, e in enumerate(v)]
+            + [Let(t[i], SCALE_T * QDQR[i]) for i in range(3)])
 
 
 def log(Q, precision: Precision) -> Block:

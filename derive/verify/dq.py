@@ -52,8 +52,8 @@ def _homomorphism_residual():
     for A in DQ_AT:
         for B in DQ_AT:
             out.append(to_se3(dq.mul(A, B)) - se3.compose(to_se3(A), to_se3(B)))
-        out.append(to_se3(dq.conj(A)) * to_se3(A) - sp.eye(4) if A[:4, 0].norm() == 1
-                   else sp.zeros(1, 1))
+        if A[:4, 0].norm() == 1:                     # σ* is σ⁻¹ for a unit σ
+            out.append(to_se3(dq.conj(A)) * to_se3(A) - sp.eye(4))
     return out
 
 
@@ -102,7 +102,8 @@ def _normalize_residual():
     return out
 
 
-ZERO_BRANCHES = {"q = 0 or NaN: w = 0 (or NaN)", "q_r = 0: t = 0"}   # no motion: tests/
+# no motion (q_r = 0): the C tests reach these (tests/test_c_values.py, the fuzz target)
+ZERO_BRANCHES = {"q = 0 or NaN: w = 0 (or NaN)", "q_r = 0: t = 0"}
 
 
 def _se3_error():

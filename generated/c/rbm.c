@@ -17801,9 +17801,6 @@ void rbm_dq_to_se3(const double Q[8], double T[16])
     const double Q_5 = Q[5];
     const double Q_6 = Q[6];
     const double Q_7 = Q[7];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -17821,6 +17818,9 @@ void rbm_dq_to_se3(const double Q[8], double T[16])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -17862,9 +17862,6 @@ void rbm_dq_to_se3_f(const float Q[8], float T[16])
     const float Q_5 = Q[5];
     const float Q_6 = Q[6];
     const float Q_7 = Q[7];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -17882,6 +17879,9 @@ void rbm_dq_to_se3_f(const float Q[8], float T[16])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;
@@ -18008,9 +18008,6 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3])
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -18028,6 +18025,9 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -18059,9 +18059,6 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
     const float p_0 = p[0];
     const float p_1 = p[1];
     const float p_2 = p[2];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -18079,6 +18076,9 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;
@@ -18113,9 +18113,6 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
     const double L_3 = L[3];
     const double L_4 = L[4];
     const double L_5 = L[5];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -18133,6 +18130,9 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -18173,9 +18173,6 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
     const float L_3 = L[3];
     const float L_4 = L[4];
     const float L_5 = L[5];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -18193,6 +18190,9 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;

@@ -416,9 +416,6 @@ void rbm_dq_to_se3(const double Q[8], double T[16])
     const double Q_5 = Q[5];
     const double Q_6 = Q[6];
     const double Q_7 = Q[7];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -436,6 +433,9 @@ void rbm_dq_to_se3(const double Q[8], double T[16])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -477,9 +477,6 @@ void rbm_dq_to_se3_f(const float Q[8], float T[16])
     const float Q_5 = Q[5];
     const float Q_6 = Q[6];
     const float Q_7 = Q[7];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -497,6 +494,9 @@ void rbm_dq_to_se3_f(const float Q[8], float T[16])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;
@@ -623,9 +623,6 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3])
     const double p_0 = p[0];
     const double p_1 = p[1];
     const double p_2 = p[2];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -643,6 +640,9 @@ void rbm_dq_act(const double Q[8], const double p[3], double v[3])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -674,9 +674,6 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
     const float p_0 = p[0];
     const float p_1 = p[1];
     const float p_2 = p[2];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -694,6 +691,9 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;
@@ -728,9 +728,6 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
     const double L_3 = L[3];
     const double L_4 = L[4];
     const double L_5 = L[5];
-    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const double n2 = (Q_0*Q_0) + uu;
     const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
@@ -748,6 +745,9 @@ void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0/n2;
     }
+    const double qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const double qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const double qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const double tq0 = qdqr0*two_over_n2;
     const double tq1 = qdqr1*two_over_n2;
     const double tq2 = qdqr2*two_over_n2;
@@ -788,9 +788,6 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
     const float L_3 = L[3];
     const float L_4 = L[4];
     const float L_5 = L[5];
-    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
-    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
-    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float uu = (Q_1*Q_1) + (Q_2*Q_2) + (Q_3*Q_3);
     const float n2 = (Q_0*Q_0) + uu;
     const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
@@ -808,6 +805,9 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6])
         /* 2/|q_r|^2 */
         two_over_n2 = 2.0F/n2;
     }
+    const float qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6;
+    const float qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5;
+    const float qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4;
     const float tq0 = qdqr0*two_over_n2;
     const float tq1 = qdqr1*two_over_n2;
     const float tq2 = qdqr2*two_over_n2;

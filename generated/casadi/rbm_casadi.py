@@ -7699,9 +7699,6 @@ def _dq_to_se3():
     Q_5 = Q[5, 0]
     Q_6 = Q[6, 0]
     Q_7 = Q[7, 0]
-    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
-    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
-    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     uu = Q_1**2 + Q_2**2 + Q_3**2
     n2 = Q_0**2 + uu
     s = 2/ca.fmax(2.2250738585072014e-308, n2)
@@ -7718,6 +7715,9 @@ def _dq_to_se3():
     _branch3 = [2/n2_pos]
     _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
     two_over_n2, = _chosen1
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     tq0 = qdqr0*two_over_n2
     tq1 = qdqr1*two_over_n2
     tq2 = qdqr2*two_over_n2
@@ -7808,9 +7808,6 @@ def _dq_act():
     p_0 = p[0, 0]
     p_1 = p[1, 0]
     p_2 = p[2, 0]
-    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
-    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
-    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     uu = Q_1**2 + Q_2**2 + Q_3**2
     n2 = Q_0**2 + uu
     s = 2/ca.fmax(2.2250738585072014e-308, n2)
@@ -7827,6 +7824,9 @@ def _dq_act():
     _branch3 = [2/n2_pos]
     _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
     two_over_n2, = _chosen1
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     tq0 = qdqr0*two_over_n2
     tq1 = qdqr1*two_over_n2
     tq2 = qdqr2*two_over_n2
@@ -7877,9 +7877,6 @@ def _dq_act_line():
     L_3 = L[3, 0]
     L_4 = L[4, 0]
     L_5 = L[5, 0]
-    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
-    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
-    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     uu = Q_1**2 + Q_2**2 + Q_3**2
     n2 = Q_0**2 + uu
     s = 2/ca.fmax(2.2250738585072014e-308, n2)
@@ -7896,6 +7893,9 @@ def _dq_act_line():
     _branch3 = [2/n2_pos]
     _chosen1 = _select([((n2 < 2.2250738585072014e-308), _branch2)], _branch3)
     two_over_n2, = _chosen1
+    qdqr0 = Q_0*Q_5 - Q_1*Q_4 + Q_2*Q_7 - Q_3*Q_6
+    qdqr1 = Q_0*Q_6 - Q_1*Q_7 - Q_2*Q_4 + Q_3*Q_5
+    qdqr2 = Q_0*Q_7 + Q_1*Q_6 - Q_2*Q_5 - Q_3*Q_4
     tq0 = qdqr0*two_over_n2
     tq1 = qdqr1*two_over_n2
     tq2 = qdqr2*two_over_n2
