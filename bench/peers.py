@@ -57,7 +57,10 @@ OPS = {
     "se3_log": ((("T", 16),), (("xi", 6),)),
     "se3_compose": ((("A", 16), ("B", 16)), (("C", 16),)),
     "se3_inverse": ((("T", 16),), (("Ti", 16),)),
+    "rot_nearest": ((("M", 9),), (("R", 9), ("dist", 1))),
 }
+# ops whose C returns a status (int), as the generated function
+RETURNS_STATUS = ("rot_nearest",)
 SE3 = ("se3_exp", "se3_log", "se3_compose", "se3_inverse")
 LIE = ("so3_exp", "so3_log") + SE3
 
@@ -79,7 +82,7 @@ def prototype(impl: str, op: str) -> str:
     ins, outs = OPS[op]
     args = ([f"double {n}" if size == 0 else f"const double {n}[{size}]" for n, size in ins]
             + [f"double {n}[{size}]" for n, size in outs])
-    return f"void {impl}_{op}({', '.join(args)})"
+    return f"{'int' if op in RETURNS_STATUS else 'void'} {impl}_{op}({', '.join(args)})"
 
 
 def op_spec(op: str):
@@ -188,9 +191,9 @@ def _compile(name: str, includes: list[Path], defines: list[str], version: str) 
 
 PEERS = {
     "eigen": ("so3_exp", "so3_log", "so3_compose", "quat_to_rot", "rot_to_quat", "quat_mul",
-              "quat_slerp", "euler_zyx_to_rot", "se3_compose", "se3_inverse"),
-    "sophus": LIE,
-    "pinocchio": LIE,
+              "quat_slerp", "euler_zyx_to_rot", "se3_compose", "se3_inverse", "rot_nearest"),
+    "sophus": LIE + ("rot_nearest",),
+    "pinocchio": LIE + ("rot_nearest",),
     "symforce": LIE,
     "wrenfold": LIE,
 }
@@ -313,7 +316,15 @@ ERRORS = {
     "se3_log": lambda x, y: max(_dev(expm(_twist(y)), x[0]), _beyond_pi(y[3:])),
     "se3_compose": lambda x, y: _dev(y, x[0].reshape(4, 4) @ x[1].reshape(4, 4)),
     "se3_inverse": lambda x, y: _dev(y, np.linalg.inv(x[0].reshape(4, 4))),
+    "rot_nearest": lambda x, y: _dev(y, _nearest(x[0])),
 }
+
+
+def _nearest(M):
+    """The nearest rotation by numpy's SVD, and its distance: (R, dist) flat."""
+    U, _, Vt = np.linalg.svd(M.reshape(3, 3))
+    R = U @ np.diag([1, 1, np.linalg.det(U @ Vt)]) @ Vt
+    return np.concatenate([R.ravel(), [np.linalg.norm(M.reshape(3, 3) - R)]])
 
 
 def _rotvec(rng, band):
@@ -348,6 +359,8 @@ def inputs(op: str, count=16) -> dict[str, list[tuple]]:
         "se3_log": lambda b: (_pose(rng, b),),
         "se3_compose": lambda b: (_pose(rng), _pose(rng)),
         "se3_inverse": lambda b: (_pose(rng),),
+        "rot_nearest": lambda b: ((_rot(_rotvec(rng, b)) + rng.normal(size=(3, 3))
+                                   * 10 ** rng.uniform(-12, -2)).ravel(),),
     }[op]
     return {b: [make(b) for _ in range(1 if b == "zero" else count)] for b in bands}
 

@@ -1448,9 +1448,20 @@ def _budget(program, work: int = WORK) -> int:
     return int(min(BOXES * work // WORK, max(1_000, work // _cost(program))))
 
 
+# Functions the analysis does not take on, and why.
+NOT_ANALYSED = {
+    "rot_nearest": "an iteration (Laguerre's method to the largest eigenvalue, then a Rayleigh "
+                   "quotient), whose steps correct the rounding of the ones before: a first-order "
+                   "analysis of each step would add them up; its domain (any matrix) also reaches "
+                   "the matrices whose nearest rotation is not unique",
+}
+
+
 def of_function(f, precision: str, variant) -> dict:
     """bounds.json's entry of one function in one precision: {output:
     {"bound", "domain", "libm"}}, or {"unproved": why}."""
+    if f.name in NOT_ANALYSED:
+        return {"unproved": NOT_ANALYSED[f.name]}
     program = variant.program
     d = domain(f, precision)
     notes: list = []

@@ -85,6 +85,9 @@ class Case:
     # where the entries differ in size (a screw's point c grows like |d|/φ,
     # its axis, angle and slide do not)
     scales: Callable | None = None
+    # the output entry with a cone point (a distance at 0, the declaration's
+    # `kink`) where the reference is a list: derivative tests allow for it
+    kink_entry: int | None = None
     # inputs -> the angle of the rotation the band is about (the report plots the
     # error against its distance from 0 or π); None: that of the first input
     near: Callable | None = None
@@ -452,6 +455,63 @@ def quat_cayley_error(precision, inputs, got):
     return float(max(abs(g - x) for g, x in zip(got, b)) / max(1, max(abs(x) for x in b)))
 
 
+def _nearest_inputs(rng, band, dtype):
+    """M for rot_nearest: a rotation of the band plus a drift of 10^U(-17, -1)
+    in each entry (the series below 2e-5 in double, 1e-2 in float; the
+    eigenvector beyond); 'non_unit': any matrix, normal entries times
+    10^U(-3, 3) (half of them with det M < 0); 'lock': near a matrix whose
+    nearest rotation is not unique, U diag(s1, s2, d s3) V^T with
+    s2 + d s3 = g s1, g = 10^U(-7, -1): rank 2 with s2 small, det < 0 with s2
+    near s3, or s2 and s3 both small."""
+    if band == "non_unit":
+        return (np.array(rng.normal(size=9) * 10 ** rng.uniform(-3, 3), dtype),)
+    if band == "lock":
+        g, kind = 10 ** rng.uniform(-7, -1), rng.integers(3)
+        s = ([1, g, 0], [1, 0.5 + g / 2, -(0.5 - g / 2)], [1, g / 2, g / 2 * rng.uniform()])[kind]
+        U, V = (rotation(rotation_vector(rng, "random"), np.float64).reshape(3, 3) for _ in "UV")
+        return (np.array((U @ np.diag(s) @ V.T).ravel() * 10 ** rng.uniform(-3, 3), dtype),)
+    R = rotation(rotation_vector(rng, band), np.float64)
+    return (np.array(R + rng.normal(size=9) * 10 ** rng.uniform(-17, -1), dtype),)
+
+
+def _nearest_near(inputs) -> float:
+    """The angle of the nearest rotation from 0 or π (0 where it is not unique)."""
+    try:
+        R, _ = params.rot_nearest(oracle.to_mp(inputs[0]))
+    except ValueError:
+        return 0.0
+    return from_0_or_pi(rotation_angle([float(x) for x in R]))
+
+
+# s2 + d s3 below which rot_nearest may say 'not unique' (status 1): ten times
+# its documented thresholds
+NEAREST_GAP = {"double": 1e-4, "float": 1e-2}
+
+
+def nearest_error(precision, inputs, got):
+    """rot_nearest.  The nearest rotation has condition number s1/gap, gap =
+    s2 + d s3 (s1 ≥ s2 ≥ s3 the singular values of M, d the sign of det M): R
+    is compared times gap/s1, dist relative to max(1, s1).  Status 1 (R = I)
+    only where gap ≤ NEAREST_GAP s1; status 0 where the oracle finds the
+    nearest rotation not unique fails."""
+    M = oracle.to_mp(inputs[0])
+    with oracle.mp.workdps(60):
+        A = oracle.mp.matrix([M[0:3], M[3:6], M[6:9]])
+        s = sorted(oracle.mp.svd_r(A, compute_uv=False), reverse=True)
+        det = oracle.mp.det(A)
+        gap = s[1] + (1 if det >= 0 else -1) * s[2]
+    status = int(got[-1])
+    if status == 1:
+        assert gap <= NEAREST_GAP[precision] * s[0], ("status 1 for a unique nearest rotation",
+                                                      float(gap / s[0]))
+        assert list(got[:9]) == [1, 0, 0, 0, 1, 0, 0, 0, 1], ("status 1 with R != I", got[:9])
+        dist = oracle.mp.sqrt(sum((m - i) ** 2 for m, i in zip(M, [1, 0, 0, 0, 1, 0, 0, 0, 1])))
+        return float(abs(got[9] - dist) / max(1, s[0]))
+    R, dist = params.rot_nearest(M)
+    return float(max(max(abs(g - r) for g, r in zip(got[:9], R)) * gap / s[0],
+                     abs(got[9] - dist) / max(1, s[0])))
+
+
 CASES = {
     "so3_hat": Case(lambda rng, b, t: (rotation_vector(rng, b),), oracle.so3_hat),
     "so3_vee": Case(lambda rng, b, t: (floats(oracle.so3_hat(rotation_vector(rng, b))),),
@@ -508,6 +568,10 @@ CASES = {
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0])),
         growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi),
         near=_axis_angle_near),
+    "rot_nearest": Case(_nearest_inputs, lambda M: (lambda r: list(r[0]) + [r[1], 0])(
+        params.rot_nearest(M)), QUAT_BANDS + ("lock",), error=nearest_error, kink_entry=9,
+        ill_conditioned=("lock",),
+        near=_nearest_near),
     "rot_to_axis_angle": Case(declared, oracle.rot_to_axis_angle,
                               others=_axis_angle_others,
                               ill_conditioned=("zero",)),    # the axis of the identity

@@ -184,7 +184,9 @@ def test_jacobians_on_the_band_inputs(name, band):
         tol = 1e-12 * max(1.0, np.max(np.abs(want)))
         if SPECS[name].kink:                   # d dist = ω/|ω|·dω: the rounding of the inputs (off
             # SO(3) by ~1e-16, which the oracle projects away) turns ω/|ω| by 1e-16/|ω|
-            tol += 4e-16 / float(CASES[name].reference(*[oracle.to_mp(v) for v in inputs]))
+            ref = CASES[name].reference(*[oracle.to_mp(v) for v in inputs])
+            entry = CASES[name].kink_entry
+            tol += 4e-16 / float(ref if entry is None else ref[entry])
         assert np.max(np.abs(got - want)) <= tol, band
 
 

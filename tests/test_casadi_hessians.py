@@ -39,6 +39,9 @@ def test_hessians_at_the_singular_points(name, band):
     got = [np.array(H) for H in (out if isinstance(out, (list, tuple)) else [out])]
     want = [np.array([[float(v) for v in row] for row in H])
             for H in oracle.hessian(reference, [0.0] * n)]
+    if CASES[name].kink_entry is not None:      # a distance near its cone point: 1/dist
+        got.pop(CASES[name].kink_entry)
+        want.pop(CASES[name].kink_entry)
     scale = max(1.0, max(np.max(np.abs(w)) for w in want))
     err = max(np.max(np.abs(g - w)) for g, w in zip(got, want)) / scale
     harness.SUMMARY["CasADi Hessians at the singular points (relative error, against "

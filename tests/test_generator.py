@@ -161,7 +161,8 @@ def test_reads_includes_branch_conditions():
 
 def test_simd_pairs_and_one_sign_flip():
     """The C emitter's rewrites for the compiler (derive/codegen): in double,
-    A B pads the entry beside each translation with + 0.0 (not in float);
+    A B pads the entry beside each translation with + 0.0, in float the three
+    entries of its row of four;
     −Rᵀt negates one shared factor instead of three sums; both keep values."""
     from itertools import count
     from derive.codegen import c, lower
@@ -173,7 +174,9 @@ def test_simd_pairs_and_one_sign_flip():
               and "+" in line}
     translation = {4 * i + 3 for i in range(3)}             # C[3], C[7], C[11]: R_A t_B + t_A
     assert padded == {k - 1 for k in translation}           # their pair partners, 2m
-    assert not any("+ 0.0F" in line for line in single)
+    padded = {int(line.split("[")[1].split("]")[0]) for line in single
+              if line.strip().startswith("C[") and "+ 0.0F" in line}
+    assert padded == {k - j for k in translation for j in (1, 2, 3)}
     body = c.variant(inverse, "rbm_", DOUBLE).body
     assert sum(" = -" in line for line in body) == 1          # n = −t_x, once
     assert not any("= -" in line for line in body if "Ti[" in line)

@@ -1,8 +1,9 @@
 // Eigen behind the row-major C interface of the generated C, so that the
 // conversions to and from its own storage are counted, as for a user.
 // Eigen 3.4 (Debian's libeigen3-dev): AngleAxis for exp and log, Isometry3d
-// for SE(3).
+// for SE(3), JacobiSVD for the nearest rotation.
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 using RowMat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
@@ -97,4 +98,16 @@ extern "C" void eigen_se3_inverse(const double T[16], double Ti[16])
 {
     Eigen::Map<RowMat4> out(Ti);
     out = isometry(T).inverse().matrix();
+}
+
+// The nearest rotation U diag(1, 1, det(U V^T)) V^T and its distance.
+extern "C" int eigen_rot_nearest(const double M[9], double R[9], double *dist)
+{
+    const Eigen::Matrix3d m = Eigen::Map<const RowMat3>(M);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d d(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant());
+    const Eigen::Matrix3d r = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
+    Eigen::Map<RowMat3>(R) = r;
+    *dist = (m - r).norm();
+    return 0;
 }

@@ -54,3 +54,14 @@ extern "C" void pinocchio_se3_inverse(const double T[16], double Ti[16])
 {
     store(pose(T).inverse(), Ti);
 }
+
+// orthogonalProjection: JacobiSVD, the first two columns of U V^T and their
+// cross product (the nearest rotation where det M > 0).
+extern "C" int pinocchio_rot_nearest(const double M[9], double R[9], double *dist)
+{
+    const Eigen::Matrix3d m = Eigen::Map<const RowMat3>(M);
+    const Eigen::Matrix3d r = pinocchio::orthogonalProjection(m);
+    Eigen::Map<RowMat3>(R) = r;
+    *dist = (m - r).norm();
+    return 0;
+}

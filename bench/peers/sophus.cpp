@@ -4,6 +4,7 @@
 // 13fb328); built with -DSOPHUS_DISABLE_ENSURES, its switch for the runtime
 // checks.  Its SE(3) tangent is (upsilon, omega), linear first, as ours.
 #include "se3.hpp"
+#include "rotation_matrix.hpp"
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 using RowMat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
@@ -53,4 +54,14 @@ extern "C" void sophus_se3_compose(const double A[16], const double B[16], doubl
 extern "C" void sophus_se3_inverse(const double T[16], double Ti[16])
 {
     store(pose(T).inverse(), Ti);
+}
+
+// makeRotationMatrix: JacobiSVD, U diag(1, 1, det(U V^T)) V^T (SO3::fitToSO3).
+extern "C" int sophus_rot_nearest(const double M[9], double R[9], double *dist)
+{
+    const Eigen::Matrix3d m = Eigen::Map<const RowMat3>(M);
+    const Eigen::Matrix3d r = Sophus::makeRotationMatrix(m);
+    Eigen::Map<RowMat3>(R) = r;
+    *dist = (m - r).norm();
+    return 0;
 }

@@ -3,8 +3,8 @@
 Each declaration says what bad input gives (`bad_input`) and how fast the
 intermediates grow with the inputs (`degree`: 2 where entries are squared or
 multiplied together); the header's contract is generated from both."""
-from ..geometry import so3
-from .spec import Function, matrix, returned, rotation, scalar, vector
+from ..geometry import nearest, so3
+from .spec import Arg, Function, matrix, returned, rotation, scalar, vector
 
 MODULE = "so3"
 TITLE = "SO(3): rotation matrices, exp, log and the group operations"
@@ -79,4 +79,17 @@ FUNCTIONS += (
              (matrix("J_R", 3), matrix("J_p", 3)), degree=2,
              note="Jacobians of R p: (R exp(e)) p = R p + J_R e to first order, J_p = R.",
              bad_input="R need not be orthogonal: the plain products."),
+)
+FUNCTIONS += (
+    Function("rot_nearest", MODULE, nearest.nearest, (matrix("M", 3),),
+             (rotation("R"), Arg("dist", 1, 1, "pointer"), returned("status", "int")),
+             degree=2, kink="M a rotation (dist = 0, a cone point of the norm)",
+             note="R = U diag(1, 1, d) V^T for M = U S V^T (singular values s1 >= s2 >= s3), "
+                  "d = det(U V^T): for det M > 0 the polar factor M (M^T M)^(-1/2); "
+                  "dist = |M - R|_F. Unique where s2 + d s3 > 0; R is accurate to about "
+                  "u s1/(s2 + d s3), dist to u |M|.",
+             codes=((1, "the nearest rotation is not unique, or nearly so: s2 + d s3 below "
+                        "about 3e-5 s1 (float: 3e-3 s1), e.g. rank M <= 1, or det M < 0 with "
+                        "s2 = s3; also M = 0: R = I"),),
+             bad_input="Any matrix is valid; an infinite or NaN entry gives NaN."),
 )

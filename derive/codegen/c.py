@@ -55,30 +55,34 @@ def _shape(e):
 
 
 def _paired(targets, outputs, printer: CPrinter) -> list[str]:
-    """Each output entry printed.  In double, entries 2m and 2m + 1 of an array
-    are one SSE2/NEON register: where one of the two is the other's sum of
-    products plus a lone symbol (the translation in A B), the other gets
-    `+ 0.0` in that place, so both have one form and compilers evaluate the
-    pair in vector operations (rbm_se3_compose: 159 instructions a call become 90)."""
+    """Each output entry printed.  Entries 2m and 2m + 1 of an array (double)
+    or 4m to 4m + 3 (float) are one SSE2/NEON register: where one of them is
+    another's sum of products plus a lone symbol (the translation in A B), the
+    others of that form get `+ 0.0` in that place, so that all have one form
+    and compilers evaluate them in vector operations (rbm_se3_compose: 159
+    instructions a call become 90; rbm_se3_compose_f: 133 become 64).  A −0
+    there becomes +0; an FPU without vectors (the Cortex-M4F) pays the adds."""
     printed = [printer.doprint(e) for e in outputs]
-    if printer.precision.ctype != "double":
-        return printed
+    lanes = 2 if printer.precision.ctype == "double" else 4
     index = [re.fullmatch(r"(\w+)\[(\d+)\]", t) for t in targets]
-    for k in range(len(targets) - 1):
-        a, b = index[k], index[k + 1]
-        if not (a and b and a[1] == b[1] and int(a[2]) % 2 == 0 and int(b[2]) == int(a[2]) + 1):
+    for k in range(len(targets) - lanes + 1):
+        group = index[k:k + lanes]
+        if not (all(group) and len({g[1] for g in group}) == 1 and int(group[0][2]) % lanes == 0
+                and [int(g[2]) for g in group] == list(range(int(group[0][2]),
+                                                             int(group[0][2]) + lanes))):
             continue
-        for short, long in ((k, k + 1), (k + 1, k)):
-            if not (outputs[short].is_Add and outputs[long].is_Add):
-                continue
-            s = printer.terms(outputs[short])
+        entries = range(k, k + lanes)
+        for long in (n for n in entries if outputs[n].is_Add):
             t = printer.terms(outputs[long])
-            if len(t) != len(s) + 1:
-                continue
             for i in (i for i, x in enumerate(t) if x.is_Symbol):
-                if [_shape(x) for x in t[:i] + t[i + 1:]] == [_shape(x) for x in s]:
+                rest = [_shape(x) for x in t[:i] + t[i + 1:]]
+                short = [n for n in entries if n != long and outputs[n].is_Add
+                         and [_shape(x) for x in printer.terms(outputs[n])] == rest]
+                if len(short) == lanes - 1:
                     zero = float_literal(sp.Integer(0), printer.precision)
-                    printed[short] = printer.sum(s[:i] + [zero] + s[i:])
+                    for n in short:
+                        s = printer.terms(outputs[n])
+                        printed[n] = printer.sum(s[:i] + [zero] + s[i:])
                     break
     return printed
 

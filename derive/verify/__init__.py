@@ -156,8 +156,8 @@ def max_error(pairs) -> sp.Float:
 
 
 def identities():
-    from . import axis_angle, cayley, dq, euler, lines, mrp, quat, screw, se3, so3
-    return [i for m in (so3, quat, cayley, mrp, axis_angle, euler, se3, lines, screw, dq)
+    from . import axis_angle, cayley, dq, euler, lines, mrp, nearest, quat, screw, se3, so3
+    return [i for m in (so3, nearest, quat, cayley, mrp, axis_angle, euler, se3, lines, screw, dq)
             for i in m.IDENTITIES]
 
 

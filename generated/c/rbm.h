@@ -619,6 +619,85 @@ void rbm_so3_act_jac(const double R[9], const double p[3], double J_R[9], double
 #endif
 void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J_p[9]);
 
+/* rbm_rot_nearest: R, the rotation nearest to M in the Frobenius norm; |M - R|_F; a status.
+ *
+ * Drift (|M^TM - I|_F <= DRIFT and det M > 0: near SO(3), not near a
+ * reflection, whose M^TM is I too): D = M (1/2 E - 3/8 E^2 + 5/16 E^3), R = M - D, the
+ * series of M (I - (I + E)^(-1/2)), and the distance |D|.  Otherwise M is
+ * scaled by its largest entry to B (R does not change), the largest root lambda1
+ * of det(lambdaI - K) is found by Laguerre's method from sqrt 3 |B| >= lambda1, which
+ * falls monotonically to it, and q is a column of adj(lambda1 I - K) =
+ * prod (lambda1 - lambdaj) q q^T: the one of its largest diagonal entry, then again at the
+ * Rayleigh quotient of that column, which removes the error of lambda1.  Status 1
+ * where that entry is below UNIQUE (s2 + d s3 small against |M|: the nearest
+ * rotation is not unique, or nearly so) or M = 0: R = I.
+ *
+ * R = U diag(1, 1, d) V^T for M = U S V^T (singular values s1 >= s2 >= s3), d
+ * = det(U V^T): for det M > 0 the polar factor M (M^T M)^(-1/2); dist = |M -
+ * R|_F. Unique where s2 + d s3 > 0; R is accurate to about u s1/(s2 + d s3),
+ * dist to u |M|.
+ *
+ * M: 3x3 matrix, row-major M[3*i + j]
+ * R: 3x3 matrix, row-major R[3*i + j]
+ * dist: scalar, written through the pointer
+ * status: scalar, returned
+ *
+ * Bad input: Any matrix is valid; an infinite or NaN entry gives NaN. Finite
+ * entries up to 1e152 in magnitude (float: 1e17) give finite outputs; beyond,
+ * products may overflow to Inf or NaN. A NaN or +/-Inf in any entry it reads
+ * makes at least one output non-finite. Zero and subnormal entries are
+ * ordinary input. Returns 0 for a regular result, 1 when the nearest rotation
+ * is not unique, or nearly so: s2 + d s3 below about 3e-5 s1 (float: 3e-3 s1),
+ * e.g. rank M <= 1, or det M < 0 with s2 = s3; also M = 0: R = I; the outputs
+ * are finite either way for finite input within the bound.
+ *
+ * rbm_rot_nearest (double):
+ *   235 operations after CSE: drift: R = M (I + E)^(-1/2) by its series
+ *   812 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 0
+ *   817 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 1
+ *   822 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 2
+ *   822 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 3
+ *   817 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 0
+ *   822 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 1
+ *   827 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 2
+ *   827 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 3
+ *   822 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 0
+ *   827 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 1
+ *   832 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 2
+ *   832 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 3
+ *   822 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 0
+ *   827 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 1
+ *   832 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 2
+ *   832 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 3
+ *   585 operations after CSE: the eigenvector of K of its largest eigenvalue / not unique: R = I, status 1
+ *   108 operations after CSE: M = 0: R = I, status 1
+ *
+ * rbm_rot_nearest_f (float):
+ *   235 operations after CSE: drift: R = M (I + E)^(-1/2) by its series
+ *   682 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 0
+ *   687 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 1
+ *   692 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 2
+ *   692 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 3
+ *   687 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 0
+ *   692 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 1
+ *   697 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 2
+ *   697 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 3
+ *   692 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 0
+ *   697 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 1
+ *   702 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 2
+ *   702 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 3
+ *   692 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 0
+ *   697 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 1
+ *   702 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 2
+ *   702 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 3
+ *   455 operations after CSE: the eigenvector of K of its largest eigenvalue / not unique: R = I, status 1
+ *   108 operations after CSE: M = 0: R = I, status 1
+ */
+#ifndef RBM_FLOAT_ONLY
+int rbm_rot_nearest(const double M[9], double R[9], double *dist);
+#endif
+int rbm_rot_nearest_f(const float M[9], float R[9], float *dist);
+
 /* rbm_quat_to_rot: R(q), the rotation matrix of any quaternion q != 0 (001 eq. 1.53).
  *
  * With u = (x, y, z) and s = 2/|q|^2: R = I + s (w [u]x + [u]x^2), Rodrigues'

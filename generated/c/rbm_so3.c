@@ -2443,3 +2443,720 @@ void rbm_so3_act_jac_f(const float R[9], const float p[3], float J_R[9], float J
     J_p[7] = R_7;
     J_p[8] = R_8;
 }
+
+#ifndef RBM_FLOAT_ONLY
+/* rbm_rot_nearest: R, the rotation nearest to M in the Frobenius norm; |M - R|_F; a status. */
+int rbm_rot_nearest(const double M[9], double R[9], double *dist)
+{
+    const double M_0 = M[0];
+    const double M_1 = M[1];
+    const double M_2 = M[2];
+    const double M_3 = M[3];
+    const double M_4 = M[4];
+    const double M_5 = M[5];
+    const double M_6 = M[6];
+    const double M_7 = M[7];
+    const double M_8 = M[8];
+    const double e00 = (M_0*M_0) + (M_3*M_3) + (M_6*M_6) - 1.0;
+    const double e01 = M_0*M_1 + M_3*M_4 + M_6*M_7;
+    const double e02 = M_0*M_2 + M_3*M_5 + M_6*M_8;
+    const double e11 = (M_1*M_1) + (M_4*M_4) + (M_7*M_7) - 1.0;
+    const double e12 = M_1*M_2 + M_4*M_5 + M_7*M_8;
+    const double e22 = (M_2*M_2) + (M_5*M_5) + (M_8*M_8) - 1.0;
+    const double ee = (e00*e00) + 2.0*(e01*e01) + 2.0*(e02*e02) + (e11*e11) + 2.0*(e12*e12) + (e22*e22);
+    const double det_M = M_0*M_4*M_8 - M_0*M_5*M_7 - M_1*M_3*M_8 + M_1*M_5*M_6 + M_2*M_3*M_7 - M_2*M_4*M_6;
+    const double m_0 = ((fabs(M_0)) > (fabs(M_1)) ? (fabs(M_0)) : (fabs(M_1)));
+    const double m_1 = ((fabs(M_2)) > (fabs(M_3)) ? (fabs(M_2)) : (fabs(M_3)));
+    const double m_2 = ((fabs(M_4)) > (fabs(M_5)) ? (fabs(M_4)) : (fabs(M_5)));
+    const double m_3 = ((fabs(M_6)) > (fabs(M_7)) ? (fabs(M_6)) : (fabs(M_7)));
+    const double m_4 = ((m_0) > (m_1) ? (m_0) : (m_1));
+    const double m_5 = ((m_2) > (m_3) ? (m_2) : (m_3));
+    const double m_6 = ((m_4) > (m_5) ? (m_4) : (m_5));
+    const double m = ((m_6) > (fabs(M_8)) ? (m_6) : (fabs(M_8)));
+    if (ee <= 4e-10 && det_M > 0.0) {
+        /* drift: R = M (I + E)^(-1/2) by its series */
+        const double h0 = 0.3125*(e01*e01) - e00*(0.375 - 0.3125*e00) + 0.3125*(e02*e02) + 0.5;
+        const double h1 = 0.3125*e00*e01 - e01*(0.375 - 0.3125*e11) + 0.3125*e02*e12;
+        const double h2 = 0.3125*e00*e02 + 0.3125*e01*e12 - e02*(0.375 - 0.3125*e22);
+        const double h3 = 0.3125*(e01*e01) - e11*(0.375 - 0.3125*e11) + 0.3125*(e12*e12) + 0.5;
+        const double h4 = 0.3125*e01*e02 + 0.3125*e11*e12 - e12*(0.375 - 0.3125*e22);
+        const double h5 = 0.3125*(e02*e02) + 0.3125*(e12*e12) - e22*(0.375 - 0.3125*e22) + 0.5;
+        const double p0 = e00*h0 + e01*h1 + e02*h2;
+        const double p1 = e00*h1 + e01*h3 + e02*h4;
+        const double p2 = e00*h2 + e01*h4 + e02*h5;
+        const double p3 = e01*h1 + e11*h3 + e12*h4;
+        const double p4 = e01*h2 + e11*h4 + e12*h5;
+        const double p5 = e02*h2 + e12*h4 + e22*h5;
+        const double d0 = M_0*p0 + M_1*p1 + M_2*p2;
+        const double d1 = M_0*p1 + M_1*p3 + M_2*p4;
+        const double d2 = M_0*p2 + M_1*p4 + M_2*p5;
+        const double d3 = M_3*p0 + M_4*p1 + M_5*p2;
+        const double d4 = M_3*p1 + M_4*p3 + M_5*p4;
+        const double d5 = M_3*p2 + M_4*p4 + M_5*p5;
+        const double d6 = M_6*p0 + M_7*p1 + M_8*p2;
+        const double d7 = M_6*p1 + M_7*p3 + M_8*p4;
+        const double d8 = M_6*p2 + M_7*p4 + M_8*p5;
+        R[0] = M_0 - d0;
+        R[1] = M_1 - d1;
+        R[2] = M_2 - d2;
+        R[3] = M_3 - d3;
+        R[4] = M_4 - d4;
+        R[5] = M_5 - d5;
+        R[6] = M_6 - d6;
+        R[7] = M_7 - d7;
+        R[8] = M_8 - d8;
+        *dist = sqrt((d0*d0) + (d1*d1) + (d2*d2) + (d3*d3) + (d4*d4) + (d5*d5) + (d6*d6) + (d7*d7) + (d8*d8));
+        return 0;
+    } else if (m > 2.2250738585072014e-308) {
+        /* the eigenvector of K of its largest eigenvalue */
+        const double k = 1.0/m;
+        const double b0 = M_0*k;
+        const double b1 = M_1*k;
+        const double b2 = M_2*k;
+        const double b3 = M_3*k;
+        const double b4 = M_4*k;
+        const double b5 = M_5*k;
+        const double b6 = M_6*k;
+        const double b7 = M_7*k;
+        const double b8 = M_8*k;
+        const double c0 = b4*b8 - b5*b7;
+        const double c1 = b5*b6 - b3*b8;
+        const double c2 = b3*b7 - b4*b6;
+        const double c3 = b2*b7 - b1*b8;
+        const double c4 = b0*b8 - b2*b6;
+        const double c5 = b1*b6 - b0*b7;
+        const double c6 = b1*b5 - b2*b4;
+        const double c7 = b2*b3 - b0*b5;
+        const double c8 = b0*b4 - b1*b3;
+        const double F = (b0*b0) + (b1*b1) + (b2*b2) + (b3*b3) + (b4*b4) + (b5*b5) + (b6*b6) + (b7*b7) + (b8*b8);
+        const double G = (c0*c0) + (c1*c1) + (c2*c2) + (c3*c3) + (c4*c4) + (c5*c5) + (c6*c6) + (c7*c7) + (c8*c8);
+        const double det = b0*c0 + b1*c1 + b2*c2;
+        const double lambda0 = sqrt(3.0)*sqrt(F);
+        const double poly2 = -2.0*F;
+        const double poly1 = -8.0*det;
+        const double poly0 = (F*F) - 4.0*G;
+        const double f0 = lambda0*(lambda0*((lambda0*lambda0) + poly2) + poly1) + poly0;
+        const double df0 = lambda0*(4.0*(lambda0*lambda0) + 2.0*poly2) + poly1;
+        const double ddf0 = 12.0*(lambda0*lambda0) + 2.0*poly2;
+        const double t0 = df0 + sqrt((0.0 > (9.0*(df0*df0) - 12.0*ddf0*f0) ? 0.0 : (9.0*(df0*df0) - 12.0*ddf0*f0)));
+        const double lambda1 = lambda0 - 4.0*f0/t0;
+        const double f1 = lambda1*(lambda1*((lambda1*lambda1) + poly2) + poly1) + poly0;
+        const double df1 = lambda1*(4.0*(lambda1*lambda1) + 2.0*poly2) + poly1;
+        const double ddf1 = 12.0*(lambda1*lambda1) + 2.0*poly2;
+        const double t1 = df1 + sqrt((0.0 > (9.0*(df1*df1) - 12.0*ddf1*f1) ? 0.0 : (9.0*(df1*df1) - 12.0*ddf1*f1)));
+        const double lambda2 = lambda1 - 4.0*f1/t1;
+        const double f2 = lambda2*(lambda2*((lambda2*lambda2) + poly2) + poly1) + poly0;
+        const double df2 = lambda2*(4.0*(lambda2*lambda2) + 2.0*poly2) + poly1;
+        const double ddf2 = 12.0*(lambda2*lambda2) + 2.0*poly2;
+        const double t2 = df2 + sqrt((0.0 > (9.0*(df2*df2) - 12.0*ddf2*f2) ? 0.0 : (9.0*(df2*df2) - 12.0*ddf2*f2)));
+        const double lambda3 = lambda2 - 4.0*f2/t2;
+        const double f3 = lambda3*(lambda3*((lambda3*lambda3) + poly2) + poly1) + poly0;
+        const double df3 = lambda3*(4.0*(lambda3*lambda3) + 2.0*poly2) + poly1;
+        const double ddf3 = 12.0*(lambda3*lambda3) + 2.0*poly2;
+        const double t3 = df3 + sqrt((0.0 > (9.0*(df3*df3) - 12.0*ddf3*f3) ? 0.0 : (9.0*(df3*df3) - 12.0*ddf3*f3)));
+        const double lambda4 = lambda3 - 4.0*f3/t3;
+        const double f4 = lambda4*(lambda4*((lambda4*lambda4) + poly2) + poly1) + poly0;
+        const double df4 = lambda4*(4.0*(lambda4*lambda4) + 2.0*poly2) + poly1;
+        const double ddf4 = 12.0*(lambda4*lambda4) + 2.0*poly2;
+        const double t4 = df4 + sqrt((0.0 > (9.0*(df4*df4) - 12.0*ddf4*f4) ? 0.0 : (9.0*(df4*df4) - 12.0*ddf4*f4)));
+        const double lambda5 = lambda4 - 4.0*f4/t4;
+        const double f5 = lambda5*(lambda5*((lambda5*lambda5) + poly2) + poly1) + poly0;
+        const double df5 = lambda5*(4.0*(lambda5*lambda5) + 2.0*poly2) + poly1;
+        const double ddf5 = 12.0*(lambda5*lambda5) + 2.0*poly2;
+        const double t5 = df5 + sqrt((0.0 > (9.0*(df5*df5) - 12.0*ddf5*f5) ? 0.0 : (9.0*(df5*df5) - 12.0*ddf5*f5)));
+        const double lambda6 = lambda5 - 4.0*f5/t5;
+        const double f6 = lambda6*(lambda6*((lambda6*lambda6) + poly2) + poly1) + poly0;
+        const double df6 = lambda6*(4.0*(lambda6*lambda6) + 2.0*poly2) + poly1;
+        const double ddf6 = 12.0*(lambda6*lambda6) + 2.0*poly2;
+        const double t6 = df6 + sqrt((0.0 > (9.0*(df6*df6) - 12.0*ddf6*f6) ? 0.0 : (9.0*(df6*df6) - 12.0*ddf6*f6)));
+        const double lambda7 = lambda6 - 4.0*f6/t6;
+        const double f7 = lambda7*(lambda7*((lambda7*lambda7) + poly2) + poly1) + poly0;
+        const double df7 = lambda7*(4.0*(lambda7*lambda7) + 2.0*poly2) + poly1;
+        const double ddf7 = 12.0*(lambda7*lambda7) + 2.0*poly2;
+        const double t7 = df7 + sqrt((0.0 > (9.0*(df7*df7) - 12.0*ddf7*f7) ? 0.0 : (9.0*(df7*df7) - 12.0*ddf7*f7)));
+        const double lambda8 = lambda7 - 4.0*f7/t7;
+        const double f8 = lambda8*(lambda8*((lambda8*lambda8) + poly2) + poly1) + poly0;
+        const double df8 = lambda8*(4.0*(lambda8*lambda8) + 2.0*poly2) + poly1;
+        const double ddf8 = 12.0*(lambda8*lambda8) + 2.0*poly2;
+        const double t8 = df8 + sqrt((0.0 > (9.0*(df8*df8) - 12.0*ddf8*f8) ? 0.0 : (9.0*(df8*df8) - 12.0*ddf8*f8)));
+        const double lambda9 = lambda8 - 4.0*f8/t8;
+        const double f9 = lambda9*(lambda9*((lambda9*lambda9) + poly2) + poly1) + poly0;
+        const double df9 = lambda9*(4.0*(lambda9*lambda9) + 2.0*poly2) + poly1;
+        const double ddf9 = 12.0*(lambda9*lambda9) + 2.0*poly2;
+        const double t9 = df9 + sqrt((0.0 > (9.0*(df9*df9) - 12.0*ddf9*f9) ? 0.0 : (9.0*(df9*df9) - 12.0*ddf9*f9)));
+        const double lambda10 = lambda9 - 4.0*f9/t9;
+        const double f10 = lambda10*(lambda10*((lambda10*lambda10) + poly2) + poly1) + poly0;
+        const double df10 = lambda10*(4.0*(lambda10*lambda10) + 2.0*poly2) + poly1;
+        const double ddf10 = 12.0*(lambda10*lambda10) + 2.0*poly2;
+        const double t10 = df10 + sqrt((0.0 > (9.0*(df10*df10) - 12.0*ddf10*f10) ? 0.0 : (9.0*(df10*df10) - 12.0*ddf10*f10)));
+        const double lambda11 = lambda10 - 4.0*f10/t10;
+        const double f11 = lambda11*(lambda11*((lambda11*lambda11) + poly2) + poly1) + poly0;
+        const double df11 = lambda11*(4.0*(lambda11*lambda11) + 2.0*poly2) + poly1;
+        const double ddf11 = 12.0*(lambda11*lambda11) + 2.0*poly2;
+        const double t11 = df11 + sqrt((0.0 > (9.0*(df11*df11) - 12.0*ddf11*f11) ? 0.0 : (9.0*(df11*df11) - 12.0*ddf11*f11)));
+        const double lambda12 = lambda11 - 4.0*f11/t11;
+        const double K00 = b0 + b4 + b8;
+        const double K01 = b7 - b5;
+        const double K02 = b2 - b6;
+        const double K03 = b3 - b1;
+        const double K11 = b0 - b4 - b8;
+        const double K12 = b1 + b3;
+        const double K13 = b2 + b6;
+        const double K22 = b4 - b0 - b8;
+        const double K23 = b5 + b7;
+        const double K33 = b8 - b0 - b4;
+        const double A00 = lambda12 - K00;
+        const double A01 = -K01;
+        const double A02 = -K02;
+        const double A03 = -K03;
+        const double A11 = lambda12 - K11;
+        const double A12 = -K12;
+        const double A13 = -K13;
+        const double A22 = lambda12 - K22;
+        const double A23 = -K23;
+        const double A33 = lambda12 - K33;
+        const double a0 = A11*A22*A33 - A11*(A23*A23) - (A12*A12)*A33 + 2.0*A12*A13*A23 - (A13*A13)*A22;
+        const double a1 = A00*A22*A33 - A00*(A23*A23) - (A02*A02)*A33 + 2.0*A02*A03*A23 - (A03*A03)*A22;
+        const double a2 = A00*A11*A33 - A00*(A13*A13) - (A01*A01)*A33 + 2.0*A01*A03*A13 - (A03*A03)*A11;
+        const double a3 = A00*A11*A22 - A00*(A12*A12) - (A01*A01)*A22 + 2.0*A01*A02*A12 - (A02*A02)*A11;
+        const double amax_0 = ((a0) > (a1) ? (a0) : (a1));
+        const double amax_1 = ((a2) > (a3) ? (a2) : (a3));
+        const double amax = ((amax_0) > (amax_1) ? (amax_0) : (amax_1));
+        if (amax > 3e-05*F*lambda0) {
+            /* s2 + d s3 > 0: unique */
+            double Kp00, Kp01, Kp02, Kp03, Kp11, Kp12, Kp13, Kp22, Kp23, Kp33;
+            if (a0 >= a1 && a0 >= a2 && a0 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 0 */
+                Kp00 = K00;
+                Kp01 = K01;
+                Kp02 = K02;
+                Kp03 = K03;
+                Kp11 = K11;
+                Kp12 = K12;
+                Kp13 = K13;
+                Kp22 = K22;
+                Kp23 = K23;
+                Kp33 = K33;
+            } else if (a1 >= a0 && a1 >= a2 && a1 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 1 */
+                Kp00 = K11;
+                Kp01 = K01;
+                Kp02 = K12;
+                Kp03 = K13;
+                Kp11 = K00;
+                Kp12 = K02;
+                Kp13 = K03;
+                Kp22 = K22;
+                Kp23 = K23;
+                Kp33 = K33;
+            } else if (a2 >= a0 && a2 >= a1 && a2 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 2 */
+                Kp00 = K22;
+                Kp01 = K12;
+                Kp02 = K02;
+                Kp03 = K23;
+                Kp11 = K11;
+                Kp12 = K01;
+                Kp13 = K13;
+                Kp22 = K00;
+                Kp23 = K03;
+                Kp33 = K33;
+            } else {
+                /* the largest diagonal entry of adj(lambda I - K) is 3 */
+                Kp00 = K33;
+                Kp01 = K13;
+                Kp02 = K23;
+                Kp03 = K03;
+                Kp11 = K11;
+                Kp12 = K12;
+                Kp13 = K01;
+                Kp22 = K22;
+                Kp23 = K02;
+                Kp33 = K00;
+            }
+            const double Ap01 = -Kp01;
+            const double Ap02 = -Kp02;
+            const double Ap03 = -Kp03;
+            const double Ap11 = lambda12 - Kp11;
+            const double Ap12 = -Kp12;
+            const double Ap13 = -Kp13;
+            const double Ap22 = lambda12 - Kp22;
+            const double Ap23 = -Kp23;
+            const double Ap33 = lambda12 - Kp33;
+            const double v0 = Ap11*Ap22*Ap33 - Ap11*(Ap23*Ap23) - (Ap12*Ap12)*Ap33 + 2.0*Ap12*Ap13*Ap23 - (Ap13*Ap13)*Ap22;
+            const double v1 = Ap01*(Ap23*Ap23) - Ap01*Ap22*Ap33 + Ap02*Ap12*Ap33 - Ap02*Ap13*Ap23 - Ap03*Ap12*Ap23 + Ap03*Ap13*Ap22;
+            const double v2 = Ap01*Ap12*Ap33 - Ap01*Ap13*Ap23 - Ap02*Ap11*Ap33 + Ap02*(Ap13*Ap13) + Ap03*Ap11*Ap23 - Ap03*Ap12*Ap13;
+            const double v3 = Ap01*Ap13*Ap22 - Ap01*Ap12*Ap23 + Ap02*Ap11*Ap23 - Ap02*Ap12*Ap13 - Ap03*Ap11*Ap22 + Ap03*(Ap12*Ap12);
+            const double rho = (v0*(Kp00*v0 + Kp01*v1 + Kp02*v2 + Kp03*v3) + v1*(Kp01*v0 + Kp11*v1 + Kp12*v2 + Kp13*v3) + v2*(Kp02*v0 + Kp12*v1 + Kp22*v2 + Kp23*v3) + v3*(Kp03*v0 + Kp13*v1 + Kp23*v2 + Kp33*v3))/((v0*v0) + (v1*v1) + (v2*v2) + (v3*v3));
+            const double Bp01 = -Kp01;
+            const double Bp02 = -Kp02;
+            const double Bp03 = -Kp03;
+            const double Bp11 = rho - Kp11;
+            const double Bp12 = -Kp12;
+            const double Bp13 = -Kp13;
+            const double Bp22 = rho - Kp22;
+            const double Bp23 = -Kp23;
+            const double Bp33 = rho - Kp33;
+            const double w0 = Bp11*Bp22*Bp33 - Bp11*(Bp23*Bp23) - (Bp12*Bp12)*Bp33 + 2.0*Bp12*Bp13*Bp23 - (Bp13*Bp13)*Bp22;
+            const double w1 = Bp01*(Bp23*Bp23) - Bp01*Bp22*Bp33 + Bp02*Bp12*Bp33 - Bp02*Bp13*Bp23 - Bp03*Bp12*Bp23 + Bp03*Bp13*Bp22;
+            const double w2 = Bp01*Bp12*Bp33 - Bp01*Bp13*Bp23 - Bp02*Bp11*Bp33 + Bp02*(Bp13*Bp13) + Bp03*Bp11*Bp23 - Bp03*Bp12*Bp13;
+            const double w3 = Bp01*Bp13*Bp22 - Bp01*Bp12*Bp23 + Bp02*Bp11*Bp23 - Bp02*Bp12*Bp13 - Bp03*Bp11*Bp22 + Bp03*(Bp12*Bp12);
+            double q0, q1, q2, q3;
+            if (a0 >= a1 && a0 >= a2 && a0 >= a3) {
+                /* q from column 0 */
+                q0 = w0;
+                q1 = w1;
+                q2 = w2;
+                q3 = w3;
+            } else if (a1 >= a0 && a1 >= a2 && a1 >= a3) {
+                /* q from column 1 */
+                q0 = w1;
+                q1 = w0;
+                q2 = w2;
+                q3 = w3;
+            } else if (a2 >= a0 && a2 >= a1 && a2 >= a3) {
+                /* q from column 2 */
+                q0 = w2;
+                q1 = w1;
+                q2 = w0;
+                q3 = w3;
+            } else {
+                /* q from column 3 */
+                q0 = w3;
+                q1 = w1;
+                q2 = w2;
+                q3 = w0;
+            }
+            const double uu = (q1*q1) + (q2*q2) + (q3*q3);
+            const double n2 = (q0*q0) + uu;
+            const double s = 2.0/(2.2250738585072014e-308 > (n2) ? 2.2250738585072014e-308 : (n2));
+            const double ww00 = (q1*q1);
+            const double ww01 = q1*q2;
+            const double ww02 = q1*q3;
+            const double ww11 = (q2*q2);
+            const double ww12 = q2*q3;
+            const double ww22 = (q3*q3);
+            const double t12 = s*ww00;
+            const double t13 = s*uu;
+            const double t14 = 1.0 - t13;
+            const double t15 = s*ww01;
+            const double t16 = q0*s;
+            const double t17 = q3*t16;
+            const double t18 = t17 - t15;
+            const double t19 = s*ww02;
+            const double t20 = q2*t16;
+            const double t21 = t19 + t20;
+            const double t22 = t15 + t17;
+            const double t23 = s*ww11;
+            const double t24 = s*ww12;
+            const double t25 = q1*t16;
+            const double t26 = t25 - t24;
+            const double t27 = t20 - t19;
+            const double t28 = t24 + t25;
+            const double t29 = s*ww22;
+            const double t30 = t13 - 1.0;
+            const double t31 = M_1 + t18;
+            const double t32 = M_2 - t21;
+            const double t33 = M_3 - t22;
+            const double t34 = M_5 + t26;
+            const double t35 = M_6 + t27;
+            const double t36 = M_7 - t28;
+            const double t37 = M_0 - t12 + t30;
+            const double t38 = M_4 - t23 + t30;
+            const double t39 = M_8 - t29 + t30;
+            R[0] = t12 + t14;
+            R[1] = -t18;
+            R[2] = t21;
+            R[3] = t22;
+            R[4] = t14 + t23;
+            R[5] = -t26;
+            R[6] = -t27;
+            R[7] = t28;
+            R[8] = t14 + t29;
+            *dist = sqrt((t31*t31) + (t32*t32) + (t33*t33) + (t34*t34) + (t35*t35) + (t36*t36) + (t37*t37) + (t38*t38) + (t39*t39));
+            return 0;
+        } else {
+            /* not unique: R = I, status 1 */
+            const double t40 = ((M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8) - (M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8));
+            const double t41 = t40 + 1.0;
+            const double t42 = M_0 - 1.0;
+            const double t43 = M_4 - 1.0;
+            const double t44 = M_8 - 1.0;
+            R[0] = t41;
+            R[1] = t40;
+            R[2] = t40;
+            R[3] = t40;
+            R[4] = t41;
+            R[5] = t40;
+            R[6] = t40;
+            R[7] = t40;
+            R[8] = t41;
+            *dist = sqrt((M_1*M_1) + (M_2*M_2) + (M_3*M_3) + (M_5*M_5) + (M_6*M_6) + (M_7*M_7) + (t42*t42) + (t43*t43) + (t44*t44));
+            return 1;
+        }
+    } else {
+        /* M = 0: R = I, status 1 */
+        const double t45 = ((M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8) - (M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8));
+        const double t46 = t45 + 1.0;
+        const double t47 = M_0 - 1.0;
+        const double t48 = M_4 - 1.0;
+        const double t49 = M_8 - 1.0;
+        R[0] = t46;
+        R[1] = t45;
+        R[2] = t45;
+        R[3] = t45;
+        R[4] = t46;
+        R[5] = t45;
+        R[6] = t45;
+        R[7] = t45;
+        R[8] = t46;
+        *dist = sqrt((M_1*M_1) + (M_2*M_2) + (M_3*M_3) + (M_5*M_5) + (M_6*M_6) + (M_7*M_7) + (t47*t47) + (t48*t48) + (t49*t49));
+        return 1;
+    }
+}
+#endif
+
+/* rbm_rot_nearest_f: R, the rotation nearest to M in the Frobenius norm; |M - R|_F; a status. */
+int rbm_rot_nearest_f(const float M[9], float R[9], float *dist)
+{
+    const float M_0 = M[0];
+    const float M_1 = M[1];
+    const float M_2 = M[2];
+    const float M_3 = M[3];
+    const float M_4 = M[4];
+    const float M_5 = M[5];
+    const float M_6 = M[6];
+    const float M_7 = M[7];
+    const float M_8 = M[8];
+    const float e00 = (M_0*M_0) + (M_3*M_3) + (M_6*M_6) - 1.0F;
+    const float e01 = M_0*M_1 + M_3*M_4 + M_6*M_7;
+    const float e02 = M_0*M_2 + M_3*M_5 + M_6*M_8;
+    const float e11 = (M_1*M_1) + (M_4*M_4) + (M_7*M_7) - 1.0F;
+    const float e12 = M_1*M_2 + M_4*M_5 + M_7*M_8;
+    const float e22 = (M_2*M_2) + (M_5*M_5) + (M_8*M_8) - 1.0F;
+    const float ee = (e00*e00) + 2.0F*(e01*e01) + 2.0F*(e02*e02) + (e11*e11) + 2.0F*(e12*e12) + (e22*e22);
+    const float det_M = M_0*M_4*M_8 - M_0*M_5*M_7 - M_1*M_3*M_8 + M_1*M_5*M_6 + M_2*M_3*M_7 - M_2*M_4*M_6;
+    const float m_0 = ((fabsf(M_0)) > (fabsf(M_1)) ? (fabsf(M_0)) : (fabsf(M_1)));
+    const float m_1 = ((fabsf(M_2)) > (fabsf(M_3)) ? (fabsf(M_2)) : (fabsf(M_3)));
+    const float m_2 = ((fabsf(M_4)) > (fabsf(M_5)) ? (fabsf(M_4)) : (fabsf(M_5)));
+    const float m_3 = ((fabsf(M_6)) > (fabsf(M_7)) ? (fabsf(M_6)) : (fabsf(M_7)));
+    const float m_4 = ((m_0) > (m_1) ? (m_0) : (m_1));
+    const float m_5 = ((m_2) > (m_3) ? (m_2) : (m_3));
+    const float m_6 = ((m_4) > (m_5) ? (m_4) : (m_5));
+    const float m = ((m_6) > (fabsf(M_8)) ? (m_6) : (fabsf(M_8)));
+    if (ee <= 1e-04F && det_M > 0.0F) {
+        /* drift: R = M (I + E)^(-1/2) by its series */
+        const float h0 = 0.3125F*(e01*e01) - e00*(0.375F - 0.3125F*e00) + 0.3125F*(e02*e02) + 0.5F;
+        const float h1 = 0.3125F*e00*e01 - e01*(0.375F - 0.3125F*e11) + 0.3125F*e02*e12;
+        const float h2 = 0.3125F*e00*e02 + 0.3125F*e01*e12 - e02*(0.375F - 0.3125F*e22);
+        const float h3 = 0.3125F*(e01*e01) - e11*(0.375F - 0.3125F*e11) + 0.3125F*(e12*e12) + 0.5F;
+        const float h4 = 0.3125F*e01*e02 + 0.3125F*e11*e12 - e12*(0.375F - 0.3125F*e22);
+        const float h5 = 0.3125F*(e02*e02) + 0.3125F*(e12*e12) - e22*(0.375F - 0.3125F*e22) + 0.5F;
+        const float p0 = e00*h0 + e01*h1 + e02*h2;
+        const float p1 = e00*h1 + e01*h3 + e02*h4;
+        const float p2 = e00*h2 + e01*h4 + e02*h5;
+        const float p3 = e01*h1 + e11*h3 + e12*h4;
+        const float p4 = e01*h2 + e11*h4 + e12*h5;
+        const float p5 = e02*h2 + e12*h4 + e22*h5;
+        const float d0 = M_0*p0 + M_1*p1 + M_2*p2;
+        const float d1 = M_0*p1 + M_1*p3 + M_2*p4;
+        const float d2 = M_0*p2 + M_1*p4 + M_2*p5;
+        const float d3 = M_3*p0 + M_4*p1 + M_5*p2;
+        const float d4 = M_3*p1 + M_4*p3 + M_5*p4;
+        const float d5 = M_3*p2 + M_4*p4 + M_5*p5;
+        const float d6 = M_6*p0 + M_7*p1 + M_8*p2;
+        const float d7 = M_6*p1 + M_7*p3 + M_8*p4;
+        const float d8 = M_6*p2 + M_7*p4 + M_8*p5;
+        R[0] = M_0 - d0;
+        R[1] = M_1 - d1;
+        R[2] = M_2 - d2;
+        R[3] = M_3 - d3;
+        R[4] = M_4 - d4;
+        R[5] = M_5 - d5;
+        R[6] = M_6 - d6;
+        R[7] = M_7 - d7;
+        R[8] = M_8 - d8;
+        *dist = sqrtf((d0*d0) + (d1*d1) + (d2*d2) + (d3*d3) + (d4*d4) + (d5*d5) + (d6*d6) + (d7*d7) + (d8*d8));
+        return 0;
+    } else if (m > 1.1754944e-38F) {
+        /* the eigenvector of K of its largest eigenvalue */
+        const float k = 1.0F/m;
+        const float b0 = M_0*k;
+        const float b1 = M_1*k;
+        const float b2 = M_2*k;
+        const float b3 = M_3*k;
+        const float b4 = M_4*k;
+        const float b5 = M_5*k;
+        const float b6 = M_6*k;
+        const float b7 = M_7*k;
+        const float b8 = M_8*k;
+        const float c0 = b4*b8 - b5*b7;
+        const float c1 = b5*b6 - b3*b8;
+        const float c2 = b3*b7 - b4*b6;
+        const float c3 = b2*b7 - b1*b8;
+        const float c4 = b0*b8 - b2*b6;
+        const float c5 = b1*b6 - b0*b7;
+        const float c6 = b1*b5 - b2*b4;
+        const float c7 = b2*b3 - b0*b5;
+        const float c8 = b0*b4 - b1*b3;
+        const float F = (b0*b0) + (b1*b1) + (b2*b2) + (b3*b3) + (b4*b4) + (b5*b5) + (b6*b6) + (b7*b7) + (b8*b8);
+        const float G = (c0*c0) + (c1*c1) + (c2*c2) + (c3*c3) + (c4*c4) + (c5*c5) + (c6*c6) + (c7*c7) + (c8*c8);
+        const float det = b0*c0 + b1*c1 + b2*c2;
+        const float lambda0 = sqrtf(3.0F)*sqrtf(F);
+        const float poly2 = -2.0F*F;
+        const float poly1 = -8.0F*det;
+        const float poly0 = (F*F) - 4.0F*G;
+        const float f0 = lambda0*(lambda0*((lambda0*lambda0) + poly2) + poly1) + poly0;
+        const float df0 = lambda0*(4.0F*(lambda0*lambda0) + 2.0F*poly2) + poly1;
+        const float ddf0 = 12.0F*(lambda0*lambda0) + 2.0F*poly2;
+        const float t0 = df0 + sqrtf((0.0F > (9.0F*(df0*df0) - 12.0F*ddf0*f0) ? 0.0F : (9.0F*(df0*df0) - 12.0F*ddf0*f0)));
+        const float lambda1 = lambda0 - 4.0F*f0/t0;
+        const float f1 = lambda1*(lambda1*((lambda1*lambda1) + poly2) + poly1) + poly0;
+        const float df1 = lambda1*(4.0F*(lambda1*lambda1) + 2.0F*poly2) + poly1;
+        const float ddf1 = 12.0F*(lambda1*lambda1) + 2.0F*poly2;
+        const float t1 = df1 + sqrtf((0.0F > (9.0F*(df1*df1) - 12.0F*ddf1*f1) ? 0.0F : (9.0F*(df1*df1) - 12.0F*ddf1*f1)));
+        const float lambda2 = lambda1 - 4.0F*f1/t1;
+        const float f2 = lambda2*(lambda2*((lambda2*lambda2) + poly2) + poly1) + poly0;
+        const float df2 = lambda2*(4.0F*(lambda2*lambda2) + 2.0F*poly2) + poly1;
+        const float ddf2 = 12.0F*(lambda2*lambda2) + 2.0F*poly2;
+        const float t2 = df2 + sqrtf((0.0F > (9.0F*(df2*df2) - 12.0F*ddf2*f2) ? 0.0F : (9.0F*(df2*df2) - 12.0F*ddf2*f2)));
+        const float lambda3 = lambda2 - 4.0F*f2/t2;
+        const float f3 = lambda3*(lambda3*((lambda3*lambda3) + poly2) + poly1) + poly0;
+        const float df3 = lambda3*(4.0F*(lambda3*lambda3) + 2.0F*poly2) + poly1;
+        const float ddf3 = 12.0F*(lambda3*lambda3) + 2.0F*poly2;
+        const float t3 = df3 + sqrtf((0.0F > (9.0F*(df3*df3) - 12.0F*ddf3*f3) ? 0.0F : (9.0F*(df3*df3) - 12.0F*ddf3*f3)));
+        const float lambda4 = lambda3 - 4.0F*f3/t3;
+        const float f4 = lambda4*(lambda4*((lambda4*lambda4) + poly2) + poly1) + poly0;
+        const float df4 = lambda4*(4.0F*(lambda4*lambda4) + 2.0F*poly2) + poly1;
+        const float ddf4 = 12.0F*(lambda4*lambda4) + 2.0F*poly2;
+        const float t4 = df4 + sqrtf((0.0F > (9.0F*(df4*df4) - 12.0F*ddf4*f4) ? 0.0F : (9.0F*(df4*df4) - 12.0F*ddf4*f4)));
+        const float lambda5 = lambda4 - 4.0F*f4/t4;
+        const float f5 = lambda5*(lambda5*((lambda5*lambda5) + poly2) + poly1) + poly0;
+        const float df5 = lambda5*(4.0F*(lambda5*lambda5) + 2.0F*poly2) + poly1;
+        const float ddf5 = 12.0F*(lambda5*lambda5) + 2.0F*poly2;
+        const float t5 = df5 + sqrtf((0.0F > (9.0F*(df5*df5) - 12.0F*ddf5*f5) ? 0.0F : (9.0F*(df5*df5) - 12.0F*ddf5*f5)));
+        const float lambda6 = lambda5 - 4.0F*f5/t5;
+        const float f6 = lambda6*(lambda6*((lambda6*lambda6) + poly2) + poly1) + poly0;
+        const float df6 = lambda6*(4.0F*(lambda6*lambda6) + 2.0F*poly2) + poly1;
+        const float ddf6 = 12.0F*(lambda6*lambda6) + 2.0F*poly2;
+        const float t6 = df6 + sqrtf((0.0F > (9.0F*(df6*df6) - 12.0F*ddf6*f6) ? 0.0F : (9.0F*(df6*df6) - 12.0F*ddf6*f6)));
+        const float lambda7 = lambda6 - 4.0F*f6/t6;
+        const float K00 = b0 + b4 + b8;
+        const float K01 = b7 - b5;
+        const float K02 = b2 - b6;
+        const float K03 = b3 - b1;
+        const float K11 = b0 - b4 - b8;
+        const float K12 = b1 + b3;
+        const float K13 = b2 + b6;
+        const float K22 = b4 - b0 - b8;
+        const float K23 = b5 + b7;
+        const float K33 = b8 - b0 - b4;
+        const float A00 = lambda7 - K00;
+        const float A01 = -K01;
+        const float A02 = -K02;
+        const float A03 = -K03;
+        const float A11 = lambda7 - K11;
+        const float A12 = -K12;
+        const float A13 = -K13;
+        const float A22 = lambda7 - K22;
+        const float A23 = -K23;
+        const float A33 = lambda7 - K33;
+        const float a0 = A11*A22*A33 - A11*(A23*A23) - (A12*A12)*A33 + 2.0F*A12*A13*A23 - (A13*A13)*A22;
+        const float a1 = A00*A22*A33 - A00*(A23*A23) - (A02*A02)*A33 + 2.0F*A02*A03*A23 - (A03*A03)*A22;
+        const float a2 = A00*A11*A33 - A00*(A13*A13) - (A01*A01)*A33 + 2.0F*A01*A03*A13 - (A03*A03)*A11;
+        const float a3 = A00*A11*A22 - A00*(A12*A12) - (A01*A01)*A22 + 2.0F*A01*A02*A12 - (A02*A02)*A11;
+        const float amax_0 = ((a0) > (a1) ? (a0) : (a1));
+        const float amax_1 = ((a2) > (a3) ? (a2) : (a3));
+        const float amax = ((amax_0) > (amax_1) ? (amax_0) : (amax_1));
+        if (amax > 0.003F*F*lambda0) {
+            /* s2 + d s3 > 0: unique */
+            float Kp00, Kp01, Kp02, Kp03, Kp11, Kp12, Kp13, Kp22, Kp23, Kp33;
+            if (a0 >= a1 && a0 >= a2 && a0 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 0 */
+                Kp00 = K00;
+                Kp01 = K01;
+                Kp02 = K02;
+                Kp03 = K03;
+                Kp11 = K11;
+                Kp12 = K12;
+                Kp13 = K13;
+                Kp22 = K22;
+                Kp23 = K23;
+                Kp33 = K33;
+            } else if (a1 >= a0 && a1 >= a2 && a1 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 1 */
+                Kp00 = K11;
+                Kp01 = K01;
+                Kp02 = K12;
+                Kp03 = K13;
+                Kp11 = K00;
+                Kp12 = K02;
+                Kp13 = K03;
+                Kp22 = K22;
+                Kp23 = K23;
+                Kp33 = K33;
+            } else if (a2 >= a0 && a2 >= a1 && a2 >= a3) {
+                /* the largest diagonal entry of adj(lambda I - K) is 2 */
+                Kp00 = K22;
+                Kp01 = K12;
+                Kp02 = K02;
+                Kp03 = K23;
+                Kp11 = K11;
+                Kp12 = K01;
+                Kp13 = K13;
+                Kp22 = K00;
+                Kp23 = K03;
+                Kp33 = K33;
+            } else {
+                /* the largest diagonal entry of adj(lambda I - K) is 3 */
+                Kp00 = K33;
+                Kp01 = K13;
+                Kp02 = K23;
+                Kp03 = K03;
+                Kp11 = K11;
+                Kp12 = K12;
+                Kp13 = K01;
+                Kp22 = K22;
+                Kp23 = K02;
+                Kp33 = K00;
+            }
+            const float Ap01 = -Kp01;
+            const float Ap02 = -Kp02;
+            const float Ap03 = -Kp03;
+            const float Ap11 = lambda7 - Kp11;
+            const float Ap12 = -Kp12;
+            const float Ap13 = -Kp13;
+            const float Ap22 = lambda7 - Kp22;
+            const float Ap23 = -Kp23;
+            const float Ap33 = lambda7 - Kp33;
+            const float v0 = Ap11*Ap22*Ap33 - Ap11*(Ap23*Ap23) - (Ap12*Ap12)*Ap33 + 2.0F*Ap12*Ap13*Ap23 - (Ap13*Ap13)*Ap22;
+            const float v1 = Ap01*(Ap23*Ap23) - Ap01*Ap22*Ap33 + Ap02*Ap12*Ap33 - Ap02*Ap13*Ap23 - Ap03*Ap12*Ap23 + Ap03*Ap13*Ap22;
+            const float v2 = Ap01*Ap12*Ap33 - Ap01*Ap13*Ap23 - Ap02*Ap11*Ap33 + Ap02*(Ap13*Ap13) + Ap03*Ap11*Ap23 - Ap03*Ap12*Ap13;
+            const float v3 = Ap01*Ap13*Ap22 - Ap01*Ap12*Ap23 + Ap02*Ap11*Ap23 - Ap02*Ap12*Ap13 - Ap03*Ap11*Ap22 + Ap03*(Ap12*Ap12);
+            const float rho = (v0*(Kp00*v0 + Kp01*v1 + Kp02*v2 + Kp03*v3) + v1*(Kp01*v0 + Kp11*v1 + Kp12*v2 + Kp13*v3) + v2*(Kp02*v0 + Kp12*v1 + Kp22*v2 + Kp23*v3) + v3*(Kp03*v0 + Kp13*v1 + Kp23*v2 + Kp33*v3))/((v0*v0) + (v1*v1) + (v2*v2) + (v3*v3));
+            const float Bp01 = -Kp01;
+            const float Bp02 = -Kp02;
+            const float Bp03 = -Kp03;
+            const float Bp11 = rho - Kp11;
+            const float Bp12 = -Kp12;
+            const float Bp13 = -Kp13;
+            const float Bp22 = rho - Kp22;
+            const float Bp23 = -Kp23;
+            const float Bp33 = rho - Kp33;
+            const float w0 = Bp11*Bp22*Bp33 - Bp11*(Bp23*Bp23) - (Bp12*Bp12)*Bp33 + 2.0F*Bp12*Bp13*Bp23 - (Bp13*Bp13)*Bp22;
+            const float w1 = Bp01*(Bp23*Bp23) - Bp01*Bp22*Bp33 + Bp02*Bp12*Bp33 - Bp02*Bp13*Bp23 - Bp03*Bp12*Bp23 + Bp03*Bp13*Bp22;
+            const float w2 = Bp01*Bp12*Bp33 - Bp01*Bp13*Bp23 - Bp02*Bp11*Bp33 + Bp02*(Bp13*Bp13) + Bp03*Bp11*Bp23 - Bp03*Bp12*Bp13;
+            const float w3 = Bp01*Bp13*Bp22 - Bp01*Bp12*Bp23 + Bp02*Bp11*Bp23 - Bp02*Bp12*Bp13 - Bp03*Bp11*Bp22 + Bp03*(Bp12*Bp12);
+            float q0, q1, q2, q3;
+            if (a0 >= a1 && a0 >= a2 && a0 >= a3) {
+                /* q from column 0 */
+                q0 = w0;
+                q1 = w1;
+                q2 = w2;
+                q3 = w3;
+            } else if (a1 >= a0 && a1 >= a2 && a1 >= a3) {
+                /* q from column 1 */
+                q0 = w1;
+                q1 = w0;
+                q2 = w2;
+                q3 = w3;
+            } else if (a2 >= a0 && a2 >= a1 && a2 >= a3) {
+                /* q from column 2 */
+                q0 = w2;
+                q1 = w1;
+                q2 = w0;
+                q3 = w3;
+            } else {
+                /* q from column 3 */
+                q0 = w3;
+                q1 = w1;
+                q2 = w2;
+                q3 = w0;
+            }
+            const float uu = (q1*q1) + (q2*q2) + (q3*q3);
+            const float n2 = (q0*q0) + uu;
+            const float s = 2.0F/(1.1754944e-38F > (n2) ? 1.1754944e-38F : (n2));
+            const float ww00 = (q1*q1);
+            const float ww01 = q1*q2;
+            const float ww02 = q1*q3;
+            const float ww11 = (q2*q2);
+            const float ww12 = q2*q3;
+            const float ww22 = (q3*q3);
+            const float t7 = s*ww00;
+            const float t8 = s*uu;
+            const float t9 = 1.0F - t8;
+            const float t10 = s*ww01;
+            const float t11 = q0*s;
+            const float t12 = q3*t11;
+            const float t13 = t12 - t10;
+            const float t14 = s*ww02;
+            const float t15 = q2*t11;
+            const float t16 = t14 + t15;
+            const float t17 = t10 + t12;
+            const float t18 = s*ww11;
+            const float t19 = s*ww12;
+            const float t20 = q1*t11;
+            const float t21 = t20 - t19;
+            const float t22 = t15 - t14;
+            const float t23 = t19 + t20;
+            const float t24 = s*ww22;
+            const float t25 = t8 - 1.0F;
+            const float t26 = M_1 + t13;
+            const float t27 = M_2 - t16;
+            const float t28 = M_3 - t17;
+            const float t29 = M_5 + t21;
+            const float t30 = M_6 + t22;
+            const float t31 = M_7 - t23;
+            const float t32 = M_0 + t25 - t7;
+            const float t33 = M_4 - t18 + t25;
+            const float t34 = M_8 - t24 + t25;
+            R[0] = t7 + t9;
+            R[1] = -t13;
+            R[2] = t16;
+            R[3] = t17;
+            R[4] = t18 + t9;
+            R[5] = -t21;
+            R[6] = -t22;
+            R[7] = t23;
+            R[8] = t24 + t9;
+            *dist = sqrtf((t26*t26) + (t27*t27) + (t28*t28) + (t29*t29) + (t30*t30) + (t31*t31) + (t32*t32) + (t33*t33) + (t34*t34));
+            return 0;
+        } else {
+            /* not unique: R = I, status 1 */
+            const float t35 = ((M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8) - (M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8));
+            const float t36 = t35 + 1.0F;
+            const float t37 = M_0 - 1.0F;
+            const float t38 = M_4 - 1.0F;
+            const float t39 = M_8 - 1.0F;
+            R[0] = t36;
+            R[1] = t35;
+            R[2] = t35;
+            R[3] = t35;
+            R[4] = t36;
+            R[5] = t35;
+            R[6] = t35;
+            R[7] = t35;
+            R[8] = t36;
+            *dist = sqrtf((M_1*M_1) + (M_2*M_2) + (M_3*M_3) + (M_5*M_5) + (M_6*M_6) + (M_7*M_7) + (t37*t37) + (t38*t38) + (t39*t39));
+            return 1;
+        }
+    } else {
+        /* M = 0: R = I, status 1 */
+        const float t40 = ((M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8) - (M_0 + M_1 + M_2 + M_3 + M_4 + M_5 + M_6 + M_7 + M_8));
+        const float t41 = t40 + 1.0F;
+        const float t42 = M_0 - 1.0F;
+        const float t43 = M_4 - 1.0F;
+        const float t44 = M_8 - 1.0F;
+        R[0] = t41;
+        R[1] = t40;
+        R[2] = t40;
+        R[3] = t40;
+        R[4] = t41;
+        R[5] = t40;
+        R[6] = t40;
+        R[7] = t40;
+        R[8] = t41;
+        *dist = sqrtf((M_1*M_1) + (M_2*M_2) + (M_3*M_3) + (M_5*M_5) + (M_6*M_6) + (M_7*M_7) + (t42*t42) + (t43*t43) + (t44*t44));
+        return 1;
+    }
+}

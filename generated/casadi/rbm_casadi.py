@@ -12,7 +12,7 @@ first and second derivatives are finite everywhere.
 """
 import casadi as ca
 
-__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xyz_rates", "euler_xyz_rates_inv", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_xzy_rates", "euler_xzy_rates_inv", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yxz_rates", "euler_yxz_rates_inv", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_yzx_rates", "euler_yzx_rates_inv", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zxy_rates", "euler_zxy_rates_inv", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_zyx_rates", "euler_zyx_rates_inv", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xyx_rates", "euler_xyx_rates_inv", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_xzx_rates", "euler_xzx_rates_inv", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yxy_rates", "euler_yxy_rates_inv", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_yzy_rates", "euler_yzy_rates_inv", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zxz_rates", "euler_zxz_rates_inv", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "euler_zyz_rates", "euler_zyz_rates_inv", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw", "dq_mul", "dq_conj", "dq_conj_dual", "dq_conj_both", "se3_to_dq", "dq_to_se3", "dq_normalize", "dq_act", "dq_act_line", "dq_exp", "dq_log", "dq_sclerp", "screw_to_dq", "dq_to_screw"]
+__all__ = ["so3_hat", "so3_vee", "so3_exp", "so3_log", "so3_compose", "so3_inverse", "so3_act", "so3_plus", "so3_minus", "so3_dist", "so3_interp", "so3_jac_left", "so3_jac_right", "so3_jac_left_inv", "so3_jac_right_inv", "so3_plus_jac", "so3_minus_jac", "so3_act_jac", "rot_nearest", "quat_to_rot", "rot_to_quat", "quat_mul", "quat_conj", "quat_act", "quat_normalize", "quat_exp", "quat_log", "quat_slerp", "cayley_to_rot", "rot_to_cayley", "cayley_to_quat", "quat_to_cayley", "mrp_to_quat", "quat_to_mrp", "mrp_to_rot", "rot_to_mrp", "axis_angle_to_rot", "rot_to_axis_angle", "euler_xyz_to_rot", "euler_xyz_to_quat", "rot_to_euler_xyz", "euler_xyz_rates", "euler_xyz_rates_inv", "euler_xzy_to_rot", "euler_xzy_to_quat", "rot_to_euler_xzy", "euler_xzy_rates", "euler_xzy_rates_inv", "euler_yxz_to_rot", "euler_yxz_to_quat", "rot_to_euler_yxz", "euler_yxz_rates", "euler_yxz_rates_inv", "euler_yzx_to_rot", "euler_yzx_to_quat", "rot_to_euler_yzx", "euler_yzx_rates", "euler_yzx_rates_inv", "euler_zxy_to_rot", "euler_zxy_to_quat", "rot_to_euler_zxy", "euler_zxy_rates", "euler_zxy_rates_inv", "euler_zyx_to_rot", "euler_zyx_to_quat", "rot_to_euler_zyx", "euler_zyx_rates", "euler_zyx_rates_inv", "euler_xyx_to_rot", "euler_xyx_to_quat", "rot_to_euler_xyx", "euler_xyx_rates", "euler_xyx_rates_inv", "euler_xzx_to_rot", "euler_xzx_to_quat", "rot_to_euler_xzx", "euler_xzx_rates", "euler_xzx_rates_inv", "euler_yxy_to_rot", "euler_yxy_to_quat", "rot_to_euler_yxy", "euler_yxy_rates", "euler_yxy_rates_inv", "euler_yzy_to_rot", "euler_yzy_to_quat", "rot_to_euler_yzy", "euler_yzy_rates", "euler_yzy_rates_inv", "euler_zxz_to_rot", "euler_zxz_to_quat", "rot_to_euler_zxz", "euler_zxz_rates", "euler_zxz_rates_inv", "euler_zyz_to_rot", "euler_zyz_to_quat", "rot_to_euler_zyz", "euler_zyz_rates", "euler_zyz_rates_inv", "se3_compose", "se3_inverse", "se3_relative", "se3_act", "se3_act_dir", "se3_from_rt", "se3_to_rt", "se3_hat", "se3_vee", "se3_adjoint", "se3_exp", "se3_log", "se3_plus", "se3_minus", "se3_dist", "se3_product_dist", "se3_interp", "se3_jac_left", "se3_jac_right", "se3_jac_left_inv", "se3_jac_right_inv", "se3_plus_jac", "se3_minus_jac", "se3_act_jac", "line_from_points", "line_from_point_dir", "line_closest_point", "line_normalize", "line_point_distance", "line_distance", "line_angle", "line_common_normal", "line_transform", "dual_dot", "dual_cross", "screw_pitch", "screw_from_line", "screw_to_line", "se3_to_screw", "screw_to_se3", "screw_x", "screw_y", "screw_z", "screw_to_twist", "twist_to_screw", "dq_mul", "dq_conj", "dq_conj_dual", "dq_conj_both", "se3_to_dq", "dq_to_se3", "dq_normalize", "dq_act", "dq_act_line", "dq_exp", "dq_log", "dq_sclerp", "screw_to_dq", "dq_to_screw"]
 
 
 def _select(cases, otherwise):
@@ -1140,6 +1140,327 @@ def _so3_act_jac():
 
 
 so3_act_jac = _so3_act_jac()
+
+
+def _rot_nearest():
+    """rbm_rot_nearest: R, the rotation nearest to M in the Frobenius norm; ‖M − R‖_F; a status.
+
+    Drift (‖MᵀM − I‖_F ≤ DRIFT and det M > 0: near SO(3), not near a
+    reflection, whose MᵀM is I too): D = M (½E − ⅜E² + 5/16 E³), R = M − D, the
+    series of M (I − (I + E)^(−1/2)), and the distance ‖D‖.  Otherwise M is
+    scaled by its largest entry to B (R does not change), the largest root λ1
+    of det(λI − K) is found by Laguerre's method from √3 ‖B‖ ≥ λ1, which
+    falls monotonically to it, and q is a column of adj(λ1 I − K) =
+    ∏(λ1 − λj) q qᵀ: the one of its largest diagonal entry, then again at the
+    Rayleigh quotient of that column, which removes the error of λ1.  Status 1
+    where that entry is below UNIQUE (s2 + d s3 small against ‖M‖: the nearest
+    rotation is not unique, or nearly so) or M = 0: R = I.
+
+    R = U diag(1, 1, d) V^T for M = U S V^T (singular values s1 >= s2 >= s3), d
+    = det(U V^T): for det M > 0 the polar factor M (M^T M)^(-1/2); dist = |M -
+    R|_F. Unique where s2 + d s3 > 0; R is accurate to about u s1/(s2 + d s3),
+    dist to u |M|.
+
+    M: 3x3 matrix, row-major M[3*i + j]
+    R: 3x3 matrix, row-major R[3*i + j]
+    dist: scalar, written through the pointer
+    status: scalar, returned
+
+    235 operations after CSE: drift: R = M (I + E)^(-1/2) by its series
+    884 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 0
+    889 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 1
+    894 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 2
+    894 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 0 / q from column 3
+    889 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 0
+    894 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 1
+    899 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 2
+    899 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 1 / q from column 3
+    894 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 0
+    899 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 1
+    904 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 2
+    904 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 2 / q from column 3
+    894 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 0
+    899 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 1
+    904 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 2
+    904 operations after CSE: the eigenvector of K of its largest eigenvalue / s2 + d s3 > 0: unique / the largest diagonal entry of adj(lambda I - K) is 3 / q from column 3
+    645 operations after CSE: the eigenvector of K of its largest eigenvalue / not unique: R = I, status 1
+    108 operations after CSE: M = 0: R = I, status 1
+    """
+    M = ca.SX.sym("M", 3, 3)
+    M_0 = M[0, 0]
+    M_1 = M[0, 1]
+    M_2 = M[0, 2]
+    M_3 = M[1, 0]
+    M_4 = M[1, 1]
+    M_5 = M[1, 2]
+    M_6 = M[2, 0]
+    M_7 = M[2, 1]
+    M_8 = M[2, 2]
+    e00 = M_0**2 + M_3**2 + M_6**2 - 1
+    e01 = M_0*M_1 + M_3*M_4 + M_6*M_7
+    e02 = M_0*M_2 + M_3*M_5 + M_6*M_8
+    e11 = M_1**2 + M_4**2 + M_7**2 - 1
+    e12 = M_1*M_2 + M_4*M_5 + M_7*M_8
+    e22 = M_2**2 + M_5**2 + M_8**2 - 1
+    ee = e00**2 + 2*e01**2 + 2*e02**2 + e11**2 + 2*e12**2 + e22**2
+    det_M = M_0*M_4*M_8 - M_0*M_5*M_7 - M_1*M_3*M_8 + M_1*M_5*M_6 + M_2*M_3*M_7 - M_2*M_4*M_6
+    m_0 = ca.fmax(ca.fabs(M_0), ca.fabs(M_1))
+    m_1 = ca.fmax(ca.fabs(M_2), ca.fabs(M_3))
+    m_2 = ca.fmax(ca.fabs(M_4), ca.fabs(M_5))
+    m_3 = ca.fmax(ca.fabs(M_6), ca.fabs(M_7))
+    m_4 = ca.fmax(m_0, m_1)
+    m_5 = ca.fmax(m_2, m_3)
+    m_6 = ca.fmax(m_4, m_5)
+    m = ca.fmax(m_6, ca.fabs(M_8))
+    # drift: R = M (I + E)^(-1/2) by its series
+    h0 = -e00*(0.375 - 0.3125*e00) + 0.3125*e01**2 + 0.3125*e02**2 + 0.5
+    h1 = 0.3125*(e00*e01) - e01*(0.375 - 0.3125*e11) + 0.3125*(e02*e12)
+    h2 = 0.3125*(e00*e02) + 0.3125*(e01*e12) - e02*(0.375 - 0.3125*e22)
+    h3 = 0.3125*e01**2 - e11*(0.375 - 0.3125*e11) + 0.3125*e12**2 + 0.5
+    h4 = 0.3125*(e01*e02) + 0.3125*(e11*e12) - e12*(0.375 - 0.3125*e22)
+    h5 = 0.3125*e02**2 + 0.3125*e12**2 - e22*(0.375 - 0.3125*e22) + 0.5
+    p0 = e00*h0 + e01*h1 + e02*h2
+    p1 = e00*h1 + e01*h3 + e02*h4
+    p2 = e00*h2 + e01*h4 + e02*h5
+    p3 = e01*h1 + e11*h3 + e12*h4
+    p4 = e01*h2 + e11*h4 + e12*h5
+    p5 = e02*h2 + e12*h4 + e22*h5
+    d0 = M_0*p0 + M_1*p1 + M_2*p2
+    d1 = M_0*p1 + M_1*p3 + M_2*p4
+    d2 = M_0*p2 + M_1*p4 + M_2*p5
+    d3 = M_3*p0 + M_4*p1 + M_5*p2
+    d4 = M_3*p1 + M_4*p3 + M_5*p4
+    d5 = M_3*p2 + M_4*p4 + M_5*p5
+    d6 = M_6*p0 + M_7*p1 + M_8*p2
+    d7 = M_6*p1 + M_7*p3 + M_8*p4
+    d8 = M_6*p2 + M_7*p4 + M_8*p5
+    _branch1 = [M_0 - d0, M_1 - d1, M_2 - d2, M_3 - d3, M_4 - d4, M_5 - d5, M_6 - d6, M_7 - d7, M_8 - d8, ca.sqrt(d0**2 + d1**2 + d2**2 + d3**2 + d4**2 + d5**2 + d6**2 + d7**2 + d8**2), 0]
+    # the eigenvector of K of its largest eigenvalue
+    k = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), 1/m, 1)
+    b0 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_0*k, 1)
+    b1 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_1*k, 0)
+    b2 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_2*k, 0)
+    b3 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_3*k, 0)
+    b4 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_4*k, 1)
+    b5 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_5*k, 0)
+    b6 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_6*k, 0)
+    b7 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_7*k, 0)
+    b8 = ca.if_else(ca.logic_and((m > 2.2250738585072014e-308), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), M_8*k, 1)
+    c0 = b4*b8 - b5*b7
+    c1 = -b3*b8 + b5*b6
+    c2 = b3*b7 - b4*b6
+    c3 = -b1*b8 + b2*b7
+    c4 = b0*b8 - b2*b6
+    c5 = -b0*b7 + b1*b6
+    c6 = b1*b5 - b2*b4
+    c7 = -b0*b5 + b2*b3
+    c8 = b0*b4 - b1*b3
+    F = b0**2 + b1**2 + b2**2 + b3**2 + b4**2 + b5**2 + b6**2 + b7**2 + b8**2
+    G = c0**2 + c1**2 + c2**2 + c3**2 + c4**2 + c5**2 + c6**2 + c7**2 + c8**2
+    det = b0*c0 + b1*c1 + b2*c2
+    lambda0 = ca.sqrt(3)*ca.sqrt(F)
+    poly2 = -2*F
+    poly1 = -8*det
+    poly0 = F**2 - 4*G
+    f0 = lambda0*(lambda0*(lambda0**2 + poly2) + poly1) + poly0
+    df0 = lambda0*(4*lambda0**2 + 2*poly2) + poly1
+    ddf0 = 12*lambda0**2 + 2*poly2
+    t0 = df0 + ca.sqrt(ca.fmax(0, -12*ddf0*f0 + 9*df0**2))
+    lambda1 = -4*f0/t0 + lambda0
+    f1 = lambda1*(lambda1*(lambda1**2 + poly2) + poly1) + poly0
+    df1 = lambda1*(4*lambda1**2 + 2*poly2) + poly1
+    ddf1 = 12*lambda1**2 + 2*poly2
+    t1 = df1 + ca.sqrt(ca.fmax(0, -12*ddf1*f1 + 9*df1**2))
+    lambda2 = -4*f1/t1 + lambda1
+    f2 = lambda2*(lambda2*(lambda2**2 + poly2) + poly1) + poly0
+    df2 = lambda2*(4*lambda2**2 + 2*poly2) + poly1
+    ddf2 = 12*lambda2**2 + 2*poly2
+    t2 = df2 + ca.sqrt(ca.fmax(0, -12*ddf2*f2 + 9*df2**2))
+    lambda3 = -4*f2/t2 + lambda2
+    f3 = lambda3*(lambda3*(lambda3**2 + poly2) + poly1) + poly0
+    df3 = lambda3*(4*lambda3**2 + 2*poly2) + poly1
+    ddf3 = 12*lambda3**2 + 2*poly2
+    t3 = df3 + ca.sqrt(ca.fmax(0, -12*ddf3*f3 + 9*df3**2))
+    lambda4 = -4*f3/t3 + lambda3
+    f4 = lambda4*(lambda4*(lambda4**2 + poly2) + poly1) + poly0
+    df4 = lambda4*(4*lambda4**2 + 2*poly2) + poly1
+    ddf4 = 12*lambda4**2 + 2*poly2
+    t4 = df4 + ca.sqrt(ca.fmax(0, -12*ddf4*f4 + 9*df4**2))
+    lambda5 = -4*f4/t4 + lambda4
+    f5 = lambda5*(lambda5*(lambda5**2 + poly2) + poly1) + poly0
+    df5 = lambda5*(4*lambda5**2 + 2*poly2) + poly1
+    ddf5 = 12*lambda5**2 + 2*poly2
+    t5 = df5 + ca.sqrt(ca.fmax(0, -12*ddf5*f5 + 9*df5**2))
+    lambda6 = -4*f5/t5 + lambda5
+    f6 = lambda6*(lambda6*(lambda6**2 + poly2) + poly1) + poly0
+    df6 = lambda6*(4*lambda6**2 + 2*poly2) + poly1
+    ddf6 = 12*lambda6**2 + 2*poly2
+    t6 = df6 + ca.sqrt(ca.fmax(0, -12*ddf6*f6 + 9*df6**2))
+    lambda7 = -4*f6/t6 + lambda6
+    f7 = lambda7*(lambda7*(lambda7**2 + poly2) + poly1) + poly0
+    df7 = lambda7*(4*lambda7**2 + 2*poly2) + poly1
+    ddf7 = 12*lambda7**2 + 2*poly2
+    t7 = df7 + ca.sqrt(ca.fmax(0, -12*ddf7*f7 + 9*df7**2))
+    lambda8 = -4*f7/t7 + lambda7
+    f8 = lambda8*(lambda8*(lambda8**2 + poly2) + poly1) + poly0
+    df8 = lambda8*(4*lambda8**2 + 2*poly2) + poly1
+    ddf8 = 12*lambda8**2 + 2*poly2
+    t8 = df8 + ca.sqrt(ca.fmax(0, -12*ddf8*f8 + 9*df8**2))
+    lambda9 = -4*f8/t8 + lambda8
+    f9 = lambda9*(lambda9*(lambda9**2 + poly2) + poly1) + poly0
+    df9 = lambda9*(4*lambda9**2 + 2*poly2) + poly1
+    ddf9 = 12*lambda9**2 + 2*poly2
+    t9 = df9 + ca.sqrt(ca.fmax(0, -12*ddf9*f9 + 9*df9**2))
+    lambda10 = -4*f9/t9 + lambda9
+    f10 = lambda10*(lambda10*(lambda10**2 + poly2) + poly1) + poly0
+    df10 = lambda10*(4*lambda10**2 + 2*poly2) + poly1
+    ddf10 = 12*lambda10**2 + 2*poly2
+    t10 = df10 + ca.sqrt(ca.fmax(0, -12*ddf10*f10 + 9*df10**2))
+    lambda11 = -4*f10/t10 + lambda10
+    f11 = lambda11*(lambda11*(lambda11**2 + poly2) + poly1) + poly0
+    df11 = lambda11*(4*lambda11**2 + 2*poly2) + poly1
+    ddf11 = 12*lambda11**2 + 2*poly2
+    t11 = df11 + ca.sqrt(ca.fmax(0, -12*ddf11*f11 + 9*df11**2))
+    lambda12 = -4*f11/t11 + lambda11
+    K00 = b0 + b4 + b8
+    K01 = -b5 + b7
+    K02 = b2 - b6
+    K03 = -b1 + b3
+    K11 = b0 - b4 - b8
+    K12 = b1 + b3
+    K13 = b2 + b6
+    K22 = -b0 + b4 - b8
+    K23 = b5 + b7
+    K33 = -b0 - b4 + b8
+    A00 = -K00 + lambda12
+    A01 = -K01
+    A02 = -K02
+    A03 = -K03
+    A11 = -K11 + lambda12
+    A12 = -K12
+    A13 = -K13
+    A22 = -K22 + lambda12
+    A23 = -K23
+    A33 = -K33 + lambda12
+    a0 = A11*A22*A33 - A11*A23**2 - A12**2*A33 + 2*A12*A13*A23 - A13**2*A22
+    a1 = A00*A22*A33 - A00*A23**2 - A02**2*A33 + 2*A02*A03*A23 - A03**2*A22
+    a2 = A00*A11*A33 - A00*A13**2 - A01**2*A33 + 2*A01*A03*A13 - A03**2*A11
+    a3 = A00*A11*A22 - A00*A12**2 - A01**2*A22 + 2*A01*A02*A12 - A02**2*A11
+    amax_0 = ca.fmax(a0, a1)
+    amax_1 = ca.fmax(a2, a3)
+    amax = ca.fmax(amax_0, amax_1)
+    # s2 + d s3 > 0: unique
+    # the largest diagonal entry of adj(lambda I - K) is 0
+    _branch5 = [K00, K01, K02, K03, K11, K12, K13, K22, K23, K33]
+    # the largest diagonal entry of adj(lambda I - K) is 1
+    _branch6 = [K11, K01, K12, K13, K00, K02, K03, K22, K23, K33]
+    # the largest diagonal entry of adj(lambda I - K) is 2
+    _branch7 = [K22, K12, K02, K23, K11, K01, K13, K00, K03, K33]
+    # the largest diagonal entry of adj(lambda I - K) is 3
+    _branch8 = [K33, K13, K23, K03, K11, K12, K01, K22, K02, K00]
+    _chosen4 = _select([(ca.logic_and(ca.logic_and((a0 >= a1), (a0 >= a2)), (a0 >= a3)), _branch5), (ca.logic_and(ca.logic_and((a1 >= a0), (a1 >= a2)), (a1 >= a3)), _branch6), (ca.logic_and(ca.logic_and((a2 >= a0), (a2 >= a1)), (a2 >= a3)), _branch7)], _branch8)
+    Kp00, Kp01, Kp02, Kp03, Kp11, Kp12, Kp13, Kp22, Kp23, Kp33, = _chosen4
+    Ap00 = -Kp00 + lambda12
+    Ap01 = -Kp01
+    Ap02 = -Kp02
+    Ap03 = -Kp03
+    Ap11 = -Kp11 + lambda12
+    Ap12 = -Kp12
+    Ap13 = -Kp13
+    Ap22 = -Kp22 + lambda12
+    Ap23 = -Kp23
+    Ap33 = -Kp33 + lambda12
+    v0 = Ap11*Ap22*Ap33 - Ap11*Ap23**2 - Ap12**2*Ap33 + 2*Ap12*Ap13*Ap23 - Ap13**2*Ap22
+    v1 = -Ap01*Ap22*Ap33 + Ap01*Ap23**2 + Ap02*Ap12*Ap33 - Ap02*Ap13*Ap23 - Ap03*Ap12*Ap23 + Ap03*Ap13*Ap22
+    v2 = Ap01*Ap12*Ap33 - Ap01*Ap13*Ap23 - Ap02*Ap11*Ap33 + Ap02*Ap13**2 + Ap03*Ap11*Ap23 - Ap03*Ap12*Ap13
+    v3 = -Ap01*Ap12*Ap23 + Ap01*Ap13*Ap22 + Ap02*Ap11*Ap23 - Ap02*Ap12*Ap13 - Ap03*Ap11*Ap22 + Ap03*Ap12**2
+    rho = ca.if_else(ca.logic_and(ca.logic_and((m > 2.2250738585072014e-308), (amax > 3e-05*(F*lambda0))), ca.logic_not(ca.logic_and((ee <= 4e-10), (det_M > 0)))), (v0*(Kp00*v0 + Kp01*v1 + Kp02*v2 + Kp03*v3) + v1*(Kp01*v0 + Kp11*v1 + Kp12*v2 + Kp13*v3) + v2*(Kp02*v0 + Kp12*v1 + Kp22*v2 + Kp23*v3) + v3*(Kp03*v0 + Kp13*v1 + Kp23*v2 + Kp33*v3))/(v0**2 + v1**2 + v2**2 + v3**2), 0)
+    Bp00 = -Kp00 + rho
+    Bp01 = -Kp01
+    Bp02 = -Kp02
+    Bp03 = -Kp03
+    Bp11 = -Kp11 + rho
+    Bp12 = -Kp12
+    Bp13 = -Kp13
+    Bp22 = -Kp22 + rho
+    Bp23 = -Kp23
+    Bp33 = -Kp33 + rho
+    w0 = Bp11*Bp22*Bp33 - Bp11*Bp23**2 - Bp12**2*Bp33 + 2*Bp12*Bp13*Bp23 - Bp13**2*Bp22
+    w1 = -Bp01*Bp22*Bp33 + Bp01*Bp23**2 + Bp02*Bp12*Bp33 - Bp02*Bp13*Bp23 - Bp03*Bp12*Bp23 + Bp03*Bp13*Bp22
+    w2 = Bp01*Bp12*Bp33 - Bp01*Bp13*Bp23 - Bp02*Bp11*Bp33 + Bp02*Bp13**2 + Bp03*Bp11*Bp23 - Bp03*Bp12*Bp13
+    w3 = -Bp01*Bp12*Bp23 + Bp01*Bp13*Bp22 + Bp02*Bp11*Bp23 - Bp02*Bp12*Bp13 - Bp03*Bp11*Bp22 + Bp03*Bp12**2
+    # q from column 0
+    _branch10 = [w0, w1, w2, w3]
+    # q from column 1
+    _branch11 = [w1, w0, w2, w3]
+    # q from column 2
+    _branch12 = [w2, w1, w0, w3]
+    # q from column 3
+    _branch13 = [w3, w1, w2, w0]
+    _chosen9 = _select([(ca.logic_and(ca.logic_and((a0 >= a1), (a0 >= a2)), (a0 >= a3)), _branch10), (ca.logic_and(ca.logic_and((a1 >= a0), (a1 >= a2)), (a1 >= a3)), _branch11), (ca.logic_and(ca.logic_and((a2 >= a0), (a2 >= a1)), (a2 >= a3)), _branch12)], _branch13)
+    q0, q1, q2, q3, = _chosen9
+    uu = q1**2 + q2**2 + q3**2
+    n2 = q0**2 + uu
+    s = 2/ca.fmax(2.2250738585072014e-308, n2)
+    ww00 = q1**2
+    ww01 = q1*q2
+    ww02 = q1*q3
+    ww11 = q2**2
+    ww12 = q2*q3
+    ww22 = q3**2
+    t12 = s*ww00
+    t13 = s*uu
+    t14 = 1 - t13
+    t15 = s*ww01
+    t16 = q0*s
+    t17 = q3*t16
+    t18 = -t15 + t17
+    t19 = s*ww02
+    t20 = q2*t16
+    t21 = t19 + t20
+    t22 = t15 + t17
+    t23 = s*ww11
+    t24 = s*ww12
+    t25 = q1*t16
+    t26 = -t24 + t25
+    t27 = -t19 + t20
+    t28 = t24 + t25
+    t29 = s*ww22
+    t30 = t13 - 1
+    t31 = M_1 + t18
+    t32 = M_2 - t21
+    t33 = M_3 - t22
+    t34 = M_5 + t26
+    t35 = M_6 + t27
+    t36 = M_7 - t28
+    t37 = M_0 - t12 + t30
+    t38 = M_4 - t23 + t30
+    t39 = M_8 - t29 + t30
+    _branch3 = [t12 + t14, -t18, t21, t22, t14 + t23, -t26, -t27, t28, t14 + t29, ca.sqrt(t31**2 + t32**2 + t33**2 + t34**2 + t35**2 + t36**2 + t37**2 + t38**2 + t39**2), 0]
+    # not unique: R = I, status 1
+    t40 = 0.0
+    t41 = t40 + 1
+    t42 = M_0 - 1
+    t43 = M_4 - 1
+    t44 = M_8 - 1
+    _branch14 = [t41, t40, t40, t40, t41, t40, t40, t40, t41, ca.sqrt(M_1**2 + M_2**2 + M_3**2 + M_5**2 + M_6**2 + M_7**2 + t42**2 + t43**2 + t44**2), 1]
+    _branch2 = _select([((amax > 3e-05*(F*lambda0)), _branch3)], _branch14)
+    # M = 0: R = I, status 1
+    t45 = 0.0
+    t46 = t45 + 1
+    t47 = M_0 - 1
+    t48 = M_4 - 1
+    t49 = M_8 - 1
+    _branch15 = [t46, t45, t45, t45, t46, t45, t45, t45, t46, ca.sqrt(M_1**2 + M_2**2 + M_3**2 + M_5**2 + M_6**2 + M_7**2 + t47**2 + t48**2 + t49**2), 1]
+    _out = _select([(ca.logic_and((ee <= 4e-10), (det_M > 0)), _branch1), ((m > 2.2250738585072014e-308), _branch2)], _branch15)
+    R = _matrix(_out[0:9], 3, 3)
+    dist = _matrix(_out[9:10], 1, 1)
+    status = _matrix(_out[10:11], 1, 1)
+    return ca.Function("rbm_rot_nearest", [M], [R, dist, status],
+                       ["M"], ["R", "dist", "status"])
+
+
+rot_nearest = _rot_nearest()
 
 
 def _quat_to_rot():
