@@ -107,7 +107,8 @@ extern "C" int eigen_rot_nearest(const double M[9], double R[9], double *dist)
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Vector3d d(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant());
     const Eigen::Matrix3d r = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
-    Eigen::Map<RowMat3>(R) = r;
+    Eigen::Map<RowMat3> out(R);
+    out = r;
     *dist = (m - r).norm();
     return 0;
 }

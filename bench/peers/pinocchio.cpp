@@ -61,7 +61,8 @@ extern "C" int pinocchio_rot_nearest(const double M[9], double R[9], double *dis
 {
     const Eigen::Matrix3d m = Eigen::Map<const RowMat3>(M);
     const Eigen::Matrix3d r = pinocchio::orthogonalProjection(m);
-    Eigen::Map<RowMat3>(R) = r;
+    Eigen::Map<RowMat3> out(R);
+    out = r;
     *dist = (m - r).norm();
     return 0;
 }

@@ -67,7 +67,7 @@ def latex(e) -> str:
     if isinstance(e, sp.Expr) and len(e.free_symbols) == 1 and e.is_polynomial() \
             and count_ops(e) > 4:
         e = sp.expand(e)
-    return Latex(dict(order="old", mul_symbol="dot")).doprint(e)
+    return Latex(dict(order="none", mul_symbol="dot")).doprint(e)
 
 
 @lru_cache(maxsize=None)

@@ -152,12 +152,12 @@ def _general(M, precision: Precision, finite) -> Block:
     p2, p1, p0 = sp.symbols("poly2 poly1 poly0", real=True)
     lets += [Let(p2, -2 * F), Let(p1, -8 * det), Let(p0, F**2 - 4 * G)]
     for n in range(STEPS[precision.bits]):
-        P, dP, ddP = (sp.Symbol(f"{x}{n}", real=True) for x in ("f", "df", "ddf"))
+        P, dP, ddP, disc = (sp.Symbol(f"{x}{n}", real=True) for x in ("f", "df", "ddf", "disc"))
         nxt = sp.Symbol(f"lambda{n + 1}", real=True)
-        root = sp.sqrt(sp.Max(9 * dP**2 - 12 * P * ddP, 0, evaluate=False))
         lets += [Let(P, ((lam**2 + p2) * lam + p1) * lam + p0),
                  Let(dP, (4 * lam**2 + 2 * p2) * lam + p1), Let(ddP, 12 * lam**2 + 2 * p2),
-                 Let(nxt, lam - 4 * P / (dP + root))]
+                 Let(disc, 9 * dP**2 - 12 * P * ddP),
+                 Let(nxt, lam - 4 * P / (dP + sp.sqrt(sp.Max(disc, 0, evaluate=False))))]
         lam = nxt
     Kv = davenport(b)
     K, A = _symmetric4("K"), _symmetric4("A")
