@@ -983,17 +983,21 @@ def _differences(f, precision: str, program: tuple) -> tuple:
     # the names both bind stay symbols: each definition is compared on its own
     keep = frozenset(st.target for st in program if st.kind in ("let", "set")) & \
         frozenset(s.name for s in block.bound())
-    leaves = {}
-    for labels, lets, result in block.leaves():
+    leaves = {labels: (lets, result) for labels, lets, result in block.leaves()}
+    closed = functools.lru_cache(maxsize=None)(lambda e: _plain(_closed(e)))
+
+    @functools.lru_cache(maxsize=None)
+    def leaf(labels):
+        """The math of one way through the block: (its results, its definitions)."""
+        lets, result = leaves[labels]
         math, defs = {}, ()
         for let in lets:
-            value = _plain(_closed(let.value)).xreplace(math).xreplace(plain)
+            value = closed(let.value).xreplace(math).xreplace(plain)
             if let.symbol.name in keep:
                 defs += ((let.symbol.name, value),)
                 value = sp.Symbol(let.symbol.name)
             math[let.symbol] = value
-        leaves[labels] = ([_plain(_closed(sp.sympify(e))).xreplace(math).xreplace(plain)
-                           for e in result], defs)
+        return [closed(sp.sympify(e)).xreplace(math).xreplace(plain) for e in result], defs
     known = {a.name: sp.Symbol(a.symbols()[0].name) for a in f.inputs if a.passing == "value"}
     out: dict = {}
     paths = _code_paths(_nest(program), known, (), approx, precision == "float", keep)
@@ -1002,7 +1006,7 @@ def _differences(f, precision: str, program: tuple) -> tuple:
             raise Unproved(f"more than {MAX_PATHS} ways through the code")
         if labels not in leaves:
             raise Unproved(f"a way through the code that the math does not have: {labels}")
-        want, defs = leaves[labels]
+        want, defs = leaf(labels)
         mine, theirs = dict(made), dict(defs)
         if len(mine) != len(made) or len(theirs) != len(defs) or mine.keys() != theirs.keys():
             raise Unproved(f"the code and the math name other values on {labels}")
@@ -1129,7 +1133,8 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
           budget: int = 50_000, rounds: int = 400, notes: list | None = None,
-          f=None, target: float = 0.0, reach: float = 0.0, more: int = 0) -> dict:
+          f=None, target: float = 0.0, reach: float = 0.0, more: int = 0,
+          unbounded: float = 1.5) -> dict:
     """{output name: the largest |error| of its entries} over the domain.
     The domain's box is cut into `start` boxes; then, round after
     round, the boxes whose bound is within 10% of the largest (for some
@@ -1137,7 +1142,8 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     the largest bounds have not fallen by 1% in twice as many rounds as
     there are parameters (each halved once), or `budget` boxes have been
     evaluated; past `budget`, up to `more` boxes while a bound is above
-    `target` but within `reach`, up to 3 `budget` while one is unbounded.
+    `target` but within `reach`, up to `unbounded` `budget` while one is
+    unbounded.
     Every box's bound holds for every input in it."""
     lo, hi = _grid(domain, start)
     got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
@@ -1158,7 +1164,7 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
             split |= v >= 0.9 * worst[k]
         top = max(worst.values())
         limit = budget if top <= target else more if top <= reach else \
-            min(more, 3 * budget) if top == math.inf else budget
+            min(more, int(unbounded * budget)) if top == math.inf else budget
         room = (limit - spent) // 2
         if room <= 0:
             break
@@ -1223,6 +1229,14 @@ SPHERE = ((0.0, PI_UP), (0.0, PI_UP), (0.0, TWO_PI_UP))
 ANGLE = 20.0
 ANGLE_OF = {"so3_jac_left_inv": math.pi, "so3_jac_right_inv": math.pi,
             "se3_jac_left_inv": math.pi, "se3_jac_right_inv": math.pi}
+
+
+# Rotations of bounded angle, for the functions whose output grows without
+# bound toward an end of [0, π] (b = tan(θ/2) n at π) or is undefined there
+# (the axis at θ = 0): (θ_min, θ_max) of the first rotation or quaternion
+# input, a quaternion then with w > 0.
+ROTATION_ANGLE = {"rot_to_cayley": (0.0, 3.0), "quat_to_cayley": (0.0, 3.0),
+                  "rot_to_axis_angle": (0.1, PI_UP)}
 
 
 def _rotation_vector(theta: D, a: D, b: D) -> list[D]:
@@ -1298,12 +1312,15 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     if euler:
         return _euler_domain(f, euler[1], slack)
     angle = ANGLE_OF.get(f.name, ANGLE)
+    turn = ROTATION_ANGLE.get(f.name)
     box, parts, polar = [], [], []
     for a in f.inputs:
         parts.append((a, len(box)))
         if a.manifold in ("quat", "so3", "se3"):
             polar.append((-1, len(box), 3))
-            box += SPHERE
+            # the first hyperspherical angle is θ/2 (w = cos θ/2)
+            box += SPHERE if turn is None or len(parts) > 1 else \
+                [(turn[0] / 2, min(turn[1] / 2, PI_UP))] + list(SPHERE[1:])
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
         elif _tangent(a):
@@ -1338,9 +1355,13 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
             else:
                 out[a.name] = list(p[k:k + a.size])
         return out
+    angles = "" if turn is None else \
+        f" of angle {turn[0]:g} to {turn[1]:g}" if turn[1] < math.pi else f" of angle >= {turn[0]:g}"
+    positive = "" if turn is None else ", w > 0"
     words = ", ".join(
-        f"{a.name} a unit quaternion (to {slack:.1g} relative)" if a.manifold == "quat" else
-        f"{a.name} a rotation (to {slack:.1g} relative)" if a.manifold == "so3" else
+        f"{a.name} a unit quaternion{angles}{positive} (to {slack:.1g} relative)"
+        if a.manifold == "quat" else
+        f"{a.name} a rotation{angles} (to {slack:.1g} relative)" if a.manifold == "so3" else
         f"{a.name} a rigid transform (rotation to {slack:.1g} relative, |t_i| <= {scale:g})"
         if a.manifold == "se3" else
         f"|w| <= {angle:.4g}" if _tangent(a) and a.size == 3 else
@@ -1410,8 +1431,12 @@ def stale(views) -> list[str]:
 
 
 # Boxes times their cost (_cost), per function and precision (make bounds'
-# time): WORK, and up to MORE while a bound is above the accuracy budget (TARGET).
-WORK, MORE, BOXES = 16_000_000, 120_000_000, 20_000
+# time): WORK, and up to MORE while a bound is above the accuracy budget (TARGET),
+# or MORE_CORE for the core functions, whose bounds the budget is stated for
+# (and, while a bound is unbounded, up to their budget, or 1.5 times it).
+WORK, MORE, MORE_CORE, BOXES = 16_000_000, 40_000_000, 120_000_000, 20_000
+CORE = ("so3_exp", "so3_log", "quat_to_rot", "rot_to_quat", "quat_mul", "se3_exp", "se3_log",
+        "se3_compose", "se3_act")
 TARGET = {"double": 1e-14, "float": 2e-6}
 WITHIN = 1e4         # boxes past the budget for a bound above TARGET, up to this many u
 LOOSE = 1e5          # a bound above this many u is not stated (the analysis has lost the thread)
@@ -1444,8 +1469,8 @@ def _cost(program) -> int:
 
 
 def _budget(program, work: int = WORK) -> int:
-    """Boxes to evaluate: `work` over the cost of a box, 1000 to BOXES."""
-    return int(min(BOXES * work // WORK, max(1_000, work // _cost(program))))
+    """Boxes to evaluate: `work` over the cost of a box, 600 to BOXES."""
+    return int(min(BOXES * work // WORK, max(600, work // _cost(program))))
 
 
 # Functions the analysis does not take on, and why.
@@ -1467,10 +1492,10 @@ def of_function(f, precision: str, variant) -> dict:
     notes: list = []
     try:
         _differences(f, precision, program)       # the symbolic part first: it may fail
-        budget = _budget(program)
+        budget, core = _budget(program), f.name in CORE
         got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
                     notes=notes, f=f, target=TARGET[precision], reach=WITHIN * UNIT[precision],
-                    more=_budget(program, MORE))
+                    more=_budget(program, MORE_CORE if core else MORE), unbounded=1.5 if core else 1)
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     except NotExpanded as e:
@@ -1485,17 +1510,22 @@ def of_function(f, precision: str, variant) -> dict:
             for k, e in got.items()}
 
 
+_VIEWS: dict = {}            # main's C views, which the forked workers inherit
+
+
 def _one(name: str):
+    import time
     from .catalogue import functions
     from .codegen import c
+    start = time.time()
     f = next(g for g in functions() if g.name == name)
     out, code = {}, {}
     with np.errstate(all="ignore"):
-        for v in c.view(f, "rbm_").variants:
+        for v in (_VIEWS.get(name) or c.view(f, "rbm_")).variants:
             precision = "double" if v.ctype == "double" else "float"
             out[precision] = of_function(f, precision, v)
             code[_key(name, v)] = fingerprint(v)
-    return name, out, code
+    return name, out, code, time.time() - start
 
 
 ANALYSIS = ("derive/bounds.py", "derive/intervals.py", "derive/truncation.py")
@@ -1522,6 +1552,7 @@ def main() -> None:
     old, old_code = _committed()
     analysis = analysis_fingerprint()
     views = {f.name: c.view(f, "rbm_") for f in functions()}
+    _VIEWS.update(views)
     same = old_code.get("(analysis)") == analysis and "--all" not in sys.argv[1:]
     kept = {n for n, view in views.items() if same and n in old
             and all(old_code.get(_key(n, v)) == fingerprint(v) for v in view.variants)}
@@ -1532,7 +1563,7 @@ def main() -> None:
         results = pool.map(_one, names, chunksize=1)
     bounds_, code = {n: old[n] for n in kept}, {"(analysis)": analysis}
     code.update((_key(n, v), fingerprint(v)) for n in kept for v in views[n].variants)
-    for name, out, fingerprints in results:
+    for name, out, fingerprints, _ in results:
         bounds_[name] = out
         code.update(fingerprints)
     (ROOT / OUT).write_text(json.dumps(bounds_, indent=1, sort_keys=True) + "\n")
@@ -1541,6 +1572,9 @@ def main() -> None:
     print(f"bounds of {proved} of {2 * len(views)} functions and precisions proved "
           f"({len(names)} functions analysed, {len(kept)} unchanged), written {OUT} "
           f"({time.time() - start:.0f} s)")
+    slowest = sorted(results, key=lambda r: -r[3])[:8]
+    if slowest:
+        print("the slowest: " + ", ".join(f"{r[0]} {r[3]:.0f} s" for r in slowest))
 
 
 if __name__ == "__main__":

@@ -91,6 +91,9 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   proved error bound (make bounds): b 4.2e-14 (379.2 u); for R a rotation of angle 0 to
+ *     3 (to 4e-16 relative); up to the sign of the result where it is a choice (q or -q, w
+ *     or -w, at a rotation by pi)
  *
  * rbm_rot_to_cayley_f (float):
  *   15 operations after CSE: phi <= 2pi/3: b = vee(R - R^T)/(1 + tr R)
@@ -100,6 +103,9 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
+ *   proved error bound (make bounds): b 2.3e-05 (379.2 u); for R a rotation of angle 0 to
+ *     3 (to 2e-07 relative); up to the sign of the result where it is a choice (q or -q, w
+ *     or -w, at a rotation by pi)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_rot_to_cayley(const double R[9], double b[3]);
@@ -160,10 +166,14 @@ void rbm_cayley_to_quat_f(const float b[3], float q[4]);
  * rbm_quat_to_cayley (double):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
+ *   proved error bound (make bounds): b 2.7e-15 (24.0 u); for q a unit quaternion of angle
+ *     0 to 3, w > 0 (to 4e-16 relative)
  *
  * rbm_quat_to_cayley_f (float):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
+ *   proved error bound (make bounds): b 1.4e-06 (24.0 u); for q a unit quaternion of angle
+ *     0 to 3, w > 0 (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_quat_to_cayley(const double q[4], double b[3]);

@@ -295,13 +295,13 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
  *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 2e-14 (176.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 4e-14 (357.6 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_dq_exp_f (float):
  *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 9e-06 (151.3 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 1.7e-05 (283.5 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_exp(const double xi[6], double Q[8]);

@@ -190,7 +190,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 2.2e-06 (37.4 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.7e-06 (44.5 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
