@@ -1296,6 +1296,19 @@ def _directed(f, a) -> bool:
         (6, "L"), (6, "L1"), (6, "L2"), (6, "S"), (3, "d"))
 
 
+def _dual_quaternion(f, a) -> bool:
+    """A unit dual quaternion input (dq_normalize's is any: it makes them)."""
+    return f.module == "dq" and a.size == 8 and f.name != "dq_normalize"
+
+
+def _dual(q: list[D], t: list[D]) -> list[D]:
+    """q_r then q_d = ½ (0, t) ⊗ q_r."""
+    w, x, y, z = q
+    a, b, c = (ti * 0.5 for ti in t)
+    return q + [-(a * x + b * y + c * z), a * w + b * z - c * y, b * w + c * x - a * z,
+                c * w + a * y - b * x]
+
+
 def _tangent(a) -> bool:
     """A rotation vector w, or a twist xi = (v, w)."""
     return (a.name, a.size) in (("w", 3), ("xi", 6)) and not a.manifold
@@ -1323,6 +1336,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
                 [(turn[0] / 2, min(turn[1] / 2, PI_UP))] + list(SPHERE[1:])
             if a.manifold == "se3":
                 box += [(-scale, scale)] * 3
+        elif _dual_quaternion(f, a):
+            polar.append((-1, len(box), 3))
+            box += list(SPHERE) + [(-scale, scale)] * 3
         elif _tangent(a):
             box += [(-scale, scale)] * (a.size - 3) + [(0.0, angle), (0.0, PI_UP),
                                                      (0.0, TWO_PI_UP)]
@@ -1347,6 +1363,8 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
                     t, zero = p[k + 3:k + 6], p[0].const(0.0)
                     out[a.name] = R[0:3] + [t[0]] + R[3:6] + [t[1]] + R[6:9] + [t[2]] + \
                         [zero, zero, zero, p[0].const(1.0)]
+            elif _dual_quaternion(f, a):
+                out[a.name] = _rounded(_dual(_on_sphere(*p[k:k + 3]), p[k + 3:k + 6]), slack)
             elif _tangent(a):
                 out[a.name] = list(p[k:k + a.size - 3]) + \
                     _rotation_vector(*p[k + a.size - 3:k + a.size])
@@ -1364,6 +1382,8 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
         f"{a.name} a rotation{angles} (to {slack:.1g} relative)" if a.manifold == "so3" else
         f"{a.name} a rigid transform (rotation to {slack:.1g} relative, |t_i| <= {scale:g})"
         if a.manifold == "se3" else
+        f"{a.name} a unit dual quaternion (q_r unit and q_d = (0, t) q_r/2 to {slack:.1g} "
+        f"relative, |t_i| <= {scale:g})" if _dual_quaternion(f, a) else
         f"|w| <= {angle:.4g}" if _tangent(a) and a.size == 3 else
         f"|v_i| <= {scale:g} and |w| <= {angle:.4g}" if _tangent(a) else
         (f"{a.name} = (d, m), {NONZERO * scale:g} <= |d| <= {scale:g}, |m_i| <= {scale:g}"
@@ -1371,9 +1391,9 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
         if _directed(f, a) else
         f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
     invariants = {}
-    for a in f.inputs:                                   # |q|² of a unit quaternion
-        if a.manifold == "quat":
-            norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols())
+    for a in f.inputs:                      # |q|² of a unit quaternion (or of q_r)
+        if a.manifold == "quat" or _dual_quaternion(f, a):
+            norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols()[:4])
             invariants[sp.expand(norm2)] = (float(down((1 - slack) ** 2)),
                                             float(up((1 + slack) ** 2)))
     return Domain(words, tuple(box), make, tuple(invariants.items()), tuple(polar))

@@ -39,11 +39,15 @@ extern "C" {
  *
  * rbm_dq_mul (double):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 4e-15 (36.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): AB 3.6e-15 (32.0 u); for A a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), B a unit dual
+ *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_mul_f (float):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 2.2e-06 (36.1 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): AB 1.9e-06 (32.0 u); for A a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), B a unit dual
+ *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_mul(const double A[8], const double B[8], double AB[8]);
@@ -63,11 +67,13 @@ void rbm_dq_mul_f(const float A[8], const float B[8], float AB[8]);
  *
  * rbm_dq_conj (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_conj_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_conj(const double Q[8], double Qc[8]);
@@ -85,11 +91,13 @@ void rbm_dq_conj_f(const float Q[8], float Qc[8]);
  *
  * rbm_dq_conj_dual (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_conj_dual_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_conj_dual(const double Q[8], double Qc[8]);
@@ -107,11 +115,13 @@ void rbm_dq_conj_dual_f(const float Q[8], float Qc[8]);
  *
  * rbm_dq_conj_both (double):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_conj_both_f (float):
  *   0 operations after CSE
- *   proved error bound (make bounds): Qc exact; for |Q_i| <= 1
+ *   proved error bound (make bounds): Qc exact; for Q a unit dual quaternion (q_r unit and
+ *     q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_conj_both(const double Q[8], double Qc[8]);
@@ -166,10 +176,14 @@ void rbm_se3_to_dq_f(const float T[16], float Q[8]);
  * rbm_dq_to_se3 (double):
  *   61 operations after CSE: q_r = 0: t = 0
  *   63 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): T 4e-15 (36.2 u); for Q a unit dual quaternion (q_r
+ *     unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_to_se3_f (float):
  *   61 operations after CSE: q_r = 0: t = 0
  *   63 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): T 2e-06 (33.4 u); for Q a unit dual quaternion (q_r
+ *     unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_to_se3(const double Q[8], double T[16]);
@@ -229,10 +243,14 @@ int rbm_dq_normalize_f(const float Q[8], float Qn[8]);
  * rbm_dq_act (double):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): v 1.8e-14 (158.5 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_dq_act_f (float):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): v 9.4e-06 (158.0 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_act(const double Q[8], const double p[3], double v[3]);
@@ -262,10 +280,14 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): Ln 5.6e-13 (5080.1 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_dq_act_line_f (float):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
+ *   proved error bound (make bounds): Ln 0.0003 (5083.5 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_act_line(const double Q[8], const double L[6], double Ln[6]);
