@@ -27,12 +27,30 @@ def _sanitized(*args):
                           capture_output=True, text=True, timeout=900)
 
 
+def _sanitized_so3(tmp_path, source: str):
+    """`source` (a copy of rbm_so3.c) built alone with the sanitizers: the path
+    of its library (the whole library takes a quarter of a minute to build)."""
+    (tmp_path / "rbm_so3.c").write_text(source)
+    lib = tmp_path / "libso3.so"
+    subprocess.run(["gcc", *harness.CFLAGS, *harness.SANITIZE, f"-I{harness.GENERATED_C}",
+                    "-fPIC", "-shared", "-o", str(lib), str(tmp_path / "rbm_so3.c"), "-lm"],
+                   check=True, capture_output=True, text=True)
+    return lib
+
+
+def _call(lib, name: str, argument: str) -> subprocess.CompletedProcess:
+    """rbm_<name>(argument) from `lib`, in a sanitized Python."""
+    return _sanitized("-c", f"""
+import ctypes, numpy as np, harness
+f = next(f for f in harness.functions() if f.name == {name!r})
+f = harness.CFunction(ctypes.CDLL({str(lib)!r}), f, "double")
+f({argument})""")
+
+
 def test_sanitizers_are_live(tmp_path):
     """A read past the end of an input (exp of a 2-vector) is reported."""
-    r = _sanitized("-c", f"""
-import numpy as np, harness, pathlib
-f = harness.load(harness.build_library(pathlib.Path({str(tmp_path)!r})))[("so3_exp", "double")]
-f(np.zeros(2))""")
+    lib = _sanitized_so3(tmp_path, (ROOT / "generated" / "c" / "rbm_so3.c").read_text())
+    r = _call(lib, "so3_exp", "np.zeros(2)")
     assert r.returncode != 0 and "heap-buffer-overflow" in r.stderr, r.stderr[-2000:]
 
 
@@ -42,16 +60,7 @@ def test_undefined_behaviour_is_reported(tmp_path):
     source = (ROOT / "generated" / "c" / "rbm_so3.c").read_text()
     broken = source.replace("W[0] = 0.0;", "W[0] = w_0 / (w_0 - w_0);", 1)
     assert broken != source
-    (tmp_path / "rbm_so3.c").write_text(broken)
-    lib = tmp_path / "libbroken.so"
-    subprocess.run(["gcc", *harness.CFLAGS, *harness.SANITIZE, f"-I{harness.GENERATED_C}",
-                    "-fPIC", "-shared", "-o", str(lib), str(tmp_path / "rbm_so3.c"), "-lm"],
-                   check=True, capture_output=True, text=True)
-    r = _sanitized("-c", f"""
-import ctypes, numpy as np, harness
-hat = next(f for f in harness.functions() if f.name == "so3_hat")
-f = harness.CFunction(ctypes.CDLL({str(lib)!r}), hat, "double")
-f(np.ones(3))""")
+    r = _call(_sanitized_so3(tmp_path, broken), "so3_hat", "np.ones(3)")
     assert r.returncode != 0 and "division by zero" in r.stderr, r.stderr[-2000:]
 
 
