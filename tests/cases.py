@@ -474,6 +474,12 @@ def _nearest_inputs(rng, band, dtype):
     return (np.array(R + rng.normal(size=9) * 10 ** rng.uniform(-17, -1), dtype),)
 
 
+def _nearest_reference(M) -> list:
+    """R (9 entries), dist, status 0: the C's outputs, from the oracle."""
+    R, dist = params.rot_nearest(M)
+    return list(R) + [dist, 0]
+
+
 def _nearest_near(inputs) -> float:
     """The angle of the nearest rotation from 0 or π (0 where it is not unique)."""
     try:
@@ -568,10 +574,9 @@ CASES = {
         lambda axis, angle: oracle.axis_angle_to_rot(axis, angle[0])),
         growth=lambda inputs: max(1.0, abs(float(inputs[1][0])) / math.pi),
         near=_axis_angle_near),
-    "rot_nearest": Case(_nearest_inputs, lambda M: (lambda r: list(r[0]) + [r[1], 0])(
-        params.rot_nearest(M)), QUAT_BANDS + ("lock",), error=nearest_error, kink_entry=9,
-        ill_conditioned=("lock",),
-        near=_nearest_near),
+    "rot_nearest": Case(_nearest_inputs, _nearest_reference, QUAT_BANDS + ("lock",),
+                        error=nearest_error, kink_entry=9, ill_conditioned=("lock",),
+                        near=_nearest_near),
     "rot_to_axis_angle": Case(declared, oracle.rot_to_axis_angle,
                               others=_axis_angle_others,
                               ill_conditioned=("zero",)),    # the axis of the identity

@@ -57,10 +57,6 @@ def _drift_series_residual():
     return out
 
 
-def _rational_rotation(v) -> sp.Matrix:
-    return eq_1_53(unit_quaternion(v))
-
-
 # Symmetric H with h2 + h3 > 0 (diagonal in a rational rotated frame or not):
 # the nearest rotation to R H is R, at the distance ‖H − I‖.
 H_AT = [sp.diag(sp.Rational(3, 2), 1, sp.Rational(1, 2)),
@@ -85,7 +81,7 @@ def _nearest_error():
     for precision in TARGETS:
         block, reached, pairs = nearest.nearest(M_SYM, precision), [], []
         for n, v in enumerate(V_AT):
-            R = _rational_rotation(v)
+            R = eq_1_53(unit_quaternion(v))
             for H in (H_AT[n % len(H_AT)], H_AT[(n + 1) % len(H_AT)]):
                 got, labels = taken(block, dict(zip(M_SYM, R * H)))
                 reached.append(labels)
