@@ -68,7 +68,7 @@ import sympy as sp
 
 from .codegen.program import Node, Stmt
 from .geometry.functions import copysign
-from .intervals import PI_HI, D, I, down, parameters, up, up_sum, up_total, upm
+from .intervals import MAX, PI_HI, D, I, down, parameters, up, up_sum, up_total, upm
 from .truncation import Approximation, NotExpanded
 
 UNIT = {"double": 2.0 ** -53, "float": 2.0 ** -24}           # unit roundoff u
@@ -195,12 +195,27 @@ class Analysis:
         self.approx: dict = {}               # id(node) -> (Approximation, variable, squared)
         self.series = frozenset()            # chains of one function (approximating)
         self.literal = False                 # inside a polynomial: literals as written
+        self.smear = np.zeros((n, len(template.h)))   # where to cut a box (touch)
 
     def fail(self, mask, why: str, live):
         hit = mask & live
         if hit.any():
             self.bad |= hit
             self.reasons.append(why)
+
+    def touch(self, x: D, mask):
+        """x comes near a singular point (a division by, or a square root
+        of, an enclosure of 0) in the boxes of mask: note how far each
+        parameter moves it across the box, |∂x/∂p_i| h_i (its smear), so that
+        a box left unbounded is cut where that matters (bound)."""
+        if x.g is None or not mask.any():
+            return
+        with np.errstate(invalid="ignore"):
+            s = np.nan_to_num(np.stack([g.mag() * h for g, h in zip(x.g, x.h)], 1),
+                              nan=0.0, posinf=MAX)
+            top = s.max(1, keepdims=True)
+            s = np.where(top > 0, s / np.where(top > 0, top, 1.0), 0.0)
+        self.smear = np.where(mask[:, None], np.maximum(self.smear, s), self.smear)
 
     def exact(self, x: D) -> Value:
         return Value(x, {}, self.none, self.size, x.x)
@@ -300,8 +315,9 @@ class Analysis:
             return self.rounded(v, pre=p.wide * q.wide)
         # x̂/ŷ - x/y = (a/y - x b/y²)(1 - b/ŷ)
         qw = q.wide
-        self.fail(qw.x.holds_zero() | q.x.x.holds_zero(), f"a division by an enclosure of 0: {n}",
-                  live)
+        zero = (qw.x.holds_zero() | q.x.x.holds_zero()) & live
+        self.touch(q.x, zero)
+        self.fail(zero, f"a division by an enclosure of 0: {n}", live)
         x = p.x / q.x
         inv = I.point(1.0, len(live)) / q.x.x
         L = {k: c * inv for k, c in p.L.items()}
@@ -321,6 +337,7 @@ class Analysis:
         if name == "sqrt":
             x = v.x.sqrt()
             root_low = x.x.low()
+            self.touch(v.x, (v.wide.x.lo <= 0) & live)
             if np.all(root_low[live] > 0) if live.any() else True:
                 # sqrt(x̂) - sqrt(x) = a/(2 sqrt x) - a²/(2 sqrt x (sqrt x̂ + sqrt x)²)
                 half = I.point(0.5, len(live)) / x.x
@@ -351,7 +368,10 @@ class Analysis:
             yw, xw = y.wide, x.wide
             r2 = y.x.x * y.x.x + x.x.x * x.x.x
             r2w = yw.x.low() ** 2 + xw.x.low() ** 2
-            self.fail((r2w <= 0) | (r2.lo <= 0), f"atan2 of an enclosure of (0, 0): {n}", live)
+            origin = ((r2w <= 0) | (r2.lo <= 0)) & live
+            self.touch(y.x, origin)
+            self.touch(x.x, origin)
+            self.fail(origin, f"atan2 of an enclosure of (0, 0): {n}", live)
             # across its cut (y = 0, x < 0) atan2 jumps by 2π: where y's sign
             # (or a zero's sign) is open there, the bound is of the angle modulo
             # 2π, which holds for an output (every atan2 of the catalogue is
@@ -765,8 +785,10 @@ def _reduced(d):
 @_per_program
 def approximating(program: tuple[Stmt, ...]) -> frozenset:
     """The ids of the first conditions of the if-chains with a polynomial for
-    a closed form in a branch: chains of one function (Taylor, near-minimax,
-    closed form), merged where they end (Analysis.block)."""
+    a closed form in some branches and not in others: chains of one function
+    (Taylor, near-minimax, closed form), merged where they end
+    (Analysis.block).  A chain with a polynomial in every branch (so3_log's
+    two ways, each with its own series) is of different formulas."""
     approx = approximations(program)
     out = set()
 
@@ -775,9 +797,10 @@ def approximating(program: tuple[Stmt, ...]) -> frozenset:
             if isinstance(item, list):
                 for _, body in item:
                     visit(body)
-                if any(id(n) in approx for _, body in item for st in body
-                       if not isinstance(st, list) and st.expr is not None
-                       for n in st.expr.nodes()):
+                has = [any(id(n) in approx for st in body
+                           if not isinstance(st, list) and st.expr is not None
+                           for n in st.expr.nodes()) for _, body in item]
+                if any(has) and not all(has):
                     out.add(id(item[0][0]))
     visit(_nest(program))
     return frozenset(out)
@@ -809,9 +832,9 @@ def _closed(e):
 
 
 def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None):
-    """({output target: Value}, bad boxes, reasons) of the body over the
-    input enclosures ({array name: [D entries]}, over the same boxes);
-    `known`: facts() of the program."""
+    """({output target: Value}, bad boxes, reasons, smear) of the body over
+    the input enclosures ({array name: [D entries]}, over the same boxes);
+    `known`: facts() of the program; smear: Analysis.touch."""
     template = next(iter(inputs.values()))[0]
     a = Analysis(precision, template)
     a.facts = known or {}
@@ -828,7 +851,7 @@ def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | N
     live = np.ones(len(template.x.lo), bool)
     a.block(_nest(program), env, live)
     out = {k: v for k, v in env.items() if "[" in k or k.startswith("*") or k == "return"}
-    return out, a.bad, a.reasons + [SIGN_OPEN] * a.signs + [TURN_OPEN] * a.turns
+    return out, a.bad, a.reasons + [SIGN_OPEN] * a.signs + [TURN_OPEN] * a.turns, a.smear
 
 
 # ------------------------------------------------- the code against the math
@@ -1106,17 +1129,21 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
     """{output name: per box, the largest bound of its entries}, inf in the
     boxes left unbounded; and the reasons.  In batches of boxes (memory).
     With `f`, the bound is of the error against f's declared math: the
-    rounding error plus the difference of the code's exact value from it."""
+    rounding error plus the difference of the code's exact value from it.
+    Third, per box, the smear of what came near a singular point
+    (Analysis.touch)."""
     known = facts(program, domain.invariants)
     result: dict = {}
     reasons: list[str] = []
+    smears = []
     status = f is not None and f.returns is not None and f.returns.ctype == "int"
     with np.errstate(all="ignore"):                  # inf and NaN are checked for
         for start in range(0, len(lo), batch):
             params = parameters(lo[start:start + batch], hi[start:start + batch])
             inputs = domain.make(params)
-            out, bad, why = run(program, inputs, precision, known)
+            out, bad, why, smear = run(program, inputs, precision, known)
             reasons += why
+            smears.append(smear)
             apart = {} if f is None else method_error(f, precision, program, inputs)
             part: dict = {}
             for target, v in out.items():
@@ -1128,7 +1155,7 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
                 part[name] = np.maximum(part.get(name, 0.0), e)
             for k, v in part.items():
                 result.setdefault(k, []).append(v)
-    return {k: np.concatenate(v) for k, v in result.items()}, reasons
+    return {k: np.concatenate(v) for k, v in result.items()}, reasons, np.concatenate(smears)
 
 
 def bound(program, domain: Domain, precision: str, start: int = 2048,
@@ -1146,7 +1173,7 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
     unbounded.
     Every box's bound holds for every input in it."""
     lo, hi = _grid(domain, start)
-    got, reasons = evaluate(program, domain, precision, lo, hi, f=f)
+    got, reasons, smear = evaluate(program, domain, precision, lo, hi, f=f)
     spent, best, stale = len(lo), None, 0
     for _ in range(rounds):
         worst = {k: float(v.max()) for k, v in got.items()}
@@ -1175,14 +1202,24 @@ def bound(program, domain: Domain, precision: str, start: int = 2048,
             split[np.argsort(-score, kind="stable")[:room]] = True
         slo, shi = lo[split], hi[split]
         rows = np.arange(len(slo))
-        axis = np.argmax(domain.widths(slo, shi), axis=1)
+        # a box left unbounded is cut along the widest of the parameters that
+        # move what came near a singular point in it (not a translation that
+        # only scales it); the others along the widest
+        width = domain.widths(slo, shi)
+        lost = np.zeros(len(slo), bool)
+        for v in got.values():
+            lost |= ~np.isfinite(v[split])
+        moves = smear[split] > 1e-3
+        lost &= moves.any(1)
+        axis = np.argmax(np.where(lost[:, None] & ~moves, -1.0, width), axis=1)
         mid = (slo[rows, axis] + shi[rows, axis]) / 2
         left_hi, right_lo = shi.copy(), slo.copy()
         left_hi[rows, axis] = mid
         right_lo[rows, axis] = mid
         nlo, nhi = np.concatenate([slo, right_lo]), np.concatenate([left_hi, shi])
-        new, why = evaluate(program, domain, precision, nlo, nhi, f=f)
+        new, why, near = evaluate(program, domain, precision, nlo, nhi, f=f)
         reasons += why
+        smear = np.concatenate([smear[~split], near])
         spent += len(nlo)
         lo, hi = np.concatenate([lo[~split], nlo]), np.concatenate([hi[~split], nhi])
         got = {k: np.concatenate([v[~split], new[k]]) for k, v in got.items()}

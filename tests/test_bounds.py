@@ -168,7 +168,7 @@ def test_bound_holds_on_small_boxes(name, precision, clib):
     box = np.array(domain.box)
     lo = rng.uniform(box[:, 0], box[:, 1] - 0.02, size=(16, len(box)))
     hi = lo + 0.02
-    got, _ = bounds.evaluate(variant.program, domain, precision, lo, hi)
+    got, _, _ = bounds.evaluate(variant.program, domain, precision, lo, hi)
     worst_ratio = 0.0
     for b in range(len(lo)):
         points = rng.uniform(lo[b], hi[b], size=(20, len(box)))
@@ -299,7 +299,7 @@ def test_gappa_agrees(name, precision):
         return out
     domain = bounds.Domain("entries in [-1, 1]", ((-1.0, 1.0),) * len(loads), make)
     lo, hi = np.array([[-1.0] * len(loads)]), np.array([[1.0] * len(loads)])
-    ours, _ = bounds.evaluate(program, domain, precision, lo, hi)
+    ours, _, _ = bounds.evaluate(program, domain, precision, lo, hi)
     per_output = {}
     for k, e in theirs.items():
         out = k.rsplit("_", 1)[0]

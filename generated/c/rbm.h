@@ -131,7 +131,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 4.9e-14 (436.8 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): w 9.5e-15 (85.7 u); for R a rotation (to 4e-16
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  *
@@ -141,7 +141,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 2.6e-05 (429.5 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): w 2.9e-06 (48.7 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -4848,13 +4848,13 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 9.7e-12 (87459.9 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 3.4e-12 (30264.2 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 0.0052 (87409.3 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 0.0018 (30199.0 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5142,13 +5142,13 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 1e-11 (93674.9 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 3.7e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 0.0056 (94120.2 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 0.002 (33722.2 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

@@ -111,13 +111,13 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point (double):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 9.7e-12 (87459.9 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 3.4e-12 (30264.2 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 0.0052 (87409.3 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 0.0018 (30199.0 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

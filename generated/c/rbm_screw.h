@@ -42,13 +42,13 @@ extern "C" {
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 1e-11 (93674.9 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 3.7e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 0.0056 (94120.2 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 0.002 (33722.2 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
