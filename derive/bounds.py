@@ -1351,7 +1351,7 @@ def _tangent(a) -> bool:
     return (a.name, a.size) in (("w", 3), ("xi", 6)) and not a.manifold
 
 
-def domain(f, precision: str, scale: float = 1.0) -> Domain:
+def domain(f, precision: str, scale: float = 1.0, angle: float | None = None) -> Domain:
     """The inputs of the accuracy tests' bands, by their declared types: a
     quaternion of norm 1 to rounding (either sign), a rotation matrix
     orthogonal to rounding, a transform with such a rotation and a
@@ -1361,7 +1361,7 @@ def domain(f, precision: str, scale: float = 1.0) -> Domain:
     euler = re.fullmatch(r"rot_to_euler_([xyz]{3})", f.name)
     if euler:
         return _euler_domain(f, euler[1], slack)
-    angle = ANGLE_OF.get(f.name, ANGLE)
+    angle = ANGLE_OF.get(f.name, ANGLE) if angle is None else angle
     turn = ROTATION_ANGLE.get(f.name)
     box, parts, polar = [], [], []
     for a in f.inputs:
@@ -1465,11 +1465,16 @@ def summary(name: str, variant) -> str:
     entry = proved.get(name, {}).get(precision)
     if not entry or "unproved" in entry or code.get(_key(name, variant)) != fingerprint(variant):
         return ""
-    parts = [f"{'the result' if k == 'return' else k} "
-             + (f"{v['bound']:.2g} ({v['bound'] / UNIT[precision]:.1f} u)" if v["bound"]
-                else "exact") for k, v in entry.items()]
+    def text(b):                       # two digits and tenths of u, rounded up
+        return f"{_stated(b, 2):.2g} ({math.ceil(b / UNIT[precision] * 10) / 10:.1f} u)" \
+            if b else "exact"
+    parts = [f"{'the result' if k == 'return' else k} {text(v['bound'])}"
+             for k, v in entry.items()]
     domain = next(iter(entry.values()))["domain"]
-    return f"{', '.join(parts)}; for {domain}"
+    turn = [f"{k} {text(v['turn']['bound'])}" for k, v in entry.items() if "turn" in v]
+    within = f"; within one turn ({next(iter(entry.values()))['turn']['domain']}): " \
+        f"{', '.join(turn)}" if turn else ""
+    return f"{', '.join(parts)}; for {domain}{within}"
 
 
 def stated(name: str, variant) -> tuple[str, ...]:
@@ -1550,9 +1555,14 @@ def of_function(f, precision: str, variant) -> dict:
     try:
         _differences(f, precision, program)       # the symbolic part first: it may fail
         budget, core = _budget(program), f.name in CORE
+        # exp's error grows with |w| (an angle's error of |w| u, in computing
+        # theta alone): the accuracy budget is stated within one turn, where
+        # its bound gets the core's boxes
+        turns = core and any(_tangent(a) for a in f.inputs)
         got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
                     notes=notes, f=f, target=TARGET[precision], reach=WITHIN * UNIT[precision],
-                    more=_budget(program, MORE_CORE if core else MORE), unbounded=1.5 if core else 1)
+                    more=_budget(program, MORE_CORE if core and not turns else MORE),
+                    unbounded=1.5 if core else 1)
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     except NotExpanded as e:
@@ -1563,8 +1573,29 @@ def of_function(f, precision: str, variant) -> dict:
                             f"is too loose to state: switch points or sign choices the "
                             f"analysis does not follow closely yet"}
     text = "; ".join([d.text] + notes)
-    return {k: {"bound": float(f"{e:.3g}") if e > 0 else 0.0, "domain": text, "libm": LIBM_TEXT}
-            for k, e in got.items()}
+    out = {k: {"bound": _stated(e), "domain": text, "libm": LIBM_TEXT} for k, e in got.items()}
+    if turns:
+        turn = domain(f, precision, angle=math.pi)
+        try:
+            within = bound(program, turn, precision, start=min(1024, budget // 4),
+                           budget=budget, f=f, target=TARGET[precision],
+                           reach=WITHIN * UNIT[precision], more=_budget(program, MORE_CORE))
+        except Unproved:
+            return out
+        for k, e in within.items():
+            out[k]["turn"] = {"bound": _stated(e), "domain": turn.text}
+    return out
+
+
+def _stated(e: float, digits: int = 3) -> float:
+    """A bound as stated: `digits` digits, rounded up (never below the proved one)."""
+    if e <= 0:
+        return 0.0
+    step = 10.0 ** (math.floor(math.log10(e)) - digits + 1)
+    stated = float(f"{math.ceil(e / step) * step:.{digits}g}")
+    while stated < e:
+        stated = float(f"{stated + step:.{digits}g}")
+    return stated
 
 
 _VIEWS: dict = {}            # main's C views, which the forked workers inherit

@@ -9,11 +9,14 @@ linker script are those of the example firmware, examples/firmware/.
 """
 from __future__ import annotations
 
+import fcntl
+import hashlib
 import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -98,11 +101,58 @@ def sources() -> list[Path]:
     return sorted(p for p in GENERATED_C.glob("*.c") if p != AMALGAMATION)
 
 
+CACHE = Path(tempfile.gettempdir()) / f"rbm-cross-{os.getuid()}"
+
+
+def _cached(target: Target, source: Path) -> Path:
+    """Where the object of `source` for `target` is kept, by what it is
+    built from: the compiler, the flags, the source and the headers (the
+    generated ones and those beside it)."""
+    compiler = shutil.which(ARM_GCC) or ARM_GCC
+    stamp = os.stat(compiler).st_mtime_ns if os.path.exists(compiler) else 0
+    key = hashlib.sha256(repr((compiler, stamp, target.flags, STRICT, CROSS)).encode()
+                         + source.read_bytes()
+                         + b"".join(h.read_bytes() for h in sorted(
+                             set(GENERATED_C.glob("*.h")) | set(source.parent.glob("*.h")))))
+    return CACHE / f"{source.stem}-{target.name}-{key.hexdigest()[:20]}.o"
+
+
+def _build(target: Target, source: Path, cached: Path, wait: bool) -> bool:
+    """Compile into the cache unless it is there or (not `wait`) another
+    test process is compiling it: whether it is there now."""
+    CACHE.mkdir(exist_ok=True)
+    with open(cached.with_suffix(".lock"), "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        except BlockingIOError:
+            return False
+        if not cached.exists():
+            part = cached.with_name(f"{cached.stem}.{os.getpid()}.o")
+            run([ARM_GCC, *target.flags, *STRICT, *CROSS, "-fstack-usage", "-c", source,
+                 "-o", part])
+            part.with_suffix(".su").replace(cached.with_suffix(".su"))
+            part.replace(cached)
+    return True
+
+
+def cross_objects(pairs) -> list[Path]:
+    """[(target, source, out)]: each source compiled for its target with the
+    strict flags, -Os and -fstack-usage (the .su file lands beside the
+    object).  The objects are shared between the test processes (a cache by
+    content): what another process is compiling is taken once it is done."""
+    todo = [(t, s, out, _cached(t, s)) for t, s, out in pairs]
+    later = [x for x in todo if not x[3].exists() and not _build(x[0], x[1], x[3], wait=False)]
+    for t, s, _, cached in later:
+        _build(t, s, cached, wait=True)
+    for _, _, out, cached in todo:
+        shutil.copyfile(cached, out)
+        shutil.copyfile(cached.with_suffix(".su"), out.with_suffix(".su"))
+    return [out for _, _, out, _ in todo]
+
+
 def cross_object(target: Target, source: Path, out: Path) -> Path:
-    """`source` compiled for `target` with the strict flags, -Os and
-    -fstack-usage (the .su file lands beside the object)."""
-    run([ARM_GCC, *target.flags, *STRICT, *CROSS, "-fstack-usage", "-c", source, "-o", out])
-    return out
+    """One of cross_objects."""
+    return cross_objects([(target, source, out)])[0]
 
 
 def elf(target: Target, programs, out: Path, library=None) -> Path:
@@ -119,8 +169,8 @@ def library_objects(target: Target | None, work: Path) -> list[Path]:
     """The generated C compiled once for `target` (cross_object; None: the
     host, -O2), for the several programs of run_vectors()."""
     if target is not None:
-        return [cross_object(target, src, work / f"{src.stem}-{target.name}.o")
-                for src in sources()]
+        return cross_objects([(target, src, work / f"{src.stem}-{target.name}.o")
+                              for src in sources()])
     objects = [work / f"{src.stem}-host.o" for src in sources()]
     for src, obj in zip(sources(), objects):
         run(["gcc", *STRICT, "-O2", f"-I{GENERATED_C}", "-c", src, "-o", obj])

@@ -210,6 +210,31 @@ def test_bound_holds_on_the_domain(name, precision, clib):
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
 
 
+TURNS = sorted((name, p) for name, p in CLAIMED
+               if any("turn" in v for v in PROVED[name][p].values()))
+
+
+def test_exp_states_its_bound_within_one_turn():
+    assert {n for n, _ in TURNS} >= {"so3_exp", "se3_exp"}, TURNS
+
+
+@pytest.mark.parametrize("name, precision", TURNS)
+def test_bound_holds_within_one_turn(name, precision, clib):
+    """exp's bound within one turn (|w| <= pi, where the accuracy budget is
+    stated), at most the whole domain's, holds at 60 random inputs there."""
+    f = SPECS[name]
+    domain = bounds.domain(f, precision, angle=math.pi)
+    claimed = PROVED[name][precision]
+    for v in claimed.values():
+        assert v["turn"]["domain"] == domain.text and v["turn"]["bound"] <= v["bound"], v
+    rng = np.random.default_rng(13)
+    box = np.array(domain.box)
+    points = rng.uniform(box[:, 0], box[:, 1], size=(60, len(box)))
+    for point, errors in zip(points, _errors(f, precision, clib, domain, points)):
+        for k, v in claimed.items():
+            assert errors[k] <= v["turn"]["bound"], (name, precision, k, point, errors[k], v)
+
+
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_euler_angles_at_their_cut(precision, clib):
     """rot_to_euler_zyx at angles next to ±π, where atan2 may return π for

@@ -89,8 +89,9 @@ def cross_objects(tmp_path_factory):
     """(target, source) -> object built with the strict flags at -Os."""
     _cross()
     work = tmp_path_factory.mktemp("cross")
-    return {(t.name, s.stem): firmware.cross_object(t, s, work / f"{s.stem}-{t.name}.o")
-            for t in TARGETS for s in EVERY_SOURCE}
+    pairs = [(t, s) for t in TARGETS for s in EVERY_SOURCE]
+    objects = firmware.cross_objects([(t, s, work / f"{s.stem}-{t.name}.o") for t, s in pairs])
+    return {(t.name, s.stem): obj for (t, s), obj in zip(pairs, objects)}
 
 
 @pytest.mark.parametrize("target", [t.name for t in TARGETS])

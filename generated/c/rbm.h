@@ -96,13 +96,15 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 9.7e-15 (87.7 u); for |w| <= 20
+ *   proved error bound (make bounds): R 1.7e-14 (146.9 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 2.6e-15 (23.0 u)
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 4.4e-06 (73.5 u); for |w| <= 20
+ *   proved error bound (make bounds): R 6.4e-06 (107.3 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 1.2e-06 (19.7 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -131,7 +133,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 9.5e-15 (85.7 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): w 9.6e-15 (85.8 u); for R a rotation (to 4e-16
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  *
@@ -141,7 +143,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 2.9e-06 (48.7 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): w 3e-06 (48.9 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -164,12 +166,12 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for A a rotation (to 4e-16
+ *   proved error bound (make bounds): C 7.8e-16 (7.1 u); for A a rotation (to 4e-16
  *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for A a rotation (to 2e-07
+ *   proved error bound (make bounds): C 4.2e-07 (7.1 u); for A a rotation (to 2e-07
  *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -214,12 +216,12 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 7.8e-16 (7.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 7.8e-16 (7.1 u); for R a rotation (to 4e-16
  *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 4.2e-07 (7.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 4.2e-07 (7.1 u); for R a rotation (to 2e-07
  *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -243,14 +245,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 1.3e-13 (1198.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): Rn 1.4e-13 (1198.0 u); for R a rotation (to 4e-16
  *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 6.3e-05 (1063.7 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): Rn 6.4e-05 (1063.7 u); for R a rotation (to 2e-07
  *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -398,13 +400,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -427,13 +429,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -460,14 +462,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -493,14 +495,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -528,14 +530,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 7.7e-14 (690.9 u), J_w 2.5e-14 (227.0 u); for R
+ *   proved error bound (make bounds): J_R 7.7e-14 (690.9 u), J_w 2.6e-14 (227.9 u); for R
  *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 3.7e-05 (617.4 u), J_w 1.3e-05 (214.7 u); for R
+ *   proved error bound (make bounds): J_R 3.7e-05 (619.1 u), J_w 1.3e-05 (214.8 u); for R
  *     a rotation (to 2e-07 relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -606,12 +608,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 4.4e-16 (4.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 4.5e-16 (4.1 u), J_p exact; for R a rotation (to
  *     4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 2.4e-07 (4.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 2.4e-07 (4.1 u), J_p exact; for R a rotation (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -719,12 +721,12 @@ int rbm_rot_nearest_f(const float M[9], float R[9], float *dist);
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 1.5e-15 (14.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 1.6e-15 (14.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 8.4e-07 (14.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -772,7 +774,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for R a rotation (to 4e-16
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  *
@@ -781,7 +783,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -806,12 +808,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 6.7e-16 (6.0 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 6.7e-16 (6.1 u); for p a unit quaternion (to
  *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 3.6e-07 (6.0 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.6e-07 (6.1 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -864,7 +866,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 2.7e-06 (44.5 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.7e-06 (44.7 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -893,13 +895,13 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 5.6e-16 (5.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): qn 5.6e-16 (5.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 3e-07 (5.0 u); for q a unit quaternion (to 2e-07
+ *   proved error bound (make bounds): qn 3e-07 (5.1 u); for q a unit quaternion (to 2e-07
  *     relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -929,13 +931,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 2.7e-15 (24.3 u); for |w| <= 20
+ *   proved error bound (make bounds): q 2.7e-15 (24.4 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 1.5e-06 (24.3 u); for |w| <= 20
+ *   proved error bound (make bounds): q 1.5e-06 (24.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -973,7 +975,7 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   proved error bound (make bounds): w 2.3e-15 (20.7 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): w 2.4e-15 (20.9 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *
@@ -1066,7 +1068,7 @@ void rbm_quat_slerp_f(const float p[4], const float q[4], float s, float r[4]);
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.4e-07 (7.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.5e-07 (7.5 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -1111,7 +1113,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 4.2e-14 (379.2 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 4.3e-14 (379.3 u); for R a rotation of angle 0 to
  *     3 (to 4e-16 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  *
@@ -1148,11 +1150,11 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3]);
  *
  * rbm_cayley_to_quat (double):
  *   11 operations after CSE
- *   proved error bound (make bounds): q 2.8e-16 (2.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): q 2.8e-16 (2.6 u); for |b_i| <= 1
  *
  * rbm_cayley_to_quat_f (float):
  *   11 operations after CSE
- *   proved error bound (make bounds): q 1.5e-07 (2.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): q 1.5e-07 (2.6 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_quat(const double b[3], double q[4]);
@@ -1186,13 +1188,13 @@ void rbm_cayley_to_quat_f(const float b[3], float q[4]);
  * rbm_quat_to_cayley (double):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 2.7e-15 (24.0 u); for q a unit quaternion of angle
+ *   proved error bound (make bounds): b 2.7e-15 (24.1 u); for q a unit quaternion of angle
  *     0 to 3, w > 0 (to 4e-16 relative)
  *
  * rbm_quat_to_cayley_f (float):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 1.4e-06 (24.0 u); for q a unit quaternion of angle
+ *   proved error bound (make bounds): b 1.5e-06 (24.0 u); for q a unit quaternion of angle
  *     0 to 3, w > 0 (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -1218,11 +1220,11 @@ int rbm_quat_to_cayley_f(const float q[4], float b[3]);
  *
  * rbm_mrp_to_quat (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): q 5.6e-16 (5.0 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): q 5.6e-16 (5.1 u); for |sigma_i| <= 1
  *
  * rbm_mrp_to_quat_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): q 3e-07 (5.0 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): q 3e-07 (5.1 u); for |sigma_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_mrp_to_quat(const double sigma[3], double q[4]);
@@ -1252,13 +1254,13 @@ void rbm_mrp_to_quat_f(const float sigma[3], float q[4]);
  *
  * rbm_quat_to_mrp (double):
  *   19 operations after CSE
- *   proved error bound (make bounds): sigma 7.8e-16 (7.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): sigma 7.8e-16 (7.1 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *
  * rbm_quat_to_mrp_f (float):
  *   19 operations after CSE
- *   proved error bound (make bounds): sigma 4.2e-07 (7.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): sigma 4.2e-07 (7.1 u); for q a unit quaternion (to
  *     2e-07 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  */
@@ -1285,11 +1287,11 @@ void rbm_quat_to_mrp_f(const float q[4], float sigma[3]);
  *
  * rbm_mrp_to_rot (double):
  *   47 operations after CSE
- *   proved error bound (make bounds): R 3e-15 (26.8 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): R 3e-15 (27.0 u); for |sigma_i| <= 1
  *
  * rbm_mrp_to_rot_f (float):
  *   47 operations after CSE
- *   proved error bound (make bounds): R 1.6e-06 (26.8 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): R 1.7e-06 (27.1 u); for |sigma_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_mrp_to_rot(const double sigma[3], double R[9]);
@@ -1327,7 +1329,7 @@ void rbm_mrp_to_rot_f(const float sigma[3], float R[9]);
  *   22 operations after CSE: R22 < 0 / y: R11 >= R00
  *   22 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   21 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): sigma 8.9e-07 (14.9 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): sigma 8.9e-07 (15.0 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -1443,7 +1445,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1454,7 +1456,7 @@ void rbm_rot_to_axis_angle_f(const float R[9], float axis[3], float *angle);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -1483,7 +1485,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1494,7 +1496,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -1541,7 +1543,7 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1570,14 +1572,14 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_rates(const double a[3], double E[9]);
@@ -1613,7 +1615,7 @@ void rbm_euler_xyz_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -1624,7 +1626,7 @@ void rbm_euler_xyz_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_xyz_rates_inv(const double a[3], double Ei[9]);
@@ -1651,7 +1653,7 @@ int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1662,7 +1664,7 @@ int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -1691,7 +1693,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1702,7 +1704,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -1749,7 +1751,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1778,14 +1780,14 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_rates(const double a[3], double E[9]);
@@ -1821,7 +1823,7 @@ void rbm_euler_xzy_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -1832,7 +1834,7 @@ void rbm_euler_xzy_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_xzy_rates_inv(const double a[3], double Ei[9]);
@@ -1859,7 +1861,7 @@ int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1870,7 +1872,7 @@ int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -1899,7 +1901,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1910,7 +1912,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -1957,7 +1959,7 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1986,14 +1988,14 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_rates(const double a[3], double E[9]);
@@ -2029,7 +2031,7 @@ void rbm_euler_yxz_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -2040,7 +2042,7 @@ void rbm_euler_yxz_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_yxz_rates_inv(const double a[3], double Ei[9]);
@@ -2067,7 +2069,7 @@ int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2078,7 +2080,7 @@ int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -2107,7 +2109,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2118,7 +2120,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -2165,7 +2167,7 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2194,14 +2196,14 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_rates(const double a[3], double E[9]);
@@ -2237,7 +2239,7 @@ void rbm_euler_yzx_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -2248,7 +2250,7 @@ void rbm_euler_yzx_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_yzx_rates_inv(const double a[3], double Ei[9]);
@@ -2275,7 +2277,7 @@ int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2286,7 +2288,7 @@ int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -2315,7 +2317,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2326,7 +2328,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -2373,7 +2375,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2402,14 +2404,14 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_rates(const double a[3], double E[9]);
@@ -2445,7 +2447,7 @@ void rbm_euler_zxy_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -2456,7 +2458,7 @@ void rbm_euler_zxy_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_zxy_rates_inv(const double a[3], double Ei[9]);
@@ -2483,7 +2485,7 @@ int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2494,7 +2496,7 @@ int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -2523,7 +2525,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2534,7 +2536,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -2581,7 +2583,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2610,14 +2612,14 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_rates(const double a[3], double E[9]);
@@ -2653,7 +2655,7 @@ void rbm_euler_zyx_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -2664,7 +2666,7 @@ void rbm_euler_zyx_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_zyx_rates_inv(const double a[3], double Ei[9]);
@@ -2691,7 +2693,7 @@ int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2702,7 +2704,7 @@ int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -2731,7 +2733,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2742,7 +2744,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -2789,7 +2791,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2818,14 +2820,14 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_rates(const double a[3], double E[9]);
@@ -2897,7 +2899,7 @@ int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2908,7 +2910,7 @@ int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -2937,7 +2939,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2948,7 +2950,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -2995,7 +2997,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -3024,14 +3026,14 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_rates(const double a[3], double E[9]);
@@ -3103,7 +3105,7 @@ int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3114,7 +3116,7 @@ int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -3143,7 +3145,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3154,7 +3156,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -3201,7 +3203,7 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -3230,14 +3232,14 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_rates(const double a[3], double E[9]);
@@ -3309,7 +3311,7 @@ int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3320,7 +3322,7 @@ int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -3349,7 +3351,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3360,7 +3362,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -3407,7 +3409,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -3436,14 +3438,14 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_rates(const double a[3], double E[9]);
@@ -3515,7 +3517,7 @@ int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3526,7 +3528,7 @@ int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -3555,7 +3557,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3566,7 +3568,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -3613,7 +3615,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -3642,14 +3644,14 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_rates(const double a[3], double E[9]);
@@ -3721,7 +3723,7 @@ int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3732,7 +3734,7 @@ int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -3761,7 +3763,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -3772,7 +3774,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
@@ -3819,7 +3821,7 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -3848,14 +3850,14 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_rates(const double a[3], double E[9]);
@@ -3923,13 +3925,13 @@ int rbm_euler_zyz_rates_inv_f(const float a[3], float Ei[9]);
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 1.2e-15 (11.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 1.3e-15 (11.1 u); for A a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 6.6e-07 (11.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 6.6e-07 (11.1 u); for A a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -3952,12 +3954,12 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 7.8e-16 (7.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 7.8e-16 (7.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 4.2e-07 (7.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 4.2e-07 (7.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -3983,13 +3985,13 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 4.8e-15 (43.0 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 4.8e-15 (43.1 u); for T2 a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 2.6e-06 (42.9 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 2.6e-06 (43.2 u); for T2 a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -4012,12 +4014,12 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1.2e-15 (11.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 1.3e-15 (11.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 6.6e-07 (11.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 6.6e-07 (11.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4043,12 +4045,12 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 7.8e-16 (7.0 u); for T a rigid transform (rotation
+ *   proved error bound (make bounds): e 7.8e-16 (7.1 u); for T a rigid transform (rotation
  *     to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 4.2e-07 (7.0 u); for T a rigid transform (rotation
+ *   proved error bound (make bounds): e 4.2e-07 (7.1 u); for T a rigid transform (rotation
  *     to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4173,12 +4175,12 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 4.4e-16 (4.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 4.5e-16 (4.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 2.4e-07 (4.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 2.4e-07 (4.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4206,13 +4208,15 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.9e-14 (171.1 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 3.3e-14 (291.9 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 9.6e-15 (85.6 u)
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 8.2e-06 (137.9 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.5e-05 (238.3 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.2e-06 (69.3 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -4285,14 +4289,14 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 1.4e-13 (1288.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 1.5e-13 (1297.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 6.3e-05 (1048.6 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 6.3e-05 (1050.3 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4522,13 +4526,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16753.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -4551,13 +4555,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16753.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -4653,7 +4657,7 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J_T 0.0043 (72645.3 u), J_xi 0.0028 (47311.7 u); for
+ *   proved error bound (make bounds): J_T 0.0044 (72813.2 u), J_xi 0.0029 (47311.8 u); for
  *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
  *     20
  */
@@ -4748,12 +4752,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 4.4e-16 (4.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 4.5e-16 (4.1 u), J_p exact; for T a rigid
  *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 2.4e-07 (4.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 2.4e-07 (4.1 u), J_p exact; for T a rigid
  *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4817,12 +4821,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 8.7e-14 (780.0 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 8.7e-14 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 4.6e-05 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 4.7e-05 (780.2 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
@@ -4854,7 +4858,7 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 0.0018 (30199.0 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 0.0019 (30366.8 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5061,12 +5065,12 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 4.1e-15 (37.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 4.2e-15 (37.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 2.2e-06 (37.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 2.3e-06 (37.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5089,11 +5093,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 2.4e-15 (22.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 2.5e-15 (22.1 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 1.3e-06 (22.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 1.4e-06 (22.2 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -5113,11 +5117,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 1.3e-15 (12.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 1.4e-15 (12.1 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 7.2e-07 (12.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 7.2e-07 (12.1 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);
@@ -5142,13 +5146,13 @@ void rbm_dual_cross_f(const float A[6], const float B[6], float C[6]);
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 3.7e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 3.8e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 0.002 (33722.2 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 0.0021 (33890.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5173,12 +5177,12 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 5.6e-16 (5.1 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 3e-07 (5.1 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5318,12 +5322,12 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 2.5e-15 (22.7 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 2.6e-15 (22.8 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 1.3e-06 (22.6 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 1.4e-06 (22.9 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5343,11 +5347,11 @@ void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, 
  *
  * rbm_screw_x (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_x_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_x(double phi, double t, double T[16]);
@@ -5366,11 +5370,11 @@ void rbm_screw_x_f(float phi, float t, float T[16]);
  *
  * rbm_screw_y (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_y_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_y(double phi, double t, double T[16]);
@@ -5389,11 +5393,11 @@ void rbm_screw_y_f(float phi, float t, float T[16]);
  *
  * rbm_screw_z (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_z_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_z(double phi, double t, double T[16]);
@@ -5419,12 +5423,12 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 1e-15 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 1.1e-15 (9.1 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 5.4e-07 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 5.4e-07 (9.1 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5486,15 +5490,15 @@ int rbm_twist_to_screw_f(const float xi[6], float s[3], float c[3], float *phi, 
  *
  * rbm_dq_mul (double):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 3.6e-15 (32.0 u); for A a unit dual quaternion
+ *   proved error bound (make bounds): AB 3.6e-15 (32.1 u); for A a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), B a unit dual
  *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_mul_f (float):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 1.9e-06 (32.0 u); for A a unit dual quaternion
- *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), B a unit dual
- *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): AB 2e-06 (32.1 u); for A a unit dual quaternion (q_r
+ *     unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), B a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_mul(const double A[8], const double B[8], double AB[8]);
@@ -5623,8 +5627,8 @@ void rbm_se3_to_dq_f(const float T[16], float Q[8]);
  * rbm_dq_to_se3 (double):
  *   61 operations after CSE: q_r = 0: t = 0
  *   63 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): T 4e-15 (36.2 u); for Q a unit dual quaternion (q_r
- *     unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): T 4.1e-15 (36.3 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_to_se3_f (float):
  *   61 operations after CSE: q_r = 0: t = 0
@@ -5690,13 +5694,13 @@ int rbm_dq_normalize_f(const float Q[8], float Qn[8]);
  * rbm_dq_act (double):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): v 1.8e-14 (158.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): v 1.8e-14 (158.6 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_dq_act_f (float):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): v 9.4e-06 (158.0 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): v 9.5e-06 (158.3 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5727,13 +5731,13 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 5.6e-13 (5080.1 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 5.7e-13 (5089.1 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_dq_act_line_f (float):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 0.0003 (5083.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 0.00031 (5083.5 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5764,13 +5768,13 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
  *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 4e-14 (357.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 4e-14 (358.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_dq_exp_f (float):
  *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 1.7e-05 (283.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 1.7e-05 (283.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_exp(const double xi[6], double Q[8]);
@@ -5951,12 +5955,12 @@ void rbm_dq_sclerp_f(const float A[8], const float B[8], float s, float Q[8]);
  *
  * rbm_screw_to_dq (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): Q 6e-16 (5.4 u); for |s_i| <= 1, |c_i| <= 1, |phi_i|
- *     <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): Q 6.1e-16 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_dq_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): Q 3.2e-07 (5.4 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): Q 3.3e-07 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

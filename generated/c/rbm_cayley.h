@@ -46,7 +46,7 @@ extern "C" {
  *
  * rbm_cayley_to_rot_f (float):
  *   34 operations after CSE
- *   proved error bound (make bounds): R 4.4e-07 (7.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): R 4.5e-07 (7.5 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_rot(const double b[3], double R[9]);
@@ -91,7 +91,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 4.2e-14 (379.2 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 4.3e-14 (379.3 u); for R a rotation of angle 0 to
  *     3 (to 4e-16 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  *
@@ -128,11 +128,11 @@ int rbm_rot_to_cayley_f(const float R[9], float b[3]);
  *
  * rbm_cayley_to_quat (double):
  *   11 operations after CSE
- *   proved error bound (make bounds): q 2.8e-16 (2.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): q 2.8e-16 (2.6 u); for |b_i| <= 1
  *
  * rbm_cayley_to_quat_f (float):
  *   11 operations after CSE
- *   proved error bound (make bounds): q 1.5e-07 (2.5 u); for |b_i| <= 1
+ *   proved error bound (make bounds): q 1.5e-07 (2.6 u); for |b_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_cayley_to_quat(const double b[3], double q[4]);
@@ -166,13 +166,13 @@ void rbm_cayley_to_quat_f(const float b[3], float q[4]);
  * rbm_quat_to_cayley (double):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 2.7e-15 (24.0 u); for q a unit quaternion of angle
+ *   proved error bound (make bounds): b 2.7e-15 (24.1 u); for q a unit quaternion of angle
  *     0 to 3, w > 0 (to 4e-16 relative)
  *
  * rbm_quat_to_cayley_f (float):
  *   18 operations after CSE: b = v/w
  *   25 operations after CSE: |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 1.4e-06 (24.0 u); for q a unit quaternion of angle
+ *   proved error bound (make bounds): b 1.5e-06 (24.0 u); for q a unit quaternion of angle
  *     0 to 3, w > 0 (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY

@@ -39,15 +39,15 @@ extern "C" {
  *
  * rbm_dq_mul (double):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 3.6e-15 (32.0 u); for A a unit dual quaternion
+ *   proved error bound (make bounds): AB 3.6e-15 (32.1 u); for A a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), B a unit dual
  *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_mul_f (float):
  *   88 operations after CSE
- *   proved error bound (make bounds): AB 1.9e-06 (32.0 u); for A a unit dual quaternion
- *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), B a unit dual
- *     quaternion (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): AB 2e-06 (32.1 u); for A a unit dual quaternion (q_r
+ *     unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), B a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_mul(const double A[8], const double B[8], double AB[8]);
@@ -176,8 +176,8 @@ void rbm_se3_to_dq_f(const float T[16], float Q[8]);
  * rbm_dq_to_se3 (double):
  *   61 operations after CSE: q_r = 0: t = 0
  *   63 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): T 4e-15 (36.2 u); for Q a unit dual quaternion (q_r
- *     unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
+ *   proved error bound (make bounds): T 4.1e-15 (36.3 u); for Q a unit dual quaternion
+ *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_dq_to_se3_f (float):
  *   61 operations after CSE: q_r = 0: t = 0
@@ -243,13 +243,13 @@ int rbm_dq_normalize_f(const float Q[8], float Qn[8]);
  * rbm_dq_act (double):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): v 1.8e-14 (158.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): v 1.8e-14 (158.6 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_dq_act_f (float):
  *   79 operations after CSE: q_r = 0: t = 0
  *   81 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): v 9.4e-06 (158.0 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): v 9.5e-06 (158.3 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -280,13 +280,13 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 5.6e-13 (5080.1 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 5.7e-13 (5089.1 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_dq_act_line_f (float):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 0.0003 (5083.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 0.00031 (5083.5 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -317,13 +317,13 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
  *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 4e-14 (357.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 4e-14 (358.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_dq_exp_f (float):
  *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 1.7e-05 (283.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 1.7e-05 (283.6 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_exp(const double xi[6], double Q[8]);
@@ -504,12 +504,12 @@ void rbm_dq_sclerp_f(const float A[8], const float B[8], float s, float Q[8]);
  *
  * rbm_screw_to_dq (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): Q 6e-16 (5.4 u); for |s_i| <= 1, |c_i| <= 1, |phi_i|
- *     <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): Q 6.1e-16 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
+ *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_dq_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): Q 3.2e-07 (5.4 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): Q 3.3e-07 (5.5 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

@@ -44,7 +44,7 @@ extern "C" {
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -55,7 +55,7 @@ extern "C" {
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_rot(const double a[3], double R[9]);
@@ -84,7 +84,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -95,7 +95,7 @@ void rbm_euler_xyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_to_quat(const double a[3], double q[4]);
@@ -142,7 +142,7 @@ void rbm_euler_xyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -171,14 +171,14 @@ int rbm_rot_to_euler_xyz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyz_rates(const double a[3], double E[9]);
@@ -214,7 +214,7 @@ void rbm_euler_xyz_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_xyz_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -225,7 +225,7 @@ void rbm_euler_xyz_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_xyz_rates_inv(const double a[3], double Ei[9]);
@@ -252,7 +252,7 @@ int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -263,7 +263,7 @@ int rbm_euler_xyz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_rot(const double a[3], double R[9]);
@@ -292,7 +292,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -303,7 +303,7 @@ void rbm_euler_xzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_to_quat(const double a[3], double q[4]);
@@ -350,7 +350,7 @@ void rbm_euler_xzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -379,14 +379,14 @@ int rbm_rot_to_euler_xzy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzy_rates(const double a[3], double E[9]);
@@ -422,7 +422,7 @@ void rbm_euler_xzy_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzy_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -433,7 +433,7 @@ void rbm_euler_xzy_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_xzy_rates_inv(const double a[3], double Ei[9]);
@@ -460,7 +460,7 @@ int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -471,7 +471,7 @@ int rbm_euler_xzy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_rot(const double a[3], double R[9]);
@@ -500,7 +500,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -511,7 +511,7 @@ void rbm_euler_yxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_to_quat(const double a[3], double q[4]);
@@ -558,7 +558,7 @@ void rbm_euler_yxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxz_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -587,14 +587,14 @@ int rbm_rot_to_euler_yxz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxz_rates(const double a[3], double E[9]);
@@ -630,7 +630,7 @@ void rbm_euler_yxz_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxz_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -641,7 +641,7 @@ void rbm_euler_yxz_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_yxz_rates_inv(const double a[3], double Ei[9]);
@@ -668,7 +668,7 @@ int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -679,7 +679,7 @@ int rbm_euler_yxz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_rot(const double a[3], double R[9]);
@@ -708,7 +708,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -719,7 +719,7 @@ void rbm_euler_yzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_to_quat(const double a[3], double q[4]);
@@ -766,7 +766,7 @@ void rbm_euler_yzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -795,14 +795,14 @@ int rbm_rot_to_euler_yzx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzx_rates(const double a[3], double E[9]);
@@ -838,7 +838,7 @@ void rbm_euler_yzx_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_yzx_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -849,7 +849,7 @@ void rbm_euler_yzx_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_yzx_rates_inv(const double a[3], double Ei[9]);
@@ -876,7 +876,7 @@ int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -887,7 +887,7 @@ int rbm_euler_yzx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_rot(const double a[3], double R[9]);
@@ -916,7 +916,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -927,7 +927,7 @@ void rbm_euler_zxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_to_quat(const double a[3], double q[4]);
@@ -974,7 +974,7 @@ void rbm_euler_zxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxy_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1003,14 +1003,14 @@ int rbm_rot_to_euler_zxy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxy_rates(const double a[3], double E[9]);
@@ -1046,7 +1046,7 @@ void rbm_euler_zxy_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (21.9 u); for |a_i| <= 1
  *
  * rbm_euler_zxy_rates_inv_f (float):
  *   67 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -1057,7 +1057,7 @@ void rbm_euler_zxy_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   27 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_zxy_rates_inv(const double a[3], double Ei[9]);
@@ -1084,7 +1084,7 @@ int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.4e-15 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.5e-15 (12.7 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1095,7 +1095,7 @@ int rbm_euler_zxy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 7.4e-07 (12.5 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 7.5e-07 (12.5 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_rot(const double a[3], double R[9]);
@@ -1124,7 +1124,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1135,7 +1135,7 @@ void rbm_euler_zyx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_to_quat(const double a[3], double q[4]);
@@ -1182,7 +1182,7 @@ void rbm_euler_zyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyx_f (float):
  *   22 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, -1.471 <= a1 <= 1.471 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1211,14 +1211,14 @@ int rbm_rot_to_euler_zyx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 1.2e-15 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 1.3e-15 (11.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 6.6e-07 (11.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 6.6e-07 (11.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyx_rates(const double a[3], double E[9]);
@@ -1254,7 +1254,7 @@ void rbm_euler_zyx_rates_f(const float a[3], float E[9]);
  *   60 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 2.4e-15 (21.9 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 2.5e-15 (22.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyx_rates_inv_f (float):
  *   70 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms / E invertible
@@ -1265,7 +1265,7 @@ void rbm_euler_zyx_rates_f(const float a[3], float E[9]);
  *   46 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms / gimbal lock: det E times the inverse, status 1
  *   30 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / E invertible
  *   26 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2 / gimbal lock: det E times the inverse, status 1
- *   proved error bound (make bounds): Ei 1.3e-06 (21.8 u); for |a_i| <= 1
+ *   proved error bound (make bounds): Ei 1.4e-06 (22.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_euler_zyx_rates_inv(const double a[3], double Ei[9]);
@@ -1292,7 +1292,7 @@ int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1303,7 +1303,7 @@ int rbm_euler_zyx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_rot(const double a[3], double R[9]);
@@ -1332,7 +1332,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1343,7 +1343,7 @@ void rbm_euler_xyx_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_to_quat(const double a[3], double q[4]);
@@ -1390,7 +1390,7 @@ void rbm_euler_xyx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xyx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_y(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_y(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1419,14 +1419,14 @@ int rbm_rot_to_euler_xyx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_xyx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xyx_rates(const double a[3], double E[9]);
@@ -1498,7 +1498,7 @@ int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1509,7 +1509,7 @@ int rbm_euler_xyx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_rot(const double a[3], double R[9]);
@@ -1538,7 +1538,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1549,7 +1549,7 @@ void rbm_euler_xzx_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_to_quat(const double a[3], double q[4]);
@@ -1596,7 +1596,7 @@ void rbm_euler_xzx_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_xzx_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_x(a0) R_z(a1) R_x(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_x(a0) R_z(a1) R_x(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1625,14 +1625,14 @@ int rbm_rot_to_euler_xzx_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_xzx_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_xzx_rates(const double a[3], double E[9]);
@@ -1704,7 +1704,7 @@ int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1715,7 +1715,7 @@ int rbm_euler_xzx_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_rot(const double a[3], double R[9]);
@@ -1744,7 +1744,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1755,7 +1755,7 @@ void rbm_euler_yxy_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_to_quat(const double a[3], double q[4]);
@@ -1802,7 +1802,7 @@ void rbm_euler_yxy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yxy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_x(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_x(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -1831,14 +1831,14 @@ int rbm_rot_to_euler_yxy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_yxy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yxy_rates(const double a[3], double E[9]);
@@ -1910,7 +1910,7 @@ int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1921,7 +1921,7 @@ int rbm_euler_yxy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_rot(const double a[3], double R[9]);
@@ -1950,7 +1950,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_to_quat_f (float):
  *   92 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -1961,7 +1961,7 @@ void rbm_euler_yzy_to_rot_f(const float a[3], float R[9]);
  *   52 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   52 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   32 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_to_quat(const double a[3], double q[4]);
@@ -2008,7 +2008,7 @@ void rbm_euler_yzy_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_yzy_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_y(a0) R_z(a1) R_y(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_y(a0) R_z(a1) R_y(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2037,14 +2037,14 @@ int rbm_rot_to_euler_yzy_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_yzy_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_yzy_rates(const double a[3], double E[9]);
@@ -2116,7 +2116,7 @@ int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2127,7 +2127,7 @@ int rbm_euler_yzy_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_rot(const double a[3], double R[9]);
@@ -2156,7 +2156,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2167,7 +2167,7 @@ void rbm_euler_zxz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_to_quat(const double a[3], double q[4]);
@@ -2214,7 +2214,7 @@ void rbm_euler_zxz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zxz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_x(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_x(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2243,14 +2243,14 @@ int rbm_rot_to_euler_zxz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_zxz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zxz_rates(const double a[3], double E[9]);
@@ -2322,7 +2322,7 @@ int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9]);
  *   80 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   80 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 2e-15 (18.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 2.1e-15 (18.2 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_rot_f (float):
  *   106 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2333,7 +2333,7 @@ int rbm_euler_zxz_rates_inv_f(const float a[3], float Ei[9]);
  *   66 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   66 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   46 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): R 1.1e-06 (18.1 u); for |a_i| <= 1
+ *   proved error bound (make bounds): R 1.1e-06 (18.2 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_rot(const double a[3], double R[9]);
@@ -2362,7 +2362,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   65 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   65 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_to_quat_f (float):
  *   91 operations after CSE: |a0| < 3.2: polynomials, 6 terms / |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
@@ -2373,7 +2373,7 @@ void rbm_euler_zyz_to_rot_f(const float a[3], float R[9]);
  *   51 operations after CSE: sin and cos of a0/2 / |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   51 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   31 operations after CSE: sin and cos of a0/2 / sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_to_quat(const double a[3], double q[4]);
@@ -2420,7 +2420,7 @@ void rbm_euler_zyz_to_quat_f(const float a[3], float q[4]);
  * rbm_rot_to_euler_zyz_f (float):
  *   23 operations after CSE: gimbal lock: a2 = 0, status 1
  *   23 operations after CSE: a0 from column k, a2 completing it
- *   proved error bound (make bounds): a 2e-06 (33.2 u); for R = R_z(a0) R_y(a1) R_z(a2)
+ *   proved error bound (make bounds): a 2e-06 (33.4 u); for R = R_z(a0) R_y(a1) R_z(a2)
  *     (to 2e-07 relative), |a0|, |a2| <= pi, 0.1 <= a1 <= 3.042 (0.1 from gimbal lock);
  *     angles modulo 2 pi (at +-pi either may be returned)
  */
@@ -2449,14 +2449,14 @@ int rbm_rot_to_euler_zyz_f(const float R[9], float a[3]);
  *   56 operations after CSE: |a1| < 3.2: polynomials, 9 terms / sin and cos of a2/2
  *   56 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 9 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 7.7e-16 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 7.8e-16 (7.0 u); for |a_i| <= 1
  *
  * rbm_euler_zyz_rates_f (float):
  *   62 operations after CSE: |a1| < 3.2: polynomials, 6 terms / |a2| < 3.2: polynomials, 6 terms
  *   42 operations after CSE: |a1| < 3.2: polynomials, 6 terms / sin and cos of a2/2
  *   42 operations after CSE: sin and cos of a1/2 / |a2| < 3.2: polynomials, 6 terms
  *   22 operations after CSE: sin and cos of a1/2 / sin and cos of a2/2
- *   proved error bound (make bounds): E 4.1e-07 (7.0 u); for |a_i| <= 1
+ *   proved error bound (make bounds): E 4.2e-07 (7.0 u); for |a_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_euler_zyz_rates(const double a[3], double E[9]);

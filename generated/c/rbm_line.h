@@ -80,12 +80,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 8.7e-14 (780.0 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 8.7e-14 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 4.6e-05 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 4.7e-05 (780.2 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
@@ -117,7 +117,7 @@ int rbm_line_from_point_dir_f(const float p[3], const float d[3], float L[6]);
  * rbm_line_closest_point_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   19 operations after CSE: regular
- *   proved error bound (make bounds): c 0.0018 (30199.0 u); for L = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): c 0.0019 (30366.8 u); for L = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -324,12 +324,12 @@ int rbm_line_common_normal_f(const float L1[6], const float L2[6], float N[6], f
  *
  * rbm_line_transform (double):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 4.1e-15 (37.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 4.2e-15 (37.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_line_transform_f (float):
  *   42 operations after CSE
- *   proved error bound (make bounds): Lt 2.2e-06 (37.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Lt 2.3e-06 (37.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -352,11 +352,11 @@ void rbm_line_transform_f(const float T[16], const float L[6], float Lt[6]);
  *
  * rbm_dual_dot (double):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 2.4e-15 (22.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 2.5e-15 (22.1 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_dot_f (float):
  *   16 operations after CSE
- *   proved error bound (make bounds): d 1.3e-06 (22.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): d 1.4e-06 (22.2 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_dot(const double A[6], const double B[6], double d[2]);
@@ -376,11 +376,11 @@ void rbm_dual_dot_f(const float A[6], const float B[6], float d[2]);
  *
  * rbm_dual_cross (double):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 1.3e-15 (12.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 1.4e-15 (12.1 u); for |A_i| <= 1, |B_i| <= 1
  *
  * rbm_dual_cross_f (float):
  *   30 operations after CSE
- *   proved error bound (make bounds): C 7.2e-07 (12.0 u); for |A_i| <= 1, |B_i| <= 1
+ *   proved error bound (make bounds): C 7.2e-07 (12.1 u); for |A_i| <= 1, |B_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dual_cross(const double A[6], const double B[6], double C[6]);

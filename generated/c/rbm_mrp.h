@@ -42,11 +42,11 @@ extern "C" {
  *
  * rbm_mrp_to_quat (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): q 5.6e-16 (5.0 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): q 5.6e-16 (5.1 u); for |sigma_i| <= 1
  *
  * rbm_mrp_to_quat_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): q 3e-07 (5.0 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): q 3e-07 (5.1 u); for |sigma_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_mrp_to_quat(const double sigma[3], double q[4]);
@@ -76,13 +76,13 @@ void rbm_mrp_to_quat_f(const float sigma[3], float q[4]);
  *
  * rbm_quat_to_mrp (double):
  *   19 operations after CSE
- *   proved error bound (make bounds): sigma 7.8e-16 (7.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): sigma 7.8e-16 (7.1 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *
  * rbm_quat_to_mrp_f (float):
  *   19 operations after CSE
- *   proved error bound (make bounds): sigma 4.2e-07 (7.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): sigma 4.2e-07 (7.1 u); for q a unit quaternion (to
  *     2e-07 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  */
@@ -109,11 +109,11 @@ void rbm_quat_to_mrp_f(const float q[4], float sigma[3]);
  *
  * rbm_mrp_to_rot (double):
  *   47 operations after CSE
- *   proved error bound (make bounds): R 3e-15 (26.8 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): R 3e-15 (27.0 u); for |sigma_i| <= 1
  *
  * rbm_mrp_to_rot_f (float):
  *   47 operations after CSE
- *   proved error bound (make bounds): R 1.6e-06 (26.8 u); for |sigma_i| <= 1
+ *   proved error bound (make bounds): R 1.7e-06 (27.1 u); for |sigma_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_mrp_to_rot(const double sigma[3], double R[9]);
@@ -151,7 +151,7 @@ void rbm_mrp_to_rot_f(const float sigma[3], float R[9]);
  *   22 operations after CSE: R22 < 0 / y: R11 >= R00
  *   22 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   21 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): sigma 8.9e-07 (14.9 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): sigma 8.9e-07 (15.0 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */

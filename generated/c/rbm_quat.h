@@ -45,12 +45,12 @@ extern "C" {
  *
  * rbm_quat_to_rot (double):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 1.5e-15 (14.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 1.6e-15 (14.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_to_rot_f (float):
  *   36 operations after CSE
- *   proved error bound (make bounds): R 8.4e-07 (14.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): R 8.4e-07 (14.1 u); for q a unit quaternion (to
  *     2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -98,7 +98,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 6.7e-16 (6.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 6.7e-16 (6.1 u); for R a rotation (to 4e-16
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  *
@@ -107,7 +107,7 @@ void rbm_quat_to_rot_f(const float q[4], float R[9]);
  *   16 operations after CSE: R22 < 0 / y: R11 >= R00
  *   16 operations after CSE: R22 >= 0 / z: R00 + R11 < 0
  *   15 operations after CSE: R22 >= 0 / w: R00 + R11 >= 0
- *   proved error bound (make bounds): q 3.6e-07 (6.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 3.6e-07 (6.1 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -132,12 +132,12 @@ void rbm_rot_to_quat_f(const float R[9], float q[4]);
  *
  * rbm_quat_mul (double):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 6.7e-16 (6.0 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 6.7e-16 (6.1 u); for p a unit quaternion (to
  *     4e-16 relative), q a unit quaternion (to 4e-16 relative)
  *
  * rbm_quat_mul_f (float):
  *   28 operations after CSE
- *   proved error bound (make bounds): pq 3.6e-07 (6.0 u); for p a unit quaternion (to
+ *   proved error bound (make bounds): pq 3.6e-07 (6.1 u); for p a unit quaternion (to
  *     2e-07 relative), q a unit quaternion (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -190,7 +190,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 2.7e-06 (44.5 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.7e-06 (44.7 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -219,13 +219,13 @@ void rbm_quat_act_f(const float q[4], const float p[3], float v[3]);
  * rbm_quat_normalize (double):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 5.6e-16 (5.0 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): qn 5.6e-16 (5.1 u); for q a unit quaternion (to
  *     4e-16 relative)
  *
  * rbm_quat_normalize_f (float):
  *   8 operations after CSE: q = 0: the identity, status 1
  *   14 operations after CSE: q/|q|
- *   proved error bound (make bounds): qn 3e-07 (5.0 u); for q a unit quaternion (to 2e-07
+ *   proved error bound (make bounds): qn 3e-07 (5.1 u); for q a unit quaternion (to 2e-07
  *     relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -255,13 +255,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 2.7e-15 (24.3 u); for |w| <= 20
+ *   proved error bound (make bounds): q 2.7e-15 (24.4 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 1.5e-06 (24.3 u); for |w| <= 20
+ *   proved error bound (make bounds): q 1.5e-06 (24.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -299,7 +299,7 @@ void rbm_quat_exp_f(const float w[3], float q[4]);
  *   20 operations after CSE: w^2 < |u|^2: theta > pi/2
  *   25 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / y^2 < 7.29e-06: Taylor series, 3 terms
  *   24 operations after CSE: w^2 >= |u|^2: theta <= pi/2 / atan(y)/y
- *   proved error bound (make bounds): w 2.3e-15 (20.7 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): w 2.4e-15 (20.9 u); for q a unit quaternion (to
  *     4e-16 relative); up to the sign of the result where it is a choice (q or -q, w or
  *     -w, at a rotation by pi)
  *

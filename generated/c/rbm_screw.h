@@ -42,13 +42,13 @@ extern "C" {
  * rbm_screw_pitch (double):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 3.7e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 3.8e-12 (33777.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  *
  * rbm_screw_pitch_f (float):
  *   11 operations after CSE: zero direction: status 1
  *   12 operations after CSE: regular
- *   proved error bound (make bounds): k 0.002 (33722.2 u); for S = (d, m), 0.1 <= |d| <=
+ *   proved error bound (make bounds): k 0.0021 (33890.0 u); for S = (d, m), 0.1 <= |d| <=
  *     1, |m_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -73,12 +73,12 @@ int rbm_screw_pitch_f(const float S[6], float *k);
  *
  * rbm_screw_from_line (double):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 5.6e-16 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 5.6e-16 (5.1 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  *
  * rbm_screw_from_line_f (float):
  *   12 operations after CSE
- *   proved error bound (make bounds): S 3e-07 (5.0 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
+ *   proved error bound (make bounds): S 3e-07 (5.1 u); for |L_i| <= 1, |m_i| <= 1, |k_i|
  *     <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -218,12 +218,12 @@ int rbm_se3_to_screw_f(const float T[16], float s[3], float c[3], float *phi, fl
  *
  * rbm_screw_to_se3 (double):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 2.5e-15 (22.7 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 2.6e-15 (22.8 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_se3_f (float):
  *   72 operations after CSE
- *   proved error bound (make bounds): T 1.3e-06 (22.6 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): T 1.4e-06 (22.9 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -243,11 +243,11 @@ void rbm_screw_to_se3_f(const float s[3], const float c[3], float phi, float t, 
  *
  * rbm_screw_x (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_x_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_x(double phi, double t, double T[16]);
@@ -266,11 +266,11 @@ void rbm_screw_x_f(float phi, float t, float T[16]);
  *
  * rbm_screw_y (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_y_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_y(double phi, double t, double T[16]);
@@ -289,11 +289,11 @@ void rbm_screw_y_f(float phi, float t, float T[16]);
  *
  * rbm_screw_z (double):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 2.2e-16 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 2.3e-16 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_z_f (float):
  *   2 operations after CSE
- *   proved error bound (make bounds): T 1.2e-07 (2.0 u); for |phi_i| <= 1, |t_i| <= 1
+ *   proved error bound (make bounds): T 1.2e-07 (2.1 u); for |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_screw_z(double phi, double t, double T[16]);
@@ -319,12 +319,12 @@ void rbm_screw_z_f(float phi, float t, float T[16]);
  *
  * rbm_screw_to_twist (double):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 1e-15 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 1.1e-15 (9.1 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  *
  * rbm_screw_to_twist_f (float):
  *   21 operations after CSE
- *   proved error bound (make bounds): xi 5.4e-07 (9.0 u); for |s_i| <= 1, |c_i| <= 1,
+ *   proved error bound (make bounds): xi 5.4e-07 (9.1 u); for |s_i| <= 1, |c_i| <= 1,
  *     |phi_i| <= 1, |t_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

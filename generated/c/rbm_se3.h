@@ -40,13 +40,13 @@ extern "C" {
  *
  * rbm_se3_compose (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 1.2e-15 (11.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 1.3e-15 (11.1 u); for A a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), B a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_compose_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): C 6.6e-07 (11.0 u); for A a rigid transform
+ *   proved error bound (make bounds): C 6.6e-07 (11.1 u); for A a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), B a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -69,12 +69,12 @@ void rbm_se3_compose_f(const float A[16], const float B[16], float C[16]);
  *
  * rbm_se3_inverse (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 7.8e-16 (7.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 7.8e-16 (7.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_inverse_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): Ti 4.2e-07 (7.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ti 4.2e-07 (7.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -100,13 +100,13 @@ void rbm_se3_inverse_f(const float T[16], float Ti[16]);
  *
  * rbm_se3_relative (double):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 4.8e-15 (43.0 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 4.8e-15 (43.1 u); for T2 a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), T1 a rigid transform (rotation to 4e-16
  *     relative, |t_i| <= 1)
  *
  * rbm_se3_relative_f (float):
  *   63 operations after CSE
- *   proved error bound (make bounds): T12 2.6e-06 (42.9 u); for T2 a rigid transform
+ *   proved error bound (make bounds): T12 2.6e-06 (43.2 u); for T2 a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), T1 a rigid transform (rotation to 2e-07
  *     relative, |t_i| <= 1)
  */
@@ -129,12 +129,12 @@ void rbm_se3_relative_f(const float T2[16], const float T1[16], float T12[16]);
  *
  * rbm_se3_act (double):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 1.2e-15 (11.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 1.3e-15 (11.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_f (float):
  *   18 operations after CSE
- *   proved error bound (make bounds): q 6.6e-07 (11.0 u); for T a rigid transform
+ *   proved error bound (make bounds): q 6.6e-07 (11.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -160,12 +160,12 @@ void rbm_se3_act_f(const float T[16], const float p[3], float q[3]);
  *
  * rbm_se3_act_dir (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 7.8e-16 (7.0 u); for T a rigid transform (rotation
+ *   proved error bound (make bounds): e 7.8e-16 (7.1 u); for T a rigid transform (rotation
  *     to 4e-16 relative, |t_i| <= 1), |d_i| <= 1
  *
  * rbm_se3_act_dir_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): e 4.2e-07 (7.0 u); for T a rigid transform (rotation
+ *   proved error bound (make bounds): e 4.2e-07 (7.1 u); for T a rigid transform (rotation
  *     to 2e-07 relative, |t_i| <= 1), |d_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -290,12 +290,12 @@ void rbm_se3_vee_f(const float X[16], float xi[6]);
  *
  * rbm_se3_adjoint (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 4.4e-16 (4.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 4.5e-16 (4.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1)
  *
  * rbm_se3_adjoint_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): Ad 2.4e-07 (4.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Ad 2.4e-07 (4.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -323,13 +323,15 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.9e-14 (171.1 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 3.3e-14 (291.9 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 9.6e-15 (85.6 u)
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 8.2e-06 (137.9 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): T 1.5e-05 (238.3 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.2e-06 (69.3 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -402,14 +404,14 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 1.4e-13 (1288.0 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 1.5e-13 (1297.1 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 6.3e-05 (1048.6 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 6.3e-05 (1050.3 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -639,13 +641,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16753.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -668,13 +670,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16753.4 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10871.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -770,7 +772,7 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J_T 0.0043 (72645.3 u), J_xi 0.0028 (47311.7 u); for
+ *   proved error bound (make bounds): J_T 0.0044 (72813.2 u), J_xi 0.0029 (47311.8 u); for
  *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
  *     20
  */
@@ -865,12 +867,12 @@ void rbm_se3_minus_jac_f(const float T2[16], const float T1[16], float J_T2[36],
  *
  * rbm_se3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 4.4e-16 (4.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 4.5e-16 (4.1 u), J_p exact; for T a rigid
  *     transform (rotation to 4e-16 relative, |t_i| <= 1), |p_i| <= 1
  *
  * rbm_se3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_T 2.4e-07 (4.0 u), J_p exact; for T a rigid
+ *   proved error bound (make bounds): J_T 2.4e-07 (4.1 u), J_p exact; for T a rigid
  *     transform (rotation to 2e-07 relative, |t_i| <= 1), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY

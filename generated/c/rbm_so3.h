@@ -92,13 +92,15 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 9.7e-15 (87.7 u); for |w| <= 20
+ *   proved error bound (make bounds): R 1.7e-14 (146.9 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 2.6e-15 (23.0 u)
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 4.4e-06 (73.5 u); for |w| <= 20
+ *   proved error bound (make bounds): R 6.4e-06 (107.3 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 1.2e-06 (19.7 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -127,7 +129,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   68 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   69 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 9.5e-15 (85.7 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): w 9.6e-15 (85.8 u); for R a rotation (to 4e-16
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  *
@@ -137,7 +139,7 @@ void rbm_so3_exp_f(const float w[3], float R[9]);
  *   62 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R00 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R11 largest
  *   63 operations after CSE: cos theta < -0.95 (or not a rotation): axis from the symmetric part / R22 largest
- *   proved error bound (make bounds): w 2.9e-06 (48.7 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): w 3e-06 (48.9 u); for R a rotation (to 2e-07
  *     relative); up to the sign of the result where it is a choice (q or -q, w or -w, at a
  *     rotation by pi)
  */
@@ -160,12 +162,12 @@ void rbm_so3_log_f(const float R[9], float w[3]);
  *
  * rbm_so3_compose (double):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 7.8e-16 (7.0 u); for A a rotation (to 4e-16
+ *   proved error bound (make bounds): C 7.8e-16 (7.1 u); for A a rotation (to 4e-16
  *     relative), B a rotation (to 4e-16 relative)
  *
  * rbm_so3_compose_f (float):
  *   45 operations after CSE
- *   proved error bound (make bounds): C 4.2e-07 (7.0 u); for A a rotation (to 2e-07
+ *   proved error bound (make bounds): C 4.2e-07 (7.1 u); for A a rotation (to 2e-07
  *     relative), B a rotation (to 2e-07 relative)
  */
 #ifndef RBM_FLOAT_ONLY
@@ -210,12 +212,12 @@ void rbm_so3_inverse_f(const float R[9], float Ri[9]);
  *
  * rbm_so3_act (double):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 7.8e-16 (7.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): q 7.8e-16 (7.1 u); for R a rotation (to 4e-16
  *     relative), |p_i| <= 1
  *
  * rbm_so3_act_f (float):
  *   15 operations after CSE
- *   proved error bound (make bounds): q 4.2e-07 (7.0 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): q 4.2e-07 (7.1 u); for R a rotation (to 2e-07
  *     relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -239,14 +241,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 1.3e-13 (1198.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): Rn 1.4e-13 (1198.0 u); for R a rotation (to 4e-16
  *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 6.3e-05 (1063.7 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): Rn 6.4e-05 (1063.7 u); for R a rotation (to 2e-07
  *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -394,13 +396,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -423,13 +425,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.6e-15 (68.8 u); for |w| <= 20
+ *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.2 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -456,14 +458,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -489,14 +491,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 9.9e-15 (89.4 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.0 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -524,14 +526,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 7.7e-14 (690.9 u), J_w 2.5e-14 (227.0 u); for R
+ *   proved error bound (make bounds): J_R 7.7e-14 (690.9 u), J_w 2.6e-14 (227.9 u); for R
  *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 3.7e-05 (617.4 u), J_w 1.3e-05 (214.7 u); for R
+ *   proved error bound (make bounds): J_R 3.7e-05 (619.1 u), J_w 1.3e-05 (214.8 u); for R
  *     a rotation (to 2e-07 relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -602,12 +604,12 @@ void rbm_so3_minus_jac_f(const float R2[9], const float R1[9], float J_R2[9], fl
  *
  * rbm_so3_act_jac (double):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 4.4e-16 (4.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 4.5e-16 (4.1 u), J_p exact; for R a rotation (to
  *     4e-16 relative), |p_i| <= 1
  *
  * rbm_so3_act_jac_f (float):
  *   27 operations after CSE
- *   proved error bound (make bounds): J_R 2.4e-07 (4.0 u), J_p exact; for R a rotation (to
+ *   proved error bound (make bounds): J_R 2.4e-07 (4.1 u), J_p exact; for R a rotation (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
