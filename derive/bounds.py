@@ -20,9 +20,12 @@ is an enclosure, so E bounds the error for every input in the box.  The domain i
 the largest bounds are split again (branch and bound), thousands at a time,
 until the largest bound stops falling.
 
-A branch is followed in the boxes where its condition, on the computed
-values, may hold, and there a variable compared with a literal is narrowed to
-its side (to within its error, for the exact value).  Where two branches may
+A value whose exact value the domain knows is narrowed to it: |q|² of a unit
+quaternion to 1 (to rounding), |w|² of a rotation vector to the square of
+the box's length (facts).  A branch is followed in the boxes where its
+condition, on the computed values, may hold, and there a variable compared
+with a literal is narrowed to its side (to within its error, for the exact
+value).  Where two branches may
 be taken (a switch point inside the box), the error is the larger of theirs;
 after a chain whose branches are different formulas (not a polynomial and
 the closed form it stands for), the statements that follow run in each
@@ -189,7 +192,9 @@ class Analysis:
         self.bad = np.zeros(n, bool)
         self.reasons: list[str] = []
         self.size: dict = {}                 # operation number -> its |δ| bound
-        self.facts: dict = {}                # let name -> (lo, hi) its exact value is in
+        self.facts: dict = {}                # let name -> (lo, hi) its exact value is in,
+                                             # or ("square", k): parameter k's square
+        self.params: list = []               # the boxes' parameters (D)
         self.signs = False                   # a sign choice (copysign) left open somewhere
         self.turns = False                   # an atan2 that may return π for -π, or -π for π
         self.approx: dict = {}               # id(node) -> (Approximation, variable, squared)
@@ -479,7 +484,11 @@ class Analysis:
                 v = self.node(st.expr, env, live)
                 if st.target in self.facts:           # an invariant of the domain
                     lo, hi = self.facts[st.target]
-                    fact = I.point(lo, len(live)).union(I.point(hi, len(live)))
+                    if lo == "square":                # |w|² of a rotation vector: its length's
+                        p = self.params[hi].x
+                        fact = I(down(p.lo * p.lo), up(p.hi * p.hi))
+                    else:
+                        fact = I.point(lo, len(live)).union(I.point(hi, len(live)))
                     v = Value(D(v.x.x.intersect(fact), v.x.c.intersect(fact), v.x.g, v.x.h),
                               v.L, v.r, v.size)
                 env[st.target] = v
@@ -609,8 +618,10 @@ def _nest(program: tuple[Stmt, ...]):
 def facts(program: tuple[Stmt, ...], invariants: tuple) -> dict:
     """{let name: (lo, hi)} for the lets whose value is, as a polynomial of
     degree <= 2 in the loaded entries, one of the domain's invariants
-    ((polynomial, (lo, hi)) pairs: |q|² of a unit quaternion input), so that
-    its enclosure can be narrowed to them.  Once per program and domain."""
+    ((polynomial, (lo, hi)) pairs: |q|² of a unit quaternion input; or
+    (polynomial, ("square", k)): |w|² of a rotation vector, the square of
+    its length, parameter k), so that its enclosure can be narrowed to them.
+    Once per program and domain."""
     wanted = dict(invariants)
     if not wanted:
         return {}
@@ -831,13 +842,16 @@ def _closed(e):
     return e.func(*[_closed(a) for a in e.args])
 
 
-def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None):
+def run(program: tuple[Stmt, ...], inputs: dict, precision: str, known: dict | None = None,
+        params: list = ()):
     """({output target: Value}, bad boxes, reasons, smear) of the body over
     the input enclosures ({array name: [D entries]}, over the same boxes);
-    `known`: facts() of the program; smear: Analysis.touch."""
+    `known`: facts() of the program; `params`: the boxes' parameters (for
+    the facts that are of them); smear: Analysis.touch."""
     template = next(iter(inputs.values()))[0]
     a = Analysis(precision, template)
     a.facts = known or {}
+    a.params = list(params)
     a.approx = approximations(program)
     a.series = approximating(program)
     env: dict = {}
@@ -1141,7 +1155,7 @@ def evaluate(program, domain: Domain, precision: str, lo, hi, batch: int = 2048,
         for start in range(0, len(lo), batch):
             params = parameters(lo[start:start + batch], hi[start:start + batch])
             inputs = domain.make(params)
-            out, bad, why, smear = run(program, inputs, precision, known)
+            out, bad, why, smear = run(program, inputs, precision, known, params)
             reasons += why
             smears.append(smear)
             apart = {} if f is None else method_error(f, precision, program, inputs)
@@ -1428,11 +1442,14 @@ def domain(f, precision: str, scale: float = 1.0, angle: float | None = None) ->
         if _directed(f, a) else
         f"|{a.name}_i| <= {scale:g}" for a in f.inputs)
     invariants = {}
-    for a in f.inputs:                      # |q|² of a unit quaternion (or of q_r)
+    for (a, k) in parts:                    # |q|² of a unit quaternion (or of q_r)
         if a.manifold == "quat" or _dual_quaternion(f, a):
             norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols()[:4])
             invariants[sp.expand(norm2)] = (float(down((1 - slack) ** 2)),
                                             float(up((1 + slack) ** 2)))
+        elif _tangent(a):                   # |w|² of a rotation vector: its length squared
+            norm2 = sum(sp.Symbol(x.name) ** 2 for x in a.symbols()[-3:])
+            invariants[sp.expand(norm2)] = ("square", k + a.size - 3)
     return Domain(words, tuple(box), make, tuple(invariants.items()), tuple(polar))
 
 
@@ -1496,7 +1513,7 @@ def stale(views) -> list[str]:
 # time): WORK, and up to MORE while a bound is above the accuracy budget (TARGET),
 # or MORE_CORE for the core functions, whose bounds the budget is stated for
 # (and, while a bound is unbounded, up to their budget, or 1.5 times it).
-WORK, MORE, MORE_CORE, BOXES = 16_000_000, 40_000_000, 120_000_000, 20_000
+WORK, MORE, MORE_CORE, BOXES = 16_000_000, 32_000_000, 120_000_000, 20_000
 CORE = ("so3_exp", "so3_log", "quat_to_rot", "rot_to_quat", "quat_mul", "se3_exp", "se3_log",
         "se3_compose", "se3_act")
 TARGET = {"double": 1e-14, "float": 2e-6}

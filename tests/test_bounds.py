@@ -155,7 +155,7 @@ def _errors(f, precision, clib, domain, points, up_to_sign=(), turns=()):
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-@pytest.mark.parametrize("name", ["quat_to_rot", "so3_compose", "so3_act", "quat_mul"])
+@pytest.mark.parametrize("name", ["quat_to_rot", "so3_compose", "so3_act", "quat_mul", "so3_exp"])
 def test_bound_holds_on_small_boxes(name, precision, clib):
     """Boxes of width 0.02 in the domain's parameters (angles on the unit
     sphere of quaternions, entries of vectors): 20 float inputs in each of
@@ -208,6 +208,17 @@ def test_bound_holds_on_the_domain(name, precision, clib):
             assert errors[k] <= v["bound"], (name, precision, k, point, errors[k], v["bound"])
             worst[k] = max(worst[k], errors[k])
     print(name, precision, {k: f"{worst[k]:.2g} / {v['bound']:.2g}" for k, v in claimed.items()})
+
+
+def test_a_rotation_vectors_squared_length_is_its_parameters_square():
+    """theta2 = |w|² of exp is narrowed in each box to the square of the
+    box's length parameter (so that the switch points of its series are
+    decided where they are not in the box)."""
+    for name, index in (("so3_exp", 0), ("se3_exp", 3)):
+        f, precision = SPECS[name], "double"
+        program = next(v for v in c.view(f, "rbm_").variants if v.ctype == precision).program
+        assert bounds.facts(program, bounds.domain(f, precision).invariants) == \
+            {"theta2": ("square", index)}
 
 
 TURNS = sorted((name, p) for name, p in CLAIMED

@@ -96,15 +96,15 @@ void rbm_so3_vee_f(const float W[9], float w[3]);
  *   43 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   70 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 1.7e-14 (146.9 u); for |w| <= 20; within one turn
- *     (|w| <= 3.142): R 2.6e-15 (23.0 u)
+ *   proved error bound (make bounds): R 1.2e-14 (108.1 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 2.2e-15 (19.6 u)
  *
  * rbm_so3_exp_f (float):
  *   43 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   56 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   41 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): R 6.4e-06 (107.3 u); for |w| <= 20; within one turn
- *     (|w| <= 3.142): R 1.2e-06 (19.7 u)
+ *   proved error bound (make bounds): R 5.2e-06 (87.0 u); for |w| <= 20; within one turn
+ *     (|w| <= 3.142): R 1.1e-06 (17.5 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_exp(const double w[3], double R[9]);
@@ -245,14 +245,14 @@ void rbm_so3_act_f(const float R[9], const float p[3], float q[3]);
  *   91 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   118 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 1.4e-13 (1198.0 u); for R a rotation (to 4e-16
+ *   proved error bound (make bounds): Rn 7.2e-14 (645.9 u); for R a rotation (to 4e-16
  *     relative), |w| <= 20
  *
  * rbm_so3_plus_f (float):
  *   91 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   104 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   89 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): Rn 6.4e-05 (1063.7 u); for R a rotation (to 2e-07
+ *   proved error bound (make bounds): Rn 3.8e-05 (625.8 u); for R a rotation (to 2e-07
  *     relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -400,13 +400,13 @@ void rbm_so3_interp_f(const float R1[9], const float R2[9], float s, float R[9])
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 4.1e-15 (36.7 u); for |w| <= 20
  *
  * rbm_so3_jac_left_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (32.9 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left(const double w[3], double J[9]);
@@ -429,13 +429,13 @@ void rbm_so3_jac_left_f(const float w[3], float J[9]);
  *   48 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   96 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 7.7e-15 (68.9 u); for |w| <= 20
+ *   proved error bound (make bounds): J 4.1e-15 (36.7 u); for |w| <= 20
  *
  * rbm_so3_jac_right_f (float):
  *   48 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   72 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   45 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J 2e-06 (33.4 u); for |w| <= 20
+ *   proved error bound (make bounds): J 2e-06 (32.9 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right(const double w[3], double J[9]);
@@ -462,14 +462,14 @@ void rbm_so3_jac_right_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 5.1e-15 (45.2 u); for |w| <= 3.142
  *
  * rbm_so3_jac_left_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.1e-06 (17.5 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_left_inv(const double w[3], double J[9]);
@@ -495,14 +495,14 @@ void rbm_so3_jac_left_inv_f(const float w[3], float J[9]);
  *   73 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta^2 < 0.0004: Taylor series, 3 terms
  *   71 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1e-14 (89.6 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 5.1e-15 (45.2 u); for |w| <= 3.142
  *
  * rbm_so3_jac_right_inv_f (float):
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta^2 < 0.0289: Taylor series, 2 terms
  *   44 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   57 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / (1 - (theta/2) cot(theta/2)) / theta^2
  *   42 operations after CSE: sin and cos of theta/2 / (1 - (theta/2) cot(theta/2)) / theta^2
- *   proved error bound (make bounds): J 1.7e-06 (28.1 u); for |w| <= 3.142
+ *   proved error bound (make bounds): J 1.1e-06 (17.5 u); for |w| <= 3.142
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_so3_jac_right_inv(const double w[3], double J[9]);
@@ -530,14 +530,14 @@ void rbm_so3_jac_right_inv_f(const float w[3], float J[9]);
  *   68 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   116 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 7.7e-14 (690.9 u), J_w 2.6e-14 (227.9 u); for R
+ *   proved error bound (make bounds): J_R 4.5e-14 (405.4 u), J_w 1.7e-14 (150.5 u); for R
  *     a rotation (to 4e-16 relative), |w| <= 20
  *
  * rbm_so3_plus_jac_f (float):
  *   68 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   92 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   65 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): J_R 3.7e-05 (619.1 u), J_w 1.3e-05 (214.8 u); for R
+ *   proved error bound (make bounds): J_R 2.2e-05 (367.5 u), J_w 8.4e-06 (139.5 u); for R
  *     a rotation (to 2e-07 relative), |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -866,7 +866,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 2.7e-06 (44.7 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.9e-06 (47.7 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -931,13 +931,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 2.7e-15 (24.4 u); for |w| <= 20
+ *   proved error bound (make bounds): q 2.6e-15 (23.3 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 1.5e-06 (24.4 u); for |w| <= 20
+ *   proved error bound (make bounds): q 1.4e-06 (23.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);
@@ -1113,7 +1113,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 4.3e-14 (379.3 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 5.1e-14 (455.8 u); for R a rotation of angle 0 to
  *     3 (to 4e-16 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  *
@@ -1125,7 +1125,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 2.3e-05 (379.2 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 2.8e-05 (456.4 u); for R a rotation of angle 0 to
  *     3 (to 2e-07 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  */
@@ -4208,15 +4208,15 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 3.3e-14 (291.9 u); for |v_i| <= 1 and |w| <= 20;
- *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 9.6e-15 (85.6 u)
+ *   proved error bound (make bounds): T 1.6e-14 (142.4 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.3e-15 (38.2 u)
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.5e-05 (238.3 u); for |v_i| <= 1 and |w| <= 20;
- *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.2e-06 (69.3 u)
+ *   proved error bound (make bounds): T 8e-06 (133.4 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 2e-06 (33.6 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -4289,14 +4289,14 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 1.5e-13 (1297.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 5.8e-14 (522.5 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 6.3e-05 (1050.3 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 2.8e-05 (463.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -4526,13 +4526,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.4e-13 (1252.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 8.7e-05 (1458.0 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -4555,13 +4555,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.4e-13 (1252.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 8.7e-05 (1458.0 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -4652,12 +4652,15 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 2.8e-12 (24769.8 u), J_xi 1.1e-12 (9277.5 u);
+ *     for T a rigid transform (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w|
+ *     <= 20
  *
  * rbm_se3_plus_jac_f (float):
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J_T 0.0044 (72813.2 u), J_xi 0.0029 (47311.8 u); for
+ *   proved error bound (make bounds): J_T 0.0011 (17616.1 u), J_xi 0.00051 (8506.1 u); for
  *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
  *     20
  */
@@ -4821,12 +4824,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 8.7e-14 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 1e-13 (899.9 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 4.7e-05 (780.2 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 5.4e-05 (899.3 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);
@@ -5731,13 +5734,13 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 5.7e-13 (5089.1 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 6.1e-13 (5422.4 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_dq_act_line_f (float):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 0.00031 (5083.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 0.00033 (5435.9 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -5768,13 +5771,13 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
  *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 4e-14 (358.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 2.1e-14 (188.3 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_dq_exp_f (float):
  *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 1.7e-05 (283.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 8.1e-06 (135.3 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_exp(const double xi[6], double Q[8]);

@@ -91,7 +91,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 4.3e-14 (379.3 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 5.1e-14 (455.8 u); for R a rotation of angle 0 to
  *     3 (to 4e-16 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  *
@@ -103,7 +103,7 @@ void rbm_cayley_to_rot_f(const float b[3], float R[9]);
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R11 largest / |b| >= 1/u: the unit axis, status 1
  *   41 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / b = 2 (1 - cos phi) s / (vee(R - R^T) . s)
  *   40 operations after CSE: phi > 2pi/3: the axis from the symmetric part / R22 largest / |b| >= 1/u: the unit axis, status 1
- *   proved error bound (make bounds): b 2.3e-05 (379.2 u); for R a rotation of angle 0 to
+ *   proved error bound (make bounds): b 2.8e-05 (456.4 u); for R a rotation of angle 0 to
  *     3 (to 2e-07 relative); up to the sign of the result where it is a choice (q or -q, w
  *     or -w, at a rotation by pi)
  */

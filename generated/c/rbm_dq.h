@@ -280,13 +280,13 @@ void rbm_dq_act_f(const float Q[8], const float p[3], float v[3]);
  * rbm_dq_act_line (double):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 5.7e-13 (5089.1 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 6.1e-13 (5422.4 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 4e-16 relative, |t_i| <= 1), |L_i| <= 1
  *
  * rbm_dq_act_line_f (float):
  *   139 operations after CSE: q_r = 0: t = 0
  *   141 operations after CSE: 2/|q_r|^2
- *   proved error bound (make bounds): Ln 0.00031 (5083.5 u); for Q a unit dual quaternion
+ *   proved error bound (make bounds): Ln 0.00033 (5435.9 u); for Q a unit dual quaternion
  *     (q_r unit and q_d = (0, t) q_r/2 to 2e-07 relative, |t_i| <= 1), |L_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -317,13 +317,13 @@ void rbm_dq_act_line_f(const float Q[8], const float L[6], float Ln[6]);
  *   93 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   141 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 4e-14 (358.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 2.1e-14 (188.3 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_dq_exp_f (float):
  *   93 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   117 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   90 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Q 1.7e-05 (283.6 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): Q 8.1e-06 (135.3 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_dq_exp(const double xi[6], double Q[8]);

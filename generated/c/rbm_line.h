@@ -80,12 +80,12 @@ int rbm_line_from_points_f(const float p[3], const float q[3], float L[6]);
  * rbm_line_from_point_dir (double):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 8.7e-14 (780.1 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 1e-13 (899.9 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  *
  * rbm_line_from_point_dir_f (float):
  *   17 operations after CSE: zero direction: status 1
  *   23 operations after CSE: regular
- *   proved error bound (make bounds): L 4.7e-05 (780.2 u); for |p_i| <= 1, 0.1 <= |d| <= 1
+ *   proved error bound (make bounds): L 5.4e-05 (899.3 u); for |p_i| <= 1, 0.1 <= |d| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
 int rbm_line_from_point_dir(const double p[3], const double d[3], double L[6]);

@@ -190,7 +190,7 @@ void rbm_quat_conj_f(const float q[4], float qc[4]);
  *
  * rbm_quat_act_f (float):
  *   51 operations after CSE
- *   proved error bound (make bounds): v 2.7e-06 (44.7 u); for q a unit quaternion (to
+ *   proved error bound (make bounds): v 2.9e-06 (47.7 u); for q a unit quaternion (to
  *     2e-07 relative), |p_i| <= 1
  */
 #ifndef RBM_FLOAT_ONLY
@@ -255,13 +255,13 @@ int rbm_quat_normalize_f(const float q[4], float qn[4]);
  *   18 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   45 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 2.7e-15 (24.4 u); for |w| <= 20
+ *   proved error bound (make bounds): q 2.6e-15 (23.3 u); for |w| <= 20
  *
  * rbm_quat_exp_f (float):
  *   18 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   31 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms
  *   16 operations after CSE: sin and cos of theta/2
- *   proved error bound (make bounds): q 1.5e-06 (24.4 u); for |w| <= 20
+ *   proved error bound (make bounds): q 1.4e-06 (23.4 u); for |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_quat_exp(const double w[3], double q[4]);

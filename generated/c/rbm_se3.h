@@ -323,15 +323,15 @@ void rbm_se3_adjoint_f(const float T[16], float Ad[36]);
  *   78 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   126 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 3.3e-14 (291.9 u); for |v_i| <= 1 and |w| <= 20;
- *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 9.6e-15 (85.6 u)
+ *   proved error bound (make bounds): T 1.6e-14 (142.4 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.3e-15 (38.2 u)
  *
  * rbm_se3_exp_f (float):
  *   78 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   102 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   75 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): T 1.5e-05 (238.3 u); for |v_i| <= 1 and |w| <= 20;
- *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 4.2e-06 (69.3 u)
+ *   proved error bound (make bounds): T 8e-06 (133.4 u); for |v_i| <= 1 and |w| <= 20;
+ *     within one turn (|v_i| <= 1 and |w| <= 3.142): T 2e-06 (33.6 u)
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_exp(const double xi[6], double T[16]);
@@ -404,14 +404,14 @@ void rbm_se3_log_f(const float T[16], float xi[6]);
  *   144 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   192 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 1.5e-13 (1297.1 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 5.8e-14 (522.5 u); for T a rigid transform
  *     (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_plus_f (float):
  *   144 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   168 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms
  *   141 operations after CSE: sin and cos of theta/2 / closed form
- *   proved error bound (make bounds): Tn 6.3e-05 (1050.3 u); for T a rigid transform
+ *   proved error bound (make bounds): Tn 2.8e-05 (463.1 u); for T a rigid transform
  *     (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
@@ -641,13 +641,13 @@ void rbm_se3_interp_f(const float T1[16], const float T2[16], float s, float T[1
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.4e-13 (1252.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_left_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 8.7e-05 (1458.0 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_left(const double xi[6], double J[36]);
@@ -670,13 +670,13 @@ void rbm_se3_jac_left_f(const float xi[6], float J[36]);
  *   232 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   321 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 1.9e-12 (16843.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 1.4e-13 (1252.1 u); for |v_i| <= 1 and |w| <= 20
  *
  * rbm_se3_jac_right_f (float):
  *   232 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   273 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   229 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J 0.00065 (10888.5 u); for |v_i| <= 1 and |w| <= 20
+ *   proved error bound (make bounds): J 8.7e-05 (1458.0 u); for |v_i| <= 1 and |w| <= 20
  */
 #ifndef RBM_FLOAT_ONLY
 void rbm_se3_jac_right(const double xi[6], double J[36]);
@@ -767,12 +767,15 @@ void rbm_se3_jac_right_inv_f(const float xi[6], float J[36]);
  *   331 operations after CSE: theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms / theta < 0.0116: Taylor polynomials in theta^2, 3 terms
  *   420 operations after CSE: theta < 3.2: polynomials in theta^2, 10 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms / theta < 3.2: Taylor polynomials in theta^2, 13 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
+ *   proved error bound (make bounds): J_T 2.8e-12 (24769.8 u), J_xi 1.1e-12 (9277.5 u);
+ *     for T a rigid transform (rotation to 4e-16 relative, |t_i| <= 1), |v_i| <= 1 and |w|
+ *     <= 20
  *
  * rbm_se3_plus_jac_f (float):
  *   331 operations after CSE: theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms / theta < 0.32: Taylor polynomials in theta^2, 3 terms
  *   372 operations after CSE: theta < 3.2: polynomials in theta^2, 6 terms / theta < 3.2: Taylor polynomials in theta^2, 8 terms / theta < 3.2: Taylor polynomials in theta^2, 7 terms
  *   328 operations after CSE: sin and cos of theta/2 / closed form / closed form
- *   proved error bound (make bounds): J_T 0.0044 (72813.2 u), J_xi 0.0029 (47311.8 u); for
+ *   proved error bound (make bounds): J_T 0.0011 (17616.1 u), J_xi 0.00051 (8506.1 u); for
  *     T a rigid transform (rotation to 2e-07 relative, |t_i| <= 1), |v_i| <= 1 and |w| <=
  *     20
  */
