@@ -1576,10 +1576,10 @@ def of_function(f, precision: str, variant) -> dict:
         # theta alone): the accuracy budget is stated within one turn, where
         # its bound gets the core's boxes
         turns = core and any(_tangent(a) for a in f.inputs)
-        got = bound(program, d, precision, start=min(1024, budget // 4), budget=budget,
-                    notes=notes, f=f, target=TARGET[precision], reach=WITHIN * UNIT[precision],
-                    more=_budget(program, MORE_CORE if core and not turns else MORE),
-                    unbounded=1.5 if core else 1)
+        knobs = dict(start=min(1024, budget // 4), budget=budget, f=f, target=TARGET[precision],
+                     reach=WITHIN * UNIT[precision], unbounded=1.5 if core else 1)
+        got = bound(program, d, precision, notes=notes, **knobs,
+                    more=_budget(program, MORE_CORE if core and not turns else MORE))
     except Unproved as e:
         return {"unproved": str(e)[:300]}
     except NotExpanded as e:
@@ -1594,9 +1594,7 @@ def of_function(f, precision: str, variant) -> dict:
     if turns:
         turn = domain(f, precision, angle=math.pi)
         try:
-            within = bound(program, turn, precision, start=min(1024, budget // 4),
-                           budget=budget, f=f, target=TARGET[precision],
-                           reach=WITHIN * UNIT[precision], more=_budget(program, MORE_CORE))
+            within = bound(program, turn, precision, **knobs, more=_budget(program, MORE_CORE))
         except Unproved:
             return out
         for k, e in within.items():
