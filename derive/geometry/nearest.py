@@ -30,6 +30,13 @@ I4 = sp.eye(4)
 # remainder is (35/128) ‖E‖⁴ ‖M‖ (verified); in double 2e-5, not the 1e-4 that
 # the value allows, so that its derivative (CasADi's) is exact to 1e-13 too
 DRIFT = {24: sp.Rational(1, 100), 53: sp.Rational(2, 10**5)}
+# Laguerre's denominator f' + sqrt(max(disc, 0)) is positive from above the
+# largest root, but 0 where the steps have met a multiple root exactly (f = 0
+# there too) or the input is degenerate: it is taken as at least FLOOR (a
+# normal float), so the step is then 0 (or large, and the status says so)
+# rather than a division by zero.
+FLOOR = sp.Rational(1, 10**30)
+
 # Laguerre steps from λ = √3 ‖B‖: enough to converge wherever the status is 0
 # (near a double root they gain a decade per two steps; tests/cases.py)
 STEPS = {24: 7, 53: 12}
@@ -157,7 +164,8 @@ def _general(M, precision: Precision, finite) -> Block:
         lets += [Let(P, ((lam**2 + p2) * lam + p1) * lam + p0),
                  Let(dP, (4 * lam**2 + 2 * p2) * lam + p1), Let(ddP, 12 * lam**2 + 2 * p2),
                  Let(disc, 9 * dP**2 - 12 * P * ddP),
-                 Let(nxt, lam - 4 * P / (dP + sp.sqrt(sp.Max(disc, 0, evaluate=False))))]
+                 Let(nxt, lam - 4 * P / sp.Max(dP + sp.sqrt(sp.Max(disc, 0, evaluate=False)),
+                                               FLOOR, evaluate=False))]
         lam = nxt
     Kv = davenport(b)
     K, A = _symmetric4("K"), _symmetric4("A")
